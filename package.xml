@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>sat_equilibria_ros</name>
+  <version>0.1.0</version>
+  <description>
+    Attitude equilibria of a satellite on a circular orbit under gravity-gradient and
+    constant disturbance torque: all equilibria, their stability, the region of parameter
+    space, and an advisory ROS 2 node that publishes the nearest stable equilibrium.
+  </description>
+  <maintainer email="dev@sat-equilibria.invalid">sat_equilibria_ros developers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

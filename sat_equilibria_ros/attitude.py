@@ -1,0 +1,46 @@
+"""Attitude conventions shared by the solver, the CLI and the node.
+
+A DCM here always has rows = orbital axes X, Y, Z expressed in body axes (seed 000,
+table (1.1)): v_orbital = dcm · v_body.  The quaternion of the same rotation is Hamilton,
+ordered x, y, z, w, canonical (w ≥ 0); it maps body-frame vectors to orbital-frame vectors.
+Orbital frame (seed 000 §1): Z radial outward from the central body, X along the orbital
+velocity, Y along the orbit normal.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+#: scipy's intrinsic sequence that reproduces table (1.1): R = R_Y(α) R_Z(β) R_X(γ),
+#: pitch α about Y, yaw β about Z, roll γ about X.
+EULER_SEQUENCE = "YZX"
+
+
+def quaternions_xyzw(dcm: np.ndarray) -> np.ndarray:
+    """Hamilton quaternions (x, y, z, w), w ≥ 0, of DCMs of shape (n, 3, 3) → (n, 4)."""
+    if len(dcm) == 0:
+        return np.empty((0, 4))
+    return Rotation.from_matrix(dcm).as_quat(canonical=True)
+
+
+def pitch_yaw_roll(dcm: np.ndarray) -> np.ndarray:
+    """Angles α (pitch), β (yaw), γ (roll) of table (1.1), radians, shape (n, 3).
+
+    β ∈ [−π/2, π/2]; at β = ±π/2 (gimbal lock) scipy sets the last angle to zero.
+    """
+    if len(dcm) == 0:
+        return np.empty((0, 3))
+    return Rotation.from_matrix(dcm).as_euler(EULER_SEQUENCE, suppress_warnings=True)
+
+
+def dcm_from_quaternion_xyzw(q: np.ndarray) -> np.ndarray:
+    """DCM (v_orbital = dcm · v_body) of a Hamilton x, y, z, w quaternion (normalized here)."""
+    return Rotation.from_quat(q).as_matrix()
+
+
+def rotation_angle(dcm_a: np.ndarray, dcm_b: np.ndarray) -> np.ndarray:
+    """Angle (rad) of the rotation that takes attitude(s) a to attitude(s) b."""
+    rel = np.einsum("...ji,...jk->...ik", dcm_a, dcm_b)
+    cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
+    return np.arccos(cos)

@@ -1,0 +1,248 @@
+"""``sat-equilibria``: command-line access to the solver (also ``python -m sat_equilibria_ros``).
+
+Frames and units of every output: DCM rows = orbital axes X, Y, Z in body axes
+(v_orbital = dcm · v_body); quaternion of the same rotation, Hamilton, x y z w, w ≥ 0;
+pitch/yaw/roll = α, β, γ of table (1.1) of seed 000, degrees.  Exit code 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from typing import Iterable, Sequence, TextIO
+
+import numpy as np
+
+from .attitude import pitch_yaw_roll, quaternions_xyzw
+from .environment import MU_EARTH, CircularOrbit
+from .model import InvalidInertia, Spacecraft
+from .solve import EquilibriumSet, solve, solve_dimensional
+from .solve.dimensional import DimensionalSolution
+
+#: Rows of --abc-csv solved together before their attitudes are converted in one call.
+CSV_CHUNK = 2048
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported on stderr with exit code 2."""
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sat-equilibria",
+        description="Attitude equilibria of a satellite on a circular orbit under gravity-gradient "
+                    "and constant torque (seed 000).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    s = sub.add_parser("solve", help="all equilibria for one torque, or a CSV sweep",
+                       description="All equilibria. Give --abc, or --abc-csv, or an inertia, a torque and an orbit.")
+    src = s.add_mutually_exclusive_group(required=True)
+    src.add_argument("--abc", nargs=3, type=_finite, metavar=("A", "B", "C"),
+                     help="dimensionless torque of seed 000 §2 (principal axes)")
+    src.add_argument("--abc-csv", metavar="FILE", help="CSV with columns a,b,c ('-' = stdin); one result per row")
+    src.add_argument("--inertia", nargs=3, type=_finite, metavar=("I1", "I2", "I3"),
+                     help="principal moments about body x, y, z, kg·m²")
+    src.add_argument("--inertia-tensor", nargs=6, type=_finite, metavar=("IXX", "IYY", "IZZ", "IXY", "IXZ", "IYZ"),
+                     help="inertia tensor entries in body axes, kg·m² (geometry_msgs/Inertia convention)")
+    s.add_argument("--torque", nargs=3, type=_finite, metavar=("TX", "TY", "TZ"), help="body-frame torque, N·m")
+    rate = s.add_mutually_exclusive_group()
+    rate.add_argument("--mean-motion", type=_finite, metavar="W0", help="orbital rate ω0, rad/s")
+    rate.add_argument("--altitude", type=_finite, metavar="H", help="circular orbit altitude above the equator radius, m")
+    s.add_argument("--mu", type=_finite, default=MU_EARTH, help="gravitational parameter, m³/s² (default: Earth)")
+    out = s.add_mutually_exclusive_group()
+    out.add_argument("--json", action="store_true", help="one JSON object")
+    out.add_argument("--jsonl", action="store_true", help="one JSON object per line (with --abc-csv)")
+
+    sub.add_parser("demo", help="solve a realistic spacecraft case and print it")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "solve":
+            return _cmd_solve(args, sys.stdout)
+        if args.command == "demo":
+            return _cmd_demo(sys.stdout)
+    except UsageError as err:
+        parser.exit(2, f"sat-equilibria: error: {err}\n")
+    except BrokenPipeError:
+        return 0
+    return 0
+
+
+def _cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
+    dimensional = args.inertia is not None or args.inertia_tensor is not None
+    if dimensional:
+        if args.torque is None:
+            raise UsageError("--inertia/--inertia-tensor needs --torque TX TY TZ")
+        if args.mean_motion is None and args.altitude is None:
+            raise UsageError("--inertia/--inertia-tensor needs --mean-motion W0 or --altitude H")
+    elif args.torque is not None or args.mean_motion is not None or args.altitude is not None:
+        raise UsageError("--torque, --mean-motion and --altitude go with --inertia or --inertia-tensor, not with --abc/--abc-csv")
+    if args.jsonl and args.abc_csv is None:
+        raise UsageError("--jsonl goes with --abc-csv (use --json for one result)")
+
+    if args.abc_csv is not None:
+        return _solve_csv(args.abc_csv, out, jsonl=args.jsonl)
+    if args.abc is not None:
+        eq = solve(*args.abc)
+        record = equilibrium_record(eq)
+        _emit(record, out, args.json, eq, header=f"a = {eq.a:.6g}, b = {eq.b:.6g}, c = {eq.c:.6g}  (principal axes)")
+        return 0
+    try:
+        sc = (Spacecraft.from_principal(*args.inertia) if args.inertia is not None
+              else Spacecraft.from_tensor(*args.inertia_tensor))
+        orbit = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
+                 else CircularOrbit.from_altitude(args.altitude, mu=args.mu))
+    except (InvalidInertia, ValueError) as err:
+        raise UsageError(str(err)) from None
+    sol = solve_dimensional(sc, args.torque, orbit)
+    record = dimensional_record(sol)
+    header = _dimensional_header(sol)
+    _emit(record, out, args.json, sol.equilibria, header=header)
+    return 0
+
+
+def _emit(record: dict, out: TextIO, as_json: bool, eq: EquilibriumSet, header: str) -> None:
+    if as_json:
+        json.dump(record, out)
+        out.write("\n")
+    else:
+        out.write(header + "\n")
+        out.write(format_table(eq) + "\n")
+
+
+def equilibrium_record(eq: EquilibriumSet, quaternions: np.ndarray | None = None,
+                       angles: np.ndarray | None = None) -> dict:
+    """The JSON object of one solve: a, b, c, count and the equilibria with their attitudes."""
+    q = eq.quaternions_xyzw if quaternions is None else quaternions
+    pyr = eq.pitch_yaw_roll if angles is None else angles
+    deg = np.degrees(pyr)
+    return {
+        "a": eq.a, "b": eq.b, "c": eq.c, "count": eq.count, "frame": eq.frame,
+        "equilibria": [
+            {"dcm": eq.dcm[i].tolist(), "quaternion_xyzw": q[i].tolist(),
+             "pitch_yaw_roll_deg": deg[i].tolist(), "residual": float(eq.residual[i]),
+             "degenerate": bool(eq.degenerate[i])}
+            for i in range(eq.count)
+        ],
+    }
+
+
+def dimensional_record(sol: DimensionalSolution) -> dict:
+    eq = sol.equilibria
+    record = equilibrium_record(eq)
+    a, b, c = sol.abc if sol.abc is not None else (None, None, None)
+    record.update({
+        "a": a, "b": b, "c": c, "count": sol.count, "status": sol.status.value, "message": sol.message,
+        "principal_moments": sol.spacecraft.principal_moments.tolist(),
+        "body_from_principal": sol.spacecraft.body_from_principal.tolist(),
+        "torque_body_nm": sol.torque_body.tolist(), "mean_motion": sol.mean_motion,
+    })
+    for item, res in zip(record["equilibria"], sol.torque_residual):
+        item["torque_residual_nm"] = float(res)
+    return record
+
+
+def _dimensional_header(sol: DimensionalSolution) -> str:
+    A, B, C = sol.spacecraft.principal_moments
+    lines = [f"principal moments A, B, C = {A:.6g}, {B:.6g}, {C:.6g} kg·m²;  ω0 = {sol.mean_motion:.6g} rad/s"]
+    if sol.abc is not None:
+        lines.append("a = {:.6g}, b = {:.6g}, c = {:.6g}".format(*sol.abc))
+    lines.append(f"{sol.status.value}: {sol.message}  (attitudes of the body frame)")
+    return "\n".join(lines)
+
+
+def format_table(eq: EquilibriumSet) -> str:
+    """A readable table: quaternion, pitch/yaw/roll in degrees, residual, degenerate flag."""
+    if eq.count == 0:
+        return "no equilibria"
+    q, deg = eq.quaternions_xyzw, np.degrees(eq.pitch_yaw_roll)
+    rows = [f"{'#':>3}  {'qx':>9} {'qy':>9} {'qz':>9} {'qw':>9}   {'pitch':>8} {'yaw':>8} {'roll':>8}   {'residual':>9}  flag"]
+    for i in range(eq.count):
+        flag = "degenerate" if eq.degenerate[i] else ""
+        rows.append(f"{i:>3}  {q[i, 0]:9.5f} {q[i, 1]:9.5f} {q[i, 2]:9.5f} {q[i, 3]:9.5f}   "
+                    f"{deg[i, 0]:8.3f} {deg[i, 1]:8.3f} {deg[i, 2]:8.3f}   {eq.residual[i]:9.2e}  {flag}")
+    return "\n".join(rows)
+
+
+def _read_abc_rows(stream: TextIO) -> Iterable[tuple[int, tuple[float, float, float]]]:
+    reader = csv.DictReader(stream)
+    names = [n.strip().lower() for n in (reader.fieldnames or [])]
+    if not {"a", "b", "c"} <= set(names):
+        raise UsageError(f"--abc-csv needs a header with columns a,b,c (got {reader.fieldnames})")
+    reader.fieldnames = names
+    for line, row in enumerate(reader, start=2):
+        try:
+            values = tuple(float(row[k]) for k in ("a", "b", "c"))
+        except (TypeError, ValueError):
+            raise UsageError(f"--abc-csv line {line}: a, b, c must be numbers, got {row}") from None
+        if not all(math.isfinite(v) for v in values):
+            raise UsageError(f"--abc-csv line {line}: a, b, c must be finite, got {values}")
+        yield line, values  # type: ignore[misc]
+
+
+def _solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
+    try:
+        stream = sys.stdin if path == "-" else open(path, newline="")
+    except OSError as err:
+        raise UsageError(f"cannot read --abc-csv {path}: {err.strerror}") from None
+    with stream:
+        rows = _read_abc_rows(stream)
+        if not jsonl:
+            out.write(f"{'line':>6} {'a':>12} {'b':>12} {'c':>12} {'count':>6}\n")
+        chunk: list[EquilibriumSet] = []
+        lines: list[int] = []
+        for line, abc in rows:
+            chunk.append(solve(*abc))
+            lines.append(line)
+            if len(chunk) == CSV_CHUNK:
+                _write_chunk(chunk, lines, out, jsonl)
+                chunk, lines = [], []
+        _write_chunk(chunk, lines, out, jsonl)
+    return 0
+
+
+def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jsonl: bool) -> None:
+    if not chunk:
+        return
+    if not jsonl:
+        out.write("".join(f"{ln:>6} {e.a:12.6g} {e.b:12.6g} {e.c:12.6g} {e.count:>6}\n" for ln, e in zip(lines, chunk)))
+        return
+    dcm = np.concatenate([e.dcm for e in chunk])
+    q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
+    start = 0
+    parts = []
+    for e in chunk:
+        stop = start + e.count
+        parts.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])))
+        start = stop
+    out.write("\n".join(parts) + "\n")
+
+
+def _cmd_demo(out: TextIO) -> int:
+    """A boom-stabilized microsatellite at 500 km with a residual outgassing torque."""
+    sc = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02)
+    orbit = CircularOrbit.from_altitude(500e3)
+    torque = [2.0e-7, -5.0e-7, 1.0e-7]
+    sol = solve_dimensional(sc, torque, orbit)
+    out.write("Boom-stabilized microsatellite, circular orbit at 500 km, residual torque "
+              f"{torque} N·m (body axes)\n")
+    out.write(_dimensional_header(sol) + "\n")
+    out.write(format_table(sol.equilibria) + "\n")
+    return 0

@@ -1,0 +1,20 @@
+"""All equilibrium attitudes under gravity-gradient + constant torque (seed 000).
+
+``solve(a, b, c)`` — dimensionless, principal axes; ``solve_dimensional(...)`` — a full
+inertia tensor, a torque in N·m and an orbit, answers in the user's body frame.
+"""
+
+from .dimensional import DimensionalSolution, solve_dimensional
+from .result import EquilibriumSet, Status, equilibrium_residual
+from .spectral import solve_spectral
+
+
+def solve(a: float, b: float, c: float) -> EquilibriumSet:
+    """Every real equilibrium of (2.1)+(2.2) of seed 000 for the dimensionless torque (a, b, c)."""
+    a, b, c = float(a), float(b), float(c)
+    dcm, degenerate = solve_spectral(a, b, c)
+    return EquilibriumSet(a, b, c, dcm, degenerate, equilibrium_residual(dcm, a, b, c))
+
+
+__all__ = ["DimensionalSolution", "EquilibriumSet", "Status", "equilibrium_residual",
+           "solve", "solve_dimensional", "solve_spectral"]
