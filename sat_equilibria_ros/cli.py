@@ -11,6 +11,7 @@ import argparse
 import csv
 import json
 import math
+import re
 import sys
 from typing import Iterable, Sequence, TextIO
 
@@ -22,6 +23,8 @@ from .model import InvalidInertia, Spacecraft
 from .solve import EquilibriumSet, solve, solve_dimensional
 from .solve.dimensional import DimensionalSolution
 
+#: argparse only takes "-1" and "-.5" for negative numbers; torques are written "-5e-7".
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 #: Rows of --abc-csv solved together before their attitudes are converted in one call.
 CSV_CHUNK = 2048
 
@@ -67,6 +70,8 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--jsonl", action="store_true", help="one JSON object per line (with --abc-csv)")
 
     sub.add_parser("demo", help="solve a realistic spacecraft case and print it")
+    for p in (parser, *sub.choices.values()):
+        p._negative_number_matcher = _NEGATIVE_NUMBER  # noqa: SLF001 (argparse has no public hook)
     return parser
 
 

@@ -1,0 +1,81 @@
+"""The ``sat-equilibria`` command (cli.py), run as a user would: a subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sat_equilibria_ros.solve import solve
+
+
+def run(*args: str, stdin: str | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "sat_equilibria_ros", *args], input=stdin,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_solve_abc_json_has_the_documented_fields():
+    p = run("solve", "--abc", "0.1", "-0.2", "0.3", "--json")
+    assert p.returncode == 0, p.stderr
+    rec = json.loads(p.stdout)
+    assert {"a", "b", "c", "count", "equilibria"} <= rec.keys()
+    assert rec["count"] == len(rec["equilibria"]) == solve(0.1, -0.2, 0.3).count
+    item = rec["equilibria"][0]
+    assert {"dcm", "quaternion_xyzw", "pitch_yaw_roll_deg", "residual", "degenerate"} <= item.keys()
+    D = np.array(item["dcm"])
+    np.testing.assert_allclose(D @ D.T, np.eye(3), atol=1e-12)
+    assert item["residual"] < 1e-10
+
+
+def test_readable_table():
+    p = run("solve", "--abc", "0", "0", "0")
+    assert p.returncode == 0
+    assert "pitch" in p.stdout and len(p.stdout.strip().splitlines()) == 2 + 24
+
+
+def test_dimensional_entry_and_altitude():
+    p = run("solve", "--inertia-tensor", "10.2", "11.5", "1.8", "0.05", "-0.03", "0.02",
+            "--torque", "2e-7", "-5e-7", "1e-7", "--altitude", "500000", "--json")
+    assert p.returncode == 0, p.stderr
+    rec = json.loads(p.stdout)
+    assert rec["status"] == "isolated" and rec["count"] == 24
+    assert max(e["torque_residual_nm"] for e in rec["equilibria"]) < 1e-15
+    p2 = run("solve", "--inertia", "10", "12", "3", "--torque", "0", "0", "0", "--mean-motion", "0.0011")
+    assert p2.returncode == 0 and "24 isolated" in p2.stdout
+
+
+def test_csv_sweep_jsonl(tmp_path):
+    f = tmp_path / "sweep.csv"
+    rows = [(0.0, 0.0, 0.0), (0.5, 0.0, 0.0), (3.0, 0.0, 0.0), (0.3, 0.3, -0.2)]
+    f.write_text("a,b,c\n" + "".join(f"{a},{b},{c}\n" for a, b, c in rows))
+    p = run("solve", "--abc-csv", str(f), "--jsonl")
+    assert p.returncode == 0, p.stderr
+    recs = [json.loads(line) for line in p.stdout.splitlines()]
+    assert [r["count"] for r in recs] == [solve(*r).count for r in rows]
+    assert [(r["a"], r["b"], r["c"]) for r in recs] == rows
+
+
+@pytest.mark.parametrize("args, message", [
+    (("solve", "--abc", "1", "2"), "expected 3 arguments"),
+    (("solve", "--abc", "1", "2", "inf"), "finite"),
+    (("solve", "--abc", "0", "0", "0", "--torque", "1", "1", "1"), "go with --inertia"),
+    (("solve", "--inertia", "1", "2", "3", "--torque", "0", "0", "0"), "--mean-motion"),
+    (("solve", "--inertia", "1", "2", "5", "--torque", "0", "0", "0", "--mean-motion", "1e-3"), "triangle"),
+    (("solve", "--inertia", "1", "2", "2", "--torque", "0", "0", "0", "--mean-motion", "-1"), "positive"),
+    (("solve", "--abc-csv", "/nonexistent.csv", "--jsonl"), "cannot read"),
+    (("solve", "--abc", "0", "0", "0", "--jsonl"), "--jsonl goes with --abc-csv"),
+])
+def test_bad_arguments_exit_2_with_a_message(args, message):
+    p = run(*args)
+    assert p.returncode == 2
+    assert message in p.stderr
+
+
+def test_bad_csv_row_names_the_line(tmp_path):
+    f = tmp_path / "bad.csv"
+    f.write_text("a,b,c\n0,0,0\n1,x,2\n")
+    p = run("solve", "--abc-csv", str(f), "--jsonl")
+    assert p.returncode == 2 and "line 3" in p.stderr
