@@ -63,8 +63,7 @@ def solve_dimensional(spacecraft: Spacecraft, torque_body, orbit: CircularOrbit 
     equal = spacecraft.equal_moments()
     if not equal:
         a, b, c = spacecraft.dimensionless_torque(T, w0)
-        dcm, degenerate = solve_spectral(a, b, c)
-        eq = EquilibriumSet(a, b, c, dcm, degenerate, equilibrium_residual(dcm, a, b, c)).rotated(P)
+        eq = EquilibriumSet(a, b, c, *solve_spectral(a, b, c)).rotated(P)
         if eq.count:
             msg = f"{eq.count} isolated equilibria"
         elif a * a + b * b + c * c > TORQUE_NORM2_MAX:
@@ -109,7 +108,7 @@ def _continuum(moments: np.ndarray, T_p: np.ndarray, w0: float, k: int) -> Equil
     found = []
     for s in np.linspace(-free_max, free_max, CONTINUUM_SAMPLES):
         abc[k] = s
-        dcm, _ = solve_spectral(*abc)
+        dcm = solve_spectral(*abc)[0]
         if len(dcm):
             found.append((s, dcm[:4]))  # one sign quadruple per sample is representative
     if not found:

@@ -12,17 +12,22 @@ from ..attitude import pitch_yaw_roll, quaternions_xyzw
 
 
 def equilibrium_residual(dcm: np.ndarray, a: float, b: float, c: float) -> np.ndarray:
-    """Per DCM (principal axes): max of |(2.1) of seed 000| and |D·Dᵀ − I|, shape (n,)."""
+    """Per DCM (principal axes): max of |(2.1) of seed 000| and |D·Dᵀ − I|, shape (n,).
+
+    (2.1) says that S = y yᵀ − 3 z zᵀ has the off-diagonals S23 = a, S13 = b, S12 = c.
+    """
     if len(dcm) == 0:
         return np.empty(0)
-    y, z = dcm[:, 1], dcm[:, 2]
-    eq = np.abs(np.stack([
-        y[:, 1] * y[:, 2] - 3.0 * z[:, 1] * z[:, 2] - a,
-        y[:, 2] * y[:, 0] - 3.0 * z[:, 2] * z[:, 0] - b,
-        y[:, 0] * y[:, 1] - 3.0 * z[:, 0] * z[:, 1] - c,
-    ], axis=1)).max(axis=1)
-    ortho = np.abs(dcm @ np.transpose(dcm, (0, 2, 1)) - np.eye(3)).max(axis=(1, 2))
+    y, z = dcm[:, 1, :, None], dcm[:, 2, :, None]
+    S = y * np.transpose(y, (0, 2, 1)) - 3.0 * (z * np.transpose(z, (0, 2, 1)))
+    eq = np.abs(S[:, _ROW, _COL] - (a, b, c)).max(axis=1)
+    ortho = np.abs(dcm @ np.transpose(dcm, (0, 2, 1)) - _EYE).max(axis=(1, 2))
     return np.maximum(eq, ortho)
+
+
+_ROW = np.array([1, 0, 0])
+_COL = np.array([2, 2, 1])
+_EYE = np.eye(3)
 
 
 @dataclass(frozen=True, eq=False)

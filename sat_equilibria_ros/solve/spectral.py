@@ -58,8 +58,6 @@ FOLD_TOL = 1e-12
 #: reported once, as degenerate (a² + b² + c² within ~1e-14 of the bound 13/3).
 RHO_POINT = 1e-7
 
-_U = np.array([1.0, -1.0, 0.0]) / math.sqrt(2.0)
-_W = np.array([1.0, 1.0, -2.0]) / math.sqrt(6.0)
 _SQRT_2_3 = math.sqrt(2.0 / 3.0)
 _F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
 _HALF_SQRT3 = math.sqrt(3.0) / 2.0
@@ -91,21 +89,20 @@ class TrigPolynomial:
         return abs(self.F0) + self.F3 + math.hypot(self.Gr, self.Gi)
 
     def f(self, t: float) -> float:
-        return self.F0 + self.F3 * math.sin(3.0 * t) - self.Gr * math.cos(t) + self.Gi * math.sin(t)
+        st = math.sin(t)
+        return self.F0 + self.F3 * st * (3.0 - 4.0 * st * st) - self.Gr * math.cos(t) + self.Gi * st
 
     def df(self, t: float) -> float:
         return 3.0 * self.F3 * math.cos(3.0 * t) + self.Gr * math.sin(t) + self.Gi * math.cos(t)
-
-    def d2f(self, t: float) -> float:
-        return -9.0 * self.F3 * math.sin(3.0 * t) + self.Gr * math.cos(t) - self.Gi * math.sin(t)
 
     def critical_points(self) -> list[float]:
         """Sorted θ in [0, 2π) that include every real zero of f' (extra points are harmless).
 
         f' is antiperiodic with period π, so its zeros come in pairs θ, θ + π and are the
         arguments/2 of the unit-circle roots of α s³ + β̄ s² + β s + α, α = 3F3/2,
-        β = (Gi + i Gr)/2.  Roots are taken from the balanced companion eigenvalues (robust
-        for any ρ), accepted within a generous band around |s| = 1 and polished by Newton.
+        β = (Gi + i Gr)/2.  The roots come from Cardano's formula polished by Newton, or
+        from the balanced companion eigenvalues when that check fails (tiny ρ); they are
+        accepted within a generous band around |s| = 1.
         """
         alpha = 1.5 * self.F3
         beta = complex(0.5 * self.Gi, 0.5 * self.Gr)
@@ -113,33 +110,22 @@ class TrigPolynomial:
             # f' = Gr sin θ + Gi cos θ: the cubic degenerates to its middle terms.
             roots = [-beta / beta.conjugate()] if beta != 0 else []
         else:
-            comp = np.zeros((3, 3), dtype=complex)
-            comp[0, :] = (-beta.conjugate() / alpha, -beta / alpha, -1.0)
-            comp[1, 0] = comp[2, 1] = 1.0
-            roots = np.linalg.eigvals(comp).tolist()
+            p, q = beta.conjugate() / alpha, beta / alpha
+            roots = _cubic_roots(p, q)
+            if roots is None:
+                comp = np.zeros((3, 3), dtype=complex)
+                comp[0, :] = (-p, -q, -1.0)
+                comp[1, 0] = comp[2, 1] = 1.0
+                roots = [_newton_cubic(r, p, q) for r in np.linalg.eigvals(comp).tolist()]
         pts: list[float] = []
         for s in roots:
             if abs(abs(s) - 1.0) > 1e-3:
                 continue
-            t = 0.5 * cmath.phase(s)
-            t = self._polish_critical(t)
+            t = 0.5 * cmath.phase(s)  # already Newton-polished on the cubic
             pts.append(t % _TWO_PI)
             pts.append((t + math.pi) % _TWO_PI)
         pts.sort()
         return pts
-
-    def _polish_critical(self, t: float) -> float:
-        for _ in range(3):
-            g, h = self.df(t), self.d2f(t)
-            if h == 0.0:
-                break
-            step = g / h
-            if abs(step) > 1e-2:  # not in Newton's basin: keep the eigenvalue estimate
-                break
-            t -= step
-            if abs(step) < 1e-15:
-                break
-        return t
 
     def real_roots(self) -> tuple[list[float], list[bool]]:
         """All real roots θ of f in [0, 2π) and whether each is degenerate (merged at a fold)."""
@@ -175,21 +161,30 @@ class TrigPolynomial:
         return roots, degenerate
 
     def _bracketed_root(self, lo: float, hi: float, f_lo: float) -> float:
-        """The single root of the monotone f on (lo, hi): safeguarded Newton (rtsafe)."""
+        """The single root of the monotone f on (lo, hi): Halley's method kept in the bracket
+        (bisection when a step leaves it).  f, f', f'' are inlined (the hot loop)."""
+        F0, F3, Gr, Gi = self.F0, self.F3, self.Gr, self.Gi
+        sin, cos = math.sin, math.cos
         increasing = f_lo < 0.0
-        f_hi = self.f(hi)
-        t = lo + (hi - lo) * f_lo / (f_lo - f_hi)  # regula falsi start
+        # start at the root of the Hermite cubic with zero slopes at both ends (the ends
+        # are critical points): f_lo + (f_hi − f_lo)(3s² − 2s³) = 0
+        r = f_lo / (f_lo - self.f(hi))
+        t = lo + (hi - lo) * (0.5 - math.sin(math.asin(min(1.0, max(-1.0, 1.0 - 2.0 * r))) / 3.0))
         eps = 4e-16 * max(1.0, abs(hi))
         for _ in range(100):
-            v = self.f(t)
+            st, ct = sin(t), cos(t)
+            s3 = st * (3.0 - 4.0 * st * st)
+            g = Gr * ct - Gi * st
+            v = F0 + F3 * s3 - g
             if v == 0.0:
                 return t
             if (v < 0.0) == increasing:
                 lo = t
             else:
                 hi = t
-            d = self.df(t)
-            step = v / d if d != 0.0 else math.inf
+            d1 = 3.0 * F3 * ct * (4.0 * ct * ct - 3.0) + Gr * st + Gi * ct
+            den = 2.0 * d1 * d1 - v * (g - 9.0 * F3 * s3)
+            step = 2.0 * v * d1 / den if den != 0.0 else math.inf
             if abs(step) <= eps:
                 return t - step
             t_new = t - step
@@ -201,57 +196,103 @@ class TrigPolynomial:
         return t
 
 
-def diagonals(rho: float, thetas: np.ndarray) -> np.ndarray:
-    """d(θ) = −2/3 (1,1,1) + ρ (cos θ u + sin θ w), shape (k, 3)."""
-    return D_CENTRE + rho * (np.cos(thetas)[:, None] * _U + np.sin(thetas)[:, None] * _W)
+def _cubic_roots(p: complex, q: complex) -> list[complex] | None:
+    """Roots of s³ + p s² + q s + 1 by Cardano, Newton-polished; None if they fail the check."""
+    P = q - p * p / 3.0
+    Q = 2.0 * p * p * p / 27.0 - p * q / 3.0 + 1.0
+    disc = cmath.sqrt(Q * Q / 4.0 + P * P * P / 27.0)
+    w = -Q / 2.0 + disc
+    w2 = -Q / 2.0 - disc
+    if abs(w2) > abs(w):
+        w = w2
+    if w == 0:
+        u = [0j, 0j, 0j]
+    else:
+        C = w ** (1.0 / 3.0)
+        u = [C * k - P / (3.0 * C * k) for k in _CUBE_ROOTS_OF_UNITY]
+    roots = []
+    scale = 1.0 + abs(p) + abs(q)
+    for ui in u:
+        s = _newton_cubic(ui - p / 3.0, p, q)
+        if abs(((s + p) * s + q) * s + 1.0) > 1e-10 * scale * max(1.0, abs(s)) ** 3:
+            return None
+        roots.append(s)
+    return roots
 
 
-def frames_from_diagonals(a: float, b: float, c: float, d: np.ndarray) -> np.ndarray:
-    """Four DCMs (±y, ±z) per diagonal, shape (4k, 3, 3), rows X, Y, Z in body axes.
+def _newton_cubic(s: complex, p: complex, q: complex) -> complex:
+    for _ in range(2):
+        dg = (3.0 * s + 2.0 * p) * s + q
+        if dg == 0:
+            break
+        s -= (((s + p) * s + q) * s + 1.0) / dg
+    return s
 
-    y and z are the unit eigenvectors of S for the eigenvalues 1 and −3 (``eigh`` sorts
-    them last and first; the gaps are ≥ 1, so they are accurate to rounding); each is
-    signed so that its largest component is positive, then X = Y × Z.
+
+_CUBE_ROOTS_OF_UNITY = (1.0 + 0j, complex(-0.5, math.sqrt(3.0) / 2.0), complex(-0.5, -math.sqrt(3.0) / 2.0))
+
+
+def equilibria_at(a: float, b: float, c: float, rho: float, thetas: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """The four equilibria (±y, ±z) of each root θ and their residuals: (4k, 3, 3), (4k,).
+
+    S(θ) has the diagonal d = −2/3 (1,1,1) + ρ (cos θ u + sin θ w) and the off-diagonals
+    S23 = a, S13 = b, S12 = c.  For an eigenvalue λ of S, adj(S − λI) = κ v vᵀ with
+    κ = Π(μ − λ) over the other two eigenvalues (4 for λ = 1, 12 for λ = −3, both > 0), so
+    the column with the largest diagonal entry, divided by its square root, is the unit
+    eigenvector v (up to the factor √κ removed by normalizing) with its largest component
+    positive.  Scalar code: k ≤ 6 and this is the hot path of every solve.  The residual is
+    that of ``equilibrium_residual``: (2.1) and orthonormality, the same for all four signs.
     """
-    k = d.shape[0]
-    S = np.empty((k, 3, 3))
-    S[:] = ((0.0, c, b), (c, 0.0, a), (b, a, 0.0))
-    S[:, _DIAG, _DIAG] = d
-    V = np.linalg.eigh(S)[1]
-    z, y = _positive_major(V[:, :, 0]), _positive_major(V[:, :, 2])
-    ys = (y[:, None, :] * _SIGN_Y).reshape(4 * k, 3)
-    zs = (z[:, None, :] * _SIGN_Z).reshape(4 * k, 3)
-    out = np.empty((4 * k, 3, 3))
-    out[:, 0] = ys[:, _P1] * zs[:, _P2] - ys[:, _P2] * zs[:, _P1]
-    out[:, 1] = ys
-    out[:, 2] = zs
-    return out
+    rows = []
+    residuals = []
+    for t in thetas:
+        cu, sw = rho * math.cos(t) * _INV_SQRT2, rho * math.sin(t) * _INV_SQRT6
+        d1, d2, d3 = D_CENTRE + cu + sw, D_CENTRE - cu + sw, D_CENTRE - 2.0 * sw
+        y1, y2, y3 = _null_vector(d1 - 1.0, d2 - 1.0, d3 - 1.0, a, b, c)
+        z1, z2, z3 = _null_vector(d1 + 3.0, d2 + 3.0, d3 + 3.0, a, b, c)
+        x1, x2, x3 = y2 * z3 - y3 * z2, y3 * z1 - y1 * z3, y1 * z2 - y2 * z1
+        residuals.append(max(
+            abs(y2 * y3 - 3.0 * z2 * z3 - a), abs(y3 * y1 - 3.0 * z3 * z1 - b), abs(y1 * y2 - 3.0 * z1 * z2 - c),
+            abs(x1 * x1 + x2 * x2 + x3 * x3 - 1.0), abs(y1 * y1 + y2 * y2 + y3 * y3 - 1.0),
+            abs(z1 * z1 + z2 * z2 + z3 * z3 - 1.0), abs(x1 * y1 + x2 * y2 + x3 * y3),
+            abs(x1 * z1 + x2 * z2 + x3 * z3), abs(y1 * z1 + y2 * z2 + y3 * z3)))
+        x, y, z = (x1, x2, x3), (y1, y2, y3), (z1, z2, z3)
+        mx, my, mz = (-x1, -x2, -x3), (-y1, -y2, -y3), (-z1, -z2, -z3)
+        rows += ((x, y, z), (mx, my, z), (mx, y, mz), (x, my, mz))  # X = Y × Z in each
+    return np.array(rows), np.repeat(residuals, 4)
 
 
-_DIAG = np.arange(3)
-_P1 = np.array([1, 2, 0])
-_P2 = np.array([2, 0, 1])
-_SIGN_Y = np.array([1.0, -1.0, 1.0, -1.0])[:, None]
-_SIGN_Z = np.array([1.0, 1.0, -1.0, -1.0])[:, None]
+def _null_vector(m11: float, m22: float, m33: float, a: float, b: float, c: float) -> tuple[float, float, float]:
+    """Unit null vector of the rank-2 symmetric [[m11, c, b], [c, m22, a], [b, a, m33]]
+    with positive-definite adjugate: the adjugate column with the largest diagonal entry."""
+    A11, A22, A33 = m22 * m33 - a * a, m11 * m33 - b * b, m11 * m22 - c * c
+    if A11 >= A22 and A11 >= A33:
+        col = (A11, a * b - c * m33, c * a - b * m22)
+    elif A22 >= A33:
+        col = (a * b - c * m33, A22, c * b - a * m11)
+    else:
+        col = (c * a - b * m22, c * b - a * m11, A33)
+    n = math.sqrt(col[0] * col[0] + col[1] * col[1] + col[2] * col[2])
+    return col[0] / n, col[1] / n, col[2] / n
 
 
-def _positive_major(v: np.ndarray) -> np.ndarray:
-    """Rows of v, each signed so that its component of largest magnitude is positive."""
-    major = v[np.arange(v.shape[0]), np.argmax(np.abs(v), axis=1)]
-    return v * np.sign(major)[:, None]
+_INV_SQRT2 = 1.0 / math.sqrt(2.0)
+_INV_SQRT6 = 1.0 / math.sqrt(6.0)
 
 
-def solve_spectral(a: float, b: float, c: float) -> tuple[np.ndarray, np.ndarray]:
+def solve_spectral(a: float, b: float, c: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Every real equilibrium of (2.1)+(2.2) of seed 000 for any real (a, b, c).
 
-    Returns ``(dcm, degenerate)``: ``dcm`` of shape (n, 3, 3) with rows = orbital axes X, Y, Z
-    expressed in principal body axes (the seed's a_ij, table (1.1)), so that
+    Returns ``(dcm, degenerate, residual)``: ``dcm`` of shape (n, 3, 3) with rows = orbital
+    axes X, Y, Z expressed in principal body axes (the seed's a_ij, table (1.1)), so that
     v_orbital = dcm · v_body; ``degenerate`` (n,) flags equilibria at which two or more
-    solutions merge (a fold or cusp of the parameter space).  n is a multiple of 4, ≤ 24.
+    solutions merge (a fold or cusp of the parameter space); ``residual`` (n,) is that of
+    (2.1)+(2.2) (``equilibrium_residual``; sign flips leave it unchanged bit for bit).
+    n is a multiple of 4, ≤ 24.
     """
     poly = TrigPolynomial.from_abc(a, b, c)
     thetas, degenerate = poly.real_roots()
     if not thetas:
-        return np.empty((0, 3, 3)), np.empty(0, dtype=bool)
-    d = diagonals(poly.rho, np.asarray(thetas))
-    return frames_from_diagonals(a, b, c, d), np.repeat(np.asarray(degenerate, dtype=bool), 4)
+        return np.empty((0, 3, 3)), np.empty(0, dtype=bool), np.empty(0)
+    dcm, residual = equilibria_at(a, b, c, poly.rho, thetas)
+    return dcm, np.repeat(np.asarray(degenerate, dtype=bool), 4), residual
