@@ -13,6 +13,7 @@ import json
 import math
 import re
 import sys
+from pathlib import Path
 from typing import Iterable, Sequence, TextIO
 
 import numpy as np
@@ -69,7 +70,7 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--json", action="store_true", help="one JSON object")
     out.add_argument("--jsonl", action="store_true", help="one JSON object per line (with --abc-csv)")
 
-    sub.add_parser("demo", help="solve a realistic spacecraft case and print it")
+    sub.add_parser("demo", help="solve the spacecraft of config/microsat_500km.yaml and print it")
     for p in (parser, *sub.choices.values()):
         p._negative_number_matcher = _NEGATIVE_NUMBER  # noqa: SLF001 (argparse has no public hook)
     return parser
@@ -240,14 +241,31 @@ def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jso
     out.write("\n".join(parts) + "\n")
 
 
-def _cmd_demo(out: TextIO) -> int:
-    """A boom-stabilized microsatellite at 500 km with a residual outgassing torque."""
-    sc = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02)
-    orbit = CircularOrbit.from_altitude(500e3)
-    torque = [2.0e-7, -5.0e-7, 1.0e-7]
+def default_config() -> Path:
+    """config/microsat_500km.yaml of the source tree, or of the installed share directory."""
+    name = "microsat_500km.yaml"
+    for base in (Path(__file__).resolve().parents[1] / "config",
+                 Path(sys.prefix) / "share" / "sat_equilibria_ros" / "config"):
+        if (base / name).is_file():
+            return base / name
+    raise UsageError(f"cannot find the default parameter file {name}")
+
+
+def _cmd_demo(out: TextIO, config: Path | None = None) -> int:
+    """Solve the spacecraft of the default parameter file and print every equilibrium."""
+    import yaml
+
+    config = config or default_config()
+
+    params = yaml.safe_load(config.read_text())
+    orbit_p = params["equilibrium_advisor"]["ros__parameters"]["orbit"]
+    tensor = params["simulated_spacecraft"]["ros__parameters"]["inertia_tensor"]
+    torque = params["disturbance_source"]["ros__parameters"]["torque_nm"]
+    sc = Spacecraft.from_tensor(*tensor)
+    orbit = CircularOrbit.from_altitude(orbit_p["altitude_m"], mu=orbit_p.get("mu", MU_EARTH))
     sol = solve_dimensional(sc, torque, orbit)
-    out.write("Boom-stabilized microsatellite, circular orbit at 500 km, residual torque "
-              f"{torque} N·m (body axes)\n")
+    out.write(f"{config.name}: inertia tensor {tensor} kg·m², orbit altitude {orbit_p['altitude_m'] / 1e3:g} km, "
+              f"torque {torque} N·m (body axes)\n")
     out.write(_dimensional_header(sol) + "\n")
     out.write(format_table(sol.equilibria) + "\n")
     return 0

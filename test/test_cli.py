@@ -79,3 +79,9 @@ def test_bad_csv_row_names_the_line(tmp_path):
     f.write_text("a,b,c\n0,0,0\n1,x,2\n")
     p = run("solve", "--abc-csv", str(f), "--jsonl")
     assert p.returncode == 2 and "line 3" in p.stderr
+
+
+def test_demo_solves_the_default_configuration():
+    p = run("demo")
+    assert p.returncode == 0, p.stderr
+    assert "microsat_500km.yaml" in p.stdout and "24 isolated equilibria" in p.stdout

@@ -1,0 +1,28 @@
+# A boom-stabilized 50 kg-class microsatellite on a 500 km circular orbit.
+# Usable with: ros2 run sat_equilibria_ros equilibrium_advisor --ros-args --params-file config/microsat_500km.yaml
+# Units: m, m^3/s^2, N*m*s, Hz, s, deg, MB.  Frames: body = the inertia/torque frame.
+equilibrium_advisor:
+  ros__parameters:
+    orbit:
+      altitude_m: 500000.0
+      mu: 3.986004418e+14
+    damping: 2.0e-5            # N*m*s, scalar damper on the rate relative to the orbital frame
+    orbital_frame_id: orbital
+    body_frame_id: base_link
+    max_rate_hz: 10.0
+    stale_timeout_s: 5.0
+    hysteresis_deg: 2.0
+    mcap:
+      enabled: true
+      path: out/advisor
+      flush_period_s: 1.0
+      max_file_mb: 64.0
+
+# The demo's simulated spacecraft and disturbance source (same body frame).
+simulated_spacecraft:
+  ros__parameters:
+    # ixx iyy izz ixy ixz iyz, kg*m^2 (geometry_msgs/Inertia entries); boom along body z
+    inertia_tensor: [10.2, 11.5, 1.8, 0.05, -0.03, 0.02]
+disturbance_source:
+  ros__parameters:
+    torque_nm: [2.0e-7, -5.0e-7, 1.0e-7]   # residual outgassing torque, body axes

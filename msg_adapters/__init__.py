@@ -1,0 +1,60 @@
+"""ROS message ⇄ core types: the only package that knows both.
+
+Frames and units are those of the core: vectors in body axes (N·m, N·m·s), inertia
+tensors in body axes (kg·m², geometry_msgs/Inertia entry convention), quaternions
+Hamilton x y z w mapping body vectors to orbital-frame vectors.  Every ``*_from_msg``
+validates and raises ``InvalidMessage`` with a reason: callers (the node) count and report
+rejected inputs instead of dying.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from geometry_msgs.msg import Inertia, Quaternion, Vector3
+
+
+class InvalidMessage(ValueError):
+    """A message whose content cannot be used; the text says why."""
+
+
+def vector_from_msg(msg: Vector3, what: str = "vector") -> np.ndarray:
+    v = np.array([msg.x, msg.y, msg.z], dtype=float)
+    if not np.all(np.isfinite(v)):
+        raise InvalidMessage(f"{what} has non-finite components {v.tolist()}")
+    return v
+
+
+def vector_to_msg(v) -> Vector3:
+    x, y, z = (float(c) for c in v)
+    return Vector3(x=x, y=y, z=z)
+
+
+def inertia_from_msg(msg: Inertia) -> np.ndarray:
+    """The 3×3 tensor [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]] (m and com ignored)."""
+    J = np.array([[msg.ixx, msg.ixy, msg.ixz], [msg.ixy, msg.iyy, msg.iyz], [msg.ixz, msg.iyz, msg.izz]], dtype=float)
+    if not np.all(np.isfinite(J)):
+        raise InvalidMessage("inertia has non-finite entries")
+    return J
+
+
+def inertia_to_msg(J, mass: float = 0.0) -> Inertia:
+    J = np.asarray(J, dtype=float)
+    return Inertia(m=float(mass), ixx=J[0, 0], ixy=J[0, 1], ixz=J[0, 2], iyy=J[1, 1], iyz=J[1, 2], izz=J[2, 2])
+
+
+def quaternion_from_msg(msg: Quaternion) -> np.ndarray:
+    """Unit quaternion (x, y, z, w); rejects non-finite or far-from-unit norms (not a typo fix)."""
+    q = np.array([msg.x, msg.y, msg.z, msg.w], dtype=float)
+    if not np.all(np.isfinite(q)):
+        raise InvalidMessage(f"quaternion has non-finite components {q.tolist()}")
+    n = float(np.linalg.norm(q))
+    if not math.isclose(n, 1.0, abs_tol=1e-3):
+        raise InvalidMessage(f"quaternion norm {n:.6g} is not 1")
+    return q / n
+
+
+def quaternion_to_msg(q) -> Quaternion:
+    x, y, z, w = (float(c) for c in q)
+    return Quaternion(x=x, y=y, z=z, w=w)
