@@ -1,0 +1,467 @@
+"""Linear stability of the relative equilibria, with optional damping (seed 000 §1, §4).
+
+Equations of motion (body axes, SI units), seed 000 (1.2)–(1.3) in coordinate-free form
+plus a damping torque on the motion relative to the orbital frame:
+
+    J ω̇ = −ω × (J ω) + 3 ω0² z × (J z) + T − D ω_rel,     ω_rel = ω − ω0 y,
+    Ṙ   = R [ω_rel]×                          (rows of R = C_{orbital←body}: X, Y, Z),
+
+ω the absolute angular velocity in body axes (rad/s), y = R[1], z = R[2] the orbit normal
+and the radial direction in body axes, T the constant body-fixed torque (N·m), D the
+damping matrix (N·m·s, body axes).  The kinematics follow from v_orb = R u for a body-fixed
+u: d(R u)/dt = (R ω_rel) × (R u) = R [ω_rel]× u; row-wise ẏ = y × ω_rel, ż = z × ω_rel.
+An equilibrium has ω = ω0 y, R constant: ω0² [y × (J y) − 3 z × (J z)] = T.
+
+Linearization.  State x = (δφ, δω): R = R0 (I + [δφ]×) to first order (δφ a small rotation
+in body axes, δφ ≈ vee(R0ᵀ R)), ω = ω0 y0 + δω (absolute rate).  Then y = y0 + y0 × δφ,
+z = z0 + z0 × δφ, ω_rel = δω − ω0 [y0]× δφ, and
+
+    δφ̇ = −ω0 [y0]× δφ + δω
+    δω̇ = J⁻¹ { 3 ω0² ([z0]× J − [J z0]×) [z0]× + ω0 D [y0]× } δφ
+         + J⁻¹ { ω0 ([J y0]× − [y0]× J) − D } δω.
+
+T enters only through the equilibrium (it is constant in body axes).  Internally the
+matrix is evaluated in orbital-rate units (τ = ω0 t, δΩ = δω/ω0), where every entry is
+O(1); its eigenvalues are λ/ω0.
+
+Verdicts (``tol`` relative to ω0, default 1e-9): ``unstable`` if some Re λ > tol·ω0;
+``asymptotically_stable`` if every Re λ < −tol·ω0; otherwise ``marginal`` (no eigenvalue
+to the right of the band, some inside it: the linear test is inconclusive — for the
+undamped, torque-free problem these are the linearly stable, Lyapunov-stable Beletsky–Likins
+attitudes).  A degenerate (fold) equilibrium has a zero eigenvalue, so it is never
+``asymptotically_stable``.
+
+Characteristic polynomial (seed 000 (4.3)): ``charpoly`` holds a0..a6 of the monic
+det(μ I − A_u/ω0) of the UNDAMPED linearization in the dimensionless μ = λ/ω0 (a0 = 1;
+a1 = 0 always).  With T = 0 the polynomial is even; a3 ≠ 0 or a5 ≠ 0 means instability
+of the undamped system (an all-imaginary spectrum has an even polynomial).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.spatial.transform import Rotation
+
+#: Default half-width of the "imaginary axis" band, relative to ω0.
+DEFAULT_TOL = 1e-9
+#: Relative tolerance of the damping matrix's symmetry / positive semidefiniteness checks.
+DAMPING_RTOL = 1e-12
+
+
+class Verdict(str, enum.Enum):
+    ASYMPTOTICALLY_STABLE = "asymptotically_stable"
+    MARGINAL = "marginal"
+    UNSTABLE = "unstable"
+
+
+class InvalidDamping(ValueError):
+    """The damping matrix is not finite, symmetric and positive semidefinite."""
+
+
+@dataclass(frozen=True)
+class DampingModel:
+    """Damping torque −D ω_rel, D in N·m·s (body axes), symmetric positive semidefinite."""
+
+    matrix: np.ndarray
+
+    def __post_init__(self) -> None:
+        D = np.array(self.matrix, dtype=float)
+        if D.ndim == 0:
+            D = float(D) * np.eye(3)
+        if D.shape != (3, 3):
+            raise InvalidDamping(f"damping must be a scalar or a 3x3 matrix, got shape {D.shape}")
+        if not np.all(np.isfinite(D)):
+            raise InvalidDamping("damping has non-finite entries")
+        scale = float(np.max(np.abs(D)))
+        if not np.allclose(D, D.T, rtol=0.0, atol=DAMPING_RTOL * scale):
+            raise InvalidDamping("damping matrix must be symmetric")
+        D = 0.5 * (D + D.T)
+        if scale > 0.0 and float(np.linalg.eigvalsh(D)[0]) < -DAMPING_RTOL * scale:
+            raise InvalidDamping(f"damping matrix must be positive semidefinite (eigenvalues "
+                                 f"{np.linalg.eigvalsh(D).tolist()})")
+        D.setflags(write=False)
+        object.__setattr__(self, "matrix", D)
+
+    @classmethod
+    def of(cls, damping: "DampingModel | float | np.ndarray | None") -> "DampingModel":
+        """Coerce None (no damping), a scalar (D·I) or a 3x3 matrix."""
+        if isinstance(damping, DampingModel):
+            return damping
+        if isinstance(damping, (int, float)) and not isinstance(damping, bool):
+            d = float(damping)
+            if math.isfinite(d) and d >= 0.0:  # fast path: D·I needs no eigen-check
+                model = object.__new__(cls)
+                D = d * np.eye(3)
+                D.setflags(write=False)
+                object.__setattr__(model, "matrix", D)
+                return model
+        return cls(np.zeros((3, 3)) if damping is None else damping)
+
+    @property
+    def is_zero(self) -> bool:
+        return not np.any(self.matrix)
+
+
+@dataclass(slots=True, eq=False)
+class StabilityResult:
+    """Linear stability of one equilibrium.
+
+    ``eigenvalues`` (1/s) of the damped linearization, sorted by decreasing real part;
+    ``eigenvalues_normalized`` = eigenvalues / ω0.  ``charpoly`` = a0..a6 of the monic
+    characteristic polynomial of the UNDAMPED linearization in μ = λ/ω0 (time scaled by ω0).
+    """
+
+    index: int
+    eigenvalues: np.ndarray
+    eigenvalues_normalized: np.ndarray
+    max_real_part: float
+    max_real_part_normalized: float
+    charpoly: np.ndarray
+    verdict: Verdict
+
+    @property
+    def asymptotically_stable(self) -> bool:
+        return self.verdict is Verdict.ASYMPTOTICALLY_STABLE
+
+
+# --------------------------------------------------------------------------- helpers
+
+_SKEW_BASIS = np.zeros((3, 9))
+for _k, (_i, _j, _sign) in enumerate([(2, 1, 1.0), (1, 2, -1.0), (0, 2, 1.0), (2, 0, -1.0), (1, 0, 1.0), (0, 1, -1.0)]):
+    # component k//2 of v lands at (i, j) with the given sign: [v]× v' = v × v'
+    _SKEW_BASIS[_k // 2, 3 * _i + _j] = _sign
+del _k, _i, _j, _sign
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """[v]× for v of shape (..., 3) → (..., 3, 3)."""
+    return (v @ _SKEW_BASIS).reshape(v.shape[:-1] + (3, 3))
+
+
+def _as_stack(dcm) -> tuple[np.ndarray, bool]:
+    R = np.asarray(dcm, dtype=float)
+    if R.shape == (3, 3):
+        return R[None], True
+    if R.ndim != 3 or R.shape[1:] != (3, 3):
+        raise ValueError(f"dcm must have shape (3, 3) or (n, 3, 3), got {R.shape}")
+    return R, False
+
+
+def _inertia(inertia) -> np.ndarray:
+    J = np.asarray(inertia, dtype=float)
+    if J.shape != (3, 3) or not np.all(np.isfinite(J)):
+        raise ValueError("inertia must be a finite 3x3 tensor")
+    return 0.5 * (J + J.T)
+
+
+_INERTIA_CACHE: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+_INERTIA_CACHE_MAX = 64
+
+
+def _inertia_and_inverse(inertia) -> tuple[np.ndarray, np.ndarray]:
+    """(J symmetrized, J⁻¹), memoized on the tensor's bytes (a node re-assesses one spacecraft)."""
+    J = np.asarray(inertia, dtype=float)
+    key = J.tobytes() if J.shape == (3, 3) else b""
+    hit = _INERTIA_CACHE.get(key)
+    if hit is not None:
+        return hit
+    J = _inertia(J)
+    Jinv = np.linalg.inv(J)
+    if len(_INERTIA_CACHE) >= _INERTIA_CACHE_MAX:
+        _INERTIA_CACHE.clear()
+    J.setflags(write=False)
+    Jinv.setflags(write=False)
+    _INERTIA_CACHE[key] = (J, Jinv)
+    return J, Jinv
+
+
+def _scaled_blocks(J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndarray | None):
+    """Blocks of A/ω0 in (δφ, δΩ = δω/ω0), τ = ω0 t; Dhat = D/ω0 (kg·m²) or None.
+
+    Returns (A_pp, A_wp, A_ww) of the damped system (A_pφ-ω block is I), then the
+    undamped (A_wp_u, A_ww_u) and [y]×.
+    """
+    y = R[:, 1, :]
+    z = R[:, 2, :]
+    Sy, Sz, SJy, SJz = _skew(np.stack((y, z, y @ J, z @ J)))
+    A_wp_u = Jinv @ (3.0 * ((Sz @ J - SJz) @ Sz))
+    A_ww_u = Jinv @ (SJy - Sy @ J)
+    if Dhat is None:
+        return -Sy, A_wp_u, A_ww_u, A_wp_u, A_ww_u, Sy
+    JiD = Jinv @ Dhat
+    return -Sy, A_wp_u + JiD @ Sy, A_ww_u - JiD, A_wp_u, A_ww_u, Sy
+
+
+def _assemble(A_pp, A_wp, A_ww) -> np.ndarray:
+    n = A_pp.shape[0]
+    A = np.empty((n, 6, 6))
+    A[:, :3, :3] = A_pp
+    A[:, :3, 3:] = np.eye(3)
+    A[:, 3:, :3] = A_wp
+    A[:, 3:, 3:] = A_ww
+    return A
+
+
+def _charpoly_fast(A: np.ndarray) -> np.ndarray:
+    """Monic characteristic polynomial a0..a6 of a stack (n, 6, 6) from power sums.
+
+    p_k = tr(A^k), k ≤ 6, from A, A², A³ only (tr A⁴ = Σ A²∘A²ᵀ, ...), then Newton's
+    identities k a_k = −Σ_{i=1..k} a_{k−i} p_i.  Agrees with Faddeev–LeVerrier and
+    numpy.poly to ~1e-14 for the O(1) matrices used here (A/ω0).
+    """
+    n = A.shape[0]
+    A2 = A @ A
+    A3 = A2 @ A
+    p1, p2, p3 = np.einsum("nii->n", np.concatenate((A, A2, A3))).reshape(3, n)
+    p4, p5, p6 = np.einsum("nij,nji->n", np.concatenate((A2, A2, A3)), np.concatenate((A2, A3, A3))).reshape(3, n)
+    a1 = -p1
+    a2 = -(a1 * p1 + p2) * 0.5
+    a3 = -(a2 * p1 + a1 * p2 + p3) / 3.0
+    a4 = -(a3 * p1 + a2 * p2 + a1 * p3 + p4) * 0.25
+    a5 = -(a4 * p1 + a3 * p2 + a2 * p3 + a1 * p4 + p5) * 0.2
+    a6 = -(a5 * p1 + a4 * p2 + a3 * p3 + a2 * p4 + a1 * p5 + p6) / 6.0
+    return np.stack((np.ones(n), a1, a2, a3, a4, a5, a6), axis=1)
+
+
+def _charpoly(M: np.ndarray) -> np.ndarray:
+    """Monic characteristic polynomial (n, 7) of a stack (n, 6, 6), Faddeev–LeVerrier (reference)."""
+    n, m = M.shape[0], M.shape[1]
+    coeffs = np.empty((n, m + 1))
+    coeffs[:, 0] = 1.0
+    eye = np.eye(m)
+    Mk = np.zeros_like(M)
+    for k in range(1, m + 1):
+        Mk = M @ Mk + coeffs[:, k - 1, None, None] * eye
+        coeffs[:, k] = -np.trace(M @ Mk, axis1=1, axis2=2) / k
+    return coeffs
+
+
+_KEY = np.array([0.7548776662466927, 0.5698402909980532, 0.3114287634212547,
+                 0.4301597090019468, 0.2451223337533073, 0.1294867652410985])
+
+
+def _pair_representatives(R: np.ndarray) -> np.ndarray:
+    """rep[i] = the first j with (y_j, z_j) = (y_i, ±z_i) exactly (bitwise), else i.
+
+    Attitudes related by the half-turn about the orbit normal, (X, Y, Z) → (−X, Y, −Z),
+    have the same state matrix (A depends on z only through products z·z), damped or not;
+    the solver emits both members of each pair, so eigvals runs on half the stack.
+    Candidates are found by a scalar key and then verified entry by entry.
+    """
+    n = R.shape[0]
+    idx = np.arange(n)
+    y = R[:, 1, :]
+    z = R[:, 2, :]
+    zn = z * np.sign(z[idx, np.abs(z).argmax(axis=1)])[:, None]  # sign-normalized: ±z → same
+    keyed = np.concatenate((y, zn), axis=1)
+    key = keyed @ _KEY
+    rep = (key[:, None] == key[None, :]).argmax(axis=0)
+    ok = (keyed[rep] == keyed).all(axis=1)
+    rep = np.where(ok, rep, idx)
+    return np.where(ok[rep], rep[rep], rep)
+
+
+# --------------------------------------------------------------------------- public API
+
+def linearize(inertia, torque, mean_motion: float, dcm, damping=None) -> np.ndarray:
+    """State matrix A (SI: δφ in rad, δω in rad/s, time in s) at one or a stack of equilibria.
+
+    ``inertia`` (3x3, kg·m²) and ``dcm`` (rows X, Y, Z in the same axes) share one frame;
+    ``torque`` (N·m) enters only through the equilibrium and is not used by the formula
+    (it is accepted so that the call states the whole problem).  Returns (6, 6) for one
+    DCM, (n, 6, 6) for a stack.
+    """
+    del torque  # constant in body axes: no first-order term (see the module docstring)
+    w0 = float(mean_motion)
+    J = _inertia(inertia)
+    R, single = _as_stack(dcm)
+    D = DampingModel.of(damping)
+    A_pp, A_wp, A_ww = _scaled_blocks(J, np.linalg.inv(J), R, None if D.is_zero else D.matrix / w0)[:3]
+    A = _assemble(w0 * A_pp, (w0 * w0) * A_wp, w0 * A_ww)
+    return A[0] if single else A
+
+
+@dataclass(frozen=True, eq=False)
+class StabilityBatch:
+    """Arrays for a stack of n equilibria (see :class:`StabilityResult` for the meaning)."""
+
+    mean_motion: float
+    eigenvalues_normalized: np.ndarray  # (n, 6) complex, λ/ω0, decreasing real part
+    max_real_part_normalized: np.ndarray  # (n,)
+    charpoly: np.ndarray  # (n, 7)
+    verdicts: tuple[Verdict, ...]
+
+    @property
+    def stable_mask(self) -> np.ndarray:
+        return np.array([v is Verdict.ASYMPTOTICALLY_STABLE for v in self.verdicts], dtype=bool)
+
+    def results(self) -> list[StabilityResult]:
+        w0 = self.mean_motion
+        ev = self.eigenvalues_normalized
+        evs = ev * w0
+        mr = self.max_real_part_normalized
+        cp = self.charpoly
+        return [StabilityResult(*fields) for fields in
+                zip(range(len(ev)), list(evs), list(ev), (mr * w0).tolist(), mr.tolist(), list(cp), self.verdicts)]
+
+
+def _source(source, inertia, mean_motion):
+    """(J, J⁻¹, ω0, dcm stack) from a DimensionalSolution, an EquilibriumSet or DCMs."""
+    sc = getattr(source, "spacecraft", None)
+    if sc is not None:  # DimensionalSolution
+        return (*_inertia_and_inverse(sc.inertia), float(source.mean_motion),
+                np.asarray(source.equilibria.dcm, float))
+    if inertia is None or mean_motion is None:
+        raise ValueError("inertia (in the DCMs' frame) and mean_motion are needed unless a DimensionalSolution is given")
+    dcm = getattr(source, "dcm", source)
+    R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
+    return (*_inertia_and_inverse(inertia), float(mean_motion), R)
+
+
+def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL) -> StabilityBatch:
+    """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`)."""
+    J, Jinv, w0, R = _source(source, inertia, mean_motion)
+    n = R.shape[0]
+    if n == 0:
+        return StabilityBatch(w0, np.empty((0, 6), complex), np.empty(0), np.empty((0, 7)), ())
+    D = DampingModel.of(damping)
+    rep = _pair_representatives(R)
+    first = rep == np.arange(n)
+    uniq = np.flatnonzero(first)
+    Ru = R[uniq]
+    A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(J, Jinv, Ru, None if D.is_zero else D.matrix / w0)
+    A = _assemble(A_pp, A_wp, A_ww)
+    A_und = A if D.is_zero else _assemble(A_pp, A_wp_u, A_ww_u)
+    ev = np.linalg.eigvals(A)
+    order = np.argsort(-ev.real, axis=1, kind="stable")
+    ev = np.take_along_axis(ev, order, axis=1)
+    cp = _charpoly_fast(A_und)
+    if len(uniq) < n:
+        back = (np.cumsum(first) - 1)[rep]
+        ev, cp = ev[back], cp[back]
+    mr = ev[:, 0].real
+    verdicts = tuple(Verdict.UNSTABLE if m > tol else
+                     (Verdict.ASYMPTOTICALLY_STABLE if m < -tol else Verdict.MARGINAL) for m in mr.tolist())
+    return StabilityBatch(w0, ev, mr, cp, verdicts)
+
+
+def assess(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL) -> list[StabilityResult]:
+    """Stability of every equilibrium, one :class:`StabilityResult` each (same order).
+
+    ``source``: a ``DimensionalSolution`` (inertia, ω0 and body-frame DCMs taken from it),
+    or an ``EquilibriumSet`` / array of DCMs together with ``inertia`` in the DCMs' frame
+    (for a principal-frame set: ``np.diag(principal_moments)``) and ``mean_motion``.
+    ``damping``: None, a scalar D (N·m·s, D·I) or a 3x3 matrix / :class:`DampingModel` in
+    the DCMs' frame.  One ``np.linalg.eigvals`` call over the (n, 6, 6) stack.
+    """
+    return assess_batch(source, damping, inertia=inertia, mean_motion=mean_motion, tol=tol).results()
+
+
+# --------------------------------------------------------------------------- nonlinear model
+
+def rhs_scaled(R: np.ndarray, Omega: np.ndarray, J: np.ndarray, Jinv: np.ndarray,
+               T_hat: np.ndarray, D_hat: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Full nonlinear equations in orbital-rate units τ = ω0 t, Ω = ω/ω0 (stacked).
+
+    R (n, 3, 3) = C_{orbital←body}, Omega (n, 3); T_hat = T/ω0² (kg·m²), D_hat = D/ω0.
+    Returns (dR/dτ, dΩ/dτ).
+    """
+    y = R[:, 1, :]
+    z = R[:, 2, :]
+    w_rel = Omega - y
+    dR = np.cross(R, w_rel[:, None, :])
+    torque = -np.cross(Omega, Omega @ J) + 3.0 * np.cross(z, z @ J) + T_hat
+    if D_hat is not None:
+        torque = torque - w_rel @ D_hat
+    return dR, torque @ Jinv
+
+
+def rhs(R: np.ndarray, omega: np.ndarray, inertia, torque, mean_motion: float, damping=None):
+    """Full nonlinear equations in SI units for one attitude: (Ṙ, ω̇)."""
+    w0 = float(mean_motion)
+    J = _inertia(inertia)
+    D = DampingModel.of(damping)
+    dR, dW = rhs_scaled(np.asarray(R, float)[None], np.asarray(omega, float)[None] / w0, J, np.linalg.inv(J),
+                        np.asarray(torque, float) / (w0 * w0), None if D.is_zero else D.matrix / w0)
+    return w0 * dR[0], (w0 * w0) * dW[0]
+
+
+def attitude_error(dcm_ref: np.ndarray, dcm: np.ndarray) -> np.ndarray:
+    """Rotation angle (rad) between attitudes, accurate for tiny angles (atan2 form)."""
+    M = np.einsum("...ji,...jk->...ik", dcm_ref, dcm)
+    s = 0.5 * np.sqrt((M[..., 2, 1] - M[..., 1, 2]) ** 2 + (M[..., 0, 2] - M[..., 2, 0]) ** 2
+                      + (M[..., 1, 0] - M[..., 0, 1]) ** 2)
+    c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
+    return np.arctan2(s, c)
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationResult:
+    """``t`` (s, shape (m,)); ``error`` attitude error angle (rad) w.r.t. the equilibrium,
+    shape (m,) for one equilibrium or (n, m) for a stack; ``dcm``/``omega`` final states."""
+
+    t: np.ndarray
+    error: np.ndarray
+    dcm: np.ndarray
+    omega: np.ndarray
+    nfev: int
+    success: bool
+    message: str
+
+
+def simulate(inertia, torque, mean_motion: float, equilibrium_dcm, damping=None, *,
+             duration: float | None = None, perturbation=None, omega_rel=None, t_eval=None,
+             n_samples: int = 201, rtol: float = 1e-11, atol: float = 1e-13,
+             method: str = "DOP853") -> SimulationResult:
+    """Integrate the full nonlinear equations from (near) an equilibrium.
+
+    The start is R = R_eq · exp([δφ]×) (``perturbation`` δφ: rotation vector in body axes,
+    rad, shape (3,) or (n, 3); default 0) released with ω_rel = ``omega_rel`` (rad/s, body
+    axes; default 0, i.e. at rest in the orbital frame).  A stack of equilibria is integrated
+    as one system.  ``duration`` defaults to one orbit; states are the 9 DCM entries and ω,
+    integrated in orbital-rate units (τ = ω0 t, Ω = ω/ω0) so all of them are O(1).
+    """
+    w0 = float(mean_motion)
+    J = _inertia(inertia)
+    Jinv = np.linalg.inv(J)
+    R_eq, single = _as_stack(equilibrium_dcm)
+    n = R_eq.shape[0]
+    D = DampingModel.of(damping)
+    D_hat = None if D.is_zero else D.matrix / w0
+    T_hat = np.asarray(torque, dtype=float).reshape(3) / (w0 * w0)
+    R0 = R_eq.copy()
+    if perturbation is not None:
+        dphi = np.array(np.broadcast_to(np.asarray(perturbation, dtype=float), (n, 3)))
+        R0 = R_eq @ Rotation.from_rotvec(dphi).as_matrix()
+    W0 = R0[:, 1, :].copy()
+    if omega_rel is not None:
+        W0 = W0 + np.broadcast_to(np.asarray(omega_rel, dtype=float), (n, 3)) / w0
+    tau_end = 2.0 * math.pi if duration is None else float(duration) * w0
+    tau_eval = (np.linspace(0.0, tau_end, n_samples) if t_eval is None
+                else np.asarray(t_eval, dtype=float) * w0)
+
+    def f(_tau, s):
+        st = s.reshape(n, 12)
+        dR, dW = rhs_scaled(st[:, :9].reshape(n, 3, 3), st[:, 9:], J, Jinv, T_hat, D_hat)
+        return np.concatenate([dR.reshape(n, 9), dW], axis=1).ravel()
+
+    s0 = np.concatenate([R0.reshape(n, 9), W0], axis=1).ravel()
+    sol = solve_ivp(f, (0.0, tau_end), s0, method=method, t_eval=tau_eval, rtol=rtol, atol=atol)
+    m = sol.y.shape[1]
+    st = sol.y.reshape(n, 12, m)
+    R_t = np.moveaxis(st[:, :9, :], 2, 1).reshape(n, m, 3, 3)
+    err = attitude_error(R_eq[:, None], R_t)
+    R_end = R_t[:, -1] if m else R0
+    W_end = st[:, 9:, -1] * w0 if m else W0 * w0
+    return SimulationResult(sol.t / w0, err[0] if single else err, R_end[0] if single else R_end,
+                            W_end[0] if single else W_end, int(sol.nfev), bool(sol.success), sol.message)
+
+
+__all__ = ["DEFAULT_TOL", "DampingModel", "InvalidDamping", "SimulationResult", "StabilityBatch",
+           "StabilityResult", "Verdict", "assess", "assess_batch", "attitude_error", "linearize",
+           "rhs", "rhs_scaled", "simulate"]
