@@ -29,6 +29,7 @@ setup(
     entry_points={
         "console_scripts": [
             "sat-equilibria = sat_equilibria_ros.cli:main",
+            "equilibrium_advisor = sat_equilibria_ros.node:main",
         ],
     },
 )

@@ -6,7 +6,7 @@ equilibrium_advisor:
     orbit:
       altitude_m: 500000.0
       mu: 3.986004418e+14
-    damping: 2.0e-5            # N*m*s, scalar damper on the rate relative to the orbital frame
+    damping: 5.0e-3            # N*m*s, the rate damper on the motion relative to the orbital frame
     orbital_frame_id: orbital
     body_frame_id: base_link
     max_rate_hz: 10.0
@@ -23,6 +23,12 @@ simulated_spacecraft:
   ros__parameters:
     # ixx iyy izz ixy ixz iyz, kg*m^2 (geometry_msgs/Inertia entries); boom along body z
     inertia_tensor: [10.2, 11.5, 1.8, 0.05, -0.03, 0.02]
+    damping: 5.0e-3                            # N*m*s, the damper the advisor is told about
+    initial_pitch_yaw_roll_deg: [12.0, -8.0, 10.0]
 disturbance_source:
   ros__parameters:
-    torque_nm: [2.0e-7, -5.0e-7, 1.0e-7]   # residual outgassing torque, body axes
+    # a slowly growing propellant leak, body axes, N*m: ramps from torque_nm to
+    # torque_end_nm over ramp_orbits, then holds (crosses the 24 -> 16 boundary)
+    torque_nm: [-3.6e-6, 2.0e-7, 1.0e-8]
+    torque_end_nm: [-1.2e-5, 2.0e-7, 1.0e-8]
+    ramp_orbits: 8.0

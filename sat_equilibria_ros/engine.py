@@ -1,0 +1,138 @@
+"""The advisory computation, free of ROS: inputs → equilibria, stability, target, verdict.
+
+The node and the offline replay both call ``AdvisorEngine.advise``, so a recorded log
+re-solved with the current code gives what the node would publish now.
+Units: inertia kg·m² and torque N·m in body axes, mean motion rad/s, damping N·m·s.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from .advisor import TargetTracker
+from .attitude import quaternions_xyzw
+from .model import Spacecraft
+from .regions import fold_distance, region_label
+from .solve import DimensionalSolution, Status, solve_dimensional
+from .stability import StabilityBatch, assess_batch
+
+#: Dimensionless distance to a fold below which the classification is WARN.
+NEAR_BOUNDARY = 0.02
+
+
+class InputError(ValueError):
+    """An input the engine cannot use (the reason is the message)."""
+
+
+class Level(enum.IntEnum):
+    OK = 0
+    WARN = 1
+    ERROR = 2
+
+
+@dataclass(frozen=True)
+class EngineConfig:
+    mean_motion: float
+    damping: float = 0.0
+    hysteresis_deg: float = 2.0
+    near_boundary: float = NEAR_BOUNDARY
+
+
+@dataclass(frozen=True, eq=False)
+class Advice:
+    """Everything the node publishes for one set of inputs."""
+
+    solution: DimensionalSolution
+    dcm: np.ndarray  # (n, 3, 3) the isolated equilibria advised on (body frame), n = count
+    stability: StabilityBatch
+    target_index: int | None
+    target_angle_deg: float | None  # current attitude → target (None without an attitude)
+    level: Level
+    message: str
+    region: str
+    boundary_distance: float
+    solve_time_us: float
+    events: tuple[str, ...] = field(default=())
+
+    @cached_property
+    def quaternions_xyzw(self) -> np.ndarray:
+        """Hamilton x y z w of each advised equilibrium: v_orbital = R · v_body."""
+        return quaternions_xyzw(self.dcm)
+
+    @property
+    def target_quaternion_xyzw(self) -> np.ndarray | None:
+        return None if self.target_index is None else self.quaternions_xyzw[self.target_index]
+
+    @property
+    def stable_count(self) -> int:
+        return int(self.stability.stable_mask.sum())
+
+    def values(self) -> dict[str, str]:
+        """The classification's key/values (strings, as DiagnosticStatus carries them)."""
+        abc = self.solution.abc or (math.nan, math.nan, math.nan)
+        return {
+            "equilibria_count": str(self.solution.count),
+            "stable_count": str(self.stable_count),
+            "region": self.region,
+            "a": f"{abc[0]:.9g}", "b": f"{abc[1]:.9g}", "c": f"{abc[2]:.9g}",
+            "target_index": "" if self.target_index is None else str(self.target_index),
+            "target_angle_deg": "" if self.target_angle_deg is None else f"{self.target_angle_deg:.6f}",
+            "solve_time_us": f"{self.solve_time_us:.1f}",
+            "degenerate": str(bool(self.solution.equilibria.degenerate.any())).lower(),
+            "boundary_distance": f"{self.boundary_distance:.6g}",
+            "status": self.solution.status.value,
+            "events": ",".join(self.events),
+        }
+
+
+class AdvisorEngine:
+    """Stateful only through the target tracker (hysteresis, continuity)."""
+
+    def __init__(self, config: EngineConfig) -> None:
+        self.config = config
+        self.tracker = TargetTracker(hysteresis_rad=math.radians(config.hysteresis_deg))
+
+    def reconfigure(self, config: EngineConfig) -> None:
+        self.config = config
+        self.tracker.hysteresis_rad = math.radians(config.hysteresis_deg)
+
+    @staticmethod
+    def spacecraft(inertia: np.ndarray) -> Spacecraft:
+        """Validate an inertia tensor (raises ``InvalidInertia``, a ValueError, with a reason)."""
+        return Spacecraft(inertia)
+
+    def advise(self, spacecraft: Spacecraft, torque: np.ndarray, attitude_dcm: np.ndarray | None) -> Advice:
+        t0 = time.perf_counter()
+        sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
+        # a continuum's members are representatives, not targets: advise on isolated ones only
+        dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
+        stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion)
+        stable = stab.stable_mask
+        update = self.tracker.update(dcms, stable, attitude_dcm)
+        index = update.index
+        angle = None if math.isnan(update.angle_rad) else math.degrees(update.angle_rad)
+        elapsed_us = (time.perf_counter() - t0) * 1e6
+        distance = fold_distance(*sol.abc) if sol.abc is not None else 0.0
+        degenerate = bool(sol.equilibria.degenerate.any())
+        region = sol.status.value if sol.status is not Status.ISOLATED else region_label(sol.count, degenerate)
+        level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate)
+        return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events)
+
+    def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
+                 degenerate: bool) -> tuple[Level, str]:
+        if sol.status is not Status.ISOLATED:
+            return Level.ERROR, f"{sol.status.value}: {sol.message}"
+        if sol.count == 0:
+            return Level.ERROR, f"no equilibrium exists: {sol.message}; no new target"
+        base = f"{sol.count} equilibria, {n_stable} asymptotically stable"
+        if n_stable == 0:
+            return Level.WARN, base + "; no stable equilibrium with this damping: no target"
+        if degenerate or distance < self.config.near_boundary:
+            return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
+        return Level.OK, base + f"; target #{index}"

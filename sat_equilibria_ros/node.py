@@ -1,0 +1,350 @@
+"""ROS 2 node ``equilibrium_advisor``: thin wiring around ``engine.AdvisorEngine``.
+
+Topics (relative names: they follow the namespace and remaps):
+
+* in  ``disturbance_torque`` geometry_msgs/Vector3Stamped — N·m, body frame
+  (``header.frame_id`` must be ``body_frame_id``);
+* in  ``inertia``            geometry_msgs/InertiaStamped — kg·m², body frame (m, com ignored);
+* in  ``attitude``           geometry_msgs/QuaternionStamped — current attitude, Hamilton
+  x y z w, maps body vectors to orbital vectors (``header.frame_id`` = ``orbital_frame_id``);
+* out ``target_attitude``    geometry_msgs/QuaternionStamped — same convention, reliable,
+  transient-local, depth 1; stamp = newest input stamp used;
+* out ``equilibria``         geometry_msgs/PoseArray — every equilibrium orientation;
+* out ``classification``     diagnostic_msgs/DiagnosticStatus — count, stability, region;
+* out ``/diagnostics``       diagnostic_msgs/DiagnosticArray — node health, 1 Hz.
+
+A message that cannot be used (non-finite, unphysical inertia, wrong frame, stamp older
+than the last accepted on its topic) is rejected with a diagnostic and counted; the last
+good state is kept.  No callback lets an exception escape.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import InertiaStamped, Pose, PoseArray, QuaternionStamped, Vector3Stamped
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from msg_adapters import (InvalidMessage, inertia_from_msg, quaternion_from_msg, quaternion_to_msg,
+                          vector_from_msg)
+
+from .attitude import dcm_from_quaternion_xyzw
+from .engine import Advice, AdvisorEngine, EngineConfig, InputError, Level
+from .environment import MU_EARTH, CircularOrbit
+
+NODE_NAME = "equilibrium_advisor"
+
+#: Inputs: keep a few, reliable, volatile (a late joiner needs no old torque).
+INPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
+                       history=HistoryPolicy.KEEP_LAST)
+#: Outputs: the latest advice for late joiners.
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
+DIAGNOSTICS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+
+_LEVEL = {Level.OK: DiagnosticStatus.OK, Level.WARN: DiagnosticStatus.WARN, Level.ERROR: DiagnosticStatus.ERROR}
+
+
+def _double(description: str, lo: float, hi: float, step: float = 0.0, read_only: bool = False) -> ParameterDescriptor:
+    return ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE, description=description, read_only=read_only,
+                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=step)])
+
+
+#: name → (default, descriptor).  mcap.* are read-only: the recorder is opened at start-up.
+PARAMETERS: dict[str, tuple[object, ParameterDescriptor]] = {
+    "orbit.mean_motion": (0.0, _double("orbital rate ω0, rad/s; 0 = from orbit.altitude_m and orbit.mu", 0.0, 1.0)),
+    "orbit.altitude_m": (500e3, _double("circular orbit altitude above the Earth's equatorial radius, m", 0.0, 1e9)),
+    "orbit.mu": (MU_EARTH, _double("gravitational parameter of the central body, m^3/s^2", 1.0, 1e22)),
+    "damping": (0.0, _double("scalar damping on the rate relative to the orbital frame, N·m·s", 0.0, 1e6)),
+    "orbital_frame_id": ("orbital", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
+                                                        description="frame of published attitudes (non-empty)")),
+    "body_frame_id": ("base_link", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
+                                                       description="frame required on torque and inertia inputs")),
+    "max_rate_hz": (10.0, _double("maximum re-solve rate, Hz", 0.01, 1000.0)),
+    "stale_timeout_s": (5.0, _double("inputs older than this are reported stale, s", 0.0, 1e6)),
+    "hysteresis_deg": (2.0, _double("switch target only if another is closer by more than this, deg", 0.0, 180.0)),
+    "mcap.enabled": (False, ParameterDescriptor(type=ParameterType.PARAMETER_BOOL, read_only=True,
+                                                description="record every input and output to MCAP")),
+    "mcap.path": ("out/advisor", ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=True,
+                                                     description="MCAP file prefix (directories are created)")),
+    "mcap.flush_period_s": (1.0, _double("MCAP flush period, s", 0.01, 3600.0, read_only=True)),
+    "mcap.max_file_mb": (64.0, _double("rotate MCAP files at this size, MB", 0.01, 1e6, read_only=True)),
+}
+
+
+@dataclass
+class _Input:
+    value: object = None
+    stamp_ns: int | None = None
+    received_ns: int | None = None  # node clock (sim time when use_sim_time)
+
+
+class EquilibriumAdvisor(Node):
+    """The advisory node; see the module docstring for topics and behaviour."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(NODE_NAME, **kwargs)
+        for name, (default, descriptor) in PARAMETERS.items():
+            self.declare_parameter(name, default, descriptor)
+        self._check_parameters({n: self.get_parameter(n).value for n in PARAMETERS})
+        self.engine = AdvisorEngine(self._engine_config())
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+        self.torque, self.inertia, self.attitude = _Input(), _Input(), _Input()
+        self.rejected: Counter[str] = Counter()
+        self.last_rejection = ""
+        self.last_advice: Advice | None = None
+        self._pending = False
+        self._last_solve_ns: int | None = None
+
+        self.recorder = self._open_recorder()
+        self.pub_target = self._publisher(QuaternionStamped, "target_attitude", LATCHED_QOS)
+        self.pub_equilibria = self._publisher(PoseArray, "equilibria", LATCHED_QOS)
+        self.pub_classification = self._publisher(DiagnosticStatus, "classification", LATCHED_QOS)
+        self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
+        self._subscribe(Vector3Stamped, "disturbance_torque", self._on_torque)
+        self._subscribe(InertiaStamped, "inertia", self._on_inertia)
+        self._subscribe(QuaternionStamped, "attitude", self._on_attitude)
+        self.create_timer(1.0 / self.get_parameter("max_rate_hz").value, self._on_rate_timer)
+        self.create_timer(1.0, self._publish_health)
+
+    # ----------------------------------------------------------------- parameters
+    def _engine_config(self, overrides: dict | None = None) -> EngineConfig:
+        p = {n: self.get_parameter(n).value for n in PARAMETERS}
+        p.update(overrides or {})
+        w0 = p["orbit.mean_motion"] or CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"]).mean_motion
+        return EngineConfig(mean_motion=w0, damping=p["damping"], hysteresis_deg=p["hysteresis_deg"])
+
+    @staticmethod
+    def _check_parameters(p: dict) -> None:
+        """Raise ValueError with a reason when the combination is invalid."""
+        for name in ("orbital_frame_id", "body_frame_id"):
+            if not str(p[name]).strip():
+                raise ValueError(f"{name} must not be empty")
+        if p["orbit.mean_motion"] == 0.0:
+            CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"])
+        elif not (math.isfinite(p["orbit.mean_motion"]) and p["orbit.mean_motion"] > 0.0):
+            raise ValueError("orbit.mean_motion must be positive (or 0 to use the altitude)")
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        proposed = {n: self.get_parameter(n).value for n in PARAMETERS}
+        for param in params:
+            if param.name in PARAMETERS:
+                proposed[param.name] = param.value
+        try:
+            self._check_parameters(proposed)
+            config = self._engine_config(proposed)
+        except (ValueError, TypeError) as err:
+            return SetParametersResult(successful=False, reason=str(err))
+        self.engine.reconfigure(config)
+        self._pending = self.torque.value is not None and self.inertia.value is not None
+        return SetParametersResult(successful=True)
+
+    # ----------------------------------------------------------------- plumbing
+    def _open_recorder(self):
+        if not self.get_parameter("mcap.enabled").value:
+            return None
+        from .recorder import McapRecorder
+
+        prefix = Path(self.get_parameter("mcap.path").value)
+        prefix.parent.mkdir(parents=True, exist_ok=True)
+        return McapRecorder(prefix, flush_period_s=self.get_parameter("mcap.flush_period_s").value,
+                            max_file_mb=self.get_parameter("mcap.max_file_mb").value)
+
+    def _topic_name(self, topic: str) -> str:
+        return self.resolve_topic_name(topic)
+
+    def _publisher(self, msg_type, topic: str, qos: QoSProfile):
+        pub = self.create_publisher(msg_type, topic, qos)
+        if self.recorder is not None:
+            self.recorder.add_topic(self._topic_name(topic), msg_type, qos)
+        return pub
+
+    def _subscribe(self, msg_type, topic: str, handler) -> None:
+        name = self._topic_name(topic)
+        if self.recorder is not None:
+            self.recorder.add_topic(name, msg_type, INPUT_QOS)
+
+        def callback(msg, _name=name, _handler=handler):
+            self._record(_name, msg)
+            try:
+                _handler(msg)
+            except (InvalidMessage, InputError, ValueError) as err:
+                self._reject(_name, str(err))
+            except Exception as err:  # noqa: BLE001 — the node never dies on a message
+                self._reject(_name, f"internal error: {err!r}")
+                self.get_logger().error(f"unexpected error on {_name}: {err!r}")
+
+        self.create_subscription(msg_type, topic, callback, INPUT_QOS)
+
+    def _record(self, topic: str, msg) -> None:
+        if self.recorder is not None:
+            try:
+                self.recorder.write(topic, msg, self._now_ns())
+            except Exception as err:  # noqa: BLE001 — logging must not take the node down
+                self.get_logger().error(f"MCAP write failed on {topic}: {err!r}", throttle_duration_sec=10.0)
+
+    def _publish(self, pub, msg) -> None:
+        pub.publish(msg)
+        self._record(pub.topic_name, msg)
+
+    def _reject(self, topic: str, reason: str) -> None:
+        self.rejected[topic] += 1
+        self.last_rejection = f"{topic}: {reason}"
+        self.get_logger().warn(f"rejected {self.last_rejection}", throttle_duration_sec=1.0)
+        status = DiagnosticStatus(level=DiagnosticStatus.ERROR, name=f"{self.get_name()}: classification",
+                                  message=f"input rejected ({reason}); last good state kept",
+                                  hardware_id=self.get_name(),
+                                  values=[KeyValue(key="rejected_topic", value=topic),
+                                          KeyValue(key="rejected_total", value=str(sum(self.rejected.values())))])
+        self._publish(self.pub_classification, status)
+
+    def _accept_stamp(self, slot: _Input, stamp: Time) -> int:
+        ns = stamp.sec * 1_000_000_000 + stamp.nanosec
+        if slot.stamp_ns is not None and ns < slot.stamp_ns:
+            raise InputError(f"stamp {ns} ns is older than the last accepted {slot.stamp_ns} ns")
+        return ns
+
+    def _require_frame(self, frame_id: str, parameter: str) -> None:
+        want = self.get_parameter(parameter).value
+        if frame_id != want:
+            raise InputError(f"frame_id {frame_id!r} is not {parameter} {want!r}")
+
+    # ----------------------------------------------------------------- inputs
+    def _on_torque(self, msg: Vector3Stamped) -> None:
+        self._require_frame(msg.header.frame_id, "body_frame_id")
+        value = vector_from_msg(msg.vector, "torque")
+        self._store(self.torque, value, self._accept_stamp(self.torque, msg.header.stamp))
+
+    def _on_inertia(self, msg: InertiaStamped) -> None:
+        self._require_frame(msg.header.frame_id, "body_frame_id")
+        value = self.engine.spacecraft(inertia_from_msg(msg.inertia))  # validates: InvalidInertia is a ValueError
+        self._store(self.inertia, value, self._accept_stamp(self.inertia, msg.header.stamp))
+
+    def _on_attitude(self, msg: QuaternionStamped) -> None:
+        self._require_frame(msg.header.frame_id, "orbital_frame_id")
+        value = dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion))
+        self._store(self.attitude, value, self._accept_stamp(self.attitude, msg.header.stamp))
+
+    def _store(self, slot: _Input, value, stamp_ns: int) -> None:
+        changed = slot.value is None or not _same(slot.value, value)
+        slot.value, slot.stamp_ns, slot.received_ns = value, stamp_ns, self._now_ns()
+        if slot is self.attitude and not changed:
+            return
+        if self.torque.value is None or self.inertia.value is None:
+            return  # before the first valid torque and inertia: diagnostics only
+        if slot is self.attitude or changed:
+            self._pending = True
+            self._maybe_solve()
+
+    def _now_ns(self) -> int:
+        return self.get_clock().now().nanoseconds
+
+    def _on_rate_timer(self) -> None:
+        self._maybe_solve()
+
+    def _maybe_solve(self) -> None:
+        if not self._pending:
+            return
+        now = self._now_ns()
+        period_ns = 1e9 / self.get_parameter("max_rate_hz").value
+        if self._last_solve_ns is not None and 0 <= now - self._last_solve_ns < period_ns:
+            return  # the rate timer picks it up
+        self._pending = False
+        self._last_solve_ns = now
+        try:
+            advice = self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value)
+        except Exception as err:  # noqa: BLE001
+            self.get_logger().error(f"solve failed: {err!r}")
+            self.rejected["solve"] += 1
+            return
+        self.last_advice = advice
+        self._publish_advice(advice)
+
+    # ----------------------------------------------------------------- outputs
+    def _newest_stamp(self) -> Time:
+        ns = max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude) if s.stamp_ns is not None)
+        return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+    def _publish_advice(self, advice: Advice) -> None:
+        stamp = self._newest_stamp()
+        frame = self.get_parameter("orbital_frame_id").value
+        poses = PoseArray()
+        poses.header.stamp, poses.header.frame_id = stamp, frame
+        poses.poses = [Pose(orientation=quaternion_to_msg(q)) for q in advice.quaternions_xyzw]
+        self._publish(self.pub_equilibria, poses)
+        if advice.target_quaternion_xyzw is not None:
+            target = QuaternionStamped(quaternion=quaternion_to_msg(advice.target_quaternion_xyzw))
+            target.header.stamp, target.header.frame_id = stamp, frame
+            self._publish(self.pub_target, target)
+        status = DiagnosticStatus(level=_LEVEL[advice.level], name=f"{self.get_name()}: classification",
+                                  message=advice.message, hardware_id=self.get_name(),
+                                  values=[KeyValue(key=k, value=v) for k, v in advice.values().items()])
+        self._publish(self.pub_classification, status)
+
+    def _publish_health(self) -> None:
+        now = self._now_ns()
+        timeout = self.get_parameter("stale_timeout_s").value
+        values, stale = [], []
+        for name, slot in (("disturbance_torque", self.torque), ("inertia", self.inertia), ("attitude", self.attitude)):
+            age = None if slot.received_ns is None else (now - slot.received_ns) / 1e9
+            values.append(KeyValue(key=f"{name}_age_s", value="never" if age is None else f"{age:.3f}"))
+            if name != "attitude" and (age is None or age > timeout):
+                stale.append(name)
+        values += [KeyValue(key=f"rejected:{t}", value=str(n)) for t, n in sorted(self.rejected.items())]
+        values.append(KeyValue(key="rejected_total", value=str(sum(self.rejected.values()))))
+        values.append(KeyValue(key="last_rejection", value=self.last_rejection))
+        if self.last_advice is not None:
+            values.append(KeyValue(key="solve_time_us", value=f"{self.last_advice.solve_time_us:.1f}"))
+        level = DiagnosticStatus.WARN if stale else DiagnosticStatus.OK
+        message = f"stale or missing: {', '.join(stale)}" if stale else "inputs fresh"
+        arr = DiagnosticArray(status=[DiagnosticStatus(level=level, name=f"{self.get_name()}: health",
+                                                       message=message, hardware_id=self.get_name(), values=values)])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self._publish(self.pub_diagnostics, arr)
+        if self.recorder is not None:
+            self.recorder.flush_if_due()
+
+    def close(self) -> None:
+        """Finish the MCAP file; idempotent."""
+        if self.recorder is not None:
+            self.recorder.close()
+
+
+def _same(a, b) -> bool:
+    if hasattr(a, "inertia"):
+        return np.array_equal(a.inertia, b.inertia)
+    return np.array_equal(a, b)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console script ``equilibrium_advisor`` (``ros2 run sat_equilibria_ros equilibrium_advisor``)."""
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    node = None
+    try:
+        node = EquilibriumAdvisor()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

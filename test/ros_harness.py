@@ -1,0 +1,88 @@
+"""Launch-free ROS 2 test harness: a fresh context per test, an isolated domain id, the node
+under test and test publishers/subscribers in one process on one executor."""
+
+from __future__ import annotations
+
+import os
+import random
+import time
+from collections import defaultdict
+
+import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import InertiaStamped, PoseArray, QuaternionStamped, Vector3Stamped
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from msg_adapters import inertia_to_msg, quaternion_to_msg, vector_to_msg
+from sat_equilibria_ros.node import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
+
+# discovery stays on this machine
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+
+def stamp(sec: float) -> Time:
+    ns = int(round(sec * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+class Harness:
+    """Node + a probe node that publishes inputs and collects every output."""
+
+    def __init__(self, overrides: dict | None = None, namespace: str = "") -> None:
+        self.context = rclpy.context.Context()
+        rclpy.init(context=self.context, domain_id=random.randint(1, 200))
+        self.executor = SingleThreadedExecutor(context=self.context)
+        params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
+        self.node = EquilibriumAdvisor(context=self.context, parameter_overrides=params, namespace=namespace)
+        self.probe = Node("probe", context=self.context, namespace=namespace)
+        self.received: dict[str, list] = defaultdict(list)
+        self.pub_torque = self.probe.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
+        self.pub_inertia = self.probe.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
+        self.pub_attitude = self.probe.create_publisher(QuaternionStamped, "attitude", INPUT_QOS)
+        for msg_type, topic, qos in ((QuaternionStamped, "target_attitude", LATCHED_QOS),
+                                     (PoseArray, "equilibria", LATCHED_QOS),
+                                     (DiagnosticStatus, "classification", LATCHED_QOS),
+                                     (DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)):
+            self.probe.create_subscription(msg_type, topic, lambda m, t=topic: self.received[t].append(m), qos)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe)
+        self.spin_until(lambda: self.pub_torque.get_subscription_count() > 0
+                        and self.probe.count_publishers("classification") > 0, timeout=10.0)
+
+    def spin_until(self, predicate, timeout: float = 5.0) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            self.executor.spin_once(timeout_sec=0.01)
+        return predicate()
+
+    def spin_for(self, seconds: float) -> None:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.01)
+
+    def send_torque(self, T, sec: float, frame: str = "base_link") -> None:
+        msg = Vector3Stamped(vector=vector_to_msg(T))
+        msg.header.stamp, msg.header.frame_id = stamp(sec), frame
+        self.pub_torque.publish(msg)
+
+    def send_inertia(self, J, sec: float, frame: str = "base_link") -> None:
+        msg = InertiaStamped(inertia=inertia_to_msg(J))
+        msg.header.stamp, msg.header.frame_id = stamp(sec), frame
+        self.pub_inertia.publish(msg)
+
+    def send_attitude(self, q, sec: float, frame: str = "orbital") -> None:
+        msg = QuaternionStamped(quaternion=quaternion_to_msg(q))
+        msg.header.stamp, msg.header.frame_id = stamp(sec), frame
+        self.pub_attitude.publish(msg)
+
+    def close(self) -> None:
+        self.node.close()
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.probe.destroy_node()
+        rclpy.try_shutdown(context=self.context)

@@ -1,0 +1,183 @@
+"""The equilibrium_advisor node, launch-free: happy path, each bad-input class, parameter
+rejection, late joiners; numbers checked against the core solver called directly."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
+from rclpy.parameter import Parameter
+
+from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig
+from sat_equilibria_ros.environment import CircularOrbit
+
+from .ros_harness import Harness
+
+J = np.array([[10.2, 0.05, -0.03], [0.05, 11.5, 0.02], [-0.03, 0.02, 1.8]])
+T = np.array([-3.6e-6, 2.0e-7, 1.0e-8])
+W0 = CircularOrbit.from_altitude(500e3).mean_motion
+DAMPING = 5e-3
+
+
+@pytest.fixture
+def h():
+    harness = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    yield harness
+    harness.close()
+
+
+def values(status: DiagnosticStatus) -> dict[str, str]:
+    return {kv.key: kv.value for kv in status.values}
+
+
+def q_of(msg) -> np.ndarray:
+    q = msg.quaternion
+    return np.array([q.x, q.y, q.z, q.w])
+
+
+def test_happy_path_publishes_what_the_core_computes(h):
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 2.0)
+    assert h.spin_until(lambda: h.received["target_attitude"] and h.received["equilibria"]
+                        and h.received["classification"])
+    expected = AdvisorEngine(EngineConfig(mean_motion=W0, damping=DAMPING)).advise(AdvisorEngine.spacecraft(J), T, None)
+    target = h.received["target_attitude"][-1]
+    assert target.header.frame_id == "orbital"
+    assert (target.header.stamp.sec, target.header.stamp.nanosec) == (2, 0)  # newest input used
+    np.testing.assert_allclose(q_of(target), expected.target_quaternion_xyzw, atol=1e-12)
+    poses = h.received["equilibria"][-1]
+    assert len(poses.poses) == expected.solution.count == 24
+    assert all(p.position.x == p.position.y == p.position.z == 0.0 for p in poses.poses)
+    status = h.received["classification"][-1]
+    v = values(status)
+    assert status.level == DiagnosticStatus.OK
+    assert v["equilibria_count"] == "24" and v["stable_count"] == "4" and v["region"] == "R24"
+    for key in ("a", "b", "c", "target_index", "target_angle_deg", "solve_time_us", "degenerate"):
+        assert key in v
+    assert float(v["a"]) == pytest.approx(expected.solution.abc[0], rel=1e-8)
+
+
+def test_nothing_but_diagnostics_before_the_first_valid_torque_and_inertia(h):
+    h.send_torque(T, 1.0)
+    assert h.spin_until(lambda: h.received["/diagnostics"], timeout=3.0)
+    h.spin_for(0.3)
+    assert not h.received["target_attitude"] and not h.received["equilibria"]
+    assert not h.received["classification"]
+    health = h.received["/diagnostics"][-1].status[0]
+    assert health.level == DiagnosticStatus.WARN and "inertia" in health.message
+
+
+def test_attitude_picks_the_nearest_stable_equilibrium(h):
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 1.0)
+    assert h.spin_until(lambda: h.received["target_attitude"])
+    flipped = np.array([0.0, 0.0, 1.0, 0.0])  # 180° about orbital... body z: nearest is another stable one
+    h.send_attitude(flipped, 3.0)
+    assert h.spin_until(lambda: any(values(s).get("target_angle_deg") for s in h.received["classification"]))
+    status = [s for s in h.received["classification"] if values(s).get("target_angle_deg")][-1]
+    angle = float(values(status)["target_angle_deg"])
+    assert angle < 30.0
+    target = h.received["target_attitude"][-1]
+    assert (target.header.stamp.sec, target.header.stamp.nanosec) == (3, 0)
+
+
+@pytest.mark.parametrize("bad", ["nan_torque", "inf_inertia", "not_positive_definite", "triangle",
+                                 "torque_frame", "inertia_frame", "attitude_frame", "older_stamp", "bad_quaternion"])
+def test_bad_inputs_are_rejected_counted_and_the_last_good_state_kept(h, bad):
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 2.0)
+    assert h.spin_until(lambda: h.received["target_attitude"])
+    good_target = q_of(h.received["target_attitude"][-1])
+    n_targets = len(h.received["target_attitude"])
+    if bad == "nan_torque":
+        h.send_torque([math.nan, 0.0, 0.0], 3.0)
+    elif bad == "inf_inertia":
+        h.send_inertia(np.diag([math.inf, 1.0, 1.0]), 3.0)
+    elif bad == "not_positive_definite":
+        h.send_inertia(np.diag([10.0, -1.0, 3.0]), 3.0)
+    elif bad == "triangle":
+        h.send_inertia(np.diag([1.0, 2.0, 5.0]), 3.0)
+    elif bad == "torque_frame":
+        h.send_torque(T * 2, 3.0, frame="map")
+    elif bad == "inertia_frame":
+        h.send_inertia(J * 2, 3.0, frame="")
+    elif bad == "attitude_frame":
+        h.send_attitude([0.0, 0.0, 0.0, 1.0], 3.0, frame="base_link")
+    elif bad == "older_stamp":
+        h.send_torque(T * 2, 1.5)
+    elif bad == "bad_quaternion":
+        h.send_attitude([0.0, 0.0, 0.0, 3.0], 3.0)
+    assert h.spin_until(lambda: sum(h.node.rejected.values()) == 1)
+    assert h.spin_until(lambda: h.received["classification"]
+                        and h.received["classification"][-1].level == DiagnosticStatus.ERROR)
+    assert "rejected" in h.received["classification"][-1].message
+    # the last good state is kept: a new attitude re-solves with the kept torque and inertia
+    h.send_attitude([0.0, 0.0, 0.0, 1.0], 5.0)
+    assert h.spin_until(lambda: len(h.received["target_attitude"]) > n_targets)
+    engine = AdvisorEngine(EngineConfig(mean_motion=W0, damping=DAMPING))
+    np.testing.assert_allclose(engine.advise(engine.spacecraft(J), T, None).target_quaternion_xyzw, good_target,
+                               atol=1e-12)
+    expected = engine.advise(engine.spacecraft(J), T, np.eye(3)).target_quaternion_xyzw
+    np.testing.assert_allclose(q_of(h.received["target_attitude"][-1]), expected, atol=1e-12)
+    assert h.spin_until(lambda: any(kv.key.startswith("rejected:") for arr in h.received["/diagnostics"]
+                                    for kv in arr.status[0].values), timeout=3.0)
+
+
+def test_torque_beyond_the_existence_bound_gives_error_and_no_new_target(h):
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 2.0)
+    assert h.spin_until(lambda: h.received["target_attitude"])
+    n_targets = len(h.received["target_attitude"])
+    h.send_torque([-1e-3, 0.0, 0.0], 3.0)
+    assert h.spin_until(lambda: h.received["classification"]
+                        and values(h.received["classification"][-1]).get("equilibria_count") == "0")
+    assert h.received["classification"][-1].level == DiagnosticStatus.ERROR
+    h.spin_for(0.2)
+    assert len(h.received["target_attitude"]) == n_targets
+
+
+def test_parameters_are_validated_on_set(h):
+    node = h.node
+    cases = [
+        (Parameter("orbit.mean_motion", value=-1.0), "orbit.mean_motion"),
+        (Parameter("body_frame_id", value=" "), "body_frame_id"),
+        (Parameter("hysteresis_deg", value=500.0), "hysteresis_deg"),
+        (Parameter("mcap.enabled", value=True), "mcap.enabled"),
+        (Parameter("orbit.altitude_m", value=-7e6), "orbit.altitude_m"),
+    ]
+    for param, name in cases:
+        before = node.get_parameter(name).value
+        result = node.set_parameters([param])[0]
+        assert not result.successful and result.reason
+        assert node.get_parameter(name).value == before
+    assert node.set_parameters([Parameter("orbit.mean_motion", value=1.0e-3)])[0].successful
+    assert node.engine.config.mean_motion == 1.0e-3
+
+
+def test_outputs_are_latched_for_late_joiners():
+    h = Harness({"damping": DAMPING})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 2.0)
+        assert h.spin_until(lambda: h.received["target_attitude"])
+        from geometry_msgs.msg import QuaternionStamped
+        from sat_equilibria_ros.node import LATCHED_QOS
+
+        late: list = []
+        h.probe.create_subscription(QuaternionStamped, "target_attitude", late.append, LATCHED_QOS)
+        assert h.spin_until(lambda: late)
+        np.testing.assert_array_equal(q_of(late[0]), q_of(h.received["target_attitude"][-1]))
+    finally:
+        h.close()
+
+
+def test_topic_names_follow_the_namespace():
+    h = Harness({"damping": DAMPING}, namespace="/sat1")
+    try:
+        names = {n for n, _ in h.node.get_topic_names_and_types()}
+        assert {"/sat1/disturbance_torque", "/sat1/target_attitude", "/sat1/classification"} <= names
+        assert "/diagnostics" in names
+    finally:
+        h.close()
