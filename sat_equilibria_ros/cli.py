@@ -18,10 +18,10 @@ from typing import Iterable, Sequence, TextIO
 
 import numpy as np
 
-from .attitude import pitch_yaw_roll, quaternions_xyzw
+from .attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw
 from .environment import MU_EARTH, CircularOrbit
 from .model import InvalidInertia, Spacecraft
-from .solve import EquilibriumSet, solve, solve_dimensional
+from .solve import EquilibriumSet, Status, solve, solve_dimensional
 from .solve.dimensional import DimensionalSolution
 
 #: argparse only takes "-1" and "-.5" for negative numbers; torques are written "-5e-7".
@@ -66,6 +66,11 @@ def build_parser() -> argparse.ArgumentParser:
     rate.add_argument("--mean-motion", type=_finite, metavar="W0", help="orbital rate ω0, rad/s")
     rate.add_argument("--altitude", type=_finite, metavar="H", help="circular orbit altitude above the equator radius, m")
     s.add_argument("--mu", type=_finite, default=MU_EARTH, help="gravitational parameter, m³/s² (default: Earth)")
+    s.add_argument("--damping", type=_finite, metavar="D",
+                   help="scalar damper on the rate relative to the orbital frame, N·m·s (≥ 0): adds the "
+                        "stability of every equilibrium and the nearest stable target (dimensional entry)")
+    s.add_argument("--attitude", nargs=4, type=_finite, metavar=("QX", "QY", "QZ", "QW"),
+                   help="current attitude, Hamilton x y z w, body → orbital (default: identity); with --damping")
     out = s.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="one JSON object")
     out.add_argument("--jsonl", action="store_true", help="one JSON object per line (with --abc-csv)")
@@ -102,6 +107,15 @@ def _cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
         raise UsageError("--torque, --mean-motion and --altitude go with --inertia or --inertia-tensor, not with --abc/--abc-csv")
     if args.jsonl and args.abc_csv is None:
         raise UsageError("--jsonl goes with --abc-csv (use --json for one result)")
+    if args.damping is not None and not dimensional:
+        raise UsageError("--damping needs the spacecraft: use --inertia/--inertia-tensor with --torque "
+                         "(stability depends on the moments, not only on a, b, c)")
+    if args.damping is not None and args.damping < 0:
+        raise UsageError("--damping must be ≥ 0 N·m·s")
+    if args.attitude is not None and args.damping is None:
+        raise UsageError("--attitude goes with --damping (it selects the nearest stable equilibrium)")
+    if args.attitude is not None and not math.isclose(float(np.linalg.norm(args.attitude)), 1.0, abs_tol=1e-3):
+        raise UsageError("--attitude must be a unit quaternion (x y z w)")
 
     if args.abc_csv is not None:
         return _solve_csv(args.abc_csv, out, jsonl=args.jsonl)
@@ -120,17 +134,52 @@ def _cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     sol = solve_dimensional(sc, args.torque, orbit)
     record = dimensional_record(sol)
     header = _dimensional_header(sol)
-    _emit(record, out, args.json, sol.equilibria, header=header)
+    verdicts = None
+    if args.damping is not None:
+        attitude = None if args.attitude is None else dcm_from_quaternion_xyzw(np.array(args.attitude))
+        verdicts, target_line = _add_stability(record, sol, args.damping, attitude)
+        header += "\n" + target_line
+    _emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
     return 0
 
 
-def _emit(record: dict, out: TextIO, as_json: bool, eq: EquilibriumSet, header: str) -> None:
+def _add_stability(record: dict, sol: DimensionalSolution, damping: float,
+                   attitude: np.ndarray | None) -> tuple[list[str], str]:
+    """Stability of each isolated equilibrium and the nearest stable target, into ``record``."""
+    from .advisor import nearest_stable
+    from .stability import assess_batch
+
+    dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
+    batch = assess_batch(dcms, damping, inertia=sol.spacecraft.inertia, mean_motion=sol.mean_motion)
+    for item, res in zip(record["equilibria"], batch.results()):
+        item["stability"] = {
+            "verdict": res.verdict.value,
+            "max_real_part_per_s": res.max_real_part,
+            "max_real_part_per_w0": res.max_real_part_normalized,
+            "eigenvalues_per_w0": [[float(e.real), float(e.imag)] for e in res.eigenvalues_normalized],
+            "charpoly_undamped": res.charpoly.tolist(),
+        }
+    reference = np.eye(3) if attitude is None else attitude
+    index, angle = nearest_stable(dcms, batch.stable_mask, reference)
+    record.update({"damping_nms": damping, "stable_count": int(batch.stable_mask.sum()),
+                   "target_index": index, "target_angle_deg": None if index is None else math.degrees(angle),
+                   "target_reference": "attitude" if attitude is not None else "identity"})
+    if index is None:
+        line = f"damping {damping:g} N·m·s: no asymptotically stable equilibrium — no target"
+    else:
+        line = (f"damping {damping:g} N·m·s: {record['stable_count']} asymptotically stable; target #{index}, "
+                f"{math.degrees(angle):.3f}° from the {record['target_reference']}")
+    return [v.value for v in batch.verdicts], line
+
+
+def _emit(record: dict, out: TextIO, as_json: bool, eq: EquilibriumSet, header: str,
+          verdicts: list[str] | None = None) -> None:
     if as_json:
         json.dump(record, out)
         out.write("\n")
     else:
         out.write(header + "\n")
-        out.write(format_table(eq) + "\n")
+        out.write(format_table(eq, verdicts) + "\n")
 
 
 def equilibrium_record(eq: EquilibriumSet, quaternions: np.ndarray | None = None,
@@ -174,14 +223,15 @@ def _dimensional_header(sol: DimensionalSolution) -> str:
     return "\n".join(lines)
 
 
-def format_table(eq: EquilibriumSet) -> str:
-    """A readable table: quaternion, pitch/yaw/roll in degrees, residual, degenerate flag."""
+def format_table(eq: EquilibriumSet, verdicts: list[str] | None = None) -> str:
+    """A readable table: quaternion, pitch/yaw/roll in degrees, residual, flags (degenerate, verdict)."""
     if eq.count == 0:
         return "no equilibria"
     q, deg = eq.quaternions_xyzw, np.degrees(eq.pitch_yaw_roll)
     rows = [f"{'#':>3}  {'qx':>9} {'qy':>9} {'qz':>9} {'qw':>9}   {'pitch':>8} {'yaw':>8} {'roll':>8}   {'residual':>9}  flag"]
     for i in range(eq.count):
-        flag = "degenerate" if eq.degenerate[i] else ""
+        flag = " ".join(f for f in ("degenerate" if eq.degenerate[i] else "",
+                                    verdicts[i] if verdicts and i < len(verdicts) else "") if f)
         rows.append(f"{i:>3}  {q[i, 0]:9.5f} {q[i, 1]:9.5f} {q[i, 2]:9.5f} {q[i, 3]:9.5f}   "
                     f"{deg[i, 0]:8.3f} {deg[i, 1]:8.3f} {deg[i, 2]:8.3f}   {eq.residual[i]:9.2e}  {flag}")
     return "\n".join(rows)

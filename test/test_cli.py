@@ -85,3 +85,29 @@ def test_demo_solves_the_default_configuration():
     p = run("demo")
     assert p.returncode == 0, p.stderr
     assert "microsat_500km.yaml" in p.stdout and "24 isolated equilibria" in p.stdout
+
+
+def test_damping_adds_stability_and_the_nearest_stable_target():
+    """Zero torque, damped: the 4 classical attitudes (largest axis normal, smallest radial)
+    are the stable ones; --attitude picks the one it is nearest to."""
+    p = run("solve", "--inertia", "10", "12", "3", "--torque", "0", "0", "0", "--mean-motion", "1.1e-3",
+            "--damping", "0.01", "--attitude", "0", "0", "1", "0", "--json")
+    assert p.returncode == 0, p.stderr
+    rec = json.loads(p.stdout)
+    stable = [e for e in rec["equilibria"] if e["stability"]["verdict"] == "asymptotically_stable"]
+    assert rec["stable_count"] == len(stable) == 4
+    for e in stable:
+        D = np.array(e["dcm"])
+        assert abs(abs(D[1, 1]) - 1) < 1e-12 and abs(abs(D[2, 2]) - 1) < 1e-12  # body y normal, body z radial
+    assert rec["target_angle_deg"] < 1e-6  # 180° about body z is itself a classical attitude
+    target = rec["equilibria"][rec["target_index"]]
+    assert target["stability"]["verdict"] == "asymptotically_stable"
+    assert all(len(e["stability"]["charpoly_undamped"]) == 7 for e in rec["equilibria"])
+
+
+def test_damping_needs_the_spacecraft():
+    p = run("solve", "--abc", "0.1", "0.1", "0.1", "--damping", "0.01")
+    assert p.returncode == 2 and "needs the spacecraft" in p.stderr
+    p = run("solve", "--inertia", "10", "12", "3", "--torque", "0", "0", "0", "--mean-motion", "1e-3",
+            "--damping", "0.01", "--attitude", "0", "0", "0", "2")
+    assert p.returncode == 2 and "unit quaternion" in p.stderr
