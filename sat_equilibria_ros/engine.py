@@ -136,3 +136,70 @@ class AdvisorEngine:
         if degenerate or distance < self.config.near_boundary:
             return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
         return Level.OK, base + f"; target #{index}"
+
+
+@dataclass
+class InputSlot:
+    """The last accepted value of one input, its header stamp and its arrival time (ns)."""
+
+    value: object = None
+    stamp_ns: int | None = None
+    received_ns: int | None = None
+
+
+class AdvisorState:
+    """Input gating shared by the node and the offline replay (no ROS).
+
+    ``offer_*`` validate one input (frame id, stamp order; values are already arrays), store
+    it and say whether the advice must be recomputed; an ``InputError``/``ValueError``
+    rejects it and leaves the last good state untouched.
+    Torque: N·m, body axes.  Inertia: kg·m², body axes.  Attitude: DCM body → orbital.
+    """
+
+    def __init__(self, engine: AdvisorEngine, body_frame_id: str, orbital_frame_id: str) -> None:
+        self.engine = engine
+        self.body_frame_id = body_frame_id
+        self.orbital_frame_id = orbital_frame_id
+        self.torque, self.inertia, self.attitude = InputSlot(), InputSlot(), InputSlot()
+
+    @property
+    def ready(self) -> bool:
+        """True once a valid torque and a valid inertia have arrived."""
+        return self.torque.value is not None and self.inertia.value is not None
+
+    @property
+    def newest_stamp_ns(self) -> int:
+        return max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude) if s.stamp_ns is not None)
+
+    def offer_torque(self, torque: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
+        self._frame(frame_id, self.body_frame_id, "body_frame_id")
+        return self._store(self.torque, np.asarray(torque, dtype=float), stamp_ns, now_ns)
+
+    def offer_inertia(self, inertia: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
+        self._frame(frame_id, self.body_frame_id, "body_frame_id")
+        return self._store(self.inertia, self.engine.spacecraft(inertia), stamp_ns, now_ns)
+
+    def offer_attitude(self, dcm: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
+        self._frame(frame_id, self.orbital_frame_id, "orbital_frame_id")
+        return self._store(self.attitude, np.asarray(dcm, dtype=float), stamp_ns, now_ns)
+
+    def advise(self) -> Advice:
+        return self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value)
+
+    @staticmethod
+    def _frame(frame_id: str, want: str, parameter: str) -> None:
+        if frame_id != want:
+            raise InputError(f"frame_id {frame_id!r} is not {parameter} {want!r}")
+
+    def _store(self, slot: InputSlot, value, stamp_ns: int, now_ns: int) -> bool:
+        if slot.stamp_ns is not None and stamp_ns < slot.stamp_ns:
+            raise InputError(f"stamp {stamp_ns} ns is older than the last accepted {slot.stamp_ns} ns")
+        changed = slot.value is None or not _same(slot.value, value)
+        slot.value, slot.stamp_ns, slot.received_ns = value, stamp_ns, now_ns
+        return changed and self.ready
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, Spacecraft):
+        return np.array_equal(a.inertia, b.inertia)
+    return np.array_equal(a, b)

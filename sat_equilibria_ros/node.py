@@ -23,10 +23,8 @@ from __future__ import annotations
 import math
 import sys
 from collections import Counter
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -40,7 +38,7 @@ from msg_adapters import (InvalidMessage, inertia_from_msg, quaternion_from_msg,
                           vector_from_msg)
 
 from .attitude import dcm_from_quaternion_xyzw
-from .engine import Advice, AdvisorEngine, EngineConfig, InputError, Level
+from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError, Level
 from .environment import MU_EARTH, CircularOrbit
 
 NODE_NAME = "equilibrium_advisor"
@@ -84,13 +82,6 @@ PARAMETERS: dict[str, tuple[object, ParameterDescriptor]] = {
 }
 
 
-@dataclass
-class _Input:
-    value: object = None
-    stamp_ns: int | None = None
-    received_ns: int | None = None  # node clock (sim time when use_sim_time)
-
-
 class EquilibriumAdvisor(Node):
     """The advisory node; see the module docstring for topics and behaviour."""
 
@@ -100,9 +91,9 @@ class EquilibriumAdvisor(Node):
             self.declare_parameter(name, default, descriptor)
         self._check_parameters({n: self.get_parameter(n).value for n in PARAMETERS})
         self.engine = AdvisorEngine(self._engine_config())
+        self.state = AdvisorState(self.engine, self.get_parameter("body_frame_id").value,
+                                  self.get_parameter("orbital_frame_id").value)
         self.add_on_set_parameters_callback(self._on_set_parameters)
-
-        self.torque, self.inertia, self.attitude = _Input(), _Input(), _Input()
         self.rejected: Counter[str] = Counter()
         self.last_rejection = ""
         self.last_advice: Advice | None = None
@@ -149,7 +140,9 @@ class EquilibriumAdvisor(Node):
         except (ValueError, TypeError) as err:
             return SetParametersResult(successful=False, reason=str(err))
         self.engine.reconfigure(config)
-        self._pending = self.torque.value is not None and self.inertia.value is not None
+        self.state.body_frame_id = proposed["body_frame_id"]
+        self.state.orbital_frame_id = proposed["orbital_frame_id"]
+        self._pending = self.state.ready
         return SetParametersResult(successful=True)
 
     # ----------------------------------------------------------------- plumbing
@@ -211,41 +204,19 @@ class EquilibriumAdvisor(Node):
                                           KeyValue(key="rejected_total", value=str(sum(self.rejected.values())))])
         self._publish(self.pub_classification, status)
 
-    def _accept_stamp(self, slot: _Input, stamp: Time) -> int:
-        ns = stamp.sec * 1_000_000_000 + stamp.nanosec
-        if slot.stamp_ns is not None and ns < slot.stamp_ns:
-            raise InputError(f"stamp {ns} ns is older than the last accepted {slot.stamp_ns} ns")
-        return ns
-
-    def _require_frame(self, frame_id: str, parameter: str) -> None:
-        want = self.get_parameter(parameter).value
-        if frame_id != want:
-            raise InputError(f"frame_id {frame_id!r} is not {parameter} {want!r}")
-
     # ----------------------------------------------------------------- inputs
     def _on_torque(self, msg: Vector3Stamped) -> None:
-        self._require_frame(msg.header.frame_id, "body_frame_id")
-        value = vector_from_msg(msg.vector, "torque")
-        self._store(self.torque, value, self._accept_stamp(self.torque, msg.header.stamp))
+        self._offer(self.state.offer_torque, vector_from_msg(msg.vector, "torque"), msg.header)
 
     def _on_inertia(self, msg: InertiaStamped) -> None:
-        self._require_frame(msg.header.frame_id, "body_frame_id")
-        value = self.engine.spacecraft(inertia_from_msg(msg.inertia))  # validates: InvalidInertia is a ValueError
-        self._store(self.inertia, value, self._accept_stamp(self.inertia, msg.header.stamp))
+        self._offer(self.state.offer_inertia, inertia_from_msg(msg.inertia), msg.header)
 
     def _on_attitude(self, msg: QuaternionStamped) -> None:
-        self._require_frame(msg.header.frame_id, "orbital_frame_id")
-        value = dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion))
-        self._store(self.attitude, value, self._accept_stamp(self.attitude, msg.header.stamp))
+        self._offer(self.state.offer_attitude, dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)),
+                    msg.header)
 
-    def _store(self, slot: _Input, value, stamp_ns: int) -> None:
-        changed = slot.value is None or not _same(slot.value, value)
-        slot.value, slot.stamp_ns, slot.received_ns = value, stamp_ns, self._now_ns()
-        if slot is self.attitude and not changed:
-            return
-        if self.torque.value is None or self.inertia.value is None:
-            return  # before the first valid torque and inertia: diagnostics only
-        if slot is self.attitude or changed:
+    def _offer(self, offer, value, header) -> None:
+        if offer(value, header.frame_id, stamp_ns(header.stamp), self._now_ns()):
             self._pending = True
             self._maybe_solve()
 
@@ -265,7 +236,7 @@ class EquilibriumAdvisor(Node):
         self._pending = False
         self._last_solve_ns = now
         try:
-            advice = self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value)
+            advice = self.state.advise()
         except Exception as err:  # noqa: BLE001
             self.get_logger().error(f"solve failed: {err!r}")
             self.rejected["solve"] += 1
@@ -274,12 +245,9 @@ class EquilibriumAdvisor(Node):
         self._publish_advice(advice)
 
     # ----------------------------------------------------------------- outputs
-    def _newest_stamp(self) -> Time:
-        ns = max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude) if s.stamp_ns is not None)
-        return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
     def _publish_advice(self, advice: Advice) -> None:
-        stamp = self._newest_stamp()
+        ns = self.state.newest_stamp_ns
+        stamp = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
         frame = self.get_parameter("orbital_frame_id").value
         poses = PoseArray()
         poses.header.stamp, poses.header.frame_id = stamp, frame
@@ -298,7 +266,8 @@ class EquilibriumAdvisor(Node):
         now = self._now_ns()
         timeout = self.get_parameter("stale_timeout_s").value
         values, stale = [], []
-        for name, slot in (("disturbance_torque", self.torque), ("inertia", self.inertia), ("attitude", self.attitude)):
+        st = self.state
+        for name, slot in (("disturbance_torque", st.torque), ("inertia", st.inertia), ("attitude", st.attitude)):
             age = None if slot.received_ns is None else (now - slot.received_ns) / 1e9
             values.append(KeyValue(key=f"{name}_age_s", value="never" if age is None else f"{age:.3f}"))
             if name != "attitude" and (age is None or age > timeout):
@@ -323,10 +292,8 @@ class EquilibriumAdvisor(Node):
             self.recorder.close()
 
 
-def _same(a, b) -> bool:
-    if hasattr(a, "inertia"):
-        return np.array_equal(a.inertia, b.inertia)
-    return np.array_equal(a, b)
+def stamp_ns(stamp: Time) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def main(argv: list[str] | None = None) -> int:

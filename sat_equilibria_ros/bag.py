@@ -1,0 +1,284 @@
+"""Reading side of the recorder: MCAP files, finished or cut off by ``kill -9``.
+
+The file is read sequentially, one record at a time: this module frames each record
+itself (opcode, length) and stops at the first one that is not complete in the file, or
+whose content does not parse (a chunk whose CRC or compression fails, a zero opcode as
+left by a file system after a power loss).  Each complete record is parsed by mcap's
+``StreamReader``, chunks are opened with mcap's ``breakup_chunk`` (CRC checked).  So a
+file without summary and footer yields every message of every complete chunk, in file
+order, and the iteration ends cleanly instead of raising.
+
+- :func:`read_messages` — the messages, deserialized (``rclpy.serialization``);
+- :func:`list_topics` — topics, types, encodings, channel metadata, message counts;
+- :func:`recover` — a finished, indexed copy of everything readable;
+- :func:`scan` — whether a file is complete and how much of it is readable.
+"""
+
+from __future__ import annotations
+
+import importlib
+import io
+import itertools
+import struct
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Iterator
+
+from mcap.exceptions import EndOfFile
+from mcap.records import Channel, Chunk, DataEnd, Footer, Header, McapRecord, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader, breakup_chunk
+
+from sat_equilibria_ros.recorder import LIBRARY, McapFile
+
+__all__ = ["BagMessage", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover", "scan"]
+
+_MAGIC = b"\x89MCAP0\r\n"
+_RECORD_HEAD = struct.Struct("<BQ")
+
+
+@dataclass(frozen=True)
+class BagMessage:
+    """One recorded message."""
+
+    topic: str
+    type_name: str          # e.g. "geometry_msgs/msg/Vector3Stamped" (the schema name)
+    log_time_ns: int
+    msg: Any                # the deserialized ROS message (None if not deserialized)
+    raw: bytes              # CDR bytes as recorded
+    publish_time_ns: int = 0
+    sequence: int = 0
+
+
+@dataclass(frozen=True)
+class TopicInfo:
+    topic: str
+    type_name: str
+    message_encoding: str
+    schema_encoding: str
+    metadata: dict[str, str]
+    message_count: int
+
+
+@dataclass
+class ScanResult:
+    """What a sequential read found: ``complete`` iff the footer was reached."""
+
+    complete: bool = False
+    readable_bytes: int = 0     # offset just past the last record that was read
+    file_bytes: int = 0
+    reason: str = ""            # why the read stopped early ("" when complete)
+    message_count: int = 0
+    profile: str = ""
+    library: str = ""
+
+
+@dataclass
+class _State:
+    result: ScanResult
+    schemas: dict[int, Schema] = field(default_factory=dict)
+    channels: dict[int, Channel] = field(default_factory=dict)
+
+
+def _parse_record(buf: bytes) -> McapRecord | None:
+    """Parse one complete record (head + body) with mcap's StreamReader; None for unknown opcodes."""
+    reader = StreamReader(io.BytesIO(buf), skip_magic=True, emit_chunks=True)
+    try:
+        return next(iter(reader.records))
+    except (EndOfFile, StopIteration):
+        return None  # an opcode mcap does not know: skipped, as the spec asks
+
+
+def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
+    """Records of the data section (chunks opened), up to the footer or the first damage."""
+    res = state.result
+    with open(path, "rb") as f:
+        f.seek(0, io.SEEK_END)
+        size = res.file_bytes = f.tell()
+        f.seek(0)
+        magic = f.read(len(_MAGIC))
+        if magic != _MAGIC:
+            if len(magic) < len(_MAGIC) and _MAGIC.startswith(magic):
+                res.reason = "truncated inside the leading magic"
+                return
+            raise ValueError(f"{path}: not an MCAP file")
+        res.readable_bytes = f.tell()
+        while True:
+            start = f.tell()
+            head = f.read(_RECORD_HEAD.size)
+            if len(head) < _RECORD_HEAD.size:
+                res.reason = "end of file without footer" if not head else "truncated record header"
+                return
+            opcode, length = _RECORD_HEAD.unpack(head)
+            if opcode == 0:
+                res.reason = f"invalid opcode 0 at offset {start}"
+                return
+            if length > size - f.tell():
+                res.reason = f"record at offset {start} truncated ({size - f.tell()} of {length} bytes)"
+                return
+            body = f.read(length)
+            try:
+                record = _parse_record(head + body)
+                inner: list[McapRecord] = (breakup_chunk(record, validate_crc=True)
+                                           if isinstance(record, Chunk) else [record] if record else [])
+            except Exception as exc:  # CRC mismatch, bad compression, malformed fields
+                res.reason = f"unreadable record at offset {start}: {type(exc).__name__}: {exc}"
+                return
+            res.readable_bytes = f.tell()
+            for rec in inner:
+                if isinstance(rec, Schema):
+                    state.schemas[rec.id] = rec
+                elif isinstance(rec, Channel):
+                    state.channels[rec.id] = rec
+                elif isinstance(rec, Header):
+                    res.profile, res.library = rec.profile, rec.library
+                elif isinstance(rec, Message):
+                    res.message_count += 1
+                yield rec
+            if isinstance(record, Footer):
+                if f.read(len(_MAGIC)) == _MAGIC:
+                    res.complete = True
+                    res.reason = ""
+                    res.readable_bytes = f.tell()
+                else:
+                    res.reason = "trailing magic missing after the footer"
+                return
+
+
+@dataclass(frozen=True)
+class _Raw:
+    channel: Channel
+    schema: Schema | None
+    message: Message
+
+
+def _raw_messages(records: Iterable[McapRecord], state: _State,
+                  on_record: Callable[[McapRecord], None] | None = None) -> Iterator[_Raw]:
+    """Messages with their channel and schema; ``on_record`` sees every data-section record."""
+    in_data = True
+    for rec in records:
+        if isinstance(rec, DataEnd):
+            in_data = False  # the summary repeats schemas/channels; no messages follow
+        if on_record is not None and in_data:
+            on_record(rec)
+        if isinstance(rec, Message):
+            channel = state.channels.get(rec.channel_id)
+            if channel is None:
+                continue  # a message before its channel: not decodable, skipped
+            yield _Raw(channel, state.schemas.get(channel.schema_id), rec)
+
+
+_CLASSES: dict[str, type] = {}
+
+
+def message_class(type_name: str) -> type:
+    """The rclpy class of ``pkg/msg/Type`` (rosidl_runtime_py's get_message, or the same import)."""
+    cls = _CLASSES.get(type_name)
+    if cls is None:
+        try:
+            from rosidl_runtime_py.utilities import get_message
+
+            cls = get_message(type_name)
+        except ImportError:  # rosidl_runtime_py is not among the PyPI wheels installed here
+            parts = type_name.split("/")
+            if len(parts) == 2:
+                parts.insert(1, "msg")
+            if len(parts) != 3:
+                raise ValueError(f"not a message type name: {type_name!r}") from None
+            cls = getattr(importlib.import_module(f"{parts[0]}.{parts[1]}"), parts[2])
+        _CLASSES[type_name] = cls
+    return cls
+
+
+def read_messages(path: str | Path, topics: Iterable[str] | None = None,
+                  deserialize: bool = True) -> Iterator[BagMessage]:
+    """Messages of ``path`` in file order, also when the file was cut off (see module doc).
+
+    ``topics``: only these.  ``deserialize=False`` leaves ``msg`` None (raw CDR only).
+    """
+    from rclpy.serialization import deserialize_message
+
+    wanted = None if topics is None else set(topics)
+    state = _State(ScanResult())
+    for raw in _raw_messages(_records(path, state), state):
+        channel, schema, message = raw.channel, raw.schema, raw.message
+        if wanted is not None and channel.topic not in wanted:
+            continue
+        type_name = schema.name if schema is not None else ""
+        msg = None
+        if deserialize:
+            if channel.message_encoding != "cdr" or not type_name:
+                raise ValueError(f"{channel.topic}: cannot deserialize encoding {channel.message_encoding!r}"
+                                 f" with schema {type_name!r}")
+            msg = deserialize_message(message.data, message_class(type_name))
+        yield BagMessage(channel.topic, type_name, message.log_time, msg, bytes(message.data),
+                         message.publish_time, message.sequence)
+
+
+def scan(path: str | Path) -> ScanResult:
+    """Read the whole file once: complete or not, readable bytes, message count, why it stopped."""
+    state = _State(ScanResult())
+    for _ in _records(path, state):
+        pass
+    return state.result
+
+
+def list_topics(path: str | Path) -> list[TopicInfo]:
+    """Topics of ``path`` (in channel order) with message counts, by a sequential read."""
+    state = _State(ScanResult())
+    counts: dict[int, int] = {}
+    for raw in _raw_messages(_records(path, state), state):
+        counts[raw.channel.id] = counts.get(raw.channel.id, 0) + 1
+    out = []
+    for cid, ch in sorted(state.channels.items()):
+        schema = state.schemas.get(ch.schema_id)
+        out.append(TopicInfo(ch.topic, schema.name if schema else "", ch.message_encoding,
+                             schema.encoding if schema else "", dict(ch.metadata), counts.get(cid, 0)))
+    return out
+
+
+def recover(in_path: str | Path, out_path: str | Path, compression: str = "zstd") -> int:
+    """Write to ``out_path`` (must not exist) a finished, indexed MCAP file with every readable message.
+
+    Schemas, channels (with their metadata: QoS, type hash), the header's profile, the
+    timestamps and sequence numbers are kept; metadata records other than ``rosbag2`` are
+    copied; a new ``rosbag2`` record and the summary are written.  Returns the number of
+    messages.
+    """
+    in_path, out_path = Path(in_path), Path(out_path)
+    if in_path.resolve() == out_path.resolve():
+        raise ValueError("recover needs a different output path")
+    state = _State(ScanResult())
+    records = _records(in_path, state)
+    first = next(records, None)  # the header: its profile goes to the copy
+    profile = first.profile if isinstance(first, Header) else ""
+    out = McapFile(out_path, compression=compression, library=f"{LIBRARY} recover", profile=profile or "ros2")
+    try:
+        schema_ids: dict[int, int] = {}
+        channel_ids: dict[int, int] = {}
+        metadata: list[Metadata] = []
+
+        def on_record(rec: McapRecord) -> None:
+            if isinstance(rec, Metadata) and rec.name != "rosbag2":
+                metadata.append(rec)
+
+        count = 0
+        everything = itertools.chain([first] if first is not None else [], records)
+        for raw in _raw_messages(everything, state, on_record):
+            ch, schema, msg = raw.channel, raw.schema, raw.message
+            if ch.id not in channel_ids:
+                sid = 0
+                if schema is not None:
+                    if schema.id not in schema_ids:
+                        schema_ids[schema.id] = out.add_schema(schema.name, schema.encoding, schema.data)
+                    sid = schema_ids[schema.id]
+                channel_ids[ch.id] = out.add_channel(ch.topic, sid, schema.name if schema else "",
+                                                     ch.message_encoding, dict(ch.metadata))
+            out.add_message(channel_ids[ch.id], msg.log_time, msg.publish_time, bytes(msg.data), msg.sequence)
+            count += 1
+        for rec in metadata:
+            out.add_metadata(rec.name, dict(rec.metadata))
+        out.finish()
+    except BaseException:
+        out.abandon()
+        raise
+    return count
