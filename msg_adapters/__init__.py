@@ -58,3 +58,33 @@ def quaternion_from_msg(msg: Quaternion) -> np.ndarray:
 def quaternion_to_msg(q) -> Quaternion:
     x, y, z, w = (float(c) for c in q)
     return Quaternion(x=x, y=y, z=z, w=w)
+
+
+def stamp_to_ns(stamp) -> int:
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def ns_to_stamp(ns: int):
+    from builtin_interfaces.msg import Time
+
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
+    """(PoseArray of every equilibrium, QuaternionStamped target or None, DiagnosticStatus)
+    for an ``engine.Advice``; stamp = newest input stamp, frame = the orbital frame id."""
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+    from geometry_msgs.msg import Pose, PoseArray, QuaternionStamped
+
+    levels = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR}
+    stamp = ns_to_stamp(stamp_ns)
+    poses = PoseArray(poses=[Pose(orientation=quaternion_to_msg(q)) for q in advice.quaternions_xyzw])
+    poses.header.stamp, poses.header.frame_id = stamp, frame_id
+    target = None
+    if advice.target_quaternion_xyzw is not None:
+        target = QuaternionStamped(quaternion=quaternion_to_msg(advice.target_quaternion_xyzw))
+        target.header.stamp, target.header.frame_id = stamp, frame_id
+    status = DiagnosticStatus(level=levels[int(advice.level)], name=f"{node_name}: classification",
+                              message=advice.message, hardware_id=node_name,
+                              values=[KeyValue(key=k, value=v) for k, v in advice.values().items()])
+    return poses, target, status

@@ -40,7 +40,13 @@ def dcm_from_quaternion_xyzw(q: np.ndarray) -> np.ndarray:
 
 
 def rotation_angle(dcm_a: np.ndarray, dcm_b: np.ndarray) -> np.ndarray:
-    """Angle (rad) of the rotation that takes attitude(s) a to attitude(s) b."""
-    rel = np.einsum("...ji,...jk->...ik", dcm_a, dcm_b)
-    cos = np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1.0) / 2.0, -1.0, 1.0)
-    return np.arccos(cos)
+    """Angle (rad) of the rotation that takes attitude(s) a to attitude(s) b, broadcasting.
+
+    atan2(|axis part|, cos part) of M = aᵀ b: accurate near 0 and π alike (an arccos of the
+    trace loses half the digits near 0: 1e-8 rad of noise between identical attitudes).
+    """
+    M = np.einsum("...ji,...jk->...ik", dcm_a, dcm_b)
+    s = 0.5 * np.sqrt((M[..., 2, 1] - M[..., 1, 2]) ** 2 + (M[..., 0, 2] - M[..., 2, 0]) ** 2
+                      + (M[..., 1, 0] - M[..., 0, 1]) ** 2)
+    c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
+    return np.arctan2(s, c)

@@ -214,6 +214,17 @@ def read_messages(path: str | Path, topics: Iterable[str] | None = None,
                          message.publish_time, message.sequence)
 
 
+def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
+    """Metadata records of ``path`` by name (also from a truncated file)."""
+    from mcap.records import Metadata
+
+    out: dict[str, dict[str, str]] = {}
+    for rec in _records(path, _State(ScanResult())):
+        if isinstance(rec, Metadata):
+            out[rec.name] = dict(rec.metadata)
+    return out
+
+
 def scan(path: str | Path) -> ScanResult:
     """Read the whole file once: complete or not, readable bytes, message count, why it stopped."""
     state = _State(ScanResult())

@@ -75,7 +75,27 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--json", action="store_true", help="one JSON object")
     out.add_argument("--jsonl", action="store_true", help="one JSON object per line (with --abc-csv)")
 
-    sub.add_parser("demo", help="solve the spacecraft of config/microsat_500km.yaml and print it")
+    d = sub.add_parser("demo", help="the ground-simulation graph: advisor, disturbance source, simulated spacecraft",
+                       description="Runs the advisor node, a drifting disturbance torque and a simulated spacecraft "
+                                   "on simulated time, logs to MCAP, writes the review report, prints a summary.")
+    d.add_argument("--config", type=Path, help="parameter file (default config/microsat_500km.yaml)")
+    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory (default out/demo)")
+    d.add_argument("--orbits", type=float, default=12.0, help="simulated orbits (default 12)")
+
+    r = sub.add_parser("replay", help="re-solve a recorded log offline, or republish its inputs")
+    r.add_argument("logs", nargs="+", type=Path, metavar="IN.mcap")
+    r.add_argument("--out", type=Path, metavar="OUT", help="write inputs and new outputs to OUT_<stamp>_0.mcap")
+    r.add_argument("--publish", action="store_true", help="republish the recorded inputs on their topics")
+    r.add_argument("--rate", type=_finite, default=1.0, help="with --publish: speed-up factor (default 1)")
+    r.add_argument("--namespace", default="", help="with --publish: namespace of the republished topics")
+
+    rep = sub.add_parser("report", help="timeline picture and text summary of a recorded log")
+    rep.add_argument("logs", nargs="+", type=Path, metavar="LOG.mcap")
+    rep.add_argument("--out", type=Path, default=Path("report.png"), help="PNG path (summary beside it, .txt)")
+
+    rec = sub.add_parser("recover", help="finish an MCAP file cut off by a crash (kill -9)")
+    rec.add_argument("log", type=Path, metavar="IN.mcap")
+    rec.add_argument("out", type=Path, metavar="OUT.mcap")
     for p in (parser, *sub.choices.values()):
         p._negative_number_matcher = _NEGATIVE_NUMBER  # noqa: SLF001 (argparse has no public hook)
     return parser
@@ -88,7 +108,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "solve":
             return _cmd_solve(args, sys.stdout)
         if args.command == "demo":
-            return _cmd_demo(sys.stdout)
+            from .demo import main as demo_main
+
+            return demo_main(args.config, args.out, args.orbits)
+        if args.command in ("replay", "report", "recover"):
+            return _cmd_log(args, sys.stdout)
     except UsageError as err:
         parser.exit(2, f"sat-equilibria: error: {err}\n")
     except BrokenPipeError:
@@ -301,21 +325,33 @@ def default_config() -> Path:
     raise UsageError(f"cannot find the default parameter file {name}")
 
 
-def _cmd_demo(out: TextIO, config: Path | None = None) -> int:
-    """Solve the spacecraft of the default parameter file and print every equilibrium."""
-    import yaml
+def _cmd_log(args: argparse.Namespace, out: TextIO) -> int:
+    paths = args.logs if hasattr(args, "logs") else [args.log]
+    for p in paths:
+        if not p.is_file():
+            raise UsageError(f"no such log: {p}")
+    if args.command == "recover":
+        from .bag import recover, scan
 
-    config = config or default_config()
+        before = scan(args.log)
+        n = recover(args.log, args.out)
+        out.write(f"{args.log}: {'complete' if before.complete else 'incomplete (' + before.reason + ')'}; "
+                  f"recovered {n} messages into {args.out}\n")
+        return 0
+    if args.command == "report":
+        from .report import summary_text, timeline, write_report
 
-    params = yaml.safe_load(config.read_text())
-    orbit_p = params["equilibrium_advisor"]["ros__parameters"]["orbit"]
-    tensor = params["simulated_spacecraft"]["ros__parameters"]["inertia_tensor"]
-    torque = params["disturbance_source"]["ros__parameters"]["torque_nm"]
-    sc = Spacecraft.from_tensor(*tensor)
-    orbit = CircularOrbit.from_altitude(orbit_p["altitude_m"], mu=orbit_p.get("mu", MU_EARTH))
-    sol = solve_dimensional(sc, torque, orbit)
-    out.write(f"{config.name}: inertia tensor {tensor} kg·m², orbit altitude {orbit_p['altitude_m'] / 1e3:g} km, "
-              f"torque {torque} N·m (body axes)\n")
-    out.write(_dimensional_header(sol) + "\n")
-    out.write(format_table(sol.equilibria) + "\n")
+        write_report(paths, args.out)
+        out.write(summary_text(timeline(paths)) + f"\nreport: {args.out} (summary: {args.out.with_suffix('.txt')})\n")
+        return 0
+    from .replay import publish, replay_offline
+
+    if args.publish:
+        if args.out is not None:
+            raise UsageError("--publish and --out do not go together")
+        if not args.rate > 0:
+            raise UsageError("--rate must be positive")
+        publish(paths, rate=args.rate, namespace=args.namespace, log=lambda s: out.write(s + "\n"))
+        return 0
+    out.write(replay_offline(paths, args.out).text() + "\n")
     return 0

@@ -11,7 +11,6 @@ Units: kg·m², N·m, rad/s.
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass, field
 
 import numpy as np

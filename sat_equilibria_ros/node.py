@@ -20,28 +20,29 @@ good state is kept.  No callback lets an exception escape.
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 from collections import Counter
 from pathlib import Path
 
 import rclpy
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import InertiaStamped, Pose, PoseArray, QuaternionStamped, Vector3Stamped
+from geometry_msgs.msg import InertiaStamped, PoseArray, QuaternionStamped, Vector3Stamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from msg_adapters import (InvalidMessage, inertia_from_msg, quaternion_from_msg, quaternion_to_msg,
-                          vector_from_msg)
+from msg_adapters import InvalidMessage, advice_to_msgs, stamp_to_ns, inertia_from_msg, quaternion_from_msg, vector_from_msg
 
 from .attitude import dcm_from_quaternion_xyzw
-from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError, Level
+from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError
 from .environment import MU_EARTH, CircularOrbit
 
 NODE_NAME = "equilibrium_advisor"
+#: MCAP metadata record holding the node's parameters (JSON values) at recorder start.
+PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
 
 #: Inputs: keep a few, reliable, volatile (a late joiner needs no old torque).
 INPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
@@ -51,8 +52,6 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
 DIAGNOSTICS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
-
-_LEVEL = {Level.OK: DiagnosticStatus.OK, Level.WARN: DiagnosticStatus.WARN, Level.ERROR: DiagnosticStatus.ERROR}
 
 
 def _double(description: str, lo: float, hi: float, step: float = 0.0, read_only: bool = False) -> ParameterDescriptor:
@@ -153,8 +152,10 @@ class EquilibriumAdvisor(Node):
 
         prefix = Path(self.get_parameter("mcap.path").value)
         prefix.parent.mkdir(parents=True, exist_ok=True)
-        return McapRecorder(prefix, flush_period_s=self.get_parameter("mcap.flush_period_s").value,
-                            max_file_mb=self.get_parameter("mcap.max_file_mb").value)
+        recorder = McapRecorder(prefix, flush_period_s=self.get_parameter("mcap.flush_period_s").value,
+                                max_file_mb=self.get_parameter("mcap.max_file_mb").value)
+        recorder.add_metadata(PARAMETERS_METADATA, {n: json.dumps(self.get_parameter(n).value) for n in PARAMETERS})
+        return recorder
 
     def _topic_name(self, topic: str) -> str:
         return self.resolve_topic_name(topic)
@@ -216,7 +217,7 @@ class EquilibriumAdvisor(Node):
                     msg.header)
 
     def _offer(self, offer, value, header) -> None:
-        if offer(value, header.frame_id, stamp_ns(header.stamp), self._now_ns()):
+        if offer(value, header.frame_id, stamp_to_ns(header.stamp), self._now_ns()):
             self._pending = True
             self._maybe_solve()
 
@@ -246,20 +247,11 @@ class EquilibriumAdvisor(Node):
 
     # ----------------------------------------------------------------- outputs
     def _publish_advice(self, advice: Advice) -> None:
-        ns = self.state.newest_stamp_ns
-        stamp = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-        frame = self.get_parameter("orbital_frame_id").value
-        poses = PoseArray()
-        poses.header.stamp, poses.header.frame_id = stamp, frame
-        poses.poses = [Pose(orientation=quaternion_to_msg(q)) for q in advice.quaternions_xyzw]
+        poses, target, status = advice_to_msgs(advice, self.state.newest_stamp_ns,
+                                               self.get_parameter("orbital_frame_id").value, self.get_name())
         self._publish(self.pub_equilibria, poses)
-        if advice.target_quaternion_xyzw is not None:
-            target = QuaternionStamped(quaternion=quaternion_to_msg(advice.target_quaternion_xyzw))
-            target.header.stamp, target.header.frame_id = stamp, frame
+        if target is not None:
             self._publish(self.pub_target, target)
-        status = DiagnosticStatus(level=_LEVEL[advice.level], name=f"{self.get_name()}: classification",
-                                  message=advice.message, hardware_id=self.get_name(),
-                                  values=[KeyValue(key=k, value=v) for k, v in advice.values().items()])
         self._publish(self.pub_classification, status)
 
     def _publish_health(self) -> None:
@@ -290,10 +282,6 @@ class EquilibriumAdvisor(Node):
         """Finish the MCAP file; idempotent."""
         if self.recorder is not None:
             self.recorder.close()
-
-
-def stamp_ns(stamp: Time) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -522,6 +522,7 @@ class McapRecorder:
         self._dirty = False
         self._closed = False
         self._last_flush = time.monotonic()
+        self._metadata: dict[str, dict[str, str]] = {}
         self._open_next_file()
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
@@ -553,6 +554,8 @@ class McapRecorder:
         self._files.append(path)
         for topic in self._topics.values():
             self._register(topic)
+        for name, data in self._metadata.items():
+            self._file.add_metadata(name, data)
 
     def _register(self, topic: _Topic) -> None:
         assert self._file is not None
@@ -568,6 +571,16 @@ class McapRecorder:
         self._last_flush = time.monotonic()
 
     # -- API ---------------------------------------------------------------------------
+
+    def add_metadata(self, name: str, data: dict[str, str]) -> None:
+        """A metadata record in this file and in every file rotation opens (e.g. the
+        recording node's parameters, so a replay can re-solve with them)."""
+        with self._lock:
+            self._check_open()
+            self._metadata[name] = dict(data)
+            assert self._file is not None
+            self._file.add_metadata(name, dict(data))
+            self._dirty = True
 
     def add_topic(self, topic: str, msg_class: type, qos: Any) -> None:
         """Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, or a list of them).

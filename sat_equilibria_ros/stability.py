@@ -47,6 +47,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
+from .attitude import rotation_angle
+
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
 #: Relative tolerance of the damping matrix's symmetry / positive semidefiniteness checks.
@@ -391,13 +393,8 @@ def rhs(R: np.ndarray, omega: np.ndarray, inertia, torque, mean_motion: float, d
     return w0 * dR[0], (w0 * w0) * dW[0]
 
 
-def attitude_error(dcm_ref: np.ndarray, dcm: np.ndarray) -> np.ndarray:
-    """Rotation angle (rad) between attitudes, accurate for tiny angles (atan2 form)."""
-    M = np.einsum("...ji,...jk->...ik", dcm_ref, dcm)
-    s = 0.5 * np.sqrt((M[..., 2, 1] - M[..., 1, 2]) ** 2 + (M[..., 0, 2] - M[..., 2, 0]) ** 2
-                      + (M[..., 1, 0] - M[..., 0, 1]) ** 2)
-    c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
-    return np.arctan2(s, c)
+#: Rotation angle between attitudes (rad); see ``attitude.rotation_angle``.
+attitude_error = rotation_angle
 
 
 @dataclass(frozen=True, eq=False)

@@ -31,9 +31,10 @@ def stamp(sec: float) -> Time:
 class Harness:
     """Node + a probe node that publishes inputs and collects every output."""
 
-    def __init__(self, overrides: dict | None = None, namespace: str = "") -> None:
+    def __init__(self, overrides: dict | None = None, namespace: str = "", domain_id: int | None = None) -> None:
         self.context = rclpy.context.Context()
-        rclpy.init(context=self.context, domain_id=random.randint(1, 200))
+        self.domain_id = random.randint(1, 200) if domain_id is None else domain_id
+        rclpy.init(context=self.context, domain_id=self.domain_id)
         self.executor = SingleThreadedExecutor(context=self.context)
         params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
         self.node = EquilibriumAdvisor(context=self.context, parameter_overrides=params, namespace=namespace)

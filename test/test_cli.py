@@ -81,12 +81,6 @@ def test_bad_csv_row_names_the_line(tmp_path):
     assert p.returncode == 2 and "line 3" in p.stderr
 
 
-def test_demo_solves_the_default_configuration():
-    p = run("demo")
-    assert p.returncode == 0, p.stderr
-    assert "microsat_500km.yaml" in p.stdout and "24 isolated equilibria" in p.stdout
-
-
 def test_damping_adds_stability_and_the_nearest_stable_target():
     """Zero torque, damped: the 4 classical attitudes (largest axis normal, smallest radial)
     are the stable ones; --attitude picks the one it is nearest to."""

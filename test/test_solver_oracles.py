@@ -12,7 +12,6 @@ from __future__ import annotations
 import random
 from fractions import Fraction as F
 
-import numpy as np
 import pytest
 
 from sat_equilibria_ros.solve import solve

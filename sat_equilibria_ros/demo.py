@@ -1,0 +1,237 @@
+"""The ground-simulation demo: advisor node + disturbance source + simulated spacecraft,
+one process, no ``ros2``/launch, simulated time on ``/clock``.
+
+The disturbance torque ramps slowly across a region boundary (24 → 16 equilibria), the
+spacecraft integrates the full attitude dynamics (gravity gradient, that torque, its damper)
+and publishes ``attitude``; the advisor re-solves and publishes its target.  Everything is
+recorded to MCAP; at the end a review report is written and a summary printed: what changed
+when, and whether the spacecraft settled at the advised target.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import rclpy
+import yaml
+from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rosgraph_msgs.msg import Clock
+from scipy.spatial.transform import Rotation
+
+from msg_adapters import inertia_to_msg, quaternion_from_msg, quaternion_to_msg, vector_from_msg, vector_to_msg
+
+from .attitude import dcm_from_quaternion_xyzw, rotation_angle
+from .environment import CircularOrbit
+from .node import INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
+from .sim import SpacecraftSimulator
+
+CLOCK_QOS = QoSProfile(depth=10)
+
+
+def _stamp(t: float):
+    from builtin_interfaces.msg import Time
+
+    ns = int(round(t * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+class DisturbanceSource(Node):
+    """Publishes the (true) disturbance torque, ramping between two values."""
+
+    def __init__(self, torque_start, torque_end, ramp_s: float, frame_id: str, **kw) -> None:
+        super().__init__("disturbance_source", **kw)
+        self.start, self.end, self.ramp_s, self.frame_id = np.asarray(torque_start), np.asarray(torque_end), ramp_s, frame_id
+        self.pub = self.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
+
+    def torque(self, t: float) -> np.ndarray:
+        s = min(max(t / self.ramp_s, 0.0), 1.0)
+        return self.start + (self.end - self.start) * s
+
+    def publish(self, t: float) -> np.ndarray:
+        T = self.torque(t)
+        msg = Vector3Stamped(vector=vector_to_msg(T))
+        msg.header.stamp, msg.header.frame_id = _stamp(t), self.frame_id
+        self.pub.publish(msg)
+        return T
+
+
+class SimulatedSpacecraft(Node):
+    """Integrates the attitude under the torque it hears on ``disturbance_torque``;
+    publishes ``inertia`` and ``attitude``; listens to ``target_attitude``."""
+
+    def __init__(self, sim: SpacecraftSimulator, inertia: np.ndarray, body_frame: str, orbital_frame: str, **kw) -> None:
+        super().__init__("simulated_spacecraft", **kw)
+        self.sim, self.inertia, self.body_frame, self.orbital_frame = sim, inertia, body_frame, orbital_frame
+        self.torque = np.zeros(3)
+        self.torque_stamp = -1.0
+        self.target: np.ndarray | None = None
+        self.target_stamp = -1.0
+        self.pub_inertia = self.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
+        self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", INPUT_QOS)
+        self.create_subscription(Vector3Stamped, "disturbance_torque", self._on_torque, INPUT_QOS)
+        self.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
+
+    def _on_torque(self, msg: Vector3Stamped) -> None:
+        self.torque = vector_from_msg(msg.vector)
+        self.torque_stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+    def _on_target(self, msg: QuaternionStamped) -> None:
+        self.target = dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion))
+        self.target_stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+    def publish_inertia(self, t: float) -> None:
+        msg = InertiaStamped(inertia=inertia_to_msg(self.inertia))
+        msg.header.stamp, msg.header.frame_id = _stamp(t), self.body_frame
+        self.pub_inertia.publish(msg)
+
+    def publish_attitude(self) -> None:
+        msg = QuaternionStamped(quaternion=quaternion_to_msg(self.sim.quaternion_xyzw))
+        msg.header.stamp, msg.header.frame_id = _stamp(self.sim.t), self.orbital_frame
+        self.pub_attitude.publish(msg)
+
+
+@dataclass
+class DemoSummary:
+    orbits: float
+    events: list[str] = field(default_factory=list)
+    final_angle_deg: float | None = None
+    final_count: int | None = None
+    mcap_files: list[Path] = field(default_factory=list)
+    report: Path | None = None
+    wall_s: float = 0.0
+
+    @property
+    def settled(self) -> bool:
+        return self.final_angle_deg is not None and self.final_angle_deg < 1.0
+
+
+def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 60.0, report: bool = True,
+             log=print) -> DemoSummary:
+    """Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds."""
+    t_wall = time.perf_counter()
+    params = yaml.safe_load(Path(config).read_text())
+    adv_p = params["equilibrium_advisor"]["ros__parameters"]
+    sc_p = params["simulated_spacecraft"]["ros__parameters"]
+    ds_p = params["disturbance_source"]["ros__parameters"]
+    orbit = CircularOrbit.from_altitude(adv_p["orbit"]["altitude_m"], mu=adv_p["orbit"].get("mu", 3.986004418e14))
+    period = orbit.period_s
+    out_dir.mkdir(parents=True, exist_ok=True)
+    prefix = out_dir / "advisor"
+
+    args = ["demo", "--ros-args", "--params-file", str(config),
+            "-p", "use_sim_time:=true",
+            "-p", "equilibrium_advisor:mcap.enabled:=true",
+            "-p", f"equilibrium_advisor:mcap.path:={prefix}",
+            "-p", f"equilibrium_advisor:stale_timeout_s:={10 * step_s}"]
+    context = rclpy.context.Context()
+    rclpy.init(args=args, context=context)
+    executor = SingleThreadedExecutor(context=context)
+    summary = DemoSummary(orbits=orbits)
+    advisor = None
+    try:
+        advisor = EquilibriumAdvisor(context=context)
+        J = inertia_matrix(sc_p["inertia_tensor"])
+        R0 = Rotation.from_euler("YZX", sc_p["initial_pitch_yaw_roll_deg"], degrees=True).as_matrix()
+        sim = SpacecraftSimulator(J, orbit.mean_motion, sc_p["damping"], initial_dcm=R0)
+        body, orbital = adv_p["body_frame_id"], adv_p["orbital_frame_id"]
+        source = DisturbanceSource(ds_p["torque_nm"], ds_p["torque_end_nm"], ds_p["ramp_orbits"] * period, body,
+                                   context=context)
+        craft = SimulatedSpacecraft(sim, J, body, orbital, context=context)
+        clock_node = Node("demo_clock", context=context)
+        clock_pub = clock_node.create_publisher(Clock, "/clock", CLOCK_QOS)
+        for n in (advisor, source, craft, clock_node):
+            executor.add_node(n)
+
+        def spin_until(predicate, what: str, timeout: float = 10.0) -> None:
+            deadline = time.monotonic() + timeout
+            while not predicate():
+                if time.monotonic() > deadline:
+                    raise TimeoutError(f"demo graph did not deliver {what} within {timeout} s")
+                executor.spin_once(timeout_sec=0.01)
+
+        n_steps = int(round(orbits * period / step_s))
+        last = {"count": None, "stable": None, "target": None, "level": None}
+        for k in range(n_steps + 1):
+            t = k * step_s
+            clock_pub.publish(Clock(clock=_stamp(t)))
+            if k % 10 == 0:
+                craft.publish_inertia(t)
+            source.publish(t)
+            spin_until(lambda: craft.torque_stamp >= t, "the torque")
+            craft.publish_attitude()
+            spin_until(lambda: advisor.state.attitude.stamp_ns is not None
+                       and advisor.state.attitude.stamp_ns >= int(round(t * 1e9)),
+                       "the attitude")
+            advice = advisor.last_advice
+            if advice is not None:
+                _note_changes(summary, last, advice, t / period, log)
+            if k < n_steps:
+                sim.step(craft.torque, step_s)
+        spin_until(lambda: craft.target_stamp >= 0, "a target", timeout=5.0)
+        # let the latest target arrive
+        for _ in range(20):
+            executor.spin_once(timeout_sec=0.01)
+        if craft.target is not None:
+            summary.final_angle_deg = math.degrees(float(rotation_angle(sim.R, craft.target)))
+        if advisor.last_advice is not None:
+            summary.final_count = advisor.last_advice.solution.count
+    finally:
+        if advisor is not None:
+            advisor.close()
+            summary.mcap_files = list(advisor.recorder.files) if advisor.recorder is not None else []
+        executor.shutdown()
+        rclpy.try_shutdown(context=context)
+    if report and summary.mcap_files:
+        from .report import write_report
+
+        summary.report = write_report(summary.mcap_files, out_dir / "report.png")
+    summary.wall_s = time.perf_counter() - t_wall
+    return summary
+
+
+def inertia_matrix(entries) -> np.ndarray:
+    ixx, iyy, izz, ixy, ixz, iyz = (float(v) for v in entries)
+    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+def _note_changes(summary: DemoSummary, last: dict, advice, orbit_no: float, log) -> None:
+    count, stable, target = advice.solution.count, advice.stable_count, advice.target_index
+    abc = advice.solution.abc
+    where = f"t = {orbit_no:5.2f} orbits"
+    if last["count"] is not None and count != last["count"]:
+        summary.events.append(f"{where}: equilibria {last['count']} → {count} (region {advice.region}), "
+                              f"a, b, c = {abc[0]:.3f}, {abc[1]:.3f}, {abc[2]:.3f}")
+    if last["stable"] is not None and stable != last["stable"]:
+        summary.events.append(f"{where}: stable equilibria {last['stable']} → {stable}")
+    if last["level"] is not None and advice.level != last["level"]:
+        summary.events.append(f"{where}: classification {last['level'].name} → {advice.level.name}: {advice.message}")
+    for e in advice.events:
+        summary.events.append(f"{where}: target event {e}")
+    last.update(count=count, stable=stable, target=target, level=advice.level)
+
+
+def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0) -> int:
+    from .cli import default_config
+
+    config = config or default_config()
+    out_dir = out_dir or Path(os.environ.get("SAT_EQUILIBRIA_OUT", "out/demo"))
+    print(f"demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time")
+    s = run_demo(config, out_dir, orbits=orbits)
+    print("what changed when:")
+    for e in s.events or ["(nothing changed)"]:
+        print(f"  {e}")
+    print(f"MCAP log: {', '.join(map(str, s.mcap_files))}")
+    if s.report:
+        print(f"review report: {s.report}")
+    angle = "n/a" if s.final_angle_deg is None else f"{s.final_angle_deg:.3f}°"
+    print(f"after {s.orbits:g} orbits the spacecraft is {angle} from the advised target "
+          f"({'settled at the target' if s.settled else 'NOT settled'}); wall time {s.wall_s:.1f} s")
+    return 0 if s.settled else 1

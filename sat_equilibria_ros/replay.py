@@ -1,0 +1,222 @@
+"""Replay of recorded advisor logs (MCAP, rosbag2 layout).
+
+* ``replay_offline``: feed every recorded input through the current code (the same
+  ``AdvisorState``/``AdvisorEngine`` as the node, with the parameters recorded in the
+  file's metadata), write inputs and new outputs to an MCAP file, and compare the new
+  outputs with the recorded ones, matched by stamp (an output's stamp is the newest input
+  stamp it used).  The offline run re-solves on every accepted change; the node may have
+  skipped some under its rate limit, so only recorded stamps are compared.
+* ``publish``: republish the recorded inputs on their topics at the recorded timing (a
+  stand-in for ``ros2 bag play``), so a running node can be driven from a log.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+
+from msg_adapters import (InvalidMessage, advice_to_msgs, inertia_from_msg, quaternion_from_msg, stamp_to_ns,
+                          vector_from_msg)
+
+from .attitude import dcm_from_quaternion_xyzw, rotation_angle
+from .bag import BagMessage, read_messages, read_metadata
+from .engine import AdvisorEngine, AdvisorState, EngineConfig, InputError
+from .environment import CircularOrbit
+from .node import INPUT_QOS, LATCHED_QOS, NODE_NAME, PARAMETERS, PARAMETERS_METADATA
+
+INPUTS = ("disturbance_torque", "inertia", "attitude")
+OUTPUTS = ("target_attitude", "equilibria", "classification")
+#: Targets closer than this are "the same" in the comparison.
+SAME_TARGET_RAD = 1e-9
+
+
+def _kind(topic: str, names: Iterable[str]) -> str | None:
+    leaf = topic.rsplit("/", 1)[-1]
+    return leaf if leaf in names else None
+
+
+def recorded_parameters(files: list[Path]) -> dict[str, object]:
+    """The node's parameters recorded at start (defaults for anything missing)."""
+    params = {name: default for name, (default, _) in PARAMETERS.items()}
+    meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
+    params.update({k: json.loads(v) for k, v in meta.items() if k in params})
+    return params
+
+
+def engine_config(params: dict[str, object]) -> EngineConfig:
+    w0 = params["orbit.mean_motion"] or CircularOrbit.from_altitude(params["orbit.altitude_m"],
+                                                                     mu=params["orbit.mu"]).mean_motion
+    return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
+                        hysteresis_deg=float(params["hysteresis_deg"]))
+
+
+@dataclass
+class ReplayReport:
+    inputs: int = 0
+    rejected: int = 0
+    solves: int = 0
+    recorded_outputs: int = 0
+    compared: int = 0
+    changed_counts: list[tuple[int, int, int]] = field(default_factory=list)  # stamp, recorded, new
+    changed_targets: list[tuple[int, float]] = field(default_factory=list)    # stamp, angle rad (inf: presence)
+    unmatched: int = 0
+    out_files: list[Path] = field(default_factory=list)
+
+    def text(self) -> str:
+        lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves}, "
+                 f"recorded outputs {self.recorded_outputs}, compared {self.compared}, unmatched {self.unmatched}",
+                 f"changed equilibrium counts: {len(self.changed_counts)}",
+                 *[f"  stamp {s / 1e9:.3f} s: {old} → {new}" for s, old, new in self.changed_counts[:20]],
+                 f"changed targets: {len(self.changed_targets)}",
+                 *[f"  stamp {s / 1e9:.3f} s: " + ("target appeared/disappeared" if math.isinf(a)
+                                                   else f"moved {math.degrees(a):.6f}°")
+                   for s, a in self.changed_targets[:20]]]
+        if self.out_files:
+            lines.append(f"outputs written to {', '.join(map(str, self.out_files))}")
+        return "\n".join(lines)
+
+
+def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[str, object] | None = None) -> ReplayReport:
+    params = recorded_parameters(files)
+    params.update(overrides or {})
+    state = AdvisorState(AdvisorEngine(engine_config(params)), str(params["body_frame_id"]),
+                         str(params["orbital_frame_id"]))
+    frame = str(params["orbital_frame_id"])
+    report = ReplayReport()
+    recorded_counts: dict[int, int] = {}
+    recorded_targets: dict[int, np.ndarray] = {}
+    new_counts: dict[int, int] = {}
+    new_targets: dict[int, np.ndarray] = {}
+    recorder = None
+    if out is not None:
+        from .recorder import McapRecorder
+
+        recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
+        recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in params.items()})
+    names = _topic_names(files)
+    registered: set[str] = set()
+
+    def emit(topic: str, msg, log_ns: int, qos) -> None:
+        if recorder is None:
+            return
+        if topic not in registered:
+            recorder.add_topic(topic, type(msg), qos)
+            registered.add(topic)
+        recorder.write(topic, msg, log_ns)
+
+    for m in _messages(files):
+        kind_in, kind_out = _kind(m.topic, INPUTS), _kind(m.topic, OUTPUTS)
+        if kind_out == "equilibria":
+            recorded_counts[stamp_to_ns(m.msg.header.stamp)] = len(m.msg.poses)
+            report.recorded_outputs += 1
+        elif kind_out == "target_attitude":
+            recorded_targets[stamp_to_ns(m.msg.header.stamp)] = dcm_from_quaternion_xyzw(quaternion_from_msg(m.msg.quaternion))
+        if kind_in is None:
+            continue
+        report.inputs += 1
+        emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
+        try:
+            changed = _offer(state, kind_in, m.msg, m.log_time_ns)
+        except (InvalidMessage, InputError, ValueError):
+            report.rejected += 1
+            continue
+        if not changed:
+            continue
+        advice = state.advise()
+        report.solves += 1
+        stamp = state.newest_stamp_ns
+        poses, target, status = advice_to_msgs(advice, stamp, frame, NODE_NAME)
+        new_counts[stamp] = advice.solution.count
+        if target is not None:
+            new_targets[stamp] = advice.dcm[advice.target_index]
+        for leaf, msg in (("equilibria", poses), ("target_attitude", target), ("classification", status)):
+            if msg is not None:
+                emit(names[leaf], msg, m.log_time_ns, LATCHED_QOS)
+    if recorder is not None:
+        recorder.close()
+        report.out_files = recorder.files
+
+    for stamp, count in sorted(recorded_counts.items()):
+        if stamp not in new_counts:
+            report.unmatched += 1
+            continue
+        report.compared += 1
+        if new_counts[stamp] != count:
+            report.changed_counts.append((stamp, count, new_counts[stamp]))
+        old_t, new_t = recorded_targets.get(stamp), new_targets.get(stamp)
+        if (old_t is None) != (new_t is None):
+            report.changed_targets.append((stamp, math.inf))
+        elif old_t is not None and float(rotation_angle(old_t, new_t)) > SAME_TARGET_RAD:
+            report.changed_targets.append((stamp, float(rotation_angle(old_t, new_t))))
+    return report
+
+
+def _topic_names(files: list[Path]) -> dict[str, str]:
+    """Leaf name → recorded topic name; outputs missing from the log get the inputs' namespace."""
+    from .bag import list_topics
+
+    names: dict[str, str] = {}
+    for f in files:
+        for info in list_topics(f):
+            leaf = _kind(info.topic, INPUTS + OUTPUTS)
+            if leaf:
+                names.setdefault(leaf, info.topic)
+    namespace = next((names[k].rsplit("/", 1)[0] for k in INPUTS if k in names), "")
+    for leaf in OUTPUTS:
+        names.setdefault(leaf, f"{namespace}/{leaf}")
+    return names
+
+
+def _offer(state: AdvisorState, kind: str, msg, log_ns: int) -> bool:
+    header = msg.header
+    if kind == "disturbance_torque":
+        return state.offer_torque(vector_from_msg(msg.vector, "torque"), header.frame_id, stamp_to_ns(header.stamp), log_ns)
+    if kind == "inertia":
+        return state.offer_inertia(inertia_from_msg(msg.inertia), header.frame_id, stamp_to_ns(header.stamp), log_ns)
+    return state.offer_attitude(dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)), header.frame_id,
+                                stamp_to_ns(header.stamp), log_ns)
+
+
+def _messages(files: list[Path]) -> Iterable[BagMessage]:
+    for f in files:
+        yield from read_messages(f)
+
+
+def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print) -> int:
+    """Republish the recorded inputs at recorded timing / ``rate``; returns the count sent."""
+    import rclpy
+    from rclpy.node import Node
+
+    if not rate > 0:
+        raise ValueError("rate must be positive")
+    rclpy.init()
+    node = Node("bag_player", namespace=namespace)
+    pubs: dict[str, object] = {}
+    sent = 0
+    try:
+        msgs = [m for m in _messages(files) if _kind(m.topic, INPUTS)]
+        if not msgs:
+            return 0
+        t0_log, t0_wall = msgs[0].log_time_ns, time.monotonic()
+        for m in msgs:
+            leaf = _kind(m.topic, INPUTS)
+            if leaf not in pubs:
+                pubs[leaf] = node.create_publisher(type(m.msg), leaf, INPUT_QOS)
+                time.sleep(0.2)  # give discovery a moment before the first message
+                t0_wall += 0.2
+            delay = t0_wall + (m.log_time_ns - t0_log) / 1e9 / rate - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+            pubs[leaf].publish(m.msg)
+            sent += 1
+        log(f"republished {sent} input messages from {len(files)} file(s) at rate {rate:g}")
+        return sent
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

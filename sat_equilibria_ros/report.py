@@ -1,0 +1,160 @@
+"""Offline review of an advisor log: a timeline picture (PNG) and a text summary.
+
+Panels: disturbance torque (N·m, body axes); dimensionless a, b, c; equilibrium and stable
+counts; the angle between the current attitude and the target, with the events (rejected
+inputs, target events, region changes) marked.  Time in orbits when the log's parameters
+give the orbital rate, else in seconds (the node clock: simulated time in the demo).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from msg_adapters import quaternion_from_msg
+
+from .attitude import dcm_from_quaternion_xyzw, rotation_angle
+from .bag import read_messages
+
+
+@dataclass
+class Timeline:
+    t_torque: list[float] = field(default_factory=list)
+    torque: list[np.ndarray] = field(default_factory=list)
+    t_class: list[float] = field(default_factory=list)
+    abc: list[tuple[float, float, float]] = field(default_factory=list)
+    count: list[int] = field(default_factory=list)
+    stable: list[int] = field(default_factory=list)
+    region: list[str] = field(default_factory=list)
+    t_angle: list[float] = field(default_factory=list)
+    angle_deg: list[float] = field(default_factory=list)
+    events: list[tuple[float, str, str]] = field(default_factory=list)  # t, kind, text
+    inputs: Counter = field(default_factory=Counter)
+    time_unit: str = "s"
+    scale: float = 1.0
+
+
+def timeline(files: list[Path]) -> Timeline:
+    from .replay import engine_config, recorded_parameters
+
+    tl = Timeline()
+    try:
+        w0 = engine_config(recorded_parameters(files)).mean_motion
+        tl.scale, tl.time_unit = w0 / (2 * math.pi), "orbits"
+    except Exception:  # noqa: BLE001 — a log without parameters is still reviewable
+        pass
+    t0 = None
+    target = None
+    last_region = None
+    for m in (m for f in files for m in read_messages(f)):
+        t0 = m.log_time_ns if t0 is None else t0
+        t = (m.log_time_ns - t0) / 1e9 * tl.scale
+        leaf = m.topic.rsplit("/", 1)[-1]
+        if leaf in ("disturbance_torque", "inertia", "attitude"):
+            tl.inputs[leaf] += 1
+        if leaf == "disturbance_torque":
+            tl.t_torque.append(t)
+            tl.torque.append(np.array([m.msg.vector.x, m.msg.vector.y, m.msg.vector.z]))
+        elif leaf == "target_attitude":
+            target = _dcm(m.msg)
+        elif leaf == "attitude" and target is not None:
+            current = _dcm(m.msg)
+            if current is not None:
+                tl.t_angle.append(t)
+                tl.angle_deg.append(math.degrees(float(rotation_angle(current, target))))
+        elif leaf == "classification":
+            v = {kv.key: kv.value for kv in m.msg.values}
+            if "equilibria_count" not in v:
+                tl.events.append((t, "rejected", m.msg.message))
+                continue
+            tl.t_class.append(t)
+            tl.abc.append(tuple(float(v[k]) if v[k] not in ("", "nan") else math.nan for k in "abc"))
+            tl.count.append(int(v["equilibria_count"]))
+            tl.stable.append(int(v["stable_count"]))
+            tl.region.append(v["region"])
+            if last_region is not None and v["region"] != last_region:
+                tl.events.append((t, "region", f"{last_region} → {v['region']}"))
+            last_region = v["region"]
+            for e in filter(None, v.get("events", "").split(",")):
+                tl.events.append((t, "target", e))
+    return tl
+
+
+def _dcm(msg) -> np.ndarray | None:
+    try:
+        return dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion))
+    except ValueError:
+        return None
+
+
+def summary_text(tl: Timeline) -> str:
+    unit = tl.time_unit
+    duration = max([*tl.t_torque, *tl.t_class, *tl.t_angle, 0.0])
+    lines = [f"log spans {duration:.3g} {unit}; inputs: "
+             + (", ".join(f"{k} {n}" for k, n in sorted(tl.inputs.items())) or "none")]
+    if tl.count:
+        lines.append(f"equilibria {min(tl.count)}–{max(tl.count)}, stable {min(tl.stable)}–{max(tl.stable)}, "
+                     f"final region {tl.region[-1]}")
+    rejected = [e for e in tl.events if e[1] == "rejected"]
+    lines.append(f"rejected inputs: {len(rejected)}")
+    lines += [f"  {t:.3f} {unit}: {text}" for t, _, text in rejected[:10]]
+    for kind, title in (("region", "region changes"), ("target", "target events")):
+        ev = [e for e in tl.events if e[1] == kind]
+        lines.append(f"{title}: {len(ev)}")
+        lines += [f"  {t:.3f} {unit}: {text}" for t, _, text in ev[:20]]
+    if tl.angle_deg:
+        lines.append(f"attitude → target: final {tl.angle_deg[-1]:.3f}°, max {max(tl.angle_deg):.3f}°")
+    return "\n".join(lines)
+
+
+def write_report(files: list[Path], out: Path) -> Path:
+    """PNG timeline at ``out`` and the summary beside it (``.txt``); returns ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tl = timeline([Path(f) for f in files])
+    fig, axes = plt.subplots(4, 1, figsize=(11, 11), sharex=True, constrained_layout=True)
+    ax = axes[0]
+    if tl.torque:
+        T = np.array(tl.torque)
+        for k, name in enumerate("xyz"):
+            ax.plot(tl.t_torque, T[:, k], label=f"T{name}")
+    ax.set_ylabel("torque, N·m (body)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("sat_equilibria_ros advisor log — " + ", ".join(Path(f).name for f in files)[:120], fontsize=10)
+    ax = axes[1]
+    if tl.abc:
+        abc = np.array(tl.abc)
+        for k, name in enumerate("abc"):
+            ax.plot(tl.t_class, abc[:, k], label=name)
+    ax.axhline(0.0, color="0.8", lw=0.8)
+    ax.set_ylabel("a, b, c (seed 000 §2)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax = axes[2]
+    if tl.count:
+        ax.step(tl.t_class, tl.count, where="post", label="equilibria")
+        ax.step(tl.t_class, tl.stable, where="post", label="asymptotically stable")
+    ax.set_yticks([0, 4, 8, 12, 16, 20, 24])
+    ax.set_ylabel("count")
+    ax.legend(loc="upper right", fontsize=8)
+    ax = axes[3]
+    if tl.angle_deg:
+        ax.semilogy(tl.t_angle, np.maximum(tl.angle_deg, 1e-6), color="k", lw=1, label="attitude → target")
+    ax.set_ylabel("angle to target, deg")
+    ax.set_xlabel(f"time, {tl.time_unit}")
+    colors = {"rejected": "red", "region": "tab:purple", "target": "tab:green"}
+    for t, kind, text in tl.events:
+        for a in axes:
+            a.axvline(t, color=colors[kind], lw=0.8, alpha=0.5)
+        axes[3].annotate(text[:40], (t, 1.0), xycoords=("data", "axes fraction"), rotation=90, fontsize=7,
+                         va="top", ha="right", color=colors[kind])
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    Path(out).with_suffix(".txt").write_text(summary_text(tl) + "\n")
+    return Path(out)

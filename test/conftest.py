@@ -1,0 +1,5 @@
+"""Test-wide settings: ROS 2 discovery stays on this machine."""
+
+import os
+
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")

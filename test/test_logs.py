@@ -1,0 +1,192 @@
+"""The demo graph end to end, and what its MCAP log supports: read-back by rosbags,
+offline replay round trip, the review report, kill -9 recovery and clean shutdown of the
+node process, and driving a running node from a log (replay --publish)."""
+
+from __future__ import annotations
+
+import math
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from sat_equilibria_ros.bag import read_messages, scan
+from sat_equilibria_ros.cli import default_config
+from sat_equilibria_ros.demo import run_demo
+from sat_equilibria_ros.replay import replay_offline
+
+from .ros_harness import Harness
+from .test_node import DAMPING, J, T
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo")
+    summary = run_demo(default_config(), out, orbits=4.0, log=lambda *_: None)
+    return summary
+
+
+def test_demo_crosses_a_boundary_and_the_spacecraft_settles_at_the_target(demo):
+    assert any("equilibria 24 → 16" in e for e in demo.events)
+    assert demo.final_count == 16
+    assert demo.settled and demo.final_angle_deg < 1.0
+    assert demo.report is not None and demo.report.stat().st_size > 10_000
+    assert demo.report.with_suffix(".txt").read_text().count("region changes: 1") == 1
+
+
+def test_demo_log_is_a_finished_rosbag2_mcap_read_by_rosbags(demo):
+    from rosbags.highlevel import AnyReader
+
+    (path,) = demo.mcap_files
+    assert scan(path).complete
+    with AnyReader([path]) as reader:
+        topics = {c.topic: c.msgtype for c in reader.connections}
+        assert topics["/disturbance_torque"] == "geometry_msgs/msg/Vector3Stamped"
+        assert topics["/target_attitude"] == "geometry_msgs/msg/QuaternionStamped"
+        assert topics["/classification"] == "diagnostic_msgs/msg/DiagnosticStatus"
+        n_targets = 0
+        for conn, _t, raw in reader.messages(connections=[c for c in reader.connections
+                                                          if c.topic == "/target_attitude"]):
+            q = reader.deserialize(raw, conn.msgtype).quaternion
+            assert abs(math.hypot(q.x, q.y, q.z, q.w) - 1.0) < 1e-12
+            n_targets += 1
+    assert n_targets > 100
+
+
+def test_offline_replay_of_the_demo_log_reproduces_every_output(demo, tmp_path):
+    report = replay_offline(demo.mcap_files, tmp_path / "replayed")
+    assert report.inputs > 500 and report.rejected == 0
+    assert report.compared == report.recorded_outputs > 100 and report.unmatched == 0
+    assert report.changed_counts == [] and report.changed_targets == []
+    (out,) = report.out_files
+    assert scan(out).complete
+    assert sum(1 for m in read_messages(out) if m.topic == "/target_attitude") >= report.compared
+
+
+def test_replay_with_other_parameters_reports_the_changes(demo):
+    report = replay_offline(demo.mcap_files, overrides={"damping": 0.0})
+    # without damping nothing is asymptotically stable: every recorded target disappears
+    assert len(report.changed_targets) == report.compared
+    assert all(math.isinf(a) for _, a in report.changed_targets)
+
+
+def test_report_command(demo, tmp_path):
+    out = tmp_path / "r.png"
+    p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "report", *map(str, demo.mcap_files),
+                        "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert out.is_file() and "R24 → R16" in p.stdout
+
+
+def _spawn_node(tmp_path: Path, domain: int, flush: float) -> tuple[subprocess.Popen, Path]:
+    prefix = tmp_path / "node"
+    env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    cmd = [sys.executable, "-m", "sat_equilibria_ros.node", "--ros-args",
+           "-p", "mcap.enabled:=true", "-p", f"mcap.path:={prefix}", "-p", f"mcap.flush_period_s:={flush}",
+           "-p", f"damping:={DAMPING}"]
+    return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), prefix
+
+
+def _feed(domain: int, n: int) -> None:
+    """Publish n torques (and one inertia) to the node process and wait for its targets."""
+    import rclpy
+    from geometry_msgs.msg import QuaternionStamped
+    from rclpy.node import Node
+
+    from msg_adapters import inertia_to_msg, vector_to_msg
+    from sat_equilibria_ros.node import INPUT_QOS, LATCHED_QOS
+
+    from .ros_harness import stamp
+
+    ctx = rclpy.context.Context()
+    rclpy.init(context=ctx, domain_id=domain)
+    node = Node("feeder", context=ctx)
+    try:
+        from geometry_msgs.msg import InertiaStamped, Vector3Stamped
+
+        got: list = []
+        node.create_subscription(QuaternionStamped, "target_attitude", got.append, LATCHED_QOS)
+        p_i = node.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
+        p_t = node.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
+        exe = rclpy.executors.SingleThreadedExecutor(context=ctx)
+        exe.add_node(node)
+        deadline = time.monotonic() + 20
+        while p_t.get_subscription_count() == 0 and time.monotonic() < deadline:
+            exe.spin_once(timeout_sec=0.05)
+        msg = InertiaStamped(inertia=inertia_to_msg(J))
+        msg.header.stamp, msg.header.frame_id = stamp(1.0), "base_link"
+        p_i.publish(msg)
+        for k in range(n):
+            m = Vector3Stamped(vector=vector_to_msg(T * (1 + 0.01 * k)))
+            m.header.stamp, m.header.frame_id = stamp(2.0 + k), "base_link"
+            p_t.publish(m)
+            want = k + 1
+            while len(got) < want and time.monotonic() < deadline:
+                exe.spin_once(timeout_sec=0.05)
+        assert len(got) >= n, f"node answered {len(got)} of {n}"
+        exe.shutdown()
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
+    domain = random.randint(1, 200)
+    proc, prefix = _spawn_node(tmp_path, domain, flush=1.0)
+    try:
+        _feed(domain, 5)
+        proc.send_signal(sig)
+        proc.wait(timeout=20)
+    finally:
+        proc.kill()
+    (path,) = sorted(tmp_path.glob("node_*.mcap"))
+    assert scan(path).complete, scan(path).reason
+    assert sum(1 for m in read_messages(path) if m.topic == "/target_attitude") == 5
+
+
+def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
+    domain = random.randint(1, 200)
+    proc, prefix = _spawn_node(tmp_path, domain, flush=0.2)
+    try:
+        _feed(domain, 6)
+        time.sleep(1.5)  # past the flush period: the health timer flushes
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        proc.kill()
+    (path,) = sorted(tmp_path.glob("node_*.mcap"))
+    assert not scan(path).complete
+    targets = [m for m in read_messages(path) if m.topic == "/target_attitude"]
+    assert len(targets) == 6
+    out = tmp_path / "recovered.mcap"
+    p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "recover", str(path), str(out)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert scan(out).complete
+    from rosbags.highlevel import AnyReader
+
+    with AnyReader([out]) as reader:
+        assert sum(1 for c, _, _ in reader.messages() if c.topic == "/target_attitude") == 6
+
+
+def test_replay_publish_drives_a_running_node(demo):
+    """The demo log's inputs republished 5000× faster into a fresh in-process node."""
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    try:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(h.domain_id)}
+        proc = subprocess.Popen([sys.executable, "-m", "sat_equilibria_ros", "replay", "--publish",
+                                 str(demo.mcap_files[0]), "--rate", "5000"], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        assert h.spin_until(lambda: len(h.received["target_attitude"]) > 20, timeout=60)
+        out, _ = proc.communicate(timeout=60)
+        assert proc.returncode == 0, out
+        assert "republished" in out
+        assert h.node.state.ready and sum(h.node.rejected.values()) == 0
+    finally:
+        h.close()
