@@ -174,7 +174,8 @@ def _add_stability(record: dict, sol: DimensionalSolution, damping: float,
     from .stability import assess_batch
 
     dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
-    batch = assess_batch(dcms, damping, inertia=sol.spacecraft.inertia, mean_motion=sol.mean_motion)
+    batch = assess_batch(dcms, damping, inertia=sol.spacecraft.inertia, mean_motion=sol.mean_motion,
+                         quadruples=sol.equilibria.quadruples)
     for item, res in zip(record["equilibria"], batch.results()):
         item["stability"] = {
             "verdict": res.verdict.value,

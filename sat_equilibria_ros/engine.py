@@ -112,7 +112,8 @@ class AdvisorEngine:
         sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
         # a continuum's members are representatives, not targets: advise on isolated ones only
         dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
-        stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion)
+        stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
+                            quadruples=sol.equilibria.quadruples)
         stable = stab.stable_mask
         update = self.tracker.update(dcms, stable, attitude_dcm)
         index = update.index

@@ -42,6 +42,7 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -295,8 +296,18 @@ class StabilityBatch:
     mean_motion: float
     eigenvalues_normalized: np.ndarray  # (n, 6) complex, λ/ω0, decreasing real part
     max_real_part_normalized: np.ndarray  # (n,)
-    charpoly: np.ndarray  # (n, 7)
     verdicts: tuple[Verdict, ...]
+    #: undamped A/ω0 of the distinct matrices, (m, 6, 6), or its blocks (A_pp, A_wp, A_ww)
+    undamped: np.ndarray | tuple[np.ndarray, np.ndarray, np.ndarray]
+    back: np.ndarray | None = None  # (n,) equilibrium → distinct matrix (None: identity)
+
+    @cached_property
+    def charpoly(self) -> np.ndarray:
+        """(n, 7) a0..a6 of the undamped characteristic polynomial, computed on first use
+        (the node never needs it; reports do)."""
+        A = _assemble(*self.undamped) if isinstance(self.undamped, tuple) else self.undamped
+        cp = _charpoly_fast(A) if len(A) else np.empty((0, 7))
+        return cp if self.back is None else cp[self.back]
 
     @property
     def stable_mask(self) -> np.ndarray:
@@ -312,6 +323,10 @@ class StabilityBatch:
                 zip(range(len(ev)), list(evs), list(ev), (mr * w0).tolist(), mr.tolist(), list(cp), self.verdicts)]
 
 
+#: Representative of each member of a sign quadruple (see ``assess_batch``), tiled.
+_QUADRUPLE_REP = np.tile(np.array([0, 1, 0, 1]), 6)
+
+
 def _source(source, inertia, mean_motion):
     """(J, J⁻¹, ω0, dcm stack) from a DimensionalSolution, an EquilibriumSet or DCMs."""
     sc = getattr(source, "spacecraft", None)
@@ -325,31 +340,41 @@ def _source(source, inertia, mean_motion):
     return (*_inertia_and_inverse(inertia), float(mean_motion), R)
 
 
-def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL) -> StabilityBatch:
-    """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`)."""
+def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL,
+                 quadruples: bool | None = None) -> StabilityBatch:
+    """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
+
+    ``quadruples``: the stack is made of the solver's sign quadruples (y, z), (−y, z),
+    (y, −z), (−y, −z), so members 2, 3 share the matrices of 0, 1 and the pairs need not be
+    searched; by default taken from the source (``EquilibriumSet.quadruples``).
+    """
     J, Jinv, w0, R = _source(source, inertia, mean_motion)
     n = R.shape[0]
     if n == 0:
-        return StabilityBatch(w0, np.empty((0, 6), complex), np.empty(0), np.empty((0, 7)), ())
+        return StabilityBatch(w0, np.empty((0, 6), complex), np.empty(0), (), np.empty((0, 6, 6)))
     D = DampingModel.of(damping)
-    rep = _pair_representatives(R)
+    if quadruples is None:
+        eq = getattr(source, "equilibria", source)
+        quadruples = bool(getattr(eq, "quadruples", False))
+    rep = _QUADRUPLE_REP[:n] + np.repeat(np.arange(0, n, 4), 4)[:n] if quadruples and n % 4 == 0 \
+        else _pair_representatives(R)
     first = rep == np.arange(n)
     uniq = np.flatnonzero(first)
     Ru = R[uniq]
     A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(J, Jinv, Ru, None if D.is_zero else D.matrix / w0)
     A = _assemble(A_pp, A_wp, A_ww)
-    A_und = A if D.is_zero else _assemble(A_pp, A_wp_u, A_ww_u)
+    undamped = A if D.is_zero else (A_pp, A_wp_u, A_ww_u)  # assembled only if a0..a6 are asked for
     ev = np.linalg.eigvals(A)
     order = np.argsort(-ev.real, axis=1, kind="stable")
-    ev = np.take_along_axis(ev, order, axis=1)
-    cp = _charpoly_fast(A_und)
+    ev = ev[np.arange(len(ev))[:, None], order]
+    back = None
     if len(uniq) < n:
         back = (np.cumsum(first) - 1)[rep]
-        ev, cp = ev[back], cp[back]
+        ev = ev[back]
     mr = ev[:, 0].real
     verdicts = tuple(Verdict.UNSTABLE if m > tol else
                      (Verdict.ASYMPTOTICALLY_STABLE if m < -tol else Verdict.MARGINAL) for m in mr.tolist())
-    return StabilityBatch(w0, ev, mr, cp, verdicts)
+    return StabilityBatch(w0, ev, mr, verdicts, undamped, back)
 
 
 def assess(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL) -> list[StabilityResult]:

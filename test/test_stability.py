@@ -338,3 +338,22 @@ def test_attitude_error_is_accurate_for_tiny_angles():
     for angle in (1e-12, 1e-9, 1e-4, 1.0, 3.0):
         Q = R @ Rotation.from_rotvec(angle * np.array([0.6, 0.0, 0.8])).as_matrix()
         assert attitude_error(R, Q) == pytest.approx(angle, rel=1e-6)
+
+
+def test_the_quadruple_shortcut_gives_the_same_verdicts_as_the_pair_search():
+    """assess_batch's solver-layout shortcut equals the generic bitwise pair search."""
+    from sat_equilibria_ros.model import Spacecraft
+    from sat_equilibria_ros.solve import solve_dimensional
+
+    rng = np.random.default_rng(5)
+    w0 = 1.1e-3
+    for _ in range(20):
+        J = np.diag(rng.uniform(2.0, 12.0, 3))
+        if max(np.diag(J)) > sum(np.diag(J)) - max(np.diag(J)):
+            continue
+        sol = solve_dimensional(Spacecraft(J), rng.normal(size=3) * 2e-6, w0)
+        fast = assess_batch(sol, 3e-3)
+        slow = assess_batch(sol.equilibria.dcm, 3e-3, inertia=J, mean_motion=w0, quadruples=False)
+        assert fast.verdicts == slow.verdicts
+        np.testing.assert_allclose(fast.eigenvalues_normalized, slow.eigenvalues_normalized, atol=1e-12)
+        np.testing.assert_allclose(fast.charpoly, slow.charpoly, atol=1e-12)

@@ -13,7 +13,7 @@ def solve(a: float, b: float, c: float) -> EquilibriumSet:
     """Every real equilibrium of (2.1)+(2.2) of seed 000 for the dimensionless torque (a, b, c)."""
     a, b, c = float(a), float(b), float(c)
     dcm, degenerate, residual = solve_spectral(a, b, c)
-    return EquilibriumSet(a, b, c, dcm, degenerate, residual)
+    return EquilibriumSet(a, b, c, dcm, degenerate, residual, quadruples=True)
 
 
 __all__ = ["DimensionalSolution", "EquilibriumSet", "Status", "equilibrium_residual",

@@ -63,7 +63,7 @@ def solve_dimensional(spacecraft: Spacecraft, torque_body, orbit: CircularOrbit 
     equal = spacecraft.equal_moments()
     if not equal:
         a, b, c = spacecraft.dimensionless_torque(T, w0)
-        eq = EquilibriumSet(a, b, c, *solve_spectral(a, b, c)).rotated(P)
+        eq = EquilibriumSet(a, b, c, *solve_spectral(a, b, c), quadruples=True).rotated(P)
         if eq.count:
             msg = f"{eq.count} isolated equilibria"
         elif a * a + b * b + c * c > TORQUE_NORM2_MAX:

@@ -48,6 +48,9 @@ class EquilibriumSet:
     residual: np.ndarray
     frame: str = "principal"
     method: str = "spectral"
+    #: True when ``dcm`` is made of sign quadruples (y, z), (−y, z), (y, −z), (−y, −z) in
+    #: that order, as the spectral solver emits them (stability uses it to halve its work).
+    quadruples: bool = False
 
     @property
     def count(self) -> int:
@@ -66,7 +69,7 @@ class EquilibriumSet:
     def rotated(self, body_from_principal: np.ndarray) -> "EquilibriumSet":
         """The same equilibria with DCMs re-expressed in body axes (v_body = P · v_principal)."""
         return EquilibriumSet(self.a, self.b, self.c, self.dcm @ body_from_principal.T,
-                              self.degenerate, self.residual, "body", self.method)
+                              self.degenerate, self.residual, "body", self.method, self.quadruples)
 
 
 class Status(str, enum.Enum):

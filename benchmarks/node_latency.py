@@ -1,0 +1,80 @@
+"""Node latency: torque message in → target_attitude out, in-process, p50/p99.
+
+Beside it, measured in the same run: the engine's own compute time (solve, stability,
+target, verdict: the floor the node adds to) and the round trip of a trivial echo node over
+the same RMW (the transport floor).
+
+    .venv/bin/python benchmarks/node_latency.py [--messages N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: E402
+
+from sat_equilibria_ros.node import INPUT_QOS, LATCHED_QOS  # noqa: E402
+from test.ros_harness import Harness  # noqa: E402
+from test.test_node import DAMPING, J, T  # noqa: E402
+
+
+def percentiles(xs) -> str:
+    a = np.asarray(xs) * 1e3
+    return f"p50 {np.percentile(a, 50):7.3f} ms   p99 {np.percentile(a, 99):7.3f} ms   (n = {len(a)})"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--messages", type=int, default=400)
+    args = ap.parse_args()
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 1.0)
+        assert h.spin_until(lambda: h.received["target_attitude"], timeout=10)
+        # echo node: the transport floor over the same executor and RMW
+        echo_pub = h.probe.create_publisher(QuaternionStamped, "echo_out", LATCHED_QOS)
+        h.probe.create_subscription(Vector3Stamped, "echo_in", lambda m: echo_pub.publish(
+            QuaternionStamped(header=m.header)), INPUT_QOS)
+        echo_in = h.probe.create_publisher(Vector3Stamped, "echo_in", INPUT_QOS)
+        echoed: list = []
+        h.probe.create_subscription(QuaternionStamped, "echo_out", echoed.append, LATCHED_QOS)
+        h.spin_until(lambda: echo_in.get_subscription_count() > 0, timeout=5)
+
+        node_lat, echo_lat, engine_us = [], [], []
+        for k in range(args.messages):
+            n_before = len(h.received["target_attitude"])
+            t0 = time.perf_counter()
+            h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
+            h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
+            node_lat.append(time.perf_counter() - t0)
+            engine_us.append(h.node.last_advice.solve_time_us)
+            n_echo = len(echoed)
+            t0 = time.perf_counter()
+            echo_in.publish(Vector3Stamped())
+            h.spin_until(lambda: len(echoed) > n_echo, timeout=5)
+            echo_lat.append(time.perf_counter() - t0)
+    finally:
+        h.close()
+    print("torque in → target_attitude out (advisor node, in-process executor)")
+    print(f"  node     {percentiles(node_lat)}")
+    print(f"  baseline echo round trip      {percentiles(echo_lat)}")
+    print(f"  baseline engine compute       {percentiles(np.array(engine_us) * 1e-6)}")
+    p99 = np.percentile(node_lat, 99) * 1e3
+    print(f"  ratio p50 node/echo {np.median(node_lat) / np.median(echo_lat):.1f}; "
+          f"target p99 <= 5 ms -> {'met' if p99 <= 5 else 'NOT met'} ({p99:.2f} ms)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
