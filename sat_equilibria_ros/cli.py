@@ -176,7 +176,10 @@ def _add_stability(record: dict, sol: DimensionalSolution, damping: float,
     dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
     batch = assess_batch(dcms, damping, inertia=sol.spacecraft.inertia, mean_motion=sol.mean_motion,
                          quadruples=sol.equilibria.quadruples)
-    for item, res in zip(record["equilibria"], batch.results()):
+    from .margins import equilibrium_margin
+
+    for i, (item, res) in enumerate(zip(record["equilibria"], batch.results())):
+        item["margin"] = equilibrium_margin(sol, i, damping, res.max_real_part).as_dict()
         item["stability"] = {
             "verdict": res.verdict.value,
             "max_real_part_per_s": res.max_real_part,

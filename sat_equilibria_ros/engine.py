@@ -10,18 +10,21 @@ from __future__ import annotations
 import enum
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
 
 from .advisor import TargetTracker
+from .margins import Margin, equilibrium_margin
 from .attitude import quaternions_xyzw
 from .model import Spacecraft
 from .regions import fold_distance, region_label
 from .solve import DimensionalSolution, Status, solve_dimensional
 from .stability import StabilityBatch, assess_batch
 
+#: How far (dimensionless) ``complete`` looks for the nearest fold.
+BOUNDARY_SEARCH = 0.25
 #: Dimensionless distance to a fold below which the classification is WARN.
 NEAR_BOUNDARY = 0.02
 
@@ -59,6 +62,7 @@ class Advice:
     boundary_distance: float
     solve_time_us: float
     events: tuple[str, ...] = field(default=())
+    margin: Margin | None = None  # of the target; see AdvisorEngine.with_margin
 
     @cached_property
     def quaternions_xyzw(self) -> np.ndarray:
@@ -88,7 +92,16 @@ class Advice:
             "boundary_distance": f"{self.boundary_distance:.6g}",
             "status": self.solution.status.value,
             "events": ",".join(self.events),
+            **self._margin_values(),
         }
+
+    def _margin_values(self) -> dict[str, str]:
+        if self.margin is None:
+            return {"margin_nm": "", "margin_fold_nm": "", "margin_stability_nm": ""}
+        m = self.margin.as_dict()
+        fmt = {k: "" if v is None else f"{v:.6g}" for k, v in m.items()}
+        return {"margin_nm": fmt["margin_nm"], "margin_fold_nm": fmt["fold_nm"],
+                "margin_fold_abc": fmt["fold_abc"], "margin_stability_nm": fmt["stability_nm"]}
 
 
 class AdvisorEngine:
@@ -119,11 +132,30 @@ class AdvisorEngine:
         index = update.index
         angle = None if math.isnan(update.angle_rad) else math.degrees(update.angle_rad)
         elapsed_us = (time.perf_counter() - t0) * 1e6
-        distance = fold_distance(*sol.abc) if sol.abc is not None else 0.0
+        distance = math.nan  # filled in by ``complete`` (not needed for the target)
         degenerate = bool(sol.equilibria.degenerate.any())
         region = sol.status.value if sol.status is not Status.ISOLATED else region_label(sol.count, degenerate)
         level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate)
         return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events)
+
+    def complete(self, advice: Advice, margin: Margin | None | bool = True) -> Advice:
+        """The advice with what the target does not need: the distance to the nearest fold
+        (searched up to ``BOUNDARY_SEARCH``; ∞ beyond), the verdict that depends on it, and
+        the target's torque margins (``margins.equilibrium_margin``; pass a ``Margin`` to
+        reuse one, False to skip).  Milliseconds: the node publishes the target first."""
+        sol = advice.solution
+        distance = fold_distance(*sol.abc, limit=BOUNDARY_SEARCH) if sol.abc is not None else 0.0
+        degenerate = bool(sol.equilibria.degenerate.any())
+        level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate)
+        if margin is True:
+            margin = None
+            if advice.target_index is not None:
+                i = advice.target_index
+                margin = equilibrium_margin(sol, i, self.config.damping,
+                                            float(advice.stability.max_real_part_normalized[i]) * sol.mean_motion)
+        elif margin is False:
+            margin = None
+        return replace(advice, boundary_distance=distance, level=level, message=message, margin=margin)
 
     def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
                  degenerate: bool) -> tuple[Level, str]:
@@ -134,7 +166,7 @@ class AdvisorEngine:
         base = f"{sol.count} equilibria, {n_stable} asymptotically stable"
         if n_stable == 0:
             return Level.WARN, base + "; no stable equilibrium with this damping: no target"
-        if degenerate or distance < self.config.near_boundary:
+        if degenerate or distance < self.config.near_boundary:  # (nan: not yet known)
             return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
         return Level.OK, base + f"; target #{index}"
 

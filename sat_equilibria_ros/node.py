@@ -36,7 +36,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from msg_adapters import InvalidMessage, advice_to_msgs, stamp_to_ns, inertia_from_msg, quaternion_from_msg, vector_from_msg
 
-from .attitude import dcm_from_quaternion_xyzw
+from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError
 from .environment import MU_EARTH, CircularOrbit
 
@@ -72,6 +72,8 @@ PARAMETERS: dict[str, tuple[object, ParameterDescriptor]] = {
     "max_rate_hz": (10.0, _double("maximum re-solve rate, Hz", 0.01, 1000.0)),
     "stale_timeout_s": (5.0, _double("inputs older than this are reported stale, s", 0.0, 1e6)),
     "hysteresis_deg": (2.0, _double("switch target only if another is closer by more than this, deg", 0.0, 180.0)),
+    "margin_period_s": (1.0, _double("recompute the target's torque margins at most this often while the target "
+                                     "stays (0 = every update), s", 0.0, 3600.0)),
     "mcap.enabled": (False, ParameterDescriptor(type=ParameterType.PARAMETER_BOOL, read_only=True,
                                                 description="record every input and output to MCAP")),
     "mcap.path": ("out/advisor", ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=True,
@@ -107,6 +109,9 @@ class EquilibriumAdvisor(Node):
         self._subscribe(Vector3Stamped, "disturbance_torque", self._on_torque)
         self._subscribe(InertiaStamped, "inertia", self._on_inertia)
         self._subscribe(QuaternionStamped, "attitude", self._on_attitude)
+        self._unclassified: tuple[Advice, int] | None = None
+        self._last_margin = None  # (node time ns, target DCM, Margin)
+        self._classify_guard = self.create_guard_condition(self._publish_classification)
         self.create_timer(1.0 / self.get_parameter("max_rate_hz").value, self._on_rate_timer)
         self.create_timer(1.0, self._publish_health)
 
@@ -247,11 +252,38 @@ class EquilibriumAdvisor(Node):
 
     # ----------------------------------------------------------------- outputs
     def _publish_advice(self, advice: Advice) -> None:
-        poses, target, status = advice_to_msgs(advice, self.state.newest_stamp_ns,
-                                               self.get_parameter("orbital_frame_id").value, self.get_name())
+        """Equilibria and target now; the classification, which carries the target's torque
+        margins (a few ms), from the next executor turn (guard condition), so that the
+        target's latency does not include them."""
+        frame = self.get_parameter("orbital_frame_id").value
+        poses, target, _ = advice_to_msgs(advice, self.state.newest_stamp_ns, frame, self.get_name())
         self._publish(self.pub_equilibria, poses)
         if target is not None:
             self._publish(self.pub_target, target)
+        self._unclassified = (advice, self.state.newest_stamp_ns)
+        self._classify_guard.trigger()
+
+    def _publish_classification(self) -> None:
+        if self._unclassified is None:
+            return
+        advice, stamp = self._unclassified
+        self._unclassified = None
+        now = self._now_ns()
+        last = self._last_margin
+        fresh_enough = (last is not None and advice.target_index is not None
+                        and now - last[0] < self.get_parameter("margin_period_s").value * 1e9
+                        and float(rotation_angle(last[1], advice.dcm[advice.target_index])) < 1e-2)
+        try:
+            if fresh_enough:
+                advice = self.engine.complete(advice, margin=last[2])
+            else:
+                advice = self.engine.complete(advice)
+                if advice.margin is not None:
+                    self._last_margin = (now, advice.dcm[advice.target_index], advice.margin)
+        except Exception as err:  # noqa: BLE001 — margins are advisory: never lose the classification
+            self.get_logger().error(f"margin computation failed: {err!r}", throttle_duration_sec=10.0)
+        self.last_advice = advice
+        status = advice_to_msgs(advice, stamp, self.get_parameter("orbital_frame_id").value, self.get_name())[2]
         self._publish(self.pub_classification, status)
 
     def _publish_health(self) -> None:

@@ -1,20 +1,24 @@
-"""Regions of parameter space (seed 000 §3–§4): classification and distance to a fold.
+"""Regions of parameter space (seed 000 §3–§4): classification, folds, margins.
 
 A region is a connected set of (a, b, c) with a fixed number of equilibria (24, 16, 8 or 0).
-Its boundaries are folds: a critical value f(θc) of the trigonometric polynomial of
+Its boundaries are folds: a critical value g = f(θc) of the trigonometric polynomial of
 ``solve/spectral.py`` crosses zero and a pair of roots (two equilibrium quadruples) appears
-or disappears.  To first order the parameter distance to that fold is
-|f(θc)| / |∇_(a,b,c) f(θc)| (θc moves too, but f'(θc) = 0 so that is second order).
+or disappears.  Because f'(θc) = 0, dg/dp = ∂f/∂p at fixed θc, known in closed form
+(``f_gradient``), so the nearest point of a fold surface is found by minimum-norm Newton
+steps (``project_to_fold``), in the dimensionless (a, b, c) or, with weights, in N·m.
 """
 
 from __future__ import annotations
 
 import math
 
-from .solve.spectral import TrigPolynomial
+import numpy as np
 
-#: Step of the central differences of f(θc) with respect to a, b, c.
-_H = 1e-6
+from .solve.spectral import FOLD_TOL, RHO2_ROUNDING, TrigPolynomial
+
+_K1 = math.sqrt(2.0 / 3.0)
+_K3 = (2.0 / 3.0) ** 1.5 / 4.0
+_SQ3 = math.sqrt(3.0)
 
 
 def region_label(count: int, degenerate: bool) -> str:
@@ -22,29 +26,100 @@ def region_label(count: int, degenerate: bool) -> str:
     return "fold" if degenerate else f"R{count}"
 
 
-def fold_distance(a: float, b: float, c: float) -> float:
-    """First-order dimensionless distance from (a, b, c) to the nearest fold (∞ if none).
+def f_gradient(a: float, b: float, c: float, t: float) -> tuple[float, tuple[float, float, float]]:
+    """f(θ; a, b, c) and ∂f/∂(a, b, c) at fixed θ (ρ > 0): the closed form of spectral.py,
+    f = 70/27 + 2abc + F3 sin 3θ − F1 (Zr cos θ − Zi sin θ), F1 = K1 ρ, F3 = K3 ρ³,
+    ρ² = 26/3 − 2(a²+b²+c²), Zr = (√3/2)(a² − b²), Zi = c² − (a²+b²)/2.  Scalar code (hot)."""
+    rho = math.sqrt(26.0 / 3.0 - 2.0 * (a * a + b * b + c * c))
+    ct, st, s3 = math.cos(t), math.sin(t), math.sin(3.0 * t)
+    Zr, Zi = 0.5 * _SQ3 * (a * a - b * b), c * c - 0.5 * (a * a + b * b)
+    L = Zr * ct - Zi * st
+    f = 70.0 / 27.0 + 2.0 * a * b * c + _K3 * rho**3 * s3 - _K1 * rho * L
+    # ∂ρ/∂p = −2p/ρ;  ∂f/∂p = ∂F0/∂p + (3 K3 ρ² s3 − K1 L) ∂ρ/∂p − K1 ρ ∂L/∂p
+    k = (3.0 * _K3 * rho * rho * s3 - _K1 * L) * (-2.0 / rho)
+    m = _K1 * rho
+    return f, (2.0 * b * c + k * a - m * (_SQ3 * a * ct + a * st),
+               2.0 * a * c + k * b - m * (-_SQ3 * b * ct + b * st),
+               2.0 * a * b + k * c - m * (-2.0 * c * st))
 
-    The minimum over the critical points θc of |f(θc)| / |∇f(θc)|, the gradient taken with
-    respect to (a, b, c) at fixed θc.  Zero on a fold; for a²+b²+c² > 13/3 the distance to
-    the sphere of radius √(13/3) (outside it nothing exists and no fold is reachable but
-    through that bound).
+
+#: Largest change of a, b or c per Newton step in ``project_to_fold``.
+_MAX_STEP = 0.05
+
+
+def project_to_fold(p0, theta0: float, weights=None, iterations: int = 80,
+                    give_up_beyond: float = math.inf) -> tuple[tuple[float, float, float], float] | None:
+    """Nearest point (weighted norm √Σ wᵢ Δpᵢ²) of the fold surface of the critical point
+    that starts at θ0 for p0, by minimum-norm Newton steps tracking that critical point
+    (steps ≤ 0.05 so that the tracking holds).  Returns (p_fold, distance), or None when
+    the critical point disappears on the way (it merges with another: a cusp, not a fold),
+    the iteration does not settle, or the path leaves ``give_up_beyond``."""
+    a0, b0, c0 = (float(v) for v in p0)
+    w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
+    wi = (1.0 / w[0], 1.0 / w[1], 1.0 / w[2])
+    a, b, c, theta = a0, b0, c0, theta0
+    two_pi = 2.0 * math.pi
+    kind = TrigPolynomial.from_abc(a0, b0, c0).d2f(theta0) > 0.0  # a minimum or a maximum of f
+    for _ in range(iterations):
+        poly = TrigPolynomial.from_abc(a, b, c)
+        if poly.rho <= 1e-9:
+            return None
+        crit = [t for t in poly.critical_points() if (poly.d2f(t) > 0.0) == kind]
+        if not crit:
+            return None
+        theta_new = min(crit, key=lambda t: abs((t - theta + math.pi) % two_pi - math.pi))
+        if abs((theta_new - theta + math.pi) % two_pi - math.pi) > 0.3:
+            return None  # the tracked critical point vanished (merged: a cusp, not a fold)
+        theta = theta_new
+        g, (ga, gb, gc) = f_gradient(a, b, c, theta)
+        denom = ga * ga * wi[0] + gb * gb * wi[1] + gc * gc * wi[2]
+        if not denom > 0.0 or not math.isfinite(denom):
+            return None
+        lam = (g + ga * (a0 - a) + gb * (b0 - b) + gc * (c0 - c)) / denom
+        na, nb, nc = a0 - lam * wi[0] * ga, b0 - lam * wi[1] * gb, c0 - lam * wi[2] * gc
+        step = max(abs(na - a), abs(nb - b), abs(nc - c))
+        if step > _MAX_STEP:  # damp long jumps: the linear model is local
+            f = _MAX_STEP / step
+            na, nb, nc = a + (na - a) * f, b + (nb - b) * f, c + (nc - c) * f
+        a, b, c = na, nb, nc
+        dist = math.sqrt(w[0] * (a - a0) ** 2 + w[1] * (b - b0) ** 2 + w[2] * (c - c0) ** 2)
+        if abs(g) <= 1e-12 and step <= 1e-12:
+            return (a, b, c), dist
+        if dist > 1.5 * give_up_beyond:
+            return None  # already farther than a fold found before
+    if TrigPolynomial.from_abc(a, b, c).rho <= 0.0 or abs(f_gradient(a, b, c, theta)[0]) > 1e-9:
+        return None
+    return (a, b, c), math.sqrt(w[0] * (a - a0) ** 2 + w[1] * (b - b0) ** 2 + w[2] * (c - c0) ** 2)
+
+
+def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit: float = math.inf) -> float:
+    """Distance from (a, b, c) to the nearest fold (∞ if none is found).
+
+    The minimum over the critical points θc (or the given ``thetas``) of the distance to
+    that critical point's fold surface (``project_to_fold``), nearest first-order candidates
+    first, abandoning paths longer than 1.5× the best so far.  Zero on a fold; beyond the bound
+    a² + b² + c² > 13/3, the distance to that sphere.  ``weights``: metric Σ wᵢ Δpᵢ² (for
+    N·m: wᵢ = sᵢ² with Tᵢ = sᵢ pᵢ).  ``limit``: folds farther than this are not searched
+    for (∞ is returned when none is nearer): the cheap question "is a fold within ...?".
     """
-    r = math.sqrt(a * a + b * b + c * c)
     poly = TrigPolynomial.from_abc(a, b, c)
-    if poly.rho == 0.0:
+    if poly.rho <= 0.0:
+        r = math.sqrt(a * a + b * b + c * c)
         return max(r - math.sqrt(13.0 / 3.0), 0.0)
+    w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
+    candidates = []
+    for t in (poly.critical_points() if thetas is None else thetas):
+        g, grad = f_gradient(a, b, c, t)
+        norm = math.sqrt(sum(gi * gi / wi for gi, wi in zip(grad, w)))
+        candidates.append((abs(g) / norm if norm > 0 else math.inf, t))
     best = math.inf
-    for t in poly.critical_points():
-        value = poly.f(t)
-        grad = [(TrigPolynomial.from_abc(*_shift(a, b, c, k, _H)).f(t)
-                 - TrigPolynomial.from_abc(*_shift(a, b, c, k, -_H)).f(t)) / (2 * _H) for k in range(3)]
-        norm = math.sqrt(sum(g * g for g in grad))
-        if norm > 1e-9:
-            best = min(best, abs(value) / norm)
-    if best == math.inf:  # every gradient vanishes (e.g. zero torque): search the axes
-        best = _axis_search(a, b, c)
-    return best
+    for _, t in sorted(candidates):  # nearest first-order estimate first: prunes the rest early
+        found = project_to_fold((a, b, c), t, w, give_up_beyond=min(best, limit))
+        if found is not None:
+            best = min(best, found[1])
+    if best == math.inf and thetas is None and all(math.isinf(fo) for fo, _ in candidates):
+        best = _axis_search(a, b, c, reach=min(2.2, limit))  # every gradient vanishes (zero torque)
+    return best if best <= limit else math.inf
 
 
 def _axis_search(a: float, b: float, c: float, reach: float = 2.2) -> float:
@@ -54,7 +129,7 @@ def _axis_search(a: float, b: float, c: float, reach: float = 2.2) -> float:
 
     n0 = len(solve_spectral(a, b, c)[0])
     best = math.inf
-    steps = [reach * k / 64 for k in range(1, 65)]
+    steps = [reach * k / 64 for k in range(1, 65)]  # reach: how far to look
     for k in range(3):
         for sign in (1.0, -1.0):
             lo = 0.0
@@ -79,3 +154,106 @@ def _shift(a: float, b: float, c: float, k: int, h: float) -> tuple[float, float
     v = [a, b, c]
     v[k] += h
     return v[0], v[1], v[2]
+
+
+def classify_batch(a, b, c, chunk: int = 262_144, progress=None) -> np.ndarray:
+    """Number of equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
+
+    Vectorized form of the certified count of ``solve/spectral.py``: the critical points of
+    f come from the cubic s³ + p s² + q s + 1 (p = β̄/α, q = β/α) solved by Cardano for all
+    points at once, its unit-circle roots give θ₁..θₘ in [0, π) (m = 1 or 3); since f' is
+    antiperiodic, f(θ + π) = 2 F0 − f(θ), so the six critical values in circular order are
+    F0 + h(θ₁..θₘ), F0 − h(θ₁..θₘ), h = f − F0.  f is monotone between them: the number of
+    roots is the number of sign changes around the circle.  ``progress(done, total)`` is
+    called after each chunk (long sweeps).
+    """
+    a, b, c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, c)))
+    shape = a.shape
+    a, b, c = a.ravel(), b.ravel(), c.ravel()
+    out = np.empty(a.size, dtype=np.int64)
+    for start in range(0, a.size, chunk):
+        sl = slice(start, start + chunk)
+        out[sl] = _count_chunk(a[sl], b[sl], c[sl])
+        if progress is not None:
+            progress(min(start + chunk, a.size), a.size)
+    return out.reshape(shape)
+
+
+_SQRT_2_3 = math.sqrt(2.0 / 3.0)
+_F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
+_OMEGA = np.exp(2j * np.pi * np.arange(3) / 3)
+
+
+def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    r2 = a * a + b * b + c * c
+    rho2 = 26.0 / 3.0 - 2.0 * r2
+    rho = np.sqrt(np.maximum(rho2, 0.0))
+    F0 = 70.0 / 27.0 + 2.0 * a * b * c
+    F1 = rho * _SQRT_2_3
+    F3 = _F3_FACTOR * rho**3
+    Gr = F1 * (math.sqrt(3.0) / 2.0) * (a * a - b * b)
+    Gi = F1 * (c * c - 0.5 * (a * a + b * b))
+    count = np.zeros(a.size, dtype=np.int64)
+    # on the bound a²+b²+c² = 13/3 (to rounding) the circle is a point: a root iff F0 ≈ 0
+    point = np.abs(rho2) <= RHO2_ROUNDING
+    count[point] = np.where(np.abs(F0[point]) <= FOLD_TOL * np.maximum(np.abs(F0[point]), 1.0), 4, 0)
+    live = (rho2 > RHO2_ROUNDING) & (np.abs(F0) <= F3 + np.hypot(Gr, Gi) * (1 + 1e-12) + 1e-15)
+    if not live.any():
+        return count
+    F0, F3, Gr, Gi = F0[live], F3[live], Gr[live], Gi[live]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        alpha = 1.5 * F3
+        beta = 0.5 * (Gi + 1j * Gr)
+        p, q = np.conj(beta) / alpha, beta / alpha
+        P = q - p * p / 3.0
+        Q = 2.0 * p**3 / 27.0 - p * q / 3.0 + 1.0
+        disc = np.sqrt(Q * Q / 4.0 + P**3 / 27.0)
+        w = np.where(np.abs(-Q / 2 + disc) >= np.abs(-Q / 2 - disc), -Q / 2 + disc, -Q / 2 - disc)
+        C = w ** (1.0 / 3.0)
+        Ck = C[:, None] * _OMEGA
+        s = Ck - (P[:, None] / 3.0) / Ck - p[:, None] / 3.0
+        for _ in range(2):  # Newton polish on the cubic
+            g = ((s + p[:, None]) * s + q[:, None]) * s + 1.0
+            dg = (3.0 * s + 2.0 * p[:, None]) * s + q[:, None]
+            s = s - g / dg
+    valid = np.abs(np.abs(s) - 1.0) < 1e-6
+    theta = np.where(valid, np.mod(0.5 * np.angle(s), np.pi), np.inf)
+    theta.sort(axis=1)
+    valid = np.isfinite(theta)
+    t = np.where(valid, theta, 0.0)
+    st = np.sin(t)
+    h = F3[:, None] * st * (3.0 - 4.0 * st * st) - Gr[:, None] * np.cos(t) + Gi[:, None] * st
+    # forward-fill invalid slots with the previous valid value: no spurious sign change
+    h[:, 1] = np.where(valid[:, 1], h[:, 1], h[:, 0])
+    h[:, 2] = np.where(valid[:, 2], h[:, 2], h[:, 1])
+    seq = np.concatenate([F0[:, None] + h, F0[:, None] - h], axis=1)
+    tol = FOLD_TOL * (np.abs(F0) + F3 + np.hypot(Gr, Gi))
+    sg = np.where(np.abs(seq) <= tol[:, None], 0.0, np.sign(seq))
+    changes = (sg * np.roll(sg, -1, axis=1) < 0).sum(axis=1)
+    # a run of zero critical values is one merged root (as in TrigPolynomial.real_roots)
+    zero = sg == 0
+    runs = (zero & ~np.roll(zero, 1, axis=1)).sum(axis=1) + (zero.all(axis=1))
+    count[live] = 4 * (changes + runs)
+    return count
+
+
+def root_theta(dcm_principal: np.ndarray) -> float:
+    """θ of the root of f that an equilibrium (DCM in principal axes) belongs to: the
+    diagonal of S = y yᵀ − 3 z zᵀ is −2/3 (1,1,1) + ρ (cos θ u + sin θ w)."""
+    y, z = dcm_principal[1], dcm_principal[2]
+    d = y * y - 3.0 * z * z + 2.0 / 3.0
+    u = (d[0] - d[1]) / math.sqrt(2.0)
+    w = (d[0] + d[1] - 2.0 * d[2]) / math.sqrt(6.0)
+    return math.atan2(w, u) % (2.0 * math.pi)
+
+
+def bracketing_critical_points(a: float, b: float, c: float, theta: float) -> list[float]:
+    """The two critical points of f on either side of the root θ (its fold partners)."""
+    crit = TrigPolynomial.from_abc(a, b, c).critical_points()
+    if not crit:
+        return []
+    after = [t for t in crit if t > theta]
+    before = [t for t in crit if t <= theta]
+    hi = after[0] if after else crit[0]
+    lo = before[-1] if before else crit[-1]
+    return [lo, hi] if lo != hi else [lo]

@@ -128,7 +128,7 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
             continue
         if not changed:
             continue
-        advice = state.advise()
+        advice = state.engine.complete(state.advise())
         report.solves += 1
         stamp = state.newest_stamp_ns
         poses, target, status = advice_to_msgs(advice, stamp, frame, NODE_NAME)

@@ -181,3 +181,12 @@ def test_topic_names_follow_the_namespace():
         assert "/diagnostics" in names
     finally:
         h.close()
+
+
+def test_classification_carries_the_targets_margin(h):
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 2.0)
+    assert h.spin_until(lambda: h.received["classification"]
+                        and values(h.received["classification"][-1]).get("margin_nm"))
+    v = values(h.received["classification"][-1])
+    assert float(v["margin_nm"]) > 0 and "margin_fold_nm" in v and "margin_stability_nm" in v

@@ -57,6 +57,8 @@ FOLD_TOL = 1e-12
 #: Below this circle radius every root gives the same equilibria to ~1e-7: they are
 #: reported once, as degenerate (a² + b² + c² within ~1e-14 of the bound 13/3).
 RHO_POINT = 1e-7
+#: |ρ²| below this is rounding of a point exactly on the bound a² + b² + c² = 13/3.
+RHO2_ROUNDING = 1e-13
 
 _SQRT_2_3 = math.sqrt(2.0 / 3.0)
 _F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
@@ -66,7 +68,8 @@ _TWO_PI = 2.0 * math.pi
 
 @dataclass(frozen=True)
 class TrigPolynomial:
-    """f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (``G = F1 Z``) and its circle radius ρ."""
+    """f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (``G = F1 Z``) and its circle radius ρ
+    (ρ = −1: a² + b² + c² > 13/3, no circle at all)."""
 
     rho: float
     F0: float
@@ -77,11 +80,13 @@ class TrigPolynomial:
     @classmethod
     def from_abc(cls, a: float, b: float, c: float) -> "TrigPolynomial":
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
-        rho = math.sqrt(rho2) if rho2 > 0.0 else 0.0
-        F1 = rho * _SQRT_2_3
+        # beyond the bound (beyond rounding of it) nothing exists: ρ = −1 marks the empty case
+        rho = math.sqrt(rho2) if rho2 > 0.0 else (0.0 if rho2 > -RHO2_ROUNDING else -1.0)
         Zr = _HALF_SQRT3 * (a * a - b * b)
         Zi = c * c - 0.5 * (a * a + b * b)
-        return cls(rho, 70.0 / 27.0 + 2.0 * a * b * c, _F3_FACTOR * rho**3, F1 * Zr, F1 * Zi)
+        rho_pos = max(rho, 0.0)
+        F1 = rho_pos * _SQRT_2_3
+        return cls(rho, 70.0 / 27.0 + 2.0 * a * b * c, _F3_FACTOR * rho_pos**3, F1 * Zr, F1 * Zi)
 
     @property
     def scale(self) -> float:
@@ -94,6 +99,9 @@ class TrigPolynomial:
 
     def df(self, t: float) -> float:
         return 3.0 * self.F3 * math.cos(3.0 * t) + self.Gr * math.sin(t) + self.Gi * math.cos(t)
+
+    def d2f(self, t: float) -> float:
+        return -9.0 * self.F3 * math.sin(3.0 * t) + self.Gr * math.cos(t) - self.Gi * math.sin(t)
 
     def critical_points(self) -> list[float]:
         """Sorted θ in [0, 2π) that include every real zero of f' (extra points are harmless).
@@ -130,6 +138,8 @@ class TrigPolynomial:
     def real_roots(self) -> tuple[list[float], list[bool]]:
         """All real roots θ of f in [0, 2π) and whether each is degenerate (merged at a fold)."""
         tol = FOLD_TOL * max(self.scale, 1e-300)
+        if self.rho < 0.0:
+            return [], []  # a² + b² + c² > 13/3
         if self.rho == 0.0:
             # The circle is a point: a root iff f vanishes there (boundary of existence).
             return ([0.0], [True]) if abs(self.F0) <= tol else ([], [])
