@@ -1,0 +1,897 @@
+"""Gyrostat satellite (rotor momentum k, body axes) at rest in a rotating frame: circular orbit
+or a libration point of two primaries (seed 001, Rubanovsky; seed 000 for the orbit).
+
+Physics (see ``libration.py`` for the frame and the tidal tensor H).  The attitude potential
+is V(R) = ω0² [(3/2) tr(H R J Rᵀ) − ½ yᵀJy] − ω0 k·y ((1.5)–(1.7) of seed 001 in SI units,
+W = ω0² q · W2 in the reduced form), and modulo constants
+
+    V = q ω0² · ½ Σ_s (3 h A_s α_s² − A_s γ_s² − 2 k'_s γ_s),     k' = k/(q ω0),
+
+α = the tidal axis U in body axes (the x axis at L1–L3, β' at L4/L5, Z on a circular
+orbit), γ = y = the frame's rotation axis in body axes; (q, h) = (1, 1) circular,
+(1, h°_α) collinear ((2.1) of seed 001), (κ1, κ) triangular ((4.4), (4.5)).  Its
+stationarity, with a constant body torque T as well, is Euler's equation at ω = ω0 y:
+
+    q ω0² (y × Jy − 3h α × Jα) + ω0 y × k = T.                          (*)
+
+Contents
+--------
+* inverse problem (2.4)–(2.9), (4.8) and the families (2.10), (2.11), (4.9), (4.10):
+  ``inverse_problem``, ``family_2_10``, ``family_2_11``, ``libration_inverse`` (JSON-friendly);
+* sufficient stability conditions (3.1)–(3.6): ``sufficient_conditions`` (from the second
+  variation (3.1) on (3.2)), ``conditions_2_10``, ``conditions_2_11``;
+* centre-of-mass offset (1.10), (2.13) and the triangular counterpart: ``com_offset``;
+* the DIRECT problem (not in the seeds): every equilibrium for given k (and T) —
+  ``solve_gyrostat`` (parameter homotopy from the core solver's 24 equilibria, below);
+* dynamics: ``gyrostat_rhs``, ``gyrostat_linearize``, ``assess_gyrostat``.
+
+Units at the interfaces: kg·m², N·m·s (rotor momentum), N·m, rad/s; ν0 in kg·m² (for L4/L5
+in the reduced units of (4.4), i.e. of κ1⁻¹ W2°).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .attitude import quaternions_xyzw
+from .environment import CircularOrbit
+from .libration import (MU_EARTH_MOON, SEED_FROM_FRAME, TidalEnvironment, gradient_w2, hessian_w1,
+                        libration_point, point_position)
+from .model import Spacecraft
+from .solve.result import EquilibriumSet, Status
+from .solve.spectral import solve_spectral
+from .stability import DEFAULT_TOL, DampingModel, Verdict
+
+# =========================================================================== direct problem
+#
+# Parameter homotopy for (*) in principal axes.  Unknowns w = (y, z) ∈ C⁶ (z = α, the tidal
+# axis).  Dimensionless system (Â = A/s, κ = k/(q ω0 s), τ = T/(q ω0² s)):
+#
+#     F_i = d_i (y_j y_k − 3h z_j z_k) + y_j κ_k − y_k κ_j − τ_i   (i, j, k) cyclic,
+#           d = (Â3 − Â2, Â1 − Â3, Â2 − Â1);   F_4 = y·y − 1, F_5 = z·z − 1, F_6 = y·z.
+#
+# msolve (test/test_gyrostat.py) gives 24 complex solutions counted with multiplicity at
+# generic (A, h, κ, τ) — κ = 0 included, where this is (2.1)+(2.2) of seed 000.  The start
+# system is the core problem at a fixed generic point whose 24 solutions are all real
+# (``solve_spectral``); every target is reached along the complex arc
+#
+#     P(t) = P0 + s(t)(P1 − P0),   s(t) = γ t / (1 + (γ − 1) t),   t ∈ [0, 1]
+#
+# with a fixed random complex γ (the gamma trick): the arc misses the discriminant of the
+# family with probability one, so the paths stay nonsingular on [0, 1) and their finite
+# endpoints include every isolated solution of the target.  Completeness certificate: the
+# number of isolated solutions of any member of the family is at most the generic number
+# 24, so 24 distinct, Newton-converged endpoints are all of them.  The parameters are
+# (A, h, κ, τ) with e = 3 h d formed from them: the segment must stay in this family (with
+# e free the generic count is 40).  Tracking: RK4 predictor on dw/dt = −F_w⁻¹ F_t, three
+# Newton corrections with a contraction test, per-path adaptive steps, vectorized.
+
+_J = np.array([1, 2, 0])
+_K = np.array([2, 0, 1])
+
+#: Generic start point (principal moments, h, torque as seed-000 (a, b, c)): 24 real roots.
+_START_MOMENTS = np.array([0.9137, 1.2461, 0.8402])
+_START_ABC = (0.1173, -0.0821, 0.0637)
+_GAMMAS = tuple(complex(math.cos(t), math.sin(t)) for t in (2.113, -1.271, 0.731, -2.437, 1.509, -0.389))
+GENERIC_COUNT = 24
+
+
+def _d(A):
+    return A[..., [2, 0, 1]] - A[..., [1, 2, 0]]
+
+
+@dataclass
+class _Params:
+    """Parameters along the arc for a stack of paths: each (m, 3) or (m,) complex."""
+
+    d: np.ndarray
+    e: np.ndarray
+    kap: np.ndarray
+    tau: np.ndarray
+
+
+class _Segment:
+    def __init__(self, P0: tuple, P1: tuple, gamma: complex):
+        self.A0, self.h0, self.k0, self.t0 = (np.asarray(x, dtype=complex) for x in P0)
+        A1, h1, k1, t1 = (np.asarray(x, dtype=complex) for x in P1)
+        self.dA, self.dh, self.dk, self.dt = A1 - self.A0, h1 - self.h0, k1 - self.k0, t1 - self.t0
+        self.gamma = gamma
+
+    def s(self, t):
+        g = self.gamma
+        return g * t / (1.0 + (g - 1.0) * t), g / (1.0 + (g - 1.0) * t) ** 2
+
+    def params(self, t) -> tuple[_Params, _Params]:
+        """Parameters and their t-derivatives at times t (m,)."""
+        s, ds = self.s(np.asarray(t, dtype=float))
+        s, ds = s[:, None], ds[:, None]
+        A = self.A0 + s * self.dA
+        h = self.h0 + s[:, 0] * self.dh
+        d = _d(A)
+        dd = ds * _d(self.dA)[None, :]
+        e = 3.0 * h[:, None] * d
+        de = 3.0 * (ds[:, 0, None] * self.dh * d + h[:, None] * dd)
+        kap = self.k0 + s * self.dk
+        tau = self.t0 + s * self.dt
+        return _Params(d, e, kap, tau), _Params(dd, de, ds * self.dk, ds * self.dt)
+
+
+def _residual(w, P: _Params):
+    y, z = w[:, :3], w[:, 3:]
+    F = np.empty(w.shape, dtype=w.dtype)
+    F[:, :3] = (P.d * y[:, _J] * y[:, _K] - P.e * z[:, _J] * z[:, _K]
+                + y[:, _J] * P.kap[:, _K] - y[:, _K] * P.kap[:, _J] - P.tau)
+    F[:, 3] = np.sum(y * y, axis=1) - 1.0
+    F[:, 4] = np.sum(z * z, axis=1) - 1.0
+    F[:, 5] = np.sum(y * z, axis=1)
+    return F
+
+
+def _residual_t(w, dP: _Params):
+    """∂F/∂t at fixed w (the constraints do not depend on t)."""
+    y, z = w[:, :3], w[:, 3:]
+    Ft = np.zeros(w.shape, dtype=complex)
+    Ft[:, :3] = (dP.d * y[:, _J] * y[:, _K] - dP.e * z[:, _J] * z[:, _K]
+                 + y[:, _J] * dP.kap[:, _K] - y[:, _K] * dP.kap[:, _J] - dP.tau)
+    return Ft
+
+
+def _jacobian(w, P: _Params):
+    m = w.shape[0]
+    y, z = w[:, :3], w[:, 3:]
+    Jm = np.zeros((m, 6, 6), dtype=w.dtype)
+    r = np.arange(3)
+    Jm[:, r, _J] = P.d * y[:, _K] + P.kap[:, _K]
+    Jm[:, r, _K] = P.d * y[:, _J] - P.kap[:, _J]
+    Jm[:, r, 3 + _J] = -P.e * z[:, _K]
+    Jm[:, r, 3 + _K] = -P.e * z[:, _J]
+    Jm[:, 3, :3] = 2.0 * y
+    Jm[:, 4, 3:] = 2.0 * z
+    Jm[:, 5, :3] = z
+    Jm[:, 5, 3:] = y
+    return Jm
+
+
+def _velocity(seg: _Segment, w, t):
+    P, dP = seg.params(t)
+    return -np.linalg.solve(_jacobian(w, P), _residual_t(w, dP)[..., None])[..., 0]
+
+
+def _norm(v):
+    return np.max(np.abs(v), axis=-1)
+
+
+@dataclass
+class _TrackResult:
+    w: np.ndarray        # (m, 6) endpoints (complex)
+    reached: np.ndarray  # (m,) bool: tracked to t = 1
+    diverged: np.ndarray  # (m,) bool: left every bounded set (solution at infinity)
+    t: np.ndarray        # (m,) last accepted t
+    steps: int
+
+
+def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 0.05,
+          dt_max: float = 0.2, dt_min: float = 1e-9, big: float = 1e7) -> _TrackResult:
+    m = w0.shape[0]
+    w = w0.astype(complex).copy()
+    t = np.zeros(m)
+    dt = np.full(m, dt0)
+    active = np.ones(m, bool)
+    diverged = np.zeros(m, bool)
+    it = 0
+    while active.any() and it < max_iter:
+        it += 1
+        idx = np.flatnonzero(active)
+        wi, ti = w[idx], t[idx]
+        h = np.minimum(dt[idx], 1.0 - ti)
+        hc = h[:, None]
+        try:
+            k1 = _velocity(seg, wi, ti)
+            k2 = _velocity(seg, wi + 0.5 * hc * k1, ti + 0.5 * h)
+            k3 = _velocity(seg, wi + 0.5 * hc * k2, ti + 0.5 * h)
+            k4 = _velocity(seg, wi + hc * k3, ti + h)
+        except np.linalg.LinAlgError:
+            k1 = k2 = k3 = k4 = np.full_like(wi, np.nan)
+        wp = wi + hc / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        tn = ti + h
+        P, _ = seg.params(tn)
+        scale = 1.0 + _norm(wp)
+        ok = np.all(np.isfinite(wp), axis=1)
+        first = None
+        last = None
+        for n in range(3):
+            Jm = _jacobian(np.where(ok[:, None], wp, 0), P)
+            F = _residual(np.where(ok[:, None], wp, 0), P)
+            try:
+                delta = np.linalg.solve(Jm, F[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))])
+            wp = wp - delta
+            nd = _norm(delta) / scale
+            nd = np.where(np.isfinite(nd), nd, np.inf)
+            if n == 0:
+                first = nd
+            else:
+                ok &= nd <= 0.5 * last + 1e-13  # contraction
+            last = nd
+        ok &= (first < 1e-3) & (last < 1e-10)
+        # accept / reject
+        acc = idx[ok]
+        w[acc] = wp[ok]
+        t[acc] = tn[ok]
+        dt[acc] = np.minimum(dt[acc] * 1.8, dt_max)
+        rej = idx[~ok]
+        dt[rej] *= 0.4
+        done = t >= 1.0
+        div = _norm(w) > big
+        diverged |= div & active
+        active &= ~done & ~div & (dt >= dt_min)
+    reached = t >= 1.0
+    return _TrackResult(w, reached, diverged, t, it)
+
+
+def _newton(w, P: _Params, iters: int = 8):
+    for _ in range(iters):
+        Jm = _jacobian(w, P)
+        F = _residual(w, P)
+        delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))]) if len(F) else F
+        w = w - delta
+    return w
+
+
+def _params_at(A, h, kap, tau) -> _Params:
+    A = np.asarray(A)[None, :]
+    d = _d(A)
+    return _Params(d, 3.0 * float(h) * d, np.asarray(kap)[None, :], np.asarray(tau)[None, :])
+
+
+#: |Im w| below which a homotopy endpoint is real (after Newton polishing).
+REAL_TOL = 1e-8
+#: Smallest singular value of the 6x6 Jacobian below which an equilibrium is degenerate.
+SINGULAR_TOL = 1e-7
+#: Real equilibria closer than this (max-abs on y, z) are merged (a fold: flagged degenerate).
+MERGE_TOL = 1e-6
+
+_START_CACHE: dict = {}
+
+
+def _start_system():
+    """(P0, w0): the fixed start point and its 24 real solutions (core solver, seed 000)."""
+    if not _START_CACHE:
+        A0 = _START_MOMENTS
+        a, b, c = _START_ABC
+        dcm = solve_spectral(a, b, c)[0]
+        assert len(dcm) == GENERIC_COUNT
+        tau0 = _d(A0) * np.array([a, b, c])
+        _START_CACHE["P0"] = (A0, 1.0, np.zeros(3), tau0)
+        _START_CACHE["w0"] = np.concatenate([dcm[:, 1], dcm[:, 2]], axis=1)
+    return _START_CACHE["P0"], _START_CACHE["w0"]
+
+
+@dataclass(frozen=True)
+class HomotopyReport:
+    """How the paths ended: ``finite`` = distinct finite endpoints pooled over the γ tried,
+    ``diverged`` went to infinity in the last run (a non-generic target), ``failed`` neither
+    (then the next γ is tried and the endpoints pooled).  ``distinct`` = distinct finite
+    complex endpoints; ``certified`` = 24 distinct nonsingular endpoints (then no isolated
+    solution can be missing).  ``steps`` = predictor–corrector iterations in all runs."""
+
+    finite: int
+    diverged: int
+    failed: int
+    distinct: int
+    certified: bool
+    gamma_index: int
+    steps: int
+
+
+def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
+    """All real (y, α) of (*) in principal axes for dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s)
+    with moments Â = A/s (any common scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,),
+    report).
+
+    Known limitation: for |κ| ≳ 10 (rotor momentum ≫ ω0 × inertia) 16 of the 24 complex
+    solutions grow like |κ| and some of their paths fail; the real equilibria (then 8) are
+    still found and match msolve, but ``report.certified`` is False.
+    """
+    A1 = np.asarray(moments, dtype=float).reshape(3)
+    kap = np.asarray(kappa, dtype=float).reshape(3)
+    tau = np.asarray(tau, dtype=float).reshape(3)
+    P0, w0 = _start_system()
+    P1 = (A1, float(h), kap, tau)
+    Pt = _params_at(A1, h, kap, tau)
+    # Track with γ1; if paths fail, track again with the next γ and pool the endpoints (each
+    # run's endpoints are solutions of the same target; the union is what counts).
+    pooled = []
+    failed = diverged = steps = 0
+    gi = 0
+    for gi, g in enumerate(_GAMMAS):
+        res = _track(_Segment(P0, P1, g), w0)
+        steps += res.steps
+        failed = int((~res.reached & ~res.diverged).sum())
+        diverged = int(res.diverged.sum())
+        wr = res.w[res.reached]
+        if len(wr):
+            Pm = _Params(*(np.repeat(x, len(wr), axis=0) for x in (Pt.d, Pt.e, Pt.kap, Pt.tau)))
+            pooled.append(_newton(wr, Pm, 4))
+        n_distinct = len(_distinct(np.concatenate(pooled))) if pooled else 0
+        if failed == 0 or n_distinct >= GENERIC_COUNT:
+            break
+    w = np.concatenate(pooled) if pooled else np.empty((0, 6), complex)
+    w = w[_distinct(w)] if len(w) else w
+    reached_total = len(w)
+    # distinct complex endpoints and their singularity
+    sv = np.linalg.svd(_jacobian(w, _Params(*(np.repeat(x, len(w), axis=0) for x in (Pt.d, Pt.e, Pt.kap, Pt.tau)))),
+                       compute_uv=False)[:, -1] if len(w) else np.empty(0)
+    distinct = list(range(len(w)))
+    certified = (len(distinct) == GENERIC_COUNT and bool(np.all(sv > SINGULAR_TOL)))
+    report = HomotopyReport(reached_total, diverged, failed, len(distinct), certified, gi, steps)
+    # real solutions: polish in real arithmetic, merge coincident ones
+    real = np.abs(w.imag).max(axis=1) <= REAL_TOL * (1.0 + np.abs(w).max(axis=1)) if len(w) else np.zeros(0, bool)
+    wr = w[real].real
+    svr = sv[real]
+    out, deg = [], []
+    for i in range(len(wr)):
+        x = _polish_real(wr[i], Pt)
+        dup = [j for j, o in enumerate(out) if np.abs(o - x).max() <= MERGE_TOL]
+        if dup:
+            deg[dup[0]] = True
+            continue
+        out.append(x)
+        deg.append(bool(svr[i] <= SINGULAR_TOL))
+    if not out:
+        return np.empty((0, 3)), np.empty((0, 3)), np.empty(0, bool), report
+    out = np.array(out)
+    return out[:, :3], out[:, 3:], np.array(deg, bool), report
+
+
+def _distinct(w: np.ndarray) -> list[int]:
+    keep: list[int] = []
+    for i in range(len(w)):
+        if all(np.abs(w[i] - w[j]).max() > MERGE_TOL for j in keep):
+            keep.append(i)
+    return keep
+
+
+def _polish_real(x: np.ndarray, Pt: _Params) -> np.ndarray:
+    x = x.copy()
+    for _ in range(4):
+        Jm = _jacobian(x[None], Pt)[0].real
+        F = _residual(x[None], Pt)[0].real
+        step = np.linalg.lstsq(Jm, F, rcond=None)[0]
+        x -= step
+        if np.abs(step).max() < 1e-16:
+            break
+    y, z = x[:3], x[3:]
+    y = y / np.linalg.norm(y)
+    z = z - (z @ y) * y
+    return np.concatenate([y, z / np.linalg.norm(z)])
+
+
+@dataclass(frozen=True, eq=False)
+class GyrostatSolution:
+    """Every equilibrium of a gyrostat in ``environment``; DCMs in the user's body frame.
+
+    ``equilibria.dcm[i]``: rows = rotating-frame axes X, Y, Z in body axes (v_frame = R·v_body);
+    ``torque_residual`` (n,) is |Euler's equation (*)| at rest, N·m; ``report`` how the
+    homotopy paths ended (``report.certified``: provably no isolated equilibrium missing).
+    """
+
+    spacecraft: Spacecraft
+    rotor_momentum: np.ndarray
+    torque_body: np.ndarray
+    environment: TidalEnvironment
+    status: Status
+    equilibria: EquilibriumSet
+    torque_residual: np.ndarray
+    report: HomotopyReport
+    message: str
+
+    @property
+    def count(self) -> int:
+        return self.equilibria.count
+
+    @property
+    def mean_motion(self) -> float:
+        return self.environment.mean_motion
+
+    def to_dict(self) -> dict:
+        """JSON-friendly record (the CLI's ``solve --rotor-momentum`` object)."""
+        eq = self.equilibria
+        q = eq.quaternions_xyzw
+        deg = np.degrees(eq.pitch_yaw_roll)
+        return {
+            "count": self.count, "status": self.status.value, "message": self.message, "frame": "body",
+            "method": "homotopy", "certified": self.report.certified,
+            "homotopy": {"finite": self.report.finite, "diverged": self.report.diverged,
+                         "failed": self.report.failed, "distinct_complex": self.report.distinct},
+            "environment": self.environment.to_dict(),
+            "principal_moments": self.spacecraft.principal_moments.tolist(),
+            "body_from_principal": self.spacecraft.body_from_principal.tolist(),
+            "rotor_momentum_nms": self.rotor_momentum.tolist(), "torque_body_nm": self.torque_body.tolist(),
+            "mean_motion": self.mean_motion,
+            "equilibria": [{"dcm": eq.dcm[i].tolist(), "quaternion_xyzw": q[i].tolist(),
+                            "pitch_yaw_roll_deg": deg[i].tolist(), "residual": float(eq.residual[i]),
+                            "torque_residual_nm": float(self.torque_residual[i]),
+                            "degenerate": bool(eq.degenerate[i])} for i in range(eq.count)],
+        }
+
+
+def as_environment(environment) -> TidalEnvironment:
+    """A TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular)."""
+    if isinstance(environment, TidalEnvironment):
+        return environment
+    if isinstance(environment, CircularOrbit):
+        return TidalEnvironment.circular(environment.mean_motion)
+    return TidalEnvironment.circular(float(environment))
+
+
+def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), environment=None, torque=None,
+                   *, mean_motion: float | None = None) -> GyrostatSolution:
+    """Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
+    gravity gradient of ``environment`` (TidalEnvironment, CircularOrbit or ω0 in rad/s) and a
+    constant body torque T (N·m): all real solutions of (*).
+
+    With k = 0 on a circular orbit this is the core problem (seed 000) and returns the same
+    attitudes as ``solve_dimensional``.  Equal principal moments: the result is whatever the
+    homotopy finds (continua are not resolved; such endpoints are flagged degenerate).
+    """
+    env = as_environment(environment if environment is not None else mean_motion)
+    k = np.asarray(rotor_momentum, dtype=float).reshape(3)
+    T = np.zeros(3) if torque is None else np.asarray(torque, dtype=float).reshape(3)
+    if not (np.all(np.isfinite(k)) and np.all(np.isfinite(T))):
+        raise ValueError("rotor momentum and torque must be finite")
+    P = spacecraft.body_from_principal
+    A = spacecraft.principal_moments
+    s = float(np.mean(A))
+    w0, q, h = env.mean_motion, env.q, env.h_eff
+    kap = P.T @ k / (q * w0 * s)
+    tau = P.T @ T / (q * w0 * w0 * s)
+    y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau)
+    n = len(y)
+    # tidal-frame DCM (rows X' = Y × U, Y, U) in principal axes, then the frame DCM R = Qᵀ R'
+    Rt = np.stack([np.cross(y, alpha), y, alpha], axis=1) if n else np.empty((0, 3, 3))
+    R = env.tidal_frame.T @ Rt @ P.T if n else Rt
+    res = np.linalg.norm(env.equilibrium_residual(R, spacecraft.inertia, k, T), axis=-1) if n else np.empty(0)
+    scale = q * w0 * w0 * s
+    ortho = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2)) if n else np.empty(0)
+    eq = EquilibriumSet(math.nan, math.nan, math.nan, R, degenerate, np.maximum(res / scale, ortho), "body", "homotopy")
+    if spacecraft.equal_moments():
+        msg = f"{n} equilibria found; two principal moments are equal, continua are not resolved"
+    elif report.certified:
+        msg = f"{n} isolated equilibria (all 24 complex solutions tracked: complete)"
+    else:
+        msg = (f"{n} equilibria; non-generic parameters ({report.distinct} distinct complex solutions, "
+               f"{report.diverged} at infinity, {report.failed} paths failed)")
+    return GyrostatSolution(spacecraft, k, T, env, Status.ISOLATED if n else Status.NONE, eq, res, report, msg)
+
+
+# =========================================================================== inverse problem
+
+@dataclass(frozen=True)
+class InverseSolution:
+    """One equilibrium of the inverse problem (seed 001 (2.4)–(2.8)), principal axes.
+
+    ``alpha`` = the tidal axis in body axes (given), ``gamma`` = the rotation axis Y in body
+    axes, ``k_reduced`` = k' of (2.7) (k'' of (4.8) at L4/L5) in kg·m² (the same units as A),
+    sigma, lam, nu = the multipliers σ0, λ0, ν0.
+    """
+
+    alpha: np.ndarray
+    gamma: np.ndarray
+    k_reduced: np.ndarray
+    sigma: float
+    lam: float
+    nu: float
+    h: float
+
+
+def lambda_squared(moments, alpha) -> float:
+    """λ0² of (2.9) of seed 001: Σ_(123) (A2 − A3)² α2² α3² (= Σ A_s² α_s² − σ0²), ≥ 0."""
+    A = np.asarray(moments, float)
+    a = np.asarray(alpha, float)
+    return float(sum((A[(i + 1) % 3] - A[(i + 2) % 3]) ** 2 * a[(i + 1) % 3] ** 2 * a[(i + 2) % 3] ** 2
+                     for i in range(3)))
+
+
+def inverse_problem(moments, alpha, nu0: float, h: float = 1.0, *, gamma=None,
+                    lambda_tol: float = 1e-12) -> list[InverseSolution]:
+    """Seed 001 (2.4)–(2.8) (and (4.8) with h = κ): the orientations with the unit body
+    direction ``alpha`` (principal axes) along the tidal axis and the rotor moments k' that
+    make them equilibria, for the multiplier ν0.
+
+    λ0 ≠ 0: two solutions, λ0 = ±√λ0², γ = λ0⁻¹(σ0 − A)α (2.6), k' = 3λ0 h α + (ν0 − A)γ (2.7);
+    they differ by the half-turn about α and k' changes sign.  λ0 = 0 (α a principal axis,
+    (2.9)): γ is any unit vector ⊥ α (``gamma``, default the two principal axes ⊥ α, ±) and
+    k' = (ν0 − A)γ (2.8).
+    """
+    A = np.asarray(moments, dtype=float).reshape(3)
+    a = np.asarray(alpha, dtype=float).reshape(3)
+    a = a / np.linalg.norm(a)
+    sigma = float(A @ (a * a))                                   # (2.4)
+    lam2 = lambda_squared(A, a)                                 # (2.5), (2.9)
+    scale = float(np.max(np.abs(A)))
+    out = []
+    if lam2 > (lambda_tol * scale) ** 2:
+        lam0 = math.sqrt(lam2)
+        for lam in (lam0, -lam0):
+            g = (sigma - A) * a / lam                           # (2.6)
+            k = 3.0 * lam * h * a + (nu0 - A) * g               # (2.7)
+            out.append(InverseSolution(a, g, k, sigma, lam, float(nu0), h))
+        return out
+    if gamma is None:
+        i = int(np.argmax(np.abs(a)))
+        gammas = []
+        for j in range(3):
+            if j != i:
+                e = np.zeros(3)
+                e[j] = 1.0
+                gammas += [e, -e]
+    else:
+        gammas = [np.asarray(gamma, dtype=float).reshape(3)]
+    for g in gammas:
+        g = g - (g @ a) * a
+        g = g / np.linalg.norm(g)
+        out.append(InverseSolution(a, g, (nu0 - A) * g, sigma, 0.0, float(nu0), h))  # (2.8)
+    return out
+
+
+def family_2_10(moments, theta: float, nu0: float) -> InverseSolution:
+    """(2.10) of seed 001 (and (4.9)): x1 along the tidal axis, γ = (0, sin ϑ, cos ϑ)."""
+    A = np.asarray(moments, float)
+    g = np.array([0.0, math.sin(theta), math.cos(theta)])
+    k = np.array([0.0, (nu0 - A[1]) * math.sin(theta), (nu0 - A[2]) * math.cos(theta)])
+    return InverseSolution(np.array([1.0, 0.0, 0.0]), g, k, float(A[0]), 0.0, float(nu0), math.nan)
+
+
+def family_2_11(moments, theta: float, nu0: float, h: float = 1.0) -> InverseSolution:
+    """(2.11) of seed 001 (and (4.10) with h = κ): α = (0, cos ϑ, −sin ϑ), γ = (0, sin ϑ, cos ϑ),
+
+        k2' = [ν0 − A2 − 3(A2 − A3) h cos²ϑ] sin ϑ,   k3' = [ν0 − A3 − 3(A3 − A2) h sin²ϑ] cos ϑ.
+
+    The transcription prints "+3(A2 − A3)" and "+3(A3 − A2)": with those signs (*) fails
+    (``test_family_2_11_printed_signs_fail``); (2.7) with λ0 = −Σ A α γ = −(A2 − A3) sin ϑ cos ϑ
+    gives the minus signs, i.e. k_i' = [ν0 − A_i − 3h(A_i − A_j) α_i²] γ_i."""
+    A = np.asarray(moments, float)
+    s, c = math.sin(theta), math.cos(theta)
+    a = np.array([0.0, c, -s])
+    g = np.array([0.0, s, c])
+    k = np.array([0.0, (nu0 - A[1] - 3.0 * (A[1] - A[2]) * h * c * c) * s,
+                  (nu0 - A[2] - 3.0 * (A[2] - A[1]) * h * s * s) * c])
+    sigma = float(A @ (a * a))
+    lam = -float(np.sum(A * a * g))
+    return InverseSolution(a, g, k, sigma, lam, float(nu0), h)
+
+
+def reduced_residual(moments, alpha, gamma, k_reduced, h: float) -> np.ndarray:
+    """(*) in reduced units, principal axes: y × Jy − 3h α × Jα + y × k' (zero at equilibrium)."""
+    A = np.asarray(moments, float)
+    a, g, k = (np.asarray(v, float) for v in (alpha, gamma, k_reduced))
+    return np.cross(g, A * g) - 3.0 * h * np.cross(a, A * a) + np.cross(g, k)
+
+
+def multipliers(moments, alpha, gamma, k_reduced) -> tuple[float, float, float]:
+    """σ, λ, ν of (2.2), (2.3) at an equilibrium: σ = Σ A α², λ = −Σ A α γ, ν = Σ A γ² + k'·γ."""
+    A = np.asarray(moments, float)
+    a, g, k = (np.asarray(v, float) for v in (alpha, gamma, k_reduced))
+    return float(A @ (a * a)), float(-np.sum(A * a * g)), float(A @ (g * g) + k @ g)
+
+
+# =========================================================================== sufficient conditions
+
+def second_variation(moments, alpha, gamma, sigma: float, lam: float, nu: float, h: float) -> np.ndarray:
+    """δ²W2* of (3.1) of seed 001 on the manifold (3.2), as a 3x3 matrix K in the basis
+    δφ = φ1 α + φ2 β + φ3 γ (β = γ × α) of the tangent rotations: ξ = φ2 γ − φ3 β,
+    η = φ1 β − φ2 α.  K = K0 + ν diag(1, 1, 0), K33 = 3h Σ (A_s − σ) β_s² = 3h g0."""
+    A = np.asarray(moments, float)
+    a, g = np.asarray(alpha, float), np.asarray(gamma, float)
+    b = np.cross(g, a)
+    Q = np.zeros((6, 6))
+    Q[:3, :3] = np.diag(3.0 * h * (A - sigma))
+    Q[:3, 3:] = Q[3:, :3] = np.diag(3.0 * lam * h * np.ones(3))
+    Q[3:, 3:] = np.diag(nu - A)
+    B = np.zeros((6, 3))
+    B[:3, 1], B[:3, 2] = g, -b
+    B[3:, 0], B[3:, 1] = b, -a
+    return B.T @ Q @ B
+
+
+@dataclass(frozen=True)
+class SufficientConditions:
+    """(3.3)/(3.4) of seed 001 for one equilibrium: Δ(ν) = g0 ν² + g1 ν + g2 = det K(ν)/(3h);
+    ``stable`` ⇔ g0 > 0, 2 g0 ν0 + g1 > 0, Δ(ν0) > 0 ⇔ g0 > 0 and ν0 > ν2 (largest root)."""
+
+    g0: float
+    g1: float
+    g2: float
+    nu0: float
+    nu1: float
+    nu2: float
+    stable: bool
+    hessian_eigenvalues: np.ndarray
+
+    def to_dict(self) -> dict:
+        return {"g0": self.g0, "g1": self.g1, "g2": self.g2, "nu0": self.nu0, "nu1": self.nu1,
+                "nu2": self.nu2, "stable": self.stable, "hessian_eigenvalues": self.hessian_eigenvalues.tolist()}
+
+
+def sufficient_conditions(moments, alpha, gamma, k_reduced, h: float) -> SufficientConditions:
+    """The conditions (3.3)–(3.4) of seed 001 (triangular points: α → β', h → κ, k' → k'').
+
+    g0, g1, g2 are computed as the coefficients of det K(ν)/(3h) (``second_variation``); they
+    agree with the printed (3.3) (``seed_g_coefficients``, tested on random cases), but this
+    form has no division, so it also covers λ0 = 0 (the families (2.10), (2.11)), where the
+    printed g0 = λ0⁻² Π(σ0 − A_s) and β_s0 = λ0⁻¹(...) are 0/0.
+    """
+    A = np.asarray(moments, float)
+    sigma, lam, nu = multipliers(A, alpha, gamma, k_reduced)
+    K0 = second_variation(A, alpha, gamma, sigma, lam, 0.0, h)
+    c2 = K0[2, 2]
+    c1 = K0[0, 0] * K0[2, 2] - K0[0, 2] ** 2 + K0[1, 1] * K0[2, 2] - K0[1, 2] ** 2
+    c0 = float(np.linalg.det(K0))
+    g0, g1, g2 = c2 / (3.0 * h), c1 / (3.0 * h), c0 / (3.0 * h)
+    disc = g1 * g1 - 4.0 * g0 * g2
+    if g0 != 0.0 and disc >= 0.0:
+        r = math.sqrt(disc)
+        nu1, nu2 = sorted(((-g1 - r) / (2 * g0), (-g1 + r) / (2 * g0)))
+    else:
+        nu1 = nu2 = math.nan
+    ev = np.linalg.eigvalsh(K0 + nu * np.diag([1.0, 1.0, 0.0]))
+    stable = bool(g0 > 0 and 2 * g0 * nu + g1 > 0 and g0 * nu * nu + g1 * nu + g2 > 0)
+    return SufficientConditions(float(g0), float(g1), float(g2), nu, nu1, nu2, stable, ev)
+
+
+def seed_g_coefficients(moments, alpha, gamma, sigma: float, lam: float, h: float) -> tuple[float, float, float, float]:
+    """g0 (both printed forms), g1, g2 of (3.3) of seed 001 exactly as printed (λ0 ≠ 0).
+
+    Σ_(123) is the cyclic sum over (1, 2, 3); β = γ × α.  Note: the printed β_10 =
+    λ0⁻¹(A2 − A3) α20 α30 has the wrong sign (γ_i = λ0⁻¹(σ0 − A_i)α_i gives (A3 − A2)); only
+    β_s² enters.  Returns (g0 = Σ(A_s − σ0)β_s², g0 = λ0⁻²Π(σ0 − A_s), g1, g2).
+    """
+    A = np.asarray(moments, float)
+    a, g = np.asarray(alpha, float), np.asarray(gamma, float)
+    b = np.cross(g, a)
+    g0 = float(np.sum((A - sigma) * b * b))
+    g0b = float(np.prod(sigma - A) / lam**2)
+
+    def cyc(f):
+        return sum(f(i, (i + 1) % 3, (i + 2) % 3) for i in range(3))
+
+    S = cyc(lambda i, j, k: (A[j] - sigma) * (A[k] - sigma) * a[i] ** 2)
+    g1 = -g0 * cyc(lambda i, j, k: (A[j] + A[k]) * g[i] ** 2) + 3 * h * S - 3 * h * lam**2
+    g2 = (g0 * cyc(lambda i, j, k: A[j] * A[k] * g[i] ** 2) - 3 * h * float(np.sum(A * b * b)) * S
+          + 3 * h * lam**2 * (float(A @ (a * a)) - 3 * h * float(np.sum((A - sigma) * g * g))))
+    return g0, g0b, float(g1), float(g2)
+
+
+def conditions_2_10(moments, theta: float, nu0: float, h: float = 1.0) -> tuple[bool, float, float, float]:
+    """(3.5) of seed 001 for the family (2.10), completed.  Returns (stable, g0, ν_a, ν_b).
+
+    Printed: g0 = A2 cos ϑ + A3 sin ϑ − A1 > 0, ν0 > ν2 = A2 cos²ϑ + A3 sin²ϑ (the squares of
+    g0 are lost in the transcription: g0 = Σ(A_s − σ0)β_s², β = γ × α = (0, cos ϑ, −sin ϑ),
+    σ0 = A1).  Expanding (3.1) on (3.2) directly, with δφ = φ1 α + φ2 β + φ3 γ:
+
+        δ²W2* = (ν0 − A2 cos²ϑ − A3 sin²ϑ) φ1²
+              + [3h((A2 − A1) sin²ϑ + (A3 − A1) cos²ϑ) + ν0 − A1] φ2²
+              + 6h (A3 − A2) sin ϑ cos ϑ φ2 φ3 + 3h g0 φ3²,
+
+    so besides g0 > 0 and ν0 > ν_a = A2 cos²ϑ + A3 sin²ϑ (the printed ν2) it needs
+    ν0 > ν_b = A1 − 3h((A2 − A1) sin²ϑ + (A3 − A1) cos²ϑ) + 3h (A3 − A2)² sin²ϑ cos²ϑ / g0,
+    which the printed (3.5) omits (the test shows attitudes that satisfy the printed
+    conditions and are saddles of W2).
+    """
+    A = np.asarray(moments, float)
+    c2, s2 = math.cos(theta) ** 2, math.sin(theta) ** 2
+    g0 = A[1] * c2 + A[2] * s2 - A[0]
+    nu_a = A[1] * c2 + A[2] * s2
+    nu_b = (A[0] - 3.0 * h * ((A[1] - A[0]) * s2 + (A[2] - A[0]) * c2)
+            + (3.0 * h * (A[2] - A[1]) ** 2 * s2 * c2 / g0 if g0 != 0 else math.inf))
+    return bool(g0 > 0 and nu0 > nu_a and nu0 > nu_b), g0, nu_a, nu_b
+
+
+def conditions_2_11(moments, theta: float, nu0: float, h: float = 1.0) -> tuple[bool, float, float, float]:
+    """(3.6) of seed 001 for (2.11), α = (0, cos ϑ, −sin ϑ): g0 = A1 − A2 α2² − A3 α3² > 0,
+    ν0 > ν1 = A1 + 3h (A2 − A3)² α2² α3² / g0, ν0 > ν2 = A2 α2² + A3 α3² + 3h (A2 − A3)(α2² − α3²).
+    Returns (stable, g0, ν1, ν2)."""
+    A = np.asarray(moments, float)
+    a2, a3 = math.cos(theta) ** 2, math.sin(theta) ** 2
+    g0 = A[0] - A[1] * a2 - A[2] * a3
+    nu1 = A[0] + 3.0 * h * (A[1] - A[2]) ** 2 * a2 * a3 / g0 if g0 != 0 else math.inf
+    nu2 = A[1] * a2 + A[2] * a3 + 3.0 * h * (A[1] - A[2]) * (a2 - a3)
+    return bool(g0 > 0 and nu0 > nu1 and nu0 > nu2), g0, nu1, nu2
+
+
+# =========================================================================== centre-of-mass offset
+
+def com_offset(point: str, mass_ratio: float, inertia, dcm, mass: float, distance: float) -> dict:
+    """First-order (in ε = l²/a²) displacement of the centre of mass from Lk, (1.10) of seed 001.
+
+    Hess(W1)₀ · x'(1) ε = −(1/m) ∇W2(A)/a² with A in kg·m² (ε A' = A/a²), so in metres
+    δ = −a⁻¹ m⁻¹ Hess(W1)⁻¹ ∇W2(A); ``dcm`` is the frame DCM (rows X, Y, Z in the axes of
+    ``inertia``), ``mass`` kg, ``distance`` a (m).  The gyrostatic term does not depend on the
+    position.  At L1–L3 this is (2.13): x'(1) = (∂h/∂x')₀ Σ(3α_s² − 1)A_s' / (2m(1 + 2h⁰)) —
+    the printed "1 + h⁰" contradicts the seed's own (2.12), ∂²W1/∂x'² = −1 − 2h⁰ —, y'(1) = 0,
+    z'(1) = −λ0 (∂h/∂x')₀/(m h⁰); at L4/L5 z'(1) = −(3/2m)(p Σ A_s'α_sγ_s + √3 sign y' Σ A_s'β_sγ_s).
+    Returns the offset in seed components (units of a, and m) and in frame components (m).
+    """
+    pos = point_position(mass_ratio, point)
+    J = np.asarray(inertia, float)
+    R = np.asarray(dcm, float)
+    Rs = SEED_FROM_FRAME @ R                      # rows: seed x, y, z in body axes
+    N = Rs @ J @ Rs.T
+    grad = gradient_w2(mass_ratio, pos, N, float(np.trace(J)))
+    Hs = hessian_w1(mass_ratio, pos)
+    delta_seed_units = -np.linalg.solve(Hs, grad) / (mass * distance * distance)
+    delta_seed_m = delta_seed_units * distance
+    return {"point": point, "offset_seed_units_of_a": delta_seed_units.tolist(),
+            "offset_seed_m": delta_seed_m.tolist(),
+            "offset_frame_m": (SEED_FROM_FRAME.T @ delta_seed_m).tolist(),
+            "gradient_w2": grad.tolist(), "hessian_w1": Hs.tolist()}
+
+
+# =========================================================================== dynamics
+
+def _skew(v):
+    v = np.asarray(v, float)
+    S = np.zeros(v.shape[:-1] + (3, 3))
+    S[..., 0, 1], S[..., 0, 2], S[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    S[..., 1, 0], S[..., 2, 0], S[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return S
+
+
+def gyrostat_rhs(R, omega, inertia, rotor_momentum, environment, torque=(0.0, 0.0, 0.0), damping=None):
+    """Full nonlinear equations (SI) of a gyrostat in the rotating frame:
+
+        J ω̇ = −ω × (J ω + k) + τ_g(R) + T − D ω_rel,   Ṙ = R [ω_rel]×,   ω_rel = ω − ω0 y,
+
+    ω the absolute angular velocity of the body (body axes), τ_g the tidal gravity-gradient
+    torque 3 ω0² vee(J N − N J), N = Rᵀ H R (``TidalEnvironment.gravity_torque``)."""
+    env = as_environment(environment)
+    R = np.asarray(R, float)
+    w = np.asarray(omega, float)
+    J = np.asarray(inertia, float)
+    k = np.asarray(rotor_momentum, float)
+    D = DampingModel.of(damping).matrix
+    w_rel = w - env.mean_motion * R[1]
+    dR = R @ _skew(w_rel)
+    tq = -np.cross(w, J @ w + k) + env.gravity_torque(R, J) + np.asarray(torque, float) - D @ w_rel
+    return dR, np.linalg.solve(J, tq)
+
+
+def gyrostat_linearize(inertia, rotor_momentum, environment, dcm, damping=None) -> np.ndarray:
+    """State matrix (6x6, SI) in (δφ, δω) at an equilibrium (R = R0(I + [δφ]×), ω = ω0 y0 + δω):
+
+        δφ̇ = −ω0 [y0]× δφ + δω,
+        δω̇ = J⁻¹ {3ω0² Σ h_i ([v_i]× J − [J v_i]×)[v_i]× + ω0 D [y0]×} δφ
+             + J⁻¹ {ω0 ([J y0]× − [y0]× J) + [k]× − D} δω,
+
+    H = Σ h_i u_i u_iᵀ, v_i = R0ᵀ u_i — stability.py's matrix with the tidal tensor in place of
+    zzᵀ and the rotor term [k]× (from −δω × k)."""
+    env = as_environment(environment)
+    J = np.asarray(inertia, float)
+    R0 = np.asarray(dcm, float)
+    k = np.asarray(rotor_momentum, float)
+    D = DampingModel.of(damping).matrix
+    w0 = env.mean_motion
+    y0 = R0[1]
+    hv, U = np.linalg.eigh(env.tidal)
+    Kg = np.zeros((3, 3))
+    for hi, ui in zip(hv, U.T):
+        v = R0.T @ ui
+        Sv = _skew(v)
+        Kg += hi * (Sv @ J - _skew(J @ v)) @ Sv
+    Sy = _skew(y0)
+    Jinv = np.linalg.inv(J)
+    A = np.zeros((6, 6))
+    A[:3, :3] = -w0 * Sy
+    A[:3, 3:] = np.eye(3)
+    A[3:, :3] = Jinv @ (3.0 * w0 * w0 * Kg + w0 * D @ Sy)
+    A[3:, 3:] = Jinv @ (w0 * (_skew(J @ y0) - Sy @ J) + _skew(k) - D)
+    return A
+
+
+def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAULT_TOL) -> list[dict]:
+    """Per equilibrium: eigenvalues/ω0 of ``gyrostat_linearize``, the verdict of stability.py's
+    rule (unstable / marginal / asymptotically_stable) and, when T = 0, ``lagrange_stable``:
+    V has a strict minimum on SO(3) (the sufficient condition (3.3) of seed 001)."""
+    env = solution.environment
+    w0 = env.mean_motion
+    J = solution.spacecraft.inertia
+    out = []
+    for i, R in enumerate(solution.equilibria.dcm):
+        ev = np.linalg.eigvals(gyrostat_linearize(J, solution.rotor_momentum, env, R, damping)) / w0
+        ev = ev[np.argsort(-ev.real, kind="stable")]
+        mr = float(ev[0].real)
+        verdict = Verdict.UNSTABLE if mr > tol else (Verdict.ASYMPTOTICALLY_STABLE if mr < -tol else Verdict.MARGINAL)
+        item = {"index": i, "eigenvalues_normalized": [[float(e.real), float(e.imag)] for e in ev],
+                "max_real_part_normalized": mr, "verdict": verdict.value}
+        if not np.any(solution.torque_body):
+            item["lagrange_stable"] = bool(np.all(potential_hessian(J, solution.rotor_momentum, env, R)[0] > 0))
+        out.append(item)
+    return out
+
+
+def potential_hessian(inertia, rotor_momentum, environment, dcm, step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and matrix of the Hessian of V (J) on SO(3) in the body rotation vector δφ,
+    R = R0 exp([δφ]×), by central differences of V (independent of the seed's formulas)."""
+    from scipy.spatial.transform import Rotation
+    env = as_environment(environment)
+    R0 = np.asarray(dcm, float)
+    J = np.asarray(inertia, float)
+    k = np.asarray(rotor_momentum, float)
+
+    def V(phi):
+        return float(env.potential(R0 @ Rotation.from_rotvec(phi).as_matrix(), J, k))
+
+    Hm = np.zeros((3, 3))
+    E = np.eye(3) * step
+    v0 = V(np.zeros(3))
+    for i in range(3):
+        for j in range(i, 3):
+            if i == j:
+                Hm[i, i] = (V(E[i]) - 2 * v0 + V(-E[i])) / step**2
+            else:
+                Hm[i, j] = Hm[j, i] = (V(E[i] + E[j]) - V(E[i] - E[j]) - V(E[j] - E[i]) + V(-E[i] - E[j])) / (4 * step**2)
+    Hm = 0.5 * (Hm + Hm.T)
+    return np.linalg.eigvalsh(Hm), Hm
+
+
+# =========================================================================== JSON-friendly entry points
+
+def _spacecraft(inertia) -> Spacecraft:
+    if isinstance(inertia, Spacecraft):
+        return inertia
+    J = np.asarray(inertia, dtype=float)
+    if J.shape == (3,):
+        return Spacecraft.from_principal(*J)
+    if J.shape == (6,):
+        return Spacecraft.from_tensor(*J)
+    return Spacecraft(J)
+
+
+def libration_inverse(inertia, direction, nu0: float, *, point: str = "L1", mass_ratio: float = MU_EARTH_MOON,
+                      mean_motion: float | None = None, gamma=None, circular: bool = False) -> dict:
+    """The inverse problem of seed 001 as a JSON-friendly dict (the CLI ``libration`` command).
+
+    ``inertia``: principal moments (3,), tensor entries (6,: ixx iyy izz ixy ixz iyz) or 3x3,
+    kg·m²; ``direction``: the body direction (body axes) to put along the x axis (L1–L3:
+    pointing at the primaries), along β' (L4, L5: at the point C) or along the radial Z
+    (``circular=True``); ``nu0`` kg·m².  Returns the point data, and per solution the frame
+    DCM (rows X, Y, Z in body axes), quaternion, the rotor momentum k (N·m·s, body axes),
+    the reduced k' / k'', multipliers, residual and the sufficient conditions.
+    """
+    sc = _spacecraft(inertia)
+    from .libration import MEAN_MOTION_EARTH_MOON
+    w0 = float(mean_motion) if mean_motion is not None else MEAN_MOTION_EARTH_MOON
+    env = TidalEnvironment.circular(w0) if circular else TidalEnvironment.libration(point, mass_ratio, w0)
+    P = sc.body_from_principal
+    A = sc.principal_moments
+    alpha = P.T @ np.asarray(direction, float)
+    sols = inverse_problem(A, alpha, nu0, env.h_eff, gamma=None if gamma is None else P.T @ np.asarray(gamma, float))
+    items = []
+    for s in sols:
+        Rt = np.array([np.cross(s.gamma, s.alpha), s.gamma, s.alpha])   # tidal frame, principal axes
+        R = env.tidal_frame.T @ Rt @ P.T                                   # frame DCM, body axes
+        k = env.q * w0 * (P @ s.k_reduced)                                 # N·m·s
+        res = np.linalg.norm(env.equilibrium_residual(R, sc.inertia, k))
+        cond = sufficient_conditions(A, s.alpha, s.gamma, s.k_reduced, env.h_eff)
+        items.append({"lambda0": s.lam, "sigma0": s.sigma, "nu0": s.nu, "dcm": R.tolist(),
+                      "quaternion_xyzw": quaternions_xyzw(R[None])[0].tolist(),
+                      "gamma_principal": s.gamma.tolist(), "alpha_principal": s.alpha.tolist(),
+                      "k_reduced": s.k_reduced.tolist(), "rotor_momentum_nms": k.tolist(),
+                      "torque_residual_nm": float(res), "sufficient_conditions": cond.to_dict()})
+    info = {"circular": True} if circular else libration_point(point, mass_ratio).to_dict()
+    return {"point": None if circular else point, "mass_ratio": None if circular else mass_ratio,
+            "mean_motion": w0, "q": env.q, "h_eff": env.h_eff, "point_data": info,
+            "principal_moments": A.tolist(), "lambda0_zero": len(sols) > 0 and sols[0].lam == 0.0,
+            "solutions": items}
+
+
+__all__ = ["GENERIC_COUNT", "GyrostatSolution", "HomotopyReport", "InverseSolution", "SufficientConditions",
+           "as_environment", "assess_gyrostat", "com_offset", "conditions_2_10", "conditions_2_11",
+           "family_2_10", "family_2_11", "gyrostat_linearize", "gyrostat_rhs", "inverse_problem",
+           "lambda_squared", "libration_inverse", "multipliers", "potential_hessian", "reduced_residual",
+           "second_variation", "seed_g_coefficients", "solve_gyrostat", "solve_reduced", "sufficient_conditions"]
