@@ -66,6 +66,13 @@ def build_parser() -> argparse.ArgumentParser:
     rate.add_argument("--mean-motion", type=_finite, metavar="W0", help="orbital rate ω0, rad/s")
     rate.add_argument("--altitude", type=_finite, metavar="H", help="circular orbit altitude above the equator radius, m")
     s.add_argument("--mu", type=_finite, default=MU_EARTH, help="gravitational parameter, m³/s² (default: Earth)")
+    s.add_argument("--rotor-momentum", nargs=3, type=_finite, metavar=("HX", "HY", "HZ"),
+                   help="gyrostat: constant rotor momentum, N·m·s, body axes (seed 001; certified homotopy)")
+    s.add_argument("--libration-point", choices=["L1", "L2", "L3", "L4", "L5"],
+                   help="centre of mass at this libration point of two primaries (seed 001) instead of a "
+                        "circular orbit about one body; --mean-motion is the primaries' orbital rate")
+    s.add_argument("--mass-ratio", type=_finite, default=None, metavar="MU",
+                   help="primaries' mass ratio μ = m2/(m1+m2) (default Earth–Moon 0.012150584)")
     s.add_argument("--damping", type=_finite, metavar="D",
                    help="scalar damper on the rate relative to the orbital frame, N·m·s (≥ 0): adds the "
                         "stability of every equilibrium and the nearest stable target (dimensional entry)")
@@ -88,6 +95,24 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--publish", action="store_true", help="republish the recorded inputs on their topics")
     r.add_argument("--rate", type=_finite, default=1.0, help="with --publish: speed-up factor (default 1)")
     r.add_argument("--namespace", default="", help="with --publish: namespace of the republished topics")
+
+    lib = sub.add_parser("libration", help="seed 001 inverse problem: the rotor momentum that makes an attitude an "
+                                          "equilibrium at a libration point",
+                         description="Given the body direction to point along the x axis (L1–L3: at the "
+                                     "primaries) or along β′ (L4, L5), and ν0 (kg·m²), the orientations and the "
+                                     "required gyrostatic momentum k (N·m·s, body axes), both signs of λ0.")
+    src2 = lib.add_mutually_exclusive_group(required=True)
+    src2.add_argument("--inertia", nargs=3, type=_finite, metavar=("I1", "I2", "I3"))
+    src2.add_argument("--inertia-tensor", nargs=6, type=_finite, metavar=("IXX", "IYY", "IZZ", "IXY", "IXZ", "IYZ"))
+    lib.add_argument("--direction", nargs=3, type=_finite, required=True, metavar=("DX", "DY", "DZ"),
+                     help="body direction (body axes) to align")
+    lib.add_argument("--nu0", type=_finite, required=True, help="ν0 of seed 001 (2.4), kg·m²")
+    lib.add_argument("--point", choices=["L1", "L2", "L3", "L4", "L5"], default="L1")
+    lib.add_argument("--mass-ratio", type=_finite, default=None, metavar="MU")
+    lib.add_argument("--mean-motion", type=_finite, default=None, metavar="W0",
+                     help="primaries' orbital rate, rad/s (default: Earth–Moon)")
+    lib.add_argument("--circular", action="store_true", help="a circular orbit about one body instead (h = 1)")
+    lib.add_argument("--json", action="store_true")
 
     rep = sub.add_parser("report", help="timeline picture and text summary of a recorded log")
     rep.add_argument("logs", nargs="+", type=Path, metavar="LOG.mcap")
@@ -113,6 +138,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return demo_main(args.config, args.out, args.orbits)
         if args.command in ("replay", "report", "recover"):
             return _cmd_log(args, sys.stdout)
+        if args.command == "libration":
+            return _cmd_libration(args, sys.stdout)
     except UsageError as err:
         parser.exit(2, f"sat-equilibria: error: {err}\n")
     except BrokenPipeError:
@@ -122,6 +149,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     dimensional = args.inertia is not None or args.inertia_tensor is not None
+    gyrostat = args.rotor_momentum is not None or args.libration_point is not None
+    if gyrostat:
+        return _solve_gyrostat(args, out)
+    if args.mass_ratio is not None:
+        raise UsageError("--mass-ratio goes with --libration-point")
     if dimensional:
         if args.torque is None:
             raise UsageError("--inertia/--inertia-tensor needs --torque TX TY TZ")
@@ -164,6 +196,89 @@ def _cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
         verdicts, target_line = _add_stability(record, sol, args.damping, attitude)
         header += "\n" + target_line
     _emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
+    return 0
+
+
+def _spacecraft_of(args: argparse.Namespace) -> Spacecraft:
+    try:
+        return (Spacecraft.from_principal(*args.inertia) if args.inertia is not None
+                else Spacecraft.from_tensor(*args.inertia_tensor))
+    except (InvalidInertia, ValueError) as err:
+        raise UsageError(str(err)) from None
+
+
+def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
+    """``solve --rotor-momentum … [--libration-point Lk --mass-ratio MU]`` (seed 001)."""
+    from .gyrostat import assess_gyrostat, solve_gyrostat
+    from .libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON, environment
+
+    if args.inertia is None and args.inertia_tensor is None:
+        raise UsageError("--rotor-momentum/--libration-point need --inertia or --inertia-tensor")
+    if args.damping is not None and args.damping < 0:
+        raise UsageError("--damping must be ≥ 0 N·m·s")
+    if args.attitude is not None:
+        raise UsageError("--attitude is not supported with --rotor-momentum yet")
+    sc = _spacecraft_of(args)
+    try:
+        if args.libration_point is not None:
+            if args.altitude is not None:
+                raise UsageError("--altitude is for a circular orbit; give --mean-motion of the primaries")
+            mu = MU_EARTH_MOON if args.mass_ratio is None else args.mass_ratio
+            w0 = args.mean_motion if args.mean_motion is not None else MEAN_MOTION_EARTH_MOON
+            env = environment("libration", mean_motion=w0, point=args.libration_point, mass_ratio=mu)
+        else:
+            if args.mass_ratio is not None:
+                raise UsageError("--mass-ratio goes with --libration-point")
+            if args.mean_motion is None and args.altitude is None:
+                raise UsageError("--rotor-momentum on a circular orbit needs --mean-motion W0 or --altitude H")
+            orbit = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
+                     else CircularOrbit.from_altitude(args.altitude, mu=args.mu))
+            env = environment("circular", mean_motion=orbit.mean_motion)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    k = args.rotor_momentum if args.rotor_momentum is not None else (0.0, 0.0, 0.0)
+    sol = solve_gyrostat(sc, k, env, args.torque)
+    record = sol.to_dict()
+    verdicts = None
+    if args.damping is not None:
+        results = assess_gyrostat(sol, args.damping)
+        for item, res in zip(record["equilibria"], results):
+            item["stability"] = res
+        verdicts = [r["verdict"] for r in results]
+        record["stable_count"] = sum(v == "asymptotically_stable" for v in verdicts)
+    where = env.to_dict()
+    where = f"libration point {where.get('point')}" if where.get("kind") == "libration" else "circular orbit"
+    header = (f"gyrostat, rotor momentum {list(k)} N·m·s, {where}: "
+              f"{sol.message}" + ("" if sol.report.certified else "  [NOT certified complete]"))
+    _emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
+    return 0
+
+
+def _cmd_libration(args: argparse.Namespace, out: TextIO) -> int:
+    from .gyrostat import libration_inverse
+    from .libration import MU_EARTH_MOON
+
+    sc = _spacecraft_of(args)
+    if not np.linalg.norm(args.direction) > 0:
+        raise UsageError("--direction must be a nonzero vector")
+    inertia = sc.inertia
+    try:
+        record = libration_inverse(inertia, np.asarray(args.direction) / np.linalg.norm(args.direction), args.nu0,
+                                   point=args.point, mass_ratio=MU_EARTH_MOON if args.mass_ratio is None
+                                   else args.mass_ratio, mean_motion=args.mean_motion, circular=args.circular)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    if args.json:
+        json.dump(record, out, default=float)
+        out.write("\n")
+        return 0
+    sols = record.get("solutions", [])
+    out.write(f"{'circular orbit' if args.circular else args.point}: {len(sols)} solution(s)\n")
+    for i, item in enumerate(sols):
+        q = item.get("quaternion_xyzw")
+        k = item.get("rotor_momentum_nms")
+        out.write(f"  #{i}: q = {np.round(q, 6).tolist()}  k = {np.round(k, 9).tolist()} N·m·s  "
+                  f"torque residual {item.get('torque_residual_nm', float('nan')):.2e} N·m\n")
     return 0
 
 

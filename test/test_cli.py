@@ -105,3 +105,21 @@ def test_damping_needs_the_spacecraft():
     p = run("solve", "--inertia", "10", "12", "3", "--torque", "0", "0", "0", "--mean-motion", "1e-3",
             "--damping", "0.01", "--attitude", "0", "0", "0", "2")
     assert p.returncode == 2 and "unit quaternion" in p.stderr
+
+
+def test_gyrostat_solve_and_the_libration_inverse_problem():
+    p = run("solve", "--inertia", "10", "12", "3", "--rotor-momentum", "0", "0", "1e-5", "--libration-point", "L1",
+            "--json")
+    assert p.returncode == 0, p.stderr
+    rec = json.loads(p.stdout)
+    assert rec["certified"] and rec["count"] % 4 == 0 and 8 <= rec["count"] <= 24
+    assert max(e["torque_residual_nm"] for e in rec["equilibria"]) < 1e-12
+    p = run("solve", "--inertia", "10", "12", "3", "--rotor-momentum", "0", "0", "0", "--mean-motion", "1.1e-3",
+            "--json")
+    assert json.loads(p.stdout)["count"] == 24  # k = 0 on a circular orbit: the core problem
+    p = run("libration", "--inertia", "10", "12", "3", "--direction", "1", "0", "0", "--nu0", "5", "--point", "L2",
+            "--json")
+    assert p.returncode == 0, p.stderr
+    sols = json.loads(p.stdout)["solutions"]
+    assert sols and max(s["torque_residual_nm"] for s in sols) < 1e-12
+    assert run("solve", "--inertia", "10", "12", "3", "--rotor-momentum", "0", "0", "1").returncode == 2
