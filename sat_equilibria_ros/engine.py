@@ -21,7 +21,7 @@ from .attitude import quaternions_xyzw
 from .model import Spacecraft
 from .regions import fold_distance, region_label
 from .solve import DimensionalSolution, Status, solve_dimensional
-from .stability import StabilityBatch, assess_batch
+from .stability import StabilityBatch, Verdict, assess_batch
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
 BOUNDARY_SEARCH = 0.25
@@ -45,6 +45,9 @@ class EngineConfig:
     damping: float = 0.0
     hysteresis_deg: float = 2.0
     near_boundary: float = NEAR_BOUNDARY
+    #: None: a circular orbit of ``mean_motion`` (the core solver, unless a rotor momentum is
+    #: given); else a ``libration.TidalEnvironment`` (libration point; gyrostat solver, seed 001)
+    environment: object = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,7 +82,7 @@ class Advice:
 
     def values(self) -> dict[str, str]:
         """The classification's key/values (strings, as DiagnosticStatus carries them)."""
-        abc = self.solution.abc or (math.nan, math.nan, math.nan)
+        abc = getattr(self.solution, "abc", None) or (math.nan, math.nan, math.nan)
         return {
             "equilibria_count": str(self.solution.count),
             "stable_count": str(self.stable_count),
@@ -120,13 +123,17 @@ class AdvisorEngine:
         """Validate an inertia tensor (raises ``InvalidInertia``, a ValueError, with a reason)."""
         return Spacecraft(inertia)
 
-    def advise(self, spacecraft: Spacecraft, torque: np.ndarray, attitude_dcm: np.ndarray | None) -> Advice:
+    def advise(self, spacecraft: Spacecraft, torque: np.ndarray, attitude_dcm: np.ndarray | None,
+               rotor_momentum: np.ndarray | None = None) -> Advice:
         t0 = time.perf_counter()
-        sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
-        # a continuum's members are representatives, not targets: advise on isolated ones only
-        dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
-        stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
-                            quadruples=sol.equilibria.quadruples)
+        if self.config.environment is not None or (rotor_momentum is not None and np.any(rotor_momentum)):
+            sol, dcms, stab = self._gyrostat(spacecraft, torque, rotor_momentum)
+        else:
+            sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
+            # a continuum's members are representatives, not targets: advise on isolated ones only
+            dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
+            stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
+                                quadruples=sol.equilibria.quadruples)
         stable = stab.stable_mask
         update = self.tracker.update(dcms, stable, attitude_dcm)
         index = update.index
@@ -138,13 +145,33 @@ class AdvisorEngine:
         level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate)
         return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events)
 
+    def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
+        """Seed 001 path: every equilibrium of the gyrostat (certified homotopy) and its stability."""
+        from .gyrostat import assess_gyrostat, solve_gyrostat
+        from .libration import TidalEnvironment
+
+        env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
+        k = np.zeros(3) if rotor_momentum is None else rotor_momentum
+        sol = solve_gyrostat(spacecraft, k, env, torque)
+        results = assess_gyrostat(sol, self.config.damping) if sol.count else []
+        ev = np.array([[complex(*e) for e in r["eigenvalues_normalized"]] for r in results]).reshape(-1, 6)
+        mr = np.array([r["max_real_part_normalized"] for r in results])
+        verdicts = tuple(Verdict(r["verdict"]) for r in results)
+        stab = StabilityBatch(env.mean_motion, ev, mr, verdicts, np.empty((0, 6, 6)))
+        return sol, sol.equilibria.dcm, stab
+
     def complete(self, advice: Advice, margin: Margin | None | bool = True) -> Advice:
         """The advice with what the target does not need: the distance to the nearest fold
         (searched up to ``BOUNDARY_SEARCH``; ∞ beyond), the verdict that depends on it, and
         the target's torque margins (``margins.equilibrium_margin``; pass a ``Margin`` to
         reuse one, False to skip).  Milliseconds: the node publishes the target first."""
         sol = advice.solution
-        distance = fold_distance(*sol.abc, limit=BOUNDARY_SEARCH) if sol.abc is not None else 0.0
+        abc = getattr(sol, "abc", None)  # None: equal moments (no dimensionless form) or a gyrostat
+        if abc is not None:
+            distance = fold_distance(*abc, limit=BOUNDARY_SEARCH)
+        else:
+            distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
+            margin = False if not isinstance(sol, DimensionalSolution) else margin
         degenerate = bool(sol.equilibria.degenerate.any())
         level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate)
         if margin is True:
@@ -194,6 +221,7 @@ class AdvisorState:
         self.body_frame_id = body_frame_id
         self.orbital_frame_id = orbital_frame_id
         self.torque, self.inertia, self.attitude = InputSlot(), InputSlot(), InputSlot()
+        self.rotor = InputSlot()  # optional gyrostat rotor momentum, N·m·s, body axes
 
     @property
     def ready(self) -> bool:
@@ -202,7 +230,7 @@ class AdvisorState:
 
     @property
     def newest_stamp_ns(self) -> int:
-        return max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude) if s.stamp_ns is not None)
+        return max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude, self.rotor) if s.stamp_ns is not None)
 
     def offer_torque(self, torque: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         self._frame(frame_id, self.body_frame_id, "body_frame_id")
@@ -216,8 +244,12 @@ class AdvisorState:
         self._frame(frame_id, self.orbital_frame_id, "orbital_frame_id")
         return self._store(self.attitude, np.asarray(dcm, dtype=float), stamp_ns, now_ns)
 
+    def offer_rotor_momentum(self, momentum: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
+        self._frame(frame_id, self.body_frame_id, "body_frame_id")
+        return self._store(self.rotor, np.asarray(momentum, dtype=float), stamp_ns, now_ns)
+
     def advise(self) -> Advice:
-        return self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value)
+        return self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value, self.rotor.value)
 
     @staticmethod
     def _frame(frame_id: str, want: str, parameter: str) -> None:
@@ -236,3 +268,19 @@ def _same(a, b) -> bool:
     if isinstance(a, Spacecraft):
         return np.array_equal(a.inertia, b.inertia)
     return np.array_equal(a, b)
+
+
+def engine_config(params: dict) -> EngineConfig:
+    """EngineConfig from the node's parameter values (the node and the replay share it)."""
+    from .environment import CircularOrbit
+
+    w0 = params["orbit.mean_motion"] or CircularOrbit.from_altitude(params["orbit.altitude_m"],
+                                                                     mu=params["orbit.mu"]).mean_motion
+    environment = None
+    if params.get("orbit.type", "circular") == "libration":
+        from .libration import MEAN_MOTION_EARTH_MOON, TidalEnvironment
+
+        w0 = params.get("libration.mean_motion") or MEAN_MOTION_EARTH_MOON
+        environment = TidalEnvironment.libration(params["libration.point"], params["libration.mass_ratio"], w0)
+    return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
+                        hysteresis_deg=float(params["hysteresis_deg"]), environment=environment)

@@ -37,7 +37,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from msg_adapters import InvalidMessage, advice_to_msgs, stamp_to_ns, inertia_from_msg, quaternion_from_msg, vector_from_msg
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
-from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError
+from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError, engine_config
 from .environment import MU_EARTH, CircularOrbit
 
 NODE_NAME = "equilibrium_advisor"
@@ -69,6 +69,12 @@ PARAMETERS: dict[str, tuple[object, ParameterDescriptor]] = {
                                                         description="frame of published attitudes (non-empty)")),
     "body_frame_id": ("base_link", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
                                                        description="frame required on torque and inertia inputs")),
+    "orbit.type": ("circular", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
+                                                   description="circular (about one body) | libration (seed 001)")),
+    "libration.point": ("L1", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
+                                                  description="libration point L1..L5 (orbit.type libration)")),
+    "libration.mass_ratio": (0.012150584, _double("primaries' mass ratio μ = m2/(m1+m2)", 1e-12, 0.5)),
+    "libration.mean_motion": (0.0, _double("primaries' orbital rate, rad/s; 0 = Earth–Moon", 0.0, 1.0)),
     "max_rate_hz": (10.0, _double("maximum re-solve rate, Hz", 0.01, 1000.0)),
     "stale_timeout_s": (5.0, _double("inputs older than this are reported stale, s", 0.0, 1e6)),
     "hysteresis_deg": (2.0, _double("switch target only if another is closer by more than this, deg", 0.0, 180.0)),
@@ -109,6 +115,7 @@ class EquilibriumAdvisor(Node):
         self._subscribe(Vector3Stamped, "disturbance_torque", self._on_torque)
         self._subscribe(InertiaStamped, "inertia", self._on_inertia)
         self._subscribe(QuaternionStamped, "attitude", self._on_attitude)
+        self._subscribe(Vector3Stamped, "rotor_momentum", self._on_rotor_momentum)
         self._unclassified: tuple[Advice, int] | None = None
         self._last_margin = None  # (node time ns, target DCM, Margin)
         self._classify_guard = self.create_guard_condition(self._publish_classification)
@@ -119,8 +126,7 @@ class EquilibriumAdvisor(Node):
     def _engine_config(self, overrides: dict | None = None) -> EngineConfig:
         p = {n: self.get_parameter(n).value for n in PARAMETERS}
         p.update(overrides or {})
-        w0 = p["orbit.mean_motion"] or CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"]).mean_motion
-        return EngineConfig(mean_motion=w0, damping=p["damping"], hysteresis_deg=p["hysteresis_deg"])
+        return engine_config(p)
 
     @staticmethod
     def _check_parameters(p: dict) -> None:
@@ -128,6 +134,10 @@ class EquilibriumAdvisor(Node):
         for name in ("orbital_frame_id", "body_frame_id"):
             if not str(p[name]).strip():
                 raise ValueError(f"{name} must not be empty")
+        if p["orbit.type"] not in ("circular", "libration"):
+            raise ValueError("orbit.type must be 'circular' or 'libration'")
+        if p["libration.point"] not in ("L1", "L2", "L3", "L4", "L5"):
+            raise ValueError("libration.point must be one of L1..L5")
         if p["orbit.mean_motion"] == 0.0:
             CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"])
         elif not (math.isfinite(p["orbit.mean_motion"]) and p["orbit.mean_motion"] > 0.0):
@@ -220,6 +230,9 @@ class EquilibriumAdvisor(Node):
     def _on_attitude(self, msg: QuaternionStamped) -> None:
         self._offer(self.state.offer_attitude, dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)),
                     msg.header)
+
+    def _on_rotor_momentum(self, msg: Vector3Stamped) -> None:
+        self._offer(self.state.offer_rotor_momentum, vector_from_msg(msg.vector, "rotor momentum"), msg.header)
 
     def _offer(self, offer, value, header) -> None:
         if offer(value, header.frame_id, stamp_to_ns(header.stamp), self._now_ns()):

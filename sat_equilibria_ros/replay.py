@@ -26,11 +26,10 @@ from msg_adapters import (InvalidMessage, advice_to_msgs, inertia_from_msg, quat
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .bag import BagMessage, read_messages, read_metadata
-from .engine import AdvisorEngine, AdvisorState, EngineConfig, InputError
-from .environment import CircularOrbit
+from .engine import AdvisorEngine, AdvisorState, InputError, engine_config
 from .node import INPUT_QOS, LATCHED_QOS, NODE_NAME, PARAMETERS, PARAMETERS_METADATA
 
-INPUTS = ("disturbance_torque", "inertia", "attitude")
+INPUTS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
 OUTPUTS = ("target_attitude", "equilibria", "classification")
 #: Targets closer than this are "the same" in the comparison.
 SAME_TARGET_RAD = 1e-9
@@ -47,13 +46,6 @@ def recorded_parameters(files: list[Path]) -> dict[str, object]:
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
     params.update({k: json.loads(v) for k, v in meta.items() if k in params})
     return params
-
-
-def engine_config(params: dict[str, object]) -> EngineConfig:
-    w0 = params["orbit.mean_motion"] or CircularOrbit.from_altitude(params["orbit.altitude_m"],
-                                                                     mu=params["orbit.mu"]).mean_motion
-    return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
-                        hysteresis_deg=float(params["hysteresis_deg"]))
 
 
 @dataclass
@@ -179,6 +171,9 @@ def _offer(state: AdvisorState, kind: str, msg, log_ns: int) -> bool:
         return state.offer_torque(vector_from_msg(msg.vector, "torque"), header.frame_id, stamp_to_ns(header.stamp), log_ns)
     if kind == "inertia":
         return state.offer_inertia(inertia_from_msg(msg.inertia), header.frame_id, stamp_to_ns(header.stamp), log_ns)
+    if kind == "rotor_momentum":
+        return state.offer_rotor_momentum(vector_from_msg(msg.vector, "rotor momentum"), header.frame_id,
+                                          stamp_to_ns(header.stamp), log_ns)
     return state.offer_attitude(dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)), header.frame_id,
                                 stamp_to_ns(header.stamp), log_ns)
 

@@ -39,7 +39,8 @@ class Timeline:
 
 
 def timeline(files: list[Path]) -> Timeline:
-    from .replay import engine_config, recorded_parameters
+    from .engine import engine_config
+    from .replay import recorded_parameters
 
     tl = Timeline()
     try:

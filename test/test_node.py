@@ -190,3 +190,41 @@ def test_classification_carries_the_targets_margin(h):
                         and values(h.received["classification"][-1]).get("margin_nm"))
     v = values(h.received["classification"][-1])
     assert float(v["margin_nm"]) > 0 and "margin_fold_nm" in v and "margin_stability_nm" in v
+
+
+def test_rotor_momentum_switches_to_the_gyrostat_solver(h):
+    """seed 001: with a rotor momentum the node publishes the gyrostat's equilibria."""
+    from geometry_msgs.msg import Vector3Stamped
+
+    from msg_adapters import vector_to_msg
+    from sat_equilibria_ros.gyrostat import solve_gyrostat
+    from sat_equilibria_ros.model import Spacecraft
+    from sat_equilibria_ros.node import INPUT_QOS
+
+    from .ros_harness import stamp
+
+    pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", INPUT_QOS)
+    h.spin_until(lambda: pub.get_subscription_count() > 0)
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 2.0)
+    assert h.spin_until(lambda: h.received["equilibria"])
+    k = [0.0, 0.02, 0.0]
+    msg = Vector3Stamped(vector=vector_to_msg(k))
+    msg.header.stamp, msg.header.frame_id = stamp(3.0), "base_link"
+    pub.publish(msg)
+    expected = solve_gyrostat(Spacecraft(J), k, W0, T).count
+    assert expected != 24
+    assert h.spin_until(lambda: len(h.received["equilibria"][-1].poses) == expected, timeout=10)
+
+
+def test_libration_parameters_select_the_libration_environment():
+    h = Harness({"damping": DAMPING, "orbit.type": "libration", "libration.point": "L2"})
+    try:
+        from sat_equilibria_ros.libration import TidalEnvironment
+
+        env = h.node.engine.config.environment
+        assert isinstance(env, TidalEnvironment) and env.to_dict()["point"] == "L2"
+        assert not h.node.set_parameters([Parameter("libration.point", value="L7")])[0].successful
+        assert not h.node.set_parameters([Parameter("orbit.type", value="elliptic")])[0].successful
+    finally:
+        h.close()
