@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .oracles.multistart import _jac6
+
 
 def abc_of_attitude(dcm: np.ndarray) -> tuple[float, float, float]:
     """(a, b, c) for which ``dcm`` (rows X, Y, Z in principal axes) satisfies (2.1) of seed 000."""
@@ -32,14 +34,6 @@ def same_dcm_sets(a: np.ndarray, b: np.ndarray, atol: float) -> bool:
 
 
 def system_jacobian(dcm: np.ndarray) -> np.ndarray:
-    """6×6 Jacobian of (2.1)+(2.2) of seed 000 in (a21, a22, a23, a31, a32, a33)."""
-    y1, y2, y3 = dcm[1]
-    z1, z2, z3 = dcm[2]
-    return np.array([
-        [0, y3, y2, 0, -3 * z3, -3 * z2],
-        [y3, 0, y1, -3 * z3, 0, -3 * z1],
-        [y2, y1, 0, -3 * z2, -3 * z1, 0],
-        [2 * y1, 2 * y2, 2 * y3, 0, 0, 0],
-        [0, 0, 0, 2 * z1, 2 * z2, 2 * z3],
-        [z1, z2, z3, y1, y2, y3],
-    ], dtype=float)
+    """6×6 Jacobian of (2.1)+(2.2) of seed 000 in (a21, a22, a23, a31, a32, a33): the
+    multistart oracle's own (one definition for the tests)."""
+    return _jac6(np.concatenate([dcm[1], dcm[2]]), 0.0, 0.0, 0.0).astype(float)
