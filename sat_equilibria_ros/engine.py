@@ -19,7 +19,7 @@ from .advisor import TargetTracker
 from .margins import Margin, equilibrium_margin
 from .attitude import quaternions_xyzw
 from .model import Spacecraft
-from .regions import fold_distance, region_label
+from .regions import boundary_distance, region_label
 from .solve import DimensionalSolution, Status, solve_dimensional
 from .stability import StabilityBatch, Verdict, assess_batch
 
@@ -161,14 +161,15 @@ class AdvisorEngine:
         return sol, sol.equilibria.dcm, stab
 
     def complete(self, advice: Advice, margin: Margin | None | bool = True) -> Advice:
-        """The advice with what the target does not need: the distance to the nearest fold
-        (searched up to ``BOUNDARY_SEARCH``; ∞ beyond), the verdict that depends on it, and
+        """The advice with what the target does not need: the distance to the nearest region
+        boundary (``regions.boundary_distance`` up to ``BOUNDARY_SEARCH``; ∞ beyond, NaN beyond
+        the existence bound), the verdict that depends on it, and
         the target's torque margins (``margins.equilibrium_margin``; pass a ``Margin`` to
         reuse one, False to skip).  Milliseconds: the node publishes the target first."""
         sol = advice.solution
         abc = getattr(sol, "abc", None)  # None: equal moments (no dimensionless form) or a gyrostat
         if abc is not None:
-            distance = fold_distance(*abc, limit=BOUNDARY_SEARCH)
+            distance = boundary_distance(*abc, near=self.config.near_boundary, limit=BOUNDARY_SEARCH)
         else:
             distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
             margin = False if not isinstance(sol, DimensionalSolution) else margin

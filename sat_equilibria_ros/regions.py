@@ -92,7 +92,8 @@ def project_to_fold(p0, theta0: float, weights=None, iterations: int = 80,
     return (a, b, c), math.sqrt(w[0] * (a - a0) ** 2 + w[1] * (b - b0) ** 2 + w[2] * (c - c0) ** 2)
 
 
-def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit: float = math.inf) -> float:
+def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit: float = math.inf,
+                  axis_fallback: bool = True) -> float:
     """Distance from (a, b, c) to the nearest fold (∞ if none is found).
 
     The minimum over the critical points θc (or the given ``thetas``) of the distance to
@@ -103,9 +104,10 @@ def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit
     for (∞ is returned when none is nearer): the cheap question "is a fold within ...?".
     """
     poly = TrigPolynomial.from_abc(a, b, c)
-    if poly.rho <= 0.0:
-        r = math.sqrt(a * a + b * b + c * c)
-        return max(r - math.sqrt(13.0 / 3.0), 0.0)
+    if poly.rho < 0.0:
+        return math.nan  # beyond the bound: no fold to speak of (see boundary_distance)
+    if poly.rho == 0.0:
+        return 0.0
     w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
     candidates = []
     for t in (poly.critical_points() if thetas is None else thetas):
@@ -117,7 +119,7 @@ def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit
         found = project_to_fold((a, b, c), t, w, give_up_beyond=min(best, limit))
         if found is not None:
             best = min(best, found[1])
-    if best == math.inf and thetas is None and all(math.isinf(fo) for fo, _ in candidates):
+    if best == math.inf and axis_fallback and thetas is None and all(math.isinf(fo) for fo, _ in candidates):
         best = _axis_search(a, b, c, reach=min(2.2, limit))  # every gradient vanishes (zero torque)
     return best if best <= limit else math.inf
 
@@ -195,7 +197,7 @@ def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     Gi = F1 * (c * c - 0.5 * (a * a + b * b))
     count = np.zeros(a.size, dtype=np.int64)
     # on the bound a²+b²+c² = 13/3 (to rounding) the circle is a point: a root iff F0 ≈ 0
-    point = np.abs(rho2) <= RHO2_ROUNDING
+    point = np.abs(rho2) <= RHO2_ROUNDING  # the rule of spectral.point_has_root, vectorized
     count[point] = np.where(np.abs(F0[point]) <= FOLD_TOL * np.maximum(np.abs(F0[point]), 1.0), 4, 0)
     live = (rho2 > RHO2_ROUNDING) & (np.abs(F0) <= F3 + np.hypot(Gr, Gi) * (1 + 1e-12) + 1e-15)
     if not live.any():
@@ -217,6 +219,12 @@ def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
             dg = (3.0 * s + 2.0 * p[:, None]) * s + q[:, None]
             s = s - g / dg
     valid = np.abs(np.abs(s) - 1.0) < 1e-6
+    # f' always has a zero; none found means Cardano broke down (tiny ρ: α ~ ρ³ ≪ |β|), where
+    # f' → Gr sin θ + Gi cos θ, zero at θ = atan2(−Gi, Gr) (mod π)
+    lost = ~valid.any(axis=1)
+    if lost.any():
+        s[lost, 0] = np.exp(2j * np.arctan2(-Gi[lost], Gr[lost]))
+        valid[lost, 0] = True
     theta = np.where(valid, np.mod(0.5 * np.angle(s), np.pi), np.inf)
     theta.sort(axis=1)
     valid = np.isfinite(theta)
@@ -257,3 +265,37 @@ def bracketing_critical_points(a: float, b: float, c: float, theta: float) -> li
     hi = after[0] if after else crit[0]
     lo = before[-1] if before else crit[-1]
     return [lo, hi] if lo != hi else [lo]
+
+
+def _fibonacci_sphere(n: int) -> np.ndarray:
+    i = np.arange(n) + 0.5
+    phi = np.arccos(1.0 - 2.0 * i / n)
+    theta = math.pi * (1.0 + math.sqrt(5.0)) * i
+    return np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], axis=1)
+
+
+_DIRECTIONS = _fibonacci_sphere(512)
+
+
+def boundary_distance(a: float, b: float, c: float, near: float = 0.02, limit: float = 0.25) -> float:
+    """Distance (dimensionless) to the nearest region boundary, ∞ if none within ``limit``.
+
+    The minimum of (i) ``fold_distance`` (projection onto the folds of the existing critical
+    points: exact to first order and beyond) and (ii) a sampled search for any change of the
+    equilibrium count on spheres of radii near·(¼, ½, 1, 2, 4, …) ≤ limit around the point,
+    512 directions each (``classify_batch``) — this catches boundaries where new equilibria
+    are born, as an upper bound at the shell radius.  NaN beyond the bound 13/3.
+    """
+    d = fold_distance(a, b, c, limit=limit, axis_fallback=False)  # the shells below cover that case
+    if math.isnan(d) or d == 0.0:
+        return d
+    n0 = int(classify_batch(a, b, c))
+    radii = [near * f for f in (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0) if near * f <= limit]
+    if radii and radii[-1] < limit:
+        radii.append(limit)
+    p = np.array([a, b, c])
+    pts = (p[None, None, :] + np.asarray(radii)[:, None, None] * _DIRECTIONS[None, :, :]).reshape(-1, 3)
+    changed = (classify_batch(pts[:, 0], pts[:, 1], pts[:, 2]) != n0).reshape(len(radii), -1).any(axis=1)
+    if changed.any():
+        d = min(d, radii[int(np.argmax(changed))])
+    return d

@@ -56,3 +56,37 @@ def test_fold_distance_on_the_principal_axis(a, fold):
 
 def test_region_labels():
     assert region_label(24, False) == "R24" and region_label(20, True) == "fold"
+
+
+def test_boundary_distance_sees_where_new_equilibria_are_born():
+    """Review finding: 8 → 16 within 0.005 of this point, a birth the projection cannot see."""
+    from sat_equilibria_ros.regions import boundary_distance
+
+    p = (0.80014, 1.13612, -1.27168)
+    assert boundary_distance(*p) <= 0.01
+    assert math.isnan(boundary_distance(2.1, 0.0, 0.0))  # beyond the bound: no region boundary
+    assert boundary_distance(0.0, 0.0, 0.0) == math.inf  # nothing within 0.25 (the nearest fold is 0.5 away)
+
+
+def test_fold_distance_has_a_lower_bound_too():
+    """Sampled: no count change strictly inside the reported fold distance (along 2000 rays)."""
+    rng = np.random.default_rng(8)
+    dirs = rng.normal(size=(2000, 3))
+    dirs /= np.linalg.norm(dirs, axis=1)[:, None]
+    for a in (0.3, 1.0, 1.8):
+        d = fold_distance(a, 0.0, 0.0)
+        pts = np.array([a, 0.0, 0.0]) + 0.97 * d * dirs
+        assert np.all(classify_batch(*pts.T) == classify_batch(a, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("sign", [(1, 1, 1), (-1, -1, 1), (-1, 1, -1), (1, -1, -1)])
+@pytest.mark.parametrize("perm", [(0, 1, 2), (2, 0, 1), (1, 2, 0)])
+@pytest.mark.parametrize("eps", [0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14])
+def test_on_and_near_the_bound_scalar_and_batch_agree(sign, perm, eps):
+    """Review finding: points of the bound 13/3 (the curve abc = −35/27) and just inside or
+    outside it, all permutations and sign pairs: one rule for both counts."""
+    base = np.array([math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3])[list(perm)] * np.array(sign) * (1 + eps)
+    n = solve(*base).count
+    assert n == int(classify_batch(*base))
+    if eps == 0.0:
+        assert n == 4

@@ -54,11 +54,15 @@ TORQUE_NORM2_MAX = 13.0 / 3.0
 #: equilibria merged at a fold).  In parameter terms, torques within about 1e-12
 #: (dimensionless) of a fold are reported as the merged, degenerate equilibrium.
 FOLD_TOL = 1e-12
-#: Below this circle radius every root gives the same equilibria to ~1e-7: they are
-#: reported once, as degenerate (a² + b² + c² within ~1e-14 of the bound 13/3).
-RHO_POINT = 1e-7
-#: |ρ²| below this is rounding of a point exactly on the bound a² + b² + c² = 13/3.
+#: |ρ²| up to this is a point on the bound a² + b² + c² = 13/3 (to rounding): the circle
+#: is the single diagonal −2/3 (1,1,1), an equilibrium iff ``point_has_root(F0)``.  The
+#: scalar solver and ``regions.classify_batch`` share this rule.
 RHO2_ROUNDING = 1e-13
+
+
+def point_has_root(F0: float) -> bool:
+    """On the bound (ρ = 0): is 70/27 + 2abc zero to the fold tolerance (absolute scale)?"""
+    return abs(F0) <= FOLD_TOL * max(1.0, abs(F0))
 
 _SQRT_2_3 = math.sqrt(2.0 / 3.0)
 _F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
@@ -81,7 +85,7 @@ class TrigPolynomial:
     def from_abc(cls, a: float, b: float, c: float) -> "TrigPolynomial":
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
         # beyond the bound (beyond rounding of it) nothing exists: ρ = −1 marks the empty case
-        rho = math.sqrt(rho2) if rho2 > 0.0 else (0.0 if rho2 > -RHO2_ROUNDING else -1.0)
+        rho = math.sqrt(rho2) if rho2 > RHO2_ROUNDING else (0.0 if rho2 >= -RHO2_ROUNDING else -1.0)
         Zr = _HALF_SQRT3 * (a * a - b * b)
         Zi = c * c - 0.5 * (a * a + b * b)
         rho_pos = max(rho, 0.0)
@@ -142,7 +146,7 @@ class TrigPolynomial:
             return [], []  # a² + b² + c² > 13/3
         if self.rho == 0.0:
             # The circle is a point: a root iff f vanishes there (boundary of existence).
-            return ([0.0], [True]) if abs(self.F0) <= tol else ([], [])
+            return ([0.0], [True]) if point_has_root(self.F0) else ([], [])
         if abs(self.F0) > self.F3 + math.hypot(self.Gr, self.Gi) + tol:
             return [], []  # |F0| beats every oscillating term: f has one sign
         crit = self.critical_points()
@@ -166,8 +170,6 @@ class TrigPolynomial:
         if n > 1 and sign[0] == 0 and sign[-1] == 0 and crit[0] + _TWO_PI - crit[-1] < 1e-6:
             roots.pop(0)  # a zero run that wraps around 2π was reported twice
             degenerate.pop(0)
-        if roots and self.rho < RHO_POINT:
-            return roots[:1], [True]  # the circle is a point to working precision
         return roots, degenerate
 
     def _bracketed_root(self, lo: float, hi: float, f_lo: float) -> float:
