@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from geometry_msgs.msg import Inertia, Quaternion, Vector3
+from geometry_msgs.msg import Inertia, InertiaStamped, Quaternion, QuaternionStamped, Vector3, Vector3Stamped
 
 
 class InvalidMessage(ValueError):
@@ -88,3 +88,32 @@ def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
                               message=advice.message, hardware_id=node_name,
                               values=[KeyValue(key=k, value=v) for k, v in advice.values().items()])
     return poses, target, status
+
+
+#: The advisor's input topics (relative names) and their message types.
+INPUT_TYPES = {"disturbance_torque": Vector3Stamped, "inertia": InertiaStamped, "attitude": QuaternionStamped,
+               "rotor_momentum": Vector3Stamped}
+
+
+def offer_message(state, kind: str, msg, now_ns: int) -> bool:
+    """Hand one input message to an ``engine.AdvisorState``: convert, validate, store.
+
+    Returns True when the advice must be recomputed; raises ``InvalidMessage`` (or the
+    state's ``InputError``/``ValueError``) with the reason when the message is rejected.
+    The node and the offline replay both come through here.
+    """
+    from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw
+
+    header = msg.header
+    stamp = stamp_to_ns(header.stamp)
+    if kind == "disturbance_torque":
+        return state.offer_torque(vector_from_msg(msg.vector, "torque"), header.frame_id, stamp, now_ns)
+    if kind == "inertia":
+        return state.offer_inertia(inertia_from_msg(msg.inertia), header.frame_id, stamp, now_ns)
+    if kind == "attitude":
+        return state.offer_attitude(dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)), header.frame_id,
+                                    stamp, now_ns)
+    if kind == "rotor_momentum":
+        return state.offer_rotor_momentum(vector_from_msg(msg.vector, "rotor momentum"), header.frame_id, stamp,
+                                          now_ns)
+    raise InvalidMessage(f"unknown input {kind!r}")

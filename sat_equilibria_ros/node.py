@@ -28,15 +28,15 @@ from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import InertiaStamped, PoseArray, QuaternionStamped, Vector3Stamped
+from geometry_msgs.msg import PoseArray, QuaternionStamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from msg_adapters import InvalidMessage, advice_to_msgs, stamp_to_ns, inertia_from_msg, quaternion_from_msg, vector_from_msg
+from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, offer_message
 
-from .attitude import dcm_from_quaternion_xyzw, rotation_angle
+from .attitude import rotation_angle
 from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError, engine_config
 from .environment import MU_EARTH, CircularOrbit
 
@@ -112,14 +112,12 @@ class EquilibriumAdvisor(Node):
         self.pub_equilibria = self._publisher(PoseArray, "equilibria", LATCHED_QOS)
         self.pub_classification = self._publisher(DiagnosticStatus, "classification", LATCHED_QOS)
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
-        self._subscribe(Vector3Stamped, "disturbance_torque", self._on_torque)
-        self._subscribe(InertiaStamped, "inertia", self._on_inertia)
-        self._subscribe(QuaternionStamped, "attitude", self._on_attitude)
-        self._subscribe(Vector3Stamped, "rotor_momentum", self._on_rotor_momentum)
+        for kind, msg_type in INPUT_TYPES.items():
+            self._subscribe(msg_type, kind, self._input_handler(kind))
         self._unclassified: tuple[Advice, int] | None = None
         self._last_margin = None  # (node time ns, target DCM, Margin)
         self._classify_guard = self.create_guard_condition(self._publish_classification)
-        self.create_timer(1.0 / self.get_parameter("max_rate_hz").value, self._on_rate_timer)
+        self._rate_timer = self.create_timer(1.0 / self.get_parameter("max_rate_hz").value, self._on_rate_timer)
         self.create_timer(1.0, self._publish_health)
 
     # ----------------------------------------------------------------- parameters
@@ -154,6 +152,9 @@ class EquilibriumAdvisor(Node):
         except (ValueError, TypeError) as err:
             return SetParametersResult(successful=False, reason=str(err))
         self.engine.reconfigure(config)
+        if proposed["max_rate_hz"] != self.get_parameter("max_rate_hz").value:
+            self.destroy_timer(self._rate_timer)
+            self._rate_timer = self.create_timer(1.0 / proposed["max_rate_hz"], self._on_rate_timer)
         self.state.body_frame_id = proposed["body_frame_id"]
         self.state.orbital_frame_id = proposed["orbital_frame_id"]
         self._pending = self.state.ready
@@ -213,37 +214,31 @@ class EquilibriumAdvisor(Node):
         self.rejected[topic] += 1
         self.last_rejection = f"{topic}: {reason}"
         self.get_logger().warn(f"rejected {self.last_rejection}", throttle_duration_sec=1.0)
-        status = DiagnosticStatus(level=DiagnosticStatus.ERROR, name=f"{self.get_name()}: classification",
+        # reported at once on /diagnostics (ERROR); the latched classification keeps
+        # describing the last good state, which is what a late joiner should see
+        status = DiagnosticStatus(level=DiagnosticStatus.ERROR, name=f"{self.get_name()}: input",
                                   message=f"input rejected ({reason}); last good state kept",
                                   hardware_id=self.get_name(),
                                   values=[KeyValue(key="rejected_topic", value=topic),
                                           KeyValue(key="rejected_total", value=str(sum(self.rejected.values())))])
-        self._publish(self.pub_classification, status)
+        self._publish_health(extra=status)
 
     # ----------------------------------------------------------------- inputs
-    def _on_torque(self, msg: Vector3Stamped) -> None:
-        self._offer(self.state.offer_torque, vector_from_msg(msg.vector, "torque"), msg.header)
-
-    def _on_inertia(self, msg: InertiaStamped) -> None:
-        self._offer(self.state.offer_inertia, inertia_from_msg(msg.inertia), msg.header)
-
-    def _on_attitude(self, msg: QuaternionStamped) -> None:
-        self._offer(self.state.offer_attitude, dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)),
-                    msg.header)
-
-    def _on_rotor_momentum(self, msg: Vector3Stamped) -> None:
-        self._offer(self.state.offer_rotor_momentum, vector_from_msg(msg.vector, "rotor momentum"), msg.header)
-
-    def _offer(self, offer, value, header) -> None:
-        if offer(value, header.frame_id, stamp_to_ns(header.stamp), self._now_ns()):
-            self._pending = True
-            self._maybe_solve()
+    def _input_handler(self, kind: str):
+        def handler(msg) -> None:
+            if offer_message(self.state, kind, msg, self._now_ns()):
+                self._pending = True
+                self._maybe_solve()
+        return handler
 
     def _now_ns(self) -> int:
         return self.get_clock().now().nanoseconds
 
     def _on_rate_timer(self) -> None:
-        self._maybe_solve()
+        try:
+            self._maybe_solve()
+        except Exception as err:  # noqa: BLE001 — the node never dies in a callback
+            self.get_logger().error(f"rate timer failed: {err!r}", throttle_duration_sec=10.0)
 
     def _maybe_solve(self) -> None:
         if not self._pending:
@@ -277,6 +272,12 @@ class EquilibriumAdvisor(Node):
         self._classify_guard.trigger()
 
     def _publish_classification(self) -> None:
+        try:
+            self._publish_classification_unguarded()
+        except Exception as err:  # noqa: BLE001 — the node never dies in a callback
+            self.get_logger().error(f"classification failed: {err!r}", throttle_duration_sec=10.0)
+
+    def _publish_classification_unguarded(self) -> None:
         if self._unclassified is None:
             return
         advice, stamp = self._unclassified
@@ -299,15 +300,22 @@ class EquilibriumAdvisor(Node):
         status = advice_to_msgs(advice, stamp, self.get_parameter("orbital_frame_id").value, self.get_name())[2]
         self._publish(self.pub_classification, status)
 
-    def _publish_health(self) -> None:
+    def _publish_health(self, extra: DiagnosticStatus | None = None) -> None:
+        try:
+            self._publish_health_unguarded(extra)
+        except Exception as err:  # noqa: BLE001 — a timer must not take the node down (e.g. ENOSPC)
+            self.get_logger().error(f"health/flush failed: {err!r}", throttle_duration_sec=10.0)
+
+    def _publish_health_unguarded(self, extra: DiagnosticStatus | None) -> None:
         now = self._now_ns()
         timeout = self.get_parameter("stale_timeout_s").value
         values, stale = [], []
         st = self.state
-        for name, slot in (("disturbance_torque", st.torque), ("inertia", st.inertia), ("attitude", st.attitude)):
+        for name, slot in (("disturbance_torque", st.torque), ("inertia", st.inertia), ("attitude", st.attitude),
+                           ("rotor_momentum", st.rotor)):
             age = None if slot.received_ns is None else (now - slot.received_ns) / 1e9
             values.append(KeyValue(key=f"{name}_age_s", value="never" if age is None else f"{age:.3f}"))
-            if name != "attitude" and (age is None or age > timeout):
+            if name in ("disturbance_torque", "inertia") and (age is None or age > timeout):
                 stale.append(name)
         values += [KeyValue(key=f"rejected:{t}", value=str(n)) for t, n in sorted(self.rejected.items())]
         values.append(KeyValue(key="rejected_total", value=str(sum(self.rejected.values()))))
@@ -317,7 +325,8 @@ class EquilibriumAdvisor(Node):
         level = DiagnosticStatus.WARN if stale else DiagnosticStatus.OK
         message = f"stale or missing: {', '.join(stale)}" if stale else "inputs fresh"
         arr = DiagnosticArray(status=[DiagnosticStatus(level=level, name=f"{self.get_name()}: health",
-                                                       message=message, hardware_id=self.get_name(), values=values)])
+                                                       message=message, hardware_id=self.get_name(), values=values)]
+                              + ([extra] if extra is not None else []))
         arr.header.stamp = self.get_clock().now().to_msg()
         self._publish(self.pub_diagnostics, arr)
         if self.recorder is not None:
@@ -340,7 +349,10 @@ def main(argv: list[str] | None = None) -> int:
         pass
     finally:
         if node is not None:
-            node.close()
+            try:
+                node.close()
+            except Exception as err:  # noqa: BLE001 — still destroy the node and shut down
+                print(f"equilibrium_advisor: closing the MCAP log failed: {err!r}", file=sys.stderr)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

@@ -21,8 +21,7 @@ from typing import Iterable
 
 import numpy as np
 
-from msg_adapters import (InvalidMessage, advice_to_msgs, inertia_from_msg, quaternion_from_msg, stamp_to_ns,
-                          vector_from_msg)
+from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, quaternion_from_msg, stamp_to_ns
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .bag import BagMessage, read_messages, read_metadata
@@ -114,7 +113,7 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         report.inputs += 1
         emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
         try:
-            changed = _offer(state, kind_in, m.msg, m.log_time_ns)
+            changed = offer_message(state, kind_in, m.msg, m.log_time_ns)
         except (InvalidMessage, InputError, ValueError):
             report.rejected += 1
             continue
@@ -163,19 +162,6 @@ def _topic_names(files: list[Path]) -> dict[str, str]:
     for leaf in OUTPUTS:
         names.setdefault(leaf, f"{namespace}/{leaf}")
     return names
-
-
-def _offer(state: AdvisorState, kind: str, msg, log_ns: int) -> bool:
-    header = msg.header
-    if kind == "disturbance_torque":
-        return state.offer_torque(vector_from_msg(msg.vector, "torque"), header.frame_id, stamp_to_ns(header.stamp), log_ns)
-    if kind == "inertia":
-        return state.offer_inertia(inertia_from_msg(msg.inertia), header.frame_id, stamp_to_ns(header.stamp), log_ns)
-    if kind == "rotor_momentum":
-        return state.offer_rotor_momentum(vector_from_msg(msg.vector, "rotor momentum"), header.frame_id,
-                                          stamp_to_ns(header.stamp), log_ns)
-    return state.offer_attitude(dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)), header.frame_id,
-                                stamp_to_ns(header.stamp), log_ns)
 
 
 def _messages(files: list[Path]) -> Iterable[BagMessage]:

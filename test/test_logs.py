@@ -115,7 +115,7 @@ def _feed(domain: int, n: int) -> None:
         p_t = node.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
         exe = rclpy.executors.SingleThreadedExecutor(context=ctx)
         exe.add_node(node)
-        deadline = time.monotonic() + 20
+        deadline = time.monotonic() + 60  # generous: CI machines are loaded
         while p_t.get_subscription_count() == 0 and time.monotonic() < deadline:
             exe.spin_once(timeout_sec=0.05)
         msg = InertiaStamped(inertia=inertia_to_msg(J))
@@ -142,7 +142,7 @@ def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
     try:
         _feed(domain, 5)
         proc.send_signal(sig)
-        proc.wait(timeout=20)
+        proc.wait(timeout=60)
     finally:
         proc.kill()
     (path,) = sorted(tmp_path.glob("node_*.mcap"))

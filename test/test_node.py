@@ -110,9 +110,14 @@ def test_bad_inputs_are_rejected_counted_and_the_last_good_state_kept(h, bad):
     elif bad == "bad_quaternion":
         h.send_attitude([0.0, 0.0, 0.0, 3.0], 3.0)
     assert h.spin_until(lambda: sum(h.node.rejected.values()) == 1)
-    assert h.spin_until(lambda: h.received["classification"]
-                        and h.received["classification"][-1].level == DiagnosticStatus.ERROR)
-    assert "rejected" in h.received["classification"][-1].message
+
+    def rejection_reported():
+        return any(st.level == DiagnosticStatus.ERROR and "rejected" in st.message
+                   for arr in h.received["/diagnostics"] for st in arr.status)
+
+    assert h.spin_until(rejection_reported)
+    # the latched classification still describes the last good state (a late joiner sees OK)
+    assert h.received["classification"][-1].level == DiagnosticStatus.OK
     # the last good state is kept: a new attitude re-solves with the kept torque and inertia
     h.send_attitude([0.0, 0.0, 0.0, 1.0], 5.0)
     assert h.spin_until(lambda: len(h.received["target_attitude"]) > n_targets)
