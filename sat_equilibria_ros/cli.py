@@ -114,6 +114,28 @@ def build_parser() -> argparse.ArgumentParser:
     lib.add_argument("--circular", action="store_true", help="a circular orbit about one body instead (h = 1)")
     lib.add_argument("--json", action="store_true")
 
+    mp = sub.add_parser("map", help="regions of the (b, c) plane at fixed a, like Figs. 1–8 of seed 000")
+    mp.add_argument("--a", type=_finite, required=True, help="the fixed dimensionless a")
+    mp.add_argument("--extent", type=_finite, default=2.0, help="half-width of the square (default 2)")
+    mp.add_argument("--resolution", type=int, default=801, help="grid points per side (default 801)")
+    mp.add_argument("--out", type=Path, default=Path("map.png"))
+
+    tm = sub.add_parser("torque-map", help="regions over two body torque components (N·m) of a spacecraft")
+    src3 = tm.add_mutually_exclusive_group(required=True)
+    src3.add_argument("--inertia", nargs=3, type=_finite, metavar=("I1", "I2", "I3"))
+    src3.add_argument("--inertia-tensor", nargs=6, type=_finite, metavar=("IXX", "IYY", "IZZ", "IXY", "IXZ", "IYZ"))
+    rate3 = tm.add_mutually_exclusive_group(required=True)
+    rate3.add_argument("--mean-motion", type=_finite, metavar="W0")
+    rate3.add_argument("--altitude", type=_finite, metavar="H")
+    tm.add_argument("--mu", type=_finite, default=MU_EARTH)
+    tm.add_argument("--torque", nargs=3, type=_finite, default=[0.0, 0.0, 0.0], metavar=("TX", "TY", "TZ"),
+                    help="body torque, N·m; the two swept components are replaced")
+    tm.add_argument("--axes", nargs=2, choices=["x", "y", "z"], default=["x", "y"],
+                    help="swept body components: horizontal, vertical (default x y)")
+    tm.add_argument("--extent-nm", type=_finite, required=True, help="half-width of the swept square, N·m")
+    tm.add_argument("--resolution", type=int, default=401)
+    tm.add_argument("--out", type=Path, default=Path("torque_map.png"))
+
     rep = sub.add_parser("report", help="timeline picture and text summary of a recorded log")
     rep.add_argument("logs", nargs="+", type=Path, metavar="LOG.mcap")
     rep.add_argument("--out", type=Path, default=Path("report.png"), help="PNG path (summary beside it, .txt)")
@@ -140,6 +162,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_log(args, sys.stdout)
         if args.command == "libration":
             return _cmd_libration(args, sys.stdout)
+        if args.command in ("map", "torque-map"):
+            return _cmd_map(args, sys.stdout)
     except UsageError as err:
         parser.exit(2, f"sat-equilibria: error: {err}\n")
     except BrokenPipeError:
@@ -251,6 +275,30 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
     header = (f"gyrostat, rotor momentum {list(k)} N·m·s, {where}: "
               f"{sol.message}" + ("" if sol.report.certified else "  [NOT certified complete]"))
     _emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
+    return 0
+
+
+def _cmd_map(args: argparse.Namespace, out: TextIO) -> int:
+    from .maps import draw_map, draw_torque_map
+
+    if not 11 <= args.resolution <= 5001:
+        raise UsageError("--resolution must be between 11 and 5001")
+    if args.command == "map":
+        if not args.extent > 0:
+            raise UsageError("--extent must be positive")
+        regions = draw_map(args.a, str(args.out), extent=args.extent, resolution=args.resolution)
+    else:
+        sc = _spacecraft_of(args)
+        try:
+            w0 = (args.mean_motion if args.mean_motion is not None
+                  else CircularOrbit.from_altitude(args.altitude, mu=args.mu).mean_motion)
+            axes = tuple("xyz".index(a) for a in args.axes)
+            regions = draw_torque_map(sc, w0, args.torque, axes=axes, extent_nm=args.extent_nm,
+                                      out_png=str(args.out), resolution=args.resolution)
+        except ValueError as err:
+            raise UsageError(str(err)) from None
+    summary = ", ".join(f"{n} region(s) with {count}" for count, n in sorted(regions.items(), reverse=True) if n)
+    out.write(f"{args.out}: {summary or 'no region'}\n")
     return 0
 
 

@@ -123,3 +123,18 @@ def test_gyrostat_solve_and_the_libration_inverse_problem():
     sols = json.loads(p.stdout)["solutions"]
     assert sols and max(s["torque_residual_nm"] for s in sols) < 1e-12
     assert run("solve", "--inertia", "10", "12", "3", "--rotor-momentum", "0", "0", "1").returncode == 2
+
+
+def test_map_commands(tmp_path):
+    out = tmp_path / "m.png"
+    p = run("map", "--a", "-1.5", "--resolution", "201", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    assert out.stat().st_size > 5000 and "with 16" in p.stdout and "with 8" in p.stdout
+    out2 = tmp_path / "t.png"
+    p = run("torque-map", "--inertia", "10.2", "11.5", "1.8", "--altitude", "500e3", "--axes", "x", "z",
+            "--extent-nm", "1.5e-5", "--resolution", "101", "--out", str(out2))
+    assert p.returncode == 0, p.stderr
+    assert "with 24" in p.stdout and out2.is_file()
+    p = run("torque-map", "--inertia", "10", "10", "3", "--mean-motion", "1e-3", "--extent-nm", "1e-6",
+            "--out", str(out2))
+    assert p.returncode == 2 and "equal" in p.stderr
