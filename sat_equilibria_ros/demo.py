@@ -26,10 +26,12 @@ from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 
-from msg_adapters import inertia_to_msg, quaternion_from_msg, quaternion_to_msg, vector_from_msg, vector_to_msg
+from msg_adapters import (inertia_to_msg, ns_to_stamp, quaternion_from_msg, quaternion_to_msg, vector_from_msg,
+                          vector_to_msg)
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .environment import CircularOrbit
+from .model import Spacecraft
 from .node import INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
 from .sim import SpacecraftSimulator
 
@@ -37,10 +39,7 @@ CLOCK_QOS = QoSProfile(depth=10)
 
 
 def _stamp(t: float):
-    from builtin_interfaces.msg import Time
-
-    ns = int(round(t * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    return ns_to_stamp(int(round(t * 1e9)))
 
 
 class DisturbanceSource(Node):
@@ -138,7 +137,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     advisor = None
     try:
         advisor = EquilibriumAdvisor(context=context)
-        J = inertia_matrix(sc_p["inertia_tensor"])
+        J = Spacecraft.from_tensor(*sc_p["inertia_tensor"]).inertia
         R0 = Rotation.from_euler("YZX", sc_p["initial_pitch_yaw_roll_deg"], degrees=True).as_matrix()
         sim = SpacecraftSimulator(J, orbit.mean_motion, sc_p["damping"], initial_dcm=R0)
         body, orbital = adv_p["body_frame_id"], adv_p["orbital_frame_id"]
@@ -197,18 +196,13 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     return summary
 
 
-def inertia_matrix(entries) -> np.ndarray:
-    ixx, iyy, izz, ixy, ixz, iyz = (float(v) for v in entries)
-    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-
-
 def _note_changes(summary: DemoSummary, last: dict, advice, orbit_no: float, log) -> None:
     count, stable, target = advice.solution.count, advice.stable_count, advice.target_index
-    abc = advice.solution.abc
+    abc = getattr(advice.solution, "abc", None)
     where = f"t = {orbit_no:5.2f} orbits"
     if last["count"] is not None and count != last["count"]:
-        summary.events.append(f"{where}: equilibria {last['count']} → {count} (region {advice.region}), "
-                              f"a, b, c = {abc[0]:.3f}, {abc[1]:.3f}, {abc[2]:.3f}")
+        at = "" if abc is None else f", a, b, c = {abc[0]:.3f}, {abc[1]:.3f}, {abc[2]:.3f}"
+        summary.events.append(f"{where}: equilibria {last['count']} → {count} (region {advice.region}){at}")
     if last["stable"] is not None and stable != last["stable"]:
         summary.events.append(f"{where}: stable equilibria {last['stable']} → {stable}")
     if last["level"] is not None and advice.level != last["level"]:

@@ -100,7 +100,7 @@ class Advice:
 
     def _margin_values(self) -> dict[str, str]:
         if self.margin is None:
-            return {"margin_nm": "", "margin_fold_nm": "", "margin_stability_nm": ""}
+            return {"margin_nm": "", "margin_fold_nm": "", "margin_fold_abc": "", "margin_stability_nm": ""}
         m = self.margin.as_dict()
         fmt = {k: "" if v is None else f"{v:.6g}" for k, v in m.items()}
         return {"margin_nm": fmt["margin_nm"], "margin_fold_nm": fmt["fold_nm"],
@@ -113,6 +113,7 @@ class AdvisorEngine:
     def __init__(self, config: EngineConfig) -> None:
         self.config = config
         self.tracker = TargetTracker(hysteresis_rad=math.radians(config.hysteresis_deg))
+        self._cache = None  # (inputs key, (solution, dcms, stability)) of the last advice
 
     def reconfigure(self, config: EngineConfig) -> None:
         self.config = config
@@ -126,7 +127,12 @@ class AdvisorEngine:
     def advise(self, spacecraft: Spacecraft, torque: np.ndarray, attitude_dcm: np.ndarray | None,
                rotor_momentum: np.ndarray | None = None) -> Advice:
         t0 = time.perf_counter()
-        if self.config.environment is not None or (rotor_momentum is not None and np.any(rotor_momentum)):
+        # the config object itself (not its value: it may hold arrays) keys the cache
+        key = (spacecraft.inertia.tobytes(), np.asarray(torque, float).tobytes(),
+               None if rotor_momentum is None else np.asarray(rotor_momentum, float).tobytes(), id(self.config))
+        if self._cache is not None and self._cache[0] == key and self._cache[2] is self.config:
+            sol, dcms, stab = self._cache[1]  # an attitude-only update: same equilibria
+        elif self.config.environment is not None or (rotor_momentum is not None and np.any(rotor_momentum)):
             sol, dcms, stab = self._gyrostat(spacecraft, torque, rotor_momentum)
         else:
             sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
@@ -134,6 +140,7 @@ class AdvisorEngine:
             dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
             stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
                                 quadruples=sol.equilibria.quadruples)
+        self._cache = (key, (sol, dcms, stab), self.config)
         stable = stab.stable_mask
         update = self.tracker.update(dcms, stable, attitude_dcm)
         index = update.index

@@ -82,7 +82,8 @@ class Spacecraft:
     def dimensionless_torque(self, torque_body: np.ndarray, mean_motion: float) -> tuple[float, float, float]:
         """(a, b, c) of seed 000 §2: a = T_x/(ω0²(C−B)), b = T_y/(ω0²(A−C)), c = T_z/(ω0²(B−A)).
 
-        T is the torque in principal axes (N·m), ω0 the orbital rate (rad/s).  Raises
+        ``torque_body`` is the body-frame torque (N·m), converted here to principal axes;
+        ω0 the orbital rate (rad/s).  Raises
         ``ValueError`` when two moments are equal (no dimensionless form exists).
         """
         if self.equal_moments():
