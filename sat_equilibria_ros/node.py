@@ -29,7 +29,8 @@ from pathlib import Path
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseArray, QuaternionStamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType, SetParametersResult
+from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterEvent, ParameterType,
+                                SetParametersResult)
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -43,6 +44,8 @@ from .environment import MU_EARTH, CircularOrbit
 NODE_NAME = "equilibrium_advisor"
 #: MCAP metadata record holding the node's parameters (JSON values) at recorder start.
 PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
+#: Recorded topic of the node's accepted parameter changes (rcl_interfaces/ParameterEvent).
+PARAMETER_EVENTS_TOPIC = "/parameter_events"
 
 #: Inputs: keep a few, reliable, volatile (a late joiner needs no old torque).
 INPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
@@ -101,6 +104,7 @@ class EquilibriumAdvisor(Node):
         self.state = AdvisorState(self.engine, self.get_parameter("body_frame_id").value,
                                   self.get_parameter("orbital_frame_id").value)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._record_parameter_change)
         self.rejected: Counter[str] = Counter()
         self.last_rejection = ""
         self.last_advice: Advice | None = None
@@ -160,6 +164,16 @@ class EquilibriumAdvisor(Node):
         self._pending = self.state.ready
         return SetParametersResult(successful=True)
 
+    def _record_parameter_change(self, params) -> None:
+        """Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
+        replay re-solves every input with the parameters in force at that moment."""
+        if self.recorder is None:
+            return
+        event = ParameterEvent(node=self.get_fully_qualified_name(),
+                               changed_parameters=[p.to_parameter_msg() for p in params if p.name in PARAMETERS])
+        event.stamp = self.get_clock().now().to_msg()
+        self._record(PARAMETER_EVENTS_TOPIC, event)
+
     # ----------------------------------------------------------------- plumbing
     def _open_recorder(self):
         if not self.get_parameter("mcap.enabled").value:
@@ -171,6 +185,7 @@ class EquilibriumAdvisor(Node):
         recorder = McapRecorder(prefix, flush_period_s=self.get_parameter("mcap.flush_period_s").value,
                                 max_file_mb=self.get_parameter("mcap.max_file_mb").value)
         recorder.add_metadata(PARAMETERS_METADATA, {n: json.dumps(self.get_parameter(n).value) for n in PARAMETERS})
+        recorder.add_topic(PARAMETER_EVENTS_TOPIC, ParameterEvent, DIAGNOSTICS_QOS)
         return recorder
 
     def _topic_name(self, topic: str) -> str:

@@ -2,7 +2,7 @@
 
 * ``replay_offline``: feed every recorded input through the current code (the same
   ``AdvisorState``/``AdvisorEngine`` as the node, with the parameters recorded in the
-  file's metadata), write inputs and new outputs to an MCAP file, and compare the new
+  file's metadata, changed in time order by the recorded ``/parameter_events``), write inputs and new outputs to an MCAP file, and compare the new
   outputs with the recorded ones, matched by stamp (an output's stamp is the newest input
   stamp it used).  The offline run re-solves on every accepted change; the node may have
   skipped some under its rate limit, so only recorded stamps are compared.
@@ -26,7 +26,7 @@ from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, quaterni
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .bag import BagMessage, read_messages, read_metadata
 from .engine import AdvisorEngine, AdvisorState, InputError, engine_config
-from .node import INPUT_QOS, LATCHED_QOS, NODE_NAME, PARAMETERS, PARAMETERS_METADATA
+from .node import INPUT_QOS, LATCHED_QOS, NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA
 
 INPUTS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
 OUTPUTS = ("target_attitude", "equilibria", "classification")
@@ -102,6 +102,10 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         recorder.write(topic, msg, log_ns)
 
     for m in _messages(files):
+        if m.topic == PARAMETER_EVENTS_TOPIC:  # a parameter change accepted by the node, in time order
+            _apply_parameter_event(state, params, m.msg)
+            emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
+            continue
         kind_in, kind_out = _kind(m.topic, INPUTS), _kind(m.topic, OUTPUTS)
         if kind_out == "equilibria":
             recorded_counts[stamp_to_ns(m.msg.header.stamp)] = len(m.msg.poses)
@@ -146,6 +150,17 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         elif old_t is not None and float(rotation_angle(old_t, new_t)) > SAME_TARGET_RAD:
             report.changed_targets.append((stamp, float(rotation_angle(old_t, new_t))))
     return report
+
+
+def _apply_parameter_event(state: AdvisorState, params: dict, event) -> None:
+    from rclpy.parameter import parameter_value_to_python
+
+    changed = {p.name: parameter_value_to_python(p.value) for p in event.changed_parameters if p.name in params}
+    if not changed:
+        return
+    params.update(changed)
+    state.engine.reconfigure(engine_config(params))
+    state.body_frame_id, state.orbital_frame_id = str(params["body_frame_id"]), str(params["orbital_frame_id"])
 
 
 def _topic_names(files: list[Path]) -> dict[str, str]:

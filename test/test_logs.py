@@ -190,3 +190,25 @@ def test_replay_publish_drives_a_running_node(demo):
         assert h.node.state.ready and sum(h.node.rejected.values()) == 0
     finally:
         h.close()
+
+
+def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
+    """Damping switched off mid-log: the replay must re-solve the later inputs without it."""
+    from rclpy.parameter import Parameter
+
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "mcap.enabled": True,
+                 "mcap.path": str(tmp_path / "p")})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 2.0)
+        assert h.spin_until(lambda: len(h.received["target_attitude"]) == 1)
+        assert h.node.set_parameters([Parameter("damping", value=0.0)])[0].successful
+        h.send_torque(T * 1.01, 3.0)
+        assert h.spin_until(lambda: len(h.received["equilibria"]) == 2)
+        h.spin_for(0.3)
+        assert len(h.received["target_attitude"]) == 1  # undamped: nothing asymptotically stable
+    finally:
+        h.close()
+    files = sorted(tmp_path.glob("p_*.mcap"))
+    report = replay_offline(files)
+    assert report.compared == 2 and report.changed_targets == [] and report.changed_counts == []
