@@ -7,15 +7,19 @@ Topics (relative names: they follow the namespace and remaps):
 * in  ``inertia``            geometry_msgs/InertiaStamped — kg·m², body frame (m, com ignored);
 * in  ``attitude``           geometry_msgs/QuaternionStamped — current attitude, Hamilton
   x y z w, maps body vectors to orbital vectors (``header.frame_id`` = ``orbital_frame_id``);
+* in  ``rotor_momentum``     geometry_msgs/Vector3Stamped — optional gyrostat rotor momentum,
+  N·m·s, body frame (switches to the seed 001 solver);
 * out ``target_attitude``    geometry_msgs/QuaternionStamped — same convention, reliable,
   transient-local, depth 1; stamp = newest input stamp used;
 * out ``equilibria``         geometry_msgs/PoseArray — every equilibrium orientation;
 * out ``classification``     diagnostic_msgs/DiagnosticStatus — count, stability, region;
-* out ``/diagnostics``       diagnostic_msgs/DiagnosticArray — node health, 1 Hz.
+* out ``/diagnostics``       diagnostic_msgs/DiagnosticArray — node health, 1 Hz, and each
+  rejected input at once.
 
 A message that cannot be used (non-finite, unphysical inertia, wrong frame, stamp older
-than the last accepted on its topic) is rejected with a diagnostic and counted; the last
-good state is kept.  No callback lets an exception escape.
+than the last accepted on its topic) is rejected with a diagnostic on ``/diagnostics`` and
+counted; the last good state is kept (and the latched classification keeps describing it).
+No callback lets an exception escape.
 """
 
 from __future__ import annotations
