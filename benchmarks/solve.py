@@ -37,6 +37,26 @@ def per_call_us(fn, args_list) -> list[float]:
     return out
 
 
+def _gyrostat_latency(core_median_us: float) -> None:
+    """Seed 001 direct problem (certified homotopy) per point, beside the core solve."""
+    from sat_equilibria_ros.gyrostat import solve_gyrostat
+    from sat_equilibria_ros.libration import MEAN_MOTION_EARTH_MOON, TidalEnvironment
+    from sat_equilibria_ros.model import Spacecraft
+
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    rng = np.random.default_rng(5)
+    cases = [("circular orbit, k/(w0 I) ~ 1", TidalEnvironment.circular(1.1e-3), 1.1e-3 * 8.0),
+             ("libration L1 (Earth-Moon), k/(w0 I) ~ 1", TidalEnvironment.libration("L1", 0.012150584,
+                                                                                  MEAN_MOTION_EARTH_MOON),
+              MEAN_MOTION_EARTH_MOON * 8.0)]
+    print("Gyrostat / libration direct problem (seed 001), per point")
+    for name, env, scale in cases:
+        ks = [rng.normal(size=3) * scale for _ in range(8)]
+        ts = per_call_us(lambda k: solve_gyrostat(sc, k, env), [(k,) for k in ks])
+        m = statistics.median(ts)
+        print(f"  {name:<44} {m:10.1f} us   ratio to the core solve {m / core_median_us:8.1f}")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=5000)
@@ -63,6 +83,12 @@ def main() -> int:
     floor = per_call_us(lambda a, b, c: np.roots(sextic_coefficients(a, b, c)), with_equilibria[:2000])
     base_pts = with_equilibria[: args.baseline_points]
     multistart = per_call_us(lambda a, b, c: multistart_equilibria(a, b, c, n_starts=400), base_pts)
+    from fractions import Fraction
+
+    from test.oracles.msolve_oracle import msolve_real_solutions
+
+    exact = per_call_us(lambda a, b, c: msolve_real_solutions(*(Fraction(v).limit_denominator(1000) for v in (a, b, c))),
+                        base_pts)
 
     med = statistics.median(spectral)
     print("Per-point solve, generic points with equilibria in (-1, 1)^3")
@@ -71,11 +97,13 @@ def main() -> int:
     rows = [("spectral solve() (this package)", spectral),
             ("seed method: re-derived sextic (2.4)", sextic),
             ("floor: np.roots of one sextic", floor),
-            ("baseline: multistart least squares, 400", multistart)]
+            ("baseline: multistart least squares, 400", multistart),
+            ("baseline: msolve (exact), rational point", exact)]
     for name, ts in rows:
         m = statistics.median(ts)
         print(f"  {name:<44} {m:10.1f} {np.percentile(ts, 90):10.1f} {m / med:8.2f}")
     print(f"  target: median <= 100 us -> {'met' if med <= 100 else 'NOT met'} ({med:.1f} us)")
+    _gyrostat_latency(med)
 
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(tmp) / "sweep.csv"
