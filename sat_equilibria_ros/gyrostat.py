@@ -64,10 +64,14 @@ from .stability import DEFAULT_TOL, DampingModel, Verdict
 # family with probability one, so the paths stay nonsingular on [0, 1) and their finite
 # endpoints include every isolated solution of the target.  Completeness certificate: the
 # number of isolated solutions of any member of the family is at most the generic number
-# 24, so 24 distinct, Newton-converged endpoints are all of them.  The parameters are
+# 24, so 24 distinct nonsingular zeros are all of them; each endpoint is certified to be
+# within 2β of a distinct nonsingular zero by Smale's α-theory (below), so the certificate
+# does not depend on how well the paths were tracked.  The parameters are
 # (A, h, κ, τ) with e = 3 h d formed from them: the segment must stay in this family (with
 # e free the generic count is 40).  Tracking: RK4 predictor on dw/dt = −F_w⁻¹ F_t, three
-# Newton corrections with a contraction test, per-path adaptive steps, vectorized.
+# Newton corrections with a contraction test down to the rounding floor of F (estimated
+# per path as |J⁻¹ r|, r = a few ulps of F's terms: it reaches ~1e-10 relative at
+# |κ| ~ 1e3 because of the ~|κ|² conditioning there), per-path adaptive steps, vectorized.
 
 _J = np.array([1, 2, 0])
 _K = np.array([2, 0, 1])
@@ -139,6 +143,24 @@ def _residual_t(w, dP: _Params):
     return Ft
 
 
+#: Relative size of the rounding noise of F, and fixed unit phases for its direction.
+_EPS_NOISE = 8.0 * np.finfo(float).eps
+_NOISE_PHASES = np.exp(1j * np.array([0.3, 2.9, -1.7, 1.1, -2.6, 0.7]))
+
+
+def _term_size(w, P: _Params):
+    """Per equation, the sum of the moduli of the terms of F (its rounding-error scale)."""
+    y, z = np.abs(w[:, :3]), np.abs(w[:, 3:])
+    ak, at = np.abs(P.kap), np.abs(P.tau)
+    S = np.empty(w.shape)
+    S[:, :3] = (np.abs(P.d) * y[:, _J] * y[:, _K] + np.abs(P.e) * z[:, _J] * z[:, _K]
+                + y[:, _J] * ak[:, _K] + y[:, _K] * ak[:, _J] + at)
+    S[:, 3] = np.sum(y * y, axis=1) + 1.0
+    S[:, 4] = np.sum(z * z, axis=1) + 1.0
+    S[:, 5] = np.sum(y * z, axis=1)
+    return S
+
+
 def _jacobian(w, P: _Params):
     m = w.shape[0]
     y, z = w[:, :3], w[:, 3:]
@@ -202,22 +224,34 @@ def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 
         ok = np.all(np.isfinite(wp), axis=1)
         first = None
         last = None
+        floor = np.zeros(len(idx))
         for n in range(3):
-            Jm = _jacobian(np.where(ok[:, None], wp, 0), P)
-            F = _residual(np.where(ok[:, None], wp, 0), P)
+            wq = np.where(ok[:, None], wp, 0)
+            Jm = _jacobian(wq, P)
+            F = _residual(wq, P)
+            if n == 0:
+                # rounding noise of F (a few ulps of its largest terms, fixed pseudo-random
+                # phases) mapped through J⁻¹: the level below which Newton cannot converge
+                rhs = np.stack([F, _NOISE_PHASES * _EPS_NOISE * _term_size(wq, P)], axis=-1)
+            else:
+                rhs = F[..., None]
             try:
-                delta = np.linalg.solve(Jm, F[..., None])[..., 0]
+                sol = np.linalg.solve(Jm, rhs)
             except np.linalg.LinAlgError:
-                delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))])
+                sol = np.stack([np.linalg.lstsq(Jm[i], rhs[i], rcond=None)[0] for i in range(len(F))])
+            delta = sol[..., 0]
+            if n == 0:
+                floor = _norm(sol[..., 1]) / scale
+                floor = np.where(np.isfinite(floor), floor, np.inf)
             wp = wp - delta
             nd = _norm(delta) / scale
             nd = np.where(np.isfinite(nd), nd, np.inf)
             if n == 0:
                 first = nd
             else:
-                ok &= nd <= 0.5 * last + 1e-13  # contraction
+                ok &= nd <= 0.5 * last + 1e-13 + floor  # contraction (down to the noise floor)
             last = nd
-        ok &= (first < 1e-3) & (last < 1e-10)
+        ok &= (first < 1e-3) & (last < np.maximum(1e-10, floor)) & (floor < 1e-6)
         # accept / reject
         acc = idx[ok]
         w[acc] = wp[ok]
@@ -233,13 +267,96 @@ def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 
     return _TrackResult(w, reached, diverged, t, it)
 
 
-def _newton(w, P: _Params, iters: int = 8):
+# --------------------------------------------------------------------------- endpoint certificate
+#
+# Smale's α-theory (Blum, Cucker, Shub, Smale, "Complexity and Real Computation", ch. 8;
+# Hauenstein & Sottile, alphaCertified, ACM TOMS 38 (2012)).  For x ∈ C⁶ let
+#
+#     β(x) = ‖Df(x)⁻¹ f(x)‖,   γ(x) = sup_k≥2 ‖Df(x)⁻¹ Dᵏf(x)/k!‖^(1/(k−1)),   α = βγ.
+#
+# If α < α0 = (13 − 3√17)/4 ≈ 0.1577, Newton's method from x converges quadratically to a
+# NONSINGULAR zero ζ with ‖x − ζ‖ ≤ 2β.  f is quadratic, so only k = 2 enters and, with
+# M the 6x36 matrix of the (constant) Hessians H_i of f_i as rows,
+#
+#     ‖Df⁻¹ D²f/2‖ = sup_‖a‖=1 ½ ‖Σ_i (aᴴDf⁻¹)_i H_i‖₂ ≤ ½ ‖Df⁻¹ M‖₂      (Frobenius ≥ spectral).
+#
+# Two certified points x, x' have distinct zeros if ‖x − x'‖ > 2β + 2β'; the zero of x is
+# not real if ‖x − x̄‖ > 4β (else ζ and ζ̄ would both lie within 2β of x), and it is real if
+# α < 0.03 and ‖x − x̄‖ < 1/(20γ) (Hauenstein–Sottile: x̄ then converges to the
+# same zero, which is therefore its own conjugate).  f(x) is evaluated in extended precision
+# (long double) and a bound on its rounding error is added to β.  24 certified, pairwise
+# distinct zeros are every isolated solution (no member of the family has more than the
+# generic 24), independently of how the paths were tracked.
+
+#: α below which an endpoint is a certified approximate zero: (13 − 3√17)/4.
+ALPHA0 = (13.0 - 3.0 * math.sqrt(17.0)) / 4.0
+#: α below which the realness test applies (Hauenstein–Sottile).
+ALPHA_REAL = 0.03
+_LD = np.clongdouble
+_EPS_LD = float(np.finfo(np.longdouble).eps)
+
+
+def _params_ld(A, h, kap, tau) -> _Params:
+    """Target parameters in long double (the same floats A, h, κ, τ, rounded less)."""
+    A = np.asarray(A, dtype=np.longdouble)[None, :]
+    d = _d(A)
+    e = 3 * np.longdouble(h) * d
+    return _Params(d.astype(_LD), e.astype(_LD), np.asarray(kap, dtype=np.longdouble)[None, :].astype(_LD),
+                   np.asarray(tau, dtype=np.longdouble)[None, :].astype(_LD))
+
+
+def _hessian_rows(P: _Params) -> np.ndarray:
+    """M (6, 36): row i = vec of the Hessian of f_i (constant: f is quadratic)."""
+    H = np.zeros((6, 6, 6), dtype=complex)
+    for i in range(3):
+        j, k = _J[i], _K[i]
+        H[i, j, k] = H[i, k, j] = P.d[0, i]
+        H[i, 3 + j, 3 + k] = H[i, 3 + k, 3 + j] = -P.e[0, i]
+    r = np.arange(3)
+    H[3, r, r] = 2.0
+    H[4, 3 + r, 3 + r] = 2.0
+    H[5, r, 3 + r] = H[5, 3 + r, r] = 1.0
+    return H.reshape(6, 36)
+
+
+def _refine(w, Pt: _Params, Pl: _Params, iters: int = 4):
+    """Newton with the residual in long double (iterative refinement): returns long double
+    points, accurate to about cond·eps_ld instead of cond·eps."""
+    x = np.asarray(w).astype(_LD)
     for _ in range(iters):
-        Jm = _jacobian(w, P)
-        F = _residual(w, P)
-        delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))]) if len(F) else F
-        w = w - delta
-    return w
+        Jm = _jacobian(x.astype(complex), _rep(Pt, len(x)))
+        F = _residual(x, _rep(Pl, len(x))).astype(complex)
+        try:
+            delta = np.linalg.solve(Jm, F[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))])
+        x = x - delta.astype(_LD)
+    return x
+
+
+def _rep(P: _Params, m: int) -> _Params:
+    return _Params(*(np.repeat(v, m, axis=0) for v in (P.d, P.e, P.kap, P.tau)))
+
+
+def _alpha(x, Pt: _Params, Pl: _Params):
+    """(α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
+    bound of the extended-precision residual added."""
+    m = len(x)
+    xd = x.astype(complex)
+    Jm = _jacobian(xd, _rep(Pt, m))
+    F = _residual(x, _rep(Pl, m)).astype(complex)
+    err = 4.0 * _EPS_LD * _term_size(xd, _rep(Pt, m))     # |fl(F) − F| bound (a few ulps)
+    try:
+        Jinv = np.linalg.inv(Jm)
+    except np.linalg.LinAlgError:
+        inf = np.full(m, np.inf)
+        return inf, inf, inf
+    beta = np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1)
+    beta = beta + np.linalg.norm(Jinv, ord=2, axis=(1, 2)) * np.linalg.norm(err, axis=1)
+    gamma = 0.5 * np.linalg.norm(Jinv @ _hessian_rows(Pt), ord=2, axis=(1, 2))
+    alpha = beta * gamma
+    bad = ~np.isfinite(alpha)
+    return np.where(bad, np.inf, alpha), np.where(bad, np.inf, beta), np.where(bad, np.inf, gamma)
 
 
 def _params_at(A, h, kap, tau) -> _Params:
@@ -276,8 +393,12 @@ class HomotopyReport:
     """How the paths ended: ``finite`` = distinct finite endpoints pooled over the γ tried,
     ``diverged`` went to infinity in the last run (a non-generic target), ``failed`` neither
     (then the next γ is tried and the endpoints pooled).  ``distinct`` = distinct finite
-    complex endpoints; ``certified`` = 24 distinct nonsingular endpoints (then no isolated
-    solution can be missing).  ``steps`` = predictor–corrector iterations in all runs."""
+    complex endpoints; ``certified`` = 24 pairwise distinct endpoints, each an α-certified
+    approximate zero (α < ALPHA0: a nonsingular zero within 2β) whose zero is certified
+    real or non-real (then no isolated solution can be missing, whatever the tracking did).
+    ``alpha_certified`` = how many endpoints pass the α test, ``alpha_max`` the largest α,
+    ``real_certified`` how many zeros are certified real.  ``steps`` = predictor–corrector
+    iterations in all runs."""
 
     finite: int
     diverged: int
@@ -286,6 +407,9 @@ class HomotopyReport:
     certified: bool
     gamma_index: int
     steps: int
+    alpha_certified: int = 0
+    alpha_max: float = math.nan
+    real_certified: int = 0
 
 
 def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
@@ -293,9 +417,13 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     with moments Â = A/s (any common scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,),
     report).
 
-    Known limitation: for |κ| ≳ 10 (rotor momentum ≫ ω0 × inertia) 16 of the 24 complex
-    solutions grow like |κ| and some of their paths fail; the real equilibria (then 8) are
-    still found and match msolve, but ``report.certified`` is False.
+    Large |κ| (rotor momentum ≫ ω0 × inertia): 16 of the 24 complex solutions grow like |κ|
+    (8 with y ≈ |κ| u, u·u = 0, z = O(1); 8 with y ≈ ±i z ≈ |κ| u/(1 + 3h)), where the
+    Jacobian has condition ~|κ|²; the corrector accepts Newton down to its rounding floor
+    (``_track``), the endpoints are refined with a long-double residual and certified by
+    α-theory.  Measured: certified up to |κ| ≈ 1e4 (cost ~ |κ|^0.45: 0.2 s at 1e3, 0.6 s at
+    1e4); beyond ~3e4 paths fail and ``certified`` is (correctly) False, the 8 real
+    equilibria still being found.
     """
     A1 = np.asarray(moments, dtype=float).reshape(3)
     kap = np.asarray(kappa, dtype=float).reshape(3)
@@ -303,9 +431,11 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     P0, w0 = _start_system()
     P1 = (A1, float(h), kap, tau)
     Pt = _params_at(A1, h, kap, tau)
-    # Track with γ1; if paths fail, track again with the next γ and pool the endpoints (each
-    # run's endpoints are solutions of the same target; the union is what counts).
-    pooled = []
+    Pl = _params_ld(A1, h, kap, tau)
+    # Track with γ1; if paths fail (or two paths of one run end at the same certified
+    # nonsingular zero: a path jump), track again with the next γ and pool the endpoints
+    # (every run's endpoints are solutions of the same target; the union is what counts).
+    pooled = np.empty((0, 6), _LD)
     failed = diverged = steps = 0
     gi = 0
     for gi, g in enumerate(_GAMMAS):
@@ -314,23 +444,33 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
         failed = int((~res.reached & ~res.diverged).sum())
         diverged = int(res.diverged.sum())
         wr = res.w[res.reached]
+        jumped = 0
         if len(wr):
-            Pm = _Params(*(np.repeat(x, len(wr), axis=0) for x in (Pt.d, Pt.e, Pt.kap, Pt.tau)))
-            pooled.append(_newton(wr, Pm, 4))
-        n_distinct = len(_distinct(np.concatenate(pooled))) if pooled else 0
-        if failed == 0 or n_distinct >= GENERIC_COUNT:
+            xr = _refine(wr, Pt, Pl)
+            ar = _alpha(xr, Pt, Pl)[0]
+            jumped = len(xr[ar < ALPHA0]) - len(_distinct(xr[ar < ALPHA0], relative=True))
+            pooled = np.concatenate([pooled, xr])
+            pooled = pooled[_distinct(pooled, relative=True)]
+        if (failed == 0 and jumped == 0) or len(pooled) >= GENERIC_COUNT:
             break
-    w = np.concatenate(pooled) if pooled else np.empty((0, 6), complex)
-    w = w[_distinct(w)] if len(w) else w
-    reached_total = len(w)
-    # distinct complex endpoints and their singularity
-    sv = np.linalg.svd(_jacobian(w, _Params(*(np.repeat(x, len(w), axis=0) for x in (Pt.d, Pt.e, Pt.kap, Pt.tau)))),
-                       compute_uv=False)[:, -1] if len(w) else np.empty(0)
-    distinct = list(range(len(w)))
-    certified = (len(distinct) == GENERIC_COUNT and bool(np.all(sv > SINGULAR_TOL)))
-    report = HomotopyReport(reached_total, diverged, failed, len(distinct), certified, gi, steps)
+    x = pooled
+    w = x.astype(complex)
+    # certificate: α-theory at every distinct endpoint (see above)
+    alpha, beta, gam = _alpha(x, Pt, Pl) if len(x) else (np.empty(0),) * 3
+    ok = alpha < ALPHA0
+    sep = np.linalg.norm(w[:, None, :] - w[None, :, :], axis=2) if len(w) else np.empty((0, 0))
+    sep_ok = bool(np.all((sep > 2.0 * (beta[:, None] + beta[None, :])) | np.eye(len(w), dtype=bool)))
+    conj = np.linalg.norm(w - w.conj(), axis=1) if len(w) else np.empty(0)
+    is_real = (alpha < ALPHA_REAL) & (conj < 1.0 / (20.0 * gam))
+    not_real = ok & (conj > 4.0 * beta)
+    n_cert = int(ok.sum())
+    certified = bool(len(w) == GENERIC_COUNT and n_cert == GENERIC_COUNT and sep_ok and np.all(is_real | not_real))
+    sv = np.linalg.svd(_jacobian(w, _rep(Pt, len(w))), compute_uv=False)[:, -1] if len(w) else np.empty(0)
+    report = HomotopyReport(len(w), diverged, failed, len(w), certified, gi, steps, n_cert,
+                            float(alpha.max()) if len(w) else math.nan, int(is_real.sum()))
     # real solutions: polish in real arithmetic, merge coincident ones
     real = np.abs(w.imag).max(axis=1) <= REAL_TOL * (1.0 + np.abs(w).max(axis=1)) if len(w) else np.zeros(0, bool)
+    real = (real | is_real) & ~not_real
     wr = w[real].real
     svr = sv[real]
     out, deg = [], []
@@ -348,10 +488,14 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     return out[:, :3], out[:, 3:], np.array(deg, bool), report
 
 
-def _distinct(w: np.ndarray) -> list[int]:
+def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
+    """Indices of the first of each group of points closer than MERGE_TOL (max-abs; times
+    1 + |w| if ``relative``: the complex endpoints grow like |κ|)."""
     keep: list[int] = []
+    mag = np.abs(w).max(axis=1) if len(w) else np.empty(0)
     for i in range(len(w)):
-        if all(np.abs(w[i] - w[j]).max() > MERGE_TOL for j in keep):
+        tol = MERGE_TOL * (1.0 + float(mag[i])) if relative else MERGE_TOL
+        if all(np.abs(w[i] - w[j]).max() > tol for j in keep):
             keep.append(i)
     return keep
 
@@ -407,7 +551,8 @@ class GyrostatSolution:
             "count": self.count, "status": self.status.value, "message": self.message, "frame": "body",
             "method": "homotopy", "certified": self.report.certified,
             "homotopy": {"finite": self.report.finite, "diverged": self.report.diverged,
-                         "failed": self.report.failed, "distinct_complex": self.report.distinct},
+                         "failed": self.report.failed, "distinct_complex": self.report.distinct,
+                         "alpha_certified": self.report.alpha_certified, "real_certified": self.report.real_certified},
             "environment": self.environment.to_dict(),
             "principal_moments": self.spacecraft.principal_moments.tolist(),
             "body_from_principal": self.spacecraft.body_from_principal.tolist(),
@@ -462,7 +607,7 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     if spacecraft.equal_moments():
         msg = f"{n} equilibria found; two principal moments are equal, continua are not resolved"
     elif report.certified:
-        msg = f"{n} isolated equilibria (all 24 complex solutions tracked: complete)"
+        msg = f"{n} isolated equilibria (all 24 complex solutions found and α-certified: complete)"
     else:
         msg = (f"{n} equilibria; non-generic parameters ({report.distinct} distinct complex solutions, "
                f"{report.diverged} at infinity, {report.failed} paths failed)")

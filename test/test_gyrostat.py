@@ -16,7 +16,8 @@ from sat_equilibria_ros.gyrostat import (com_offset, conditions_2_10, conditions
                                          gyrostat_linearize, gyrostat_rhs, inverse_problem, lambda_squared,
                                          libration_inverse, potential_hessian, reduced_residual,
                                          seed_g_coefficients, solve_gyrostat, sufficient_conditions)
-from sat_equilibria_ros.libration import MU_EARTH_MOON, POINTS, TidalEnvironment, libration_point
+from sat_equilibria_ros.libration import (MEAN_MOTION_EARTH_MOON, MEAN_MOTION_SUN_EARTH, MU_EARTH_MOON, MU_SUN_EARTH,
+                                          POINTS, TidalEnvironment, libration_point)
 from sat_equilibria_ros.model import Spacecraft
 from sat_equilibria_ros.solve import solve_dimensional
 from test.helpers import same_dcm_sets
@@ -342,12 +343,97 @@ def test_jacobi_integral_of_the_gyrostat():
 
 
 def test_large_rotor_momentum_still_matches_msolve():
-    """|k| ≫ ω0·I (dimensionless κ ~ 100): some complex paths fail (``certified`` may be False,
-    see gyrostat.solve_reduced), but the real equilibria still match the oracle."""
+    """|k| ≫ ω0·I (dimensionless κ ~ 100): the real equilibria match the oracle and the
+    complex count is certified (α-theory on all 24 endpoints)."""
     A, kap = (10, 12, 3), (800, -300, 200)
     ref = _msolve_gyrostat(A, 1, kap, (0, 0, 0))
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, A)), W0 * np.array(kap, float), W0)
     assert sol.count == len(ref) == 8
+    assert sol.report.certified and sol.report.alpha_certified == 24 and sol.report.real_certified == 8
     ours = np.concatenate([sol.equilibria.dcm[:, 1], sol.equilibria.dcm[:, 2]], axis=1)
     for r in ref:
         assert np.abs(ours - r).max(axis=1).min() < 1e-9
+
+
+# ----------------------------------------------------------------------------- large rotor momentum
+#
+# |k|/(ω0 Ī) = 50 … 1000 (momentum wheels; at a libration point ω0 ~ 2.7e-6 or 2e-7 rad/s):
+# 16 of the 24 complex solutions grow like |k| (8 with y ~ |κ| u, u·u = 0, z = O(1); 8 with
+# y ~ ±i z ~ |κ|/(1 + 3h) u), the Jacobian there has condition ~|κ|²; the tracker accepts
+# Newton down to its rounding floor and the endpoints are certified by α-theory.
+
+LARGE_K_ENVS = [("circular", None, W0), ("L1", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON),
+                ("L2", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON), ("L1", MU_SUN_EARTH, MEAN_MOTION_SUN_EARTH),
+                ("L2", MU_SUN_EARTH, MEAN_MOTION_SUN_EARTH)]
+LARGE_K_MOMENTS = (4, 7, 5)
+LARGE_K_DIRECTION = np.array([3.0, -5.0, 8.0]) / math.sqrt(98.0)
+
+
+def _large_k_case(envspec, K):
+    name, mu, w0 = envspec
+    env = TidalEnvironment.circular(w0) if name == "circular" else TidalEnvironment.libration(name, mu, w0)
+    s = sum(LARGE_K_MOMENTS) / 3
+    # κ = k/(q ω0 Ī) rational (msolve works on exact integers), h = the float h_eff exactly
+    kap = [Fraction(round(K * v * 1000), 1000) for v in LARGE_K_DIRECTION]
+    k = env.q * w0 * s * np.array([float(v) for v in kap])
+    return env, kap, Fraction(env.h_eff), k
+
+
+@pytest.mark.parametrize("K", [50, 200, 1000])
+@pytest.mark.parametrize("envspec", LARGE_K_ENVS, ids=["circ", "EM-L1", "EM-L2", "SE-L1", "SE-L2"])
+def test_large_rotor_momentum_certified_and_matches_msolve(envspec, K):
+    env, kap, h, k = _large_k_case(envspec, K)
+    s = sum(LARGE_K_MOMENTS) / 3
+    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap, (0, 0, 0))
+    sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
+    assert abs(np.linalg.norm(k) / (env.mean_motion * s) - K) < 1e-2 * K
+    rep = sol.report
+    assert rep.certified and rep.alpha_certified == rep.distinct == 24 and rep.failed == 0
+    assert sol.count == len(ref) == rep.real_certified == 8
+    assert sol.torque_residual.max() < 1e-9 * env.mean_motion**2 * max(LARGE_K_MOMENTS) * K
+    # the oracle's (y, z) are in the tidal frame rows Y, U (principal = body axes here)
+    Q = env.tidal_frame
+    ours = np.concatenate([(Q @ sol.equilibria.dcm)[:, 1], (Q @ sol.equilibria.dcm)[:, 2]], axis=1)
+    for r in ref:
+        assert np.abs(ours - r).max(axis=1).min() < 1e-9
+    if K == 1000:  # and the multistart least-squares oracle finds the same set
+        found = _multistart(np.array(LARGE_K_MOMENTS, float), float(h), np.array([float(v) for v in kap]) * s,
+                            np.zeros(3), n=80, seed=K)
+        assert len(found) == sol.count
+        for f in found:
+            assert np.abs(ours - f).max(axis=1).min() < 1e-8
+
+
+def test_large_rotor_momentum_with_torque_and_counts():
+    """A constant torque at |κ| = 1000, and the certified counts along |κ| = 50 … 5000."""
+    A = np.array(LARGE_K_MOMENTS, float)
+    kap = (Fraction(700), Fraction(-400), Fraction(1000) / 3)
+    tau = (Fraction(1, 3), Fraction(-2, 5), Fraction(1, 7))
+    ref = _msolve_gyrostat(LARGE_K_MOMENTS, 1, kap, tau)
+    sol = solve_gyrostat(Spacecraft.from_principal(*A), W0 * np.array([float(v) for v in kap]), W0,
+                         W0**2 * np.array([float(v) for v in tau]))
+    assert sol.report.certified and sol.count == len(ref)
+    ours = np.concatenate([sol.equilibria.dcm[:, 1], sol.equilibria.dcm[:, 2]], axis=1)
+    for r in ref:
+        assert np.abs(ours - r).max(axis=1).min() < 1e-9
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.libration("L2", MU_SUN_EARTH, MEAN_MOTION_SUN_EARTH)
+    for K in (50, 300, 5000):
+        sol = solve_gyrostat(sc, K * env.mean_motion * 25 / 3 * LARGE_K_DIRECTION, env)
+        assert sol.report.certified and sol.count == 8
+
+
+def test_alpha_certificate_rejects_bad_points():
+    """The α test: true zeros pass with α ≈ 0; a perturbed point or a singular zero fails."""
+    from sat_equilibria_ros import gyrostat as G
+    A, h, kap, tau = np.array([0.9, 1.3, 0.8]), 2.0, np.array([0.4, -0.2, 0.7]), np.zeros(3)
+    y, a, _, rep = G.solve_reduced(A, h, kap, tau)
+    assert rep.certified and rep.alpha_max < 1e-12
+    Pt, Pl = G._params_at(A, h, kap, tau), G._params_ld(A, h, kap, tau)
+    x = np.concatenate([y, a], axis=1).astype(np.clongdouble)
+    assert np.all(G._alpha(x, Pt, Pl)[0] < 1e-12)
+    assert np.all(G._alpha(x + 0.3, Pt, Pl)[0] > G.ALPHA0)
+    Pz = G._params_at(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
+    Plz = G._params_ld(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
+    xs = np.array([[0, 1, 0, 0, 0, 1]], dtype=np.clongdouble)   # equal moments: a continuum
+    assert G._alpha(xs, Pz, Plz)[0][0] > G.ALPHA0
