@@ -114,6 +114,7 @@ class AdvisorEngine:
         self.config = config
         self.tracker = TargetTracker(hysteresis_rad=math.radians(config.hysteresis_deg))
         self._cache = None  # (inputs key, (solution, dcms, stability)) of the last advice
+        self._boundary_cache = None  # (abc, distance, config) of the last boundary search
 
     def reconfigure(self, config: EngineConfig) -> None:
         self.config = config
@@ -176,7 +177,7 @@ class AdvisorEngine:
         sol = advice.solution
         abc = getattr(sol, "abc", None)  # None: equal moments (no dimensionless form) or a gyrostat
         if abc is not None:
-            distance = boundary_distance(*abc, near=self.config.near_boundary, limit=BOUNDARY_SEARCH)
+            distance = self._boundary_distance(abc)
         else:
             distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
             margin = False if not isinstance(sol, DimensionalSolution) else margin
@@ -191,6 +192,27 @@ class AdvisorEngine:
         elif margin is False:
             margin = None
         return replace(advice, boundary_distance=distance, level=level, message=message, margin=margin)
+
+    def _boundary_distance(self, abc) -> float:
+        """``regions.boundary_distance``, reused while it cannot matter: the distance to a
+        set is 1-Lipschitz, so after a move δ the true value lies within d_cached ± δ.  It
+        is recomputed when δ exceeds a quarter of the cached value (the reported number is
+        then within 25 %) or when the true distance could fall below the WARN threshold."""
+        p = np.asarray(abc, dtype=float)
+        cache = self._boundary_cache
+        if cache is not None and cache[2] is self.config:
+            delta = float(np.linalg.norm(p - cache[0]))
+            d = cache[1]
+            # the sampled part of d is an upper bound good to a factor 2 (shell radii double):
+            # d/2 − δ is a lower bound of the true distance after the move
+            if math.isinf(d):
+                if delta <= 0.25 * BOUNDARY_SEARCH and 0.5 * BOUNDARY_SEARCH - delta >= self.config.near_boundary:
+                    return d
+            elif math.isfinite(d) and delta <= 0.25 * d and 0.5 * d - delta >= self.config.near_boundary:
+                return d
+        d = boundary_distance(*p, near=self.config.near_boundary, limit=BOUNDARY_SEARCH)
+        self._boundary_cache = (p, d, self.config) if not math.isnan(d) else None
+        return d
 
     def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
                  degenerate: bool) -> tuple[Level, str]:

@@ -90,3 +90,21 @@ def test_on_and_near_the_bound_scalar_and_batch_agree(sign, perm, eps):
     assert n == int(classify_batch(*base))
     if eps == 0.0:
         assert n == 4
+
+
+def test_engine_reuses_the_boundary_distance_only_where_it_cannot_matter():
+    """1-Lipschitz reuse: never reports OK where a fresh search would say WARN."""
+    from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig
+    from sat_equilibria_ros.regions import boundary_distance
+
+    e = AdvisorEngine(EngineConfig(mean_motion=1e-3))
+    rng = np.random.default_rng(4)
+    p = np.array([0.3, -0.2, 0.1])
+    for _ in range(60):
+        p = p + rng.normal(size=3) * 0.01
+        got = e._boundary_distance(p)
+        fresh = boundary_distance(*p)
+        if fresh < 0.02:
+            assert got < 0.02  # a reused value never hides a WARN
+        if math.isfinite(fresh) and math.isfinite(got):
+            assert abs(got - fresh) <= 0.34 * max(fresh, got) + 1e-9
