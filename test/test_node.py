@@ -73,13 +73,19 @@ def test_attitude_picks_the_nearest_stable_equilibrium(h):
     h.send_inertia(J, 1.0)
     h.send_torque(T, 1.0)
     assert h.spin_until(lambda: h.received["target_attitude"])
-    flipped = np.array([0.0, 0.0, 1.0, 0.0])  # 180° about orbital... body z: nearest is another stable one
+    flipped = np.array([0.0, 0.0, 1.0, 0.0])  # 180° about orbital Z: far from the first target
     h.send_attitude(flipped, 3.0)
     assert h.spin_until(lambda: any(values(s).get("target_angle_deg") for s in h.received["classification"]))
     status = [s for s in h.received["classification"] if values(s).get("target_angle_deg")][-1]
-    angle = float(values(status)["target_angle_deg"])
-    assert angle < 30.0
+    # independent check: the stable equilibrium nearest to that attitude, from the core
+    from sat_equilibria_ros.advisor import nearest_stable
+    from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw
+
+    core = AdvisorEngine(EngineConfig(mean_motion=W0, damping=DAMPING)).advise(AdvisorEngine.spacecraft(J), T, None)
+    index, angle = nearest_stable(core.dcm, core.stability.stable_mask, dcm_from_quaternion_xyzw(flipped))
+    assert float(values(status)["target_angle_deg"]) == pytest.approx(math.degrees(angle), abs=1e-6)
     target = h.received["target_attitude"][-1]
+    np.testing.assert_allclose(q_of(target), core.quaternions_xyzw[index], atol=1e-12)
     assert (target.header.stamp.sec, target.header.stamp.nanosec) == (3, 0)
 
 

@@ -184,22 +184,23 @@ def test_zero_torque_is_degenerate_for_the_sextic_path():
 
 @pytest.mark.parametrize("p", [(0.4, 0.4, 0.3), (-0.7, 0.7, 0.2), (0.9, 0.9, -0.6),
                                (0.5, -0.5, 0.0), (1.1, 1.1, 0.8)])
-def test_abs_a_equal_abs_b_raises_or_is_correct(p):
-    # here P is a perfect square, so the path cannot separate the solutions
-    R = solve_or_degenerate(p)
-    if R is not None:
-        assert_same_set(R, real_solutions(p))
+def test_abs_a_equal_abs_b_raises(p):
+    # here P is a perfect square, so the path cannot separate the solutions: it must say so
+    with pytest.raises(SexticDegenerate):
+        solve_sextic(*p)
 
 
-@pytest.mark.parametrize("p", [(0.0, 0.4, 0.5), (0.0, -1.2, 0.3), (0.0, 0.5, 0.0),
-                               (0.0, 0.8, -0.9),
-                               (0.0, 0.3178168305277889, -0.0668103092439432)])
-def test_a_zero_raises_or_is_correct(p):
-    # a = 0 is generic for the linear solves, but P then has a close pair of
-    # roots near x = 0 (last case: 3.1319e-6, 3.1324e-6), where it must raise
-    R = solve_or_degenerate(p)
-    if R is not None:
-        assert_same_set(R, real_solutions(p))
+@pytest.mark.parametrize("p, valid", [((0.0, 0.4, 0.5), True), ((0.0, -1.2, 0.3), True), ((0.0, 0.8, -0.9), True),
+                                      ((0.0, 0.5, 0.0), False),  # a = c = 0
+                                      ((0.0, 0.3178168305277889, -0.0668103092439432), False)])
+def test_a_zero_is_correct_or_raises_where_it_must(p, valid):
+    # a = 0 is generic for the linear solves, but P can then have a close pair of roots
+    # near x = 0 (last case: 3.1319e-6, 3.1324e-6), where the path must raise
+    if valid:
+        assert_same_set(solve_sextic(*p), real_solutions(p))
+    else:
+        with pytest.raises(SexticDegenerate):
+            solve_sextic(*p)
 
 
 @pytest.mark.parametrize("p", [(0.3, 0.0, 0.5), (0.5, 0.0, 0.0)])
