@@ -14,10 +14,9 @@ import math
 
 import numpy as np
 
-from .solve.spectral import FOLD_TOL, RHO2_ROUNDING, TrigPolynomial
+from .solve.spectral import FOLD_TOL, K1, K3, RHO2_ROUNDING, TrigPolynomial
 
-_K1 = math.sqrt(2.0 / 3.0)
-_K3 = (2.0 / 3.0) ** 1.5 / 4.0
+_K1, _K3 = K1, K3
 _SQ3 = math.sqrt(3.0)
 
 
@@ -181,8 +180,6 @@ def classify_batch(a, b, c, chunk: int = 262_144, progress=None) -> np.ndarray:
     return out.reshape(shape)
 
 
-_SQRT_2_3 = math.sqrt(2.0 / 3.0)
-_F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
 _OMEGA = np.exp(2j * np.pi * np.arange(3) / 3)
 
 
@@ -191,8 +188,8 @@ def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     rho2 = 26.0 / 3.0 - 2.0 * r2
     rho = np.sqrt(np.maximum(rho2, 0.0))
     F0 = 70.0 / 27.0 + 2.0 * a * b * c
-    F1 = rho * _SQRT_2_3
-    F3 = _F3_FACTOR * rho**3
+    F1 = rho * K1
+    F3 = K3 * rho**3
     Gr = F1 * (math.sqrt(3.0) / 2.0) * (a * a - b * b)
     Gi = F1 * (c * c - 0.5 * (a * a + b * b))
     count = np.zeros(a.size, dtype=np.int64)

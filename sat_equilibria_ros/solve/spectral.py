@@ -64,8 +64,9 @@ def point_has_root(F0: float) -> bool:
     """On the bound (ρ = 0): is 70/27 + 2abc zero to the fold tolerance (absolute scale)?"""
     return abs(F0) <= FOLD_TOL * max(1.0, abs(F0))
 
-_SQRT_2_3 = math.sqrt(2.0 / 3.0)
-_F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
+#: f's constants: F1 = K1 ρ, F3 = K3 ρ³ (shared with regions.py)
+K1 = _SQRT_2_3 = math.sqrt(2.0 / 3.0)
+K3 = _F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
 _HALF_SQRT3 = math.sqrt(3.0) / 2.0
 _TWO_PI = 2.0 * math.pi
 
