@@ -273,7 +273,8 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
     where = env.to_dict()
     where = f"libration point {where.get('point')}" if where.get("kind") == "libration" else "circular orbit"
     header = (f"gyrostat, rotor momentum {list(k)} N·m·s, {where}: "
-              f"{sol.message}" + ("" if sol.report.certified else "  [NOT certified complete]"))
+              f"{sol.message}" + ("" if sol.report.certified or sol.report.real_complete
+                                   else "  [NOT certified complete]"))
     _emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
     return 0
 

@@ -169,6 +169,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             spin_until(lambda: advisor.state.attitude.stamp_ns is not None
                        and advisor.state.attitude.stamp_ns >= int(round(t * 1e9)),
                        "the attitude")
+            spin_until(lambda: advisor._unclassified is None, "the classification")
             advice = advisor.last_advice
             if advice is not None:
                 _note_changes(summary, last, advice, t / period, log)

@@ -154,7 +154,8 @@ class AdvisorEngine:
         return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events)
 
     def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
-        """Seed 001 path: every equilibrium of the gyrostat (certified homotopy) and its stability."""
+        """Seed 001 path: every equilibrium of the gyrostat (certified homotopy; for large rotor
+        momentum a proof that the real equilibria found are all of them) and its stability."""
         from .gyrostat import assess_gyrostat, solve_gyrostat
         from .libration import TidalEnvironment
 

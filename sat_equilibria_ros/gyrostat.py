@@ -22,7 +22,8 @@ Contents
   variation (3.1) on (3.2)), ``conditions_2_10``, ``conditions_2_11``;
 * centre-of-mass offset (1.10), (2.13) and the triangular counterpart: ``com_offset``;
 * the DIRECT problem (not in the seeds): every equilibrium for given k (and T) —
-  ``solve_gyrostat`` (parameter homotopy from the core solver's 24 equilibria, below);
+  ``solve_gyrostat`` (parameter homotopy from the core solver's 24 equilibria, below; for
+  |κ| ≥ ASYMPTOTIC_KAPPA a direct real-completeness certificate, ``_real_certificate``);
 * dynamics: ``gyrostat_rhs``, ``gyrostat_linearize``, ``assess_gyrostat``.
 
 Units at the interfaces: kg·m², N·m·s (rotor momentum), N·m, rad/s; ν0 in kg·m² (for L4/L5
@@ -398,7 +399,10 @@ class HomotopyReport:
     real or non-real (then no isolated solution can be missing, whatever the tracking did).
     ``alpha_certified`` = how many endpoints pass the α test, ``alpha_max`` the largest α,
     ``real_certified`` how many zeros are certified real.  ``steps`` = predictor–corrector
-    iterations in all runs."""
+    iterations in all runs.  ``real_complete`` = the returned real equilibria are provably
+    all of them (implied by ``certified``; for |κ| ≥ ASYMPTOTIC_KAPPA proved directly by the
+    exclusion + Kantorovich certificate, ``method = "asymptotic"``, without the complex
+    solutions: then ``certified`` is False and the counts refer to the real solutions)."""
 
     finite: int
     diverged: int
@@ -410,6 +414,8 @@ class HomotopyReport:
     alpha_certified: int = 0
     alpha_max: float = math.nan
     real_certified: int = 0
+    real_complete: bool = False
+    method: str = "homotopy"
 
 
 def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
@@ -421,13 +427,20 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     (8 with y ≈ |κ| u, u·u = 0, z = O(1); 8 with y ≈ ±i z ≈ |κ| u/(1 + 3h)), where the
     Jacobian has condition ~|κ|²; the corrector accepts Newton down to its rounding floor
     (``_track``), the endpoints are refined with a long-double residual and certified by
-    α-theory.  Measured: certified up to |κ| ≈ 1e4 (cost ~ |κ|^0.45: 0.2 s at 1e3, 0.6 s at
-    1e4); beyond ~3e4 paths fail and ``certified`` is (correctly) False, the 8 real
-    equilibria still being found.
+    α-theory.  Measured: certified up to |κ| ≈ 5e3–1e4 (0.2 s at 1e3, 0.6–3 s at 1e4).
+    For |κ| ≥ ASYMPTOTIC_KAPPA (and whenever the homotopy is not certified) the real
+    equilibria are instead found by 8 Newton solves from their large-|κ| limits and proved
+    complete by ``_real_certificate`` (``report.real_complete``, ``method = "asymptotic"``;
+    ~1–2 ms, valid from |κ| ~ 1e3 to beyond 1e9; ``certified`` is then False because the
+    16 large complex solutions are not computed).
     """
     A1 = np.asarray(moments, dtype=float).reshape(3)
     kap = np.asarray(kappa, dtype=float).reshape(3)
     tau = np.asarray(tau, dtype=float).reshape(3)
+    if np.linalg.norm(kap) >= ASYMPTOTIC_KAPPA:
+        out = _solve_asymptotic(A1, float(h), kap, tau)
+        if out is not None:
+            return out
     P0, w0 = _start_system()
     P1 = (A1, float(h), kap, tau)
     Pt = _params_at(A1, h, kap, tau)
@@ -465,9 +478,14 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     not_real = ok & (conj > 4.0 * beta)
     n_cert = int(ok.sum())
     certified = bool(len(w) == GENERIC_COUNT and n_cert == GENERIC_COUNT and sep_ok and np.all(is_real | not_real))
+    if not certified and np.linalg.norm(kap) > 0:
+        # the homotopy did not close: the real certificate may still prove the real set
+        out = _solve_asymptotic(A1, float(h), kap, tau)
+        if out is not None:
+            return out
     sv = np.linalg.svd(_jacobian(w, _rep(Pt, len(w))), compute_uv=False)[:, -1] if len(w) else np.empty(0)
     report = HomotopyReport(len(w), diverged, failed, len(w), certified, gi, steps, n_cert,
-                            float(alpha.max()) if len(w) else math.nan, int(is_real.sum()))
+                            float(alpha.max()) if len(w) else math.nan, int(is_real.sum()), certified)
     # real solutions: polish in real arithmetic, merge coincident ones
     real = np.abs(w.imag).max(axis=1) <= REAL_TOL * (1.0 + np.abs(w).max(axis=1)) if len(w) else np.zeros(0, bool)
     real = (real | is_real) & ~not_real
@@ -486,6 +504,27 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
         return np.empty((0, 3)), np.empty((0, 3)), np.empty(0, bool), report
     out = np.array(out)
     return out[:, :3], out[:, 3:], np.array(deg, bool), report
+
+
+def _solve_asymptotic(A, h: float, kap, tau):
+    """Large |κ|: the real equilibria and their completeness proof (``_real_certificate``),
+    or None if the certificate does not close (then the homotopy is used)."""
+    x, ok = _real_certificate(A, h, kap, tau)
+    if not ok:
+        return None
+    m = len(x)
+    if m:
+        Pt, Pl = _params_at(A, h, kap, tau), _params_ld(A, h, kap, tau)
+        alpha = _alpha(x.astype(_LD), Pt, Pl)[0]
+        y, z = x[:, :3], x[:, 3:]
+        y = y / np.linalg.norm(y, axis=1, keepdims=True)
+        z = z - np.sum(z * y, axis=1, keepdims=True) * y
+        z = z / np.linalg.norm(z, axis=1, keepdims=True)
+    else:
+        alpha, y, z = np.empty(0), np.empty((0, 3)), np.empty((0, 3))
+    report = HomotopyReport(m, 0, 0, m, False, -1, 0, int(np.sum(alpha < ALPHA0)),
+                            float(alpha.max()) if m else math.nan, m, True, "asymptotic")
+    return y, z, np.zeros(m, bool), report
 
 
 def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
@@ -513,6 +552,124 @@ def _polish_real(x: np.ndarray, Pt: _Params) -> np.ndarray:
     y = y / np.linalg.norm(y)
     z = z - (z @ y) * y
     return np.concatenate([y, z / np.linalg.norm(z)])
+
+
+# --------------------------------------------------------------------------- large |κ|: real certificate
+#
+# Above ~1e4 the 16 large complex solutions (condition ~|κ|²) defeat double-precision
+# tracking, but the REAL equilibria stay well conditioned, and for them completeness has a
+# direct proof that needs no homotopy.  Let K = |κ|, n = κ/K, a = (max Â − min Â)/2, and let
+# (y, z) be any real solution.
+#
+# (E1) |y × Ây| ≤ |(Â − c)y| ≤ a for unit y (c = the mid-range), likewise for z, so (*) gives
+#      |y × n| ≤ δ := (a(1 + 3|h|) + |τ|)/K, hence |y − s n| ≤ δ_y := √2 δ, s = sign(y·n).
+# (E2) y·F ≡ −y·(3h z × Âz + τ) exactly, so g(y, z) := 3h y·(z × Âz) + y·τ = 0.  With ẑ the
+#      normalized projection of z on n⊥ (|z·n| = |z·(n − s y)| ≤ δ_y, |z − ẑ| ≤ δ_z :=
+#      δ_y √(1 + δ_y²)) and z × Âz − ẑ × Âẑ = (z − ẑ) × (Â − c)z + ẑ × (Â − c)(z − ẑ):
+#      |g(s n, ẑ)| ≤ η := 3|h| a (δ_y + 2 δ_z) + |τ| δ_y.
+# (E3) On the circle ẑ(φ) = cos φ e1 + sin φ e2 ⊥ n, n·(ẑ × Âẑ) = α0 + ρ cos(2φ − φ0)
+#      exactly (a quadratic form), so s g(s n, ẑ) = 3h(α0 + ρ cos ψ) + n·τ, ψ = 2φ − φ0, and
+#      (E2) confines ψ to {|cos ψ − c| ≤ η'}, c = −(α0 + n·τ/(3h))/ρ, η' = η/(3|h|ρ): if
+#      |c| + η' < 1 these are two ψ-arcs, i.e. four φ-arcs of width w each; for each sign s
+#      and arc centre φ_r every real solution lies in the ball R_{s,r} of centre (s n, ẑ(φ_r))
+#      and radius √(δ_y² + (w/2 + δ_z)²) (if c − η' > 1 or c + η' < −1: no real solution).
+# (K)  Newton–Kantorovich in R⁶ (f quadratic: Df is L-Lipschitz with L = (Σ‖H_i‖₂²)^½):
+#      at a real point x0 with b ≥ ‖Df(x0)⁻¹‖, η0 ≥ ‖Df(x0)⁻¹ f(x0)‖ (residual in long
+#      double plus its rounding bound), hk = b L η0 ≤ ½, f has exactly one zero in the open
+#      ball of radius t** = (1 + √(1 − 2hk))/(bL), and it lies within t* = (1 − √(1 − 2hk))/(bL)
+#      of x0 (real: the real Newton iterates converge to it).
+# So if each R_{s,r} lies inside the t**-ball of its refined point x0 and the eight t*-balls
+# are pairwise disjoint, the real solutions are exactly these eight (``real_complete``); the
+# complex count is not certified (``certified`` stays False).  Cost: 8 Newton solves.
+
+#: |κ| from which ``solve_reduced`` uses the real certificate instead of the homotopy.
+ASYMPTOTIC_KAPPA = 8.0e3
+#: Safety factor applied to every bound of the real certificate (floating-point slack).
+_SAFETY = 1.0 + 1e-6
+
+
+def _refine_real(x, Pt: _Params, Pl: _Params, iters: int = 6):
+    """Real Newton with the residual in long double: (m, 6) long double points."""
+    x = np.asarray(x, dtype=np.longdouble)
+    for _ in range(iters):
+        Jm = _jacobian(x.astype(float).astype(complex), _rep(Pt, len(x))).real
+        F = _residual(x.astype(_LD), _rep(Pl, len(x))).real.astype(float)
+        x = x - np.linalg.solve(Jm, F[..., None])[..., 0].astype(np.longdouble)
+    return x
+
+
+def _kantorovich(x, Pt: _Params, Pl: _Params):
+    """(t*, t**, hk) of (K) at real long-double points x (m, 6); inf/nan where it fails."""
+    m = len(x)
+    xd = x.astype(float).astype(complex)
+    Jm = _jacobian(xd, _rep(Pt, m)).real
+    F = _residual(x.astype(_LD), _rep(Pl, m)).real.astype(float)
+    err = 4.0 * _EPS_LD * _term_size(xd, _rep(Pt, m))
+    Jinv = np.linalg.inv(Jm)
+    b = np.linalg.norm(Jinv, ord=2, axis=(1, 2)) * _SAFETY
+    eta = (np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1) + b * np.linalg.norm(err, axis=1)) * _SAFETY
+    H = _hessian_rows(Pt).reshape(6, 6, 6).real
+    L = float(np.sqrt(np.sum(np.max(np.abs(np.linalg.eigvalsh(H)), axis=1) ** 2))) * _SAFETY
+    hk = b * L * eta
+    root = np.sqrt(np.clip(1.0 - 2.0 * hk, 0.0, None))
+    t1 = np.where(hk <= 0.5, (1.0 - root) / (b * L), np.inf)
+    t2 = np.where(hk <= 0.5, (1.0 + root) / (b * L), 0.0)
+    return t1, t2, hk
+
+
+def _real_certificate(A, h: float, kap, tau):
+    """The large-|κ| real certificate (E1)–(K) above.  Returns (x (n, 6) float, ok) with ok
+    True iff the real solutions are proved to be exactly the n returned; (None, False) if the
+    bounds do not close (|κ| too small, |τ| too large, h = 0, ...)."""
+    K = float(np.linalg.norm(kap))
+    if not (K > 0 and h != 0 and np.all(np.isfinite(kap))):
+        return None, False
+    n = kap / K
+    a = 0.5 * float(A.max() - A.min())
+    ah = 3.0 * abs(h)
+    delta = (a * (1.0 + ah) + float(np.linalg.norm(tau))) / K * _SAFETY
+    if delta >= 0.1:
+        return None, False
+    dy = math.sqrt(2.0) * delta * _SAFETY
+    dz = dy * math.sqrt(1.0 + dy * dy) * _SAFETY
+    eta = (ah * a * (dy + 2.0 * dz) + float(np.linalg.norm(tau)) * dy) * _SAFETY
+    # orthonormal e1, e2 ⊥ n and the quadratic form n·(ẑ × Âẑ) = −ẑᵀ [n]× Â ẑ on that circle
+    e1 = np.cross(n, np.eye(3)[int(np.argmin(np.abs(n)))])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    E = np.stack([e1, e2], axis=1)
+    B = -_skew(n) @ np.diag(A)
+    B2 = E.T @ (0.5 * (B + B.T)) @ E
+    a0 = 0.5 * (B2[0, 0] + B2[1, 1])
+    ca, sa = 0.5 * (B2[0, 0] - B2[1, 1]), B2[0, 1]
+    rho = math.hypot(ca, sa)
+    if rho <= 0:
+        return None, False
+    phi0 = math.atan2(sa, ca)
+    c = -(a0 + float(n @ tau) / (3.0 * h)) / rho
+    etap = eta / (3.0 * abs(h) * rho) * _SAFETY + 1e-14 * (1.0 + abs(c))
+    if c - etap > 1.0 or c + etap < -1.0:
+        return np.empty((0, 6)), True          # |cos ψ| would exceed 1: no real solution
+    if abs(c) + etap >= 1.0:
+        return None, False
+    lo, hi = math.acos(c + etap), math.acos(c - etap)
+    width = 0.5 * (hi - lo) * _SAFETY + 1e-15   # φ-width of each arc
+    psis = (0.5 * (lo + hi), -0.5 * (lo + hi))
+    phis = [(p + phi0) / 2.0 + j * math.pi for p in psis for j in (0, 1)]
+    centres = np.array([np.concatenate([s * n, math.cos(p) * e1 + math.sin(p) * e2]) for s in (1.0, -1.0) for p in phis])
+    radius = math.sqrt(dy * dy + (0.5 * width + dz) ** 2) * _SAFETY
+    Pt, Pl = _params_at(A, h, kap, tau), _params_ld(A, h, kap, tau)
+    try:
+        x = _refine_real(centres, Pt, Pl)
+        t1, t2, _ = _kantorovich(x, Pt, Pl)
+    except np.linalg.LinAlgError:
+        return None, False
+    xd = x.astype(float)
+    inside = np.linalg.norm(xd - centres, axis=1) * _SAFETY + radius + 1e-15 < t2
+    sep = np.linalg.norm(xd[:, None] - xd[None], axis=2)
+    apart = (sep > (t1[:, None] + t1[None, :]) * _SAFETY + 1e-15) | np.eye(len(xd), dtype=bool)
+    ok = bool(np.all(np.isfinite(t1)) and np.all(inside) and np.all(apart))
+    return xd, ok
 
 
 @dataclass(frozen=True, eq=False)
@@ -549,7 +706,8 @@ class GyrostatSolution:
         deg = np.degrees(eq.pitch_yaw_roll)
         return {
             "count": self.count, "status": self.status.value, "message": self.message, "frame": "body",
-            "method": "homotopy", "certified": self.report.certified,
+            "method": self.report.method, "certified": self.report.certified,
+            "real_complete": self.report.real_complete,
             "homotopy": {"finite": self.report.finite, "diverged": self.report.diverged,
                          "failed": self.report.failed, "distinct_complex": self.report.distinct,
                          "alpha_certified": self.report.alpha_certified, "real_certified": self.report.real_certified},
@@ -608,6 +766,9 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
         msg = f"{n} equilibria found; two principal moments are equal, continua are not resolved"
     elif report.certified:
         msg = f"{n} isolated equilibria (all 24 complex solutions found and α-certified: complete)"
+    elif report.real_complete:
+        msg = (f"{n} isolated equilibria (large rotor: real solutions certified complete by the "
+               f"exclusion bound and Newton–Kantorovich; complex solutions not computed)")
     else:
         msg = (f"{n} equilibria; non-generic parameters ({report.distinct} distinct complex solutions, "
                f"{report.diverged} at infinity, {report.failed} paths failed)")

@@ -111,7 +111,7 @@ class EquilibriumAdvisor(Node):
         self.add_post_set_parameters_callback(self._record_parameter_change)
         self.rejected: Counter[str] = Counter()
         self.last_rejection = ""
-        self.last_advice: Advice | None = None
+        self.last_advice: Advice | None = None  # the last completed (classified) advice
         self._pending = False
         self._last_solve_ns: int | None = None
 
@@ -274,8 +274,7 @@ class EquilibriumAdvisor(Node):
             self.get_logger().error(f"solve failed: {err!r}")
             self.rejected["solve"] += 1
             return
-        self.last_advice = advice
-        self._publish_advice(advice)
+        self._publish_advice(advice)  # last_advice is set once the classification completes it
 
     # ----------------------------------------------------------------- outputs
     def _publish_advice(self, advice: Advice) -> None:

@@ -437,3 +437,63 @@ def test_alpha_certificate_rejects_bad_points():
     Plz = G._params_ld(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
     xs = np.array([[0, 1, 0, 0, 0, 1]], dtype=np.clongdouble)   # equal moments: a continuum
     assert G._alpha(xs, Pz, Plz)[0][0] > G.ALPHA0
+
+
+# ----------------------------------------------------------------------------- very large rotor momentum
+#
+# |κ| = 1e5 … 1e7: the homotopy's 16 large complex paths are beyond double precision, so the
+# real equilibria are found from their large-|κ| limits and proved complete directly
+# (exclusion bound + Newton–Kantorovich, ``report.real_complete``); msolve is the oracle.
+
+VERY_LARGE_K_ENVS = [LARGE_K_ENVS[0], LARGE_K_ENVS[1], LARGE_K_ENVS[4]]
+
+
+@pytest.mark.parametrize("K", [1e5, 1e6, 1e7])
+@pytest.mark.parametrize("envspec", VERY_LARGE_K_ENVS, ids=["circ", "EM-L1", "SE-L2"])
+def test_very_large_rotor_momentum_real_set_certified_and_matches_msolve(envspec, K):
+    import time
+    env, kap, h, k = _large_k_case(envspec, K)
+    s = sum(LARGE_K_MOMENTS) / 3
+    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap, (0, 0, 0))
+    t0 = time.perf_counter()
+    sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
+    assert time.perf_counter() - t0 < 0.5
+    rep = sol.report
+    assert rep.real_complete and rep.method == "asymptotic" and not rep.certified
+    assert sol.count == len(ref) == rep.real_certified == rep.alpha_certified == 8
+    assert not sol.equilibria.degenerate.any()
+    assert sol.torque_residual.max() < 1e-9 * env.mean_motion**2 * max(LARGE_K_MOMENTS) * K
+    Q = env.tidal_frame
+    ours = np.concatenate([(Q @ sol.equilibria.dcm)[:, 1], (Q @ sol.equilibria.dcm)[:, 2]], axis=1)
+    for r in ref:
+        assert np.abs(ours - r).max(axis=1).min() < 1e-9
+    d = sol.to_dict()
+    assert d["real_complete"] and d["method"] == "asymptotic"
+    json.dumps(d)
+
+
+def test_real_certificate_with_torque_and_its_limits():
+    """A torque at |κ| = 1e6 (msolve); the certificate agrees with the certified homotopy at
+    |κ| = 1000; it refuses small |κ| and proves 'no real solution' for a dominating torque."""
+    from sat_equilibria_ros import gyrostat as G
+    A = [Fraction(4), Fraction(7), Fraction(5)]
+    kap = (Fraction(700000), Fraction(-400000), Fraction(1000000, 3))
+    tau = (Fraction(1, 3), Fraction(-2, 5), Fraction(1, 7))
+    ref = _msolve_gyrostat(A, 1, kap, tau)
+    Af = np.array([4.0, 7.0, 5.0])
+    y, z, deg, rep = G.solve_reduced(Af, 1.0, np.array([float(v) for v in kap]), np.array([float(v) for v in tau]))
+    assert rep.real_complete and len(y) == len(ref) == 8
+    ours = np.concatenate([y, z], axis=1)
+    for r in ref:
+        assert np.abs(ours - r).max(axis=1).min() < 1e-9
+    # agreement with the complex-certified homotopy at |κ| = 1000
+    kap2 = 1000.0 * LARGE_K_DIRECTION
+    y1, z1, _, rep1 = G.solve_reduced(Af / 5.0, 1.0, kap2, np.zeros(3))
+    x, ok = G._real_certificate(Af / 5.0, 1.0, kap2, np.zeros(3))
+    assert rep1.certified and rep1.real_complete and ok and len(x) == len(y1) == 8
+    for xi in x:
+        assert np.abs(np.concatenate([y1, z1], axis=1) - xi).max(axis=1).min() < 1e-10
+    assert G._real_certificate(Af, 1.0, np.array([0.3, 0.2, 0.1]), np.zeros(3)) == (None, False)
+    x, ok = G._real_certificate(Af, 1.0, np.array([1e6, 0, 0]), np.array([1e3, 0, 0]))
+    assert ok and len(x) == 0   # n·τ dominates the tidal term in y·F = 0: no real equilibrium
+    assert len(_msolve_gyrostat(A, 1, (10**6, 0, 0), (1000, 0, 0))) == 0
