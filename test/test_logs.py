@@ -33,6 +33,8 @@ def demo(tmp_path_factory):
 
 def test_demo_crosses_a_boundary_and_the_spacecraft_settles_at_the_target(demo):
     assert any("equilibria 24 → 16" in e for e in demo.events)
+    assert any("OK → WARN" in e and "near a region boundary" in e for e in demo.events)
+    assert any("WARN → OK" in e for e in demo.events)
     assert demo.final_count == 16
     assert demo.settled and demo.final_angle_deg < 1.0
     assert demo.report is not None and demo.report.stat().st_size > 10_000
