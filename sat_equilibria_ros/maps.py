@@ -195,6 +195,13 @@ def draw_map(a: float, out_png: str, extent: float = 2.0, resolution: int = 801,
     ax.set_xlabel("c")
     ax.set_ylabel("b")
     ax.set_title(title if title is not None else f"number of equilibria, a = {a:.6g}")
+    return _save_and_count(fig, out_png, counts)
+
+
+def _save_and_count(fig, out_png: str, counts: np.ndarray) -> dict[int, int]:
+    """Save and close the figure; the drawn square's region counts ``{count: n_regions}``."""
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
     fig.savefig(out_png)
     plt.close(fig)
@@ -253,10 +260,4 @@ def draw_torque_map(spacecraft_inertia, mean_motion: float, fixed_torque: Sequen
     ax.set_title(title if title is not None else
                  f"number of equilibria, T{names[k]} = {float(np.asarray(fixed_torque)[k]):.3g} N·m")
     ax.ticklabel_format(style="sci", scilimits=(-3, 3))
-    fig.tight_layout()
-    fig.savefig(out_png)
-    plt.close(fig)
-    result = {cnt: 0 for cnt in REGION_COUNTS}
-    for reg in label_regions(counts):
-        result[reg["count"]] += 1
-    return result
+    return _save_and_count(fig, out_png, counts)
