@@ -326,37 +326,75 @@ six); the two rows for 0 are, by the same reading, just before 0 (the interval f
   Same reading as the −2 and (−35+√193)/12 rows, but here the seed counts the newborn ones
   as regions.
 - **−7/6.** Seed 4 × 24, 11 × 16, 2 × 8. At the value our 16-count is not stable under
-  doubling the resolution (10 vs 9: cusps of width below a pixel), and just past it we find
-  2 × 24, 11–12 × 16, 4 × 8. The 4 × 24 of the seed are the four points at which the
+  doubling the resolution (10 vs 9: cusps of width below a pixel; **open**), and just past it
+  we find 2 × 24, 11–12 × 16, 4 × 8. The 4 × 24 of the seed are the four points at which the
   24-regions are born (births list above: two pairs near b = c ≈ ±1.05 that merge at once into
   one 24-region per star). The 16-count just past the value agrees with the seed's 11 at
   resolution N (12 at 2N: a thin 16 channel in the star, see `docs/maps/zoom_star_a-1.1409.png`,
-  pinches below the pixel size). **8: disagreement** (ours 4, seed 2): in our maps each
-  star's 16-arms reach the boundary of the outer 0-region, which cuts the 8-ring into four
-  pieces (zoom picture); the seed counts the 8-ring as two.
+  pinches below the pixel size; **open**). **8: settled, ours 4, the seed's 2 is wrong at the
+  value and on the interval up to −(2+√22)/6.** Proof (`tools/diagonal_profiles.py`): on
+  b = ±c the count is known in closed form (f is even about θ = π/6 there; every change of the
+  count is a real root of one of two explicit polynomials in t², found exactly with sympy) and
+  at a = −7/6 it is 16 on |t| < 1.0995550 (b = c), |t| < 0.3879450 (b = −c), 0 beyond, with
+  *no 8 anywhere on either diagonal* (the 8-gap 16 | 8 | 16 that the diagonal b = c carries for
+  a < −7/6, e.g. (1.00995, 1.05830) at a = −1.2, which is what joins the 8-ring there, closes
+  at a = −7/6 into a double root at t = 1.0540926). The same holds at a = −1.1409 and at
+  a = −(2+√22)/6 (on b = c: 16 | 24 | 16 | 0 and 16 | 24 | 0; the 16 | 0 and 24 | 0 steps are
+  double folds, i.e. crossings of two fold curves). Both diagonals are mirror lines of the
+  map, and an open 8-component that meets neither lies in one of the four open sectors they
+  bound; each sector holds 8-points, so there are ≥ 4 8-regions; the grids (1201², 2401²;
+  4801² at −1.1409) show exactly one per sector.
 - **−(2+√22)/6.** Seed 2 × 24, 9 × 16, 2 × 8; ours at the value 2 × 24, 9 × 16, 4 × 8 —
-  agreement except the 8-count (same reason as above); just past it a small 8-triangle
-  appears in each star (8: 6, `zoom_star_a-1.0575.png`).
-- **−1.** Seed 2 × 24, 9 × 16, 2 × 8, 1 × 0. At the value we find 7 × 16 (stable under 2N):
-  at b = c = ±1 several fold curves are tangent (exact solver: 12 equilibria, all
-  degenerate) and the two big 16-pieces of each star touch there tangentially, which no
-  grid separates; counted by hand on the zoom (`zoom_star_a-1.0000.png`) the star has four
-  16-regions and the total is the seed's 9 (the diamond + 4 + 4). The seed's "two isolated
-  points with 8 equilibria at b = c = ±1" are these tangency points (the solver finds 12
-  there, degenerate, not 8); just past −1 two bounded 0-holes open next to them
+  agreement except the 8-count, which is **settled as 4** (see −7/6: no 8 on either
+  diagonal; at this value the 24-region touches the 0-region on b = c at t = 1.1150693, an axis
+  and a pair fold vanishing together). Just past it a small 8-triangle opens on b = c in each
+  star (8 on (1.13386, 1.17405) at a = −1.0575), giving 8: 6 (`zoom_star_a-1.0575.png`). That
+  the triangles are separate regions is checked at a = −1.0575: each triangle meets the petal
+  beside it only where two fold curves cross, at (b, c) = (1.0575, 1.3257093) and its mirror
+  images — on the mirror line b = −a (the map is symmetric under (a, b, c) → (−b, −a, c)) —
+  found by Newton on the two critical values (residual 3e-16, distinct critical points
+  θ = 1.0144, 2.1272); on circles of radius 1e-3, 1e-5, 1e-7 and 1e-9 about it the counts
+  are 8 | 16 | 8 | 0 with the same angles (a transversal crossing at 6.4°), so the two
+  8-sectors meet only at the point. (Just outside this crossing the 16-arm ends in a cusp at
+  (1.0438045, 1.3520656), f = f′ = f″ = 0, inside the 8-region: the 8-strip between arm and
+  0-region beyond the crossing belongs to the petal.) The value of a in (−1.0575, −1) at which
+  the triangles join the petals (8: 6 → 2, a bifurcation value the seed does not list) is
+  **not computed** (open).
+- **−1.** Seed 2 × 24, 9 × 16, 2 × 8, 1 × 0. The grid gives 7 × 16 (stable under 2N); **the
+  count is 9, settled**: at b = c = ±1 several fold curves are tangent (exact solver: 12
+  equilibria, all degenerate) and the two big 16-pieces UL, LR of each star (mirror images
+  under b ↔ c) touch there, which no grid separates. Exactly on b = c the count is 16 on
+  |t| < 1 (the diamond), 24 on 1 < |t| < 2/√3, 8 on 2/√3 < |t| < √(3/2), 0 beyond
+  (`tools/diagonal_profiles.py`; the sub-micron 16 | 8 | 16 flicker of the float scans at t = 1
+  is rounding). A path from UL to LR crosses b = c, so through a 16-point of it, i.e. through
+  the diamond; UL and the diamond are separated by an 8-sector of about 85° on every circle of
+  radius 1e-8 … 1e-1 around (1, 1) and are separate in every grid (the grids' one merge per
+  star is UL–LR, across b = c next to (1, 1): labels checked at 1201² and 2401²); hence UL ≠ LR. The circles
+  also show the 24-wedge between UL and LR down to r = 1e-6 (angular width ≈ 92°·r, a
+  tangential contact). Total: the diamond + 4 + 4 = 9, as the seed says. The seed's "two
+  isolated points with 8 equilibria at b = c = ±1" are these tangency points (the solver finds
+  12 there, degenerate, not 8); just past −1 two bounded 0-holes open next to them
   (0: 3, births list) together with two new 8-regions (8: 4).
 - **−35/39.** Seed: 5 × 16, 8: 2 points, 0: 2 points. We find 5 × 16 (agrees), 2 × 8 and
-  3 × 0 at the value; just before it 2 × 24, 9 × 16, 4 × 8, 3 × 0: the stars (their 24- and
-  16-regions) have shrunk away by −35/39, and the two small 8-regions
-  inside the stars shrink to points and disappear (the seed's "2 points" of 8). The seed's
-  "0: 2 points" we cannot confirm: the two bounded 0-holes are regions of positive area here
-  (they shrink to the points b = c = ±2/3 only at a = −2/3, as the seed's own text says).
-- **−2/3.** Seed 5 × 16, 4 × 8, 3 × 0; ours 5 × 16, 2 × 8, 1 × 0 at the value (the 0-holes
-  have become the points b = c = ±2/3: exact solver 12 degenerate equilibria there) and
-  2 × 24 just past it. The seed's 4 × 8 and 3 × 0 are the picture just *before* −2/3 (our
-  interval (−35/39, −2/3): 3 × 0, and 2 × 8 + the two 8-collars around the holes, which in
-  our count belong to the big 8-regions). Disagreement in the 8-count of that interval
-  (2 vs 4), not otherwise.
+  3 × 0 at the value; just before it 2 × 24, 9 × 16, 4 × 8, 3 × 0. **8: settled** — the seed's
+  "2 points" of 8 are the points b = c = ±√13/3 where the stars collapse: on b = c the
+  24-interval of the star shrinks to the double root t = √13/3 exactly at a = −35/39 (pair
+  fold of multiplicity 2 at k = −1, i.e. t² = 13/9 for every a), and the exact solver finds 8
+  equilibria there, all degenerate; around it the count is 8 (one 8-interval
+  (0.9361608, 1.2977247) of b = c). **0: the seed's "2 points" is wrong at the value, settled**:
+  the two bounded 0-holes contain the open diagonal intervals 0.7994081 < |t| < 0.9361608
+  (count 0 at their midpoints, all critical values of one sign), so they are regions of
+  positive area; they shrink to the points b = c = ±2/3 only at a = −2/3, as the seed's own
+  text says.
+- **−2/3.** Seed 5 × 16, 4 × 8, 3 × 0; ours 5 × 16, 2 × 8, 1 × 0 at the value (on b = c the
+  hole has become the point t = 2/3, where an axis and a pair fold meet: 16 on |t| < 2/3, 8 on
+  2/3 < |t| < 1.3944; exact solver 12 degenerate equilibria there) and 2 × 24 just past it. The
+  seed's 4 × 8 and 3 × 0 describe the picture on (−1, −35/39), where on b = c the 8-collar of
+  each hole (0.97131, 1.14903 at a = −0.9487) is cut off from the outer 8-band (1.17584,
+  1.26386) by the star's 24-interval: 4 × 8, 3 × 0, as we count there. After the star has
+  collapsed (a > −35/39) the collar and the outer band are one 8-interval of the diagonal
+  (0.82656, 1.35765 at a = −0.78), hence one region: **on (−35/39, −2/3) the count is 2 × 8
+  (the seed's 4 is wrong there)**, 3 × 0 (agrees).
 - **−1/2, first row.** Seed 5 × 16, 2 × 8, 1 × 0, no 24. We find 2 × 24 at the value (they
   touch at b = c = 0: the solver finds 20 equilibria there with a degenerate quadruple) and
   6 × 16. The seed's first row (no 24, 5 × 16) matches no picture we compute near −1/2; on
