@@ -17,7 +17,7 @@ import numpy as np
 
 from .advisor import TargetTracker
 from .margins import Margin, equilibrium_margin
-from .attitude import quaternions_xyzw
+from .attitude import quaternions_xyzw, rotation_angle
 from .model import Spacecraft
 from .regions import boundary_distance, region_label
 from .solve import DimensionalSolution, Status, solve_dimensional
@@ -65,7 +65,8 @@ class Advice:
     boundary_distance: float
     solve_time_us: float
     events: tuple[str, ...] = field(default=())
-    margin: Margin | None = None  # of the target; see AdvisorEngine.with_margin
+    margin: Margin | None = None  # of the target; see AdvisorEngine.complete
+    config: EngineConfig | None = None  # the configuration it was computed with
 
     @cached_property
     def quaternions_xyzw(self) -> np.ndarray:
@@ -115,6 +116,7 @@ class AdvisorEngine:
         self.tracker = TargetTracker(hysteresis_rad=math.radians(config.hysteresis_deg))
         self._cache = None  # (inputs key, (solution, dcms, stability)) of the last advice
         self._boundary_cache = None  # (abc, distance, config) of the last boundary search
+        self._margin_cache = None  # (key, target DCM, torque, config, Margin) of the last margin
 
     def reconfigure(self, config: EngineConfig) -> None:
         self.config = config
@@ -151,7 +153,8 @@ class AdvisorEngine:
         degenerate = bool(sol.equilibria.degenerate.any())
         region = sol.status.value if sol.status is not Status.ISOLATED else region_label(sol.count, degenerate)
         level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate)
-        return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events)
+        return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events,
+                      config=self.config)
 
     def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
         """Seed 001 path: every equilibrium of the gyrostat (certified homotopy; for large rotor
@@ -169,54 +172,68 @@ class AdvisorEngine:
         stab = StabilityBatch(env.mean_motion, ev, mr, verdicts, np.empty((0, 6, 6)))
         return sol, sol.equilibria.dcm, stab
 
-    def complete(self, advice: Advice, margin: Margin | None | bool = True) -> Advice:
+    def complete(self, advice: Advice, margin: bool = True, reuse_margin: bool = False) -> Advice:
         """The advice with what the target does not need: the distance to the nearest region
         boundary (``regions.boundary_distance`` up to ``BOUNDARY_SEARCH``; ∞ beyond, NaN beyond
-        the existence bound), the verdict that depends on it, and
-        the target's torque margins (``margins.equilibrium_margin``; pass a ``Margin`` to
-        reuse one, False to skip).  Milliseconds: the node publishes the target first."""
+        the existence bound), the verdict that depends on it, and the target's torque margins
+        (``margins.equilibrium_margin``; ``margin=False`` skips them).  Milliseconds: the node
+        publishes the target first.  Everything uses the configuration the advice was made
+        with.  ``reuse_margin``: keep the last margin when nothing it depends on has changed
+        (same configuration and inertia, the same target, the torque moved by less than 5 %
+        of the fold margin — which is 1-Lipschitz in the torque); the caller decides how old
+        it may be.  A margin that cannot be computed is None; the rest is still completed."""
+        cfg = advice.config or self.config
         sol = advice.solution
         abc = getattr(sol, "abc", None)  # None: equal moments (no dimensionless form) or a gyrostat
         if abc is not None:
-            distance = self._boundary_distance(abc)
+            distance = self._boundary_distance(abc, cfg)
         else:
             distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
-            margin = False if not isinstance(sol, DimensionalSolution) else margin
+            margin = margin and isinstance(sol, DimensionalSolution)
         degenerate = bool(sol.equilibria.degenerate.any())
-        level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate)
-        if margin is True:
-            margin = None
-            if advice.target_index is not None:
-                i = advice.target_index
-                margin = equilibrium_margin(sol, i, self.config.damping,
-                                            float(advice.stability.max_real_part_normalized[i]) * sol.mean_motion)
-        elif margin is False:
-            margin = None
-        return replace(advice, boundary_distance=distance, level=level, message=message, margin=margin)
+        level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate, cfg)
+        value = None
+        if margin and advice.target_index is not None:
+            i = advice.target_index
+            key = (id(cfg), sol.spacecraft.inertia.tobytes())
+            cached = self._margin_cache
+            if (reuse_margin and cached is not None and cached[0] == key and cached[3] is cfg
+                    and float(rotation_angle(cached[1], advice.dcm[i])) < 1e-2
+                    and np.linalg.norm(sol.torque_body - cached[2]) < 0.05 * _finite_or(cached[4].fold_nm, 0.0)):
+                value = cached[4]
+            else:
+                try:
+                    value = equilibrium_margin(sol, i, cfg.damping,
+                                               float(advice.stability.max_real_part_normalized[i]) * sol.mean_motion)
+                    self._margin_cache = (key, advice.dcm[i], sol.torque_body.copy(), cfg, value)
+                except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+                    value = None  # advisory: never lose the classification for it
+        return replace(advice, boundary_distance=distance, level=level, message=message, margin=value)
 
-    def _boundary_distance(self, abc) -> float:
+    def _boundary_distance(self, abc, cfg: EngineConfig) -> float:
         """``regions.boundary_distance``, reused while it cannot matter: the distance to a
         set is 1-Lipschitz, so after a move δ the true value lies within d_cached ± δ.  It
         is recomputed when δ exceeds a quarter of the cached value (the reported number is
         then within 25 %) or when the true distance could fall below the WARN threshold."""
         p = np.asarray(abc, dtype=float)
         cache = self._boundary_cache
-        if cache is not None and cache[2] is self.config:
+        if cache is not None and cache[2] is cfg:
             delta = float(np.linalg.norm(p - cache[0]))
             d = cache[1]
             # the sampled part of d is an upper bound good to a factor 2 (shell radii double):
             # d/2 − δ is a lower bound of the true distance after the move
             if math.isinf(d):
-                if delta <= 0.25 * BOUNDARY_SEARCH and 0.5 * BOUNDARY_SEARCH - delta >= self.config.near_boundary:
+                if delta <= 0.25 * BOUNDARY_SEARCH and 0.5 * BOUNDARY_SEARCH - delta >= cfg.near_boundary:
                     return d
-            elif math.isfinite(d) and delta <= 0.25 * d and 0.5 * d - delta >= self.config.near_boundary:
+            elif math.isfinite(d) and delta <= 0.25 * d and 0.5 * d - delta >= cfg.near_boundary:
                 return d
-        d = boundary_distance(*p, near=self.config.near_boundary, limit=BOUNDARY_SEARCH)
-        self._boundary_cache = (p, d, self.config) if not math.isnan(d) else None
+        d = boundary_distance(*p, near=cfg.near_boundary, limit=BOUNDARY_SEARCH)
+        self._boundary_cache = (p, d, cfg) if not math.isnan(d) else None
         return d
 
     def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
-                 degenerate: bool) -> tuple[Level, str]:
+                 degenerate: bool, cfg: EngineConfig | None = None) -> tuple[Level, str]:
+        cfg = cfg or self.config
         if sol.status is not Status.ISOLATED:
             return Level.ERROR, f"{sol.status.value}: {sol.message}"
         if sol.count == 0:
@@ -224,7 +241,7 @@ class AdvisorEngine:
         base = f"{sol.count} equilibria, {n_stable} asymptotically stable"
         if n_stable == 0:
             return Level.WARN, base + "; no stable equilibrium with this damping: no target"
-        if degenerate or distance < self.config.near_boundary:  # (nan: not yet known)
+        if degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
             return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
         return Level.OK, base + f"; target #{index}"
 
@@ -299,6 +316,10 @@ def _same(a, b) -> bool:
     if isinstance(a, Spacecraft):
         return np.array_equal(a.inertia, b.inertia)
     return np.array_equal(a, b)
+
+
+def _finite_or(value: float, default: float) -> float:
+    return value if math.isfinite(value) else default
 
 
 def engine_config(params: dict) -> EngineConfig:

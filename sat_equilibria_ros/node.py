@@ -41,7 +41,6 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, offer_message
 
-from .attitude import rotation_angle
 from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError, engine_config
 from .environment import MU_EARTH, CircularOrbit
 
@@ -50,6 +49,8 @@ NODE_NAME = "equilibrium_advisor"
 PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
 #: Recorded topic of the node's accepted parameter changes (rcl_interfaces/ParameterEvent).
 PARAMETER_EVENTS_TOPIC = "/parameter_events"
+#: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
+REJECTION_REPORT_PERIOD_NS = 100_000_000
 
 #: Inputs: keep a few, reliable, volatile (a late joiner needs no old torque).
 INPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
@@ -111,6 +112,7 @@ class EquilibriumAdvisor(Node):
         self.add_post_set_parameters_callback(self._record_parameter_change)
         self.rejected: Counter[str] = Counter()
         self.last_rejection = ""
+        self._last_rejection_report: dict[str, int] = {}
         self.last_advice: Advice | None = None  # the last completed (classified) advice
         self._pending = False
         self._last_solve_ns: int | None = None
@@ -123,7 +125,7 @@ class EquilibriumAdvisor(Node):
         for kind, msg_type in INPUT_TYPES.items():
             self._subscribe(msg_type, kind, self._input_handler(kind))
         self._unclassified: tuple[Advice, int] | None = None
-        self._last_margin = None  # (node time ns, target DCM, Margin)
+        self._last_margin_ns: int | None = None  # when the target's margin was last computed
         self._classify_guard = self.create_guard_condition(self._publish_classification)
         self._rate_timer = self.create_timer(1.0 / self.get_parameter("max_rate_hz").value, self._on_rate_timer)
         self.create_timer(1.0, self._publish_health)
@@ -163,10 +165,18 @@ class EquilibriumAdvisor(Node):
         if proposed["max_rate_hz"] != self.get_parameter("max_rate_hz").value:
             self.destroy_timer(self._rate_timer)
             self._rate_timer = self.create_timer(1.0 / proposed["max_rate_hz"], self._on_rate_timer)
+        self._last_margin_ns = None  # new parameters: recompute the margins
         self.state.body_frame_id = proposed["body_frame_id"]
         self.state.orbital_frame_id = proposed["orbital_frame_id"]
         self._pending = self.state.ready
         return SetParametersResult(successful=True)
+
+    def _parameters_metadata(self, changed: dict | None = None) -> dict[str, str]:
+        values = {n: self.get_parameter(n).value for n in PARAMETERS}
+        values.update(changed or {})
+        meta = {n: json.dumps(v) for n, v in values.items()}
+        meta["__node"] = json.dumps(self.get_fully_qualified_name())
+        return meta
 
     def _record_parameter_change(self, params) -> None:
         """Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
@@ -177,6 +187,9 @@ class EquilibriumAdvisor(Node):
                                changed_parameters=[p.to_parameter_msg() for p in params if p.name in PARAMETERS])
         event.stamp = self.get_clock().now().to_msg()
         self._record(PARAMETER_EVENTS_TOPIC, event)
+        # files opened by later rotations start from the parameters in force then
+        self.recorder.set_metadata_for_rotation(
+            PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in params if p.name in PARAMETERS}))
 
     # ----------------------------------------------------------------- plumbing
     def _open_recorder(self):
@@ -188,7 +201,7 @@ class EquilibriumAdvisor(Node):
         prefix.parent.mkdir(parents=True, exist_ok=True)
         recorder = McapRecorder(prefix, flush_period_s=self.get_parameter("mcap.flush_period_s").value,
                                 max_file_mb=self.get_parameter("mcap.max_file_mb").value)
-        recorder.add_metadata(PARAMETERS_METADATA, {n: json.dumps(self.get_parameter(n).value) for n in PARAMETERS})
+        recorder.add_metadata(PARAMETERS_METADATA, self._parameters_metadata())
         recorder.add_topic(PARAMETER_EVENTS_TOPIC, ParameterEvent, DIAGNOSTICS_QOS)
         return recorder
 
@@ -240,7 +253,11 @@ class EquilibriumAdvisor(Node):
                                   hardware_id=self.get_name(),
                                   values=[KeyValue(key="rejected_topic", value=topic),
                                           KeyValue(key="rejected_total", value=str(sum(self.rejected.values())))])
-        self._publish_health(extra=status)
+        now = self._now_ns()
+        last = self._last_rejection_report.get(topic)
+        if last is None or not 0 <= now - last < REJECTION_REPORT_PERIOD_NS:  # throttled per topic
+            self._last_rejection_report[topic] = now
+            self._publish_health(extra=status)
 
     # ----------------------------------------------------------------- inputs
     def _input_handler(self, kind: str):
@@ -301,19 +318,15 @@ class EquilibriumAdvisor(Node):
         advice, stamp = self._unclassified
         self._unclassified = None
         now = self._now_ns()
-        last = self._last_margin
-        fresh_enough = (last is not None and advice.target_index is not None
-                        and now - last[0] < self.get_parameter("margin_period_s").value * 1e9
-                        and float(rotation_angle(last[1], advice.dcm[advice.target_index])) < 1e-2)
+        age = None if self._last_margin_ns is None else now - self._last_margin_ns
+        reuse = age is not None and 0 <= age < self.get_parameter("margin_period_s").value * 1e9
         try:
-            if fresh_enough:
-                advice = self.engine.complete(advice, margin=last[2])
-            else:
-                advice = self.engine.complete(advice)
-                if advice.margin is not None:
-                    self._last_margin = (now, advice.dcm[advice.target_index], advice.margin)
-        except Exception as err:  # noqa: BLE001 — margins are advisory: never lose the classification
-            self.get_logger().error(f"margin computation failed: {err!r}", throttle_duration_sec=10.0)
+            advice = self.engine.complete(advice, reuse_margin=reuse)
+        except Exception as err:  # noqa: BLE001 — never lose the classification
+            self.get_logger().error(f"completing the advice failed: {err!r}", throttle_duration_sec=10.0)
+            advice = self.engine.complete(advice, margin=False)
+        if advice.margin is not None and not reuse:
+            self._last_margin_ns = now
         self.last_advice = advice
         status = advice_to_msgs(advice, stamp, self.get_parameter("orbital_frame_id").value, self.get_name())[2]
         self._publish(self.pub_classification, status)

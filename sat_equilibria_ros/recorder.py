@@ -582,6 +582,12 @@ class McapRecorder:
             self._file.add_metadata(name, dict(data))
             self._dirty = True
 
+    def set_metadata_for_rotation(self, name: str, data: dict[str, str]) -> None:
+        """Replace what ``add_metadata`` gave for the files opened by later rotations (the
+        current file keeps its record; changes in it are recorded as messages)."""
+        with self._lock:
+            self._metadata[name] = dict(data)
+
     def add_topic(self, topic: str, msg_class: type, qos: Any) -> None:
         """Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, or a list of them).
 

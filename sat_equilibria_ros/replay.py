@@ -43,7 +43,7 @@ def recorded_parameters(files: list[Path]) -> dict[str, object]:
     """The node's parameters recorded at start (defaults for anything missing)."""
     params = {name: default for name, (default, _) in PARAMETERS.items()}
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
-    params.update({k: json.loads(v) for k, v in meta.items() if k in params})
+    params.update({k: json.loads(v) for k, v in meta.items() if k in params or k == "__node"})
     return params
 
 
@@ -78,7 +78,6 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
     params.update(overrides or {})
     state = AdvisorState(AdvisorEngine(engine_config(params)), str(params["body_frame_id"]),
                          str(params["orbital_frame_id"]))
-    frame = str(params["orbital_frame_id"])
     report = ReplayReport()
     recorded_counts: dict[int, int] = {}
     recorded_targets: dict[int, np.ndarray] = {}
@@ -101,14 +100,35 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
             registered.add(topic)
         recorder.write(topic, msg, log_ns)
 
+    advisor_name = str(params.get("__node", ""))
+
+    def solve_and_emit(log_ns: int) -> None:
+        advice = state.engine.complete(state.advise())
+        report.solves += 1
+        stamp = state.newest_stamp_ns
+        poses, target, status = advice_to_msgs(advice, stamp, str(params["orbital_frame_id"]), NODE_NAME)
+        new_counts[stamp] = advice.solution.count
+        new_targets.pop(stamp, None)
+        if target is not None:
+            new_targets[stamp] = advice.dcm[advice.target_index]
+        for leaf, msg in (("equilibria", poses), ("target_attitude", target), ("classification", status)):
+            if msg is not None:
+                emit(names[leaf], msg, log_ns, LATCHED_QOS)
+
     for m in _messages(files):
         if m.topic == PARAMETER_EVENTS_TOPIC:  # a parameter change accepted by the node, in time order
-            _apply_parameter_event(state, params, m.msg)
+            if advisor_name and m.msg.node != advisor_name:
+                continue  # another node's parameters (a log of the whole graph)
+            _apply_parameter_event(state, params, m.msg, overrides or {})
             emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
+            if state.ready:  # the node re-solves its current inputs after a change: so do we
+                solve_and_emit(m.log_time_ns)
             continue
         kind_in, kind_out = _kind(m.topic, INPUTS), _kind(m.topic, OUTPUTS)
-        if kind_out == "equilibria":
-            recorded_counts[stamp_to_ns(m.msg.header.stamp)] = len(m.msg.poses)
+        if kind_out == "equilibria":  # one solve: equilibria first, then its target if it has one
+            stamp_out = stamp_to_ns(m.msg.header.stamp)
+            recorded_counts[stamp_out] = len(m.msg.poses)
+            recorded_targets.pop(stamp_out, None)  # a re-solve at the same stamp replaces the last
             report.recorded_outputs += 1
         elif kind_out == "target_attitude":
             recorded_targets[stamp_to_ns(m.msg.header.stamp)] = dcm_from_quaternion_xyzw(quaternion_from_msg(m.msg.quaternion))
@@ -121,18 +141,8 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         except (InvalidMessage, InputError, ValueError):
             report.rejected += 1
             continue
-        if not changed:
-            continue
-        advice = state.engine.complete(state.advise())
-        report.solves += 1
-        stamp = state.newest_stamp_ns
-        poses, target, status = advice_to_msgs(advice, stamp, frame, NODE_NAME)
-        new_counts[stamp] = advice.solution.count
-        if target is not None:
-            new_targets[stamp] = advice.dcm[advice.target_index]
-        for leaf, msg in (("equilibria", poses), ("target_attitude", target), ("classification", status)):
-            if msg is not None:
-                emit(names[leaf], msg, m.log_time_ns, LATCHED_QOS)
+        if changed:
+            solve_and_emit(m.log_time_ns)
     if recorder is not None:
         recorder.close()
         report.out_files = recorder.files
@@ -152,13 +162,15 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
     return report
 
 
-def _apply_parameter_event(state: AdvisorState, params: dict, event) -> None:
+def _apply_parameter_event(state: AdvisorState, params: dict, event, overrides: dict) -> None:
+    """Apply a recorded change; the caller's overrides stay in force over it."""
     from rclpy.parameter import parameter_value_to_python
 
     changed = {p.name: parameter_value_to_python(p.value) for p in event.changed_parameters if p.name in params}
     if not changed:
         return
     params.update(changed)
+    params.update(overrides)
     state.engine.reconfigure(engine_config(params))
     state.body_frame_id, state.orbital_frame_id = str(params["body_frame_id"]), str(params["orbital_frame_id"])
 

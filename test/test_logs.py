@@ -214,3 +214,21 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
     files = sorted(tmp_path.glob("p_*.mcap"))
     report = replay_offline(files)
     assert report.compared == 2 and report.changed_targets == [] and report.changed_counts == []
+
+
+def test_replay_of_a_parameter_change_without_a_new_input(tmp_path):
+    """The node re-solves its current inputs after a change; the replay must do the same."""
+    from rclpy.parameter import Parameter
+
+    h = Harness({"damping": 0.0, "max_rate_hz": 1000.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "q")})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 2.0)
+        assert h.spin_until(lambda: len(h.received["equilibria"]) == 1)
+        assert not h.received["target_attitude"]  # undamped: nothing asymptotically stable
+        assert h.node.set_parameters([Parameter("damping", value=DAMPING)])[0].successful
+        assert h.spin_until(lambda: h.received["target_attitude"])
+    finally:
+        h.close()
+    report = replay_offline(sorted(tmp_path.glob("q_*.mcap")))
+    assert report.changed_targets == [] and report.changed_counts == [] and report.solves == 2

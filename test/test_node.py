@@ -239,3 +239,22 @@ def test_libration_parameters_select_the_libration_environment():
         assert not h.node.set_parameters([Parameter("orbit.type", value="elliptic")])[0].successful
     finally:
         h.close()
+
+
+def test_margins_follow_a_damping_change(h):
+    """Review finding: a reused margin must not survive a parameter change."""
+    from rclpy.parameter import Parameter
+
+    h.send_inertia(J, 1.0)
+    h.send_torque(T, 2.0)
+    assert h.spin_until(lambda: h.received["classification"]
+                        and values(h.received["classification"][-1]).get("margin_stability_nm"))
+    before = float(values(h.received["classification"][-1])["margin_stability_nm"])
+    n = len(h.received["classification"])
+    assert h.node.set_parameters([Parameter("damping", value=10 * DAMPING)])[0].successful
+    assert h.spin_until(lambda: len(h.received["classification"]) > n
+                        and values(h.received["classification"][-1]).get("margin_stability_nm"))
+    after = float(values(h.received["classification"][-1])["margin_stability_nm"])
+    engine = AdvisorEngine(EngineConfig(mean_motion=W0, damping=10 * DAMPING))
+    fresh = engine.complete(engine.advise(engine.spacecraft(J), T, None)).margin.stability_nm
+    assert after == pytest.approx(fresh, rel=1e-4) and abs(after - before) > 0.1 * before

@@ -97,14 +97,20 @@ def test_engine_reuses_the_boundary_distance_only_where_it_cannot_matter():
     from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig
     from sat_equilibria_ros.regions import boundary_distance
 
-    e = AdvisorEngine(EngineConfig(mean_motion=1e-3))
+    cfg = EngineConfig(mean_motion=1e-3)
+    e = AdvisorEngine(cfg)
     rng = np.random.default_rng(4)
-    p = np.array([0.3, -0.2, 0.1])
-    for _ in range(60):
-        p = p + rng.normal(size=3) * 0.01
-        got = e._boundary_distance(p)
+    p = np.array([0.40, 0.0, 0.0])  # walking towards the fold |a| = 1/2 and across it
+    warned = reused = 0
+    for _ in range(80):
+        p = p + np.array([0.0025, 0.0, 0.0]) + rng.normal(size=3) * 0.002
+        before = e._boundary_cache
+        got = e._boundary_distance(p, cfg)
+        reused += e._boundary_cache is before
         fresh = boundary_distance(*p)
         if fresh < 0.02:
+            warned += 1
             assert got < 0.02  # a reused value never hides a WARN
         if math.isfinite(fresh) and math.isfinite(got):
             assert abs(got - fresh) <= 0.34 * max(fresh, got) + 1e-9
+    assert warned > 5 and reused > 5  # both branches were exercised
