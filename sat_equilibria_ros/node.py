@@ -181,15 +181,16 @@ class EquilibriumAdvisor(Node):
     def _record_parameter_change(self, params) -> None:
         """Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
         replay re-solves every input with the parameters in force at that moment."""
-        if self.recorder is None:
+        ours = [p for p in params if p.name in PARAMETERS]  # not use_sim_time and the like
+        if self.recorder is None or not ours:
             return
         event = ParameterEvent(node=self.get_fully_qualified_name(),
-                               changed_parameters=[p.to_parameter_msg() for p in params if p.name in PARAMETERS])
+                               changed_parameters=[p.to_parameter_msg() for p in ours])
         event.stamp = self.get_clock().now().to_msg()
         self._record(PARAMETER_EVENTS_TOPIC, event)
         # files opened by later rotations start from the parameters in force then
         self.recorder.set_metadata_for_rotation(
-            PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in params if p.name in PARAMETERS}))
+            PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in ours}))
 
     # ----------------------------------------------------------------- plumbing
     def _open_recorder(self):
