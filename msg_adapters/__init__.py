@@ -70,24 +70,57 @@ def ns_to_stamp(ns: int):
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
-def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
-    """(PoseArray of every equilibrium, QuaternionStamped target or None, DiagnosticStatus)
-    for an ``engine.Advice``; stamp = newest input stamp, frame = the orbital frame id."""
-    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-    from geometry_msgs.msg import Pose, PoseArray, QuaternionStamped
+# ----------------------------------------------------------------------------- the target
 
-    levels = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR}
+#: ``target_attitude`` carrying this quaternion means NO TARGET: the advice was withdrawn
+#: (no stable equilibrium, none at all, a solver failure, stale inputs).  It is not a
+#: rotation (norm 0), so no controller can mistake it for one; its stamp is that of the
+#: decision.  The topic is latched, so a late joiner always gets the latest decision.
+NO_TARGET_XYZW = (0.0, 0.0, 0.0, 0.0)
+
+
+def target_msg(quaternion_xyzw, stamp_ns: int, frame_id: str) -> QuaternionStamped:
+    """``target_attitude``: the target's quaternion, or the explicit no-target (``None``)."""
+    q = NO_TARGET_XYZW if quaternion_xyzw is None else quaternion_xyzw
+    msg = QuaternionStamped(quaternion=quaternion_to_msg(q))
+    msg.header.stamp, msg.header.frame_id = ns_to_stamp(stamp_ns), frame_id
+    return msg
+
+
+def is_no_target(msg: QuaternionStamped) -> bool:
+    """True when a ``target_attitude`` message withdraws the target (all four components 0)."""
+    q = msg.quaternion
+    return q.x == 0.0 and q.y == 0.0 and q.z == 0.0 and q.w == 0.0
+
+
+def target_from_msg(msg: QuaternionStamped) -> np.ndarray | None:
+    """The unit target quaternion (x, y, z, w) of a ``target_attitude`` message, or None when it
+    says "no target"; ``InvalidMessage`` for anything else that is not a unit quaternion.
+
+    This is the check a controller downstream makes before steering."""
+    return None if is_no_target(msg) else quaternion_from_msg(msg.quaternion)
+
+
+def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
+    """(PoseArray of every equilibrium, QuaternionStamped target — the explicit no-target when
+    the advice has none —, DiagnosticStatus) for an ``engine.Advice``; stamp = newest input
+    stamp, frame = the orbital frame id."""
+    from geometry_msgs.msg import Pose, PoseArray
+
     stamp = ns_to_stamp(stamp_ns)
     poses = PoseArray(poses=[Pose(orientation=quaternion_to_msg(q)) for q in advice.quaternions_xyzw])
     poses.header.stamp, poses.header.frame_id = stamp, frame_id
-    target = None
-    if advice.target_quaternion_xyzw is not None:
-        target = QuaternionStamped(quaternion=quaternion_to_msg(advice.target_quaternion_xyzw))
-        target.header.stamp, target.header.frame_id = stamp, frame_id
-    status = DiagnosticStatus(level=levels[int(advice.level)], name=f"{node_name}: classification",
-                              message=advice.message, hardware_id=node_name,
-                              values=[KeyValue(key=k, value=v) for k, v in advice.values().items()])
-    return poses, target, status
+    target = target_msg(advice.target_quaternion_xyzw, stamp_ns, frame_id)
+    return poses, target, classification_msg(int(advice.level), advice.message, advice.values(), node_name)
+
+
+def classification_msg(level: int, message: str, values: dict[str, str], node_name: str):
+    """DiagnosticStatus named ``<node>: classification``; level 0 OK, 1 WARN, 2 ERROR, 3 STALE."""
+    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+
+    levels = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR, 3: DiagnosticStatus.STALE}
+    return DiagnosticStatus(level=levels[level], name=f"{node_name}: classification", message=message,
+                            hardware_id=node_name, values=[KeyValue(key=k, value=v) for k, v in values.items()])
 
 
 #: The advisor's input topics (relative names) and their message types.

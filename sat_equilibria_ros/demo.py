@@ -26,7 +26,7 @@ from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 
-from msg_adapters import (inertia_to_msg, ns_to_stamp, quaternion_from_msg, quaternion_to_msg, vector_from_msg,
+from msg_adapters import (inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_from_msg,
                           vector_to_msg)
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
@@ -83,7 +83,8 @@ class SimulatedSpacecraft(Node):
         self.torque_stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
 
     def _on_target(self, msg: QuaternionStamped) -> None:
-        self.target = dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion))
+        q = target_from_msg(msg)  # None: the advisor withdrew its target (hold, do not steer)
+        self.target = None if q is None else dcm_from_quaternion_xyzw(q)
         self.target_stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
 
     def publish_inertia(self, t: float) -> None:

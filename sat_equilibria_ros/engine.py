@@ -16,6 +16,7 @@ from functools import cached_property
 import numpy as np
 
 from .advisor import TargetTracker
+from .errors import InputError, SolverError
 from .margins import Margin, equilibrium_margin
 from .attitude import quaternions_xyzw, rotation_angle
 from .model import Spacecraft
@@ -29,14 +30,13 @@ BOUNDARY_SEARCH = 0.25
 NEAR_BOUNDARY = 0.02
 
 
-class InputError(ValueError):
-    """An input the engine cannot use (the reason is the message)."""
-
-
 class Level(enum.IntEnum):
+    """diagnostic_msgs/DiagnosticStatus levels."""
+
     OK = 0
     WARN = 1
     ERROR = 2
+    STALE = 3
 
 
 @dataclass(frozen=True)
@@ -127,15 +127,34 @@ class AdvisorEngine:
         """Validate an inertia tensor (raises ``InvalidInertia``, a ValueError, with a reason)."""
         return Spacecraft(inertia)
 
+    def _gyrostat_mode(self, rotor_momentum: np.ndarray | None) -> bool:
+        return self.config.environment is not None or (rotor_momentum is not None and bool(np.any(rotor_momentum)))
+
+    def check_inputs(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None = None) -> None:
+        """Raise ``InputError`` unless these inputs give finite derived quantities (the
+        dimensionless torque, or the gyrostat's reduced κ and τ): cheap, no solve — what the
+        input gate checks before an input may replace the one in force."""
+        if self._gyrostat_mode(rotor_momentum):
+            from .gyrostat import reduced_parameters
+            from .libration import TidalEnvironment
+
+            env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
+            reduced_parameters(spacecraft, np.zeros(3) if rotor_momentum is None else rotor_momentum, env, torque)
+        elif not spacecraft.equal_moments():
+            spacecraft.dimensionless_torque(torque, self.config.mean_motion)
+
     def advise(self, spacecraft: Spacecraft, torque: np.ndarray, attitude_dcm: np.ndarray | None,
                rotor_momentum: np.ndarray | None = None) -> Advice:
+        """The advice for these inputs (target chosen, classification without the slower parts:
+        see ``complete``).  Raises ``InputError`` for inputs that cannot be used and
+        ``SolverError`` when a solver fails on usable ones."""
         t0 = time.perf_counter()
         # the config object itself (not its value: it may hold arrays) keys the cache
         key = (spacecraft.inertia.tobytes(), np.asarray(torque, float).tobytes(),
                None if rotor_momentum is None else np.asarray(rotor_momentum, float).tobytes(), id(self.config))
         if self._cache is not None and self._cache[0] == key and self._cache[2] is self.config:
             sol, dcms, stab = self._cache[1]  # an attitude-only update: same equilibria
-        elif self.config.environment is not None or (rotor_momentum is not None and np.any(rotor_momentum)):
+        elif self._gyrostat_mode(rotor_momentum):
             sol, dcms, stab = self._gyrostat(spacecraft, torque, rotor_momentum)
         else:
             sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
@@ -165,6 +184,9 @@ class AdvisorEngine:
         env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
         k = np.zeros(3) if rotor_momentum is None else rotor_momentum
         sol = solve_gyrostat(spacecraft, k, env, torque)
+        if sol.status is not Status.ISOLATED:  # none, or not proved complete: nothing to advise on
+            return sol, np.empty((0, 3, 3)), assess_batch(np.empty((0, 3, 3)), inertia=spacecraft.inertia,
+                                                          mean_motion=env.mean_motion)
         results = assess_gyrostat(sol, self.config.damping) if sol.count else []
         ev = np.array([[complex(*e) for e in r["eigenvalues_normalized"]] for r in results]).reshape(-1, 6)
         mr = np.array([r["max_real_part_normalized"] for r in results])
@@ -234,6 +256,8 @@ class AdvisorEngine:
     def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
                  degenerate: bool, cfg: EngineConfig | None = None) -> tuple[Level, str]:
         cfg = cfg or self.config
+        if sol.status is Status.INCOMPLETE:
+            return Level.ERROR, f"solver failed: {sol.message}; no target"
         if sol.status is not Status.ISOLATED:
             return Level.ERROR, f"{sol.status.value}: {sol.message}"
         if sol.count == 0:
@@ -255,21 +279,44 @@ class InputSlot:
     received_ns: int | None = None
 
 
+#: Default largest lead of an input's header stamp over the clock of the receiver, s.
+FUTURE_TOLERANCE_S = 2.0
+
+
 class AdvisorState:
     """Input gating shared by the node and the offline replay (no ROS).
 
-    ``offer_*`` validate one input (frame id, stamp order; values are already arrays), store
-    it and say whether the advice must be recomputed; an ``InputError``/``ValueError``
-    rejects it and leaves the last good state untouched.
+    ``offer_*`` validate one input (frame id, stamp, values are already arrays; the input
+    together with the others in force must give finite derived quantities — the
+    dimensionless torque, the reduced rotor momentum), store it and say whether the advice
+    must be recomputed; an ``InputError``/``ValueError`` rejects it and leaves the last good
+    state untouched.  Stamps (ns, the header stamps) must not be older than the last
+    accepted one of the same input, nor ahead of ``now_ns`` (the receiver's clock: ROS or
+    simulated time) by more than ``future_tolerance_ns``; after the clock jumps back (a
+    /clock reset, a bag looping) a last stamp that now lies in the future no longer blocks
+    the input.  ``advise`` solves; if that fails, ``rollback`` restores the inputs of the
+    last successful solve (a failing input never becomes the state).
     Torque: N·m, body axes.  Inertia: kg·m², body axes.  Attitude: DCM body → orbital.
     """
 
-    def __init__(self, engine: AdvisorEngine, body_frame_id: str, orbital_frame_id: str) -> None:
+    REQUIRED = ("disturbance_torque", "inertia")
+
+    def __init__(self, engine: AdvisorEngine, body_frame_id: str, orbital_frame_id: str,
+                 future_tolerance_ns: int = int(FUTURE_TOLERANCE_S * 1e9)) -> None:
         self.engine = engine
         self.body_frame_id = body_frame_id
         self.orbital_frame_id = orbital_frame_id
+        self.future_tolerance_ns = int(future_tolerance_ns)
         self.torque, self.inertia, self.attitude = InputSlot(), InputSlot(), InputSlot()
         self.rotor = InputSlot()  # optional gyrostat rotor momentum, N·m·s, body axes
+        self.time_jumps = 0  # times a last stamp was found ahead of the clock (clock reset)
+        self._good: dict[str, InputSlot] | None = None  # the inputs of the last successful solve
+
+    @property
+    def slots(self) -> dict[str, InputSlot]:
+        """Input name (the topic's leaf) → slot."""
+        return {"disturbance_torque": self.torque, "inertia": self.inertia, "attitude": self.attitude,
+                "rotor_momentum": self.rotor}
 
     @property
     def ready(self) -> bool:
@@ -280,13 +327,29 @@ class AdvisorState:
     def newest_stamp_ns(self) -> int:
         return max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude, self.rotor) if s.stamp_ns is not None)
 
+    def stale(self, now_ns: int, timeout_ns: int) -> list[str]:
+        """Required inputs (torque, inertia) missing or received more than ``timeout_ns`` before
+        ``now_ns`` (``timeout_ns`` ≤ 0: nothing is ever stale, only missing)."""
+        out = []
+        for name in self.REQUIRED:
+            slot = self.slots[name]
+            if slot.received_ns is None or (timeout_ns > 0 and now_ns - slot.received_ns > timeout_ns):
+                out.append(name)
+        return out
+
     def offer_torque(self, torque: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         self._frame(frame_id, self.body_frame_id, "body_frame_id")
-        return self._store(self.torque, np.asarray(torque, dtype=float), stamp_ns, now_ns)
+        T = np.asarray(torque, dtype=float)
+        if self.inertia.value is not None:
+            self.engine.check_inputs(self.inertia.value, T, self.rotor.value)
+        return self._store(self.torque, T, stamp_ns, now_ns)
 
     def offer_inertia(self, inertia: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         self._frame(frame_id, self.body_frame_id, "body_frame_id")
-        return self._store(self.inertia, self.engine.spacecraft(inertia), stamp_ns, now_ns)
+        sc = self.engine.spacecraft(inertia)
+        if self.torque.value is not None:
+            self.engine.check_inputs(sc, self.torque.value, self.rotor.value)
+        return self._store(self.inertia, sc, stamp_ns, now_ns)
 
     def offer_attitude(self, dcm: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         self._frame(frame_id, self.orbital_frame_id, "orbital_frame_id")
@@ -294,10 +357,27 @@ class AdvisorState:
 
     def offer_rotor_momentum(self, momentum: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         self._frame(frame_id, self.body_frame_id, "body_frame_id")
-        return self._store(self.rotor, np.asarray(momentum, dtype=float), stamp_ns, now_ns)
+        k = np.asarray(momentum, dtype=float)
+        if self.inertia.value is not None and self.torque.value is not None:
+            self.engine.check_inputs(self.inertia.value, self.torque.value, k)
+        return self._store(self.rotor, k, stamp_ns, now_ns)
 
     def advise(self) -> Advice:
-        return self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value, self.rotor.value)
+        """Solve with the inputs in force; on success they become the last good state."""
+        advice = self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value, self.rotor.value)
+        self._good = {name: replace(slot) for name, slot in self.slots.items()}
+        return advice
+
+    def rollback(self) -> list[str]:
+        """After a failed ``advise``: restore the inputs of the last successful solve (or none).
+        Returns the names of the inputs that were put back."""
+        changed = []
+        for name, slot in self.slots.items():
+            good = self._good.get(name, InputSlot()) if self._good is not None else InputSlot()
+            if slot.stamp_ns != good.stamp_ns or slot.value is not good.value:
+                changed.append(name)
+            slot.value, slot.stamp_ns, slot.received_ns = good.value, good.stamp_ns, good.received_ns
+        return changed
 
     @staticmethod
     def _frame(frame_id: str, want: str, parameter: str) -> None:
@@ -305,8 +385,14 @@ class AdvisorState:
             raise InputError(f"frame_id {frame_id!r} is not {parameter} {want!r}")
 
     def _store(self, slot: InputSlot, value, stamp_ns: int, now_ns: int) -> bool:
+        if stamp_ns > now_ns + self.future_tolerance_ns:
+            raise InputError(f"stamp {stamp_ns / 1e9:.9f} s is {(stamp_ns - now_ns) / 1e9:.3g} s ahead of the clock "
+                             f"({now_ns / 1e9:.9f} s; tolerance {self.future_tolerance_ns / 1e9:g} s)")
         if slot.stamp_ns is not None and stamp_ns < slot.stamp_ns:
-            raise InputError(f"stamp {stamp_ns} ns is older than the last accepted {slot.stamp_ns} ns")
+            if slot.stamp_ns > now_ns + self.future_tolerance_ns:
+                self.time_jumps += 1  # the clock went back (a reset): the old order no longer holds
+            else:
+                raise InputError(f"stamp {stamp_ns} ns is older than the last accepted {slot.stamp_ns} ns")
         changed = slot.value is None or not _same(slot.value, value)
         slot.value, slot.stamp_ns, slot.received_ns = value, stamp_ns, now_ns
         return changed and self.ready

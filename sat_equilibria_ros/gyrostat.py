@@ -38,7 +38,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .attitude import quaternions_xyzw
-from .environment import CircularOrbit
+from .environment import CircularOrbit, check_mean_motion
+from .errors import InputError
 from .libration import (MU_EARTH_MOON, SEED_FROM_FRAME, TidalEnvironment, gradient_w2, hessian_w1,
                         libration_point, point_position)
 from .model import Spacecraft
@@ -584,6 +585,9 @@ def _polish_real(x: np.ndarray, Pt: _Params) -> np.ndarray:
 
 #: |κ| from which ``solve_reduced`` uses the real certificate instead of the homotopy.
 ASYMPTOTIC_KAPPA = 8.0e3
+#: Largest |κ| component accepted (msolve-checked up to 1e7; the real certificate's bounds
+#: are O(1/|κ|) and its floating-point slack is validated to about this far).
+KAPPA_MAX = 1.0e12
 #: Safety factor applied to every bound of the real certificate (floating-point slack).
 _SAFETY = 1.0 + 1e-6
 
@@ -732,6 +736,30 @@ def as_environment(environment) -> TidalEnvironment:
     return TidalEnvironment.circular(float(environment))
 
 
+def reduced_parameters(spacecraft: Spacecraft, rotor_momentum, environment: TidalEnvironment,
+                       torque=None) -> tuple[np.ndarray, np.ndarray, float]:
+    """(κ, τ, s) of the reduced system: κ = Pᵀk/(q ω0 s), τ = PᵀT/(q ω0² s) in principal axes,
+    s = the mean principal moment (kg·m²).  ``InputError`` for non-finite inputs, an ω0 out of
+    range, reduced values that overflow, or |κ| beyond ``KAPPA_MAX``."""
+    k = np.asarray(rotor_momentum, dtype=float).reshape(3)
+    T = np.zeros(3) if torque is None else np.asarray(torque, dtype=float).reshape(3)
+    if not (np.all(np.isfinite(k)) and np.all(np.isfinite(T))):
+        raise InputError(f"rotor momentum {k.tolist()} N·m·s and torque {T.tolist()} N·m must be finite")
+    P = spacecraft.body_from_principal
+    s = float(np.mean(spacecraft.principal_moments))
+    w0, q = check_mean_motion(environment.mean_motion), environment.q
+    with np.errstate(over="ignore"):
+        kap = P.T @ k / (q * w0 * s)
+        tau = P.T @ T / (q * w0 * w0 * s)
+    if not (np.all(np.isfinite(kap)) and np.all(np.isfinite(tau))):
+        raise InputError(f"rotor momentum {k.tolist()} N·m·s or torque {T.tolist()} N·m is out of range: the "
+                         f"reduced κ = k/(q ω0 Ī) = {kap.tolist()}, τ = T/(q ω0² Ī) = {tau.tolist()} overflow")
+    if float(np.max(np.abs(kap))) > KAPPA_MAX:
+        raise InputError(f"rotor momentum {k.tolist()} N·m·s is out of range: |κ| = |k|/(q ω0 Ī) = "
+                         f"{float(np.linalg.norm(kap)):.3g} exceeds {KAPPA_MAX:g} (certificates not validated beyond)")
+    return kap, tau, s
+
+
 def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), environment=None, torque=None,
                    *, mean_motion: float | None = None) -> GyrostatSolution:
     """Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
@@ -745,14 +773,10 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     env = as_environment(environment if environment is not None else mean_motion)
     k = np.asarray(rotor_momentum, dtype=float).reshape(3)
     T = np.zeros(3) if torque is None else np.asarray(torque, dtype=float).reshape(3)
-    if not (np.all(np.isfinite(k)) and np.all(np.isfinite(T))):
-        raise ValueError("rotor momentum and torque must be finite")
+    kap, tau, s = reduced_parameters(spacecraft, k, env, T)
     P = spacecraft.body_from_principal
     A = spacecraft.principal_moments
-    s = float(np.mean(A))
     w0, q, h = env.mean_motion, env.q, env.h_eff
-    kap = P.T @ k / (q * w0 * s)
-    tau = P.T @ T / (q * w0 * w0 * s)
     y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau)
     n = len(y)
     # tidal-frame DCM (rows X' = Y × U, Y, U) in principal axes, then the frame DCM R = Qᵀ R'
@@ -770,8 +794,11 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
         msg = (f"{n} isolated equilibria (large rotor: real solutions certified complete by the "
                f"exclusion bound and Newton–Kantorovich; complex solutions not computed)")
     else:
-        msg = (f"{n} equilibria; non-generic parameters ({report.distinct} distinct complex solutions, "
-               f"{report.diverged} at infinity, {report.failed} paths failed)")
+        # neither certificate closed: what was found are equilibria, but not provably all of
+        # them — a solver failure, never "no equilibrium" (the node makes it an ERROR)
+        msg = (f"solver incomplete: {n} equilibria found, completeness NOT proved ({report.distinct} distinct "
+               f"complex solutions, {report.diverged} paths at infinity, {report.failed} paths failed)")
+        return GyrostatSolution(spacecraft, k, T, env, Status.INCOMPLETE, eq, res, report, msg)
     return GyrostatSolution(spacecraft, k, T, env, Status.ISOLATED if n else Status.NONE, eq, res, report, msg)
 
 

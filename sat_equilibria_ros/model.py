@@ -6,23 +6,32 @@ inertia.  ``body_from_principal`` (a proper rotation, v_body = P · v_principal)
 as the signed permutation-plus-rotation closest to the identity, so a diagonal tensor keeps
 its axes: principal x, y, z are body x, y, z with A = Ixx, B = Iyy, C = Izz.
 Units: kg·m², N·m, rad/s.
+
+Range: the largest entry of the tensor must lie in [INERTIA_MIN, INERTIA_MAX] kg·m²
+(1e-100 … 1e100, from chip-sized to far beyond any structure), so that products of two
+tensors and of a tensor with ω0² stay finite; every derived quantity (symmetrized tensor,
+principal moments, their sum, the inverse, ω0²·(moment differences), the dimensionless
+torque) is checked as well, and a failure raises ``InvalidInertia`` / ``InputError``
+with the reason instead of letting an inf or a NaN through.
 """
 
 from __future__ import annotations
 
 import itertools
+import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .errors import InputError, InvalidInertia
 
 #: Relative tolerance below which two principal moments are treated as equal.
 EQUAL_MOMENTS_RTOL = 1e-9
 #: Relative slack allowed in the triangle inequalities (a flat plate has A + B = C).
 TRIANGLE_RTOL = 1e-9
-
-
-class InvalidInertia(ValueError):
-    """The inertia tensor is not physical (not symmetric, not positive definite, ...)."""
+#: Range of the largest inertia entry (kg·m²) that the solvers accept (see the module docstring).
+INERTIA_MIN, INERTIA_MAX = 1e-100, 1e100
 
 
 @dataclass(frozen=True)
@@ -40,15 +49,21 @@ class Spacecraft:
         if not np.all(np.isfinite(J)):
             raise InvalidInertia("inertia has non-finite entries")
         scale = float(np.max(np.abs(J)))
-        if scale == 0.0 or not np.allclose(J, J.T, rtol=0.0, atol=1e-12 * scale):
+        if scale == 0.0:
             raise InvalidInertia("inertia must be a nonzero symmetric tensor")
-        J = 0.5 * (J + J.T)
+        if not INERTIA_MIN <= scale <= INERTIA_MAX:
+            raise InvalidInertia(f"inertia entries up to {scale:.3g} kg·m² are outside the supported range "
+                                 f"[{INERTIA_MIN:g}, {INERTIA_MAX:g}] kg·m²")
+        if not np.allclose(J, J.T, rtol=0.0, atol=1e-12 * scale):
+            raise InvalidInertia("inertia must be a symmetric tensor")
+        J = 0.5 * J + 0.5 * J.T  # (not 0.5 (J + Jᵀ): the sum may overflow)
         moments, vectors = np.linalg.eigh(J)
+        _finite("principal moments", moments)
         if moments[0] <= 0.0:
             raise InvalidInertia(f"inertia is not positive definite (principal moments {moments.tolist()})")
         P, moments = _closest_proper_frame(vectors, moments)
         A, B, C = moments
-        slack = TRIANGLE_RTOL * (A + B + C)
+        slack = TRIANGLE_RTOL * _finite("sum of the principal moments", A + B + C)
         if A > B + C + slack or B > A + C + slack or C > A + B + slack:
             raise InvalidInertia(f"principal moments {moments.tolist()} violate the triangle inequalities")
         object.__setattr__(self, "inertia", J)
@@ -83,15 +98,37 @@ class Spacecraft:
         """(a, b, c) of seed 000 §2: a = T_x/(ω0²(C−B)), b = T_y/(ω0²(A−C)), c = T_z/(ω0²(B−A)).
 
         ``torque_body`` is the body-frame torque (N·m), converted here to principal axes;
-        ω0 the orbital rate (rad/s).  Raises
-        ``ValueError`` when two moments are equal (no dimensionless form exists).
+        ω0 the orbital rate (rad/s).  Raises ``InputError`` (a ValueError) when two moments
+        are equal (no dimensionless form exists) or when a derived quantity is not finite
+        (ω0² underflowing, a torque that overflows the dimensionless form, ...).
         """
         if self.equal_moments():
-            raise ValueError("two principal moments are equal: the torque has no dimensionless form")
+            raise InputError("two principal moments are equal: the torque has no dimensionless form")
+        T = _finite("torque", self.torque_to_principal(torque_body), InputError)
+        s = self.torque_scale(mean_motion)
+        abc = T / s
+        if not np.all(np.isfinite(abc)):
+            raise InputError(f"the torque {T.tolist()} N·m overflows the dimensionless form "
+                             f"a, b, c = T / (ω0² · moment differences) = {abc.tolist()}")
+        return float(abc[0]), float(abc[1]), float(abc[2])
+
+    def torque_scale(self, mean_motion: float) -> np.ndarray:
+        """s = ω0² (C − B, A − C, B − A) in N·m, with T_principal = s ⊙ (a, b, c) (seed 000 §2).
+
+        Raises ``InputError`` if ω0² is not a normal positive number or s is not finite."""
+        w2 = float(mean_motion) ** 2
+        if not (math.isfinite(w2) and w2 >= sys.float_info.min):
+            raise InputError(f"mean motion {mean_motion!r} rad/s: ω0² = {w2!r} is not a normal positive number")
         A, B, C = self.principal_moments
-        T = self.torque_to_principal(torque_body)
-        w2 = mean_motion * mean_motion
-        return (float(T[0] / (w2 * (C - B))), float(T[1] / (w2 * (A - C))), float(T[2] / (w2 * (B - A))))
+        s = w2 * np.array([C - B, A - C, B - A])
+        return _finite("ω0² · (moment differences)", s, InputError)
+
+
+def _finite(what: str, value, error: type[InputError] = InvalidInertia):
+    """``value`` if every entry is finite, else ``error`` naming ``what``."""
+    if not np.all(np.isfinite(value)):
+        raise error(f"{what} not finite ({np.asarray(value).tolist()}): input out of range")
+    return value
 
 
 def _closest_proper_frame(vectors: np.ndarray, moments: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

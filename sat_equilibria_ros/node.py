@@ -10,20 +10,28 @@ Topics (relative names: they follow the namespace and remaps):
 * in  ``rotor_momentum``     geometry_msgs/Vector3Stamped — optional gyrostat rotor momentum,
   N·m·s, body frame (switches to the seed 001 solver);
 * out ``target_attitude``    geometry_msgs/QuaternionStamped — same convention, reliable,
-  transient-local, depth 1; stamp = newest input stamp used;
+  transient-local, depth 1; stamp = newest input stamp used.  Every decision is published:
+  a target, or the explicit NO TARGET (the all-zero quaternion, ``msg_adapters.is_no_target``)
+  when there is none (no stable equilibrium, none at all, a solver failure, stale inputs), so
+  that no subscriber, early or late, can take a withdrawn target for a current one;
 * out ``equilibria``         geometry_msgs/PoseArray — every equilibrium orientation;
 * out ``classification``     diagnostic_msgs/DiagnosticStatus — count, stability, region;
-* out ``/diagnostics``       diagnostic_msgs/DiagnosticArray — node health, 1 Hz, and each
-  rejected input at once.
+* out ``/diagnostics``       diagnostic_msgs/DiagnosticArray — node health (inputs, losses,
+  recording), 1 Hz on the steady clock (it runs without /clock too), and each rejected
+  input at once.
 
-A message that cannot be used (non-finite, unphysical inertia, wrong frame, stamp older
-than the last accepted on its topic) is rejected with a diagnostic on ``/diagnostics`` and
-counted; the last good state is kept (and the latched classification keeps describing it).
-No callback lets an exception escape.
+A message that cannot be used (non-finite, unphysical inertia, out-of-range derived
+quantities, wrong frame, stamp older than the last accepted on its topic or ahead of the
+node's clock by more than ``future_stamp_tolerance_s``) is rejected with a diagnostic on
+``/diagnostics`` and counted; the last good state is kept (and the latched classification
+keeps describing it).  A solver failure restores the inputs of the last successful solve,
+withdraws the target and is an ERROR on /diagnostics and in the classification.  No
+callback lets an exception escape.
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import sys
@@ -35,14 +43,17 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseArray, QuaternionStamped
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterEvent, ParameterType,
                                 SetParametersResult)
+from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, offer_message
+from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, classification_msg, offer_message, target_msg
 
-from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, InputError, engine_config
+from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, engine_config
 from .environment import MU_EARTH, CircularOrbit
+from .errors import InputError, RecorderError
 
 NODE_NAME = "equilibrium_advisor"
 #: MCAP metadata record holding the node's parameters (JSON values) at recorder start.
@@ -51,11 +62,17 @@ PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
 PARAMETER_EVENTS_TOPIC = "/parameter_events"
 #: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
 REJECTION_REPORT_PERIOD_NS = 100_000_000
+#: Highest input rate per topic the node is sized for (Hz), and the input queue that holds a
+#: burst of a second at that rate while a solve or a file rotation keeps the executor busy.
+MAX_INPUT_RATE_HZ = 1000
+INPUT_DEPTH = MAX_INPUT_RATE_HZ
+#: With use_sim_time and no /clock for this long, the node says so on /rosout and /diagnostics.
+NO_CLOCK_WARN_S = 3.0
 
-#: Inputs: keep a few, reliable, volatile (a late joiner needs no old torque).
-INPUT_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-                       history=HistoryPolicy.KEEP_LAST)
-#: Outputs: the latest advice for late joiners.
+#: Inputs: reliable, volatile (a late joiner needs no old torque), a second of burst at 1 kHz.
+INPUT_QOS = QoSProfile(depth=INPUT_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+#: Outputs: the latest decision for late joiners.
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
 DIAGNOSTICS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -67,31 +84,38 @@ def _double(description: str, lo: float, hi: float, step: float = 0.0, read_only
                                floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=step)])
 
 
+def _bool(description: str, read_only: bool = False) -> ParameterDescriptor:
+    return ParameterDescriptor(type=ParameterType.PARAMETER_BOOL, description=description, read_only=read_only)
+
+
+def _string(description: str, read_only: bool = False) -> ParameterDescriptor:
+    return ParameterDescriptor(type=ParameterType.PARAMETER_STRING, description=description, read_only=read_only)
+
+
 #: name → (default, descriptor).  mcap.* are read-only: the recorder is opened at start-up.
 PARAMETERS: dict[str, tuple[object, ParameterDescriptor]] = {
     "orbit.mean_motion": (0.0, _double("orbital rate ω0, rad/s; 0 = from orbit.altitude_m and orbit.mu", 0.0, 1.0)),
     "orbit.altitude_m": (500e3, _double("circular orbit altitude above the Earth's equatorial radius, m", 0.0, 1e9)),
     "orbit.mu": (MU_EARTH, _double("gravitational parameter of the central body, m^3/s^2", 1.0, 1e22)),
     "damping": (0.0, _double("scalar damping on the rate relative to the orbital frame, N·m·s", 0.0, 1e6)),
-    "orbital_frame_id": ("orbital", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
-                                                        description="frame of published attitudes (non-empty)")),
-    "body_frame_id": ("base_link", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
-                                                       description="frame required on torque and inertia inputs")),
-    "orbit.type": ("circular", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
-                                                   description="circular (about one body) | libration (seed 001)")),
-    "libration.point": ("L1", ParameterDescriptor(type=ParameterType.PARAMETER_STRING,
-                                                  description="libration point L1..L5 (orbit.type libration)")),
+    "orbital_frame_id": ("orbital", _string("frame of published attitudes (non-empty)")),
+    "body_frame_id": ("base_link", _string("frame required on torque and inertia inputs")),
+    "orbit.type": ("circular", _string("circular (about one body) | libration (seed 001)")),
+    "libration.point": ("L1", _string("libration point L1..L5 (orbit.type libration)")),
     "libration.mass_ratio": (0.012150584, _double("primaries' mass ratio μ = m2/(m1+m2)", 1e-12, 0.5)),
     "libration.mean_motion": (0.0, _double("primaries' orbital rate, rad/s; 0 = Earth–Moon", 0.0, 1.0)),
     "max_rate_hz": (10.0, _double("maximum re-solve rate, Hz", 0.01, 1000.0)),
-    "stale_timeout_s": (5.0, _double("inputs older than this are reported stale, s", 0.0, 1e6)),
+    "stale_timeout_s": (5.0, _double("torque or inertia received longer ago than this are stale (0 = never), s",
+                                     0.0, 1e6)),
+    "withdraw_when_stale": (True, _bool("withdraw the target (publish NO TARGET) while the torque or the inertia "
+                                        "is stale")),
+    "future_stamp_tolerance_s": (2.0, _double("reject inputs stamped further than this ahead of the node's clock, s",
+                                              0.0, 1e6)),
     "hysteresis_deg": (2.0, _double("switch target only if another is closer by more than this, deg", 0.0, 180.0)),
     "margin_period_s": (1.0, _double("recompute the target's torque margins at most this often while the target "
                                      "stays (0 = every update), s", 0.0, 3600.0)),
-    "mcap.enabled": (False, ParameterDescriptor(type=ParameterType.PARAMETER_BOOL, read_only=True,
-                                                description="record every input and output to MCAP")),
-    "mcap.path": ("out/advisor", ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=True,
-                                                     description="MCAP file prefix (directories are created)")),
+    "mcap.enabled": (False, _bool("record every input and output to MCAP", read_only=True)),
+    "mcap.path": ("out/advisor", _string("MCAP file prefix (directories are created)", read_only=True)),
     "mcap.flush_period_s": (1.0, _double("MCAP flush period, s", 0.01, 3600.0, read_only=True)),
     "mcap.max_file_mb": (64.0, _double("rotate MCAP files at this size, MB", 0.01, 1e6, read_only=True)),
 }
@@ -104,35 +128,53 @@ class EquilibriumAdvisor(Node):
         super().__init__(NODE_NAME, **kwargs)
         for name, (default, descriptor) in PARAMETERS.items():
             self.declare_parameter(name, default, descriptor)
-        self._check_parameters({n: self.get_parameter(n).value for n in PARAMETERS})
+        self._check_parameters(self._params())
         self.engine = AdvisorEngine(self._engine_config())
-        self.state = AdvisorState(self.engine, self.get_parameter("body_frame_id").value,
-                                  self.get_parameter("orbital_frame_id").value)
+        self.state = AdvisorState(self.engine, self._param("body_frame_id"), self._param("orbital_frame_id"),
+                                  future_tolerance_ns=int(self._param("future_stamp_tolerance_s") * 1e9))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._record_parameter_change)
         self.rejected: Counter[str] = Counter()
+        self.lost: Counter[str] = Counter()  # inputs that never reached the node, per topic
+        self.solve_failures = 0
         self.last_rejection = ""
         self._last_rejection_report: dict[str, int] = {}
+        self._sequence: dict[str, int] = {}  # last publication sequence number per input topic
         self.last_advice: Advice | None = None  # the last completed (classified) advice
+        self.target_valid = False  # whether the latched target_attitude is a target (not NO TARGET)
+        self._stale_reported = False
         self._pending = False
         self._last_solve_ns: int | None = None
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._started_steady_ns = self._steady.now().nanoseconds
+        self._no_clock_warned = False
 
+        self.recording_error = ""  # why recording is off ("" when on or disabled)
         self.recorder = self._open_recorder()
         self.pub_target = self._publisher(QuaternionStamped, "target_attitude", LATCHED_QOS)
         self.pub_equilibria = self._publisher(PoseArray, "equilibria", LATCHED_QOS)
         self.pub_classification = self._publisher(DiagnosticStatus, "classification", LATCHED_QOS)
         self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
+        self._subscriptions_by_topic = {}
         for kind, msg_type in INPUT_TYPES.items():
             self._subscribe(msg_type, kind, self._input_handler(kind))
         self._unclassified: tuple[Advice, int] | None = None
         self._last_margin_ns: int | None = None  # when the target's margin was last computed
         self._classify_guard = self.create_guard_condition(self._publish_classification)
-        self._rate_timer = self.create_timer(1.0 / self.get_parameter("max_rate_hz").value, self._on_rate_timer)
-        self.create_timer(1.0, self._publish_health)
+        # one-shot: armed only while a solve is deferred by max_rate_hz (idle otherwise)
+        self._rate_timer = self.create_timer(1.0 / self._param("max_rate_hz"), self._on_rate_timer, autostart=False)
+        # health on the steady clock: it keeps coming with use_sim_time and no /clock
+        self.create_timer(1.0, self._publish_health, clock=self._steady)
 
     # ----------------------------------------------------------------- parameters
+    def _param(self, name: str):
+        return self.get_parameter(name).value
+
+    def _params(self) -> dict:
+        return {n: self._param(n) for n in PARAMETERS}
+
     def _engine_config(self, overrides: dict | None = None) -> EngineConfig:
-        p = {n: self.get_parameter(n).value for n in PARAMETERS}
+        p = self._params()
         p.update(overrides or {})
         return engine_config(p)
 
@@ -152,7 +194,7 @@ class EquilibriumAdvisor(Node):
             raise ValueError("orbit.mean_motion must be positive (or 0 to use the altitude)")
 
     def _on_set_parameters(self, params) -> SetParametersResult:
-        proposed = {n: self.get_parameter(n).value for n in PARAMETERS}
+        proposed = self._params()
         for param in params:
             if param.name in PARAMETERS:
                 proposed[param.name] = param.value
@@ -162,17 +204,20 @@ class EquilibriumAdvisor(Node):
         except (ValueError, TypeError) as err:
             return SetParametersResult(successful=False, reason=str(err))
         self.engine.reconfigure(config)
-        if proposed["max_rate_hz"] != self.get_parameter("max_rate_hz").value:
+        if proposed["max_rate_hz"] != self._param("max_rate_hz"):
             self.destroy_timer(self._rate_timer)
-            self._rate_timer = self.create_timer(1.0 / proposed["max_rate_hz"], self._on_rate_timer)
+            self._rate_timer = self.create_timer(1.0 / proposed["max_rate_hz"], self._on_rate_timer, autostart=False)
         self._last_margin_ns = None  # new parameters: recompute the margins
         self.state.body_frame_id = proposed["body_frame_id"]
         self.state.orbital_frame_id = proposed["orbital_frame_id"]
+        self.state.future_tolerance_ns = int(proposed["future_stamp_tolerance_s"] * 1e9)
         self._pending = self.state.ready
+        if self._pending:  # re-solve the inputs in force with the new values, once they are set
+            self._rate_timer.reset()
         return SetParametersResult(successful=True)
 
     def _parameters_metadata(self, changed: dict | None = None) -> dict[str, str]:
-        values = {n: self.get_parameter(n).value for n in PARAMETERS}
+        values = self._params()
         values.update(changed or {})
         meta = {n: json.dumps(v) for n, v in values.items()}
         meta["__node"] = json.dumps(self.get_fully_qualified_name())
@@ -192,35 +237,87 @@ class EquilibriumAdvisor(Node):
         self.recorder.set_metadata_for_rotation(
             PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in ours}))
 
-    # ----------------------------------------------------------------- plumbing
+    # ----------------------------------------------------------------- recording
     def _open_recorder(self):
-        if not self.get_parameter("mcap.enabled").value:
+        """The MCAP recorder, or None (disabled, or it cannot start: then ``recording_error``
+        says why, /diagnostics carries it as an ERROR, and the node advises all the same)."""
+        if not self._param("mcap.enabled"):
             return None
         from .recorder import McapRecorder
 
-        prefix = Path(self.get_parameter("mcap.path").value)
-        prefix.parent.mkdir(parents=True, exist_ok=True)
-        recorder = McapRecorder(prefix, flush_period_s=self.get_parameter("mcap.flush_period_s").value,
-                                max_file_mb=self.get_parameter("mcap.max_file_mb").value)
-        recorder.add_metadata(PARAMETERS_METADATA, self._parameters_metadata())
-        recorder.add_topic(PARAMETER_EVENTS_TOPIC, ParameterEvent, DIAGNOSTICS_QOS)
+        try:
+            recorder = McapRecorder(Path(str(self._param("mcap.path"))),
+                                    flush_period_s=self._param("mcap.flush_period_s"),
+                                    max_file_mb=self._param("mcap.max_file_mb"))
+            recorder.add_metadata(PARAMETERS_METADATA, self._parameters_metadata())
+            recorder.add_topic(PARAMETER_EVENTS_TOPIC, ParameterEvent, DIAGNOSTICS_QOS)
+        except (RecorderError, OSError, ValueError) as err:
+            self.recording_error = f"recording off: {err}; it will not retry (fix mcap.path and restart)"
+            self.get_logger().error(self.recording_error)
+            return None
         return recorder
 
+    def _record(self, topic: str, msg) -> None:
+        if self.recorder is None:
+            return
+        try:
+            self.recorder.write(topic, msg, self._now_ns())
+        except RecorderError as err:
+            self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
+        except Exception as err:  # noqa: BLE001 — logging must not take the node down
+            self.get_logger().error(f"MCAP write failed on {topic}: {err!r}", throttle_duration_sec=10.0)
+
+    def _recording_status(self) -> DiagnosticStatus:
+        """``<node>: recording`` for /diagnostics; retries a suspended recorder (at 1 Hz)."""
+        name = f"{self.get_name()}: recording"
+        rec = self.recorder
+        if rec is None:
+            if self.recording_error:
+                return DiagnosticStatus(level=DiagnosticStatus.ERROR, name=name, hardware_id=self.get_name(),
+                                        message=self.recording_error)
+            return DiagnosticStatus(level=DiagnosticStatus.OK, name=name, hardware_id=self.get_name(),
+                                    message="recording disabled (mcap.enabled false)")
+        if rec.error is not None and rec.retryable and rec.resume():
+            self.get_logger().warn(f"MCAP recording resumed in {rec.files[-1]} ({rec.dropped} messages not recorded)")
+        values = [KeyValue(key="files", value=",".join(map(str, rec.files))),
+                  KeyValue(key="not_recorded", value=str(rec.dropped))]
+        if rec.error is not None:
+            retry = ("retrying every second" if rec.retryable
+                     else "it will not retry (fix the path and restart)")
+            code = errno.errorcode.get(rec.error.errno or 0, "")
+            return DiagnosticStatus(level=DiagnosticStatus.ERROR, name=name, hardware_id=self.get_name(),
+                                    message=f"recording suspended: {rec.error} {code}; {retry}; the last file is "
+                                            f"readable up to its last flush (sat-equilibria recover)",
+                                    values=values)
+        return DiagnosticStatus(level=DiagnosticStatus.OK, name=name, hardware_id=self.get_name(),
+                                message=f"recording to {rec.files[-1]}" if rec.files else "recording", values=values)
+
+    # ----------------------------------------------------------------- plumbing
     def _topic_name(self, topic: str) -> str:
         return self.resolve_topic_name(topic)
 
     def _publisher(self, msg_type, topic: str, qos: QoSProfile):
         pub = self.create_publisher(msg_type, topic, qos)
         if self.recorder is not None:
-            self.recorder.add_topic(self._topic_name(topic), msg_type, qos)
+            try:
+                self.recorder.add_topic(self._topic_name(topic), msg_type, qos)
+            except RecorderError as err:
+                self.get_logger().error(f"MCAP: {err}")
         return pub
 
     def _subscribe(self, msg_type, topic: str, handler) -> None:
         name = self._topic_name(topic)
         if self.recorder is not None:
-            self.recorder.add_topic(name, msg_type, INPUT_QOS)
+            try:
+                self.recorder.add_topic(name, msg_type, INPUT_QOS)
+            except RecorderError as err:
+                self.get_logger().error(f"MCAP: {err}")
 
-        def callback(msg, _name=name, _handler=handler):
+        def callback(msg, info, _name=name, _handler=handler):
+            try:
+                self._count_gap(_name, info)
+            except Exception as err:  # noqa: BLE001 — accounting must not lose the message
+                self.get_logger().error(f"loss accounting failed on {_name}: {err!r}", throttle_duration_sec=10.0)
             self._record(_name, msg)
             try:
                 _handler(msg)
@@ -230,14 +327,24 @@ class EquilibriumAdvisor(Node):
                 self._reject(_name, f"internal error: {err!r}")
                 self.get_logger().error(f"unexpected error on {_name}: {err!r}")
 
-        self.create_subscription(msg_type, topic, callback, INPUT_QOS)
+        def on_lost(info, _name=name) -> None:
+            self.lost[_name] += int(info.total_count_change)
 
-    def _record(self, topic: str, msg) -> None:
-        if self.recorder is not None:
-            try:
-                self.recorder.write(topic, msg, self._now_ns())
-            except Exception as err:  # noqa: BLE001 — logging must not take the node down
-                self.get_logger().error(f"MCAP write failed on {topic}: {err!r}", throttle_duration_sec=10.0)
+        sub = self.create_subscription(msg_type, topic, callback, INPUT_QOS,
+                                       event_callbacks=SubscriptionEventCallbacks(message_lost=on_lost))
+        self._subscriptions_by_topic[name] = sub
+
+    def _count_gap(self, topic: str, info: dict) -> None:
+        """Inputs lost between the publisher and this node: gaps in the publication sequence
+        numbers (counted while the topic has exactly one publisher; with several they
+        interleave), besides the RMW's message-lost event."""
+        seq = info.get("publication_sequence_number") if isinstance(info, dict) else None
+        if seq is None:
+            return
+        last = self._sequence.get(topic)
+        self._sequence[topic] = seq
+        if last is not None and seq > last + 1 and self._subscriptions_by_topic[topic].get_publisher_count() == 1:
+            self.lost[topic] += seq - last - 1
 
     def _publish(self, pub, msg) -> None:
         pub.publish(msg)
@@ -249,16 +356,18 @@ class EquilibriumAdvisor(Node):
         self.get_logger().warn(f"rejected {self.last_rejection}", throttle_duration_sec=1.0)
         # reported at once on /diagnostics (ERROR); the latched classification keeps
         # describing the last good state, which is what a late joiner should see
-        status = DiagnosticStatus(level=DiagnosticStatus.ERROR, name=f"{self.get_name()}: input",
-                                  message=f"input rejected ({reason}); last good state kept",
-                                  hardware_id=self.get_name(),
-                                  values=[KeyValue(key="rejected_topic", value=topic),
-                                          KeyValue(key="rejected_total", value=str(sum(self.rejected.values())))])
         now = self._now_ns()
         last = self._last_rejection_report.get(topic)
         if last is None or not 0 <= now - last < REJECTION_REPORT_PERIOD_NS:  # throttled per topic
             self._last_rejection_report[topic] = now
-            self._publish_health(extra=status)
+            self._publish_health(extra=self._error_status(
+                "input", f"input rejected ({reason}); last good state kept",
+                rejected_topic=topic, rejected_total=str(sum(self.rejected.values()))))
+
+    def _error_status(self, what: str, message: str, **values: str) -> DiagnosticStatus:
+        return DiagnosticStatus(level=DiagnosticStatus.ERROR, name=f"{self.get_name()}: {what}", message=message,
+                                hardware_id=self.get_name(),
+                                values=[KeyValue(key=k, value=v) for k, v in values.items()])
 
     # ----------------------------------------------------------------- inputs
     def _input_handler(self, kind: str):
@@ -273,37 +382,63 @@ class EquilibriumAdvisor(Node):
 
     def _on_rate_timer(self) -> None:
         try:
+            self._rate_timer.cancel()  # one shot
             self._maybe_solve()
         except Exception as err:  # noqa: BLE001 — the node never dies in a callback
             self.get_logger().error(f"rate timer failed: {err!r}", throttle_duration_sec=10.0)
 
+    def _stale_inputs(self) -> list[str]:
+        if not self._param("withdraw_when_stale"):
+            return []
+        return self.state.stale(self._now_ns(), int(self._param("stale_timeout_s") * 1e9))
+
     def _maybe_solve(self) -> None:
-        if not self._pending:
-            return
+        if not self._pending or self._stale_inputs():
+            return  # (stale: the next fresh torque or inertia solves)
         now = self._now_ns()
-        period_ns = 1e9 / self.get_parameter("max_rate_hz").value
+        period_ns = 1e9 / self._param("max_rate_hz")
         if self._last_solve_ns is not None and 0 <= now - self._last_solve_ns < period_ns:
-            return  # the rate timer picks it up
+            if self._rate_timer.is_canceled():
+                self._rate_timer.reset()  # the deferred solve runs one period from now
+            return
         self._pending = False
         self._last_solve_ns = now
+        stamp = self.state.newest_stamp_ns
         try:
             advice = self.state.advise()
-        except Exception as err:  # noqa: BLE001
-            self.get_logger().error(f"solve failed: {err!r}")
-            self.rejected["solve"] += 1
+        except Exception as err:  # noqa: BLE001 — InputError, SolverError or a bug: never "no equilibria"
+            self._solve_failed(err, stamp)
             return
+        self._stale_reported = False
         self._publish_advice(advice)  # last_advice is set once the classification completes it
+
+    def _solve_failed(self, err: Exception, stamp_ns: int) -> None:
+        """ERROR on /diagnostics and in the classification, the target withdrawn, and the inputs
+        of the last successful solve restored (the failing input never becomes the state)."""
+        self.solve_failures += 1
+        restored = self.state.rollback()
+        what = f"solver failed ({type(err).__name__}: {err})"
+        self.get_logger().error(f"{what}; inputs {', '.join(restored) or 'none'} restored to the last good state")
+        self._unclassified = None
+        frame = self._param("orbital_frame_id")
+        self._publish(self.pub_target, target_msg(None, stamp_ns, frame))
+        self.target_valid = False
+        values = {"status": "solver_failed", "events": "target_withdrawn", "error": str(err)[:500],
+                  "restored_inputs": ",".join(restored)}
+        self._publish(self.pub_classification, classification_msg(
+            int(Level.ERROR), f"{what}; target withdrawn; last good inputs kept", values, self.get_name()))
+        self._publish_health(extra=self._error_status("solver", f"{what}; target withdrawn", **values))
 
     # ----------------------------------------------------------------- outputs
     def _publish_advice(self, advice: Advice) -> None:
-        """Equilibria and target now; the classification, which carries the target's torque
-        margins (a few ms), from the next executor turn (guard condition), so that the
-        target's latency does not include them."""
-        frame = self.get_parameter("orbital_frame_id").value
+        """Equilibria and target (or NO TARGET) now; the classification, which carries the
+        target's torque margins (a few ms), from the next executor turn (guard condition), so
+        that the target's latency does not include them."""
+        frame = self._param("orbital_frame_id")
         poses, target, _ = advice_to_msgs(advice, self.state.newest_stamp_ns, frame, self.get_name())
         self._publish(self.pub_equilibria, poses)
-        if target is not None:
-            self._publish(self.pub_target, target)
+        self._publish(self.pub_target, target)
+        self.target_valid = advice.target_index is not None
         self._unclassified = (advice, self.state.newest_stamp_ns)
         self._classify_guard.trigger()
 
@@ -320,7 +455,7 @@ class EquilibriumAdvisor(Node):
         self._unclassified = None
         now = self._now_ns()
         age = None if self._last_margin_ns is None else now - self._last_margin_ns
-        reuse = age is not None and 0 <= age < self.get_parameter("margin_period_s").value * 1e9
+        reuse = age is not None and 0 <= age < self._param("margin_period_s") * 1e9
         try:
             advice = self.engine.complete(advice, reuse_margin=reuse)
         except Exception as err:  # noqa: BLE001 — never lose the classification
@@ -329,8 +464,26 @@ class EquilibriumAdvisor(Node):
         if advice.margin is not None and not reuse:
             self._last_margin_ns = now
         self.last_advice = advice
-        status = advice_to_msgs(advice, stamp, self.get_parameter("orbital_frame_id").value, self.get_name())[2]
+        status = advice_to_msgs(advice, stamp, self._param("orbital_frame_id"), self.get_name())[2]
         self._publish(self.pub_classification, status)
+
+    def _withdraw_if_stale(self) -> None:
+        """While the torque or the inertia is stale: NO TARGET on target_attitude (once) and a
+        STALE classification describing why."""
+        stale = self._stale_inputs() if self.state.ready else []
+        if not stale or self._stale_reported:
+            return
+        self._stale_reported = True
+        timeout = self._param("stale_timeout_s")
+        stamp = self.state.newest_stamp_ns
+        self._publish(self.pub_target, target_msg(None, stamp, self._param("orbital_frame_id")))
+        self.target_valid = False
+        message = f"inputs stale ({', '.join(stale)} older than stale_timeout_s = {timeout:g} s): target withdrawn"
+        values = dict(self.last_advice.values()) if self.last_advice is not None else {}
+        values.update({"status": "stale", "events": "target_withdrawn", "target_index": "",
+                       "target_angle_deg": "", "stale_inputs": ",".join(stale)})
+        self._publish(self.pub_classification, classification_msg(int(Level.STALE), message, values, self.get_name()))
+        self.get_logger().warn(message)
 
     def _publish_health(self, extra: DiagnosticStatus | None = None) -> None:
         try:
@@ -338,31 +491,57 @@ class EquilibriumAdvisor(Node):
         except Exception as err:  # noqa: BLE001 — a timer must not take the node down (e.g. ENOSPC)
             self.get_logger().error(f"health/flush failed: {err!r}", throttle_duration_sec=10.0)
 
+    def _clock_status(self) -> str:
+        """Non-empty when use_sim_time is on and no /clock has arrived (the ROS clock reads 0)."""
+        if not self.get_parameter("use_sim_time").value or self._now_ns() != 0:
+            return ""
+        waited = (self._steady.now().nanoseconds - self._started_steady_ns) / 1e9
+        if waited < NO_CLOCK_WARN_S:
+            return ""
+        text = f"use_sim_time is true but no /clock has arrived in {waited:.0f} s: simulated time is frozen at 0"
+        if not self._no_clock_warned:
+            self._no_clock_warned = True
+            self.get_logger().warn(text)
+        return text
+
     def _publish_health_unguarded(self, extra: DiagnosticStatus | None) -> None:
+        if extra is None:
+            self._withdraw_if_stale()
         now = self._now_ns()
-        timeout = self.get_parameter("stale_timeout_s").value
-        values, stale = [], []
         st = self.state
-        for name, slot in (("disturbance_torque", st.torque), ("inertia", st.inertia), ("attitude", st.attitude),
-                           ("rotor_momentum", st.rotor)):
-            age = None if slot.received_ns is None else (now - slot.received_ns) / 1e9
-            values.append(KeyValue(key=f"{name}_age_s", value="never" if age is None else f"{age:.3f}"))
-            if name in ("disturbance_torque", "inertia") and (age is None or age > timeout):
-                stale.append(name)
+        stale = st.stale(now, int(self._param("stale_timeout_s") * 1e9))
+        values = [KeyValue(key=f"{name}_age_s", value="never" if slot.received_ns is None
+                           else f"{(now - slot.received_ns) / 1e9:.3f}") for name, slot in st.slots.items()]
         values += [KeyValue(key=f"rejected:{t}", value=str(n)) for t, n in sorted(self.rejected.items())]
         values.append(KeyValue(key="rejected_total", value=str(sum(self.rejected.values()))))
         values.append(KeyValue(key="last_rejection", value=self.last_rejection))
+        values += [KeyValue(key=f"lost:{t}", value=str(n)) for t, n in sorted(self.lost.items())]
+        values.append(KeyValue(key="lost_total", value=str(sum(self.lost.values()))))
+        values.append(KeyValue(key="solve_failures", value=str(self.solve_failures)))
+        values.append(KeyValue(key="clock_jumps_back", value=str(st.time_jumps)))
+        values.append(KeyValue(key="target_valid", value=str(self.target_valid).lower()))
         if self.last_advice is not None:
             values.append(KeyValue(key="solve_time_us", value=f"{self.last_advice.solve_time_us:.1f}"))
-        level = DiagnosticStatus.WARN if stale else DiagnosticStatus.OK
-        message = f"stale or missing: {', '.join(stale)}" if stale else "inputs fresh"
-        arr = DiagnosticArray(status=[DiagnosticStatus(level=level, name=f"{self.get_name()}: health",
-                                                       message=message, hardware_id=self.get_name(), values=values)]
-                              + ([extra] if extra is not None else []))
+        problems = []
+        if stale:
+            problems.append(f"stale or missing: {', '.join(stale)}")
+        if sum(self.lost.values()):
+            problems.append(f"{sum(self.lost.values())} inputs lost before reaching the node")
+        clock = self._clock_status()
+        if clock:
+            problems.append(clock)
+        level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
+        message = "; ".join(problems) if problems else "inputs fresh"
+        statuses = [DiagnosticStatus(level=level, name=f"{self.get_name()}: health", message=message,
+                                     hardware_id=self.get_name(), values=values), self._recording_status()]
+        arr = DiagnosticArray(status=statuses + ([extra] if extra is not None else []))
         arr.header.stamp = self.get_clock().now().to_msg()
         self._publish(self.pub_diagnostics, arr)
         if self.recorder is not None:
-            self.recorder.flush_if_due()
+            try:
+                self.recorder.flush_if_due()
+            except RecorderError as err:
+                self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
 
     def close(self) -> None:
         """Finish the MCAP file; idempotent."""

@@ -40,6 +40,7 @@ limit unless a single message with the fixed part (schemas, channels) exceeds it
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import re
@@ -54,6 +55,7 @@ import yaml
 from mcap.writer import CompressionType, Writer
 
 from sat_equilibria_ros import __version__
+from sat_equilibria_ros.errors import RecorderError
 
 __all__ = [
     "McapRecorder",
@@ -498,7 +500,19 @@ class McapRecorder:
 
     Thread-safe: every method takes one lock (executor callbacks may call ``write``
     concurrently).  Usable as a context manager; :meth:`close` is idempotent.
+
+    Failures of the disk (``OSError`` while writing, flushing, rotating: a full disk, an I/O
+    error) suspend the recording instead of escaping: the current file is left as it is
+    (everything up to its last flush is readable; ``bag.recover`` finishes it), ``error``
+    holds the cause, :meth:`write` raises ``RecorderError`` at once and counts the message in
+    ``dropped``, and :meth:`resume` (called by the owner, e.g. once a second) starts the next
+    file when the cause may pass (``retryable``: no space, quota, I/O error) — so recording
+    resumes when space comes back.  An ``OSError`` in the constructor (a path that cannot
+    be created) is raised as ``RecorderError``.
     """
+
+    #: errno values after which :meth:`resume` may succeed later (space or the device may come back).
+    RETRYABLE = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EAGAIN, errno.EINTR, errno.EFBIG})
 
     def __init__(self, path_prefix: str | Path, flush_period_s: float = 1.0, max_file_mb: float = 64.0,
                  compression: str = "zstd", flush_thread: bool = False):
@@ -506,8 +520,15 @@ class McapRecorder:
             raise ValueError(f"flush_period_s must be >= 0, got {flush_period_s}")
         if not max_file_mb > 0:
             raise ValueError(f"max_file_mb must be > 0, got {max_file_mb}")
+        if not str(path_prefix).strip():
+            raise RecorderError("the recording path (mcap.path) is empty")
         self._prefix = Path(path_prefix)
-        self._prefix.parent.mkdir(parents=True, exist_ok=True)
+        self.error: OSError | None = None   # why recording is suspended (None: recording)
+        self.dropped = 0                     # messages not recorded while suspended
+        try:
+            self._prefix.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise RecorderError(f"cannot create the directory of {self._prefix}: {err}") from err
         self._stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
         self.flush_period_s = float(flush_period_s)
         self.max_bytes = int(max_file_mb * _MiB)
@@ -523,7 +544,10 @@ class McapRecorder:
         self._closed = False
         self._last_flush = time.monotonic()
         self._metadata: dict[str, dict[str, str]] = {}
-        self._open_next_file()
+        try:
+            self._open_next_file()
+        except OSError as err:
+            raise RecorderError(f"cannot create a recording file at {self._prefix}: {err}") from err
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         if flush_thread:
@@ -542,20 +566,59 @@ class McapRecorder:
     def closed(self) -> bool:
         return self._closed
 
+    @property
+    def retryable(self) -> bool:
+        """Suspended by an error that may pass (see ``RETRYABLE``)."""
+        return self.error is not None and self.error.errno in self.RETRYABLE
+
     def _open_next_file(self) -> None:
         while True:
             path = self._prefix.with_name(f"{self._prefix.name}_{self._stamp}_{self._index}.mcap")
             self._index += 1
             try:
-                self._file = McapFile(path, compression=self._compression, chunk_size=self._chunk_size)
+                file = McapFile(path, compression=self._compression, chunk_size=self._chunk_size)
                 break
             except FileExistsError:
                 continue  # another recorder of the same second: take the next index
+        try:
+            self._file = file
+            for topic in self._topics.values():
+                self._register(topic)
+            for name, data in self._metadata.items():
+                file.add_metadata(name, data)
+            file.flush(fsync=False)  # fail now, not at the first message, if the disk is full
+        except BaseException:
+            file.abandon()
+            self._file = None
+            raise
         self._files.append(path)
-        for topic in self._topics.values():
-            self._register(topic)
-        for name, data in self._metadata.items():
-            self._file.add_metadata(name, data)
+
+    def _fail(self, err: OSError) -> RecorderError:
+        """Suspend: keep the file as it is on disk (readable up to its last flush)."""
+        self.error = err
+        if self._file is not None:
+            self._file.abandon()
+            self._file = None
+        return RecorderError(f"recording suspended: {err}")
+
+    def _suspended(self) -> RecorderError:
+        self.dropped += 1
+        return RecorderError(f"recording suspended: {self.error}")
+
+    def resume(self) -> bool:
+        """Start the next file after a failure; True when recording again (or never suspended).
+        A new failure keeps the recorder suspended (``error`` updated)."""
+        with self._lock:
+            if self.error is None or self._closed:
+                return self.error is None
+            try:
+                self._open_next_file()
+            except OSError as err:
+                self.error = err
+                return False
+            self.error = None
+            self._last_flush = time.monotonic()
+            return True
 
     def _register(self, topic: _Topic) -> None:
         assert self._file is not None
@@ -578,9 +641,12 @@ class McapRecorder:
         with self._lock:
             self._check_open()
             self._metadata[name] = dict(data)
-            assert self._file is not None
-            self._file.add_metadata(name, dict(data))
-            self._dirty = True
+            if self._file is not None:  # (suspended: written into the next file at resume)
+                try:
+                    self._file.add_metadata(name, dict(data))
+                except OSError as err:
+                    raise self._fail(err) from err
+                self._dirty = True
 
     def set_metadata_for_rotation(self, name: str, data: dict[str, str]) -> None:
         """Replace what ``add_metadata`` gave for the files opened by later rotations (the
@@ -605,7 +671,11 @@ class McapRecorder:
                         "topic_type_hash": type_description_hash(type_name)}
             entry = _Topic(topic, msg_class, type_name, message_definition(type_name).encode("utf-8"), metadata)
             self._topics[topic] = entry
-            self._register(entry)
+            if self._file is not None:  # (suspended: registered in the next file at resume)
+                try:
+                    self._register(entry)
+                except OSError as err:
+                    raise self._fail(err) from err
 
     def write(self, topic: str, msg: Any, log_time_ns: int, publish_time_ns: int | None = None) -> None:
         """Append ``msg`` (a message of the registered class, or its CDR bytes) to ``topic``."""
@@ -624,20 +694,26 @@ class McapRecorder:
                 data = serialize_message(msg)
             else:
                 raise TypeError(f"topic {topic} records {entry.type_name}, got {type(msg).__name__}")
-            assert self._file is not None
-            if self._file.message_count and self._file.size_estimate >= self.max_bytes:
-                self._rotate()
-            entry.sequence += 1
-            self._file.add_message(entry.channel_id, int(log_time_ns),
-                                   int(log_time_ns if publish_time_ns is None else publish_time_ns), data,
-                                   entry.sequence)
-            self._dirty = True
-            self.flush_if_due()
+            if self.error is not None:
+                raise self._suspended()
+            try:
+                assert self._file is not None
+                if self._file.message_count and self._file.size_estimate >= self.max_bytes:
+                    self._rotate()
+                entry.sequence += 1
+                self._file.add_message(entry.channel_id, int(log_time_ns),
+                                       int(log_time_ns if publish_time_ns is None else publish_time_ns), data,
+                                       entry.sequence)
+                self._dirty = True
+                self.flush_if_due()
+            except OSError as err:
+                self.dropped += 1
+                raise self._fail(err) from err
 
     def flush_if_due(self, now: float | None = None) -> bool:
         """Flush if ``flush_period_s`` has passed (monotonic clock) since the last flush; True if it did."""
         with self._lock:
-            if self._closed or not self._dirty:
+            if self._closed or not self._dirty or self.error is not None:
                 return False
             now = time.monotonic() if now is None else now
             if now - self._last_flush < self.flush_period_s:
@@ -648,12 +724,15 @@ class McapRecorder:
     def flush(self) -> None:
         """Make everything written so far durable: close the chunk, flush and fsync the file."""
         with self._lock:
-            if not self._closed:
+            if not self._closed and self.error is None:
                 self._flush_locked()
 
     def _flush_locked(self) -> None:
         assert self._file is not None
-        self._file.flush(fsync=True)
+        try:
+            self._file.flush(fsync=True)
+        except OSError as err:
+            raise self._fail(err) from err
         self._dirty = False
         self._last_flush = time.monotonic()
 
@@ -667,7 +746,10 @@ class McapRecorder:
                 return
             self._closed = True
             if self._file is not None:
-                self._file.finish()
+                try:
+                    self._file.finish()
+                except OSError as err:
+                    raise self._fail(err) from err
 
     def _flush_loop(self) -> None:
         period = max(self.flush_period_s, 0.01)

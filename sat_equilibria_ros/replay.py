@@ -21,7 +21,7 @@ from typing import Iterable
 
 import numpy as np
 
-from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, quaternion_from_msg, stamp_to_ns
+from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, stamp_to_ns, target_from_msg, target_msg
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .bag import BagMessage, read_messages, read_metadata
@@ -52,6 +52,7 @@ class ReplayReport:
     inputs: int = 0
     rejected: int = 0
     solves: int = 0
+    solve_failures: int = 0
     recorded_outputs: int = 0
     compared: int = 0
     changed_counts: list[tuple[int, int, int]] = field(default_factory=list)  # stamp, recorded, new
@@ -60,7 +61,8 @@ class ReplayReport:
     out_files: list[Path] = field(default_factory=list)
 
     def text(self) -> str:
-        lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves}, "
+        lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} "
+                 f"({self.solve_failures} failed), "
                  f"recorded outputs {self.recorded_outputs}, compared {self.compared}, unmatched {self.unmatched}",
                  f"changed equilibrium counts: {len(self.changed_counts)}",
                  *[f"  stamp {s / 1e9:.3f} s: {old} → {new}" for s, old, new in self.changed_counts[:20]],
@@ -103,18 +105,27 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
     advisor_name = str(params.get("__node", ""))
 
     def solve_and_emit(log_ns: int) -> None:
-        advice = state.engine.complete(state.advise())
-        report.solves += 1
         stamp = state.newest_stamp_ns
+        try:
+            advice = state.engine.complete(state.advise())
+        except Exception:  # noqa: BLE001 — as the node: the last good inputs back, no target
+            state.rollback()
+            report.solve_failures += 1
+            new_counts.pop(stamp, None)
+            new_targets.pop(stamp, None)
+            emit(names["target_attitude"], target_msg(None, stamp, str(params["orbital_frame_id"])), log_ns,
+                 LATCHED_QOS)
+            return
+        report.solves += 1
         poses, target, status = advice_to_msgs(advice, stamp, str(params["orbital_frame_id"]), NODE_NAME)
         new_counts[stamp] = advice.solution.count
         new_targets.pop(stamp, None)
-        if target is not None:
+        if advice.target_index is not None:
             new_targets[stamp] = advice.dcm[advice.target_index]
         for leaf, msg in (("equilibria", poses), ("target_attitude", target), ("classification", status)):
-            if msg is not None:
-                emit(names[leaf], msg, log_ns, LATCHED_QOS)
+            emit(names[leaf], msg, log_ns, LATCHED_QOS)
 
+    solve_stamp: int | None = None  # stamp of the recorded solve whose target comes next
     for m in _messages(files):
         if m.topic == PARAMETER_EVENTS_TOPIC:  # a parameter change accepted by the node, in time order
             if advisor_name and m.msg.node != advisor_name:
@@ -125,13 +136,18 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
                 solve_and_emit(m.log_time_ns)
             continue
         kind_in, kind_out = _kind(m.topic, INPUTS), _kind(m.topic, OUTPUTS)
-        if kind_out == "equilibria":  # one solve: equilibria first, then its target if it has one
-            stamp_out = stamp_to_ns(m.msg.header.stamp)
-            recorded_counts[stamp_out] = len(m.msg.poses)
-            recorded_targets.pop(stamp_out, None)  # a re-solve at the same stamp replaces the last
+        if kind_out == "equilibria":  # one solve: equilibria first, then its decision on the target
+            solve_stamp = stamp_to_ns(m.msg.header.stamp)
+            recorded_counts[solve_stamp] = len(m.msg.poses)
+            recorded_targets.pop(solve_stamp, None)  # a re-solve at the same stamp replaces the last
             report.recorded_outputs += 1
-        elif kind_out == "target_attitude":
-            recorded_targets[stamp_to_ns(m.msg.header.stamp)] = dcm_from_quaternion_xyzw(quaternion_from_msg(m.msg.quaternion))
+        elif kind_out == "target_attitude" and solve_stamp == stamp_to_ns(m.msg.header.stamp):
+            # the solve's own decision; a later NO TARGET without a solve (stale inputs, a
+            # solver failure) is not a solve's output and is not compared
+            q = target_from_msg(m.msg)
+            if q is not None:
+                recorded_targets[solve_stamp] = dcm_from_quaternion_xyzw(q)
+            solve_stamp = None
         if kind_in is None:
             continue
         report.inputs += 1

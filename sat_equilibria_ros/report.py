@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from msg_adapters import quaternion_from_msg
+from msg_adapters import quaternion_from_msg, target_from_msg
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .bag import read_messages
@@ -61,22 +61,23 @@ def timeline(files: list[Path]) -> Timeline:
             tl.t_torque.append(t)
             tl.torque.append(np.array([m.msg.vector.x, m.msg.vector.y, m.msg.vector.z]))
         elif leaf == "target_attitude":
-            target = _dcm(m.msg)
+            target = _target(m.msg)  # None after NO TARGET (withdrawn)
         elif leaf == "attitude" and target is not None:
-            current = _dcm(m.msg)
+            current = _dcm(m.msg.quaternion)
             if current is not None:
                 tl.t_angle.append(t)
                 tl.angle_deg.append(math.degrees(float(rotation_angle(current, target))))
         elif leaf == "classification":
             v = {kv.key: kv.value for kv in m.msg.values}
-            if "equilibria_count" not in v:
+            count, stable = _int(v.get("equilibria_count")), _int(v.get("stable_count"))
+            if count is None or stable is None or v.get("status") in ("stale", "solver_failed"):
                 tl.events.append((t, "rejected", m.msg.message))
                 continue
             tl.t_class.append(t)
-            tl.abc.append(tuple(float(v[k]) if v[k] not in ("", "nan") else math.nan for k in "abc"))
-            tl.count.append(int(v["equilibria_count"]))
-            tl.stable.append(int(v["stable_count"]))
-            tl.region.append(v["region"])
+            tl.abc.append(tuple(_finite_or_nan(v.get(k, "")) for k in "abc"))
+            tl.count.append(count)
+            tl.stable.append(stable)
+            tl.region.append(v.get("region", ""))
             if last_region is not None and v["region"] != last_region:
                 tl.events.append((t, "region", f"{last_region} → {v['region']}"))
             last_region = v["region"]
@@ -85,11 +86,35 @@ def timeline(files: list[Path]) -> Timeline:
     return tl
 
 
-def _dcm(msg) -> np.ndarray | None:
+def _dcm(quaternion) -> np.ndarray | None:
     try:
-        return dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion))
+        return dcm_from_quaternion_xyzw(quaternion_from_msg(quaternion))
     except ValueError:
         return None
+
+
+def _target(msg) -> np.ndarray | None:
+    try:
+        q = target_from_msg(msg)
+    except ValueError:
+        return None
+    return None if q is None else dcm_from_quaternion_xyzw(q)
+
+
+def _int(text: str | None) -> int | None:
+    try:
+        return int(text) if text is not None else None
+    except ValueError:
+        return None
+
+
+def _finite_or_nan(text: str) -> float:
+    """A classification's a, b, c: NaN for empty, unparsable or non-finite (a log may hold ±inf)."""
+    try:
+        value = float(text)
+    except ValueError:
+        return math.nan
+    return value if math.isfinite(value) else math.nan
 
 
 def summary_text(tl: Timeline) -> str:
@@ -124,6 +149,7 @@ def write_report(files: list[Path], out: Path) -> Path:
     ax = axes[0]
     if tl.torque:
         T = np.array(tl.torque)
+        T[~np.isfinite(T)] = np.nan  # rejected inputs are logged too: no inf in the autoscale
         for k, name in enumerate("xyz"):
             ax.plot(tl.t_torque, T[:, k], label=f"T{name}")
     ax.set_ylabel("torque, N·m (body)")

@@ -49,6 +49,7 @@ from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from .attitude import rotation_angle
+from .errors import InvalidDamping, InvalidInertia, SolverError
 
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
@@ -60,10 +61,6 @@ class Verdict(str, enum.Enum):
     ASYMPTOTICALLY_STABLE = "asymptotically_stable"
     MARGINAL = "marginal"
     UNSTABLE = "unstable"
-
-
-class InvalidDamping(ValueError):
-    """The damping matrix is not finite, symmetric and positive semidefinite."""
 
 
 @dataclass(frozen=True)
@@ -158,8 +155,11 @@ def _as_stack(dcm) -> tuple[np.ndarray, bool]:
 def _inertia(inertia) -> np.ndarray:
     J = np.asarray(inertia, dtype=float)
     if J.shape != (3, 3) or not np.all(np.isfinite(J)):
-        raise ValueError("inertia must be a finite 3x3 tensor")
-    return 0.5 * (J + J.T)
+        raise InvalidInertia("inertia must be a finite 3x3 tensor")
+    J = 0.5 * J + 0.5 * J.T
+    if not np.all(np.isfinite(J)):
+        raise InvalidInertia("inertia out of range (its symmetrized tensor is not finite)")
+    return J
 
 
 _INERTIA_CACHE: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
@@ -175,6 +175,8 @@ def _inertia_and_inverse(inertia) -> tuple[np.ndarray, np.ndarray]:
         return hit
     J = _inertia(J)
     Jinv = np.linalg.inv(J)
+    if not np.all(np.isfinite(Jinv)):
+        raise InvalidInertia("inertia out of range (its inverse is not finite)")
     if len(_INERTIA_CACHE) >= _INERTIA_CACHE_MAX:
         _INERTIA_CACHE.clear()
     J.setflags(write=False)
@@ -340,6 +342,14 @@ def _source(source, inertia, mean_motion):
     return (*_inertia_and_inverse(inertia), float(mean_motion), R)
 
 
+def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> None:
+    """The linearization (units of ω0) must be finite: with inertia and ω0 validated, only a
+    damping D out of proportion (D/(ω0·J) overflowing) can make it not so."""
+    if not np.all(np.isfinite(A)):
+        raise InvalidDamping(f"damping up to {float(np.max(np.abs(D.matrix))):.3g} N·m·s is out of range for this "
+                             f"spacecraft and ω0 = {w0:.3g} rad/s: D/(ω0·J) overflows the linearization")
+
+
 def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL,
                  quadruples: bool | None = None) -> StabilityBatch:
     """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
@@ -363,8 +373,12 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
     Ru = R[uniq]
     A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(J, Jinv, Ru, None if D.is_zero else D.matrix / w0)
     A = _assemble(A_pp, A_wp, A_ww)
+    _check_finite_state_matrix(A, D, w0)
     undamped = A if D.is_zero else (A_pp, A_wp_u, A_ww_u)  # assembled only if a0..a6 are asked for
-    ev = np.linalg.eigvals(A)
+    try:
+        ev = np.linalg.eigvals(A)
+    except np.linalg.LinAlgError as err:
+        raise SolverError(f"eigenvalues of the linearization did not converge: {err}") from None
     order = np.argsort(-ev.real, axis=1, kind="stable")
     ev = ev[np.arange(len(ev))[:, None], order]
     back = None

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from msg_adapters import is_no_target
 from sat_equilibria_ros.bag import read_messages, scan
 from sat_equilibria_ros.cli import default_config
 from sat_equilibria_ros.demo import run_demo
@@ -208,7 +209,8 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
         h.send_torque(T * 1.01, 3.0)
         assert h.spin_until(lambda: len(h.received["equilibria"]) == 2)
         h.spin_for(0.3)
-        assert len(h.received["target_attitude"]) == 1  # undamped: nothing asymptotically stable
+        # undamped: nothing asymptotically stable, the target is withdrawn
+        assert len(h.received["target_attitude"]) == 2 and is_no_target(h.received["target_attitude"][-1])
     finally:
         h.close()
     files = sorted(tmp_path.glob("p_*.mcap"))
@@ -225,9 +227,12 @@ def test_replay_of_a_parameter_change_without_a_new_input(tmp_path):
         h.send_inertia(J, 1.0)
         h.send_torque(T, 2.0)
         assert h.spin_until(lambda: len(h.received["equilibria"]) == 1)
-        assert not h.received["target_attitude"]  # undamped: nothing asymptotically stable
+        h.spin_until(lambda: h.received["target_attitude"])
+        # undamped: nothing asymptotically stable, explicitly no target
+        assert [is_no_target(m) for m in h.received["target_attitude"]] == [True]
         assert h.node.set_parameters([Parameter("damping", value=DAMPING)])[0].successful
-        assert h.spin_until(lambda: h.received["target_attitude"])
+        assert h.spin_until(lambda: len(h.received["target_attitude"]) == 2)
+        assert not is_no_target(h.received["target_attitude"][-1])
     finally:
         h.close()
     report = replay_offline(sorted(tmp_path.glob("q_*.mcap")))

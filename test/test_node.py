@@ -136,17 +136,31 @@ def test_bad_inputs_are_rejected_counted_and_the_last_good_state_kept(h, bad):
                                     for kv in arr.status[0].values), timeout=3.0)
 
 
-def test_torque_beyond_the_existence_bound_gives_error_and_no_new_target(h):
+def test_torque_beyond_the_existence_bound_gives_error_and_withdraws_the_target(h):
+    """Issue 9.1: "no target" is explicit on the wire, for early and late subscribers alike."""
+    from geometry_msgs.msg import QuaternionStamped
+
+    from msg_adapters import is_no_target
+    from sat_equilibria_ros.node import LATCHED_QOS
+
     h.send_inertia(J, 1.0)
     h.send_torque(T, 2.0)
     assert h.spin_until(lambda: h.received["target_attitude"])
+    assert not is_no_target(h.received["target_attitude"][-1])
     n_targets = len(h.received["target_attitude"])
     h.send_torque([-1e-3, 0.0, 0.0], 3.0)
     assert h.spin_until(lambda: h.received["classification"]
                         and values(h.received["classification"][-1]).get("equilibria_count") == "0")
     assert h.received["classification"][-1].level == DiagnosticStatus.ERROR
     h.spin_for(0.2)
-    assert len(h.received["target_attitude"]) == n_targets
+    # exactly one new message, and it withdraws the target (stamped with the new input)
+    assert len(h.received["target_attitude"]) == n_targets + 1
+    withdrawal = h.received["target_attitude"][-1]
+    assert is_no_target(withdrawal) and withdrawal.header.stamp.sec == 3
+    late: list = []
+    h.probe.create_subscription(QuaternionStamped, "target_attitude", late.append, LATCHED_QOS)
+    assert h.spin_until(lambda: late)
+    assert len(late) == 1 and is_no_target(late[0])
 
 
 def test_parameters_are_validated_on_set(h):

@@ -4,14 +4,21 @@
 inertia tensor, a torque in N·m and an orbit, answers in the user's body frame.
 """
 
+import math
+
+from ..errors import InputError
 from .dimensional import DimensionalSolution, solve_dimensional
 from .result import EquilibriumSet, Status, equilibrium_residual
 from .spectral import solve_spectral
 
 
 def solve(a: float, b: float, c: float) -> EquilibriumSet:
-    """Every real equilibrium of (2.1)+(2.2) of seed 000 for the dimensionless torque (a, b, c)."""
+    """Every real equilibrium of (2.1)+(2.2) of seed 000 for the dimensionless torque (a, b, c).
+
+    Raises ``InputError`` (a ValueError) unless a, b, c are finite."""
     a, b, c = float(a), float(b), float(c)
+    if not (math.isfinite(a) and math.isfinite(b) and math.isfinite(c)):
+        raise InputError(f"a, b, c must be finite, got {a!r}, {b!r}, {c!r}")
     dcm, degenerate, residual = solve_spectral(a, b, c)
     return EquilibriumSet(a, b, c, dcm, degenerate, residual, quadruples=True)
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..environment import CircularOrbit
+from ..errors import InputError
 from ..model import Spacecraft, gravity_gradient_balance
 from .result import EquilibriumSet, Status, equilibrium_residual
 from .spectral import TORQUE_NORM2_MAX, solve_spectral
@@ -57,7 +58,7 @@ def solve_dimensional(spacecraft: Spacecraft, torque_body, orbit: CircularOrbit 
     w0 = orbit.mean_motion if isinstance(orbit, CircularOrbit) else CircularOrbit(float(orbit)).mean_motion
     T = np.asarray(torque_body, dtype=float).reshape(3)
     if not np.all(np.isfinite(T)):
-        raise ValueError("torque has non-finite components")
+        raise InputError(f"torque has non-finite components {T.tolist()}")
     P = spacecraft.body_from_principal
     moments = spacecraft.principal_moments
     equal = spacecraft.equal_moments()
@@ -104,6 +105,8 @@ def _continuum(moments: np.ndarray, T_p: np.ndarray, w0: float, k: int) -> Equil
         if m != k:
             diff = moments[(m + 2) % 3] - moments[(m + 1) % 3]
             abc[m] = T_p[m] / (w0 * w0 * diff)
+    if not np.all(np.isfinite(abc)):
+        return _empty()  # the torque overflows the dimensionless form: far beyond existence
     free_max = math.sqrt(max(TORQUE_NORM2_MAX - float(abc @ abc), 0.0))
     found = []
     for s in np.linspace(-free_max, free_max, CONTINUUM_SAMPLES):

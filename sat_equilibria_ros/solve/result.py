@@ -78,3 +78,6 @@ class Status(str, enum.Enum):
     ISOLATED = "isolated"   #: finitely many equilibria (possibly zero of them: see count)
     CONTINUUM = "continuum"  #: a continuous family (equal principal moments); representatives given
     NONE = "none"            #: no equilibrium exists
+    #: a solver could not prove its list complete (gyrostat homotopy without a certificate):
+    #: the listed equilibria exist, others may be missing — an error, never "none"
+    INCOMPLETE = "incomplete"
