@@ -111,7 +111,8 @@ def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
     poses = PoseArray(poses=[Pose(orientation=quaternion_to_msg(q)) for q in advice.quaternions_xyzw])
     poses.header.stamp, poses.header.frame_id = stamp, frame_id
     target = target_msg(advice.target_quaternion_xyzw, stamp_ns, frame_id)
-    return poses, target, classification_msg(int(advice.level), advice.message, advice.values(), node_name)
+    values = {**advice.values(), "stamp_ns": str(int(stamp_ns))}  # ties it to the target/equilibria stamps
+    return poses, target, classification_msg(int(advice.level), advice.message, values, node_name)
 
 
 def classification_msg(level: int, message: str, values: dict[str, str], node_name: str):

@@ -19,7 +19,9 @@ from __future__ import annotations
 import importlib
 import io
 import itertools
+import re
 import struct
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
@@ -28,12 +30,18 @@ from mcap.exceptions import EndOfFile
 from mcap.records import Channel, Chunk, DataEnd, Footer, Header, McapRecord, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 
-from sat_equilibria_ros.recorder import LIBRARY, McapFile
+from sat_equilibria_ros.errors import LogError
+from sat_equilibria_ros.recorder import LIBRARY, McapFile, share_directory
 
-__all__ = ["BagMessage", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover", "scan"]
+__all__ = ["BagMessage", "MAX_CHUNK_BYTES", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover",
+           "scan"]
 
 _MAGIC = b"\x89MCAP0\r\n"
 _RECORD_HEAD = struct.Struct("<BQ")
+#: Largest decompressed chunk accepted (bytes).  rosbag2 and this package write chunks of
+#: about 1 MiB; a chunk that claims or decompresses to more is treated as damage (the read
+#: stops there): a small file must not expand to gigabytes in memory.
+MAX_CHUNK_BYTES = 64 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -97,10 +105,10 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
         f.seek(0)
         magic = f.read(len(_MAGIC))
         if magic != _MAGIC:
-            if len(magic) < len(_MAGIC) and _MAGIC.startswith(magic):
-                res.reason = "truncated inside the leading magic"
+            if len(magic) < len(_MAGIC) and _MAGIC.startswith(magic):  # (a file cut before or in the magic)
+                res.reason = "empty file" if not magic else "truncated inside the leading magic"
                 return
-            raise ValueError(f"{path}: not an MCAP file")
+            raise LogError(f"{path}: not an MCAP file (no MCAP magic at its start)")
         res.readable_bytes = f.tell()
         while True:
             start = f.tell()
@@ -115,11 +123,14 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
             if length > size - f.tell():
                 res.reason = f"record at offset {start} truncated ({size - f.tell()} of {length} bytes)"
                 return
+            if opcode == _CHUNK_OPCODE and length > MAX_CHUNK_BYTES:
+                res.reason = f"chunk at offset {start} is {length} bytes, over the limit of {MAX_CHUNK_BYTES}"
+                return
             body = f.read(length)
             try:
                 record = _parse_record(head + body)
-                inner: list[McapRecord] = (breakup_chunk(record, validate_crc=True)
-                                           if isinstance(record, Chunk) else [record] if record else [])
+                inner: list[McapRecord] = (_open_chunk(record) if isinstance(record, Chunk)
+                                           else [record] if record else [])
             except Exception as exc:  # CRC mismatch, bad compression, malformed fields
                 res.reason = f"unreadable record at offset {start}: {type(exc).__name__}: {exc}"
                 return
@@ -142,6 +153,36 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
                 else:
                     res.reason = "trailing magic missing after the footer"
                 return
+
+
+_CHUNK_OPCODE = 0x06
+
+
+def _open_chunk(chunk: Chunk) -> list[McapRecord]:
+    """The records of a chunk, decompressed with a hard output limit (``MAX_CHUNK_BYTES``)
+    whatever the chunk claims, then parsed and CRC-checked by mcap's ``breakup_chunk``."""
+    if chunk.uncompressed_size > MAX_CHUNK_BYTES:
+        raise LogError(f"chunk claims {chunk.uncompressed_size} bytes uncompressed, over the limit {MAX_CHUNK_BYTES}")
+    data = chunk.data
+    if chunk.compression == "zstd":
+        import zstandard
+
+        reader = zstandard.ZstdDecompressor().stream_reader(io.BytesIO(data))
+        data = reader.read(chunk.uncompressed_size + 1)
+    elif chunk.compression == "lz4":
+        import lz4.frame
+
+        data = lz4.frame.LZ4FrameDecompressor().decompress(data, max_length=chunk.uncompressed_size + 1)
+    # any other compression string is read as uncompressed data, as mcap's own reader does
+    if chunk.uncompressed_crc and zlib.crc32(data) != chunk.uncompressed_crc:
+        raise LogError(f"chunk CRC mismatch (compression {chunk.compression!r})")
+    if len(data) != chunk.uncompressed_size:
+        raise LogError(f"chunk decompresses to {'more than ' if len(data) > chunk.uncompressed_size else ''}"
+                       f"{len(data)} bytes, not the {chunk.uncompressed_size} it claims")
+    plain = Chunk(message_start_time=chunk.message_start_time, message_end_time=chunk.message_end_time,
+                  uncompressed_size=chunk.uncompressed_size, uncompressed_crc=chunk.uncompressed_crc,
+                  compression="", data=bytes(data))
+    return breakup_chunk(plain, validate_crc=True)
 
 
 @dataclass(frozen=True)
@@ -168,37 +209,47 @@ def _raw_messages(records: Iterable[McapRecord], state: _State,
 
 
 _CLASSES: dict[str, type] = {}
+#: ``pkg/msg/Type`` (or ``pkg/Type``) as ROS spells interface names; nothing else is imported.
+_TYPE_NAME = re.compile(r"^([a-z][a-z0-9_]*)/(?:(msg)/)?([A-Z][A-Za-z0-9]*)$")
 
 
 def message_class(type_name: str) -> type:
-    """The rclpy class of ``pkg/msg/Type`` (rosidl_runtime_py's get_message, or the same import)."""
+    """The rclpy class of ``pkg/msg/Type`` (rosidl_runtime_py's get_message, or the same import).
+
+    The name comes from a file, so it is checked first: only a ROS message name is imported,
+    and only a generated message class (it has rosidl's type support) is returned."""
     cls = _CLASSES.get(type_name)
     if cls is None:
-        try:
-            from rosidl_runtime_py.utilities import get_message
-
-            cls = get_message(type_name)
-        except ImportError:  # rosidl_runtime_py is not among the PyPI wheels installed here
-            parts = type_name.split("/")
-            if len(parts) == 2:
-                parts.insert(1, "msg")
-            if len(parts) != 3:
-                raise ValueError(f"not a message type name: {type_name!r}") from None
-            cls = getattr(importlib.import_module(f"{parts[0]}.{parts[1]}"), parts[2])
+        m = _TYPE_NAME.match(type_name)
+        if not m:
+            raise LogError(f"not a ROS message type name: {type_name!r}")
+        try:  # an installed ROS interface package (its .msg file in the ament index), then import
+            if not (share_directory(m.group(1)) / "msg" / f"{m.group(3)}.msg").is_file():
+                raise ImportError(type_name)
+            module = importlib.import_module(f"{m.group(1)}.msg")
+            cls = getattr(module, m.group(3))
+        except (ImportError, AttributeError, LookupError):
+            raise LogError(f"message type {type_name!r} is not installed") from None
+        if not (isinstance(cls, type) and hasattr(cls, "_TYPE_SUPPORT") and hasattr(cls, "get_fields_and_field_types")):
+            raise LogError(f"{type_name!r} is not a generated ROS message class")
         _CLASSES[type_name] = cls
     return cls
 
 
-def read_messages(path: str | Path, topics: Iterable[str] | None = None,
-                  deserialize: bool = True) -> Iterator[BagMessage]:
+def read_messages(path: str | Path, topics: Iterable[str] | None = None, deserialize: bool = True,
+                  undecodable: list[str] | None = None, scan_result: ScanResult | None = None) -> Iterator[BagMessage]:
     """Messages of ``path`` in file order, also when the file was cut off (see module doc).
 
-    ``topics``: only these.  ``deserialize=False`` leaves ``msg`` None (raw CDR only).
+    ``topics``: only these.  ``deserialize=False`` leaves ``msg`` None (raw CDR only).  A
+    message that cannot be deserialized (not CDR, an unknown type, bytes that are not its
+    type's CDR) raises ``LogError``, unless ``undecodable`` is a list: then it is skipped and
+    a one-line description appended.  ``scan_result``, if given, is filled in as the read
+    goes (complete or not, why it stopped).  A file that is not MCAP raises ``LogError``.
     """
     from rclpy.serialization import deserialize_message
 
     wanted = None if topics is None else set(topics)
-    state = _State(ScanResult())
+    state = _State(scan_result if scan_result is not None else ScanResult())
     for raw in _raw_messages(_records(path, state), state):
         channel, schema, message = raw.channel, raw.schema, raw.message
         if wanted is not None and channel.topic not in wanted:
@@ -206,10 +257,16 @@ def read_messages(path: str | Path, topics: Iterable[str] | None = None,
         type_name = schema.name if schema is not None else ""
         msg = None
         if deserialize:
-            if channel.message_encoding != "cdr" or not type_name:
-                raise ValueError(f"{channel.topic}: cannot deserialize encoding {channel.message_encoding!r}"
-                                 f" with schema {type_name!r}")
-            msg = deserialize_message(message.data, message_class(type_name))
+            try:
+                if channel.message_encoding != "cdr" or not type_name:
+                    raise LogError(f"encoding {channel.message_encoding!r} with schema {type_name!r} is not ROS CDR")
+                msg = deserialize_message(message.data, message_class(type_name))
+            except Exception as err:  # noqa: BLE001 — RMWError, ImportError, ...: hostile or foreign data
+                text = f"{channel.topic} at log time {message.log_time}: {type(err).__name__}: {err}"
+                if undecodable is None:
+                    raise LogError(f"{path}: cannot decode {text}") from None
+                undecodable.append(text)
+                continue
         yield BagMessage(channel.topic, type_name, message.log_time, msg, bytes(message.data),
                          message.publish_time, message.sequence)
 

@@ -2,7 +2,11 @@
 
 Frames and units of every output: DCM rows = orbital axes X, Y, Z in body axes
 (v_orbital = dcm · v_body); quaternion of the same rotation, Hamilton, x y z w, w ≥ 0;
-pitch/yaw/roll = α, β, γ of table (1.1) of seed 000, degrees.  Exit code 2 on bad input.
+pitch/yaw/roll = α, β, γ of table (1.1) of seed 000, degrees.
+
+Exit codes: 0 done; 1 done, but some recorded messages could not be decoded (skipped);
+2 bad input (a one-line message; for ``--abc-csv`` every good row is still answered and
+each bad row reported by line); 3 a solver failure (never reported as "no equilibria").
 """
 
 from __future__ import annotations
@@ -14,13 +18,15 @@ import math
 import re
 import sys
 from pathlib import Path
-from typing import Iterable, Sequence, TextIO
+from dataclasses import dataclass
+from typing import BinaryIO, Iterator, Sequence, TextIO
 
 import numpy as np
 
 from .attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw
 from .environment import MU_EARTH, CircularOrbit
-from .model import InvalidInertia, Spacecraft
+from .errors import InvalidInertia, LogError, RecorderError, SatEquilibriaError, SolverError, UsageError
+from .model import Spacecraft
 from .solve import EquilibriumSet, Status, solve, solve_dimensional
 from .solve.dimensional import DimensionalSolution
 
@@ -28,10 +34,6 @@ from .solve.dimensional import DimensionalSolution
 _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 #: Rows of --abc-csv solved together before their attitudes are converted in one call.
 CSV_CHUNK = 2048
-
-
-class UsageError(Exception):
-    """Bad command-line input: reported on stderr with exit code 2."""
 
 
 def _finite(text: str) -> float:
@@ -164,7 +166,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_libration(args, sys.stdout)
         if args.command in ("map", "torque-map"):
             return _cmd_map(args, sys.stdout)
-    except UsageError as err:
+    except (SolverError, RecorderError) as err:  # not the input's fault: a failure, said as one
+        parser.exit(3 if isinstance(err, SolverError) else 1, f"sat-equilibria: error: {err}\n")
+    except SatEquilibriaError as err:  # bad input of any kind (UsageError, InputError, LogError, ...)
         parser.exit(2, f"sat-equilibria: error: {err}\n")
     except BrokenPipeError:
         return 0
@@ -276,6 +280,9 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
               f"{sol.message}" + ("" if sol.report.certified or sol.report.real_complete
                                    else "  [NOT certified complete]"))
     _emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
+    if sol.status is Status.INCOMPLETE:  # a solver failure, not "no equilibria": say so in the exit code
+        sys.stderr.write(f"sat-equilibria: error: {sol.message}\n")
+        return 3
     return 0
 
 
@@ -429,40 +436,82 @@ def format_table(eq: EquilibriumSet, verdicts: list[str] | None = None) -> str:
     return "\n".join(rows)
 
 
-def _read_abc_rows(stream: TextIO) -> Iterable[tuple[int, tuple[float, float, float]]]:
-    reader = csv.DictReader(stream)
-    names = [n.strip().lower() for n in (reader.fieldnames or [])]
-    if not {"a", "b", "c"} <= set(names):
-        raise UsageError(f"--abc-csv needs a header with columns a,b,c (got {reader.fieldnames})")
-    reader.fieldnames = names
-    for line, row in enumerate(reader, start=2):
-        try:
-            values = tuple(float(row[k]) for k in ("a", "b", "c"))
-        except (TypeError, ValueError):
-            raise UsageError(f"--abc-csv line {line}: a, b, c must be numbers, got {row}") from None
-        if not all(math.isfinite(v) for v in values):
-            raise UsageError(f"--abc-csv line {line}: a, b, c must be finite, got {values}")
-        yield line, values  # type: ignore[misc]
+@dataclass
+class _CsvRows:
+    """Rows of an ``--abc-csv`` stream: the good ones as (line, (a, b, c)); each bad one is
+    reported on stderr with its line number and counted (the good rows go on)."""
+
+    bad: int = 0
+
+    def read(self, stream: BinaryIO, err: TextIO) -> Iterator[tuple[int, tuple[float, float, float]]]:
+        header: list[str] | None = None
+        for line_no, raw in enumerate(stream, start=1):
+            try:
+                text = raw.decode("utf-8")
+            except UnicodeDecodeError as exc:
+                self._bad(err, line_no, f"not UTF-8 text ({exc.reason} at byte {exc.start})")
+                continue
+            if line_no == 1:
+                text = text.removeprefix("\ufeff")  # a byte-order mark is not part of the header
+            if not text.strip():
+                continue
+            try:
+                fields = next(csv.reader([text]))
+            except csv.Error as exc:
+                self._bad(err, line_no, f"not CSV ({exc})")
+                continue
+            if header is None:
+                header = [f.strip().lower() for f in fields]
+                if not {"a", "b", "c"} <= set(header):
+                    raise UsageError(f"--abc-csv line {line_no}: the header must name the columns a,b,c "
+                                     f"(got {fields})")
+                continue
+            if len(fields) != len(header):
+                self._bad(err, line_no, f"{len(fields)} values for the {len(header)} columns {','.join(header)}")
+                continue
+            row = dict(zip(header, fields))
+            try:
+                values = tuple(float(row[k]) for k in ("a", "b", "c"))
+            except ValueError:
+                self._bad(err, line_no, f"a, b, c must be numbers, got {[row[k] for k in 'abc']}")
+                continue
+            if not all(math.isfinite(v) for v in values):
+                self._bad(err, line_no, f"a, b, c must be finite, got {list(values)}")
+                continue
+            yield line_no, values  # type: ignore[misc]
+        if header is None:
+            raise UsageError("--abc-csv: no header line with columns a,b,c")
+
+    def _bad(self, err: TextIO, line_no: int, reason: str) -> None:
+        self.bad += 1
+        err.write(f"sat-equilibria: --abc-csv line {line_no}: {reason}\n")
 
 
 def _solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
+    """One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK);
+    exit code 2 at the end if any row was bad."""
     try:
-        stream = sys.stdin if path == "-" else open(path, newline="")
+        stream = sys.stdin.buffer if path == "-" else open(path, "rb")
     except OSError as err:
         raise UsageError(f"cannot read --abc-csv {path}: {err.strerror}") from None
+    rows = _CsvRows()
     with stream:
-        rows = _read_abc_rows(stream)
         if not jsonl:
             out.write(f"{'line':>6} {'a':>12} {'b':>12} {'c':>12} {'count':>6}\n")
         chunk: list[EquilibriumSet] = []
         lines: list[int] = []
-        for line, abc in rows:
+        for line, abc in rows.read(stream, sys.stderr):
             chunk.append(solve(*abc))
             lines.append(line)
             if len(chunk) == CSV_CHUNK:
                 _write_chunk(chunk, lines, out, jsonl)
                 chunk, lines = [], []
         _write_chunk(chunk, lines, out, jsonl)
+    if rows.bad:
+        out.flush()
+        sys.stderr.write(f"sat-equilibria: error: --abc-csv: {rows.bad} bad row(s) (reported above by line); "
+                         f"the good rows were answered\n")
+        return 2
     return 0
 
 
@@ -493,11 +542,27 @@ def default_config() -> Path:
     raise UsageError(f"cannot find the default parameter file {name}")
 
 
+def _warn(text: str) -> None:
+    sys.stderr.write(f"sat-equilibria: warning: {text}\n")
+
+
 def _cmd_log(args: argparse.Namespace, out: TextIO) -> int:
+    """replay / report / recover.  A file that is not a readable MCAP: one line and exit 2;
+    undecodable messages (skipped): a warning and exit 1; a readable log with nothing to do
+    (no advisor inputs), or one cut off: a warning."""
     paths = args.logs if hasattr(args, "logs") else [args.log]
     for p in paths:
         if not p.is_file():
             raise UsageError(f"no such log: {p}")
+    try:
+        return _run_log_command(args, paths, out)
+    except LogError as err:
+        raise UsageError(str(err)) from None
+    except FileExistsError as err:
+        raise UsageError(f"{err.filename} exists: give a new output path") from None
+
+
+def _run_log_command(args: argparse.Namespace, paths: list[Path], out: TextIO) -> int:
     if args.command == "recover":
         from .bag import recover, scan
 
@@ -505,21 +570,36 @@ def _cmd_log(args: argparse.Namespace, out: TextIO) -> int:
         n = recover(args.log, args.out)
         out.write(f"{args.log}: {'complete' if before.complete else 'incomplete (' + before.reason + ')'}; "
                   f"recovered {n} messages into {args.out}\n")
+        if n == 0:
+            _warn(f"{args.log}: no message could be recovered")
         return 0
     if args.command == "report":
         from .report import summary_text, timeline, write_report
 
-        write_report(paths, args.out)
-        out.write(summary_text(timeline(paths)) + f"\nreport: {args.out} (summary: {args.out.with_suffix('.txt')})\n")
-        return 0
-    from .replay import publish, replay_offline
+        tl = timeline(paths)
+        write_report(paths, args.out, tl)
+        out.write(summary_text(tl) + f"\nreport: {args.out} (summary: {args.out.with_suffix('.txt')})\n")
+        return _log_verdict(tl.problems, sum(tl.inputs.values()), paths)
+    from .replay import ReadProblems, publish, replay_offline
 
     if args.publish:
         if args.out is not None:
             raise UsageError("--publish and --out do not go together")
         if not args.rate > 0:
             raise UsageError("--rate must be positive")
-        publish(paths, rate=args.rate, namespace=args.namespace, log=lambda s: out.write(s + "\n"))
-        return 0
-    out.write(replay_offline(paths, args.out).text() + "\n")
-    return 0
+        problems = ReadProblems()
+        sent = publish(paths, rate=args.rate, namespace=args.namespace, log=lambda s: out.write(s + "\n"),
+                       problems=problems)
+        return _log_verdict(problems, sent, paths)
+    report = replay_offline(paths, args.out)
+    out.write(report.text() + "\n")
+    return _log_verdict(report.problems, report.inputs, paths)
+
+
+def _log_verdict(problems, inputs: int, paths: list[Path]) -> int:
+    for text in problems.warnings():
+        _warn(text)
+    if inputs == 0:
+        _warn(f"nothing to do: no advisor inputs (disturbance_torque, inertia, attitude, rotor_momentum) in "
+              f"{', '.join(map(str, paths))}")
+    return 1 if problems.undecodable else 0

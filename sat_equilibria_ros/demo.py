@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import rclpy
 import yaml
+from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -73,10 +74,24 @@ class SimulatedSpacecraft(Node):
         self.torque_stamp = -1.0
         self.target: np.ndarray | None = None
         self.target_stamp = -1.0
+        self.classifications: list[dict] = []  # every classification heard, as key/values + level/message
         self.pub_inertia = self.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
         self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", INPUT_QOS)
         self.create_subscription(Vector3Stamped, "disturbance_torque", self._on_torque, INPUT_QOS)
         self.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
+        self.create_subscription(DiagnosticStatus, "classification", self._on_classification, LATCHED_QOS)
+
+    def _on_classification(self, msg: DiagnosticStatus) -> None:
+        values = {kv.key: kv.value for kv in msg.values}
+        values["level"] = _LEVEL_NAMES.get(int.from_bytes(msg.level, "little"), "?")
+        values["message"] = msg.message
+        self.classifications.append(values)
+
+    @property
+    def classified_stamp_ns(self) -> int:
+        """Stamp (newest input used) of the last classification of a solve heard, −1 before any."""
+        stamps = [int(v["stamp_ns"]) for v in self.classifications[-3:] if v.get("stamp_ns")]
+        return max(stamps, default=-1)
 
     def _on_torque(self, msg: Vector3Stamped) -> None:
         self.torque = vector_from_msg(msg.vector)
@@ -158,7 +173,8 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
                 executor.spin_once(timeout_sec=0.01)
 
         n_steps = int(round(orbits * period / step_s))
-        last = {"count": None, "stable": None, "target": None, "level": None}
+        last: dict = {"count": None, "stable": None, "level": None}
+        seen = 0
         for k in range(n_steps + 1):
             t = k * step_s
             clock_pub.publish(Clock(clock=_stamp(t)))
@@ -167,13 +183,13 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             source.publish(t)
             spin_until(lambda: craft.torque_stamp >= t, "the torque")
             craft.publish_attitude()
-            spin_until(lambda: advisor.state.attitude.stamp_ns is not None
-                       and advisor.state.attitude.stamp_ns >= int(round(t * 1e9)),
-                       "the attitude")
-            spin_until(lambda: advisor._unclassified is None, "the classification")
-            advice = advisor.last_advice
-            if advice is not None:
-                _note_changes(summary, last, advice, t / period, log)
+            # the advisor answers the step's inputs (stamped t) with a classification stamped t
+            spin_until(lambda: craft.classified_stamp_ns >= int(round(t * 1e9)), "the classification")
+            for _ in range(3):  # and whatever else is already on its way
+                executor.spin_once(timeout_sec=0.0)
+            for values in craft.classifications[seen:]:
+                _note_changes(summary, last, values, t / period)
+            seen = len(craft.classifications)
             if k < n_steps:
                 sim.step(craft.torque, step_s)
         spin_until(lambda: craft.target_stamp >= 0, "a target", timeout=5.0)
@@ -182,8 +198,8 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             executor.spin_once(timeout_sec=0.01)
         if craft.target is not None:
             summary.final_angle_deg = math.degrees(float(rotation_angle(sim.R, craft.target)))
-        if advisor.last_advice is not None:
-            summary.final_count = advisor.last_advice.solution.count
+        counts = [v["equilibria_count"] for v in craft.classifications if v.get("equilibria_count")]
+        summary.final_count = int(counts[-1]) if counts else None
     finally:
         if advisor is not None:
             advisor.close()
@@ -198,20 +214,26 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     return summary
 
 
-def _note_changes(summary: DemoSummary, last: dict, advice, orbit_no: float, log) -> None:
-    count, stable, target = advice.solution.count, advice.stable_count, advice.target_index
-    abc = getattr(advice.solution, "abc", None)
+_LEVEL_NAMES = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
+
+
+def _note_changes(summary: DemoSummary, last: dict, v: dict, orbit_no: float) -> None:
+    """What a classification (its key/values, level, message) changed since the last one."""
     where = f"t = {orbit_no:5.2f} orbits"
-    if last["count"] is not None and count != last["count"]:
-        at = "" if abc is None else f", a, b, c = {abc[0]:.3f}, {abc[1]:.3f}, {abc[2]:.3f}"
-        summary.events.append(f"{where}: equilibria {last['count']} → {count} (region {advice.region}){at}")
-    if last["stable"] is not None and stable != last["stable"]:
-        summary.events.append(f"{where}: stable equilibria {last['stable']} → {stable}")
-    if last["level"] is not None and advice.level != last["level"]:
-        summary.events.append(f"{where}: classification {last['level'].name} → {advice.level.name}: {advice.message}")
-    for e in advice.events:
+    level = v["level"]
+    if v.get("equilibria_count"):
+        count, stable = int(v["equilibria_count"]), int(v["stable_count"])
+        if last["count"] is not None and count != last["count"]:
+            at = f", a, b, c = {float(v['a']):.3f}, {float(v['b']):.3f}, {float(v['c']):.3f}" if v.get("a") else ""
+            summary.events.append(f"{where}: equilibria {last['count']} → {count} (region {v.get('region')}){at}")
+        if last["stable"] is not None and stable != last["stable"]:
+            summary.events.append(f"{where}: stable equilibria {last['stable']} → {stable}")
+        last.update(count=count, stable=stable)
+    if last["level"] is not None and level != last["level"]:
+        summary.events.append(f"{where}: classification {last['level']} → {level}: {v['message']}")
+    for e in filter(None, v.get("events", "").split(",")):
         summary.events.append(f"{where}: target event {e}")
-    last.update(count=count, stable=stable, target=target, level=advice.level)
+    last["level"] = level
 
 
 def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0) -> int:

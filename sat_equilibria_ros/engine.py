@@ -240,7 +240,7 @@ class AdvisorEngine:
         p = np.asarray(abc, dtype=float)
         cache = self._boundary_cache
         if cache is not None and cache[2] is cfg:
-            delta = float(np.linalg.norm(p - cache[0]))
+            delta = math.dist(p, cache[0])  # (hypot: no overflow for a torque far beyond the bound)
             d = cache[1]
             # the sampled part of d is an upper bound good to a factor 2 (shell radii double):
             # d/2 − δ is a lower bound of the true distance after the move

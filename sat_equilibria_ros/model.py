@@ -106,7 +106,8 @@ class Spacecraft:
             raise InputError("two principal moments are equal: the torque has no dimensionless form")
         T = _finite("torque", self.torque_to_principal(torque_body), InputError)
         s = self.torque_scale(mean_motion)
-        abc = T / s
+        with np.errstate(over="ignore"):
+            abc = T / s
         if not np.all(np.isfinite(abc)):
             raise InputError(f"the torque {T.tolist()} N·m overflows the dimensionless form "
                              f"a, b, c = T / (ω0² · moment differences) = {abc.tolist()}")

@@ -135,6 +135,7 @@ class EquilibriumAdvisor(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._record_parameter_change)
         self.rejected: Counter[str] = Counter()
+        self.received: Counter[str] = Counter()  # input messages taken, per topic
         self.lost: Counter[str] = Counter()  # inputs that never reached the node, per topic
         self.solve_failures = 0
         self.last_rejection = ""
@@ -165,6 +166,12 @@ class EquilibriumAdvisor(Node):
         self._rate_timer = self.create_timer(1.0 / self._param("max_rate_hz"), self._on_rate_timer, autostart=False)
         # health on the steady clock: it keeps coming with use_sim_time and no /clock
         self.create_timer(1.0, self._publish_health, clock=self._steady)
+
+    @property
+    def idle(self) -> bool:
+        """No accepted input waits for a solve (deferred by max_rate_hz) and no classification
+        for a published target is still to come (it follows on the next executor turn)."""
+        return not self._pending and self._unclassified is None
 
     # ----------------------------------------------------------------- parameters
     def _param(self, name: str):
@@ -206,7 +213,8 @@ class EquilibriumAdvisor(Node):
         self.engine.reconfigure(config)
         if proposed["max_rate_hz"] != self._param("max_rate_hz"):
             self.destroy_timer(self._rate_timer)
-            self._rate_timer = self.create_timer(1.0 / proposed["max_rate_hz"], self._on_rate_timer, autostart=False)
+            self._rate_timer = self.create_timer(1.0 / proposed["max_rate_hz"], self._on_rate_timer,
+                                                 autostart=False)
         self._last_margin_ns = None  # new parameters: recompute the margins
         self.state.body_frame_id = proposed["body_frame_id"]
         self.state.orbital_frame_id = proposed["orbital_frame_id"]
@@ -314,6 +322,7 @@ class EquilibriumAdvisor(Node):
                 self.get_logger().error(f"MCAP: {err}")
 
         def callback(msg, info, _name=name, _handler=handler):
+            self.received[_name] += 1
             try:
                 self._count_gap(_name, info)
             except Exception as err:  # noqa: BLE001 — accounting must not lose the message
@@ -372,7 +381,10 @@ class EquilibriumAdvisor(Node):
     # ----------------------------------------------------------------- inputs
     def _input_handler(self, kind: str):
         def handler(msg) -> None:
-            if offer_message(self.state, kind, msg, self._now_ns()):
+            changed = offer_message(self.state, kind, msg, self._now_ns())
+            # after a withdrawal for staleness, the refresh itself (even with the same values)
+            # brings the advice back
+            if changed or (self._stale_reported and self.state.ready and not self._stale_inputs()):
                 self._pending = True
                 self._maybe_solve()
         return handler
@@ -395,7 +407,7 @@ class EquilibriumAdvisor(Node):
     def _maybe_solve(self) -> None:
         if not self._pending or self._stale_inputs():
             return  # (stale: the next fresh torque or inertia solves)
-        now = self._now_ns()
+        now = self._now_ns()  # ROS time: under simulation the same solves at the same simulated times
         period_ns = 1e9 / self._param("max_rate_hz")
         if self._last_solve_ns is not None and 0 <= now - self._last_solve_ns < period_ns:
             if self._rate_timer.is_canceled():
@@ -515,6 +527,7 @@ class EquilibriumAdvisor(Node):
         values += [KeyValue(key=f"rejected:{t}", value=str(n)) for t, n in sorted(self.rejected.items())]
         values.append(KeyValue(key="rejected_total", value=str(sum(self.rejected.values()))))
         values.append(KeyValue(key="last_rejection", value=self.last_rejection))
+        values += [KeyValue(key=f"received:{t}", value=str(n)) for t, n in sorted(self.received.items())]
         values += [KeyValue(key=f"lost:{t}", value=str(n)) for t, n in sorted(self.lost.items())]
         values.append(KeyValue(key="lost_total", value=str(sum(self.lost.values()))))
         values.append(KeyValue(key="solve_failures", value=str(self.solve_failures)))

@@ -355,10 +355,18 @@ class McapFile:
         self.path = Path(path)
         self.chunk_size = max(1, int(chunk_size))
         self._fh = open(self.path, "xb")
-        _fsync_directory(self.path.parent)
-        # The writer's own chunk limit is out of reach: this class decides when a chunk ends.
-        self._writer = Writer(self._fh, chunk_size=2 ** 62, compression=_compression(compression))
-        self._writer.start(profile=profile, library=library)
+        try:
+            _fsync_directory(self.path.parent)
+            # The writer's own chunk limit is out of reach: this class decides when a chunk ends.
+            self._writer = Writer(self._fh, chunk_size=2 ** 62, compression=_compression(compression))
+            self._writer.start(profile=profile, library=library)
+        except BaseException:  # e.g. ENOSPC on the header: leave no empty file behind
+            try:
+                self._fh.close()
+            except OSError:
+                pass
+            self.path.unlink(missing_ok=True)
+            raise
         self._pending = 0
         self._pending_messages = 0
         # summary offsets, statistics, footer, data end, metadata index, rosbag2 record skeleton
@@ -590,6 +598,10 @@ class McapRecorder:
         except BaseException:
             file.abandon()
             self._file = None
+            try:
+                path.unlink()  # it holds no message: no half-written file left behind
+            except OSError:
+                pass
             raise
         self._files.append(path)
 

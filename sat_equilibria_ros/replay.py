@@ -25,7 +25,8 @@ from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, stamp_to
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
 from .bag import BagMessage, read_messages, read_metadata
-from .engine import AdvisorEngine, AdvisorState, InputError, engine_config
+from .engine import AdvisorEngine, AdvisorState, engine_config
+from .errors import InputError, LogError
 from .node import INPUT_QOS, LATCHED_QOS, NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA
 
 INPUTS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
@@ -41,9 +42,21 @@ def _kind(topic: str, names: Iterable[str]) -> str | None:
 
 def recorded_parameters(files: list[Path]) -> dict[str, object]:
     """The node's parameters recorded at start (defaults for anything missing)."""
-    params = {name: default for name, (default, _) in PARAMETERS.items()}
+    params: dict[str, object] = {name: default for name, (default, _) in PARAMETERS.items()}
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
-    params.update({k: json.loads(v) for k, v in meta.items() if k in params or k == "__node"})
+    for key, text in meta.items():
+        if key not in params and key != "__node":
+            continue  # a parameter this version does not have
+        try:
+            value = json.loads(text)
+        except ValueError:
+            raise LogError(f"{files[0]}: recorded parameter {key} is not JSON: {text[:80]!r}") from None
+        want = type(params.get(key, ""))
+        if want is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, want):
+            raise LogError(f"{files[0]}: recorded parameter {key} = {value!r} is not a {want.__name__}")
+        params[key] = value
     return params
 
 
@@ -59,6 +72,7 @@ class ReplayReport:
     changed_targets: list[tuple[int, float]] = field(default_factory=list)    # stamp, angle rad (inf: presence)
     unmatched: int = 0
     out_files: list[Path] = field(default_factory=list)
+    problems: "ReadProblems" = field(default_factory=lambda: ReadProblems())
 
     def text(self) -> str:
         lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} "
@@ -78,8 +92,12 @@ class ReplayReport:
 def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[str, object] | None = None) -> ReplayReport:
     params = recorded_parameters(files)
     params.update(overrides or {})
-    state = AdvisorState(AdvisorEngine(engine_config(params)), str(params["body_frame_id"]),
-                         str(params["orbital_frame_id"]))
+    try:
+        config = engine_config(params)
+    except (ValueError, TypeError) as err:
+        raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
+    state = AdvisorState(AdvisorEngine(config), str(params["body_frame_id"]), str(params["orbital_frame_id"]),
+                         future_tolerance_ns=int(float(params.get("future_stamp_tolerance_s", 2.0)) * 1e9))
     report = ReplayReport()
     recorded_counts: dict[int, int] = {}
     recorded_targets: dict[int, np.ndarray] = {}
@@ -126,11 +144,16 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
             emit(names[leaf], msg, log_ns, LATCHED_QOS)
 
     solve_stamp: int | None = None  # stamp of the recorded solve whose target comes next
-    for m in _messages(files):
+    for m in _messages(files, report.problems):
         if m.topic == PARAMETER_EVENTS_TOPIC:  # a parameter change accepted by the node, in time order
             if advisor_name and m.msg.node != advisor_name:
                 continue  # another node's parameters (a log of the whole graph)
-            _apply_parameter_event(state, params, m.msg, overrides or {})
+            try:
+                _apply_parameter_event(state, params, m.msg, overrides or {})
+            except (ValueError, TypeError, KeyError, AttributeError) as err:
+                report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
+                                                   f"parameter change ({type(err).__name__}: {err})")
+                continue
             emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
             if state.ready:  # the node re-solves its current inputs after a change: so do we
                 solve_and_emit(m.log_time_ns)
@@ -185,9 +208,10 @@ def _apply_parameter_event(state: AdvisorState, params: dict, event, overrides: 
     changed = {p.name: parameter_value_to_python(p.value) for p in event.changed_parameters if p.name in params}
     if not changed:
         return
-    params.update(changed)
-    params.update(overrides)
-    state.engine.reconfigure(engine_config(params))
+    trial = {**params, **changed, **overrides}
+    config = engine_config(trial)  # raises for values the node would not have accepted
+    params.update(trial)
+    state.engine.reconfigure(config)
     state.body_frame_id, state.orbital_frame_id = str(params["body_frame_id"]), str(params["orbital_frame_id"])
 
 
@@ -207,13 +231,43 @@ def _topic_names(files: list[Path]) -> dict[str, str]:
     return names
 
 
-def _messages(files: list[Path]) -> Iterable[BagMessage]:
+@dataclass
+class ReadProblems:
+    """What reading a log met short of failing: undecodable messages (skipped) and files that
+    end without a footer or at damage (read up to there)."""
+
+    undecodable: list[str] = field(default_factory=list)
+    incomplete: list[str] = field(default_factory=list)
+
+    def warnings(self) -> list[str]:
+        out = [f"{f} (run `sat-equilibria recover` for a finished copy)" for f in self.incomplete]
+        if self.undecodable:
+            out.append(f"{len(self.undecodable)} message(s) could not be decoded and were skipped; first: "
+                       f"{self.undecodable[0]}")
+        return out
+
+
+def read_logs(files: list[Path], problems: ReadProblems | None = None) -> Iterable[BagMessage]:
+    """Every message of ``files`` in order; undecodable ones skipped and damaged ends noted in
+    ``problems``; a file that is not MCAP raises ``LogError``."""
+    from .bag import ScanResult
+
+    problems = problems if problems is not None else ReadProblems()
     for f in files:
-        yield from read_messages(f)
+        result = ScanResult()
+        yield from read_messages(f, undecodable=problems.undecodable, scan_result=result)
+        if not result.complete:
+            problems.incomplete.append(f"{f}: incomplete, {result.reason}")
 
 
-def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print) -> int:
-    """Republish the recorded inputs at recorded timing / ``rate``; returns the count sent."""
+def _messages(files: list[Path], problems: ReadProblems | None = None) -> Iterable[BagMessage]:
+    return read_logs(files, problems)
+
+
+def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print,
+            problems: ReadProblems | None = None) -> int:
+    """Republish the recorded inputs at recorded timing / ``rate``; returns the count sent.
+    ``problems`` collects undecodable messages and damaged file ends."""
     import rclpy
     from rclpy.node import Node
 
@@ -224,7 +278,7 @@ def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print
     pubs: dict[str, object] = {}
     sent = 0
     try:
-        msgs = [m for m in _messages(files) if _kind(m.topic, INPUTS)]
+        msgs = [m for m in _messages(files, problems) if _kind(m.topic, INPUTS)]
         if not msgs:
             return 0
         t0_log, t0_wall = msgs[0].log_time_ns, time.monotonic()

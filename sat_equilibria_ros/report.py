@@ -18,7 +18,6 @@ import numpy as np
 from msg_adapters import quaternion_from_msg, target_from_msg
 
 from .attitude import dcm_from_quaternion_xyzw, rotation_angle
-from .bag import read_messages
 
 
 @dataclass
@@ -36,6 +35,7 @@ class Timeline:
     inputs: Counter = field(default_factory=Counter)
     time_unit: str = "s"
     scale: float = 1.0
+    problems: object = None  # replay.ReadProblems of the read
 
 
 def timeline(files: list[Path]) -> Timeline:
@@ -51,7 +51,10 @@ def timeline(files: list[Path]) -> Timeline:
     t0 = None
     target = None
     last_region = None
-    for m in (m for f in files for m in read_messages(f)):
+    from .replay import ReadProblems, read_logs
+
+    tl.problems = ReadProblems()
+    for m in read_logs(files, tl.problems):
         t0 = m.log_time_ns if t0 is None else t0
         t = (m.log_time_ns - t0) / 1e9 * tl.scale
         leaf = m.topic.rsplit("/", 1)[-1]
@@ -137,14 +140,15 @@ def summary_text(tl: Timeline) -> str:
     return "\n".join(lines)
 
 
-def write_report(files: list[Path], out: Path) -> Path:
-    """PNG timeline at ``out`` and the summary beside it (``.txt``); returns ``out``."""
+def write_report(files: list[Path], out: Path, tl: Timeline | None = None) -> Path:
+    """PNG timeline at ``out`` and the summary beside it (``.txt``); returns ``out``.
+    ``tl``: the files' ``timeline`` if already read."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    tl = timeline([Path(f) for f in files])
+    tl = timeline([Path(f) for f in files]) if tl is None else tl
     fig, axes = plt.subplots(4, 1, figsize=(11, 11), sharex=True, constrained_layout=True)
     ax = axes[0]
     if tl.torque:

@@ -371,8 +371,9 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
     first = rep == np.arange(n)
     uniq = np.flatnonzero(first)
     Ru = R[uniq]
-    A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(J, Jinv, Ru, None if D.is_zero else D.matrix / w0)
-    A = _assemble(A_pp, A_wp, A_ww)
+    with np.errstate(over="ignore", invalid="ignore"):  # checked just below, with the reason
+        A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(J, Jinv, Ru, None if D.is_zero else D.matrix / w0)
+        A = _assemble(A_pp, A_wp, A_ww)
     _check_finite_state_matrix(A, D, w0)
     undamped = A if D.is_zero else (A_pp, A_wp_u, A_ww_u)  # assembled only if a0..a6 are asked for
     try:

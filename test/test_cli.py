@@ -138,3 +138,90 @@ def test_map_commands(tmp_path):
     p = run("torque-map", "--inertia", "10", "10", "3", "--mean-motion", "1e-3", "--extent-nm", "1e-6",
             "--out", str(out2))
     assert p.returncode == 2 and "equal" in p.stderr
+
+
+# --------------------------------------------------------------------------- issue 9: hostile input
+
+def _one_line_error(p: subprocess.CompletedProcess) -> bool:
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    return len(lines) == 1 and lines[0].startswith("sat-equilibria: error:")
+
+
+@pytest.mark.parametrize("args, message", [
+    (("solve", "--inertia", "1e308", "1.2e308", "0.3e308", "--torque", "1e-7", "0", "0", "--mean-motion", "1e-3"),
+     "range"),
+    (("solve", "--inertia", "1e308", "1.2e308", "0.3e308", "--torque", "1e-7", "0", "0", "--mean-motion", "1e-3",
+      "--damping", "0.01"), "range"),
+    (("solve", "--inertia", "10", "12", "3", "--torque", "0", "0", "0", "--mean-motion", "1e-300"), "ω0²"),
+    (("solve", "--inertia", "10", "12", "3", "--torque", "1e-7", "0", "0", "--mean-motion", "1e-3",
+      "--damping", "1e308"), "damping"),
+    (("solve", "--inertia", "10", "12", "3", "--rotor-momentum", "1e308", "0", "0", "--mean-motion", "1e-3"),
+     "out of range"),
+])
+def test_out_of_range_inputs_get_one_clear_line_and_exit_2(args, message):
+    p = run(*args)
+    assert p.returncode == 2, p.stdout
+    assert _one_line_error(p) and message in p.stderr, p.stderr
+    assert "nan" not in p.stdout.lower() and "no equilibria" not in p.stdout
+
+
+def test_tiny_but_valid_mean_motion_still_solves_zero_torque_to_24():
+    p = run("solve", "--inertia", "10", "12", "3", "--torque", "0", "0", "0", "--mean-motion", "1e-150", "--json")
+    assert p.returncode == 0 and json.loads(p.stdout)["count"] == 24
+
+
+def test_the_api_rejects_non_finite_abc():
+    from sat_equilibria_ros.errors import InputError
+
+    for bad in ((float("nan"), 0, 0), (0, float("inf"), 0)):
+        with pytest.raises(InputError, match="finite"):
+            solve(*bad)
+
+
+def test_csv_good_rows_survive_bad_ones_each_bad_row_reported_by_line(tmp_path):
+    f = tmp_path / "mixed.csv"
+    good = [(0.1 * k, 0.0, 0.05) for k in range(1500)]
+    lines = ["\ufeffa,b,c"] + [f"{a},{b},{c}" for a, b, c in good[:1000]] + ["1,2,3,4", "x,1,2", "0.1,0.2"] \
+        + [f"{a},{b},{c}" for a, b, c in good[1000:]]
+    f.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    p = run("solve", "--abc-csv", str(f), "--jsonl")
+    assert p.returncode == 2
+    recs = [json.loads(line) for line in p.stdout.splitlines()]
+    assert [(r["a"], r["b"], r["c"]) for r in recs] == good  # every good row, in order, BOM header accepted
+    assert [r["count"] for r in recs[:5]] == [solve(*g).count for g in good[:5]]
+    for line_no in (1002, 1003, 1004):
+        assert f"line {line_no}:" in p.stderr
+    assert "4 values for the 3 columns" in p.stderr and "3 bad row(s)" in p.stderr
+
+
+def test_csv_of_random_bytes_is_reported_not_a_traceback(tmp_path):
+    f = tmp_path / "random.csv"
+    f.write_bytes(b"a,b,c\n0,0,0\n" + bytes(range(128, 256)) * 4 + b"\n0.5,0,0\n")
+    p = run("solve", "--abc-csv", str(f))
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert "line 3: not UTF-8" in p.stderr
+    assert [ln.split()[0] for ln in p.stdout.splitlines()[1:]] == ["2", "4"]
+
+
+def test_an_uncertified_gyrostat_solve_is_a_failure_not_no_equilibria(monkeypatch):
+    """A homotopy that closes no certificate gives status 'incomplete', an ERROR in the engine."""
+    import sat_equilibria_ros.gyrostat as gyrostat
+    from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig, Level
+    from sat_equilibria_ros.model import Spacecraft
+    from sat_equilibria_ros.solve import Status
+
+    real = gyrostat.solve_reduced
+
+    def uncertified(*args, **kw):
+        y, a, deg, rep = real(*args, **kw)
+        from dataclasses import replace
+
+        return y[:0], a[:0], deg[:0], replace(rep, certified=False, real_complete=False, failed=3)
+
+    monkeypatch.setattr(gyrostat, "solve_reduced", uncertified)
+    sc = Spacecraft.from_principal(10, 12, 3)
+    sol = gyrostat.solve_gyrostat(sc, [0, 0.02, 0], 1.1e-3)
+    assert sol.status is Status.INCOMPLETE and "completeness NOT proved" in sol.message
+    engine = AdvisorEngine(EngineConfig(mean_motion=1.1e-3, damping=0.01))
+    advice = engine.advise(sc, np.zeros(3), None, np.array([0, 0.02, 0]))
+    assert advice.level is Level.ERROR and advice.target_index is None and "solver failed" in advice.message

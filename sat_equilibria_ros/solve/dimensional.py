@@ -67,8 +67,8 @@ def solve_dimensional(spacecraft: Spacecraft, torque_body, orbit: CircularOrbit 
         eq = EquilibriumSet(a, b, c, *solve_spectral(a, b, c), quadruples=True).rotated(P)
         if eq.count:
             msg = f"{eq.count} isolated equilibria"
-        elif a * a + b * b + c * c > TORQUE_NORM2_MAX:
-            msg = f"no equilibrium: a²+b²+c² = {a*a+b*b+c*c:.6g} exceeds the existence bound 13/3"
+        elif (norm := math.hypot(a, b, c)) > math.sqrt(TORQUE_NORM2_MAX):
+            msg = f"no equilibrium: a²+b²+c² = {norm * norm:.6g} exceeds the existence bound 13/3"
         else:
             msg = "no equilibrium for this torque"
         return _result(spacecraft, T, w0, (a, b, c), Status.ISOLATED, eq, msg)

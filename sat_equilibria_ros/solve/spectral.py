@@ -68,6 +68,8 @@ def point_has_root(F0: float) -> bool:
 K1 = _SQRT_2_3 = math.sqrt(2.0 / 3.0)
 K3 = _F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
 _HALF_SQRT3 = math.sqrt(3.0) / 2.0
+#: |a|, |b| or |c| above this is far beyond the existence bound (√(13/3) ≈ 2.08).
+_FAR_BEYOND = 1e100
 _TWO_PI = 2.0 * math.pi
 
 
@@ -84,6 +86,8 @@ class TrigPolynomial:
 
     @classmethod
     def from_abc(cls, a: float, b: float, c: float) -> "TrigPolynomial":
+        if max(abs(a), abs(b), abs(c)) > _FAR_BEYOND:
+            return cls(-1.0, 0.0, 0.0, 0.0, 0.0)  # far beyond the bound (and a² could overflow)
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
         # beyond the bound (beyond rounding of it) nothing exists: ρ = −1 marks the empty case
         rho = math.sqrt(rho2) if rho2 > RHO2_ROUNDING else (0.0 if rho2 >= -RHO2_ROUNDING else -1.0)

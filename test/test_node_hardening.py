@@ -1,0 +1,463 @@
+"""The node under attack (issue 9): withdrawn targets, poisoned state, far-future stamps and
+clock resets, lost inputs, log-path failures and a full disk, an idle rate timer, simulated
+time without /clock, and a fuzz run that checks the latched target after every message.
+
+Each test fails without the fix it names.  Independent checks use the core solver directly
+(``solve_dimensional`` + ``assess_batch``), not the node's engine."""
+
+from __future__ import annotations
+
+import errno
+import math
+import os
+import random
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
+from rosgraph_msgs.msg import Clock
+
+from msg_adapters import is_no_target, target_from_msg, vector_to_msg
+from sat_equilibria_ros.attitude import rotation_angle
+from sat_equilibria_ros.bag import read_messages
+from sat_equilibria_ros.engine import Level
+from sat_equilibria_ros.errors import SolverError
+from sat_equilibria_ros.model import Spacecraft
+from sat_equilibria_ros.node import INPUT_QOS, LATCHED_QOS
+from sat_equilibria_ros.solve import Status, solve_dimensional
+from sat_equilibria_ros.stability import assess_batch
+
+from .ros_harness import Harness, stamp
+from .test_node import DAMPING, J, T, W0, q_of, values
+
+
+@pytest.fixture
+def h():
+    harness = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    yield harness
+    harness.close()
+
+
+def diagnostics_with(h: Harness, predicate) -> bool:
+    return any(predicate(st) for arr in h.received["/diagnostics"] for st in arr.status)
+
+
+def start(h: Harness, t_inertia: float = 1.0, t_torque: float = 2.0) -> np.ndarray:
+    h.send_inertia(J, t_inertia)
+    h.send_torque(T, t_torque)
+    assert h.spin_until(lambda: h.received["target_attitude"] and h.received["classification"])
+    assert not is_no_target(h.received["target_attitude"][-1])
+    return q_of(h.received["target_attitude"][-1])
+
+
+def expected_stable(inertia, torque, damping=DAMPING, w0=W0) -> np.ndarray:
+    """Independent: the asymptotically stable equilibria (DCMs) of these inputs, core solver."""
+    sol = solve_dimensional(Spacecraft(inertia), torque, w0)
+    if sol.status is not Status.ISOLATED or sol.count == 0:
+        return np.empty((0, 3, 3))
+    batch = assess_batch(sol.equilibria.dcm, damping, inertia=sol.spacecraft.inertia, mean_motion=w0)
+    return sol.equilibria.dcm[batch.stable_mask]
+
+
+# --------------------------------------------------------------------------- 9.1 withdrawn target
+
+@pytest.mark.parametrize("case", ["undamped", "equal_moments"])
+def test_no_stable_equilibrium_or_equal_moments_withdraw_the_latched_target(h, case):
+    from rclpy.parameter import Parameter
+
+    start(h)
+    n = len(h.received["target_attitude"])
+    if case == "undamped":
+        assert h.node.set_parameters([Parameter("damping", value=0.0)])[0].successful
+    else:
+        h.send_inertia(np.diag([10.0, 10.0, 3.0]), 3.0)
+    assert h.spin_until(lambda: len(h.received["target_attitude"]) > n)
+    assert is_no_target(h.received["target_attitude"][-1])
+    late: list = []
+    h.probe.create_subscription(QuaternionStamped, "target_attitude", late.append, LATCHED_QOS)
+    assert h.spin_until(lambda: late)
+    assert target_from_msg(late[-1]) is None  # a late joiner can never take the old target
+    assert h.spin_until(lambda: h.received["classification"][-1].level != DiagnosticStatus.OK)
+
+
+# --------------------------------------------------------------------------- 9.2 poisoned state
+
+def test_huge_inertia_is_rejected_at_the_door_and_the_good_state_kept(h):
+    good = start(h)
+    h.send_inertia(np.diag([9e307, 1.0e308, 5e307]), 3.0)
+    assert h.spin_until(lambda: h.node.rejected.get("/inertia") == 1)
+    assert h.spin_until(lambda: diagnostics_with(h, lambda st: st.level == DiagnosticStatus.ERROR
+                                                 and "out" in st.message and "range" in st.message))
+    np.testing.assert_array_equal(h.node.state.inertia.value.inertia, 0.5 * J + 0.5 * J.T)
+    # the next good torque is solved with the good inertia
+    h.send_torque(T * 1.001, 4.0)
+    assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec == 4)
+    target = target_from_msg(h.received["target_attitude"][-1])
+    stable = expected_stable(J, T * 1.001)
+    assert target is not None and min(rotation_angle(stable, _dcm(target))) < 1e-9
+    assert not np.allclose(target, good, atol=0)  # (a new solve, not the old message)
+
+
+def test_a_torque_overflowing_the_dimensionless_form_is_rejected_at_the_door(h):
+    start(h)
+    h.send_torque([1e306, 0.0, 0.0], 3.0)  # finite, but a = T/(ω0²(C−B)) overflows
+    assert h.spin_until(lambda: h.node.rejected.get("/disturbance_torque") == 1)
+    assert "overflows" in h.node.last_rejection
+    np.testing.assert_array_equal(h.node.state.torque.value, T)
+    # a huge torque whose a is still finite is a physical answer: far beyond existence, none
+    h.send_torque([1e300, 0.0, 0.0], 4.0)
+    assert h.spin_until(lambda: values(h.received["classification"][-1]).get("equilibria_count") == "0")
+    assert h.received["classification"][-1].level == DiagnosticStatus.ERROR
+    assert "existence bound" in h.received["classification"][-1].message
+    assert is_no_target(h.received["target_attitude"][-1])
+
+
+def test_a_solver_failure_is_an_error_withdraws_the_target_and_restores_the_good_inputs(h, monkeypatch):
+    start(h)
+    engine = h.node.engine
+    real = engine.advise
+
+    def failing(spacecraft, torque, attitude, rotor=None):
+        if torque[0] > 0:  # this torque makes "the solver" fail
+            raise SolverError("injected failure")
+        return real(spacecraft, torque, attitude, rotor)
+
+    monkeypatch.setattr(engine, "advise", failing)
+    n = len(h.received["target_attitude"])
+    h.send_torque(-T, 3.0)
+    assert h.spin_until(lambda: len(h.received["target_attitude"]) > n
+                        and h.received["classification"][-1].level == DiagnosticStatus.ERROR)
+    assert is_no_target(h.received["target_attitude"][-1])
+    status = h.received["classification"][-1]
+    assert "solver failed" in status.message and values(status)["status"] == "solver_failed"
+    assert h.spin_until(lambda: diagnostics_with(h, lambda st: st.level == DiagnosticStatus.ERROR
+                                                 and "solver failed" in st.message))
+    np.testing.assert_array_equal(h.node.state.torque.value, T)  # the failing input did not stay
+    assert h.node.solve_failures == 1
+    h.send_torque(T * 0.999, 4.0)  # the next good input is advised again
+    assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec == 4)
+    assert not is_no_target(h.received["target_attitude"][-1])
+    assert h.spin_until(lambda: h.received["classification"][-1].level == DiagnosticStatus.OK)
+
+
+# --------------------------------------------------------------------------- 9.3 stamps and clocks
+
+def _sim_harness(**params) -> tuple[Harness, object]:
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "use_sim_time": True, **params})
+    clock = h.probe.create_publisher(Clock, "/clock", 10)
+    assert h.spin_until(lambda: clock.get_subscription_count() > 0)
+    return h, clock
+
+
+def _set_clock(h: Harness, clock, sec: float) -> None:
+    clock.publish(Clock(clock=stamp(sec)))
+    want = int(round(sec * 1e9))
+    assert h.spin_until(lambda: h.node.get_clock().now().nanoseconds == want)
+
+
+def test_a_far_future_stamp_is_rejected_and_a_clock_reset_does_not_lock_a_topic():
+    h, clock = _sim_harness()
+    try:
+        _set_clock(h, clock, 100.0)
+        start(h, 99.0, 100.0)
+        h.send_torque(T * 1.01, 2**31 - 1)  # one far-future stamp
+        assert h.spin_until(lambda: h.node.rejected.get("/disturbance_torque") == 1)
+        assert "ahead of the clock" in h.node.last_rejection
+        h.send_torque(T * 1.02, 101.0)  # correctly stamped torques are still accepted
+        _set_clock(h, clock, 101.0)  # (re-solves are rate limited in ROS time: simulated time moves on)
+        assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec == 101)
+        # the simulation restarts (a bag loops): /clock jumps back to 5 s
+        _set_clock(h, clock, 5.0)
+        h.send_torque(T * 1.03, 5.0)
+        assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec in (5, 99))
+        np.testing.assert_array_equal(h.node.state.torque.value, T * 1.03)
+        assert h.node.state.time_jumps >= 1 and h.node.rejected.get("/disturbance_torque") == 1
+    finally:
+        h.close()
+
+
+def test_use_sim_time_without_clock_keeps_diagnostics_coming_and_says_why():
+    h = Harness({"use_sim_time": True})
+    try:
+        assert h.spin_until(lambda: diagnostics_with(h, lambda st: "no /clock" in st.message), timeout=8.0)
+        assert len(h.received["/diagnostics"]) >= 2  # the 1 Hz health does not freeze
+    finally:
+        h.close()
+
+
+def test_stale_torque_withdraws_the_target_and_a_fresh_one_restores_it():
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "stale_timeout_s": 0.5})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 2.0)
+        assert h.spin_until(lambda: h.received["target_attitude"])
+        assert not is_no_target(h.received["target_attitude"][-1])
+        # inertia and torque stop: after the timeout the target is withdrawn, the classification STALE
+        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]), timeout=4.0)
+        assert h.spin_until(lambda: h.received["classification"][-1].level == DiagnosticStatus.STALE)
+        assert "stale" in h.received["classification"][-1].message
+        n = len(h.received["target_attitude"])
+        h.send_attitude([0.0, 0.0, 0.0, 1.0], 3.0)  # an attitude alone does not revive stale advice
+        h.spin_for(0.3)
+        assert len(h.received["target_attitude"]) == n
+        h.send_inertia(J, 4.0)
+        h.send_torque(T, 4.0)
+        assert h.spin_until(lambda: not is_no_target(h.received["target_attitude"][-1]))
+        assert h.received["target_attitude"][-1].header.stamp.sec == 4
+    finally:
+        h.close()
+
+
+# --------------------------------------------------------------------------- 9.4 losses
+
+def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_logged(tmp_path):
+    from sat_equilibria_ros.node import INPUT_DEPTH, MAX_INPUT_RATE_HZ
+
+    h = Harness({"damping": DAMPING, "max_rate_hz": 10.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "b")})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 1.5)
+        assert h.spin_until(lambda: h.node.received.get("/disturbance_torque") == 1)
+        # one second at the maximum rate while the node is busy (not spinning): all kept
+        n = MAX_INPUT_RATE_HZ
+        t0 = time.perf_counter()
+        for k in range(n):
+            h.send_torque(T * (1 + 1e-4 * k), 2.0 + k / MAX_INPUT_RATE_HZ)
+            while time.perf_counter() < t0 + (k + 1) / MAX_INPUT_RATE_HZ:
+                pass
+        assert h.spin_until(lambda: h.node.received.get("/disturbance_torque") == n + 1, timeout=20.0)
+        assert sum(h.node.lost.values()) == 0
+        # overflow the queue on purpose: every input beyond it is counted as lost, exactly
+        extra = INPUT_DEPTH + 500
+        for k in range(extra):
+            h.send_torque(T * (1 + 1e-4 * k), 10.0 + k * 1e-4)
+        assert h.spin_until(lambda: h.node.received.get("/disturbance_torque") == n + 1 + INPUT_DEPTH, timeout=20.0)
+        h.spin_for(0.2)
+        assert h.node.lost["/disturbance_torque"] == extra - INPUT_DEPTH
+        assert h.spin_until(lambda: diagnostics_with(
+            h, lambda st: "lost" in st.message and st.level == DiagnosticStatus.WARN), timeout=3.0)
+    finally:
+        h.close()
+    logged = sum(1 for f in sorted(tmp_path.glob("b_*.mcap"))
+                 for m in read_messages(f) if m.topic == "/disturbance_torque")
+    assert logged == n + 1 + INPUT_DEPTH  # every input that reached the node is in the log
+
+
+# --------------------------------------------------------------------------- 9.5 recording failures
+
+@pytest.mark.parametrize("path", ["/proc/sat_equilibria_test/advisor", "FILE_AS_PARENT", ""])
+def test_an_unwritable_log_path_still_advises_and_says_recording_is_off(tmp_path, path):
+    if path == "FILE_AS_PARENT":
+        (tmp_path / "afile").write_text("x")
+        path = str(tmp_path / "afile" / "advisor")
+    h = Harness({"damping": DAMPING, "mcap.enabled": True, "mcap.path": path})
+    try:
+        start(h)
+        assert h.node.recorder is None
+        assert h.spin_until(lambda: diagnostics_with(
+            h, lambda st: st.name.endswith("recording") and st.level == DiagnosticStatus.ERROR
+            and "recording off" in st.message), timeout=3.0)
+    finally:
+        h.close()
+
+
+class _FullDisk:
+    """A file whose writes fail with ENOSPC while ``full[0]`` is set (fault injection)."""
+
+    def __init__(self, real, full: list[bool]):
+        self._real, self._full = real, full
+
+    def write(self, data):
+        if self._full[0]:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return self._real.write(data)
+
+    def flush(self):
+        if self._full[0]:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return self._real.flush()
+
+    def __getattr__(self, name):
+        return getattr(self._real, name)
+
+
+def _check_suspend_and_resume(h: Harness, make_full, make_space, files_glob) -> None:
+    start(h)
+    make_full()
+    for k in range(30):
+        h.send_torque(T * (1 + 1e-3 * k), 3.0 + k)
+        h.spin_for(0.02)
+    assert h.spin_until(lambda: h.node.recorder.error is not None, timeout=5.0)
+    assert h.spin_until(lambda: diagnostics_with(h, lambda st: st.name.endswith("recording")
+                                                 and st.level == DiagnosticStatus.ERROR
+                                                 and "suspended" in st.message and "retrying" in st.message),
+                        timeout=3.0)
+    assert not is_no_target(h.received["target_attitude"][-1])  # advising goes on
+    n_files = len(h.node.recorder.files)
+    make_space()
+    assert h.spin_until(lambda: h.node.recorder.error is None, timeout=5.0)
+    assert len(h.node.recorder.files) == n_files + 1
+    h.send_torque(T, 100.0)
+    assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec == 100)
+    h.node.close()
+    last = h.node.recorder.files[-1]
+    assert any(m.topic == "/disturbance_torque" and m.msg.header.stamp.sec == 100 for m in read_messages(last))
+    for f in files_glob():  # every file is readable (the one cut by the failure up to its last flush)
+        list(read_messages(f))
+
+
+def test_a_full_disk_suspends_recording_and_it_resumes_when_space_returns(tmp_path, monkeypatch):
+    """Fault injection: the recorder's files fail with ENOSPC, then recover."""
+    import sat_equilibria_ros.recorder as recorder_module
+
+    full = [False]
+    real_open = open
+    monkeypatch.setattr(recorder_module, "open", lambda *a, **k: _FullDisk(real_open(*a, **k), full), raising=False)
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "d"),
+                 "mcap.flush_period_s": 0.01})
+    try:
+        _check_suspend_and_resume(h, lambda: full.__setitem__(0, True), lambda: full.__setitem__(0, False),
+                                  lambda: sorted(tmp_path.glob("d_*.mcap")))
+    finally:
+        h.close()
+
+
+def _can_mount_tmpfs(target: Path) -> bool:
+    target.mkdir(parents=True, exist_ok=True)
+    if shutil.which("mount") is None or os.geteuid() != 0:
+        return False
+    return subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", str(target)],
+                          capture_output=True).returncode == 0
+
+
+def test_a_real_full_file_system_suspends_and_resumes_recording(tmp_path):
+    """A 2 MiB tmpfs filled up by another file, then emptied: the real ENOSPC path."""
+    mnt = tmp_path / "small"
+    if not _can_mount_tmpfs(mnt):
+        pytest.skip("cannot mount a tmpfs here (needs root); covered by the fault-injection test")
+    try:
+        h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "mcap.enabled": True, "mcap.path": str(mnt / "d"),
+                     "mcap.flush_period_s": 0.01})
+        filler = mnt / "filler"
+
+        def fill():
+            with open(filler, "wb") as f:
+                try:
+                    while True:
+                        f.write(b"\0" * 65536)
+                        f.flush()
+                except OSError:
+                    pass
+
+        try:
+            _check_suspend_and_resume(h, fill, lambda: filler.unlink(), lambda: sorted(mnt.glob("d_*.mcap")))
+        finally:
+            h.close()
+    finally:
+        subprocess.run(["umount", "-l", str(mnt)], capture_output=True)
+
+
+# --------------------------------------------------------------------------- 9.8 idle timer
+
+def test_an_idle_node_at_max_rate_1000_hz_does_not_burn_a_core():
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    try:
+        start(h)
+        h.spin_for(0.5)
+        cpu0, wall0 = time.process_time(), time.perf_counter()
+        h.spin_for(2.0)
+        share = (time.process_time() - cpu0) / (time.perf_counter() - wall0)
+        assert share < 0.25, f"idle node used {share:.0%} of a core"
+    finally:
+        h.close()
+
+
+# --------------------------------------------------------------------------- fuzz
+
+def _dcm(q) -> np.ndarray:
+    from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw
+
+    return dcm_from_quaternion_xyzw(np.asarray(q, float))
+
+
+def _check_latched(h: Harness, msg) -> None:
+    """Absent/withdrawn, or an asymptotically stable equilibrium of the inputs in force."""
+    q = target_from_msg(msg)
+    if q is None:
+        return
+    st = h.node.state
+    assert st.ready
+    if st.rotor.value is not None and np.any(st.rotor.value):
+        from sat_equilibria_ros.gyrostat import assess_gyrostat, solve_gyrostat
+
+        sol = solve_gyrostat(st.inertia.value, st.rotor.value, W0, st.torque.value)
+        stable = np.array([r["verdict"] == "asymptotically_stable" for r in assess_gyrostat(sol, DAMPING)], bool)
+        dcms = sol.equilibria.dcm[stable] if sol.count else np.empty((0, 3, 3))
+    else:
+        dcms = expected_stable(st.inertia.value.inertia, st.torque.value)
+    assert len(dcms), "a target was latched although no equilibrium of the inputs in force is stable"
+    assert float(np.min(rotation_angle(dcms, _dcm(q)))) < 1e-7
+    assert msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec == st.newest_stamp_ns
+
+
+def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inputs_in_force(h):
+    rng = random.Random(20261214)
+    rotor_pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", INPUT_QOS)
+    assert h.spin_until(lambda: rotor_pub.get_subscription_count() > 0)
+    t = 1.0
+    late_checks = 0
+    for step in range(160):
+        t += 0.01
+        kind = rng.choice(["torque"] * 5 + ["inertia"] * 2 + ["attitude"] * 2 + ["rotor", "bad"])
+        before = sum(h.node.received.values())
+        if kind == "torque":
+            scale = rng.choice([1.0, 1.0, 3.0, 10.0, 1e3])  # some beyond the existence bound
+            h.send_torque(T * scale * np.array([rng.uniform(0.5, 1.5), rng.uniform(-2, 2), rng.uniform(-2, 2)]), t)
+        elif kind == "inertia":
+            Jn = J + np.diag([rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.2, 0.2)])
+            if rng.random() < 0.15:
+                Jn = np.diag([11.5, 11.5, 1.8])  # equal moments
+            h.send_inertia(Jn, t)
+        elif kind == "attitude":
+            from scipy.spatial.transform import Rotation
+
+            h.send_attitude(Rotation.random(random_state=rng.randrange(2**31)).as_quat(), t)
+        elif kind == "rotor":
+            k = [0.0, 0.0, 0.0] if rng.random() < 0.6 else [0.0, rng.uniform(-0.02, 0.02), 0.0]
+            msg = Vector3Stamped(vector=vector_to_msg(k))
+            msg.header.stamp, msg.header.frame_id = stamp(t), "base_link"
+            rotor_pub.publish(msg)
+        else:
+            bad = rng.choice(["nan", "frame", "old", "future", "huge"])
+            if bad == "nan":
+                h.send_torque([math.nan, 0.0, 0.0], t)
+            elif bad == "frame":
+                h.send_torque(T, t, frame="map")
+            elif bad == "old":
+                h.send_torque(T, 0.5)
+            elif bad == "future":
+                h.send_torque(T, t + 1e6)
+            else:
+                h.send_inertia(np.eye(3) * 1e200, t)
+        assert h.spin_until(lambda: sum(h.node.received.values()) > before, timeout=10.0)
+        assert h.spin_until(lambda: h.node.idle, timeout=10.0)
+        h.spin_for(0.005)
+        if h.received["target_attitude"]:
+            _check_latched(h, h.received["target_attitude"][-1])
+        if step % 40 == 39:  # a late joiner gets the same verdict
+            late: list = []
+            sub = h.probe.create_subscription(QuaternionStamped, "target_attitude", late.append, LATCHED_QOS)
+            assert h.spin_until(lambda: late)
+            _check_latched(h, late[-1])
+            h.probe.destroy_subscription(sub)
+            late_checks += 1
+    assert late_checks == 4
+    assert sum(h.node.rejected.values()) > 0 and len(h.received["target_attitude"]) > 20
+    levels = {s.level for s in h.received["classification"]}
+    assert {int(Level.OK), int(Level.ERROR)} <= {int.from_bytes(lv, "little") if isinstance(lv, bytes) else lv
+                                                for lv in levels}
