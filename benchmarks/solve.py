@@ -23,8 +23,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sat_equilibria_ros.solve import solve  # noqa: E402
-from sat_equilibria_ros.solve.sextic import SexticDegenerate, sextic_coefficients, solve_sextic  # noqa: E402
+from sat_equilibria_ros.core.solve import solve  # noqa: E402
+from sat_equilibria_ros.core.solve.sextic import SexticDegenerate, sextic_coefficients, solve_sextic  # noqa: E402
 from test.oracles.multistart import multistart_equilibria  # noqa: E402
 
 
@@ -39,9 +39,10 @@ def per_call_us(fn, args_list) -> list[float]:
 
 def _gyrostat_latency(core_median_us: float) -> None:
     """Seed 001 direct problem (certified homotopy) per point, beside the core solve."""
-    from sat_equilibria_ros.gyrostat import solve_gyrostat
-    from sat_equilibria_ros.libration import MEAN_MOTION_EARTH_MOON, TidalEnvironment
-    from sat_equilibria_ros.model import Spacecraft
+    from sat_equilibria_ros.core.environment import TidalEnvironment
+    from sat_equilibria_ros.core.gyrostat import solve_gyrostat
+    from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON
+    from sat_equilibria_ros.core.model import Spacecraft
 
     sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
     rng = np.random.default_rng(5)

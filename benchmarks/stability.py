@@ -11,9 +11,9 @@ import time
 
 import numpy as np
 
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.solve import solve, solve_dimensional
-from sat_equilibria_ros.stability import DampingModel, assess, assess_batch
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import solve, solve_dimensional
+from sat_equilibria_ros.core.stability import DampingModel, assess, assess_batch
 
 W0 = 1.1e-3
 A, B, C = 10.0, 12.0, 3.0

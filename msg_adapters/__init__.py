@@ -136,7 +136,7 @@ def offer_message(state, kind: str, msg, now_ns: int) -> bool:
     state's ``InputError``/``ValueError``) with the reason when the message is rejected.
     The node and the offline replay both come through here.
     """
-    from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw
+    from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw
 
     header = msg.header
     stamp = stamp_to_ns(header.stamp)

@@ -17,7 +17,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from msg_adapters import inertia_to_msg, quaternion_to_msg, vector_to_msg
-from sat_equilibria_ros.node import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
+from sat_equilibria_ros.ros.node import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
 
 # discovery stays on this machine
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")

@@ -8,11 +8,18 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from sat_equilibria_ros.advisor import (ACQUIRED, NO_STABLE_EQUILIBRIUM, SWITCHED, TARGET_LOST_STABILITY,
-                                        TARGET_VANISHED, TargetTracker, nearest_stable)
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.solve import solve_dimensional
-from sat_equilibria_ros.stability import assess_batch
+from sat_equilibria_ros.advisor.tracking import (
+    ACQUIRED,
+    NO_STABLE_EQUILIBRIUM,
+    SWITCHED,
+    TARGET_LOST_STABILITY,
+    TARGET_VANISHED,
+    TargetTracker,
+    nearest_stable,
+)
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import solve_dimensional
+from sat_equilibria_ros.core.stability import assess_batch
 
 
 def rot(axis, deg):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw, rotation_angle
+from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw, rotation_angle
 
 
 def table_1_1(alpha: float, beta: float, gamma: float) -> np.ndarray:

@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.solve import solve
+from sat_equilibria_ros.core.solve import solve
 
 
 def run(*args: str, stdin: str | None = None) -> subprocess.CompletedProcess:
@@ -205,10 +205,10 @@ def test_csv_of_random_bytes_is_reported_not_a_traceback(tmp_path):
 
 def test_an_uncertified_gyrostat_solve_is_a_failure_not_no_equilibria(monkeypatch):
     """A homotopy that closes no certificate gives status 'incomplete', an ERROR in the engine."""
-    import sat_equilibria_ros.gyrostat as gyrostat
-    from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig, Level
-    from sat_equilibria_ros.model import Spacecraft
-    from sat_equilibria_ros.solve import Status
+    import sat_equilibria_ros.core.gyrostat.direct as gyrostat
+    from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig, Level
+    from sat_equilibria_ros.core.model import Spacecraft
+    from sat_equilibria_ros.core.solve import Status
 
     real = gyrostat.solve_reduced
 

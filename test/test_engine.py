@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.engine import AdvisorEngine, AdvisorState, EngineConfig, Level
+from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig, Level
+from sat_equilibria_ros.advisor.state import AdvisorState
 from sat_equilibria_ros.errors import InputError, InvalidInertia, SolverError
 
 J = np.array([[10.2, 0.05, -0.03], [0.05, 11.5, 0.02], [-0.03, 0.02, 1.8]])

@@ -12,14 +12,34 @@ import pytest
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from sat_equilibria_ros.gyrostat import (com_offset, conditions_2_10, conditions_2_11, family_2_10, family_2_11,
-                                         gyrostat_linearize, gyrostat_rhs, inverse_problem, lambda_squared,
-                                         libration_inverse, potential_hessian, reduced_residual,
-                                         seed_g_coefficients, solve_gyrostat, sufficient_conditions)
-from sat_equilibria_ros.libration import (MEAN_MOTION_EARTH_MOON, MEAN_MOTION_SUN_EARTH, MU_EARTH_MOON, MU_SUN_EARTH,
-                                          POINTS, TidalEnvironment, libration_point)
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.solve import solve_dimensional
+from sat_equilibria_ros.core.dynamics import gyrostat_rhs
+from sat_equilibria_ros.core.environment import TidalEnvironment
+from sat_equilibria_ros.core.gyrostat import (
+    com_offset,
+    conditions_2_10,
+    conditions_2_11,
+    family_2_10,
+    family_2_11,
+    gyrostat_linearize,
+    inverse_problem,
+    lambda_squared,
+    libration_inverse,
+    potential_hessian,
+    reduced_residual,
+    seed_g_coefficients,
+    solve_gyrostat,
+    sufficient_conditions,
+)
+from sat_equilibria_ros.core.libration import (
+    MEAN_MOTION_EARTH_MOON,
+    MEAN_MOTION_SUN_EARTH,
+    MU_EARTH_MOON,
+    MU_SUN_EARTH,
+    POINTS,
+    libration_point,
+)
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import solve_dimensional
 from test.helpers import same_dcm_sets
 from test.oracles.msolve_oracle import _lincomb, _real_block_to_array, check_dimension, run_msolve_text
 
@@ -425,18 +445,20 @@ def test_large_rotor_momentum_with_torque_and_counts():
 
 def test_alpha_certificate_rejects_bad_points():
     """The α test: true zeros pass with α ≈ 0; a perturbed point or a singular zero fails."""
-    from sat_equilibria_ros import gyrostat as G
+    from sat_equilibria_ros.core.gyrostat import certificates as C
+    from sat_equilibria_ros.core.gyrostat import direct as D
+    from sat_equilibria_ros.core.gyrostat import system as S
     A, h, kap, tau = np.array([0.9, 1.3, 0.8]), 2.0, np.array([0.4, -0.2, 0.7]), np.zeros(3)
-    y, a, _, rep = G.solve_reduced(A, h, kap, tau)
+    y, a, _, rep = D.solve_reduced(A, h, kap, tau)
     assert rep.certified and rep.alpha_max < 1e-12
-    Pt, Pl = G._params_at(A, h, kap, tau), G._params_ld(A, h, kap, tau)
+    Pt, Pl = S._params_at(A, h, kap, tau), S._params_ld(A, h, kap, tau)
     x = np.concatenate([y, a], axis=1).astype(np.clongdouble)
-    assert np.all(G._alpha(x, Pt, Pl)[0] < 1e-12)
-    assert np.all(G._alpha(x + 0.3, Pt, Pl)[0] > G.ALPHA0)
-    Pz = G._params_at(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
-    Plz = G._params_ld(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
+    assert np.all(C._alpha(x, Pt, Pl)[0] < 1e-12)
+    assert np.all(C._alpha(x + 0.3, Pt, Pl)[0] > C.ALPHA0)
+    Pz = S._params_at(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
+    Plz = S._params_ld(np.ones(3), 1.0, np.zeros(3), np.zeros(3))
     xs = np.array([[0, 1, 0, 0, 0, 1]], dtype=np.clongdouble)   # equal moments: a continuum
-    assert G._alpha(xs, Pz, Plz)[0][0] > G.ALPHA0
+    assert C._alpha(xs, Pz, Plz)[0][0] > C.ALPHA0
 
 
 # ----------------------------------------------------------------------------- very large rotor momentum
@@ -475,25 +497,26 @@ def test_very_large_rotor_momentum_real_set_certified_and_matches_msolve(envspec
 def test_real_certificate_with_torque_and_its_limits():
     """A torque at |κ| = 1e6 (msolve); the certificate agrees with the certified homotopy at
     |κ| = 1000; it refuses small |κ| and proves 'no real solution' for a dominating torque."""
-    from sat_equilibria_ros import gyrostat as G
+    from sat_equilibria_ros.core.gyrostat import certificates as C
+    from sat_equilibria_ros.core.gyrostat import direct as D
     A = [Fraction(4), Fraction(7), Fraction(5)]
     kap = (Fraction(700000), Fraction(-400000), Fraction(1000000, 3))
     tau = (Fraction(1, 3), Fraction(-2, 5), Fraction(1, 7))
     ref = _msolve_gyrostat(A, 1, kap, tau)
     Af = np.array([4.0, 7.0, 5.0])
-    y, z, deg, rep = G.solve_reduced(Af, 1.0, np.array([float(v) for v in kap]), np.array([float(v) for v in tau]))
+    y, z, deg, rep = D.solve_reduced(Af, 1.0, np.array([float(v) for v in kap]), np.array([float(v) for v in tau]))
     assert rep.real_complete and len(y) == len(ref) == 8
     ours = np.concatenate([y, z], axis=1)
     for r in ref:
         assert np.abs(ours - r).max(axis=1).min() < 1e-9
     # agreement with the complex-certified homotopy at |κ| = 1000
     kap2 = 1000.0 * LARGE_K_DIRECTION
-    y1, z1, _, rep1 = G.solve_reduced(Af / 5.0, 1.0, kap2, np.zeros(3))
-    x, ok = G._real_certificate(Af / 5.0, 1.0, kap2, np.zeros(3))
+    y1, z1, _, rep1 = D.solve_reduced(Af / 5.0, 1.0, kap2, np.zeros(3))
+    x, ok = C._real_certificate(Af / 5.0, 1.0, kap2, np.zeros(3))
     assert rep1.certified and rep1.real_complete and ok and len(x) == len(y1) == 8
     for xi in x:
         assert np.abs(np.concatenate([y1, z1], axis=1) - xi).max(axis=1).min() < 1e-10
-    assert G._real_certificate(Af, 1.0, np.array([0.3, 0.2, 0.1]), np.zeros(3)) == (None, False)
-    x, ok = G._real_certificate(Af, 1.0, np.array([1e6, 0, 0]), np.array([1e3, 0, 0]))
+    assert C._real_certificate(Af, 1.0, np.array([0.3, 0.2, 0.1]), np.zeros(3)) == (None, False)
+    x, ok = C._real_certificate(Af, 1.0, np.array([1e6, 0, 0]), np.array([1e3, 0, 0]))
     assert ok and len(x) == 0   # n·τ dominates the tidal term in y·F = 0: no real equilibrium
     assert len(_msolve_gyrostat(A, 1, (10**6, 0, 0), (1000, 0, 0))) == 0

@@ -18,9 +18,9 @@ from mcap.writer import CompressionType, Writer
 from rclpy.serialization import serialize_message
 from std_msgs.msg import String
 
-from sat_equilibria_ros import bag
 from sat_equilibria_ros.errors import LogError
-from sat_equilibria_ros.recorder import McapRecorder
+from sat_equilibria_ros.logs import bag
+from sat_equilibria_ros.logs.recorder import McapRecorder
 
 from .test_node import J, T
 
@@ -41,7 +41,7 @@ def node_log(tmp_path_factory) -> Path:
     from geometry_msgs.msg import InertiaStamped, Vector3Stamped
 
     from msg_adapters import inertia_to_msg, ns_to_stamp, vector_to_msg
-    from sat_equilibria_ros.node import INPUT_QOS
+    from sat_equilibria_ros.ros.node import INPUT_QOS
 
     d = tmp_path_factory.mktemp("log")
     rec = McapRecorder(d / "advisor", flush_period_s=0.0)
@@ -133,9 +133,9 @@ def test_a_complete_node_log_replays_without_warnings(node_log):
 def _bomb(path: Path, claim: int | None) -> Path:
     """A chunk of 256 MiB of zeros, zstd-compressed to a few KB; ``claim``: the uncompressed
     size it states (None: the truth)."""
-    from mcap.opcode import Opcode
-    from mcap.records import Chunk, Header, Footer, DataEnd
     from mcap.data_stream import RecordBuilder
+    from mcap.opcode import Opcode
+    from mcap.records import Chunk, DataEnd, Footer, Header
 
     payload = b"\0" * (256 * 1024 * 1024)
     compressed = zstandard.ZstdCompressor(level=19).compress(payload)

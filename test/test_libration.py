@@ -9,11 +9,27 @@ import pytest
 from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
 
-from sat_equilibria_ros.libration import (FRAME_FROM_SEED, MU_EARTH_MOON, MU_SUN_EARTH, POINTS, SEED_FROM_FRAME,
-                                          TidalEnvironment, collinear_point, environment, gradient_w2,
-                                          hessian_w1, kappa_triangular, libration_point, libration_points,
-                                          p_of_mu, primaries, theta_triangular, tidal_tensor_seed, w1, x_C)
-from sat_equilibria_ros.model import gravity_gradient_balance
+from sat_equilibria_ros.core.environment import TidalEnvironment, environment
+from sat_equilibria_ros.core.libration import (
+    FRAME_FROM_SEED,
+    MU_EARTH_MOON,
+    MU_SUN_EARTH,
+    POINTS,
+    SEED_FROM_FRAME,
+    collinear_point,
+    gradient_w2,
+    hessian_w1,
+    kappa_triangular,
+    libration_point,
+    libration_points,
+    p_of_mu,
+    primaries,
+    theta_triangular,
+    tidal_tensor_seed,
+    w1,
+    x_C,
+)
+from sat_equilibria_ros.core.model import gravity_gradient_balance
 
 W0 = 1.1e-3
 

@@ -16,10 +16,9 @@ from pathlib import Path
 import pytest
 
 from msg_adapters import is_no_target
-from sat_equilibria_ros.bag import read_messages, scan
-from sat_equilibria_ros.cli import default_config
-from sat_equilibria_ros.demo import run_demo
-from sat_equilibria_ros.replay import replay_offline
+from sat_equilibria_ros.logs.bag import read_messages, scan
+from sat_equilibria_ros.logs.replay import replay_offline
+from sat_equilibria_ros.ros.demo import default_config, run_demo
 
 from .ros_harness import Harness
 from .test_node import DAMPING, J, T
@@ -89,7 +88,7 @@ def test_report_command(demo, tmp_path):
 def _spawn_node(tmp_path: Path, domain: int, flush: float) -> tuple[subprocess.Popen, Path]:
     prefix = tmp_path / "node"
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-    cmd = [sys.executable, "-m", "sat_equilibria_ros.node", "--ros-args",
+    cmd = [sys.executable, "-m", "sat_equilibria_ros.ros.node", "--ros-args",
            "-p", "mcap.enabled:=true", "-p", f"mcap.path:={prefix}", "-p", f"mcap.flush_period_s:={flush}",
            "-p", f"damping:={DAMPING}"]
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), prefix
@@ -102,7 +101,7 @@ def _feed(domain: int, n: int) -> None:
     from rclpy.node import Node
 
     from msg_adapters import inertia_to_msg, vector_to_msg
-    from sat_equilibria_ros.node import INPUT_QOS, LATCHED_QOS
+    from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS
 
     from .ros_harness import stamp
 

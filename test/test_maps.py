@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.maps import count_regions, draw_map, draw_torque_map, region_map
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.regions import classify_batch
-from sat_equilibria_ros.solve import solve
+from sat_equilibria_ros.core.maps import count_regions, draw_map, draw_torque_map, region_map
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.regions import classify_batch
+from sat_equilibria_ros.core.solve import solve
 
 S193, S22 = math.sqrt(193), math.sqrt(22)
 FIGURE_VALUES = [(-35 + S193) / 12, -1.5, -1.0, -2 / 3, -0.5, -0.495, (2 - S22) / 6, 0.0]
@@ -66,7 +66,7 @@ def test_torque_map_uses_the_dimensionless_torque(tmp_path):
     regions = draw_torque_map(sc, n, [0.0, 0.0, 0.0], axes=(0, 1), extent_nm=2.5 * scale, out_png=str(png),
                               resolution=121)
     assert png.stat().st_size > 5000 and regions[24] >= 1 and regions[0] >= 1
-    from sat_equilibria_ros.maps import torque_grid_abc
+    from sat_equilibria_ros.core.maps import torque_grid_abc
     u, v, a, b, c = torque_grid_abc(sc, n, [0.0, 0.0, 1e-7], (0, 1), scale, 5)
     ref = sc.dimensionless_torque(np.array([u[4], v[0], 1e-7]), n)
     np.testing.assert_allclose((a[0, 4], b[0, 4], c[0, 4]), ref, rtol=1e-12)

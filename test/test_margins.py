@@ -9,12 +9,18 @@ import math
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.margins import equilibrium_margin, torque_scale
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.regions import (bracketing_critical_points, classify_batch, f_gradient, fold_distance,
-                                        project_to_fold, root_theta)
-from sat_equilibria_ros.solve import solve, solve_dimensional
-from sat_equilibria_ros.stability import assess_batch
+from sat_equilibria_ros.core.margins import equilibrium_margin, torque_scale
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.regions import (
+    bracketing_critical_points,
+    classify_batch,
+    f_gradient,
+    fold_distance,
+    project_to_fold,
+    root_theta,
+)
+from sat_equilibria_ros.core.solve import solve, solve_dimensional
+from sat_equilibria_ros.core.stability import assess_batch
 
 
 def test_analytic_gradient_matches_finite_differences():
@@ -30,7 +36,7 @@ def test_analytic_gradient_matches_finite_differences():
 
 def _follow(p0: np.ndarray, d: np.ndarray, dcm0: np.ndarray, upto: float, steps: int = 200):
     """Follow an equilibrium by continuation along p0 + t d, t ≤ upto; None once it is gone."""
-    from sat_equilibria_ros.attitude import rotation_angle
+    from sat_equilibria_ros.core.attitude import rotation_angle
 
     current = dcm0
     for t in np.linspace(0.0, upto, steps + 1)[1:]:

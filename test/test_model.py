@@ -10,9 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from sat_equilibria_ros.environment import MU_EARTH, R_EARTH, CircularOrbit
-from sat_equilibria_ros.model import InvalidInertia, Spacecraft
-from sat_equilibria_ros.solve import Status, solve, solve_dimensional
+from sat_equilibria_ros.core.environment import MU_EARTH, R_EARTH, CircularOrbit
+from sat_equilibria_ros.core.model import InvalidInertia, Spacecraft
+from sat_equilibria_ros.core.solve import Status, solve, solve_dimensional
 
 from .helpers import same_dcm_sets
 

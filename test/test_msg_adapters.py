@@ -8,10 +8,17 @@ import numpy as np
 import pytest
 from geometry_msgs.msg import Inertia, Quaternion, Vector3
 
-from msg_adapters import (InvalidMessage, inertia_from_msg, inertia_to_msg, quaternion_from_msg, quaternion_to_msg,
-                          vector_from_msg, vector_to_msg)
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.solve import solve
+from msg_adapters import (
+    InvalidMessage,
+    inertia_from_msg,
+    inertia_to_msg,
+    quaternion_from_msg,
+    quaternion_to_msg,
+    vector_from_msg,
+    vector_to_msg,
+)
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import solve
 
 
 def test_vector_round_trip_and_rejection():

@@ -10,8 +10,8 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.parameter import Parameter
 
-from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig
-from sat_equilibria_ros.environment import CircularOrbit
+from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig
+from sat_equilibria_ros.core.environment import CircularOrbit
 
 from .ros_harness import Harness
 
@@ -78,8 +78,8 @@ def test_attitude_picks_the_nearest_stable_equilibrium(h):
     assert h.spin_until(lambda: any(values(s).get("target_angle_deg") for s in h.received["classification"]))
     status = [s for s in h.received["classification"] if values(s).get("target_angle_deg")][-1]
     # independent check: the stable equilibrium nearest to that attitude, from the core
-    from sat_equilibria_ros.advisor import nearest_stable
-    from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw
+    from sat_equilibria_ros.advisor.tracking import nearest_stable
+    from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw
 
     core = AdvisorEngine(EngineConfig(mean_motion=W0, damping=DAMPING)).advise(AdvisorEngine.spacecraft(J), T, None)
     index, angle = nearest_stable(core.dcm, core.stability.stable_mask, dcm_from_quaternion_xyzw(flipped))
@@ -141,7 +141,7 @@ def test_torque_beyond_the_existence_bound_gives_error_and_withdraws_the_target(
     from geometry_msgs.msg import QuaternionStamped
 
     from msg_adapters import is_no_target
-    from sat_equilibria_ros.node import LATCHED_QOS
+    from sat_equilibria_ros.ros.node import LATCHED_QOS
 
     h.send_inertia(J, 1.0)
     h.send_torque(T, 2.0)
@@ -188,7 +188,8 @@ def test_outputs_are_latched_for_late_joiners():
         h.send_torque(T, 2.0)
         assert h.spin_until(lambda: h.received["target_attitude"])
         from geometry_msgs.msg import QuaternionStamped
-        from sat_equilibria_ros.node import LATCHED_QOS
+
+        from sat_equilibria_ros.ros.node import LATCHED_QOS
 
         late: list = []
         h.probe.create_subscription(QuaternionStamped, "target_attitude", late.append, LATCHED_QOS)
@@ -222,9 +223,9 @@ def test_rotor_momentum_switches_to_the_gyrostat_solver(h):
     from geometry_msgs.msg import Vector3Stamped
 
     from msg_adapters import vector_to_msg
-    from sat_equilibria_ros.gyrostat import solve_gyrostat
-    from sat_equilibria_ros.model import Spacecraft
-    from sat_equilibria_ros.node import INPUT_QOS
+    from sat_equilibria_ros.core.gyrostat import solve_gyrostat
+    from sat_equilibria_ros.core.model import Spacecraft
+    from sat_equilibria_ros.ros.node import INPUT_QOS
 
     from .ros_harness import stamp
 
@@ -245,7 +246,7 @@ def test_rotor_momentum_switches_to_the_gyrostat_solver(h):
 def test_libration_parameters_select_the_libration_environment():
     h = Harness({"damping": DAMPING, "orbit.type": "libration", "libration.point": "L2"})
     try:
-        from sat_equilibria_ros.libration import TidalEnvironment
+        from sat_equilibria_ros.core.environment import TidalEnvironment
 
         env = h.node.engine.config.environment
         assert isinstance(env, TidalEnvironment) and env.to_dict()["point"] == "L2"

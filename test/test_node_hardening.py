@@ -23,17 +23,17 @@ from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rosgraph_msgs.msg import Clock
 
 from msg_adapters import is_no_target, target_from_msg, vector_to_msg
-from sat_equilibria_ros.attitude import rotation_angle
-from sat_equilibria_ros.bag import read_messages
-from sat_equilibria_ros.engine import Level
+from sat_equilibria_ros.advisor.engine import Level
+from sat_equilibria_ros.core.attitude import rotation_angle
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import Status, solve_dimensional
+from sat_equilibria_ros.core.stability import assess_batch
 from sat_equilibria_ros.errors import SolverError
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.node import INPUT_QOS, LATCHED_QOS
-from sat_equilibria_ros.solve import Status, solve_dimensional
-from sat_equilibria_ros.stability import assess_batch
+from sat_equilibria_ros.logs.bag import read_messages
+from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS
 
 from .ros_harness import Harness, stamp
-from .test_node import DAMPING, J, T, W0, q_of, values
+from .test_node import DAMPING, W0, J, T, q_of, values
 
 
 @pytest.fixture
@@ -216,7 +216,7 @@ def test_stale_torque_withdraws_the_target_and_a_fresh_one_restores_it():
 # --------------------------------------------------------------------------- 9.4 losses
 
 def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_logged(tmp_path):
-    from sat_equilibria_ros.node import INPUT_DEPTH, MAX_INPUT_RATE_HZ
+    from sat_equilibria_ros.ros.qos import INPUT_DEPTH, MAX_INPUT_RATE_HZ
 
     h = Harness({"damping": DAMPING, "max_rate_hz": 10.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "b")})
     try:
@@ -313,7 +313,7 @@ def _check_suspend_and_resume(h: Harness, make_full, make_space, files_glob) -> 
 
 def test_a_full_disk_suspends_recording_and_it_resumes_when_space_returns(tmp_path, monkeypatch):
     """Fault injection: the recorder's files fail with ENOSPC, then recover."""
-    import sat_equilibria_ros.recorder as recorder_module
+    import sat_equilibria_ros.logs.recorder as recorder_module
 
     full = [False]
     real_open = open
@@ -380,7 +380,7 @@ def test_an_idle_node_at_max_rate_1000_hz_does_not_burn_a_core():
 # --------------------------------------------------------------------------- fuzz
 
 def _dcm(q) -> np.ndarray:
-    from sat_equilibria_ros.attitude import dcm_from_quaternion_xyzw
+    from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw
 
     return dcm_from_quaternion_xyzw(np.asarray(q, float))
 
@@ -393,10 +393,10 @@ def _check_latched(h: Harness, msg) -> None:
     st = h.node.state
     assert st.ready
     if st.rotor.value is not None and np.any(st.rotor.value):
-        from sat_equilibria_ros.gyrostat import assess_gyrostat, solve_gyrostat
+        from sat_equilibria_ros.core.gyrostat import assess_gyrostat, solve_gyrostat
 
         sol = solve_gyrostat(st.inertia.value, st.rotor.value, W0, st.torque.value)
-        stable = np.array([r["verdict"] == "asymptotically_stable" for r in assess_gyrostat(sol, DAMPING)], bool)
+        stable = assess_gyrostat(sol, DAMPING).stable_mask
         dcms = sol.equilibria.dcm[stable] if sol.count else np.empty((0, 3, 3))
     else:
         dcms = expected_stable(st.inertia.value.inertia, st.torque.value)

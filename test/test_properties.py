@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sat_equilibria_ros.solve import solve
+from sat_equilibria_ros.core.solve import solve
 
 from .helpers import abc_of_attitude, same_dcm_sets
 

@@ -25,16 +25,24 @@ import numpy as np
 import pytest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import (InertiaStamped, Point, Pose, PoseArray, Quaternion, QuaternionStamped, Vector3,
-                               Vector3Stamped)
+from geometry_msgs.msg import (
+    InertiaStamped,
+    Point,
+    Pose,
+    PoseArray,
+    Quaternion,
+    QuaternionStamped,
+    Vector3,
+    Vector3Stamped,
+)
 from mcap.reader import make_reader
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.highlevel import AnyReader
 from rosbags.interfaces import QosDurability, QosReliability
 from std_msgs.msg import Header
 
-from sat_equilibria_ros import bag
-from sat_equilibria_ros.recorder import McapRecorder, message_definition, qos_profiles_yaml, share_directory
+from sat_equilibria_ros.logs import bag
+from sat_equilibria_ros.logs.recorder import McapRecorder, message_definition, qos_profiles_yaml, share_directory
 
 with warnings.catch_warnings():
     # mcap_ros2.reader warns at import that it is deprecated (its text names mcap_ros1): it is
@@ -297,7 +305,7 @@ _KILLED_WRITER = r"""
 import os, signal, sys, time
 sys.path.insert(0, sys.argv[2])
 from test.test_recorder import TOPICS, sample
-from sat_equilibria_ros.recorder import McapRecorder
+from sat_equilibria_ros.logs.recorder import McapRecorder
 
 rec = McapRecorder(sys.argv[1], flush_period_s=0.2)
 for topic, (cls, qos) in TOPICS.items():

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.regions import classify_batch, fold_distance, region_label
-from sat_equilibria_ros.solve import solve
+from sat_equilibria_ros.core.regions import classify_batch, fold_distance, region_label
+from sat_equilibria_ros.core.solve import solve
 
 
 def test_batch_count_equals_the_scalar_solver_on_random_points():
@@ -60,7 +60,7 @@ def test_region_labels():
 
 def test_boundary_distance_sees_where_new_equilibria_are_born():
     """Review finding: 8 → 16 within 0.005 of this point, a birth the projection cannot see."""
-    from sat_equilibria_ros.regions import boundary_distance
+    from sat_equilibria_ros.core.regions import boundary_distance
 
     p = (0.80014, 1.13612, -1.27168)
     assert boundary_distance(*p) <= 0.01
@@ -94,8 +94,8 @@ def test_on_and_near_the_bound_scalar_and_batch_agree(sign, perm, eps):
 
 def test_engine_reuses_the_boundary_distance_only_where_it_cannot_matter():
     """1-Lipschitz reuse: never reports OK where a fresh search would say WARN."""
-    from sat_equilibria_ros.engine import AdvisorEngine, EngineConfig
-    from sat_equilibria_ros.regions import boundary_distance
+    from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig
+    from sat_equilibria_ros.core.regions import boundary_distance
 
     cfg = EngineConfig(mean_motion=1e-3)
     e = AdvisorEngine(cfg)
@@ -104,9 +104,9 @@ def test_engine_reuses_the_boundary_distance_only_where_it_cannot_matter():
     warned = reused = 0
     for _ in range(80):
         p = p + np.array([0.0025, 0.0, 0.0]) + rng.normal(size=3) * 0.002
-        before = e._boundary_cache
+        before = e._boundary
         got = e._boundary_distance(p, cfg)
-        reused += e._boundary_cache is before
+        reused += e._boundary is before
         fresh = boundary_distance(*p)
         if fresh < 0.02:
             warned += 1

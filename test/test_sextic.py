@@ -1,4 +1,4 @@
-"""Tests for the sextic fast path ``sat_equilibria_ros.solve.sextic``.
+"""Tests for the sextic fast path ``sat_equilibria_ros.core.solve.sextic``.
 
 The reference is independent of the module: all 24 complex solutions of the
 six-variable system (2.1)+(2.2) by multistart complex Newton, and (with
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.solve.sextic import (
+from sat_equilibria_ros.core.solve.sextic import (
     SexticDegenerate,
     _dedup,
     _linear_coefficients,
@@ -223,7 +223,7 @@ def test_dedup_drops_repeats_only():
 def test_spectral_equilibria_are_roots_of_the_rederived_sextic_not_of_the_printed_one():
     """Cross-check of two derivations: every a33² of the spectral solver's equilibria is a
     root of the re-derived (2.4); the printed p4, p5 fail the same check."""
-    from sat_equilibria_ros.solve import solve
+    from sat_equilibria_ros.core.solve import solve
 
     rng = np.random.default_rng(11)
     printed_misses = 0
@@ -244,7 +244,7 @@ def test_spectral_equilibria_are_roots_of_the_rederived_sextic_not_of_the_printe
 
 
 def test_sextic_path_and_spectral_path_agree_where_the_sextic_is_valid():
-    from sat_equilibria_ros.solve import solve
+    from sat_equilibria_ros.core.solve import solve
 
     from .helpers import same_dcm_sets
 

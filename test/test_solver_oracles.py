@@ -14,7 +14,7 @@ from fractions import Fraction as F
 
 import pytest
 
-from sat_equilibria_ros.solve import solve
+from sat_equilibria_ros.core.solve import solve
 
 from .helpers import same_dcm_sets
 from .oracles.msolve_oracle import msolve_real_solutions, solutions_to_dcm

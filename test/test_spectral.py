@@ -15,8 +15,8 @@ import pytest
 import sympy as sp
 from scipy.spatial.transform import Rotation
 
-from sat_equilibria_ros.solve import solve
-from sat_equilibria_ros.solve.spectral import FOLD_TOL, TORQUE_NORM2_MAX, TrigPolynomial
+from sat_equilibria_ros.core.solve import solve
+from sat_equilibria_ros.core.solve.spectral import FOLD_TOL, TORQUE_NORM2_MAX, TrigPolynomial
 
 from .helpers import abc_of_attitude, contains_dcm, system_jacobian
 

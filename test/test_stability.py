@@ -8,11 +8,19 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from sat_equilibria_ros.attitude import rotation_angle
-from sat_equilibria_ros.model import Spacecraft
-from sat_equilibria_ros.solve import solve, solve_dimensional
-from sat_equilibria_ros.stability import (DampingModel, InvalidDamping, Verdict, _charpoly, assess,
-                                          assess_batch, attitude_error, linearize, rhs, simulate)
+from sat_equilibria_ros.core.attitude import rotation_angle
+from sat_equilibria_ros.core.dynamics import attitude_error, rhs, simulate
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import solve, solve_dimensional
+from sat_equilibria_ros.core.stability import (
+    DampingModel,
+    InvalidDamping,
+    Verdict,
+    _charpoly,
+    assess,
+    assess_batch,
+    linearize,
+)
 
 W0 = 1.1e-3
 MOMENTS = (10.0, 12.0, 3.0)  # A (x), B (y), C (z), kg m²
@@ -342,8 +350,8 @@ def test_attitude_error_is_accurate_for_tiny_angles():
 
 def test_the_quadruple_shortcut_gives_the_same_verdicts_as_the_pair_search():
     """assess_batch's solver-layout shortcut equals the generic bitwise pair search."""
-    from sat_equilibria_ros.model import Spacecraft
-    from sat_equilibria_ros.solve import solve_dimensional
+    from sat_equilibria_ros.core.model import Spacecraft
+    from sat_equilibria_ros.core.solve import solve_dimensional
 
     rng = np.random.default_rng(5)
     w0 = 1.1e-3

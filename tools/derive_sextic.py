@@ -29,7 +29,7 @@ with ``a33`` last; its univariate element must equal ``P(a33^2)/12^6`` and the
 quotient must have dimension 24.  A numeric check (complex multistart Newton on
 the six-variable system) is also run.  Finally the printed Groebner polynomials
 (2.3) are tested for ideal membership over ``QQ(a, b, c)`` and the linear
-system for ``(a31, a32)`` used by ``sat_equilibria_ros.solve.sextic`` is
+system for ``(a31, a32)`` used by ``sat_equilibria_ros.core.solve.sextic`` is
 derived and printed.
 
 Run:  python tools/derive_sextic.py   (needs sympy and numpy; ~10 s)

@@ -28,9 +28,9 @@ from scipy.optimize import minimize
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sat_equilibria_ros.regions import classify_batch  # noqa: E402
-from sat_equilibria_ros.solve import solve  # noqa: E402
-from sat_equilibria_ros.solve.spectral import TrigPolynomial  # noqa: E402
+from sat_equilibria_ros.core.regions import classify_batch  # noqa: E402
+from sat_equilibria_ros.core.solve import solve  # noqa: E402
+from sat_equilibria_ros.core.solve.spectral import TrigPolynomial  # noqa: E402
 
 
 def symbolic_checks() -> dict:

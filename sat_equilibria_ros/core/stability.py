@@ -45,11 +45,9 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.spatial.transform import Rotation
 
-from .attitude import rotation_angle
-from .errors import InvalidDamping, InvalidInertia, SolverError
+from ..errors import InvalidDamping, InvalidInertia, SolverError
+from .attitude import skew
 
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
@@ -107,6 +105,13 @@ class DampingModel:
         return not np.any(self.matrix)
 
 
+def verdict_of(max_real_part_normalized: float, tol: float = DEFAULT_TOL) -> Verdict:
+    """The one verdict rule (module docstring): largest Re λ/ω0 against the band ±tol."""
+    if max_real_part_normalized > tol:
+        return Verdict.UNSTABLE
+    return Verdict.ASYMPTOTICALLY_STABLE if max_real_part_normalized < -tol else Verdict.MARGINAL
+
+
 @dataclass(slots=True, eq=False)
 class StabilityResult:
     """Linear stability of one equilibrium.
@@ -128,20 +133,15 @@ class StabilityResult:
     def asymptotically_stable(self) -> bool:
         return self.verdict is Verdict.ASYMPTOTICALLY_STABLE
 
+    def to_dict(self) -> dict:
+        """JSON-friendly (the CLI's per-equilibrium ``stability`` object)."""
+        return {"verdict": self.verdict.value, "max_real_part_per_s": self.max_real_part,
+                "max_real_part_per_w0": self.max_real_part_normalized,
+                "eigenvalues_per_w0": [[float(e.real), float(e.imag)] for e in self.eigenvalues_normalized],
+                "charpoly_undamped": self.charpoly.tolist()}
+
 
 # --------------------------------------------------------------------------- helpers
-
-_SKEW_BASIS = np.zeros((3, 9))
-for _k, (_i, _j, _sign) in enumerate([(2, 1, 1.0), (1, 2, -1.0), (0, 2, 1.0), (2, 0, -1.0), (1, 0, 1.0), (0, 1, -1.0)]):
-    # component k//2 of v lands at (i, j) with the given sign: [v]× v' = v × v'
-    _SKEW_BASIS[_k // 2, 3 * _i + _j] = _sign
-del _k, _i, _j, _sign
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    """[v]× for v of shape (..., 3) → (..., 3, 3)."""
-    return (v @ _SKEW_BASIS).reshape(v.shape[:-1] + (3, 3))
-
 
 def _as_stack(dcm) -> tuple[np.ndarray, bool]:
     R = np.asarray(dcm, dtype=float)
@@ -193,7 +193,7 @@ def _scaled_blocks(J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndar
     """
     y = R[:, 1, :]
     z = R[:, 2, :]
-    Sy, Sz, SJy, SJz = _skew(np.stack((y, z, y @ J, z @ J)))
+    Sy, Sz, SJy, SJz = skew(np.stack((y, z, y @ J, z @ J)))
     A_wp_u = Jinv @ (3.0 * ((Sz @ J - SJz) @ Sz))
     A_ww_u = Jinv @ (SJy - Sy @ J)
     if Dhat is None:
@@ -302,6 +302,9 @@ class StabilityBatch:
     #: undamped A/ω0 of the distinct matrices, (m, 6, 6), or its blocks (A_pp, A_wp, A_ww)
     undamped: np.ndarray | tuple[np.ndarray, np.ndarray, np.ndarray]
     back: np.ndarray | None = None  # (n,) equilibrium → distinct matrix (None: identity)
+    #: (n,) gyrostat without torque: the potential has a strict minimum on SO(3) (the
+    #: sufficient condition (3.3) of seed 001); None where it is not defined (the core path)
+    lagrange_stable: np.ndarray | None = None
 
     @cached_property
     def charpoly(self) -> np.ndarray:
@@ -387,8 +390,7 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
         back = (np.cumsum(first) - 1)[rep]
         ev = ev[back]
     mr = ev[:, 0].real
-    verdicts = tuple(Verdict.UNSTABLE if m > tol else
-                     (Verdict.ASYMPTOTICALLY_STABLE if m < -tol else Verdict.MARGINAL) for m in mr.tolist())
+    verdicts = tuple(verdict_of(m, tol) for m in mr.tolist())
     return StabilityBatch(w0, ev, mr, verdicts, undamped, back)
 
 
@@ -404,101 +406,5 @@ def assess(source, damping=None, *, inertia=None, mean_motion=None, tol: float =
     return assess_batch(source, damping, inertia=inertia, mean_motion=mean_motion, tol=tol).results()
 
 
-# --------------------------------------------------------------------------- nonlinear model
-
-def rhs_scaled(R: np.ndarray, Omega: np.ndarray, J: np.ndarray, Jinv: np.ndarray,
-               T_hat: np.ndarray, D_hat: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """Full nonlinear equations in orbital-rate units τ = ω0 t, Ω = ω/ω0 (stacked).
-
-    R (n, 3, 3) = C_{orbital←body}, Omega (n, 3); T_hat = T/ω0² (kg·m²), D_hat = D/ω0.
-    Returns (dR/dτ, dΩ/dτ).
-    """
-    y = R[:, 1, :]
-    z = R[:, 2, :]
-    w_rel = Omega - y
-    dR = np.cross(R, w_rel[:, None, :])
-    torque = -np.cross(Omega, Omega @ J) + 3.0 * np.cross(z, z @ J) + T_hat
-    if D_hat is not None:
-        torque = torque - w_rel @ D_hat
-    return dR, torque @ Jinv
-
-
-def rhs(R: np.ndarray, omega: np.ndarray, inertia, torque, mean_motion: float, damping=None):
-    """Full nonlinear equations in SI units for one attitude: (Ṙ, ω̇)."""
-    w0 = float(mean_motion)
-    J = _inertia(inertia)
-    D = DampingModel.of(damping)
-    dR, dW = rhs_scaled(np.asarray(R, float)[None], np.asarray(omega, float)[None] / w0, J, np.linalg.inv(J),
-                        np.asarray(torque, float) / (w0 * w0), None if D.is_zero else D.matrix / w0)
-    return w0 * dR[0], (w0 * w0) * dW[0]
-
-
-#: Rotation angle between attitudes (rad); see ``attitude.rotation_angle``.
-attitude_error = rotation_angle
-
-
-@dataclass(frozen=True, eq=False)
-class SimulationResult:
-    """``t`` (s, shape (m,)); ``error`` attitude error angle (rad) w.r.t. the equilibrium,
-    shape (m,) for one equilibrium or (n, m) for a stack; ``dcm``/``omega`` final states."""
-
-    t: np.ndarray
-    error: np.ndarray
-    dcm: np.ndarray
-    omega: np.ndarray
-    nfev: int
-    success: bool
-    message: str
-
-
-def simulate(inertia, torque, mean_motion: float, equilibrium_dcm, damping=None, *,
-             duration: float | None = None, perturbation=None, omega_rel=None, t_eval=None,
-             n_samples: int = 201, rtol: float = 1e-11, atol: float = 1e-13,
-             method: str = "DOP853") -> SimulationResult:
-    """Integrate the full nonlinear equations from (near) an equilibrium.
-
-    The start is R = R_eq · exp([δφ]×) (``perturbation`` δφ: rotation vector in body axes,
-    rad, shape (3,) or (n, 3); default 0) released with ω_rel = ``omega_rel`` (rad/s, body
-    axes; default 0, i.e. at rest in the orbital frame).  A stack of equilibria is integrated
-    as one system.  ``duration`` defaults to one orbit; states are the 9 DCM entries and ω,
-    integrated in orbital-rate units (τ = ω0 t, Ω = ω/ω0) so all of them are O(1).
-    """
-    w0 = float(mean_motion)
-    J = _inertia(inertia)
-    Jinv = np.linalg.inv(J)
-    R_eq, single = _as_stack(equilibrium_dcm)
-    n = R_eq.shape[0]
-    D = DampingModel.of(damping)
-    D_hat = None if D.is_zero else D.matrix / w0
-    T_hat = np.asarray(torque, dtype=float).reshape(3) / (w0 * w0)
-    R0 = R_eq.copy()
-    if perturbation is not None:
-        dphi = np.array(np.broadcast_to(np.asarray(perturbation, dtype=float), (n, 3)))
-        R0 = R_eq @ Rotation.from_rotvec(dphi).as_matrix()
-    W0 = R0[:, 1, :].copy()
-    if omega_rel is not None:
-        W0 = W0 + np.broadcast_to(np.asarray(omega_rel, dtype=float), (n, 3)) / w0
-    tau_end = 2.0 * math.pi if duration is None else float(duration) * w0
-    tau_eval = (np.linspace(0.0, tau_end, n_samples) if t_eval is None
-                else np.asarray(t_eval, dtype=float) * w0)
-
-    def f(_tau, s):
-        st = s.reshape(n, 12)
-        dR, dW = rhs_scaled(st[:, :9].reshape(n, 3, 3), st[:, 9:], J, Jinv, T_hat, D_hat)
-        return np.concatenate([dR.reshape(n, 9), dW], axis=1).ravel()
-
-    s0 = np.concatenate([R0.reshape(n, 9), W0], axis=1).ravel()
-    sol = solve_ivp(f, (0.0, tau_end), s0, method=method, t_eval=tau_eval, rtol=rtol, atol=atol)
-    m = sol.y.shape[1]
-    st = sol.y.reshape(n, 12, m)
-    R_t = np.moveaxis(st[:, :9, :], 2, 1).reshape(n, m, 3, 3)
-    err = attitude_error(R_eq[:, None], R_t)
-    R_end = R_t[:, -1] if m else R0
-    W_end = st[:, 9:, -1] * w0 if m else W0 * w0
-    return SimulationResult(sol.t / w0, err[0] if single else err, R_end[0] if single else R_end,
-                            W_end[0] if single else W_end, int(sol.nfev), bool(sol.success), sol.message)
-
-
-__all__ = ["DEFAULT_TOL", "DampingModel", "InvalidDamping", "SimulationResult", "StabilityBatch",
-           "StabilityResult", "Verdict", "assess", "assess_batch", "attitude_error", "linearize",
-           "rhs", "rhs_scaled", "simulate"]
+__all__ = ["DEFAULT_TOL", "DampingModel", "InvalidDamping", "StabilityBatch", "StabilityResult", "Verdict", "assess",
+           "assess_batch", "linearize", "verdict_of"]

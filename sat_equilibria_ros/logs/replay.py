@@ -6,15 +6,13 @@
   outputs with the recorded ones, matched by stamp (an output's stamp is the newest input
   stamp it used).  The offline run re-solves on every accepted change; the node may have
   skipped some under its rate limit, so only recorded stamps are compared.
-* ``publish``: republish the recorded inputs on their topics at the recorded timing (a
-  stand-in for ``ros2 bag play``), so a running node can be driven from a log.
+(``ros/player.py`` republishes a log's inputs on their topics: ``replay --publish``.)
 """
 
 from __future__ import annotations
 
 import json
 import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -23,11 +21,14 @@ import numpy as np
 
 from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, stamp_to_ns, target_from_msg, target_msg
 
-from .attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..advisor.engine import AdvisorEngine
+from ..advisor.parameters import (NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA, check_parameters, defaults,
+                                  engine_config)
+from ..advisor.state import AdvisorState
+from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..errors import InputError, LogError
 from .bag import BagMessage, read_messages, read_metadata
-from .engine import AdvisorEngine, AdvisorState, engine_config
-from .errors import InputError, LogError
-from .node import INPUT_QOS, LATCHED_QOS, NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA
+from .recorder import qos_profiles_yaml_from_dicts
 
 INPUTS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
 OUTPUTS = ("target_attitude", "equilibria", "classification")
@@ -35,14 +36,16 @@ OUTPUTS = ("target_attitude", "equilibria", "classification")
 SAME_TARGET_RAD = 1e-9
 
 
-def _kind(topic: str, names: Iterable[str]) -> str | None:
+def leaf_kind(topic: str, names: Iterable[str]) -> str | None:
+    """The last name of ``topic`` if it is one of ``names`` (namespaces and remaps aside)."""
     leaf = topic.rsplit("/", 1)[-1]
     return leaf if leaf in names else None
 
 
 def recorded_parameters(files: list[Path]) -> dict[str, object]:
-    """The node's parameters recorded at start (defaults for anything missing)."""
-    params: dict[str, object] = {name: default for name, (default, _) in PARAMETERS.items()}
+    """The node's parameters recorded at start (defaults for anything missing); ``LogError``
+    for recorded values that are not JSON or not of the parameter's type."""
+    params: dict[str, object] = dict(defaults())
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
     for key, text in meta.items():
         if key not in params and key != "__node":
@@ -93,6 +96,7 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
     params = recorded_parameters(files)
     params.update(overrides or {})
     try:
+        check_parameters(params)
         config = engine_config(params)
     except (ValueError, TypeError) as err:
         raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
@@ -109,14 +113,14 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
 
         recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
         recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in params.items()})
-    names = _topic_names(files)
+    names, recorded_qos = _topic_names(files)
     registered: set[str] = set()
 
-    def emit(topic: str, msg, log_ns: int, qos) -> None:
+    def emit(topic: str, msg, log_ns: int) -> None:
         if recorder is None:
             return
-        if topic not in registered:
-            recorder.add_topic(topic, type(msg), qos)
+        if topic not in registered:  # offered as recorded (outputs absent from the log: latched)
+            recorder.add_topic(topic, type(msg), recorded_qos.get(topic) or _LATCHED_QOS_YAML)
             registered.add(topic)
         recorder.write(topic, msg, log_ns)
 
@@ -131,8 +135,7 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
             report.solve_failures += 1
             new_counts.pop(stamp, None)
             new_targets.pop(stamp, None)
-            emit(names["target_attitude"], target_msg(None, stamp, str(params["orbital_frame_id"])), log_ns,
-                 LATCHED_QOS)
+            emit(names["target_attitude"], target_msg(None, stamp, str(params["orbital_frame_id"])), log_ns)
             return
         report.solves += 1
         poses, target, status = advice_to_msgs(advice, stamp, str(params["orbital_frame_id"]), NODE_NAME)
@@ -141,10 +144,10 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         if advice.target_index is not None:
             new_targets[stamp] = advice.dcm[advice.target_index]
         for leaf, msg in (("equilibria", poses), ("target_attitude", target), ("classification", status)):
-            emit(names[leaf], msg, log_ns, LATCHED_QOS)
+            emit(names[leaf], msg, log_ns)
 
     solve_stamp: int | None = None  # stamp of the recorded solve whose target comes next
-    for m in _messages(files, report.problems):
+    for m in read_logs(files, report.problems):
         if m.topic == PARAMETER_EVENTS_TOPIC:  # a parameter change accepted by the node, in time order
             if advisor_name and m.msg.node != advisor_name:
                 continue  # another node's parameters (a log of the whole graph)
@@ -154,11 +157,11 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
                 report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
                                                    f"parameter change ({type(err).__name__}: {err})")
                 continue
-            emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
+            emit(m.topic, m.msg, m.log_time_ns)
             if state.ready:  # the node re-solves its current inputs after a change: so do we
                 solve_and_emit(m.log_time_ns)
             continue
-        kind_in, kind_out = _kind(m.topic, INPUTS), _kind(m.topic, OUTPUTS)
+        kind_in, kind_out = leaf_kind(m.topic, INPUTS), leaf_kind(m.topic, OUTPUTS)
         if kind_out == "equilibria":  # one solve: equilibria first, then its decision on the target
             solve_stamp = stamp_to_ns(m.msg.header.stamp)
             recorded_counts[solve_stamp] = len(m.msg.poses)
@@ -174,7 +177,7 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         if kind_in is None:
             continue
         report.inputs += 1
-        emit(m.topic, m.msg, m.log_time_ns, INPUT_QOS)
+        emit(m.topic, m.msg, m.log_time_ns)
         try:
             changed = offer_message(state, kind_in, m.msg, m.log_time_ns)
         except (InvalidMessage, InputError, ValueError):
@@ -209,26 +212,38 @@ def _apply_parameter_event(state: AdvisorState, params: dict, event, overrides: 
     if not changed:
         return
     trial = {**params, **changed, **overrides}
-    config = engine_config(trial)  # raises for values the node would not have accepted
+    check_parameters(trial)  # raises for values the node would not have accepted
+    config = engine_config(trial)
     params.update(trial)
     state.engine.reconfigure(config)
     state.body_frame_id, state.orbital_frame_id = str(params["body_frame_id"]), str(params["orbital_frame_id"])
 
 
-def _topic_names(files: list[Path]) -> dict[str, str]:
-    """Leaf name → recorded topic name; outputs missing from the log get the inputs' namespace."""
+def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:
+    """(leaf name → recorded topic name, topic → its recorded ``offered_qos_profiles``);
+    outputs missing from the log get the inputs' namespace."""
     from .bag import list_topics
 
     names: dict[str, str] = {}
+    qos: dict[str, str] = {}
     for f in files:
         for info in list_topics(f):
-            leaf = _kind(info.topic, INPUTS + OUTPUTS)
+            qos.setdefault(info.topic, info.metadata.get("offered_qos_profiles", ""))
+            leaf = leaf_kind(info.topic, INPUTS + OUTPUTS)
             if leaf:
                 names.setdefault(leaf, info.topic)
     namespace = next((names[k].rsplit("/", 1)[0] for k in INPUTS if k in names), "")
     for leaf in OUTPUTS:
         names.setdefault(leaf, f"{namespace}/{leaf}")
-    return names
+    return names, qos
+
+
+#: The advisor's output QoS (reliable, transient-local, depth 1) as rosbag2 metadata, for
+#: outputs a log does not contain (``ros/qos.py``'s LATCHED_QOS; logs/ imports no ros/).
+_LATCHED_QOS_YAML = qos_profiles_yaml_from_dicts([{
+    "history": "keep_last", "depth": 1, "reliability": "reliable", "durability": "transient_local",
+    "deadline": {"sec": 0, "nsec": 0}, "lifespan": {"sec": 0, "nsec": 0}, "liveliness": "system_default",
+    "liveliness_lease_duration": {"sec": 0, "nsec": 0}, "avoid_ros_namespace_conventions": False}])
 
 
 @dataclass
@@ -258,43 +273,3 @@ def read_logs(files: list[Path], problems: ReadProblems | None = None) -> Iterab
         yield from read_messages(f, undecodable=problems.undecodable, scan_result=result)
         if not result.complete:
             problems.incomplete.append(f"{f}: incomplete, {result.reason}")
-
-
-def _messages(files: list[Path], problems: ReadProblems | None = None) -> Iterable[BagMessage]:
-    return read_logs(files, problems)
-
-
-def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print,
-            problems: ReadProblems | None = None) -> int:
-    """Republish the recorded inputs at recorded timing / ``rate``; returns the count sent.
-    ``problems`` collects undecodable messages and damaged file ends."""
-    import rclpy
-    from rclpy.node import Node
-
-    if not rate > 0:
-        raise ValueError("rate must be positive")
-    rclpy.init()
-    node = Node("bag_player", namespace=namespace)
-    pubs: dict[str, object] = {}
-    sent = 0
-    try:
-        msgs = [m for m in _messages(files, problems) if _kind(m.topic, INPUTS)]
-        if not msgs:
-            return 0
-        t0_log, t0_wall = msgs[0].log_time_ns, time.monotonic()
-        for m in msgs:
-            leaf = _kind(m.topic, INPUTS)
-            if leaf not in pubs:
-                pubs[leaf] = node.create_publisher(type(m.msg), leaf, INPUT_QOS)
-                time.sleep(0.2)  # give discovery a moment before the first message
-                t0_wall += 0.2
-            delay = t0_wall + (m.log_time_ns - t0_log) / 1e9 / rate - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
-            pubs[leaf].publish(m.msg)
-            sent += 1
-        log(f"republished {sent} input messages from {len(files)} file(s) at rate {rate:g}")
-        return sent
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()

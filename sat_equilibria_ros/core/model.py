@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InputError, InvalidInertia
+from ..errors import InputError, InvalidInertia
 
 #: Relative tolerance below which two principal moments are treated as equal.
 EQUAL_MOMENTS_RTOL = 1e-9

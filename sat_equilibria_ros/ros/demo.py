@@ -30,11 +30,12 @@ from scipy.spatial.transform import Rotation
 from msg_adapters import (inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_from_msg,
                           vector_to_msg)
 
-from .attitude import dcm_from_quaternion_xyzw, rotation_angle
-from .environment import CircularOrbit
-from .model import Spacecraft
-from .node import INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
-from .sim import SpacecraftSimulator
+from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..core.dynamics import SpacecraftSimulator
+from ..core.environment import MU_EARTH, CircularOrbit
+from ..core.model import Spacecraft
+from .node import EquilibriumAdvisor
+from .qos import INPUT_QOS, LATCHED_QOS
 
 CLOCK_QOS = QoSProfile(depth=10)
 
@@ -136,7 +137,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     adv_p = params["equilibrium_advisor"]["ros__parameters"]
     sc_p = params["simulated_spacecraft"]["ros__parameters"]
     ds_p = params["disturbance_source"]["ros__parameters"]
-    orbit = CircularOrbit.from_altitude(adv_p["orbit"]["altitude_m"], mu=adv_p["orbit"].get("mu", 3.986004418e14))
+    orbit = CircularOrbit.from_altitude(adv_p["orbit"]["altitude_m"], mu=adv_p["orbit"].get("mu", MU_EARTH))
     period = orbit.period_s
     out_dir.mkdir(parents=True, exist_ok=True)
     prefix = out_dir / "advisor"
@@ -207,7 +208,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
         executor.shutdown()
         rclpy.try_shutdown(context=context)
     if report and summary.mcap_files:
-        from .report import write_report
+        from ..logs.report import write_report
 
         summary.report = write_report(summary.mcap_files, out_dir / "report.png")
     summary.wall_s = time.perf_counter() - t_wall
@@ -236,9 +237,21 @@ def _note_changes(summary: DemoSummary, last: dict, v: dict, orbit_no: float) ->
     last["level"] = level
 
 
-def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0) -> int:
-    from .cli import default_config
+def default_config() -> Path:
+    """config/microsat_500km.yaml of the source tree, or of the installed share directory."""
+    import sys
 
+    from ..errors import UsageError
+
+    name = "microsat_500km.yaml"
+    for base in (Path(__file__).resolve().parents[2] / "config",
+                 Path(sys.prefix) / "share" / "sat_equilibria_ros" / "config"):
+        if (base / name).is_file():
+            return base / name
+    raise UsageError(f"cannot find the default parameter file {name}")
+
+
+def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0) -> int:
     config = config or default_config()
     out_dir = out_dir or Path(os.environ.get("SAT_EQUILIBRIA_OUT", "out/demo"))
     print(f"demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time")

@@ -30,8 +30,8 @@ from mcap.exceptions import EndOfFile
 from mcap.records import Channel, Chunk, DataEnd, Footer, Header, McapRecord, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader, breakup_chunk
 
-from sat_equilibria_ros.errors import LogError
-from sat_equilibria_ros.recorder import LIBRARY, McapFile, share_directory
+from ..errors import LogError
+from .recorder import LIBRARY, McapFile, share_directory
 
 __all__ = ["BagMessage", "MAX_CHUNK_BYTES", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover",
            "scan"]

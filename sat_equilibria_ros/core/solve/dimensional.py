@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...errors import InputError
 from ..environment import CircularOrbit
-from ..errors import InputError
 from ..model import Spacecraft, gravity_gradient_balance
 from .result import EquilibriumSet, Status, equilibrium_residual
 from .spectral import TORQUE_NORM2_MAX, solve_spectral

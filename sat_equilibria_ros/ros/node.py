@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import errno
 import json
-import math
 import sys
 from collections import Counter
 from pathlib import Path
@@ -47,78 +46,31 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile
 
 from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, classification_msg, offer_message, target_msg
 
-from .engine import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, engine_config
-from .environment import MU_EARTH, CircularOrbit
-from .errors import InputError, RecorderError
+from ..advisor.engine import Advice, AdvisorEngine, EngineConfig, Level
+from ..advisor.parameters import (NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA, ParameterSpec,
+                                  check_parameters, engine_config)
+from ..advisor.state import AdvisorState
+from ..errors import InputError, RecorderError
+from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS
 
-NODE_NAME = "equilibrium_advisor"
-#: MCAP metadata record holding the node's parameters (JSON values) at recorder start.
-PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
-#: Recorded topic of the node's accepted parameter changes (rcl_interfaces/ParameterEvent).
-PARAMETER_EVENTS_TOPIC = "/parameter_events"
 #: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
 REJECTION_REPORT_PERIOD_NS = 100_000_000
-#: Highest input rate per topic the node is sized for (Hz), and the input queue that holds a
-#: burst of a second at that rate while a solve or a file rotation keeps the executor busy.
-MAX_INPUT_RATE_HZ = 1000
-INPUT_DEPTH = MAX_INPUT_RATE_HZ
 #: With use_sim_time and no /clock for this long, the node says so on /rosout and /diagnostics.
 NO_CLOCK_WARN_S = 3.0
 
-#: Inputs: reliable, volatile (a late joiner needs no old torque), a second of burst at 1 kHz.
-INPUT_QOS = QoSProfile(depth=INPUT_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
-#: Outputs: the latest decision for late joiners.
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
-DIAGNOSTICS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
 
-
-def _double(description: str, lo: float, hi: float, step: float = 0.0, read_only: bool = False) -> ParameterDescriptor:
-    return ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE, description=description, read_only=read_only,
-                               floating_point_range=[FloatingPointRange(from_value=lo, to_value=hi, step=step)])
-
-
-def _bool(description: str, read_only: bool = False) -> ParameterDescriptor:
-    return ParameterDescriptor(type=ParameterType.PARAMETER_BOOL, description=description, read_only=read_only)
-
-
-def _string(description: str, read_only: bool = False) -> ParameterDescriptor:
-    return ParameterDescriptor(type=ParameterType.PARAMETER_STRING, description=description, read_only=read_only)
-
-
-#: name → (default, descriptor).  mcap.* are read-only: the recorder is opened at start-up.
-PARAMETERS: dict[str, tuple[object, ParameterDescriptor]] = {
-    "orbit.mean_motion": (0.0, _double("orbital rate ω0, rad/s; 0 = from orbit.altitude_m and orbit.mu", 0.0, 1.0)),
-    "orbit.altitude_m": (500e3, _double("circular orbit altitude above the Earth's equatorial radius, m", 0.0, 1e9)),
-    "orbit.mu": (MU_EARTH, _double("gravitational parameter of the central body, m^3/s^2", 1.0, 1e22)),
-    "damping": (0.0, _double("scalar damping on the rate relative to the orbital frame, N·m·s", 0.0, 1e6)),
-    "orbital_frame_id": ("orbital", _string("frame of published attitudes (non-empty)")),
-    "body_frame_id": ("base_link", _string("frame required on torque and inertia inputs")),
-    "orbit.type": ("circular", _string("circular (about one body) | libration (seed 001)")),
-    "libration.point": ("L1", _string("libration point L1..L5 (orbit.type libration)")),
-    "libration.mass_ratio": (0.012150584, _double("primaries' mass ratio μ = m2/(m1+m2)", 1e-12, 0.5)),
-    "libration.mean_motion": (0.0, _double("primaries' orbital rate, rad/s; 0 = Earth–Moon", 0.0, 1.0)),
-    "max_rate_hz": (10.0, _double("maximum re-solve rate, Hz", 0.01, 1000.0)),
-    "stale_timeout_s": (5.0, _double("torque or inertia received longer ago than this are stale (0 = never), s",
-                                     0.0, 1e6)),
-    "withdraw_when_stale": (True, _bool("withdraw the target (publish NO TARGET) while the torque or the inertia "
-                                        "is stale")),
-    "future_stamp_tolerance_s": (2.0, _double("reject inputs stamped further than this ahead of the node's clock, s",
-                                              0.0, 1e6)),
-    "hysteresis_deg": (2.0, _double("switch target only if another is closer by more than this, deg", 0.0, 180.0)),
-    "margin_period_s": (1.0, _double("recompute the target's torque margins at most this often while the target "
-                                     "stays (0 = every update), s", 0.0, 3600.0)),
-    "mcap.enabled": (False, _bool("record every input and output to MCAP", read_only=True)),
-    "mcap.path": ("out/advisor", _string("MCAP file prefix (directories are created)", read_only=True)),
-    "mcap.flush_period_s": (1.0, _double("MCAP flush period, s", 0.01, 3600.0, read_only=True)),
-    "mcap.max_file_mb": (64.0, _double("rotate MCAP files at this size, MB", 0.01, 1e6, read_only=True)),
-}
+def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
+    """The ROS descriptor of one entry of ``advisor.parameters.PARAMETERS`` (type, range, text)."""
+    kind = {bool: ParameterType.PARAMETER_BOOL, float: ParameterType.PARAMETER_DOUBLE,
+            str: ParameterType.PARAMETER_STRING}[type(spec.default)]
+    d = ParameterDescriptor(type=kind, description=spec.description, read_only=spec.read_only)
+    if spec.range is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=spec.range[0], to_value=spec.range[1], step=0.0)]
+    return d
 
 
 class EquilibriumAdvisor(Node):
@@ -126,9 +78,9 @@ class EquilibriumAdvisor(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(NODE_NAME, **kwargs)
-        for name, (default, descriptor) in PARAMETERS.items():
-            self.declare_parameter(name, default, descriptor)
-        self._check_parameters(self._params())
+        for name, spec in PARAMETERS.items():
+            self.declare_parameter(name, spec.default, descriptor(spec))
+        check_parameters(self._params())
         self.engine = AdvisorEngine(self._engine_config())
         self.state = AdvisorState(self.engine, self._param("body_frame_id"), self._param("orbital_frame_id"),
                                   future_tolerance_ns=int(self._param("future_stamp_tolerance_s") * 1e9))
@@ -185,28 +137,13 @@ class EquilibriumAdvisor(Node):
         p.update(overrides or {})
         return engine_config(p)
 
-    @staticmethod
-    def _check_parameters(p: dict) -> None:
-        """Raise ValueError with a reason when the combination is invalid."""
-        for name in ("orbital_frame_id", "body_frame_id"):
-            if not str(p[name]).strip():
-                raise ValueError(f"{name} must not be empty")
-        if p["orbit.type"] not in ("circular", "libration"):
-            raise ValueError("orbit.type must be 'circular' or 'libration'")
-        if p["libration.point"] not in ("L1", "L2", "L3", "L4", "L5"):
-            raise ValueError("libration.point must be one of L1..L5")
-        if p["orbit.mean_motion"] == 0.0:
-            CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"])
-        elif not (math.isfinite(p["orbit.mean_motion"]) and p["orbit.mean_motion"] > 0.0):
-            raise ValueError("orbit.mean_motion must be positive (or 0 to use the altitude)")
-
     def _on_set_parameters(self, params) -> SetParametersResult:
         proposed = self._params()
         for param in params:
             if param.name in PARAMETERS:
                 proposed[param.name] = param.value
         try:
-            self._check_parameters(proposed)
+            check_parameters(proposed)
             config = self._engine_config(proposed)
         except (ValueError, TypeError) as err:
             return SetParametersResult(successful=False, reason=str(err))
@@ -251,7 +188,7 @@ class EquilibriumAdvisor(Node):
         says why, /diagnostics carries it as an ERROR, and the node advises all the same)."""
         if not self._param("mcap.enabled"):
             return None
-        from .recorder import McapRecorder
+        from ..logs.recorder import McapRecorder
 
         try:
             recorder = McapRecorder(Path(str(self._param("mcap.path"))),

@@ -54,8 +54,8 @@ from typing import Any, Iterable
 import yaml
 from mcap.writer import CompressionType, Writer
 
-from sat_equilibria_ros import __version__
-from sat_equilibria_ros.errors import RecorderError
+from .. import __version__
+from ..errors import RecorderError
 
 __all__ = [
     "McapRecorder",
@@ -241,7 +241,11 @@ def qos_profiles_yaml(profiles: Any) -> str:
 
     as ``rosbag2_storage::serialize_rclcpp_qos_vector`` (``YAML::Dump``) writes it.
     """
-    dicts = qos_profile_dicts(profiles)
+    return qos_profiles_yaml_from_dicts(qos_profile_dicts(profiles))
+
+
+def qos_profiles_yaml_from_dicts(dicts: list[dict[str, Any]]) -> str:
+    """``qos_profiles_yaml`` of profiles already in rosbag2's mapping form (``qos_profile_dicts``)."""
     return _dump_yaml(dicts).rstrip("\n") if dicts else ""
 
 
@@ -667,7 +671,8 @@ class McapRecorder:
             self._metadata[name] = dict(data)
 
     def add_topic(self, topic: str, msg_class: type, qos: Any) -> None:
-        """Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, or a list of them).
+        """Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, a list of
+        them, or the ``offered_qos_profiles`` YAML text as another bag recorded it).
 
         Registering a topic again with the same type is a no-op; with another type, an error.
         """
@@ -679,7 +684,7 @@ class McapRecorder:
                 if known.msg_class is not msg_class:
                     raise ValueError(f"topic {topic} already recorded as {known.type_name}, not {type_name}")
                 return
-            metadata = {"offered_qos_profiles": qos_profiles_yaml(qos),
+            metadata = {"offered_qos_profiles": qos if isinstance(qos, str) else qos_profiles_yaml(qos),
                         "topic_type_hash": type_description_hash(type_name)}
             entry = _Topic(topic, msg_class, type_name, message_definition(type_name).encode("utf-8"), metadata)
             self._topics[topic] = entry

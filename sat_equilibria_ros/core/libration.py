@@ -1,5 +1,5 @@
-"""Libration points of the restricted circular three-body problem and the tidal tensor
-that lets ONE gravity-gradient model serve every environment (seed 001 §1, §2, §4).
+"""Libration points of the restricted circular three-body problem (seed 001 §1, §2, §4):
+positions, the potentials W1, W2, the tidal tensor in the seed's frame, h°_α, κ, κ1.
 
 Seed 001 (Rubanovsky) frame G0xyz: origin at the barycentre of the primaries M1, M2, x
 through G1 → G2, z along the angular velocity Ω of the primaries, y along the motion of
@@ -7,49 +7,8 @@ G2; lengths in units of the primaries' distance a.  With μ = m2/(m1 + m2) the s
 p = (1 − w)/(1 + w), w = m2/m1, is p = 1 − 2μ and (1.1) puts G1 at a1' = −μ, G2 at
 a2' = 1 − μ; the mass fractions are μ1' = (1 + p)/2, μ2' = (1 − p)/2.
 
-Frame convention of this package (the same for every environment)
------------------------------------------------------------------
-The *rotating frame* has axes X, Y, Z with Y along the frame's angular velocity (the orbit
-normal) — exactly the orbital frame of seed 000 for a circular orbit.  At a libration
-point it is the seed's frame re-labelled::
-
-    X = seed y   (along-track),   Y = seed z   (normal, along Ω),   Z = seed x   (G1 → G2)
-
-(right-handed: Z = X × Y).  For a circular orbit about one body (μ → 0, the body at
-x' = 1) this is X along the velocity, Y the orbit normal, Z radially outward.  DCMs have
-rows = X, Y, Z expressed in body axes (v_frame = R · v_body); ``SEED_FROM_FRAME`` maps
-frame components to seed (x, y, z) components.
-
-Tidal tensor (derivation from W2 of (1.7) of seed 001)
-------------------------------------------------------
-MacCullagh's formula for primary i at r_i = |d_i| (d_i from the satellite to G_i) gives
-the attitude part of −U_i as (3/2)(μ_i/r_i⁵) d_iᵀ (R J Rᵀ) d_i − (μ_i/(2 r_i³)) tr J.  In
-units of Ω² (Ω² a³ = f(m1 + m2)) the sum is (3/2) tr(H R J Rᵀ) − h tr J / 2 with the
-symmetric, dimensionless **tidal tensor**
-
-    H = Σ_i μ_i' d_i' d_i'ᵀ / r_i'^5,        h = tr H = Σ_i μ_i' / r_i'^3.
-
-Its entries are the seed's h_α, h_β, h_γ, h_αβ, h_βγ, h_γα of (1.7) (where the printed
-"r_1'^3" of h_α must read r_1'^5, as in (2.1)).  The attitude potential of a gyrostat
-(rotor momentum k, body axes) at rest in the rotating frame is, in SI units,
-
-    V(R) = ω0² [ (3/2) tr(H R J Rᵀ) − ½ yᵀ J y ] − ω0 k · y,      y = R[1] (seed: γ),
-
-ω0 = Ω the frame rate.  A circular orbit about one body is H = Z Zᵀ (h°_α = 1): V is then
-the Jacobi potential of seed 000 and its stationarity is ω0²(y × Jy − 3 z × Jz) + ω0 y × k
-= T.  At a point in the plane of the primaries Y is an eigenvector of H (h_βγ = h_γα = 0),
-and modulo multiples of I (which only add tr J)
-
-    (3/2) H − ½ Y Yᵀ  ≅  −½ q (Y Yᵀ − 3 h_eff U Uᵀ),
-
-with U the unit eigenvector of the largest in-plane eigenvalue h_u (the *tidal axis*), h_w
-the other in-plane eigenvalue, h_Y = Yᵀ H Y:  q = 1 + 3 (h_w − h_Y),  h_eff = (h_u − h_w)/q.
-So every environment is the circular-orbit problem with 3 → 3 h_eff, the rate scaled by
-q (ω0² → q ω0², ω0 k → ω0 k) and the radial axis Z → U:
-
-* circular orbit:       q = 1,  h_eff = 1,      U = Z;
-* collinear L1, L2, L3: q = 1,  h_eff = h°_α,   U = Z (the x axis), (2.1) of seed 001;
-* triangular L4, L5:    q = κ1, h_eff = κ,      U = β', (4.3)–(4.5) of seed 001.
+Frames: see ``environment.py`` (the rotating frame X, Y, Z, its relation to the seed's frame
+G0xyz, and the tidal tensor H that lets ONE gravity-gradient model serve every environment).
 
 Garbled in the transcription and re-derived here (see the functions below): (4.1) must read
 W2° = ½ Σ {[¾(α_s² + 2√3 p α_s β_s sign y' + 3 β_s²) − γ_s²] A_s' − 2 k_s' γ_s}; (4.2) is
@@ -60,7 +19,7 @@ D_s = α_s² + 2√3 p α_s β_s sign y' + 3 β_s² ("d_s²" is α_s²); (4.3) i
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -259,115 +218,6 @@ def x_C(mu: float) -> float:
 # --------------------------------------------------------------------------- environments
 
 @dataclass(frozen=True)
-class TidalEnvironment:
-    """A rotating frame (rate ω0 about Y, rad/s) and the tidal tensor H (frame components,
-    units of ω0²) of the gravity gradient acting on a body at rest in it.
-
-    V(R) = ω0² [(3/2) tr(H R J Rᵀ) − ½ yᵀJy] − ω0 k·y (module docstring).  ``reduced``
-    gives (q, h_eff, Q): Q rows = X', Y, U (the tidal frame, frame components), with
-    (3/2)H − ½YYᵀ ≅ −½ q (YYᵀ − 3 h_eff UUᵀ).
-    """
-
-    mean_motion: float
-    tidal: np.ndarray
-    kind: str = "circular"
-    point: str | None = None
-    mass_ratio: float | None = None
-    q: float = field(init=False)
-    h_eff: float = field(init=False)
-    tidal_frame: np.ndarray = field(init=False)
-
-    def __post_init__(self) -> None:
-        w0 = float(self.mean_motion)
-        if not (math.isfinite(w0) and w0 > 0.0):
-            raise ValueError(f"mean motion must be a positive finite rad/s value, got {self.mean_motion!r}")
-        H = np.array(self.tidal, dtype=float)
-        if H.shape != (3, 3) or not np.allclose(H, H.T, atol=1e-14 * max(1.0, np.abs(H).max())):
-            raise ValueError("tidal tensor must be a symmetric 3x3 matrix")
-        H = 0.5 * (H + H.T)
-        if abs(H[0, 1]) + abs(H[1, 2]) > 1e-12 * max(1.0, np.abs(H).max()):
-            raise ValueError("the frame's rotation axis Y must be an eigenvector of the tidal tensor "
-                             "(a point in the plane of the primaries)")
-        block = H[np.ix_([0, 2], [0, 2])]
-        vals, vecs = np.linalg.eigh(block)
-        h_w, h_u = float(vals[0]), float(vals[1])
-        u = vecs[:, 1]
-        # sign: U·X > 0 (β' of section 4 of seed 001 has X = seed-y component cos θ > 0);
-        # U = +Z when U ⟂ X (the collinear points, the circular orbit)
-        if u[0] < -1e-15 or (abs(u[0]) <= 1e-15 and u[1] < 0):
-            u = -u
-        U = np.array([u[0], 0.0, u[1]])
-        if abs(h_u - h_w) <= 1e-15 and np.abs(H).max() > 0:
-            U = np.array([0.0, 0.0, 1.0])
-        h_Y = float(H[1, 1])
-        q = 1.0 + 3.0 * (h_w - h_Y)
-        if not q > 0.0:
-            raise ValueError(f"tidal tensor gives a non-positive rate factor q = {q}")
-        Y = np.array([0.0, 1.0, 0.0])
-        Q = np.array([np.cross(Y, U), Y, U])
-        object.__setattr__(self, "mean_motion", w0)
-        object.__setattr__(self, "tidal", H)
-        object.__setattr__(self, "q", q)
-        object.__setattr__(self, "h_eff", (h_u - h_w) / q)
-        object.__setattr__(self, "tidal_frame", Q)
-
-    @classmethod
-    def circular(cls, mean_motion: float) -> "TidalEnvironment":
-        """Circular orbit about one body: H = Z Zᵀ (h°_α = 1), seed 000's orbital frame."""
-        return cls(mean_motion, np.diag([0.0, 0.0, 1.0]), "circular")
-
-    @classmethod
-    def libration(cls, point: str, mass_ratio: float = MU_EARTH_MOON,
-                  mean_motion: float = MEAN_MOTION_EARTH_MOON) -> "TidalEnvironment":
-        """Centre of mass at Lk of primaries with μ = ``mass_ratio``, frame rate ``mean_motion``."""
-        pos = point_position(mass_ratio, point)
-        H = FRAME_FROM_SEED @ tidal_tensor_seed(mass_ratio, pos) @ SEED_FROM_FRAME
-        return cls(mean_motion, H, "libration", point, float(mass_ratio))
-
-    # -- physics ------------------------------------------------------------------------
-
-    def potential(self, dcm, inertia, rotor_momentum=(0.0, 0.0, 0.0)) -> np.ndarray:
-        """V(R) in J (module docstring) for DCMs (n, 3, 3) or (3, 3), body-frame J and k."""
-        R = np.asarray(dcm, dtype=float)
-        J = np.asarray(inertia, dtype=float)
-        k = np.asarray(rotor_momentum, dtype=float)
-        w0 = self.mean_motion
-        RJR = R @ J @ np.swapaxes(R, -1, -2)
-        y = R[..., 1, :]
-        return w0 * w0 * (1.5 * np.einsum("ij,...ij->...", self.tidal, RJR) - 0.5 * RJR[..., 1, 1]) - w0 * (y @ k)
-
-    def gravity_torque(self, dcm, inertia) -> np.ndarray:
-        """Gravity-gradient torque (N·m, body axes) 3 ω0² vee(J N − N J), N = Rᵀ H R.
-
-        For H = Σ h_i u_i u_iᵀ this is 3 ω0² Σ h_i ũ_i × J ũ_i (ũ_i in body axes): for the
-        circular orbit 3 ω0² z × Jz (seed 000 (1.2)).
-        """
-        R = np.asarray(dcm, dtype=float)
-        J = np.asarray(inertia, dtype=float)
-        N = np.swapaxes(R, -1, -2) @ self.tidal @ R
-        C = J @ N - N @ J
-        return 3.0 * self.mean_motion**2 * np.stack((C[..., 2, 1], C[..., 0, 2], C[..., 1, 0]), axis=-1)
-
-    def equilibrium_residual(self, dcm, inertia, rotor_momentum=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0)) -> np.ndarray:
-        """Torque balance (N·m, body axes) of an attitude at rest in the frame, zero at equilibrium:
-
-            ω0² y × Jy + ω0 y × k − τ_g(R) − T    (Euler's equation with ω = ω0 y, L = Jω + k).
-        """
-        R = np.asarray(dcm, dtype=float)
-        J = np.asarray(inertia, dtype=float)
-        y = R[..., 1, :]
-        w0 = self.mean_motion
-        k = np.asarray(rotor_momentum, dtype=float)
-        return (w0 * w0 * np.cross(y, y @ J.T) + w0 * np.cross(y, np.broadcast_to(k, y.shape))
-                - self.gravity_torque(R, J) - np.asarray(torque, dtype=float))
-
-    def to_dict(self) -> dict:
-        return {"kind": self.kind, "point": self.point, "mass_ratio": self.mass_ratio,
-                "mean_motion": self.mean_motion, "tidal_tensor": self.tidal.tolist(),
-                "q": self.q, "h_eff": self.h_eff, "tidal_axis": self.tidal_frame[2].tolist()}
-
-
-@dataclass(frozen=True)
 class LibrationPoint:
     """Everything seed 001 uses about one point (seed frame, units of a and Ω)."""
 
@@ -411,21 +261,8 @@ def libration_point(name: str, mass_ratio: float = MU_EARTH_MOON) -> LibrationPo
     return LibrationPoint(name, mu, pos, p, h0, None, None, theta_triangular(mu, pos[1]), kap, kap1, x_C(mu), H)
 
 
-def environment(orbit_type: str = "circular", *, mean_motion: float, point: str | None = None,
-                mass_ratio: float = MU_EARTH_MOON) -> TidalEnvironment:
-    """Factory for the node/CLI parameters ``orbit.type`` (circular | libration),
-    ``libration.point``, ``libration.mass_ratio``, ``libration.mean_motion``."""
-    if orbit_type == "circular":
-        return TidalEnvironment.circular(mean_motion)
-    if orbit_type == "libration":
-        if point is None:
-            raise ValueError("a libration environment needs a point L1..L5")
-        return TidalEnvironment.libration(point, mass_ratio, mean_motion)
-    raise ValueError(f"orbit type must be 'circular' or 'libration', got {orbit_type!r}")
-
-
 __all__ = ["DISTANCE_EARTH_MOON", "DISTANCE_SUN_EARTH", "FRAME_FROM_SEED", "LibrationPoint",
            "MEAN_MOTION_EARTH_MOON", "MEAN_MOTION_SUN_EARTH", "MU_EARTH_MOON", "MU_SUN_EARTH", "POINTS",
-           "SEED_FROM_FRAME", "TidalEnvironment", "collinear_point", "environment", "gradient_w2",
+           "SEED_FROM_FRAME", "collinear_point", "gradient_w2",
            "hessian_w1", "kappa_triangular", "libration_point", "libration_points", "p_of_mu",
            "point_position", "primaries", "theta_triangular", "tidal_tensor_seed", "w1", "x_C"]

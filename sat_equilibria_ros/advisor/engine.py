@@ -1,7 +1,8 @@
 """The advisory computation, free of ROS: inputs → equilibria, stability, target, verdict.
 
-The node and the offline replay both call ``AdvisorEngine.advise``, so a recorded log
-re-solved with the current code gives what the node would publish now.
+The node and the offline replay both call ``AdvisorEngine.advise`` (through
+``state.AdvisorState``), so a recorded log re-solved with the current code gives what the
+node would publish now.
 Units: inertia kg·m² and torque N·m in body axes, mean motion rad/s, damping N·m·s.
 """
 
@@ -15,14 +16,13 @@ from functools import cached_property
 
 import numpy as np
 
-from .advisor import TargetTracker
-from .errors import InputError, SolverError
-from .margins import Margin, equilibrium_margin
-from .attitude import quaternions_xyzw, rotation_angle
-from .model import Spacecraft
-from .regions import boundary_distance, region_label
-from .solve import DimensionalSolution, Status, solve_dimensional
-from .stability import StabilityBatch, Verdict, assess_batch
+from ..core.attitude import quaternions_xyzw, rotation_angle
+from ..core.margins import Margin, equilibrium_margin
+from ..core.model import Spacecraft
+from ..core.regions import boundary_distance, region_label
+from ..core.solve import DimensionalSolution, Status, solve_dimensional
+from ..core.stability import StabilityBatch, assess_batch
+from .tracking import TargetTracker
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
 BOUNDARY_SEARCH = 0.25
@@ -108,15 +108,47 @@ class Advice:
                 "margin_fold_abc": fmt["fold_abc"], "margin_stability_nm": fmt["stability_nm"]}
 
 
+@dataclass(frozen=True, eq=False)
+class _Solved:
+    """The last solve, reused for an attitude-only update (same inputs, same configuration)."""
+
+    key: tuple
+    config: EngineConfig
+    solution: DimensionalSolution
+    dcm: np.ndarray
+    stability: StabilityBatch
+
+
+@dataclass(frozen=True, eq=False)
+class _Boundary:
+    """The last boundary search: where, what it found, with which configuration."""
+
+    abc: np.ndarray
+    distance: float
+    config: EngineConfig
+
+
+@dataclass(frozen=True, eq=False)
+class _MarginMemo:
+    """The last target margin and what it depends on."""
+
+    inertia: bytes
+    config: EngineConfig
+    target_dcm: np.ndarray
+    torque: np.ndarray
+    margin: Margin
+
+
 class AdvisorEngine:
-    """Stateful only through the target tracker (hysteresis, continuity)."""
+    """Stateful only through the target tracker (hysteresis, continuity) and three memos
+    that never change an answer (the last solve, boundary search and margin)."""
 
     def __init__(self, config: EngineConfig) -> None:
         self.config = config
         self.tracker = TargetTracker(hysteresis_rad=math.radians(config.hysteresis_deg))
-        self._cache = None  # (inputs key, (solution, dcms, stability)) of the last advice
-        self._boundary_cache = None  # (abc, distance, config) of the last boundary search
-        self._margin_cache = None  # (key, target DCM, torque, config, Margin) of the last margin
+        self._solved: _Solved | None = None
+        self._boundary: _Boundary | None = None
+        self._margin: _MarginMemo | None = None
 
     def reconfigure(self, config: EngineConfig) -> None:
         self.config = config
@@ -135,8 +167,8 @@ class AdvisorEngine:
         dimensionless torque, or the gyrostat's reduced κ and τ): cheap, no solve — what the
         input gate checks before an input may replace the one in force."""
         if self._gyrostat_mode(rotor_momentum):
-            from .gyrostat import reduced_parameters
-            from .libration import TidalEnvironment
+            from ..core.environment import TidalEnvironment
+            from ..core.gyrostat import reduced_parameters
 
             env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
             reduced_parameters(spacecraft, np.zeros(3) if rotor_momentum is None else rotor_momentum, env, torque)
@@ -149,11 +181,11 @@ class AdvisorEngine:
         see ``complete``).  Raises ``InputError`` for inputs that cannot be used and
         ``SolverError`` when a solver fails on usable ones."""
         t0 = time.perf_counter()
-        # the config object itself (not its value: it may hold arrays) keys the cache
         key = (spacecraft.inertia.tobytes(), np.asarray(torque, float).tobytes(),
-               None if rotor_momentum is None else np.asarray(rotor_momentum, float).tobytes(), id(self.config))
-        if self._cache is not None and self._cache[0] == key and self._cache[2] is self.config:
-            sol, dcms, stab = self._cache[1]  # an attitude-only update: same equilibria
+               None if rotor_momentum is None else np.asarray(rotor_momentum, float).tobytes())
+        solved = self._solved  # the configuration object itself (it may hold arrays) must be the same
+        if solved is not None and solved.key == key and solved.config is self.config:
+            sol, dcms, stab = solved.solution, solved.dcm, solved.stability  # an attitude-only update
         elif self._gyrostat_mode(rotor_momentum):
             sol, dcms, stab = self._gyrostat(spacecraft, torque, rotor_momentum)
         else:
@@ -162,7 +194,7 @@ class AdvisorEngine:
             dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
             stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
                                 quadruples=sol.equilibria.quadruples)
-        self._cache = (key, (sol, dcms, stab), self.config)
+        self._solved = _Solved(key, self.config, sol, dcms, stab)
         stable = stab.stable_mask
         update = self.tracker.update(dcms, stable, attitude_dcm)
         index = update.index
@@ -178,8 +210,8 @@ class AdvisorEngine:
     def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
         """Seed 001 path: every equilibrium of the gyrostat (certified homotopy; for large rotor
         momentum a proof that the real equilibria found are all of them) and its stability."""
-        from .gyrostat import assess_gyrostat, solve_gyrostat
-        from .libration import TidalEnvironment
+        from ..core.environment import TidalEnvironment
+        from ..core.gyrostat import assess_gyrostat, solve_gyrostat
 
         env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
         k = np.zeros(3) if rotor_momentum is None else rotor_momentum
@@ -187,12 +219,7 @@ class AdvisorEngine:
         if sol.status is not Status.ISOLATED:  # none, or not proved complete: nothing to advise on
             return sol, np.empty((0, 3, 3)), assess_batch(np.empty((0, 3, 3)), inertia=spacecraft.inertia,
                                                           mean_motion=env.mean_motion)
-        results = assess_gyrostat(sol, self.config.damping) if sol.count else []
-        ev = np.array([[complex(*e) for e in r["eigenvalues_normalized"]] for r in results]).reshape(-1, 6)
-        mr = np.array([r["max_real_part_normalized"] for r in results])
-        verdicts = tuple(Verdict(r["verdict"]) for r in results)
-        stab = StabilityBatch(env.mean_motion, ev, mr, verdicts, np.empty((0, 6, 6)))
-        return sol, sol.equilibria.dcm, stab
+        return sol, sol.equilibria.dcm, assess_gyrostat(sol, self.config.damping)
 
     def complete(self, advice: Advice, margin: bool = True, reuse_margin: bool = False) -> Advice:
         """The advice with what the target does not need: the distance to the nearest region
@@ -217,17 +244,17 @@ class AdvisorEngine:
         value = None
         if margin and advice.target_index is not None:
             i = advice.target_index
-            key = (id(cfg), sol.spacecraft.inertia.tobytes())
-            cached = self._margin_cache
-            if (reuse_margin and cached is not None and cached[0] == key and cached[3] is cfg
-                    and float(rotation_angle(cached[1], advice.dcm[i])) < 1e-2
-                    and np.linalg.norm(sol.torque_body - cached[2]) < 0.05 * _finite_or(cached[4].fold_nm, 0.0)):
-                value = cached[4]
+            inertia = sol.spacecraft.inertia.tobytes()
+            memo = self._margin
+            if (reuse_margin and memo is not None and memo.inertia == inertia and memo.config is cfg
+                    and float(rotation_angle(memo.target_dcm, advice.dcm[i])) < 1e-2
+                    and math.dist(sol.torque_body, memo.torque) < 0.05 * _finite_or(memo.margin.fold_nm, 0.0)):
+                value = memo.margin
             else:
                 try:
                     value = equilibrium_margin(sol, i, cfg.damping,
                                                float(advice.stability.max_real_part_normalized[i]) * sol.mean_motion)
-                    self._margin_cache = (key, advice.dcm[i], sol.torque_body.copy(), cfg, value)
+                    self._margin = _MarginMemo(inertia, cfg, advice.dcm[i], sol.torque_body.copy(), value)
                 except (ArithmeticError, ValueError, np.linalg.LinAlgError):
                     value = None  # advisory: never lose the classification for it
         return replace(advice, boundary_distance=distance, level=level, message=message, margin=value)
@@ -238,10 +265,10 @@ class AdvisorEngine:
         is recomputed when δ exceeds a quarter of the cached value (the reported number is
         then within 25 %) or when the true distance could fall below the WARN threshold."""
         p = np.asarray(abc, dtype=float)
-        cache = self._boundary_cache
-        if cache is not None and cache[2] is cfg:
-            delta = math.dist(p, cache[0])  # (hypot: no overflow for a torque far beyond the bound)
-            d = cache[1]
+        memo = self._boundary
+        if memo is not None and memo.config is cfg:
+            delta = math.dist(p, memo.abc)  # (hypot: no overflow for a torque far beyond the bound)
+            d = memo.distance
             # the sampled part of d is an upper bound good to a factor 2 (shell radii double):
             # d/2 − δ is a lower bound of the true distance after the move
             if math.isinf(d):
@@ -250,7 +277,7 @@ class AdvisorEngine:
             elif math.isfinite(d) and delta <= 0.25 * d and 0.5 * d - delta >= cfg.near_boundary:
                 return d
         d = boundary_distance(*p, near=cfg.near_boundary, limit=BOUNDARY_SEARCH)
-        self._boundary_cache = (p, d, cfg) if not math.isnan(d) else None
+        self._boundary = _Boundary(p, d, cfg) if not math.isnan(d) else None
         return d
 
     def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
@@ -270,155 +297,7 @@ class AdvisorEngine:
         return Level.OK, base + f"; target #{index}"
 
 
-@dataclass
-class InputSlot:
-    """The last accepted value of one input, its header stamp and its arrival time (ns)."""
-
-    value: object = None
-    stamp_ns: int | None = None
-    received_ns: int | None = None
-
-
-#: Default largest lead of an input's header stamp over the clock of the receiver, s.
-FUTURE_TOLERANCE_S = 2.0
-
-
-class AdvisorState:
-    """Input gating shared by the node and the offline replay (no ROS).
-
-    ``offer_*`` validate one input (frame id, stamp, values are already arrays; the input
-    together with the others in force must give finite derived quantities — the
-    dimensionless torque, the reduced rotor momentum), store it and say whether the advice
-    must be recomputed; an ``InputError``/``ValueError`` rejects it and leaves the last good
-    state untouched.  Stamps (ns, the header stamps) must not be older than the last
-    accepted one of the same input, nor ahead of ``now_ns`` (the receiver's clock: ROS or
-    simulated time) by more than ``future_tolerance_ns``; after the clock jumps back (a
-    /clock reset, a bag looping) a last stamp that now lies in the future no longer blocks
-    the input.  ``advise`` solves; if that fails, ``rollback`` restores the inputs of the
-    last successful solve (a failing input never becomes the state).
-    Torque: N·m, body axes.  Inertia: kg·m², body axes.  Attitude: DCM body → orbital.
-    """
-
-    REQUIRED = ("disturbance_torque", "inertia")
-
-    def __init__(self, engine: AdvisorEngine, body_frame_id: str, orbital_frame_id: str,
-                 future_tolerance_ns: int = int(FUTURE_TOLERANCE_S * 1e9)) -> None:
-        self.engine = engine
-        self.body_frame_id = body_frame_id
-        self.orbital_frame_id = orbital_frame_id
-        self.future_tolerance_ns = int(future_tolerance_ns)
-        self.torque, self.inertia, self.attitude = InputSlot(), InputSlot(), InputSlot()
-        self.rotor = InputSlot()  # optional gyrostat rotor momentum, N·m·s, body axes
-        self.time_jumps = 0  # times a last stamp was found ahead of the clock (clock reset)
-        self._good: dict[str, InputSlot] | None = None  # the inputs of the last successful solve
-
-    @property
-    def slots(self) -> dict[str, InputSlot]:
-        """Input name (the topic's leaf) → slot."""
-        return {"disturbance_torque": self.torque, "inertia": self.inertia, "attitude": self.attitude,
-                "rotor_momentum": self.rotor}
-
-    @property
-    def ready(self) -> bool:
-        """True once a valid torque and a valid inertia have arrived."""
-        return self.torque.value is not None and self.inertia.value is not None
-
-    @property
-    def newest_stamp_ns(self) -> int:
-        return max(s.stamp_ns for s in (self.torque, self.inertia, self.attitude, self.rotor) if s.stamp_ns is not None)
-
-    def stale(self, now_ns: int, timeout_ns: int) -> list[str]:
-        """Required inputs (torque, inertia) missing or received more than ``timeout_ns`` before
-        ``now_ns`` (``timeout_ns`` ≤ 0: nothing is ever stale, only missing)."""
-        out = []
-        for name in self.REQUIRED:
-            slot = self.slots[name]
-            if slot.received_ns is None or (timeout_ns > 0 and now_ns - slot.received_ns > timeout_ns):
-                out.append(name)
-        return out
-
-    def offer_torque(self, torque: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
-        self._frame(frame_id, self.body_frame_id, "body_frame_id")
-        T = np.asarray(torque, dtype=float)
-        if self.inertia.value is not None:
-            self.engine.check_inputs(self.inertia.value, T, self.rotor.value)
-        return self._store(self.torque, T, stamp_ns, now_ns)
-
-    def offer_inertia(self, inertia: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
-        self._frame(frame_id, self.body_frame_id, "body_frame_id")
-        sc = self.engine.spacecraft(inertia)
-        if self.torque.value is not None:
-            self.engine.check_inputs(sc, self.torque.value, self.rotor.value)
-        return self._store(self.inertia, sc, stamp_ns, now_ns)
-
-    def offer_attitude(self, dcm: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
-        self._frame(frame_id, self.orbital_frame_id, "orbital_frame_id")
-        return self._store(self.attitude, np.asarray(dcm, dtype=float), stamp_ns, now_ns)
-
-    def offer_rotor_momentum(self, momentum: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
-        self._frame(frame_id, self.body_frame_id, "body_frame_id")
-        k = np.asarray(momentum, dtype=float)
-        if self.inertia.value is not None and self.torque.value is not None:
-            self.engine.check_inputs(self.inertia.value, self.torque.value, k)
-        return self._store(self.rotor, k, stamp_ns, now_ns)
-
-    def advise(self) -> Advice:
-        """Solve with the inputs in force; on success they become the last good state."""
-        advice = self.engine.advise(self.inertia.value, self.torque.value, self.attitude.value, self.rotor.value)
-        self._good = {name: replace(slot) for name, slot in self.slots.items()}
-        return advice
-
-    def rollback(self) -> list[str]:
-        """After a failed ``advise``: restore the inputs of the last successful solve (or none).
-        Returns the names of the inputs that were put back."""
-        changed = []
-        for name, slot in self.slots.items():
-            good = self._good.get(name, InputSlot()) if self._good is not None else InputSlot()
-            if slot.stamp_ns != good.stamp_ns or slot.value is not good.value:
-                changed.append(name)
-            slot.value, slot.stamp_ns, slot.received_ns = good.value, good.stamp_ns, good.received_ns
-        return changed
-
-    @staticmethod
-    def _frame(frame_id: str, want: str, parameter: str) -> None:
-        if frame_id != want:
-            raise InputError(f"frame_id {frame_id!r} is not {parameter} {want!r}")
-
-    def _store(self, slot: InputSlot, value, stamp_ns: int, now_ns: int) -> bool:
-        if stamp_ns > now_ns + self.future_tolerance_ns:
-            raise InputError(f"stamp {stamp_ns / 1e9:.9f} s is {(stamp_ns - now_ns) / 1e9:.3g} s ahead of the clock "
-                             f"({now_ns / 1e9:.9f} s; tolerance {self.future_tolerance_ns / 1e9:g} s)")
-        if slot.stamp_ns is not None and stamp_ns < slot.stamp_ns:
-            if slot.stamp_ns > now_ns + self.future_tolerance_ns:
-                self.time_jumps += 1  # the clock went back (a reset): the old order no longer holds
-            else:
-                raise InputError(f"stamp {stamp_ns} ns is older than the last accepted {slot.stamp_ns} ns")
-        changed = slot.value is None or not _same(slot.value, value)
-        slot.value, slot.stamp_ns, slot.received_ns = value, stamp_ns, now_ns
-        return changed and self.ready
-
-
-def _same(a, b) -> bool:
-    if isinstance(a, Spacecraft):
-        return np.array_equal(a.inertia, b.inertia)
-    return np.array_equal(a, b)
-
-
 def _finite_or(value: float, default: float) -> float:
     return value if math.isfinite(value) else default
 
 
-def engine_config(params: dict) -> EngineConfig:
-    """EngineConfig from the node's parameter values (the node and the replay share it)."""
-    from .environment import CircularOrbit
-
-    w0 = params["orbit.mean_motion"] or CircularOrbit.from_altitude(params["orbit.altitude_m"],
-                                                                     mu=params["orbit.mu"]).mean_motion
-    environment = None
-    if params.get("orbit.type", "circular") == "libration":
-        from .libration import MEAN_MOTION_EARTH_MOON, TidalEnvironment
-
-        w0 = params.get("libration.mean_motion") or MEAN_MOTION_EARTH_MOON
-        environment = TidalEnvironment.libration(params["libration.point"], params["libration.mass_ratio"], w0)
-    return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
-                        hysteresis_deg=float(params["hysteresis_deg"]), environment=environment)

@@ -6,7 +6,7 @@ inertia tensor, a torque in N·m and an orbit, answers in the user's body frame.
 
 import math
 
-from ..errors import InputError
+from ...errors import InputError
 from .dimensional import DimensionalSolution, solve_dimensional
 from .result import EquilibriumSet, Status, equilibrium_residual
 from .spectral import solve_spectral

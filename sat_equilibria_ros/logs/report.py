@@ -17,7 +17,7 @@ import numpy as np
 
 from msg_adapters import quaternion_from_msg, target_from_msg
 
-from .attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 
 
 @dataclass
@@ -39,7 +39,7 @@ class Timeline:
 
 
 def timeline(files: list[Path]) -> Timeline:
-    from .engine import engine_config
+    from ..advisor.parameters import engine_config
     from .replay import recorded_parameters
 
     tl = Timeline()

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .attitude import rotation_angle
+from ..core.attitude import rotation_angle
 
 TARGET_VANISHED = "target_vanished"
 TARGET_LOST_STABILITY = "target_lost_stability"

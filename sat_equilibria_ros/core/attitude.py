@@ -50,3 +50,17 @@ def rotation_angle(dcm_a: np.ndarray, dcm_b: np.ndarray) -> np.ndarray:
                       + (M[..., 1, 0] - M[..., 0, 1]) ** 2)
     c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
     return np.arctan2(s, c)
+
+
+SKEW_BASIS = np.zeros((3, 9))
+for _k, (_i, _j, _sign) in enumerate([(2, 1, 1.0), (1, 2, -1.0), (0, 2, 1.0), (2, 0, -1.0), (1, 0, 1.0), (0, 1, -1.0)]):
+    # component k//2 of v lands at (i, j) with the given sign: [v]× v' = v × v'
+    SKEW_BASIS[_k // 2, 3 * _i + _j] = _sign
+del _k, _i, _j, _sign
+
+
+def skew(v) -> np.ndarray:
+    """[v]× (the cross-product matrix, [v]× u = v × u) for v of shape (..., 3) → (..., 3, 3).
+    The package's one skew operator (stability, gyrostat, certificates)."""
+    v = np.asarray(v, dtype=float)
+    return (v @ SKEW_BASIS).reshape(v.shape[:-1] + (3, 3))

@@ -1,0 +1,11 @@
+"""The ROS-free decision layer: what is in force (``state``), inputs → advice (``engine``),
+target tracking with hysteresis (``tracking``), the parameter table (``parameters``).
+Imports only ``core``."""
+
+from .engine import Advice, AdvisorEngine, EngineConfig, Level
+from .parameters import PARAMETERS, check_parameters, engine_config
+from .state import AdvisorState, InputSlot
+from .tracking import TargetTracker, TargetUpdate, nearest_stable
+
+__all__ = ["PARAMETERS", "Advice", "AdvisorEngine", "AdvisorState", "EngineConfig", "InputSlot", "Level",
+           "TargetTracker", "TargetUpdate", "check_parameters", "engine_config", "nearest_stable"]

@@ -1,0 +1,123 @@
+"""The advisor's parameters as plain data: names, defaults, ranges, meaning (no ROS).
+
+The node declares them from this table (``ros/node.py`` turns each entry into a ROS
+parameter descriptor), the offline replay reads a log's recorded values against it, and
+``engine_config`` maps values to the engine's configuration; ``check_parameters`` is the
+one validation of a combination of values (the node refuses a set that fails it and keeps
+the old values; the replay refuses a log whose recorded values fail it).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..core.environment import MU_EARTH, CircularOrbit
+from ..errors import InputError
+from .engine import EngineConfig
+
+#: The node's name, and the names its logs use.
+NODE_NAME = "equilibrium_advisor"
+#: MCAP metadata record holding the node's parameters (JSON values) at recorder start.
+PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
+#: Recorded topic of the node's accepted parameter changes (rcl_interfaces/ParameterEvent).
+PARAMETER_EVENTS_TOPIC = "/parameter_events"
+
+Value = float | str | bool
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One parameter: default (its type is the parameter's), meaning with units, the closed
+    range of a float, read-only (fixed at start)."""
+
+    name: str
+    default: Value
+    description: str
+    range: tuple[float, float] | None = None
+    read_only: bool = False
+
+
+def _p(name: str, default: Value, description: str, lo: float | None = None, hi: float | None = None,
+       read_only: bool = False) -> tuple[str, ParameterSpec]:
+    rng = None if lo is None or hi is None else (float(lo), float(hi))
+    return name, ParameterSpec(name, default, description, rng, read_only)
+
+
+#: name → spec, in declaration order.  mcap.* are read-only: the recorder is opened at start-up.
+PARAMETERS: dict[str, ParameterSpec] = dict([
+    _p("orbit.mean_motion", 0.0, "orbital rate ω0, rad/s; 0 = from orbit.altitude_m and orbit.mu", 0.0, 1.0),
+    _p("orbit.altitude_m", 500e3, "circular orbit altitude above the Earth's equatorial radius, m", 0.0, 1e9),
+    _p("orbit.mu", MU_EARTH, "gravitational parameter of the central body, m^3/s^2", 1.0, 1e22),
+    _p("damping", 0.0, "scalar damping on the rate relative to the orbital frame, N·m·s", 0.0, 1e6),
+    _p("orbital_frame_id", "orbital", "frame of published attitudes (non-empty)"),
+    _p("body_frame_id", "base_link", "frame required on torque and inertia inputs"),
+    _p("orbit.type", "circular", "circular (about one body) | libration (seed 001)"),
+    _p("libration.point", "L1", "libration point L1..L5 (orbit.type libration)"),
+    _p("libration.mass_ratio", 0.012150584, "primaries' mass ratio μ = m2/(m1+m2)", 1e-12, 0.5),
+    _p("libration.mean_motion", 0.0, "primaries' orbital rate, rad/s; 0 = Earth–Moon", 0.0, 1.0),
+    _p("max_rate_hz", 10.0, "maximum re-solve rate, Hz", 0.01, 1000.0),
+    _p("stale_timeout_s", 5.0, "torque or inertia received longer ago than this are stale (0 = never), s", 0.0, 1e6),
+    _p("withdraw_when_stale", True, "withdraw the target (publish NO TARGET) while the torque or the inertia is "
+                                    "stale"),
+    _p("future_stamp_tolerance_s", 2.0, "reject inputs stamped further than this ahead of the node's clock, s",
+       0.0, 1e6),
+    _p("hysteresis_deg", 2.0, "switch target only if another is closer by more than this, deg", 0.0, 180.0),
+    _p("margin_period_s", 1.0, "recompute the target's torque margins at most this often while the target stays "
+                               "(0 = every update), s", 0.0, 3600.0),
+    _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
+    _p("mcap.path", "out/advisor", "MCAP file prefix (directories are created)", read_only=True),
+    _p("mcap.flush_period_s", 1.0, "MCAP flush period, s", 0.01, 3600.0, read_only=True),
+    _p("mcap.max_file_mb", 64.0, "rotate MCAP files at this size, MB", 0.01, 1e6, read_only=True),
+])
+
+POINTS = ("L1", "L2", "L3", "L4", "L5")
+
+
+def defaults() -> dict[str, Value]:
+    return {name: spec.default for name, spec in PARAMETERS.items()}
+
+
+def check_parameters(p: dict) -> None:
+    """Raise ``InputError`` with the reason when a combination of values is not usable: types,
+    ranges, non-empty frames, the orbit and the libration point (the node declares the ranges
+    to ROS as well; this is the check the replay makes of a log's recorded values)."""
+    for name, spec in PARAMETERS.items():
+        value = p[name]
+        want = type(spec.default)
+        if want is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, want):
+            raise InputError(f"{name} must be a {want.__name__}, got {value!r}")
+        if spec.range is not None and not (spec.range[0] <= value <= spec.range[1]):
+            raise InputError(f"{name} = {value!r} is outside [{spec.range[0]:g}, {spec.range[1]:g}]")
+    for name in ("orbital_frame_id", "body_frame_id"):
+        if not str(p[name]).strip():
+            raise InputError(f"{name} must not be empty")
+    if p["orbit.type"] not in ("circular", "libration"):
+        raise InputError("orbit.type must be 'circular' or 'libration'")
+    if p["libration.point"] not in POINTS:
+        raise InputError("libration.point must be one of L1..L5")
+    if p["orbit.mean_motion"] == 0.0:
+        CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"])
+    elif not (math.isfinite(p["orbit.mean_motion"]) and p["orbit.mean_motion"] > 0.0):
+        raise InputError("orbit.mean_motion must be positive (or 0 to use the altitude)")
+
+
+def engine_config(params: dict) -> EngineConfig:
+    """EngineConfig from parameter values (the node and the replay share it)."""
+    w0 = params["orbit.mean_motion"] or CircularOrbit.from_altitude(params["orbit.altitude_m"],
+                                                                     mu=params["orbit.mu"]).mean_motion
+    environment = None
+    if params.get("orbit.type", "circular") == "libration":
+        from ..core.environment import TidalEnvironment
+        from ..core.libration import MEAN_MOTION_EARTH_MOON
+
+        w0 = params.get("libration.mean_motion") or MEAN_MOTION_EARTH_MOON
+        environment = TidalEnvironment.libration(params["libration.point"], params["libration.mass_ratio"], w0)
+    return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
+                        hysteresis_deg=float(params["hysteresis_deg"]), environment=environment)
+
+
+__all__ = ["NODE_NAME", "PARAMETERS", "PARAMETERS_METADATA", "PARAMETER_EVENTS_TOPIC", "ParameterSpec",
+           "check_parameters", "defaults", "engine_config"]

@@ -1,0 +1,55 @@
+"""``sat-equilibria``: command-line access to the solver (also ``python -m sat_equilibria_ros``).
+
+Frames and units of every output: DCM rows = orbital axes X, Y, Z in body axes
+(v_orbital = dcm · v_body); quaternion of the same rotation, Hamilton, x y z w, w ≥ 0;
+pitch/yaw/roll = α, β, γ of table (1.1) of seed 000, degrees.
+
+Exit codes: 0 done; 1 done, but some recorded messages could not be decoded (skipped);
+2 bad input (a one-line message; for ``--abc-csv`` every good row is still answered and
+each bad row reported by line); 3 a solver failure (never reported as "no equilibria").
+
+
+The subcommands live one group per module (``solve``, ``maps``, ``libration``, ``logs``,
+``demo``), each with ``add_arguments`` and ``run``; ``main`` dispatches through ``COMMANDS``.
+Nothing here imports rclpy at module level: ``solve`` never loads ROS.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+from ..errors import RecorderError, SatEquilibriaError, SolverError
+from . import demo, libration, logs, maps, solve
+from .common import NEGATIVE_NUMBER
+
+#: subcommand → the module that runs it
+COMMANDS = {"solve": solve, "demo": demo, "replay": logs, "report": logs, "recover": logs, "libration": libration,
+            "map": maps, "torque-map": maps}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sat-equilibria",
+        description="Attitude equilibria of a satellite on a circular orbit under gravity-gradient "
+                    "and constant torque (seed 000).")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for module in dict.fromkeys(COMMANDS.values()):  # each module once, in order
+        module.add_arguments(sub)
+    for p in (parser, *sub.choices.values()):
+        p._negative_number_matcher = NEGATIVE_NUMBER  # noqa: SLF001 (argparse has no public hook)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return COMMANDS[args.command].run(args, sys.stdout)
+    except (SolverError, RecorderError) as err:  # not the input's fault: a failure, said as one
+        parser.exit(3 if isinstance(err, SolverError) else 1, f"sat-equilibria: error: {err}\n")
+    except SatEquilibriaError as err:  # bad input of any kind (UsageError, InputError, LogError, ...)
+        parser.exit(2, f"sat-equilibria: error: {err}\n")
+    except BrokenPipeError:
+        return 0

@@ -1,0 +1,116 @@
+"""``solve --abc-csv``: every good row answered in order, each bad row reported by line."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import sys
+from dataclasses import dataclass
+from typing import BinaryIO, Iterator, TextIO
+
+import numpy as np
+
+from ..core.attitude import pitch_yaw_roll, quaternions_xyzw
+from ..core.solve import EquilibriumSet, solve
+from ..errors import UsageError
+from .records import equilibrium_record
+
+#: Rows of --abc-csv solved together before their attitudes are converted in one call.
+CSV_CHUNK = 2048
+
+
+@dataclass
+class _CsvRows:
+    """Rows of an ``--abc-csv`` stream: the good ones as (line, (a, b, c)); each bad one is
+    reported on stderr with its line number and counted (the good rows go on)."""
+
+    bad: int = 0
+
+    def read(self, stream: BinaryIO, err: TextIO) -> Iterator[tuple[int, tuple[float, float, float]]]:
+        header: list[str] | None = None
+        for line_no, raw in enumerate(stream, start=1):
+            try:
+                text = raw.decode("utf-8")
+            except UnicodeDecodeError as exc:
+                self._bad(err, line_no, f"not UTF-8 text ({exc.reason} at byte {exc.start})")
+                continue
+            if line_no == 1:
+                text = text.removeprefix("\ufeff")  # a byte-order mark is not part of the header
+            if not text.strip():
+                continue
+            try:
+                fields = next(csv.reader([text]))
+            except csv.Error as exc:
+                self._bad(err, line_no, f"not CSV ({exc})")
+                continue
+            if header is None:
+                header = [f.strip().lower() for f in fields]
+                if not {"a", "b", "c"} <= set(header):
+                    raise UsageError(f"--abc-csv line {line_no}: the header must name the columns a,b,c "
+                                     f"(got {fields})")
+                continue
+            if len(fields) != len(header):
+                self._bad(err, line_no, f"{len(fields)} values for the {len(header)} columns {','.join(header)}")
+                continue
+            row = dict(zip(header, fields))
+            try:
+                values = tuple(float(row[k]) for k in ("a", "b", "c"))
+            except ValueError:
+                self._bad(err, line_no, f"a, b, c must be numbers, got {[row[k] for k in 'abc']}")
+                continue
+            if not all(math.isfinite(v) for v in values):
+                self._bad(err, line_no, f"a, b, c must be finite, got {list(values)}")
+                continue
+            yield line_no, values  # type: ignore[misc]
+        if header is None:
+            raise UsageError("--abc-csv: no header line with columns a,b,c")
+
+    def _bad(self, err: TextIO, line_no: int, reason: str) -> None:
+        self.bad += 1
+        err.write(f"sat-equilibria: --abc-csv line {line_no}: {reason}\n")
+
+
+def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
+    """One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK);
+    exit code 2 at the end if any row was bad."""
+    try:
+        stream = sys.stdin.buffer if path == "-" else open(path, "rb")
+    except OSError as err:
+        raise UsageError(f"cannot read --abc-csv {path}: {err.strerror}") from None
+    rows = _CsvRows()
+    with stream:
+        if not jsonl:
+            out.write(f"{'line':>6} {'a':>12} {'b':>12} {'c':>12} {'count':>6}\n")
+        chunk: list[EquilibriumSet] = []
+        lines: list[int] = []
+        for line, abc in rows.read(stream, sys.stderr):
+            chunk.append(solve(*abc))
+            lines.append(line)
+            if len(chunk) == CSV_CHUNK:
+                _write_chunk(chunk, lines, out, jsonl)
+                chunk, lines = [], []
+        _write_chunk(chunk, lines, out, jsonl)
+    if rows.bad:
+        out.flush()
+        sys.stderr.write(f"sat-equilibria: error: --abc-csv: {rows.bad} bad row(s) (reported above by line); "
+                         f"the good rows were answered\n")
+        return 2
+    return 0
+
+
+def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jsonl: bool) -> None:
+    if not chunk:
+        return
+    if not jsonl:
+        out.write("".join(f"{ln:>6} {e.a:12.6g} {e.b:12.6g} {e.c:12.6g} {e.count:>6}\n" for ln, e in zip(lines, chunk)))
+        return
+    dcm = np.concatenate([e.dcm for e in chunk])
+    q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
+    start = 0
+    parts = []
+    for e in chunk:
+        stop = start + e.count
+        parts.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])))
+        start = stop
+    out.write("\n".join(parts) + "\n")

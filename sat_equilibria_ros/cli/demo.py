@@ -1,0 +1,23 @@
+"""``sat-equilibria demo``: the ground-simulation graph (advisor, disturbance, spacecraft)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TextIO
+
+
+def add_arguments(sub) -> None:
+    d = sub.add_parser("demo", help="the ground-simulation graph: advisor, disturbance source, simulated spacecraft",
+                       description="Runs the advisor node, a drifting disturbance torque and a simulated spacecraft "
+                                   "on simulated time, logs to MCAP, writes the review report, prints a summary.")
+    d.add_argument("--config", type=Path, help="parameter file (default config/microsat_500km.yaml)")
+    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory (default out/demo)")
+    d.add_argument("--orbits", type=float, default=12.0, help="simulated orbits (default 12)")
+
+
+
+def run(args: argparse.Namespace, out: TextIO) -> int:
+    from ..ros.demo import main as demo_main  # rclpy only now
+
+    return demo_main(args.config, args.out, args.orbits)

@@ -1,0 +1,41 @@
+"""Gyrostat satellites (rotor momentum k) on a circular orbit or at a libration point
+(seed 001): one module per section of the seed, plus the direct problem.
+
+* ``direct``      — every equilibrium for given k (and a torque): ``solve_gyrostat``;
+* ``homotopy``    — path tracking of the parameter homotopy behind it;
+* ``certificates``— α-theory and the large-|κ| real-completeness certificate;
+* ``system``      — the reduced system (*) in principal axes, its Jacobian and Hessians;
+* ``inverse``     — (2.4)–(2.11), (4.8)–(4.10): the momentum that makes an attitude an equilibrium;
+* ``conditions``  — (3.1)–(3.6): sufficient stability conditions;
+* ``offset``      — (1.10), (2.13): the centre-of-mass offset from the point;
+* ``stability``   — the linearization with a damper, ``assess_gyrostat``, the potential's Hessian.
+"""
+
+from .conditions import (
+                         SufficientConditions,
+                         conditions_2_10,
+                         conditions_2_11,
+                         multipliers,
+                         second_variation,
+                         seed_g_coefficients,
+                         sufficient_conditions,
+)
+from .direct import GyrostatSolution, HomotopyReport, reduced_parameters, solve_gyrostat, solve_reduced
+from .homotopy import GENERIC_COUNT
+from .inverse import (
+                         InverseSolution,
+                         family_2_10,
+                         family_2_11,
+                         inverse_problem,
+                         lambda_squared,
+                         libration_inverse,
+                         reduced_residual,
+)
+from .offset import com_offset
+from .stability import assess_gyrostat, gyrostat_linearize, potential_hessian
+
+__all__ = ["GENERIC_COUNT", "GyrostatSolution", "HomotopyReport", "InverseSolution", "SufficientConditions",
+           "assess_gyrostat", "com_offset", "conditions_2_10", "conditions_2_11", "family_2_10", "family_2_11",
+           "gyrostat_linearize", "inverse_problem", "lambda_squared", "libration_inverse", "multipliers",
+           "potential_hessian", "reduced_parameters", "reduced_residual", "second_variation", "seed_g_coefficients",
+           "solve_gyrostat", "solve_reduced", "sufficient_conditions"]

@@ -1,0 +1,95 @@
+"""Linear stability of a gyrostat's relative equilibria (seed 001 with a damper), and the
+Hessian of its potential on SO(3) (an independent check of the sufficient conditions)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..attitude import skew
+from ..environment import as_environment
+from ..stability import DEFAULT_TOL, DampingModel, StabilityBatch, verdict_of
+from .direct import GyrostatSolution
+
+
+def gyrostat_linearize(inertia, rotor_momentum, environment, dcm, damping=None) -> np.ndarray:
+    """State matrix (6x6, SI) in (δφ, δω) at an equilibrium (R = R0(I + [δφ]×), ω = ω0 y0 + δω):
+
+        δφ̇ = −ω0 [y0]× δφ + δω,
+        δω̇ = J⁻¹ {3ω0² Σ h_i ([v_i]× J − [J v_i]×)[v_i]× + ω0 D [y0]×} δφ
+             + J⁻¹ {ω0 ([J y0]× − [y0]× J) + [k]× − D} δω,
+
+    H = Σ h_i u_i u_iᵀ, v_i = R0ᵀ u_i — stability.py's matrix with the tidal tensor in place of
+    zzᵀ and the rotor term [k]× (from −δω × k)."""
+    env = as_environment(environment)
+    J = np.asarray(inertia, float)
+    R0 = np.asarray(dcm, float)
+    k = np.asarray(rotor_momentum, float)
+    D = DampingModel.of(damping).matrix
+    w0 = env.mean_motion
+    y0 = R0[1]
+    hv, U = np.linalg.eigh(env.tidal)
+    Kg = np.zeros((3, 3))
+    for hi, ui in zip(hv, U.T):
+        v = R0.T @ ui
+        Sv = skew(v)
+        Kg += hi * (Sv @ J - skew(J @ v)) @ Sv
+    Sy = skew(y0)
+    Jinv = np.linalg.inv(J)
+    A = np.zeros((6, 6))
+    A[:3, :3] = -w0 * Sy
+    A[:3, 3:] = np.eye(3)
+    A[3:, :3] = Jinv @ (3.0 * w0 * w0 * Kg + w0 * D @ Sy)
+    A[3:, 3:] = Jinv @ (w0 * (skew(J @ y0) - Sy @ J) + skew(k) - D)
+    return A
+
+
+def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAULT_TOL) -> StabilityBatch:
+    """The stability of every equilibrium of ``solution``, as for the rigid body
+    (``stability.assess_batch``: the same result type and the one verdict rule): eigenvalues/ω0
+    of ``gyrostat_linearize`` and, when T = 0, ``lagrange_stable``: V has a strict minimum on
+    SO(3) (the sufficient condition (3.3) of seed 001)."""
+    env = solution.environment
+    w0 = env.mean_motion
+    J = solution.spacecraft.inertia
+    k = solution.rotor_momentum
+    dcms = solution.equilibria.dcm
+    n = len(dcms)
+    scale = np.concatenate([np.ones(3), np.full(3, w0)])  # (δφ, δω) → (δφ, δΩ = δω/ω0)
+    ev = np.empty((n, 6), complex)
+    undamped = np.empty((n, 6, 6))
+    for i, R in enumerate(dcms):
+        A = gyrostat_linearize(J, k, env, R, damping) / w0
+        e = np.linalg.eigvals(A)
+        ev[i] = e[np.argsort(-e.real, kind="stable")]
+        undamped[i] = (gyrostat_linearize(J, k, env, R) / w0) * scale[None, :] / scale[:, None]
+    mr = ev[:, 0].real.copy() if n else np.empty(0)
+    lagrange = None
+    if not np.any(solution.torque_body):
+        lagrange = np.array([bool(np.all(potential_hessian(J, k, env, R)[0] > 0)) for R in dcms], dtype=bool)
+    return StabilityBatch(w0, ev, mr, tuple(verdict_of(m, tol) for m in mr.tolist()), undamped,
+                          lagrange_stable=lagrange)
+
+
+def potential_hessian(inertia, rotor_momentum, environment, dcm, step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues and matrix of the Hessian of V (J) on SO(3) in the body rotation vector δφ,
+    R = R0 exp([δφ]×), by central differences of V (independent of the seed's formulas)."""
+    from scipy.spatial.transform import Rotation
+    env = as_environment(environment)
+    R0 = np.asarray(dcm, float)
+    J = np.asarray(inertia, float)
+    k = np.asarray(rotor_momentum, float)
+
+    def V(phi):
+        return float(env.potential(R0 @ Rotation.from_rotvec(phi).as_matrix(), J, k))
+
+    Hm = np.zeros((3, 3))
+    E = np.eye(3) * step
+    v0 = V(np.zeros(3))
+    for i in range(3):
+        for j in range(i, 3):
+            if i == j:
+                Hm[i, i] = (V(E[i]) - 2 * v0 + V(-E[i])) / step**2
+            else:
+                Hm[i, j] = Hm[j, i] = (V(E[i] + E[j]) - V(E[i] - E[j]) - V(E[j] - E[i]) + V(-E[i] - E[j])) / (4 * step**2)
+    Hm = 0.5 * (Hm + Hm.T)
+    return np.linalg.eigvalsh(Hm), Hm
