@@ -29,7 +29,7 @@ setup(
     entry_points={
         "console_scripts": [
             "sat-equilibria = sat_equilibria_ros.cli:main",
-            "equilibrium_advisor = sat_equilibria_ros.node:main",
+            "equilibrium_advisor = sat_equilibria_ros.ros.node:main",
         ],
     },
 )

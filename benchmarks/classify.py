@@ -16,8 +16,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from sat_equilibria_ros.core.regions import classify_batch  # noqa: E402
-from sat_equilibria_ros.core.solve import solve  # noqa: E402
+from sat_equilibria_ros.core.regions import classify_batch
+from sat_equilibria_ros.core.solve import solve
 
 
 def main() -> int:

@@ -23,9 +23,9 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: E402
 
-from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS  # noqa: E402
+from sat_equilibria_ros.ros.qos import INPUT_QOS, LATCHED_QOS  # noqa: E402
+from test.ros.test_node import DAMPING, J, T  # noqa: E402
 from test.ros_harness import Harness  # noqa: E402
-from test.test_node import DAMPING, J, T  # noqa: E402
 
 
 def percentiles(xs) -> str:

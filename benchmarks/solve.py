@@ -88,7 +88,10 @@ def main() -> int:
 
     from test.oracles.msolve_oracle import msolve_real_solutions
 
-    exact = per_call_us(lambda a, b, c: msolve_real_solutions(*(Fraction(v).limit_denominator(1000) for v in (a, b, c))),
+    def exact_solve(a, b, c):
+        return msolve_real_solutions(*(Fraction(v).limit_denominator(1000) for v in (a, b, c)))
+
+    exact = per_call_us(exact_solve,
                         base_pts)
 
     med = statistics.median(spectral)

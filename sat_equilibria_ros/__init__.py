@@ -25,8 +25,16 @@ from .core.model import Spacecraft
 from .core.regions import boundary_distance, classify_batch, fold_distance
 from .core.solve import DimensionalSolution, EquilibriumSet, Status, solve, solve_dimensional
 from .core.stability import DampingModel, StabilityBatch, StabilityResult, Verdict, assess, assess_batch
-from .errors import (InputError, InvalidDamping, InvalidInertia, LogError, RecorderError, SatEquilibriaError,
-                     SolverError, UsageError)
+from .errors import (
+                     InputError,
+                     InvalidDamping,
+                     InvalidInertia,
+                     LogError,
+                     RecorderError,
+                     SatEquilibriaError,
+                     SolverError,
+                     UsageError,
+)
 
 __all__ = ["Advice", "AdvisorEngine", "AdvisorState", "CircularOrbit", "DampingModel", "DimensionalSolution",
            "EngineConfig", "EquilibriumSet", "InputError", "InvalidDamping", "InvalidInertia", "Level", "LogError",

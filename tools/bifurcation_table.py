@@ -458,7 +458,7 @@ def write_doc(path: Path, rows, specials, figs, disc, numeric, resolution, birth
     L.append("## Figures\n")
     L.append("Seed Figs. 1–8 redrawn (b vertical, c horizontal, dashed: the existence circle "
              "b² + c² = 13/3 − a²; region counts of each picture in brackets):\n")
-    for n, label, a, res, name in figs:
+    for n, label, _a, res, name in figs:
         L.append(f"- Fig. {n}, a = {label}: `docs/maps/{name}` ({' / '.join(str(res[k]) for k in (24, 16, 8, 0))})")
     L.append("- zooms on the star near b = c ≈ 1.07: `docs/maps/zoom_star_*.png`\n")
     L.append("## The discriminant factors P1 (3.3) and P2 (3.4)\n")

@@ -17,6 +17,7 @@ from functools import cached_property
 import numpy as np
 
 from ..core.attitude import quaternions_xyzw, rotation_angle
+from ..core.environment import TidalEnvironment
 from ..core.margins import Margin, equilibrium_margin
 from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
@@ -46,8 +47,8 @@ class EngineConfig:
     hysteresis_deg: float = 2.0
     near_boundary: float = NEAR_BOUNDARY
     #: None: a circular orbit of ``mean_motion`` (the core solver, unless a rotor momentum is
-    #: given); else a ``libration.TidalEnvironment`` (libration point; gyrostat solver, seed 001)
-    environment: object = None
+    #: given); else a ``TidalEnvironment`` (libration point; gyrostat solver, seed 001)
+    environment: TidalEnvironment | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -162,12 +163,12 @@ class AdvisorEngine:
     def _gyrostat_mode(self, rotor_momentum: np.ndarray | None) -> bool:
         return self.config.environment is not None or (rotor_momentum is not None and bool(np.any(rotor_momentum)))
 
-    def check_inputs(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None = None) -> None:
+    def check_inputs(self, spacecraft: Spacecraft, torque: np.ndarray,
+                     rotor_momentum: np.ndarray | None = None) -> None:
         """Raise ``InputError`` unless these inputs give finite derived quantities (the
         dimensionless torque, or the gyrostat's reduced κ and τ): cheap, no solve — what the
         input gate checks before an input may replace the one in force."""
         if self._gyrostat_mode(rotor_momentum):
-            from ..core.environment import TidalEnvironment
             from ..core.gyrostat import reduced_parameters
 
             env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
@@ -210,7 +211,6 @@ class AdvisorEngine:
     def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
         """Seed 001 path: every equilibrium of the gyrostat (certified homotopy; for large rotor
         momentum a proof that the real equilibria found are all of them) and its stability."""
-        from ..core.environment import TidalEnvironment
         from ..core.gyrostat import assess_gyrostat, solve_gyrostat
 
         env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
@@ -276,7 +276,7 @@ class AdvisorEngine:
                     return d
             elif math.isfinite(d) and delta <= 0.25 * d and 0.5 * d - delta >= cfg.near_boundary:
                 return d
-        d = boundary_distance(*p, near=cfg.near_boundary, limit=BOUNDARY_SEARCH)
+        d = boundary_distance(float(p[0]), float(p[1]), float(p[2]), near=cfg.near_boundary, limit=BOUNDARY_SEARCH)
         self._boundary = _Boundary(p, d, cfg) if not math.isnan(d) else None
         return d
 

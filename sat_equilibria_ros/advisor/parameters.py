@@ -89,7 +89,7 @@ def check_parameters(p: dict) -> None:
             value = float(value)
         if not isinstance(value, want):
             raise InputError(f"{name} must be a {want.__name__}, got {value!r}")
-        if spec.range is not None and not (spec.range[0] <= value <= spec.range[1]):
+        if spec.range is not None and isinstance(value, float) and not spec.range[0] <= value <= spec.range[1]:
             raise InputError(f"{name} = {value!r} is outside [{spec.range[0]:g}, {spec.range[1]:g}]")
     for name in ("orbital_frame_id", "body_frame_id"):
         if not str(p[name]).strip():

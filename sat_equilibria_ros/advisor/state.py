@@ -9,6 +9,7 @@ inertia kg·m² in body axes, attitude a DCM body → orbital; stamps and clocks
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from .engine import Advice, AdvisorEngine
 class InputSlot:
     """The last accepted value of one input, its header stamp and its arrival time (ns)."""
 
-    value: object = None
+    value: Any = None
     stamp_ns: int | None = None
     received_ns: int | None = None
 

@@ -110,6 +110,7 @@ class TargetTracker:
 
         reference = current if current is not None else (previous if previous is not None else np.eye(3))
         best, best_angle = nearest_stable(R, mask, reference)
+        assert best is not None  # (mask.any())
         if keep is not None:
             chosen = keep
             if current is not None and best != keep:

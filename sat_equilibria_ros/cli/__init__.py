@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 from ..errors import RecorderError, SatEquilibriaError, SolverError
 from . import demo, libration, logs, maps, solve
@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     for module in dict.fromkeys(COMMANDS.values()):  # each module once, in order
         module.add_arguments(sub)
     for p in (parser, *sub.choices.values()):
-        p._negative_number_matcher = NEGATIVE_NUMBER  # noqa: SLF001 (argparse has no public hook)
+        p._negative_number_matcher = NEGATIVE_NUMBER
     return parser
 
 

@@ -6,8 +6,9 @@ import csv
 import json
 import math
 import sys
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import BinaryIO, Iterator, TextIO
+from typing import BinaryIO, TextIO
 
 import numpy as np
 

@@ -69,7 +69,8 @@ def format_table(eq: EquilibriumSet, verdicts: list[str] | None = None) -> str:
     if eq.count == 0:
         return "no equilibria"
     q, deg = eq.quaternions_xyzw, np.degrees(eq.pitch_yaw_roll)
-    rows = [f"{'#':>3}  {'qx':>9} {'qy':>9} {'qz':>9} {'qw':>9}   {'pitch':>8} {'yaw':>8} {'roll':>8}   {'residual':>9}  flag"]
+    rows = [f"{'#':>3}  {'qx':>9} {'qy':>9} {'qz':>9} {'qw':>9}   {'pitch':>8} {'yaw':>8} {'roll':>8}   "
+            f"{'residual':>9}  flag"]
     for i in range(eq.count):
         flag = " ".join(f for f in ("degenerate" if eq.degenerate[i] else "",
                                     verdicts[i] if verdicts and i < len(verdicts) else "") if f)

@@ -32,7 +32,8 @@ def add_arguments(sub) -> None:
     s.add_argument("--torque", nargs=3, type=finite, metavar=("TX", "TY", "TZ"), help="body-frame torque, N·m")
     rate = s.add_mutually_exclusive_group()
     rate.add_argument("--mean-motion", type=finite, metavar="W0", help="orbital rate ω0, rad/s")
-    rate.add_argument("--altitude", type=finite, metavar="H", help="circular orbit altitude above the equator radius, m")
+    rate.add_argument("--altitude", type=finite, metavar="H",
+                      help="circular orbit altitude above the equator radius, m")
     s.add_argument("--mu", type=finite, default=MU_EARTH, help="gravitational parameter, m³/s² (default: Earth)")
     s.add_argument("--rotor-momentum", nargs=3, type=finite, metavar=("HX", "HY", "HZ"),
                    help="gyrostat: constant rotor momentum, N·m·s, body axes (seed 001; certified homotopy)")
@@ -65,7 +66,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         if args.mean_motion is None and args.altitude is None:
             raise UsageError("--inertia/--inertia-tensor needs --mean-motion W0 or --altitude H")
     elif args.torque is not None or args.mean_motion is not None or args.altitude is not None:
-        raise UsageError("--torque, --mean-motion and --altitude go with --inertia or --inertia-tensor, not with --abc/--abc-csv")
+        raise UsageError("--torque, --mean-motion and --altitude go with --inertia or --inertia-tensor, "
+                         "not with --abc/--abc-csv")
     if args.jsonl and args.abc_csv is None:
         raise UsageError("--jsonl goes with --abc-csv (use --json for one result)")
     if args.damping is not None and not dimensional:

@@ -96,7 +96,7 @@ class CircularOrbit:
         check_mean_motion(self.mean_motion)
 
     @classmethod
-    def from_altitude(cls, altitude_m: float, mu: float = MU_EARTH, body_radius_m: float = R_EARTH) -> "CircularOrbit":
+    def from_altitude(cls, altitude_m: float, mu: float = MU_EARTH, body_radius_m: float = R_EARTH) -> CircularOrbit:
         """ω0 = √(μ / r³), r = body radius + altitude (m); μ in m³/s²."""
         if not (math.isfinite(altitude_m) and altitude_m > -body_radius_m):
             raise InputError(f"altitude must be finite and above the body's centre, got {altitude_m!r} m")
@@ -164,13 +164,13 @@ class TidalEnvironment:
         object.__setattr__(self, "tidal_frame", Q)
 
     @classmethod
-    def circular(cls, mean_motion: float) -> "TidalEnvironment":
+    def circular(cls, mean_motion: float) -> TidalEnvironment:
         """Circular orbit about one body: H = Z Zᵀ (h°_α = 1), seed 000's orbital frame."""
         return cls(mean_motion, np.diag([0.0, 0.0, 1.0]), "circular")
 
     @classmethod
     def libration(cls, point: str, mass_ratio: float = MU_EARTH_MOON,
-                  mean_motion: float = MEAN_MOTION_EARTH_MOON) -> "TidalEnvironment":
+                  mean_motion: float = MEAN_MOTION_EARTH_MOON) -> TidalEnvironment:
         """Centre of mass at Lk of primaries with μ = ``mass_ratio``, frame rate ``mean_motion``."""
         pos = point_position(mass_ratio, point)
         H = FRAME_FROM_SEED @ tidal_tensor_seed(mass_ratio, pos) @ SEED_FROM_FRAME

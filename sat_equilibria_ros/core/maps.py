@@ -13,11 +13,12 @@ Domain of ``count_regions`` (documented choice)
 -----------------------------------------------
 The seed counts regions inside its box (4.1)–(4.2): |b|, |c| ≤ 2, b² + c² ≤ 4,
 a² + b² + c² ≤ 5.  That box is only a bound on where equilibria can exist (the tight one is
-a² + b² + c² ≤ 13/3, docs/existence_bound.md), so a region count must not depend on it.  ``count_regions`` therefore counts the connected regions **of the whole (b, c)
-plane**: by default (``extent=None``) the square is taken just large enough to contain
-the existence disk b² + c² ≤ 13/3 − a² (outside it nothing exists, see
-``solve/spectral.py``), so every region with equilibria lies inside the square and the
-region without equilibria is the single unbounded component plus any bounded "holes".
+a² + b² + c² ≤ 13/3, docs/existence_bound.md), so a region count must not depend on it.
+``count_regions`` therefore counts the connected regions **of the whole (b, c) plane**: by
+default (``extent=None``) the square is taken just large enough to contain the existence disk
+b² + c² ≤ 13/3 − a² (outside it nothing exists, see ``solve/spectral.py``), so every region
+with equilibria lies inside the square and the region without equilibria is the single
+unbounded component plus any bounded "holes".
 With an explicit ``extent`` the square |b|, |c| ≤ extent itself is the domain (regions cut
 by its edge may split).
 
@@ -37,7 +38,7 @@ are 4-connected, so two regions meeting at a single point are two regions.
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -98,7 +99,7 @@ def label_regions(counts: np.ndarray, min_pixels: int | None = None, erode: bool
 
     if min_pixels is None:
         min_pixels = default_min_pixels(counts.shape[0])
-    out = []
+    out: list[dict] = []
     for cnt in REGION_COUNTS:
         mask = counts == cnt
         if erode:
@@ -218,7 +219,8 @@ def torque_grid_abc(spacecraft_inertia, mean_motion: float, fixed_torque: Sequen
     shape (resolution, resolution) with rows v (vertical), columns u (horizontal)."""
     from .model import Spacecraft
 
-    sc = spacecraft_inertia if isinstance(spacecraft_inertia, Spacecraft) else Spacecraft(np.asarray(spacecraft_inertia, dtype=float))
+    sc = (spacecraft_inertia if isinstance(spacecraft_inertia, Spacecraft)
+          else Spacecraft(np.asarray(spacecraft_inertia, dtype=float)))
     i, j = axes
     if i == j or not {i, j} <= {0, 1, 2}:
         raise ValueError("axes must be two different body axes among 0, 1, 2")

@@ -55,7 +55,8 @@ def torque_scale(solution: DimensionalSolution) -> np.ndarray:
     return solution.mean_motion**2 * np.array([C - B, A - C, B - A])
 
 
-def equilibrium_margin(solution: DimensionalSolution, index: int, damping, max_real_part: float | None = None) -> Margin:
+def equilibrium_margin(solution: DimensionalSolution, index: int, damping,
+                       max_real_part: float | None = None) -> Margin:
     """Margins of equilibrium ``index`` of an isolated ``solution`` (body-frame DCMs).
 
     ``max_real_part`` (1/s) of its linearization with ``damping``; when negative (stable),

@@ -71,13 +71,15 @@ class Spacecraft:
         object.__setattr__(self, "body_from_principal", P)
 
     @classmethod
-    def from_principal(cls, A: float, B: float, C: float) -> "Spacecraft":
+    def from_principal(cls, A: float, B: float, C: float) -> Spacecraft:
         """Body axes = principal axes, moments A, B, C about x, y, z (kg·m²)."""
         return cls(np.diag([float(A), float(B), float(C)]))
 
     @classmethod
-    def from_tensor(cls, ixx: float, iyy: float, izz: float, ixy: float = 0.0, ixz: float = 0.0, iyz: float = 0.0) -> "Spacecraft":
-        """Tensor entries as in geometry_msgs/Inertia: the matrix [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]."""
+    def from_tensor(cls, ixx: float, iyy: float, izz: float, ixy: float = 0.0, ixz: float = 0.0,
+                    iyz: float = 0.0) -> Spacecraft:
+        """Tensor entries as in geometry_msgs/Inertia: the matrix
+        [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]."""
         return cls(np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], dtype=float))
 
     def equal_moments(self) -> tuple[int, ...]:
@@ -149,7 +151,8 @@ def _closest_proper_frame(vectors: np.ndarray, moments: np.ndarray) -> tuple[np.
     return best[1], np.array(best[2])
 
 
-def gravity_gradient_balance(dcm_body: np.ndarray, inertia_body: np.ndarray, torque_body: np.ndarray, mean_motion: float) -> np.ndarray:
+def gravity_gradient_balance(dcm_body: np.ndarray, inertia_body: np.ndarray, torque_body: np.ndarray,
+                             mean_motion: float) -> np.ndarray:
     """Torque residual (N·m) of a relative equilibrium, body axes, shape (n, 3).
 
     ω0² [y × (J y) − 3 z × (J z)] − T with y, z the orbital Y, Z axes in body axes: the

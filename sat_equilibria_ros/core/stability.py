@@ -86,7 +86,7 @@ class DampingModel:
         object.__setattr__(self, "matrix", D)
 
     @classmethod
-    def of(cls, damping: "DampingModel | float | np.ndarray | None") -> "DampingModel":
+    def of(cls, damping: DampingModel | float | np.ndarray | None) -> DampingModel:
         """Coerce None (no damping), a scalar (D·I) or a 3x3 matrix."""
         if isinstance(damping, DampingModel):
             return damping
@@ -98,7 +98,7 @@ class DampingModel:
                 D.setflags(write=False)
                 object.__setattr__(model, "matrix", D)
                 return model
-        return cls(np.zeros((3, 3)) if damping is None else damping)
+        return cls(np.zeros((3, 3)) if damping is None else np.asarray(damping, dtype=float))
 
     @property
     def is_zero(self) -> bool:
@@ -339,7 +339,8 @@ def _source(source, inertia, mean_motion):
         return (*_inertia_and_inverse(sc.inertia), float(source.mean_motion),
                 np.asarray(source.equilibria.dcm, float))
     if inertia is None or mean_motion is None:
-        raise ValueError("inertia (in the DCMs' frame) and mean_motion are needed unless a DimensionalSolution is given")
+        raise ValueError("inertia (in the DCMs' frame) and mean_motion are needed unless a DimensionalSolution "
+                         "is given")
     dcm = getattr(source, "dcm", source)
     R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
     return (*_inertia_and_inverse(inertia), float(mean_motion), R)

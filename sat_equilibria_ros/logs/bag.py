@@ -22,9 +22,10 @@ import itertools
 import re
 import struct
 import zlib
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any
 
 from mcap.exceptions import EndOfFile
 from mcap.records import Channel, Chunk, DataEnd, Footer, Header, McapRecord, Message, Metadata, Schema
@@ -261,7 +262,7 @@ def read_messages(path: str | Path, topics: Iterable[str] | None = None, deseria
                 if channel.message_encoding != "cdr" or not type_name:
                     raise LogError(f"encoding {channel.message_encoding!r} with schema {type_name!r} is not ROS CDR")
                 msg = deserialize_message(message.data, message_class(type_name))
-            except Exception as err:  # noqa: BLE001 — RMWError, ImportError, ...: hostile or foreign data
+            except Exception as err:
                 text = f"{channel.topic} at log time {message.log_time}: {type(err).__name__}: {err}"
                 if undecodable is None:
                     raise LogError(f"{path}: cannot decode {text}") from None

@@ -47,9 +47,10 @@ import re
 import sys
 import threading
 import time
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import yaml
 from mcap.writer import CompressionType, Writer
@@ -780,7 +781,7 @@ class McapRecorder:
         if self._closed:
             raise RuntimeError("recorder is closed")
 
-    def __enter__(self) -> "McapRecorder":
+    def __enter__(self) -> McapRecorder:
         return self
 
     def __exit__(self, *exc: object) -> None:

@@ -2,10 +2,11 @@
 
 * ``replay_offline``: feed every recorded input through the current code (the same
   ``AdvisorState``/``AdvisorEngine`` as the node, with the parameters recorded in the
-  file's metadata, changed in time order by the recorded ``/parameter_events``), write inputs and new outputs to an MCAP file, and compare the new
-  outputs with the recorded ones, matched by stamp (an output's stamp is the newest input
-  stamp it used).  The offline run re-solves on every accepted change; the node may have
-  skipped some under its rate limit, so only recorded stamps are compared.
+  file's metadata, changed in time order by the recorded ``/parameter_events``), write
+  inputs and new outputs to an MCAP file, and compare the new outputs with the recorded ones,
+  matched by stamp (an output's stamp is the newest input stamp it used).  The offline run
+  re-solves on every accepted change; the node may have skipped some under its rate limit,
+  so only recorded stamps are compared.
 (``ros/player.py`` republishes a log's inputs on their topics: ``replay --publish``.)
 """
 
@@ -13,17 +14,23 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
 
 import numpy as np
 
 from msg_adapters import InvalidMessage, advice_to_msgs, offer_message, stamp_to_ns, target_from_msg, target_msg
 
 from ..advisor.engine import AdvisorEngine
-from ..advisor.parameters import (NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA, check_parameters, defaults,
-                                  engine_config)
+from ..advisor.parameters import (
+    NODE_NAME,
+    PARAMETER_EVENTS_TOPIC,
+    PARAMETERS_METADATA,
+    check_parameters,
+    defaults,
+    engine_config,
+)
 from ..advisor.state import AdvisorState
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from ..errors import InputError, LogError
@@ -75,7 +82,7 @@ class ReplayReport:
     changed_targets: list[tuple[int, float]] = field(default_factory=list)    # stamp, angle rad (inf: presence)
     unmatched: int = 0
     out_files: list[Path] = field(default_factory=list)
-    problems: "ReadProblems" = field(default_factory=lambda: ReadProblems())
+    problems: ReadProblems = field(default_factory=lambda: ReadProblems())
 
     def text(self) -> str:
         lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} "
@@ -92,7 +99,8 @@ class ReplayReport:
         return "\n".join(lines)
 
 
-def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[str, object] | None = None) -> ReplayReport:
+def replay_offline(files: list[Path], out: Path | None = None,
+                   overrides: dict[str, object] | None = None) -> ReplayReport:
     params = recorded_parameters(files)
     params.update(overrides or {})
     try:
@@ -130,7 +138,7 @@ def replay_offline(files: list[Path], out: Path | None = None, overrides: dict[s
         stamp = state.newest_stamp_ns
         try:
             advice = state.engine.complete(state.advise())
-        except Exception:  # noqa: BLE001 — as the node: the last good inputs back, no target
+        except Exception:
             state.rollback()
             report.solve_failures += 1
             new_counts.pop(stamp, None)

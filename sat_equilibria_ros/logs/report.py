@@ -46,7 +46,7 @@ def timeline(files: list[Path]) -> Timeline:
     try:
         w0 = engine_config(recorded_parameters(files)).mean_motion
         tl.scale, tl.time_unit = w0 / (2 * math.pi), "orbits"
-    except Exception:  # noqa: BLE001 — a log without parameters is still reviewable
+    except Exception:
         pass
     t0 = None
     target = None

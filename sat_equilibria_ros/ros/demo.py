@@ -27,8 +27,7 @@ from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 
-from msg_adapters import (inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_from_msg,
-                          vector_to_msg)
+from msg_adapters import inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_from_msg, vector_to_msg
 
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from ..core.dynamics import SpacecraftSimulator
@@ -49,7 +48,8 @@ class DisturbanceSource(Node):
 
     def __init__(self, torque_start, torque_end, ramp_s: float, frame_id: str, **kw) -> None:
         super().__init__("disturbance_source", **kw)
-        self.start, self.end, self.ramp_s, self.frame_id = np.asarray(torque_start), np.asarray(torque_end), ramp_s, frame_id
+        self.start, self.end = np.asarray(torque_start), np.asarray(torque_end)
+        self.ramp_s, self.frame_id = ramp_s, frame_id
         self.pub = self.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
 
     def torque(self, t: float) -> np.ndarray:
@@ -68,7 +68,8 @@ class SimulatedSpacecraft(Node):
     """Integrates the attitude under the torque it hears on ``disturbance_torque``;
     publishes ``inertia`` and ``attitude``; listens to ``target_attitude``."""
 
-    def __init__(self, sim: SpacecraftSimulator, inertia: np.ndarray, body_frame: str, orbital_frame: str, **kw) -> None:
+    def __init__(self, sim: SpacecraftSimulator, inertia: np.ndarray, body_frame: str, orbital_frame: str,
+                 **kw) -> None:
         super().__init__("simulated_spacecraft", **kw)
         self.sim, self.inertia, self.body_frame, self.orbital_frame = sim, inertia, body_frame, orbital_frame
         self.torque = np.zeros(3)

@@ -40,8 +40,13 @@ from pathlib import Path
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseArray, QuaternionStamped
-from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterEvent, ParameterType,
-                                SetParametersResult)
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    ParameterDescriptor,
+    ParameterEvent,
+    ParameterType,
+    SetParametersResult,
+)
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException
@@ -51,8 +56,15 @@ from rclpy.qos import QoSProfile
 from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, classification_msg, offer_message, target_msg
 
 from ..advisor.engine import Advice, AdvisorEngine, EngineConfig, Level
-from ..advisor.parameters import (NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA, ParameterSpec,
-                                  check_parameters, engine_config)
+from ..advisor.parameters import (
+    NODE_NAME,
+    PARAMETER_EVENTS_TOPIC,
+    PARAMETERS,
+    PARAMETERS_METADATA,
+    ParameterSpec,
+    check_parameters,
+    engine_config,
+)
 from ..advisor.state import AdvisorState
 from ..errors import InputError, RecorderError
 from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS
@@ -209,7 +221,7 @@ class EquilibriumAdvisor(Node):
             self.recorder.write(topic, msg, self._now_ns())
         except RecorderError as err:
             self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
-        except Exception as err:  # noqa: BLE001 — logging must not take the node down
+        except Exception as err:
             self.get_logger().error(f"MCAP write failed on {topic}: {err!r}", throttle_duration_sec=10.0)
 
     def _recording_status(self) -> DiagnosticStatus:
@@ -262,14 +274,14 @@ class EquilibriumAdvisor(Node):
             self.received[_name] += 1
             try:
                 self._count_gap(_name, info)
-            except Exception as err:  # noqa: BLE001 — accounting must not lose the message
+            except Exception as err:
                 self.get_logger().error(f"loss accounting failed on {_name}: {err!r}", throttle_duration_sec=10.0)
             self._record(_name, msg)
             try:
                 _handler(msg)
             except (InvalidMessage, InputError, ValueError) as err:
                 self._reject(_name, str(err))
-            except Exception as err:  # noqa: BLE001 — the node never dies on a message
+            except Exception as err:
                 self._reject(_name, f"internal error: {err!r}")
                 self.get_logger().error(f"unexpected error on {_name}: {err!r}")
 
@@ -333,7 +345,7 @@ class EquilibriumAdvisor(Node):
         try:
             self._rate_timer.cancel()  # one shot
             self._maybe_solve()
-        except Exception as err:  # noqa: BLE001 — the node never dies in a callback
+        except Exception as err:
             self.get_logger().error(f"rate timer failed: {err!r}", throttle_duration_sec=10.0)
 
     def _stale_inputs(self) -> list[str]:
@@ -355,7 +367,7 @@ class EquilibriumAdvisor(Node):
         stamp = self.state.newest_stamp_ns
         try:
             advice = self.state.advise()
-        except Exception as err:  # noqa: BLE001 — InputError, SolverError or a bug: never "no equilibria"
+        except Exception as err:
             self._solve_failed(err, stamp)
             return
         self._stale_reported = False
@@ -394,7 +406,7 @@ class EquilibriumAdvisor(Node):
     def _publish_classification(self) -> None:
         try:
             self._publish_classification_unguarded()
-        except Exception as err:  # noqa: BLE001 — the node never dies in a callback
+        except Exception as err:
             self.get_logger().error(f"classification failed: {err!r}", throttle_duration_sec=10.0)
 
     def _publish_classification_unguarded(self) -> None:
@@ -407,7 +419,7 @@ class EquilibriumAdvisor(Node):
         reuse = age is not None and 0 <= age < self._param("margin_period_s") * 1e9
         try:
             advice = self.engine.complete(advice, reuse_margin=reuse)
-        except Exception as err:  # noqa: BLE001 — never lose the classification
+        except Exception as err:
             self.get_logger().error(f"completing the advice failed: {err!r}", throttle_duration_sec=10.0)
             advice = self.engine.complete(advice, margin=False)
         if advice.margin is not None and not reuse:
@@ -437,7 +449,7 @@ class EquilibriumAdvisor(Node):
     def _publish_health(self, extra: DiagnosticStatus | None = None) -> None:
         try:
             self._publish_health_unguarded(extra)
-        except Exception as err:  # noqa: BLE001 — a timer must not take the node down (e.g. ENOSPC)
+        except Exception as err:
             self.get_logger().error(f"health/flush failed: {err!r}", throttle_duration_sec=10.0)
 
     def _clock_status(self) -> str:
@@ -512,7 +524,7 @@ def main(argv: list[str] | None = None) -> int:
         if node is not None:
             try:
                 node.close()
-            except Exception as err:  # noqa: BLE001 — still destroy the node and shut down
+            except Exception as err:
                 print(f"equilibrium_advisor: closing the MCAP log failed: {err!r}", file=sys.stderr)
             node.destroy_node()
         rclpy.try_shutdown()

@@ -179,7 +179,8 @@ def _real_certificate(A, h: float, kap, tau):
     width = 0.5 * (hi - lo) * _SAFETY + 1e-15   # φ-width of each arc
     psis = (0.5 * (lo + hi), -0.5 * (lo + hi))
     phis = [(p + phi0) / 2.0 + j * math.pi for p in psis for j in (0, 1)]
-    centres = np.array([np.concatenate([s * n, math.cos(p) * e1 + math.sin(p) * e2]) for s in (1.0, -1.0) for p in phis])
+    centres = np.array([np.concatenate([s * n, math.cos(p) * e1 + math.sin(p) * e2])
+                        for s in (1.0, -1.0) for p in phis])
     radius = math.sqrt(dy * dy + (0.5 * width + dz) ** 2) * _SAFETY
     Pt, Pl = _params_at(A, h, kap, tau), _params_ld(A, h, kap, tau)
     try:

@@ -113,7 +113,7 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     pooled = np.empty((0, 6), _LD)
     failed = diverged = steps = 0
     gi = 0
-    for gi, g in enumerate(_GAMMAS):
+    for gi, g in enumerate(_GAMMAS):  # noqa: B007 — gi, the γ that closed, goes into the report
         res = _track(_Segment(P0, P1, g), w0)
         steps += res.steps
         failed = int((~res.reached & ~res.diverged).sum())
@@ -153,19 +153,20 @@ def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray
     real = (real | is_real) & ~not_real
     wr = w[real].real
     svr = sv[real]
-    out, deg = [], []
+    found: list[np.ndarray] = []
+    deg: list[bool] = []
     for i in range(len(wr)):
         x = _polish_real(wr[i], Pt)
-        dup = [j for j, o in enumerate(out) if np.abs(o - x).max() <= MERGE_TOL]
+        dup = [j for j, o in enumerate(found) if np.abs(o - x).max() <= MERGE_TOL]
         if dup:
             deg[dup[0]] = True
             continue
-        out.append(x)
+        found.append(x)
         deg.append(bool(svr[i] <= SINGULAR_TOL))
-    if not out:
+    if not found:
         return np.empty((0, 3)), np.empty((0, 3)), np.empty(0, bool), report
-    out = np.array(out)
-    return out[:, :3], out[:, 3:], np.array(deg, bool), report
+    yz = np.array(found)
+    return yz[:, :3], yz[:, 3:], np.array(deg, bool), report
 
 
 def _solve_asymptotic(A, h: float, kap, tau):

@@ -120,9 +120,7 @@ def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 
         P, _ = seg.params(tn)
         scale = 1.0 + _norm(wp)
         ok = np.all(np.isfinite(wp), axis=1)
-        first = None
-        last = None
-        floor = np.zeros(len(idx))
+        first = last = floor = np.zeros(len(idx))
         for n in range(3):
             wq = np.where(ok[:, None], wp, 0)
             Jm = _jacobian(wq, P)

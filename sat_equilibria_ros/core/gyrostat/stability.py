@@ -90,6 +90,7 @@ def potential_hessian(inertia, rotor_momentum, environment, dcm, step: float = 1
             if i == j:
                 Hm[i, i] = (V(E[i]) - 2 * v0 + V(-E[i])) / step**2
             else:
-                Hm[i, j] = Hm[j, i] = (V(E[i] + E[j]) - V(E[i] - E[j]) - V(E[j] - E[i]) + V(-E[i] - E[j])) / (4 * step**2)
+                d2 = V(E[i] + E[j]) - V(E[i] - E[j]) - V(E[j] - E[i]) + V(-E[i] - E[j])
+                Hm[i, j] = Hm[j, i] = d2 / (4 * step**2)
     Hm = 0.5 * (Hm + Hm.T)
     return np.linalg.eigvalsh(Hm), Hm

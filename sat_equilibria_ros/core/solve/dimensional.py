@@ -116,10 +116,12 @@ def _continuum(moments: np.ndarray, T_p: np.ndarray, w0: float, k: int) -> Equil
             found.append((s, dcm[:4]))  # one sign quadruple per sample is representative
     if not found:
         return _empty()
-    picks = np.unique(np.linspace(0, len(found) - 1, min(len(found), CONTINUUM_REPRESENTATIVES // 4)).round().astype(int))
+    n_picks = min(len(found), CONTINUUM_REPRESENTATIVES // 4)
+    picks = np.unique(np.linspace(0, len(found) - 1, n_picks).round().astype(int))
     dcm = np.concatenate([found[p][1] for p in picks])
     residuals = np.concatenate([equilibrium_residual(found[p][1], *_with(abc, k, found[p][0])) for p in picks])
-    return EquilibriumSet(math.nan, math.nan, math.nan, dcm, np.ones(len(dcm), bool), residuals, "principal", "continuum")
+    return EquilibriumSet(math.nan, math.nan, math.nan, dcm, np.ones(len(dcm), bool), residuals, "principal",
+                          "continuum")
 
 
 def _with(abc: np.ndarray, k: int, s: float) -> tuple[float, float, float]:
@@ -132,6 +134,7 @@ def _empty() -> EquilibriumSet:
     return EquilibriumSet(math.nan, math.nan, math.nan, np.empty((0, 3, 3)), np.empty(0, bool), np.empty(0), "body")
 
 
-def _result(sc: Spacecraft, T: np.ndarray, w0: float, abc, status: Status, eq: EquilibriumSet, msg: str) -> DimensionalSolution:
+def _result(sc: Spacecraft, T: np.ndarray, w0: float, abc, status: Status, eq: EquilibriumSet,
+            msg: str) -> DimensionalSolution:
     res = gravity_gradient_balance(eq.dcm, sc.inertia, T, w0) if eq.count else np.empty((0, 3))
     return DimensionalSolution(sc, T, w0, abc, status, eq, np.linalg.norm(res, axis=1), msg)

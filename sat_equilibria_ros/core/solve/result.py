@@ -66,7 +66,7 @@ class EquilibriumSet:
         """α, β, γ of table (1.1) of seed 000 for the ``frame`` axes, radians, shape (n, 3)."""
         return pitch_yaw_roll(self.dcm)
 
-    def rotated(self, body_from_principal: np.ndarray) -> "EquilibriumSet":
+    def rotated(self, body_from_principal: np.ndarray) -> EquilibriumSet:
         """The same equilibria with DCMs re-expressed in body axes (v_body = P · v_principal)."""
         return EquilibriumSet(self.a, self.b, self.c, self.dcm @ body_from_principal.T,
                               self.degenerate, self.residual, "body", self.method, self.quadruples)

@@ -85,7 +85,7 @@ class TrigPolynomial:
     Gi: float
 
     @classmethod
-    def from_abc(cls, a: float, b: float, c: float) -> "TrigPolynomial":
+    def from_abc(cls, a: float, b: float, c: float) -> TrigPolynomial:
         if max(abs(a), abs(b), abs(c)) > _FAR_BEYOND:
             return cls(-1.0, 0.0, 0.0, 0.0, 0.0)  # far beyond the bound (and a² could overflow)
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
@@ -128,8 +128,10 @@ class TrigPolynomial:
             roots = [-beta / beta.conjugate()] if beta != 0 else []
         else:
             p, q = beta.conjugate() / alpha, beta / alpha
-            roots = _cubic_roots(p, q)
-            if roots is None:
+            cardano = _cubic_roots(p, q)
+            if cardano is not None:
+                roots = cardano
+            else:
                 comp = np.zeros((3, 3), dtype=complex)
                 comp[0, :] = (-p, -q, -1.0)
                 comp[1, 0] = comp[2, 1] = 1.0
@@ -260,8 +262,8 @@ def equilibria_at(a: float, b: float, c: float, rho: float, thetas: list[float])
     positive.  Scalar code: k ≤ 6 and this is the hot path of every solve.  The residual is
     that of ``equilibrium_residual``: (2.1) and orthonormality, the same for all four signs.
     """
-    rows = []
-    residuals = []
+    rows: list[tuple] = []
+    residuals: list[float] = []
     for t in thetas:
         cu, sw = rho * math.cos(t) * _INV_SQRT2, rho * math.sin(t) * _INV_SQRT6
         d1, d2, d3 = D_CENTRE + cu + sw, D_CENTRE - cu + sw, D_CENTRE - 2.0 * sw

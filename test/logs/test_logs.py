@@ -20,8 +20,8 @@ from sat_equilibria_ros.logs.bag import read_messages, scan
 from sat_equilibria_ros.logs.replay import replay_offline
 from sat_equilibria_ros.ros.demo import default_config, run_demo
 
-from .ros_harness import Harness
-from .test_node import DAMPING, J, T
+from ..ros.test_node import DAMPING, J, T
+from ..ros_harness import Harness
 
 
 @pytest.fixture(scope="module")
@@ -103,7 +103,7 @@ def _feed(domain: int, n: int) -> None:
     from msg_adapters import inertia_to_msg, vector_to_msg
     from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS
 
-    from .ros_harness import stamp
+    from ..ros_harness import stamp
 
     ctx = rclpy.context.Context()
     rclpy.init(context=ctx, domain_id=domain)

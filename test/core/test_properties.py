@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from sat_equilibria_ros.core.solve import solve
 
-from .helpers import abc_of_attitude, same_dcm_sets
+from ..helpers import abc_of_attitude, same_dcm_sets
 
 coord = st.floats(min_value=-2.2, max_value=2.2, allow_nan=False)
 # special values are drawn often: zero, |a| = |b|, simple fractions

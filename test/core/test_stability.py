@@ -205,7 +205,8 @@ def test_zero_torque_beletsky_likins():
 GENERIC_TORQUES = [(0.12, -0.07, 0.05), (0.3, 0.2, -0.25), (-0.5, 0.1, 0.4), (0.05, 0.4, 0.1), (0.9, -0.6, 0.3)]
 
 
-@pytest.mark.parametrize("abc", GENERIC_TORQUES + [(0.1, 0, 0), (0, 0.1, 0), (0, 0, 0.1), (0.1, 0.07, 0), (0.2, 0.2, -0.1)])
+@pytest.mark.parametrize("abc", GENERIC_TORQUES + [(0.1, 0, 0), (0, 0.1, 0), (0, 0, 0.1), (0.1, 0.07, 0), (0.2, 0.2,
+                                                                                                           -0.1)])
 def test_constant_torque_without_damping_is_never_asymptotically_stable(abc):
     """Trace A = 0 (a1 = 0) undamped, so Σ Re λ = 0: no equilibrium can be asymptotically stable.
 
@@ -250,7 +251,10 @@ def continuations(sol) -> np.ndarray:
     return np.array(idx)
 
 
-def critical_damping(sol, idx, hi=10.0 * max(MOMENTS) * W0) -> float:
+DAMPING_CEILING = 10.0 * max(MOMENTS) * W0
+
+
+def critical_damping(sol, idx, hi=DAMPING_CEILING) -> float:
     """Smallest scalar D (N·m·s) making all equilibria ``idx`` asymptotically stable (bisection)."""
     def ok(d):
         return all(assess_batch(sol.equilibria.dcm[idx], d, inertia=SC.inertia, mean_motion=W0).stable_mask)

@@ -41,7 +41,8 @@ def test_beyond_the_bound_nothing_exists_even_where_70_27_plus_2abc_vanishes():
 
 def test_batch_shapes_and_progress():
     seen = []
-    out = classify_batch(np.zeros((3, 4)), 0.1, np.linspace(-1, 1, 4), chunk=5, progress=lambda d, t: seen.append((d, t)))
+    out = classify_batch(np.zeros((3, 4)), 0.1, np.linspace(-1, 1, 4), chunk=5, progress=lambda d, t: seen.append((d,
+                                                                                                                   t)))
     assert out.shape == (3, 4)
     assert seen[-1] == (12, 12)
 

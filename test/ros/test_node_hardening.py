@@ -32,7 +32,7 @@ from sat_equilibria_ros.errors import SolverError
 from sat_equilibria_ros.logs.bag import read_messages
 from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS
 
-from .ros_harness import Harness, stamp
+from ..ros_harness import Harness, stamp
 from .test_node import DAMPING, W0, J, T, q_of, values
 
 

@@ -50,7 +50,7 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore", DeprecationWarning)
     from mcap_ros2.reader import read_ros2_messages
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 QOS_INPUT = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 QOS_OUTPUT = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -304,7 +304,7 @@ def test_truncated_anywhere_yields_a_prefix(tmp_path):
 _KILLED_WRITER = r"""
 import os, signal, sys, time
 sys.path.insert(0, sys.argv[2])
-from test.test_recorder import TOPICS, sample
+from test.logs.test_recorder import TOPICS, sample
 from sat_equilibria_ros.logs.recorder import McapRecorder
 
 rec = McapRecorder(sys.argv[1], flush_period_s=0.2)

@@ -74,7 +74,7 @@ def test_continuity_matching_survives_reordering_and_drift():
     assert np.allclose(tr.target_dcm, np.eye(3))
     rng = np.random.default_rng(0)
     drift = np.eye(3)
-    for step in range(10):
+    for _ in range(10):
         drift = drift @ rot(Y, 1.5)  # the equilibria move a little with the torque
         order = rng.permutation(4)
         moved = np.stack([base[k] @ drift for k in order])

@@ -115,7 +115,8 @@ def test_inverse_lambda_zero_and_families():
 def test_family_2_11_printed_signs_fail():
     A, h, nu0, th = np.array([3.0, 5.0, 4.0]), 2.0, 1.5, 0.4
     s, c = math.sin(th), math.cos(th)
-    printed = np.array([0, (nu0 - A[1] + 3 * (A[1] - A[2]) * h * c * c) * s, (nu0 - A[2] + 3 * (A[2] - A[1]) * h * s * s) * c])
+    printed = np.array([0, (nu0 - A[1] + 3 * (A[1] - A[2]) * h * c * c) * s,
+                        (nu0 - A[2] + 3 * (A[2] - A[1]) * h * s * s) * c])
     f = family_2_11(A, th, nu0, h)
     assert np.abs(reduced_residual(A, f.alpha, f.gamma, printed, h)).max() > 0.1
 
@@ -206,7 +207,8 @@ def _msolve_gyrostat(A, h, kap, tau):
     for i in range(3):
         j, k = (i + 1) % 3, (i + 2) % 3
         d = A[k] - A[j]
-        terms = [(d, f"y{j+1}*y{k+1}"), (-3 * h * d, f"z{j+1}*z{k+1}"), (kap[k], f"y{j+1}"), (-kap[j], f"y{k+1}"), (-tau[i], "")]
+        terms = [(d, f"y{j+1}*y{k+1}"), (-3 * h * d, f"z{j+1}*z{k+1}"), (kap[k], f"y{j+1}"), (-kap[j], f"y{k+1}"),
+                 (-tau[i], "")]
         L = math.lcm(*(c.denominator for c, _ in terms))
         polys.append(_lincomb([(int(c * L), m) for c, m in terms]))
     polys += ["y1^2+y2^2+y3^2-1", "z1^2+z2^2+z3^2-1", "y1*z1+y2*z2+y3*z3"]
@@ -222,7 +224,8 @@ ORACLE_CASES = [  # principal moments, h, k / ω0 (kg m²), T / ω0² (kg m²)
     ((10, 12, 3), 1, (0, 3, 0), (0, 0, 0)),
     ((10, 12, 3), 1, (5, 2, 1), (0, 0, 0)),
     ((10, 12, 3), 1, (30, -20, 10), (0, 0, 0)),
-    ((10, 12, 3), 1, (Fraction(1, 3), Fraction(2, 7), Fraction(-1, 5)), (Fraction(1, 11), Fraction(-1, 13), Fraction(1, 17))),
+    ((10, 12, 3), 1, (Fraction(1, 3), Fraction(2, 7), Fraction(-1, 5)),
+     (Fraction(1, 11), Fraction(-1, 13), Fraction(1, 17))),
     ((4, 7, 5), Fraction(5147, 1000), (2, -1, 3), (0, 0, 0)),          # ~ Earth–Moon L1
     ((4, 7, 5), Fraction(3190, 1000), (Fraction(1, 2), 4, -1), (Fraction(1, 5), 0, 0)),
     ((4, 7, 5), Fraction(956, 1000), (7, 0, Fraction(1, 3)), (0, 0, 0)),  # ~ L4 (q absorbed)
@@ -404,7 +407,8 @@ def _large_k_case(envspec, K):
 def test_large_rotor_momentum_certified_and_matches_msolve(envspec, K):
     env, kap, h, k = _large_k_case(envspec, K)
     s = sum(LARGE_K_MOMENTS) / 3
-    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap, (0, 0, 0))
+    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap,
+                           (0, 0, 0))
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
     assert abs(np.linalg.norm(k) / (env.mean_motion * s) - K) < 1e-2 * K
     rep = sol.report
@@ -475,8 +479,8 @@ VERY_LARGE_K_ENVS = [LARGE_K_ENVS[0], LARGE_K_ENVS[1], LARGE_K_ENVS[4]]
 def test_very_large_rotor_momentum_real_set_certified_and_matches_msolve(envspec, K):
     import time
     env, kap, h, k = _large_k_case(envspec, K)
-    s = sum(LARGE_K_MOMENTS) / 3
-    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap, (0, 0, 0))
+    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap,
+                           (0, 0, 0))
     t0 = time.perf_counter()
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
     assert time.perf_counter() - t0 < 0.5

@@ -13,7 +13,7 @@ from rclpy.parameter import Parameter
 from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig
 from sat_equilibria_ros.core.environment import CircularOrbit
 
-from .ros_harness import Harness
+from ..ros_harness import Harness
 
 J = np.array([[10.2, 0.05, -0.03], [0.05, 11.5, 0.02], [-0.03, 0.02, 1.8]])
 T = np.array([-3.6e-6, 2.0e-7, 1.0e-8])
@@ -227,7 +227,7 @@ def test_rotor_momentum_switches_to_the_gyrostat_solver(h):
     from sat_equilibria_ros.core.model import Spacecraft
     from sat_equilibria_ros.ros.node import INPUT_QOS
 
-    from .ros_harness import stamp
+    from ..ros_harness import stamp
 
     pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", INPUT_QOS)
     h.spin_until(lambda: pub.get_subscription_count() > 0)

@@ -18,7 +18,7 @@ from scipy.spatial.transform import Rotation
 from sat_equilibria_ros.core.solve import solve
 from sat_equilibria_ros.core.solve.spectral import FOLD_TOL, TORQUE_NORM2_MAX, TrigPolynomial
 
-from .helpers import abc_of_attitude, contains_dcm, system_jacobian
+from ..helpers import abc_of_attitude, contains_dcm, system_jacobian
 
 
 def test_reduction_identity_symbolic():

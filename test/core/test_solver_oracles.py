@@ -16,9 +16,9 @@ import pytest
 
 from sat_equilibria_ros.core.solve import solve
 
-from .helpers import same_dcm_sets
-from .oracles.msolve_oracle import msolve_real_solutions, solutions_to_dcm
-from .oracles.multistart import multistart_equilibria
+from ..helpers import same_dcm_sets
+from ..oracles.msolve_oracle import msolve_real_solutions, solutions_to_dcm
+from ..oracles.multistart import multistart_equilibria
 
 
 def _rational(rng: random.Random, lo: float, hi: float) -> F:

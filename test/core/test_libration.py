@@ -55,7 +55,8 @@ def test_sun_earth_published_positions():
 @pytest.mark.parametrize("mu", [MU_EARTH_MOON, MU_SUN_EARTH, 0.1, 0.3, 0.5])
 def test_quintic_roots_are_the_stationary_points_of_w1(mu):
     (m1, a1), (m2, a2) = primaries(mu)
-    f = lambda x: -x + m1 * (x - a1) / abs(x - a1) ** 3 + m2 * (x - a2) / abs(x - a2) ** 3
+    def f(x):
+        return -x + m1 * (x - a1) / abs(x - a1) ** 3 + m2 * (x - a2) / abs(x - a2) ** 3
     brackets = {"L1": (a1 + 1e-9, a2 - 1e-9), "L2": (a2 + 1e-9, 3.0), "L3": (-3.0, a1 - 1e-9)}
     for name, (lo, hi) in brackets.items():
         assert collinear_point(mu, name) == pytest.approx(brentq(f, lo, hi, xtol=1e-15), abs=1e-12)
@@ -84,7 +85,8 @@ def test_tidal_tensor_entries_are_the_h_of_1_7():
         h1 = m1 / r1**5 + m2 / r2**5
         h2 = m1 * (x - a1) / r1**5 + m2 * (x - a2) / r2**5
         h_alpha = m1 * (x - a1) ** 2 / r1**5 + m2 * (x - a2) ** 2 / r2**5
-        expected = np.array([[h_alpha, y * h2, z * h2], [y * h2, y * y * h1, y * z * h1], [z * h2, y * z * h1, z * z * h1]])
+        expected = np.array([[h_alpha, y * h2, z * h2], [y * h2, y * y * h1, y * z * h1], [z * h2, y * z * h1,
+                                                                                           z * z * h1]])
         H = tidal_tensor_seed(mu, (x, y, z))
         assert np.allclose(H, expected, atol=1e-14)
         assert np.trace(H) == pytest.approx(m1 / r1**3 + m2 / r2**3)
@@ -117,7 +119,8 @@ def test_dh_dx_of_2_12():
     mu = 0.2
     for name in ("L1", "L2", "L3"):
         lp = libration_point(name, mu)
-        h = lambda x: sum(m / abs(x - a) ** 3 for m, a in primaries(mu))
+        def h(x):
+            return sum(m / abs(x - a) ** 3 for m, a in primaries(mu))
         x = lp.position[0]
         assert lp.dh_dx == pytest.approx((h(x + 1e-6) - h(x - 1e-6)) / 2e-6, rel=1e-6)
 

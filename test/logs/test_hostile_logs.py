@@ -22,7 +22,7 @@ from sat_equilibria_ros.errors import LogError
 from sat_equilibria_ros.logs import bag
 from sat_equilibria_ros.logs.recorder import McapRecorder
 
-from .test_node import J, T
+from ..ros.test_node import J, T
 
 
 def run(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:

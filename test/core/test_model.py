@@ -14,7 +14,7 @@ from sat_equilibria_ros.core.environment import MU_EARTH, R_EARTH, CircularOrbit
 from sat_equilibria_ros.core.model import InvalidInertia, Spacecraft
 from sat_equilibria_ros.core.solve import Status, solve, solve_dimensional
 
-from .helpers import same_dcm_sets
+from ..helpers import same_dcm_sets
 
 
 def test_diagonal_tensor_keeps_the_body_axes():

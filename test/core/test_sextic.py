@@ -246,7 +246,7 @@ def test_spectral_equilibria_are_roots_of_the_rederived_sextic_not_of_the_printe
 def test_sextic_path_and_spectral_path_agree_where_the_sextic_is_valid():
     from sat_equilibria_ros.core.solve import solve
 
-    from .helpers import same_dcm_sets
+    from ..helpers import same_dcm_sets
 
     rng = np.random.default_rng(12)
     compared = 0

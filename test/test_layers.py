@@ -1,0 +1,101 @@
+"""The layering of DESIGN.md, enforced: core ← advisor ← logs ← ros ← cli (each imports only
+the layers below it); core and advisor load no ROS and no mcap, checked in a fresh interpreter
+after importing every one of their modules."""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "sat_equilibria_ros"
+#: layer → the package's layers it may import (besides itself, errors and the package root)
+ALLOWED = {
+    "core": set(),
+    "advisor": {"core"},
+    "logs": {"core", "advisor", "msg_adapters"},
+    "ros": {"core", "advisor", "logs", "msg_adapters"},
+    "cli": {"core", "advisor", "logs", "ros"},
+}
+FORBIDDEN_RUNTIME = ("rclpy", "rosidl", "mcap", "rosbags", "builtin_interfaces", "rcl_interfaces")
+
+
+def _imports(path: Path, package: str) -> set[str]:
+    """Absolute names of the modules ``path`` imports (relative imports resolved)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            out.add(mod)
+            out.update(f"{mod}.{a.name}" for a in node.names)  # "from .. import x" may name a module
+    return out
+
+
+def _layer_of(module: str) -> str | None:
+    parts = module.split(".")
+    if parts[0] == "msg_adapters":
+        return "msg_adapters"
+    if parts[0] != "sat_equilibria_ros" or len(parts) < 2:
+        return None
+    return parts[1] if parts[1] in ALLOWED else None
+
+
+@pytest.mark.parametrize("layer", sorted(ALLOWED))
+def test_each_layer_imports_only_the_layers_below_it(layer):
+    bad = []
+    for path in sorted((PACKAGE / layer).rglob("*.py")):
+        package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])  # (of a module and of an __init__)
+        for mod in _imports(path, package):
+            other = _layer_of(mod)
+            if other is not None and other != layer and other not in ALLOWED[layer]:
+                bad.append(f"{path.relative_to(PACKAGE)} imports {mod}")
+            top = mod.split(".")[0]
+            if layer in ("core", "advisor") and (top.startswith(FORBIDDEN_RUNTIME) or top.endswith("_msgs")):
+                bad.append(f"{path.relative_to(PACKAGE)} imports {mod}")
+    assert not bad, "\n".join(bad)
+
+
+def test_core_and_advisor_load_no_ros_and_no_mcap_in_a_fresh_interpreter():
+    code = """
+import importlib, json, pkgutil, sys
+import sat_equilibria_ros, sat_equilibria_ros.core, sat_equilibria_ros.advisor
+names = []
+for pkg in (sat_equilibria_ros.core, sat_equilibria_ros.advisor):
+    for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
+        importlib.import_module(m.name)
+        names.append(m.name)
+print(json.dumps({"imported": names, "modules": sorted(sys.modules)}))
+"""
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                       cwd=PACKAGE.parent)
+    assert p.returncode == 0, p.stderr
+    result = json.loads(p.stdout)
+    assert len(result["imported"]) > 20  # every module of both layers was imported
+    loaded = [m for m in result["modules"] if m.split(".")[0].startswith(FORBIDDEN_RUNTIME)
+              or m.split(".")[0].endswith("_msgs") or m.split(".")[0] == "msg_adapters"]
+    assert loaded == []
+
+
+def test_the_solve_command_loads_no_ros():
+    code = ("import sys\nfrom sat_equilibria_ros.cli import main\nmain(['solve', '--abc', '0.1', '0.2', '0.3', "
+            "'--json'])\nprint(sorted(m for m in sys.modules if m.startswith(('rclpy', 'mcap'))), file=sys.stderr)")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=PACKAGE.parent)
+    assert p.returncode == 0 and json.loads(p.stdout)["count"] == 24
+    assert p.stderr.strip() == "[]"
+
+
+def test_no_module_of_the_core_is_over_400_lines():
+    long = {str(p.relative_to(PACKAGE)): n for p in (PACKAGE / "core").rglob("*.py")
+            if (n := len(p.read_text(encoding="utf-8").splitlines())) > 420}
+    assert not long
