@@ -30,6 +30,7 @@ setup(
         "console_scripts": [
             "sat-equilibria = sat_equilibria_ros.cli:main",
             "equilibrium_advisor = sat_equilibria_ros.ros.node:main",
+            "equilibrium_advisor_lifecycle = sat_equilibria_ros.ros.lifecycle:main",
         ],
     },
 )

@@ -23,7 +23,7 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: E402
 
-from sat_equilibria_ros.ros.qos import INPUT_QOS, LATCHED_QOS  # noqa: E402
+from sat_equilibria_ros.ros.qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS  # noqa: E402
 from test.ros.test_node import DAMPING, J, T  # noqa: E402
 from test.ros_harness import Harness  # noqa: E402
 
@@ -46,7 +46,7 @@ def main() -> int:
         echo_pub = h.probe.create_publisher(QuaternionStamped, "echo_out", LATCHED_QOS)
         h.probe.create_subscription(Vector3Stamped, "echo_in", lambda m: echo_pub.publish(
             QuaternionStamped(header=m.header)), INPUT_QOS)
-        echo_in = h.probe.create_publisher(Vector3Stamped, "echo_in", INPUT_QOS)
+        echo_in = h.probe.create_publisher(Vector3Stamped, "echo_in", PUBLISHER_QOS)
         echoed: list = []
         h.probe.create_subscription(QuaternionStamped, "echo_out", echoed.append, LATCHED_QOS)
         h.spin_until(lambda: echo_in.get_subscription_count() > 0, timeout=5)

@@ -1,7 +1,12 @@
 # A boom-stabilized 50 kg-class microsatellite on a 500 km circular orbit.
 # Usable with: ros2 run sat_equilibria_ros equilibrium_advisor --ros-args --params-file config/microsat_500km.yaml
-# Units: m, m^3/s^2, N*m*s, Hz, s, deg, MB.  Frames: body = the inertia/torque frame.
-equilibrium_advisor:
+# (also under a namespace: -r __ns:=/sat1).  Units: m, m^3/s^2, N*m*s, Hz, s, deg, MB.
+# Frames: body = the inertia/torque frame.
+#
+# Keyed /** so that the file applies whatever namespace the advisor runs in (a key
+# `equilibrium_advisor:` would not match /sat1/equilibrium_advisor).  To give two advisors
+# in one file different values, key each by its full name: `/sat1/equilibrium_advisor:`.
+/**:
   ros__parameters:
     orbit:
       altitude_m: 500000.0
@@ -14,11 +19,17 @@ equilibrium_advisor:
     hysteresis_deg: 2.0
     mcap:
       enabled: true
-      path: out/advisor
+      path: out/advisor          # a bag directory: out/advisor/advisor_0.mcap ..., metadata.yaml
       flush_period_s: 1.0
       max_file_mb: 64.0
+    # QoS of any topic can be set here too (read at start), e.g. a reliable torque input:
+    # qos_overrides:
+    #   /disturbance_torque:
+    #     subscription:
+    #       reliability: reliable
 
-# The demo's simulated spacecraft and disturbance source (same body frame).
+# The demo's simulated spacecraft and disturbance source (same body frame); read by the demo
+# itself (scripts/demo), not by the advisor.
 simulated_spacecraft:
   ros__parameters:
     # ixx iyy izz ixy ixz iyz, kg*m^2 (geometry_msgs/Inertia entries); boom along body z

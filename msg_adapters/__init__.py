@@ -101,7 +101,7 @@ def target_from_msg(msg: QuaternionStamped) -> np.ndarray | None:
     return None if is_no_target(msg) else quaternion_from_msg(msg.quaternion)
 
 
-def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
+def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str, hardware_id: str | None = None):
     """(PoseArray of every equilibrium, QuaternionStamped target — the explicit no-target when
     the advice has none —, DiagnosticStatus) for an ``engine.Advice``; stamp = newest input
     stamp, frame = the orbital frame id."""
@@ -112,16 +112,19 @@ def advice_to_msgs(advice, stamp_ns: int, frame_id: str, node_name: str):
     poses.header.stamp, poses.header.frame_id = stamp, frame_id
     target = target_msg(advice.target_quaternion_xyzw, stamp_ns, frame_id)
     values = {**advice.values(), "stamp_ns": str(int(stamp_ns))}  # ties it to the target/equilibria stamps
-    return poses, target, classification_msg(int(advice.level), advice.message, values, node_name)
+    return poses, target, classification_msg(int(advice.level), advice.message, values, node_name, hardware_id)
 
 
-def classification_msg(level: int, message: str, values: dict[str, str], node_name: str):
-    """DiagnosticStatus named ``<node>: classification``; level 0 OK, 1 WARN, 2 ERROR, 3 STALE."""
+def classification_msg(level: int, message: str, values: dict[str, str], node_name: str,
+                       hardware_id: str | None = None):
+    """DiagnosticStatus named ``<node>: classification`` (hardware_id: the node's name unless
+    given); level 0 OK, 1 WARN, 2 ERROR, 3 STALE."""
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 
     levels = {0: DiagnosticStatus.OK, 1: DiagnosticStatus.WARN, 2: DiagnosticStatus.ERROR, 3: DiagnosticStatus.STALE}
     return DiagnosticStatus(level=levels[level], name=f"{node_name}: classification", message=message,
-                            hardware_id=node_name, values=[KeyValue(key=k, value=v) for k, v in values.items()])
+                            hardware_id=hardware_id or node_name,
+                            values=[KeyValue(key=k, value=v) for k, v in values.items()])
 
 
 #: The advisor's input topics (relative names) and their message types.

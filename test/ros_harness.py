@@ -17,7 +17,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from msg_adapters import inertia_to_msg, quaternion_to_msg, vector_to_msg
-from sat_equilibria_ros.ros.node import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, EquilibriumAdvisor
+from sat_equilibria_ros.ros.node import DIAGNOSTICS_QOS, LATCHED_QOS, PUBLISHER_QOS, EquilibriumAdvisor
 
 # discovery stays on this machine
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -31,18 +31,20 @@ def stamp(sec: float) -> Time:
 class Harness:
     """Node + a probe node that publishes inputs and collects every output."""
 
-    def __init__(self, overrides: dict | None = None, namespace: str = "", domain_id: int | None = None) -> None:
+    def __init__(self, overrides: dict | None = None, namespace: str = "", domain_id: int | None = None,
+                 cli_args: list[str] | None = None, node_class=EquilibriumAdvisor, wait: bool = True) -> None:
         self.context = rclpy.context.Context()
         self.domain_id = random.randint(1, 200) if domain_id is None else domain_id
         rclpy.init(context=self.context, domain_id=self.domain_id)
         self.executor = SingleThreadedExecutor(context=self.context)
         params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
-        self.node = EquilibriumAdvisor(context=self.context, parameter_overrides=params, namespace=namespace)
+        self.node = node_class(context=self.context, parameter_overrides=params, namespace=namespace,
+                               cli_args=cli_args)
         self.probe = Node("probe", context=self.context, namespace=namespace)
         self.received: dict[str, list] = defaultdict(list)
-        self.pub_torque = self.probe.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
-        self.pub_inertia = self.probe.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
-        self.pub_attitude = self.probe.create_publisher(QuaternionStamped, "attitude", INPUT_QOS)
+        self.pub_torque = self.probe.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
+        self.pub_inertia = self.probe.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
+        self.pub_attitude = self.probe.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
         for msg_type, topic, qos in ((QuaternionStamped, "target_attitude", LATCHED_QOS),
                                      (PoseArray, "equilibria", LATCHED_QOS),
                                      (DiagnosticStatus, "classification", LATCHED_QOS),
@@ -50,8 +52,9 @@ class Harness:
             self.probe.create_subscription(msg_type, topic, lambda m, t=topic: self.received[t].append(m), qos)
         self.executor.add_node(self.node)
         self.executor.add_node(self.probe)
-        self.spin_until(lambda: self.pub_torque.get_subscription_count() > 0
-                        and self.probe.count_publishers("classification") > 0, timeout=10.0)
+        if wait:  # (a managed node has no topics before configure)
+            self.spin_until(lambda: self.pub_torque.get_subscription_count() > 0
+                            and self.probe.count_publishers("classification") > 0, timeout=10.0)
 
     def spin_until(self, predicate, timeout: float = 5.0) -> bool:
         deadline = time.monotonic() + timeout

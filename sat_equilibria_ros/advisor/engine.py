@@ -23,6 +23,7 @@ from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
 from ..core.solve import DimensionalSolution, Status, solve_dimensional
 from ..core.stability import StabilityBatch, assess_batch
+from ..errors import SolverError
 from .tracking import TargetTracker
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
@@ -216,7 +217,9 @@ class AdvisorEngine:
         env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
         k = np.zeros(3) if rotor_momentum is None else rotor_momentum
         sol = solve_gyrostat(spacecraft, k, env, torque)
-        if sol.status is not Status.ISOLATED:  # none, or not proved complete: nothing to advise on
+        if sol.status is Status.INCOMPLETE:  # a solver failure, never "no equilibria"
+            raise SolverError(sol.message)
+        if sol.status is not Status.ISOLATED:  # none: nothing to advise on
             return sol, np.empty((0, 3, 3)), assess_batch(np.empty((0, 3, 3)), inertia=spacecraft.inertia,
                                                           mean_motion=env.mean_motion)
         return sol, sol.equilibria.dcm, assess_gyrostat(sol, self.config.damping)

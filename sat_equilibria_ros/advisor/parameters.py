@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..core.environment import MU_EARTH, CircularOrbit
+from ..core.environment import MU_EARTH, CircularOrbit, check_mean_motion
 from ..errors import InputError
 from .engine import EngineConfig
 
@@ -65,8 +65,11 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
     _p("hysteresis_deg", 2.0, "switch target only if another is closer by more than this, deg", 0.0, 180.0),
     _p("margin_period_s", 1.0, "recompute the target's torque margins at most this often while the target stays "
                                "(0 = every update), s", 0.0, 3600.0),
+    _p("diagnostics.hardware_id", "", "hardware_id of the advisor's /diagnostics statuses (empty: the node's full "
+                                      "name)"),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
-    _p("mcap.path", "out/advisor", "MCAP file prefix (directories are created)", read_only=True),
+    _p("mcap.path", "out/advisor", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; an existing, non-empty "
+                                   "DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
     _p("mcap.flush_period_s", 1.0, "MCAP flush period, s", 0.01, 3600.0, read_only=True),
     _p("mcap.max_file_mb", 64.0, "rotate MCAP files at this size, MB", 0.01, 1e6, read_only=True),
 ])
@@ -102,6 +105,7 @@ def check_parameters(p: dict) -> None:
         CircularOrbit.from_altitude(p["orbit.altitude_m"], mu=p["orbit.mu"])
     elif not (math.isfinite(p["orbit.mean_motion"]) and p["orbit.mean_motion"] > 0.0):
         raise InputError("orbit.mean_motion must be positive (or 0 to use the altitude)")
+    check_mean_motion(engine_config(p).mean_motion)  # the rate in force (an ω0² that underflows: no)
 
 
 def engine_config(params: dict) -> EngineConfig:

@@ -51,5 +51,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(3 if isinstance(err, SolverError) else 1, f"sat-equilibria: error: {err}\n")
     except SatEquilibriaError as err:  # bad input of any kind (UsageError, InputError, LogError, ...)
         parser.exit(2, f"sat-equilibria: error: {err}\n")
+    except OverflowError as err:  # a value so large that a derived quantity overflows
+        parser.exit(2, f"sat-equilibria: error: a value is out of range ({err})\n")
+    except OSError as err:  # an output path that cannot be written, a file that cannot be read
+        parser.exit(2, f"sat-equilibria: error: {err.strerror or err}: {err.filename or ''}\n")
     except BrokenPipeError:
         return 0

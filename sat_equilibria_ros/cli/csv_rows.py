@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import re
 import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -19,6 +20,14 @@ from .records import equilibrium_record
 
 #: Rows of --abc-csv solved together before their attitudes are converted in one call.
 CSV_CHUNK = 2048
+#: A CSV number: decimal or exponent notation, as a person writes it (not Python's "1_0").
+_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$|^\s*[-+]?(inf|infinity|nan)\s*$", re.I)
+
+
+def _number(text: str) -> float:
+    if not _NUMBER.match(text):
+        raise ValueError(text)
+    return float(text)
 
 
 @dataclass
@@ -50,13 +59,16 @@ class _CsvRows:
                 if not {"a", "b", "c"} <= set(header):
                     raise UsageError(f"--abc-csv line {line_no}: the header must name the columns a,b,c "
                                      f"(got {fields})")
+                twice = sorted({n for n in header if header.count(n) > 1})
+                if twice:
+                    raise UsageError(f"--abc-csv line {line_no}: the header names {', '.join(twice)} twice")
                 continue
             if len(fields) != len(header):
                 self._bad(err, line_no, f"{len(fields)} values for the {len(header)} columns {','.join(header)}")
                 continue
             row = dict(zip(header, fields))
             try:
-                values = tuple(float(row[k]) for k in ("a", "b", "c"))
+                values = tuple(_number(row[k]) for k in ("a", "b", "c"))
             except ValueError:
                 self._bad(err, line_no, f"a, b, c must be numbers, got {[row[k] for k in 'abc']}")
                 continue
@@ -80,18 +92,22 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     except OSError as err:
         raise UsageError(f"cannot read --abc-csv {path}: {err.strerror}") from None
     rows = _CsvRows()
+    lines_seen = [0]
     with stream:
         if not jsonl:
             out.write(f"{'line':>6} {'a':>12} {'b':>12} {'c':>12} {'count':>6}\n")
         chunk: list[EquilibriumSet] = []
         lines: list[int] = []
         for line, abc in rows.read(stream, sys.stderr):
+            lines_seen[0] += 1
             chunk.append(solve(*abc))
             lines.append(line)
             if len(chunk) == CSV_CHUNK:
                 _write_chunk(chunk, lines, out, jsonl)
                 chunk, lines = [], []
         _write_chunk(chunk, lines, out, jsonl)
+    if not lines_seen[0] and not rows.bad:
+        sys.stderr.write("sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n")
     if rows.bad:
         out.flush()
         sys.stderr.write(f"sat-equilibria: error: --abc-csv: {rows.bad} bad row(s) (reported above by line); "

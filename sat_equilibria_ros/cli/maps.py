@@ -42,14 +42,16 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     if not 11 <= args.resolution <= 5001:
         raise UsageError("--resolution must be between 11 and 5001")
     if args.command == "map":
-        if not args.extent > 0:
-            raise UsageError("--extent must be positive")
+        if not 0 < args.extent <= 100:
+            raise UsageError("--extent must be in (0, 100] (nothing exists beyond |a, b, c| > 2.1)")
         regions = draw_map(args.a, str(args.out), extent=args.extent, resolution=args.resolution)
     else:
         sc = spacecraft_of(args)
+        if not 0 < args.extent_nm <= 1e12:
+            raise UsageError("--extent-nm must be in (0, 1e12] N·m")
         try:
-            w0 = (args.mean_motion if args.mean_motion is not None
-                  else CircularOrbit.from_altitude(args.altitude, mu=args.mu).mean_motion)
+            w0 = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
+                  else CircularOrbit.from_altitude(args.altitude, mu=args.mu)).mean_motion
             axes = tuple("xyz".index(a) for a in args.axes)
             regions = draw_torque_map(sc, w0, args.torque, axes=axes, extent_nm=args.extent_nm,
                                       out_png=str(args.out), resolution=args.resolution)

@@ -14,13 +14,14 @@ from ..core.solve.dimensional import DimensionalSolution
 
 
 def emit(record: dict, out: TextIO, as_json: bool, eq: EquilibriumSet, header: str,
-          verdicts: list[str] | None = None) -> None:
+          verdicts: list[str] | None = None, empty: str = "no equilibria") -> None:
+    """The record as JSON, or the header and the table (``empty``: what an empty table says)."""
     if as_json:
         json.dump(record, out)
         out.write("\n")
     else:
         out.write(header + "\n")
-        out.write(format_table(eq, verdicts) + "\n")
+        out.write((format_table(eq, verdicts) if eq.count else empty) + "\n")
 
 
 def equilibrium_record(eq: EquilibriumSet, quaternions: np.ndarray | None = None,

@@ -152,8 +152,10 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
     header = (f"gyrostat, rotor momentum {list(k)} N·m·s, {where}: "
               f"{sol.message}" + ("" if sol.report.certified or sol.report.real_complete
                                    else "  [NOT certified complete]"))
-    emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts)
-    if sol.status is Status.INCOMPLETE:  # a solver failure, not "no equilibria": say so in the exit code
+    incomplete = sol.status is Status.INCOMPLETE
+    emit(record, out, args.json, sol.equilibria, header=header, verdicts=verdicts,
+         empty="none found — and completeness NOT proved (a solver failure)" if incomplete else "no equilibria")
+    if incomplete:  # a solver failure, not "no equilibria": say so in the exit code
         sys.stderr.write(f"sat-equilibria: error: {sol.message}\n")
         return 3
     return 0

@@ -103,7 +103,10 @@ class CircularOrbit:
         if not (math.isfinite(mu) and mu > 0.0):
             raise InputError(f"gravitational parameter must be positive, got {mu!r} m^3/s^2")
         r = body_radius_m + altitude_m
-        return cls(math.sqrt(mu / r**3))
+        w2 = mu / r / r / r  # (r**3 may overflow; this underflows)
+        if not w2 > 0.0:
+            raise InputError(f"altitude {altitude_m!r} m is out of range: the orbital rate underflows")
+        return cls(math.sqrt(w2))
 
     @property
     def period_s(self) -> float:

@@ -27,12 +27,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mcap.data_stream import ReadDataStream
 from mcap.exceptions import EndOfFile
+from mcap.opcode import Opcode
 from mcap.records import Channel, Chunk, DataEnd, Footer, Header, McapRecord, Message, Metadata, Schema
-from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.stream_reader import StreamReader
 
 from ..errors import LogError
-from .recorder import LIBRARY, McapFile, share_directory
+from .definitions import LIBRARY, share_directory
+from .mcap_file import McapFile
 
 __all__ = ["BagMessage", "MAX_CHUNK_BYTES", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover",
            "scan"]
@@ -43,6 +46,11 @@ _RECORD_HEAD = struct.Struct("<BQ")
 #: about 1 MiB; a chunk that claims or decompresses to more is treated as damage (the read
 #: stops there): a small file must not expand to gigabytes in memory.
 MAX_CHUNK_BYTES = 64 * 1024 * 1024
+#: A chunk above 1 MiB may expand at most this many times (CDR compresses 2–10×; a bomb
+#: 1000× and more), and a whole file at most this many times its size (or 256 MiB).
+MAX_EXPANSION = 200
+_FREE_CHUNK = 1024 * 1024
+_FREE_TOTAL = 256 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,7 @@ class ScanResult:
     file_bytes: int = 0
     reason: str = ""            # why the read stopped early ("" when complete)
     message_count: int = 0
+    orphans: int = 0            # messages whose channel record is missing (not decodable, skipped)
     profile: str = ""
     library: str = ""
 
@@ -111,6 +120,7 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
                 return
             raise LogError(f"{path}: not an MCAP file (no MCAP magic at its start)")
         res.readable_bytes = f.tell()
+        budget = max(_FREE_TOTAL, MAX_EXPANSION * size)  # decompressed bytes this file may hold
         while True:
             start = f.tell()
             head = f.read(_RECORD_HEAD.size)
@@ -130,13 +140,27 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
             body = f.read(length)
             try:
                 record = _parse_record(head + body)
-                inner: list[McapRecord] = (_open_chunk(record) if isinstance(record, Chunk)
-                                           else [record] if record else [])
+                if isinstance(record, Chunk):
+                    budget -= record.uncompressed_size
+                    if budget < 0:
+                        raise LogError(f"the chunks expand beyond {MAX_EXPANSION}× the file's size "
+                                       "(a decompression bomb?)")
+                    inner: Iterable[McapRecord] = _open_chunk(record)
+                else:
+                    inner = [record] if record else []
             except Exception as exc:  # CRC mismatch, bad compression, malformed fields
                 res.reason = f"unreadable record at offset {start}: {type(exc).__name__}: {exc}"
                 return
             res.readable_bytes = f.tell()
-            for rec in inner:
+            records = iter(inner)
+            while True:
+                try:
+                    rec = next(records)
+                except StopIteration:
+                    break
+                except Exception as exc:  # a malformed record inside a chunk whose CRC holds
+                    res.reason = f"unreadable record in the chunk at offset {start}: {type(exc).__name__}: {exc}"
+                    return
                 if isinstance(rec, Schema):
                     state.schemas[rec.id] = rec
                 elif isinstance(rec, Channel):
@@ -159,11 +183,15 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
 _CHUNK_OPCODE = 0x06
 
 
-def _open_chunk(chunk: Chunk) -> list[McapRecord]:
-    """The records of a chunk, decompressed with a hard output limit (``MAX_CHUNK_BYTES``)
-    whatever the chunk claims, then parsed and CRC-checked by mcap's ``breakup_chunk``."""
+def _open_chunk(chunk: Chunk) -> Iterator[McapRecord]:
+    """The records of a chunk, decompressed with a hard output limit (``MAX_CHUNK_BYTES``, and
+    ``MAX_EXPANSION`` times its compressed size above 1 MiB) whatever the chunk claims,
+    CRC-checked, then parsed one record at a time (mcap's record readers)."""
     if chunk.uncompressed_size > MAX_CHUNK_BYTES:
         raise LogError(f"chunk claims {chunk.uncompressed_size} bytes uncompressed, over the limit {MAX_CHUNK_BYTES}")
+    if chunk.uncompressed_size > max(_FREE_CHUNK, MAX_EXPANSION * len(chunk.data)):
+        raise LogError(f"chunk expands {chunk.uncompressed_size / max(len(chunk.data), 1):.0f}× "
+                       f"(over {MAX_EXPANSION}×: a decompression bomb?)")
     data = chunk.data
     if chunk.compression == "zstd":
         import zstandard
@@ -180,10 +208,25 @@ def _open_chunk(chunk: Chunk) -> list[McapRecord]:
     if len(data) != chunk.uncompressed_size:
         raise LogError(f"chunk decompresses to {'more than ' if len(data) > chunk.uncompressed_size else ''}"
                        f"{len(data)} bytes, not the {chunk.uncompressed_size} it claims")
-    plain = Chunk(message_start_time=chunk.message_start_time, message_end_time=chunk.message_end_time,
-                  uncompressed_size=chunk.uncompressed_size, uncompressed_crc=chunk.uncompressed_crc,
-                  compression="", data=bytes(data))
-    return breakup_chunk(plain, validate_crc=True)
+    return _chunk_records(bytes(data))
+
+
+def _chunk_records(data: bytes) -> Iterator[McapRecord]:
+    """The Schema, Channel and Message records of decompressed chunk data, one at a time (as
+    mcap's ``breakup_chunk``, without building the whole list)."""
+    stream = ReadDataStream(io.BytesIO(data))
+    end = len(data)
+    while stream.count < end:
+        opcode = stream.read1()
+        length = stream.read8()
+        if opcode == Opcode.CHANNEL:
+            yield Channel.read(stream)
+        elif opcode == Opcode.MESSAGE:
+            yield Message.read(stream, length)
+        elif opcode == Opcode.SCHEMA:
+            yield Schema.read(stream)
+        else:
+            stream.read(length)  # an unknown record inside a chunk: skipped
 
 
 @dataclass(frozen=True)
@@ -205,7 +248,8 @@ def _raw_messages(records: Iterable[McapRecord], state: _State,
         if isinstance(rec, Message):
             channel = state.channels.get(rec.channel_id)
             if channel is None:
-                continue  # a message before its channel: not decodable, skipped
+                state.result.orphans += 1  # a message before (or without) its channel: not decodable
+                continue
             yield _Raw(channel, state.schemas.get(channel.schema_id), rec)
 
 

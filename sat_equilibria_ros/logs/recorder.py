@@ -29,461 +29,45 @@ after the last flush is lost: at most ``flush_period_s`` of data, provided messa
 arriving or a timer calls ``flush_if_due`` (``flush_thread=True`` starts such a timer).
 A recorder that is never closed leaves the same kind of file.
 
-Files are ``<path_prefix>_<YYYYmmddTHHMMSS>_<index>.mcap``: the UTC time the recorder was
-created, and ``index`` = 0, 1, 2 … for the files of that recorder (an index already
-taken on disk is skipped).  When a message is to be written and the current file,
-finished now, could reach ``max_file_mb`` (written bytes + pending chunk uncompressed +
-an upper estimate of the summary and rosbag2 record), that file is finished and the next
-one started, with every schema and channel registered again.  So files stay under the
-limit unless a single message with the fixed part (schemas, channels) exceeds it.
+A recording is a rosbag2 **bag directory** ``DIR/`` (``ros2 bag info/play DIR``,
+``rosbags.rosbag2.Reader(DIR)``): files ``DIR/DIR_0.mcap``, ``DIR_1.mcap`` … (rosbag2's
+``SequentialWriter::format_storage_uri``) and ``DIR/metadata.yaml`` (version 9: files,
+per-topic counts and QoS, duration, start time), written when the bag opens, at every
+rotation and at close — so after a crash it lists every file but the counts of the last
+one (``bag.recover_directory`` repairs both).  A ``DIR`` that exists and is not empty is
+never overwritten (rosbag2 refuses it too): the recording goes to ``DIR_<UTC stamp>``
+instead (``directory`` says where).  When a message is to be written and the current file,
+finished now, could reach ``max_file_mb`` (written bytes + pending chunk uncompressed + an
+upper estimate of the summary and rosbag2 record), that file is finished and the next one
+started, with every schema and channel registered again.  So files stay under the limit
+unless a single message with the fixed part (schemas, channels) exceeds it.  Each file
+also carries its own ``"rosbag2"`` record, so a single file opens alone too.
 """
 
 from __future__ import annotations
 
 import errno
-import json
 import os
-import re
-import sys
 import threading
 import time
-from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
-from mcap.writer import CompressionType, Writer
-
-from .. import __version__
 from ..errors import RecorderError
-
-__all__ = [
-    "McapRecorder",
-    "message_definition",
-    "message_type_name",
-    "qos_profile_dicts",
-    "qos_profiles_yaml",
-    "rosbag2_serialized_metadata",
-    "share_directory",
-    "type_description_hash",
-]
-
-PROFILE = "ros2"
-SCHEMA_ENCODING = "ros2msg"
-MESSAGE_ENCODING = "cdr"
-METADATA_VERSION = 9  # rosbag2 Jazzy (QoS enums as strings; rosbag2 PR #1476)
-LIBRARY = f"sat_equilibria_ros-{__version__}"
-_SEPARATOR = "=" * 80
-
-_MiB = 1024 * 1024
-# Overhead of an MCAP Message record besides its payload: opcode 1, length 8, channel id 2,
-# sequence 4, log time 8, publish time 8.
-_MESSAGE_RECORD_OVERHEAD = 31
-
-
-# --------------------------------------------------------------------------------------
-# Message definitions
-# --------------------------------------------------------------------------------------
-
-def share_directory(package: str) -> Path:
-    """The ``share/<package>`` directory of an installed ROS package.
-
-    ``ament_index_python`` first (needs ``AMENT_PREFIX_PATH``, as in a sourced ROS
-    install); otherwise the ament resource index of this Python prefix (the PyPI wheels
-    install ``share/ament_index/resource_index/packages/<pkg>`` and ``share/<pkg>`` under
-    ``sys.prefix`` without setting the variable).
-    """
-    try:
-        from ament_index_python.packages import get_package_share_directory
-
-        return Path(get_package_share_directory(package))
-    except Exception:  # PackageNotFoundError, or EnvironmentError when the variable is unset
-        pass
-    for prefix in dict.fromkeys((sys.prefix, sys.base_prefix)):
-        candidate = Path(prefix) / "share" / package
-        if candidate.is_dir():
-            return candidate
-    raise LookupError(f"ROS package {package!r} not found (AMENT_PREFIX_PATH or {sys.prefix}/share)")
-
-
-# The field-type regex and the primitive list of rosbag2_cpp's LocalMessageDefinitionSource
-# (plus wstring, which is a ROS 2 primitive too).
-_FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
-_PRIMITIVES = frozenset({"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
-                         "int32", "uint32", "int64", "uint64", "string", "wstring"})
-_NAME = re.compile(r"^([a-zA-Z][a-zA-Z0-9_]*)/(?:([a-zA-Z][a-zA-Z0-9_]*)/)?([a-zA-Z][a-zA-Z0-9_]*)$")
-
-
-def _split_type(type_name: str) -> tuple[str, str, str]:
-    m = _NAME.match(type_name)
-    if not m:
-        raise ValueError(f"not a ROS message type name: {type_name!r}")
-    return m.group(1), m.group(2) or "msg", m.group(3)
-
-
-def _msg_text(type_name: str) -> str:
-    package, namespace, name = _split_type(type_name)
-    path = share_directory(package) / namespace / f"{name}.msg"
-    if not path.is_file():
-        raise LookupError(f"no .msg definition for {type_name} at {path}")
-    return path.read_text(encoding="utf-8")
-
-
-def _dependencies(text: str, package: str) -> list[str]:
-    deps: set[str] = set()
-    for m in _FIELD_TYPE.finditer(text):
-        t = m.group(1)
-        if t in _PRIMITIVES:
-            continue
-        deps.add(t if "/" in t else f"{package}/{t}")
-    return sorted(deps)  # rosbag2 iterates a std::set: lexicographic order
-
-
-def message_definition(type_name: str) -> str:
-    """Complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``), nested types included.
-
-    The type's own ``.msg`` text first; then, depth first, every nested type once, each
-    preceded by ``"\\n" + "=" * 80 + "\\n" + "MSG: pkg/Type\\n"`` (the name as the field
-    spells it, package-local names qualified with the package) — the output of rosbag2's
-    ``LocalMessageDefinitionSource::get_full_text``.
-    """
-    seen: set[str] = set()
-
-    def full(name: str, depth: int) -> str:
-        if depth <= 0:
-            raise RecursionError(f"message definition of {type_name} nests too deep")
-        text = _msg_text(name)
-        out = text
-        for dep in _dependencies(text, _split_type(name)[0]):
-            if dep not in seen:
-                seen.add(dep)
-                out += f"\n{_SEPARATOR}\nMSG: {dep}\n" + full(dep, depth - 1)
-        return out
-
-    return full(type_name, 50)
-
-
-def type_description_hash(type_name: str) -> str:
-    """``RIHS01_<sha256>`` of the type as installed (from ``share/<pkg>/msg/<Type>.json``), or ``""``."""
-    try:
-        package, namespace, name = _split_type(type_name)
-        data = json.loads((share_directory(package) / namespace / f"{name}.json").read_text(encoding="utf-8"))
-    except (LookupError, OSError, ValueError):
-        return ""
-    full_name = f"{package}/{namespace}/{name}"
-    for entry in data.get("type_hashes", []):
-        if entry.get("type_name") == full_name:
-            return str(entry.get("hash_string", ""))
-    return ""
-
-
-def message_type_name(msg_class: type) -> str:
-    """``pkg/msg/Type`` of a generated rclpy message class."""
-    module = msg_class.__module__.split(".")  # e.g. geometry_msgs.msg._vector3_stamped
-    if len(module) < 2 or module[1] not in ("msg", "srv", "action"):
-        raise TypeError(f"{msg_class!r} is not a generated ROS message class")
-    return f"{module[0]}/{module[1]}/{msg_class.__name__}"
-
-
-# --------------------------------------------------------------------------------------
-# QoS
-# --------------------------------------------------------------------------------------
-
-def _policy_name(policy: Any) -> str:
-    key = getattr(policy, "short_key", None)  # rclpy: rmw_qos_*_policy_to_str spelling
-    return str(key) if key else str(policy.name).lower()
-
-
-def _time(duration: Any) -> dict[str, int]:
-    ns = int(getattr(duration, "nanoseconds", duration))
-    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
-
-
-def qos_profile_dicts(profiles: Any) -> list[dict[str, Any]]:
-    """QoS profiles (one ``rclpy.qos.QoSProfile`` or several) as rosbag2 Jazzy's YAML mappings.
-
-    Keys and order of ``YAML::convert<rosbag2_storage::Rosbag2QoS>::encode``
-    (``rosbag2_storage/src/rosbag2_storage/qos.cpp``): policies by their
-    ``rmw_qos_*_policy_to_str`` names (``keep_last``, ``reliable``, ``transient_local``,
-    ``system_default`` …), durations as ``{sec, nsec}``.  The values are those of the
-    profile given (as requested, not as an RMW may resolve defaults).
-    """
-    if not isinstance(profiles, (list, tuple)):
-        profiles = [profiles]
-    return [{
-        "history": _policy_name(p.history),
-        "depth": int(p.depth),
-        "reliability": _policy_name(p.reliability),
-        "durability": _policy_name(p.durability),
-        "deadline": _time(p.deadline),
-        "lifespan": _time(p.lifespan),
-        "liveliness": _policy_name(p.liveliness),
-        "liveliness_lease_duration": _time(p.liveliness_lease_duration),
-        "avoid_ros_namespace_conventions": bool(p.avoid_ros_namespace_conventions),
-    } for p in profiles]
-
-
-def _dump_yaml(data: Any) -> str:
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=False, allow_unicode=True)
-
-
-def qos_profiles_yaml(profiles: Any) -> str:
-    """The ``offered_qos_profiles`` channel metadata string: a YAML block sequence, e.g.::
-
-        - history: keep_last
-          depth: 1
-          reliability: reliable
-          durability: transient_local
-          deadline:
-            sec: 0
-            nsec: 0
-          ...
-
-    as ``rosbag2_storage::serialize_rclcpp_qos_vector`` (``YAML::Dump``) writes it.
-    """
-    return qos_profiles_yaml_from_dicts(qos_profile_dicts(profiles))
-
-
-def qos_profiles_yaml_from_dicts(dicts: list[dict[str, Any]]) -> str:
-    """``qos_profiles_yaml`` of profiles already in rosbag2's mapping form (``qos_profile_dicts``)."""
-    return _dump_yaml(dicts).rstrip("\n") if dicts else ""
-
-
-@dataclass
-class TopicSummary:
-    """Per-topic facts for the rosbag2 metadata record."""
-
-    topic: str
-    type_name: str
-    message_encoding: str
-    offered_qos_profiles: list[dict[str, Any]]
-    type_description_hash: str
-    message_count: int
-
-
-def rosbag2_serialized_metadata(file_name: str, topics: Iterable[TopicSummary], message_count: int,
-                                start_ns: int, end_ns: int) -> str:
-    """The ``serialized_metadata`` value of the ``"rosbag2"`` MCAP metadata record (version 9).
-
-    Fields and order of ``YAML::convert<rosbag2_storage::BagMetadata>::encode``; chunk
-    compression is MCAP-internal, so ``compression_format``/``compression_mode`` are empty
-    as rosbag2 writes them for its MCAP plugin.
-    """
-    start = start_ns if message_count else 0
-    duration = max(0, end_ns - start_ns) if message_count else 0
-    metadata = {
-        "version": METADATA_VERSION,
-        "storage_identifier": "mcap",
-        "duration": {"nanoseconds": duration},
-        "starting_time": {"nanoseconds_since_epoch": start},
-        "message_count": message_count,
-        "topics_with_message_count": [{
-            "topic_metadata": {
-                "name": t.topic,
-                "type": t.type_name,
-                "serialization_format": t.message_encoding,
-                "offered_qos_profiles": t.offered_qos_profiles,
-                "type_description_hash": t.type_description_hash,
-            },
-            "message_count": t.message_count,
-        } for t in topics],
-        "compression_format": "",
-        "compression_mode": "",
-        "relative_file_paths": [file_name],
-        "files": [{
-            "path": file_name,
-            "starting_time": {"nanoseconds_since_epoch": start},
-            "duration": {"nanoseconds": duration},
-            "message_count": message_count,
-        }],
-        "custom_data": {},
-        "ros_distro": os.environ.get("ROS_DISTRO") or "jazzy",
-    }
-    return _dump_yaml(metadata)
-
-
-# --------------------------------------------------------------------------------------
-# One MCAP file
-# --------------------------------------------------------------------------------------
-
-def _compression(name: str) -> CompressionType:
-    """Requested chunk compression, falling back to what is importable (zstd → lz4 → none)."""
-    order = {"zstd": ["zstd", "lz4", "none"], "lz4": ["lz4", "zstd", "none"], "none": ["none"]}
-    if name not in order:
-        raise ValueError(f"compression must be 'zstd', 'lz4' or 'none', not {name!r}")
-    for candidate in order[name]:
-        try:
-            if candidate == "zstd":
-                import zstandard  # noqa: F401
-                return CompressionType.ZSTD
-            if candidate == "lz4":
-                import lz4.frame  # noqa: F401
-                return CompressionType.LZ4
-        except ImportError:
-            continue
-    return CompressionType.NONE
-
-
-def _fsync_directory(path: Path) -> None:
-    try:
-        fd = os.open(path, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
-
-
-@dataclass
-class _ChannelInfo:
-    topic: str
-    type_name: str
-    message_encoding: str
-    metadata: dict[str, str]
-    count: int = 0
-
-
-class McapFile:
-    """One MCAP file being written: chunked, flushed on demand, finished with a rosbag2 record.
-
-    The chunk is closed only by :meth:`flush` or when it reaches ``chunk_size`` bytes
-    (uncompressed); after :meth:`flush` the file on disk ends with a complete record.
-    Used by :class:`McapRecorder` and by ``bag.recover``.
-    """
-
-    def __init__(self, path: str | Path, compression: str = "zstd", chunk_size: int = _MiB,
-                 library: str = LIBRARY, profile: str = PROFILE):
-        self.path = Path(path)
-        self.chunk_size = max(1, int(chunk_size))
-        self._fh = open(self.path, "xb")
-        try:
-            _fsync_directory(self.path.parent)
-            # The writer's own chunk limit is out of reach: this class decides when a chunk ends.
-            self._writer = Writer(self._fh, chunk_size=2 ** 62, compression=_compression(compression))
-            self._writer.start(profile=profile, library=library)
-        except BaseException:  # e.g. ENOSPC on the header: leave no empty file behind
-            try:
-                self._fh.close()
-            except OSError:
-                pass
-            self.path.unlink(missing_ok=True)
-            raise
-        self._pending = 0
-        self._pending_messages = 0
-        # summary offsets, statistics, footer, data end, metadata index, rosbag2 record skeleton
-        self._finish_estimate = 1024
-        self._schemas: dict[tuple[str, str, bytes], int] = {}
-        self.channels: dict[int, _ChannelInfo] = {}
-        self.message_count = 0
-        self.start_ns = 0
-        self.end_ns = 0
-        self.finished = False
-
-    @property
-    def size_estimate(self) -> int:
-        """Upper estimate of the finished file's size if it were finished now.
-
-        Bytes written + the pending chunk uncompressed, with its message indexes + what
-        :meth:`finish` adds (rosbag2 record, schemas and channels repeated, chunk indexes,
-        statistics, summary offsets, footer).
-        """
-        return self._fh.tell() + self._pending + self._finish_estimate
-
-    def add_schema(self, name: str, encoding: str, data: bytes) -> int:
-        key = (encoding, name, bytes(data))
-        if key not in self._schemas:
-            self._schemas[key] = self._writer.register_schema(name=name, encoding=encoding, data=data)
-            self._pending += 40 + len(name) + len(encoding) + len(data)
-            self._finish_estimate += 40 + len(name) + len(encoding) + len(data)  # repeated in the summary
-        return self._schemas[key]
-
-    def add_channel(self, topic: str, schema_id: int, type_name: str, message_encoding: str,
-                    metadata: dict[str, str]) -> int:
-        channel_id = self._writer.register_channel(topic=topic, message_encoding=message_encoding,
-                                                   schema_id=schema_id, metadata=dict(metadata))
-        self.channels[channel_id] = _ChannelInfo(topic, type_name, message_encoding, dict(metadata))
-        size = 40 + len(topic) + sum(len(k) + len(v) + 8 for k, v in metadata.items())
-        self._pending += size
-        # repeated in the summary; the rosbag2 record restates name, type, QoS, hash; statistics count
-        self._finish_estimate += size + 2 * size + len(type_name) + 300
-        return channel_id
-
-    def add_message(self, channel_id: int, log_time_ns: int, publish_time_ns: int, data: bytes,
-                    sequence: int = 0) -> None:
-        self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
-                                 publish_time=publish_time_ns, sequence=sequence & 0xFFFFFFFF)
-        if self.message_count == 0:
-            self.start_ns = self.end_ns = log_time_ns
-        else:
-            self.start_ns = min(self.start_ns, log_time_ns)
-            self.end_ns = max(self.end_ns, log_time_ns)
-        self.message_count += 1
-        self.channels[channel_id].count += 1
-        self._pending += _MESSAGE_RECORD_OVERHEAD + len(data) + 16  # + its message index entry
-        if not self._pending_messages:
-            self._finish_estimate += 100 + 10 * len(self.channels)  # the chunk index of a new chunk
-        self._pending_messages += 1
-        if self._pending >= self.chunk_size:
-            self._end_chunk()
-
-    def _end_chunk(self) -> None:
-        # Finishes the chunk, writes it and its message indexes.  mcap's writer keeps a chunk
-        # holding schemas/channels but no message in memory: those bytes stay pending.
-        self._writer.flush()
-        if self._pending_messages:
-            self._pending = 0
-            self._pending_messages = 0
-
-    def add_metadata(self, name: str, data: dict[str, str]) -> None:
-        """A metadata record (written outside chunks, indexed in the summary)."""
-        self._writer.add_metadata(name, dict(data))
-
-    def flush(self, fsync: bool = True) -> None:
-        """Close the current chunk, write it out and (by default) fsync the file."""
-        self._end_chunk()
-        self._fh.flush()
-        if fsync:
-            os.fsync(self._fh.fileno())
-
-    def topic_summaries(self) -> list[TopicSummary]:
-        out = []
-        for info in self.channels.values():
-            qos_text = info.metadata.get("offered_qos_profiles", "")
-            try:
-                qos = yaml.safe_load(qos_text) if qos_text else []
-            except yaml.YAMLError:
-                qos = []
-            out.append(TopicSummary(info.topic, info.type_name, info.message_encoding,
-                                    qos if isinstance(qos, list) else [],
-                                    info.metadata.get("topic_type_hash", ""), info.count))
-        return out
-
-    def finish(self) -> None:
-        """Write the rosbag2 metadata record, the summary and the footer; fsync; close."""
-        if self.finished:
-            return
-        self._writer.flush()
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": rosbag2_serialized_metadata(
-            self.path.name, self.topic_summaries(), self.message_count, self.start_ns, self.end_ns)})
-        self._writer.finish()
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
-        self._fh.close()
-        self.finished = True
-
-    def abandon(self) -> None:
-        """Close the file descriptor as it is (no summary); for error paths."""
-        if not self.finished:
-            self.finished = True
-            try:
-                self._fh.close()
-            except Exception:
-                pass
-
+from .definitions import (
+    MESSAGE_ENCODING,
+    SCHEMA_ENCODING,
+    FileSummary,
+    TopicSummary,
+    message_definition,
+    message_type_name,
+    metadata_yaml,
+    parse_qos_yaml,
+    qos_profiles_yaml,
+    type_description_hash,
+)
+from .mcap_file import McapFile, _MiB, compression_type
 
 # --------------------------------------------------------------------------------------
 # The recorder
@@ -501,15 +85,14 @@ class _Topic:
 
 
 class McapRecorder:
-    """Records ROS messages to rosbag2-compatible MCAP files (see the module docstring).
+    """Records ROS messages to a rosbag2 bag directory of MCAP files (module docstring).
 
-    ``path_prefix``: files are ``<path_prefix>_<YYYYmmddTHHMMSS>_<index>.mcap`` (parent
-    directories are created).  ``flush_period_s``: at most this long between durable
-    flushes while messages arrive (0 flushes after every message).  ``max_file_mb``: size
-    at which the next message starts a new file.  ``compression``: chunk compression
-    ``"zstd"`` (default), ``"lz4"`` or ``"none"``, falling back to what is installed.
-    ``flush_thread``: also run a daemon timer calling :meth:`flush_if_due`, so data reach
-    the disk even when messages stop.
+    ``directory``: the bag directory (created, with its parents).  ``flush_period_s``: at
+    most this long between durable flushes while messages arrive (0 flushes after every
+    message).  ``max_file_mb``: size at which the next message starts a new file.
+    ``compression``: chunk compression ``"zstd"`` (default), ``"lz4"`` or ``"none"``, falling
+    back to what is installed.  ``flush_thread``: also run a daemon timer calling
+    :meth:`flush_if_due`, so data reach the disk even when messages stop.
 
     Thread-safe: every method takes one lock (executor callbacks may call ``write``
     concurrently).  Usable as a context manager; :meth:`close` is idempotent.
@@ -527,31 +110,27 @@ class McapRecorder:
     #: errno values after which :meth:`resume` may succeed later (space or the device may come back).
     RETRYABLE = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EAGAIN, errno.EINTR, errno.EFBIG})
 
-    def __init__(self, path_prefix: str | Path, flush_period_s: float = 1.0, max_file_mb: float = 64.0,
+    def __init__(self, directory: str | Path, flush_period_s: float = 1.0, max_file_mb: float = 64.0,
                  compression: str = "zstd", flush_thread: bool = False):
         if not flush_period_s >= 0:
             raise ValueError(f"flush_period_s must be >= 0, got {flush_period_s}")
         if not max_file_mb > 0:
             raise ValueError(f"max_file_mb must be > 0, got {max_file_mb}")
-        if not str(path_prefix).strip():
+        if not str(directory).strip():
             raise RecorderError("the recording path (mcap.path) is empty")
-        self._prefix = Path(path_prefix)
         self.error: OSError | None = None   # why recording is suspended (None: recording)
         self.dropped = 0                     # messages not recorded while suspended
-        try:
-            self._prefix.parent.mkdir(parents=True, exist_ok=True)
-        except OSError as err:
-            raise RecorderError(f"cannot create the directory of {self._prefix}: {err}") from err
-        self._stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
+        self.requested = Path(directory)     # the directory asked for (``directory`` may differ)
+        self.directory = self._new_directory(self.requested)
         self.flush_period_s = float(flush_period_s)
         self.max_bytes = int(max_file_mb * _MiB)
         self._chunk_size = max(1024, min(_MiB, self.max_bytes // 4))
         self._compression = compression
-        _compression(compression)  # validate the name now
+        compression_type(compression)  # validate the name now
         self._lock = threading.RLock()
         self._topics: dict[str, _Topic] = {}
         self._files: list[Path] = []
-        self._index = 0
+        self._finished: list[tuple[FileSummary, dict[str, int]]] = []  # per closed file: summary, counts
         self._file: McapFile | None = None
         self._dirty = False
         self._closed = False
@@ -560,12 +139,30 @@ class McapRecorder:
         try:
             self._open_next_file()
         except OSError as err:
-            raise RecorderError(f"cannot create a recording file at {self._prefix}: {err}") from err
+            raise RecorderError(f"cannot create a recording file in {self.directory}: {err}") from err
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         if flush_thread:
             self._thread = threading.Thread(target=self._flush_loop, name="mcap-flush", daemon=True)
             self._thread.start()
+
+    @staticmethod
+    def _new_directory(requested: Path) -> Path:
+        """``requested``, created; or ``requested_<UTC stamp>[_n]`` when it exists and is not
+        empty (an existing bag is never overwritten)."""
+        candidates = [requested]
+        stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
+        candidates += [requested.with_name(f"{requested.name}_{stamp}" + (f"_{n}" if n else "")) for n in range(100)]
+        for path in candidates:
+            try:
+                path.mkdir(parents=True, exist_ok=True)
+                if not any(path.iterdir()):
+                    return path
+            except NotADirectoryError as err:
+                raise RecorderError(f"cannot create the bag directory {path}: {err}") from err
+            except OSError as err:
+                raise RecorderError(f"cannot create the bag directory {path}: {err}") from err
+        raise RecorderError(f"no free bag directory next to {requested}")
 
     # -- files -------------------------------------------------------------------------
 
@@ -584,15 +181,15 @@ class McapRecorder:
         """Suspended by an error that may pass (see ``RETRYABLE``)."""
         return self.error is not None and self.error.errno in self.RETRYABLE
 
+    def _file_path(self, index: int) -> Path:
+        return self.directory / f"{self.directory.name}_{index}.mcap"
+
     def _open_next_file(self) -> None:
-        while True:
-            path = self._prefix.with_name(f"{self._prefix.name}_{self._stamp}_{self._index}.mcap")
-            self._index += 1
-            try:
-                file = McapFile(path, compression=self._compression, chunk_size=self._chunk_size)
-                break
-            except FileExistsError:
-                continue  # another recorder of the same second: take the next index
+        index = len(self._files)
+        while self._file_path(index).exists():  # (a file of a suspended run, removed and retried)
+            index += 1
+        path = self._file_path(index)
+        file = McapFile(path, compression=self._compression, chunk_size=self._chunk_size)
         try:
             self._file = file
             for topic in self._topics.values():
@@ -600,21 +197,56 @@ class McapRecorder:
             for name, data in self._metadata.items():
                 file.add_metadata(name, data)
             file.flush(fsync=False)  # fail now, not at the first message, if the disk is full
+            self._files.append(path)
+            self._write_bag_metadata()
         except BaseException:
             file.abandon()
             self._file = None
+            if self._files and self._files[-1] == path:
+                self._files.pop()
             try:
                 path.unlink()  # it holds no message: no half-written file left behind
             except OSError:
                 pass
             raise
-        self._files.append(path)
+
+    def _write_bag_metadata(self) -> None:
+        """``metadata.yaml`` of the directory as it stands (atomic: a temporary file renamed)."""
+        topics: dict[str, TopicSummary] = {}
+        summaries = list(self._finished)
+        if self._file is not None:
+            s = self._file.topic_summaries()
+            summaries.append((FileSummary(self._file.path.name, self._file.start_ns, self._file.end_ns,
+                                          self._file.message_count), {t.topic: t.message_count for t in s}))
+            for t in s:
+                topics.setdefault(t.topic, replace(t, message_count=0))
+        for t in self._topics.values():  # topics of earlier files; counts summed below
+            qos = parse_qos_yaml(t.metadata.get("offered_qos_profiles", ""))
+            topics.setdefault(t.topic, TopicSummary(t.topic, t.type_name, MESSAGE_ENCODING, qos,
+                                                    t.metadata.get("topic_type_hash", ""), 0))
+        for _, counts in summaries:
+            for name, n in counts.items():
+                if name in topics:
+                    topics[name].message_count += n
+        text = metadata_yaml([f for f, _ in summaries], topics.values())
+        tmp = self.directory / "metadata.yaml.tmp"
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, self.directory / "metadata.yaml")
 
     def _fail(self, err: OSError) -> RecorderError:
-        """Suspend: keep the file as it is on disk (readable up to its last flush)."""
+        """Suspend: keep the file as it is on disk (readable up to its last flush; it stays in
+        metadata.yaml with the counts of its last listing)."""
         self.error = err
         if self._file is not None:
-            self._file.abandon()
+            file = self._file
+            file.abandon()
+            self.dropped += file.unflushed  # the open chunk never reached the disk
+            self._finished.append((FileSummary(file.path.name, file.start_ns, file.end_ns,
+                                               file.message_count - file.unflushed),
+                                   {t.topic: t.message_count for t in file.topic_summaries()}))
             self._file = None
         return RecorderError(f"recording suspended: {err}")
 
@@ -644,9 +276,17 @@ class McapRecorder:
                                                   topic.metadata)
         self._dirty = True
 
+    def _finish_current(self) -> None:
+        """Finish the current file (rosbag2 record, summary, footer) and note its counts."""
+        file = self._file
+        assert file is not None
+        file.finish()
+        self._finished.append((FileSummary(file.path.name, file.start_ns, file.end_ns, file.message_count),
+                               {t.topic: t.message_count for t in file.topic_summaries()}))
+        self._file = None
+
     def _rotate(self) -> None:
-        assert self._file is not None
-        self._file.finish()
+        self._finish_current()
         self._open_next_file()
         self._last_flush = time.monotonic()
 
@@ -714,6 +354,7 @@ class McapRecorder:
                 raise TypeError(f"topic {topic} records {entry.type_name}, got {type(msg).__name__}")
             if self.error is not None:
                 raise self._suspended()
+            added = False
             try:
                 assert self._file is not None
                 if self._file.message_count and self._file.size_estimate >= self.max_bytes:
@@ -722,10 +363,11 @@ class McapRecorder:
                 self._file.add_message(entry.channel_id, int(log_time_ns),
                                        int(log_time_ns if publish_time_ns is None else publish_time_ns), data,
                                        entry.sequence)
+                added = True
                 self._dirty = True
-                self.flush_if_due()
+                self.flush_if_due()  # (a failing flush suspends: RecorderError, counted in _fail)
             except OSError as err:
-                self.dropped += 1
+                self.dropped += 0 if added else 1
                 raise self._fail(err) from err
 
     def flush_if_due(self, now: float | None = None) -> bool:
@@ -763,11 +405,12 @@ class McapRecorder:
             if self._closed:
                 return
             self._closed = True
-            if self._file is not None:
-                try:
-                    self._file.finish()
-                except OSError as err:
-                    raise self._fail(err) from err
+            try:
+                if self._file is not None:
+                    self._finish_current()
+                self._write_bag_metadata()
+            except OSError as err:
+                raise self._fail(err) from err
 
     def _flush_loop(self) -> None:
         period = max(self.flush_period_s, 0.01)
@@ -786,3 +429,4 @@ class McapRecorder:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+

@@ -35,12 +35,33 @@ from ..advisor.state import AdvisorState
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from ..errors import InputError, LogError
 from .bag import BagMessage, read_messages, read_metadata
-from .recorder import qos_profiles_yaml_from_dicts
+from .definitions import qos_profiles_yaml_from_dicts
 
 INPUTS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
 OUTPUTS = ("target_attitude", "equilibria", "classification")
+#: topic leaf → the message type the advisor uses on it (a log may hold other nodes' topics)
+ADVISOR_TYPES = {"disturbance_torque": "geometry_msgs/msg/Vector3Stamped",
+                 "inertia": "geometry_msgs/msg/InertiaStamped", "attitude": "geometry_msgs/msg/QuaternionStamped",
+                 "rotor_momentum": "geometry_msgs/msg/Vector3Stamped",
+                 "target_attitude": "geometry_msgs/msg/QuaternionStamped", "equilibria": "geometry_msgs/msg/PoseArray",
+                 "classification": "diagnostic_msgs/msg/DiagnosticStatus"}
+PARAMETER_EVENT_TYPE = "rcl_interfaces/msg/ParameterEvent"
 #: Targets closer than this are "the same" in the comparison.
 SAME_TARGET_RAD = 1e-9
+
+
+def advisor_kind(m: BagMessage, names: Iterable[str], problems: ReadProblems | None = None) -> str | None:
+    """The advisor topic a recorded message is on (its topic's last name, if one of ``names``,
+    with the advisor's type on it); a message on such a name with another type is noted in
+    ``problems`` and is not the advisor's."""
+    leaf = leaf_kind(m.topic, names)
+    if leaf is None or m.msg is None:
+        return None
+    if m.type_name != ADVISOR_TYPES[leaf]:
+        if problems is not None:
+            problems.foreign.append(f"{m.topic} carries {m.type_name}, not {ADVISOR_TYPES[leaf]}")
+        return None
+    return leaf
 
 
 def leaf_kind(topic: str, names: Iterable[str]) -> str | None:
@@ -95,121 +116,146 @@ class ReplayReport:
                                                    else f"moved {math.degrees(a):.6f}°")
                    for s, a in self.changed_targets[:20]]]
         if self.out_files:
-            lines.append(f"outputs written to {', '.join(map(str, self.out_files))}")
+            lines.append(f"outputs written to the bag {self.out_files[0].parent} "
+                         f"({', '.join(f.name for f in self.out_files)})")
         return "\n".join(lines)
 
 
 def replay_offline(files: list[Path], out: Path | None = None,
                    overrides: dict[str, object] | None = None) -> ReplayReport:
-    params = recorded_parameters(files)
-    params.update(overrides or {})
-    try:
-        check_parameters(params)
-        config = engine_config(params)
-    except (ValueError, TypeError) as err:
-        raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
-    state = AdvisorState(AdvisorEngine(config), str(params["body_frame_id"]), str(params["orbital_frame_id"]),
-                         future_tolerance_ns=int(float(params.get("future_stamp_tolerance_s", 2.0)) * 1e9))
-    report = ReplayReport()
-    recorded_counts: dict[int, int] = {}
-    recorded_targets: dict[int, np.ndarray] = {}
-    new_counts: dict[int, int] = {}
-    new_targets: dict[int, np.ndarray] = {}
-    recorder = None
-    if out is not None:
-        from .recorder import McapRecorder
+    """Re-solve every recorded input with the current code (module docstring); ``out``: a bag
+    directory for the inputs and the new outputs; ``overrides``: parameters that replace the
+    recorded ones (and any recorded change of them)."""
+    run = _Replay(files, out, overrides or {})
+    for m in read_logs(files, run.report.problems):
+        try:
+            run.take(m)
+        except Exception as err:  # a message of the right type but unusable: noted, not fatal
+            run.report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
+                                                   f"({type(err).__name__}: {str(err)[:200]})")
+    return run.finish()
 
-        recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
-        recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in params.items()})
-    names, recorded_qos = _topic_names(files)
-    registered: set[str] = set()
 
-    def emit(topic: str, msg, log_ns: int) -> None:
-        if recorder is None:
+class _Replay:
+    """One offline replay: the input gate and engine of the node, fed in log order."""
+
+    def __init__(self, files: list[Path], out: Path | None, overrides: dict[str, object]) -> None:
+        params = recorded_parameters(files)
+        params.update(overrides)
+        try:
+            check_parameters(params)
+            config = engine_config(params)
+        except (ValueError, TypeError) as err:
+            raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
+        self.params, self.overrides = params, overrides
+        self.state = AdvisorState(AdvisorEngine(config), str(params["body_frame_id"]), str(params["orbital_frame_id"]),
+                                  future_tolerance_ns=int(float(params["future_stamp_tolerance_s"]) * 1e9))
+        self.report = ReplayReport()
+        self.recorded_counts: dict[int, int] = {}
+        self.recorded_targets: dict[int, np.ndarray] = {}
+        self.new_counts: dict[int, int] = {}
+        self.new_targets: dict[int, np.ndarray] = {}
+        self.solve_stamp: int | None = None  # stamp of the recorded solve whose target comes next
+        self.advisor_name = str(params.get("__node", ""))
+        self.recorder = None
+        if out is not None:
+            from .recorder import McapRecorder
+
+            self.recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
+            self.recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in params.items()})
+        self.names, self.recorded_qos = _topic_names(files)
+        self.registered: set[str] = set()
+
+    def emit(self, topic: str, msg, log_ns: int) -> None:
+        if self.recorder is None:
             return
-        if topic not in registered:  # offered as recorded (outputs absent from the log: latched)
-            recorder.add_topic(topic, type(msg), recorded_qos.get(topic) or _LATCHED_QOS_YAML)
-            registered.add(topic)
-        recorder.write(topic, msg, log_ns)
+        if topic not in self.registered:  # offered as recorded (outputs absent from the log: latched)
+            self.recorder.add_topic(topic, type(msg), self.recorded_qos.get(topic) or _LATCHED_QOS_YAML)
+            self.registered.add(topic)
+        self.recorder.write(topic, msg, log_ns)
 
-    advisor_name = str(params.get("__node", ""))
-
-    def solve_and_emit(log_ns: int) -> None:
+    def solve_and_emit(self, log_ns: int) -> None:
+        state, frame = self.state, str(self.params["orbital_frame_id"])
         stamp = state.newest_stamp_ns
         try:
             advice = state.engine.complete(state.advise())
-        except Exception:
-            state.rollback()
-            report.solve_failures += 1
-            new_counts.pop(stamp, None)
-            new_targets.pop(stamp, None)
-            emit(names["target_attitude"], target_msg(None, stamp, str(params["orbital_frame_id"])), log_ns)
+        except Exception as err:  # as the node: the failing input dropped, no target
+            state.isolate_failure(err)
+            self.report.solve_failures += 1
+            self.new_counts.pop(stamp, None)
+            self.new_targets.pop(stamp, None)
+            self.emit(self.names["target_attitude"], target_msg(None, stamp, frame), log_ns)
             return
-        report.solves += 1
-        poses, target, status = advice_to_msgs(advice, stamp, str(params["orbital_frame_id"]), NODE_NAME)
-        new_counts[stamp] = advice.solution.count
-        new_targets.pop(stamp, None)
+        self.report.solves += 1
+        poses, target, status = advice_to_msgs(advice, stamp, frame, NODE_NAME)
+        self.new_counts[stamp] = advice.solution.count
+        self.new_targets.pop(stamp, None)
         if advice.target_index is not None:
-            new_targets[stamp] = advice.dcm[advice.target_index]
+            self.new_targets[stamp] = advice.dcm[advice.target_index]
         for leaf, msg in (("equilibria", poses), ("target_attitude", target), ("classification", status)):
-            emit(names[leaf], msg, log_ns)
+            self.emit(self.names[leaf], msg, log_ns)
 
-    solve_stamp: int | None = None  # stamp of the recorded solve whose target comes next
-    for m in read_logs(files, report.problems):
-        if m.topic == PARAMETER_EVENTS_TOPIC:  # a parameter change accepted by the node, in time order
-            if advisor_name and m.msg.node != advisor_name:
-                continue  # another node's parameters (a log of the whole graph)
+    def take(self, m: BagMessage) -> None:
+        problems = self.report.problems
+        if m.topic == PARAMETER_EVENTS_TOPIC and m.type_name == PARAMETER_EVENT_TYPE:
+            if self.advisor_name and m.msg.node != self.advisor_name:
+                return  # another node's parameters (a log of the whole graph)
             try:
-                _apply_parameter_event(state, params, m.msg, overrides or {})
+                _apply_parameter_event(self.state, self.params, m.msg, self.overrides)
             except (ValueError, TypeError, KeyError, AttributeError) as err:
-                report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
-                                                   f"parameter change ({type(err).__name__}: {err})")
-                continue
-            emit(m.topic, m.msg, m.log_time_ns)
-            if state.ready:  # the node re-solves its current inputs after a change: so do we
-                solve_and_emit(m.log_time_ns)
-            continue
-        kind_in, kind_out = leaf_kind(m.topic, INPUTS), leaf_kind(m.topic, OUTPUTS)
+                problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
+                                            f"parameter change ({type(err).__name__}: {err})")
+                return
+            self.emit(m.topic, m.msg, m.log_time_ns)
+            if self.state.ready:  # the node re-solves its current inputs at once after a change: so do we
+                self.solve_and_emit(m.log_time_ns)
+            return
+        kind_out = advisor_kind(m, OUTPUTS, problems)
         if kind_out == "equilibria":  # one solve: equilibria first, then its decision on the target
-            solve_stamp = stamp_to_ns(m.msg.header.stamp)
-            recorded_counts[solve_stamp] = len(m.msg.poses)
-            recorded_targets.pop(solve_stamp, None)  # a re-solve at the same stamp replaces the last
-            report.recorded_outputs += 1
-        elif kind_out == "target_attitude" and solve_stamp == stamp_to_ns(m.msg.header.stamp):
+            self.solve_stamp = stamp_to_ns(m.msg.header.stamp)
+            self.recorded_counts[self.solve_stamp] = len(m.msg.poses)
+            self.recorded_targets.pop(self.solve_stamp, None)  # a re-solve at the same stamp replaces the last
+            self.report.recorded_outputs += 1
+        elif kind_out == "target_attitude" and self.solve_stamp == stamp_to_ns(m.msg.header.stamp):
             # the solve's own decision; a later NO TARGET without a solve (stale inputs, a
             # solver failure) is not a solve's output and is not compared
             q = target_from_msg(m.msg)
             if q is not None:
-                recorded_targets[solve_stamp] = dcm_from_quaternion_xyzw(q)
-            solve_stamp = None
+                self.recorded_targets[self.solve_stamp] = dcm_from_quaternion_xyzw(q)
+            self.solve_stamp = None
+        kind_in = advisor_kind(m, INPUTS, problems)
         if kind_in is None:
-            continue
-        report.inputs += 1
-        emit(m.topic, m.msg, m.log_time_ns)
+            return
+        self.report.inputs += 1
+        self.emit(m.topic, m.msg, m.log_time_ns)
         try:
-            changed = offer_message(state, kind_in, m.msg, m.log_time_ns)
+            changed = offer_message(self.state, kind_in, m.msg, m.log_time_ns)
         except (InvalidMessage, InputError, ValueError):
-            report.rejected += 1
-            continue
+            self.report.rejected += 1
+            return
+        finally:
+            self.state.take_dropped()
         if changed:
-            solve_and_emit(m.log_time_ns)
-    if recorder is not None:
-        recorder.close()
-        report.out_files = recorder.files
+            self.solve_and_emit(m.log_time_ns)
 
-    for stamp, count in sorted(recorded_counts.items()):
-        if stamp not in new_counts:
-            report.unmatched += 1
-            continue
-        report.compared += 1
-        if new_counts[stamp] != count:
-            report.changed_counts.append((stamp, count, new_counts[stamp]))
-        old_t, new_t = recorded_targets.get(stamp), new_targets.get(stamp)
-        if (old_t is None) != (new_t is None):
-            report.changed_targets.append((stamp, math.inf))
-        elif old_t is not None and float(rotation_angle(old_t, new_t)) > SAME_TARGET_RAD:
-            report.changed_targets.append((stamp, float(rotation_angle(old_t, new_t))))
-    return report
+    def finish(self) -> ReplayReport:
+        report = self.report
+        if self.recorder is not None:
+            self.recorder.close()
+            report.out_files = self.recorder.files
+        for stamp, count in sorted(self.recorded_counts.items()):
+            if stamp not in self.new_counts:
+                report.unmatched += 1
+                continue
+            report.compared += 1
+            if self.new_counts[stamp] != count:
+                report.changed_counts.append((stamp, count, self.new_counts[stamp]))
+            old_t, new_t = self.recorded_targets.get(stamp), self.new_targets.get(stamp)
+            if (old_t is None) != (new_t is None):
+                report.changed_targets.append((stamp, math.inf))
+            elif old_t is not None and float(rotation_angle(old_t, new_t)) > SAME_TARGET_RAD:
+                report.changed_targets.append((stamp, float(rotation_angle(old_t, new_t))))
+        return report
 
 
 def _apply_parameter_event(state: AdvisorState, params: dict, event, overrides: dict) -> None:
@@ -261,12 +307,16 @@ class ReadProblems:
 
     undecodable: list[str] = field(default_factory=list)
     incomplete: list[str] = field(default_factory=list)
+    foreign: list[str] = field(default_factory=list)  # advisor topic names with other message types
 
     def warnings(self) -> list[str]:
         out = [f"{f} (run `sat-equilibria recover` for a finished copy)" for f in self.incomplete]
         if self.undecodable:
             out.append(f"{len(self.undecodable)} message(s) could not be decoded and were skipped; first: "
                        f"{self.undecodable[0]}")
+        if self.foreign:
+            out.append(f"{len(self.foreign)} message(s) on advisor topic names with another type, ignored; first: "
+                       f"{self.foreign[0]}")
         return out
 
 
@@ -281,3 +331,5 @@ def read_logs(files: list[Path], problems: ReadProblems | None = None) -> Iterab
         yield from read_messages(f, undecodable=problems.undecodable, scan_result=result)
         if not result.complete:
             problems.incomplete.append(f"{f}: incomplete, {result.reason}")
+        if result.orphans:
+            problems.undecodable.append(f"{f}: {result.orphans} message(s) without a channel record")

@@ -51,14 +51,16 @@ def timeline(files: list[Path]) -> Timeline:
     t0 = None
     target = None
     last_region = None
-    from .replay import ReadProblems, read_logs
+    from .replay import INPUTS, OUTPUTS, ReadProblems, advisor_kind, read_logs
 
-    tl.problems = ReadProblems()
-    for m in read_logs(files, tl.problems):
+    tl.problems = problems = ReadProblems()
+    for m in read_logs(files, problems):
         t0 = m.log_time_ns if t0 is None else t0
         t = (m.log_time_ns - t0) / 1e9 * tl.scale
-        leaf = m.topic.rsplit("/", 1)[-1]
-        if leaf in ("disturbance_torque", "inertia", "attitude"):
+        leaf = advisor_kind(m, INPUTS + OUTPUTS, problems)
+        if leaf is None:
+            continue
+        if leaf in ("disturbance_torque", "inertia", "attitude", "rotor_momentum"):
             tl.inputs[leaf] += 1
         if leaf == "disturbance_torque":
             tl.t_torque.append(t)
@@ -73,17 +75,19 @@ def timeline(files: list[Path]) -> Timeline:
         elif leaf == "classification":
             v = {kv.key: kv.value for kv in m.msg.values}
             count, stable = _int(v.get("equilibria_count")), _int(v.get("stable_count"))
-            if count is None or stable is None or v.get("status") in ("stale", "solver_failed"):
+            if count is None or stable is None or v.get("status") in ("stale", "solver_failed", "incomplete",
+                                                                      "inactive", "inputs_dropped"):
                 tl.events.append((t, "rejected", m.msg.message))
                 continue
             tl.t_class.append(t)
             tl.abc.append(tuple(_finite_or_nan(v.get(k, "")) for k in "abc"))
             tl.count.append(count)
             tl.stable.append(stable)
-            tl.region.append(v.get("region", ""))
-            if last_region is not None and v["region"] != last_region:
-                tl.events.append((t, "region", f"{last_region} → {v['region']}"))
-            last_region = v["region"]
+            region = v.get("region", "")
+            tl.region.append(region)
+            if last_region is not None and region != last_region:
+                tl.events.append((t, "region", f"{last_region} → {region}"))
+            last_region = region
             for e in filter(None, v.get("events", "").split(",")):
                 tl.events.append((t, "target", e))
     return tl

@@ -34,7 +34,7 @@ from ..core.dynamics import SpacecraftSimulator
 from ..core.environment import MU_EARTH, CircularOrbit
 from ..core.model import Spacecraft
 from .node import EquilibriumAdvisor
-from .qos import INPUT_QOS, LATCHED_QOS
+from .qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS
 
 CLOCK_QOS = QoSProfile(depth=10)
 
@@ -50,7 +50,7 @@ class DisturbanceSource(Node):
         super().__init__("disturbance_source", **kw)
         self.start, self.end = np.asarray(torque_start), np.asarray(torque_end)
         self.ramp_s, self.frame_id = ramp_s, frame_id
-        self.pub = self.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
+        self.pub = self.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
 
     def torque(self, t: float) -> np.ndarray:
         s = min(max(t / self.ramp_s, 0.0), 1.0)
@@ -77,8 +77,8 @@ class SimulatedSpacecraft(Node):
         self.target: np.ndarray | None = None
         self.target_stamp = -1.0
         self.classifications: list[dict] = []  # every classification heard, as key/values + level/message
-        self.pub_inertia = self.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
-        self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", INPUT_QOS)
+        self.pub_inertia = self.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
+        self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
         self.create_subscription(Vector3Stamped, "disturbance_torque", self._on_torque, INPUT_QOS)
         self.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
         self.create_subscription(DiagnosticStatus, "classification", self._on_classification, LATCHED_QOS)
@@ -135,7 +135,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     """Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds."""
     t_wall = time.perf_counter()
     params = yaml.safe_load(Path(config).read_text())
-    adv_p = params["equilibrium_advisor"]["ros__parameters"]
+    adv_p = advisor_parameters(params)
     sc_p = params["simulated_spacecraft"]["ros__parameters"]
     ds_p = params["disturbance_source"]["ros__parameters"]
     orbit = CircularOrbit.from_altitude(adv_p["orbit"]["altitude_m"], mu=adv_p["orbit"].get("mu", MU_EARTH))
@@ -236,6 +236,15 @@ def _note_changes(summary: DemoSummary, last: dict, v: dict, orbit_no: float) ->
     for e in filter(None, v.get("events", "").split(",")):
         summary.events.append(f"{where}: target event {e}")
     last["level"] = level
+
+
+def advisor_parameters(params: dict) -> dict:
+    """The advisor's ``ros__parameters`` of a parameter file, keyed ``/**`` (any namespace) or
+    by the node's name."""
+    for key in ("/**", "/**/equilibrium_advisor", "equilibrium_advisor", "/equilibrium_advisor"):
+        if isinstance(params.get(key), dict) and "ros__parameters" in params[key]:
+            return params[key]["ros__parameters"]
+    raise KeyError("no advisor parameters (a '/**:' or 'equilibrium_advisor:' section) in the parameter file")
 
 
 def default_config() -> Path:

@@ -9,8 +9,8 @@ from pathlib import Path
 import rclpy
 from rclpy.node import Node
 
-from ..logs.replay import INPUTS, ReadProblems, leaf_kind, read_logs
-from .qos import INPUT_QOS
+from ..logs.replay import INPUTS, ReadProblems, advisor_kind, leaf_kind, read_logs
+from .qos import PUBLISHER_QOS
 
 
 def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print,
@@ -24,14 +24,14 @@ def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print
     pubs: dict[str, object] = {}
     sent = 0
     try:
-        msgs = [m for m in read_logs(files, problems) if leaf_kind(m.topic, INPUTS)]
+        msgs = [m for m in read_logs(files, problems) if advisor_kind(m, INPUTS, problems)]
         if not msgs:
             return 0
         t0_log, t0_wall = msgs[0].log_time_ns, time.monotonic()
         for m in msgs:
             leaf = leaf_kind(m.topic, INPUTS)
             if leaf not in pubs:
-                pubs[leaf] = node.create_publisher(type(m.msg), leaf, INPUT_QOS)
+                pubs[leaf] = node.create_publisher(type(m.msg), leaf, PUBLISHER_QOS)
                 time.sleep(0.2)  # give discovery a moment before the first message
                 t0_wall += 0.2
             delay = t0_wall + (m.log_time_ns - t0_log) / 1e9 / rate - time.monotonic()

@@ -206,8 +206,9 @@ def test_csv_of_random_bytes_is_reported_not_a_traceback(tmp_path):
 def test_an_uncertified_gyrostat_solve_is_a_failure_not_no_equilibria(monkeypatch):
     """A homotopy that closes no certificate gives status 'incomplete', an ERROR in the engine."""
     import sat_equilibria_ros.core.gyrostat.direct as gyrostat
-    from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig, Level
+    from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig
     from sat_equilibria_ros.core.model import Spacecraft
+    from sat_equilibria_ros.errors import SolverError
     from sat_equilibria_ros.core.solve import Status
 
     real = gyrostat.solve_reduced
@@ -223,5 +224,7 @@ def test_an_uncertified_gyrostat_solve_is_a_failure_not_no_equilibria(monkeypatc
     sol = gyrostat.solve_gyrostat(sc, [0, 0.02, 0], 1.1e-3)
     assert sol.status is Status.INCOMPLETE and "completeness NOT proved" in sol.message
     engine = AdvisorEngine(EngineConfig(mean_motion=1.1e-3, damping=0.01))
-    advice = engine.advise(sc, np.zeros(3), None, np.array([0, 0.02, 0]))
-    assert advice.level is Level.ERROR and advice.target_index is None and "solver failed" in advice.message
+    with pytest.raises(SolverError, match="completeness NOT proved"):  # the node's failure path
+        engine.advise(sc, np.zeros(3), None, np.array([0, 0.02, 0]))
+    p = run("solve", "--inertia", "10", "12", "3", "--rotor-momentum", "0", "0.02", "0", "--mean-motion", "1.1e-3")
+    assert p.returncode == 0  # (the real solver, in a subprocess: certified)

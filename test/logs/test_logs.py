@@ -94,14 +94,15 @@ def _spawn_node(tmp_path: Path, domain: int, flush: float) -> tuple[subprocess.P
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), prefix
 
 
-def _feed(domain: int, n: int) -> None:
-    """Publish n torques (and one inertia) to the node process and wait for its targets."""
+def _feed(domain: int, n: int) -> int:
+    """Publish n torques (and an inertia) to the node process and wait for its targets;
+    returns how many targets the node published (n, or more if a first try was answered late)."""
     import rclpy
     from geometry_msgs.msg import QuaternionStamped
     from rclpy.node import Node
 
     from msg_adapters import inertia_to_msg, vector_to_msg
-    from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS
+    from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS
 
     from ..ros_harness import stamp
 
@@ -113,28 +114,37 @@ def _feed(domain: int, n: int) -> None:
 
         got: list = []
         node.create_subscription(QuaternionStamped, "target_attitude", got.append, LATCHED_QOS)
-        p_i = node.create_publisher(InertiaStamped, "inertia", INPUT_QOS)
-        p_t = node.create_publisher(Vector3Stamped, "disturbance_torque", INPUT_QOS)
+        p_i = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
+        p_t = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
         exe = rclpy.executors.SingleThreadedExecutor(context=ctx)
         exe.add_node(node)
         deadline = time.monotonic() + 60  # generous: CI machines are loaded
         while p_t.get_subscription_count() == 0 and time.monotonic() < deadline:
             exe.spin_once(timeout_sec=0.05)
-        msg = InertiaStamped(inertia=inertia_to_msg(J))
-        msg.header.stamp, msg.header.frame_id = stamp(1.0), "base_link"
-        p_i.publish(msg)
+        # the node's inputs are best effort: what is sent before its side of discovery has
+        # completed may be lost, so the first inertia and torque are repeated until it answers
         for k in range(n):
-            m = Vector3Stamped(vector=vector_to_msg(T * (1 + 0.01 * k)))
-            m.header.stamp, m.header.frame_id = stamp(2.0 + k), "base_link"
-            p_t.publish(m)
             want = k + 1
             while len(got) < want and time.monotonic() < deadline:
-                exe.spin_once(timeout_sec=0.05)
+                if k == 0:
+                    msg = InertiaStamped(inertia=inertia_to_msg(J))
+                    msg.header.stamp, msg.header.frame_id = stamp(1.0), "base_link"
+                    p_i.publish(msg)
+                m = Vector3Stamped(vector=vector_to_msg(T * (1 + 0.01 * k)))
+                m.header.stamp, m.header.frame_id = stamp(2.0 + k + (time.monotonic() % 1) * 1e-3), "base_link"
+                p_t.publish(m)
+                until = time.monotonic() + 1.0
+                while len(got) < want and time.monotonic() < min(until, deadline):
+                    exe.spin_once(timeout_sec=0.05)
         assert len(got) >= n, f"node answered {len(got)} of {n}"
+        for _ in range(10):  # a late answer to a repeated first torque
+            exe.spin_once(timeout_sec=0.05)
+        answered = len(got)
         exe.shutdown()
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
+    return answered
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
@@ -142,30 +152,30 @@ def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
     domain = random.randint(1, 200)
     proc, prefix = _spawn_node(tmp_path, domain, flush=1.0)
     try:
-        _feed(domain, 5)
+        answered = _feed(domain, 5)
         proc.send_signal(sig)
         proc.wait(timeout=60)
     finally:
         proc.kill()
-    (path,) = sorted(tmp_path.glob("node_*.mcap"))
+    (path,) = sorted((tmp_path / "node").glob("*.mcap"))
     assert scan(path).complete, scan(path).reason
-    assert sum(1 for m in read_messages(path) if m.topic == "/target_attitude") == 5
+    assert sum(1 for m in read_messages(path) if m.topic == "/target_attitude") == answered >= 5
 
 
 def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
     domain = random.randint(1, 200)
     proc, prefix = _spawn_node(tmp_path, domain, flush=0.2)
     try:
-        _feed(domain, 6)
+        answered = _feed(domain, 6)
         time.sleep(1.5)  # past the flush period: the health timer flushes
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
         proc.kill()
-    (path,) = sorted(tmp_path.glob("node_*.mcap"))
+    (path,) = sorted((tmp_path / "node").glob("*.mcap"))
     assert not scan(path).complete
     targets = [m for m in read_messages(path) if m.topic == "/target_attitude"]
-    assert len(targets) == 6
+    assert len(targets) == answered >= 6
     out = tmp_path / "recovered.mcap"
     p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "recover", str(path), str(out)],
                        capture_output=True, text=True, timeout=60)
@@ -174,7 +184,7 @@ def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
     from rosbags.highlevel import AnyReader
 
     with AnyReader([out]) as reader:
-        assert sum(1 for c, _, _ in reader.messages() if c.topic == "/target_attitude") == 6
+        assert sum(1 for c, _, _ in reader.messages() if c.topic == "/target_attitude") == answered
 
 
 def test_replay_publish_drives_a_running_node(demo):
@@ -212,7 +222,7 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
         assert len(h.received["target_attitude"]) == 2 and is_no_target(h.received["target_attitude"][-1])
     finally:
         h.close()
-    files = sorted(tmp_path.glob("p_*.mcap"))
+    files = sorted((tmp_path / "p").glob("*.mcap"))
     report = replay_offline(files)
     assert report.compared == 2 and report.changed_targets == [] and report.changed_counts == []
 
@@ -234,5 +244,5 @@ def test_replay_of_a_parameter_change_without_a_new_input(tmp_path):
         assert not is_no_target(h.received["target_attitude"][-1])
     finally:
         h.close()
-    report = replay_offline(sorted(tmp_path.glob("q_*.mcap")))
+    report = replay_offline(sorted((tmp_path / "q").glob("*.mcap")))
     assert report.changed_targets == [] and report.changed_counts == [] and report.solves == 2

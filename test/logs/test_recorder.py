@@ -42,7 +42,8 @@ from rosbags.interfaces import QosDurability, QosReliability
 from std_msgs.msg import Header
 
 from sat_equilibria_ros.logs import bag
-from sat_equilibria_ros.logs.recorder import McapRecorder, message_definition, qos_profiles_yaml, share_directory
+from sat_equilibria_ros.logs.definitions import share_directory
+from sat_equilibria_ros.logs.recorder import McapRecorder, message_definition, qos_profiles_yaml
 
 with warnings.catch_warnings():
     # mcap_ros2.reader warns at import that it is deprecated (its text names mcap_ros1): it is
@@ -162,8 +163,15 @@ def test_file_name_and_close_is_idempotent(tmp_path):
     rec.close()
     rec.close()
     (path,) = rec.files
-    assert re.fullmatch(r"run_\d{8}T\d{6}_0\.mcap", path.name) and path.parent == tmp_path / "a"
+    # a rosbag2 bag directory: DIR/DIR_0.mcap and DIR/metadata.yaml
+    assert path == tmp_path / "a" / "run" / "run_0.mcap" and rec.directory == tmp_path / "a" / "run"
+    assert (rec.directory / "metadata.yaml").is_file()
     assert bag.scan(path).complete and list(bag.read_messages(path)) == []
+    again = McapRecorder(tmp_path / "a" / "run")  # never overwrites: DIR_<UTC stamp> instead
+    again.close()
+    assert re.fullmatch(r"run_\d{8}T\d{6}", again.directory.name)
+    assert again.files[0].name == f"{again.directory.name}_0.mcap"
+    assert path.is_file() and bag.scan(path).complete
     with pytest.raises(RuntimeError):
         rec.write("/torque", Vector3Stamped(), 0)
     with McapRecorder(tmp_path / "b") as other:
@@ -379,6 +387,21 @@ def test_rotation_splits_into_readable_files_each_message_once(tmp_path):
             assert msg == sent[key]
             assert_same(sent[key], with_mcap_ros2[key], f"{key}")
     assert seen.keys() == sent.keys()
+    # the rotated recording is ONE bag: rosbag2's layout, read by rosbags from the directory
+    from rosbags.rosbag2 import Reader
+
+    meta = yaml.safe_load((rec.directory / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["version"] == 9 and meta["relative_file_paths"] == [p.name for p in files]
+    assert meta["message_count"] == len(sent) == sum(f["message_count"] for f in meta["files"])
+    assert {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]} == \
+        {topic: sum(1 for t, _ in sent if t == topic) for topic in TOPICS}
+    with Reader(rec.directory) as reader:
+        assert reader.message_count == len(sent) and reader.ros_distro == "jazzy"
+        from rosbags.typesys import Stores, get_typestore
+
+        store = get_typestore(Stores.ROS2_JAZZY)
+        got = [(c.topic, store.deserialize_cdr(raw, c.msgtype)) for c, _, raw in reader.messages()]
+    assert len(got) == len(sent) and {t for t, _ in got} == set(TOPICS)
 
 
 def test_concurrent_writers(tmp_path):

@@ -225,11 +225,11 @@ def test_rotor_momentum_switches_to_the_gyrostat_solver(h):
     from msg_adapters import vector_to_msg
     from sat_equilibria_ros.core.gyrostat import solve_gyrostat
     from sat_equilibria_ros.core.model import Spacecraft
-    from sat_equilibria_ros.ros.node import INPUT_QOS
+    from sat_equilibria_ros.ros.node import PUBLISHER_QOS
 
     from ..ros_harness import stamp
 
-    pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", INPUT_QOS)
+    pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
     h.spin_until(lambda: pub.get_subscription_count() > 0)
     h.send_inertia(J, 1.0)
     h.send_torque(T, 2.0)

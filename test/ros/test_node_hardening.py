@@ -30,7 +30,7 @@ from sat_equilibria_ros.core.solve import Status, solve_dimensional
 from sat_equilibria_ros.core.stability import assess_batch
 from sat_equilibria_ros.errors import SolverError
 from sat_equilibria_ros.logs.bag import read_messages
-from sat_equilibria_ros.ros.node import INPUT_QOS, LATCHED_QOS
+from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS
 
 from ..ros_harness import Harness, stamp
 from .test_node import DAMPING, W0, J, T, q_of, values
@@ -243,7 +243,7 @@ def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_l
             h, lambda st: "lost" in st.message and st.level == DiagnosticStatus.WARN), timeout=3.0)
     finally:
         h.close()
-    logged = sum(1 for f in sorted(tmp_path.glob("b_*.mcap"))
+    logged = sum(1 for f in sorted((tmp_path / "b").glob("*.mcap"))
                  for m in read_messages(f) if m.topic == "/disturbance_torque")
     assert logged == n + 1 + INPUT_DEPTH  # every input that reached the node is in the log
 
@@ -282,6 +282,12 @@ class _FullDisk:
             raise OSError(errno.ENOSPC, "No space left on device")
         return self._real.flush()
 
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self._real.close()
+
     def __getattr__(self, name):
         return getattr(self._real, name)
 
@@ -313,16 +319,18 @@ def _check_suspend_and_resume(h: Harness, make_full, make_space, files_glob) -> 
 
 def test_a_full_disk_suspends_recording_and_it_resumes_when_space_returns(tmp_path, monkeypatch):
     """Fault injection: the recorder's files fail with ENOSPC, then recover."""
+    import sat_equilibria_ros.logs.mcap_file as mcap_file_module
     import sat_equilibria_ros.logs.recorder as recorder_module
 
     full = [False]
     real_open = open
-    monkeypatch.setattr(recorder_module, "open", lambda *a, **k: _FullDisk(real_open(*a, **k), full), raising=False)
+    for module in (mcap_file_module, recorder_module):  # the MCAP files and metadata.yaml
+        monkeypatch.setattr(module, "open", lambda *a, **k: _FullDisk(real_open(*a, **k), full), raising=False)
     h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "d"),
                  "mcap.flush_period_s": 0.01})
     try:
         _check_suspend_and_resume(h, lambda: full.__setitem__(0, True), lambda: full.__setitem__(0, False),
-                                  lambda: sorted(tmp_path.glob("d_*.mcap")))
+                                  lambda: sorted((tmp_path / "d").glob("*.mcap")))
     finally:
         h.close()
 
@@ -346,16 +354,20 @@ def test_a_real_full_file_system_suspends_and_resumes_recording(tmp_path):
         filler = mnt / "filler"
 
         def fill():
-            with open(filler, "wb") as f:
-                try:
-                    while True:
-                        f.write(b"\0" * 65536)
-                        f.flush()
-                except OSError:
-                    pass
+            f = open(filler, "wb")  # (no "with": closing a file on a full disk raises too)
+            try:
+                while True:
+                    f.write(b"\0" * 65536)
+                    f.flush()
+            except OSError:
+                pass
+            try:
+                f.close()
+            except OSError:
+                pass
 
         try:
-            _check_suspend_and_resume(h, fill, lambda: filler.unlink(), lambda: sorted(mnt.glob("d_*.mcap")))
+            _check_suspend_and_resume(h, fill, lambda: filler.unlink(), lambda: sorted((mnt / "d").glob("*.mcap")))
         finally:
             h.close()
     finally:
@@ -407,7 +419,7 @@ def _check_latched(h: Harness, msg) -> None:
 
 def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inputs_in_force(h):
     rng = random.Random(20261214)
-    rotor_pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", INPUT_QOS)
+    rotor_pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
     assert h.spin_until(lambda: rotor_pub.get_subscription_count() > 0)
     t = 1.0
     late_checks = 0

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...errors import InputError
 from ..attitude import quaternions_xyzw
 from ..environment import TidalEnvironment
 from ..libration import MU_EARTH_MOON, libration_point
@@ -140,8 +141,11 @@ def libration_inverse(inertia, direction, nu0: float, *, point: str = "L1", mass
     the reduced k' / k'', multipliers, residual and the sufficient conditions.
     """
     sc = _spacecraft(inertia)
+    from ..environment import check_mean_motion
     from ..libration import MEAN_MOTION_EARTH_MOON
-    w0 = float(mean_motion) if mean_motion is not None else MEAN_MOTION_EARTH_MOON
+    w0 = check_mean_motion(mean_motion if mean_motion is not None else MEAN_MOTION_EARTH_MOON)
+    if not math.isfinite(nu0) or abs(nu0) > 1e6 * float(np.max(sc.principal_moments)):
+        raise InputError(f"ν0 = {nu0!r} kg·m² is out of range (at most 1e6 × the largest moment)")
     env = TidalEnvironment.circular(w0) if circular else TidalEnvironment.libration(point, mass_ratio, w0)
     P = sc.body_from_principal
     A = sc.principal_moments
@@ -152,6 +156,8 @@ def libration_inverse(inertia, direction, nu0: float, *, point: str = "L1", mass
         Rt = np.array([np.cross(s.gamma, s.alpha), s.gamma, s.alpha])   # tidal frame, principal axes
         R = env.tidal_frame.T @ Rt @ P.T                                   # frame DCM, body axes
         k = env.q * w0 * (P @ s.k_reduced)                                 # N·m·s
+        if not np.all(np.isfinite(k)):
+            raise InputError(f"the rotor momentum for ν0 = {nu0!r} overflows: out of range")
         res = np.linalg.norm(env.equilibrium_residual(R, sc.inertia, k))
         cond = sufficient_conditions(A, s.alpha, s.gamma, s.k_reduced, env.h_eff)
         items.append({"lambda0": s.lam, "sigma0": s.sigma, "nu0": s.nu, "dcm": R.tolist(),

@@ -1,0 +1,110 @@
+"""rosbag2 bag directories: the files of a recording, and repairing one after a crash.
+
+A bag directory ``DIR/`` holds ``DIR_0.mcap``, ``DIR_1.mcap`` … and ``metadata.yaml``
+(``recorder.McapRecorder`` writes it; rosbag2's ``SequentialWriter`` does the same).  The
+readers of this package (replay, report, the player) take a directory or files alike
+(``log_files``).  After ``kill -9`` the last file has no footer and ``metadata.yaml`` lacks
+its counts: ``recover_directory`` finishes every damaged file in place (the damaged
+original is kept beside it as ``*.mcap.damaged``) and rewrites ``metadata.yaml`` from what
+the files hold.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import yaml
+
+from ..errors import LogError
+from .bag import list_topics, recover, scan
+from .definitions import FileSummary, TopicSummary, metadata_yaml, parse_qos_yaml
+
+METADATA_FILE = "metadata.yaml"
+_INDEX = re.compile(r"_(\d+)\.mcap$")
+
+
+def is_bag_directory(path: Path) -> bool:
+    return path.is_dir() and ((path / METADATA_FILE).is_file() or any(path.glob("*.mcap")))
+
+
+def bag_files(directory: Path) -> list[Path]:
+    """The MCAP files of a bag directory in order: those ``metadata.yaml`` lists (and exist),
+    then any other ``*.mcap`` (a file the metadata does not list yet: a crash), by index."""
+    listed: list[Path] = []
+    meta = directory / METADATA_FILE
+    if meta.is_file():
+        try:
+            info = (yaml.safe_load(meta.read_text(encoding="utf-8")) or {}).get("rosbag2_bagfile_information", {})
+            listed = [directory / str(p) for p in info.get("relative_file_paths", [])]
+        except (yaml.YAMLError, AttributeError, OSError) as err:
+            raise LogError(f"{meta}: not a rosbag2 metadata file ({err})") from None
+    listed = [p for p in listed if p.is_file() and p.resolve().parent == directory.resolve()]
+    others = sorted((p for p in directory.glob("*.mcap") if p not in listed),
+                    key=lambda p: (int(m.group(1)) if (m := _INDEX.search(p.name)) else 1 << 30, p.name))
+    return listed + others
+
+
+def log_files(paths: list[Path]) -> list[Path]:
+    """Files and bag directories → the MCAP files to read, in order."""
+    out: list[Path] = []
+    for p in paths:
+        if p.is_dir():
+            files = bag_files(p)
+            if not files:
+                raise LogError(f"{p}: a directory without MCAP files (not a bag)")
+            out += files
+        elif p.is_file():
+            out.append(p)
+        else:
+            raise LogError(f"no such log: {p}")
+    return out
+
+
+def write_metadata(directory: Path) -> Path:
+    """Rewrite ``DIR/metadata.yaml`` from the complete files of the directory (counts, spans,
+    topics with their QoS and type hashes)."""
+    files: list[FileSummary] = []
+    topics: dict[str, TopicSummary] = {}
+    for f in bag_files(directory):
+        result = scan(f)
+        if not result.complete:
+            raise LogError(f"{f}: incomplete ({result.reason}); recover it first")
+        infos = list_topics(f)
+        start, end = _span(f)
+        files.append(FileSummary(f.name, start, end, result.message_count))
+        for t in infos:
+            s = topics.setdefault(t.topic, TopicSummary(t.topic, t.type_name, t.message_encoding,
+                                                        parse_qos_yaml(t.metadata.get("offered_qos_profiles", "")),
+                                                        t.metadata.get("topic_type_hash", ""), 0))
+            s.message_count += t.message_count
+    path = directory / METADATA_FILE
+    tmp = directory / (METADATA_FILE + ".tmp")
+    tmp.write_text(metadata_yaml(files, topics.values()), encoding="utf-8")
+    os.replace(tmp, path)
+    return path
+
+
+def _span(path: Path) -> tuple[int, int]:
+    from .bag import read_messages
+
+    times = [m.log_time_ns for m in read_messages(path, deserialize=False)]
+    return (min(times), max(times)) if times else (0, 0)
+
+
+def recover_directory(directory: Path) -> dict[str, int]:
+    """Finish every incomplete file of a bag directory in place (the damaged original kept as
+    ``<name>.mcap.damaged``) and rewrite ``metadata.yaml``.  Returns {file name: messages
+    recovered} for the files that needed it."""
+    repaired: dict[str, int] = {}
+    for f in bag_files(directory):
+        if scan(f).complete:
+            continue
+        fixed = f.with_name(f.name + ".recovering")
+        fixed.unlink(missing_ok=True)
+        repaired[f.name] = recover(f, fixed)
+        os.replace(f, f.with_name(f.name + ".damaged"))
+        os.replace(fixed, f)
+    write_metadata(directory)
+    return repaired

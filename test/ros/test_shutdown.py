@@ -1,0 +1,102 @@
+"""Issue 11.6: start/stop cycles of the node process under traffic (simulated time, MCAP on,
+SIGINT and SIGTERM at random moments): every run must exit promptly and every file must end
+with a valid summary and footer (rosbag2 metadata.yaml included)."""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import rclpy
+import yaml
+from geometry_msgs.msg import InertiaStamped, Vector3Stamped
+from mcap.reader import make_reader
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from msg_adapters import inertia_to_msg, ns_to_stamp, vector_to_msg
+from sat_equilibria_ros.logs.bag import scan
+from sat_equilibria_ros.ros.qos import PUBLISHER_QOS
+
+from .test_node import DAMPING, J, T
+
+CYCLES = 10
+
+
+def _traffic(domain: int, stop: threading.Event) -> None:
+    """/clock at 100 Hz of simulated time, a torque each tick, an inertia every 20."""
+    ctx = rclpy.context.Context()
+    rclpy.init(context=ctx, domain_id=domain)
+    node = Node("traffic", context=ctx)
+    try:
+        clock = node.create_publisher(Clock, "/clock", 10)
+        inertia = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
+        torque = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
+        t, k = 1.0, 0
+        while not stop.is_set():
+            t, k = t + 0.01, k + 1
+            stamp = ns_to_stamp(int(t * 1e9))
+            clock.publish(Clock(clock=stamp))
+            if k % 20 == 1:
+                m = InertiaStamped(inertia=inertia_to_msg(J))
+                m.header.stamp, m.header.frame_id = stamp, "base_link"
+                inertia.publish(m)
+            m = Vector3Stamped(vector=vector_to_msg(T * (1 + 1e-3 * (k % 100))))
+            m.header.stamp, m.header.frame_id = stamp, "base_link"
+            torque.publish(m)
+            time.sleep(0.004)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
+
+def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
+    rng = random.Random(11)
+    problems = []
+    for cycle in range(CYCLES):
+        domain = rng.randint(1, 200)
+        bag = tmp_path / f"run{cycle}"
+        env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+        proc = subprocess.Popen([sys.executable, "-m", "sat_equilibria_ros.ros.node", "--ros-args",
+                                 "-p", "mcap.enabled:=true", "-p", f"mcap.path:={bag}", "-p", f"damping:={DAMPING}",
+                                 "-p", "use_sim_time:=true", "-p", "mcap.flush_period_s:=0.1",
+                                 "-p", "max_rate_hz:=100.0"],
+                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        stop = threading.Event()
+        feeder = threading.Thread(target=_traffic, args=(domain, stop))
+        feeder.start()
+        try:
+            time.sleep(rng.uniform(1.5, 3.0))
+            sig = rng.choice([signal.SIGINT, signal.SIGTERM])
+            t0 = time.monotonic()
+            proc.send_signal(sig)
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                problems.append(f"cycle {cycle}: alive 10 s after {sig.name}")
+                proc.kill()
+                proc.wait()
+            exit_s = time.monotonic() - t0
+        finally:
+            stop.set()
+            feeder.join()
+        files = sorted(Path(bag).glob("*.mcap"))
+        if proc.returncode != 0 or not files:
+            problems.append(f"cycle {cycle}: rc {proc.returncode}, files {files}: {proc.stderr.read()[-500:]}")
+            continue
+        for f in files:
+            result = scan(f)
+            with open(f, "rb") as fh:
+                summary = make_reader(fh).get_summary()
+            if not result.complete or summary is None or summary.statistics is None:
+                problems.append(f"cycle {cycle} ({sig.name}): {f.name}: {result.reason or 'no summary'}")
+        meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        if meta["message_count"] != sum(scan(f).message_count for f in files) or exit_s > 5:
+            problems.append(f"cycle {cycle}: metadata.yaml counts {meta['message_count']}, exit took {exit_s:.1f} s")
+    assert not problems, "\n".join(problems)
