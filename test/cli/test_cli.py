@@ -208,8 +208,8 @@ def test_an_uncertified_gyrostat_solve_is_a_failure_not_no_equilibria(monkeypatc
     import sat_equilibria_ros.core.gyrostat.direct as gyrostat
     from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig
     from sat_equilibria_ros.core.model import Spacecraft
-    from sat_equilibria_ros.errors import SolverError
     from sat_equilibria_ros.core.solve import Status
+    from sat_equilibria_ros.errors import SolverError
 
     real = gyrostat.solve_reduced
 
