@@ -15,6 +15,7 @@ from geometry_msgs.msg import InertiaStamped, PoseArray, QuaternionStamped, Vect
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
 
 from msg_adapters import inertia_to_msg, quaternion_to_msg, vector_to_msg
 from sat_equilibria_ros.ros.node import DIAGNOSTICS_QOS, LATCHED_QOS, PUBLISHER_QOS, EquilibriumAdvisor
@@ -45,9 +46,14 @@ class Harness:
         self.pub_torque = self.probe.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
         self.pub_inertia = self.probe.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
         self.pub_attitude = self.probe.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
-        for msg_type, topic, qos in ((QuaternionStamped, "target_attitude", LATCHED_QOS),
-                                     (PoseArray, "equilibria", LATCHED_QOS),
-                                     (DiagnosticStatus, "classification", LATCHED_QOS),
+        # the outputs are latched with depth 1; the probe keeps a deeper queue so that it counts
+        # every message even when two arrive between two of its turns (a depth-1 reader keeps
+        # only the newest, as it should for a controller)
+        collecting = QoSProfile(depth=200, reliability=LATCHED_QOS.reliability, durability=LATCHED_QOS.durability,
+                                history=LATCHED_QOS.history)
+        for msg_type, topic, qos in ((QuaternionStamped, "target_attitude", collecting),
+                                     (PoseArray, "equilibria", collecting),
+                                     (DiagnosticStatus, "classification", collecting),
                                      (DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)):
             self.probe.create_subscription(msg_type, topic, lambda m, t=topic: self.received[t].append(m), qos)
         self.executor.add_node(self.node)

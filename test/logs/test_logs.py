@@ -215,11 +215,15 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
         h.send_torque(T, 2.0)
         assert h.spin_until(lambda: len(h.received["target_attitude"]) == 1)
         assert h.node.set_parameters([Parameter("damping", value=0.0)])[0].successful
-        h.send_torque(T * 1.01, 3.0)
+        # the change is solved at once (inputs of stamp 2), then the new torque (stamp 3)
         assert h.spin_until(lambda: len(h.received["equilibria"]) == 2)
+        h.send_torque(T * 1.01, 3.0)
+        assert h.spin_until(lambda: len(h.received["equilibria"]) == 3)
         h.spin_for(0.3)
-        # undamped: nothing asymptotically stable, the target is withdrawn
-        assert len(h.received["target_attitude"]) == 2 and is_no_target(h.received["target_attitude"][-1])
+        # undamped: nothing asymptotically stable, the target is withdrawn at both
+        targets = h.received["target_attitude"]
+        assert [is_no_target(m) for m in targets] == [False, True, True]
+        assert [m.header.stamp.sec for m in targets] == [2, 2, 3]
     finally:
         h.close()
     files = sorted((tmp_path / "p").glob("*.mcap"))

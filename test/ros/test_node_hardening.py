@@ -24,7 +24,7 @@ from rosgraph_msgs.msg import Clock
 
 from msg_adapters import is_no_target, target_from_msg, vector_to_msg
 from sat_equilibria_ros.advisor.engine import Level
-from sat_equilibria_ros.core.attitude import rotation_angle
+from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import Status, solve_dimensional
 from sat_equilibria_ros.core.stability import assess_batch
@@ -380,6 +380,10 @@ def test_an_idle_node_at_max_rate_1000_hz_does_not_burn_a_core():
     h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
     try:
         start(h)
+        for k in range(50):  # faster than max_rate_hz: solves are deferred, the rate timer armed and fired
+            h.send_torque(T * (1 + 1e-3 * k), 3.0 + 1e-4 * k)
+        assert h.spin_until(lambda: h.node.idle and h.received["target_attitude"][-1].header.stamp.nanosec > 0)
+        assert h.node._rate_timer.is_canceled()  # idle again: the one-shot timer is off
         h.spin_for(0.5)
         cpu0, wall0 = time.process_time(), time.perf_counter()
         h.spin_for(2.0)
@@ -397,53 +401,79 @@ def _dcm(q) -> np.ndarray:
     return dcm_from_quaternion_xyzw(np.asarray(q, float))
 
 
-def _check_latched(h: Harness, msg) -> None:
+def _expected_stable_dcms(inputs: dict) -> np.ndarray:
+    """Independent: the asymptotically stable equilibria of the inputs the test knows are in force."""
+    if inputs["rotor"] is not None and np.any(inputs["rotor"]):
+        from sat_equilibria_ros.core.gyrostat import assess_gyrostat, solve_gyrostat
+
+        sol = solve_gyrostat(Spacecraft(inputs["inertia"]), inputs["rotor"], W0, inputs["torque"])
+        return sol.equilibria.dcm[assess_gyrostat(sol, DAMPING).stable_mask] if sol.count else np.empty((0, 3, 3))
+    return expected_stable(inputs["inertia"], inputs["torque"])
+
+
+def _check_latched(msg, inputs: dict, newest_ns: int) -> None:
     """Absent/withdrawn, or an asymptotically stable equilibrium of the inputs in force."""
     q = target_from_msg(msg)
     if q is None:
         return
-    st = h.node.state
-    assert st.ready
-    if st.rotor.value is not None and np.any(st.rotor.value):
-        from sat_equilibria_ros.core.gyrostat import assess_gyrostat, solve_gyrostat
-
-        sol = solve_gyrostat(st.inertia.value, st.rotor.value, W0, st.torque.value)
-        stable = assess_gyrostat(sol, DAMPING).stable_mask
-        dcms = sol.equilibria.dcm[stable] if sol.count else np.empty((0, 3, 3))
-    else:
-        dcms = expected_stable(st.inertia.value.inertia, st.torque.value)
+    assert inputs["torque"] is not None and inputs["inertia"] is not None, "a target without inputs in force"
+    dcms = _expected_stable_dcms(inputs)
     assert len(dcms), "a target was latched although no equilibrium of the inputs in force is stable"
     assert float(np.min(rotation_angle(dcms, _dcm(q)))) < 1e-7
-    assert msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec == st.newest_stamp_ns
+    assert msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec == newest_ns
 
 
-def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inputs_in_force(h):
-    rng = random.Random(20261214)
+def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inputs_in_force():
+    """Random valid and invalid messages.  The test keeps its own account of what must be in
+    force (valid messages replace, invalid ones — non-finite, another frame, an older stamp,
+    a far-future stamp, an inertia out of range — never do) and checks, after each message,
+    the node's state against it and the latched target (for an early and, now and then, a
+    late subscriber) against the core solver on those inputs."""
+    from scipy.spatial.transform import Rotation
+
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, "stale_timeout_s": 0.0})
+    try:
+        _fuzz(h, random.Random(20261214), Rotation)
+    finally:
+        h.close()
+
+
+def _fuzz(h: Harness, rng: random.Random, Rotation) -> None:
     rotor_pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
     assert h.spin_until(lambda: rotor_pub.get_subscription_count() > 0)
+    inputs = {"torque": None, "inertia": None, "attitude": None, "rotor": None}
+    last = {k: None for k in inputs}  # the last accepted stamp of each input (s)
     t = 1.0
     late_checks = 0
     for step in range(160):
         t += 0.01
         kind = rng.choice(["torque"] * 5 + ["inertia"] * 2 + ["attitude"] * 2 + ["rotor", "bad"])
         before = sum(h.node.received.values())
+        equal = inputs["inertia"] is not None and inputs["inertia"][0, 0] == inputs["inertia"][1, 1]
         if kind == "torque":
             scale = rng.choice([1.0, 1.0, 3.0, 10.0, 1e3])  # some beyond the existence bound
-            h.send_torque(T * scale * np.array([rng.uniform(0.5, 1.5), rng.uniform(-2, 2), rng.uniform(-2, 2)]), t)
+            value = T * scale * np.array([rng.uniform(0.5, 1.5), rng.uniform(-2, 2), rng.uniform(-2, 2)])
+            h.send_torque(value, t)
+            inputs["torque"], last["torque"] = value, t
         elif kind == "inertia":
-            Jn = J + np.diag([rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.2, 0.2)])
-            if rng.random() < 0.15:
-                Jn = np.diag([11.5, 11.5, 1.8])  # equal moments
-            h.send_inertia(Jn, t)
+            rotor_on = inputs["rotor"] is not None and np.any(inputs["rotor"])
+            if rng.random() < 0.15 and not rotor_on:  # (gyrostat continua are not resolved)
+                value = np.diag([11.5, 11.5, 1.8])  # equal moments
+            else:
+                # (within the triangle inequalities by construction: Ixx + Izz ≥ 11.8 > Iyy)
+                value = J + np.diag([rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)])
+            h.send_inertia(value, t)
+            inputs["inertia"], last["inertia"] = 0.5 * value + 0.5 * value.T, t
         elif kind == "attitude":
-            from scipy.spatial.transform import Rotation
-
-            h.send_attitude(Rotation.random(random_state=rng.randrange(2**31)).as_quat(), t)
+            q = Rotation.random(random_state=rng.randrange(2**31)).as_quat()
+            h.send_attitude(q, t)
+            inputs["attitude"], last["attitude"] = q, t
         elif kind == "rotor":
-            k = [0.0, 0.0, 0.0] if rng.random() < 0.6 else [0.0, rng.uniform(-0.02, 0.02), 0.0]
-            msg = Vector3Stamped(vector=vector_to_msg(k))
+            value = np.zeros(3) if rng.random() < 0.6 or equal else np.array([0.0, rng.uniform(-0.02, 0.02), 0.0])
+            msg = Vector3Stamped(vector=vector_to_msg(value))
             msg.header.stamp, msg.header.frame_id = stamp(t), "base_link"
             rotor_pub.publish(msg)
+            inputs["rotor"], last["rotor"] = value, t
         else:
             bad = rng.choice(["nan", "frame", "old", "future", "huge"])
             if bad == "nan":
@@ -452,24 +482,37 @@ def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inp
                 h.send_torque(T, t, frame="map")
             elif bad == "old":
                 h.send_torque(T, 0.5)
-            elif bad == "future":
-                h.send_torque(T, t + 1e6)
+                if last["torque"] is None:  # (nothing older to compare with: a valid first torque)
+                    inputs["torque"], last["torque"] = T, 0.5
+            elif bad == "future":  # ahead of the node's clock (wall time here)
+                h.send_torque(T, h.node.get_clock().now().nanoseconds / 1e9 + 1e6)
             else:
                 h.send_inertia(np.eye(3) * 1e200, t)
         assert h.spin_until(lambda: sum(h.node.received.values()) > before, timeout=10.0)
         assert h.spin_until(lambda: h.node.idle, timeout=10.0)
         h.spin_for(0.005)
+        st = h.node.state
+        for name, slot in (("torque", st.torque), ("attitude", st.attitude), ("rotor", st.rotor)):
+            want = inputs[name]
+            got = slot.value
+            if name == "attitude" and want is not None:
+                want = dcm_from_quaternion_xyzw(want)
+            assert (got is None) == (want is None) and (want is None or np.allclose(got, want, atol=1e-12)), (
+                name, step, kind, h.node.last_rejection, h.node.state.take_dropped())
+        assert (st.inertia.value is None) == (inputs["inertia"] is None)
+        if inputs["inertia"] is not None:
+            np.testing.assert_allclose(st.inertia.value.inertia, inputs["inertia"], atol=1e-12)
+        newest = max(int(round(s * 1e9)) for s in last.values() if s is not None)
         if h.received["target_attitude"]:
-            _check_latched(h, h.received["target_attitude"][-1])
+            _check_latched(h.received["target_attitude"][-1], inputs, newest)
         if step % 40 == 39:  # a late joiner gets the same verdict
             late: list = []
             sub = h.probe.create_subscription(QuaternionStamped, "target_attitude", late.append, LATCHED_QOS)
             assert h.spin_until(lambda: late)
-            _check_latched(h, late[-1])
+            _check_latched(late[-1], inputs, newest)
             h.probe.destroy_subscription(sub)
             late_checks += 1
-    assert late_checks == 4
+    assert late_checks == 4 and h.node.solve_failures == 0
     assert sum(h.node.rejected.values()) > 0 and len(h.received["target_attitude"]) > 20
-    levels = {s.level for s in h.received["classification"]}
-    assert {int(Level.OK), int(Level.ERROR)} <= {int.from_bytes(lv, "little") if isinstance(lv, bytes) else lv
-                                                for lv in levels}
+    levels = {int.from_bytes(s.level, "little") for s in h.received["classification"]}
+    assert {int(Level.OK), int(Level.ERROR)} <= levels
