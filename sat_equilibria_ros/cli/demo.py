@@ -12,7 +12,7 @@ def add_arguments(sub) -> None:
                        description="Runs the advisor node, a drifting disturbance torque and a simulated spacecraft "
                                    "on simulated time, logs to MCAP, writes the review report, prints a summary.")
     d.add_argument("--config", type=Path, help="parameter file (default config/microsat_500km.yaml)")
-    d.add_argument("--out", type=Path, default=Path("out/demo"), help="output directory (default out/demo)")
+    d.add_argument("--out", type=Path, help="output directory (default $SAT_EQUILIBRIA_OUT or out/demo)")
     d.add_argument("--orbits", type=float, default=12.0, help="simulated orbits (default 12)")
 
 

@@ -55,6 +55,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import RecorderError
+from .cdr import serialize
 from .definitions import (
     MESSAGE_ENCODING,
     SCHEMA_ENCODING,
@@ -347,9 +348,7 @@ class McapRecorder:
             if isinstance(msg, (bytes, bytearray, memoryview)):
                 data = bytes(msg)
             elif type(msg) is entry.msg_class:
-                from rclpy.serialization import serialize_message
-
-                data = serialize_message(msg)
+                data = serialize(msg)  # rclpy's bytes, cut to the exact length (cdr.py)
             else:
                 raise TypeError(f"topic {topic} records {entry.type_name}, got {type(msg).__name__}")
             if self.error is not None:

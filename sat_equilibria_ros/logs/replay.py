@@ -35,6 +35,7 @@ from ..advisor.state import AdvisorState
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from ..errors import InputError, LogError
 from .bag import BagMessage, read_messages, read_metadata
+from .bagdir import log_files
 from .definitions import qos_profiles_yaml_from_dicts
 
 INPUTS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
@@ -123,9 +124,11 @@ class ReplayReport:
 
 def replay_offline(files: list[Path], out: Path | None = None,
                    overrides: dict[str, object] | None = None) -> ReplayReport:
-    """Re-solve every recorded input with the current code (module docstring); ``out``: a bag
-    directory for the inputs and the new outputs; ``overrides``: parameters that replace the
-    recorded ones (and any recorded change of them)."""
+    """Re-solve every recorded input with the current code (module docstring); ``files``: MCAP
+    files and/or bag directories, in order; ``out``: a bag directory for the inputs and the new
+    outputs; ``overrides``: parameters that replace the recorded ones (and any recorded change
+    of them)."""
+    files = log_files([Path(f) for f in files])
     run = _Replay(files, out, overrides or {})
     for m in read_logs(files, run.report.problems):
         try:

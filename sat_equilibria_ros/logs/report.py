@@ -18,6 +18,7 @@ import numpy as np
 from msg_adapters import quaternion_from_msg, target_from_msg
 
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
+from .bagdir import log_files
 
 
 @dataclass
@@ -146,13 +147,13 @@ def summary_text(tl: Timeline) -> str:
 
 def write_report(files: list[Path], out: Path, tl: Timeline | None = None) -> Path:
     """PNG timeline at ``out`` and the summary beside it (``.txt``); returns ``out``.
-    ``tl``: the files' ``timeline`` if already read."""
+    ``files``: MCAP files and/or bag directories; ``tl``: their ``timeline`` if already read."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    tl = timeline([Path(f) for f in files]) if tl is None else tl
+    tl = timeline(log_files([Path(f) for f in files])) if tl is None else tl
     fig, axes = plt.subplots(4, 1, figsize=(11, 11), sharex=True, constrained_layout=True)
     ax = axes[0]
     if tl.torque:

@@ -122,6 +122,7 @@ class DemoSummary:
     final_angle_deg: float | None = None
     final_count: int | None = None
     mcap_files: list[Path] = field(default_factory=list)
+    bag_dir: Path | None = None   # the rosbag2 bag directory holding mcap_files and metadata.yaml
     report: Path | None = None
     wall_s: float = 0.0
 
@@ -130,9 +131,15 @@ class DemoSummary:
         return self.final_angle_deg is not None and self.final_angle_deg < 1.0
 
 
+# The demo rotates its log at 1 MB (the shipped file says 64 MB) so that its recording is a
+# multi-file bag directory, the form a long flight recording takes.
+DEMO_MAX_FILE_MB = 1.0
+
+
 def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 60.0, report: bool = True,
-             log=print) -> DemoSummary:
-    """Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds."""
+             log=print, max_file_mb: float = DEMO_MAX_FILE_MB) -> DemoSummary:
+    """Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds;
+    the advisor records to the bag directory ``out_dir/advisor/``, rotating at ``max_file_mb``."""
     t_wall = time.perf_counter()
     params = yaml.safe_load(Path(config).read_text())
     adv_p = advisor_parameters(params)
@@ -147,6 +154,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             "-p", "use_sim_time:=true",
             "-p", "equilibrium_advisor:mcap.enabled:=true",
             "-p", f"equilibrium_advisor:mcap.path:={prefix}",
+            "-p", f"equilibrium_advisor:mcap.max_file_mb:={max_file_mb}",
             "-p", f"equilibrium_advisor:stale_timeout_s:={10 * step_s}"]
     context = rclpy.context.Context()
     rclpy.init(args=args, context=context)
@@ -205,7 +213,9 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     finally:
         if advisor is not None:
             advisor.close()
-            summary.mcap_files = list(advisor.recorder.files) if advisor.recorder is not None else []
+            if advisor.recorder is not None:
+                summary.mcap_files = list(advisor.recorder.files)
+                summary.bag_dir = advisor.recorder.directory
         executor.shutdown()
         rclpy.try_shutdown(context=context)
     if report and summary.mcap_files:
@@ -263,13 +273,15 @@ def default_config() -> Path:
 
 def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0) -> int:
     config = config or default_config()
-    out_dir = out_dir or Path(os.environ.get("SAT_EQUILIBRIA_OUT", "out/demo"))
+    out_dir = out_dir or Path(os.environ.get("SAT_EQUILIBRIA_OUT") or "out/demo")
     print(f"demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time")
     s = run_demo(config, out_dir, orbits=orbits)
     print("what changed when:")
     for e in s.events or ["(nothing changed)"]:
         print(f"  {e}")
-    print(f"MCAP log: {', '.join(map(str, s.mcap_files))}")
+    if s.bag_dir is not None:
+        print(f"MCAP bag: {s.bag_dir}/ ({len(s.mcap_files)} files and metadata.yaml; "
+              f"ros2 bag info {s.bag_dir}, or sat-equilibria report {s.bag_dir})")
     if s.report:
         print(f"review report: {s.report}")
     angle = "n/a" if s.final_angle_deg is None else f"{s.final_angle_deg:.3f}°"

@@ -14,6 +14,8 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
+from rosbags.highlevel import AnyReader
 
 from msg_adapters import is_no_target
 from sat_equilibria_ros.logs.bag import read_messages, scan
@@ -27,7 +29,8 @@ from ..ros_harness import Harness
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory):
     out = tmp_path_factory.mktemp("demo")
-    summary = run_demo(default_config(), out, orbits=4.0, log=lambda *_: None)
+    # 4 orbits make ~0.9 MB: rotating at 0.3 MB gives the multi-file bag a full demo run gives at 1 MB
+    summary = run_demo(default_config(), out, orbits=4.0, log=lambda *_: None, max_file_mb=0.3)
     return summary
 
 
@@ -41,27 +44,50 @@ def test_demo_crosses_a_boundary_and_the_spacecraft_settles_at_the_target(demo):
     assert demo.report.with_suffix(".txt").read_text().count("region changes: 1") == 1
 
 
-def test_demo_log_is_a_finished_rosbag2_mcap_read_by_rosbags(demo):
-    from rosbags.highlevel import AnyReader
+def test_demo_log_is_one_rotated_bag_that_rosbags_reads_whole(demo):
+    from rosbags.rosbag2 import Reader
 
-    (path,) = demo.mcap_files
-    assert scan(path).complete
-    with AnyReader([path]) as reader:
+    assert demo.bag_dir is not None and len(demo.mcap_files) >= 3
+    assert [p.name for p in demo.mcap_files] == [f"advisor_{i}.mcap" for i in range(len(demo.mcap_files))]
+    assert all(p.parent == demo.bag_dir and scan(p).complete for p in demo.mcap_files)
+    ours: dict[str, int] = {}
+    per_file = []
+    for path in demo.mcap_files:
+        per_file.append(0)
+        for m in read_messages(path):
+            ours[m.topic] = ours.get(m.topic, 0) + 1
+            per_file[-1] += 1
+    info = yaml.safe_load((demo.bag_dir / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["version"] == 9 and info["storage_identifier"] == "mcap"
+    assert info["relative_file_paths"] == [p.name for p in demo.mcap_files]
+    assert [f["message_count"] for f in info["files"]] == per_file
+    # rosbag2's own reader logic, independently implemented: the directory is one bag
+    with Reader(demo.bag_dir) as bag:
+        # metadata.yaml counts; topics subscribed but silent (rotor momentum here) are listed with 0
+        assert {c.topic: c.msgcount for c in bag.connections if c.msgcount} == ours
+        assert bag.message_count == sum(ours.values())
+    with AnyReader([demo.bag_dir]) as reader:
         topics = {c.topic: c.msgtype for c in reader.connections}
         assert topics["/disturbance_torque"] == "geometry_msgs/msg/Vector3Stamped"
         assert topics["/target_attitude"] == "geometry_msgs/msg/QuaternionStamped"
         assert topics["/classification"] == "diagnostic_msgs/msg/DiagnosticStatus"
-        n_targets = 0
-        for conn, _t, raw in reader.messages(connections=[c for c in reader.connections
-                                                          if c.topic == "/target_attitude"]):
-            q = reader.deserialize(raw, conn.msgtype).quaternion
-            assert abs(math.hypot(q.x, q.y, q.z, q.w) - 1.0) < 1e-12
-            n_targets += 1
-    assert n_targets > 100
+        assert topics["/equilibria_markers"] == "visualization_msgs/msg/MarkerArray"
+        read: dict[str, int] = {}
+        stamps = []
+        for conn, t, raw in reader.messages():
+            msg = reader.deserialize(raw, conn.msgtype)   # every message decodes
+            read[conn.topic] = read.get(conn.topic, 0) + 1
+            stamps.append(t)
+            if conn.topic == "/target_attitude":
+                q = msg.quaternion
+                assert abs(math.hypot(q.x, q.y, q.z, q.w) - 1.0) < 1e-12
+    assert stamps == sorted(stamps)
+    assert read == ours
+    assert read["/target_attitude"] > 100
 
 
 def test_offline_replay_of_the_demo_log_reproduces_every_output(demo, tmp_path):
-    report = replay_offline(demo.mcap_files, tmp_path / "replayed")
+    report = replay_offline([demo.bag_dir], tmp_path / "replayed")   # the bag directory, all files
     assert report.inputs > 500 and report.rejected == 0
     assert report.compared == report.recorded_outputs > 100 and report.unmatched == 0
     assert report.changed_counts == [] and report.changed_targets == []
@@ -79,7 +105,7 @@ def test_replay_with_other_parameters_reports_the_changes(demo):
 
 def test_report_command(demo, tmp_path):
     out = tmp_path / "r.png"
-    p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "report", *map(str, demo.mcap_files),
+    p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "report", str(demo.bag_dir),
                         "--out", str(out)], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert out.is_file() and "R24 → R16" in p.stdout
@@ -181,7 +207,6 @@ def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
     assert scan(out).complete
-    from rosbags.highlevel import AnyReader
 
     with AnyReader([out]) as reader:
         assert sum(1 for c, _, _ in reader.messages() if c.topic == "/target_attitude") == answered
@@ -193,7 +218,7 @@ def test_replay_publish_drives_a_running_node(demo):
     try:
         env = {**os.environ, "ROS_DOMAIN_ID": str(h.domain_id)}
         proc = subprocess.Popen([sys.executable, "-m", "sat_equilibria_ros", "replay", "--publish",
-                                 str(demo.mcap_files[0]), "--rate", "5000"], env=env,
+                                 str(demo.bag_dir), "--rate", "5000"], env=env,
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         assert h.spin_until(lambda: len(h.received["target_attitude"]) > 20, timeout=60)
         out, _ = proc.communicate(timeout=60)
@@ -229,6 +254,12 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
     files = sorted((tmp_path / "p").glob("*.mcap"))
     report = replay_offline(files)
     assert report.compared == 2 and report.changed_targets == [] and report.changed_counts == []
+    # the recorded change reads with rosbags too (rclpy's ParameterValue bytes, cut to size: logs/cdr.py)
+    with AnyReader([tmp_path / "p"]) as reader:
+        events = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()
+                  if c.topic == "/parameter_events"]
+    changed = [(p.name, p.value.double_value) for e in events for p in e.changed_parameters]
+    assert ("damping", 0.0) in changed
 
 
 def test_replay_of_a_parameter_change_without_a_new_input(tmp_path):
