@@ -111,12 +111,12 @@ def test_report_command(demo, tmp_path):
     assert out.is_file() and "R24 → R16" in p.stdout
 
 
-def _spawn_node(tmp_path: Path, domain: int, flush: float) -> tuple[subprocess.Popen, Path]:
+def _spawn_node(tmp_path: Path, domain: int, flush: float, *extra: str) -> tuple[subprocess.Popen, Path]:
     prefix = tmp_path / "node"
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
     cmd = [sys.executable, "-m", "sat_equilibria_ros.ros.node", "--ros-args",
            "-p", "mcap.enabled:=true", "-p", f"mcap.path:={prefix}", "-p", f"mcap.flush_period_s:={flush}",
-           "-p", f"damping:={DAMPING}"]
+           "-p", f"damping:={DAMPING}", *(a for e in extra for a in ("-p", e))]
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), prefix
 
 
@@ -209,6 +209,39 @@ def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
     assert scan(out).complete
 
     with AnyReader([out]) as reader:
+        assert sum(1 for c, _, _ in reader.messages() if c.topic == "/target_attitude") == answered
+
+
+def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
+    """A rotating recording killed mid-file: ``recover DIR`` finishes the last file in place
+    and rewrites metadata.yaml; rosbags then reads the directory as one bag, every message."""
+    from rosbags.rosbag2 import Reader
+
+    domain = random.randint(1, 200)
+    # a file every few solves; the one inertia of _feed never goes stale (no withdrawal to count)
+    proc, bag_dir = _spawn_node(tmp_path, domain, 0.2, "mcap.max_file_mb:=0.01", "stale_timeout_s:=0.0")
+    try:
+        answered = _feed(domain, 12)
+        time.sleep(1.5)
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        proc.kill()
+    files = sorted(bag_dir.glob("*.mcap"), key=lambda p: int(p.stem.rsplit("_", 1)[1]))
+    assert len(files) >= 3 and not scan(files[-1]).complete and all(scan(f).complete for f in files[:-1])
+    p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "recover", str(bag_dir)],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert all(scan(f).complete for f in files) and (bag_dir / f"{files[-1].name}.damaged").is_file()
+    info = yaml.safe_load((bag_dir / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["relative_file_paths"] == [f.name for f in files]
+    ours = sum(1 for f in files for _ in read_messages(f))
+    targets = sum(1 for f in files for m in read_messages(f) if m.topic == "/target_attitude")
+    with Reader(bag_dir) as bag:
+        assert bag.message_count == ours, (bag.message_count, ours)
+        assert sum(c.msgcount for c in bag.connections if c.topic == "/target_attitude") == targets == answered, (
+            [(c.topic, c.msgcount) for c in bag.connections], targets, answered)
+    with AnyReader([bag_dir]) as reader:
         assert sum(1 for c, _, _ in reader.messages() if c.topic == "/target_attitude") == answered
 
 

@@ -298,15 +298,17 @@ def test_truncated_anywhere_yields_a_prefix(tmp_path):
         assert not bag.scan(cut).complete
     assert previous == len(full_keys)  # the data section is complete well before the summary ends
     # a file system may leave zeros after a power loss: at a record boundary (opcode 0) and
-    # inside a chunk (the chunk's CRC fails)
+    # inside a chunk (its compressed data no longer decompresses to the size it claims, or
+    # does and the CRC fails: whichever check meets the zeros first)
     cut.write_bytes(data[:some])
     boundary = bag.scan(cut).readable_bytes
     zeros = tmp_path / "zeros.mcap"
-    for end, reason in ((boundary, "opcode 0"), (some, "opcode 0" if some == boundary else "crc")):
+    inside = ("opcode 0",) if some == boundary else ("crc", "decompresses to")
+    for end, reasons in ((boundary, ("opcode 0",)), (some, inside)):
         zeros.write_bytes(data[:end] + bytes(4096))
         keys = [(m.topic, m.sequence) for m in bag.read_messages(zeros)]
         assert 0 < len(keys) < len(full_keys) and keys == full_keys[:len(keys)]
-        assert reason in bag.scan(zeros).reason.lower()
+        assert any(r in bag.scan(zeros).reason.lower() for r in reasons), bag.scan(zeros).reason
 
 
 _KILLED_WRITER = r"""

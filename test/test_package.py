@@ -1,0 +1,91 @@
+"""package.xml declares every dependency the code, the launch file and the tests import, by
+rosdep key, and nothing they do not (read from the sources with ast, not by hand)."""
+
+from __future__ import annotations
+
+import ast
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+LOCAL = {"sat_equilibria_ros", "msg_adapters", "test"}
+#: rosdep key of each non-ROS module (a ROS package's module is its own key)
+MODULE_KEYS = {
+    "numpy": "python3-numpy",
+    "scipy": "python3-scipy",
+    "yaml": "python3-yaml",
+    "matplotlib": "python3-matplotlib",
+    "mcap_ros2": "mcap-ros2-support",
+    # brought by mcap-ros2-support: mcap, and mcap's chunk compressors (no keys of their own)
+    "mcap": "mcap-ros2-support",
+    "zstandard": "mcap-ros2-support",
+    "lz4": "mcap-ros2-support",
+    "pytest": "python3-pytest",
+    "hypothesis": "python3-hypothesis",
+    "sympy": "python3-sympy",
+    "mpmath": "python3-sympy",
+    "rosbags": "python3-rosbags-pip",
+}
+ROS_PACKAGES = {"rclpy", "builtin_interfaces", "diagnostic_msgs", "geometry_msgs", "lifecycle_msgs",
+                "rcl_interfaces", "rosgraph_msgs", "std_msgs", "visualization_msgs", "ament_index_python",
+                "launch", "launch_ros"}
+
+
+def imported_modules(*dirs: str) -> dict[str, set[str]]:
+    """Top-level module → files importing it, for every import statement under ``dirs``."""
+    found: dict[str, set[str]] = {}
+    for d in dirs:
+        for path in (ROOT / d).rglob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text(), str(path))):
+                if isinstance(node, ast.Import):
+                    names = [a.name for a in node.names]
+                elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                    names = [node.module]
+                else:
+                    continue
+                for n in names:
+                    found.setdefault(n.split(".")[0], set()).add(str(path.relative_to(ROOT)))
+    return found
+
+
+def third_party(found: dict[str, set[str]]) -> dict[str, set[str]]:
+    return {m: f for m, f in found.items() if m not in sys.stdlib_module_names and m not in LOCAL}
+
+
+def key_of(module: str) -> str:
+    if module in MODULE_KEYS:
+        return MODULE_KEYS[module]
+    assert module in ROS_PACKAGES, f"{module}: no rosdep key known; add it to MODULE_KEYS and package.xml"
+    return module
+
+
+def declared() -> dict[str, set[str]]:
+    root = ET.parse(ROOT / "package.xml").getroot()
+    out: dict[str, set[str]] = {}
+    for tag in ("depend", "exec_depend", "test_depend", "build_depend"):
+        out[tag] = {e.text.strip() for e in root.findall(tag) if e.text}
+    return out
+
+
+def test_every_runtime_import_is_an_exec_dependency():
+    deps = declared()
+    runtime = deps["exec_depend"] | deps["depend"]
+    used = third_party(imported_modules("sat_equilibria_ros", "msg_adapters", "launch"))
+    missing = {m: sorted(f)[:3] for m, f in used.items() if key_of(m) not in runtime}
+    assert not missing, f"imported at run time but not an exec_depend in package.xml: {missing}"
+
+
+def test_every_test_import_is_declared():
+    deps = declared()
+    available = deps["exec_depend"] | deps["depend"] | deps["test_depend"]
+    used = third_party(imported_modules("test"))
+    missing = {m: sorted(f)[:3] for m, f in used.items() if key_of(m) not in available}
+    assert not missing, f"imported by the tests but not declared in package.xml: {missing}"
+
+
+def test_nothing_declared_is_unused():
+    deps = declared()
+    used = {key_of(m) for m in third_party(imported_modules("sat_equilibria_ros", "msg_adapters", "launch", "test"))}
+    stale = (deps["exec_depend"] | deps["depend"] | deps["test_depend"]) - used
+    assert not stale, f"declared in package.xml but imported nowhere: {sorted(stale)}"
