@@ -1,0 +1,3 @@
+"""Scale-out of the core's batch kernels on Dask (DESIGN.md, *Scale-out*): Monte Carlo over
+uncertain inputs and atlases of parameter space.  Imports only ``core``; the CLI imports this
+layer lazily.  Results go to Parquet (samples) and Zarr (grids)."""
