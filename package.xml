@@ -33,6 +33,8 @@
   <!-- MCAP files: mcap-ros2-support (a pip key) brings mcap, which brings its chunk
        compressors zstandard and lz4 (PyPI only, no rosdep keys) -->
   <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- scale-out (sat-equilibria uncertainty): dask, distributed, pyarrow
+       have no rosdep keys: PyPI only, pinned in requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

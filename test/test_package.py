@@ -27,6 +27,8 @@ MODULE_KEYS = {
     "mpmath": "python3-sympy",
     "rosbags": "python3-rosbags-pip",
 }
+#: modules without a rosdep key: pinned in requirements.txt and named in a package.xml comment
+PIP_ONLY = {"dask": "dask", "distributed": "distributed", "pyarrow": "pyarrow", "zarr": "zarr"}
 ROS_PACKAGES = {"rclpy", "builtin_interfaces", "diagnostic_msgs", "geometry_msgs", "lifecycle_msgs",
                 "rcl_interfaces", "rosgraph_msgs", "std_msgs", "visualization_msgs", "ament_index_python",
                 "launch", "launch_ros"}
@@ -54,6 +56,8 @@ def third_party(found: dict[str, set[str]]) -> dict[str, set[str]]:
 
 
 def key_of(module: str) -> str:
+    if module in PIP_ONLY:
+        return f"pip:{PIP_ONLY[module]}"
     if module in MODULE_KEYS:
         return MODULE_KEYS[module]
     assert module in ROS_PACKAGES, f"{module}: no rosdep key known; add it to MODULE_KEYS and package.xml"
@@ -61,10 +65,19 @@ def key_of(module: str) -> str:
 
 
 def declared() -> dict[str, set[str]]:
+    """The package.xml dependencies by tag; the pip-only ones (no rosdep key) as ``pip:NAME``
+    under exec_depend when a package.xml comment names them and requirements.txt pins them."""
+    text = (ROOT / "package.xml").read_text()
     root = ET.parse(ROOT / "package.xml").getroot()
     out: dict[str, set[str]] = {}
     for tag in ("depend", "exec_depend", "test_depend", "build_depend"):
         out[tag] = {e.text.strip() for e in root.findall(tag) if e.text}
+    comments = " ".join(c.split("-->")[0] for c in text.split("<!--")[1:])
+    pinned = {line.split("==")[0].strip().lower() for line in (ROOT / "requirements.txt").read_text().splitlines()
+              if "==" in line and not line.lstrip().startswith("#")}
+    for name in PIP_ONLY.values():
+        if name in comments and name.lower() in pinned:
+            out["exec_depend"].add(f"pip:{name}")
     return out
 
 

@@ -47,18 +47,34 @@ _MAX_STEP = 0.05
 
 
 def project_to_fold(p0, theta0: float, weights=None, iterations: int = 80,
-                    give_up_beyond: float = math.inf) -> tuple[tuple[float, float, float], float] | None:
+                    give_up_beyond: float = math.inf, cov=None,
+                    start=None) -> tuple[tuple[float, float, float], float] | None:
     """Nearest point (weighted norm √Σ wᵢ Δpᵢ²) of the fold surface of the critical point
     that starts at θ0 for p0, by minimum-norm Newton steps tracking that critical point
     (steps ≤ 0.05 so that the tracking holds).  Returns (p_fold, distance), or None when
     the critical point disappears on the way (it merges with another: a cusp, not a fold),
-    the iteration does not settle, or the path leaves ``give_up_beyond``."""
+    the iteration does not settle, or the path leaves ``give_up_beyond``.
+
+    ``cov`` (3×3, symmetric positive semidefinite) instead of ``weights``: the Mahalanobis
+    distance √(Δpᵀ cov⁻¹ Δp) (a covariance of (a, b, c)); the steps are Δp = −λ cov ∇g, so a
+    singular ``cov`` moves only within its range (directions without uncertainty are never
+    taken), where the metric is its pseudo-inverse.  ``start``: begin the iteration there
+    instead of at p0 (θ0 a critical point at ``start``; e.g. a sampled point near the fold,
+    when every gradient vanishes at p0)."""
     a0, b0, c0 = (float(v) for v in p0)
     w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
-    wi = (1.0 / w[0], 1.0 / w[1], 1.0 / w[2])
-    a, b, c, theta = a0, b0, c0, theta0
+    Minv = np.diag([1.0 / w[0], 1.0 / w[1], 1.0 / w[2]]) if cov is None else np.asarray(cov, dtype=float)
+    # the metric itself (cov's pseudo-inverse: every step stays in cov's range, where it is exact)
+    M = np.diag(w) if cov is None else np.linalg.pinv(Minv, hermitian=True)
+
+    def norm(da: float, db: float, dc: float) -> float:
+        d = np.array([da, db, dc])
+        return math.sqrt(max(float(d @ M @ d), 0.0))
+
+    a, b, c = (a0, b0, c0) if start is None else (float(v) for v in start)
+    theta = theta0
     two_pi = 2.0 * math.pi
-    kind = TrigPolynomial.from_abc(a0, b0, c0).d2f(theta0) > 0.0  # a minimum or a maximum of f
+    kind = TrigPolynomial.from_abc(a, b, c).d2f(theta0) > 0.0  # a minimum or a maximum of f
     for _ in range(iterations):
         poly = TrigPolynomial.from_abc(a, b, c)
         if poly.rho <= 1e-9:
@@ -70,29 +86,30 @@ def project_to_fold(p0, theta0: float, weights=None, iterations: int = 80,
         if abs((theta_new - theta + math.pi) % two_pi - math.pi) > 0.3:
             return None  # the tracked critical point vanished (merged: a cusp, not a fold)
         theta = theta_new
-        g, (ga, gb, gc) = f_gradient(a, b, c, theta)
-        denom = ga * ga * wi[0] + gb * gb * wi[1] + gc * gc * wi[2]
+        g, grad = f_gradient(a, b, c, theta)
+        mg = Minv @ np.asarray(grad)
+        denom = float(grad[0] * mg[0] + grad[1] * mg[1] + grad[2] * mg[2])
         if not denom > 0.0 or not math.isfinite(denom):
             return None
-        lam = (g + ga * (a0 - a) + gb * (b0 - b) + gc * (c0 - c)) / denom
-        na, nb, nc = a0 - lam * wi[0] * ga, b0 - lam * wi[1] * gb, c0 - lam * wi[2] * gc
+        lam = (g + grad[0] * (a0 - a) + grad[1] * (b0 - b) + grad[2] * (c0 - c)) / denom
+        na, nb, nc = a0 - lam * mg[0], b0 - lam * mg[1], c0 - lam * mg[2]
         step = max(abs(na - a), abs(nb - b), abs(nc - c))
         if step > _MAX_STEP:  # damp long jumps: the linear model is local
             f = _MAX_STEP / step
             na, nb, nc = a + (na - a) * f, b + (nb - b) * f, c + (nc - c) * f
         a, b, c = na, nb, nc
-        dist = math.sqrt(w[0] * (a - a0) ** 2 + w[1] * (b - b0) ** 2 + w[2] * (c - c0) ** 2)
+        dist = norm(a - a0, b - b0, c - c0)
         if abs(g) <= 1e-12 and step <= 1e-12:
             return (a, b, c), dist
         if dist > 1.5 * give_up_beyond:
             return None  # already farther than a fold found before
     if TrigPolynomial.from_abc(a, b, c).rho <= 0.0 or abs(f_gradient(a, b, c, theta)[0]) > 1e-9:
         return None
-    return (a, b, c), math.sqrt(w[0] * (a - a0) ** 2 + w[1] * (b - b0) ** 2 + w[2] * (c - c0) ** 2)
+    return (a, b, c), norm(a - a0, b - b0, c - c0)
 
 
 def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit: float = math.inf,
-                  axis_fallback: bool = True) -> float:
+                  axis_fallback: bool = True, cov=None) -> float:
     """Distance from (a, b, c) to the nearest fold (∞ if none is found).
 
     The minimum over the critical points θc (or the given ``thetas``) of the distance to
@@ -101,6 +118,8 @@ def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit
     a² + b² + c² > 13/3, the distance to that sphere.  ``weights``: metric Σ wᵢ Δpᵢ² (for
     N·m: wᵢ = sᵢ² with Tᵢ = sᵢ pᵢ).  ``limit``: folds farther than this are not searched
     for (∞ is returned when none is nearer): the cheap question "is a fold within ...?".
+    ``cov``: the Mahalanobis metric of a covariance of (a, b, c) instead of ``weights`` (see
+    ``project_to_fold``); no axis fallback then (``uncertainty.margin`` scans instead).
     """
     poly = TrigPolynomial.from_abc(a, b, c)
     if poly.rho < 0.0:
@@ -108,17 +127,19 @@ def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit
     if poly.rho == 0.0:
         return 0.0
     w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
+    Minv = np.diag([1.0 / w[0], 1.0 / w[1], 1.0 / w[2]]) if cov is None else np.asarray(cov, dtype=float)
     candidates = []
     for t in (poly.critical_points() if thetas is None else thetas):
         g, grad = f_gradient(a, b, c, t)
-        norm = math.sqrt(sum(gi * gi / wi for gi, wi in zip(grad, w)))
+        norm = math.sqrt(max(float(np.asarray(grad) @ Minv @ np.asarray(grad)), 0.0))
         candidates.append((abs(g) / norm if norm > 0 else math.inf, t))
     best = math.inf
     for _, t in sorted(candidates):  # nearest first-order estimate first: prunes the rest early
-        found = project_to_fold((a, b, c), t, w, give_up_beyond=min(best, limit))
+        found = project_to_fold((a, b, c), t, w, give_up_beyond=min(best, limit), cov=cov)
         if found is not None:
             best = min(best, found[1])
-    if best == math.inf and axis_fallback and thetas is None and all(math.isinf(fo) for fo, _ in candidates):
+    if cov is None and best == math.inf and axis_fallback and thetas is None and \
+            all(math.isinf(fo) for fo, _ in candidates):
         best = _axis_search(a, b, c, reach=min(2.2, limit))  # every gradient vanishes (zero torque)
     return best if best <= limit else math.inf
 

@@ -32,6 +32,10 @@ class Where:
         return f"this process (Dask's threaded scheduler, {os.cpu_count() or 1} threads)"
 
 
+#: the default: this process
+IN_PROCESS = Where()
+
+
 @contextlib.contextmanager
 def dask_client(where: Where) -> Iterator[Any]:
     """A ``distributed.Client`` for ``where`` (closed afterwards), or None for this process."""
@@ -53,7 +57,7 @@ def dask_client(where: Where) -> Iterator[Any]:
         yield None
 
 
-def run_chunks(fn: Callable[..., Any], chunks: Sequence[Any], where: Where = Where(), *,
+def run_chunks(fn: Callable[..., Any], chunks: Sequence[Any], where: Where = IN_PROCESS, *,
                progress: Callable[[int, int], None] | None = None, **kwargs: Any) -> list[Any]:
     """``[fn(chunk, **kwargs) for chunk in chunks]``, computed where asked; results in chunk
     order.  ``progress(done, total)`` after each finished chunk."""

@@ -1,0 +1,83 @@
+"""Damped linear stability of one chosen equilibrium each for N spacecraft at once: the
+linearization of ``stability.py`` (its module docstring: the equations, the units of ω0, the
+verdict rule) with a different inertia, orbital rate, damping and attitude per row, and one
+batched ``np.linalg.eigvals`` over the (N, 6, 6) stack.  Row i equals
+``assess_batch(dcm[i], damping[i], inertia=inertia[i], mean_motion=mean_motion[i])``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SolverError
+from .attitude import skew
+from .stability import DEFAULT_TOL, Verdict
+
+#: verdict code → Verdict (``ManyStability.code``)
+VERDICTS = (Verdict.ASYMPTOTICALLY_STABLE, Verdict.MARGINAL, Verdict.UNSTABLE)
+
+
+@dataclass(frozen=True, eq=False)
+class ManyStability:
+    """Per row: the largest Re λ/ω0 of the damped linearization and the verdict code
+    (0 asymptotically stable, 1 marginal, 2 unstable: ``VERDICTS``)."""
+
+    max_real_part_normalized: np.ndarray
+    code: np.ndarray
+
+    @property
+    def asymptotically_stable(self) -> np.ndarray:
+        return self.code == 0
+
+    def verdicts(self) -> list[Verdict]:
+        return [VERDICTS[k] for k in self.code.tolist()]
+
+
+def _rows(v, n: int, shape: tuple[int, ...]) -> np.ndarray:
+    out = np.broadcast_to(np.asarray(v, dtype=float), (n, *shape))
+    return np.ascontiguousarray(out)
+
+
+def assess_many(inertia, mean_motion, dcm, damping=None, tol: float = DEFAULT_TOL) -> ManyStability:
+    """Stability of the equilibrium ``dcm[i]`` of spacecraft i, for all i at once.
+
+    ``inertia`` (N, 3, 3) kg·m² and ``dcm`` (N, 3, 3) (rows orbital X, Y, Z) in the same body
+    axes; ``mean_motion`` (N,) rad/s; ``damping`` None, (N,) N·m·s (D·I) or (N, 3, 3) N·m·s in
+    body axes.  The inputs are taken as valid (``uncertainty`` checks them per sample)."""
+    R = np.asarray(dcm, dtype=float)
+    n = R.shape[0]
+    if n == 0:
+        return ManyStability(np.empty(0), np.empty(0, dtype=np.int8))
+    J = _rows(inertia, n, (3, 3))
+    J = 0.5 * (J + np.transpose(J, (0, 2, 1)))
+    Jinv = np.linalg.inv(J)
+    w0 = _rows(mean_motion, n, ())
+    y, z = R[:, 1, :], R[:, 2, :]
+    Jy, Jz = np.einsum("nij,nj->ni", J, y), np.einsum("nij,nj->ni", J, z)
+    Sy, Sz, SJy, SJz = skew(np.stack((y, z, Jy, Jz)))
+    A = np.empty((n, 6, 6))
+    A[:, :3, :3] = -Sy
+    A[:, :3, 3:] = np.eye(3)
+    A_wp = Jinv @ (3.0 * ((Sz @ J - SJz) @ Sz))
+    A_ww = Jinv @ (SJy - Sy @ J)
+    if damping is not None:
+        D = np.asarray(damping, dtype=float)
+        D = D[:, None, None] * np.eye(3) if D.ndim == 1 else _rows(D, n, (3, 3))
+        JiD = Jinv @ (D / w0[:, None, None])  # D/ω0: the damping in orbital-rate units
+        A_wp = A_wp + JiD @ Sy
+        A_ww = A_ww - JiD
+    A[:, 3:, :3] = A_wp
+    A[:, 3:, 3:] = A_ww
+    finite = np.isfinite(A).all(axis=(1, 2))
+    mr = np.full(n, np.nan)
+    if finite.any():
+        try:
+            ev = np.linalg.eigvals(A[finite])
+        except np.linalg.LinAlgError as err:
+            raise SolverError(f"eigenvalues of the linearization did not converge: {err}") from None
+        mr[finite] = ev.real.max(axis=1)
+    code = np.where(mr > tol, 2, np.where(mr < -tol, 0, 1)).astype(np.int8)
+    code[~finite] = 2  # an overflowing linearization is never called stable
+    return ManyStability(mr, code)
