@@ -22,11 +22,19 @@
       path: out/advisor          # a bag directory: out/advisor/advisor_0.mcap ..., metadata.yaml
       flush_period_s: 1.0
       max_file_mb: 64.0
-    # QoS of any topic can be set here too (read at start), e.g. a reliable torque input:
+    # QoS of any topic can be set here too (read at start).  Keys are RESOLVED topic names:
+    # under the namespace /sat1 write /sat1/disturbance_torque (an override that matches no
+    # topic is reported at start).  E.g. a reliable torque input, and an inertia published
+    # once, latched (reliable, transient-local) before the advisor starts — a best-effort,
+    # volatile reader (the default, which accepts every publisher) gets no history:
     # qos_overrides:
     #   /disturbance_torque:
     #     subscription:
     #       reliability: reliable
+    #   /inertia:
+    #     subscription:
+    #       reliability: reliable
+    #       durability: transient_local
 
 # The demo's simulated spacecraft and disturbance source (same body frame); read by the demo
 # itself (scripts/demo), not by the advisor.

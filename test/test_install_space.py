@@ -23,6 +23,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = "sat_equilibria_ros"
+
+# scripts/colcon-test runs the suite against an install space it built (the package sources
+# removed from its copy): building one more workspace from there is not this run's question
+pytestmark = pytest.mark.skipif(os.environ.get("SAT_EQUILIBRIA_INSTALLED_RUN") == "1",
+                                reason="the run of scripts/colcon-test is itself the install-space build")
 EXECUTABLES = ("equilibrium_advisor", "equilibrium_advisor_lifecycle", "sat-equilibria")
 
 

@@ -12,7 +12,10 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "sat_equilibria_ros"
+import sat_equilibria_ros
+
+# the package as imported: the source tree, or the install space in scripts/colcon-test's run
+PACKAGE = Path(sat_equilibria_ros.__file__).resolve().parent
 #: layer → the package's layers it may import (besides itself, errors and the package root)
 ALLOWED = {
     "core": set(),

@@ -8,7 +8,13 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import msg_adapters
+import sat_equilibria_ros
+
 ROOT = Path(__file__).resolve().parents[1]
+#: the packages as imported (the source tree, or the install space in scripts/colcon-test's run)
+SOURCES = {"sat_equilibria_ros": Path(sat_equilibria_ros.__file__).resolve().parent,
+           "msg_adapters": Path(msg_adapters.__file__).resolve().parent}
 LOCAL = {"sat_equilibria_ros", "msg_adapters", "test"}
 #: rosdep key of each non-ROS module (a ROS package's module is its own key)
 MODULE_KEYS = {
@@ -38,7 +44,8 @@ def imported_modules(*dirs: str) -> dict[str, set[str]]:
     """Top-level module → files importing it, for every import statement under ``dirs``."""
     found: dict[str, set[str]] = {}
     for d in dirs:
-        for path in (ROOT / d).rglob("*.py"):
+        base = SOURCES.get(d, ROOT / d)
+        for path in base.rglob("*.py"):
             for node in ast.walk(ast.parse(path.read_text(), str(path))):
                 if isinstance(node, ast.Import):
                     names = [a.name for a in node.names]
@@ -47,7 +54,7 @@ def imported_modules(*dirs: str) -> dict[str, set[str]]:
                 else:
                     continue
                 for n in names:
-                    found.setdefault(n.split(".")[0], set()).add(str(path.relative_to(ROOT)))
+                    found.setdefault(n.split(".")[0], set()).add(f"{d}/{path.relative_to(base)}")
     return found
 
 
@@ -97,8 +104,13 @@ def test_every_test_import_is_declared():
     assert not missing, f"imported by the tests but not declared in package.xml: {missing}"
 
 
+#: declared though nothing imports them, and why
+NOT_IMPORTED = {"ros2launch": "the `ros2 launch` command that runs launch/advisor.launch.py"}
+
+
 def test_nothing_declared_is_unused():
     deps = declared()
     used = {key_of(m) for m in third_party(imported_modules("sat_equilibria_ros", "msg_adapters", "launch", "test"))}
+    used |= set(NOT_IMPORTED)
     stale = (deps["exec_depend"] | deps["depend"] | deps["test_depend"]) - used
     assert not stale, f"declared in package.xml but imported nowhere: {sorted(stale)}"

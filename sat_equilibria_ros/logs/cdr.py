@@ -15,8 +15,14 @@ the start of the payload; strings a uint32 length (including the NUL), the bytes
 Python string with an embedded NUL is cut there by rclpy, and sized so);
 sequences a uint32 count then the elements; arrays their elements; a structure without
 members one uint8.  Fast-CDR does not clear the alignment padding either (it too holds stray
-bytes), so ``serialize`` zeroes it: a message's log bytes depend on the message only.  The tests
-check the result byte for byte against rosbags' own serializer.
+bytes); where the walk runs, ``serialize`` zeroes it.
+
+The walk costs ~10 µs a message (~40 µs a visualization Marker), so it runs only for types
+whose size rclpy can overstate: those that contain, at any depth, a sequence of 8-byte
+primitives (the estimate adds alignment the serializer does not write) or a structure without
+members.
+Other types keep rclpy's bytes, which are then exactly as long as the message.  The tests
+check both against rosbags' serializer (byte for byte where walked, size and value elsewhere).
 """
 
 from __future__ import annotations
@@ -142,18 +148,45 @@ class _Walk:
         return pos
 
 
+_NEEDS_WALK: dict[type, bool] = {}
+
+
+def needs_walk(cls: type) -> bool:
+    """Whether ``cls`` contains, at any depth, a sequence of 8- or 16-byte primitives or a
+    structure without members (std_msgs/Empty: estimated 4 bytes, serialized 1)."""
+    hit = _NEEDS_WALK.get(cls)
+    if hit is None:
+        _NEEDS_WALK[cls] = False  # (recursive types: assume no while visiting)
+        hit = not _fields(cls)
+        for _, t in _fields(cls):
+            kind = type(t).__name__
+            if kind in _SEQUENCES and type(t.value_type).__name__ == "BasicType":
+                hit = _BASIC_SIZE[t.value_type.typename] >= 8
+            elif kind in _SEQUENCES or kind == "Array":
+                vt = t.value_type
+                hit = type(vt).__name__ == "NamespacedType" and needs_walk(_class_of(vt))
+            elif kind == "NamespacedType":
+                hit = needs_walk(_class_of(t))
+            if hit:
+                break
+        _NEEDS_WALK[cls] = hit
+    return hit
+
+
 def cdr_size(msg: Any) -> int:
     """Bytes of ``msg`` in CDR, the 4-byte encapsulation header included."""
     return _HEADER + _Walk().struct(msg, 0)
 
 
 def serialize(msg: Any) -> bytes:
-    """``rclpy.serialization.serialize_message(msg)`` cut to the message's exact CDR length,
-    alignment padding zeroed (module docstring).  A type with a member not sized here (wide
-    strings) is returned as rclpy gives it."""
+    """``rclpy.serialization.serialize_message(msg)``, for the types that need it cut to the
+    message's exact CDR length with the alignment padding zeroed (module docstring).  A type
+    with a member not sized here (wide strings) is returned as rclpy gives it."""
     from rclpy.serialization import serialize_message
 
     raw = serialize_message(msg)
+    if not needs_walk(type(msg)):
+        return raw
     walk = _Walk()
     try:
         n = _HEADER + walk.struct(msg, 0)

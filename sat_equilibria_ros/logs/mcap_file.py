@@ -55,6 +55,7 @@ class _ChannelInfo:
     message_encoding: str
     metadata: dict[str, str]
     count: int = 0
+    pending: int = 0  # messages in the open chunk (not on disk yet)
 
 
 class McapFile:
@@ -138,6 +139,7 @@ class McapFile:
             self.end_ns = max(self.end_ns, log_time_ns)
         self.message_count += 1
         self.channels[channel_id].count += 1
+        self.channels[channel_id].pending += 1
         self._pending += _MESSAGE_RECORD_OVERHEAD + len(data) + 16  # + its message index entry
         if not self._pending_messages:
             self._finish_estimate += 100 + 10 * len(self.channels)  # the chunk index of a new chunk
@@ -152,6 +154,8 @@ class McapFile:
         if self._pending_messages:
             self._pending = 0
             self._pending_messages = 0
+            for info in self.channels.values():
+                info.pending = 0
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
         """A metadata record (written outside chunks, indexed in the summary)."""
@@ -164,12 +168,15 @@ class McapFile:
         if fsync:
             os.fsync(self._fh.fileno())
 
-    def topic_summaries(self) -> list[TopicSummary]:
+    def topic_summaries(self, flushed_only: bool = False) -> list[TopicSummary]:
+        """Per channel; ``flushed_only``: count only the messages already on disk (the open
+        chunk's are lost when the file is abandoned)."""
         out = []
         for info in self.channels.values():
             out.append(TopicSummary(info.topic, info.type_name, info.message_encoding,
                                     parse_qos_yaml(info.metadata.get("offered_qos_profiles", "")),
-                                    info.metadata.get("topic_type_hash", ""), info.count))
+                                    info.metadata.get("topic_type_hash", ""),
+                                    info.count - (info.pending if flushed_only else 0)))
         return out
 
     def finish(self) -> None:

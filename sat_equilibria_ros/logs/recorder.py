@@ -122,7 +122,7 @@ class McapRecorder:
         self.error: OSError | None = None   # why recording is suspended (None: recording)
         self.dropped = 0                     # messages not recorded while suspended
         self.requested = Path(directory)     # the directory asked for (``directory`` may differ)
-        self.directory = self._new_directory(self.requested)
+        self.directory = self.requested
         self.flush_period_s = float(flush_period_s)
         self.max_bytes = int(max_file_mb * _MiB)
         self._chunk_size = max(1024, min(_MiB, self.max_bytes // 4))
@@ -137,10 +137,16 @@ class McapRecorder:
         self._closed = False
         self._last_flush = time.monotonic()
         self._metadata: dict[str, dict[str, str]] = {}
-        try:
-            self._open_next_file()
-        except OSError as err:
-            raise RecorderError(f"cannot create a recording file in {self.directory}: {err}") from err
+        taken: list[Path] = []
+        while True:
+            self.directory = self._new_directory(self.requested, taken)
+            try:
+                self._open_next_file(claim=True)
+                break
+            except FileExistsError:  # another recorder, starting at the same moment, claimed it
+                taken.append(self.directory)
+            except OSError as err:
+                raise RecorderError(f"cannot create a recording file in {self.directory}: {err}") from err
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         if flush_thread:
@@ -148,13 +154,16 @@ class McapRecorder:
             self._thread.start()
 
     @staticmethod
-    def _new_directory(requested: Path) -> Path:
+    def _new_directory(requested: Path, skip: list[Path]) -> Path:
         """``requested``, created; or ``requested_<UTC stamp>[_n]`` when it exists and is not
-        empty (an existing bag is never overwritten)."""
+        empty (an existing bag is never overwritten), or is in ``skip`` (another recorder
+        claimed it first: ``__init__`` creates the first file exclusively)."""
         candidates = [requested]
         stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
         candidates += [requested.with_name(f"{requested.name}_{stamp}" + (f"_{n}" if n else "")) for n in range(100)]
         for path in candidates:
+            if path in skip:
+                continue
             try:
                 path.mkdir(parents=True, exist_ok=True)
                 if not any(path.iterdir()):
@@ -185,9 +194,10 @@ class McapRecorder:
     def _file_path(self, index: int) -> Path:
         return self.directory / f"{self.directory.name}_{index}.mcap"
 
-    def _open_next_file(self) -> None:
+    def _open_next_file(self, claim: bool = False) -> None:
+        """The next file; ``claim``: the directory's first, created exclusively (no skipping)."""
         index = len(self._files)
-        while self._file_path(index).exists():  # (a file of a suspended run, removed and retried)
+        while not claim and self._file_path(index).exists():  # (a file of a suspended run, retried)
             index += 1
         path = self._file_path(index)
         file = McapFile(path, compression=self._compression, chunk_size=self._chunk_size)
@@ -247,7 +257,7 @@ class McapRecorder:
             self.dropped += file.unflushed  # the open chunk never reached the disk
             self._finished.append((FileSummary(file.path.name, file.start_ns, file.end_ns,
                                                file.message_count - file.unflushed),
-                                   {t.topic: t.message_count for t in file.topic_summaries()}))
+                                   {t.topic: t.message_count for t in file.topic_summaries(flushed_only=True)}))
             self._file = None
         return RecorderError(f"recording suspended: {err}")
 

@@ -258,14 +258,22 @@ def advisor_parameters(params: dict) -> dict:
 
 
 def default_config() -> Path:
-    """config/microsat_500km.yaml of the source tree, or of the installed share directory."""
+    """config/microsat_500km.yaml of the source tree, else of the installed share directory
+    (found through the ament index, as in a colcon workspace, or under this Python prefix)."""
     import sys
 
     from ..errors import UsageError
 
     name = "microsat_500km.yaml"
-    for base in (Path(__file__).resolve().parents[2] / "config",
-                 Path(sys.prefix) / "share" / "sat_equilibria_ros" / "config"):
+    bases = [Path(__file__).resolve().parents[2] / "config"]
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        bases.append(Path(get_package_share_directory("sat_equilibria_ros")) / "config")
+    except Exception:  # not in an ament index (PackageNotFoundError, or no AMENT_PREFIX_PATH)
+        pass
+    bases.append(Path(sys.prefix) / "share" / "sat_equilibria_ros" / "config")
+    for base in bases:
         if (base / name).is_file():
             return base / name
     raise UsageError(f"cannot find the default parameter file {name}")

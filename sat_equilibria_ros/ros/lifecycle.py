@@ -11,7 +11,8 @@ through lifecycle_msgs/srv/ChangeState (``<node>/change_state``).
   ``inactive``), then the publishers stop; inputs keep being taken, nothing is solved
   (activate again solves what is in force then);
 * cleanup / shutdown — everything made by configure is destroyed and the log finished
-  cleanly (footer, summary, metadata.yaml); an error in a transition is handled the same way.
+  cleanly (footer, summary, metadata.yaml); shutting down from active withdraws the target
+  first (NO TARGET); an error in a transition is handled the same way.
 """
 
 from __future__ import annotations
@@ -68,10 +69,12 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
         return super().on_cleanup(state)
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.withdraw_before_exit()  # from active: NO TARGET first (the publishers still publish)
         self._teardown()
         return super().on_shutdown(state)
 
     def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.withdraw_before_exit("advisor error (lifecycle): no target")
         self._teardown()
         return TransitionCallbackReturn.SUCCESS
 

@@ -107,3 +107,31 @@ def advice_values(advice) -> Float64MultiArray:
     msg = Float64MultiArray(data=data)
     msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
     return msg
+
+
+def withdrawn_markers(stamp_ns: int, frame: str, reason: str) -> MarkerArray:
+    """What a withdrawal shows (it replaces the latched advice): DELETEALL, then a text
+    ``NO TARGET`` and the reason at the origin; no equilibrium, no highlighted target."""
+    stamp = ns_to_stamp(stamp_ns)
+    clear = Marker(action=Marker.DELETEALL)
+    clear.header.frame_id, clear.header.stamp = frame, stamp
+    label = Pose(position=Point(z=0.6), orientation=Quaternion(w=1.0))
+    text = _marker(Marker.TEXT_VIEW_FACING, "target_label", 0, frame, stamp, label, Vector3(z=0.5),
+                   _colour((1.0, 0.3, 0.3)), text=f"NO TARGET: {reason[:120]}")
+    return MarkerArray(markers=[clear, text])
+
+
+def withdrawn_values(values: dict[str, str], level: int) -> Float64MultiArray:
+    """``advice_values`` of a withdrawal: the target's entries NaN, the level the withdrawal's;
+    a, b, c and the counts as the withdrawal's classification states them (NaN if it does not)."""
+    def num(key: str) -> float:
+        try:
+            return float(values.get(key, "nan") or "nan")
+        except ValueError:
+            return math.nan
+
+    data = [num("a"), num("b"), num("c"), num("equilibria_count"), num("stable_count"), math.nan, math.nan,
+            num("boundary_distance"), math.nan, float(level)]
+    msg = Float64MultiArray(data=data)
+    msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
+    return msg

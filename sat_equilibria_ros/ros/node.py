@@ -63,7 +63,12 @@ class EquilibriumAdvisor(AdvisorWiring, Node):
     def __init__(self, **kwargs) -> None:
         Node.__init__(self, NODE_NAME, **kwargs)
         self._declare()
-        self._build()
+        try:
+            self._build()
+        except BaseException:
+            self._teardown()  # a half-built node finishes its log (and says why it cannot start)
+            self.destroy_node()
+            raise
         self.active = True
 
 
@@ -91,23 +96,33 @@ def run(node_factory, argv: list[str] | None = None) -> int:
     """Spin one advisor until SIGINT/SIGTERM (or an external shutdown), then finish its log.
 
     SIGINT and SIGTERM only set a flag: the spin loop ends at its next wake-up (≤ 0.25 s),
-    outside any callback, and the log is finished before the node is destroyed and the
-    context shut down.  (rclpy's default handling raises KeyboardInterrupt wherever the main
-    thread happens to be — inside an MCAP write, whose file can then not be finished, or
-    inside rclpy between a lock's acquire and release, which hangs the exit: the file
-    without footer and the node alive after SIGINT, once in tens of runs.)"""
+    outside any callback; the target is withdrawn (NO TARGET, acknowledged or a second),
+    and the log is finished before the node is destroyed and the context shut down.
+    (rclpy's default handling raises KeyboardInterrupt asynchronously wherever the main
+    thread happens to be: inside an MCAP write, whose message is then lost and whose writer
+    state is left half-updated, or between a lock's acquire and the ``with`` block that
+    would release it (CPython cannot guarantee that ``with`` exits on an asynchronous
+    exception) — the recorder's lock stays held and ``close`` waits for it forever: the node
+    alive after SIGINT, its file without footer.)  A parameter or QoS override that stops
+    the node from starting is one line on stderr and exit status 1."""
     rclpy.init(args=argv if argv is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
     node = None
     try:
-        node = node_factory()
+        try:
+            node = node_factory()
+        except (ValueError, TypeError, RuntimeError) as err:  # bad parameters or QoS overrides
+            print(f"{NODE_NAME}: cannot start: {err}", file=sys.stderr)
+            return 1
         spin_guarded(node, stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         if node is not None:
+            if rclpy.ok():
+                node.withdraw_before_exit()  # NO TARGET first: nobody keeps steering to it
             try:
                 node.close()
             except Exception as err:

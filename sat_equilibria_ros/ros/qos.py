@@ -2,7 +2,11 @@
 
 Inputs default to BEST_EFFORT so that both kinds of publisher connect: a best-effort
 subscription matches reliable and best-effort publishers (a reliable one would refuse a
-``qos_profile_sensor_data`` estimator), and losses are counted (``lost:<topic>``).  Outputs
+``qos_profile_sensor_data`` estimator), and losses are counted (``lost:<topic>``).  A
+best-effort, volatile reader receives no history: an inertia published once, latched
+(reliable, transient-local), before the advisor starts needs the reader made reliable and
+transient-local by ``qos_overrides`` (see config/microsat_500km.yaml) — which then refuses
+volatile publishers, so it cannot be the default.  Outputs
 are reliable and transient-local (latched: a late joiner gets the latest decision).
 """
 

@@ -43,8 +43,9 @@ from ..advisor.parameters import (
 )
 from ..advisor.state import AdvisorState
 from ..errors import InputError, RecorderError
+from ..logs.cdr import serialize
 from .diagnostics import health_values, recording_status
-from .markers import advice_values, equilibria_markers
+from .markers import advice_values, equilibria_markers, withdrawn_markers, withdrawn_values
 from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, fresh, overridable
 
 #: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
@@ -120,6 +121,7 @@ class AdvisorWiring:
         self._input_subscriptions: dict[str, object] = {}
         for kind, msg_type in INPUT_TYPES.items():
             self._subscribe(msg_type, kind, self._input_handler(kind))
+        self._warn_unmatched_qos_overrides()
         self._classify_guard = self.create_guard_condition(self._publish_classification)
         # one-shot: armed only while a solve is deferred by max_rate_hz (idle otherwise)
         self._rate_timer = self.create_timer(1.0 / self._param("max_rate_hz"), self._on_rate_timer, autostart=False)
@@ -146,6 +148,8 @@ class AdvisorWiring:
         self.close()
         self.recorder = None
         self.engine = self.state = None
+        self.last_advice = None  # (a reconfigured node must not describe the old inputs)
+        self.target_valid = False
 
     def _destroy(self, entity) -> None:
         kind = type(entity).__name__
@@ -155,6 +159,8 @@ class AdvisorWiring:
             self.destroy_timer(entity)
         elif kind == "Subscription":
             self.destroy_subscription(entity)
+        elif kind == "LifecyclePublisher":
+            self.destroy_lifecycle_publisher(entity)
         else:
             self.destroy_publisher(entity)
 
@@ -363,6 +369,15 @@ class AdvisorWiring:
             except RecorderError as err:
                 self.get_logger().error(f"MCAP: {err}")
 
+    def _warn_unmatched_qos_overrides(self) -> None:
+        """A ``qos_overrides.…`` given for a topic this node does not have is said once (rclpy
+        ignores it silently; topic names are resolved: under /sat1 the key is
+        ``qos_overrides./sat1/disturbance_torque…``)."""
+        for name in getattr(self, "_parameter_overrides", {}):
+            if name.startswith("qos_overrides.") and not self.has_parameter(name):
+                self.get_logger().warn(f"{name} matches no publisher or subscription of this node (topic names "
+                                       f"are resolved: under a namespace the key names /<namespace>/<topic>)")
+
     def _count_gap(self, topic: str, info: dict) -> None:
         """Inputs lost between the publisher and this node: gaps in the publication sequence
         numbers (counted while the topic has exactly one publisher; with several they
@@ -381,8 +396,13 @@ class AdvisorWiring:
             self.lost[topic] += seq - last - 1
 
     def _publish(self, pub, msg) -> None:
-        pub.publish(msg)
-        self._record(pub.topic_name, msg)
+        """Publish ``msg`` and record the same bytes (serialized once, exact: ``logs/cdr.py``);
+        a disabled lifecycle publisher publishes nothing, and nothing is recorded."""
+        if not getattr(pub, "is_activated", True):
+            return
+        data = serialize(msg)
+        pub.publish(data)
+        self._record(pub.topic_name, data)
 
     def _reject(self, topic: str, reason: str) -> None:
         if len(reason) > REASON_MAX:  # (a hostile message must not fill /diagnostics and the log)
@@ -509,7 +529,23 @@ class AdvisorWiring:
                                     self.hardware_id)
         self._publish(self.pub_classification, status)
         self._classification_status = status
+        frame = self._param("orbital_frame_id")
+        self._publish(self.pub_markers, withdrawn_markers(stamp_ns, frame, message))
+        self._publish(self.pub_values, withdrawn_values(values, int(level)))
         self._publish_diagnostics([status])
+
+    def withdraw_before_exit(self, reason: str = "advisor shutting down: no target") -> None:
+        """NO TARGET before the node goes (shutdown, SIGINT/SIGTERM): a controller that holds
+        the last target must not keep steering to it.  Waits up to a second for the reliable
+        subscribers' acknowledgement."""
+        if not self.active or self.state is None or not self.state.ready:
+            return
+        try:
+            self._withdraw(self.state.newest_stamp_ns, Level.WARN, reason,
+                           {"status": "shutdown", "events": "target_withdrawn"})
+            self.pub_target.wait_for_all_acked(Duration(seconds=1))
+        except Exception as err:
+            self.get_logger().error(f"withdrawing the target at exit failed: {err!r}")
 
     # ----------------------------------------------------------------- outputs
     def _publish_advice(self, advice: Advice) -> None:

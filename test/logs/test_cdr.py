@@ -22,7 +22,7 @@ from rosbags.typesys import Stores, get_typestore
 from std_msgs.msg import ColorRGBA, Empty, Float64MultiArray, Header, MultiArrayDimension, String
 from visualization_msgs.msg import Marker, MarkerArray
 
-from sat_equilibria_ros.logs.cdr import cdr_size, serialize
+from sat_equilibria_ros.logs.cdr import cdr_size, needs_walk, serialize
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
@@ -33,10 +33,17 @@ def type_name(msg) -> str:
 
 
 def assert_exact(msg) -> bytes:
+    """Walked types: rosbags' bytes exactly.  The others: rclpy's own bytes, whose length is
+    then already the message's (the claim that decides which types are walked), and rosbags
+    reads them (its re-serialization has the same length; the alignment gaps may differ)."""
     data = serialize(msg)
     name = type_name(msg)
     decoded = TYPESTORE.deserialize_cdr(data, name)          # rosbags: exact size or it raises
-    assert bytes(TYPESTORE.serialize_cdr(decoded, name)) == data
+    again = bytes(TYPESTORE.serialize_cdr(decoded, name))
+    if needs_walk(type(msg)):
+        assert again == data
+    else:
+        assert len(data) == len(serialize_message(msg)) == len(again)
     assert deserialize_message(data, type(msg)) == msg        # and rclpy reads the same message
     assert cdr_size(msg) == len(data)
     return data
@@ -147,3 +154,11 @@ def test_a_string_with_a_nul_is_sized_where_rclpy_cuts_it():
     assert TYPESTORE.deserialize_cdr(data, "std_msgs/msg/String").data == "a"
     assert deserialize_message(data, String).data == "a" and cdr_size(String(data="a\x00bc")) == len(data)
     assert_exact(Marker(ns="é", text="日本", header=Header(frame_id="orbital")))
+
+
+def test_which_types_are_walked():
+    assert needs_walk(ParameterEvent) and needs_walk(Float64MultiArray)
+    assert not needs_walk(MarkerArray) and not needs_walk(DiagnosticArray) and not needs_walk(Vector3Stamped)
+    # the case that makes Float64MultiArray walked: an empty float64[] is estimated 4 bytes long
+    assert len(serialize_message(Float64MultiArray())) > cdr_size(Float64MultiArray()) == len(
+        serialize(Float64MultiArray()))

@@ -183,9 +183,15 @@ def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
         proc.wait(timeout=60)
     finally:
         proc.kill()
+    assert proc.returncode == 0
     (path,) = sorted((tmp_path / "node").glob("*.mcap"))
     assert scan(path).complete, scan(path).reason
-    assert sum(1 for m in read_messages(path) if m.topic == "/target_attitude") == answered >= 5
+    targets = [m.msg for m in read_messages(path) if m.topic == "/target_attitude"]
+    # every answer, then NO TARGET at exit: a controller holding the target must not keep steering to it
+    assert len(targets) == answered + 1 and answered >= 5
+    assert not any(is_no_target(t) for t in targets[:-1]) and is_no_target(targets[-1])
+    last = [m.msg for m in read_messages(path) if m.topic == "/classification"][-1]
+    assert {kv.key: kv.value for kv in last.values}["status"] == "shutdown"
 
 
 def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):

@@ -41,6 +41,7 @@ from rosbags.highlevel import AnyReader
 from rosbags.interfaces import QosDurability, QosReliability
 from std_msgs.msg import Header
 
+from sat_equilibria_ros.errors import RecorderError
 from sat_equilibria_ros.logs import bag
 from sat_equilibria_ros.logs.definitions import share_directory
 from sat_equilibria_ros.logs.recorder import McapRecorder, message_definition, qos_profiles_yaml
@@ -439,3 +440,61 @@ def test_flush_thread_makes_data_durable_without_writes(tmp_path):
     finally:
         rec.close()
     assert os.path.getsize(rec.files[0]) > 0 and bag.scan(rec.files[0]).complete
+
+
+def test_two_recorders_starting_at_once_never_share_a_directory(tmp_path):
+    for trial in range(30):
+        requested = tmp_path / f"t{trial}" / "advisor"
+        recs: list = [None, None]
+        errors: list = []
+
+        def start(i: int) -> None:
+            try:
+                recs[i] = McapRecorder(requested)
+            except Exception as err:  # pragma: no cover - the failure this test is about
+                errors.append(err)
+
+        threads = [threading.Thread(target=start, args=(i,)) for i in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert not errors and recs[0].directory != recs[1].directory
+        for r in recs:
+            r.close()
+            assert [p.name for p in r.files] == [f"{r.directory.name}_0.mcap"]
+
+
+def test_after_a_failed_write_the_metadata_counts_only_what_reached_the_disk(tmp_path, monkeypatch):
+    """Suspension by a full disk: the abandoned file's per-topic counts in metadata.yaml are
+    its flushed messages, equal to what a reader finds in it and to the file's total."""
+    import errno
+
+    import sat_equilibria_ros.logs.mcap_file as mcap_file_module
+
+    from ..ros.test_node_hardening import _FullDisk
+
+    full = [False]
+    real_open = open
+    monkeypatch.setattr(mcap_file_module, "open", lambda *a, **k: _FullDisk(real_open(*a, **k), full), raising=False)
+    rec = McapRecorder(tmp_path / "s", flush_period_s=3600.0)
+    for topic, (cls, qos) in TOPICS.items():
+        rec.add_topic(topic, cls, qos)
+    for i in range(10):
+        rec.write("/torque", sample("/torque", i), 100 + i)
+    rec.flush()
+    for i in range(5):  # in the open chunk when the disk fills
+        rec.write("/torque", sample("/torque", 10 + i), 200 + i)
+        rec.write("/equilibria", sample("/equilibria", i), 200 + i)
+    full[0] = True
+    with pytest.raises(RecorderError):
+        rec.flush()
+    assert rec.error is not None and rec.error.errno == errno.ENOSPC
+    full[0] = False
+    rec.close()
+    info = yaml.safe_load((rec.directory / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    first = info["files"][0]
+    per_topic = {t["topic_metadata"]["name"]: t["message_count"] for t in info["topics_with_message_count"]}
+    assert first["message_count"] == 10 == per_topic["/torque"] + per_topic.get("/equilibria", 0)
+    assert per_topic["/torque"] == 10 and per_topic.get("/equilibria", 0) == 0
+    assert sum(1 for _ in bag.read_messages(rec.files[0])) == 10

@@ -100,3 +100,70 @@ def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
         if meta["message_count"] != sum(scan(f).message_count for f in files) or exit_s > 5:
             problems.append(f"cycle {cycle}: metadata.yaml counts {meta['message_count']}, exit took {exit_s:.1f} s")
     assert not problems, "\n".join(problems)
+
+
+# A node process whose recorder write of a torque takes half a second (a slow disk), marking
+# entry and any exception raised inside it: the moment the old default SIGINT handling broke.
+_SLOW_WRITER = r"""
+import sys, time
+from pathlib import Path
+from sat_equilibria_ros.logs import recorder
+
+mark = Path(sys.argv[1])
+orig = recorder.McapRecorder.write
+
+def write(self, topic, msg, *args, **kwargs):
+    if topic.endswith("disturbance_torque"):
+        mark.with_suffix(".inside").touch()
+        try:
+            time.sleep(0.5)
+        except BaseException as err:
+            mark.with_suffix(".interrupted").write_text(repr(err))
+            raise
+    return orig(self, topic, msg, *args, **kwargs)
+
+recorder.McapRecorder.write = write
+from sat_equilibria_ros.ros.node import main
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+def test_sigint_during_a_write_never_interrupts_it(tmp_path):
+    """rclpy's default handling raised KeyboardInterrupt wherever the main thread was, here
+    inside the write (and, in the reported hang, between a lock's acquire and the ``with``
+    block: the lock stayed held and closing the log waited forever).  Now SIGINT only sets a
+    flag: the write in progress completes, its message is recorded, the log is finished."""
+    domain = random.randint(1, 200)
+    mark = tmp_path / "mark"
+    script = tmp_path / "slow_writer.py"
+    script.write_text(_SLOW_WRITER)
+    env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    bag = tmp_path / "slow"
+    proc = subprocess.Popen([sys.executable, str(script), str(mark), "--ros-args", "-p", "mcap.enabled:=true",
+                             "-p", f"mcap.path:={bag}", "-p", f"damping:={DAMPING}"],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    ctx = rclpy.context.Context()
+    rclpy.init(context=ctx, domain_id=domain)
+    node = Node("feeder", context=ctx)
+    try:
+        torque = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
+        m = Vector3Stamped(vector=vector_to_msg(T))
+        m.header.stamp, m.header.frame_id = ns_to_stamp(1_000_000_000), "base_link"
+        deadline = time.monotonic() + 30
+        while not mark.with_suffix(".inside").exists():
+            assert time.monotonic() < deadline and proc.poll() is None, "the node never took the torque"
+            torque.publish(m)
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)  # while the write sleeps
+        out, _ = proc.communicate(timeout=15)
+    finally:
+        proc.kill()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    assert not mark.with_suffix(".interrupted").exists(), mark.with_suffix(".interrupted").read_text()
+    assert proc.returncode == 0, out[-2000:]
+    (path,) = sorted(bag.glob("*.mcap"))
+    assert scan(path).complete
+    with open(path, "rb") as f:
+        topics = {c.topic for _, c, _ in make_reader(f).iter_messages()}
+    assert "/disturbance_torque" in topics  # the message being written when SIGINT came
