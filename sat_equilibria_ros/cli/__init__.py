@@ -10,8 +10,8 @@ each bad row reported by line); 3 a solver failure (never reported as "no equili
 
 
 The subcommands live one group per module (``solve``, ``maps``, ``libration``, ``logs``,
-``demo``), each with ``add_arguments`` and ``run``; ``main`` dispatches through ``COMMANDS``.
-Nothing here imports rclpy at module level: ``solve`` never loads ROS.
+``demo``, ``atlas``), each with ``add_arguments`` and ``run``; ``main`` dispatches through
+``COMMANDS``.  Nothing here imports rclpy or dask at module level: ``solve`` never loads ROS.
 """
 
 from __future__ import annotations
@@ -21,12 +21,12 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import RecorderError, SatEquilibriaError, SolverError
-from . import demo, libration, logs, maps, solve
+from . import atlas, demo, libration, logs, maps, solve
 from .common import NEGATIVE_NUMBER
 
 #: subcommand → the module that runs it
 COMMANDS = {"solve": solve, "demo": demo, "replay": logs, "report": logs, "recover": logs, "libration": libration,
-            "map": maps, "torque-map": maps}
+            "map": maps, "torque-map": maps, "atlas": atlas}
 
 
 def build_parser() -> argparse.ArgumentParser:
