@@ -1,0 +1,71 @@
+"""Region atlas throughput (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the
+same graph) beside the raw kernel measured in the same run: classify_batch on the same voxel
+centres in the same blocks, one after the other in one thread, no Dask, nothing stored.
+In-process (Dask threads) and on a distributed.LocalCluster of 1 and 2 single-threaded worker
+processes (set-up not counted).
+
+    .venv/bin/python benchmarks/atlas.py [--resolution R] [--chunk N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from sat_equilibria_ros.core.regions import classify_batch
+from sat_equilibria_ros.scale.atlas import AtlasCube, build_atlas
+from sat_equilibria_ros.scale.cluster import Where
+
+
+def _raw(cube: AtlasCube, chunk: int) -> tuple[float, np.ndarray]:
+    """classify_batch over the cube's voxel centres in the atlas's blocks (edge ``chunk``), one
+    after the other in this thread: points/s and the bincount."""
+    x = cube.centres()
+    starts = range(0, cube.resolution, chunk)
+    bins = np.zeros(25, dtype=np.int64)
+    t = time.perf_counter()
+    for i in starts:
+        for j in starts:
+            for k in starts:
+                counts = classify_batch(x[i:i + chunk, None, None], x[None, j:j + chunk, None],
+                                        x[None, None, k:k + chunk])
+                bins += np.bincount(counts.ravel(), minlength=25)
+    return cube.points / (time.perf_counter() - t), bins
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--resolution", type=int, default=200)
+    ap.add_argument("--chunk", type=int, default=50, help="block edge (default 50: 64 equal blocks at R = 200)")
+    args = ap.parse_args()
+    cube = AtlasCube(args.resolution)
+    classify_batch(*np.zeros((3, 1000)))  # warm-up
+    raw, bins = _raw(cube, args.chunk)
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, where in (("in-process, Dask threads", Where()), ("LocalCluster, 1 worker", Where(workers=1)),
+                             ("LocalCluster, 2 workers", Where(workers=2))):
+            t = time.perf_counter()
+            s = build_atlas(cube, Path(tmp) / f"{where.workers}.zarr", chunk=args.chunk, where=where)
+            wall = time.perf_counter() - t
+            same = all(s.voxels.get(n, 0) == bins[n] for n in range(25))
+            rows.append((label, s.points_per_s, wall - s.elapsed_s, same))
+    print(f"Region atlas, (a, b, c) cube R = {args.resolution} ({cube.points:,} voxels), chunk {args.chunk}, "
+          f"{os.cpu_count()} cores")
+    print(f"  raw classify_batch, same blocks, 1 core {raw:12,.0f} points/s   ratio 1.00")
+    for label, pps, startup, same in rows:
+        print(f"  atlas, {label:<32} {pps:12,.0f} points/s   ratio {pps / raw:.2f}   "
+              f"(set-up + tear-down {startup:.1f} s not counted; fractions {'equal' if same else 'DIFFER'})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
