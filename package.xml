@@ -34,7 +34,7 @@
   <!-- MCAP files: mcap-ros2-support (a pip key) brings mcap, which brings its chunk
        compressors zstandard and lz4 (PyPI only, no rosdep keys) -->
   <exec_depend>mcap-ros2-support</exec_depend>
-  <!-- scale-out (sat-equilibria uncertainty): dask, distributed, pyarrow
+  <!-- scale-out (sat-equilibria uncertainty / atlas): dask, distributed, pyarrow, zarr
        have no rosdep keys: PyPI only, pinned in requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
