@@ -262,8 +262,6 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
     import zarr
 
     with contextlib.ExitStack() as stack:
-        if where.workers and not where.scheduler:
-            stack.enter_context(_glibc_malloc_defaults())
         try:
             client = stack.enter_context(dask_client(where))
         except OSError as err:  # (TimeoutError too) a scheduler that does not answer
@@ -301,18 +299,6 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
                         chunk=chunk, points=cube.points, voxels=voxels, fractions=fractions,
                         abc_reach=cube.abc_reach(), elapsed_s=elapsed, points_per_s=cube.points / elapsed,
                         where=where.describe(), workers=workers, threads=threads)
-
-
-def _glibc_malloc_defaults() -> Any:
-    """Worker processes of a LocalCluster started in this context keep glibc's own malloc
-    thresholds.  distributed's nannies set MALLOC_TRIM_THRESHOLD_=65536, which also pins the
-    mmap threshold at 128 KiB: every temporary array of classify_batch is then a fresh mmap
-    (page faults), ≈ 30 % slower per block than in this process (measured on a 50³ block)."""
-    import distributed  # noqa: F401  (registers the distributed.* configuration)
-
-    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
-    env.pop("MALLOC_TRIM_THRESHOLD_", None)
-    return dask.config.set({"distributed.nanny.pre-spawn-environ": env})
 
 
 def _compute_threads(stored: Any, hist: Any, total: int, progress: Callable[[int, int], None] | None) -> np.ndarray:

@@ -50,11 +50,26 @@ def dask_client(where: Where) -> Iterator[Any]:
     elif where.workers > 0:
         from distributed import Client, LocalCluster
 
-        with LocalCluster(n_workers=where.workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
+        # the dashboard on a free port (two clusters at once must not fight over 8787)
+        with _glibc_malloc_defaults(), LocalCluster(n_workers=where.workers, threads_per_worker=1, processes=True,
+                                                    dashboard_address=":0") as cluster, Client(cluster) as client:
             yield client
     else:
         yield None
+
+
+def _glibc_malloc_defaults() -> Any:
+    """Worker processes of a LocalCluster started in this context keep glibc's own malloc
+    thresholds.  distributed's nannies set MALLOC_TRIM_THRESHOLD_=65536, which also pins the
+    mmap threshold at 128 KiB: every temporary array of a batch kernel is then a fresh mmap
+    (page faults), ≈ 30 % slower per chunk than in this process (measured on a 50³ atlas
+    block).  Workers started by hand for a scheduler need the same in their Dask config."""
+    import dask
+    import distributed  # noqa: F401  (registers the distributed.* configuration)
+
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
+    env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    return dask.config.set({"distributed.nanny.pre-spawn-environ": env})
 
 
 def run_chunks(fn: Callable[..., Any], chunks: Sequence[Any], where: Where = IN_PROCESS, *,
