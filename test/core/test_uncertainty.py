@@ -225,3 +225,41 @@ def test_tallies_merge_and_angle_quantiles_are_read_from_the_histogram():
     angles = angles[np.isfinite(angles)]
     for q in (0.5, 0.9, 0.99):
         assert tally.angle_quantile(q) == pytest.approx(np.quantile(angles, q), rel=0.01)
+
+
+@pytest.mark.slow
+def test_fold_margin_at_zero_torque_is_the_minimum_over_directions():
+    """Zero nominal torque: every gradient vanishes there, so the margin comes from the
+    sampled search polished by the projection.  Independent check: Nelder–Mead over the
+    direction of the ray from 300 random starts' best, the boundary radius bisected."""
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(8)
+    A = rng.normal(size=(3, 3))
+    J = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02).inertia
+    model = UncertaintyModel(J, [0.0, 0.0, 0.0], W0, torque_cov_nm2=(A @ A.T) * (3e-7) ** 2)
+    d = fold_margin_sigma(model)
+    p0, cov = abc_covariance(model)
+    L = np.linalg.cholesky(cov)
+    n0 = int(classify_batch(*p0))
+
+    def radius(v):
+        step = L @ (v / np.linalg.norm(v))
+        lo, hi = 0.0, 6.0
+        for _ in range(55):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if int(classify_batch(*(p0 + mid * step))) != n0 else (mid, hi)
+        return hi
+
+    starts = rng.normal(size=(300, 3))
+    starts /= np.linalg.norm(starts, axis=1)[:, None]
+    ranked = sorted(starts, key=radius)
+    seeds = []  # the best starts of distinct directions: the boundary has several sheets
+    for v in ranked:
+        if all(v @ w < 0.9 for w in seeds):
+            seeds.append(v)
+        if len(seeds) == 5:
+            break
+    nm = min(minimize(radius, v, method="Nelder-Mead", options=dict(xatol=1e-10, fatol=1e-12, maxiter=3000)).fun
+             for v in seeds)
+    assert abs(d - nm) <= 1e-6 * nm, (d, nm)

@@ -11,8 +11,9 @@ the smaller is reported:
   (``regions.fold_distance`` with ``cov = Σ_p``: minimum-norm Newton steps in that metric,
   exact at convergence; a singular Σ moves only along the directions it has);
 * a sampled search: 512 directions u of the unit sphere in whitened coordinates,
-  p = p0 + t·L u (L Lᵀ = Σ_p), t in sigma on a grid to ``reach``, the first change of the count
-  bisected — an upper bound that also catches boundaries where equilibria are born (and the
+  p = p0 + t·L u (L Lᵀ = Σ_p), t in sigma on a grid of 24 steps to ``reach`` (the projected
+  distance when there is one: only a boundary nearer than that matters), the first change of
+  the count bisected — an upper bound that also catches boundaries where equilibria are born (and the
   zero-torque case, where every gradient of a critical value vanishes) — then polished: from
   the boundary points of the best directions, the same minimum-norm iteration started there
   (``project_to_fold(start=…)``) on the critical point whose value vanishes there.
@@ -33,7 +34,7 @@ from .model import UncertaintyModel, _covariance_root
 
 #: how far (sigma) the sampled search looks, and its grid
 REACH_SIGMA = 12.0
-_GRID = 96
+_GRID = 24
 _DIRECTIONS = _fibonacci_sphere(512)
 
 
@@ -91,24 +92,24 @@ def _sampled(p0: np.ndarray, cov: np.ndarray, reach: float, seeds: int = 6,
     if not hit.any():
         return math.inf, []
     first = np.where(hit, np.argmax(changed, axis=1), _GRID)
+    # bisect every direction whose first change lies within a step of the earliest, together
+    idx = np.flatnonzero(first <= first.min() + 1)
+    lo = np.where(first[idx] == 0, 0.0, ts[np.maximum(first[idx] - 1, 0)])
+    hi = ts[first[idx]].astype(float)
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        pts = p0[None, :] + mid[:, None] * dirs[idx]
+        changed_mid = classify_batch(pts[:, 0], pts[:, 1], pts[:, 2]) != n0
+        hi = np.where(changed_mid, mid, hi)
+        lo = np.where(changed_mid, lo, mid)
+    # polish seeds: the nearest, then others within ``within`` × it and ``apart_deg`` apart
     cos_apart = math.cos(math.radians(apart_deg))
     chosen: list[int] = []
-    for d in np.argsort(first, kind="stable"):
-        if first[d] >= _GRID or (chosen and ts[first[d]] > within * ts[first[chosen[0]]]):
+    for k in np.argsort(hi, kind="stable"):
+        if chosen and hi[k] > within * hi[chosen[0]]:
             break
-        if all(float(_DIRECTIONS[d] @ _DIRECTIONS[c]) < cos_apart for c in chosen):
-            chosen.append(int(d))
+        if all(float(_DIRECTIONS[idx[k]] @ _DIRECTIONS[idx[c]]) < cos_apart for c in chosen):
+            chosen.append(int(k))
             if len(chosen) == seeds:
                 break
-    found = []
-    for d in chosen:
-        lo = 0.0 if first[d] == 0 else float(ts[first[d] - 1])
-        hi = float(ts[first[d]])
-        for _ in range(50):
-            mid = 0.5 * (lo + hi)
-            if int(classify_batch(*(p0 + mid * dirs[d]))) != n0:
-                hi = mid
-            else:
-                lo = mid
-        found.append((hi, p0 + lo * dirs[d]))
-    return min(h for h, _ in found), [p for _, p in found]
+    return float(hi[chosen[0]]), [p0 + lo[k] * dirs[idx[k]] for k in chosen]
