@@ -24,6 +24,7 @@ from ..core.regions import boundary_distance, region_label
 from ..core.solve import DimensionalSolution, Status, solve_dimensional
 from ..core.stability import StabilityBatch, assess_batch
 from ..errors import SolverError
+from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, assess_confidence
 from .tracking import TargetTracker
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
@@ -50,6 +51,8 @@ class EngineConfig:
     #: None: a circular orbit of ``mean_motion`` (the core solver, unless a rotor momentum is
     #: given); else a ``TidalEnvironment`` (libration point; gyrostat solver, seed 001)
     environment: TidalEnvironment | None = None
+    #: the inputs' uncertainty, for p_region / p_target_stable / margin_sigma (None: not asked)
+    confidence: ConfidenceConfig | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +72,7 @@ class Advice:
     events: tuple[str, ...] = field(default=())
     margin: Margin | None = None  # of the target; see AdvisorEngine.complete
     config: EngineConfig | None = None  # the configuration it was computed with
+    confidence: Confidence | None = None  # under the inputs' uncertainty; see AdvisorEngine.complete
 
     @cached_property
     def quaternions_xyzw(self) -> np.ndarray:
@@ -99,6 +103,7 @@ class Advice:
             "status": self.solution.status.value,
             "events": ",".join(self.events),
             **self._margin_values(),
+            **(self.confidence.values() if self.confidence is not None else EMPTY_VALUES),
         }
 
     def _margin_values(self) -> dict[str, str]:
@@ -131,6 +136,17 @@ class _Boundary:
 
 
 @dataclass(frozen=True, eq=False)
+class _ConfidenceMemo:
+    """The last confidence and what it depends on."""
+
+    inertia: bytes
+    config: EngineConfig
+    target_dcm: np.ndarray | None
+    torque: np.ndarray
+    confidence: Confidence
+
+
+@dataclass(frozen=True, eq=False)
 class _MarginMemo:
     """The last target margin and what it depends on."""
 
@@ -151,6 +167,7 @@ class AdvisorEngine:
         self._solved: _Solved | None = None
         self._boundary: _Boundary | None = None
         self._margin: _MarginMemo | None = None
+        self._confidence: _ConfidenceMemo | None = None
 
     def reconfigure(self, config: EngineConfig) -> None:
         self.config = config
@@ -260,7 +277,39 @@ class AdvisorEngine:
                     self._margin = _MarginMemo(inertia, cfg, advice.dcm[i], sol.torque_body.copy(), value)
                 except (ArithmeticError, ValueError, np.linalg.LinAlgError):
                     value = None  # advisory: never lose the classification for it
-        return replace(advice, boundary_distance=distance, level=level, message=message, margin=value)
+        confidence = self._confidence_of(advice, cfg, reuse_margin) if margin else None
+        if confidence is not None and confidence.p_target_stable is not None and cfg.confidence is not None \
+                and confidence.p_target_stable[0] < cfg.confidence.warn_below and level is Level.OK:
+            p, lo, hi = confidence.p_target_stable
+            level = Level.WARN
+            message += (f"; P(target stays asymptotically stable) = {p:.3f} [{lo:.3f}, {hi:.3f}] < "
+                        f"{cfg.confidence.warn_below:g} under the input uncertainty")
+        return replace(advice, boundary_distance=distance, level=level, message=message, margin=value,
+                       confidence=confidence)
+
+    def _confidence_of(self, advice: Advice, cfg: EngineConfig, reuse: bool) -> Confidence | None:
+        """``confidence.assess_confidence`` for seed-000 advice when asked for; with ``reuse``
+        the last one while nothing it depends on moved (the same configuration, inertia and
+        target, the torque within 5 % of its smallest nonzero sigma)."""
+        conf = cfg.confidence
+        sol = advice.solution
+        if conf is None or not conf.enabled or cfg.environment is not None or not applicable(sol):
+            return None
+        target = None if advice.target_index is None else advice.dcm[advice.target_index]
+        inertia = sol.spacecraft.inertia.tobytes()
+        memo = self._confidence
+        sigmas = [s for s in conf.torque_sigma_nm if s > 0]
+        tol = 0.05 * min(sigmas) if sigmas else 0.0
+        if (reuse and memo is not None and memo.config is cfg and memo.inertia == inertia
+                and _same_target(memo.target_dcm, target) and math.dist(sol.torque_body, memo.torque) <= tol):
+            return memo.confidence
+        try:
+            value = assess_confidence(sol, advice.stability.stable_mask, advice.target_index, cfg.damping, conf)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+            return None  # advisory: never lose the classification for it
+        self._confidence = _ConfidenceMemo(inertia, cfg, None if target is None else target.copy(),
+                                           sol.torque_body.copy(), value)
+        return value
 
     def _boundary_distance(self, abc, cfg: EngineConfig) -> float:
         """``regions.boundary_distance``, reused while it cannot matter: the distance to a
@@ -298,6 +347,12 @@ class AdvisorEngine:
         if degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
             return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
         return Level.OK, base + f"; target #{index}"
+
+
+def _same_target(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return float(rotation_angle(a, b)) < 1e-2
 
 
 def _finite_or(value: float, default: float) -> float:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from ..core.environment import MU_EARTH, CircularOrbit, check_mean_motion
 from ..errors import InputError
+from .confidence import ConfidenceConfig
 from .engine import EngineConfig
 
 #: The node's name, and the names its logs use.
@@ -23,13 +24,13 @@ PARAMETERS_METADATA = "sat_equilibria_ros/parameters"
 #: Recorded topic of the node's accepted parameter changes (rcl_interfaces/ParameterEvent).
 PARAMETER_EVENTS_TOPIC = "/parameter_events"
 
-Value = float | str | bool
+Value = float | int | str | bool
 
 
 @dataclass(frozen=True)
 class ParameterSpec:
     """One parameter: default (its type is the parameter's), meaning with units, the closed
-    range of a float, read-only (fixed at start)."""
+    range of a number, read-only (fixed at start)."""
 
     name: str
     default: Value
@@ -67,6 +68,20 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
                                "(0 = every update), s", 0.0, 3600.0),
     _p("diagnostics.hardware_id", "", "hardware_id of the advisor's /diagnostics statuses (empty: the node's full "
                                       "name)"),
+    # the inputs' uncertainty (all zero: off): the classification adds p_region, p_target_stable
+    # and margin_sigma (advisor/confidence.py), refreshed at most every margin_period_s
+    _p("uncertainty.torque_sigma_x_nm", 0.0, "standard deviation of the torque estimate, body x, N·m", 0.0, 1e6),
+    _p("uncertainty.torque_sigma_y_nm", 0.0, "standard deviation of the torque estimate, body y, N·m", 0.0, 1e6),
+    _p("uncertainty.torque_sigma_z_nm", 0.0, "standard deviation of the torque estimate, body z, N·m", 0.0, 1e6),
+    _p("uncertainty.moment_rel_sigma", 0.0, "relative standard deviation of the principal moments", 0.0, 0.5),
+    _p("uncertainty.misalignment_sigma_deg", 0.0, "standard deviation of the principal axes' misalignment "
+                                                  "(each rotation component), deg", 0.0, 30.0),
+    _p("uncertainty.damping_sigma_nms", 0.0, "standard deviation of the damping, N·m·s", 0.0, 1e6),
+    _p("uncertainty.samples", 1000, "Monte Carlo samples per refresh", 10, 1_000_000),
+    _p("uncertainty.budget_ms", 50.0, "time budget per refresh (the fold margin, then whole chunks of 250 "
+                                      "samples), ms", 1.0, 60_000.0),
+    _p("uncertainty.warn_below", 0.95, "WARN when p_target_stable is below this", 0.0, 1.0),
+    _p("uncertainty.seed", 0, "seed of the samples (the same draws at every refresh)", 0, 2**31 - 1),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
     _p("mcap.path", "out/advisor", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; an existing, non-empty "
                                    "DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
@@ -90,9 +105,9 @@ def check_parameters(p: dict) -> None:
         want = type(spec.default)
         if want is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
-        if not isinstance(value, want):
+        if not isinstance(value, want) or (want is int and isinstance(value, bool)):
             raise InputError(f"{name} must be a {want.__name__}, got {value!r}")
-        if spec.range is not None and isinstance(value, float) and not spec.range[0] <= value <= spec.range[1]:
+        if spec.range is not None and isinstance(value, (int, float)) and not spec.range[0] <= value <= spec.range[1]:
             raise InputError(f"{name} = {value!r} is outside [{spec.range[0]:g}, {spec.range[1]:g}]")
     for name in ("orbital_frame_id", "body_frame_id"):
         if not str(p[name]).strip():
@@ -119,8 +134,18 @@ def engine_config(params: dict) -> EngineConfig:
 
         w0 = params.get("libration.mean_motion") or MEAN_MOTION_EARTH_MOON
         environment = TidalEnvironment.libration(params["libration.point"], params["libration.mass_ratio"], w0)
+    sx, sy, sz = (float(params.get(f"uncertainty.torque_sigma_{k}_nm", 0.0)) for k in "xyz")
+    confidence = ConfidenceConfig(
+        torque_sigma_nm=(sx, sy, sz),
+        moment_rel_sigma=float(params.get("uncertainty.moment_rel_sigma", 0.0)),
+        misalignment_sigma_deg=float(params.get("uncertainty.misalignment_sigma_deg", 0.0)),
+        damping_sigma_nms=float(params.get("uncertainty.damping_sigma_nms", 0.0)),
+        samples=int(params.get("uncertainty.samples", 1000)),
+        budget_ms=float(params.get("uncertainty.budget_ms", 50.0)),
+        warn_below=float(params.get("uncertainty.warn_below", 0.95)), seed=int(params.get("uncertainty.seed", 0)))
     return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
-                        hysteresis_deg=float(params["hysteresis_deg"]), environment=environment)
+                        hysteresis_deg=float(params["hysteresis_deg"]), environment=environment,
+                        confidence=confidence if confidence.enabled else None)
 
 
 __all__ = ["NODE_NAME", "PARAMETERS", "PARAMETERS_METADATA", "PARAMETER_EVENTS_TOPIC", "ParameterSpec",

@@ -33,7 +33,7 @@ VERDICT_COLOURS = {Verdict.ASYMPTOTICALLY_STABLE: (0.1, 0.8, 0.2), Verdict.MARGI
 AXIS_COLOURS = ((0.9, 0.2, 0.2), (0.2, 0.8, 0.2), (0.2, 0.4, 1.0))
 #: the entries of ``advice_values.data``, in order (its layout's dim label lists them too)
 VALUE_NAMES = ("a", "b", "c", "equilibria_count", "stable_count", "target_index", "target_angle_deg",
-               "boundary_distance", "margin_nm", "level")
+               "boundary_distance", "margin_nm", "level", "p_target_stable", "margin_sigma")
 
 
 def _colour(rgb, alpha: float = 1.0) -> ColorRGBA:
@@ -104,6 +104,9 @@ def advice_values(advice) -> Float64MultiArray:
             math.nan if advice.target_index is None else float(advice.target_index),
             math.nan if advice.target_angle_deg is None else float(advice.target_angle_deg),
             float(advice.boundary_distance), float(margin), float(int(advice.level))]
+    conf = getattr(advice, "confidence", None)
+    p_stable = conf.p_target_stable[0] if conf is not None and conf.p_target_stable is not None else math.nan
+    data += [float(p_stable), float(conf.margin_sigma) if conf is not None else math.nan]
     msg = Float64MultiArray(data=data)
     msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
     return msg
@@ -131,7 +134,7 @@ def withdrawn_values(values: dict[str, str], level: int) -> Float64MultiArray:
             return math.nan
 
     data = [num("a"), num("b"), num("c"), num("equilibria_count"), num("stable_count"), math.nan, math.nan,
-            num("boundary_distance"), math.nan, float(level)]
+            num("boundary_distance"), math.nan, float(level), math.nan, num("margin_sigma")]
     msg = Float64MultiArray(data=data)
     msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
     return msg

@@ -18,6 +18,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseArray, QuaternionStamped
 from rcl_interfaces.msg import (
     FloatingPointRange,
+    IntegerRange,
     ParameterDescriptor,
     ParameterEvent,
     ParameterType,
@@ -59,9 +60,11 @@ REASON_MAX = 300
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     """The ROS descriptor of one entry of ``advisor.parameters.PARAMETERS`` (type, range, text)."""
     kind = {bool: ParameterType.PARAMETER_BOOL, float: ParameterType.PARAMETER_DOUBLE,
-            str: ParameterType.PARAMETER_STRING}[type(spec.default)]
+            int: ParameterType.PARAMETER_INTEGER, str: ParameterType.PARAMETER_STRING}[type(spec.default)]
     d = ParameterDescriptor(type=kind, description=spec.description, read_only=spec.read_only)
-    if spec.range is not None:
+    if spec.range is not None and kind == ParameterType.PARAMETER_INTEGER:
+        d.integer_range = [IntegerRange(from_value=int(spec.range[0]), to_value=int(spec.range[1]), step=1)]
+    elif spec.range is not None:
         d.floating_point_range = [FloatingPointRange(from_value=spec.range[0], to_value=spec.range[1], step=0.0)]
     return d
 

@@ -1,0 +1,108 @@
+"""How sure the advice is, for the node: the Monte Carlo of ``core.uncertainty`` around the
+inputs in force, within a time budget.
+
+With the torque sigmas (body axes, N·m, independent), a relative sigma of the principal
+moments, a misalignment of the principal axes and a damping sigma (``ConfidenceConfig``), the
+classification adds: ``p_region`` (the probability of the current number of equilibria),
+``p_target_stable`` (that the target's continuation exists and is asymptotically stable),
+each with its 95 % Wilson interval, and ``margin_sigma`` (the Mahalanobis distance from the
+torque to the nearest fold under the torque covariance).  The work is bounded: the fold
+margin (~15 ms), then chunks of ``CHUNK`` samples until ``samples`` are done or
+``budget_ms`` is spent (``partial`` then says so, with the number done).  Chunk i always uses
+the same seed (common random numbers): successive updates differ by the inputs, not by the
+draws.  Seed 000 only: a circular orbit, no rotor momentum.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.solve import DimensionalSolution, Status
+from ..core.uncertainty.evaluate import Nominal
+from ..core.uncertainty.margin import fold_margin_sigma
+from ..core.uncertainty.model import UncertaintyModel
+from ..core.uncertainty.run import Job, run_chunk
+from ..core.uncertainty.summary import Tally, wilson
+
+#: samples per chunk (the budget is checked between chunks)
+CHUNK = 250
+
+
+@dataclass(frozen=True)
+class ConfidenceConfig:
+    torque_sigma_nm: tuple[float, float, float] = (0.0, 0.0, 0.0)  #: body axes, N·m
+    moment_rel_sigma: float = 0.0
+    misalignment_sigma_deg: float = 0.0
+    damping_sigma_nms: float = 0.0
+    samples: int = 1000
+    budget_ms: float = 50.0
+    warn_below: float = 0.95  #: WARN when p_target_stable is below this
+    seed: int = 0
+
+    @property
+    def enabled(self) -> bool:
+        return any(s > 0 for s in self.torque_sigma_nm) or self.moment_rel_sigma > 0 or \
+            self.misalignment_sigma_deg > 0 or self.damping_sigma_nms > 0
+
+
+@dataclass(frozen=True)
+class Confidence:
+    """(p, low, high) triples; ``p_target_stable`` None without a target."""
+
+    p_region: tuple[float, float, float]
+    p_target_stable: tuple[float, float, float] | None
+    margin_sigma: float
+    samples: int
+    usable: int
+    elapsed_ms: float
+    partial: bool
+
+    def values(self) -> dict[str, str]:
+        def f(v: float) -> str:
+            return "" if not math.isfinite(v) else f"{v:.6g}"
+
+        pt = self.p_target_stable or (math.nan, math.nan, math.nan)
+        return {"p_region": f(self.p_region[0]), "p_region_low": f(self.p_region[1]),
+                "p_region_high": f(self.p_region[2]), "p_target_stable": f(pt[0]),
+                "p_target_stable_low": f(pt[1]), "p_target_stable_high": f(pt[2]),
+                "margin_sigma": f(self.margin_sigma), "uncertainty_samples": str(self.samples),
+                "uncertainty_ms": f"{self.elapsed_ms:.1f}", "uncertainty_partial": str(self.partial).lower()}
+
+
+EMPTY_VALUES = {k: "" for k in ("p_region", "p_region_low", "p_region_high", "p_target_stable", "p_target_stable_low",
+                                "p_target_stable_high", "margin_sigma", "uncertainty_samples", "uncertainty_ms",
+                                "uncertainty_partial")}
+
+
+def applicable(sol) -> bool:
+    """Seed 000 only: an isolated dimensional solution with a dimensionless torque."""
+    return isinstance(sol, DimensionalSolution) and sol.status is Status.ISOLATED and sol.abc is not None
+
+
+def assess_confidence(sol: DimensionalSolution, stable: np.ndarray, target: int | None, damping: float,
+                      conf: ConfidenceConfig) -> Confidence:
+    """The Monte Carlo around ``sol`` (module docstring); ``stable`` the nominal stability mask,
+    ``target`` the index of the advised target in ``sol``'s equilibria (None: none)."""
+    t0 = time.perf_counter()
+    cov = np.diag(np.square(np.asarray(conf.torque_sigma_nm, dtype=float)))
+    model = UncertaintyModel(sol.spacecraft.inertia, sol.torque_body, sol.mean_motion, torque_cov_nm2=cov,
+                             moment_rel_sigma=np.full(3, conf.moment_rel_sigma),
+                             misalignment_sigma_rad=math.radians(conf.misalignment_sigma_deg),
+                             damping=damping, damping_sigma=conf.damping_sigma_nms)
+    margin = fold_margin_sigma(model)
+    job = Job(model, Nominal(sol, np.asarray(stable, dtype=bool), target), int(conf.seed), int(conf.samples), CHUNK)
+    tally = Tally()
+    partial = False
+    for chunk in job.chunks():
+        if (time.perf_counter() - t0) * 1e3 >= conf.budget_ms and tally.samples:
+            partial = True
+            break
+        tally = tally + run_chunk(chunk, job)[0]
+    n = tally.usable
+    p_region = wilson(int(tally.counts[sol.count]), n)
+    p_target = wilson(tally.stable, n) if target is not None else None
+    return Confidence(p_region, p_target, margin, tally.samples, n, (time.perf_counter() - t0) * 1e3, partial)
