@@ -33,6 +33,33 @@ def percentiles(xs) -> str:
     return f"p50 {np.percentile(a, 50):7.3f} ms   p99 {np.percentile(a, 99):7.3f} ms   (n = {len(a)})"
 
 
+UNCERTAINTY = {"uncertainty.torque_sigma_x_nm": 1e-6, "uncertainty.torque_sigma_y_nm": 1e-6,
+               "uncertainty.torque_sigma_z_nm": 1e-6, "uncertainty.moment_rel_sigma": 0.002,
+               "uncertainty.samples": 1000}
+
+
+def target_latency_with_uncertainty(messages: int) -> list[float]:
+    """Torque in → target out with the Monte Carlo on (1000 samples and the fold margin in
+    sigma, refreshed as the torque moves, as the node does): it runs a step per executor turn
+    after the target, so an input waits for at most one step."""
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, **UNCERTAINTY})
+    lat = []
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 1.0)
+        assert h.spin_until(lambda: h.received["target_attitude"], timeout=10)
+        for k in range(messages):
+            n_before = len(h.received["target_attitude"])
+            t0 = time.perf_counter()
+            h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
+            h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
+            lat.append(time.perf_counter() - t0)
+            h.spin_for(0.002)  # the Monte Carlo goes on between inputs
+    finally:
+        h.close()
+    return lat
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--messages", type=int, default=400)
@@ -73,6 +100,13 @@ def main() -> int:
     p99 = np.percentile(node_lat, 99) * 1e3
     print(f"  ratio p50 node/echo {np.median(node_lat) / np.median(echo_lat):.1f}; "
           f"target p99 <= 5 ms -> {'met' if p99 <= 5 else 'NOT met'} ({p99:.2f} ms)")
+    unc = target_latency_with_uncertainty(args.messages // 2)
+    print("  with the inputs' uncertainty on (Monte Carlo of 1000 samples + fold margin in sigma, in steps):")
+    print(f"  node     {percentiles(unc)}")
+    r50 = np.median(unc) / np.median(node_lat)
+    r99 = np.percentile(unc, 99) / np.percentile(node_lat, 99)
+    print(f"  ratio p50 {r50:.2f}, p99 {r99:.2f} to the node without it (a target waits for at most one Monte "
+          "Carlo step)")
     return 0
 
 

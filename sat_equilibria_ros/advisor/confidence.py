@@ -7,8 +7,9 @@ classification adds: ``p_region`` (the probability of the current number of equi
 ``p_target_stable`` (that the target's continuation exists and is asymptotically stable),
 each with its 95 % Wilson interval, and ``margin_sigma`` (the Mahalanobis distance from the
 torque to the nearest fold under the torque covariance).  The work is bounded: the fold
-margin (~15 ms), then chunks of ``CHUNK`` samples until ``samples`` are done or
-``budget_ms`` is spent (``partial`` then says so, with the number done).  Chunk i always uses
+margin (three steps of a few ms), then chunks of ``CHUNK`` samples (~3 ms each) until
+``samples`` are done or ``budget_ms`` of compute is spent (``partial`` then says so, with the
+number done); the node runs one step per executor turn (``confidence_steps``).  Chunk i always uses
 the same seed (common random numbers): successive updates differ by the inputs, not by the
 draws.  Seed 000 only: a circular orbit, no rotor momentum.
 """
@@ -17,13 +18,14 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Generator
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.solve import DimensionalSolution, Status
 from ..core.uncertainty.evaluate import Nominal
-from ..core.uncertainty.margin import fold_margin_sigma
+from ..core.uncertainty.margin import fold_margin_steps
 from ..core.uncertainty.model import UncertaintyModel
 from ..core.uncertainty.run import Job, run_chunk
 from ..core.uncertainty.summary import Tally, wilson
@@ -83,26 +85,55 @@ def applicable(sol) -> bool:
     return isinstance(sol, DimensionalSolution) and sol.status is Status.ISOLATED and sol.abc is not None
 
 
-def assess_confidence(sol: DimensionalSolution, stable: np.ndarray, target: int | None, damping: float,
-                      conf: ConfidenceConfig) -> Confidence:
-    """The Monte Carlo around ``sol`` (module docstring); ``stable`` the nominal stability mask,
-    ``target`` the index of the advised target in ``sol``'s equilibria (None: none)."""
-    t0 = time.perf_counter()
+def confidence_steps(sol: DimensionalSolution, stable: np.ndarray, target: int | None, damping: float,
+                     conf: ConfidenceConfig) -> Generator[None, None, Confidence]:
+    """The Monte Carlo around ``sol`` (module docstring) as a generator that yields after each
+    step (the fold margin's three, then each chunk): a node runs one step per executor turn,
+    so that an input arriving meanwhile is answered after one step, not after the run.  Its
+    return value is the :class:`Confidence`.  ``stable``: the nominal stability mask;
+    ``target``: the index of the advised target in ``sol``'s equilibria (None: none).  The
+    budget counts the time spent in the steps."""
+    spent = 0.0
+    t = time.perf_counter()
     cov = np.diag(np.square(np.asarray(conf.torque_sigma_nm, dtype=float)))
     model = UncertaintyModel(sol.spacecraft.inertia, sol.torque_body, sol.mean_motion, torque_cov_nm2=cov,
                              moment_rel_sigma=np.full(3, conf.moment_rel_sigma),
                              misalignment_sigma_rad=math.radians(conf.misalignment_sigma_deg),
                              damping=damping, damping_sigma=conf.damping_sigma_nms)
-    margin = fold_margin_sigma(model)
+    margin_steps = fold_margin_steps(model)
+    while True:
+        try:
+            next(margin_steps)
+        except StopIteration as done:
+            margin = float(done.value)
+            break
+        spent += time.perf_counter() - t
+        yield
+        t = time.perf_counter()
     job = Job(model, Nominal(sol, np.asarray(stable, dtype=bool), target), int(conf.seed), int(conf.samples), CHUNK)
     tally = Tally()
     partial = False
     for chunk in job.chunks():
-        if (time.perf_counter() - t0) * 1e3 >= conf.budget_ms and tally.samples:
+        if (spent + time.perf_counter() - t) * 1e3 >= conf.budget_ms and tally.samples:
             partial = True
             break
         tally = tally + run_chunk(chunk, job)[0]
+        spent += time.perf_counter() - t
+        yield
+        t = time.perf_counter()
+    spent += time.perf_counter() - t
     n = tally.usable
     p_region = wilson(int(tally.counts[sol.count]), n)
     p_target = wilson(tally.stable, n) if target is not None else None
-    return Confidence(p_region, p_target, margin, tally.samples, n, (time.perf_counter() - t0) * 1e3, partial)
+    return Confidence(p_region, p_target, margin, tally.samples, n, spent * 1e3, partial)
+
+
+def assess_confidence(sol: DimensionalSolution, stable: np.ndarray, target: int | None, damping: float,
+                      conf: ConfidenceConfig) -> Confidence:
+    """``confidence_steps`` run to the end."""
+    steps = confidence_steps(sol, stable, target, damping, conf)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value

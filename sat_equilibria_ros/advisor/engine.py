@@ -24,7 +24,7 @@ from ..core.regions import boundary_distance, region_label
 from ..core.solve import DimensionalSolution, Status, solve_dimensional
 from ..core.stability import StabilityBatch, assess_batch
 from ..errors import SolverError
-from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, assess_confidence
+from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, confidence_steps
 from .tracking import TargetTracker
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
@@ -241,7 +241,8 @@ class AdvisorEngine:
                                                           mean_motion=env.mean_motion)
         return sol, sol.equilibria.dcm, assess_gyrostat(sol, self.config.damping)
 
-    def complete(self, advice: Advice, margin: bool = True, reuse_margin: bool = False) -> Advice:
+    def complete(self, advice: Advice, margin: bool = True, reuse_margin: bool = False,
+                 confidence: bool = True) -> Advice:
         """The advice with what the target does not need: the distance to the nearest region
         boundary (``regions.boundary_distance`` up to ``BOUNDARY_SEARCH``; ∞ beyond, NaN beyond
         the existence bound), the verdict that depends on it, and the target's torque margins
@@ -250,7 +251,9 @@ class AdvisorEngine:
         with.  ``reuse_margin``: keep the last margin when nothing it depends on has changed
         (same configuration and inertia, the same target, the torque moved by less than 5 %
         of the fold margin — which is 1-Lipschitz in the torque); the caller decides how old
-        it may be.  A margin that cannot be computed is None; the rest is still completed."""
+        it may be.  A margin that cannot be computed is None; the rest is still completed.
+        ``confidence``: also the inputs' uncertainty, at once (``confidence_job`` does it in
+        steps, for the node)."""
         cfg = advice.config or self.config
         sol = advice.solution
         abc = getattr(sol, "abc", None)  # None: equal moments (no dimensionless form) or a gyrostat
@@ -277,24 +280,24 @@ class AdvisorEngine:
                     self._margin = _MarginMemo(inertia, cfg, advice.dcm[i], sol.torque_body.copy(), value)
                 except (ArithmeticError, ValueError, np.linalg.LinAlgError):
                     value = None  # advisory: never lose the classification for it
-        confidence = self._confidence_of(advice, cfg, reuse_margin) if margin else None
-        if confidence is not None and confidence.p_target_stable is not None and cfg.confidence is not None \
-                and confidence.p_target_stable[0] < cfg.confidence.warn_below and level is Level.OK:
-            p, lo, hi = confidence.p_target_stable
-            level = Level.WARN
-            message += (f"; P(target stays asymptotically stable) = {p:.3f} [{lo:.3f}, {hi:.3f}] < "
-                        f"{cfg.confidence.warn_below:g} under the input uncertainty")
-        return replace(advice, boundary_distance=distance, level=level, message=message, margin=value,
-                       confidence=confidence)
+        done = replace(advice, boundary_distance=distance, level=level, message=message, margin=value)
+        if not (margin and confidence):
+            return done
+        job = self.confidence_job(done, reuse_margin)
+        while isinstance(job, ConfidenceJob):
+            job = job.step() or job
+        return job
 
-    def _confidence_of(self, advice: Advice, cfg: EngineConfig, reuse: bool) -> Confidence | None:
-        """``confidence.assess_confidence`` for seed-000 advice when asked for; with ``reuse``
-        the last one while nothing it depends on moved (the same configuration, inertia and
-        target, the torque within 5 % of its smallest nonzero sigma)."""
+    def confidence_job(self, advice: Advice, reuse: bool = False) -> Advice | ConfidenceJob:
+        """The completed ``advice`` with its confidence under the inputs' uncertainty: the
+        advice itself when none is asked for (or applicable: seed 000 only) or when the last
+        one still holds (``reuse``: the same configuration, inertia and target, the torque
+        within 5 % of its smallest nonzero sigma); else a :class:`ConfidenceJob` to step."""
+        cfg = advice.config or self.config
         conf = cfg.confidence
         sol = advice.solution
         if conf is None or not conf.enabled or cfg.environment is not None or not applicable(sol):
-            return None
+            return advice
         target = None if advice.target_index is None else advice.dcm[advice.target_index]
         inertia = sol.spacecraft.inertia.tobytes()
         memo = self._confidence
@@ -302,14 +305,14 @@ class AdvisorEngine:
         tol = 0.05 * min(sigmas) if sigmas else 0.0
         if (reuse and memo is not None and memo.config is cfg and memo.inertia == inertia
                 and _same_target(memo.target_dcm, target) and math.dist(sol.torque_body, memo.torque) <= tol):
-            return memo.confidence
-        try:
-            value = assess_confidence(sol, advice.stability.stable_mask, advice.target_index, cfg.damping, conf)
-        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
-            return None  # advisory: never lose the classification for it
-        self._confidence = _ConfidenceMemo(inertia, cfg, None if target is None else target.copy(),
-                                           sol.torque_body.copy(), value)
-        return value
+            return with_confidence(advice, memo.confidence, conf)
+        steps = confidence_steps(sol, advice.stability.stable_mask, advice.target_index, cfg.damping, conf)
+
+        def remember(value: Confidence) -> None:
+            self._confidence = _ConfidenceMemo(inertia, cfg, None if target is None else target.copy(),
+                                               sol.torque_body.copy(), value)
+
+        return ConfidenceJob(advice, conf, steps, remember)
 
     def _boundary_distance(self, abc, cfg: EngineConfig) -> float:
         """``regions.boundary_distance``, reused while it cannot matter: the distance to a
@@ -347,6 +350,38 @@ class AdvisorEngine:
         if degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
             return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
         return Level.OK, base + f"; target #{index}"
+
+
+class ConfidenceJob:
+    """The confidence of one advice, computed a step at a time (``step``: None while it runs,
+    then the advice with it).  A step that fails ends the job with the advice unchanged: the
+    confidence is advisory, the classification is never lost for it."""
+
+    def __init__(self, advice: Advice, conf: ConfidenceConfig, steps, remember) -> None:
+        self.advice, self.conf, self._steps, self._remember = advice, conf, steps, remember
+
+    def step(self) -> Advice | None:
+        try:
+            next(self._steps)
+            return None
+        except StopIteration as done:
+            self._remember(done.value)
+            return with_confidence(self.advice, done.value, self.conf)
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+            return self.advice
+
+
+def with_confidence(advice: Advice, confidence: Confidence, conf: ConfidenceConfig) -> Advice:
+    """The advice carrying ``confidence``; WARN (if it was OK) when p_target_stable is below
+    ``conf.warn_below``."""
+    level, message = advice.level, advice.message
+    if confidence.p_target_stable is not None and confidence.p_target_stable[0] < conf.warn_below \
+            and level is Level.OK:
+        p, lo, hi = confidence.p_target_stable
+        level = Level.WARN
+        message += (f"; P(target stays asymptotically stable) = {p:.3f} [{lo:.3f}, {hi:.3f}] < "
+                    f"{conf.warn_below:g} under the input uncertainty")
+    return replace(advice, level=level, message=message, confidence=confidence)
 
 
 def _same_target(a: np.ndarray | None, b: np.ndarray | None) -> bool:

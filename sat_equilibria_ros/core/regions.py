@@ -178,7 +178,7 @@ def _shift(a: float, b: float, c: float, k: int, h: float) -> tuple[float, float
     return v[0], v[1], v[2]
 
 
-def classify_batch(a, b, c, chunk: int = 262_144, progress=None) -> np.ndarray:
+def classify_batch(a, b, c, chunk: int = 16_384, progress=None) -> np.ndarray:
     """Number of equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
 
     Vectorized form of the certified count of ``solve/spectral.py``: the critical points of
@@ -195,13 +195,74 @@ def classify_batch(a, b, c, chunk: int = 262_144, progress=None) -> np.ndarray:
     out = np.empty(a.size, dtype=np.int64)
     for start in range(0, a.size, chunk):
         sl = slice(start, start + chunk)
-        out[sl] = _count_chunk(a[sl], b[sl], c[sl])
+        out[sl] = _count_fast(a[sl], b[sl], c[sl])
         if progress is not None:
             progress(min(start + chunk, a.size), a.size)
     return out.reshape(shape)
 
 
 _OMEGA = np.exp(2j * np.pi * np.arange(3) / 3)
+#: the fast path trusts a row when every unit-circle test is this clear of its threshold and
+#: every critical value this far (relative to f's scale) from zero; else the exact path
+_CLEAR_CIRCLE = (1e-9, 1e-4)
+_CLEAR_VALUE = 1e-7
+
+
+def _count_fast(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """``_count_chunk``'s count, about twice as fast for points with equilibria: Cardano's
+    roots unpolished (a critical value's error is second order in the critical point's), the
+    cube root in polar form, sign changes of values known to be nonzero.  A row where any of
+    that could matter — a root near the unit-circle threshold, a critical value within 1e-7
+    of zero (relative), the Cardano breakdown at tiny ρ — is counted by ``_count_chunk``."""
+    r2 = a * a + b * b + c * c
+    rho2 = 26.0 / 3.0 - 2.0 * r2
+    count = np.zeros(a.size, dtype=np.int64)
+    F0 = 70.0 / 27.0 + 2.0 * a * b * c
+    rho = np.sqrt(np.maximum(rho2, 0.0))
+    F1 = rho * K1
+    F3 = K3 * rho**3
+    Gr = F1 * (math.sqrt(3.0) / 2.0) * (a * a - b * b)
+    Gi = F1 * (c * c - 0.5 * (a * a + b * b))
+    hyp = np.hypot(Gr, Gi)
+    exact = np.abs(rho2) <= 1e-6  # the bound's rounding band and tiny ρ: the careful path
+    live = ~exact & (rho2 > 0.0) & (np.abs(F0) <= F3 + hyp * (1 + 1e-12) + 1e-15)
+    idx = np.flatnonzero(live)
+    if idx.size:
+        F0l, F3l, Grl, Gil, hl = F0[idx], F3[idx], Gr[idx], Gi[idx], hyp[idx]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            alpha = 1.5 * F3l
+            beta = 0.5 * (Gil + 1j * Grl)
+            p, q = np.conj(beta) / alpha, beta / alpha
+            P = q - p * p / 3.0
+            Q = 2.0 * p**3 / 27.0 - p * q / 3.0 + 1.0
+            disc = np.sqrt(Q * Q / 4.0 + P**3 / 27.0)
+            w1, w2 = -Q / 2 + disc, -Q / 2 - disc
+            w = np.where(np.abs(w1) >= np.abs(w2), w1, w2)
+            C = np.cbrt(np.abs(w)) * np.exp(1j * (np.angle(w) / 3.0))
+            Ck = C[:, None] * _OMEGA
+            s = Ck - (P[:, None] / 3.0) / Ck - p[:, None] / 3.0
+        off = np.abs(np.abs(s) - 1.0)
+        on = off < 1e-6
+        unsure = ((off > _CLEAR_CIRCLE[0]) & (off < _CLEAR_CIRCLE[1])).any(axis=1) | ~on.any(axis=1) | \
+            ~np.isfinite(off).all(axis=1)
+        theta = np.where(on, np.mod(0.5 * np.angle(s), np.pi), np.inf)
+        theta.sort(axis=1)
+        valid = np.isfinite(theta)
+        t = np.where(valid, theta, 0.0)
+        st = np.sin(t)
+        h = F3l[:, None] * st * (3.0 - 4.0 * st * st) - Grl[:, None] * np.cos(t) + Gil[:, None] * st
+        h[:, 1] = np.where(valid[:, 1], h[:, 1], h[:, 0])
+        h[:, 2] = np.where(valid[:, 2], h[:, 2], h[:, 1])
+        seq = np.concatenate([F0l[:, None] + h, F0l[:, None] - h], axis=1)
+        scale = np.abs(F0l) + F3l + hl
+        unsure |= (np.abs(seq) <= _CLEAR_VALUE * scale[:, None]).any(axis=1)
+        pos = seq > 0.0
+        changes = (pos != np.roll(pos, -1, axis=1)).sum(axis=1)
+        count[idx] = 4 * changes
+        exact[idx[unsure]] = True
+    if exact.any():
+        count[exact] = _count_chunk(a[exact], b[exact], c[exact])
+    return count
 
 
 def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:

@@ -62,6 +62,7 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
                            {"status": "inactive", "events": "target_withdrawn"})
         self.active = False
         self._unclassified = None
+        self._confidence_job = None
         return super().on_deactivate(state)
 
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:

@@ -14,6 +14,7 @@ import json
 from collections import Counter
 from pathlib import Path
 
+import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseArray, QuaternionStamped
 from rcl_interfaces.msg import (
@@ -33,7 +34,7 @@ from visualization_msgs.msg import MarkerArray
 
 from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, classification_msg, offer_message, target_msg
 
-from ..advisor.engine import Advice, AdvisorEngine, EngineConfig, Level
+from ..advisor.engine import Advice, AdvisorEngine, ConfidenceJob, EngineConfig, Level
 from ..advisor.parameters import (
     PARAMETER_EVENTS_TOPIC,
     PARAMETERS,
@@ -43,6 +44,7 @@ from ..advisor.parameters import (
     engine_config,
 )
 from ..advisor.state import AdvisorState
+from ..core.attitude import rotation_angle
 from ..errors import InputError, RecorderError
 from ..logs.cdr import serialize
 from .diagnostics import health_values, recording_status
@@ -55,6 +57,9 @@ REJECTION_REPORT_PERIOD_NS = 100_000_000
 NO_CLOCK_WARN_S = 3.0
 #: Longest rejection reason kept (characters).
 REASON_MAX = 300
+#: The markers are rebuilt when an equilibrium turned by more than this (rad), or the verdicts
+#: or the target changed: the same picture is not sent again.
+MARKER_STILL_RAD = 1e-3
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -109,6 +114,8 @@ class AdvisorWiring:
         self._started_steady_ns = self._steady.now().nanoseconds
         self._no_clock_warned = False
         self._unclassified: tuple[Advice, int] | None = None
+        self._confidence_job: tuple[ConfidenceJob, int] | None = None  # the classification's, in steps
+        self._markers_shown: tuple | None = None  # what the latched markers show
         self._last_margin_ns: int | None = None  # when the target's margin was last computed
         self._classification_status: DiagnosticStatus | None = None  # the latest, repeated on /diagnostics
         self.recording_error = ""
@@ -172,7 +179,8 @@ class AdvisorWiring:
         """No accepted input waits for a solve (deferred by max_rate_hz) and no classification
         for a published target is still to come (it follows on the next executor turn)."""
         waiting = getattr(self, "_pending", False) and self.active and not self._stale_inputs()
-        return not waiting and getattr(self, "_unclassified", None) is None
+        return not waiting and getattr(self, "_unclassified", None) is None and \
+            getattr(self, "_confidence_job", None) is None
 
     @property
     def full_name(self) -> str:
@@ -526,6 +534,7 @@ class AdvisorWiring:
 
     def _withdraw(self, stamp_ns: int, level: Level, message: str, values: dict[str, str]) -> None:
         """NO TARGET on target_attitude and a classification saying why (and on /diagnostics)."""
+        self._confidence_job = None
         self._publish(self.pub_target, target_msg(None, stamp_ns, self._param("orbital_frame_id")))
         self.target_valid = False
         status = classification_msg(int(level), message, {**values, "stamp_ns": str(int(stamp_ns))}, self.full_name,
@@ -534,6 +543,7 @@ class AdvisorWiring:
         self._classification_status = status
         frame = self._param("orbital_frame_id")
         self._publish(self.pub_markers, withdrawn_markers(stamp_ns, frame, message))
+        self._markers_shown = None
         self._publish(self.pub_values, withdrawn_values(values, int(level)))
         self._publish_diagnostics([status])
 
@@ -552,9 +562,10 @@ class AdvisorWiring:
 
     # ----------------------------------------------------------------- outputs
     def _publish_advice(self, advice: Advice) -> None:
-        """Equilibria, target (or NO TARGET) and markers now; the classification, which carries
-        the target's torque margins (a few ms), from the next executor turn (guard condition),
-        so that the target's latency does not include them."""
+        """Equilibria and target (or NO TARGET) now; the classification, which carries the
+        target's torque margins (a few ms), and the markers (~100 Marker messages to build)
+        from the next executor turn (guard condition), so that the target's latency does not
+        include them."""
         assert self.state is not None
         frame = self._param("orbital_frame_id")
         stamp = self.state.newest_stamp_ns
@@ -564,7 +575,6 @@ class AdvisorWiring:
         self.target_valid = advice.target_index is not None
         self._unclassified = (advice, stamp)
         self._classify_guard.trigger()
-        self._publish(self.pub_markers, equilibria_markers(advice, stamp, frame))
 
     def _publish_classification(self) -> None:
         try:
@@ -576,19 +586,52 @@ class AdvisorWiring:
         if self._unclassified is None and self._pending:
             self._maybe_solve()  # (after a clock jump)
         if self._unclassified is None or self.engine is None:
+            if self._confidence_job is not None:
+                self._step_confidence()
             return
         advice, stamp = self._unclassified
         self._unclassified = None
+        self._confidence_job = None  # (a newer advice: the older one's confidence is moot)
         now = self._now_ns()
         age = None if self._last_margin_ns is None else now - self._last_margin_ns
         reuse = age is not None and 0 <= age < self._param("margin_period_s") * 1e9
         try:
-            advice = self.engine.complete(advice, reuse_margin=reuse)
+            advice = self.engine.complete(advice, reuse_margin=reuse, confidence=False)
         except Exception as err:
             self.get_logger().error(f"completing the advice failed: {err!r}", throttle_duration_sec=10.0)
             advice = self.engine.complete(advice, margin=False)
         if advice.margin is not None and not reuse:
             self._last_margin_ns = now
+        self._publish_markers(advice, stamp)
+        result = self.engine.confidence_job(advice, reuse)
+        if isinstance(result, ConfidenceJob):  # a step per executor turn: inputs are answered in between
+            self._confidence_job = (result, stamp)
+            self._classify_guard.trigger()
+            return
+        self._emit_classification(result, stamp)
+
+    def _publish_markers(self, advice: Advice, stamp: int) -> None:
+        """The 3D markers of ``advice``, unless they would show the same picture as the latched
+        ones: the same equilibria (to 0.05°), verdicts and target."""
+        key = (tuple(advice.stability.verdicts), advice.target_index)
+        last = self._markers_shown
+        if last is not None and last[0] == key and len(last[1]) == len(advice.dcm) and (
+                len(advice.dcm) == 0 or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD):
+            return
+        self._publish(self.pub_markers, equilibria_markers(advice, stamp, self._param("orbital_frame_id")))
+        self._markers_shown = (key, np.array(advice.dcm, copy=True))
+
+    def _step_confidence(self) -> None:
+        assert self._confidence_job is not None
+        job, stamp = self._confidence_job
+        advice = job.step()
+        if advice is None:
+            self._classify_guard.trigger()
+            return
+        self._confidence_job = None
+        self._emit_classification(advice, stamp)
+
+    def _emit_classification(self, advice: Advice, stamp: int) -> None:
         self.last_advice = advice
         status = advice_to_msgs(advice, stamp, self._param("orbital_frame_id"), self.full_name, self.hardware_id)[2]
         self._publish(self.pub_classification, status)

@@ -105,3 +105,21 @@ def test_without_uncertainty_there_is_no_probability_and_it_can_be_switched_on()
         assert h.node.set_parameters([Parameter("uncertainty.samples", value=5)])[0].successful is False  # < 10
     finally:
         h.close()
+
+
+def test_an_input_during_the_monte_carlo_is_answered_before_it_ends():
+    """The Monte Carlo runs a step per executor turn: a new torque gets its target while the
+    previous advice's confidence is still being computed (200,000 samples: seconds)."""
+    h = Harness({"damping": DAMPING, **SIGMA, "uncertainty.samples": 200_000, "max_rate_hz": 1000.0})
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 2.0)
+        assert h.spin_until(lambda: h.received["target_attitude"] and h.node._confidence_job is not None)
+        n = len(h.received["target_attitude"])
+        h.send_torque(T * 1.001, 3.0)
+        assert h.spin_until(lambda: len(h.received["target_attitude"]) > n, timeout=5)
+        assert h.received["target_attitude"][-1].header.stamp.sec == 3
+        assert h.node._confidence_job is not None  # still running: the target did not wait for it
+        assert not any(values(s).get("p_region") for s in h.received["classification"])
+    finally:
+        h.close()

@@ -25,6 +25,7 @@ not part of this number (it is in the Monte Carlo).
 from __future__ import annotations
 
 import math
+from collections.abc import Generator
 
 import numpy as np
 
@@ -52,13 +53,27 @@ def fold_margin_sigma(model: UncertaintyModel, reach: float = REACH_SIGMA) -> fl
     """Mahalanobis distance (in sigma) from the nominal torque to the nearest fold (module
     docstring); ∞ without torque uncertainty or when no fold is within ``reach``; NaN when
     the nominal point is beyond the existence bound (no equilibrium, no fold to cross)."""
+    steps = fold_margin_steps(model, reach)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return float(done.value)
+
+
+def fold_margin_steps(model: UncertaintyModel, reach: float = REACH_SIGMA) -> Generator[None, None, float]:
+    """``fold_margin_sigma`` as a generator: it yields between the projection, the sampled
+    search and the polish (a caller can do other work in between); its return value (the
+    ``StopIteration`` value) is the margin."""
     if not model.has_torque_uncertainty:
         return math.inf
     p0, cov = abc_covariance(model)
     projected = fold_distance(float(p0[0]), float(p0[1]), float(p0[2]), cov=cov)
     if math.isnan(projected):
         return math.nan
+    yield
     sampled, boundary = _sampled(p0, cov, min(reach, projected))
+    yield
     best = min(projected, sampled)
     for p_star in boundary:
         poly = TrigPolynomial.from_abc(*p_star)

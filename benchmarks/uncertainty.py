@@ -1,0 +1,126 @@
+"""Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in the same run:
+
+* all equilibria (DCMs) for N points: ``solve_batch`` vs the scalar ``solve()`` in a loop
+  (target ≥ 300,000 points/s on one core);
+* sampling + classification (``regions_only``: the count per sample) (target ≥ 1,000,000/s);
+* sampling + solve + stability of the target's continuation (target ≥ 20,000 samples/s),
+  beside the scalar path per sample (``solve_dimensional`` + ``assess_batch``);
+* the Monte Carlo on Dask: samples/s in this process and on a LocalCluster of 1 and 2
+  worker processes (set-up not counted), as ratios to the in-process run.
+
+One core: BLAS threads are pinned to 1 (the kernels are numpy; the workers are processes).
+
+    .venv/bin/python benchmarks/uncertainty.py [--points N] [--samples N]
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from sat_equilibria_ros.core.model import Spacecraft
+from sat_equilibria_ros.core.solve import solve, solve_dimensional
+from sat_equilibria_ros.core.solve.batch import solve_batch
+from sat_equilibria_ros.core.stability import assess_batch
+from sat_equilibria_ros.core.uncertainty.model import UncertaintyModel
+from sat_equilibria_ros.core.uncertainty.run import chunk_rng, make_job, monte_carlo
+from sat_equilibria_ros.scale.cluster import Where
+from sat_equilibria_ros.scale.montecarlo import run_monte_carlo
+
+W0 = 1.1e-3
+
+
+def model() -> UncertaintyModel:
+    J = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02).inertia
+    return UncertaintyModel(J, [-3.6e-6, 2e-7, 1e-8], W0, torque_cov_nm2=np.diag([1e-6, 1e-6, 1e-6]) ** 2,
+                            moment_rel_sigma=0.002, misalignment_sigma_rad=0.003, damping=5e-3, damping_sigma=5e-4)
+
+
+def best_of(fn, repeats: int = 3) -> float:
+    """Shortest wall time of ``repeats`` runs (this VM's speed drifts)."""
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def verdict(value: float, target: float) -> str:
+    return f"target >= {target:,.0f}/s -> {'met' if value >= target else 'NOT met'}"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--points", type=int, default=500_000)
+    ap.add_argument("--samples", type=int, default=1_000_000)
+    args = ap.parse_args()
+    rng = np.random.default_rng(3)
+    P = rng.uniform(-2.2, 2.2, (args.points, 3))
+    solve_batch(*P[:2000].T)  # warm-up
+    batch = args.points / best_of(lambda: solve_batch(*P.T))
+    n_loop = 5000
+    loop = n_loop / best_of(lambda: [solve(*p) for p in P[:n_loop]], 1)
+    print(f"All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 (one core)")
+    print(f"  solve_batch                          {batch:12,.0f} points/s   ratio 1.00")
+    print(f"  baseline: solve() in a loop          {loop:12,.0f} points/s   ratio {loop / batch:.4f}")
+    print(f"  {verdict(batch, 300_000)}")
+
+    m = model()
+    regions = make_job(m, args.samples, seed=1, regions_only=True)
+    full_n = args.samples // 10
+    full = make_job(m, full_n, seed=1)
+    monte_carlo(make_job(m, 5000, seed=0))  # warm-up
+    r_rate = args.samples / best_of(lambda: monte_carlo(regions)[0])
+    f_rate = full_n / best_of(lambda: monte_carlo(full)[0])
+    s = m.sample(300, chunk_rng(2, 0))
+    ok = [i for i in range(300) if s.status[i] == 0]
+
+    def scalar():
+        for i in ok:
+            sol = solve_dimensional(Spacecraft(s.inertia[i]), s.torque[i], s.mean_motion[i])
+            assess_batch(sol, s.damping[i])
+
+    scalar_rate = len(ok) / best_of(scalar, 1)
+    print("Monte Carlo of the microsatellite's inputs (torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, "
+          "damping 10 %), one core, no Dask")
+    print(f"  sampling + classification            {r_rate:12,.0f} samples/s   {verdict(r_rate, 1_000_000)}")
+    print(f"  sampling + solve + stability         {f_rate:12,.0f} samples/s   {verdict(f_rate, 20_000)}")
+    print(f"  baseline: scalar solve + assess      {scalar_rate:12,.0f} samples/s   ratio {scalar_rate / f_rate:.4f}")
+
+    dask_n = max(args.samples, 200_000)
+    job = make_job(m, dask_n, seed=1)
+    local = run_monte_carlo(job)
+    rates = {"this process (Dask threads)": local["run"]["samples_per_s"]}
+    from distributed import LocalCluster
+
+    from sat_equilibria_ros.scale.cluster import _glibc_malloc_defaults
+
+    for k in (1, 2):  # a running cluster, reached by its address: its start-up is not timed
+        with _glibc_malloc_defaults(), LocalCluster(n_workers=k, threads_per_worker=1, processes=True,
+                                                    dashboard_address=":0") as cluster:
+            run_monte_carlo(make_job(m, 2000, seed=0), Where(scheduler=cluster.scheduler_address))  # warm-up
+            out = run_monte_carlo(job, Where(scheduler=cluster.scheduler_address))
+        assert {x: v for x, v in out.items() if x != "run"} == {x: v for x, v in local.items() if x != "run"}
+        rates[f"LocalCluster, {k} worker{'s' if k > 1 else ''}"] = out["run"]["samples_per_s"]
+    base = rates["this process (Dask threads)"]
+    print(f"Monte Carlo on Dask, {dask_n:,} samples with the target's continuation (wall time incl. scheduling, "
+          "cluster start-up excluded; the same summary each way)")
+    for name, rate in rates.items():
+        print(f"  {name:<36} {rate:12,.0f} samples/s   ratio {rate / base:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
