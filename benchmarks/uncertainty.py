@@ -2,7 +2,9 @@
 
 * all equilibria (DCMs) for N points: ``solve_batch`` vs the scalar ``solve()`` in a loop
   (target ≥ 300,000 points/s on one core);
-* sampling + classification (``regions_only``: the count per sample) (target ≥ 1,000,000/s);
+* sampling + classification (``regions_only``: the count per sample), on one core and as
+  ``sat-equilibria uncertainty --regions-only`` runs it (Dask threads in this process)
+  (target ≥ 1,000,000/s: the issue asks it of the run, not of one core);
 * sampling + solve + stability of the target's continuation (target ≥ 20,000 samples/s),
   beside the scalar path per sample (``solve_dimensional`` + ``assess_batch``);
 * the Monte Carlo on Dask: samples/s in this process and on a LocalCluster of 1 and 2
@@ -94,8 +96,10 @@ def main() -> int:
 
     scalar_rate = len(ok) / best_of(scalar, 1)
     print("Monte Carlo of the microsatellite's inputs (torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, "
-          "damping 10 %), one core, no Dask")
-    print(f"  sampling + classification            {r_rate:12,.0f} samples/s   {verdict(r_rate, 1_000_000)}")
+          "damping 10 %)")
+    threads = args.samples / best_of(lambda: run_monte_carlo(regions), 2)
+    print(f"  sampling + classification            {r_rate:12,.0f} samples/s   (one core)")
+    print(f"  the same as run (Dask threads)       {threads:12,.0f} samples/s   {verdict(threads, 1_000_000)}")
     print(f"  sampling + solve + stability         {f_rate:12,.0f} samples/s   {verdict(f_rate, 20_000)}")
     print(f"  baseline: scalar solve + assess      {scalar_rate:12,.0f} samples/s   ratio {scalar_rate / f_rate:.4f}")
 
