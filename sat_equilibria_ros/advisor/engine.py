@@ -227,13 +227,17 @@ class AdvisorEngine:
                       config=self.config)
 
     def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
-        """Seed 001 path: every equilibrium of the gyrostat (certified homotopy; for large rotor
-        momentum a proof that the real equilibria found are all of them) and its stability."""
-        from ..core.gyrostat import assess_gyrostat, solve_gyrostat
+        """Seed 001 path: every equilibrium of the gyrostat (certified homotopy, continued from
+        the previous solve; for large rotor momentum a proof that the real equilibria found
+        are all of them) and its stability."""
+        from ..core.gyrostat import GyrostatSolution, assess_gyrostat, solve_gyrostat
 
         env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
         k = np.zeros(3) if rotor_momentum is None else rotor_momentum
-        sol = solve_gyrostat(spacecraft, k, env, torque)
+        # continue from the last solve (the inputs move a little between messages; every
+        # answer is certified on its own, the warm start only makes it faster)
+        last = self._solved.solution if self._solved is not None else None
+        sol = solve_gyrostat(spacecraft, k, env, torque, warm_from=last if isinstance(last, GyrostatSolution) else None)
         if sol.status is Status.INCOMPLETE:  # a solver failure, never "no equilibria"
             raise SolverError(sol.message)
         if sol.status is not Status.ISOLATED:  # none: nothing to advise on

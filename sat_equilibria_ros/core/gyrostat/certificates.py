@@ -25,7 +25,9 @@ from .system import _EPS_LD, _LD, _hessian_rows, _jacobian, _Params, _params_at,
 # NONSINGULAR zero ζ with ‖x − ζ‖ ≤ 2β.  f is quadratic, so only k = 2 enters and, with
 # M the 6x36 matrix of the (constant) Hessians H_i of f_i as rows,
 #
-#     ‖Df⁻¹ D²f/2‖ = sup_‖a‖=1 ½ ‖Σ_i (aᴴDf⁻¹)_i H_i‖₂ ≤ ½ ‖Df⁻¹ M‖₂      (Frobenius ≥ spectral).
+#     ‖Df⁻¹ D²f/2‖ = sup_‖a‖=1 ½ ‖Σ_i (aᴴDf⁻¹)_i H_i‖₂ ≤ ½ ‖Df⁻¹ M‖₂ ≤ ½ ‖Df⁻¹ M‖_F
+#
+# (the Frobenius bound first, the spectral norm where it decides a point).
 #
 # Two certified points x, x' have distinct zeros if ‖x − x'‖ > 2β + 2β'; the zero of x is
 # not real if ‖x − x̄‖ > 4β (else ζ and ζ̄ would both lie within 2β of x), and it is real if
@@ -41,40 +43,65 @@ ALPHA0 = (13.0 - 3.0 * math.sqrt(17.0)) / 4.0
 ALPHA_REAL = 0.03
 
 
-def _refine(w, Pt: _Params, Pl: _Params, iters: int = 4):
-    """Newton with the residual in long double (iterative refinement): returns long double
-    points, accurate to about cond·eps_ld instead of cond·eps."""
+def _refine(w, Pt: _Params, Pl: _Params, iters: int = 4, Jinv=None):
+    """Iterative refinement with the residual in long double: returns long double points,
+    accurate to about cond·eps_ld instead of cond·eps.  With ``Jinv`` (the inverse Jacobian
+    at w, e.g. the tracker's) every iteration reuses it (a chord step: the error contracts
+    by ~cond·eps per iteration); without it, Newton with the Jacobian recomputed."""
     x = np.asarray(w).astype(_LD)
+    m = len(x)
+    PtR, PlR = _rep(Pt, m), _rep(Pl, m)
     for _ in range(iters):
-        Jm = _jacobian(x.astype(complex), _rep(Pt, len(x)))
-        F = _residual(x, _rep(Pl, len(x))).astype(complex)
-        try:
-            delta = np.linalg.solve(Jm, F[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))])
+        F = _residual(x, PlR).astype(complex)
+        if Jinv is None:
+            Jm = _jacobian(x.astype(complex), PtR)
+            try:
+                delta = np.linalg.solve(Jm, F[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))])
+        else:
+            delta = (Jinv @ F[..., None])[..., 0]
         x = x - delta.astype(_LD)
+        if Jinv is not None and np.all(np.abs(delta).max(axis=1) <= 1e-16 * (1.0 + np.abs(x).max(axis=1))):
+            break   # the next correction would be ~cond·eps·|δ|, below the long-double floor
     return x
 
 
-def _alpha(x, Pt: _Params, Pl: _Params):
+def _fro(X):
+    """Frobenius norms of a stack of matrices (an upper bound of the spectral norms)."""
+    return np.sqrt(np.sum(X.real ** 2 + X.imag ** 2, axis=(-2, -1)))
+
+
+def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, with_inverse: bool = False):
     """(α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
-    bound of the extended-precision residual added."""
+    bound of the extended-precision residual added (and the inverse Jacobians if
+    ``with_inverse``).  The operator norms of Df⁻¹ and Df⁻¹M are bounded by their Frobenius
+    norms (≥ the spectral norms, so still a proof, 20x cheaper); ``spectral`` (True or a
+    mask) recomputes those points with the exact spectral norms, the tighter bound."""
     m = len(x)
     xd = x.astype(complex)
     Jm = _jacobian(xd, _rep(Pt, m))
     F = _residual(x, _rep(Pl, m)).astype(complex)
-    err = 4.0 * _EPS_LD * _term_size(xd, _rep(Pt, m))     # |fl(F) − F| bound (a few ulps)
+    err = np.linalg.norm(4.0 * _EPS_LD * _term_size(xd, _rep(Pt, m)), axis=1)   # |fl(F) − F| bound
     try:
         Jinv = np.linalg.inv(Jm)
     except np.linalg.LinAlgError:
         inf = np.full(m, np.inf)
-        return inf, inf, inf
-    beta = np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1)
-    beta = beta + np.linalg.norm(Jinv, ord=2, axis=(1, 2)) * np.linalg.norm(err, axis=1)
-    gamma = 0.5 * np.linalg.norm(Jinv @ _hessian_rows(Pt), ord=2, axis=(1, 2))
+        return (inf, inf, inf, np.full_like(Jm, np.nan)) if with_inverse else (inf, inf, inf)
+    newton = np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1)
+    JM = Jinv @ _hessian_rows(Pt)
+    nJ, nJM = _fro(Jinv), _fro(JM)
+    mask = np.broadcast_to(np.asarray(spectral, bool), (m,))
+    if mask.any():
+        nJ, nJM = nJ.copy(), nJM.copy()
+        nJ[mask] = np.linalg.norm(Jinv[mask], ord=2, axis=(1, 2))
+        nJM[mask] = np.linalg.norm(JM[mask], ord=2, axis=(1, 2))
+    beta = newton + nJ * err
+    gamma = 0.5 * nJM
     alpha = beta * gamma
     bad = ~np.isfinite(alpha)
-    return np.where(bad, np.inf, alpha), np.where(bad, np.inf, beta), np.where(bad, np.inf, gamma)
+    out = np.where(bad, np.inf, alpha), np.where(bad, np.inf, beta), np.where(bad, np.inf, gamma)
+    return (*out, Jinv) if with_inverse else out
 
 
 # --------------------------------------------------------------------------- large |κ|: real certificate

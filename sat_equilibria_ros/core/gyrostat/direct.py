@@ -36,185 +36,33 @@ from ...errors import InputError
 from ..environment import TidalEnvironment, as_environment, check_mean_motion
 from ..model import Spacecraft
 from ..solve.result import EquilibriumSet, Status
-from .certificates import ALPHA0, ALPHA_REAL, ASYMPTOTIC_KAPPA, _alpha, _real_certificate, _refine
-from .homotopy import _GAMMAS, GENERIC_COUNT, _Segment, _start_system, _track
-from .system import _LD, _jacobian, _Params, _params_at, _params_ld, _rep, _residual
-
-#: |Im w| below which a homotopy endpoint is real (after Newton polishing).
-REAL_TOL = 1e-8
-#: Smallest singular value of the 6x6 Jacobian below which an equilibrium is degenerate.
-SINGULAR_TOL = 1e-7
-#: Real equilibria closer than this (max-abs on y, z) are merged (a fold: flagged degenerate).
-MERGE_TOL = 1e-6
-#: Largest |κ| component accepted (msolve-checked up to 1e7; the real certificate's bounds
-#: are O(1/|κ|) and its floating-point slack is validated to about this far).
-KAPPA_MAX = 1.0e12
+from .reduced import KAPPA_MAX, HomotopyReport, WarmStart, _solve_reduced
 
 
-@dataclass(frozen=True)
-class HomotopyReport:
-    """How the paths ended: ``finite`` = distinct finite endpoints pooled over the γ tried,
-    ``diverged`` went to infinity in the last run (a non-generic target), ``failed`` neither
-    (then the next γ is tried and the endpoints pooled).  ``distinct`` = distinct finite
-    complex endpoints; ``certified`` = 24 pairwise distinct endpoints, each an α-certified
-    approximate zero (α < ALPHA0: a nonsingular zero within 2β) whose zero is certified
-    real or non-real (then no isolated solution can be missing, whatever the tracking did).
-    ``alpha_certified`` = how many endpoints pass the α test, ``alpha_max`` the largest α,
-    ``real_certified`` how many zeros are certified real.  ``steps`` = predictor–corrector
-    iterations in all runs.  ``real_complete`` = the returned real equilibria are provably
-    all of them (implied by ``certified``; for |κ| ≥ ASYMPTOTIC_KAPPA proved directly by the
-    exclusion + Kantorovich certificate, ``method = "asymptotic"``, without the complex
-    solutions: then ``certified`` is False and the counts refer to the real solutions)."""
-
-    finite: int
-    diverged: int
-    failed: int
-    distinct: int
-    certified: bool
-    gamma_index: int
-    steps: int
-    alpha_certified: int = 0
-    alpha_max: float = math.nan
-    real_certified: int = 0
-    real_complete: bool = False
-    method: str = "homotopy"
-
-
-def solve_reduced(moments, h: float, kappa, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
+def solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
     """All real (y, α) of (*) in principal axes for dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s)
     with moments Â = A/s (any common scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,),
     report).
 
+    Distinct moments (the generic case): the 24 paths start at the signed permutation frames
+    of the target's own moments and h with κ = τ = 0, and only (κ, τ) move (``tracker.py``:
+    a linear family, Taylor predictor, all paths in lockstep); equal moments or h = 0 (a
+    singular start) use the general arc of ``homotopy.py`` from a fixed generic start.
     Large |κ| (rotor momentum ≫ ω0 × inertia): 16 of the 24 complex solutions grow like |κ|
     (8 with y ≈ |κ| u, u·u = 0, z = O(1); 8 with y ≈ ±i z ≈ |κ| u/(1 + 3h)), where the
-    Jacobian has condition ~|κ|²; the corrector accepts Newton down to its rounding floor
-    (``_track``), the endpoints are refined with a long-double residual and certified by
-    α-theory.  Measured: certified up to |κ| ≈ 5e3–1e4 (0.2 s at 1e3, 0.6–3 s at 1e4).
-    For |κ| ≥ ASYMPTOTIC_KAPPA (and whenever the homotopy is not certified) the real
-    equilibria are instead found by 8 Newton solves from their large-|κ| limits and proved
-    complete by ``_real_certificate`` (``report.real_complete``, ``method = "asymptotic"``;
-    ~1–2 ms, valid from |κ| ~ 1e3 to beyond 1e9; ``certified`` is then False because the
-    16 large complex solutions are not computed).
+    Jacobian has condition ~|κ|²; the corrector accepts Newton down to its rounding floor,
+    the endpoints are refined with a long-double residual and certified by α-theory
+    (measured: certified up to |κ| ≈ 5e3–1e4).  For |κ| ≥ ASYMPTOTIC_KAPPA (and whenever the
+    homotopy is not certified) the real equilibria are instead found by 8 Newton solves from
+    their large-|κ| limits and proved complete by ``_real_certificate``
+    (``report.real_complete``, ``method = "asymptotic"``; ~1–2 ms, valid from |κ| ~ 1e3 to
+    beyond 1e9; ``certified`` is then False because the 16 large complex solutions are not
+    computed).  ``warm``: a certified neighbour's solutions (``report.warm_start``), tracked
+    to this (κ, τ) first (a few steps along a sweep; the certificate is the same).
     """
-    A1 = np.asarray(moments, dtype=float).reshape(3)
-    kap = np.asarray(kappa, dtype=float).reshape(3)
-    tau = np.asarray(tau, dtype=float).reshape(3)
-    if np.linalg.norm(kap) >= ASYMPTOTIC_KAPPA:
-        out = _solve_asymptotic(A1, float(h), kap, tau)
-        if out is not None:
-            return out
-    P0, w0 = _start_system()
-    P1 = (A1, float(h), kap, tau)
-    Pt = _params_at(A1, h, kap, tau)
-    Pl = _params_ld(A1, h, kap, tau)
-    # Track with γ1; if paths fail (or two paths of one run end at the same certified
-    # nonsingular zero: a path jump), track again with the next γ and pool the endpoints
-    # (every run's endpoints are solutions of the same target; the union is what counts).
-    pooled = np.empty((0, 6), _LD)
-    failed = diverged = steps = 0
-    gi = 0
-    for gi, g in enumerate(_GAMMAS):  # noqa: B007 — gi, the γ that closed, goes into the report
-        res = _track(_Segment(P0, P1, g), w0)
-        steps += res.steps
-        failed = int((~res.reached & ~res.diverged).sum())
-        diverged = int(res.diverged.sum())
-        wr = res.w[res.reached]
-        jumped = 0
-        if len(wr):
-            xr = _refine(wr, Pt, Pl)
-            ar = _alpha(xr, Pt, Pl)[0]
-            jumped = len(xr[ar < ALPHA0]) - len(_distinct(xr[ar < ALPHA0], relative=True))
-            pooled = np.concatenate([pooled, xr])
-            pooled = pooled[_distinct(pooled, relative=True)]
-        if (failed == 0 and jumped == 0) or len(pooled) >= GENERIC_COUNT:
-            break
-    x = pooled
-    w = x.astype(complex)
-    # certificate: α-theory at every distinct endpoint (see above)
-    alpha, beta, gam = _alpha(x, Pt, Pl) if len(x) else (np.empty(0),) * 3
-    ok = alpha < ALPHA0
-    sep = np.linalg.norm(w[:, None, :] - w[None, :, :], axis=2) if len(w) else np.empty((0, 0))
-    sep_ok = bool(np.all((sep > 2.0 * (beta[:, None] + beta[None, :])) | np.eye(len(w), dtype=bool)))
-    conj = np.linalg.norm(w - w.conj(), axis=1) if len(w) else np.empty(0)
-    is_real = (alpha < ALPHA_REAL) & (conj < 1.0 / (20.0 * gam))
-    not_real = ok & (conj > 4.0 * beta)
-    n_cert = int(ok.sum())
-    certified = bool(len(w) == GENERIC_COUNT and n_cert == GENERIC_COUNT and sep_ok and np.all(is_real | not_real))
-    if not certified and np.linalg.norm(kap) > 0:
-        # the homotopy did not close: the real certificate may still prove the real set
-        out = _solve_asymptotic(A1, float(h), kap, tau)
-        if out is not None:
-            return out
-    sv = np.linalg.svd(_jacobian(w, _rep(Pt, len(w))), compute_uv=False)[:, -1] if len(w) else np.empty(0)
-    report = HomotopyReport(len(w), diverged, failed, len(w), certified, gi, steps, n_cert,
-                            float(alpha.max()) if len(w) else math.nan, int(is_real.sum()), certified)
-    # real solutions: polish in real arithmetic, merge coincident ones
-    real = np.abs(w.imag).max(axis=1) <= REAL_TOL * (1.0 + np.abs(w).max(axis=1)) if len(w) else np.zeros(0, bool)
-    real = (real | is_real) & ~not_real
-    wr = w[real].real
-    svr = sv[real]
-    found: list[np.ndarray] = []
-    deg: list[bool] = []
-    for i in range(len(wr)):
-        x = _polish_real(wr[i], Pt)
-        dup = [j for j, o in enumerate(found) if np.abs(o - x).max() <= MERGE_TOL]
-        if dup:
-            deg[dup[0]] = True
-            continue
-        found.append(x)
-        deg.append(bool(svr[i] <= SINGULAR_TOL))
-    if not found:
-        return np.empty((0, 3)), np.empty((0, 3)), np.empty(0, bool), report
-    yz = np.array(found)
-    return yz[:, :3], yz[:, 3:], np.array(deg, bool), report
-
-
-def _solve_asymptotic(A, h: float, kap, tau):
-    """Large |κ|: the real equilibria and their completeness proof (``_real_certificate``),
-    or None if the certificate does not close (then the homotopy is used)."""
-    x, ok = _real_certificate(A, h, kap, tau)
-    if not ok:
-        return None
-    m = len(x)
-    if m:
-        Pt, Pl = _params_at(A, h, kap, tau), _params_ld(A, h, kap, tau)
-        alpha = _alpha(x.astype(_LD), Pt, Pl)[0]
-        y, z = x[:, :3], x[:, 3:]
-        y = y / np.linalg.norm(y, axis=1, keepdims=True)
-        z = z - np.sum(z * y, axis=1, keepdims=True) * y
-        z = z / np.linalg.norm(z, axis=1, keepdims=True)
-    else:
-        alpha, y, z = np.empty(0), np.empty((0, 3)), np.empty((0, 3))
-    report = HomotopyReport(m, 0, 0, m, False, -1, 0, int(np.sum(alpha < ALPHA0)),
-                            float(alpha.max()) if m else math.nan, m, True, "asymptotic")
-    return y, z, np.zeros(m, bool), report
-
-
-def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
-    """Indices of the first of each group of points closer than MERGE_TOL (max-abs; times
-    1 + |w| if ``relative``: the complex endpoints grow like |κ|)."""
-    keep: list[int] = []
-    mag = np.abs(w).max(axis=1) if len(w) else np.empty(0)
-    for i in range(len(w)):
-        tol = MERGE_TOL * (1.0 + float(mag[i])) if relative else MERGE_TOL
-        if all(np.abs(w[i] - w[j]).max() > tol for j in keep):
-            keep.append(i)
-    return keep
-
-
-def _polish_real(x: np.ndarray, Pt: _Params) -> np.ndarray:
-    x = x.copy()
-    for _ in range(4):
-        Jm = _jacobian(x[None], Pt)[0].real
-        F = _residual(x[None], Pt)[0].real
-        step = np.linalg.lstsq(Jm, F, rcond=None)[0]
-        x -= step
-        if np.abs(step).max() < 1e-16:
-            break
-    y, z = x[:3], x[3:]
-    y = y / np.linalg.norm(y)
-    z = z - (z @ y) * y
-    return np.concatenate([y, z / np.linalg.norm(z)])
+    out = _solve_reduced(moments, h, kappa, tau, warm)
+    return out.y, out.alpha, out.degenerate, out.report
 
 
 @dataclass(frozen=True, eq=False)
@@ -293,7 +141,7 @@ def reduced_parameters(spacecraft: Spacecraft, rotor_momentum, environment: Tida
 
 
 def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), environment=None, torque=None,
-                   *, mean_motion: float | None = None) -> GyrostatSolution:
+                   *, mean_motion: float | None = None, warm_from: GyrostatSolution | None = None) -> GyrostatSolution:
     """Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
     gravity gradient of ``environment`` (TidalEnvironment, CircularOrbit or ω0 in rad/s) and a
     constant body torque T (N·m): all real solutions of (*).
@@ -301,6 +149,11 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     With k = 0 on a circular orbit this is the core problem (seed 000) and returns the same
     attitudes as ``solve_dimensional``.  Equal principal moments: the result is whatever the
     homotopy finds (continua are not resolved; such endpoints are flagged degenerate).
+
+    ``warm_from``: a solution for the same spacecraft and environment at a nearby rotor
+    momentum or torque; its certified complex solutions are continued to this point first
+    (a sweep's neighbour-to-neighbour step; ignored if it does not fit, and the certificate
+    is proved afresh at this point either way).
     """
     env = as_environment(environment if environment is not None else mean_motion)
     k = np.asarray(rotor_momentum, dtype=float).reshape(3)
@@ -309,7 +162,8 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     P = spacecraft.body_from_principal
     A = spacecraft.principal_moments
     w0, q, h = env.mean_motion, env.q, env.h_eff
-    y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau)
+    warm = warm_from.report.warm_start if warm_from is not None else None   # used if Â and h fit
+    y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau, warm)
     n = len(y)
     # tidal-frame DCM (rows X' = Y × U, Y, U) in principal axes, then the frame DCM R = Qᵀ R'
     Rt = np.stack([np.cross(y, alpha), y, alpha], axis=1) if n else np.empty((0, 3, 3))

@@ -1,0 +1,145 @@
+"""Issue 13: the lockstep tracker (``core/gyrostat/tracker.py``), the reduced pipeline around it
+(``reduced.py``), and warm starts — checked against the previous implementation (the general
+arc of ``homotopy.py`` with RK4, kept as ``reference=True``), against the independent
+residual/Jacobian of ``system.py``, and against the problem's mirror symmetry."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sat_equilibria_ros.core.environment import TidalEnvironment
+from sat_equilibria_ros.core.gyrostat import solve_gyrostat
+from sat_equilibria_ros.core.gyrostat import reduced as R
+from sat_equilibria_ros.core.gyrostat import tracker as T
+from sat_equilibria_ros.core.gyrostat.system import _jacobian, _Params, _residual
+from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
+from sat_equilibria_ros.core.model import Spacecraft
+
+
+def _params(A, h, kap, tau, m):
+    d = A[[2, 0, 1]] - A[[1, 2, 0]]
+    rep = lambda v: np.repeat(np.asarray(v, complex)[None], m, axis=0)  # noqa: E731
+    return _Params(rep(d), rep(3 * h * d), rep(kap), rep(tau))
+
+
+def test_the_matrix_form_is_the_system():
+    """F = c + ½(L + Df)w and Df = L + Hw (tracker) equal system.py's term-by-term F and Df."""
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        A = rng.uniform(0.2, 2.0, 3)
+        h = rng.uniform(0.3, 1.5)
+        kap = rng.normal(size=3) + 1j * rng.normal(size=3)
+        tau = rng.normal(size=3) + 1j * rng.normal(size=3)
+        w = rng.normal(size=(7, 6)) + 1j * rng.normal(size=(7, 6))
+        fam = T.LinearFamily.segment(T.hessian_matrix(A, h), np.zeros(3), np.zeros(3), kap, tau, 1.0)
+        L, c = fam.L0 + fam.L1, fam.c0 + fam.c1
+        J = L + fam.M(w)
+        F = c + 0.5 * ((L + J) @ w[..., None])[..., 0]
+        P = _params(A, h, kap, tau, len(w))
+        assert np.allclose(J, _jacobian(w, P), atol=1e-13)
+        assert np.allclose(F, _residual(w, P), atol=1e-13)
+
+
+def test_the_start_solves_every_member_at_zero_rotor_and_torque():
+    rng = np.random.default_rng(1)
+    w = T.permutation_start().astype(complex)
+    assert len(w) == 24 and len({tuple(r) for r in w.real.round(12).tolist()}) == 24
+    for _ in range(3):
+        A, h = rng.uniform(0.2, 2.0, 3), rng.uniform(0.3, 1.5)
+        assert np.abs(_residual(w, _params(A, h, np.zeros(3), np.zeros(3), 24))).max() < 1e-15
+    # the mirror pairs: [::2] and [1::2] differ in the sign of z only
+    assert np.array_equal(T.permutation_start()[1::2], T.permutation_start()[::2] * R._P)
+
+
+def test_endpoints_are_mirror_pairs_and_certified():
+    """The tracked half and its mirror (y, −z) are 24 distinct α-certified zeros."""
+    A = np.array([10.0, 12.0, 3.0]) / (25.0 / 3.0)
+    kap, tau = np.array([0.7, -0.4, 0.5]), np.array([0.02, -0.01, 0.03])
+    res = R._mirrored(T.track(T.LinearFamily.segment(T.hessian_matrix(A, 1.0), np.zeros(3), np.zeros(3), kap, tau,
+                                                     T.GAMMAS[0]), T.permutation_start()[::2]))
+    assert res.reached.all()
+    P = _params(A, 1.0, kap, tau, 24)
+    assert np.abs(_residual(res.w, P)).max() < 1e-10
+    assert np.allclose(res.Jinv @ _jacobian(res.w, P), np.eye(6), atol=1e-8)  # the mirrored inverses
+    out = R._solve_reduced(A, 1.0, kap, tau)
+    assert out.report.certified and out.report.distinct == 24
+
+
+CASES = [  # (environment, |κ|, torque scale): circular, Earth–Moon L1 and L4, with and without torque
+    ("circular", 0.1, 0.0), ("circular", 1.0, 0.0), ("circular", 3.0, 0.05), ("circular", 10.0, 0.0),
+    ("circular", 100.0, 0.0), ("circular", 2e3, 0.0), ("L1", 0.5, 0.0), ("L1", 5.0, 0.1), ("L4", 1.0, 0.0),
+    ("L4", 20.0, 0.02),
+]
+
+
+def _env(name):
+    if name == "circular":
+        return TidalEnvironment.circular(1.1e-3)
+    return TidalEnvironment.libration(name, MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)
+
+
+@pytest.mark.parametrize("envname,K,torque", CASES)
+def test_same_answers_and_certificates_as_the_previous_solver(envname, K, torque):
+    """Counts, the real equilibria (to 1e-9), degenerate flags and both certificates equal
+    those of the previous implementation (general arc, RK4) at the same point."""
+    rng = np.random.default_rng(int(K * 1000) + len(envname))
+    env = _env(envname)
+    A = np.array([10.0, 12.0, 3.0]) / (25.0 / 3.0)
+    for _ in range(2):
+        kap = rng.normal(size=3)
+        kap *= K / np.linalg.norm(kap)
+        tau = torque * rng.normal(size=3)
+        new = R._solve_reduced(A, env.h_eff, kap, tau)
+        old = R._solve_reduced(A, env.h_eff, kap, tau, reference=True)
+        assert new.report.certified == old.report.certified
+        assert new.report.real_complete == old.report.real_complete
+        assert new.report.certified or new.report.real_complete
+        assert len(new.y) == len(old.y)
+        X = np.concatenate([new.y, new.alpha], axis=1)
+        Y = np.concatenate([old.y, old.alpha], axis=1)
+        d = np.abs(X[:, None] - Y[None]).max(axis=2)
+        assert d.min(axis=1).max() < 1e-9 and d.min(axis=0).max() < 1e-9
+        assert sorted(new.degenerate.tolist()) == sorted(old.degenerate.tolist())
+
+
+def test_equal_moments_keep_the_general_arc():
+    """A singular permutation start (two equal moments) goes the way it always went."""
+    A = np.array([1.0, 1.0, 0.4])
+    assert not R._start_ok(A, 1.0)
+    new = R._solve_reduced(A, 1.0, np.array([0.3, 0.2, 0.1]), np.zeros(3))
+    old = R._solve_reduced(A, 1.0, np.array([0.3, 0.2, 0.1]), np.zeros(3), reference=True)
+    assert len(new.y) == len(old.y) and new.report == old.report
+
+
+def test_warm_start_gives_the_same_answer_in_fewer_steps():
+    """Continuing from a neighbour's certified solutions: the same certified answer as the
+    cold solve, in fewer predictor–corrector steps (a measured count, not a timing)."""
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.circular(1.1e-3)
+    unit = 1.1e-3 * 25.0 / 3.0
+    prev = solve_gyrostat(sc, np.array([0.3, 1.0, 0.2]) * unit, env)
+    warm_steps = cold_steps = 0
+    for dk in (0.01, 0.05, 0.2):
+        k = (np.array([0.3, 1.0, 0.2]) + dk) * unit
+        warm = solve_gyrostat(sc, k, env, warm_from=prev)
+        cold = solve_gyrostat(sc, k, env)
+        assert warm.report.certified and cold.report.certified and warm.count == cold.count
+        d = np.abs(warm.equilibria.dcm[:, None] - cold.equilibria.dcm[None]).max(axis=(2, 3))
+        assert d.min(axis=1).max() < 1e-9
+        warm_steps += warm.report.steps
+        cold_steps += cold.report.steps
+    assert warm_steps < cold_steps / 2
+    # a warm start of another spacecraft is ignored (different moments: another family)
+    other = solve_gyrostat(Spacecraft.from_principal(10.0, 11.0, 3.0), [0.0, 0.01, 0.0], env, warm_from=prev)
+    ref = solve_gyrostat(Spacecraft.from_principal(10.0, 11.0, 3.0), [0.0, 0.01, 0.0], env)
+    assert other.count == ref.count and other.report.steps == ref.report.steps
+
+
+def test_an_uncertified_neighbour_is_never_a_warm_start():
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.circular(1.1e-3)
+    big = solve_gyrostat(sc, [0.0, 1e4 * 1.1e-3 * 25 / 3, 0.0], env)   # the large-|κ| certificate
+    assert big.report.method == "asymptotic" and big.report.warm_start is None
+    sol = solve_gyrostat(sc, [0.0, 0.01, 0.0], env, warm_from=big)
+    assert sol.report.certified
