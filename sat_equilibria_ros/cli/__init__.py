@@ -9,8 +9,8 @@ Exit codes: 0 done; 1 done, but some recorded messages could not be decoded (ski
 each bad row reported by line); 3 a solver failure (never reported as "no equilibria").
 
 
-The subcommands live one group per module (``solve``, ``maps``, ``libration``, ``logs``,
-``demo``, ``uncertainty``, ``atlas``), each with ``add_arguments`` and ``run``; ``main``
+The subcommands live one group per module (``solve``, ``maps``, ``gyrostat_map``, ``libration``,
+``logs``, ``demo``, ``uncertainty``, ``atlas``), each with ``add_arguments`` and ``run``; ``main``
 dispatches through ``COMMANDS``.  Nothing here imports rclpy or dask at module level:
 ``solve`` never loads ROS.
 """
@@ -22,12 +22,12 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import RecorderError, SatEquilibriaError, SolverError
-from . import atlas, demo, libration, logs, maps, solve, uncertainty
+from . import atlas, demo, gyrostat_map, libration, logs, maps, solve, uncertainty
 from .common import NEGATIVE_NUMBER
 
 #: subcommand → the module that runs it
 COMMANDS = {"solve": solve, "demo": demo, "replay": logs, "report": logs, "recover": logs, "libration": libration,
-            "map": maps, "torque-map": maps, "uncertainty": uncertainty, "atlas": atlas}
+            "map": maps, "torque-map": maps, "gyrostat-map": gyrostat_map, "uncertainty": uncertainty, "atlas": atlas}
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -14,7 +14,7 @@ from ..core.attitude import dcm_from_quaternion_xyzw
 from ..core.environment import MU_EARTH, CircularOrbit
 from ..core.solve import Status, solve, solve_dimensional
 from ..errors import UsageError
-from .common import finite, spacecraft_of
+from .common import finite, gyrostat_environment, spacecraft_of
 from .records import add_stability, dimensional_header, dimensional_record, emit, equilibrium_record
 
 
@@ -109,9 +109,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
 
 def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
     """``solve --rotor-momentum … [--libration-point Lk --mass-ratio MU]`` (seed 001)."""
-    from ..core.environment import environment
     from ..core.gyrostat import assess_gyrostat, solve_gyrostat
-    from ..core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
 
     if args.inertia is None and args.inertia_tensor is None:
         raise UsageError("--rotor-momentum/--libration-point need --inertia or --inertia-tensor")
@@ -120,23 +118,9 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
     if args.attitude is not None:
         raise UsageError("--attitude is not supported with --rotor-momentum yet")
     sc = spacecraft_of(args)
-    try:
-        if args.libration_point is not None:
-            if args.altitude is not None:
-                raise UsageError("--altitude is for a circular orbit; give --mean-motion of the primaries")
-            mu = MU_EARTH_MOON if args.mass_ratio is None else args.mass_ratio
-            w0 = args.mean_motion if args.mean_motion is not None else MEAN_MOTION_EARTH_MOON
-            env = environment("libration", mean_motion=w0, point=args.libration_point, mass_ratio=mu)
-        else:
-            if args.mass_ratio is not None:
-                raise UsageError("--mass-ratio goes with --libration-point")
-            if args.mean_motion is None and args.altitude is None:
-                raise UsageError("--rotor-momentum on a circular orbit needs --mean-motion W0 or --altitude H")
-            orbit = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
-                     else CircularOrbit.from_altitude(args.altitude, mu=args.mu))
-            env = environment("circular", mean_motion=orbit.mean_motion)
-    except ValueError as err:
-        raise UsageError(str(err)) from None
+    if args.libration_point is None and args.mean_motion is None and args.altitude is None and args.mass_ratio is None:
+        raise UsageError("--rotor-momentum on a circular orbit needs --mean-motion W0 or --altitude H")
+    env = gyrostat_environment(args)
     k = args.rotor_momentum if args.rotor_momentum is not None else (0.0, 0.0, 0.0)
     sol = solve_gyrostat(sc, k, env, args.torque)
     record = sol.to_dict()
