@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from sat_equilibria_ros.core.environment import TidalEnvironment
-from sat_equilibria_ros.core.gyrostat import solve_gyrostat
 from sat_equilibria_ros.core.gyrostat import reduced as R
+from sat_equilibria_ros.core.gyrostat import solve_gyrostat
 from sat_equilibria_ros.core.gyrostat import tracker as T
 from sat_equilibria_ros.core.gyrostat.system import _jacobian, _Params, _residual
 from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
