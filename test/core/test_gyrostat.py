@@ -41,7 +41,7 @@ from sat_equilibria_ros.core.libration import (
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve_dimensional
 from test.helpers import same_dcm_sets
-from test.oracles.msolve_oracle import _lincomb, _real_block_to_array, check_dimension, run_msolve_text
+from test.oracles.msolve_oracle import msolve_gyrostat
 
 W0 = 1.1e-3
 ENVS = ["circular"] + list(POINTS)
@@ -198,25 +198,6 @@ def test_com_offset_collinear_2_13_and_triangular():
 
 # ----------------------------------------------------------------------------- direct problem: oracles
 
-def _msolve_gyrostat(A, h, kap, tau):
-    """Independent msolve oracle: y×(A∘y) − 3h z×(A∘z) + y×κ − τ = 0, |y| = |z| = 1, y·z = 0,
-    principal axes, exact rationals scaled to integer coefficients."""
-    A, kap, tau = ([Fraction(v) for v in x] for x in (A, kap, tau))
-    h = Fraction(h)
-    polys = []
-    for i in range(3):
-        j, k = (i + 1) % 3, (i + 2) % 3
-        d = A[k] - A[j]
-        terms = [(d, f"y{j+1}*y{k+1}"), (-3 * h * d, f"z{j+1}*z{k+1}"), (kap[k], f"y{j+1}"), (-kap[j], f"y{k+1}"),
-                 (-tau[i], "")]
-        L = math.lcm(*(c.denominator for c, _ in terms))
-        polys.append(_lincomb([(int(c * L), m) for c, m in terms]))
-    polys += ["y1^2+y2^2+y3^2-1", "z1^2+z2^2+z3^2-1", "y1*z1+y2*z2+y3*z3"]
-    res = run_msolve_text("y1,y2,y3,z1,z2,z3\n0\n" + ",\n".join(polys) + "\n", label="gyrostat")
-    check_dimension(res)
-    return _real_block_to_array(res[1])
-
-
 ORACLE_CASES = [  # principal moments, h, k / ω0 (kg m²), T / ω0² (kg m²)
     ((10, 12, 3), 1, (0, 0, 0), (0, 0, 0)),
     ((10, 12, 3), 1, (Fraction(1, 3), Fraction(2, 7), Fraction(-1, 5)), (0, 0, 0)),
@@ -236,7 +217,7 @@ ORACLE_CASES = [  # principal moments, h, k / ω0 (kg m²), T / ω0² (kg m²)
 def test_direct_problem_matches_msolve(case):
     A, h, kap, tau = case
     Af = np.array([float(v) for v in A])
-    ref = _msolve_gyrostat(A, h, kap, tau)
+    ref = msolve_gyrostat(A, h, kap, tau)
     env = TidalEnvironment(W0, np.diag([0.0, 0.0, float(h)]))
     sol = solve_gyrostat(Spacecraft.from_principal(*Af), W0 * np.array([float(v) for v in kap]), env,
                          W0**2 * np.array([float(v) for v in tau]))
@@ -369,7 +350,7 @@ def test_large_rotor_momentum_still_matches_msolve():
     """|k| ≫ ω0·I (dimensionless κ ~ 100): the real equilibria match the oracle and the
     complex count is certified (α-theory on all 24 endpoints)."""
     A, kap = (10, 12, 3), (800, -300, 200)
-    ref = _msolve_gyrostat(A, 1, kap, (0, 0, 0))
+    ref = msolve_gyrostat(A, 1, kap, (0, 0, 0))
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, A)), W0 * np.array(kap, float), W0)
     assert sol.count == len(ref) == 8
     assert sol.report.certified and sol.report.alpha_certified == 24 and sol.report.real_certified == 8
@@ -407,7 +388,7 @@ def _large_k_case(envspec, K):
 def test_large_rotor_momentum_certified_and_matches_msolve(envspec, K):
     env, kap, h, k = _large_k_case(envspec, K)
     s = sum(LARGE_K_MOMENTS) / 3
-    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap,
+    ref = msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap,
                            (0, 0, 0))
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
     assert abs(np.linalg.norm(k) / (env.mean_motion * s) - K) < 1e-2 * K
@@ -433,7 +414,7 @@ def test_large_rotor_momentum_with_torque_and_counts():
     A = np.array(LARGE_K_MOMENTS, float)
     kap = (Fraction(700), Fraction(-400), Fraction(1000) / 3)
     tau = (Fraction(1, 3), Fraction(-2, 5), Fraction(1, 7))
-    ref = _msolve_gyrostat(LARGE_K_MOMENTS, 1, kap, tau)
+    ref = msolve_gyrostat(LARGE_K_MOMENTS, 1, kap, tau)
     sol = solve_gyrostat(Spacecraft.from_principal(*A), W0 * np.array([float(v) for v in kap]), W0,
                          W0**2 * np.array([float(v) for v in tau]))
     assert sol.report.certified and sol.count == len(ref)
@@ -479,7 +460,7 @@ VERY_LARGE_K_ENVS = [LARGE_K_ENVS[0], LARGE_K_ENVS[1], LARGE_K_ENVS[4]]
 def test_very_large_rotor_momentum_real_set_certified_and_matches_msolve(envspec, K):
     import time
     env, kap, h, k = _large_k_case(envspec, K)
-    ref = _msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap,
+    ref = msolve_gyrostat([Fraction(a) / Fraction(sum(LARGE_K_MOMENTS), 3) for a in LARGE_K_MOMENTS], h, kap,
                            (0, 0, 0))
     t0 = time.perf_counter()
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
@@ -506,7 +487,7 @@ def test_real_certificate_with_torque_and_its_limits():
     A = [Fraction(4), Fraction(7), Fraction(5)]
     kap = (Fraction(700000), Fraction(-400000), Fraction(1000000, 3))
     tau = (Fraction(1, 3), Fraction(-2, 5), Fraction(1, 7))
-    ref = _msolve_gyrostat(A, 1, kap, tau)
+    ref = msolve_gyrostat(A, 1, kap, tau)
     Af = np.array([4.0, 7.0, 5.0])
     y, z, deg, rep = D.solve_reduced(Af, 1.0, np.array([float(v) for v in kap]), np.array([float(v) for v in tau]))
     assert rep.real_complete and len(y) == len(ref) == 8
@@ -523,4 +504,4 @@ def test_real_certificate_with_torque_and_its_limits():
     assert C._real_certificate(Af, 1.0, np.array([0.3, 0.2, 0.1]), np.zeros(3)) == (None, False)
     x, ok = C._real_certificate(Af, 1.0, np.array([1e6, 0, 0]), np.array([1e3, 0, 0]))
     assert ok and len(x) == 0   # n·τ dominates the tidal term in y·F = 0: no real equilibrium
-    assert len(_msolve_gyrostat(A, 1, (10**6, 0, 0), (1000, 0, 0))) == 0
+    assert len(msolve_gyrostat(A, 1, (10**6, 0, 0), (1000, 0, 0))) == 0

@@ -143,3 +143,24 @@ def test_an_uncertified_neighbour_is_never_a_warm_start():
     assert big.report.method == "asymptotic" and big.report.warm_start is None
     sol = solve_gyrostat(sc, [0.0, 0.01, 0.0], env, warm_from=big)
     assert sol.report.certified
+
+
+def test_random_points_certified_and_equal_to_the_previous_solver():
+    """40 random spacecraft, environments (h of a circular orbit, L1, L2, L4), rotor momenta
+    (|κ| 0.05–100, log-uniform) and torques: every point certified, with the previous
+    solver's count and real equilibria."""
+    rng = np.random.default_rng(2026)
+    for _ in range(40):
+        A = rng.uniform(0.2, 2.0, 3)
+        A /= A.mean()
+        h = float(rng.choice([1.0, 5.147, 3.19, 0.956]))
+        kap = rng.normal(size=3)
+        kap *= 10 ** rng.uniform(-1.3, 2.0) / np.linalg.norm(kap)
+        tau = rng.normal(size=3) * float(rng.choice([0.0, 0.01, 0.2]))
+        new = R._solve_reduced(A, h, kap, tau)
+        old = R._solve_reduced(A, h, kap, tau, reference=True)
+        assert new.report.certified, (A, h, kap, tau)
+        assert len(new.y) == len(old.y) and old.report.certified
+        if len(new.y):
+            X, Y = np.concatenate([new.y, new.alpha], 1), np.concatenate([old.y, old.alpha], 1)
+            assert np.abs(X[:, None] - Y[None]).max(axis=2).min(axis=1).max() < 1e-9

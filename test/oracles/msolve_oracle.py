@@ -21,6 +21,7 @@ roots.  This module must stay independent of ``sat_equilibria_ros``.
 from __future__ import annotations
 
 import importlib.util
+import math
 import os
 import shutil
 import subprocess
@@ -369,3 +370,22 @@ def solutions_to_dcm(sols: np.ndarray) -> np.ndarray:
     sols = np.asarray(sols, dtype=float).reshape(-1, 6)
     y, z = sols[:, :3], sols[:, 3:]
     return np.stack([np.cross(y, z), y, z], axis=1)
+
+
+def msolve_gyrostat(A, h, kap, tau):
+    """Independent msolve oracle: y×(A∘y) − 3h z×(A∘z) + y×κ − τ = 0, |y| = |z| = 1, y·z = 0,
+    principal axes, exact rationals scaled to integer coefficients."""
+    A, kap, tau = ([Fraction(v) for v in x] for x in (A, kap, tau))
+    h = Fraction(h)
+    polys = []
+    for i in range(3):
+        j, k = (i + 1) % 3, (i + 2) % 3
+        d = A[k] - A[j]
+        terms = [(d, f"y{j+1}*y{k+1}"), (-3 * h * d, f"z{j+1}*z{k+1}"), (kap[k], f"y{j+1}"), (-kap[j], f"y{k+1}"),
+                 (-tau[i], "")]
+        L = math.lcm(*(c.denominator for c, _ in terms))
+        polys.append(_lincomb([(int(c * L), m) for c, m in terms]))
+    polys += ["y1^2+y2^2+y3^2-1", "z1^2+z2^2+z3^2-1", "y1*z1+y2*z2+y3*z3"]
+    res = run_msolve_text("y1,y2,y3,z1,z2,z3\n0\n" + ",\n".join(polys) + "\n", label="gyrostat")
+    check_dimension(res)
+    return _real_block_to_array(res[1])

@@ -168,8 +168,8 @@ class TrackResult:
     steps: int            # predictor–corrector iterations (accepted + rejected)
 
 
-def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: float = 2e-3,
-          radius_frac: float = 0.8, delta_max: float = 1e-2, max_iter: int = 1500, tol: float = 1e-8,
+def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: float = 1e-2,
+          radius_frac: float = 0.8, delta_max: float = 3e-2, max_iter: int = 1500, tol: float = 1e-6,
           big: float = 1e7) -> TrackResult:
     """Track the solutions w0 (m, 6) of F(·, 0) to t = 1 (see the module docstring).
     Relative norms |·|∞ / (1 + |w|∞) per path.  The step is chosen before it is taken:
