@@ -44,27 +44,30 @@ ALPHA_REAL = 0.03
 
 
 def _refine(w, Pt: _Params, Pl: _Params, iters: int = 4, Jinv=None):
-    """Iterative refinement with the residual in long double: returns long double points,
-    accurate to about cond·eps_ld instead of cond·eps.  With ``Jinv`` (the inverse Jacobian
-    at w, e.g. the tracker's) every iteration reuses it (a chord step: the error contracts
-    by ~cond·eps per iteration); without it, Newton with the Jacobian recomputed."""
+    """Iterative refinement with the residual in long double: returns (x, F) — long double
+    points accurate to about cond·eps_ld instead of cond·eps, and the long-double residual
+    at x if the last iteration found nothing left to correct (else None).  With ``Jinv``
+    (the inverse Jacobian at w, e.g. the tracker's) every iteration reuses it (a chord step:
+    the error contracts by ~cond·eps per iteration); without it, Newton with the Jacobian
+    recomputed."""
     x = np.asarray(w).astype(_LD)
-    m = len(x)
-    PtR, PlR = _rep(Pt, m), _rep(Pl, m)
+    PtR, PlR = Pt, Pl        # (1, 3) parameter arrays broadcast over the points
+    tiny = 1e-16 * (1.0 + np.abs(np.asarray(w, dtype=complex)).max(axis=1))
     for _ in range(iters):
-        F = _residual(x, PlR).astype(complex)
+        F = _residual(x, PlR)
+        Fd = F.astype(complex)
         if Jinv is None:
             Jm = _jacobian(x.astype(complex), PtR)
             try:
-                delta = np.linalg.solve(Jm, F[..., None])[..., 0]
+                delta = np.linalg.solve(Jm, Fd[..., None])[..., 0]
             except np.linalg.LinAlgError:
-                delta = np.stack([np.linalg.lstsq(Jm[i], F[i], rcond=None)[0] for i in range(len(F))])
+                delta = np.stack([np.linalg.lstsq(Jm[i], Fd[i], rcond=None)[0] for i in range(len(Fd))])
         else:
-            delta = (Jinv @ F[..., None])[..., 0]
+            delta = (Jinv @ Fd[..., None])[..., 0]
+            if np.all(np.abs(delta).max(axis=1) <= tiny):
+                return x, F   # the next correction would be ~cond·eps·|δ|, below the long-double floor
         x = x - delta.astype(_LD)
-        if Jinv is not None and np.all(np.abs(delta).max(axis=1) <= 1e-16 * (1.0 + np.abs(x).max(axis=1))):
-            break   # the next correction would be ~cond·eps·|δ|, below the long-double floor
-    return x
+    return x, None
 
 
 def _fro(X):
@@ -72,17 +75,19 @@ def _fro(X):
     return np.sqrt(np.sum(X.real ** 2 + X.imag ** 2, axis=(-2, -1)))
 
 
-def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, with_inverse: bool = False):
+def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, with_inverse: bool = False,
+           residual=None):
     """(α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
     bound of the extended-precision residual added (and the inverse Jacobians if
     ``with_inverse``).  The operator norms of Df⁻¹ and Df⁻¹M are bounded by their Frobenius
     norms (≥ the spectral norms, so still a proof, 20x cheaper); ``spectral`` (True or a
-    mask) recomputes those points with the exact spectral norms, the tighter bound."""
+    mask) recomputes those points with the exact spectral norms, the tighter bound.
+    ``residual``: the long-double residual at x if already computed (``_refine``)."""
     m = len(x)
     xd = x.astype(complex)
-    Jm = _jacobian(xd, _rep(Pt, m))
-    F = _residual(x, _rep(Pl, m)).astype(complex)
-    err = np.linalg.norm(4.0 * _EPS_LD * _term_size(xd, _rep(Pt, m)), axis=1)   # |fl(F) − F| bound
+    Jm = _jacobian(xd, Pt)      # (1, 3) parameter arrays broadcast over the points
+    F = (_residual(x, Pl) if residual is None else residual).astype(complex)
+    err = np.linalg.norm(4.0 * _EPS_LD * _term_size(xd, Pt), axis=1)   # |fl(F) − F| bound
     try:
         Jinv = np.linalg.inv(Jm)
     except np.linalg.LinAlgError:
@@ -91,8 +96,8 @@ def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, 
     newton = np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1)
     JM = Jinv @ _hessian_rows(Pt)
     nJ, nJM = _fro(Jinv), _fro(JM)
-    mask = np.broadcast_to(np.asarray(spectral, bool), (m,))
-    if mask.any():
+    mask = np.broadcast_to(np.asarray(spectral, bool), (m,)) if spectral is not False else None
+    if mask is not None and mask.any():
         nJ, nJM = nJ.copy(), nJM.copy()
         nJ[mask] = np.linalg.norm(Jinv[mask], ord=2, axis=(1, 2))
         nJM[mask] = np.linalg.norm(JM[mask], ord=2, axis=(1, 2))

@@ -17,8 +17,17 @@ import numpy as np
 
 from .certificates import ALPHA0, ALPHA_REAL, ASYMPTOTIC_KAPPA, _alpha, _fro, _real_certificate, _refine
 from .homotopy import _GAMMAS, GENERIC_COUNT, _Segment, _start_system, _track
-from .system import _LD, _jacobian, _Params, _params_at, _params_ld, _rep, _residual
-from .tracker import GAMMAS, LinearFamily, TrackResult, hessian_matrix, permutation_start, track
+from .system import _LD, _jacobian, _params_at, _params_ld, _rep
+from .tracker import (
+    GAMMAS,
+    LinearFamily,
+    TrackResult,
+    constant_vector,
+    hessian_matrix,
+    permutation_start,
+    rotor_matrix,
+    track,
+)
 
 #: |Im w| below which a homotopy endpoint is real (after Newton polishing).
 REAL_TOL = 1e-8
@@ -167,8 +176,8 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
         wr = res.w[res.reached]
         jumped = 0
         if len(wr):
-            xr = _refine(wr, Pt, Pl, Jinv=ji)
-            ar, br, gr, jr = _alpha(xr, Pt, Pl, with_inverse=True)
+            xr, Fr = _refine(wr, Pt, Pl, Jinv=ji)
+            ar, br, gr, jr = _alpha(xr, Pt, Pl, with_inverse=True, residual=Fr)
             cert = ar < ALPHA0
             keep = _distinct(xr, relative=True)
             # two certified endpoints of this run at one zero: a path jumped
@@ -222,10 +231,12 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
     near = sv <= SINGULAR_TOL * 1e3
     if near.any():
         sv[near] = np.linalg.svd(_jacobian(w[real][near], _rep(Pt, int(near.sum()))), compute_uv=False)[:, -1]
-    X = _polish_real(w[real].real, Pt, lstsq=near)
+    X = _polish_real(w[real].real, A1, h, kap, tau, lstsq=near)
     kept: list[int] = []
     deg: list[bool] = []
     close = np.abs(X[:, None] - X[None]).max(axis=2) <= MERGE_TOL
+    if close.sum() == len(X):    # only the diagonal: nothing to merge
+        return ReducedSolution(X[:, :3], X[:, 3:], sv <= SINGULAR_TOL, report)
     for i in range(len(X)):
         dup = [j for j in kept if close[i, j]]
         if dup:
@@ -277,16 +288,17 @@ def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
     return keep
 
 
-def _polish_real(X: np.ndarray, Pt: _Params, lstsq=None) -> np.ndarray:
-    """Real Newton on every row of X (n, 6) (least squares on the rows flagged ``lstsq``: a
-    near-singular Jacobian at a fold), then y, z re-orthonormalized."""
+def _polish_real(X: np.ndarray, A, h: float, kap, tau, lstsq=None) -> np.ndarray:
+    """One real Newton step on every row of X (n, 6) (more while a step exceeds 1e-14; least
+    squares on the rows flagged ``lstsq``: a near-singular Jacobian at a fold), then y, z
+    re-orthonormalized.  The points come refined in long double: the step is the rounding."""
     x = np.array(X, dtype=float)
     n = len(x)
     ls = np.zeros(n, bool) if lstsq is None else np.asarray(lstsq, bool)
-    P = _rep(Pt, n)
+    G, L, c = hessian_matrix(A, h), rotor_matrix(kap), constant_vector(np.asarray(tau, dtype=float))
     for _ in range(3):
-        Jm = _jacobian(x, P).real
-        F = _residual(x, P).real
+        Jm = L + (x @ G).reshape(n, 6, 6)
+        F = c + 0.5 * ((L + Jm) @ x[..., None])[..., 0]
         step = np.empty_like(x)
         if (~ls).any():
             try:
@@ -296,11 +308,9 @@ def _polish_real(X: np.ndarray, Pt: _Params, lstsq=None) -> np.ndarray:
         for i in np.flatnonzero(ls):
             step[i] = np.linalg.lstsq(Jm[i], F[i], rcond=None)[0]
         x -= step
-        if np.abs(step).max() < 1e-14:  # the points come refined in long double: one step is the rounding
+        if np.abs(step).max() < 1e-14:
             break
     y, z = x[:, :3], x[:, 3:]
     y = y / np.linalg.norm(y, axis=1, keepdims=True)
     z = z - np.sum(z * y, axis=1, keepdims=True) * y
     return np.concatenate([y, z / np.linalg.norm(z, axis=1, keepdims=True)], axis=1)
-
-

@@ -36,10 +36,11 @@ class _Params:
 
 
 def _residual(w, P: _Params):
+    """F at a stack of points w (m, 6); P's arrays (m, 3) or (1, 3) (broadcast)."""
     y, z = w[:, :3], w[:, 3:]
-    F = np.empty(w.shape, dtype=w.dtype)
-    F[:, :3] = (P.d * y[:, _J] * y[:, _K] - P.e * z[:, _J] * z[:, _K]
-                + y[:, _J] * P.kap[:, _K] - y[:, _K] * P.kap[:, _J] - P.tau)
+    yJ, yK, zJ, zK = y[:, _J], y[:, _K], z[:, _J], z[:, _K]
+    F = np.empty(w.shape, dtype=np.result_type(w, P.d))
+    F[:, :3] = P.d * (yJ * yK) - P.e * (zJ * zK) + yJ * P.kap[:, _K] - yK * P.kap[:, _J] - P.tau
     F[:, 3] = np.sum(y * y, axis=1) - 1.0
     F[:, 4] = np.sum(z * z, axis=1) - 1.0
     F[:, 5] = np.sum(y * z, axis=1)
@@ -55,14 +56,14 @@ def _residual_t(w, dP: _Params):
     return Ft
 
 
-
 def _term_size(w, P: _Params):
     """Per equation, the sum of the moduli of the terms of F (its rounding-error scale)."""
     y, z = np.abs(w[:, :3]), np.abs(w[:, 3:])
-    ak, at = np.abs(P.kap), np.abs(P.tau)
+    yJ, yK = y[:, _J], y[:, _K]
+    ak = np.abs(P.kap)
     S = np.empty(w.shape)
-    S[:, :3] = (np.abs(P.d) * y[:, _J] * y[:, _K] + np.abs(P.e) * z[:, _J] * z[:, _K]
-                + y[:, _J] * ak[:, _K] + y[:, _K] * ak[:, _J] + at)
+    S[:, :3] = (np.abs(P.d) * (yJ * yK) + np.abs(P.e) * (z[:, _J] * z[:, _K])
+                + yJ * ak[:, _K] + yK * ak[:, _J] + np.abs(P.tau))
     S[:, 3] = np.sum(y * y, axis=1) + 1.0
     S[:, 4] = np.sum(z * z, axis=1) + 1.0
     S[:, 5] = np.sum(y * z, axis=1)
@@ -72,7 +73,7 @@ def _term_size(w, P: _Params):
 def _jacobian(w, P: _Params):
     m = w.shape[0]
     y, z = w[:, :3], w[:, 3:]
-    Jm = np.zeros((m, 6, 6), dtype=w.dtype)
+    Jm = np.zeros((m, 6, 6), dtype=np.result_type(w, P.d))
     r = np.arange(3)
     Jm[:, r, _J] = P.d * y[:, _K] + P.kap[:, _K]
     Jm[:, r, _K] = P.d * y[:, _J] - P.kap[:, _J]
@@ -101,14 +102,12 @@ def _params_ld(A, h, kap, tau) -> _Params:
 def _hessian_rows(P: _Params) -> np.ndarray:
     """M (6, 36): row i = vec of the Hessian of f_i (constant: f is quadratic)."""
     H = np.zeros((6, 6, 6), dtype=complex)
-    for i in range(3):
-        j, k = _J[i], _K[i]
-        H[i, j, k] = H[i, k, j] = P.d[0, i]
-        H[i, 3 + j, 3 + k] = H[i, 3 + k, 3 + j] = -P.e[0, i]
-    r = np.arange(3)
-    H[3, r, r] = 2.0
-    H[4, 3 + r, 3 + r] = 2.0
-    H[5, r, 3 + r] = H[5, 3 + r, r] = 1.0
+    i = np.arange(3)
+    H[i, _J, _K] = H[i, _K, _J] = P.d[0]
+    H[i, 3 + _J, 3 + _K] = H[i, 3 + _K, 3 + _J] = -P.e[0]
+    H[3, i, i] = 2.0
+    H[4, 3 + i, 3 + i] = 2.0
+    H[5, i, 3 + i] = H[5, 3 + i, i] = 1.0
     return H.reshape(6, 36)
 
 
