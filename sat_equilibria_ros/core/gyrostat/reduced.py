@@ -289,27 +289,21 @@ def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
 
 
 def _polish_real(X: np.ndarray, A, h: float, kap, tau, lstsq=None) -> np.ndarray:
-    """One real Newton step on every row of X (n, 6) (more while a step exceeds 1e-14; least
-    squares on the rows flagged ``lstsq``: a near-singular Jacobian at a fold), then y, z
-    re-orthonormalized.  The points come refined in long double: the step is the rounding."""
+    """The real equilibria from the real parts of refined endpoints X (n, 6): rows flagged
+    ``lstsq`` (a near-singular Jacobian: a fold) get real least-squares Newton steps; the
+    others are already accurate to ~cond·eps_ld (refined in long double, more than a
+    double-precision Newton step could give).  Then y, z re-orthonormalized."""
     x = np.array(X, dtype=float)
-    n = len(x)
-    ls = np.zeros(n, bool) if lstsq is None else np.asarray(lstsq, bool)
-    G, L, c = hessian_matrix(A, h), rotor_matrix(kap), constant_vector(np.asarray(tau, dtype=float))
-    for _ in range(3):
-        Jm = L + (x @ G).reshape(n, 6, 6)
-        F = c + 0.5 * ((L + Jm) @ x[..., None])[..., 0]
-        step = np.empty_like(x)
-        if (~ls).any():
-            try:
-                step[~ls] = np.linalg.solve(Jm[~ls], F[~ls][..., None])[..., 0]
-            except np.linalg.LinAlgError:
-                ls = np.ones(n, bool)
+    ls = np.zeros(len(x), bool) if lstsq is None else np.asarray(lstsq, bool)
+    if ls.any():
+        G, L, c = hessian_matrix(A, h), rotor_matrix(kap), constant_vector(np.asarray(tau, dtype=float))
         for i in np.flatnonzero(ls):
-            step[i] = np.linalg.lstsq(Jm[i], F[i], rcond=None)[0]
-        x -= step
-        if np.abs(step).max() < 1e-14:
-            break
+            for _ in range(4):
+                Jm = L + (x[i] @ G).reshape(6, 6)
+                step = np.linalg.lstsq(Jm, c + 0.5 * ((L + Jm) @ x[i]), rcond=None)[0]
+                x[i] -= step
+                if np.abs(step).max() < 1e-16:
+                    break
     y, z = x[:, :3], x[:, 3:]
     y = y / np.linalg.norm(y, axis=1, keepdims=True)
     z = z - np.sum(z * y, axis=1, keepdims=True) * y

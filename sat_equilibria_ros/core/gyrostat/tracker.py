@@ -170,6 +170,7 @@ class TrackResult:
 
 def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: float = 1e-2,
           radius_frac: float = 0.8, delta_max: float = 3e-2, max_iter: int = 1500, tol: float = 1e-6,
+          order: int = 4,
           big: float = 1e7) -> TrackResult:
     """Track the solutions w0 (m, 6) of F(·, 0) to t = 1 (see the module docstring).
     Relative norms |·|∞ / (1 + |w|∞) per path.  The step is chosen before it is taken:
@@ -195,17 +196,25 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     Jinv = _inverse(L0 + M(w))
     h, it = 1.0, 0
     while len(live) and it < max_iter:
-        # Taylor coefficients w1..w4 of w(s) at (w, s), and the step they allow
+        # Taylor coefficients w1..w_p of w(s) at (w, s), and the step they allow:
+        # Df w_k = −R_k, R_1 = c1 + L1 w0, R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l)
         nJ = -Jinv
-        w1 = nJ @ (c1 + L1 @ w)
-        M1 = 0.5 * M(w1)
-        w2 = nJ @ (L1 @ w1 + M1 @ w1)
-        w3 = nJ @ (L1 @ w2 + 2.0 * (M1 @ w2))
-        w4 = nJ @ (L1 @ w3 + 2.0 * (M1 @ w3) + 0.5 * (M(w2) @ w2))
+        ws = [w, nJ @ (c1 + L1 @ w)]
+        hM = [None]                              # hM[j] = ½ H w_j as a matrix
+        for k in range(2, order + 1):
+            if len(hM) <= k // 2:
+                hM.append(0.5 * M(ws[len(hM)]))
+            r = L1 @ ws[k - 1]
+            for j in range(1, (k + 1) // 2):
+                r = r + 2.0 * (hM[j] @ ws[k - j])
+            if k % 2 == 0:
+                r = r + hM[k // 2] @ ws[k // 2]
+            ws.append(nJ @ r)
         sc = 1.0 + np.abs(w).max(axis=(1, 2))
-        n3 = np.abs(w3).max(axis=(1, 2)) / sc
-        n4 = np.maximum(np.abs(w4).max(axis=(1, 2)) / sc, 1e-300)
-        ds_max = min(float((pred_tol / n4.max()) ** 0.25), radius_frac * float((n3 / n4).min()) or math.inf)
+        n_prev = np.abs(ws[-2]).max(axis=(1, 2)) / sc
+        n_last = np.maximum(np.abs(ws[-1]).max(axis=(1, 2)) / sc, 1e-300)
+        ds_max = min(float((pred_tol / n_last.max()) ** (1.0 / order)),
+                     radius_frac * float((n_prev / n_last).min()) or math.inf)
         speed = abs(g / (1.0 + (g - 1.0) * t) ** 2)     # |ds/dt|
         h = min(ds_max / speed if np.isfinite(ds_max) else 1.0, 3.0 * h, 1.0 - t)
         while True:
@@ -214,13 +223,16 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             final = tn >= 1.0
             sn = fam.s(tn)
             ds = sn - s
-            wp = w + ds * (w1 + ds * (w2 + ds * (w3 + ds * w4)))
+            wp = ws[order]
+            for k in range(order - 1, -1, -1):
+                wp = ws[k] + ds * wp
             Ln, cn = L0 + sn * L1, c0 + sn * c1
             finite = np.isfinite(wp).all(axis=(1, 2))
             if not finite.all():
                 wp = np.where(finite[:, None, None], wp, 0.0)
-            Jq = Ln + M(wp)
-            Jpi = _inverse(Jq)
+            Mq = M(wp)
+            Jpi = _inverse(Ln + Mq)
+            Ln2 = 2.0 * Ln
             scale = 1.0 + np.abs(wp).max(axis=(1, 2))
             ok = finite.copy()
             wq = wp
@@ -228,21 +240,20 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             floor = None
             for n in range(8 if final else 5):
                 if n:
-                    Jq = Ln + M(wq)
-                delta = Jpi @ (cn + 0.5 * ((Ln + Jq) @ wq))
+                    Mq = M(wq)
+                # F = c + L w + ½ (H w) w; NaN/inf fail every comparison below
+                delta = Jpi @ (cn + 0.5 * ((Ln2 + Mq) @ wq))
                 wq = wq - delta
                 nd = np.abs(delta).max(axis=(1, 2)) / scale
-                nd[~np.isfinite(nd)] = np.inf
                 if n == 0:
                     first = last = nd
                     continue
-                if floor is None and (final or n >= 3 or not np.all(nd <= 0.5 * last + 1e-13)):
+                if floor is None and (final or n >= 3 or not (nd <= 0.5 * last + 1e-13).all()):
                     # the rounding floor of F (a few ulps of its terms, fixed phases) through
                     # J⁻¹: the level below which Newton cannot converge (large |κ|)
                     aw = np.abs(wp)
                     size = np.abs(cn) + (np.abs(Ln) + 0.5 * (aw[..., 0] @ absG).reshape(-1, 6, 6)) @ aw
                     floor = np.abs(Jpi @ (_NOISE_PHASES[:, None] * _EPS_NOISE * size)).max(axis=(1, 2)) / scale
-                    floor[~np.isfinite(floor)] = np.inf
                     ok &= floor < 1e-6
                 fl = 0.0 if floor is None else floor
                 ok &= nd <= 0.5 * last + 1e-13 + fl
@@ -264,7 +275,9 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             h = 1e-3
             continue
         t, s, w = tn, sn, wq
-        Jinv = Jpi @ (_I2 - (Ln + M(w)) @ Jpi)   # one Newton–Schulz step: the inverse at w
+        # one Newton–Schulz step: the inverse at w (Mq: H at the last iterate but one, a
+        # corrector step ≤ tol away — the Taylor coefficients need no more)
+        Jinv = Jpi @ (_I2 - (Ln + Mq) @ Jpi)
         gone = np.abs(w).max(axis=(1, 2)) > big
         if gone.any():                      # to infinity: drop those paths
             W[live[gone]], T[live[gone]] = w[gone, :, 0], t
