@@ -60,6 +60,36 @@ def target_latency_with_uncertainty(messages: int) -> list[float]:
     return lat
 
 
+def target_latency_gyrostat(messages: int) -> list[float]:
+    """Torque in → target out in gyrostat mode (rotor momentum ~ ω0 Ī, |κ| ≈ 1.6: the certified
+    homotopy, continued from the previous solve as the node does)."""
+    from msg_adapters import vector_to_msg
+
+    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    lat = []
+    try:
+        rotor = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
+        assert h.spin_until(lambda: rotor.get_subscription_count() > 0, timeout=10)
+        h.send_inertia(J, 1.0)
+        msg = Vector3Stamped(vector=vector_to_msg([0.004, 0.012, -0.006]))   # N·m·s, body axes
+        msg.header.frame_id = "base_link"
+        msg.header.stamp.sec = 1
+        rotor.publish(msg)
+        h.send_torque(T, 1.0)
+        assert h.spin_until(lambda: h.received["target_attitude"]
+                            and h.received["target_attitude"][-1].header.stamp.sec == 1, timeout=10)
+        for k in range(messages):
+            n_before = len(h.received["target_attitude"])
+            t0 = time.perf_counter()
+            h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
+            h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
+            lat.append(time.perf_counter() - t0)
+        assert h.node.last_advice.solution.report.certified
+    finally:
+        h.close()
+    return lat
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--messages", type=int, default=400)
@@ -107,6 +137,13 @@ def main() -> int:
     r99 = np.percentile(unc, 99) / np.percentile(node_lat, 99)
     print(f"  ratio p50 {r50:.2f}, p99 {r99:.2f} to the node without it (a target waits for at most one Monte "
           "Carlo step)")
+    gyro = target_latency_gyrostat(args.messages // 2)
+    g99 = np.percentile(gyro, 99) * 1e3
+    print("  gyrostat mode (rotor momentum (0.004, 0.012, -0.006) N·m·s, certified homotopy, warm from the "
+          "last solve):")
+    print(f"  node     {percentiles(gyro)}")
+    print(f"  ratio p50 {np.median(gyro) / np.median(node_lat):.2f} to the constant-torque node; "
+          f"target p99 <= 10 ms -> {'met' if g99 <= 10 else 'NOT met'} ({g99:.2f} ms)")
     return 0
 
 

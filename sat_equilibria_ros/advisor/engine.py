@@ -168,6 +168,7 @@ class AdvisorEngine:
         self._boundary: _Boundary | None = None
         self._margin: _MarginMemo | None = None
         self._confidence: _ConfidenceMemo | None = None
+        self._env_cache: tuple[EngineConfig, TidalEnvironment] | None = None
 
     def reconfigure(self, config: EngineConfig) -> None:
         self.config = config
@@ -177,6 +178,18 @@ class AdvisorEngine:
     def spacecraft(inertia: np.ndarray) -> Spacecraft:
         """Validate an inertia tensor (raises ``InvalidInertia``, a ValueError, with a reason)."""
         return Spacecraft(inertia)
+
+    def _environment(self) -> TidalEnvironment:
+        """The gyrostat's environment: the configured one, or the circular orbit of the mean
+        motion (built once per configuration)."""
+        cfg = self.config
+        if cfg.environment is not None:
+            return cfg.environment
+        cached = self._env_cache
+        if cached is None or cached[0] is not cfg:
+            cached = (cfg, TidalEnvironment.circular(cfg.mean_motion))
+            self._env_cache = cached
+        return cached[1]
 
     def _gyrostat_mode(self, rotor_momentum: np.ndarray | None) -> bool:
         return self.config.environment is not None or (rotor_momentum is not None and bool(np.any(rotor_momentum)))
@@ -189,7 +202,7 @@ class AdvisorEngine:
         if self._gyrostat_mode(rotor_momentum):
             from ..core.gyrostat import reduced_parameters
 
-            env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
+            env = self._environment()
             reduced_parameters(spacecraft, np.zeros(3) if rotor_momentum is None else rotor_momentum, env, torque)
         elif not spacecraft.equal_moments():
             spacecraft.dimensionless_torque(torque, self.config.mean_motion)
@@ -232,7 +245,7 @@ class AdvisorEngine:
         are all of them) and its stability."""
         from ..core.gyrostat import GyrostatSolution, assess_gyrostat, solve_gyrostat
 
-        env = self.config.environment or TidalEnvironment.circular(self.config.mean_motion)
+        env = self._environment()
         k = np.zeros(3) if rotor_momentum is None else rotor_momentum
         # continue from the last solve (the inputs move a little between messages; every
         # answer is certified on its own, the warm start only makes it faster)

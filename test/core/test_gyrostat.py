@@ -505,3 +505,22 @@ def test_real_certificate_with_torque_and_its_limits():
     x, ok = C._real_certificate(Af, 1.0, np.array([1e6, 0, 0]), np.array([1e3, 0, 0]))
     assert ok and len(x) == 0   # n·τ dominates the tidal term in y·F = 0: no real equilibrium
     assert len(msolve_gyrostat(A, 1, (10**6, 0, 0), (1000, 0, 0))) == 0
+
+
+@pytest.mark.parametrize("name", ["circular", "L1", "L4"])
+def test_batched_linearization_equals_the_per_equilibrium_one(name):
+    """``gyrostat_linearize_batch`` (what ``assess_gyrostat`` uses) equals ``gyrostat_linearize``
+    at every equilibrium, with and without a damper (scalar and matrix)."""
+    from sat_equilibria_ros.core.gyrostat.stability import gyrostat_linearize_batch
+
+    env = (TidalEnvironment.circular(W0) if name == "circular"
+           else TidalEnvironment.libration(name, MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON))
+    sc = Spacecraft.from_tensor(10.0, 12.0, 3.0, 0.3, -0.2, 0.1)
+    k = np.array([0.3, -0.2, 0.5]) * env.mean_motion * 8.0
+    sol = solve_gyrostat(sc, k, env)
+    assert sol.count >= 8
+    for damping in (None, 0.01, np.diag([0.01, 0.02, 0.005])):
+        batch = gyrostat_linearize_batch(sc.inertia, k, env, sol.equilibria.dcm, damping)
+        for i, R in enumerate(sol.equilibria.dcm):
+            one = gyrostat_linearize(sc.inertia, k, env, R, damping)
+            assert np.allclose(batch[i], one, rtol=1e-12, atol=1e-12 * np.abs(one).max())

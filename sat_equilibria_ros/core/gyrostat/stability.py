@@ -43,6 +43,33 @@ def gyrostat_linearize(inertia, rotor_momentum, environment, dcm, damping=None) 
     return A
 
 
+def gyrostat_linearize_batch(inertia, rotor_momentum, environment, dcms, damping=None) -> np.ndarray:
+    """``gyrostat_linearize`` for a stack of equilibria dcms (n, 3, 3) at once → (n, 6, 6)."""
+    env = as_environment(environment)
+    J = np.asarray(inertia, float)
+    R0 = np.asarray(dcms, float).reshape(-1, 3, 3)
+    n = len(R0)
+    D = DampingModel.of(damping).matrix
+    w0 = env.mean_motion
+    y0 = R0[:, 1]
+    hv, U = np.linalg.eigh(env.tidal)
+    Kg = np.zeros((n, 3, 3))
+    for hi, ui in zip(hv, U.T):
+        if hi == 0.0:
+            continue
+        v = R0.transpose(0, 2, 1) @ ui          # (n, 3): R0ᵀ u_i
+        Sv = skew(v)
+        Kg += hi * (Sv @ J - skew(v @ J.T)) @ Sv
+    Sy = skew(y0)
+    Jinv = np.linalg.inv(J)
+    A = np.zeros((n, 6, 6))
+    A[:, :3, :3] = -w0 * Sy
+    A[:, :3, 3:] = np.eye(3)
+    A[:, 3:, :3] = Jinv @ (3.0 * w0 * w0 * Kg + w0 * D @ Sy)
+    A[:, 3:, 3:] = Jinv @ (w0 * (skew(y0 @ J.T) - Sy @ J) + skew(np.asarray(rotor_momentum, float)) - D)
+    return A
+
+
 def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAULT_TOL) -> StabilityBatch:
     """The stability of every equilibrium of ``solution``, as for the rigid body
     (``stability.assess_batch``: the same result type and the one verdict rule): eigenvalues/ω0
@@ -55,13 +82,12 @@ def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAU
     dcms = solution.equilibria.dcm
     n = len(dcms)
     scale = np.concatenate([np.ones(3), np.full(3, w0)])  # (δφ, δω) → (δφ, δΩ = δω/ω0)
-    ev = np.empty((n, 6), complex)
-    undamped = np.empty((n, 6, 6))
-    for i, R in enumerate(dcms):
-        A = gyrostat_linearize(J, k, env, R, damping) / w0
-        e = np.linalg.eigvals(A)
-        ev[i] = e[np.argsort(-e.real, kind="stable")]
-        undamped[i] = (gyrostat_linearize(J, k, env, R) / w0) * scale[None, :] / scale[:, None]
+    if n:
+        e = np.linalg.eigvals(gyrostat_linearize_batch(J, k, env, dcms, damping) / w0)
+        ev = np.take_along_axis(e, np.argsort(-e.real, axis=1, kind="stable"), axis=1)
+        undamped = (gyrostat_linearize_batch(J, k, env, dcms) / w0) * scale[None, None, :] / scale[None, :, None]
+    else:
+        ev, undamped = np.empty((0, 6), complex), np.empty((0, 6, 6))
     mr = ev[:, 0].real.copy() if n else np.empty(0)
     lagrange = None
     if not np.any(solution.torque_body):
