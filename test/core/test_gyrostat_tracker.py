@@ -164,3 +164,21 @@ def test_random_points_certified_and_equal_to_the_previous_solver():
         if len(new.y):
             X, Y = np.concatenate([new.y, new.alpha], 1), np.concatenate([old.y, old.alpha], 1)
             assert np.abs(X[:, None] - Y[None]).max(axis=2).min(axis=1).max() < 1e-9
+
+
+def test_an_exact_fold_is_incomplete_not_a_wrong_count():
+    """κ along a principal axis at exactly a moment difference (κ_y = Â2 − Â1) is a fold: two
+    equilibria merge into a singular one, which no certificate can prove; the answer is
+    status "incomplete" (an ERROR in the node), never a count presented as complete.  Just
+    off the fold both sides certify, with the two counts."""
+    from sat_equilibria_ros.core.solve import Status
+
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.circular(1.1e-3)
+    unit = 1.1e-3 * 25.0 / 3.0
+    at = solve_gyrostat(sc, [0.0, (12.0 - 10.0) / (25.0 / 3.0) * unit, 0.0], env)
+    assert at.status is Status.INCOMPLETE and not at.report.certified
+    below = solve_gyrostat(sc, [0.0, 0.23 * unit, 0.0], env)
+    above = solve_gyrostat(sc, [0.0, 0.25 * unit, 0.0], env)
+    assert below.report.certified and above.report.certified
+    assert (below.count, above.count) == (24, 20)

@@ -198,6 +198,7 @@ def draw_gyrostat_map(gmap: GyrostatMap, out_png: str, title: str | None = None)
     names = [AXIS_NAMES[a] for a in gmap.axes]
     ax.set_xlabel(f"rotor momentum k_{names[0]} − {gmap.base[gmap.axes[0]]:g}, N·m·s (body {names[0]})")
     ax.set_ylabel(f"rotor momentum k_{names[1]} − {gmap.base[gmap.axes[1]]:g}, N·m·s (body {names[1]})")
+    ax.ticklabel_format(style="sci", scilimits=(-3, 3))
     ax.set_title(title or "number of equilibria of the gyrostat", fontsize=9)
     fig.tight_layout()
     fig.savefig(out_png)
