@@ -31,6 +31,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import best_of
 
 from sat_equilibria_ros.core.environment import TidalEnvironment
 from sat_equilibria_ros.core.gyrostat import reduced as R
@@ -44,12 +47,8 @@ SC = Spacecraft.from_principal(10.0, 12.0, 3.0)
 
 
 def best_ms(fn, repeats: int = 3) -> float:
-    out = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t)
-    return 1e3 * min(out)
+    """Shortest of ``repeats`` calls, ms."""
+    return 1e3 * best_of(fn, repeats)
 
 
 def _msolve_ms(A, h, kap) -> float:

@@ -38,23 +38,31 @@ UNCERTAINTY = {"uncertainty.torque_sigma_x_nm": 1e-6, "uncertainty.torque_sigma_
                "uncertainty.samples": 1000}
 
 
+def torque_to_target(h: Harness, messages: int, pause_s: float = 0.0) -> list[float]:
+    """Send ``messages`` torques (1e-3 steps, new stamps); the time from each to its target."""
+    lat = []
+    for k in range(messages):
+        n_before = len(h.received["target_attitude"])
+        t0 = time.perf_counter()
+        h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
+        h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
+        lat.append(time.perf_counter() - t0)
+        if pause_s:
+            h.spin_for(pause_s)
+    return lat
+
+
 def target_latency_with_uncertainty(messages: int) -> list[float]:
     """Torque in → target out with the Monte Carlo on (1000 samples and the fold margin in
     sigma, refreshed as the torque moves, as the node does): it runs a step per executor turn
     after the target, so an input waits for at most one step."""
     h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, **UNCERTAINTY})
-    lat = []
+    lat: list[float] = []
     try:
         h.send_inertia(J, 1.0)
         h.send_torque(T, 1.0)
         assert h.spin_until(lambda: h.received["target_attitude"], timeout=10)
-        for k in range(messages):
-            n_before = len(h.received["target_attitude"])
-            t0 = time.perf_counter()
-            h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
-            h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
-            lat.append(time.perf_counter() - t0)
-            h.spin_for(0.002)  # the Monte Carlo goes on between inputs
+        lat = torque_to_target(h, messages, pause_s=0.002)  # the Monte Carlo goes on between inputs
     finally:
         h.close()
     return lat
@@ -66,7 +74,7 @@ def target_latency_gyrostat(messages: int) -> list[float]:
     from msg_adapters import vector_to_msg
 
     h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
-    lat = []
+    lat: list[float] = []
     try:
         rotor = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
         assert h.spin_until(lambda: rotor.get_subscription_count() > 0, timeout=10)
@@ -78,12 +86,7 @@ def target_latency_gyrostat(messages: int) -> list[float]:
         h.send_torque(T, 1.0)
         assert h.spin_until(lambda: h.received["target_attitude"]
                             and h.received["target_attitude"][-1].header.stamp.sec == 1, timeout=10)
-        for k in range(messages):
-            n_before = len(h.received["target_attitude"])
-            t0 = time.perf_counter()
-            h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
-            h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
-            lat.append(time.perf_counter() - t0)
+        lat = torque_to_target(h, messages)
         assert h.node.last_advice.solution.report.certified
     finally:
         h.close()

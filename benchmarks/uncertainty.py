@@ -24,12 +24,14 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from timing import best_of
 
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve, solve_dimensional
@@ -47,16 +49,6 @@ def model() -> UncertaintyModel:
     J = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02).inertia
     return UncertaintyModel(J, [-3.6e-6, 2e-7, 1e-8], W0, torque_cov_nm2=np.diag([1e-6, 1e-6, 1e-6]) ** 2,
                             moment_rel_sigma=0.002, misalignment_sigma_rad=0.003, damping=5e-3, damping_sigma=5e-4)
-
-
-def best_of(fn, repeats: int = 3) -> float:
-    """Shortest wall time of ``repeats`` runs (this VM's speed drifts)."""
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def verdict(value: float, target: float) -> str:

@@ -1,0 +1,15 @@
+"""The benchmarks' one timing helper (this VM's speed drifts: take the best of a few runs)."""
+
+from __future__ import annotations
+
+import time
+
+
+def best_of(fn, repeats: int = 3) -> float:
+    """Shortest wall time of ``repeats`` runs of ``fn()``, seconds."""
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
