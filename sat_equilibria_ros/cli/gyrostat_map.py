@@ -43,7 +43,9 @@ def add_arguments(sub) -> None:
     g.add_argument("--base", nargs=3, type=finite, default=[0.0, 0.0, 0.0], metavar=("KX", "KY", "KZ"),
                    help="rotor momentum added to every point, N·m·s (its swept components are offsets)")
     g.add_argument("--torque", nargs=3, type=finite, metavar=("TX", "TY", "TZ"), help="constant body torque, N·m")
-    g.add_argument("--resolution", type=int, default=61, help="grid points per side (default 61)")
+    g.add_argument("--resolution", type=int, default=60,
+                   help="grid points per side (default 60; even keeps the grid off the principal axes, "
+                        "where folds sit at round values)")
     g.add_argument("--fold-iterations", type=int, default=12,
                    help="bisections locating each fold on a grid edge (0: none; default 12)")
     g.add_argument("--out", type=Path, default=Path("gyrostat_map.png"))
@@ -69,8 +71,8 @@ class _Progress:
 def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..core.gyrostat.maps import draw_gyrostat_map, gyrostat_map
 
-    if not 3 <= args.resolution <= 1001:
-        raise UsageError("--resolution must be between 3 and 1001")
+    if not 2 <= args.resolution <= 1001:
+        raise UsageError("--resolution must be between 2 and 1001")
     if not 0 <= args.fold_iterations <= 60:
         raise UsageError("--fold-iterations must be between 0 and 60")
     if args.axes[0] == args.axes[1]:

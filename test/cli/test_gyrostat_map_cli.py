@@ -43,7 +43,7 @@ def test_gyrostat_map_at_a_libration_point(tmp_path):
 
 
 @pytest.mark.parametrize("args,message", [
-    (["--resolution", "2"], "--resolution"),
+    (["--resolution", "1"], "--resolution"),
     (["--axes", "x", "x"], "two different body axes"),
     (["--range", "1", "0", "0", "1"], "U0 < U1"),
     (["--range", "0", "1", "0", "1", "--extent-nms", "1"], "not both"),

@@ -18,14 +18,13 @@ UNIT = 1.1e-3 * 25.0 / 3.0   # ω0 Ī: κ = 1
 
 
 def test_sweep_along_a_line_equals_the_scalar_solver():
-    """A line through the folds (24 → 20 → 16 → 12 → 8): per point the count, the
+    """A line through every fold (8 → 12 → 16 → 20 → 24 and back): per point the count, the
     certificates and the equilibria of the warm sweep equal independent cold solves."""
-    K = np.zeros((25, 3))
-    K[:, 0] = np.linspace(-8.0, 8.0, 25) * UNIT
-    K[:, 1] = 0.05 * UNIT
+    t = np.linspace(-4.5, 4.5, 31) + 0.0123
+    K = np.stack([t, 0.8 * t, 0.0 * t], axis=1) * UNIT
     sweep = solve_gyrostat_many(SC, K, ENV, torques=[1e-9, 0.0, 0.0], keep_solutions=True)
-    assert len(sweep) == 25 and sweep.complete.all()
-    assert len(set(sweep.count.tolist())) >= 3
+    assert len(sweep) == 31 and sweep.complete.all()
+    assert set(sweep.count.tolist()) == {8, 12, 16, 20, 24}
     for i, k in enumerate(K):
         ref = solve_gyrostat(SC, k, ENV, [1e-9, 0.0, 0.0])
         assert sweep.count[i] == ref.count and sweep.certified[i] == ref.report.certified
@@ -52,12 +51,17 @@ def test_map_counts_along_a_line_equal_the_scalar_solver(where, tmp_path):
     for c, u in enumerate(gmap.u):
         k = np.array([u, 0.0, gmap.v[row]])
         assert gmap.count[row, c] == solve_gyrostat(SC, k, env).count
-    # every fold sits on a grid edge whose ends differ, between them, with the merging pair close
+    # every fold sits on a grid edge (one coordinate on the grid, the other strictly between two
+    # neighbouring grid values), located to 2^-8 of the step or better (a second fold on one edge is
+    # bisected on what is left of it), with the merging pair close
     assert len(gmap.folds) and (gmap.fold_counts[:, 0] != gmap.fold_counts[:, 1]).all()
-    assert gmap.fold_gap.max() < 0.2
+    assert gmap.fold_gap.max() < 0.2 and (gmap.fold_bracket <= 2.0 ** -8 + 1e-12).all()
     for (fu, fv), (c0, c1) in zip(gmap.folds, gmap.fold_counts, strict=True):
-        assert gmap.u[0] <= fu <= gmap.u[-1] and gmap.v[0] <= fv <= gmap.v[-1]
-        assert {c0, c1} & set(np.unique(gmap.count).tolist())
+        on_u, on_v = np.isclose(gmap.u, fu, rtol=0, atol=1e-15).any(), np.isclose(gmap.v, fv, rtol=0, atol=1e-15).any()
+        assert on_u != on_v
+        free, grid = (fv, gmap.v) if on_u else (fu, gmap.u)
+        assert grid[0] < free < grid[-1] and not np.isclose(grid, free, rtol=0, atol=1e-15).any()
+        assert c0 % 4 == 0 and c1 % 4 == 0 and abs(int(c0) - int(c1)) == 4
     fr = gmap.fractions()
     assert abs(sum(fr.values()) - 1.0) < 1e-12
     draw_gyrostat_map(gmap, str(tmp_path / "m.png"))

@@ -12,7 +12,8 @@ from sat_equilibria_ros.core.environment import TidalEnvironment
 from sat_equilibria_ros.core.gyrostat import reduced as R
 from sat_equilibria_ros.core.gyrostat import solve_gyrostat
 from sat_equilibria_ros.core.gyrostat import tracker as T
-from sat_equilibria_ros.core.gyrostat.system import _jacobian, _Params, _residual
+from sat_equilibria_ros.core.gyrostat.certificates import ALPHA0, _alpha, _refine
+from sat_equilibria_ros.core.gyrostat.system import _jacobian, _Params, _params_at, _params_ld, _residual
 from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
 from sat_equilibria_ros.core.model import Spacecraft
 
@@ -62,14 +63,20 @@ def test_endpoints_are_mirror_pairs_and_certified():
     P = _params(A, 1.0, kap, tau, 24)
     assert np.abs(_residual(res.w, P)).max() < 1e-10
     assert np.allclose(res.Jinv @ _jacobian(res.w, P), np.eye(6), atol=1e-8)  # the mirrored inverses
-    out = R._solve_reduced(A, 1.0, kap, tau)
-    assert out.report.certified and out.report.distinct == 24
+    # the tracked endpoints themselves: refined, each an α-certified zero, pairwise apart
+    Pt, Pl = _params_at(A, 1.0, kap, tau), _params_ld(A, 1.0, kap, tau)
+    x, F = _refine(res.w, Pt, Pl, Jinv=res.Jinv)
+    alpha, beta, _ = _alpha(x, Pt, Pl, residual=F)
+    assert (alpha < ALPHA0).all()
+    xd = x.astype(complex)
+    sep = np.linalg.norm(xd[:, None] - xd[None], axis=2) + np.eye(24) * 1e9
+    assert (sep > 2 * (beta[:, None] + beta[None, :])).all()
 
 
 CASES = [  # (environment, |κ|, torque scale): circular, Earth–Moon L1 and L4, with and without torque
     ("circular", 0.1, 0.0), ("circular", 1.0, 0.0), ("circular", 3.0, 0.05), ("circular", 10.0, 0.0),
     ("circular", 100.0, 0.0), ("circular", 2e3, 0.0), ("L1", 0.5, 0.0), ("L1", 5.0, 0.1), ("L4", 1.0, 0.0),
-    ("L4", 20.0, 0.02),
+    ("L4", 20.0, 0.02), ("circular", 2.0, "axis"), ("L1", 7.0, "axis"),
 ]
 
 
@@ -86,10 +93,12 @@ def test_same_answers_and_certificates_as_the_previous_solver(envname, K, torque
     rng = np.random.default_rng(int(K * 1000) + len(envname))
     env = _env(envname)
     A = np.array([10.0, 12.0, 3.0]) / (25.0 / 3.0)
-    for _ in range(2):
+    for n in range(2):
         kap = rng.normal(size=3)
+        if torque == "axis":     # κ along a principal axis: 4 of the 12 paths stand still
+            kap = np.eye(3)[n + 1] * rng.choice([-1.0, 1.0])
         kap *= K / np.linalg.norm(kap)
-        tau = torque * rng.normal(size=3)
+        tau = (0.0 if torque == "axis" else torque) * rng.normal(size=3)
         new = R._solve_reduced(A, env.h_eff, kap, tau)
         old = R._solve_reduced(A, env.h_eff, kap, tau, reference=True)
         assert new.report.certified == old.report.certified
@@ -182,3 +191,47 @@ def test_an_exact_fold_is_incomplete_not_a_wrong_count():
     above = solve_gyrostat(sc, [0.0, 0.25 * unit, 0.0], env)
     assert below.report.certified and above.report.certified
     assert (below.count, above.count) == (24, 20)
+
+
+def _warm_case():
+    A = np.array([10.0, 12.0, 3.0]) / (25.0 / 3.0)
+    k0, k1 = np.array([0.3, 1.0, 0.2]), np.array([0.31, 1.01, 0.21])
+    first = R._solve_reduced(A, 1.0, k0, np.zeros(3))
+    assert first.report.certified
+    return A, k0, k1, first.report.warm_start
+
+
+def test_a_warm_start_owns_its_arrays_and_checks_its_family():
+    A, k0, k1, ws = _warm_case()
+    kap = k0.copy()
+    out = R._solve_reduced(A, 1.0, kap, np.zeros(3))
+    kap[:] = 99.0                                    # the caller reuses its buffer
+    assert np.array_equal(out.report.warm_start.kappa, k0) and not out.report.warm_start.kappa.flags.writeable
+    assert ws.fits(A, 1.0) and not ws.fits(A, 1.5) and not ws.fits(A * 1.01, 1.0)
+    warm = R._solve_reduced(A, 1.0, k1, np.zeros(3), ws)
+    assert warm.report.certified and warm.report.gamma_index == 0 and warm.report.steps <= 3
+
+
+def test_a_broken_warm_start_falls_back_to_the_cold_runs():
+    """A warm start with a NaN row (or not in mirror pairs) is not used; a warm run that does
+    not bring 24 certified points goes on to the cold runs: certified either way."""
+    A, k0, k1, ws = _warm_case()
+    bad = ws.solutions.copy()
+    bad[5] = np.nan
+    broken = R.WarmStart(A, 1.0, k0, np.zeros(3), bad)
+    assert len(R._half(bad)) < 12 and not broken.fits(A, 1.0)
+    out = R._solve_reduced(A, 1.0, k1, np.zeros(3), broken)
+    assert out.report.certified and out.report.steps > 3
+    far = R.WarmStart(A, 1.0, k0, np.zeros(3), np.roll(ws.solutions, 1, axis=1))   # wrong points, paired?
+    out = R._solve_reduced(A, 1.0, k1, np.zeros(3), far)
+    assert out.report.certified
+    cold = R._solve_reduced(A, 1.0, k1, np.zeros(3))
+    assert len(out.y) == len(cold.y)
+
+
+def test_one_singular_point_does_not_spoil_the_others():
+    A, k0, _, ws = _warm_case()
+    Pt, Pl = _params_at(A, 1.0, k0, np.zeros(3)), _params_ld(A, 1.0, k0, np.zeros(3))
+    x = np.concatenate([ws.solutions, np.zeros((1, 6))]).astype(np.clongdouble)   # Df(0) is singular
+    alpha, _, _, Jinv = _alpha(x, Pt, Pl, with_inverse=True)
+    assert np.isinf(alpha[-1]) and (alpha[:-1] < ALPHA0).all() and np.isfinite(Jinv[:-1]).all()

@@ -2,7 +2,11 @@
 (seed 001): one module per section of the seed, plus the direct problem.
 
 * ``direct``      — every equilibrium for given k (and a torque): ``solve_gyrostat``;
-* ``homotopy``    — path tracking of the parameter homotopy behind it;
+* ``reduced``     — the reduced problem behind it: paths, pooling, certificate, real solutions;
+* ``tracker``     — the lockstep tracker of the linear family (from the permutation frames);
+* ``homotopy``    — the general arc (a fixed generic start; equal moments, the reference);
+* ``sweep``       — many rotor momenta, each continued from its neighbour: ``solve_gyrostat_many``;
+* ``maps``        — region maps over two rotor-momentum components: ``gyrostat_map``;
 * ``certificates``— α-theory and the large-|κ| real-completeness certificate;
 * ``system``      — the reduced system (*) in principal axes, its Jacobian and Hessians;
 * ``inverse``     — (2.4)–(2.11), (4.8)–(4.10): the momentum that makes an attitude an equilibrium;
@@ -31,11 +35,14 @@ from .inverse import (
                          libration_inverse,
                          reduced_residual,
 )
+from .maps import GyrostatMap, draw_gyrostat_map, gyrostat_map
 from .offset import com_offset
-from .stability import assess_gyrostat, gyrostat_linearize, potential_hessian
+from .stability import assess_gyrostat, gyrostat_linearize, gyrostat_linearize_batch, potential_hessian
+from .sweep import GyrostatSweep, solve_gyrostat_many
 
-__all__ = ["GENERIC_COUNT", "GyrostatSolution", "HomotopyReport", "InverseSolution", "SufficientConditions",
-           "assess_gyrostat", "com_offset", "conditions_2_10", "conditions_2_11", "family_2_10", "family_2_11",
-           "gyrostat_linearize", "inverse_problem", "lambda_squared", "libration_inverse", "multipliers",
+__all__ = ["GENERIC_COUNT", "GyrostatMap", "GyrostatSolution", "GyrostatSweep", "HomotopyReport", "InverseSolution",
+           "SufficientConditions", "assess_gyrostat", "com_offset", "conditions_2_10", "conditions_2_11",
+           "draw_gyrostat_map", "family_2_10", "family_2_11", "gyrostat_linearize", "gyrostat_linearize_batch",
+           "gyrostat_map", "inverse_problem", "lambda_squared", "libration_inverse", "multipliers",
            "potential_hessian", "reduced_parameters", "reduced_residual", "second_variation", "seed_g_coefficients",
-           "solve_gyrostat", "solve_reduced", "sufficient_conditions"]
+           "solve_gyrostat", "solve_gyrostat_many", "solve_reduced", "sufficient_conditions"]

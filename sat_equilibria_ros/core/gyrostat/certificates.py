@@ -90,9 +90,13 @@ def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, 
     err = np.linalg.norm(4.0 * _EPS_LD * _term_size(xd, Pt), axis=1)   # |fl(F) − F| bound
     try:
         Jinv = np.linalg.inv(Jm)
-    except np.linalg.LinAlgError:
-        inf = np.full(m, np.inf)
-        return (inf, inf, inf, np.full_like(Jm, np.nan)) if with_inverse else (inf, inf, inf)
+    except np.linalg.LinAlgError:     # one singular point: invert the others one by one
+        Jinv = np.full_like(Jm, np.nan)
+        for i in range(m):
+            try:
+                Jinv[i] = np.linalg.inv(Jm[i])
+            except np.linalg.LinAlgError:
+                pass                  # α = ∞ there (NaN below)
     newton = np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1)
     JM = Jinv @ _hessian_rows(Pt)
     nJ, nJM = _fro(Jinv), _fro(JM)

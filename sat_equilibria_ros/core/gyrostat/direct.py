@@ -15,9 +15,11 @@ stationarity, with a constant body torque T as well, is Euler's equation at ω =
     q ω0² (y × Jy − 3h α × Jα) + ω0 y × k = T.                          (*)
 
 This module: the DIRECT problem (not in the seeds) — every equilibrium for given k (and T):
-``solve_gyrostat`` (parameter homotopy from the core solver's 24 equilibria, ``homotopy.py``,
-with the α-theory certificate of ``certificates.py``; for |κ| ≥ ASYMPTOTIC_KAPPA the direct
-real-completeness certificate).  The package's other modules, one section of seed 001 each:
+``solve_gyrostat`` (a parameter homotopy from the target's own signed-permutation frames,
+``tracker.py``, run and certified by ``reduced.py`` with the α-theory of ``certificates.py``;
+for |κ| ≥ ASYMPTOTIC_KAPPA the direct real-completeness certificate; equal moments take the
+general arc of ``homotopy.py``).  ``sweep`` and ``maps`` solve many points, each continued
+from its neighbour.  The package's other modules, one section of seed 001 each:
 ``inverse`` (2.4)–(2.11), (4.8)–(4.10); ``conditions`` (3.1)–(3.6); ``offset`` (1.10),
 (2.13); ``stability`` (the linearization with a damper); ``system`` the reduced system.
 
@@ -162,7 +164,8 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     P = spacecraft.body_from_principal
     A = spacecraft.principal_moments
     w0, q, h = env.mean_motion, env.q, env.h_eff
-    warm = warm_from.report.warm_start if warm_from is not None else None   # used if Â and h fit
+    # a certified neighbour's solutions, used if Â and h fit (reduced.WarmStart.fits)
+    warm = warm_from.report.warm_start if warm_from is not None and warm_from.report.certified else None
     y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau, warm)
     n = len(y)
     # tidal-frame DCM (rows X' = Y × U, Y, U) in principal axes, then the frame DCM R = Qᵀ R'

@@ -36,9 +36,10 @@ class GyrostatMap:
     complete, ``certified`` where all 24 complex solutions are; ``folds`` (F, 2) the fold
     points (u, v) in N·m·s on the grid edges whose ends differ in count (several per edge
     if several folds fall in one grid step), ``fold_counts`` (F, 2) the counts just on
-    either side of each, ``fold_gap``
-    (F,) the distance between the two merging equilibria at the located fold (rad-like:
-    max-abs over the DCM axes y, α), which is small where the boundary is a fold."""
+    either side of each, ``fold_gap`` (F,) the distance between the two closest equilibria
+    on the side with more of them at the located fold (max-abs over the DCM entries), which
+    is small where the boundary is a fold, ``fold_bracket`` (F,) the bracket's length as a
+    fraction of the grid step (2^-iterations, more where a probe could not be certified)."""
 
     spacecraft: Spacecraft
     environment: TidalEnvironment
@@ -53,6 +54,7 @@ class GyrostatMap:
     folds: np.ndarray
     fold_counts: np.ndarray
     fold_gap: np.ndarray
+    fold_bracket: np.ndarray
 
     def fractions(self) -> dict[int, float]:
         """Area fraction of each count among the certified-complete points."""
@@ -69,7 +71,8 @@ class GyrostatMap:
                 "counts_seen": sorted(int(k) for k in np.unique(self.count[self.complete])),
                 "not_complete": int((~self.complete).sum()), "certified": int(self.certified.sum()),
                 "points": int(self.count.size), "folds": len(self.folds),
-                "fold_gap_max": float(self.fold_gap.max()) if len(self.fold_gap) else None}
+                "fold_gap_max": float(self.fold_gap.max()) if len(self.fold_gap) else None,
+                "fold_bracket_max": float(self.fold_bracket.max()) if len(self.fold_bracket) else None}
 
 
 def _closest_pair(sol: GyrostatSolution) -> float:
@@ -85,31 +88,36 @@ def _closest_pair(sol: GyrostatSolution) -> float:
 
 def _bisect_fold(spacecraft, env, torque, k0, s0: GyrostatSolution, k1, s1: GyrostatSolution, iters: int):
     """Locate a count change on the segment k0 → k1 (both ends complete) by bisection, each
-    probe continued from the end it is nearest to; returns (k at the fold, the merging
-    pair's distance on the side with more equilibria, the counts on either side, the
-    solution just past the fold on the k1 side)."""
+    probe continued from the k0-side end of the bracket; returns (k at the fold, the merging
+    pair's distance on the side with more equilibria, the counts on either side, the end
+    of the bracket on the k1 side and its solution, the bracket's length as a fraction of
+    the segment — larger than 2^-iters where a probe could not be certified)."""
     a, b, sa, sb = np.asarray(k0, float), np.asarray(k1, float), s0, s1
+    length = 1.0
     for _ in range(iters):
         m = 0.5 * (a + b)
         sm = solve_gyrostat(spacecraft, m, env, torque, warm_from=sa)
         if not sm.report.real_complete:
             break
+        length *= 0.5
         if sm.count == sa.count:
             a, sa = m, sm
         else:
             b, sb = m, sm
     more = sa if sa.count > sb.count else sb
-    return 0.5 * (a + b), _closest_pair(more), (sa.count, sb.count), b, sb
+    return 0.5 * (a + b), _closest_pair(more), (sa.count, sb.count), b, sb, length
 
 
 def _edge_folds(spacecraft, env, torque, k0, s0, k1, s1, iters: int) -> list:
     """Every fold found on one grid edge: after each located fold the rest of the edge is
     searched again while its ends still differ (several folds may fall in one grid step)."""
-    found: list[tuple[np.ndarray, float, tuple[int, int]]] = []
+    found: list[tuple[np.ndarray, float, tuple[int, int], float]] = []
     a, sa = np.asarray(k0, float), s0
+    span = float(np.abs(np.asarray(k1, float) - a).max())
     while sa.count != s1.count and len(found) < 8:
-        kf, gap, counts, b, sb = _bisect_fold(spacecraft, env, torque, a, sa, k1, s1, iters)
-        found.append((kf, gap, counts))
+        kf, gap, counts, b, sb, length = _bisect_fold(spacecraft, env, torque, a, sa, k1, s1, iters)
+        width = length * float(np.abs(np.asarray(k1, float) - a).max()) / span if span > 0 else 0.0
+        found.append((kf, gap, counts, width))
         if np.array_equal(b, np.asarray(k1, float)):
             break
         a, sa = b, sb
@@ -117,11 +125,12 @@ def _edge_folds(spacecraft, env, torque, k0, s0, k1, s1, iters: int) -> list:
 
 
 def gyrostat_map(spacecraft: Spacecraft, environment=None, *, u_range: Sequence[float], v_range: Sequence[float],
-                 resolution: int | Sequence[int] = 41, axes: Sequence[int] = (0, 1), base=None, torque=None,
+                 resolution: int | Sequence[int] = 40, axes: Sequence[int] = (0, 1), base=None, torque=None,
                  fold_iterations: int = 12, mean_motion: float | None = None,
                  progress: Callable[[int, int], None] | None = None) -> GyrostatMap:
     """The count of equilibria over k = base + u e_axes[0] + v e_axes[1] (N·m·s, body axes),
-    u ∈ u_range, v ∈ v_range (resolution points per side, or (nu, nv)), with a constant body
+    u ∈ u_range, v ∈ v_range (resolution points per side, or (nu, nv); an even count keeps a
+    symmetric grid off the principal axes, where folds sit at round values), with a constant body
     torque (N·m) if given; folds located on the grid edges (``fold_iterations`` bisections
     each: a fold is placed to 2^-iterations of a grid step; 0 = none)."""
     env = as_environment(environment if environment is not None else mean_motion)
@@ -152,7 +161,7 @@ def gyrostat_map(spacecraft: Spacecraft, environment=None, *, u_range: Sequence[
     certified = np.zeros((nv, nu), bool)
     for (r, c), sol in grid.items():
         count[r, c], complete[r, c], certified[r, c] = sol.count, sol.report.real_complete, sol.report.certified
-    folds, sides, gaps = [], [], []
+    folds, sides, gaps, widths = [], [], [], []
     if fold_iterations > 0:
         for (r, c), s0 in grid.items():
             for r1, c1 in ((r, c + 1), (r + 1, c)):
@@ -161,13 +170,15 @@ def gyrostat_map(spacecraft: Spacecraft, environment=None, *, u_range: Sequence[
                 s1 = grid[(r1, c1)]
                 if not (s0.report.real_complete and s1.report.real_complete) or s0.count == s1.count:
                     continue
-                for kf, gap, counts in _edge_folds(spacecraft, env, T, K[where[(r, c)]], s0, K[where[(r1, c1)]],
-                                                   s1, fold_iterations):
+                for kf, gap, counts, width in _edge_folds(spacecraft, env, T, K[where[(r, c)]], s0,
+                                                          K[where[(r1, c1)]], s1, fold_iterations):
                     folds.append((kf[i] - k_base[i], kf[j] - k_base[j]))
                     sides.append(counts)
                     gaps.append(gap)
+                    widths.append(width)
     return GyrostatMap(spacecraft, env, (i, j), k_base, T, u, v, count, complete, certified,
-                       np.array(folds).reshape(-1, 2), np.array(sides, int).reshape(-1, 2), np.array(gaps))
+                       np.array(folds).reshape(-1, 2), np.array(sides, int).reshape(-1, 2), np.array(gaps),
+                       np.array(widths))
 
 
 def draw_gyrostat_map(gmap: GyrostatMap, out_png: str, title: str | None = None) -> None:

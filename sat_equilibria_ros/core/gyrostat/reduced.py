@@ -42,7 +42,9 @@ KAPPA_MAX = 1.0e12
 
 @dataclass(frozen=True)
 class HomotopyReport:
-    """How the paths ended: ``finite`` = distinct finite endpoints pooled over the γ tried,
+    """How the paths ended (``gamma_index``: the attempt that closed — with a warm start,
+    0 is the warm run and k ≥ 1 the cold run with γ_(k−1)): ``finite`` = distinct finite
+    endpoints pooled over the γ tried,
     ``diverged`` went to infinity in the last run (a non-generic target), ``failed`` neither
     (then the next γ is tried and the endpoints pooled).  ``distinct`` = distinct finite
     complex endpoints; ``certified`` = 24 pairwise distinct endpoints, each an α-certified
@@ -82,9 +84,17 @@ class WarmStart:
     tau: np.ndarray
     solutions: np.ndarray
 
+    def __post_init__(self) -> None:   # own read-only copies: a caller's buffer may be reused
+        for name in ("moments", "kappa", "tau", "solutions"):
+            a = np.array(getattr(self, name), dtype=complex if name == "solutions" else float)
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+
     def fits(self, moments, h: float) -> bool:
-        """Same spacecraft and environment (the family of the continuation)?"""
-        return bool(np.array_equal(self.moments, moments) and self.h == h)
+        """Same spacecraft and environment (the family of the continuation), and a usable set:
+        24 finite solutions in 12 mirror pairs?"""
+        return bool(np.array_equal(self.moments, moments) and self.h == h and self.solutions.shape == (24, 6)
+                    and np.isfinite(self.solutions).all() and len(_half(self.solutions)) == 12)
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,16 +129,20 @@ def _mirrored(res: TrackResult) -> TrackResult:
 
 
 def _half(x: np.ndarray) -> np.ndarray:
-    """One of each mirror pair (y, ±z) of a certified solution set (24, 6)."""
+    """One of each mirror pair (y, ±z) of a certified solution set (24, 6) (fewer than 12
+    rows if the set is not made of mirror pairs: then it is no warm start)."""
     x = np.asarray(x, dtype=complex)
-    mirror = np.abs(x[:, None] - (x * _P)[None]).max(axis=2).argmin(axis=1)
-    return x[np.arange(len(x)) < mirror]
+    d = np.abs(x[:, None] - (x * _P)[None]).max(axis=2)
+    mirror = np.where(np.isfinite(d), d, np.inf).argmin(axis=1)
+    paired = mirror[mirror] == np.arange(len(x))
+    return x[paired & (np.arange(len(x)) < mirror)]
 
 
 def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None, *,
                    reference: bool = False) -> ReducedSolution:
     """``solve_reduced``; ``warm``: continue first from the certified complex solutions of a
-    neighbouring (κ0, τ0) with the same moments and h (ignored if they differ).
+    neighbouring (κ0, τ0) with the same moments and h (ignored if they differ or are not 24
+    finite solutions in mirror pairs, for a singular start and with ``reference``).
     ``reference``: the previous implementation's paths (``homotopy.py``: a fixed generic
     start, the general arc, RK4, per-path steps) for every target, with the same
     certificate — the independent second method of the tests and the benchmark's baseline."""
@@ -145,15 +159,17 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
     # the attempts, in order: (γ, tracker run) — warm continuation first if given, then the
     # permutation start with each γ (or, for a singular start, the general arc)
     attempts: list = []
+    n_warm = 0
     if _start_ok(A1, h) and not reference:
         G = hessian_matrix(A1, h)
         if warm is not None and warm.fits(A1, h):
+            n_warm = 1
             x0 = _half(warm.solutions)
             attempts.append(lambda g: _mirrored(track(LinearFamily.segment(G, warm.kappa, warm.tau, kap, tau, g), x0)))
         w_half = permutation_start()[::2]        # z = +e_j; the z → −z mirrors follow
         attempts += [lambda g: _mirrored(track(LinearFamily.segment(G, np.zeros(3), np.zeros(3), kap, tau, g),
                                                w_half))] * len(GAMMAS)
-        gammas = [GAMMAS[0]] * (len(attempts) - len(GAMMAS)) + list(GAMMAS)
+        gammas = [GAMMAS[0]] * n_warm + list(GAMMAS)
     else:
         P0, w0 = _start_system()
         P1 = (A1, h, kap, tau)
@@ -167,7 +183,7 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
     gi = 0
     alpha = beta = gam = np.empty(0)
     Jinv = np.empty((0, 6, 6), complex)
-    for gi, (g, run) in enumerate(zip(gammas, attempts, strict=True)):  # noqa: B007 (gi goes into the report)
+    for gi, (g, run) in enumerate(zip(gammas, attempts, strict=True)):
         res = run(g)
         ji = res.Jinv[res.reached] if isinstance(res, TrackResult) else None
         steps += res.steps
@@ -187,10 +203,20 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
                 xr = np.concatenate([pooled, xr])
                 ar, br, gr = (np.concatenate(v) for v in ((alpha, ar), (beta, br), (gam, gr)))
                 jr = np.concatenate([Jinv, jr])
+                order = np.argsort(ar, kind="stable")   # of two close points keep the better certified
+                xr, ar, br, gr, jr = xr[order], ar[order], br[order], gr[order], jr[order]
                 keep = _distinct(xr, relative=True)
             pooled, alpha, beta, gam, Jinv = xr[keep], ar[keep], br[keep], gr[keep], jr[keep]
-        if (failed == 0 and jumped == 0) or len(pooled) >= GENERIC_COUNT:
+        # done: 24 α-certified endpoints pooled, or a complete cold run (no failed path, no
+        # jump: a non-generic target's solutions at infinity are then all that is missing);
+        # a warm run that does not bring 24 certified points goes on to the cold runs
+        if int(np.sum(alpha < ALPHA0)) >= GENERIC_COUNT or (gi >= n_warm and failed == 0 and jumped == 0):
             break
+    # the certificate needs only the α-certified points: 24 of them, pairwise apart, are every
+    # isolated solution (an uncertified extra endpoint is a poor copy of one of them or junk)
+    if int(np.sum(alpha < ALPHA0)) >= GENERIC_COUNT and len(pooled) > GENERIC_COUNT:
+        good = alpha < ALPHA0
+        pooled, alpha, beta, gam, Jinv = pooled[good], alpha[good], beta[good], gam[good], Jinv[good]
     x = pooled
     w = x.astype(complex)
     # certificate: α-theory at every distinct endpoint (see certificates.py); the points the
@@ -228,7 +254,7 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
         return ReducedSolution(np.empty((0, 3)), np.empty((0, 3)), np.empty(0, bool), report)
     # smallest singular value: 1/‖Df⁻¹‖_F bounds it from below; the exact SVD where that is small
     sv = 1.0 / _fro(Jinv[real])
-    near = sv <= SINGULAR_TOL * 1e3
+    near = ~(sv > SINGULAR_TOL * 1e3)       # small, or NaN (no inverse): the exact SVD decides
     if near.any():
         sv[near] = np.linalg.svd(_jacobian(w[real][near], _rep(Pt, int(near.sum()))), compute_uv=False)[:, -1]
     X = _polish_real(w[real].real, A1, h, kap, tau, lstsq=near)

@@ -70,7 +70,7 @@ def solve_gyrostat_many(spacecraft: Spacecraft, rotor_momenta, environment=None,
         sol = solve_gyrostat(spacecraft, K[i], env, T[i], warm_from=prev if warm else None)
         count[i], certified[i], complete[i] = sol.count, sol.report.certified, sol.report.real_complete
         status[i], steps[i] = sol.status.value, sol.report.steps
-        prev = sol if sol.report.warm_start is not None else None
+        prev = sol if sol.report.certified and sol.report.warm_start is not None else None
         if keep_solutions:
             kept.append(sol)
         if progress is not None:

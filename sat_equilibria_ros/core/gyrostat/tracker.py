@@ -213,8 +213,11 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
         sc = 1.0 + np.abs(w).max(axis=(1, 2))
         n_prev = np.abs(ws[-2]).max(axis=(1, 2)) / sc
         n_last = np.maximum(np.abs(ws[-1]).max(axis=(1, 2)) / sc, 1e-300)
-        ds_max = min(float((pred_tol / n_last.max()) ** (1.0 / order)),
-                     radius_frac * float((n_prev / n_last).min()) or math.inf)
+        # the ratio bound of every path that moves (a path with all w_k = 0 is a solution for
+        # every s — e.g. y ∥ κ on a principal axis — and has no branch point to keep away from)
+        moving = n_last > 1e-280
+        ratio = float(np.min(n_prev[moving] / n_last[moving])) if moving.any() else math.inf
+        ds_max = min(float((pred_tol / n_last.max()) ** (1.0 / order)), radius_frac * ratio if ratio > 0 else math.inf)
         speed = abs(g / (1.0 + (g - 1.0) * t) ** 2)     # |ds/dt|
         h = min(ds_max / speed if np.isfinite(ds_max) else 1.0, 3.0 * h, 1.0 - t)
         while True:
