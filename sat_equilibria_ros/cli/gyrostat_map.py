@@ -37,7 +37,7 @@ def add_arguments(sub) -> None:
     g.add_argument("--axes", nargs=2, choices=["x", "y", "z"], default=["x", "y"],
                    help="swept body components of the rotor momentum: horizontal, vertical (default x y)")
     g.add_argument("--extent-nms", type=finite, metavar="K",
-                   help="half-width of the swept square, N·m·s (default: 6 ω0 Ī, where |κ| ~ 6 leaves 8)")
+                   help="half-width of the swept square, N·m·s (default: 6 q ω0 Ī, |κ| ≤ 6)")
     g.add_argument("--range", nargs=4, type=finite, metavar=("U0", "U1", "V0", "V1"),
                    help="swept ranges, N·m·s (instead of --extent-nms)")
     g.add_argument("--base", nargs=3, type=finite, default=[0.0, 0.0, 0.0], metavar=("KX", "KY", "KZ"),

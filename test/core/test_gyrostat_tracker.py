@@ -235,3 +235,13 @@ def test_one_singular_point_does_not_spoil_the_others():
     x = np.concatenate([ws.solutions, np.zeros((1, 6))]).astype(np.clongdouble)   # Df(0) is singular
     alpha, _, _, Jinv = _alpha(x, Pt, Pl, with_inverse=True)
     assert np.isinf(alpha[-1]) and (alpha[:-1] < ALPHA0).all() and np.isfinite(Jinv[:-1]).all()
+
+
+def test_equal_moments_without_a_certificate_are_incomplete():
+    """Two equal principal moments: continua are not resolved, so unless the homotopy still
+    certifies the answer is "incomplete" (exit 3, an ERROR in the node), not "isolated"."""
+    from sat_equilibria_ros.core.solve import Status
+
+    sol = solve_gyrostat(Spacecraft.from_principal(10.0, 10.0, 3.0), [0.001, 0.0, 0.0], 1.1e-3)
+    assert not sol.report.certified and sol.status is Status.INCOMPLETE
+    assert "equal" in sol.message and "NOT proved" in sol.message and sol.count > 0

@@ -163,8 +163,13 @@ def _feed(domain: int, n: int) -> int:
                 while len(got) < want and time.monotonic() < min(until, deadline):
                     exe.spin_once(timeout_sec=0.05)
         assert len(got) >= n, f"node answered {len(got)} of {n}"
-        for _ in range(10):  # a late answer to a repeated first torque
+        # late answers to repeated torques (a loaded machine answers after the 1 s retry):
+        # count until the node has been quiet for 2 s
+        quiet_since, seen = time.monotonic(), len(got)
+        while time.monotonic() - quiet_since < 2.0 and time.monotonic() < deadline + 20:
             exe.spin_once(timeout_sec=0.05)
+            if len(got) != seen:
+                quiet_since, seen = time.monotonic(), len(got)
         answered = len(got)
         exe.shutdown()
     finally:

@@ -149,8 +149,8 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     constant body torque T (N·m): all real solutions of (*).
 
     With k = 0 on a circular orbit this is the core problem (seed 000) and returns the same
-    attitudes as ``solve_dimensional``.  Equal principal moments: the result is whatever the
-    homotopy finds (continua are not resolved; such endpoints are flagged degenerate).
+    attitudes as ``solve_dimensional``.  Equal principal moments: unless the homotopy still
+    certifies, status ``incomplete`` with what it found (continua are not resolved).
 
     ``warm_from``: a solution for the same spacecraft and environment at a nearby rotor
     momentum or torque; its certified complex solutions are continued to this point first
@@ -175,17 +175,20 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     scale = q * w0 * w0 * s
     ortho = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2)) if n else np.empty(0)
     eq = EquilibriumSet(math.nan, math.nan, math.nan, R, degenerate, np.maximum(res / scale, ortho), "body", "homotopy")
-    if spacecraft.equal_moments():
-        msg = f"{n} equilibria found; two principal moments are equal, continua are not resolved"
-    elif report.certified:
+    if report.certified:
         msg = f"{n} isolated equilibria (all 24 complex solutions found and α-certified: complete)"
     elif report.real_complete:
         msg = (f"{n} isolated equilibria (large rotor: real solutions certified complete by the "
                f"exclusion bound and Newton–Kantorovich; complex solutions not computed)")
     else:
         # neither certificate closed: what was found are equilibria, but not provably all of
-        # them — a solver failure, never "no equilibrium" (the node makes it an ERROR)
-        msg = (f"solver incomplete: {n} equilibria found, completeness NOT proved ({report.distinct} distinct "
-               f"complex solutions, {report.diverged} paths at infinity, {report.failed} paths failed)")
+        # them — a solver failure, never "no equilibrium" (the node makes it an ERROR); equal
+        # moments: continua are not resolved, so the same holds
+        if spacecraft.equal_moments():
+            msg = (f"{n} equilibria found; two principal moments are equal: continua are not resolved, "
+                   f"completeness NOT proved")
+        else:
+            msg = (f"solver incomplete: {n} equilibria found, completeness NOT proved ({report.distinct} distinct "
+                   f"complex solutions, {report.diverged} paths at infinity, {report.failed} paths failed)")
         return GyrostatSolution(spacecraft, k, T, env, Status.INCOMPLETE, eq, res, report, msg)
     return GyrostatSolution(spacecraft, k, T, env, Status.ISOLATED if n else Status.NONE, eq, res, report, msg)
