@@ -94,7 +94,16 @@ class WarmStart:
         """Same spacecraft and environment (the family of the continuation), and a usable set:
         24 finite solutions in 12 mirror pairs?"""
         return bool(np.array_equal(self.moments, moments) and self.h == h and self.solutions.shape == (24, 6)
-                    and np.isfinite(self.solutions).all() and len(_half(self.solutions)) == 12)
+                    and np.isfinite(self.solutions).all() and len(self.half) == 12)
+
+    @property
+    def half(self) -> np.ndarray:
+        """One of each mirror pair (``_half``), computed once."""
+        cached = self.__dict__.get("_half")
+        if cached is None:
+            cached = _half(self.solutions)
+            object.__setattr__(self, "_half", cached)
+        return cached
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,7 +173,7 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
         G = hessian_matrix(A1, h)
         if warm is not None and warm.fits(A1, h):
             n_warm = 1
-            x0 = _half(warm.solutions)
+            x0 = warm.half
             attempts.append(lambda g: _mirrored(track(LinearFamily.segment(G, warm.kappa, warm.tau, kap, tau, g), x0)))
         w_half = permutation_start()[::2]        # z = +e_j; the z → −z mirrors follow
         attempts += [lambda g: _mirrored(track(LinearFamily.segment(G, np.zeros(3), np.zeros(3), kap, tau, g),
