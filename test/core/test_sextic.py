@@ -17,28 +17,12 @@ from sat_equilibria_ros.core.solve.sextic import (
     sextic_coefficients,
     solve_sextic,
 )
+from tools.derive_sextic import _jacobian, _residual  # the system (2.1)+(2.2) and its Jacobian, one definition
 
 RNG_SEED = 20240601
 
 
 # ------------------------------------------------------------ reference solver
-def _f(w: np.ndarray, p: tuple[float, float, float]) -> np.ndarray:
-    y1, y2, y3, z1, z2, z3 = w.T
-    a, b, c = p
-    return np.stack([y2 * y3 - 3 * z2 * z3 - a, y3 * y1 - 3 * z3 * z1 - b,
-                     y1 * y2 - 3 * z1 * z2 - c, y1**2 + y2**2 + y3**2 - 1,
-                     z1**2 + z2**2 + z3**2 - 1, y1 * z1 + y2 * z2 + y3 * z3], -1)
-
-
-def _jac(w: np.ndarray) -> np.ndarray:
-    y1, y2, y3, z1, z2, z3 = w.T
-    o = np.zeros_like(y1)
-    rows = [[o, y3, y2, o, -3 * z3, -3 * z2], [y3, o, y1, -3 * z3, o, -3 * z1],
-            [y2, y1, o, -3 * z2, -3 * z1, o], [2 * y1, 2 * y2, 2 * y3, o, o, o],
-            [o, o, o, 2 * z1, 2 * z2, 2 * z3], [z1, z2, z3, y1, y2, y3]]
-    return np.moveaxis(np.array(rows), -1, 0)
-
-
 def all_solutions(p: tuple[float, float, float], seed: int = 0) -> np.ndarray:
     """All 24 complex solutions (rows a21..a33) by multistart complex Newton."""
     rng = np.random.default_rng(seed)
@@ -47,11 +31,11 @@ def all_solutions(p: tuple[float, float, float], seed: int = 0) -> np.ndarray:
         w = rng.normal(size=(2000, 6)) + 1j * rng.normal(size=(2000, 6))
         with np.errstate(all="ignore"):
             for _ in range(50):
-                J = _jac(w)
+                J = _jacobian(w)
                 ok = np.isfinite(w).all(1) & (np.abs(np.linalg.det(J)) > 1e-12)
-                w = w[ok] - np.linalg.solve(J[ok], _f(w[ok], p)[..., None])[..., 0]
+                w = w[ok] - np.linalg.solve(J[ok], _residual(w[ok], *p)[..., None])[..., 0]
             w = w[np.isfinite(w).all(1)]
-            w = w[np.abs(_f(w, p)).max(1) < 1e-12]
+            w = w[np.abs(_residual(w, *p)).max(1) < 1e-12]
         for s in w:
             if all(np.abs(s - t).max() > 1e-6 for t in sols):
                 sols.append(s)
