@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: the packages as imported (the source tree, or the install space in scripts/colcon-test's run)
 SOURCES = {"sat_equilibria_ros": Path(sat_equilibria_ros.__file__).resolve().parent,
            "msg_adapters": Path(msg_adapters.__file__).resolve().parent}
-LOCAL = {"sat_equilibria_ros", "msg_adapters", "test"}
+LOCAL = {"sat_equilibria_ros", "msg_adapters", "test", "tools"}  # this repository's own (tools/: derivations)
 #: rosdep key of each non-ROS module (a ROS package's module is its own key)
 MODULE_KEYS = {
     "numpy": "python3-numpy",
