@@ -5,26 +5,17 @@
 ``AdvisorWiring`` is a mixin for ``rclpy.node.Node`` / ``rclpy.lifecycle.LifecycleNode``:
 ``_declare`` (parameters, at construction), ``_build`` (engine, state, recorder,
 publishers, subscriptions, timers: construction for the plain node, ``configure`` for the
-managed one), ``_teardown`` (the reverse).  Solves happen only while ``active``.
+managed one), ``_teardown`` (the reverse).  Solves happen only while ``active``.  Parameters
+and the log are ``parameter_wiring.ParameterWiring``.
 """
 
 from __future__ import annotations
 
-import json
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseArray, QuaternionStamped
-from rcl_interfaces.msg import (
-    FloatingPointRange,
-    IntegerRange,
-    ParameterDescriptor,
-    ParameterEvent,
-    ParameterType,
-    SetParametersResult,
-)
 from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.event_handler import SubscriptionEventCallbacks
@@ -34,21 +25,15 @@ from visualization_msgs.msg import MarkerArray
 
 from msg_adapters import INPUT_TYPES, InvalidMessage, advice_to_msgs, classification_msg, offer_message, target_msg
 
-from ..advisor.engine import Advice, AdvisorEngine, ConfidenceJob, EngineConfig, Level
-from ..advisor.parameters import (
-    PARAMETER_EVENTS_TOPIC,
-    PARAMETERS,
-    PARAMETERS_METADATA,
-    ParameterSpec,
-    check_parameters,
-    engine_config,
-)
+from ..advisor.engine import Advice, AdvisorEngine, ConfidenceJob, Level
+from ..advisor.parameters import PARAMETERS, check_parameters
 from ..advisor.state import AdvisorState
 from ..core.attitude import rotation_angle
 from ..errors import InputError, RecorderError
 from ..logs.cdr import serialize
 from .diagnostics import health_values, recording_status
 from .markers import advice_values, equilibria_markers, withdrawn_markers, withdrawn_values
+from .parameter_wiring import ParameterWiring, descriptor
 from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, fresh, overridable
 
 #: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
@@ -62,19 +47,7 @@ REASON_MAX = 300
 MARKER_STILL_RAD = 1e-3
 
 
-def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
-    """The ROS descriptor of one entry of ``advisor.parameters.PARAMETERS`` (type, range, text)."""
-    kind = {bool: ParameterType.PARAMETER_BOOL, float: ParameterType.PARAMETER_DOUBLE,
-            int: ParameterType.PARAMETER_INTEGER, str: ParameterType.PARAMETER_STRING}[type(spec.default)]
-    d = ParameterDescriptor(type=kind, description=spec.description, read_only=spec.read_only)
-    if spec.range is not None and kind == ParameterType.PARAMETER_INTEGER:
-        d.integer_range = [IntegerRange(from_value=int(spec.range[0]), to_value=int(spec.range[1]), step=1)]
-    elif spec.range is not None:
-        d.floating_point_range = [FloatingPointRange(from_value=spec.range[0], to_value=spec.range[1], step=0.0)]
-    return d
-
-
-class AdvisorWiring:
+class AdvisorWiring(ParameterWiring):
     """The advisor's callbacks and outputs; mixed into a Node or a LifecycleNode."""
 
     # -------------------------------------------------------------- set-up and tear-down
@@ -196,141 +169,6 @@ class AdvisorWiring:
         """Finish the MCAP log; idempotent."""
         if self.recorder is not None:
             self.recorder.close()
-
-    # ----------------------------------------------------------------- parameters
-    def _param(self, name: str):
-        return self.get_parameter(name).value
-
-    def _params(self) -> dict:
-        return {n: self._param(n) for n in PARAMETERS}
-
-    def _engine_config(self, overrides: dict | None = None) -> EngineConfig:
-        p = self._params()
-        p.update(overrides or {})
-        return engine_config(p)
-
-    def _on_set_parameters(self, params) -> SetParametersResult:
-        """Validation only: a set that fails ``check_parameters`` is refused, the old values stay."""
-        proposed = self._params()
-        for param in params:
-            if param.name in PARAMETERS:
-                proposed[param.name] = param.value
-        try:
-            check_parameters(proposed)
-            self._engine_config(proposed)
-        except (ValueError, TypeError) as err:
-            return SetParametersResult(successful=False, reason=str(err))
-        return SetParametersResult(successful=True)
-
-    def _after_parameters_set(self, params) -> None:
-        """Apply accepted values: the engine's configuration, the rate timer, the frames (inputs
-        given in a frame that was renamed are dropped), the log; then re-solve at once what is
-        in force (a replay of the log does the same at the recorded change)."""
-        try:
-            self._apply_parameters(params)
-        except Exception as err:  # a callback must not take the node down
-            self.get_logger().error(f"applying parameters failed: {err!r}")
-
-    def _apply_parameters(self, params) -> None:
-        ours = {p.name: p.value for p in params if p.name in PARAMETERS}  # not use_sim_time and the like
-        if not ours:
-            return
-        self._record_parameter_change(params)
-        if self.engine is None or self.state is None:
-            return  # (a managed node not configured yet)
-        self.engine.reconfigure(self._engine_config())
-        if "max_rate_hz" in ours:
-            self._entities.remove(self._rate_timer)
-            self.destroy_timer(self._rate_timer)
-            self._rate_timer = self.create_timer(1.0 / ours["max_rate_hz"], self._on_rate_timer, autostart=False)
-            self._entities.append(self._rate_timer)
-        self._last_margin_ns = None  # new parameters: recompute the margins
-        st = self.state
-        if ours.get("body_frame_id", st.body_frame_id) != st.body_frame_id:
-            st.body_frame_id = ours["body_frame_id"]
-            st.drop_body_frame_inputs(f"body_frame_id changed to {st.body_frame_id!r}: given in the old frame")
-        if ours.get("orbital_frame_id", st.orbital_frame_id) != st.orbital_frame_id:
-            st.orbital_frame_id = ours["orbital_frame_id"]
-            st.drop_attitude(f"orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame")
-        st.future_tolerance_ns = int(self._param("future_stamp_tolerance_s") * 1e9)
-        dropped = self._report_dropped()
-        if st.ready:
-            self._pending = True
-            self._last_solve_ns = None  # a change is solved at once, not after the rate period
-            self._maybe_solve()
-        elif dropped and self.target_valid:
-            self._withdraw(st.newest_stamp_ns, Level.ERROR, f"inputs dropped ({', '.join(dropped)}): no target",
-                           {"status": "inputs_dropped", "events": "target_withdrawn"})
-
-    def _parameters_metadata(self, changed: dict | None = None) -> dict[str, str]:
-        values = self._params()
-        values.update(changed or {})
-        meta = {n: json.dumps(v) for n, v in values.items()}
-        meta["__node"] = json.dumps(self.full_name)
-        return meta
-
-    def _record_parameter_change(self, params) -> None:
-        """Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
-        replay re-solves every input with the parameters in force at that moment."""
-        ours = [p for p in params if p.name in PARAMETERS]
-        if self.recorder is None or not ours:
-            return
-        event = ParameterEvent(node=self.full_name, changed_parameters=[p.to_parameter_msg() for p in ours])
-        event.stamp = self.get_clock().now().to_msg()
-        self._record(PARAMETER_EVENTS_TOPIC, event)
-        # files opened by later rotations start from the parameters in force then
-        self.recorder.set_metadata_for_rotation(
-            PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in ours}))
-
-    # ----------------------------------------------------------------- recording
-    def _open_recorder(self):
-        """The MCAP recorder, or None (disabled, or it cannot start: then ``recording_error``
-        says why, /diagnostics carries it as an ERROR, and the node advises all the same)."""
-        if not self._param("mcap.enabled"):
-            return None
-        from ..logs.recorder import McapRecorder
-
-        try:
-            recorder = McapRecorder(Path(str(self._param("mcap.path"))),
-                                    flush_period_s=self._param("mcap.flush_period_s"),
-                                    max_file_mb=self._param("mcap.max_file_mb"))
-            recorder.add_metadata(PARAMETERS_METADATA, self._parameters_metadata())
-            recorder.add_topic(PARAMETER_EVENTS_TOPIC, ParameterEvent, DIAGNOSTICS_QOS)
-        except (RecorderError, OSError, ValueError) as err:
-            cause = err.__cause__ if isinstance(err.__cause__, OSError) else err
-            self._recorder_retry = isinstance(cause, OSError) and cause.errno in McapRecorder.RETRYABLE
-            then = "retrying every second" if self._recorder_retry else "it will not retry (fix mcap.path and restart)"
-            self.recording_error = f"recording off: {err}; {then}"
-            self.get_logger().error(self.recording_error, throttle_duration_sec=30.0)
-            return None
-        self._recorder_retry = False
-        if recorder.directory != recorder.requested:
-            self.get_logger().warn(f"{recorder.requested} exists: recording to the new bag {recorder.directory}")
-        return recorder
-
-    def retry_recorder(self) -> bool:
-        """Once a second while the log could not be opened for a cause that may pass (a full
-        disk): try again, and register every topic; True when recording now."""
-        if self.recorder is not None or not self._recorder_retry:
-            return False
-        recorder = self._open_recorder()
-        if recorder is None:
-            return False
-        for topic, msg_type, qos in self._recorded_topics:
-            recorder.add_topic(topic, msg_type, qos)
-        self.recorder, self.recording_error = recorder, ""
-        self.get_logger().warn(f"MCAP recording started late, in {recorder.directory}")
-        return True
-
-    def _record(self, topic: str, msg) -> None:
-        if self.recorder is None:
-            return
-        try:
-            self.recorder.write(topic, msg, self._now_ns())
-        except RecorderError as err:
-            self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
-        except Exception as err:
-            self.get_logger().error(f"MCAP write failed on {topic}: {err!r}", throttle_duration_sec=10.0)
 
     # ----------------------------------------------------------------- plumbing
     def _make_publisher(self, msg_type, topic: str, qos: QoSProfile):
