@@ -118,8 +118,6 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
     if args.attitude is not None:
         raise UsageError("--attitude is not supported with --rotor-momentum yet")
     sc = spacecraft_of(args)
-    if args.libration_point is None and args.mean_motion is None and args.altitude is None and args.mass_ratio is None:
-        raise UsageError("--rotor-momentum on a circular orbit needs --mean-motion W0 or --altitude H")
     env = gyrostat_environment(args)
     k = args.rotor_momentum if args.rotor_momentum is not None else (0.0, 0.0, 0.0)
     sol = solve_gyrostat(sc, k, env, args.torque)
