@@ -58,6 +58,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .attitude import cross
 from .libration import (
     FRAME_FROM_SEED,
     MEAN_MOTION_EARTH_MOON,
@@ -213,7 +214,7 @@ class TidalEnvironment:
         y = R[..., 1, :]
         w0 = self.mean_motion
         k = np.asarray(rotor_momentum, dtype=float)
-        return (w0 * w0 * np.cross(y, y @ J.T) + w0 * np.cross(y, np.broadcast_to(k, y.shape))
+        return (w0 * w0 * cross(y, y @ J.T) + w0 * cross(y, k)
                 - self.gravity_torque(R, J) - np.asarray(torque, dtype=float))
 
     def to_dict(self) -> dict:

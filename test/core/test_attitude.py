@@ -5,7 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw, rotation_angle
+from sat_equilibria_ros.core.attitude import (
+    cross,
+    dcm_from_quaternion_xyzw,
+    pitch_yaw_roll,
+    quaternions_xyzw,
+    rotation_angle,
+    skew,
+)
 
 
 def table_1_1(alpha: float, beta: float, gamma: float) -> np.ndarray:
@@ -37,3 +44,11 @@ def test_rotation_angle():
     A = table_1_1(0.2, 0.0, 0.0)
     B = table_1_1(0.5, 0.0, 0.0)
     assert rotation_angle(A, B) == pytest.approx(0.3, abs=1e-12)
+
+
+def test_cross_equals_numpy_and_the_skew_operator():
+    rng = np.random.default_rng(4)
+    u, v = rng.normal(size=(7, 5, 3)), rng.normal(size=(7, 5, 3))
+    assert np.array_equal(cross(u, v), np.cross(u, v))
+    assert np.allclose(cross(u, v[0, 0]), np.cross(u, v[0, 0]), rtol=0, atol=0)  # broadcast a single vector
+    assert np.allclose(cross(u, v), (skew(u) @ v[..., None])[..., 0], rtol=1e-15, atol=1e-15)

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import InputError
+from ..attitude import cross
 from ..environment import TidalEnvironment, as_environment, check_mean_motion
 from ..model import Spacecraft
 from ..solve.result import EquilibriumSet, Status
@@ -169,7 +170,7 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), envir
     y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau, warm)
     n = len(y)
     # tidal-frame DCM (rows X' = Y × U, Y, U) in principal axes, then the frame DCM R = Qᵀ R'
-    Rt = np.stack([np.cross(y, alpha), y, alpha], axis=1) if n else np.empty((0, 3, 3))
+    Rt = np.stack([cross(y, alpha), y, alpha], axis=1) if n else np.empty((0, 3, 3))
     R = env.tidal_frame.T @ Rt @ P.T if n else Rt
     res = np.linalg.norm(env.equilibrium_residual(R, spacecraft.inertia, k, T), axis=-1) if n else np.empty(0)
     scale = q * w0 * w0 * s

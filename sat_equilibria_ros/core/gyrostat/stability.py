@@ -45,11 +45,17 @@ def gyrostat_linearize(inertia, rotor_momentum, environment, dcm, damping=None) 
 
 def gyrostat_linearize_batch(inertia, rotor_momentum, environment, dcms, damping=None) -> np.ndarray:
     """``gyrostat_linearize`` for a stack of equilibria dcms (n, 3, 3) at once → (n, 6, 6)."""
+    A0, Jinv, Sy, w0 = _undamped_batch(inertia, rotor_momentum, environment, dcms)
+    return _with_damper(A0, Jinv, Sy, w0, damping)
+
+
+def _undamped_batch(inertia, rotor_momentum, environment, dcms) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """The undamped state matrices (n, 6, 6) of ``gyrostat_linearize`` and what the damper's
+    terms need: (A0, J⁻¹, [y0]× (n, 3, 3), ω0)."""
     env = as_environment(environment)
     J = np.asarray(inertia, float)
     R0 = np.asarray(dcms, float).reshape(-1, 3, 3)
     n = len(R0)
-    D = DampingModel.of(damping).matrix
     w0 = env.mean_motion
     y0 = R0[:, 1]
     hv, U = np.linalg.eigh(env.tidal)
@@ -65,8 +71,19 @@ def gyrostat_linearize_batch(inertia, rotor_momentum, environment, dcms, damping
     A = np.zeros((n, 6, 6))
     A[:, :3, :3] = -w0 * Sy
     A[:, :3, 3:] = np.eye(3)
-    A[:, 3:, :3] = Jinv @ (3.0 * w0 * w0 * Kg + w0 * D @ Sy)
-    A[:, 3:, 3:] = Jinv @ (w0 * (skew(y0 @ J.T) - Sy @ J) + skew(np.asarray(rotor_momentum, float)) - D)
+    A[:, 3:, :3] = Jinv @ (3.0 * w0 * w0 * Kg)
+    A[:, 3:, 3:] = Jinv @ (w0 * (skew(y0 @ J.T) - Sy @ J) + skew(np.asarray(rotor_momentum, float)))
+    return A, Jinv, Sy, w0
+
+
+def _with_damper(A0, Jinv, Sy, w0: float, damping) -> np.ndarray:
+    """A0 plus the damper's terms J⁻¹ ω0 D [y0]× δφ − J⁻¹ D δω (a new array; A0 if D = 0)."""
+    D = DampingModel.of(damping).matrix
+    if not D.any():
+        return A0
+    A = A0.copy()
+    A[:, 3:, :3] += Jinv @ (w0 * D @ Sy)
+    A[:, 3:, 3:] -= Jinv @ D
     return A
 
 
@@ -83,9 +100,10 @@ def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAU
     n = len(dcms)
     scale = np.concatenate([np.ones(3), np.full(3, w0)])  # (δφ, δω) → (δφ, δΩ = δω/ω0)
     if n:
-        e = np.linalg.eigvals(gyrostat_linearize_batch(J, k, env, dcms, damping) / w0)
+        A0, Jinv, Sy, _ = _undamped_batch(J, k, env, dcms)
+        e = np.linalg.eigvals(_with_damper(A0, Jinv, Sy, w0, damping) / w0)
         ev = np.take_along_axis(e, np.argsort(-e.real, axis=1, kind="stable"), axis=1)
-        undamped = (gyrostat_linearize_batch(J, k, env, dcms) / w0) * scale[None, None, :] / scale[None, :, None]
+        undamped = (A0 / w0) * scale[None, None, :] / scale[None, :, None]
     else:
         ev, undamped = np.empty((0, 6), complex), np.empty((0, 6, 6))
     mr = ev[:, 0].real.copy() if n else np.empty(0)

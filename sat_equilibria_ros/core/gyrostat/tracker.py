@@ -24,9 +24,13 @@ Tracking, all m paths in one set of numpy calls per step (one t for all):
 * predictor: the Taylor polynomial of w(s) to order 4 at the current point, from the
   recursion Df·w_k = −R_k, R_1 = c1 + L1 w0, R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l)
   (exact for this family; one inverse gives all four orders), local error O(|Δs|⁵);
-* corrector: chord Newton with ONE batched inverse at the predicted point, the
-  contraction tested down to each path's rounding floor |J⁻¹ r| (r = a few ulps of F's
-  terms: at |κ| ~ 1e3 the large solutions have condition ~|κ|², see ``homotopy.py``);
+* corrector: chord Newton with ONE batched inverse at the predicted point, every
+  iteration required to contract; on the way it stops at a relative correction of 1e-4
+  (the next predictor starts from there and its corrector takes the rest: measured, 1e-4
+  instead of 1e-6 saves a quarter of the time with the same endpoints and certificates on
+  700 random targets), at t = 1 it goes down to each path's rounding floor |J⁻¹ r| (r = a
+  few ulps of F's terms: at |κ| ~ 1e3 the large solutions have condition ~|κ|², see
+  ``homotopy.py``);
 * the inverse at the accepted point by one Newton–Schulz step from the chord inverse;
 * step control a priori, from the Taylor coefficients of every path: the remainder
   |w4| |Δs|⁴ and the ratio estimate |w3|/|w4| of the distance to the nearest branch point
@@ -169,7 +173,7 @@ class TrackResult:
 
 
 def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: float = 1e-2,
-          radius_frac: float = 0.8, delta_max: float = 3e-2, max_iter: int = 1500, tol: float = 1e-6,
+          radius_frac: float = 0.8, delta_max: float = 3e-2, max_iter: int = 1500, tol: float = 1e-4,
           order: int = 4,
           big: float = 1e7) -> TrackResult:
     """Track the solutions w0 (m, 6) of F(·, 0) to t = 1 (see the module docstring).
@@ -178,48 +182,58 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     ratio estimate of the distance to the nearest branch point), for every path; a step
     whose corrector does not contract is halved.  On the way the corrector stops at ``tol``
     (or the path's rounding floor: the next step's predictor starts from there and its
-    corrector removes the rest); at t = 1 it iterates down to the floor."""
+    corrector removes the rest); at t = 1 it iterates down to the floor.  The Taylor
+    recursion shares B = L1 + H(w1, ·) between orders (fewer small numpy calls per step)."""
     m = w0.shape[0]
     W, JI = w0.astype(complex).copy(), np.full((m, 6, 6), np.nan, complex)
     T = np.zeros(m)
     reached, diverged = np.zeros(m, bool), np.zeros(m, bool)
     live = np.arange(m)
     G, L0, L1, c0, c1 = fam.G, fam.L0, fam.L1, fam.c0[:, None], fam.c1[:, None]
-    absG = np.abs(G)
+    Gh = 0.5 * G
+    absGh = np.abs(Gh)
     g = fam.gamma
     w = W[..., None].copy()                      # column vectors (m, 6, 1) throughout
 
-    def M(u):                                    # H u as a matrix, u (k, 6, 1)
-        return (u[..., 0] @ G).reshape(-1, 6, 6)
+    def Mh(u):                                   # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
+        return (u[..., 0] @ Gh).reshape(-1, 6, 6)
 
     t, s = 0.0, 0j
-    Jinv = _inverse(L0 + M(w))
+    Jinv = _inverse(L0 + 2.0 * Mh(w))
     h, it = 1.0, 0
+    inf = math.inf
     while len(live) and it < max_iter:
         # Taylor coefficients w1..w_p of w(s) at (w, s), and the step they allow:
-        # Df w_k = −R_k, R_1 = c1 + L1 w0, R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l)
+        # Df w_k = −R_k, R_1 = c1 + L1 w0, R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l); with
+        # B = L1 + H(w1, ·): R_2 = (L1 + ½ H(w1, ·)) w1 and, for k ≥ 3,
+        # R_k = B w_{k−1} + Σ_{2 ≤ j < k/2} H(w_j, w_{k−j}) + [k even] ½ H(w_{k/2}, w_{k/2})
         nJ = -Jinv
-        ws = [w, nJ @ (c1 + L1 @ w)]
-        hM = [None]                              # hM[j] = ½ H w_j as a matrix
-        for k in range(2, order + 1):
+        w1 = nJ @ (c1 + L1 @ w)
+        hM = [None, Mh(w1)]                      # hM[j] = ½ H w_j as a matrix
+        ws = [w, w1, nJ @ ((L1 + hM[1]) @ w1)]
+        if order >= 3:
+            NB = nJ @ (L1 + 2.0 * hM[1])
+        for k in range(3, order + 1):
             if len(hM) <= k // 2:
-                hM.append(0.5 * M(ws[len(hM)]))
-            r = L1 @ ws[k - 1]
-            for j in range(1, (k + 1) // 2):
-                r = r + 2.0 * (hM[j] @ ws[k - j])
+                hM.append(Mh(ws[len(hM)]))
+            nxt = NB @ ws[k - 1]
+            r = None
+            for j in range(2, (k + 1) // 2):
+                term = 2.0 * (hM[j] @ ws[k - j])
+                r = term if r is None else r + term
             if k % 2 == 0:
-                r = r + hM[k // 2] @ ws[k // 2]
-            ws.append(nJ @ r)
+                term = hM[k // 2] @ ws[k // 2]
+                r = term if r is None else r + term
+            ws.append(nxt if r is None else nxt + nJ @ r)
         sc = 1.0 + np.abs(w).max(axis=(1, 2))
         n_prev = np.abs(ws[-2]).max(axis=(1, 2)) / sc
         n_last = np.maximum(np.abs(ws[-1]).max(axis=(1, 2)) / sc, 1e-300)
         # the ratio bound of every path that moves (a path with all w_k = 0 is a solution for
         # every s — e.g. y ∥ κ on a principal axis — and has no branch point to keep away from)
-        moving = n_last > 1e-280
-        ratio = float(np.min(n_prev[moving] / n_last[moving])) if moving.any() else math.inf
-        ds_max = min(float((pred_tol / n_last.max()) ** (1.0 / order)), radius_frac * ratio if ratio > 0 else math.inf)
+        ratio = float(np.min(n_prev / n_last, where=n_last > 1e-280, initial=inf))
+        ds_max = min(float((pred_tol / n_last.max()) ** (1.0 / order)), radius_frac * ratio if ratio > 0 else inf)
         speed = abs(g / (1.0 + (g - 1.0) * t) ** 2)     # |ds/dt|
-        h = min(ds_max / speed if np.isfinite(ds_max) else 1.0, 3.0 * h, 1.0 - t)
+        h = min(ds_max / speed if ds_max < inf else 1.0, 3.0 * h, 1.0 - t)
         while True:
             it += 1
             tn = t + h
@@ -233,41 +247,43 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             finite = np.isfinite(wp).all(axis=(1, 2))
             if not finite.all():
                 wp = np.where(finite[:, None, None], wp, 0.0)
-            Mq = M(wp)
-            Jpi = _inverse(Ln + Mq)
-            Ln2 = 2.0 * Ln
+            Mq = Mh(wp)
+            Jpi = _inverse(Ln + 2.0 * Mq)
             scale = 1.0 + np.abs(wp).max(axis=(1, 2))
-            ok = finite.copy()
+            ok = finite
             wq = wp
             first = last = np.zeros(len(live))
             floor = None
+            fl = 0.0
+            goal = 1e-12 if final else tol
             for n in range(8 if final else 5):
                 if n:
-                    Mq = M(wq)
+                    Mq = Mh(wq)
                 # F = c + L w + ½ (H w) w; NaN/inf fail every comparison below
-                delta = Jpi @ (cn + 0.5 * ((Ln2 + Mq) @ wq))
+                delta = Jpi @ (cn + (Ln + Mq) @ wq)
                 wq = wq - delta
                 nd = np.abs(delta).max(axis=(1, 2)) / scale
                 if n == 0:
                     first = last = nd
                     continue
-                if floor is None and (final or n >= 3 or not (nd <= 0.5 * last + 1e-13).all()):
+                contracts = nd <= 0.5 * last + 1e-13 + fl
+                if floor is None and (final or n >= 3 or not contracts.all()):
                     # the rounding floor of F (a few ulps of its terms, fixed phases) through
                     # J⁻¹: the level below which Newton cannot converge (large |κ|)
                     aw = np.abs(wp)
-                    size = np.abs(cn) + (np.abs(Ln) + 0.5 * (aw[..., 0] @ absG).reshape(-1, 6, 6)) @ aw
+                    size = np.abs(cn) + (np.abs(Ln) + (aw[..., 0] @ absGh).reshape(-1, 6, 6)) @ aw
                     floor = np.abs(Jpi @ (_NOISE_PHASES[:, None] * _EPS_NOISE * size)).max(axis=(1, 2)) / scale
-                    ok &= floor < 1e-6
-                fl = 0.0 if floor is None else floor
-                ok &= nd <= 0.5 * last + 1e-13 + fl
+                    ok = ok & (floor < 1e-6)
+                    fl = floor
+                    contracts = nd <= 0.5 * last + 1e-13 + fl
+                ok = ok & contracts
                 last = nd
                 if floor is None:
-                    if (nd <= (1e-12 if final else tol)).all():
+                    if nd.max() <= goal:
                         break
-                elif np.all(~ok | (nd <= np.maximum(1e-12 if final else tol, fl))):
+                elif np.all(~ok | (nd <= np.maximum(goal, fl))):
                     break
-            fl = 0.0 if floor is None else floor
-            ok &= (first < delta_max) & (last < np.maximum(1e-9 if final else 10.0 * tol, 4.0 * fl))
+            ok = ok & (first < delta_max) & (last < np.maximum(1e-9 if final else 10.0 * tol, 4.0 * fl))
             if ok.all() or h < h_min or it >= max_iter:
                 break
             h *= 0.5
@@ -278,9 +294,9 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             h = 1e-3
             continue
         t, s, w = tn, sn, wq
-        # one Newton–Schulz step: the inverse at w (Mq: H at the last iterate but one, a
+        # one Newton–Schulz step: the inverse at w (Mq: ½H at the last iterate but one, a
         # corrector step ≤ tol away — the Taylor coefficients need no more)
-        Jinv = Jpi @ (_I2 - (Ln + Mq) @ Jpi)
+        Jinv = Jpi @ (_I2 - (Ln + 2.0 * Mq) @ Jpi)
         gone = np.abs(w).max(axis=(1, 2)) > big
         if gone.any():                      # to infinity: drop those paths
             W[live[gone]], T[live[gone]] = w[gone, :, 0], t
