@@ -60,6 +60,16 @@ def _msolve_ms(A, h, kap) -> float:
                                            Fraction(float(h)).limit_denominator(10_000), q, (0, 0, 0)), 1)
 
 
+def core_solve_us(rng, n: int = 300) -> float:
+    """Median µs of the core ``solve`` over generic points: a fixed workload, so the
+    absolute figures below can be read against the VM's speed in this run."""
+    from sat_equilibria_ros import solve
+
+    pts = rng.uniform(-1.0, 1.0, (n, 3))
+    solve(*pts[0])
+    return 1e6 * statistics.median(best_of(lambda p=p: solve(*p), 1) for p in pts)
+
+
 def per_point(env: TidalEnvironment, K: float, n: int, n_msolve: int, rng) -> dict:
     unit = env.q * env.mean_motion * float(SC.principal_moments.mean())
     A = SC.principal_moments / SC.principal_moments.mean()
@@ -91,6 +101,9 @@ def main() -> int:
             ("Earth-Moon L1", TidalEnvironment.libration("L1", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)),
             ("Earth-Moon L4", TidalEnvironment.libration("L4", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON))]
     solve_gyrostat(SC, [0.0, 0.01, 0.0], envs[0][1])  # warm-up
+    gauge = core_solve_us(np.random.default_rng(0))
+    print(f"VM speed gauge: the core solve (seed 000, benchmarks/solve.py's workload) {gauge:.1f} us median in this "
+          "run (the ms targets are absolute; this VM's speed drifts ~1.5x between phases)")
     print("Gyrostat direct problem per point (10/12/3 kg·m², zero torque), median of "
           f"{args.points} random κ directions, ms")
     print("  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   same answers  target")

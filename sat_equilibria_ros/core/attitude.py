@@ -66,6 +66,8 @@ def cross(u, v) -> np.ndarray:
     """u × v over the last axis (..., 3), broadcast: ``np.cross`` without its axis handling
     (3x faster on the small stacks of the gyrostat's hot path; equal to it, tested)."""
     u, v = np.asarray(u), np.asarray(v)
+    if u.shape[-1:] != (3,) or v.shape[-1:] != (3,):
+        raise ValueError(f"cross of shapes {u.shape} and {v.shape}: the last axis must have length 3")
     return u[..., _CYC1] * v[..., _CYC2] - u[..., _CYC2] * v[..., _CYC1]
 
 

@@ -52,3 +52,5 @@ def test_cross_equals_numpy_and_the_skew_operator():
     assert np.array_equal(cross(u, v), np.cross(u, v))
     assert np.allclose(cross(u, v[0, 0]), np.cross(u, v[0, 0]), rtol=0, atol=0)  # broadcast a single vector
     assert np.allclose(cross(u, v), (skew(u) @ v[..., None])[..., 0], rtol=1e-15, atol=1e-15)
+    with pytest.raises(ValueError, match="length 3"):
+        cross(u, np.ones(4))

@@ -193,6 +193,49 @@ def test_an_exact_fold_is_incomplete_not_a_wrong_count():
     assert (below.count, above.count) == (24, 20)
 
 
+#: Targets within ~1e-9 (relative) of a fold, found by bisecting count changes along random
+#: lines in κ (the review of the 1e-4 corrector tolerance): two of the 24 solutions are
+#: ~1e-4 apart and the endpoints nearly singular.  Before the endgame (Newton with the
+#: Jacobian recomputed at t = 1) and the polish on a rejected step, the fast tracker lost
+#: two paths in every γ run at five of them (status incomplete) while the previous
+#: implementation certified all six.
+NEAR_FOLDS = [
+    ([1.0269568246274587, 0.5117049075548767, 1.702480416401041], 0.7776312249855477,
+     [-0.029920169511249803, 0.118246906096724, -1.8914347900916684], [0.0, 0.0, 0.0]),
+    ([1.30737259803891, 0.6466289870951447, 1.1947041724007543], 1.3775349549814297,
+     [-0.03245324961174962, 0.048568152418364444, -0.04760701026849013], [0.0, 0.0, 0.0]),
+    ([0.8907971034407776, 0.5830533523288681, 1.4829627652539523], 0.33497558148750717,
+     [-0.09035628634299872, 0.11843875290023392, -0.24760100016025002], [0.0, 0.0, 0.0]),
+    ([1.146722178424178, 1.1610282243277308, 0.9680717977919053], 0.7495597831016186,
+     [-0.6885017056388745, 0.48082539364010807, 1.0379273732985093],
+     [-0.1416778584078184, -0.19043494867220498, -0.09837776309234178]),
+    ([0.7698465546091526, 1.7962815803100614, 1.099875907143814], 1.9236913778788396,
+     [-0.047219737238065634, -0.16012581252747737, 0.20302464100547535], [0.0, 0.0, 0.0]),
+    ([1.6490052627416842, 1.6542934215256888, 1.1275860098758557], 0.643022622167469,
+     [0.0764228732650235, -0.10136329543384454, -0.25140914463332076], [0.0, 0.0, 0.0]),
+]
+
+
+@pytest.mark.parametrize("A,h,kap,tau", NEAR_FOLDS)
+def test_near_a_fold_certified_with_the_previous_solvers_answer(A, h, kap, tau):
+    A, kap, tau = np.array(A), np.array(kap), np.array(tau)
+    new = R._solve_reduced(A, h, kap, tau)
+    old = R._solve_reduced(A, h, kap, tau, reference=True)
+    assert old.report.certified
+    assert new.report.certified and new.report.gamma_index == 0, new.report
+    assert len(new.y) == len(old.y)
+    X, Y = np.concatenate([new.y, new.alpha], 1), np.concatenate([old.y, old.alpha], 1)
+    assert np.abs(X[:, None] - Y[None]).max(axis=2).min(axis=1).max() < 1e-9
+
+
+def test_every_path_reaches_a_nearly_singular_endpoint():
+    """The last case above, one γ run: all 12 tracked paths end at t = 1 (10 without the endgame)."""
+    A, h, kap, tau = (np.array(v) if isinstance(v, list) else v for v in NEAR_FOLDS[-1])
+    res = T.track(T.LinearFamily.segment(T.hessian_matrix(A, h), np.zeros(3), np.zeros(3), kap, tau, T.GAMMAS[0]),
+                  T.permutation_start()[::2])
+    assert res.reached.all() and not res.diverged.any()
+
+
 def _warm_case():
     A = np.array([10.0, 12.0, 3.0]) / (25.0 / 3.0)
     k0, k1 = np.array([0.3, 1.0, 0.2]), np.array([0.31, 1.01, 0.21])
@@ -245,3 +288,10 @@ def test_equal_moments_without_a_certificate_are_incomplete():
     sol = solve_gyrostat(Spacecraft.from_principal(10.0, 10.0, 3.0), [0.001, 0.0, 0.0], 1.1e-3)
     assert not sol.report.certified and sol.status is Status.INCOMPLETE
     assert "equal" in sol.message and "NOT proved" in sol.message and sol.count > 0
+
+
+def test_a_taylor_order_below_two_is_refused():
+    fam = T.LinearFamily.segment(T.hessian_matrix(np.array([1.2, 1.0, 0.8]), 1.0), np.zeros(3), np.zeros(3),
+                                 np.array([0.1, 0.2, 0.3]), np.zeros(3), T.GAMMAS[0])
+    with pytest.raises(ValueError, match="at least 2"):
+        T.track(fam, T.permutation_start()[::2], order=1)

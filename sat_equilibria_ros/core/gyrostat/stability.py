@@ -78,9 +78,10 @@ def _undamped_batch(inertia, rotor_momentum, environment, dcms) -> tuple[np.ndar
 
 def _with_damper(A0, Jinv, Sy, w0: float, damping) -> np.ndarray:
     """A0 plus the damper's terms J⁻¹ ω0 D [y0]× δφ − J⁻¹ D δω (a new array; A0 if D = 0)."""
-    D = DampingModel.of(damping).matrix
-    if not D.any():
+    model = DampingModel.of(damping)
+    if model.is_zero:
         return A0
+    D = model.matrix
     A = A0.copy()
     A[:, 3:, :3] += Jinv @ (w0 * D @ Sy)
     A[:, 3:, 3:] -= Jinv @ D

@@ -27,10 +27,16 @@ Tracking, all m paths in one set of numpy calls per step (one t for all):
 * corrector: chord Newton with ONE batched inverse at the predicted point, every
   iteration required to contract; on the way it stops at a relative correction of 1e-4
   (the next predictor starts from there and its corrector takes the rest: measured, 1e-4
-  instead of 1e-6 saves a quarter of the time with the same endpoints and certificates on
+  instead of 1e-6 takes 15–20 % less time with the same endpoints and certificates on
   700 random targets), at t = 1 it goes down to each path's rounding floor |J⁻¹ r| (r = a
   few ulps of F's terms: at |κ| ~ 1e3 the large solutions have condition ~|κ|², see
   ``homotopy.py``);
+* endgame: at t = 1 the paths whose chord corrector did not converge get Newton with the
+  Jacobian recomputed (contraction ≤ 0.8, up to 40 iterations): near a fold two solutions
+  are closer than the corrector's error on the way and the endpoints nearly singular, so
+  Newton converges only linearly at first (without it, ~30 % of targets within 1e-3 of a
+  fold lost two paths in every γ run; with it, every such target the previous
+  implementation certifies is certified, with the same answer);
 * the inverse at the accepted point by one Newton–Schulz step from the chord inverse;
 * step control a priori, from the Taylor coefficients of every path: the remainder
   |w4| |Δs|⁴ and the ratio estimate |w3|/|w4| of the distance to the nearest branch point
@@ -184,6 +190,8 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     (or the path's rounding floor: the next step's predictor starts from there and its
     corrector removes the rest); at t = 1 it iterates down to the floor.  The Taylor
     recursion shares B = L1 + H(w1, ·) between orders (fewer small numpy calls per step)."""
+    if order < 2:
+        raise ValueError(f"Taylor order {order}: at least 2 (the step control uses the last two coefficients)")
     m = w0.shape[0]
     W, JI = w0.astype(complex).copy(), np.full((m, 6, 6), np.nan, complex)
     T = np.zeros(m)
@@ -198,21 +206,16 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     def Mh(u):                                   # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
         return (u[..., 0] @ Gh).reshape(-1, 6, 6)
 
-    t, s = 0.0, 0j
-    Jinv = _inverse(L0 + 2.0 * Mh(w))
-    h, it = 1.0, 0
-    inf = math.inf
-    while len(live) and it < max_iter:
-        # Taylor coefficients w1..w_p of w(s) at (w, s), and the step they allow:
-        # Df w_k = −R_k, R_1 = c1 + L1 w0, R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l); with
-        # B = L1 + H(w1, ·): R_2 = (L1 + ½ H(w1, ·)) w1 and, for k ≥ 3,
+    def taylor(w, Jinv) -> list:
+        # Taylor coefficients w0..w_p of w(s) at (w, s): Df w_k = −R_k, R_1 = c1 + L1 w0,
+        # R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l); with B = L1 + H(w1, ·):
+        # R_2 = (L1 + ½ H(w1, ·)) w1 and, for k ≥ 3,
         # R_k = B w_{k−1} + Σ_{2 ≤ j < k/2} H(w_j, w_{k−j}) + [k even] ½ H(w_{k/2}, w_{k/2})
         nJ = -Jinv
         w1 = nJ @ (c1 + L1 @ w)
         hM = [None, Mh(w1)]                      # hM[j] = ½ H w_j as a matrix
         ws = [w, w1, nJ @ ((L1 + hM[1]) @ w1)]
-        if order >= 3:
-            NB = nJ @ (L1 + 2.0 * hM[1])
+        NB = nJ @ (L1 + 2.0 * hM[1]) if order >= 3 else None
         for k in range(3, order + 1):
             if len(hM) <= k // 2:
                 hM.append(Mh(ws[len(hM)]))
@@ -225,6 +228,43 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
                 term = hM[k // 2] @ ws[k // 2]
                 r = term if r is None else r + term
             ws.append(nxt if r is None else nxt + nJ @ r)
+        return ws
+
+    def endgame(wq, ok, first, scale, fl, Ln, cn, Jpi, Mq):
+        # at t = 1, paths whose chord corrector did not converge: Newton with the Jacobian
+        # recomputed, contraction ≤ 0.8 — near a fold the endpoint is nearly singular and
+        # Newton converges only linearly (rate ½) until it is closer than the two merging
+        # solutions are to each other; the certificate judges the endpoints afterwards
+        fix = np.flatnonzero(~ok & np.isfinite(wq).all(axis=(1, 2)) & (first < delta_max))
+        if not len(fix):
+            return wq, ok, Jpi, Mq
+        wf, sf = wq[fix], scale[fix]
+        ff = np.broadcast_to(fl, ok.shape)[fix]
+        alive, done, lastf = np.ones(len(fix), bool), np.zeros(len(fix), bool), np.full(len(fix), inf)
+        for _ in range(40):
+            Mw = Mh(wf)
+            d = _inverse(Ln + 2.0 * Mw) @ (cn + (Ln + Mw) @ wf)
+            nd = np.abs(d).max(axis=(1, 2)) / sf
+            move = alive & ~done & (nd <= 0.8 * lastf + 1e-13 + ff)   # NaN never moves
+            alive &= done | move
+            wf = np.where(move[:, None, None], wf - d, wf)
+            lastf = np.where(move, nd, lastf)
+            done |= move & (nd <= np.maximum(1e-12, ff))
+            if not (alive & ~done).any():
+                break
+        wq, ok, Mq = wq.copy(), ok.copy(), Mq.copy()
+        wq[fix], Mq[fix] = wf, Mh(wf)
+        ok[fix] = lastf < np.maximum(1e-9, 4.0 * ff)     # the last step taken, as the corrector's test
+        Jpi = Jpi.copy()
+        Jpi[fix] = _inverse(Ln + 2.0 * Mq[fix])
+        return wq, ok, Jpi, Mq
+
+    t, s = 0.0, 0j
+    Jinv = _inverse(L0 + 2.0 * Mh(w))
+    h, it = 1.0, 0
+    inf = math.inf
+    while len(live) and it < max_iter:
+        ws = taylor(w, Jinv)
         sc = 1.0 + np.abs(w).max(axis=(1, 2))
         n_prev = np.abs(ws[-2]).max(axis=(1, 2)) / sc
         n_last = np.maximum(np.abs(ws[-1]).max(axis=(1, 2)) / sc, 1e-300)
@@ -284,6 +324,8 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
                 elif np.all(~ok | (nd <= np.maximum(goal, fl))):
                     break
             ok = ok & (first < delta_max) & (last < np.maximum(1e-9 if final else 10.0 * tol, 4.0 * fl))
+            if final and not ok.all():
+                wq, ok, Jpi, Mq = endgame(wq, ok, first, scale, fl, Ln, cn, Jpi, Mq)
             if ok.all() or h < h_min or it >= max_iter:
                 break
             h *= 0.5
@@ -295,7 +337,7 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             continue
         t, s, w = tn, sn, wq
         # one Newton–Schulz step: the inverse at w (Mq: ½H at the last iterate but one, a
-        # corrector step ≤ tol away — the Taylor coefficients need no more)
+        # corrector step ≤ 10·tol away — the Taylor coefficients need no more)
         Jinv = Jpi @ (_I2 - (Ln + 2.0 * Mq) @ Jpi)
         gone = np.abs(w).max(axis=(1, 2)) > big
         if gone.any():                      # to infinity: drop those paths
