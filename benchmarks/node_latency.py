@@ -27,6 +27,16 @@ from sat_equilibria_ros.ros.qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS  # 
 from test.ros.test_node import DAMPING, J, T  # noqa: E402
 from test.ros_harness import Harness  # noqa: E402
 
+#: The node's parameters here: the inertia is sent once, so it must not go stale (the default
+#: stale_timeout_s = 5 s) while a slow phase of the VM stretches the run; staleness has its tests.
+NODE_PARAMS = {"damping": DAMPING, "max_rate_hz": 1000.0, "stale_timeout_s": 0.0}
+
+
+def await_target(h: Harness, n_before: int, what: str) -> None:
+    """Spin until a new target arrives; a lost one stops the benchmark (never a silent 5 s sample)."""
+    if not h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5):
+        raise SystemExit(f"node_latency: no target_attitude within 5 s after {what}")
+
 
 def percentiles(xs) -> str:
     a = np.asarray(xs) * 1e3
@@ -45,7 +55,7 @@ def torque_to_target(h: Harness, messages: int, pause_s: float = 0.0) -> list[fl
         n_before = len(h.received["target_attitude"])
         t0 = time.perf_counter()
         h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
-        h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
+        await_target(h, n_before, f"torque {k}")
         lat.append(time.perf_counter() - t0)
         if pause_s:
             h.spin_for(pause_s)
@@ -56,7 +66,7 @@ def target_latency_with_uncertainty(messages: int) -> list[float]:
     """Torque in → target out with the Monte Carlo on (1000 samples and the fold margin in
     sigma, refreshed as the torque moves, as the node does): it runs a step per executor turn
     after the target, so an input waits for at most one step."""
-    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0, **UNCERTAINTY})
+    h = Harness({**NODE_PARAMS, **UNCERTAINTY})
     lat: list[float] = []
     try:
         h.send_inertia(J, 1.0)
@@ -73,7 +83,7 @@ def target_latency_gyrostat(messages: int) -> list[float]:
     homotopy, continued from the previous solve as the node does)."""
     from msg_adapters import vector_to_msg
 
-    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    h = Harness({**NODE_PARAMS})
     lat: list[float] = []
     try:
         rotor = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
@@ -97,7 +107,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--messages", type=int, default=400)
     args = ap.parse_args()
-    h = Harness({"damping": DAMPING, "max_rate_hz": 1000.0})
+    h = Harness({**NODE_PARAMS})
     try:
         h.send_inertia(J, 1.0)
         h.send_torque(T, 1.0)
@@ -116,7 +126,7 @@ def main() -> int:
             n_before = len(h.received["target_attitude"])
             t0 = time.perf_counter()
             h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
-            h.spin_until(lambda: len(h.received["target_attitude"]) > n_before, timeout=5)
+            await_target(h, n_before, f"torque {k}")
             node_lat.append(time.perf_counter() - t0)
             engine_us.append(h.node.last_advice.solve_time_us)
             n_echo = len(echoed)
