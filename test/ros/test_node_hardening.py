@@ -388,7 +388,9 @@ def test_an_idle_node_at_max_rate_1000_hz_does_not_burn_a_core():
         cpu0, wall0 = time.process_time(), time.perf_counter()
         h.spin_for(2.0)
         share = (time.process_time() - cpu0) / (time.perf_counter() - wall0)
-        assert share < 0.25, f"idle node used {share:.0%} of a core"
+        # measured: a 1 kHz timer left running costs ~98 % of a core; idle, the harness's own
+        # polling (spin_once every 10 ms) costs 11–28 % as this VM's speed drifts
+        assert share < 0.5, f"idle node used {share:.0%} of a core"
     finally:
         h.close()
 
