@@ -201,6 +201,7 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     Gh = 0.5 * G
     absGh = np.abs(Gh)
     g = fam.gamma
+    inf = math.inf
     w = W[..., None].copy()                      # column vectors (m, 6, 1) throughout
 
     def Mh(u):                                   # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
@@ -262,7 +263,6 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     t, s = 0.0, 0j
     Jinv = _inverse(L0 + 2.0 * Mh(w))
     h, it = 1.0, 0
-    inf = math.inf
     while len(live) and it < max_iter:
         ws = taylor(w, Jinv)
         sc = 1.0 + np.abs(w).max(axis=(1, 2))
@@ -306,8 +306,7 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
                 if n == 0:
                     first = last = nd
                     continue
-                contracts = nd <= 0.5 * last + 1e-13 + fl
-                if floor is None and (final or n >= 3 or not contracts.all()):
+                if floor is None and (final or n >= 3 or not (nd <= 0.5 * last + 1e-13).all()):
                     # the rounding floor of F (a few ulps of its terms, fixed phases) through
                     # J⁻¹: the level below which Newton cannot converge (large |κ|)
                     aw = np.abs(wp)
@@ -315,8 +314,7 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
                     floor = np.abs(Jpi @ (_NOISE_PHASES[:, None] * _EPS_NOISE * size)).max(axis=(1, 2)) / scale
                     ok = ok & (floor < 1e-6)
                     fl = floor
-                    contracts = nd <= 0.5 * last + 1e-13 + fl
-                ok = ok & contracts
+                ok = ok & (nd <= 0.5 * last + 1e-13 + fl)     # contraction, down to the floor
                 last = nd
                 if floor is None:
                     if nd.max() <= goal:
