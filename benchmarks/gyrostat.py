@@ -102,8 +102,8 @@ def main() -> int:
             ("Earth-Moon L4", TidalEnvironment.libration("L4", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON))]
     solve_gyrostat(SC, [0.0, 0.01, 0.0], envs[0][1])  # warm-up
     gauge = core_solve_us(np.random.default_rng(0))
-    print(f"VM speed gauge: the core solve (seed 000, benchmarks/solve.py's workload) {gauge:.1f} us median in this "
-          "run (the ms targets are absolute; this VM's speed drifts ~1.5x between phases)")
+    print(f"VM speed gauge: the core solve (seed 000) at 300 random points of (-1, 1)^3, {gauge:.1f} us median in this "
+          "run (the ms targets are absolute; this VM's speed drifts 1.5-3x between phases)")
     print("Gyrostat direct problem per point (10/12/3 kg·m², zero torque), median of "
           f"{args.points} random κ directions, ms")
     print("  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   same answers  target")

@@ -196,7 +196,7 @@ def test_an_exact_fold_is_incomplete_not_a_wrong_count():
 #: Targets within ~1e-9 (relative) of a fold, found by bisecting count changes along random
 #: lines in κ (the review of the 1e-4 corrector tolerance): two of the 24 solutions are
 #: ~1e-4 apart and the endpoints nearly singular.  Before the endgame (Newton with the
-#: Jacobian recomputed at t = 1) and the polish on a rejected step, the fast tracker lost
+#: Jacobian recomputed at t = 1), the fast tracker lost
 #: two paths in every γ run at five of them (status incomplete) while the previous
 #: implementation certified all six.
 NEAR_FOLDS = [
