@@ -36,6 +36,7 @@ from mcap.stream_reader import StreamReader
 from ..errors import LogError
 from .definitions import LIBRARY, share_directory
 from .mcap_file import McapFile
+from .untrusted import open_regular
 
 __all__ = ["BagMessage", "MAX_CHUNK_BYTES", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover",
            "scan"]
@@ -109,7 +110,7 @@ def _parse_record(buf: bytes) -> McapRecord | None:
 def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
     """Records of the data section (chunks opened), up to the footer or the first damage."""
     res = state.result
-    with open(path, "rb") as f:
+    with open_regular(path) as f:  # (a FIFO would block: refused)
         f.seek(0, io.SEEK_END)
         size = res.file_bytes = f.tell()
         f.seek(0)

@@ -15,11 +15,10 @@ import os
 import re
 from pathlib import Path
 
-import yaml
-
 from ..errors import LogError
 from .bag import list_topics, recover, scan
 from .definitions import FileSummary, TopicSummary, metadata_yaml, parse_qos_yaml
+from .untrusted import MAX_YAML_BYTES, load_yaml, read_regular, regular_file
 
 METADATA_FILE = "metadata.yaml"
 _INDEX = re.compile(r"_(\d+)\.mcap$")
@@ -29,20 +28,46 @@ def is_bag_directory(path: Path) -> bool:
     return path.is_dir() and ((path / METADATA_FILE).is_file() or any(path.glob("*.mcap")))
 
 
+def listed_files(directory: Path) -> list[str]:
+    """``relative_file_paths`` of ``DIR/metadata.yaml`` ([] without one), read as untrusted
+    (``untrusted.load_yaml``: bounded, no aliases) and type-checked; ``LogError`` for a
+    metadata file that is not a regular file or not rosbag2's metadata."""
+    meta = directory / METADATA_FILE
+    if not regular_file(meta, missing_ok=True):
+        return []
+    doc = load_yaml(read_regular(meta, MAX_YAML_BYTES), str(meta))
+    if doc is None:
+        return []  # an empty file (a crash while it was written)
+    info = doc.get("rosbag2_bagfile_information", {}) if isinstance(doc, dict) else None
+    paths = info.get("relative_file_paths", []) if isinstance(info, dict) else None
+    if not isinstance(paths, list) or not all(isinstance(p, str) for p in paths):
+        what = ("rosbag2_bagfile_information is not a mapping" if paths is None
+                else f"relative_file_paths is {_describe(paths)}, not a list of file names")
+        raise LogError(f"{meta}: not a rosbag2 metadata file ({what})")
+    return paths
+
+
+def _describe(value: object) -> str:
+    if isinstance(value, list):
+        bad = next(p for p in value if not isinstance(p, str))
+        return f"a list holding {type(bad).__name__} {str(bad)[:40]!r}"
+    return f"{type(value).__name__} {str(value)[:40]!r}"
+
+
 def bag_files(directory: Path) -> list[Path]:
     """The MCAP files of a bag directory in order: those ``metadata.yaml`` lists (and exist),
-    then any other ``*.mcap`` (a file the metadata does not list yet: a crash), by index."""
+    then any other ``*.mcap`` (a file the metadata does not list yet: a crash), by index.
+    ``LogError`` for one that is not a regular file (a FIFO would block the read)."""
+    here = directory.resolve()
     listed: list[Path] = []
-    meta = directory / METADATA_FILE
-    if meta.is_file():
-        try:
-            info = (yaml.safe_load(meta.read_text(encoding="utf-8")) or {}).get("rosbag2_bagfile_information", {})
-            listed = [directory / str(p) for p in info.get("relative_file_paths", [])]
-        except (yaml.YAMLError, AttributeError, OSError) as err:
-            raise LogError(f"{meta}: not a rosbag2 metadata file ({err})") from None
-    listed = [p for p in listed if p.is_file() and p.resolve().parent == directory.resolve()]
+    for name in dict.fromkeys(listed_files(directory)):
+        p = directory / name
+        if Path(os.path.normpath(here / name)).parent == here and regular_file(p, missing_ok=True):
+            listed.append(p)  # (a name outside the directory, or missing, is not this bag's)
     others = sorted((p for p in directory.glob("*.mcap") if p not in listed),
                     key=lambda p: (int(m.group(1)) if (m := _INDEX.search(p.name)) else 1 << 30, p.name))
+    for p in others:
+        regular_file(p)
     return listed + others
 
 
@@ -55,10 +80,8 @@ def log_files(paths: list[Path]) -> list[Path]:
             if not files:
                 raise LogError(f"{p}: a directory without MCAP files (not a bag)")
             out += files
-        elif p.is_file():
+        elif regular_file(p):
             out.append(p)
-        else:
-            raise LogError(f"no such log: {p}")
     return out
 
 

@@ -24,6 +24,8 @@ from typing import Any
 import yaml
 
 from .. import __version__
+from ..errors import LogError
+from .untrusted import load_yaml
 
 PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
@@ -180,9 +182,9 @@ def _dump_yaml(data: Any) -> str:
 
 def parse_qos_yaml(text: str) -> list[dict[str, Any]]:
     """``offered_qos_profiles`` text back to its list of mappings ([] when empty or not YAML)."""
-    try:
-        qos = yaml.safe_load(text) if text else []
-    except yaml.YAMLError:
+    try:  # (the text comes from a file: no aliases, bounded, as metadata.yaml)
+        qos = load_yaml(text, "offered_qos_profiles") if text else []
+    except LogError:
         return []
     return qos if isinstance(qos, list) else []
 
