@@ -25,7 +25,7 @@ import zlib
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 from mcap.data_stream import ReadDataStream
 from mcap.exceptions import EndOfFile
@@ -38,7 +38,8 @@ from .definitions import LIBRARY, share_directory
 from .mcap_file import McapFile
 from .untrusted import open_regular
 
-__all__ = ["BagMessage", "MAX_CHUNK_BYTES", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover",
+__all__ = ["BagMessage", "CHUNK_FLOOR_BYTES", "FILE_FLOOR_BYTES", "MAX_CHUNK_BYTES", "MAX_CHUNK_RATIO",
+           "MAX_FILE_RATIO", "ScanResult", "TopicInfo", "list_topics", "read_messages", "recover",
            "scan"]
 
 _MAGIC = b"\x89MCAP0\r\n"
@@ -47,11 +48,29 @@ _RECORD_HEAD = struct.Struct("<BQ")
 #: about 1 MiB; a chunk that claims or decompresses to more is treated as damage (the read
 #: stops there): a small file must not expand to gigabytes in memory.
 MAX_CHUNK_BYTES = 64 * 1024 * 1024
-#: A chunk above 1 MiB may expand at most this many times (CDR compresses 2–10×; a bomb
-#: 1000× and more), and a whole file at most this many times its size (or 256 MiB).
-MAX_EXPANSION = 200
-_FREE_CHUNK = 1024 * 1024
-_FREE_TOTAL = 256 * 1024 * 1024
+#: Expansion limits, so that what a read costs (time and memory) is bounded by the bytes on
+#: disk (issue 17.2).  Measured on this package's recorder (zstd, ~1 MiB chunks, stamps
+#: advancing): Vector3Stamped 7.7× per chunk (3× over the file, the message indexes are not
+#: compressed), DiagnosticStatus with ten key/values 49× (14×), a constant 24-pose PoseArray
+#: 120× (48×), constant 1 kB strings 150× (42×), constant 10 kB strings 800× (317×); lz4
+#: about half of zstd.  A chunk of zeros compresses 5 000–30 000× (1 MiB to 40–200 bytes).
+#:
+#: * every chunk may expand at most ``MAX_CHUNK_RATIO`` times its compressed size (above
+#:   ``CHUNK_FLOOR_BYTES``, which any chunk may hold: a flush of a few messages, a single
+#:   blank image): 1000× is above every honest chunk measured and below any bomb;
+#: * the chunks of a file together at most ``MAX_FILE_RATIO`` times the file's size, or
+#:   ``FILE_FLOOR_BYTES`` for a small file: 200× is four times the most any advisor log
+#:   measured reaches over a whole file (48×); the floor (8 recorder chunks) lets a short
+#:   honest recording of highly repetitive messages read whatever its ratio, and bounds
+#:   what a tiny hostile file can cost (a few seconds of ``report``).
+#:
+#: The claims of every chunk are summed before anything is read (a file over either limit
+#: is refused at once with a ``LogError``); each chunk is then decompressed with a hard
+#: output limit of what it claims.
+MAX_CHUNK_RATIO = 1000
+CHUNK_FLOOR_BYTES = 64 * 1024
+MAX_FILE_RATIO = 200
+FILE_FLOOR_BYTES = 8 * 1024 * 1024
 
 
 @dataclass(frozen=True)
@@ -121,7 +140,8 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
                 return
             raise LogError(f"{path}: not an MCAP file (no MCAP magic at its start)")
         res.readable_bytes = f.tell()
-        budget = max(_FREE_TOTAL, MAX_EXPANSION * size)  # decompressed bytes this file may hold
+        _check_expansion(path, f, size)
+        f.seek(len(_MAGIC))
         while True:
             start = f.tell()
             head = f.read(_RECORD_HEAD.size)
@@ -141,15 +161,15 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
             body = f.read(length)
             try:
                 record = _parse_record(head + body)
-                if isinstance(record, Chunk):
-                    budget -= record.uncompressed_size
-                    if budget < 0:
-                        raise LogError(f"the chunks expand beyond {MAX_EXPANSION}× the file's size "
-                                       "(a decompression bomb?)")
-                    inner: Iterable[McapRecord] = _open_chunk(record)
-                else:
-                    inner = [record] if record else []
-            except Exception as exc:  # CRC mismatch, bad compression, malformed fields
+            except Exception as exc:  # malformed fields
+                res.reason = f"unreadable record at offset {start}: {type(exc).__name__}: {exc}"
+                return
+            if isinstance(record, Chunk):
+                _check_ratio(path, start, record.uncompressed_size, len(record.data))  # (checked before, too)
+            try:
+                inner: Iterable[McapRecord] = _open_chunk(record) if isinstance(record, Chunk) else \
+                    [record] if record else []
+            except Exception as exc:  # CRC mismatch, bad compression
                 res.reason = f"unreadable record at offset {start}: {type(exc).__name__}: {exc}"
                 return
             res.readable_bytes = f.tell()
@@ -182,17 +202,63 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
 
 
 _CHUNK_OPCODE = 0x06
+_CHUNK_HEAD = struct.Struct("<QQQII")  # start, end, uncompressed size, crc, compression length
+
+
+def _check_ratio(path: str | Path, offset: int, claimed: int, compressed: int) -> None:
+    """``LogError`` for a chunk that expands over ``MAX_CHUNK_RATIO`` (above the floor)."""
+    if claimed > max(CHUNK_FLOOR_BYTES, MAX_CHUNK_RATIO * compressed) and claimed <= MAX_CHUNK_BYTES:
+        raise LogError(f"{path}: the chunk at offset {offset} expands {claimed / max(compressed, 1):.0f}× "
+                       f"({compressed} bytes to {claimed}), over the limit of {MAX_CHUNK_RATIO}×: "
+                       "a decompression bomb? (refused)")
+
+
+def _check_expansion(path: str | Path, f: BinaryIO, size: int) -> None:
+    """Refuse (``LogError``) a file whose chunks claim, together, more than ``MAX_FILE_RATIO``
+    times its size (or ``FILE_FLOOR_BYTES``), or one chunk over ``MAX_CHUNK_RATIO``: a pass
+    over the record heads that reads only the fixed fields of each chunk, before any data.
+
+    It frames records as ``_records`` does and stops where that read would (truncation, an
+    opcode 0, a chunk over ``MAX_CHUNK_BYTES``, fields that do not fit the record: damage,
+    reported by the read itself).  A chunk decompresses to at most what it claims, so the
+    claims bound what the read can cost."""
+    budget = max(FILE_FLOOR_BYTES, MAX_FILE_RATIO * size)
+    total = 0
+    offset = f.seek(len(_MAGIC))
+    while True:
+        head = f.read(_RECORD_HEAD.size)
+        if len(head) < _RECORD_HEAD.size:
+            return
+        opcode, length = _RECORD_HEAD.unpack(head)
+        end = offset + _RECORD_HEAD.size + length
+        if opcode == 0 or end > size or (opcode == _CHUNK_OPCODE and length > MAX_CHUNK_BYTES):
+            return
+        if opcode == _CHUNK_OPCODE:
+            fields = f.read(_CHUNK_HEAD.size)
+            if len(fields) < _CHUNK_HEAD.size:
+                return
+            _, _, claimed, _, compression_length = _CHUNK_HEAD.unpack(fields)
+            fixed = _CHUNK_HEAD.size + compression_length + 8  # ... then the records' length, the records
+            if fixed > length:
+                return
+            f.seek(compression_length, io.SEEK_CUR)
+            compressed = struct.unpack("<Q", f.read(8))[0]
+            if compressed > length - fixed or claimed > MAX_CHUNK_BYTES:
+                return
+            _check_ratio(path, offset, claimed, compressed)
+            total += claimed
+            if total > budget:
+                raise LogError(f"{path}: its chunks expand to more than {budget} bytes, over the limit of "
+                               f"{MAX_FILE_RATIO}× the file's {size} bytes (or {FILE_FLOOR_BYTES >> 20} MiB): "
+                               "a decompression bomb? (refused)")
+        offset = f.seek(end)
 
 
 def _open_chunk(chunk: Chunk) -> Iterator[McapRecord]:
-    """The records of a chunk, decompressed with a hard output limit (``MAX_CHUNK_BYTES``, and
-    ``MAX_EXPANSION`` times its compressed size above 1 MiB) whatever the chunk claims,
-    CRC-checked, then parsed one record at a time (mcap's record readers)."""
+    """The records of a chunk, decompressed with a hard output limit (what it claims, at most
+    ``MAX_CHUNK_BYTES``), CRC-checked, then parsed one record at a time (mcap's record readers)."""
     if chunk.uncompressed_size > MAX_CHUNK_BYTES:
         raise LogError(f"chunk claims {chunk.uncompressed_size} bytes uncompressed, over the limit {MAX_CHUNK_BYTES}")
-    if chunk.uncompressed_size > max(_FREE_CHUNK, MAX_EXPANSION * len(chunk.data)):
-        raise LogError(f"chunk expands {chunk.uncompressed_size / max(len(chunk.data), 1):.0f}× "
-                       f"(over {MAX_EXPANSION}×: a decompression bomb?)")
     data = chunk.data
     if chunk.compression == "zstd":
         import zstandard
