@@ -75,10 +75,16 @@ def timeline(files: list[Path]) -> Timeline:
                 tl.angle_deg.append(math.degrees(float(rotation_angle(current, target))))
         elif leaf == "classification":
             v = {kv.key: kv.value for kv in m.msg.values}
-            count, stable = _int(v.get("equilibria_count")), _int(v.get("stable_count"))
-            if count is None or stable is None or v.get("status") in ("stale", "solver_failed", "incomplete",
-                                                                      "inactive", "inputs_dropped"):
-                tl.events.append((t, "rejected", m.msg.message))
+            if not v.get("equilibria_count") or not v.get("stable_count") or v.get("status") in (
+                    "stale", "solver_failed", "incomplete", "inactive", "inputs_dropped"):
+                tl.events.append((t, "rejected", m.msg.message))  # (no solve: no counts)
+                continue
+            count, stable = _count(v["equilibria_count"]), _count(v["stable_count"])
+            if count is None or stable is None or stable > count:  # not the advisor's: skipped, said
+                problems.undecodable.append(
+                    f"{m.topic} at log time {m.log_time_ns}: unusable classification (equilibria_count "
+                    f"{_clip(v['equilibria_count'])}, stable_count {_clip(v['stable_count'])}: not counts "
+                    f"0–{MAX_COUNT})")
                 continue
             tl.t_class.append(t)
             tl.abc.append(tuple(_finite_or_nan(v.get(k, "")) for k in "abc"))
@@ -109,11 +115,23 @@ def _target(msg) -> np.ndarray | None:
     return None if q is None else dcm_from_quaternion_xyzw(q)
 
 
-def _int(text: str | None) -> int | None:
+#: Most equilibria a classification can count: at most 24 isolated ones (core/solve/spectral.py),
+#: 24 representatives of a continuum; a recorded count beyond is not the advisor's (a log may
+#: hold anything: a 309-digit count overflowed the plot, and no report was made).
+MAX_COUNT = 24
+
+
+def _count(text: str) -> int | None:
+    """A recorded count (0–``MAX_COUNT``), None for anything else (a long text is not parsed)."""
     try:
-        return int(text) if text is not None else None
+        value = int(text) if len(text) <= 10 else -1
     except ValueError:
         return None
+    return value if 0 <= value <= MAX_COUNT else None
+
+
+def _clip(text: str) -> str:
+    return repr(text) if len(text) <= 24 else f"{text[:20]!r}… ({len(text)} characters)"
 
 
 def _finite_or_nan(text: str) -> float:
