@@ -15,7 +15,7 @@ setup(
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml") + glob("config/*.json"))),
         (f"share/{PACKAGE}/launch", glob("launch/*.launch.py")),
     ],
-    install_requires=["setuptools", "numpy", "scipy", "PyYAML"],
+    install_requires=["setuptools", "numpy", "scipy", "mpmath", "PyYAML"],
     extras_require={
         "log": ["mcap", "mcap-ros2-support"],
         "plot": ["matplotlib"],

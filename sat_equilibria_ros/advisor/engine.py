@@ -22,7 +22,7 @@ from ..core.margins import Margin, equilibrium_margin
 from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
 from ..core.solve import DimensionalSolution, Status, solve_dimensional
-from ..core.stability import StabilityBatch, assess_batch
+from ..core.stability import DEFAULT_TOL, StabilityBatch, assess_batch
 from ..errors import SolverError
 from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, confidence_steps
 from .tracking import TargetTracker
@@ -87,12 +87,18 @@ class Advice:
     def stable_count(self) -> int:
         return int(self.stability.stable_mask.sum())
 
+    @property
+    def undecided_count(self) -> int:
+        """Equilibria whose verdict rounding could decide (``core.verdicts``): never targets."""
+        return int(self.stability.undecided_mask.sum())
+
     def values(self) -> dict[str, str]:
         """The classification's key/values (strings, as DiagnosticStatus carries them)."""
         abc = getattr(self.solution, "abc", None) or (math.nan, math.nan, math.nan)
         return {
             "equilibria_count": str(self.solution.count),
             "stable_count": str(self.stable_count),
+            "undecided_count": str(self.undecided_count),
             "region": self.region,
             "a": f"{abc[0]:.9g}", "b": f"{abc[1]:.9g}", "c": f"{abc[2]:.9g}",
             "target_index": "" if self.target_index is None else str(self.target_index),
@@ -225,7 +231,7 @@ class AdvisorEngine:
             # a continuum's members are representatives, not targets: advise on isolated ones only
             dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
             stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
-                                quadruples=sol.equilibria.quadruples)
+                                quadruples=sol.equilibria.quadruples, torque=sol.torque_body)
         self._solved = _Solved(key, self.config, sol, dcms, stab)
         stable = stab.stable_mask
         update = self.tracker.update(dcms, stable, attitude_dcm)
@@ -235,7 +241,8 @@ class AdvisorEngine:
         distance = math.nan  # filled in by ``complete`` (not needed for the target)
         degenerate = bool(sol.equilibria.degenerate.any())
         region = sol.status.value if sol.status is not Status.ISOLATED else region_label(sol.count, degenerate)
-        level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate)
+        level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate,
+                                       undecided=int(stab.undecided_mask.sum()))
         return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events,
                       config=self.config)
 
@@ -280,7 +287,8 @@ class AdvisorEngine:
             distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
             margin = margin and isinstance(sol, DimensionalSolution)
         degenerate = bool(sol.equilibria.degenerate.any())
-        level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate, cfg)
+        level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate, cfg,
+                                       undecided=advice.undecided_count)
         value = None
         if margin and advice.target_index is not None:
             i = advice.target_index
@@ -353,8 +361,18 @@ class AdvisorEngine:
         return d
 
     def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
-                 degenerate: bool, cfg: EngineConfig | None = None) -> tuple[Level, str]:
+                 degenerate: bool, cfg: EngineConfig | None = None, undecided: int = 0) -> tuple[Level, str]:
         cfg = cfg or self.config
+        level, message = self._verdict_base(sol, n_stable, index, distance, degenerate, cfg)
+        if undecided and level is not Level.ERROR:
+            # counted apart, never a target: the error bound straddles an edge of the band
+            message += (f"; {undecided} undecided (rounding could decide their stability: the error bound "
+                        f"straddles the ±{DEFAULT_TOL:g} ω0 band; never a target)")
+            level = Level.WARN
+        return level, message
+
+    def _verdict_base(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
+                      degenerate: bool, cfg: EngineConfig) -> tuple[Level, str]:
         if sol.status is Status.INCOMPLETE:
             return Level.ERROR, f"solver failed: {sol.message}; no target"
         if sol.status is not Status.ISOLATED:

@@ -29,7 +29,12 @@ Verdicts (``tol`` relative to ω0, default 1e-9): ``unstable`` if some Re λ > t
 to the right of the band, some inside it: the linear test is inconclusive — for the
 undamped, torque-free problem these are the linearly stable, Lyapunov-stable Beletsky–Likins
 attitudes).  A degenerate (fold) equilibrium has a zero eigenvalue, so it is never
-``asymptotically_stable``.
+``asymptotically_stable``.  Each verdict is decided on an interval of the largest real part
+that bounds the rounding (``verdicts``: the eigensolver's backward error, the entries'
+rounding, the equilibrium's residual, each eigenvalue's condition number); where the
+interval straddles an edge of the band the verdict is ``undecided`` — unless higher
+precision (``stability_mp``, for at most ``escalate`` mirror pairs) decides it.  Mirror
+partners (the half-turn about the orbit normal) always share one verdict.
 
 Characteristic polynomial (seed 000 (4.3)): ``charpoly`` holds a0..a6 of the monic
 det(μ I − A_u/ω0) of the UNDAMPED linearization in the dimensionless μ = λ/ω0 (a0 = 1;
@@ -40,6 +45,7 @@ of the undamped system (an all-imaginary spectrum has an even polynomial).
 from __future__ import annotations
 
 import enum
+import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -48,6 +54,9 @@ import numpy as np
 
 from ..errors import InvalidDamping, InvalidInertia, SolverError
 from .attitude import skew
+from .environment import TidalEnvironment
+from .stability_error import entry_error, equilibrium_offset
+from .verdicts import ENTRY_ROUNDING, EPS, decide, mirror_partners
 
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
@@ -59,6 +68,14 @@ class Verdict(str, enum.Enum):
     ASYMPTOTICALLY_STABLE = "asymptotically_stable"
     MARGINAL = "marginal"
     UNSTABLE = "unstable"
+    #: rounding could decide it (the error bound straddles an edge of the band): never a target
+    UNDECIDED = "undecided"
+
+
+#: ``verdicts`` codes → Verdict
+VERDICT_OF_CODE = (Verdict.ASYMPTOTICALLY_STABLE, Verdict.MARGINAL, Verdict.UNSTABLE, Verdict.UNDECIDED)
+#: mirror pairs decided in higher precision per assessment, at most (~0.1–0.3 s each)
+DEFAULT_ESCALATE = 4
 
 
 @dataclass(frozen=True)
@@ -128,6 +145,8 @@ class StabilityResult:
     max_real_part_normalized: float
     charpoly: np.ndarray
     verdict: Verdict
+    #: (lo, hi): the largest Re λ/ω0 lies in it, rounding included (``verdicts``)
+    max_real_part_interval: tuple[float, float] = (math.nan, math.nan)
 
     @property
     def asymptotically_stable(self) -> bool:
@@ -137,6 +156,7 @@ class StabilityResult:
         """JSON-friendly (the CLI's per-equilibrium ``stability`` object)."""
         return {"verdict": self.verdict.value, "max_real_part_per_s": self.max_real_part,
                 "max_real_part_per_w0": self.max_real_part_normalized,
+                "max_real_part_interval_per_w0": list(self.max_real_part_interval),
                 "eigenvalues_per_w0": [[float(e.real), float(e.imag)] for e in self.eigenvalues_normalized],
                 "charpoly_undamped": self.charpoly.tolist()}
 
@@ -305,6 +325,8 @@ class StabilityBatch:
     #: (n,) gyrostat without torque: the potential has a strict minimum on SO(3) (the
     #: sufficient condition (3.3) of seed 001); None where it is not defined (the core path)
     lagrange_stable: np.ndarray | None = None
+    #: (n, 2) the interval (lo, hi) of the largest Re λ/ω0 each verdict was decided on
+    interval: np.ndarray | None = None
 
     @cached_property
     def charpoly(self) -> np.ndarray:
@@ -318,14 +340,20 @@ class StabilityBatch:
     def stable_mask(self) -> np.ndarray:
         return np.array([v is Verdict.ASYMPTOTICALLY_STABLE for v in self.verdicts], dtype=bool)
 
+    @property
+    def undecided_mask(self) -> np.ndarray:
+        return np.array([v is Verdict.UNDECIDED for v in self.verdicts], dtype=bool)
+
     def results(self) -> list[StabilityResult]:
         w0 = self.mean_motion
         ev = self.eigenvalues_normalized
         evs = ev * w0
         mr = self.max_real_part_normalized
         cp = self.charpoly
+        n = len(ev)
+        iv = [tuple(r) for r in self.interval.tolist()] if self.interval is not None else [(math.nan, math.nan)] * n
         return [StabilityResult(*fields) for fields in
-                zip(range(len(ev)), list(evs), list(ev), (mr * w0).tolist(), mr.tolist(), list(cp), self.verdicts)]
+                zip(range(n), list(evs), list(ev), (mr * w0).tolist(), mr.tolist(), list(cp), self.verdicts, iv)]
 
 
 #: Representative of each member of a sign quadruple (see ``assess_batch``), tiled.
@@ -346,6 +374,12 @@ def _source(source, inertia, mean_motion):
     return (*_inertia_and_inverse(inertia), float(mean_motion), R)
 
 
+@functools.lru_cache(maxsize=16)
+def _circular(mean_motion: float) -> TidalEnvironment:
+    """The circular environment of ω0 (immutable; a node re-assesses at one ω0)."""
+    return TidalEnvironment.circular(mean_motion)
+
+
 def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> None:
     """The linearization (units of ω0) must be finite: with inertia and ω0 validated, only a
     damping D out of proportion (D/(ω0·J) overflowing) can make it not so."""
@@ -355,13 +389,19 @@ def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> Non
 
 
 def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL,
-                 quadruples: bool | None = None) -> StabilityBatch:
+                 quadruples: bool | None = None, torque=None, escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
     """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
 
     ``quadruples``: the stack is made of the solver's sign quadruples (y, z), (−y, z),
     (y, −z), (−y, −z), so members 2, 3 share the matrices of 0, 1 and the pairs need not be
     searched; by default taken from the source (``EquilibriumSet.quadruples``).
+    ``torque`` (N·m, the DCMs' frame): the equilibria's torque, for the bound of their
+    residual (taken from a DimensionalSolution; without it the attitudes are taken as
+    equilibria to a residual of a few ε of the torque balance's terms).  ``escalate``: at most
+    this many undecided mirror pairs are decided in higher precision (``stability_mp``).
     """
+    if torque is None and getattr(source, "spacecraft", None) is not None:
+        torque = source.torque_body
     J, Jinv, w0, R = _source(source, inertia, mean_motion)
     n = R.shape[0]
     if n == 0:
@@ -380,19 +420,31 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
         A = _assemble(A_pp, A_wp, A_ww)
     _check_finite_state_matrix(A, D, w0)
     undamped = A if D.is_zero else (A_pp, A_wp_u, A_ww_u)  # assembled only if a0..a6 are asked for
+    env = _circular(w0)
+    offset, smin = equilibrium_offset(env, J, None, torque, Ru)
+    if torque is None:  # no torque to check the balance against: a residual of a few ε of its terms
+        offset = ENTRY_ROUNDING * EPS * (1.0 + 4.0 * float(np.abs(J).sum())) * w0 * w0 / np.maximum(smin, 0.0)
+        offset[~np.isfinite(offset)] = np.inf
+    Dm = None if D.is_zero else D.matrix
+    F = entry_error(J, Jinv, w0, env.tidal, None, Dm, offset)
+    # mirror partners among the distinct matrices (bitwise ones are merged already)
+    partner = mirror_partners(Ru)
+
+    def escalate_one(i: int):
+        from .stability_mp import max_real_part_interval_mp
+        return max_real_part_interval_mp(env, J, None, torque, Dm, Ru[i], float(smin[i]), float(np.abs(A[i]).max()))
+
     try:
-        ev = np.linalg.eigvals(A)
+        ev, lo, hi, codes = decide(A, F, partner, tol, escalate_one, escalate)
     except np.linalg.LinAlgError as err:
         raise SolverError(f"eigenvalues of the linearization did not converge: {err}") from None
-    order = np.argsort(-ev.real, axis=1, kind="stable")
-    ev = ev[np.arange(len(ev))[:, None], order]
     back = None
     if len(uniq) < n:
         back = (np.cumsum(first) - 1)[rep]
-        ev = ev[back]
+        ev, lo, hi, codes = ev[back], lo[back], hi[back], codes[back]
     mr = ev[:, 0].real
-    verdicts = tuple(verdict_of(m, tol) for m in mr.tolist())
-    return StabilityBatch(w0, ev, mr, verdicts, undamped, back)
+    verdicts = tuple(VERDICT_OF_CODE[c] for c in codes.tolist())
+    return StabilityBatch(w0, ev, mr, verdicts, undamped, back, interval=np.stack((lo, hi), axis=1))
 
 
 def assess(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL) -> list[StabilityResult]:
@@ -407,5 +459,5 @@ def assess(source, damping=None, *, inertia=None, mean_motion=None, tol: float =
     return assess_batch(source, damping, inertia=inertia, mean_motion=mean_motion, tol=tol).results()
 
 
-__all__ = ["DEFAULT_TOL", "DampingModel", "InvalidDamping", "StabilityBatch", "StabilityResult", "Verdict", "assess",
-           "assess_batch", "linearize", "verdict_of"]
+__all__ = ["DEFAULT_ESCALATE", "DEFAULT_TOL", "VERDICT_OF_CODE", "DampingModel", "InvalidDamping", "StabilityBatch",
+           "StabilityResult", "Verdict", "assess", "assess_batch", "linearize", "verdict_of"]

@@ -1,8 +1,11 @@
 """Damped linear stability of one chosen equilibrium each for N spacecraft at once: the
 linearization of ``stability.py`` (its module docstring: the equations, the units of ω0, the
 verdict rule) with a different inertia, orbital rate, damping and attitude per row, and one
-batched ``np.linalg.eigvals`` over the (N, 6, 6) stack.  Row i equals
-``assess_batch(dcm[i], damping[i], inertia=inertia[i], mean_motion=mean_motion[i])``.
+batched eigen-decomposition over the (N, 6, 6) stack.  Row i's eigenvalues equal those of
+``assess_batch(dcm[i], damping[i], inertia=inertia[i], mean_motion=mean_motion[i])``; its
+verdict is decided on the same kind of interval (``verdicts``), without the residual term
+(the batch solver's equilibria are polished) and without the higher-precision escalation:
+an undecided row stays undecided and is never counted as stable.
 """
 
 from __future__ import annotations
@@ -13,16 +16,27 @@ import numpy as np
 
 from ..errors import SolverError
 from .attitude import skew
-from .stability import DEFAULT_TOL, Verdict
+from .stability import DEFAULT_TOL, VERDICT_OF_CODE, Verdict
+from .verdicts import (
+    CODE_UNDECIDED,
+    CODE_UNSTABLE,
+    ENTRY_ROUNDING,
+    EPS,
+    eigen_bounds,
+    real_part_interval,
+    verdict_codes,
+)
 
-#: verdict code → Verdict (``ManyStability.code``)
-VERDICTS = (Verdict.ASYMPTOTICALLY_STABLE, Verdict.MARGINAL, Verdict.UNSTABLE)
+#: verdict code → Verdict (``ManyStability.code``; ``verdicts``' codes)
+VERDICTS = VERDICT_OF_CODE
 
 
 @dataclass(frozen=True, eq=False)
 class ManyStability:
     """Per row: the largest Re λ/ω0 of the damped linearization and the verdict code
-    (0 asymptotically stable, 1 marginal, 2 unstable: ``VERDICTS``)."""
+    (0 asymptotically stable, 1 marginal, 2 unstable, 3 undecided — rounding could decide it,
+    never counted as stable: ``VERDICTS``), decided on the interval that bounds the rounding
+    (``verdicts``)."""
 
     max_real_part_normalized: np.ndarray
     code: np.ndarray
@@ -30,6 +44,10 @@ class ManyStability:
     @property
     def asymptotically_stable(self) -> np.ndarray:
         return self.code == 0
+
+    @property
+    def undecided(self) -> np.ndarray:
+        return self.code == CODE_UNDECIDED
 
     def verdicts(self) -> list[Verdict]:
         return [VERDICTS[k] for k in self.code.tolist()]
@@ -72,12 +90,24 @@ def assess_many(inertia, mean_motion, dcm, damping=None, tol: float = DEFAULT_TO
     A[:, 3:, 3:] = A_ww
     finite = np.isfinite(A).all(axis=(1, 2))
     mr = np.full(n, np.nan)
+    code = np.full(n, CODE_UNSTABLE, dtype=np.int8)  # an overflowing linearization is never called stable
     if finite.any():
+        # the entries' rounding per row (stability_error's bound without the offset term: the
+        # equilibria here come polished from the batch solver, residual a few ε)
+        Jf, Jif = J[finite], Jinv[finite]
+        nJ = np.linalg.norm(Jf, 2, axis=(1, 2))
+        nJi = np.linalg.norm(Jif, 2, axis=(1, 2))
+        nD = 0.0 if damping is None else np.linalg.norm(JiD[finite], 2, axis=(1, 2)) * nJ
+        gamma = ENTRY_ROUNDING * EPS * (1.0 + nJ * nJi) * nJi
+        F = np.zeros((int(finite.sum()), 6, 6))
+        F[:, 3:, :3] = (gamma * (12.0 * nJ + nD))[:, None, None]
+        F[:, 3:, 3:] = (gamma * (2.0 * nJ + nD))[:, None, None]
+        F[:, :3, :3] = ENTRY_ROUNDING * EPS
         try:
-            ev = np.linalg.eigvals(A[finite])
+            ev, b = eigen_bounds(A[finite], F)
         except np.linalg.LinAlgError as err:
             raise SolverError(f"eigenvalues of the linearization did not converge: {err}") from None
-        mr[finite] = ev.real.max(axis=1)
-    code = np.where(mr > tol, 2, np.where(mr < -tol, 0, 1)).astype(np.int8)
-    code[~finite] = 2  # an overflowing linearization is never called stable
+        lo, hi = real_part_interval(ev, b)
+        mr[finite] = ev[:, 0].real
+        code[finite] = verdict_codes(lo, hi, tol)
     return ManyStability(mr, code)

@@ -6,7 +6,7 @@ radial; metres are nominal display units): every equilibrium is drawn as the thr
 axes it takes (arrows x red, y green, z blue, i.e. the columns of its DCM, since
 v_orbital = R · v_body) at a slot on a ring in the orbital X–Z plane around the origin, with
 a sphere coloured by its verdict (green asymptotically stable, amber marginal, red
-unstable) and a text ``#i``; the target is drawn again, larger, at the origin with a white
+unstable, grey undecided) and a text ``#i``; the target is drawn again, larger, at the origin with a white
 ``TARGET #i``.  Each array starts with a DELETEALL, so a smaller set leaves nothing stale.
 """
 
@@ -29,7 +29,7 @@ RING_RADIUS = 4.0
 ARROW = 0.8
 TARGET_SCALE = 2.0
 VERDICT_COLOURS = {Verdict.ASYMPTOTICALLY_STABLE: (0.1, 0.8, 0.2), Verdict.MARGINAL: (1.0, 0.7, 0.0),
-                   Verdict.UNSTABLE: (0.9, 0.1, 0.1)}
+                   Verdict.UNSTABLE: (0.9, 0.1, 0.1), Verdict.UNDECIDED: (0.6, 0.6, 0.6)}
 AXIS_COLOURS = ((0.9, 0.2, 0.2), (0.2, 0.8, 0.2), (0.2, 0.4, 1.0))
 #: the entries of ``advice_values.data``, in order (its layout's dim label lists them too)
 VALUE_NAMES = ("a", "b", "c", "equilibria_count", "stable_count", "target_index", "target_angle_deg",

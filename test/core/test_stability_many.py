@@ -40,7 +40,9 @@ def test_rows_equal_assess_batch():
         ref = assess_batch(Ri[None], Di, inertia=Ji, mean_motion=wi)
         assert verdicts[i] is ref.verdicts[0]
         assert abs(many.max_real_part_normalized[i] - ref.max_real_part_normalized[0]) <= 1e-9
-    assert {v for v in verdicts} == set(VERDICTS)  # the set exercises every verdict
+    # the set exercises every decided verdict; on these ordinary problems (entries O(1)) the
+    # error bound is far inside the band: nothing is undecided
+    assert {v for v in verdicts} == set(VERDICTS[:3])
     assert many.asymptotically_stable.sum() == sum(v is VERDICTS[0] for v in verdicts)
 
 

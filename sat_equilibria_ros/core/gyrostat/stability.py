@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...errors import SolverError
 from ..attitude import skew
 from ..environment import as_environment
-from ..stability import DEFAULT_TOL, DampingModel, StabilityBatch, verdict_of
+from ..stability import DEFAULT_ESCALATE, DEFAULT_TOL, VERDICT_OF_CODE, DampingModel, StabilityBatch
+from ..stability_error import entry_error, equilibrium_offset
+from ..verdicts import decide, mirror_partners
 from .direct import GyrostatSolution
 
 
@@ -88,31 +91,50 @@ def _with_damper(A0, Jinv, Sy, w0: float, damping) -> np.ndarray:
     return A
 
 
-def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAULT_TOL) -> StabilityBatch:
+def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAULT_TOL,
+                    escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
     """The stability of every equilibrium of ``solution``, as for the rigid body
-    (``stability.assess_batch``: the same result type and the one verdict rule): eigenvalues/ω0
-    of ``gyrostat_linearize`` and, when T = 0, ``lagrange_stable``: V has a strict minimum on
+    (``stability.assess_batch``: the same result type and the one verdict rule, on the
+    interval that bounds the rounding — a large rotor momentum makes the entries of A/ω0
+    reach 1e8–1e10 while the verdict turns on 1e-9, so double precision often cannot decide
+    and ``stability_mp`` does, for at most ``escalate`` mirror pairs): eigenvalues/ω0 of
+    ``gyrostat_linearize`` and, when T = 0, ``lagrange_stable``: V has a strict minimum on
     SO(3) (the sufficient condition (3.3) of seed 001)."""
     env = solution.environment
     w0 = env.mean_motion
     J = solution.spacecraft.inertia
     k = solution.rotor_momentum
+    T = solution.torque_body
     dcms = solution.equilibria.dcm
     n = len(dcms)
     scale = np.concatenate([np.ones(3), np.full(3, w0)])  # (δφ, δω) → (δφ, δΩ = δω/ω0)
+    interval = None
     if n:
         A0, Jinv, Sy, _ = _undamped_batch(J, k, env, dcms)
-        e = np.linalg.eigvals(_with_damper(A0, Jinv, Sy, w0, damping) / w0)
-        ev = np.take_along_axis(e, np.argsort(-e.real, axis=1, kind="stable"), axis=1)
+        An = (_with_damper(A0, Jinv, Sy, w0, damping) / w0) * scale[None, None, :] / scale[None, :, None]
         undamped = (A0 / w0) * scale[None, None, :] / scale[None, :, None]
+        model = DampingModel.of(damping)
+        Dm = None if model.is_zero else model.matrix
+        offset, smin = equilibrium_offset(env, J, k, T, dcms)
+        F = entry_error(J, Jinv, w0, env.tidal, k, Dm, offset)
+
+        def escalate_one(i: int):
+            from ..stability_mp import max_real_part_interval_mp
+            return max_real_part_interval_mp(env, J, k, T, Dm, dcms[i], float(smin[i]), float(np.abs(An[i]).max()))
+
+        try:
+            ev, lo, hi, codes = decide(An, F, mirror_partners(dcms), tol, escalate_one, escalate)
+        except np.linalg.LinAlgError as err:
+            raise SolverError(f"eigenvalues of the gyrostat's linearization did not converge: {err}") from None
+        interval = np.stack((lo, hi), axis=1)
     else:
-        ev, undamped = np.empty((0, 6), complex), np.empty((0, 6, 6))
+        ev, undamped, codes = np.empty((0, 6), complex), np.empty((0, 6, 6)), np.empty(0, dtype=np.int8)
     mr = ev[:, 0].real.copy() if n else np.empty(0)
     lagrange = None
-    if not np.any(solution.torque_body):
+    if not np.any(T):
         lagrange = np.array([bool(np.all(potential_hessian(J, k, env, R)[0] > 0)) for R in dcms], dtype=bool)
-    return StabilityBatch(w0, ev, mr, tuple(verdict_of(m, tol) for m in mr.tolist()), undamped,
-                          lagrange_stable=lagrange)
+    return StabilityBatch(w0, ev, mr, tuple(VERDICT_OF_CODE[c] for c in codes.tolist()), undamped,
+                          lagrange_stable=lagrange, interval=interval)
 
 
 def potential_hessian(inertia, rotor_momentum, environment, dcm, step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
