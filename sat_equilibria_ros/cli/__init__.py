@@ -10,7 +10,7 @@ each bad row reported by line); 3 a solver failure (never reported as "no equili
 
 
 The subcommands live one group per module (``solve``, ``maps``, ``gyrostat_map``, ``libration``,
-``logs``, ``demo``, ``uncertainty``, ``atlas``), each with ``add_arguments`` and ``run``; ``main``
+``logs``, ``demo``, ``uncertainty``, ``atlas``, ``forecast``), each with ``add_arguments`` and ``run``; ``main``
 dispatches through ``COMMANDS``.  Nothing here imports rclpy or dask at module level:
 ``solve`` never loads ROS.
 """
@@ -22,12 +22,13 @@ import sys
 from collections.abc import Sequence
 
 from ..errors import RecorderError, SatEquilibriaError, SolverError
-from . import atlas, demo, gyrostat_map, libration, logs, maps, solve, uncertainty
+from . import atlas, demo, forecast, gyrostat_map, libration, logs, maps, solve, uncertainty
 from .common import NEGATIVE_NUMBER
 
 #: subcommand → the module that runs it
 COMMANDS = {"solve": solve, "demo": demo, "replay": logs, "report": logs, "recover": logs, "libration": libration,
-            "map": maps, "torque-map": maps, "gyrostat-map": gyrostat_map, "uncertainty": uncertainty, "atlas": atlas}
+            "map": maps, "torque-map": maps, "gyrostat-map": gyrostat_map, "uncertainty": uncertainty, "atlas": atlas,
+            "forecast": forecast}
 
 
 def build_parser() -> argparse.ArgumentParser:
