@@ -21,9 +21,10 @@ ALLOWED = {
     "core": set(),
     "advisor": {"core"},
     "scale": {"core"},
+    "sim": {"core"},
     "logs": {"core", "advisor", "msg_adapters"},
-    "ros": {"core", "advisor", "logs", "msg_adapters"},
-    "cli": {"core", "advisor", "logs", "ros", "scale"},
+    "ros": {"core", "advisor", "logs", "msg_adapters", "sim"},
+    "cli": {"core", "advisor", "logs", "ros", "scale", "sim"},
 }
 FORBIDDEN_RUNTIME = ("rclpy", "rosidl", "mcap", "rosbags", "builtin_interfaces", "rcl_interfaces")
 
@@ -65,7 +66,8 @@ def test_each_layer_imports_only_the_layers_below_it(layer):
             if other is not None and other != layer and other not in ALLOWED[layer]:
                 bad.append(f"{path.relative_to(PACKAGE)} imports {mod}")
             top = mod.split(".")[0]
-            if layer in ("core", "advisor", "scale") and (top.startswith(FORBIDDEN_RUNTIME) or top.endswith("_msgs")):
+            if layer in ("core", "advisor", "scale", "sim") and (top.startswith(FORBIDDEN_RUNTIME)
+                                                                 or top.endswith("_msgs")):
                 bad.append(f"{path.relative_to(PACKAGE)} imports {mod}")
     assert not bad, "\n".join(bad)
 
