@@ -50,11 +50,13 @@ def add_arguments(sub: argparse._SubParsersAction) -> None:  # type: ignore[type
     f.add_argument("--attitude", nargs=4, type=finite, metavar=("QX", "QY", "QZ", "QW"),
                    help="current attitude, Hamilton x y z w (picks the nearest stable target; default identity)")
     src = f.add_mutually_exclusive_group(required=True)
-    src.add_argument("--torque-csv", metavar="FILE", help="CSV with header t,tx,ty,tz (s, N·m, body frame); '-' = stdin")
+    src.add_argument("--torque-csv", metavar="FILE",
+                     help="CSV with header t,tx,ty,tz (s, N·m, body frame); '-' = stdin")
     src.add_argument("--bag", type=Path, metavar="DIR", help="a recorded bag directory or MCAP file: its "
                                                              "disturbance_torque messages")
     f.add_argument("--window", type=finite, metavar="S", help="fit the last S seconds of samples (default: all)")
-    f.add_argument("--horizon", type=finite, default=86_400.0, metavar="S", help="look this far ahead, s (default 1 day)")
+    f.add_argument("--horizon", type=finite, default=86_400.0, metavar="S",
+                   help="look this far ahead, s (default 1 day)")
     f.add_argument("--budget", type=finite, default=2.0, metavar="S", help="wall-time budget, s (default 2)")
 
 

@@ -91,7 +91,7 @@ def _bounds(path: TorquePath, trend: TrendEstimate, bracket: Bracket, normal: Fl
 
 def forecast(spacecraft: Spacecraft, mean_motion: float, trend: TrendEstimate, *, damping: object = None,
              horizon_s: float = DEFAULT_HORIZON_S, target_dcm: object = None, attitude_dcm: object = None,
-             budget_s: float = DEFAULT_BUDGET_S, confidence: float = 0.95) -> Forecast:
+             budget_s: float = DEFAULT_BUDGET_S, confidence: float = 0.95, regions_only: bool = False) -> Forecast:
     """Lead times along the extrapolated torque (module docstring; ``Forecast`` for the fields).
 
     ``trend``: the body-frame torque trend (N·m, N·m/s, its 6×6 covariance; times from its
@@ -99,7 +99,8 @@ def forecast(spacecraft: Spacecraft, mean_motion: float, trend: TrendEstimate, *
     (N·m·s: None, D or a 3×3 matrix in body axes); ``target_dcm`` the target in force (body
     frame, rows orbital X, Y, Z), else the stable equilibrium nearest ``attitude_dcm``
     (identity); ``horizon_s`` how far to look (s); ``budget_s`` wall time (s).  Raises
-    ``InputError`` for any input that cannot be used, before the work starts."""
+    ``InputError`` for any input that cannot be used, before the work starts.
+    ``regions_only``: the region change alone (no target: its fields None; much faster)."""
     start = time.perf_counter()
     _check(trend, float(horizon_s), float(budget_s), float(confidence))
     w0 = check_mean_motion(mean_motion)
@@ -128,7 +129,7 @@ def forecast(spacecraft: Spacecraft, mean_motion: float, trend: TrendEstimate, *
         normal = fold_normal(path, region.time_s) if time.perf_counter() < deadline else None
         rc = _bounds(path, trend, region, normal, q, float(horizon_s))
 
-    index = _choose_target(path, eq0, target_m, attitude_m, sol0)
+    index = None if regions_only else _choose_target(path, eq0, target_m, attitude_m, sol0)
     tl: tuple[float, float | None, float | None] | None = None
     cause = None
     if index is not None:
