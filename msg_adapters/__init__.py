@@ -132,6 +132,38 @@ INPUT_TYPES = {"disturbance_torque": Vector3Stamped, "inertia": InertiaStamped, 
                "rotor_momentum": Vector3Stamped}
 
 
+def input_from_msg(kind: str, msg) -> tuple[np.ndarray, str, int]:
+    """(plain value, frame id, header stamp ns) of one input message (``INPUT_TYPES``): the
+    torque or rotor momentum vector, the 3×3 inertia, the attitude's DCM (v_orbital = R ·
+    v_body); ``InvalidMessage`` with the reason when it cannot be converted."""
+    from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw
+
+    header = msg.header
+    stamp = stamp_to_ns(header.stamp)
+    if kind == "disturbance_torque":
+        return vector_from_msg(msg.vector, "torque"), header.frame_id, stamp
+    if kind == "inertia":
+        return inertia_from_msg(msg.inertia), header.frame_id, stamp
+    if kind == "attitude":
+        return dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)), header.frame_id, stamp
+    if kind == "rotor_momentum":
+        return vector_from_msg(msg.vector, "rotor momentum"), header.frame_id, stamp
+    raise InvalidMessage(f"unknown input {kind!r}")
+
+
+def input_event(kind: str, msg, arrival_ns: int, topic: str = "", superseded: int = 0):
+    """The loop's ``events.Input`` for one input message; a message that cannot be converted
+    becomes an ``Input`` with ``invalid`` set (the loop counts and reports it)."""
+    from sat_equilibria_ros.advisor.events import Input
+
+    try:
+        value, frame_id, stamp = input_from_msg(kind, msg)
+    except (InvalidMessage, ValueError, AttributeError, TypeError) as err:
+        return Input(kind, None, "", 0, arrival_ns, topic, invalid=str(err) or type(err).__name__,
+                     superseded=superseded)
+    return Input(kind, value, frame_id, stamp, arrival_ns, topic, superseded=superseded)
+
+
 def offer_message(state, kind: str, msg, now_ns: int) -> bool:
     """Hand one input message to an ``engine.AdvisorState``: convert, validate, store.
 

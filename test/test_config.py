@@ -9,8 +9,8 @@ from pathlib import Path
 
 import yaml
 
+from msg_adapters.markers import VALUE_NAMES
 from sat_equilibria_ros.advisor.parameters import check_parameters, defaults
-from sat_equilibria_ros.ros.markers import VALUE_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "microsat_500km.yaml"

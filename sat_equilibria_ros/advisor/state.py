@@ -111,6 +111,18 @@ class AdvisorState:
         return out
 
     # ----------------------------------------------------------------- offers
+    def offer(self, kind: str, value, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
+        """``offer_<kind>`` by input name (``events.INPUT_KINDS``)."""
+        if kind == "disturbance_torque":
+            return self.offer_torque(value, frame_id, stamp_ns, now_ns)
+        if kind == "inertia":
+            return self.offer_inertia(value, frame_id, stamp_ns, now_ns)
+        if kind == "attitude":
+            return self.offer_attitude(value, frame_id, stamp_ns, now_ns)
+        if kind == "rotor_momentum":
+            return self.offer_rotor_momentum(value, frame_id, stamp_ns, now_ns)
+        raise InputError(f"unknown input {kind!r}")
+
     def offer_torque(self, torque: np.ndarray, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         self._frame(frame_id, self.body_frame_id, "body_frame_id")
         T = np.asarray(torque, dtype=float)

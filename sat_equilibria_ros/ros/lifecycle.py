@@ -21,7 +21,7 @@ import sys
 
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
-from ..advisor.engine import Level
+from ..advisor.events import Lifecycle
 from ..advisor.parameters import NODE_NAME
 from .node import run
 from .wiring import AdvisorWiring
@@ -41,7 +41,7 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         try:
-            self._build()
+            self._build(active=False)
         except (ValueError, TypeError) as err:
             self.get_logger().error(f"configure failed: {err}")
             self._teardown()
@@ -50,19 +50,11 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         result = super().on_activate(state)  # enables the lifecycle publishers
-        self.active = True
-        if self.state is not None and self.state.ready:
-            self._pending = True
-            self._maybe_solve()
+        self._run(Lifecycle("activate", self._now_ns()))  # the inputs in force decided at once
         return result
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
-        if self.state is not None and self.state.ready:  # withdraw while the publishers still publish
-            self._withdraw(self.state.newest_stamp_ns, Level.WARN, "advisor inactive (lifecycle): no target",
-                           {"status": "inactive", "events": "target_withdrawn"})
-        self.active = False
-        self._unclassified = None
-        self._confidence_job = None
+        self._run(Lifecycle("deactivate", self._now_ns()))  # NO TARGET while the publishers still publish
         return super().on_deactivate(state)
 
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:

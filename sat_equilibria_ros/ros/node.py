@@ -64,12 +64,11 @@ class EquilibriumAdvisor(AdvisorWiring, Node):
         Node.__init__(self, NODE_NAME, **kwargs)
         self._declare()
         try:
-            self._build()
+            self._build(active=True)
         except BaseException:
             self._teardown()  # a half-built node finishes its log (and says why it cannot start)
             self.destroy_node()
             raise
-        self.active = True
 
 
 def spin_guarded(node, executor: SingleThreadedExecutor | None = None,
@@ -90,6 +89,17 @@ def spin_guarded(node, executor: SingleThreadedExecutor | None = None,
     finally:
         executor.remove_node(node)
         executor.shutdown(timeout_sec=0.5)
+
+
+def start_line(node, argv: list[str]) -> str:
+    """The one INFO line at start: name, namespace, parameter files, where the log goes."""
+    files = [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == "--params-file"]
+    recorder = getattr(node, "recorder", None)
+    log = str(recorder.directory) if recorder is not None else (
+        getattr(node, "recording_error", "") or "recording off (mcap.enabled false)")
+    state = "active" if getattr(node, "active", False) else "unconfigured (lifecycle: configure, then activate)"
+    return (f"started {node.get_fully_qualified_name()} (namespace {node.get_namespace()}), "
+            f"parameters from {', '.join(files) or 'defaults and -p'}, log {log}; {state}")
 
 
 def run(node_factory, argv: list[str] | None = None) -> int:
@@ -116,6 +126,7 @@ def run(node_factory, argv: list[str] | None = None) -> int:
         except (ValueError, TypeError, RuntimeError) as err:  # bad parameters or QoS overrides
             print(f"{NODE_NAME}: cannot start: {err}", file=sys.stderr)
             return 1
+        node.get_logger().info(start_line(node, argv if argv is not None else sys.argv))
         spin_guarded(node, stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

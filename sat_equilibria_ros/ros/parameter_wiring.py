@@ -17,7 +17,8 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 
-from ..advisor.engine import EngineConfig, Level
+from ..advisor.engine import EngineConfig
+from ..advisor.events import ParametersChanged
 from ..advisor.parameters import (
     PARAMETER_EVENTS_TOPIC,
     PARAMETERS,
@@ -71,44 +72,23 @@ class ParameterWiring:
         return SetParametersResult(successful=True)
 
     def _after_parameters_set(self, params) -> None:
-        """Apply accepted values: the engine's configuration, the rate timer, the frames (inputs
-        given in a frame that was renamed are dropped), the log; then re-solve at once what is
-        in force (a replay of the log does the same at the recorded change)."""
+        """Apply accepted values: recorded, then handed to the loop (``ParametersChanged``: the
+        engine's configuration, the frames, a re-decision at once); the rate timer follows
+        ``max_rate_hz``.  A replay of the log does the same at the recorded change."""
         try:
-            self._apply_parameters(params)
+            ours = {p.name: p.value for p in params if p.name in PARAMETERS}  # not use_sim_time and the like
+            if not ours:
+                return
+            self._record_parameter_change(params)
+            if self.loop is None:
+                return  # (a managed node not configured yet)
+            if "max_rate_hz" in ours:
+                self._entities.remove(self._rate_timer)
+                self.destroy_timer(self._rate_timer)
+                self._rate_timer = self._make_rate_timer()
+            self._run(ParametersChanged(ours, self._now_ns()))
         except Exception as err:  # a callback must not take the node down
             self.get_logger().error(f"applying parameters failed: {err!r}")
-
-    def _apply_parameters(self, params) -> None:
-        ours = {p.name: p.value for p in params if p.name in PARAMETERS}  # not use_sim_time and the like
-        if not ours:
-            return
-        self._record_parameter_change(params)
-        if self.engine is None or self.state is None:
-            return  # (a managed node not configured yet)
-        self.engine.reconfigure(self._engine_config())
-        if "max_rate_hz" in ours:
-            self._entities.remove(self._rate_timer)
-            self.destroy_timer(self._rate_timer)
-            self._rate_timer = self.create_timer(1.0 / ours["max_rate_hz"], self._on_rate_timer, autostart=False)
-            self._entities.append(self._rate_timer)
-        self._last_margin_ns = None  # new parameters: recompute the margins
-        st = self.state
-        if ours.get("body_frame_id", st.body_frame_id) != st.body_frame_id:
-            st.body_frame_id = ours["body_frame_id"]
-            st.drop_body_frame_inputs(f"body_frame_id changed to {st.body_frame_id!r}: given in the old frame")
-        if ours.get("orbital_frame_id", st.orbital_frame_id) != st.orbital_frame_id:
-            st.orbital_frame_id = ours["orbital_frame_id"]
-            st.drop_attitude(f"orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame")
-        st.future_tolerance_ns = int(self._param("future_stamp_tolerance_s") * 1e9)
-        dropped = self._report_dropped()
-        if st.ready:
-            self._pending = True
-            self._last_solve_ns = None  # a change is solved at once, not after the rate period
-            self._maybe_solve()
-        elif dropped and self.target_valid:
-            self._withdraw(st.newest_stamp_ns, Level.ERROR, f"inputs dropped ({', '.join(dropped)}): no target",
-                           {"status": "inputs_dropped", "events": "target_withdrawn"})
 
     def _parameters_metadata(self, changed: dict | None = None) -> dict[str, str]:
         values = self._params()
@@ -170,11 +150,11 @@ class ParameterWiring:
         self.get_logger().warn(f"MCAP recording started late, in {recorder.directory}")
         return True
 
-    def _record(self, topic: str, msg) -> None:
+    def _record(self, topic: str, msg, log_time_ns: int | None = None) -> None:
         if self.recorder is None:
             return
         try:
-            self.recorder.write(topic, msg, self._now_ns())
+            self.recorder.write(topic, msg, self._now_ns() if log_time_ns is None else log_time_ns)
         except RecorderError as err:
             self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
         except Exception as err:

@@ -21,6 +21,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters import inertia_to_msg, is_no_target, target_from_msg, vector_to_msg
+from msg_adapters.markers import ARROW, TARGET_SCALE, VERDICT_COLOURS, ring_position
 from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve_dimensional
@@ -28,7 +29,6 @@ from sat_equilibria_ros.core.stability import Verdict, assess_batch
 from sat_equilibria_ros.logs.bag import read_messages, scan
 from sat_equilibria_ros.ros.demo import default_config
 from sat_equilibria_ros.ros.lifecycle import LifecycleAdvisor
-from sat_equilibria_ros.ros.markers import ARROW, TARGET_SCALE, VERDICT_COLOURS, ring_position
 from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS, EquilibriumAdvisor
 
 from ..ros_harness import Harness, stamp

@@ -21,9 +21,9 @@ from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import Marker, MarkerArray
 
 from msg_adapters import inertia_to_msg, is_no_target
+from msg_adapters.markers import VALUE_NAMES
 from sat_equilibria_ros.logs.bag import read_messages, scan
 from sat_equilibria_ros.ros.lifecycle import LifecycleAdvisor
-from sat_equilibria_ros.ros.markers import VALUE_NAMES
 from sat_equilibria_ros.ros.node import LATCHED_QOS
 
 from ..ros_harness import Harness, stamp

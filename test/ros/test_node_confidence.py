@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 
+from msg_adapters.markers import VALUE_NAMES
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.uncertainty.margin import fold_margin_sigma
 from sat_equilibria_ros.core.uncertainty.model import UncertaintyModel
 from sat_equilibria_ros.core.uncertainty.run import make_job, monte_carlo
 from sat_equilibria_ros.logs.bag import read_messages
 from sat_equilibria_ros.logs.replay import replay_offline
-from sat_equilibria_ros.ros.markers import VALUE_NAMES
 
 from ..ros_harness import Harness
 from .test_node import DAMPING, W0, J, T, values

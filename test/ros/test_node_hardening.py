@@ -440,6 +440,10 @@ def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inp
         h.close()
 
 
+def _stamp_ns(msg) -> int:
+    return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+
+
 def _fuzz(h: Harness, rng: random.Random, Rotation) -> None:
     rotor_pub = h.probe.create_publisher(Vector3Stamped, "rotor_momentum", PUBLISHER_QOS)
     assert h.spin_until(lambda: rotor_pub.get_subscription_count() > 0)
@@ -492,7 +496,11 @@ def _fuzz(h: Harness, rng: random.Random, Rotation) -> None:
                 h.send_inertia(np.eye(3) * 1e200, t)
         assert h.spin_until(lambda: sum(h.node.received.values()) > before, timeout=10.0)
         assert h.spin_until(lambda: h.node.idle, timeout=10.0)
-        h.spin_for(0.005)
+        newest = max(int(round(s * 1e9)) for s in last.values() if s is not None)
+        if inputs["torque"] is not None and inputs["inertia"] is not None:
+            # the decision on the newest inputs reaches the probe (an event, not a fixed wait)
+            assert h.spin_until(lambda: h.received["target_attitude"] and _stamp_ns(
+                h.received["target_attitude"][-1]) >= newest, timeout=10.0), (step, kind)
         st = h.node.state
         for name, slot in (("torque", st.torque), ("attitude", st.attitude), ("rotor", st.rotor)):
             want = inputs[name]
@@ -504,7 +512,6 @@ def _fuzz(h: Harness, rng: random.Random, Rotation) -> None:
         assert (st.inertia.value is None) == (inputs["inertia"] is None)
         if inputs["inertia"] is not None:
             np.testing.assert_allclose(st.inertia.value.inertia, inputs["inertia"], atol=1e-12)
-        newest = max(int(round(s * 1e9)) for s in last.values() if s is not None)
         if h.received["target_attitude"]:
             _check_latched(h.received["target_attitude"][-1], inputs, newest)
         if step % 40 == 39:  # a late joiner gets the same verdict

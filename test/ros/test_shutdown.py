@@ -71,8 +71,21 @@ def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
         stop = threading.Event()
         feeder = threading.Thread(target=_traffic, args=(domain, stop))
         feeder.start()
+        lines: list[str] = []
+        started = threading.Event()
+
+        def read_stderr(_proc=proc, _lines=lines, _started=started) -> None:
+            for line in _proc.stderr:
+                _lines.append(line)
+                if "started " in line:
+                    _started.set()
+
+        reader = threading.Thread(target=read_stderr, daemon=True)
+        reader.start()
         try:
-            time.sleep(rng.uniform(1.5, 3.0))
+            # the node's start line (its signal handling is in place), then a random moment of traffic
+            assert started.wait(timeout=120), f"cycle {cycle}: no start line: {''.join(lines)[-500:]}"
+            time.sleep(rng.uniform(0.0, 1.5))
             sig = rng.choice([signal.SIGINT, signal.SIGTERM])
             t0 = time.monotonic()
             proc.send_signal(sig)
@@ -87,8 +100,9 @@ def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
             stop.set()
             feeder.join()
         files = sorted(Path(bag).glob("*.mcap"))
+        reader.join(timeout=10)
         if proc.returncode != 0 or not files:
-            problems.append(f"cycle {cycle}: rc {proc.returncode}, files {files}: {proc.stderr.read()[-500:]}")
+            problems.append(f"cycle {cycle}: rc {proc.returncode}, files {files}: {''.join(lines)[-500:]}")
             continue
         for f in files:
             result = scan(f)

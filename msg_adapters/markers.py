@@ -20,9 +20,9 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Vector3
 from std_msgs.msg import ColorRGBA, Float64MultiArray, MultiArrayDimension
 from visualization_msgs.msg import Marker, MarkerArray
 
-from msg_adapters import ns_to_stamp
+from sat_equilibria_ros.core.stability import Verdict
 
-from ..core.stability import Verdict
+from . import ns_to_stamp
 
 #: radius of the ring of equilibria and the length of an axis arrow (display units)
 RING_RADIUS = 4.0

@@ -1,0 +1,151 @@
+"""What goes into ``loop.AdvisorLoop`` and what comes out (plain values, no ROS).
+
+Events carry the time of the clock the loop runs on (ns: the node's ROS clock — simulated
+time under ``use_sim_time`` —, or a log's receive times in a replay).  Inputs are plain
+values in the core's frames and units: torque N·m and rotor momentum N·m·s in body axes,
+inertia kg·m² (3×3) in body axes, attitude a DCM (v_orbital = R · v_body).  Decisions are
+what the node publishes; the ROS wiring only converts them (``msg_adapters``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from .engine import Advice, Level
+
+#: Input kinds (the topics' relative names).
+INPUT_KINDS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
+
+
+# ------------------------------------------------------------------------------ events
+
+@dataclass(frozen=True)
+class Input:
+    """One input message: ``kind`` (``INPUT_KINDS``), ``value`` (plain, see the module
+    docstring; None with ``invalid`` when the message could not even be converted),
+    ``frame_id``, header ``stamp_ns``, ``arrival_ns`` (the loop's clock when it was taken),
+    ``topic`` (the resolved name, for reports), ``superseded``: newer messages of the same
+    topic replaced this many queued ones before it was offered (conflation: counted, not lost)."""
+
+    kind: str
+    value: Any
+    frame_id: str
+    stamp_ns: int
+    arrival_ns: int
+    topic: str = ""
+    invalid: str | None = None
+    superseded: int = 0
+
+
+@dataclass(frozen=True)
+class ParametersChanged:
+    """Accepted parameter values (name → value; only the changed ones), at ``now_ns``."""
+
+    values: dict[str, Any]
+    now_ns: int
+
+
+@dataclass(frozen=True)
+class Tick:
+    """The clock reads ``now_ns``: a deferred decision or a staleness check may be due.  The
+    node sends one when the loop asks (``AdvisorLoop.wants_tick``) and once a second."""
+
+    now_ns: int
+
+
+@dataclass(frozen=True)
+class Continue:
+    """Go on with the follow-up work of the latest decision (its classification's margins,
+    then the Monte Carlo confidence).  ``steps``: confidence steps to run (None: to the end)."""
+
+    now_ns: int
+    steps: int | None = 1
+
+
+@dataclass(frozen=True)
+class ClockJump:
+    """The clock went back or changed kind; it now reads ``now_ns``."""
+
+    now_ns: int
+
+
+@dataclass(frozen=True)
+class Lifecycle:
+    """``activate`` or ``deactivate`` (a managed node), at ``now_ns``."""
+
+    transition: str
+    now_ns: int
+
+
+@dataclass(frozen=True)
+class Shutdown:
+    """The node goes: the target is withdrawn (``reason`` says why)."""
+
+    now_ns: int
+    reason: str = "advisor shutting down: no target"
+
+
+Event = Input | ParametersChanged | Tick | Continue | ClockJump | Lifecycle | Shutdown
+
+
+# ------------------------------------------------------------------------------ decisions
+
+@dataclass(frozen=True)
+class Decision:
+    """One decision: the target (``advice.target_index``) or the explicit NO TARGET
+    (``advice`` None or without a target), and its classification (``level``, ``message``,
+    ``values``) — published together.  ``seq`` numbers the decisions; ``stamp_ns`` is the
+    newest input stamp used; ``why`` the kind: ``advice``, ``solver_failed``, ``stale``,
+    ``inactive``, ``shutdown``, ``inputs_dropped``; ``equilibria``: whether the equilibria
+    are published with it (every solve)."""
+
+    seq: int
+    stamp_ns: int
+    advice: Advice | None
+    level: Level
+    message: str
+    values: dict[str, str]
+    why: str = "advice"
+
+    @property
+    def has_target(self) -> bool:
+        return self.advice is not None and self.advice.target_index is not None and self.why == "advice"
+
+
+@dataclass(frozen=True)
+class ClassificationUpdate:
+    """The classification of decision ``seq`` completed (boundary distance and margins, then the
+    confidence): the latched classification is replaced; ``markers``: whether the 3D picture
+    changed (rebuild the markers)."""
+
+    seq: int
+    stamp_ns: int
+    advice: Advice
+    level: Level
+    message: str
+    values: dict[str, str]
+    markers: bool = True
+
+
+@dataclass(frozen=True)
+class Rejection:
+    """An input was rejected (or dropped from the inputs in force): ``report`` — whether an
+    ``input`` status goes to /diagnostics now (throttled per topic)."""
+
+    topic: str
+    reason: str
+    total: int
+    report: bool = True
+
+
+@dataclass(frozen=True)
+class SolverFailure:
+    """A solver failed on accepted inputs: ERROR ``solver`` status (the decision withdrawing the
+    target comes with it)."""
+
+    message: str
+    dropped: tuple[str, ...] = field(default=())
+
+
+Output = Decision | ClassificationUpdate | Rejection | SolverFailure

@@ -1,0 +1,474 @@
+"""The advisor's one decision loop: events in, decisions out, deterministic (no ROS).
+
+The node (``ros/wiring.py``), the offline replay (``review/replay.py``) and the command line
+drive this same loop, so that a replay of a recorded run makes the node's decisions again,
+one by one.  It owns every rule that decides (``events`` for the types):
+
+* the input gate (``state.AdvisorState``: frames, stamps, values, derived quantities) and
+  failure isolation (a failing input dropped, the others kept; the target withdrawn);
+* the rate limit, on the clock it is given: at most one solve per 1/``max_rate_hz``; an input
+  inside that window is deferred to the next ``Tick`` that finds the period over — or that
+  finds the clock where it stood when the solve was deferred (a paused or stepped ``/clock``:
+  a decision never waits for a clock that does not move) —, except an input that
+  invalidates the latched target (a cheap count check: its region's number of equilibria is
+  not the latched one's, e.g. beyond the existence bound), which is decided at once;
+* the target and its classification are one ``Decision``; the slower parts follow as
+  ``ClassificationUpdate`` s of the same decision (``Continue``: boundary distance and
+  margins, then the Monte Carlo confidence step by step) and never delay or contradict it;
+  a newer decision makes an unfinished follow-up moot;
+* staleness (torque or inertia not renewed for ``stale_timeout_s``: NO TARGET once),
+  parameter changes (frames renamed: inputs in the old frame dropped; re-decided at once),
+  clock jumps (ages and the rate limit re-based), the lifecycle and shutdown (NO TARGET);
+* the counts and the health the node reports (received, rejected, superseded, solve
+  failures, the age of the inputs behind the latest decision).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from ..core.attitude import rotation_angle
+from ..core.regions import classify_batch
+from ..errors import InputError
+from .engine import Advice, AdvisorEngine, ConfidenceJob, Level
+from .events import (
+    ClassificationUpdate,
+    ClockJump,
+    Continue,
+    Decision,
+    Event,
+    Input,
+    Lifecycle,
+    Output,
+    ParametersChanged,
+    Rejection,
+    Shutdown,
+    SolverFailure,
+    Tick,
+)
+from .parameters import NODE_NAME, check_parameters, defaults, engine_config
+from .state import AdvisorState
+
+#: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
+REJECTION_REPORT_PERIOD_NS = 100_000_000
+#: Longest rejection reason kept (characters).
+REASON_MAX = 300
+#: The markers are rebuilt when an equilibrium turned by more than this (rad), or the verdicts
+#: or the target changed: the same picture is not sent again.
+MARKER_STILL_RAD = 1e-3
+
+
+@dataclass
+class _FollowUp:
+    seq: int
+    stamp_ns: int
+    advice: Advice
+    stage: str = "complete"  # then "confidence"
+    job: ConfidenceJob | None = None
+
+
+class AdvisorLoop:
+    """The decision loop (module docstring).  ``params``: every parameter of
+    ``advisor.parameters.PARAMETERS`` (defaults for the missing ones); ``InputError`` if they are
+    not usable.  ``active``: a plain node is active from the start, a managed one on activate."""
+
+    def __init__(self, params: dict[str, Any] | None = None, active: bool = True, node_name: str = NODE_NAME) -> None:
+        p: dict[str, Any] = dict(defaults())
+        p.update(params or {})
+        check_parameters(p)
+        self.params = p
+        self.node_name = node_name
+        self.engine = AdvisorEngine(engine_config(p))
+        self.state = AdvisorState(self.engine, str(p["body_frame_id"]), str(p["orbital_frame_id"]),
+                                  future_tolerance_ns=int(float(p["future_stamp_tolerance_s"]) * 1e9))
+        self.active = active
+        self.received: Counter[str] = Counter()
+        self.rejected: Counter[str] = Counter()
+        self.superseded: Counter[str] = Counter()
+        self.solve_failures = 0
+        self.last_rejection = ""
+        self.decisions = 0
+        self.last_advice: Advice | None = None  # the latest completed advice
+        self.target_valid = False  # the latched target_attitude is a target (not NO TARGET)
+        self.decision_age_ns: int | None = None  # age of the oldest input behind the latest decision
+        self._latched_count: int | None = None
+        self._pending = False
+        self._pending_since_ns: int | None = None  # arrival of the oldest input not yet decided on
+        self._deferred_at_ns: int | None = None  # clock reading when a solve was deferred
+        self._last_solve_ns: int | None = None
+        self._last_margin_ns: int | None = None
+        self._stale_reported = False
+        self._follow: _FollowUp | None = None
+        self._markers_shown: tuple[Any, np.ndarray] | None = None
+        self._last_rejection_report: dict[str, int] = {}
+        self._topics: dict[str, str] = {}  # input kind → the topic it came on (names the reports)
+
+    # ------------------------------------------------------------------ queries
+    def param(self, name: str) -> Any:
+        return self.params[name]
+
+    @property
+    def period_ns(self) -> float:
+        return 1e9 / float(self.params["max_rate_hz"])
+
+    @property
+    def wants_tick(self) -> bool:
+        """A solve is deferred by the rate limit: send a ``Tick`` one period from now."""
+        return self._pending and self.active
+
+    @property
+    def wants_continue(self) -> bool:
+        """Follow-up work of the latest decision remains (send ``Continue``)."""
+        return self._follow is not None
+
+    @property
+    def idle(self) -> bool:
+        return not (self._pending and self.active) and self._follow is None
+
+    def stale_inputs(self, now_ns: int) -> list[str]:
+        if not self.params["withdraw_when_stale"]:
+            return []
+        return self.state.stale(now_ns, int(float(self.params["stale_timeout_s"]) * 1e9))
+
+    # ------------------------------------------------------------------ the loop
+    def handle(self, event: Event) -> list[Output]:
+        """The decisions that ``event`` makes, in the order they are to be published."""
+        if isinstance(event, Input):
+            return self._input(event)
+        if isinstance(event, Tick):
+            return self._tick(event.now_ns)
+        if isinstance(event, Continue):
+            return self._continue(event)
+        if isinstance(event, ParametersChanged):
+            return self._parameters(event)
+        if isinstance(event, ClockJump):
+            return self._clock_jump(event.now_ns)
+        if isinstance(event, Lifecycle):
+            return self._lifecycle(event)
+        if isinstance(event, Shutdown):
+            return self._shutdown(event)
+        raise TypeError(f"not an advisor event: {event!r}")
+
+    def check(self, proposed: dict[str, Any]) -> None:
+        """``InputError`` unless the parameters ``proposed`` (all of them) are usable together."""
+        check_parameters(proposed)
+        engine_config(proposed)
+
+    # ------------------------------------------------------------------ inputs
+    def _input(self, ev: Input) -> list[Output]:
+        topic = ev.topic or ev.kind
+        self._topics[ev.kind] = topic
+        self.received[topic] += 1
+        if ev.superseded:
+            self.superseded[topic] += ev.superseded
+        out: list[Output] = []
+        if ev.invalid is not None:
+            return self._reject(topic, ev.invalid, ev.arrival_ns)
+        changed = False
+        try:
+            changed = self.state.offer(ev.kind, ev.value, ev.frame_id, ev.stamp_ns, ev.arrival_ns)
+        except (InputError, ValueError) as err:
+            out += self._reject(topic, str(err), ev.arrival_ns)
+        except Exception as err:  # never let one message take the loop down
+            out += self._reject(topic, f"internal error: {err!r}", ev.arrival_ns)
+        out += self._dropped(ev.arrival_ns)
+        if changed:
+            if not self._pending:
+                self._pending_since_ns = ev.arrival_ns
+            self._pending = True
+            out += self._maybe_decide(ev.arrival_ns, force=self._invalidates_latched())
+        return out
+
+    def _invalidates_latched(self) -> bool:
+        """A cheap check that the inputs in force no longer have the latched target's region:
+        its number of equilibria differs (e.g. the torque went beyond the existence bound)."""
+        if not self.target_valid or self._latched_count is None or not self.state.ready:
+            return False
+        if self.engine.config.environment is not None or self.state.rotor.value is not None:
+            return False  # the gyrostat path has no cheap count: the rate limit holds
+        sc = self.state.inertia.value
+        try:
+            if sc.equal_moments():
+                return False
+            a, b, c = sc.dimensionless_torque(self.state.torque.value, self.engine.config.mean_motion)
+            count = int(classify_batch(np.array([a]), np.array([b]), np.array([c]))[0])
+        except (ArithmeticError, ValueError):
+            return True
+        return count != self._latched_count
+
+    def _dropped(self, now_ns: int) -> list[Output]:
+        """Inputs the state dropped (never usable, failing the solver, renamed frames) are
+        rejections too."""
+        out: list[Output] = []
+        for name, reason in self.state.take_dropped():
+            out += self._reject(self._topics.get(name, name), f"dropped from the inputs in force: {reason}", now_ns)
+        return out
+
+    def _reject(self, topic: str, reason: str, now_ns: int) -> list[Output]:
+        if len(reason) > REASON_MAX:  # (a hostile message must not fill /diagnostics and the log)
+            reason = reason[:REASON_MAX] + f"… ({len(reason)} characters)"
+        self.rejected[topic] += 1
+        self.last_rejection = f"{topic}: {reason}"
+        last = self._last_rejection_report.get(topic)
+        report = last is None or not 0 <= now_ns - last < REJECTION_REPORT_PERIOD_NS
+        if report:
+            self._last_rejection_report[topic] = now_ns
+        return [Rejection(topic, reason, sum(self.rejected.values()), report)]
+
+    # ------------------------------------------------------------------ deciding
+    def _maybe_decide(self, now_ns: int, force: bool = False, at_tick: bool = False) -> list[Output]:
+        if not self.active or not self._pending or self.stale_inputs(now_ns):
+            return []  # (inactive: on activation; stale: the next fresh torque or inertia decides)
+        last = self._last_solve_ns
+        due = force or last is None or now_ns - last >= self.period_ns or now_ns < last
+        if not due and at_tick and self._deferred_at_ns is not None and now_ns == self._deferred_at_ns:
+            due = True  # the clock has not moved since the solve was deferred: never wait for it
+        if not due:
+            if self._deferred_at_ns is None:
+                self._deferred_at_ns = now_ns
+            return []
+        self._pending = False
+        self._deferred_at_ns = None
+        self._last_solve_ns = now_ns
+        self.decision_age_ns = None if self._pending_since_ns is None else now_ns - self._pending_since_ns
+        self._pending_since_ns = None
+        stamp = self.state.newest_stamp_ns
+        try:
+            advice = self.state.advise()
+        except Exception as err:
+            return self._solve_failed(err, stamp, now_ns)
+        self._stale_reported = False
+        return [self._decide(advice, stamp)]
+
+    def _decide(self, advice: Advice, stamp_ns: int) -> Decision:
+        self.decisions += 1
+        self.target_valid = advice.target_index is not None
+        self._latched_count = advice.solution.count if self.target_valid else None
+        self._follow = _FollowUp(self.decisions, stamp_ns, advice)
+        values = {**advice.values(), "stamp_ns": str(int(stamp_ns)), "decision": str(self.decisions)}
+        return Decision(self.decisions, stamp_ns, advice, advice.level, advice.message, values)
+
+    def _withdraw(self, stamp_ns: int, level: Level, message: str, values: dict[str, str], why: str) -> Decision:
+        """NO TARGET and a classification saying why."""
+        self.decisions += 1
+        self._follow = None
+        self.target_valid = False
+        self._latched_count = None
+        self._markers_shown = None
+        values = {**values, "stamp_ns": str(int(stamp_ns)), "decision": str(self.decisions)}
+        return Decision(self.decisions, stamp_ns, None, level, message, values, why)
+
+    def _solve_failed(self, err: Exception, stamp_ns: int, now_ns: int) -> list[Output]:
+        """ERROR in the classification and as a ``solver`` status, the target withdrawn, and the
+        inputs of the last successful solve restored (the failing input never becomes the
+        state); the inputs left are decided one rate period later."""
+        self.solve_failures += 1
+        what = f"solver failed ({type(err).__name__}: {str(err)[:REASON_MAX]})"
+        dropped = self.state.isolate_failure(err)
+        decision = self._withdraw(stamp_ns, Level.ERROR,
+                                  f"{what}; target withdrawn; {', '.join(dropped) or 'nothing'} dropped",
+                                  {"status": "solver_failed", "events": "target_withdrawn",
+                                   "error": str(err)[:REASON_MAX], "dropped_inputs": ",".join(dropped)},
+                                  "solver_failed")
+        out: list[Output] = [decision, SolverFailure(f"{what}; target withdrawn", tuple(dropped))]
+        out += self._dropped(now_ns)
+        if self.state.ready:
+            self._pending = True
+            self._pending_since_ns = now_ns
+            self._deferred_at_ns = None
+        return out
+
+    # ------------------------------------------------------------------ ticks and follow-ups
+    def _tick(self, now_ns: int) -> list[Output]:
+        out = self._withdraw_if_stale(now_ns)
+        return out + self._maybe_decide(now_ns, at_tick=True)
+
+    def _withdraw_if_stale(self, now_ns: int) -> list[Output]:
+        """While the torque or the inertia is stale: NO TARGET (once) and a STALE classification."""
+        if not self.active or not self.state.ready or self._stale_reported:
+            return []
+        stale = self.stale_inputs(now_ns)
+        if not stale:
+            return []
+        self._stale_reported = True
+        timeout = float(self.params["stale_timeout_s"])
+        message = f"inputs stale ({', '.join(stale)} older than stale_timeout_s = {timeout:g} s): target withdrawn"
+        values = dict(self.last_advice.values()) if self.last_advice is not None else {}
+        values.update({"status": "stale", "events": "target_withdrawn", "target_index": "",
+                       "target_angle_deg": "", "stale_inputs": ",".join(stale)})
+        return [self._withdraw(self.state.newest_stamp_ns, Level.STALE, message, values, "stale")]
+
+    def _continue(self, ev: Continue) -> list[Output]:
+        f = self._follow
+        if f is None:
+            return []
+        if f.stage == "complete":
+            return self._complete(f, ev.now_ns)
+        assert f.job is not None
+        steps = math.inf if ev.steps is None else ev.steps
+        n = 0
+        while n < steps:
+            n += 1
+            advice = f.job.step()
+            if advice is not None:
+                self._follow = None
+                self.last_advice = advice
+                return [self._update(f, advice, markers=False)]
+        return []
+
+    def _complete(self, f: _FollowUp, now_ns: int) -> list[Output]:
+        age = None if self._last_margin_ns is None else now_ns - self._last_margin_ns
+        reuse = age is not None and 0 <= age < float(self.params["margin_period_s"]) * 1e9
+        try:
+            advice = self.engine.complete(f.advice, reuse_margin=reuse, confidence=False)
+        except Exception:
+            advice = self.engine.complete(f.advice, margin=False)
+        if advice.margin is not None and not reuse:
+            self._last_margin_ns = now_ns
+        self.last_advice = advice
+        job = self.engine.confidence_job(advice, reuse)
+        if isinstance(job, ConfidenceJob):
+            self._follow = replace(f, advice=advice, stage="confidence", job=job)
+        else:
+            self._follow = None
+            if job is not advice:
+                advice = self.last_advice = job
+        return [self._update(f, advice, markers=self._markers_changed(advice))]
+
+    def _update(self, f: _FollowUp, advice: Advice, markers: bool) -> ClassificationUpdate:
+        values = {**advice.values(), "stamp_ns": str(int(f.stamp_ns)), "decision": str(f.seq)}
+        return ClassificationUpdate(f.seq, f.stamp_ns, advice, advice.level, advice.message, values, markers)
+
+    def _markers_changed(self, advice: Advice) -> bool:
+        """Whether the 3D picture of ``advice`` differs from the latched one: other equilibria
+        (by more than ``MARKER_STILL_RAD``), verdicts or target."""
+        key = (tuple(advice.stability.verdicts), advice.target_index)
+        last = self._markers_shown
+        if last is not None and last[0] == key and len(last[1]) == len(advice.dcm) and (
+                len(advice.dcm) == 0 or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD):
+            return False
+        self._markers_shown = (key, np.array(advice.dcm, copy=True))
+        return True
+
+    # ------------------------------------------------------------------ parameters, clock, lifecycle
+    def _parameters(self, ev: ParametersChanged) -> list[Output]:
+        """Apply accepted values: the engine's configuration, the frames (inputs given in a frame
+        that was renamed are dropped), then re-decide at once what is in force."""
+        ours = {k: v for k, v in ev.values.items() if k in self.params}
+        if not ours:
+            return []
+        trial = {**self.params, **ours}
+        self.check(trial)
+        self.params = trial
+        self.engine.reconfigure(engine_config(trial))
+        self._last_margin_ns = None
+        st = self.state
+        if str(trial["body_frame_id"]) != st.body_frame_id:
+            st.body_frame_id = str(trial["body_frame_id"])
+            st.drop_body_frame_inputs(f"body_frame_id changed to {st.body_frame_id!r}: given in the old frame")
+        if str(trial["orbital_frame_id"]) != st.orbital_frame_id:
+            st.orbital_frame_id = str(trial["orbital_frame_id"])
+            st.drop_attitude(f"orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame")
+        st.future_tolerance_ns = int(float(trial["future_stamp_tolerance_s"]) * 1e9)
+        dropped = st.take_dropped()
+        out: list[Output] = []
+        for name, reason in dropped:
+            out += self._reject(self._topics.get(name, name), f"dropped from the inputs in force: {reason}", ev.now_ns)
+        if st.ready:
+            if not self._pending:
+                self._pending_since_ns = ev.now_ns
+            self._pending = True
+            out += self._maybe_decide(ev.now_ns, force=True)
+        elif dropped and self.target_valid and self.active:
+            names = ", ".join(n for n, _ in dropped)
+            out.append(self._withdraw(st.newest_stamp_ns, Level.ERROR, f"inputs dropped ({names}): no target",
+                                      {"status": "inputs_dropped", "events": "target_withdrawn"}, "inputs_dropped"))
+        return out
+
+    def _clock_jump(self, now_ns: int) -> list[Output]:
+        """The clock went back or changed kind: ages and the rate limit re-based on the new clock
+        (nothing waits for time to return); a deferred solve is decided at once."""
+        self.state.clock_jumped_back(now_ns)
+        self._last_solve_ns = None
+        self._last_margin_ns = None
+        self._deferred_at_ns = None
+        self._last_rejection_report = {}
+        if self._pending_since_ns is not None:
+            self._pending_since_ns = min(self._pending_since_ns, now_ns)
+        return self._maybe_decide(now_ns, force=True) if self._pending else []
+
+    def _lifecycle(self, ev: Lifecycle) -> list[Output]:
+        if ev.transition == "activate":
+            self.active = True
+            if self.state.ready:
+                self._pending = True
+                self._pending_since_ns = ev.now_ns
+                return self._maybe_decide(ev.now_ns, force=True)
+            return []
+        if ev.transition == "deactivate":
+            out: list[Output] = []
+            if self.state.ready and self.active:  # withdraw while the publishers still publish
+                out.append(self._withdraw(self.state.newest_stamp_ns, Level.WARN,
+                                          "advisor inactive (lifecycle): no target",
+                                          {"status": "inactive", "events": "target_withdrawn"}, "inactive"))
+            self.active = False
+            self._follow = None
+            return out
+        raise ValueError(f"unknown lifecycle transition {ev.transition!r}")
+
+    def _shutdown(self, ev: Shutdown) -> list[Output]:
+        if not self.active or not self.state.ready:
+            return []
+        out: list[Output] = [self._withdraw(self.state.newest_stamp_ns, Level.WARN, ev.reason,
+                                            {"status": "shutdown", "events": "target_withdrawn"}, "shutdown")]
+        self.active = False
+        return out
+
+    # ------------------------------------------------------------------ health
+    def health(self, now_ns: int, lost: dict[str, int] | None = None,
+               clock_problem: str = "") -> tuple[int, str, dict[str, str]]:
+        """(level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status: input ages,
+        received / rejected / superseded / lost counts, solve failures, clock jumps, and the age
+        of the inputs behind the latest decision (WARN when it exceeds three rate periods)."""
+        st = self.state
+        lost = lost or {}
+        stale = st.stale(now_ns, int(float(self.params["stale_timeout_s"]) * 1e9))
+        values = {f"{name}_age_s": "never" if slot.received_ns is None else f"{(now_ns - slot.received_ns) / 1e9:.3f}"
+                  for name, slot in st.slots.items()}
+        values.update({f"rejected:{t}": str(n) for t, n in sorted(self.rejected.items())})
+        values["rejected_total"] = str(sum(self.rejected.values()))
+        values["last_rejection"] = self.last_rejection
+        values.update({f"received:{t}": str(n) for t, n in sorted(self.received.items())})
+        values.update({f"superseded:{t}": str(n) for t, n in sorted(self.superseded.items())})
+        values["superseded_total"] = str(sum(self.superseded.values()))
+        values.update({f"lost:{t}": str(n) for t, n in sorted(lost.items())})
+        values["lost_total"] = str(sum(lost.values()))
+        values["solve_failures"] = str(self.solve_failures)
+        values["clock_jumps_back"] = str(st.time_jumps)
+        values["target_valid"] = str(self.target_valid).lower()
+        values["active"] = str(self.active).lower()
+        values["decisions"] = str(self.decisions)
+        age = self.decision_age_ns
+        values["decision_input_age_s"] = "" if age is None else f"{age / 1e9:.3f}"
+        if self.last_advice is not None:
+            values["solve_time_us"] = f"{self.last_advice.solve_time_us:.1f}"
+        problems = []
+        if stale:
+            problems.append(f"stale or missing: {', '.join(stale)}")
+        if sum(lost.values()):
+            problems.append(f"{sum(lost.values())} inputs lost before reaching the node")
+        limit = max(0.2e9, 3.0 * self.period_ns)
+        if age is not None and age > limit:
+            problems.append(f"the latest decision used inputs {age / 1e9:.3f} s old (more than {limit / 1e9:.3g} s: "
+                            f"the node falls behind its inputs)")
+        if clock_problem:
+            problems.append(clock_problem)
+        return (1 if problems else 0), ("; ".join(problems) if problems else "inputs fresh"), values
+
+
+__all__ = ["MARKER_STILL_RAD", "REASON_MAX", "REJECTION_REPORT_PERIOD_NS", "AdvisorLoop"]
