@@ -33,7 +33,7 @@ _NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
 _COLUMNS = ("t", "tx", "ty", "tz")
 
 
-def add_arguments(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def add_arguments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     f = sub.add_parser("forecast", help="when the target will vanish or the region change, from the torque's trend",
                        description="Lead times along the torque's extrapolated trend (JSON on stdout; times in s "
                                    "from the last sample, null = none within the horizon).")
