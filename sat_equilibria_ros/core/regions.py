@@ -11,9 +11,11 @@ steps (``project_to_fold``), in the dimensionless (a, b, c) or, with weights, in
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
+from . import kernels
 from .solve.spectral import FOLD_TOL, K1, K3, RHO2_ROUNDING, TrigPolynomial
 
 _K1, _K3 = K1, K3
@@ -188,17 +190,36 @@ def classify_batch(a, b, c, chunk: int = 16_384, progress=None) -> np.ndarray:
     F0 + h(θ₁..θₘ), F0 − h(θ₁..θₘ), h = f − F0.  f is monotone between them: the number of
     roots is the number of sign changes around the circle.  ``progress(done, total)`` is
     called after each chunk (long sweeps).
+
+    Batches of ``kernels.MIN_POINTS`` or more run the compiled kernel when numba is there
+    (``kernels``: the same count point for point; ``SAT_EQUILIBRIA_NUMBA=0`` forces numpy).
     """
     a, b, c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, c)))
     shape = a.shape
     a, b, c = a.ravel(), b.ravel(), c.ravel()
     out = np.empty(a.size, dtype=np.int64)
+    count = _count_fast
+    if a.size >= kernels.MIN_POINTS and (mod := kernels.load()) is not None:
+        a, b, c = (np.ascontiguousarray(v) for v in (a, b, c))
+        count = partial(_count_compiled, mod.count_fast)
+        chunk = max(chunk, 65_536)  # the compiled kernel holds no per-chunk temporaries
     for start in range(0, a.size, chunk):
         sl = slice(start, start + chunk)
-        out[sl] = _count_fast(a[sl], b[sl], c[sl])
+        out[sl] = count(a[sl], b[sl], c[sl])
         if progress is not None:
             progress(min(start + chunk, a.size), a.size)
     return out.reshape(shape)
+
+
+def _count_compiled(kernel, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """``_count_fast``'s count by the compiled kernel (``kernels._regions_nb.count_fast``): the
+    same tests and thresholds; the rows it is not sure of go to the same exact ``_count_chunk``."""
+    count = np.empty(a.size, dtype=np.int64)
+    exact = np.empty(a.size, dtype=np.uint8)
+    if kernel(a, b, c, count, exact):
+        e = exact.view(bool)
+        count[e] = _count_chunk(a[e], b[e], c[e])
+    return count
 
 
 _OMEGA = np.exp(2j * np.pi * np.arange(3) / 3)

@@ -1,0 +1,139 @@
+"""The compiled kernels (core/kernels) equal the numpy reference point for point: random
+points, the axes and their fold values, the bound 13/3, diagonals, tiny torques, and points
+on and within 1e-15..1e-5 of fold surfaces; where the compiled fast path is unsure, the
+numpy exact path decides (so both paths give that path's count)."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sat_equilibria_ros.core import kernels, regions
+from sat_equilibria_ros.core.solve import solve
+from sat_equilibria_ros.core.solve.spectral import TrigPolynomial
+
+mod = kernels.load()
+needs_numba = pytest.mark.skipif(mod is None, reason="numba not installed (the numpy path alone runs)")
+
+
+def numpy_count(P: np.ndarray) -> np.ndarray:
+    """The reference: regions._count_fast in its own chunks (numpy fast path + exact path)."""
+    return np.concatenate([regions._count_fast(*P[i:i + 16384].T) for i in range(0, len(P), 16384)])
+
+
+def compiled(P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    a, b, c = (np.ascontiguousarray(P[:, k]) for k in range(3))
+    count, exact = np.empty(len(P), dtype=np.int64), np.empty(len(P), dtype=np.uint8)
+    assert mod is not None
+    mod.count_fast(a, b, c, count, exact)
+    return regions._count_compiled(mod.count_fast, a, b, c), exact.view(bool)
+
+
+def special_points() -> np.ndarray:
+    t = np.concatenate([np.linspace(-2.6, 2.6, 2081), [0.5, 1.5, 2.0, -0.5, -1.5, -2.0, math.sqrt(13 / 3)]])
+    t = np.concatenate([t, [f * (1 + e) for f in (0.5, 1.5, 2.0, -0.5, -1.5, -2.0, math.sqrt(13 / 3))
+                            for e in (1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6)]])
+    z = np.zeros_like(t)
+    pts = [np.stack(v, axis=1) for v in ((t, z, z), (z, t, z), (z, z, t), (t, t, t), (t, t, z), (t, -t, z),
+                                         (t, z, -t), (t, t, -t), (1e-9 * t, 1e-9 * t, 1e-9 * t))]
+    # the bound a² + b² + c² = 13/3 on abc = −35/27 and around it
+    base = np.array([math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3])
+    bound = [np.roll(base * s, k) * (1 + e) for s in ([1, 1, 1], [-1, -1, 1], [-1, 1, -1], [1, -1, -1])
+             for k in range(3) for e in (0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14, -1e-7, 1e-7, -1e-6)]
+    pts.append(np.array(bound))
+    pts.append(np.zeros((1, 3)))
+    return np.concatenate(pts)
+
+
+def fold_points(n: int = 120, seed: int = 5) -> np.ndarray:
+    """Points on fold surfaces (regions.project_to_fold from random starts) and at distances
+    1e-15..1e-5 from them along the fold's normal and along random directions."""
+    rng = np.random.default_rng(seed)
+    folds, normals = [], []
+    while len(folds) < n:
+        p = rng.uniform(-1.6, 1.6, 3)
+        poly = TrigPolynomial.from_abc(*p)
+        if poly.rho <= 0.0:
+            continue
+        crit = poly.critical_points()
+        if not crit:
+            continue
+        found = regions.project_to_fold(p, crit[rng.integers(len(crit))], give_up_beyond=1.0)
+        if found is None:
+            continue
+        q = np.array(found[0])
+        t = [t for t in TrigPolynomial.from_abc(*q).critical_points()]
+        g = min((abs(regions.f_gradient(*q, x)[0]), x) for x in t)[1]
+        normals.append(np.array(regions.f_gradient(*q, g)[1]))
+        folds.append(q)
+    out = [np.array(folds)]
+    for F, N in zip(folds, normals):
+        N = N / np.linalg.norm(N)
+        for d in (1e-15, 1e-13, 1e-11, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5):
+            r = rng.normal(size=3)
+            out.append(np.array([F + d * N, F - d * N, F + d * r / np.linalg.norm(r)]))
+    return np.concatenate(out)
+
+
+@needs_numba
+def test_compiled_count_equals_numpy_on_random_points():
+    rng = np.random.default_rng(11)
+    P = np.concatenate([rng.uniform(-2.2, 2.2, (400_000, 3)), rng.uniform(-0.3, 0.3, (100_000, 3)),
+                        rng.normal(scale=1e-4, size=(20_000, 3))])
+    n, _ = compiled(P)
+    np.testing.assert_array_equal(n, numpy_count(P))
+
+
+@needs_numba
+def test_compiled_count_equals_numpy_and_the_scalar_solver_on_special_sets():
+    P = special_points()
+    n, _ = compiled(P)
+    np.testing.assert_array_equal(n, numpy_count(P))
+    np.testing.assert_array_equal(n, [solve(*p).count for p in P])
+
+
+@needs_numba
+def test_compiled_count_equals_numpy_on_and_near_folds_and_defers_to_the_exact_path():
+    P = fold_points()
+    n, unsure = compiled(P)
+    np.testing.assert_array_equal(n, numpy_count(P))
+    # within 1e-9 of a fold the fast path must not decide: the exact numpy path did
+    near = np.zeros(len(P), dtype=bool)
+    near[:120] = True
+    assert unsure[near].all()
+    np.testing.assert_array_equal(n[unsure], regions._count_chunk(*P[unsure].T))
+    assert not unsure.all()  # and farther away it does decide
+
+
+@needs_numba
+def test_classify_batch_uses_the_compiled_kernel_and_the_switch_turns_it_off(monkeypatch):
+    rng = np.random.default_rng(2)
+    P = rng.uniform(-2.2, 2.2, (5000, 3))
+    calls = []
+    real = regions._count_compiled
+
+    def spy(*args):
+        calls.append(1)
+        return real(*args)
+
+    monkeypatch.setattr(regions, "_count_compiled", spy)
+    on = regions.classify_batch(*P.T)
+    assert calls
+    monkeypatch.setenv("SAT_EQUILIBRIA_NUMBA", "0")
+    calls.clear()
+    off = regions.classify_batch(*P.T)
+    assert not calls
+    np.testing.assert_array_equal(on, off)
+
+
+def test_core_import_loads_no_numba_and_small_batches_stay_numpy():
+    code = ("import sys, numpy as np; from sat_equilibria_ros.core.regions import classify_batch; "
+            "classify_batch(np.zeros(10), 0.1, 0.2); print('numba' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ, "SAT_EQUILIBRIA_NUMBA": "1"})
+    assert out.stdout.strip() == "False"
