@@ -11,30 +11,67 @@ The tree is the architecture (each layer imports only the ones below it):
 * ``cli/``      — the ``sat-equilibria`` subcommands;
 * ``msg_adapters`` (top level) — ROS messages ⇄ core types, the only module that knows both.
 
-The public API below is the core's and the advisor's; importing it loads no ROS module.
+The public API below is the core's and the advisor's, loaded lazily on first use; importing it
+loads no ROS module.
 """
 
 __version__ = "0.1.0"
 
-from .advisor import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, TargetTracker
-from .core.attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw, rotation_angle
-from .core.environment import CircularOrbit, TidalEnvironment
-from .core.gyrostat import assess_gyrostat, libration_inverse, solve_gyrostat
-from .core.margins import Margin, equilibrium_margin
-from .core.model import Spacecraft
-from .core.regions import boundary_distance, classify_batch, fold_distance
-from .core.solve import DimensionalSolution, EquilibriumSet, Status, solve, solve_dimensional
-from .core.stability import DampingModel, StabilityBatch, StabilityResult, Verdict, assess, assess_batch
-from .errors import (
-                     InputError,
-                     InvalidDamping,
-                     InvalidInertia,
-                     LogError,
-                     RecorderError,
-                     SatEquilibriaError,
-                     SolverError,
-                     UsageError,
-)
+from typing import TYPE_CHECKING
+
+# The public API is loaded on first use (module __getattr__, PEP 562): ``import
+# sat_equilibria_ros.core`` or ``sat-equilibria solve`` pays only for what it uses.
+_LAZY = {
+    "advisor": ("Advice", "AdvisorEngine", "AdvisorState", "EngineConfig", "Level", "TargetTracker"),
+    "core.attitude": ("dcm_from_quaternion_xyzw", "pitch_yaw_roll", "quaternions_xyzw", "rotation_angle"),
+    "core.environment": ("CircularOrbit", "TidalEnvironment"),
+    "core.gyrostat": ("assess_gyrostat", "libration_inverse", "solve_gyrostat"),
+    "core.margins": ("Margin", "equilibrium_margin"),
+    "core.model": ("Spacecraft",),
+    "core.regions": ("boundary_distance", "classify_batch", "fold_distance"),
+    "core.solve": ("DimensionalSolution", "EquilibriumSet", "Status", "solve", "solve_dimensional"),
+    "core.stability": ("DampingModel", "StabilityBatch", "StabilityResult", "Verdict", "assess", "assess_batch"),
+    "errors": ("InputError", "InvalidDamping", "InvalidInertia", "LogError", "RecorderError", "SatEquilibriaError",
+               "SolverError", "UsageError"),
+}
+_WHERE = {name: module for module, names in _LAZY.items() for name in names}
+
+if TYPE_CHECKING:  # the same names for type checkers and IDEs
+    from .advisor import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, TargetTracker
+    from .core.attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw, rotation_angle
+    from .core.environment import CircularOrbit, TidalEnvironment
+    from .core.gyrostat import assess_gyrostat, libration_inverse, solve_gyrostat
+    from .core.margins import Margin, equilibrium_margin
+    from .core.model import Spacecraft
+    from .core.regions import boundary_distance, classify_batch, fold_distance
+    from .core.solve import DimensionalSolution, EquilibriumSet, Status, solve, solve_dimensional
+    from .core.stability import DampingModel, StabilityBatch, StabilityResult, Verdict, assess, assess_batch
+    from .errors import (
+        InputError,
+        InvalidDamping,
+        InvalidInertia,
+        LogError,
+        RecorderError,
+        SatEquilibriaError,
+        SolverError,
+        UsageError,
+    )
+
+
+def __getattr__(name: str):
+    module = _WHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value  # once
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))
+
 
 __all__ = ["Advice", "AdvisorEngine", "AdvisorState", "CircularOrbit", "DampingModel", "DimensionalSolution",
            "EngineConfig", "EquilibriumSet", "InputError", "InvalidDamping", "InvalidInertia", "Level", "LogError",
