@@ -32,6 +32,7 @@ setup(
             "sat-equilibria = sat_equilibria_ros.cli:main",
             "equilibrium_advisor = sat_equilibria_ros.ros.node:main",
             "equilibrium_advisor_lifecycle = sat_equilibria_ros.ros.lifecycle:main",
+            "basilisk_plant = sat_equilibria_ros.ros.basilisk_plant:main",
         ],
     },
 )

@@ -14,10 +14,13 @@ def add_arguments(sub) -> None:
     d.add_argument("--config", type=Path, help="parameter file (default config/microsat_500km.yaml)")
     d.add_argument("--out", type=Path, help="output directory (default $SAT_EQUILIBRIA_OUT or out/demo)")
     d.add_argument("--orbits", type=float, default=12.0, help="simulated orbits (default 12)")
+    d.add_argument("--plant", choices=("embedded", "basilisk"), default="embedded",
+                   help="the spacecraft simulator: the embedded integrator (default, fast) or Basilisk "
+                        "(the basilisk_plant node, config/basilisk_plant.yaml)")
 
 
 
 def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..ros.demo import main as demo_main  # rclpy only now
 
-    return demo_main(args.config, args.out, args.orbits)
+    return demo_main(args.config, args.out, args.orbits, plant=args.plant)

@@ -125,10 +125,24 @@ class DemoSummary:
     bag_dir: Path | None = None   # the rosbag2 bag directory holding mcap_files and metadata.yaml
     report: Path | None = None
     wall_s: float = 0.0
+    plant: str = "embedded"        # or "basilisk" (ros/demo_basilisk.py)
+    # the Basilisk plant only: slews flown, the last passive hold (control off) and its largest
+    # angle from the advised target, simulated seconds per wall second inside Basilisk
+    basilisk_version: str | None = None
+    slews: int = 0
+    hold_orbits: float = 0.0
+    hold_max_deg: float | None = None
+    real_time_factor: float | None = None
 
     @property
     def settled(self) -> bool:
         return self.final_angle_deg is not None and self.final_angle_deg < 1.0
+
+    @property
+    def held(self) -> bool:
+        """Basilisk: control off for ≥ 3 orbits within 0.05° of the target (issue 19)."""
+        return (self.hold_max_deg is not None and self.hold_max_deg < 0.05 and self.hold_orbits >= 3.0
+                and self.final_angle_deg is not None and self.final_angle_deg < 0.05)
 
 
 # The demo rotates its log at 1 MB (the shipped file says 64 MB) so that its recording is a
@@ -219,7 +233,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
         executor.shutdown()
         rclpy.try_shutdown(context=context)
     if report and summary.mcap_files:
-        from ..logs.report import write_report
+        from ..review.report import write_report
 
         summary.report = write_report(summary.mcap_files, out_dir / "report.png")
     summary.wall_s = time.perf_counter() - t_wall
@@ -279,11 +293,20 @@ def default_config() -> Path:
     raise UsageError(f"cannot find the default parameter file {name}")
 
 
-def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0) -> int:
+def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0,
+         plant: str = "embedded") -> int:
     config = config or default_config()
     out_dir = out_dir or Path(os.environ.get("SAT_EQUILIBRIA_OUT") or "out/demo")
-    print(f"demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time")
-    s = run_demo(config, out_dir, orbits=orbits)
+    if plant == "basilisk":
+        from ..sim import require_basilisk
+        from .demo_basilisk import run_demo_basilisk
+
+        require_basilisk()  # one line if it cannot be imported (the CLI prints it)
+        print(f"demo: {config} — advisor and the basilisk_plant node (Basilisk) on simulated time")
+        s = run_demo_basilisk(config, out_dir, orbits=orbits)
+    else:
+        print(f"demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time")
+        s = run_demo(config, out_dir, orbits=orbits)
     print("what changed when:")
     for e in s.events or ["(nothing changed)"]:
         print(f"  {e}")
@@ -293,6 +316,13 @@ def main(config: Path | None = None, out_dir: Path | None = None, orbits: float 
     if s.report:
         print(f"review report: {s.report}")
     angle = "n/a" if s.final_angle_deg is None else f"{s.final_angle_deg:.3f}°"
-    print(f"after {s.orbits:g} orbits the spacecraft is {angle} from the advised target "
-          f"({'settled at the target' if s.settled else 'NOT settled'}); wall time {s.wall_s:.1f} s")
-    return 0 if s.settled else 1
+    line = (f"after {s.orbits:g} orbits the spacecraft is {angle} from the advised target "
+            f"({'settled at the target' if s.settled else 'NOT settled'})")
+    if s.plant != "basilisk":
+        print(f"{line}; wall time {s.wall_s:.1f} s")
+        return 0 if s.settled else 1
+    hold = "no passive hold" if s.hold_max_deg is None else (
+        f"passive hold with control off {s.hold_orbits:.2f} orbits, at most {s.hold_max_deg:.4f}° from the target")
+    print(f"{line}; flown in Basilisk {s.basilisk_version} ({s.slews} slews; {hold}); wall time {s.wall_s:.1f} s, "
+          f"Basilisk {s.real_time_factor:.0f}× real time")
+    return 0 if s.settled and s.held else 1

@@ -197,6 +197,8 @@ class BasiliskScenario:
     # ------------------------------------------------------------------ driving
     def run_to(self, t_s: float) -> None:
         """Advance the simulation to ``t_s`` simulated seconds (a multiple of the step)."""
+        if self.gate.active and self.target is not None:
+            self._feed_forward()
         n = int(round(t_s * 1e9 / self.step_ns))
         self.sim.ConfigureStopTime(n * self.step_ns)
         self.sim.ExecuteSimulation()
@@ -210,6 +212,19 @@ class BasiliskScenario:
         if not self.config.controller:
             raise RuntimeError("this scenario was built without a controller (PlantConfig.controller)")
         self.gate.start(self.t)
+        self._feed_forward()
+
+    def _feed_forward(self) -> None:
+        """``mrpFeedback.knownTorquePntB_B`` = the environment's torque at the target,
+        3 ω0² z* × (J z*) + T(t) (N·m, body axes; z* = R*[2]): it balances the gyroscopic term
+        the controller adds for the rotating reference, so the slew ends on the target (without
+        it the error stalls where K σ meets that term, ~0.04° for the demo's spacecraft)."""
+        assert self.target is not None
+        J = np.asarray(self.config.inertia, dtype=float)
+        z = self.target[2]
+        gg = 3.0 * self.config.mean_motion ** 2 * np.cross(z, J @ z)
+        T = np.asarray(self.disturbance.torque_of_t(self.t), dtype=float)
+        self.feedback.knownTorquePntB_B = (gg + T).tolist()
 
     @property
     def control_on(self) -> bool:
