@@ -9,8 +9,19 @@ velocity, Y along the orbit normal.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from scipy.spatial.transform import Rotation
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
+
+
+def _rotation() -> type[Rotation]:
+    """scipy's Rotation, imported on first use (scipy.spatial costs ~0.2 s at start-up)."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation
 
 #: scipy's intrinsic sequence that reproduces table (1.1): R = R_Y(α) R_Z(β) R_X(γ),
 #: pitch α about Y, yaw β about Z, roll γ about X.
@@ -21,7 +32,7 @@ def quaternions_xyzw(dcm: np.ndarray) -> np.ndarray:
     """Hamilton quaternions (x, y, z, w), w ≥ 0, of DCMs of shape (n, 3, 3) → (n, 4)."""
     if len(dcm) == 0:
         return np.empty((0, 4))
-    return Rotation.from_matrix(dcm).as_quat(canonical=True)
+    return _rotation().from_matrix(dcm).as_quat(canonical=True)
 
 
 def pitch_yaw_roll(dcm: np.ndarray) -> np.ndarray:
@@ -31,12 +42,12 @@ def pitch_yaw_roll(dcm: np.ndarray) -> np.ndarray:
     """
     if len(dcm) == 0:
         return np.empty((0, 3))
-    return Rotation.from_matrix(dcm).as_euler(EULER_SEQUENCE, suppress_warnings=True)
+    return _rotation().from_matrix(dcm).as_euler(EULER_SEQUENCE, suppress_warnings=True)
 
 
 def dcm_from_quaternion_xyzw(q: np.ndarray) -> np.ndarray:
     """DCM (v_orbital = dcm · v_body) of a Hamilton x, y, z, w quaternion (normalized here)."""
-    return Rotation.from_quat(q).as_matrix()
+    return _rotation().from_quat(q).as_matrix()
 
 
 def rotation_angle(dcm_a: np.ndarray, dcm_b: np.ndarray) -> np.ndarray:
