@@ -158,7 +158,7 @@ def read_torque_bag(path: Path) -> tuple[np.ndarray, np.ndarray, bool]:
     messages by header stamp, taken as the node takes them: finite, in the recorded
     ``body_frame_id``, stamps not going back (the others are skipped with a warning)."""
     from ..logs.bagdir import log_files
-    from ..logs.replay import ReadProblems, advisor_kind, read_logs, recorded_parameters
+    from ..review.reading import ReadProblems, advisor_kind, read_logs, recorded_parameters
 
     try:
         files = log_files([path])

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import TextIO
 
 from ..errors import LogError, UsageError
-from .common import finite, warn
+from .common import check_picture, finite, warn
 
 
 def add_arguments(sub) -> None:
@@ -36,6 +36,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..logs.bagdir import log_files
 
     paths = args.logs if hasattr(args, "logs") else [args.log]
+    if args.command == "report":
+        check_picture(args.out)  # before the logs are read (the summary goes beside it, .txt)
     try:
         if args.command == "recover":
             return _recover(args, out)
@@ -73,13 +75,14 @@ def _recover(args: argparse.Namespace, out: TextIO) -> int:
 
 def _run_log_command(args: argparse.Namespace, paths: list[Path], out: TextIO) -> int:
     if args.command == "report":
-        from ..logs.report import summary_text, timeline, write_report
+        from ..review.report import summary_text, timeline, write_report
 
         tl = timeline(paths)
         write_report(paths, args.out, tl)
         out.write(summary_text(tl) + f"\nreport: {args.out} (summary: {args.out.with_suffix('.txt')})\n")
         return _log_verdict(tl.problems, sum(tl.inputs.values()), paths)
-    from ..logs.replay import ReadProblems, replay_offline
+    from ..review.reading import ReadProblems
+    from ..review.replay import replay_offline
 
     if args.publish:
         if args.out is not None:

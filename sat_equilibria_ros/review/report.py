@@ -18,7 +18,7 @@ import numpy as np
 from msg_adapters import quaternion_from_msg, target_from_msg
 
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
-from .bagdir import log_files
+from ..logs.bagdir import log_files
 
 
 @dataclass
@@ -41,7 +41,7 @@ class Timeline:
 
 def timeline(files: list[Path]) -> Timeline:
     from ..advisor.parameters import engine_config
-    from .replay import recorded_parameters
+    from .reading import recorded_parameters
 
     tl = Timeline()
     try:
@@ -52,7 +52,7 @@ def timeline(files: list[Path]) -> Timeline:
     t0 = None
     target = None
     last_region = None
-    from .replay import INPUTS, OUTPUTS, ReadProblems, advisor_kind, read_logs
+    from .reading import INPUTS, OUTPUTS, ReadProblems, advisor_kind, read_logs
 
     tl.problems = problems = ReadProblems()
     for m in read_logs(files, problems):

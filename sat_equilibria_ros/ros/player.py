@@ -9,7 +9,7 @@ from pathlib import Path
 import rclpy
 from rclpy.node import Node
 
-from ..logs.replay import INPUTS, ReadProblems, advisor_kind, leaf_kind, read_logs
+from ..review.reading import INPUTS, ReadProblems, advisor_kind, leaf_kind, read_logs
 from .qos import PUBLISHER_QOS
 
 

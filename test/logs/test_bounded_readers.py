@@ -112,7 +112,7 @@ def test_forty_highly_compressed_1_mib_chunks_in_8_kb_are_refused_in_one_line(tm
 
 
 def test_the_refusal_comes_before_anything_is_decompressed(tmp_path):
-    from sat_equilibria_ros.logs.report import timeline
+    from sat_equilibria_ros.review.report import timeline
 
     f = chunk_bomb(tmp_path / "bomb.mcap")
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss

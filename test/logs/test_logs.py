@@ -19,7 +19,7 @@ from rosbags.highlevel import AnyReader
 
 from msg_adapters import is_no_target
 from sat_equilibria_ros.logs.bag import read_messages, scan
-from sat_equilibria_ros.logs.replay import replay_offline
+from sat_equilibria_ros.review.replay import replay_offline
 from sat_equilibria_ros.ros.demo import default_config, run_demo
 
 from ..ros.test_node import DAMPING, J, T
@@ -90,7 +90,8 @@ def test_offline_replay_of_the_demo_log_reproduces_every_output(demo, tmp_path):
     report = replay_offline([demo.bag_dir], tmp_path / "replayed")   # the bag directory, all files
     assert report.inputs > 500 and report.rejected == 0
     assert report.compared == report.recorded_outputs > 100 and report.unmatched == 0
-    assert report.changed_counts == [] and report.changed_targets == []
+    assert report.changed_counts == [] and report.changed_targets == [] and report.differences == []
+    assert report.classifications > report.compared  # every classification too (the updates included)
     (out,) = report.out_files
     assert scan(out).complete
     assert sum(1 for m in read_messages(out) if m.topic == "/target_attitude") >= report.compared
@@ -297,7 +298,9 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
         h.close()
     files = sorted((tmp_path / "p").glob("*.mcap"))
     report = replay_offline(files)
-    assert report.compared == 2 and report.changed_targets == [] and report.changed_counts == []
+    # every decision compared, the two NO TARGETs included (the change's and the new torque's)
+    assert report.compared == report.recorded_outputs == 3 and report.unmatched == 0
+    assert report.changed_targets == [] and report.changed_counts == [] and report.differences == []
     # the recorded change reads with rosbags too (rclpy's ParameterValue bytes, cut to size: logs/cdr.py)
     with AnyReader([tmp_path / "p"]) as reader:
         events = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages()
@@ -325,3 +328,4 @@ def test_replay_of_a_parameter_change_without_a_new_input(tmp_path):
         h.close()
     report = replay_offline(sorted((tmp_path / "q").glob("*.mcap")))
     assert report.changed_targets == [] and report.changed_counts == [] and report.solves == 2
+    assert report.compared == report.recorded_outputs == 2 and report.differences == []

@@ -17,7 +17,7 @@ from sat_equilibria_ros.core.uncertainty.margin import fold_margin_sigma
 from sat_equilibria_ros.core.uncertainty.model import UncertaintyModel
 from sat_equilibria_ros.core.uncertainty.run import make_job, monte_carlo
 from sat_equilibria_ros.logs.bag import read_messages
-from sat_equilibria_ros.logs.replay import replay_offline
+from sat_equilibria_ros.review.replay import replay_offline
 
 from ..ros_harness import Harness
 from .test_node import DAMPING, W0, J, T, values

@@ -1,0 +1,5 @@
+"""Review of recorded advisor runs: ``replay`` (the recorded inputs through the node's own
+decision loop, compared decision by decision), ``report`` (timeline and figure), ``reading``
+(the advisor's topics in a log).  Above ``logs/`` (the format) and ``advisor/`` (the loop)."""
+
+__all__ = ["reading", "replay", "report"]

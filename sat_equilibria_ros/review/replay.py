@@ -1,0 +1,336 @@
+"""Replay of a recorded advisor run through the node's own decision loop (``advisor.loop``).
+
+The recorded events are fed to a fresh ``AdvisorLoop`` with the parameters recorded at start:
+
+* inputs at their recorded (receive) times; the node logs the inputs it takes in one
+  executor turn at that turn's time, newest last, and hands only the newest of each topic
+  to the loop — so consecutive messages of one topic logged at one time are conflated the
+  same way here (the older ones superseded);
+* the recorded parameter changes (``/parameter_events`` of this node) at theirs;
+* the node's timer-driven events, reconstructed from its recorded outputs: where the log
+  holds a decision (a ``target_attitude``) that the replay has not made yet, the rate timer
+  or the staleness check fired there — a ``Tick`` at that time; where it holds a
+  classification the replay has not made yet, the decision's follow-up ran — a
+  ``Continue`` at that time.  The rate limit is thus the node's, on the log clock.
+
+The decision stream it produces is compared with the recorded one decision by decision, in
+order: every target and NO TARGET (stamp, presence, attitude), every classification (level,
+counts, region, target, status), and the rejection counts at each recorded health status;
+the first divergence is reported with its log time and cause.  A recorded run replays with
+no differences; ``overrides`` (e.g. ``{"damping": 0.02}``) show what a change would do.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from msg_adapters import input_event, stamp_to_ns, target_from_msg
+from msg_adapters.decisions import decision_messages
+
+from ..advisor.events import ClassificationUpdate, Continue, Decision, Output, ParametersChanged, Tick
+from ..advisor.loop import AdvisorLoop
+from ..advisor.parameters import NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA
+from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..errors import InputError, LogError
+from ..logs.bag import BagMessage
+from ..logs.bagdir import log_files
+from ..logs.definitions import qos_profiles_yaml_from_dicts
+from .reading import (
+    INPUTS,
+    OUTPUTS,
+    PARAMETER_EVENT_TYPE,
+    ReadProblems,
+    advisor_kind,
+    leaf_kind,
+    read_logs,
+    recorded_parameters,
+)
+
+#: Targets closer than this are "the same" in the comparison.
+SAME_TARGET_RAD = 1e-9
+#: The classification's keys compared (timing and Monte Carlo sample counts are not decisions).
+COMPARED_KEYS = ("equilibria_count", "stable_count", "undecided_count", "region", "target_index", "status",
+                 "stamp_ns", "dropped_inputs", "stale_inputs")
+
+
+@dataclass
+class ReplayReport:
+    inputs: int = 0
+    rejected: int = 0
+    solves: int = 0
+    solve_failures: int = 0
+    recorded_outputs: int = 0  # recorded decisions (every target_attitude: targets and NO TARGETs)
+    compared: int = 0
+    changed_counts: list[tuple[int, int, int]] = field(default_factory=list)  # stamp, recorded, new
+    changed_targets: list[tuple[int, float]] = field(default_factory=list)    # stamp, angle rad (inf: presence)
+    unmatched: int = 0
+    classifications: int = 0  # recorded classifications compared
+    differences: list[tuple[int, str]] = field(default_factory=list)  # (log time ns, what differs), in order
+    recorded_rejected: int | None = None  # the last recorded health status's rejected_total
+    out_files: list[Path] = field(default_factory=list)
+    problems: ReadProblems = field(default_factory=ReadProblems)
+
+    def text(self) -> str:
+        lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} "
+                 f"({self.solve_failures} failed), "
+                 f"recorded outputs {self.recorded_outputs}, compared {self.compared}, unmatched {self.unmatched}",
+                 f"changed equilibrium counts: {len(self.changed_counts)}",
+                 *[f"  stamp {s / 1e9:.3f} s: {old} → {new}" for s, old, new in self.changed_counts[:20]],
+                 f"changed targets: {len(self.changed_targets)}",
+                 *[f"  stamp {s / 1e9:.3f} s: " + ("target appeared/disappeared" if math.isinf(a)
+                                                   else f"moved {math.degrees(a):.6f}°")
+                   for s, a in self.changed_targets[:20]],
+                 f"classifications compared {self.classifications}; rejections recorded "
+                 f"{'—' if self.recorded_rejected is None else self.recorded_rejected}, replayed {self.rejected}",
+                 f"differences: {len(self.differences)}"]
+        if self.differences:
+            t, what = self.differences[0]
+            lines.append(f"first divergence at log time {t / 1e9:.6f} s: {what}")
+        if self.out_files:
+            lines.append(f"outputs written to the bag {self.out_files[0].parent} "
+                         f"({', '.join(f.name for f in self.out_files)})")
+        return "\n".join(lines)
+
+
+def replay_offline(files: list[Path], out: Path | None = None,
+                   overrides: dict[str, object] | None = None) -> ReplayReport:
+    """Replay ``files`` (MCAP files and/or bag directories, in order) through the decision loop
+    (module docstring); ``out``: a bag directory for the inputs and the replayed outputs;
+    ``overrides``: parameters that replace the recorded ones (and any recorded change of them)."""
+    files = log_files([Path(f) for f in files])
+    run = _Replay(files, out, dict(overrides or {}))
+    for m in read_logs(files, run.report.problems):
+        try:
+            run.take(m)
+        except (InputError, LogError):
+            raise
+        except Exception as err:  # a message of the right type but unusable: noted, not fatal
+            run.report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
+                                                   f"({type(err).__name__}: {str(err)[:200]})")
+    return run.finish()
+
+
+@dataclass
+class _Group:
+    topic: str
+    kind: str
+    log_ns: int
+    messages: list[Any]
+
+
+class _Replay:
+    """One replay: the loop, the recorded and the replayed decision streams."""
+
+    def __init__(self, files: list[Path], out: Path | None, overrides: dict[str, object]) -> None:
+        params = recorded_parameters(files)
+        self.node_name = str(params.pop("__node", "") or "")
+        params.update(overrides)
+        try:
+            self.loop = AdvisorLoop(params, node_name=self.node_name or NODE_NAME)
+        except (ValueError, TypeError) as err:
+            raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
+        self.overrides = overrides
+        self.report = ReplayReport()
+        self.group: _Group | None = None
+        self.recorded_targets: list[tuple[int, int, np.ndarray | None]] = []  # (log ns, stamp, DCM or None)
+        self.recorded_classes: list[tuple[int, dict[str, str], int]] = []  # (log ns, values, level)
+        self.new_decisions: list[Decision] = []
+        self.new_classes: list[tuple[dict[str, str], int]] = []
+        self.recorder = None
+        if out is not None:
+            from ..logs.recorder import McapRecorder
+
+            self.recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
+            self.recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in self.loop.params.items()})
+        self.names, self.recorded_qos = _topic_names(files)
+        self.registered: set[str] = set()
+
+    # ------------------------------------------------------------------ feeding the loop
+    def take(self, m: BagMessage) -> None:
+        problems = self.report.problems
+        kind_in = advisor_kind(m, INPUTS, problems)
+        if kind_in is not None:
+            g = self.group
+            if g is not None and (g.topic != m.topic or g.log_ns != m.log_time_ns):
+                self._flush()
+            if self.group is None:
+                self.group = _Group(m.topic, kind_in, m.log_time_ns, [])
+            self.group.messages.append(m.msg)
+            self.emit(m.topic, m.msg, m.log_time_ns)
+            return
+        self._flush()
+        if m.topic == PARAMETER_EVENTS_TOPIC and m.type_name == PARAMETER_EVENT_TYPE:
+            self._parameter_event(m)
+            return
+        kind_out = advisor_kind(m, OUTPUTS, None)
+        if kind_out == "target_attitude":
+            q = target_from_msg(m.msg)
+            self.recorded_targets.append((m.log_time_ns, stamp_to_ns(m.msg.header.stamp),
+                                          None if q is None else dcm_from_quaternion_xyzw(q)))
+            while len(self.new_decisions) < len(self.recorded_targets):  # the node's timer decided here
+                before = len(self.new_decisions)
+                self._feed(Tick(m.log_time_ns), m.log_time_ns)
+                if len(self.new_decisions) == before:
+                    break
+        elif kind_out == "classification" and self._is_ours(m.msg.name):
+            values = {kv.key: kv.value for kv in m.msg.values}
+            self.recorded_classes.append((m.log_time_ns, values, int.from_bytes(m.msg.level, "little")))
+            while len(self.new_classes) < len(self.recorded_classes) and self.loop.wants_continue:
+                self._feed(Continue(m.log_time_ns, steps=None), m.log_time_ns)
+        elif m.topic.endswith("/diagnostics") and m.type_name == "diagnostic_msgs/msg/DiagnosticArray":
+            self._health(m)
+
+    def _flush(self) -> None:
+        g, self.group = self.group, None
+        if g is None:
+            return
+        self.report.inputs += len(g.messages)
+        self._feed(input_event(g.kind, g.messages[-1], g.log_ns, g.topic, superseded=len(g.messages) - 1), g.log_ns)
+
+    def _parameter_event(self, m: BagMessage) -> None:
+        if self.node_name and m.msg.node != self.node_name:
+            return  # another node's parameters (a log of the whole graph)
+        from rclpy.parameter import parameter_value_to_python
+
+        try:
+            changed = {p.name: parameter_value_to_python(p.value) for p in m.msg.changed_parameters
+                       if p.name in self.loop.params and p.name not in self.overrides}
+            self.emit(m.topic, m.msg, m.log_time_ns)
+            if changed:
+                self._feed(ParametersChanged(changed, m.log_time_ns), m.log_time_ns)
+        except (ValueError, TypeError, KeyError, AttributeError) as err:
+            self.report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
+                                                    f"parameter change ({type(err).__name__}: {err})")
+
+    def _feed(self, event, log_ns: int) -> None:
+        for out in self.loop.handle(event):
+            self._take_output(out, log_ns)
+
+    def _take_output(self, out: Output, log_ns: int) -> None:
+        if isinstance(out, Decision):
+            self.new_decisions.append(out)
+            if out.why == "advice":
+                self.report.solves += 1
+            elif out.why == "solver_failed":
+                self.report.solve_failures += 1
+        if isinstance(out, Decision | ClassificationUpdate):
+            self.new_classes.append((out.values, int(out.level)))
+            frame = str(self.loop.params["orbital_frame_id"])
+            for leaf, msg in decision_messages(out, frame, self.node_name or NODE_NAME):
+                if leaf in self.names:
+                    self.emit(self.names[leaf], msg, log_ns)
+
+    def _health(self, m: BagMessage) -> None:
+        """A recorded health status: its rejection counts against the replay's at that time."""
+        for status in m.msg.status:
+            if not (self._is_ours(status.name) and status.name.endswith(": health")):
+                continue
+            values = {kv.key: kv.value for kv in status.values}
+            if "rejected_total" not in values:
+                continue
+            self.report.recorded_rejected = int(values["rejected_total"])
+            mine = sum(self.loop.rejected.values())
+            if self.report.recorded_rejected != mine:
+                self._differ(m.log_time_ns, f"rejections counted: recorded {self.report.recorded_rejected}, "
+                                            f"replayed {mine} (last replayed: {self.loop.last_rejection[:120]})")
+
+    def _is_ours(self, status_name: str) -> bool:
+        return not self.node_name or status_name.startswith(f"{self.node_name}: ")
+
+    # ------------------------------------------------------------------ output and comparison
+    def emit(self, topic: str, msg, log_ns: int) -> None:
+        if self.recorder is None:
+            return
+        if topic not in self.registered:  # offered as recorded (outputs absent from the log: latched)
+            self.recorder.add_topic(topic, type(msg), self.recorded_qos.get(topic) or _LATCHED_QOS_YAML)
+            self.registered.add(topic)
+        self.recorder.write(topic, msg, log_ns)
+
+    def _differ(self, log_ns: int, what: str) -> None:
+        self.report.differences.append((log_ns, what))
+
+    def finish(self) -> ReplayReport:
+        self._flush()
+        report = self.report
+        report.rejected = sum(self.loop.rejected.values())
+        if self.recorder is not None:
+            self.recorder.close()
+            report.out_files = self.recorder.files
+        report.recorded_outputs = len(self.recorded_targets)
+        report.compared = min(len(self.recorded_targets), len(self.new_decisions))
+        report.unmatched = abs(len(self.recorded_targets) - len(self.new_decisions))
+        for (log_ns, stamp, old), new in zip(self.recorded_targets, self.new_decisions):
+            new_t = new.advice.dcm[new.advice.target_index] if new.has_target and new.advice is not None else None
+            if new.stamp_ns != stamp:
+                self._differ(log_ns, f"decision #{new.seq}: stamp recorded {stamp / 1e9:.9f} s, replayed "
+                                     f"{new.stamp_ns / 1e9:.9f} s")
+            if (old is None) != (new_t is None):
+                report.changed_targets.append((stamp, math.inf))
+                self._differ(log_ns, f"decision #{new.seq}: recorded {'NO TARGET' if old is None else 'a target'}, "
+                                     f"replayed {'NO TARGET' if new_t is None else 'a target'} ({new.message[:120]})")
+            elif old is not None and new_t is not None and float(rotation_angle(old, new_t)) > SAME_TARGET_RAD:
+                angle = float(rotation_angle(old, new_t))
+                report.changed_targets.append((stamp, angle))
+                self._differ(log_ns, f"decision #{new.seq}: target moved {math.degrees(angle):.6f}°")
+        for (log_ns, old_v, old_level), (new_v, new_level) in zip(self.recorded_classes, self.new_classes):
+            report.classifications += 1
+            old_count, new_count = old_v.get("equilibria_count", ""), new_v.get("equilibria_count", "")
+            if old_count != new_count and old_count.isdigit() and new_count.isdigit():
+                report.changed_counts.append((int(old_v.get("stamp_ns", "0") or 0), int(old_count), int(new_count)))
+            diff = [k for k in COMPARED_KEYS if old_v.get(k, "") != new_v.get(k, "")]
+            if old_level != new_level:
+                diff.insert(0, "level")
+            if diff:
+                self._differ(log_ns, "classification differs in " + ", ".join(
+                    f"{k} ({old_v.get(k, old_level)!s:.40} → {new_v.get(k, new_level)!s:.40})" for k in diff))
+        if len(self.recorded_classes) != len(self.new_classes):
+            self._differ(self.recorded_classes[-1][0] if self.recorded_classes else 0,
+                         f"{len(self.recorded_classes)} classifications recorded, {len(self.new_classes)} replayed")
+        if report.unmatched:
+            self._differ(self.recorded_targets[-1][0] if self.recorded_targets else 0,
+                         f"{len(self.recorded_targets)} decisions recorded, {len(self.new_decisions)} replayed")
+        report.differences.sort(key=lambda d: d[0])
+        return report
+
+
+def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:
+    """(leaf name → recorded topic name, topic → its recorded ``offered_qos_profiles``);
+    outputs missing from the log get the inputs' namespace."""
+    from ..logs.bag import list_topics
+
+    names: dict[str, str] = {}
+    qos: dict[str, str] = {}
+    leaves = INPUTS + OUTPUTS + ("equilibria_markers", "advice_values")
+    for f in files:
+        for info in list_topics(f):
+            qos.setdefault(info.topic, info.metadata.get("offered_qos_profiles", ""))
+            leaf = leaf_kind(info.topic, leaves)
+            if leaf:
+                names.setdefault(leaf, info.topic)
+    namespace = next((names[k].rsplit("/", 1)[0] for k in INPUTS if k in names), "")
+    for leaf in leaves:
+        names.setdefault(leaf, f"{namespace}/{leaf}")
+    return names, qos
+
+
+#: The advisor's output QoS (reliable, transient-local, depth 1) as rosbag2 metadata, for
+#: outputs a log does not contain (``ros/qos.py``'s LATCHED_QOS).
+_LATCHED_QOS_YAML = qos_profiles_yaml_from_dicts([{
+    "history": "keep_last", "depth": 1, "reliability": "reliable", "durability": "transient_local",
+    "deadline": {"sec": 0, "nsec": 0}, "lifespan": {"sec": 0, "nsec": 0}, "liveliness": "system_default",
+    "liveliness_lease_duration": {"sec": 0, "nsec": 0}, "avoid_ros_namespace_conventions": False}])
+
+
+def counts(report: ReplayReport) -> Counter[str]:
+    """The report's differences by kind (for scripts)."""
+    return Counter(what.split(":")[0] for _, what in report.differences)
+
+
+__all__ = ["COMPARED_KEYS", "ReplayReport", "replay_offline"]

@@ -1,0 +1,63 @@
+"""Issue 18: a run recorded through a real node — parameter changes (damping, hysteresis,
+future_stamp_tolerance_s), a body_frame_id rename, rejected and future-stamped inputs, a
+region crossing, a rate limit that defers — replays through the same decision loop with every
+recorded decision compared and none different, and the same rejections counted."""
+
+from __future__ import annotations
+
+import numpy as np
+from rclpy.parameter import Parameter
+
+from msg_adapters import is_no_target
+from sat_equilibria_ros.review.replay import replay_offline
+
+from ..ros.test_node import DAMPING, J, T
+from ..ros_harness import Harness
+
+
+def test_a_recorded_run_replays_decision_by_decision(tmp_path):
+    h = Harness({"damping": DAMPING, "max_rate_hz": 10.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "run"),
+                 "stale_timeout_s": 0.0})
+    try:
+        now = lambda: h.node.get_clock().now().nanoseconds / 1e9  # noqa: E731 (stamps on the node's clock)
+        h.send_inertia(J, now())
+        h.send_torque(T, now())
+        assert h.spin_until(lambda: h.received["target_attitude"], timeout=20)
+        # a ramp across the 24 → 16 boundary, faster than the rate limit (deferred solves)
+        for k in range(40):
+            h.send_torque(T * (1.0 + 0.05 * k), now())
+            h.spin_for(0.02)
+        # rejected inputs: non-finite, wrong frame, far in the future
+        h.send_torque([np.nan, 0.0, 0.0], now())
+        h.send_torque(T, now(), frame="map")
+        h.send_torque(T, now() + 1e5)
+        h.spin_for(0.2)
+        for name, value in (("damping", 0.02), ("hysteresis_deg", 5.0), ("future_stamp_tolerance_s", 0.5)):
+            assert h.node.set_parameters([Parameter(name, value=value)])[0].successful
+            h.send_torque(T * 1.5, now())
+            h.spin_for(0.15)
+        assert h.node.set_parameters([Parameter("body_frame_id", value="body")])[0].successful
+        h.send_torque(T, now())  # still in the old frame: rejected
+        h.spin_for(0.2)
+        h.send_inertia(J, now(), frame="body")
+        h.send_torque(T * 1.2, now(), frame="body")
+        assert h.spin_until(lambda: h.node.idle and h.received["target_attitude"]
+                            and not is_no_target(h.received["target_attitude"][-1]), timeout=20)
+        h.spin_for(1.2)  # a health status with the final counts
+        rejected = sum(h.node.rejected.values())
+        decisions = h.node.loop.decisions
+    finally:
+        h.close()
+    assert rejected >= 4 and decisions >= 8
+    report = replay_offline([tmp_path / "run"])
+    text = report.text()
+    assert report.recorded_outputs == decisions, text
+    assert report.compared == report.recorded_outputs and report.unmatched == 0, text
+    assert report.differences == [], text
+    assert report.rejected == rejected == report.recorded_rejected, text
+    assert report.changed_counts == [] and report.changed_targets == []
+    assert "differences: 0" in text
+    # the same log with another damping: the replay says what changes, and where first
+    changed = replay_offline([tmp_path / "run"], overrides={"damping": 0.0})
+    assert changed.changed_targets and changed.differences
+    assert "first divergence at log time" in changed.text()
