@@ -25,7 +25,7 @@ from ..core.solve import DimensionalSolution, Status, solve_dimensional
 from ..core.stability import DEFAULT_TOL, StabilityBatch, assess_batch
 from ..errors import SolverError
 from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, confidence_steps
-from .tracking import TargetTracker
+from .tracking import TargetTracker, nearest_stable
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
 BOUNDARY_SEARCH = 0.25
@@ -228,10 +228,7 @@ class AdvisorEngine:
             sol, dcms, stab = self._gyrostat(spacecraft, torque, rotor_momentum)
         else:
             sol = solve_dimensional(spacecraft, torque, self.config.mean_motion)
-            # a continuum's members are representatives, not targets: advise on isolated ones only
-            dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
-            stab = assess_batch(dcms, self.config.damping, inertia=spacecraft.inertia, mean_motion=sol.mean_motion,
-                                quadruples=sol.equilibria.quadruples, torque=sol.torque_body)
+            dcms, stab = self.stability(sol)
         self._solved = _Solved(key, self.config, sol, dcms, stab)
         stable = stab.stable_mask
         update = self.tracker.update(dcms, stable, attitude_dcm)
@@ -245,6 +242,24 @@ class AdvisorEngine:
                                        undecided=int(stab.undecided_mask.sum()))
         return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events,
                       config=self.config)
+
+    def stability(self, sol: DimensionalSolution) -> tuple[np.ndarray, StabilityBatch]:
+        """(the equilibria advised on, their stability with this configuration's damping): a
+        continuum's members are representatives, not targets — isolated equilibria only."""
+        dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
+        return dcms, assess_batch(dcms, self.config.damping, inertia=sol.spacecraft.inertia,
+                                  mean_motion=sol.mean_motion, quadruples=sol.equilibria.quadruples,
+                                  torque=sol.torque_body)
+
+    def first_target(self, sol: DimensionalSolution, attitude_dcm: np.ndarray | None = None
+                     ) -> tuple[np.ndarray, StabilityBatch, int | None, float]:
+        """What a node starting on ``sol`` would advise: (equilibria, stability, the index of the
+        asymptotically stable equilibrium nearest ``attitude_dcm`` (the identity without one) or
+        None, its angle in rad) — the command line's ``solve --damping`` uses it."""
+        dcms, stab = self.stability(sol)
+        reference = np.eye(3) if attitude_dcm is None else attitude_dcm
+        index, angle = nearest_stable(dcms, stab.stable_mask, reference)
+        return dcms, stab, index, angle
 
     def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
         """Seed 001 path: every equilibrium of the gyrostat (certified homotopy, continued from

@@ -9,7 +9,7 @@ from typing import TextIO
 
 import numpy as np
 
-from ..core.solve import EquilibriumSet, Status
+from ..core.solve import EquilibriumSet
 from ..core.solve.dimensional import DimensionalSolution
 
 
@@ -82,19 +82,16 @@ def format_table(eq: EquilibriumSet, verdicts: list[str] | None = None) -> str:
 
 def add_stability(record: dict, sol: DimensionalSolution, damping: float,
                    attitude: np.ndarray | None) -> tuple[list[str], str]:
-    """Stability of each isolated equilibrium and the nearest stable target, into ``record``."""
-    from ..advisor.tracking import nearest_stable
+    """Stability of each isolated equilibrium and the target a node would advise (the engine's
+    ``first_target``), into ``record``."""
+    from ..advisor.engine import AdvisorEngine, EngineConfig
     from ..core.margins import equilibrium_margin
-    from ..core.stability import assess_batch
 
-    dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
-    batch = assess_batch(dcms, damping, inertia=sol.spacecraft.inertia, mean_motion=sol.mean_motion,
-                         quadruples=sol.equilibria.quadruples)
+    engine = AdvisorEngine(EngineConfig(mean_motion=sol.mean_motion, damping=damping))
+    _, batch, index, angle = engine.first_target(sol, attitude)
     for i, (item, res) in enumerate(zip(record["equilibria"], batch.results())):
         item["margin"] = equilibrium_margin(sol, i, damping, res.max_real_part).as_dict()
         item["stability"] = res.to_dict()
-    reference = np.eye(3) if attitude is None else attitude
-    index, angle = nearest_stable(dcms, batch.stable_mask, reference)
     record.update({"damping_nms": damping, "stable_count": int(batch.stable_mask.sum()),
                    "target_index": index, "target_angle_deg": None if index is None else math.degrees(angle),
                    "target_reference": "attitude" if attitude is not None else "identity"})

@@ -129,6 +129,7 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
             item["stability"] = res
         verdicts = [v.value for v in batch.verdicts]
         record["stable_count"] = int(batch.stable_mask.sum())
+        record["undecided_count"] = int(batch.undecided_mask.sum())
     where = env.to_dict()
     where = f"libration point {where.get('point')}" if where.get("kind") == "libration" else "circular orbit"
     header = (f"gyrostat, rotor momentum {list(k)} N·m·s, {where}: "
@@ -150,6 +151,8 @@ def gyrostat_stability_records(batch) -> list[dict]:
                                               batch.verdicts)):
         item = {"index": i, "eigenvalues_normalized": [[float(e.real), float(e.imag)] for e in ev],
                 "max_real_part_normalized": float(mr), "verdict": verdict.value}
+        if batch.interval is not None:  # the largest Re λ/ω0 lies in it, rounding included (core/verdicts.py)
+            item["max_real_part_interval_per_w0"] = [float(v) for v in batch.interval[i]]
         if batch.lagrange_stable is not None:
             item["lagrange_stable"] = bool(batch.lagrange_stable[i])
         out.append(item)
