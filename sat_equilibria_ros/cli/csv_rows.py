@@ -1,4 +1,5 @@
-"""``solve --abc-csv``: every good row answered in order, each bad row reported by line."""
+"""``solve --abc-csv``: every good row answered in order, each bad row reported by line; the rows
+solved a chunk at a time by ``solve_batch`` (its compiled kernel: the scalar solver's numbers)."""
 
 from __future__ import annotations
 
@@ -13,8 +14,10 @@ from typing import BinaryIO, TextIO
 
 import numpy as np
 
+from ..core import kernels
 from ..core.attitude import pitch_yaw_roll, quaternions_xyzw
 from ..core.solve import EquilibriumSet, solve
+from ..core.solve.batch import solve_batch
 from ..errors import UsageError
 from .records import equilibrium_record
 
@@ -96,16 +99,16 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     with stream:
         if not jsonl:
             out.write(f"{'line':>6} {'a':>12} {'b':>12} {'c':>12} {'count':>6}\n")
-        chunk: list[EquilibriumSet] = []
+        chunk: list[tuple[float, float, float]] = []
         lines: list[int] = []
         for line, abc in rows.read(stream, sys.stderr):
             lines_seen[0] += 1
-            chunk.append(solve(*abc))
+            chunk.append(abc)
             lines.append(line)
             if len(chunk) == CSV_CHUNK:
-                _write_chunk(chunk, lines, out, jsonl)
+                _write_chunk(_solve_chunk(chunk), lines, out, jsonl)
                 chunk, lines = [], []
-        _write_chunk(chunk, lines, out, jsonl)
+        _write_chunk(_solve_chunk(chunk), lines, out, jsonl)
     if not lines_seen[0] and not rows.bad:
         sys.stderr.write("sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n")
     if rows.bad:
@@ -114,6 +117,24 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
                          f"the good rows were answered\n")
         return 2
     return 0
+
+
+def _solve_chunk(rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
+    """``solve(*row)`` for every row, by ``solve_batch``: with the compiled kernel the same
+    numbers bit for bit (so the same output bytes); without numba (``kernels.load`` None), or
+    for a chunk too small for it, the scalar solver itself (the numpy batch path equals it
+    only to rounding, and the output prints every digit)."""
+    if not rows:
+        return []
+    if len(rows) < kernels.MIN_POINTS or kernels.load("solve") is None:
+        return [solve(*abc) for abc in rows]
+    a, b, c = np.array(rows, dtype=float).T
+    batch = solve_batch(a, b, c)
+    dcm = batch.dcm()
+    degenerate, residual = batch.degenerate, np.repeat(batch.residual, 4, axis=1)
+    counts = batch.count.tolist()
+    return [EquilibriumSet(abc[0], abc[1], abc[2], dcm[i, :k], degenerate[i, :k], residual[i, :k], quadruples=True)
+            for i, (abc, k) in enumerate(zip(rows, counts))]
 
 
 def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jsonl: bool) -> None:

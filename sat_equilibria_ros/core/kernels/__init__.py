@@ -5,7 +5,7 @@ for point); where a compiled fast path is not sure of a point it hands the point
 numpy exact path, so the two can never disagree by more than that path's own rounding.
 
 numba is optional and loaded lazily (``import numba`` costs ~0.5 s: never on the way to a
-single solve).  ``load()`` imports and compiles the kernels once per process (loaded from
+single solve).  ``load(name)`` imports and compiles a kernel module once per process (loaded from
 numba's on-disk cache after the first run: ``cache=True``); it returns None — and every
 caller then runs numpy — when numba is not installed, when ``SAT_EQUILIBRIA_NUMBA=0``, or when
 compilation fails.  ``warm()`` loads and runs every kernel once on a few points (the node calls
@@ -18,6 +18,7 @@ The cache: numba writes it to ``__pycache__`` beside this package, or, where tha
 
 from __future__ import annotations
 
+import importlib
 import os
 import threading
 from types import ModuleType
@@ -35,26 +36,33 @@ def enabled() -> bool:
     return os.environ.get("SAT_EQUILIBRIA_NUMBA", "1").strip().lower() not in ("0", "false", "no", "off")
 
 
-def load() -> ModuleType | None:
-    """The compiled kernels module (``kernels._regions_nb``), or None (numpy only): see above."""
+_MODULES = {"regions": "_regions_nb", "solve": "_solve_nb"}
+
+
+def load(name: str = "regions") -> ModuleType | None:
+    """The compiled kernels module ``name`` (``regions``: the classification count; ``solve``:
+    the scalar solver per point), or None (numpy / the scalar solver only): see above."""
     if not enabled():
         return None
-    if "regions" in _state:
-        return _state["regions"]
+    if name in _state:
+        return _state[name]
     with _lock:
-        if "regions" not in _state:
+        if name not in _state:
             try:
-                from . import _regions_nb as mod
+                mod: ModuleType | None = importlib.import_module(f".{_MODULES[name]}", __name__)
             except Exception:  # numba absent or unable to compile here: numpy stays correct
-                mod = None  # type: ignore[assignment]
-            _state["regions"] = mod
-    return _state["regions"]
+                mod = None
+            _state[name] = mod
+    return _state[name]
 
 
 def warm() -> bool:
     """Load every compiled kernel and run it once (True if compiled kernels are in use)."""
-    mod = load()
-    if mod is None:
-        return False
-    mod.warm()
-    return True
+    ok = True
+    for name in _MODULES:
+        mod = load(name)
+        if mod is None:
+            ok = False
+        else:
+            mod.warm()
+    return ok

@@ -22,8 +22,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import kernels
 from .result import EquilibriumSet
-from .spectral import _F3_FACTOR, _SQRT_2_3, D_CENTRE, FOLD_TOL, RHO2_ROUNDING, RHO2_ZERO, point_has_root
+from .spectral import (
+    _F3_FACTOR,
+    _SQRT_2_3,
+    D_CENTRE,
+    FOLD_TOL,
+    RHO2_ROUNDING,
+    RHO2_ZERO,
+    TrigPolynomial,
+    equilibria_at,
+    point_has_root,
+)
 
 _FAR_BEYOND = 1e100
 _HALF_SQRT3 = math.sqrt(3.0) / 2.0
@@ -90,7 +101,9 @@ class EquilibriumBatch:
 def solve_batch(a, b, c, chunk: int = CHUNK, progress=None) -> EquilibriumBatch:
     """Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c): the
     vectorized ``solve`` (module docstring).  Non-finite entries raise ``ValueError``.
-    ``progress(done, total)`` is called after each chunk."""
+    ``progress(done, total)`` is called after each chunk.  Batches of ``kernels.MIN_POINTS`` or
+    more run the compiled scalar solver when numba is there: then point i equals ``solve()``
+    bit for bit (``SAT_EQUILIBRIA_NUMBA=0``: the numpy path, equal to rounding)."""
     a, b, c = (np.ascontiguousarray(v, dtype=float).ravel() for v in np.broadcast_arrays(
         np.asarray(a, dtype=float), np.asarray(b, dtype=float), np.asarray(c, dtype=float)))
     if not (np.isfinite(a).all() and np.isfinite(b).all() and np.isfinite(c).all()):
@@ -102,14 +115,36 @@ def solve_batch(a, b, c, chunk: int = CHUNK, progress=None) -> EquilibriumBatch:
     y = np.full((n, 6, 3), np.nan)
     z = np.full((n, 6, 3), np.nan)
     residual = np.full((n, 6), np.nan)
+    compiled = kernels.load("solve") if n >= kernels.MIN_POINTS else None
     for start in range(0, n, chunk):
         sl = slice(start, min(start + chunk, n))
-        roots = _roots_chunk(a[sl], b[sl], c[sl])
-        n_roots[sl], theta[sl], degenerate[sl] = roots.n, roots.theta, roots.degenerate
-        y[sl], z[sl], residual[sl] = _attitudes(a[sl], b[sl], c[sl], roots.rho, roots.theta, roots.n)
+        if compiled is not None:
+            _solve_compiled(compiled.solve_points, a[sl], b[sl], c[sl], n_roots[sl], theta[sl], degenerate[sl],
+                            y[sl], z[sl], residual[sl])
+        else:
+            roots = _roots_chunk(a[sl], b[sl], c[sl])
+            n_roots[sl], theta[sl], degenerate[sl] = roots.n, roots.theta, roots.degenerate
+            y[sl], z[sl], residual[sl] = _attitudes(a[sl], b[sl], c[sl], roots.rho, roots.theta, roots.n)
         if progress is not None:
             progress(sl.stop, n)
     return EquilibriumBatch(a, b, c, n_roots, theta, degenerate, y, z, residual)
+
+
+def _solve_compiled(kernel, a, b, c, n_roots, theta, degenerate, y, z, residual) -> None:
+    """The compiled scalar solver per point (``kernels._solve_nb``: ``solve()`` bit for bit)
+    into the given rows; the points it hands back (the companion-eigenvalue path of tiny ρ)
+    are solved here by the scalar solver itself."""
+    fallback = np.empty(a.size, dtype=np.uint8)
+    kernel(a, b, c, n_roots, theta, degenerate, y, z, residual, fallback)
+    for i in np.flatnonzero(fallback).tolist():
+        poly = TrigPolynomial.from_abc(float(a[i]), float(b[i]), float(c[i]))
+        thetas, degs = poly.real_roots()
+        k = len(thetas)
+        n_roots[i] = k
+        if k:
+            dcm, res = equilibria_at(float(a[i]), float(b[i]), float(c[i]), poly.rho, thetas)
+            theta[i, :k], degenerate[i, :k], residual[i, :k] = thetas, degs, res[0::4]
+            y[i, :k], z[i, :k] = dcm[0::4, 1], dcm[0::4, 2]
 
 
 # --------------------------------------------------------------------------------------
