@@ -42,7 +42,8 @@ def uncertainty_png(samples_dir: Path, summary: dict, out_png: Path) -> Path:
     ks = sorted(int(k) for k in summary.get("p_count", {}))
     ps = [summary["p_count"][str(k)] for k in ks]
     ax1.bar([str(k) for k in ks], [p["p"] for p in ps], color=[COLOURS.get(k, "#1f77b4") for k in ks],
-            yerr=np.array([[p["p"] - p["low"] for p in ps], [p["high"] - p["p"] for p in ps]]), capsize=4)
+            yerr=np.clip([[p["p"] - p["low"] for p in ps], [p["high"] - p["p"] for p in ps]], 0.0, None),
+            capsize=4)  # (a summary.json of an older version may have a bound a rounding off the wrong side)
     ax1.set_xlabel("number of equilibria")
     ax1.set_ylabel("probability (95 % Wilson interval)")
     nominal = summary.get("nominal", {})

@@ -101,6 +101,8 @@ def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, 
     JM = Jinv @ _hessian_rows(Pt)
     nJ, nJM = _fro(Jinv), _fro(JM)
     mask = np.broadcast_to(np.asarray(spectral, bool), (m,)) if spectral is not False else None
+    if mask is not None:  # a singular point's NaN inverse has no SVD ("did not converge"): α = ∞ there anyway
+        mask = mask & np.isfinite(Jinv).all(axis=(1, 2)) & np.isfinite(JM).all(axis=(1, 2))
     if mask is not None and mask.any():
         nJ, nJM = nJ.copy(), nJM.copy()
         nJ[mask] = np.linalg.norm(Jinv[mask], ord=2, axis=(1, 2))

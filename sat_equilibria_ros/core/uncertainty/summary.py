@@ -25,14 +25,16 @@ QUANTILES = (0.5, 0.9, 0.95, 0.99)
 
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float, float]:
-    """(p̂, low, high): the estimate k/n and its Wilson score interval; NaNs for n = 0."""
+    """(p̂, low, high): the estimate k/n and its Wilson score interval, low ≤ p̂ ≤ high always
+    (at k = n the upper bound is 1 exactly, but centre + half rounds to 1 − ulp, below p̂ = 1:
+    hence the clamp); NaNs for n = 0."""
     if n <= 0:
         return math.nan, math.nan, math.nan
     p = k / n
     denom = 1.0 + z * z / n
     centre = (p + z * z / (2.0 * n)) / denom
     half = z * math.sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denom
-    return p, max(0.0, centre - half), min(1.0, centre + half)
+    return p, min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half))
 
 
 @dataclass
