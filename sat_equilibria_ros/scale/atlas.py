@@ -21,12 +21,17 @@ false).  The attributes (``atlas_attributes``) say all of this in the store itse
 
 Memory: every block computes its own coordinates from ``block_info`` and is written to the
 store where it was computed; the client receives one 25-bin histogram per block.  The store
-and the histograms are one graph, so each block is classified once (no second read).
+and the histograms are one graph, so each block is classified once (no second read).  A block
+in classification needs ≈ ``VOXEL_BYTES`` per voxel (measured ≈ 42 B at 256³) and the client
+≈ ``BLOCK_BYTES`` per block (its three tasks and its histogram; measured 11.5 kB):
+``check_atlas_size`` refuses a grid beyond the memory budget before anything is allocated, and
+this process classifies no more blocks at once than fit.
 """
 
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import shutil
 import time
@@ -45,13 +50,18 @@ from ..core.environment import check_mean_motion
 from ..core.model import Spacecraft
 from ..core.regions import classify_batch
 from ..errors import InputError
-from .cluster import Where, dask_client
+from .cluster import Where, check_run_memory, dask_client, run_threads
 
 #: Half-width of the default (a, b, c) cube: the existence bound a² + b² + c² ≤ 13/3.
 DEFAULT_EXTENT = math.sqrt(13.0 / 3.0)
 DEFAULT_CHUNK = 128
 MAX_CHUNK = 256  # a block of 256³ points needs ≈ 0.7 GB of temporaries per thread
 MAX_RESOLUTION = 10_000  # 10¹² voxels, 1 TB of int8 before compression
+MAX_BLOCKS = 2**21  # blocks of one graph
+#: working memory of one voxel of a block while it is classified, bytes (measured ≈ 42 B)
+VOXEL_BYTES = 48
+#: memory of one block in the client (tasks and histogram), bytes (measured ≈ 11.5 kB)
+BLOCK_BYTES = 16_000
 #: Stored value of a voxel that was never written.
 FILL = -1
 #: Histogram bins per block: counts 0 … 24.
@@ -225,9 +235,44 @@ class AtlasSummary:
         return d
 
 
+def check_atlas_size(resolution: int, chunk: int, where: Where | None = None, budget: int | None = None) -> None:
+    """``InputError`` unless an atlas of ``resolution``³ voxels in blocks of edge ``chunk``
+    fits the memory budget (``cluster.check_run_memory``; module docstring) and the graph's
+    block limit.  Nothing is allocated."""
+    R, edge = int(resolution), min(int(chunk), int(resolution))
+    nblocks = -(-R // edge)
+    if nblocks**3 > MAX_BLOCKS:
+        raise InputError(f"{nblocks}³ blocks are too many for one graph (at most {MAX_BLOCKS}): "
+                         f"use a larger chunk than {edge}")
+    check_run_memory(f"an atlas of {R}³ voxels in blocks of {edge}³ ({nblocks**3} blocks)", nblocks**3, BLOCK_BYTES,
+                     edge**3 * VOXEL_BYTES, Where() if where is None else where, budget)
+
+
+def is_atlas(path: Path) -> bool:
+    """True if ``path`` is a Zarr v3 array written by ``build_atlas`` (its ``format``
+    attribute in ``zarr.json``) holding nothing but that and its chunks (``c/``); no symbolic
+    link followed."""
+    meta = path / "zarr.json"
+    if path.is_symlink() or meta.is_symlink() or not meta.is_file():
+        return False
+    for entry in path.iterdir():
+        if not (entry.name == "zarr.json" or (entry.name == "c" and entry.is_dir() and not entry.is_symlink())):
+            return False
+    try:
+        with meta.open("rb") as f:
+            data = json.loads(f.read(1 << 20).decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False
+    if not isinstance(data, dict):
+        return False
+    attrs = data.get("attributes")
+    return data.get("node_type") == "array" and isinstance(attrs, dict) and attrs.get("format") == FORMAT
+
+
 def check_output(path: Path, overwrite: bool = False) -> None:
     """``InputError`` unless ``path`` is free: absent, an empty directory, or (``overwrite``)
-    a Zarr store.  Never replaces anything else (a file, a directory of other things)."""
+    an atlas written here before (``is_atlas``).  Never replaces anything else (a file, a
+    directory of other things, a Zarr store or group that is not an atlas)."""
     if not path.exists() and not path.is_symlink():
         return
     if not path.is_dir():
@@ -236,8 +281,9 @@ def check_output(path: Path, overwrite: bool = False) -> None:
         return
     if not overwrite:
         raise InputError(f"output path {path} exists and is not empty (--overwrite replaces an atlas there)")
-    if not (path / "zarr.json").is_file():
-        raise InputError(f"refusing to overwrite {path}: it is not a Zarr store")
+    if not is_atlas(path):
+        raise InputError(f"refusing to overwrite {path}: it is not a Zarr store of an atlas (an array written by "
+                         f"sat-equilibria atlas, with nothing else in it)")
 
 
 def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK, where: Where | None = None,
@@ -253,21 +299,15 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
     R = int(cube.resolution)
     chunk = min(int(chunk), R)
     nblocks = -(-R // chunk)
-    if nblocks**3 > 2**21:
-        raise InputError(f"{nblocks}³ blocks are too many for one graph: use a larger chunk than {chunk}")
     where = Where() if where is None else where
+    check_atlas_size(R, chunk, where)
     path = Path(out).expanduser().absolute()
     check_output(path, overwrite)
 
     import zarr
 
     with contextlib.ExitStack() as stack:
-        try:
-            client = stack.enter_context(dask_client(where))
-        except OSError as err:  # (TimeoutError too) a scheduler that does not answer
-            if where.scheduler:
-                raise InputError(f"cannot reach the Dask scheduler at {where.scheduler}: {err}") from None
-            raise
+        client = stack.enter_context(dask_client(where))  # InputError: a scheduler that does not answer
         t0 = time.perf_counter()
         if path.exists() and any(path.iterdir()):
             shutil.rmtree(path)  # a Zarr store (check_output), to be replaced
@@ -282,7 +322,8 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
         stored = da.store(counts, target, lock=False, compute=False)  # zarr chunks = dask blocks: no lock
         total = nblocks**3
         if client is None:
-            bins = _compute_threads(stored, hist, total, progress)
+            bins = _compute_threads(stored, hist, total, progress,
+                                    run_threads(total, BLOCK_BYTES, chunk**3 * VOXEL_BYTES))
             workers, threads = 1, dask.system.CPU_COUNT
         else:
             bins = _compute_client(client, stored, hist, total, progress)
@@ -301,7 +342,8 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
                         where=where.describe(), workers=workers, threads=threads)
 
 
-def _compute_threads(stored: Any, hist: Any, total: int, progress: Callable[[int, int], None] | None) -> np.ndarray:
+def _compute_threads(stored: Any, hist: Any, total: int, progress: Callable[[int, int], None] | None,
+                     num_workers: int | None = None) -> np.ndarray:
     from dask.diagnostics import Callback
 
     done = [0]
@@ -314,7 +356,7 @@ def _compute_threads(stored: Any, hist: Any, total: int, progress: Callable[[int
                 progress(done[0], total)
 
     with Callback(posttask=_posttask):
-        _, blocks = dask.compute(stored, hist, scheduler="threads")
+        _, blocks = dask.compute(stored, hist, scheduler="threads", num_workers=num_workers)
     return np.asarray(blocks).sum(axis=(0, 1, 2))
 
 

@@ -10,12 +10,21 @@ is not usable, ``ok`` otherwise), ``torque_{x,y,z}_nm`` (body), ``moment_{1,2,3}
 (principal, in the sample's principal frame), ``mean_motion_rad_s``, ``damping_nms``,
 ``a, b, c`` (seed 000 §2, that frame), ``count`` (−1: not usable), ``target_continues``,
 ``target_stable``, ``target_angle_deg`` (NaN without a continuation).
+
+Output directory: a run writes ``summary.json``, ``uncertainty.png`` and ``samples/`` and
+nothing else; ``check_output_dir`` refuses a directory holding anything else, and an earlier
+run's unless asked to replace it, and then deletes only that run's files.
+
+Memory (``check_run_size``): a chunk in evaluation holds ≈ ``SAMPLE_BYTES`` per sample
+(measured 2.7 kB with the target, chunks of 2^18 and 2^20), and the client ≈ ``CHUNK_BYTES``
+per chunk (its task and its tally with the 2000-bin angle histogram; measured 22 kB).
 """
 
 from __future__ import annotations
 
 import json
 import math
+import re
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -26,7 +35,103 @@ from ..core.uncertainty.evaluate import Evaluated
 from ..core.uncertainty.model import STATUS, Samples
 from ..core.uncertainty.run import Job, report, run_chunk
 from ..core.uncertainty.summary import Tally
-from .cluster import IN_PROCESS, Where, run_chunks
+from ..errors import InputError
+from .cluster import IN_PROCESS, Where, check_run_memory, run_chunks
+from .cluster import run_threads as cluster_threads
+
+#: working memory of one sample while its chunk is evaluated, bytes (measured ≈ 2.7 kB)
+SAMPLE_BYTES = 3_000
+#: memory of one chunk in the client (its task, its tally), bytes (measured ≈ 22 kB)
+CHUNK_BYTES = 24_000
+SUMMARY, PICTURE, SAMPLES = "summary.json", "uncertainty.png", "samples"
+#: the names of a run's Parquet parts (``.tmp``: one being written when a run was cut off)
+PART = re.compile(r"part-\d{6,}\.parquet(\.tmp)?")
+#: the key of the Parquet metadata of a part (``samples_table``)
+META_KEY = b"sat_equilibria_ros"
+
+
+def run_threads(samples: int, chunk: int, where: Where = IN_PROCESS, budget: int | None = None) -> int:
+    """How many chunks this process evaluates at once (``cluster.run_threads``; 1 elsewhere)."""
+    if where.scheduler or where.workers:
+        return 1
+    return cluster_threads(-(-samples // chunk), CHUNK_BYTES, min(chunk, samples) * SAMPLE_BYTES, budget)
+
+
+def check_run_size(samples: int, chunk: int, where: Where = IN_PROCESS, budget: int | None = None) -> None:
+    """``InputError`` unless a run of ``samples`` in chunks of ``chunk`` fits the memory budget
+    (``cluster.check_run_memory``: every chunk's task and tally in this process, the chunks in
+    evaluation where they run).  Refused before anything is allocated."""
+    if samples < 1 or chunk < 1:
+        raise InputError("samples and chunk must be ≥ 1")
+    size, n_chunks = min(chunk, samples), -(-samples // chunk)
+    check_run_memory(f"{samples} samples in chunks of {size} ({n_chunks} chunks)", n_chunks, CHUNK_BYTES,
+                     size * SAMPLE_BYTES, where, budget)
+
+
+def _is_summary(path: Path) -> bool:
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False
+    return isinstance(data, dict) and {"seed", "chunk", "nominal", "samples"} <= data.keys()
+
+
+def _is_png(path: Path) -> bool:
+    try:
+        with path.open("rb") as f:
+            return f.read(8) == b"\x89PNG\r\n\x1a\n"
+    except OSError:
+        return False
+
+
+def _is_part(path: Path) -> bool:
+    if path.name.endswith(".tmp"):
+        return True  # cut off while being written: the name is all there is
+    import pyarrow.parquet as pq
+
+    try:
+        meta = pq.read_schema(path).metadata or {}
+    except (OSError, ValueError):  # (pyarrow's ArrowInvalid is a ValueError)
+        return False
+    return META_KEY in meta
+
+
+def check_output_dir(out_dir: Path, overwrite: bool = False) -> list[Path]:
+    """The files of an earlier run in ``out_dir`` that a run there replaces (``[]`` when it
+    is absent or empty).  ``InputError`` if it is not a directory, if it holds anything an
+    uncertainty run does not write (never touched, even with ``overwrite``), or if it holds an
+    earlier run and ``overwrite`` is not given.  Follows no symbolic link inside it."""
+    out_dir = Path(out_dir)
+    if not out_dir.exists():
+        if out_dir.is_symlink():
+            raise InputError(f"output path {out_dir} is a broken symbolic link")
+        return []
+    if not out_dir.is_dir():
+        raise InputError(f"output path {out_dir} exists and is not a directory")
+    ours: list[Path] = []
+    for entry in sorted(out_dir.iterdir()):
+        plain = not entry.is_symlink()
+        if entry.name == SAMPLES and plain and entry.is_dir():
+            for part in sorted(entry.iterdir()):
+                if not (PART.fullmatch(part.name) and not part.is_symlink() and part.is_file() and _is_part(part)):
+                    raise _foreign(out_dir, part)
+                ours.append(part)
+        elif entry.name == SUMMARY and plain and entry.is_file() and _is_summary(entry):
+            ours.append(entry)
+        elif entry.name == PICTURE and plain and entry.is_file() and _is_png(entry):
+            ours.append(entry)
+        else:
+            raise _foreign(out_dir, entry)
+    if ours and not overwrite:
+        parts = sum(p.parent.name == SAMPLES for p in ours)
+        raise InputError(f"output directory {out_dir} holds an earlier run ({parts} Parquet parts"
+                         f"{', summary.json' if out_dir / SUMMARY in ours else ''}): --overwrite replaces it")
+    return ours
+
+
+def _foreign(out_dir: Path, entry: Path) -> InputError:
+    return InputError(f"output directory {out_dir} holds {entry.relative_to(out_dir)}, which an uncertainty run "
+                      "does not write: give an empty or new directory (nothing there is replaced or deleted)")
 
 
 def samples_table(index: int, job: Job, samples: Samples, ev: Evaluated):
@@ -69,17 +174,22 @@ def chunk_task(chunk: tuple[int, int], job: Job, out_dir: str | None = None) -> 
 
 
 def run_monte_carlo(job: Job, where: Where = IN_PROCESS, out_dir: Path | None = None,
-                    progress: Callable[[int, int], None] | None = None) -> dict:
+                    progress: Callable[[int, int], None] | None = None, overwrite: bool = False) -> dict:
     """Run ``job`` where asked; the report (``core.uncertainty.run.report``) with the
     run's wall time, samples/s and where it ran.  With ``out_dir``: the Parquet samples, the
-    report as ``summary.json`` and the picture ``uncertainty.png``."""
+    report as ``summary.json`` and the picture ``uncertainty.png`` (``check_output_dir``: an
+    earlier run there is replaced only with ``overwrite``, nothing else ever).  Raises
+    ``InputError`` for a run beyond the memory budget (``check_run_size``) or such a directory."""
+    check_run_size(job.samples, job.chunk, where)
     t0 = time.perf_counter()
     if out_dir is not None:
         out_dir = Path(out_dir)
+        earlier = check_output_dir(out_dir, overwrite)
         out_dir.mkdir(parents=True, exist_ok=True)
-        for old in (out_dir / "samples").glob("part-*.parquet"):
-            old.unlink()  # a previous run's files would mix into this one
+        for old in earlier:
+            old.unlink()  # an earlier run's files (only those) would mix into this one
     tallies = run_chunks(chunk_task, job.chunks(), where, progress=progress, job=job,
+                         max_threads=run_threads(job.samples, job.chunk, where),
                          out_dir=None if out_dir is None else str(out_dir.resolve()))
     tally = sum(tallies, Tally())
     out = report(job, tally)
@@ -91,6 +201,6 @@ def run_monte_carlo(job: Job, where: Where = IN_PROCESS, out_dir: Path | None = 
 
         out["files"] = {"samples": str(out_dir / "samples"), "summary": str(out_dir / "summary.json"),
                         "picture": str(out_dir / "uncertainty.png")}
-        uncertainty_png(out_dir / "samples", out, out_dir / "uncertainty.png")
-        (out_dir / "summary.json").write_text(json.dumps(out, indent=2) + "\n")
+        (out_dir / SUMMARY).write_text(json.dumps(out, indent=2) + "\n")  # first: the picture is the lesser loss
+        uncertainty_png(out_dir / SAMPLES, out, out_dir / PICTURE)
     return out

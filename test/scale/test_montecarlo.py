@@ -16,6 +16,7 @@ import pytest
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.uncertainty.model import STATUS, UncertaintyModel
 from sat_equilibria_ros.core.uncertainty.run import chunk_rng, make_job, monte_carlo
+from sat_equilibria_ros.errors import InputError
 from sat_equilibria_ros.scale.cluster import Where
 from sat_equilibria_ros.scale.montecarlo import run_monte_carlo
 
@@ -73,10 +74,13 @@ def test_parquet_samples_are_the_same_and_complete(runs):
     assert json.loads((local_dir / "summary.json").read_text())["p_region"] == local["p_region"]
 
 
-def test_a_second_run_in_the_same_directory_replaces_the_samples(runs, tmp_path):
+def test_a_second_run_in_the_same_directory_replaces_the_samples_only_when_asked(runs, tmp_path):
     job = make_job(model(), 7000, seed=1, chunk=3000)
     run_monte_carlo(job, out_dir=tmp_path)
-    run_monte_carlo(make_job(model(), 2000, seed=2, chunk=3000), out_dir=tmp_path)
+    with pytest.raises(InputError, match="--overwrite"):
+        run_monte_carlo(make_job(model(), 2000, seed=2, chunk=3000), out_dir=tmp_path)
+    assert pq.read_table(tmp_path / "samples").num_rows == 7000  # untouched
+    run_monte_carlo(make_job(model(), 2000, seed=2, chunk=3000), out_dir=tmp_path, overwrite=True)
     assert pq.read_table(tmp_path / "samples").num_rows == 2000
 
 
