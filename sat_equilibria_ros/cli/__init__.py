@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from collections.abc import Sequence
+from typing import NoReturn
 
 from ..errors import RecorderError, SatEquilibriaError, SolverError
 from . import atlas, demo, forecast, gyrostat_map, libration, logs, maps, solve, uncertainty
@@ -31,8 +33,15 @@ COMMANDS = {"solve": solve, "demo": demo, "replay": logs, "report": logs, "recov
             "forecast": forecast}
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (no usage block), as every error of this command."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (--help shows the usage)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="sat-equilibria",
         description="Attitude equilibria of a satellite on a circular orbit under gravity-gradient "
                     "and constant torque (seed 000).")
@@ -45,6 +54,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    if not sys.warnoptions:
+        # Python's own warnings (numpy's RuntimeWarning of an overflow in an intermediate that the
+        # code then handles, matplotlib's UserWarning) are no message for a user of this command:
+        # what matters is said by the command itself, on one line.  -W or PYTHONWARNINGS shows them.
+        warnings.simplefilter("ignore")
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
@@ -55,7 +69,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(2, f"sat-equilibria: error: {err}\n")
     except OverflowError as err:  # a value so large that a derived quantity overflows
         parser.exit(2, f"sat-equilibria: error: a value is out of range ({err})\n")
+    except BrokenPipeError:  # (an OSError) the reader of stdout went away: nothing left to say
+        return 0
     except OSError as err:  # an output path that cannot be written, a file that cannot be read
         parser.exit(2, f"sat-equilibria: error: {err.strerror or err}: {err.filename or ''}\n")
-    except BrokenPipeError:
-        return 0
+    except MemoryError:  # beyond the estimates that refuse a run up front (check_run_size, ...): still one line
+        parser.exit(2, "sat-equilibria: error: out of memory: ask for a smaller run (fewer samples or points, "
+                       "a smaller --chunk)\n")

@@ -15,10 +15,12 @@ from typing import TextIO
 
 from ..core.environment import MU_EARTH, CircularOrbit
 from ..errors import UsageError
-from .common import finite, spacecraft_of
+from .common import check_writable, finite, spacecraft_of
 
 #: = scale.atlas.DEFAULT_EXTENT (not imported: that module loads dask)
 DEFAULT_EXTENT = math.sqrt(13.0 / 3.0)
+#: the largest |a|, |b|, |c| of a cube: far beyond every equilibrium, far below overflow of a² + b² + c²
+MAX_ABC_REACH = 1e100
 
 
 def add_arguments(sub) -> None:
@@ -42,7 +44,8 @@ def add_arguments(sub) -> None:
     rate.add_argument("--mean-motion", type=finite, metavar="W0", help="orbital rate ω0, rad/s")
     p.add_argument("--mu", type=finite, default=MU_EARTH, help="gravitational parameter, m³/s² (default: Earth)")
     p.add_argument("--out", type=Path, required=True, metavar="PATH.zarr", help="the Zarr store to write")
-    p.add_argument("--overwrite", action="store_true", help="replace an existing atlas (a Zarr store) at --out")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace an earlier atlas at --out (never anything else: another Zarr store, other files)")
     p.add_argument("--chunk", type=int, default=128, metavar="N", help="edge of a block and of a Zarr chunk (128)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, metavar="K", help="a local Dask cluster of K worker processes")
@@ -75,17 +78,31 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         if args.extent is not None and not args.extent > 0:
             raise UsageError(f"--extent must be positive, got {args.extent:g}")
 
-    from ..scale.atlas import AtlasCube, build_atlas, check_output
-    from ..scale.cluster import Where
+    from ..scale.atlas import MAX_CHUNK, MAX_RESOLUTION, AtlasCube, build_atlas, check_atlas_size, check_output
+    from ..scale.cluster import Where, check_scheduler_address
 
-    check_output(args.out.expanduser().absolute(), args.overwrite)  # before any cluster starts
-    if torque:
-        w0 = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
-              else CircularOrbit.from_altitude(args.altitude, mu=args.mu)).mean_motion
-        cube = AtlasCube(args.resolution, args.torque_extent, spacecraft_of(args), w0)
-    else:
-        cube = AtlasCube(args.resolution, DEFAULT_EXTENT if args.extent is None else args.extent)
-    where = Where(workers=args.workers or 0, scheduler=args.scheduler)
+    # everything checked before any work or cluster: sizes, memory, the address, the output path
+    if args.resolution > MAX_RESOLUTION:
+        raise UsageError(f"--resolution must be at most {MAX_RESOLUTION} voxels per side, got {args.resolution}")
+    if args.chunk > MAX_CHUNK:
+        raise UsageError(f"--chunk must be at most {MAX_CHUNK} voxels, got {args.chunk}")
+    where = Where(workers=args.workers or 0,
+                  scheduler=None if args.scheduler is None else check_scheduler_address(args.scheduler))
+    check_atlas_size(args.resolution, args.chunk, where)
+    check_writable(args.out, "--out")
+    check_output(args.out.expanduser().absolute(), args.overwrite)
+    try:
+        if torque:
+            w0 = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
+                  else CircularOrbit.from_altitude(args.altitude, mu=args.mu)).mean_motion
+            cube = AtlasCube(args.resolution, args.torque_extent, spacecraft_of(args), w0)
+        else:
+            cube = AtlasCube(args.resolution, DEFAULT_EXTENT if args.extent is None else args.extent)
+    except ValueError as err:  # (InputError is one) an orbit or a cube that cannot be
+        raise UsageError(str(err)) from None
+    if (reach := max(cube.abc_reach())) > MAX_ABC_REACH:  # their squares would overflow in the classification
+        raise UsageError(f"the cube reaches |a|, |b| or |c| = {reach:.3g}, beyond {MAX_ABC_REACH:g}: no equilibrium "
+                         f"exists beyond a² + b² + c² = 13/3, so a smaller cube holds every one")
     bar = _ProgressLine(sys.stderr) if args.progress else None
     try:
         summary = build_atlas(cube, args.out, chunk=args.chunk, where=where, overwrite=args.overwrite,

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import sys
+from pathlib import Path
 
 from ..core.model import Spacecraft
 from ..errors import InvalidInertia, UsageError
@@ -22,6 +24,64 @@ def finite(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
     return value
+
+
+#: picture formats that matplotlib's Agg writes without LaTeX or other tools (``savefig`` by suffix)
+PICTURE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff", ".webp")
+#: the largest --seed: numpy's SeedSequence takes any non-negative integer; 128 bits are its entropy
+SEED_MAX = 2**128 - 1
+
+
+def count(text: str) -> int:
+    """A whole number, also written like a float (``1e6``, ``2.5e3``) as people write sample counts."""
+    text = text.strip()
+    try:
+        if re.fullmatch(r"[+-]?\d+(_\d+)*", text):
+            return int(text)  # (ValueError beyond 4300 digits)
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not math.isfinite(value) or value != math.floor(value):
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}")
+    return int(value)
+
+
+def seed(text: str) -> int:
+    """A random seed: a whole number in 0 … 2^128 − 1."""
+    try:
+        value = int(text) if len(text) <= 100 else -1
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 0 <= value <= SEED_MAX:
+        raise argparse.ArgumentTypeError(f"a seed is a whole number in 0 … 2^128 − 1, got {text}")
+    return value
+
+
+def check_writable(path: Path, what: str) -> None:
+    """``UsageError`` unless ``path`` could be created or replaced: its nearest existing
+    ancestor is a directory this process may write in (checked before any work)."""
+    parent = path.expanduser().absolute().parent
+    while not parent.exists():
+        if parent.is_symlink():
+            raise UsageError(f"{what} {path}: {parent} is a broken symbolic link")
+        parent = parent.parent
+    if not parent.is_dir():
+        raise UsageError(f"{what} {path}: {parent} is not a directory")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise UsageError(f"{what} {path}: {parent} is not writable")
+
+
+def check_picture(path: Path, option: str = "--out") -> None:
+    """``UsageError`` unless ``path`` is a picture this command can write, before any work: a
+    known suffix (``PICTURE_SUFFIXES``), not a directory, in an existing writable directory."""
+    if path.suffix.lower() not in PICTURE_SUFFIXES:
+        raise UsageError(f"{option} {path}: the picture's suffix must be one of {', '.join(PICTURE_SUFFIXES)}")
+    if path.is_dir():
+        raise UsageError(f"{option} {path} is a directory")
+    parent = path.expanduser().absolute().parent
+    if not parent.is_dir():
+        raise UsageError(f"{option} {path}: no directory {parent}")
+    check_writable(path, option)
 
 
 def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
@@ -61,4 +121,5 @@ def warn(text: str) -> None:
     sys.stderr.write(f"sat-equilibria: warning: {text}\n")
 
 
-__all__ = ["NEGATIVE_NUMBER", "UsageError", "finite", "gyrostat_environment", "math", "spacecraft_of", "warn"]
+__all__ = ["NEGATIVE_NUMBER", "PICTURE_SUFFIXES", "SEED_MAX", "UsageError", "check_picture", "check_writable", "count",
+           "finite", "gyrostat_environment", "math", "seed", "spacecraft_of", "warn"]

@@ -12,8 +12,8 @@ from pathlib import Path
 from typing import TextIO
 
 from ..core.environment import MU_EARTH
-from ..errors import UsageError
-from .common import finite, gyrostat_environment, spacecraft_of
+from ..errors import SolverError, UsageError
+from .common import check_picture, finite, gyrostat_environment, spacecraft_of
 
 
 def add_arguments(sub) -> None:
@@ -48,7 +48,8 @@ def add_arguments(sub) -> None:
                         "where folds sit at round values)")
     g.add_argument("--fold-iterations", type=int, default=12,
                    help="bisections locating each fold on a grid edge (0: none; default 12)")
-    g.add_argument("--out", type=Path, default=Path("gyrostat_map.png"))
+    g.add_argument("--out", type=Path, default=Path("gyrostat_map.png"),
+                   help="the picture (.png, .pdf, .svg, ...; checked before the map is computed)")
     g.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress line on stderr (default: on a terminal)")
 
@@ -71,6 +72,7 @@ class _Progress:
 def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..core.gyrostat.maps import draw_gyrostat_map, gyrostat_map
 
+    check_picture(args.out)  # before the map is computed, not after
     if not 2 <= args.resolution <= 1001:
         raise UsageError("--resolution must be between 2 and 1001")
     if not 0 <= args.fold_iterations <= 60:
@@ -81,6 +83,13 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         raise UsageError("give --range or --extent-nms, not both")
     sc = spacecraft_of(args)
     env = gyrostat_environment(args)
+    if equal := sc.equal_moments():
+        # the solver's own words (solve --rotor-momentum says them after trying one point): a map
+        # would try every point of the plane on the slow general arc and certify none of them
+        moments = ", ".join(f"{m:g}" for m in sc.principal_moments)
+        raise SolverError(f"principal moments {' and '.join(str(i + 1) for i in equal)} are equal ({moments} kg·m²): "
+                          "two principal moments are equal: continua are not resolved, completeness NOT proved "
+                          "(no map drawn)")
     if args.range is not None:
         u0, u1, v0, v1 = args.range
         if u0 >= u1 or v0 >= v1:

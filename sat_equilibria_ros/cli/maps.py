@@ -8,7 +8,7 @@ from typing import TextIO
 
 from ..core.environment import MU_EARTH, CircularOrbit
 from ..errors import UsageError
-from .common import finite, spacecraft_of
+from .common import check_picture, finite, spacecraft_of
 
 
 def add_arguments(sub) -> None:
@@ -39,6 +39,7 @@ def add_arguments(sub) -> None:
 def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..core.maps import draw_map, draw_torque_map
 
+    check_picture(args.out)  # before the map is computed, not after
     if not 11 <= args.resolution <= 5001:
         raise UsageError("--resolution must be between 11 and 5001")
     if args.command == "map":

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..core.environment import MU_EARTH, CircularOrbit
 from ..errors import InputError, UsageError
-from .common import finite, spacecraft_of
+from .common import check_writable, count, finite, seed, spacecraft_of
 
 
 def add_arguments(sub) -> None:
@@ -55,26 +55,47 @@ def add_arguments(sub) -> None:
     u.add_argument("--attitude", nargs=4, type=finite, metavar=("QX", "QY", "QZ", "QW"),
                    help="current attitude (Hamilton x y z w, body → orbital): the nominal target is the stable "
                         "equilibrium nearest it (default: nearest the identity)")
-    u.add_argument("--samples", type=int, default=100_000, metavar="N", help="number of samples (default 100000)")
-    u.add_argument("--seed", type=int, default=0, help="random seed (default 0): same seed, same answer, anywhere")
-    u.add_argument("--chunk", type=int, default=None, metavar="N", help="samples per task (default 65536)")
+    u.add_argument("--samples", type=count, default=100_000, metavar="N",
+                   help="number of samples (default 100000; 1e6 is fine); a run that would need more than half "
+                        "of this machine's memory is refused")
+    u.add_argument("--seed", type=seed, default=0,
+                   help="random seed, 0 … 2^128 − 1 (default 0): same seed, same answer, anywhere")
+    u.add_argument("--chunk", type=count, default=None, metavar="N", help="samples per task (default 65536)")
     u.add_argument("--regions-only", action="store_true", help="the region probabilities alone (faster)")
     where = u.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=0, metavar="K",
                        help="run on a local Dask cluster of K worker processes (default: this process)")
     where.add_argument("--scheduler", metavar="ADDRESS", help="run on the Dask cluster at ADDRESS (tcp://host:8786)")
     u.add_argument("--out", type=Path, metavar="DIR",
-                   help="write the samples (Parquet, DIR/samples/), summary.json and uncertainty.png")
+                   help="write the samples (Parquet, DIR/samples/), summary.json and uncertainty.png: DIR new or "
+                        "empty, or (with --overwrite) an earlier run's, never a directory of other things")
+    u.add_argument("--overwrite", action="store_true", help="replace an earlier run's files in --out DIR")
     u.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar on stderr (default: on a terminal)")
 
 
+#: an --inertia-cov file longer than this is not 36 numbers
+COV_FILE_MAX = 1 << 16
+
+
 def _inertia_cov(path: Path) -> np.ndarray:
-    text = path.read_text()
+    with path.open("rb") as f:
+        data = f.read(COV_FILE_MAX + 1)
+    if len(data) > COV_FILE_MAX:
+        raise UsageError(f"{path}: longer than {COV_FILE_MAX} bytes: not a 6×6 covariance")
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise UsageError(f"{path}: not a text file (UTF-8)") from None
     try:
         values = np.asarray(json.loads(text), dtype=float)
     except (json.JSONDecodeError, ValueError, TypeError):
-        values = np.asarray(text.replace(",", " ").split(), dtype=float)
+        try:
+            values = np.asarray(text.replace(",", " ").split(), dtype=float)
+        except ValueError:
+            raise UsageError(f"{path}: not 36 numbers (a JSON list of rows or numbers separated by spaces)") from None
+    if not np.all(np.isfinite(values)):
+        raise UsageError(f"{path}: the covariance has a value that is not a finite number")
     if values.size != 36:
         raise UsageError(f"{path}: a 6×6 covariance needs 36 numbers, found {values.size}")
     return values.reshape(6, 6)
@@ -132,8 +153,8 @@ class ProgressLine:
 def run(args: argparse.Namespace, out: TextIO) -> int:
     from ..core.attitude import dcm_from_quaternion_xyzw
     from ..core.uncertainty.run import CHUNK, make_job
-    from ..scale.cluster import Where
-    from ..scale.montecarlo import run_monte_carlo
+    from ..scale.cluster import Where, check_scheduler_address
+    from ..scale.montecarlo import check_output_dir, check_run_size, run_monte_carlo
 
     if args.samples < 1:
         raise UsageError("--samples must be ≥ 1")
@@ -141,14 +162,23 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         raise UsageError("--workers must be ≥ 0")
     if args.chunk is not None and args.chunk < 1:
         raise UsageError("--chunk must be ≥ 1")
+    if args.overwrite and args.out is None:
+        raise UsageError("--overwrite goes with --out DIR")
     if args.attitude is not None and not math.isclose(float(np.linalg.norm(args.attitude)), 1.0, abs_tol=1e-3):
         raise UsageError("--attitude must be a unit quaternion (x y z w)")
+    # everything checked before any work: the address, the memory, the output directory
+    where = Where(args.workers, None if args.scheduler is None else check_scheduler_address(args.scheduler))
+    chunk = args.chunk or CHUNK
+    check_run_size(args.samples, chunk, where)
+    if args.out is not None:
+        check_writable(args.out, "--out")
+        check_output_dir(args.out, args.overwrite)
     model = model_of(args)
     attitude = None if args.attitude is None else dcm_from_quaternion_xyzw(np.array(args.attitude))
     job = make_job(model, args.samples, args.seed, attitude_dcm=attitude, regions_only=args.regions_only,
-                   chunk=args.chunk or CHUNK)
+                   chunk=chunk)
     show = sys.stderr.isatty() if args.progress is None else args.progress
-    summary = run_monte_carlo(job, Where(args.workers, args.scheduler), args.out,
-                              progress=ProgressLine(args.samples) if show else None)
+    summary = run_monte_carlo(job, where, args.out, progress=ProgressLine(args.samples) if show else None,
+                              overwrite=args.overwrite)
     out.write(json.dumps(summary, indent=2) + "\n")
     return 0
