@@ -64,8 +64,7 @@ class Confidence:
     partial: bool
 
     def values(self) -> dict[str, str]:
-        def f(v: float) -> str:
-            return "" if not math.isfinite(v) else f"{v:.6g}"
+        f = number_text
 
         pt = self.p_target_stable or (math.nan, math.nan, math.nan)
         return {"p_region": f(self.p_region[0]), "p_region_low": f(self.p_region[1]),
@@ -73,6 +72,23 @@ class Confidence:
                 "p_target_stable_low": f(pt[1]), "p_target_stable_high": f(pt[2]),
                 "margin_sigma": f(self.margin_sigma), "uncertainty_samples": str(self.samples),
                 "uncertainty_ms": f"{self.elapsed_ms:.1f}", "uncertainty_partial": str(self.partial).lower()}
+
+
+def number_text(v: float) -> str:
+    """A number of the classification's key/values: ``.6g``; ``inf``/``-inf`` for an infinite one
+    (``margin_sigma`` with no fold within reach); ``""`` for none (NaN).
+
+    The one convention for non-finite numbers in the node's outputs: ``advice_values``
+    (Float64MultiArray, ``ros/markers.py``) carries them as IEEE doubles (inf stays inf, NaN
+    means none), and these strings say the same: ``float("inf")`` reads ``inf`` back, as do
+    C's ``strtod`` and numpy, and a string stays valid inside JSON (a bare ``Infinity`` is
+    not), so a JSON export of the diagnostics keeps the value.  Never ``""`` for inf: that
+    would read as "no value" where the value is "unbounded"."""
+    if math.isnan(v):
+        return ""
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return f"{v:.6g}"
 
 
 EMPTY_VALUES = {k: "" for k in ("p_region", "p_region_low", "p_region_high", "p_target_stable", "p_target_stable_low",
