@@ -1,4 +1,6 @@
-"""ROS message ⇄ core types: the only package that knows both.
+"""ROS message ⇄ plain values: the only package that knows both (conversions only — it calls
+nothing of the advisor's state; every outbound message is built here or in its modules
+``markers`` and ``decisions``).
 
 Frames and units are those of the core: vectors in body axes (N·m, N·m·s), inertia
 tensors in body axes (kg·m², geometry_msgs/Inertia entry convention), quaternions
@@ -14,9 +16,12 @@ import math
 import numpy as np
 from geometry_msgs.msg import Inertia, InertiaStamped, Quaternion, QuaternionStamped, Vector3, Vector3Stamped
 
+from sat_equilibria_ros.errors import InputError
 
-class InvalidMessage(ValueError):
-    """A message whose content cannot be used; the text says why."""
+
+class InvalidMessage(InputError):
+    """A message whose content cannot be used; the text says why (an ``InputError``: the node
+    counts and reports it as a rejected input)."""
 
 
 def vector_from_msg(msg: Vector3, what: str = "vector") -> np.ndarray:
@@ -164,25 +169,7 @@ def input_event(kind: str, msg, arrival_ns: int, topic: str = "", superseded: in
     return Input(kind, value, frame_id, stamp, arrival_ns, topic, superseded=superseded)
 
 
-def offer_message(state, kind: str, msg, now_ns: int) -> bool:
-    """Hand one input message to an ``engine.AdvisorState``: convert, validate, store.
-
-    Returns True when the advice must be recomputed; raises ``InvalidMessage`` (or the
-    state's ``InputError``/``ValueError``) with the reason when the message is rejected.
-    The node and the offline replay both come through here.
-    """
-    from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw
-
-    header = msg.header
-    stamp = stamp_to_ns(header.stamp)
-    if kind == "disturbance_torque":
-        return state.offer_torque(vector_from_msg(msg.vector, "torque"), header.frame_id, stamp, now_ns)
-    if kind == "inertia":
-        return state.offer_inertia(inertia_from_msg(msg.inertia), header.frame_id, stamp, now_ns)
-    if kind == "attitude":
-        return state.offer_attitude(dcm_from_quaternion_xyzw(quaternion_from_msg(msg.quaternion)), header.frame_id,
-                                    stamp, now_ns)
-    if kind == "rotor_momentum":
-        return state.offer_rotor_momentum(vector_from_msg(msg.vector, "rotor momentum"), header.frame_id, stamp,
-                                          now_ns)
-    raise InvalidMessage(f"unknown input {kind!r}")
+__all__ = ["INPUT_TYPES", "NO_TARGET_XYZW", "InvalidMessage", "advice_to_msgs", "classification_msg",
+           "inertia_from_msg", "inertia_to_msg", "input_event", "input_from_msg", "is_no_target", "ns_to_stamp",
+           "quaternion_from_msg", "quaternion_to_msg", "stamp_to_ns", "target_from_msg", "target_msg",
+           "vector_from_msg", "vector_to_msg"]

@@ -22,10 +22,16 @@ ALLOWED = {
     "advisor": {"core"},
     "scale": {"core"},
     "sim": {"core"},
-    "logs": {"core", "advisor", "msg_adapters"},
-    "ros": {"core", "advisor", "logs", "msg_adapters", "sim"},
-    "cli": {"core", "advisor", "logs", "ros", "scale", "sim"},
+    "logs": set(),  # the rosbag2/MCAP format only: nothing of the advisor
+    "review": {"core", "advisor", "logs", "msg_adapters"},
+    "ros": {"core", "advisor", "logs", "msg_adapters", "sim", "review"},
+    "cli": {"core", "advisor", "logs", "ros", "scale", "sim", "review", "msg_adapters"},
 }
+#: the top-level conversions package: messages ⇄ plain values (core types, the loop's decisions)
+MSG_ADAPTERS_ALLOWED = {"core", "advisor"}
+#: what ros/ may use of the advisor: the loop, its events and the parameter table — no decision logic
+ROS_ADVISOR_MODULES = {"sat_equilibria_ros.advisor.loop", "sat_equilibria_ros.advisor.events",
+                       "sat_equilibria_ros.advisor.parameters"}
 FORBIDDEN_RUNTIME = ("rclpy", "rosidl", "mcap", "rosbags", "builtin_interfaces", "rcl_interfaces")
 
 
@@ -70,6 +76,36 @@ def test_each_layer_imports_only_the_layers_below_it(layer):
                                                                  or top.endswith("_msgs")):
                 bad.append(f"{path.relative_to(PACKAGE)} imports {mod}")
     assert not bad, "\n".join(bad)
+
+
+def test_msg_adapters_is_conversions_only():
+    bad = []
+    root = PACKAGE.parent / "msg_adapters"
+    for path in sorted(root.rglob("*.py")):
+        package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+        for mod in _imports(path, package):
+            other = _layer_of(mod)
+            if other not in (None, "msg_adapters") and other not in MSG_ADAPTERS_ALLOWED:
+                bad.append(f"{path.name} imports {mod}")
+            if mod.startswith("sat_equilibria_ros.advisor") and not mod.startswith("sat_equilibria_ros.advisor.events"):
+                bad.append(f"{path.name} imports {mod} (only the loop's event types)")
+    assert not bad, "\n".join(bad)
+
+
+def test_ros_takes_only_the_loop_from_the_advisor():
+    """ros/ is wiring: it drives ``advisor.loop`` and converts; it calls no engine, state or
+    core decision code of its own (the Basilisk plant and the demo graph simulate, they do
+    not advise)."""
+    bad = []
+    for path in sorted((PACKAGE / "ros").rglob("*.py")):
+        package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+        for mod in _imports(path, package):
+            if mod.startswith("sat_equilibria_ros.advisor") and mod.count(".") >= 2:
+                base = ".".join(mod.split(".")[:3])
+                if base not in ROS_ADVISOR_MODULES:
+                    bad.append(f"{path.relative_to(PACKAGE)} imports {mod}")
+    assert not bad, "\n".join(bad)
+    assert len((PACKAGE / "ros" / "wiring.py").read_text(encoding="utf-8").splitlines()) < 300
 
 
 def test_core_and_advisor_load_no_ros_and_no_mcap_in_a_fresh_interpreter():

@@ -154,7 +154,8 @@ class AdvisorLoop:
             return self._shutdown(event)
         raise TypeError(f"not an advisor event: {event!r}")
 
-    def check(self, proposed: dict[str, Any]) -> None:
+    @staticmethod
+    def check(proposed: dict[str, Any]) -> None:
         """``InputError`` unless the parameters ``proposed`` (all of them) are usable together."""
         check_parameters(proposed)
         engine_config(proposed)

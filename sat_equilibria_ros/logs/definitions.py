@@ -23,7 +23,6 @@ from typing import Any
 
 import yaml
 
-from .. import __version__
 from ..errors import LogError
 from .untrusted import load_yaml
 
@@ -31,7 +30,17 @@ PROFILE = "ros2"
 SCHEMA_ENCODING = "ros2msg"
 MESSAGE_ENCODING = "cdr"
 METADATA_VERSION = 9  # rosbag2 Jazzy (QoS enums as strings; rosbag2 PR #1476)
-LIBRARY = f"sat_equilibria_ros-{__version__}"
+def _version() -> str:
+    """The installed distribution's version (importlib.metadata: no import of the package root)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("sat_equilibria_ros")
+    except PackageNotFoundError:  # a source tree that was never installed
+        return "0+unknown"
+
+
+LIBRARY = f"sat_equilibria_ros-{_version()}"
 _SEPARATOR = "=" * 80
 
 # --------------------------------------------------------------------------------------

@@ -17,16 +17,9 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 
-from ..advisor.engine import EngineConfig
 from ..advisor.events import ParametersChanged
-from ..advisor.parameters import (
-    PARAMETER_EVENTS_TOPIC,
-    PARAMETERS,
-    PARAMETERS_METADATA,
-    ParameterSpec,
-    check_parameters,
-    engine_config,
-)
+from ..advisor.loop import AdvisorLoop
+from ..advisor.parameters import PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA, ParameterSpec
 from ..errors import RecorderError
 from .qos import DIAGNOSTICS_QOS
 
@@ -53,11 +46,6 @@ class ParameterWiring:
     def _params(self) -> dict:
         return {n: self._param(n) for n in PARAMETERS}
 
-    def _engine_config(self, overrides: dict | None = None) -> EngineConfig:
-        p = self._params()
-        p.update(overrides or {})
-        return engine_config(p)
-
     def _on_set_parameters(self, params) -> SetParametersResult:
         """Validation only: a set that fails ``check_parameters`` is refused, the old values stay."""
         proposed = self._params()
@@ -65,8 +53,7 @@ class ParameterWiring:
             if param.name in PARAMETERS:
                 proposed[param.name] = param.value
         try:
-            check_parameters(proposed)
-            self._engine_config(proposed)
+            AdvisorLoop.check(proposed)
         except (ValueError, TypeError) as err:
             return SetParametersResult(successful=False, reason=str(err))
         return SetParametersResult(successful=True)

@@ -17,47 +17,30 @@ from __future__ import annotations
 
 from collections import Counter
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseArray, QuaternionStamped
 from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
-from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.qos import QoSProfile
-from rclpy.serialization import deserialize_message
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
-from msg_adapters import INPUT_TYPES, input_event
-from msg_adapters.decisions import decision_messages
+from msg_adapters import INPUT_TYPES
 
-from ..advisor.events import (
-    ClassificationUpdate,
-    ClockJump,
-    Continue,
-    Decision,
-    Input,
-    Rejection,
-    Shutdown,
-    SolverFailure,
-    Tick,
-)
+from ..advisor.events import ClockJump, Shutdown, Tick
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import PARAMETERS
 from ..errors import RecorderError
 from ..logs.cdr import serialize
-from .diagnostics import recording_status
+from .inputs import Inputs
 from .parameter_wiring import ParameterWiring, descriptor
-from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, fresh, overridable
-
-#: Inputs queued per topic between two executor turns, at most (beyond: the oldest dropped, counted lost).
-INBOX_MAX = 10_000
-#: With use_sim_time and no /clock for this long, the node says so on /rosout and /diagnostics.
-NO_CLOCK_WARN_S = 3.0
+from .publishing import Publishing
+from .qos import DIAGNOSTICS_QOS, LATCHED_QOS, fresh, overridable
 
 __all__ = ["AdvisorWiring", "descriptor"]
 
 
-class AdvisorWiring(ParameterWiring):
+class AdvisorWiring(Inputs, Publishing, ParameterWiring):
     """The advisor's callbacks and outputs; mixed into a Node or a LifecycleNode."""
 
     # -------------------------------------------------------------- set-up and tear-down
@@ -226,31 +209,6 @@ class AdvisorWiring(ParameterWiring):
             except RecorderError as err:
                 self.get_logger().error(f"MCAP: {err}")
 
-    def _subscribe(self, msg_type, kind: str) -> None:
-        name = self.resolve_topic_name(kind)
-
-        def callback(data: bytes, info, _name=name, _kind=kind) -> None:
-            try:
-                self._count_gap(_name, info)
-            except Exception as err:
-                self.get_logger().error(f"loss accounting failed on {_name}: {err!r}", throttle_duration_sec=10.0)
-            queued = self._inbox.setdefault(_name, (_kind, []))[1]
-            if len(queued) >= INBOX_MAX:  # (far behind: the oldest is neither handled nor logged)
-                del queued[0]
-                self.lost[_name] += 1
-            queued.append(data)
-            self._work_guard.trigger()
-
-        def on_lost(info, _name=name) -> None:
-            self.lost[_name] += int(info.total_count_change)
-
-        sub = self.create_subscription(msg_type, kind, callback, fresh(INPUT_QOS), raw=True,
-                                       event_callbacks=SubscriptionEventCallbacks(message_lost=on_lost),
-                                       qos_overriding_options=overridable())
-        self._entities.append(sub)
-        self._input_subscriptions[name] = sub
-        self._register_topic(name, msg_type, sub.qos_profile)
-
     def _warn_unmatched_qos_overrides(self) -> None:
         """A ``qos_overrides.…`` given for a topic this node does not have is said once (rclpy
         ignores it silently; topic names are resolved)."""
@@ -258,20 +216,6 @@ class AdvisorWiring(ParameterWiring):
             if name.startswith("qos_overrides.") and not self.has_parameter(name):
                 self.get_logger().warn(f"{name} matches no publisher or subscription of this node (topic names "
                                        f"are resolved: under a namespace the key names /<namespace>/<topic>)")
-
-    def _count_gap(self, topic: str, info: dict) -> None:
-        """Inputs lost between the publisher and this node: gaps in the publication sequence
-        numbers (counted while the topic has exactly one publisher), besides the RMW's event."""
-        seq = info.get("publication_sequence_number") if isinstance(info, dict) else None
-        if seq is None:
-            return
-        if self._input_subscriptions[topic].get_publisher_count() != 1:
-            self._sequence.pop(topic, None)  # several writers interleave their numbers: not countable
-            return
-        last = self._sequence.get(topic)
-        self._sequence[topic] = seq
-        if last is not None and seq > last + 1:
-            self.lost[topic] += seq - last - 1
 
     def _publish(self, pub, msg) -> None:
         """Publish ``msg`` and record the same bytes (serialized once); a disabled lifecycle
@@ -299,30 +243,6 @@ class AdvisorWiring(ParameterWiring):
         if self.loop.wants_continue:
             self._work_guard.trigger()
 
-    def _on_work(self) -> None:
-        """Once per executor turn: the inputs queued since the last turn are logged (at this
-        turn's time, in order) and the newest of each topic goes to the loop — the older ones
-        are *superseded* (counted, logged, not decided on; a replay groups a topic's messages
-        logged at one time the same way); then one step of the latest decision's follow-up."""
-        try:
-            inbox = self._inbox
-            self._inbox = {}
-            for topic, (kind, queued) in inbox.items():
-                now = self._now_ns()
-                for data in queued:
-                    self._record(topic, data, now)
-                try:
-                    msg = deserialize_message(queued[-1], INPUT_TYPES[kind])
-                except Exception as err:
-                    self._run(Input(kind, None, "", 0, now, topic, invalid=f"undecodable: {err!r}",
-                                    superseded=len(queued) - 1))
-                    continue
-                self._run(input_event(kind, msg, now, topic, superseded=len(queued) - 1))
-            if self.loop is not None and self.loop.wants_continue and not self._inbox:
-                self._run(Continue(self._now_ns(), steps=1))
-        except Exception as err:
-            self.get_logger().error(f"input processing failed: {err!r}", throttle_duration_sec=10.0)
-
     def _on_rate_timer(self) -> None:
         self._rate_timer.cancel()  # one shot
         self._run(Tick(self._now_ns()))
@@ -346,80 +266,3 @@ class AdvisorWiring(ParameterWiring):
             self.pub_target.wait_for_all_acked(Duration(seconds=1))
         except Exception as err:
             self.get_logger().error(f"withdrawing the target at exit failed: {err!r}")
-
-    # ----------------------------------------------------------------- outputs
-    def _publish_outputs(self, outputs: list) -> None:
-        frame = self._param("orbital_frame_id")
-        pubs = {"equilibria": self.pub_equilibria, "target_attitude": self.pub_target,
-                "classification": self.pub_classification, "equilibria_markers": self.pub_markers,
-                "advice_values": self.pub_values}
-        for out in outputs:
-            if isinstance(out, Decision | ClassificationUpdate):
-                if isinstance(out, Decision) and out.why == "stale":
-                    self.get_logger().warn(out.message)
-                for leaf, msg in decision_messages(out, frame, self.full_name, self.hardware_id):
-                    self._publish(pubs[leaf], msg)
-                    if leaf == "classification":
-                        self._classification_status = msg
-                        self._publish_diagnostics([msg])  # diagnostic tools read only /diagnostics
-            elif isinstance(out, Rejection):
-                self.get_logger().warn(f"rejected {out.topic}: {out.reason}", throttle_duration_sec=1.0)
-                if out.report:  # at once on /diagnostics; the latched classification keeps the last good state
-                    self._publish_health(extra=self._error_status(
-                        "input", f"input rejected ({out.reason}); last good state kept",
-                        rejected_topic=out.topic, rejected_total=str(out.total)))
-            elif isinstance(out, SolverFailure):
-                self.get_logger().error(f"{out.message}; dropped from the inputs in force: "
-                                        f"{', '.join(out.dropped) or 'none'}")
-                self._publish_health(extra=self._error_status("solver", out.message,
-                                                              dropped_inputs=",".join(out.dropped)))
-
-    def _status(self, level: int, what: str, message: str, values: list[KeyValue] | None = None) -> DiagnosticStatus:
-        return DiagnosticStatus(level=bytes([level]), name=f"{self.full_name}: {what}", message=message,
-                                hardware_id=self.hardware_id, values=values or [])
-
-    def _error_status(self, what: str, message: str, **values: str) -> DiagnosticStatus:
-        return self._status(2, what, message, [KeyValue(key=k, value=v) for k, v in values.items()])
-
-    def _publish_diagnostics(self, statuses: list[DiagnosticStatus]) -> None:
-        arr = DiagnosticArray(status=statuses)
-        arr.header.stamp = self.get_clock().now().to_msg()
-        self._publish(self.pub_diagnostics, arr)
-
-    def _clock_status(self) -> str:
-        """Non-empty when use_sim_time is on and no /clock has arrived (the ROS clock reads 0)."""
-        if not self.get_parameter("use_sim_time").value or self._now_ns() != 0:
-            return ""
-        waited = (self._steady.now().nanoseconds - self._started_steady_ns) / 1e9
-        if waited < NO_CLOCK_WARN_S:
-            return ""
-        text = f"use_sim_time is true but no /clock has arrived in {waited:.0f} s: simulated time is frozen at 0"
-        if not self._no_clock_warned:
-            self._no_clock_warned = True
-            self.get_logger().warn(text)
-        return text
-
-    def _publish_health(self, extra: DiagnosticStatus | None = None) -> None:
-        try:
-            self._publish_health_unguarded(extra)
-        except Exception as err:
-            self.get_logger().error(f"health/flush failed: {err!r}", throttle_duration_sec=10.0)
-
-    def _publish_health_unguarded(self, extra: DiagnosticStatus | None) -> None:
-        if self.loop is None:
-            return
-        if extra is None:
-            self._run(Tick(self._now_ns()))  # staleness (and a deferred solve) on the clock in force
-        level, message, values = self.loop.health(self._now_ns(), dict(self.lost), self._clock_status())
-        health = self._status(level, "health", message, [KeyValue(key=k, value=v) for k, v in values.items()])
-        statuses = [health, recording_status(self)]
-        if extra is not None:
-            statuses.append(extra)
-        elif self._classification_status is not None:
-            statuses.append(self._classification_status)  # aggregators expect it every second
-        self._publish_diagnostics(statuses)
-        if self.recorder is not None:
-            try:
-                self.recorder.flush_if_due()
-            except RecorderError as err:
-                self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
