@@ -28,6 +28,61 @@ from sat_equilibria_ros.core.solve.sextic import SexticDegenerate, sextic_coeffi
 from test.oracles.multistart import multistart_equilibria  # noqa: E402
 
 
+def _best_wall(cmd: list[str], repeats: int = 3, env: dict | None = None, out: Path | None = None) -> float:
+    """Best wall time of ``repeats`` runs of ``cmd`` (stdout to ``out``, rewritten each run)."""
+    best = float("inf")
+    for _ in range(repeats):
+        with open(out if out is not None else "/dev/null", "w") as stdout:
+            t = time.perf_counter()
+            subprocess.run(cmd, check=True, stdout=stdout, env=env)
+            best = min(best, time.perf_counter() - t)
+    return best
+
+
+def _csv_and_startup(rng, n_rows: int) -> None:
+    """``solve --abc-csv`` (solve_batch, compiled) beside the previous implementation (the scalar
+    solve() per row: ``SAT_EQUILIBRIA_NUMBA=0``), the same bytes checked; the batched 6x6
+    eigenvalue floor of the same size; start-up of ``solve --abc 0.1 0 0`` beside the
+    interpreter alone and the interpreter with numpy (each best of 3)."""
+    import os
+
+    py = sys.executable
+    with tempfile.TemporaryDirectory() as tmp:
+        csv = Path(tmp) / "sweep.csv"
+        grid = rng.uniform(-1.5, 1.5, (n_rows, 3))
+        csv.write_text("a,b,c\n" + "".join(f"{a!r},{b!r},{c!r}\n" for a, b, c in grid.tolist()))
+        cmd = [py, "-m", "sat_equilibria_ros", "solve", "--abc-csv", str(csv), "--jsonl"]
+        outs, walls = {}, {}
+        for label, flag in (("new", "1"), ("old", "0")):
+            path = Path(tmp) / f"{label}.jsonl"
+            walls[label] = _best_wall(cmd, 1 if label == "old" else 2, {**os.environ, "SAT_EQUILIBRIA_NUMBA": flag},
+                                      path)
+            outs[label] = path.read_bytes()
+        lines = outs["new"].count(b"\n")
+    same = outs["new"] == outs["old"]
+    comp = np.zeros((n_rows, 6, 6), dtype=complex)
+    comp[:, 0, :] = rng.normal(size=(n_rows, 6))
+    comp[:, np.arange(1, 6), np.arange(0, 5)] = 1.0
+    t = time.perf_counter()
+    np.linalg.eigvals(comp)
+    floor = time.perf_counter() - t
+    new, old = walls["new"], walls["old"]
+    print(f"Batch: {lines:,} rows through 'solve --abc-csv --jsonl', wall incl. start-up "
+          f"(output {len(outs['new']) / 1e6:.0f} MB, {'byte-identical' if same else 'DIFFERENT'} to the previous)")
+    print(f"  solve_batch (compiled kernel)             {new:8.2f} s   ratio 1.00")
+    print(f"  previous: solve() per row                 {old:8.2f} s   ratio {old / new:.2f}")
+    print(f"  floor: batched 6x6 eigvals, same size     {floor:8.2f} s   ratio {floor / new:.2f}")
+    print(f"  target: 20,000 rows <= 2 s -> {'met' if new <= 2.0 * n_rows / 20000 and same else 'NOT met'}")
+    bare = _best_wall([py, "-c", "pass"])
+    npy = _best_wall([py, "-c", "import numpy"])
+    one = _best_wall([str(Path(py).parent / "sat-equilibria"), "solve", "--abc", "0.1", "0", "0"])
+    print("Start-up: 'sat-equilibria solve --abc 0.1 0 0', wall (best of 3)")
+    print(f"  sat-equilibria solve --abc 0.1 0 0        {one:8.3f} s   ratio 1.00")
+    print(f"  floor: python -c 'import numpy'           {npy:8.3f} s   ratio {npy / one:.2f}")
+    print(f"  floor: python -c pass                     {bare:8.3f} s   ratio {bare / one:.2f}")
+    print(f"  target <= 0.35 s -> {'met' if one <= 0.35 else 'NOT met'}")
+
+
 def per_call_us(fn, args_list) -> list[float]:
     out = []
     for args in args_list:
@@ -109,23 +164,7 @@ def main() -> int:
     print(f"  target: median <= 100 us -> {'met' if med <= 100 else 'NOT met'} ({med:.1f} us)")
     _gyrostat_latency(med)
 
-    with tempfile.TemporaryDirectory() as tmp:
-        csv = Path(tmp) / "sweep.csv"
-        grid = rng.uniform(-1.5, 1.5, (args.csv_rows, 3))
-        csv.write_text("a,b,c\n" + "".join(f"{a!r},{b!r},{c!r}\n" for a, b, c in grid.tolist()))
-        py = sys.executable
-        t = time.perf_counter()
-        subprocess.run([py, "-c", "import sat_equilibria_ros.cli"], check=True)
-        startup = time.perf_counter() - t
-        t = time.perf_counter()
-        with open(Path(tmp) / "out.jsonl", "w") as out:
-            subprocess.run([py, "-m", "sat_equilibria_ros", "solve", "--abc-csv", str(csv), "--jsonl"],
-                           check=True, stdout=out)
-        wall = time.perf_counter() - t
-        lines = sum(1 for _ in open(Path(tmp) / "out.jsonl"))
-    print(f"Batch: {lines} rows through 'solve --abc-csv --jsonl' in {wall:.2f} s wall incl. start-up "
-          f"({lines / wall:,.0f} rows/s); start-up alone {startup:.2f} s; ratio to start-up {wall / startup:.1f}")
-    print(f"  target: 20,000 rows <= 10 s -> {'met' if wall <= 10 * args.csv_rows / 20000 else 'NOT met'}")
+    _csv_and_startup(rng, args.csv_rows)
     return 0
 
 

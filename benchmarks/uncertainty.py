@@ -4,9 +4,11 @@
   (target ≥ 300,000 points/s on one core);
 * sampling + classification (``regions_only``: the count per sample), on one core and as
   ``sat-equilibria uncertainty --regions-only`` runs it (Dask threads in this process)
-  (target ≥ 1,000,000/s: the issue asks it of the run, not of one core);
-* sampling + solve + stability of the target's continuation (target ≥ 20,000 samples/s),
-  beside the scalar path per sample (``solve_dimensional`` + ``assess_batch``);
+  (issue 22: target ≥ 3,000,000/s as run), beside the floor of the random draws alone;
+* sampling + solve + stability of the target's continuation (issue 22: target ≥ 300,000
+  samples/s), beside the scalar path per sample (``solve_dimensional`` + ``assess_batch``);
+* each beside the previous implementation in the same run: the numpy path of every kernel
+  (``SAT_EQUILIBRIA_NUMBA=0``), with the same summary checked;
 * the Monte Carlo on Dask: samples/s in this process and on a LocalCluster of 1 and 2
   worker processes (set-up not counted), as ratios to the in-process run.
 
@@ -23,7 +25,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse
+import contextlib
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +37,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from timing import best_of
 
+from sat_equilibria_ros.core import kernels
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve, solve_dimensional
 from sat_equilibria_ros.core.solve.batch import solve_batch
@@ -43,6 +48,33 @@ from sat_equilibria_ros.scale.cluster import Where
 from sat_equilibria_ros.scale.montecarlo import run_monte_carlo
 
 W0 = 1.1e-3
+
+
+@contextlib.contextmanager
+def numpy_only():
+    """The previous implementation: every kernel on its numpy path (SAT_EQUILIBRIA_NUMBA=0)."""
+    os.environ["SAT_EQUILIBRIA_NUMBA"] = "0"
+    try:
+        yield
+    finally:
+        os.environ["SAT_EQUILIBRIA_NUMBA"] = "1"
+
+
+def _draws(job) -> None:
+    """The floor of sampling: the model's standard-normal draws of every chunk, nothing else."""
+    for index, size in job.chunks():
+        rng = chunk_rng(job.seed, index)
+        for k in (3, 3, 3, 1, 1):
+            rng.standard_normal((size, k))
+
+
+def _summary(result) -> dict:
+    return {k: v for k, v in result[1].items() if k != "run"}
+
+
+def _summary_np(job) -> dict:
+    with numpy_only():
+        return _summary(monte_carlo(job))
 
 
 def model() -> UncertaintyModel:
@@ -62,13 +94,20 @@ def main() -> int:
     args = ap.parse_args()
     rng = np.random.default_rng(3)
     P = rng.uniform(-2.2, 2.2, (args.points, 3))
+    t = time.perf_counter()
+    kernels.warm()
+    warm_s = time.perf_counter() - t
     solve_batch(*P[:2000].T)  # warm-up
     batch = args.points / best_of(lambda: solve_batch(*P.T))
+    with numpy_only():
+        batch_np = args.points / best_of(lambda: solve_batch(*P.T), 2)
     n_loop = 5000
     loop = n_loop / best_of(lambda: [solve(*p) for p in P[:n_loop]], 1)
-    print(f"All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 (one core)")
-    print(f"  solve_batch                          {batch:12,.0f} points/s   ratio 1.00")
-    print(f"  baseline: solve() in a loop          {loop:12,.0f} points/s   ratio {loop / batch:.4f}")
+    print(f"All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 (one core; compiled kernels loaded "
+          f"in {warm_s:.2f} s at start: numba import + cache)")
+    print(f"  solve_batch (compiled: solve() bit for bit) {batch:12,.0f} points/s   ratio 1.00")
+    print(f"  previous: solve_batch, numpy              {batch_np:12,.0f} points/s   ratio {batch_np / batch:.4f}")
+    print(f"  baseline: solve() in a loop               {loop:12,.0f} points/s   ratio {loop / batch:.4f}")
     print(f"  {verdict(batch, 300_000)}")
 
     m = model()
@@ -76,8 +115,15 @@ def main() -> int:
     full_n = args.samples // 10
     full = make_job(m, full_n, seed=1)
     monte_carlo(make_job(m, 5000, seed=0))  # warm-up
+    monte_carlo(make_job(m, 5000, seed=0, regions_only=True))
     r_rate = args.samples / best_of(lambda: monte_carlo(regions)[0])
     f_rate = full_n / best_of(lambda: monte_carlo(full)[0])
+    draws = args.samples / best_of(lambda: _draws(regions), 2)
+    with numpy_only():
+        r_rate_np = args.samples / best_of(lambda: monte_carlo(regions)[0], 2)
+        f_rate_np = full_n / best_of(lambda: monte_carlo(full)[0], 1)
+        threads_np = args.samples / best_of(lambda: run_monte_carlo(regions), 1)
+    same = _summary(monte_carlo(full)) == _summary_np(full)
     s = m.sample(300, chunk_rng(2, 0))
     ok = [i for i in range(300) if s.status[i] == 0]
 
@@ -90,10 +136,19 @@ def main() -> int:
     print("Monte Carlo of the microsatellite's inputs (torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, "
           "damping 10 %)")
     threads = args.samples / best_of(lambda: run_monte_carlo(regions), 2)
-    print(f"  sampling + classification            {r_rate:12,.0f} samples/s   (one core)")
-    print(f"  the same as run (Dask threads)       {threads:12,.0f} samples/s   {verdict(threads, 1_000_000)}")
-    print(f"  sampling + solve + stability         {f_rate:12,.0f} samples/s   {verdict(f_rate, 20_000)}")
-    print(f"  baseline: scalar solve + assess      {scalar_rate:12,.0f} samples/s   ratio {scalar_rate / f_rate:.4f}")
+    print(f"  sampling + classification, one core      {r_rate:12,.0f} samples/s   ratio 1.00")
+    print(f"  previous: the numpy path, one core       {r_rate_np:12,.0f} samples/s   ratio {r_rate_np / r_rate:.2f}")
+    print(f"  floor: the random draws alone            {draws:12,.0f} samples/s   ratio {draws / r_rate:.2f}")
+    print(f"  as run (Dask threads)                    {threads:12,.0f} samples/s   ratio 1.00   "
+          f"{verdict(threads, 3_000_000)}")
+    print(f"  previous: the numpy path, Dask threads   {threads_np:12,.0f} samples/s   "
+          f"ratio {threads_np / threads:.2f}")
+    print(f"  sampling + solve + stability, one core   {f_rate:12,.0f} samples/s   ratio 1.00   "
+          f"{verdict(f_rate, 300_000)}")
+    print(f"  previous: the numpy path                 {f_rate_np:12,.0f} samples/s   ratio {f_rate_np / f_rate:.2f}   "
+          f"(the same summary: {'yes' if same else 'NO'})")
+    print(f"  baseline: scalar solve + assess          {scalar_rate:12,.0f} samples/s   "
+          f"ratio {scalar_rate / f_rate:.4f}")
 
     dask_n = max(args.samples, 200_000)
     job = make_job(m, dask_n, seed=1)
