@@ -20,6 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from sat_equilibria_ros.core import kernels
 from sat_equilibria_ros.core.regions import classify_batch
 from sat_equilibria_ros.scale.atlas import AtlasCube, build_atlas
 from sat_equilibria_ros.scale.cluster import Where
@@ -47,8 +48,12 @@ def main() -> int:
     ap.add_argument("--chunk", type=int, default=50, help="block edge (default 50: 64 equal blocks at R = 200)")
     args = ap.parse_args()
     cube = AtlasCube(args.resolution)
+    kernels.warm()
     classify_batch(*np.zeros((3, 1000)))  # warm-up
     raw, bins = _raw(cube, args.chunk)
+    os.environ["SAT_EQUILIBRIA_NUMBA"] = "0"  # the previous implementation: the numpy kernel
+    raw_np, bins_np = _raw(cube, args.chunk)
+    os.environ["SAT_EQUILIBRIA_NUMBA"] = "1"
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for label, where in (("in-process, Dask threads", Where()), ("LocalCluster, 1 worker", Where(workers=1)),
@@ -61,9 +66,15 @@ def main() -> int:
     print(f"Region atlas, (a, b, c) cube R = {args.resolution} ({cube.points:,} voxels), chunk {args.chunk}, "
           f"{os.cpu_count()} cores")
     print(f"  raw classify_batch, same blocks, 1 core {raw:12,.0f} points/s   ratio 1.00")
+    print(f"  previous: the numpy kernel, 1 core      {raw_np:12,.0f} points/s   ratio {raw_np / raw:.2f}   "
+          f"(fractions {'equal' if np.array_equal(bins, bins_np) else 'DIFFER'})")
     for label, pps, startup, same in rows:
         print(f"  atlas, {label:<32} {pps:12,.0f} points/s   ratio {pps / raw:.2f}   "
               f"(set-up + tear-down {startup:.1f} s not counted; fractions {'equal' if same else 'DIFFER'})")
+    best = max(pps for _, pps, _, _ in rows)
+    proj = 1e9 / best
+    print(f"  a 10^9-point atlas at the best rate here: {proj:.0f} s projected (the numpy kernel on the same "
+          f"workers: {proj * raw / raw_np:.0f} s); target <= 180 s -> {'met' if proj <= 180 else 'NOT met'}")
     return 0
 
 
