@@ -33,7 +33,8 @@ VERDICT_COLOURS = {Verdict.ASYMPTOTICALLY_STABLE: (0.1, 0.8, 0.2), Verdict.MARGI
 AXIS_COLOURS = ((0.9, 0.2, 0.2), (0.2, 0.8, 0.2), (0.2, 0.4, 1.0))
 #: the entries of ``advice_values.data``, in order (its layout's dim label lists them too)
 VALUE_NAMES = ("a", "b", "c", "equilibria_count", "stable_count", "target_index", "target_angle_deg",
-               "boundary_distance", "margin_nm", "level", "p_target_stable", "margin_sigma")
+               "boundary_distance", "margin_nm", "level", "p_target_stable", "margin_sigma",
+               "time_to_target_loss_s", "time_to_region_change_s")
 
 
 def _colour(rgb, alpha: float = 1.0) -> ColorRGBA:
@@ -92,8 +93,15 @@ def equilibria_markers(advice, stamp_ns: int, frame: str) -> MarkerArray:
         markers += _axes("target", 0, frame, stamp, np.zeros(3), dcms[t], TARGET_SCALE, 1.0)
         label = Pose(position=Point(z=TARGET_SCALE + 0.6), orientation=Quaternion(w=1.0))
         markers.append(_marker(Marker.TEXT_VIEW_FACING, "target_label", 0, frame, stamp, label, Vector3(z=0.5),
-                               _colour((1.0, 1.0, 1.0)), text=f"TARGET #{t}"))
+                               _colour((1.0, 1.0, 1.0)), text=_target_text(advice, t)))
     return MarkerArray(markers=markers)
+
+
+def _target_text(advice, index: int) -> str:
+    """``TARGET #i``, and the lead time when there is one (``advisor.lead_time``)."""
+    fc = getattr(advice, "forecast", None)
+    label = fc.label() if fc is not None else ""
+    return f"TARGET #{index}" + (f" — {label}" if label else "")
 
 
 def advice_values(advice) -> Float64MultiArray:
@@ -107,9 +115,17 @@ def advice_values(advice) -> Float64MultiArray:
     conf = getattr(advice, "confidence", None)
     p_stable = conf.p_target_stable[0] if conf is not None and conf.p_target_stable is not None else math.nan
     data += [float(p_stable), float(conf.margin_sigma) if conf is not None else math.nan]
+    fc = getattr(advice, "forecast", None)
+    data += [_or_nan(None if fc is None else fc.time_to_target_loss_s),
+             _or_nan(None if fc is None else fc.time_to_region_change_s)]
     msg = Float64MultiArray(data=data)
     msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
     return msg
+
+
+def _or_nan(v: float | None) -> float:
+    """A lead time for plotting: NaN for none within the horizon."""
+    return math.nan if v is None else float(v)
 
 
 def withdrawn_markers(stamp_ns: int, frame: str, reason: str) -> MarkerArray:
@@ -134,7 +150,8 @@ def withdrawn_values(values: dict[str, str], level: int) -> Float64MultiArray:
             return math.nan
 
     data = [num("a"), num("b"), num("c"), num("equilibria_count"), num("stable_count"), math.nan, math.nan,
-            num("boundary_distance"), math.nan, float(level), math.nan, num("margin_sigma")]
+            num("boundary_distance"), math.nan, float(level), math.nan, num("margin_sigma"), math.nan,
+            num("time_to_region_change_s")]
     msg = Float64MultiArray(data=data)
     msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
     return msg

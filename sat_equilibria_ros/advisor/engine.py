@@ -18,6 +18,7 @@ import numpy as np
 
 from ..core.attitude import quaternions_xyzw, rotation_angle
 from ..core.environment import TidalEnvironment
+from ..core.forecast import Forecast
 from ..core.margins import Margin, equilibrium_margin
 from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
@@ -25,6 +26,7 @@ from ..core.solve import DimensionalSolution, Status, solve_dimensional
 from ..core.stability import DEFAULT_TOL, StabilityBatch, assess_batch
 from ..errors import SolverError
 from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, confidence_steps
+from .lead_time import EMPTY_FORECAST_VALUES, ForecastConfig
 from .tracking import TargetTracker, nearest_stable
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
@@ -53,6 +55,8 @@ class EngineConfig:
     environment: TidalEnvironment | None = None
     #: the inputs' uncertainty, for p_region / p_target_stable / margin_sigma (None: not asked)
     confidence: ConfidenceConfig | None = None
+    #: the lead time before the target vanishes (``lead_time``; None: no forecast)
+    forecast: ForecastConfig | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,6 +77,7 @@ class Advice:
     margin: Margin | None = None  # of the target; see AdvisorEngine.complete
     config: EngineConfig | None = None  # the configuration it was computed with
     confidence: Confidence | None = None  # under the inputs' uncertainty; see AdvisorEngine.complete
+    forecast: Forecast | None = None  # the lead time (advisor/lead_time.py), after the target
 
     @cached_property
     def quaternions_xyzw(self) -> np.ndarray:
@@ -110,6 +115,7 @@ class Advice:
             "events": ",".join(self.events),
             **self._margin_values(),
             **(self.confidence.values() if self.confidence is not None else EMPTY_VALUES),
+            **(self.forecast.values() if self.forecast is not None else EMPTY_FORECAST_VALUES),
         }
 
     def _margin_values(self) -> dict[str, str]:

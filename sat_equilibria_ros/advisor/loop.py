@@ -51,6 +51,7 @@ from .events import (
     SolverFailure,
     Tick,
 )
+from .lead_time import ForecastConfig, LeadTime, with_forecast
 from .parameters import NODE_NAME, check_parameters, defaults, engine_config
 from .state import AdvisorState
 
@@ -84,6 +85,7 @@ class AdvisorLoop:
         self.params = p
         self.node_name = node_name
         self.engine = AdvisorEngine(engine_config(p))
+        self.lead = LeadTime(self.engine.config.forecast or ForecastConfig(enabled=False))
         self.state = AdvisorState(self.engine, str(p["body_frame_id"]), str(p["orbital_frame_id"]),
                                   future_tolerance_ns=int(float(p["future_stamp_tolerance_s"]) * 1e9))
         self.active = active
@@ -107,6 +109,7 @@ class AdvisorLoop:
         self._markers_shown: tuple[Any, np.ndarray] | None = None
         self._last_rejection_report: dict[str, int] = {}
         self._topics: dict[str, str] = {}  # input kind → the topic it came on (names the reports)
+        self._reuse_confidence = False
 
     # ------------------------------------------------------------------ queries
     def param(self, name: str) -> Any:
@@ -173,6 +176,8 @@ class AdvisorLoop:
         changed = False
         try:
             changed = self.state.offer(ev.kind, ev.value, ev.frame_id, ev.stamp_ns, ev.arrival_ns)
+            if ev.kind == "disturbance_torque":  # accepted: the trend takes it (rejected ones never)
+                self.lead.add(ev.stamp_ns / 1e9, self.state.torque.value)
         except (InputError, ValueError) as err:
             out += self._reject(topic, str(err), ev.arrival_ns)
         except Exception as err:  # never let one message take the loop down
@@ -310,6 +315,8 @@ class AdvisorLoop:
             return []
         if f.stage == "complete":
             return self._complete(f, ev.now_ns)
+        if f.stage == "forecast":
+            return self._forecast(f)
         assert f.job is not None
         steps = math.inf if ev.steps is None else ev.steps
         n = 0
@@ -322,6 +329,28 @@ class AdvisorLoop:
                 return [self._update(f, advice, markers=False)]
         return []
 
+    def _forecast(self, f: _FollowUp) -> list[Output]:
+        """The lead time of the decision's target (``lead_time``), then the confidence."""
+        fc = self.lead.forecast_for(f.advice)
+        advice = f.advice if fc is None else with_forecast(f.advice, fc, self.lead.config.warn_s)
+        self.last_advice = advice
+        self._next_stage(f, advice)
+        if fc is None:
+            return self._continue(Continue(0, steps=1)) if self._follow is not None else []
+        return [self._update(f, advice, markers=self._markers_changed(advice))]
+
+    def _next_stage(self, f: _FollowUp, advice: Advice) -> None:
+        """After margins: the forecast; after the forecast: the confidence (if asked for)."""
+        if f.stage == "complete" and self.lead.config.enabled:
+            self._follow = replace(f, advice=advice, stage="forecast")
+            return
+        job = self.engine.confidence_job(advice, self._reuse_confidence)
+        if isinstance(job, ConfidenceJob):
+            self._follow = replace(f, advice=advice, stage="confidence", job=job)
+        else:
+            self._follow = None
+            self.last_advice = job
+
     def _complete(self, f: _FollowUp, now_ns: int) -> list[Output]:
         age = None if self._last_margin_ns is None else now_ns - self._last_margin_ns
         reuse = age is not None and 0 <= age < float(self.params["margin_period_s"]) * 1e9
@@ -332,13 +361,10 @@ class AdvisorLoop:
         if advice.margin is not None and not reuse:
             self._last_margin_ns = now_ns
         self.last_advice = advice
-        job = self.engine.confidence_job(advice, reuse)
-        if isinstance(job, ConfidenceJob):
-            self._follow = replace(f, advice=advice, stage="confidence", job=job)
-        else:
-            self._follow = None
-            if job is not advice:
-                advice = self.last_advice = job
+        self._reuse_confidence = reuse
+        self._next_stage(f, advice)
+        if self._follow is None and self.last_advice is not advice:  # the confidence memo applied at once
+            advice = self.last_advice
         return [self._update(f, advice, markers=self._markers_changed(advice))]
 
     def _update(self, f: _FollowUp, advice: Advice, markers: bool) -> ClassificationUpdate:
@@ -367,11 +393,17 @@ class AdvisorLoop:
         self.check(trial)
         self.params = trial
         self.engine.reconfigure(engine_config(trial))
+        fc = self.engine.config.forecast or ForecastConfig(enabled=False)
+        if fc.window_s != self.lead.config.window_s:
+            self.lead = LeadTime(fc)
+        else:
+            self.lead.config = fc
         self._last_margin_ns = None
         st = self.state
         if str(trial["body_frame_id"]) != st.body_frame_id:
             st.body_frame_id = str(trial["body_frame_id"])
             st.drop_body_frame_inputs(f"body_frame_id changed to {st.body_frame_id!r}: given in the old frame")
+            self.lead.reset()
         if str(trial["orbital_frame_id"]) != st.orbital_frame_id:
             st.orbital_frame_id = str(trial["orbital_frame_id"])
             st.drop_attitude(f"orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame")
@@ -395,6 +427,7 @@ class AdvisorLoop:
         """The clock went back or changed kind: ages and the rate limit re-based on the new clock
         (nothing waits for time to return); a deferred solve is decided at once."""
         self.state.clock_jumped_back(now_ns)
+        self.lead.reset()
         self._last_solve_ns = None
         self._last_margin_ns = None
         self._deferred_at_ns = None

@@ -16,6 +16,7 @@ from ..core.environment import MU_EARTH, CircularOrbit, check_mean_motion
 from ..errors import InputError
 from .confidence import ConfidenceConfig
 from .engine import EngineConfig
+from .lead_time import ForecastConfig
 
 #: The node's name, and the names its logs use.
 NODE_NAME = "equilibrium_advisor"
@@ -82,6 +83,15 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
                                       "samples), ms", 1.0, 60_000.0),
     _p("uncertainty.warn_below", 0.95, "WARN when p_target_stable is below this", 0.0, 1.0),
     _p("uncertainty.seed", 0, "seed of the samples (the same draws at every refresh)", 0, 2**31 - 1),
+    # the lead time before the target vanishes (advisor/lead_time.py), from the torque's trend
+    _p("forecast.enabled", True, "forecast when the target vanishes, stops being stable or the region changes, from "
+                                 "the torque's trend"),
+    _p("forecast.window_s", 1800.0, "the torque trend's window on the node's clock, s", 1.0, 1e8),
+    _p("forecast.horizon_s", 86_400.0, "how far ahead the forecast looks, s", 1.0, 1e9),
+    _p("forecast.warn_s", 1800.0, "WARN when the target is forecast to be lost within this, s", 0.0, 1e9),
+    _p("forecast.period_s", 10.0, "recompute the forecast at most this often while target and trend stay (reused, "
+                                  "counted down, in between), s", 0.0, 1e6),
+    _p("forecast.budget_ms", 100.0, "wall-time budget of one forecast, ms", 1.0, 60_000.0),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
     _p("mcap.path", "out/advisor", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; an existing, non-empty "
                                    "DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
@@ -143,9 +153,15 @@ def engine_config(params: dict) -> EngineConfig:
         samples=int(params.get("uncertainty.samples", 1000)),
         budget_ms=float(params.get("uncertainty.budget_ms", 50.0)),
         warn_below=float(params.get("uncertainty.warn_below", 0.95)), seed=int(params.get("uncertainty.seed", 0)))
+    fc = ForecastConfig(enabled=bool(params.get("forecast.enabled", True)),
+                        window_s=float(params.get("forecast.window_s", 1800.0)),
+                        horizon_s=float(params.get("forecast.horizon_s", 86_400.0)),
+                        warn_s=float(params.get("forecast.warn_s", 1800.0)),
+                        period_s=float(params.get("forecast.period_s", 10.0)),
+                        budget_ms=float(params.get("forecast.budget_ms", 100.0)))
     return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
                         hysteresis_deg=float(params["hysteresis_deg"]), environment=environment,
-                        confidence=confidence if confidence.enabled else None)
+                        confidence=confidence if confidence.enabled else None, forecast=fc if fc.enabled else None)
 
 
 __all__ = ["NODE_NAME", "PARAMETERS", "PARAMETERS_METADATA", "PARAMETER_EVENTS_TOPIC", "ParameterSpec",

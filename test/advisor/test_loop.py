@@ -57,6 +57,7 @@ def test_the_first_inputs_make_one_decision_with_its_classification():
     assert d.values["decision"] == "1" and d.values["stamp_ns"] == str(S)
     (u,) = lp.handle(Continue(S))
     assert isinstance(u, ClassificationUpdate) and u.seq == d.seq and u.advice.margin is not None
+    assert lp.handle(Continue(S)) == []  # the forecast: one torque is no trend — nothing to add
     assert lp.idle
 
 
@@ -220,3 +221,33 @@ def test_the_same_events_give_the_same_decisions():
 
     first, second = run(), run()
     assert first == second and sum(1 for o in first if o[0] == "Decision") > 10
+
+
+def test_the_lead_time_follows_the_target_and_warns_before_the_loss():
+    """A torque ramp along body x towards the single-axis fold a = −3/2 (seed 000 §2): the
+    decision's follow-up carries time_to_region_change_s, and the forecast made from the trend
+    of the accepted torques matches the ramp's own crossing time; a rejected torque does not
+    move it; within forecast.warn_s of losing the target the classification WARNs."""
+    from sat_equilibria_ros.core.model import Spacecraft
+
+    sc = Spacecraft(J)
+    scale = W0 * W0 * (sc.principal_moments[2] - sc.principal_moments[1])  # a = T_x / (ω0² (C − B))
+    rate = 1e-4 * scale  # da/dt = 1e-4 per s
+    lp = loop(**{"forecast.warn_s": 1e9, "forecast.period_s": 0.0, "stale_timeout_s": 0.0})
+    lp.handle(inertia(J, 0.0))
+    last = None
+    for k in range(30):
+        t = 10.0 * k
+        outs = lp.handle(torque([rate * t, 0.0, 0.0], t))
+        if k == 15:
+            outs += lp.handle(torque([np.nan, 0.0, 0.0], t + 1.0))  # rejected: the trend never sees it
+        outs += lp.handle(Tick(int((t + 5.0) * S)))
+        while lp.wants_continue:
+            outs += lp.handle(Continue(int((t + 5.0) * S), steps=None))
+        last = [o for o in outs if isinstance(o, ClassificationUpdate)] or last
+    v = last[-1].values
+    a_now = rate * 290.0 / scale
+    # the first region change along +a from a_now: a = 1/2 (24 → 16) if a_now < 1/2 (regions.py)
+    expected = (0.5 - a_now) / 1e-4 if a_now < 0.5 else (1.5 - a_now) / 1e-4
+    assert v["time_to_region_change_s"] != "" and abs(float(v["time_to_region_change_s"]) - expected) < 1e-6 * expected
+    assert last[-1].level is Level.WARN and "forecast to" in last[-1].message

@@ -68,6 +68,14 @@ class Forecast:
                 "forecast_horizon_s": num(self.horizon_s),
                 "forecast_complete": "true" if self.complete else "false"}
 
+    def label(self) -> str:
+        """A short text for the target's marker ('' when nothing is forecast within the horizon)."""
+        if self.time_to_target_loss_s is not None:
+            return f"lost in {duration_text(self.time_to_target_loss_s)} ({self.cause})"
+        if self.time_to_region_change_s is not None:
+            return f"region change in {duration_text(self.time_to_region_change_s)}"
+        return ""
+
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready (None → null), with the trend used when known."""
         out: dict[str, Any] = {
@@ -91,3 +99,12 @@ class Forecast:
 
 
 __all__ = ["FOLD", "STABILITY", "Forecast"]
+
+
+def duration_text(seconds: float | None) -> str:
+    """A lead time for people: s below 2 min, min below 2 h, else h ('beyond the horizon': None)."""
+    if seconds is None:
+        return "beyond the horizon"
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    return f"{seconds / 60:.1f} min" if seconds < 7200 else f"{seconds / 3600:.1f} h"

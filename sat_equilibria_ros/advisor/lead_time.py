@@ -1,0 +1,145 @@
+"""The advice's lead time (issue 21): when the target will vanish, stop being stable, or the
+region change, from the torque's trend — the node's policy around ``core.forecast``.
+
+* the trend (``core.trend.TorqueTrend``) takes every *accepted* torque at its header stamp
+  (s); rejected inputs never reach it; a step (a thruster event) restarts it, and so do a
+  clock jump back and a renamed body frame (``reset``);
+* the forecast runs after the target (a follow-up of the decision, like the margins), within
+  ``forecast.budget_ms`` of wall time; its times count from the newest accepted torque's
+  stamp; it is recomputed at most every ``forecast.period_s`` of that stamp time while the
+  target and the trend stay: in between the last forecast is reused with its times counted
+  down by the time elapsed (the extrapolation is the same straight line);
+* WARN when the time to losing the target is below ``forecast.warn_s`` (with its interval
+  and cause); the classification carries ``Forecast.values()`` (times in keys ending in
+  ``_s``, '' = none within the horizon).
+
+The seed 000 path only (a circular orbit, no rotor): the gyrostat and libration paths carry
+empty forecast keys.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..core.attitude import rotation_angle
+from ..core.forecast import Forecast, forecast
+from ..core.forecast.result import duration_text
+from ..core.trend import TorqueTrend
+from ..errors import InputError
+
+if TYPE_CHECKING:
+    from .engine import Advice
+
+#: the classification's forecast keys, empty (no forecast)
+EMPTY_FORECAST_VALUES: dict[str, str] = {k: "" for k in (
+    "time_to_target_loss_s", "time_to_target_loss_low_s", "time_to_target_loss_high_s", "forecast_cause",
+    "time_to_region_change_s", "time_to_region_change_low_s", "time_to_region_change_high_s",
+    "forecast_region_now", "forecast_region_after", "forecast_horizon_s", "forecast_complete")}
+
+
+@dataclass(frozen=True)
+class ForecastConfig:
+    """``forecast.*`` parameters: the trend's window (s of the node's clock), how far ahead to
+    look (s), the WARN threshold on the time to target loss (s), the refresh period (s) and
+    the wall-time budget of one forecast (ms)."""
+
+    enabled: bool = True
+    window_s: float = 1800.0
+    horizon_s: float = 86_400.0
+    warn_s: float = 1800.0
+    period_s: float = 10.0
+    budget_ms: float = 100.0
+
+
+@dataclass(frozen=True, eq=False)
+class _Memo:
+    t_s: float
+    target_dcm: np.ndarray | None
+    restarts: int
+    forecast: Forecast
+
+
+def _shifted(v: float | None, dt: float) -> float | None:
+    return None if v is None else max(0.0, v - dt)
+
+
+class LeadTime:
+    """The trend of the accepted torques and the forecast made from it (module docstring)."""
+
+    def __init__(self, config: ForecastConfig) -> None:
+        self.config = config
+        self.trend = TorqueTrend(config.window_s)
+        self._memo: _Memo | None = None
+
+    def add(self, stamp_s: float, torque: np.ndarray) -> None:
+        """An accepted torque (N·m, body axes) at its stamp (s)."""
+        try:
+            self.trend.add(stamp_s, torque)
+        except InputError:  # older than the newest: the clock went back — start again
+            self.reset()
+            self.trend.add(stamp_s, torque)
+
+    def reset(self) -> None:
+        self.trend.reset()
+        self._memo = None
+
+    def forecast_for(self, advice: Advice) -> Forecast | None:
+        """The forecast for ``advice`` from the newest accepted torque (its stamp is "now": the
+        times count from it), reused while it holds; None when there is none to make
+        (disabled, another path, too few samples, no drift)."""
+        cfg = self.config
+        sol = advice.solution
+        ac = advice.config
+        if not cfg.enabled or ac is None or ac.environment is not None or getattr(sol, "abc", None) is None:
+            return None
+        est = self.trend.estimate()
+        if est is None or not np.any(est.rate):
+            return None
+        now_s = est.t_ref_s
+        target = None if advice.target_index is None else advice.dcm[advice.target_index]
+        memo = self._memo
+        if memo is not None and memo.restarts == self.trend.restarts and 0.0 <= now_s - memo.t_s < cfg.period_s \
+                and _same(memo.target_dcm, target):
+            dt = now_s - memo.t_s
+            f = memo.forecast
+            return replace(f, **{k: _shifted(getattr(f, k), dt) for k in (
+                "time_to_target_loss_s", "time_to_target_loss_low_s", "time_to_target_loss_high_s",
+                "time_to_region_change_s", "time_to_region_change_low_s", "time_to_region_change_high_s")})
+        try:
+            f = forecast(sol.spacecraft, sol.mean_motion, est,
+                         damping=ac.damping, horizon_s=cfg.horizon_s, target_dcm=target,
+                         budget_s=cfg.budget_ms / 1e3, regions_only=target is None)
+        except (InputError, ArithmeticError, ValueError, np.linalg.LinAlgError):
+            return None  # advisory: never lose the classification for it
+        self._memo = _Memo(now_s, None if target is None else target.copy(), self.trend.restarts, f)
+        return f
+
+
+def with_forecast(advice: Advice, fc: Forecast, warn_s: float) -> Advice:
+    """``advice`` carrying ``fc``; WARN (if it was OK) when the target is forecast to be lost
+    within ``warn_s``."""
+    level, message = advice.level, advice.message
+    t = fc.time_to_target_loss_s
+    if t is not None and t < warn_s and advice.target_index is not None:
+        from .engine import Level
+
+        lo, hi = fc.time_to_target_loss_low_s, fc.time_to_target_loss_high_s
+        interval = f" [{duration_text(lo)}, {duration_text(hi)}]"
+        what = "vanish at a fold" if fc.cause == "fold" else "stop being asymptotically stable"
+        message += (f"; the target is forecast to {what} in {duration_text(t)}{interval} "
+                    f"(forecast.warn_s = {warn_s:g} s)")
+        if level is Level.OK:
+            level = Level.WARN
+    return replace(advice, level=level, message=message, forecast=fc)
+
+
+def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return float(rotation_angle(a, b)) < 1e-2
+
+
+__all__ = ["EMPTY_FORECAST_VALUES", "ForecastConfig", "LeadTime", "with_forecast"]
