@@ -110,6 +110,7 @@ class AdvisorLoop:
         self._last_rejection_report: dict[str, int] = {}
         self._topics: dict[str, str] = {}  # input kind → the topic it came on (names the reports)
         self._reuse_confidence = False
+        self._label_shown = ""  # the lead time on the latched target marker
 
     # ------------------------------------------------------------------ queries
     def param(self, name: str) -> Any:
@@ -248,6 +249,10 @@ class AdvisorLoop:
             advice = self.state.advise()
         except Exception as err:
             return self._solve_failed(err, stamp, now_ns)
+        try:  # the distance to the nearest fold is part of the verdict (WARN near one): with the target
+            advice = self.engine.complete(advice, margin=False, confidence=False)
+        except (ArithmeticError, ValueError):
+            pass  # (the follow-up tries again)
         self._stale_reported = False
         return [self._decide(advice, stamp)]
 
@@ -337,7 +342,10 @@ class AdvisorLoop:
         self._next_stage(f, advice)
         if fc is None:
             return self._continue(Continue(0, steps=1)) if self._follow is not None else []
-        return [self._update(f, advice, markers=self._markers_changed(advice))]
+        label = fc.label()  # the target's marker says the lead time: redrawn when that text changes
+        redraw = self._markers_changed(advice) or label != self._label_shown
+        self._label_shown = label
+        return [self._update(f, advice, markers=redraw)]
 
     def _next_stage(self, f: _FollowUp, advice: Advice) -> None:
         """After margins: the forecast; after the forecast: the confidence (if asked for)."""

@@ -81,7 +81,12 @@ class SimulatedSpacecraft(Node):
         self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
         self.create_subscription(Vector3Stamped, "disturbance_torque", self._on_torque, INPUT_QOS)
         self.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
-        self.create_subscription(DiagnosticStatus, "classification", self._on_classification, LATCHED_QOS)
+        # the demo's story needs every classification (a controller needs only the latest): a
+        # deeper queue than the latched depth 1, so that a burst (a decision and its updates) is
+        # heard whole
+        every = QoSProfile(depth=100, reliability=LATCHED_QOS.reliability, durability=LATCHED_QOS.durability,
+                           history=LATCHED_QOS.history)
+        self.create_subscription(DiagnosticStatus, "classification", self._on_classification, every)
 
     def _on_classification(self, msg: DiagnosticStatus) -> None:
         values = {kv.key: kv.value for kv in msg.values}
@@ -133,6 +138,12 @@ class DemoSummary:
     hold_orbits: float = 0.0
     hold_max_deg: float | None = None
     real_time_factor: float | None = None
+    # the lead time (issue 21): the first forecast made at or after FORECAST_AT_ORBITS, in orbits
+    forecast_made_at: float | None = None
+    forecast_crossing: float | None = None  # when that forecast put the next region change
+    forecast_low: float | None = None
+    forecast_high: float | None = None
+    crossing_at: float | None = None  # when the first region change happened
 
     @property
     def settled(self) -> bool:
@@ -143,6 +154,24 @@ class DemoSummary:
         """Basilisk: control off for ≥ 3 orbits within 0.05° of the target (issue 19)."""
         return (self.hold_max_deg is not None and self.hold_max_deg < 0.05 and self.hold_orbits >= 3.0
                 and self.final_angle_deg is not None and self.final_angle_deg < 0.05)
+
+
+#: The demo reports the forecast made at this point of the run (orbits), and how it came true.
+FORECAST_AT_ORBITS = 1.5
+
+
+def note_forecast(summary: DemoSummary, v: dict, orbit_no: float, period_s: float) -> None:
+    """The first forecast of a region change made at or after ``FORECAST_AT_ORBITS``, and the
+    first region change itself (both in orbits)."""
+    if summary.crossing_at is None and any(": equilibria " in e for e in summary.events):
+        summary.crossing_at = orbit_no
+    t = v.get("time_to_region_change_s", "")
+    if summary.forecast_made_at is None and orbit_no >= FORECAST_AT_ORBITS and t:
+        summary.forecast_made_at = orbit_no
+        summary.forecast_crossing = orbit_no + float(t) / period_s
+        lo, hi = v.get("time_to_region_change_low_s", ""), v.get("time_to_region_change_high_s", "")
+        summary.forecast_low = orbit_no + float(lo) / period_s if lo else None
+        summary.forecast_high = orbit_no + float(hi) / period_s if hi else None
 
 
 # The demo rotates its log at 1 MB (the shipped file says 64 MB) so that its recording is a
@@ -169,7 +198,9 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             "-p", "equilibrium_advisor:mcap.enabled:=true",
             "-p", f"equilibrium_advisor:mcap.path:={prefix}",
             "-p", f"equilibrium_advisor:mcap.max_file_mb:={max_file_mb}",
-            "-p", f"equilibrium_advisor:stale_timeout_s:={10 * step_s}"]
+            "-p", f"equilibrium_advisor:stale_timeout_s:={10 * step_s}",
+            # one simulated minute per step: a forecast every 10 simulated minutes is plenty
+            "-p", "equilibrium_advisor:forecast.period_s:=600.0"]
     context = rclpy.context.Context()
     rclpy.init(args=args, context=context)
     executor = SingleThreadedExecutor(context=context)
@@ -213,6 +244,7 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
                 executor.spin_once(timeout_sec=0.0)
             for values in craft.classifications[seen:]:
                 _note_changes(summary, last, values, t / period)
+                note_forecast(summary, values, t / period, period)
             seen = len(craft.classifications)
             if k < n_steps:
                 sim.step(craft.torque, step_s)
@@ -315,6 +347,12 @@ def main(config: Path | None = None, out_dir: Path | None = None, orbits: float 
               f"ros2 bag info {s.bag_dir}, or sat-equilibria report {s.bag_dir})")
     if s.report:
         print(f"review report: {s.report}")
+    if s.forecast_made_at is not None and s.forecast_crossing is not None:
+        band = "" if s.forecast_low is None or s.forecast_high is None else \
+            f" [{s.forecast_low:.2f}, {s.forecast_high:.2f}]"
+        came = "" if s.crossing_at is None else f"; it happened at {s.crossing_at:.2f} orbits"
+        print(f"lead time: at {s.forecast_made_at:.2f} orbits the forecast put the next region change at "
+              f"{s.forecast_crossing:.2f} orbits{band}{came}")
     angle = "n/a" if s.final_angle_deg is None else f"{s.final_angle_deg:.3f}°"
     line = (f"after {s.orbits:g} orbits the spacecraft is {angle} from the advised target "
             f"({'settled at the target' if s.settled else 'NOT settled'})")

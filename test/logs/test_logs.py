@@ -44,6 +44,15 @@ def test_demo_crosses_a_boundary_and_the_spacecraft_settles_at_the_target(demo):
     assert demo.report.with_suffix(".txt").read_text().count("region changes: 1") == 1
 
 
+def test_the_demo_forecast_at_1_5_orbits_puts_the_crossing_within_5_percent(demo):
+    """Issue 21: the lead time the node gives at 1.5 orbits, against when the 24 → 16 crossing
+    happened in the same run (2.23 orbits)."""
+    assert demo.forecast_made_at is not None and 1.5 <= demo.forecast_made_at < 1.6
+    assert demo.crossing_at is not None and abs(demo.crossing_at - 2.23) < 0.02
+    assert abs(demo.forecast_crossing - demo.crossing_at) <= 0.05 * demo.crossing_at
+    assert demo.forecast_low <= demo.forecast_crossing <= demo.forecast_high
+
+
 def test_demo_log_is_one_rotated_bag_that_rosbags_reads_whole(demo):
     from rosbags.rosbag2 import Reader
 
@@ -113,20 +122,33 @@ def test_report_command(demo, tmp_path):
 
 
 def _spawn_node(tmp_path: Path, domain: int, flush: float, *extra: str) -> tuple[subprocess.Popen, Path]:
+    # (inputs never go stale, stale_timeout_s 0: _feed sends its one inertia first, and on a
+    # loaded machine the feed can take longer than the default 5 s — a withdrawal is not the
+    # answer these tests count)
     prefix = tmp_path / "node"
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
     cmd = [sys.executable, "-m", "sat_equilibria_ros.ros.node", "--ros-args",
            "-p", "mcap.enabled:=true", "-p", f"mcap.path:={prefix}", "-p", f"mcap.flush_period_s:={flush}",
-           "-p", f"damping:={DAMPING}", *(a for e in extra for a in ("-p", e))]
+           "-p", f"damping:={DAMPING}", "-p", "stale_timeout_s:=0.0", *(a for e in extra for a in ("-p", e))]
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), prefix
 
 
 def _feed(domain: int, n: int) -> int:
-    """Publish n torques (and an inertia) to the node process and wait for its targets;
-    returns how many targets the node published (n, or more if a first try was answered late)."""
+    """Publish an inertia and n torques to the node process, each torque once the previous one
+    is answered, and return how many targets the node published: exactly n.
+
+    The node's inputs are best effort: what is sent before its side of discovery has completed
+    may be lost, so each input is repeated until the node answers — the *same* message (same
+    stamp, same value), which the node does not answer twice (``AdvisorState._store``: the same
+    message again is nothing new), so that a late answer to a first try cannot be a second
+    target.  Every target is counted: the subscription keeps every message (reliable, transient
+    local like the node's publisher, a deep queue — a depth-1 reader would merge two targets that
+    arrive between two of its turns into one).  After the n-th answer, a quiet second: no target
+    beyond the n answers."""
     import rclpy
     from geometry_msgs.msg import QuaternionStamped
     from rclpy.node import Node
+    from rclpy.qos import HistoryPolicy, QoSProfile
 
     from msg_adapters import inertia_to_msg, vector_to_msg
     from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS
@@ -140,43 +162,58 @@ def _feed(domain: int, n: int) -> int:
         from geometry_msgs.msg import InertiaStamped, Vector3Stamped
 
         got: list = []
-        node.create_subscription(QuaternionStamped, "target_attitude", got.append, LATCHED_QOS)
+        every = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=LATCHED_QOS.reliability,
+                           durability=LATCHED_QOS.durability)
+        sub = node.create_subscription(QuaternionStamped, "target_attitude", got.append, every)
         p_i = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
         p_t = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
         exe = rclpy.executors.SingleThreadedExecutor(context=ctx)
         exe.add_node(node)
-        deadline = time.monotonic() + 60  # generous: CI machines are loaded
-        while p_t.get_subscription_count() == 0 and time.monotonic() < deadline:
+        deadline = time.monotonic() + 120  # generous: CI machines are loaded
+        while not (p_t.get_subscription_count() and p_i.get_subscription_count() and sub.get_publisher_count()):
+            assert time.monotonic() < deadline, "the node's topics never matched the feeder's"
             exe.spin_once(timeout_sec=0.05)
-        # the node's inputs are best effort: what is sent before its side of discovery has
-        # completed may be lost, so the first inertia and torque are repeated until it answers
+        inertia = InertiaStamped(inertia=inertia_to_msg(J))
+        inertia.header.stamp, inertia.header.frame_id = stamp(1.0), "base_link"
         for k in range(n):
-            want = k + 1
-            while len(got) < want and time.monotonic() < deadline:
+            torque = Vector3Stamped(vector=vector_to_msg(T * (1 + 0.01 * k)))
+            torque.header.stamp, torque.header.frame_id = stamp(2.0 + k), "base_link"
+            while len(got) <= k:
+                assert time.monotonic() < deadline, f"node answered {len(got)} of {n}"
                 if k == 0:
-                    msg = InertiaStamped(inertia=inertia_to_msg(J))
-                    msg.header.stamp, msg.header.frame_id = stamp(1.0), "base_link"
-                    p_i.publish(msg)
-                m = Vector3Stamped(vector=vector_to_msg(T * (1 + 0.01 * k)))
-                m.header.stamp, m.header.frame_id = stamp(2.0 + k + (time.monotonic() % 1) * 1e-3), "base_link"
-                p_t.publish(m)
+                    p_i.publish(inertia)
+                p_t.publish(torque)
                 until = time.monotonic() + 1.0
-                while len(got) < want and time.monotonic() < min(until, deadline):
+                while len(got) <= k and time.monotonic() < until:
                     exe.spin_once(timeout_sec=0.05)
-        assert len(got) >= n, f"node answered {len(got)} of {n}"
-        # late answers to repeated torques (a loaded machine answers after the 1 s retry):
-        # count until the node has been quiet for 2 s
-        quiet_since, seen = time.monotonic(), len(got)
-        while time.monotonic() - quiet_since < 2.0 and time.monotonic() < deadline + 20:
+        quiet = time.monotonic() + 1.0
+        while time.monotonic() < quiet:
             exe.spin_once(timeout_sec=0.05)
-            if len(got) != seen:
-                quiet_since, seen = time.monotonic(), len(got)
-        answered = len(got)
+        assert len(got) == n, f"{len(got)} targets for {n} torques"
+        assert [m.header.stamp.sec for m in got] == [2 + k for k in range(n)]
+        assert not any(is_no_target(m) for m in got)
         exe.shutdown()
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
-    return answered
+    return len(got)
+
+
+def _wait_until_on_disk(directory: Path, topic: str, count: int, timeout: float = 60.0) -> None:
+    """Until the files the node is writing in ``directory`` hold ``count`` messages of ``topic``
+    (flushed: a reader of the files finds them)."""
+    deadline = time.monotonic() + timeout
+    seen = None
+    while True:
+        try:
+            seen = sum(1 for f in directory.glob("*.mcap")
+                       for _ in read_messages(f, topics=[topic], deserialize=False))
+        except Exception as err:  # (a file just created, not yet MCAP)
+            seen = repr(err)
+        if seen == count:
+            return
+        assert time.monotonic() < deadline, f"after {timeout} s on disk: {seen} of {count} {topic}"
+        time.sleep(0.05)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
@@ -205,7 +242,7 @@ def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
     proc, prefix = _spawn_node(tmp_path, domain, flush=0.2)
     try:
         answered = _feed(domain, 6)
-        time.sleep(1.5)  # past the flush period: the health timer flushes
+        _wait_until_on_disk(prefix, "/target_attitude", answered)  # the health timer flushes
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
@@ -234,7 +271,7 @@ def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
     proc, bag_dir = _spawn_node(tmp_path, domain, 0.2, "mcap.max_file_mb:=0.01", "stale_timeout_s:=0.0")
     try:
         answered = _feed(domain, 12)
-        time.sleep(1.5)
+        _wait_until_on_disk(bag_dir, "/target_attitude", answered)
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
