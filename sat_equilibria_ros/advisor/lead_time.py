@@ -105,9 +105,12 @@ class LeadTime:
                 and _same(memo.target_dcm, target):
             dt = now_s - memo.t_s
             f = memo.forecast
-            return replace(f, **{k: _shifted(getattr(f, k), dt) for k in (
-                "time_to_target_loss_s", "time_to_target_loss_low_s", "time_to_target_loss_high_s",
-                "time_to_region_change_s", "time_to_region_change_low_s", "time_to_region_change_high_s")})
+            return replace(f, time_to_target_loss_s=_shifted(f.time_to_target_loss_s, dt),
+                           time_to_target_loss_low_s=_shifted(f.time_to_target_loss_low_s, dt),
+                           time_to_target_loss_high_s=_shifted(f.time_to_target_loss_high_s, dt),
+                           time_to_region_change_s=_shifted(f.time_to_region_change_s, dt),
+                           time_to_region_change_low_s=_shifted(f.time_to_region_change_low_s, dt),
+                           time_to_region_change_high_s=_shifted(f.time_to_region_change_high_s, dt))
         try:
             f = forecast(sol.spacecraft, sol.mean_motion, est,
                          damping=ac.damping, horizon_s=cfg.horizon_s, target_dcm=target,
