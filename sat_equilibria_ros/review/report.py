@@ -33,6 +33,10 @@ class Timeline:
     t_angle: list[float] = field(default_factory=list)
     angle_deg: list[float] = field(default_factory=list)
     events: list[tuple[float, str, str]] = field(default_factory=list)  # t, kind, text
+    # the lead times the node forecast (issue 21): when given, and the time they pointed at
+    t_forecast: list[float] = field(default_factory=list)
+    region_change_at: list[float] = field(default_factory=list)  # t + time_to_region_change_s
+    target_loss_at: list[float] = field(default_factory=list)  # t + time_to_target_loss_s (NaN: none)
     inputs: Counter = field(default_factory=Counter)
     time_unit: str = "s"
     scale: float = 1.0
@@ -52,6 +56,7 @@ def timeline(files: list[Path]) -> Timeline:
     t0 = None
     target = None
     last_region = None
+    last_decision = ""
     from .reading import INPUTS, OUTPUTS, ReadProblems, advisor_kind, read_logs
 
     tl.problems = problems = ReadProblems()
@@ -95,8 +100,17 @@ def timeline(files: list[Path]) -> Timeline:
             if last_region is not None and region != last_region:
                 tl.events.append((t, "region", f"{last_region} → {region}"))
             last_region = region
-            for e in filter(None, v.get("events", "").split(",")):
-                tl.events.append((t, "target", e))
+            decision = v.get("decision", "")
+            if not decision or decision != last_decision:  # (an update repeats its decision's events)
+                for e in filter(None, v.get("events", "").split(",")):
+                    tl.events.append((t, "target", e))
+            last_decision = decision
+            rc, loss = _finite_or_nan(v.get("time_to_region_change_s", "")), \
+                _finite_or_nan(v.get("time_to_target_loss_s", ""))
+            if not (math.isnan(rc) and math.isnan(loss)):
+                tl.t_forecast.append(t)
+                tl.region_change_at.append(t + rc * tl.scale)
+                tl.target_loss_at.append(t + loss * tl.scale)
     return tl
 
 
@@ -160,6 +174,14 @@ def summary_text(tl: Timeline) -> str:
         lines += [f"  {t:.3f} {unit}: {text}" for t, _, text in ev[:20]]
     if tl.angle_deg:
         lines.append(f"attitude → target: final {tl.angle_deg[-1]:.3f}°, max {max(tl.angle_deg):.3f}°")
+    if tl.t_forecast:
+        first = next((i for i, x in enumerate(tl.region_change_at) if not math.isnan(x)), None)
+        loss = next((i for i, x in enumerate(tl.target_loss_at) if not math.isnan(x)), None)
+        lines.append(f"forecasts: {len(tl.t_forecast)}"
+                     + ("" if first is None else f"; the first region change forecast at {tl.t_forecast[first]:.3f} "
+                        f"{unit} for {tl.region_change_at[first]:.3f} {unit}")
+                     + ("" if loss is None else f"; the first target loss forecast at {tl.t_forecast[loss]:.3f} "
+                        f"{unit} for {tl.target_loss_at[loss]:.3f} {unit}"))
     return "\n".join(lines)
 
 
