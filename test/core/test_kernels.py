@@ -137,3 +137,11 @@ def test_core_import_loads_no_numba_and_small_batches_stay_numpy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env={**os.environ, "SAT_EQUILIBRIA_NUMBA": "1"})
     assert out.stdout.strip() == "False"
+
+
+@needs_numba
+def test_warm_in_background_loads_every_kernel():
+    thread = kernels.warm_in_background()
+    thread.join(timeout=120)
+    assert not thread.is_alive()
+    assert kernels.load("regions") is not None and kernels.load("solve") is not None

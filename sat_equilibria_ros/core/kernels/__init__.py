@@ -11,9 +11,15 @@ caller then runs numpy — when numba is not installed, when ``SAT_EQUILIBRIA_NU
 compilation fails.  ``warm()`` loads and runs every kernel once on a few points (the node calls
 it at start so that no compile lands on a first solve).
 
-The cache: numba writes it to ``__pycache__`` beside this package, or, where that is read-only
-(a colcon install space, a system site-packages), under the user cache directory
-(``~/.cache/numba``); ``NUMBA_CACHE_DIR`` overrides both.
+``warm_in_background()`` does the same in a daemon thread (a long-running process, the
+node: call it at start; until it is done a batch call waits for it on the lock, never
+compiles twice).  Cost: importing numba ~0.5 s, loading the cached kernels ~0.2 s (both ~2x on
+a busy machine); a compile (~5-10 s) only on the first run after an install or an edit.
+
+The cache (numba's own locator order): ``NUMBA_CACHE_DIR`` if set; else ``__pycache__`` beside
+this package if writable; else, where that is read-only (a colcon install space, a system
+site-packages), the user cache directory (``~/.cache/numba``); with none writable the kernels
+cannot be loaded and numpy runs.  The cache keys on the sources' content and the CPU model.
 """
 
 from __future__ import annotations
@@ -54,6 +60,13 @@ def load(name: str = "regions") -> ModuleType | None:
                 mod = None
             _state[name] = mod
     return _state[name]
+
+
+def warm_in_background() -> threading.Thread:
+    """``warm()`` in a daemon thread (started; join it to wait)."""
+    thread = threading.Thread(target=warm, name="sat-equilibria-kernels-warm", daemon=True)
+    thread.start()
+    return thread
 
 
 def warm() -> bool:
