@@ -267,8 +267,10 @@ def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
     from rosbags.rosbag2 import Reader
 
     domain = random.randint(1, 200)
-    # a file every few solves; the one inertia of _feed never goes stale (no withdrawal to count)
-    proc, bag_dir = _spawn_node(tmp_path, domain, 0.2, "mcap.max_file_mb:=0.01", "stale_timeout_s:=0.0")
+    # a file every few solves (0.08 MB: a file's fixed part — schemas, channels, the parameters
+    # record — is ~42 kB now; at 0.01 MB every message had a file of its own: ~300 files, two
+    # fsyncs each, 12 solves took minutes on a loaded machine)
+    proc, bag_dir = _spawn_node(tmp_path, domain, 0.2, "mcap.max_file_mb:=0.08")
     try:
         answered = _feed(domain, 12)
         _wait_until_on_disk(bag_dir, "/target_attitude", answered)
@@ -277,7 +279,8 @@ def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
     finally:
         proc.kill()
     files = sorted(bag_dir.glob("*.mcap"), key=lambda p: int(p.stem.rsplit("_", 1)[1]))
-    assert len(files) >= 3 and not scan(files[-1]).complete and all(scan(f).complete for f in files[:-1])
+    assert 3 <= len(files) < 40, f"{len(files)} files: not a file every few solves (raise mcap.max_file_mb)"
+    assert not scan(files[-1]).complete and all(scan(f).complete for f in files[:-1])
     p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "recover", str(bag_dir)],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
