@@ -191,15 +191,16 @@ def classify_batch(a, b, c, chunk: int = 16_384, progress=None) -> np.ndarray:
     roots is the number of sign changes around the circle.  ``progress(done, total)`` is
     called after each chunk (long sweeps).
 
-    Batches of ``kernels.MIN_POINTS`` or more run the compiled kernel when numba is there
-    (``kernels``: the same count point for point; ``SAT_EQUILIBRIA_NUMBA=0`` forces numpy).
+    Batches of ``kernels.MIN_POINTS`` or more run the compiled kernel when numba is there and
+    loaded (``kernels.for_batch``: the same count point for point; ``SAT_EQUILIBRIA_NUMBA=0``
+    forces numpy).
     """
     a, b, c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, c)))
     shape = a.shape
     a, b, c = a.ravel(), b.ravel(), c.ravel()
     out = np.empty(a.size, dtype=np.int64)
     count = _count_fast
-    if a.size >= kernels.MIN_POINTS and (mod := kernels.load()) is not None:
+    if (mod := kernels.for_batch("regions", a.size)) is not None:
         a, b, c = (np.ascontiguousarray(v) for v in (a, b, c))
         count = partial(_count_compiled, mod.count_fast)
         chunk = max(chunk, 65_536)  # the compiled kernel holds no per-chunk temporaries

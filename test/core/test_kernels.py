@@ -131,12 +131,18 @@ def test_classify_batch_uses_the_compiled_kernel_and_the_switch_turns_it_off(mon
     np.testing.assert_array_equal(on, off)
 
 
-def test_core_import_loads_no_numba_and_small_batches_stay_numpy():
+@pytest.mark.parametrize("points, loads", [(10, False), (kernels.AUTOLOAD_POINTS - 1, False),
+                                           (kernels.AUTOLOAD_POINTS, mod is not None)])
+def test_only_big_batches_load_numba_themselves(points, loads):
+    """A node's small batches (the boundary search's 4608 points, a Monte Carlo of 1000) never
+    pay numba's import; a batch tool's chunk does (unless something loaded it before)."""
     code = ("import sys, numpy as np; from sat_equilibria_ros.core.regions import classify_batch; "
-            "classify_batch(np.zeros(10), 0.1, 0.2); print('numba' in sys.modules)")
+            "from sat_equilibria_ros.core.solve.batch import solve_batch; "
+            f"classify_batch(np.zeros({points}), 0.1, 0.2); solve_batch(np.zeros({points}), 0.1, 0.2); "
+            "print('numba' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          env={**os.environ, "SAT_EQUILIBRIA_NUMBA": "1"})
-    assert out.stdout.strip() == "False"
+    assert out.stdout.strip() == str(loads)
 
 
 @needs_numba

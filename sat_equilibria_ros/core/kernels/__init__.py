@@ -32,9 +32,13 @@ from types import ModuleType
 _lock = threading.Lock()
 _state: dict[str, ModuleType | None] = {}
 
-#: below this many points a batch call runs numpy (the compiled kernel's gain is per point; a
-#: call of a few points would otherwise pay numba's import)
+#: below this many points a batch call runs numpy (the compiled kernel's gain is per point)
 MIN_POINTS = 512
+#: a batch call loads the kernels itself (numba's import and the cache: ~0.7 s) only from this
+#: many points on (the batch tools' chunks: the Monte Carlo's 65,536 samples, an atlas block);
+#: smaller calls — a node's boundary search, its Monte Carlo of 1000 samples — use the kernels
+#: once something loaded them (``warm()``, ``load()``), never pay for the load themselves
+AUTOLOAD_POINTS = 32_768
 
 
 def enabled() -> bool:
@@ -60,6 +64,16 @@ def load(name: str = "regions") -> ModuleType | None:
                 mod = None
             _state[name] = mod
     return _state[name]
+
+
+def for_batch(name: str, points: int) -> ModuleType | None:
+    """The kernels module ``name`` for a batch call of ``points`` points, or None (numpy): by
+    ``MIN_POINTS`` and ``AUTOLOAD_POINTS`` above."""
+    if points < MIN_POINTS or not enabled():
+        return None
+    if name in _state:
+        return _state[name]
+    return load(name) if points >= AUTOLOAD_POINTS else None
 
 
 def warm_in_background() -> threading.Thread:

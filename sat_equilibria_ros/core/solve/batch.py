@@ -102,8 +102,8 @@ def solve_batch(a, b, c, chunk: int = CHUNK, progress=None) -> EquilibriumBatch:
     """Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c): the
     vectorized ``solve`` (module docstring).  Non-finite entries raise ``ValueError``.
     ``progress(done, total)`` is called after each chunk.  Batches of ``kernels.MIN_POINTS`` or
-    more run the compiled scalar solver when numba is there: then point i equals ``solve()``
-    bit for bit (``SAT_EQUILIBRIA_NUMBA=0``: the numpy path, equal to rounding)."""
+    more run the compiled scalar solver when numba is there and loaded (``kernels.for_batch``):
+    then point i equals ``solve()`` bit for bit (else numpy, equal to it to rounding)."""
     a, b, c = (np.ascontiguousarray(v, dtype=float).ravel() for v in np.broadcast_arrays(
         np.asarray(a, dtype=float), np.asarray(b, dtype=float), np.asarray(c, dtype=float)))
     if not (np.isfinite(a).all() and np.isfinite(b).all() and np.isfinite(c).all()):
@@ -115,7 +115,7 @@ def solve_batch(a, b, c, chunk: int = CHUNK, progress=None) -> EquilibriumBatch:
     y = np.full((n, 6, 3), np.nan)
     z = np.full((n, 6, 3), np.nan)
     residual = np.full((n, 6), np.nan)
-    compiled = kernels.load("solve") if n >= kernels.MIN_POINTS else None
+    compiled = kernels.for_batch("solve", n)
     for start in range(0, n, chunk):
         sl = slice(start, min(start + chunk, n))
         if compiled is not None:
