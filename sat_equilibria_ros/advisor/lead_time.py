@@ -1,9 +1,10 @@
 """The advice's lead time (issue 21): when the target will vanish, stop being stable, or the
 region change, from the torque's trend — the node's policy around ``core.forecast``.
 
-* the trend (``core.trend.TorqueTrend``) takes every *accepted* torque at its header stamp
-  (s); rejected inputs never reach it; a step (a thruster event) restarts it, and so do a
-  clock jump back and a renamed body frame (``reset``);
+* the trend (``core.trend.TorqueTrend``) takes the *accepted* torques at their header stamps
+  (s), at most ``SAMPLES_PER_WINDOW`` per window (faster inputs decimated); rejected inputs
+  never reach it; a step (a thruster event) restarts it, and so do a clock jump back and a
+  renamed body frame (``reset``);
 * the forecast runs after the target (a follow-up of the decision, like the margins), within
   ``forecast.budget_ms`` of wall time; its times count from the newest accepted torque's
   stamp; it is recomputed at most every ``forecast.period_s`` of that stamp time while the
@@ -40,6 +41,10 @@ EMPTY_FORECAST_VALUES: dict[str, str] = {k: "" for k in (
     "forecast_region_now", "forecast_region_after", "forecast_horizon_s", "forecast_complete")}
 
 
+#: the trend takes at most this many torques per window (``LeadTime.add``)
+SAMPLES_PER_WINDOW = 512
+
+
 @dataclass(frozen=True)
 class ForecastConfig:
     """``forecast.*`` parameters: the trend's window (s of the node's clock), how far ahead to
@@ -51,7 +56,7 @@ class ForecastConfig:
     horizon_s: float = 86_400.0
     warn_s: float = 1800.0
     period_s: float = 10.0
-    budget_ms: float = 100.0
+    budget_ms: float = 50.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,18 +78,25 @@ class LeadTime:
         self.config = config
         self.trend = TorqueTrend(config.window_s)
         self._memo: _Memo | None = None
+        self._last_s: float | None = None
 
     def add(self, stamp_s: float, torque: np.ndarray) -> None:
-        """An accepted torque (N·m, body axes) at its stamp (s)."""
+        """An accepted torque (N·m, body axes) at its stamp (s).  At most ``SAMPLES_PER_WINDOW``
+        per window go into the trend (a kHz estimator is decimated: the trend is slow, its fit
+        is not worth a refit per message); slower inputs all go in, without lag."""
+        if self._last_s is not None and 0.0 <= stamp_s - self._last_s < self.config.window_s / SAMPLES_PER_WINDOW:
+            return
         try:
             self.trend.add(stamp_s, torque)
         except InputError:  # older than the newest: the clock went back — start again
             self.reset()
             self.trend.add(stamp_s, torque)
+        self._last_s = stamp_s
 
     def reset(self) -> None:
         self.trend.reset()
         self._memo = None
+        self._last_s = None
 
     def forecast_for(self, advice: Advice) -> Forecast | None:
         """The forecast for ``advice`` from the newest accepted torque (its stamp is "now": the

@@ -35,7 +35,7 @@ import numpy as np
 from ..core.attitude import rotation_angle
 from ..core.regions import classify_batch
 from ..errors import InputError
-from .engine import Advice, AdvisorEngine, ConfidenceJob, Level
+from .engine import BOUNDARY_SEARCH, Advice, AdvisorEngine, ConfidenceJob, Level
 from .events import (
     ClassificationUpdate,
     ClockJump,
@@ -59,9 +59,10 @@ from .state import AdvisorState
 REJECTION_REPORT_PERIOD_NS = 100_000_000
 #: Longest rejection reason kept (characters).
 REASON_MAX = 300
-#: The markers are rebuilt when an equilibrium turned by more than this (rad), or the verdicts
-#: or the target changed: the same picture is not sent again.
+#: The markers are rebuilt when an equilibrium turned by more than this (rad) — at most every
+#: MARKER_PERIOD_NS —, or at once when the verdicts or the target changed.
 MARKER_STILL_RAD = 1e-3
+MARKER_PERIOD_NS = 1_000_000_000
 
 
 @dataclass
@@ -99,6 +100,8 @@ class AdvisorLoop:
         self.target_valid = False  # the latched target_attitude is a target (not NO TARGET)
         self.decision_age_ns: int | None = None  # age of the oldest input behind the latest decision
         self._latched_count: int | None = None
+        self._latched_abc: np.ndarray | None = None  # the latched decision's a, b, c …
+        self._latched_reach = 0.0  # … and how far they may move before a fold can be crossed
         self._pending = False
         self._pending_since_ns: int | None = None  # arrival of the oldest input not yet decided on
         self._deferred_at_ns: int | None = None  # clock reading when a solve was deferred
@@ -107,6 +110,7 @@ class AdvisorLoop:
         self._stale_reported = False
         self._follow: _FollowUp | None = None
         self._markers_shown: tuple[Any, np.ndarray] | None = None
+        self._markers_ns: int | None = None
         self._last_rejection_report: dict[str, int] = {}
         self._topics: dict[str, str] = {}  # input kind → the topic it came on (names the reports)
         self._reuse_confidence = False
@@ -188,7 +192,8 @@ class AdvisorLoop:
             if not self._pending:
                 self._pending_since_ns = ev.arrival_ns
             self._pending = True
-            out += self._maybe_decide(ev.arrival_ns, force=self._invalidates_latched())
+            invalidates = ev.kind != "attitude" and self._invalidates_latched()  # (an attitude changes no region)
+            out += self._maybe_decide(ev.arrival_ns, force=invalidates)
         return out
 
     def _invalidates_latched(self) -> bool:
@@ -202,8 +207,10 @@ class AdvisorLoop:
         try:
             if sc.equal_moments():
                 return False
-            a, b, c = sc.dimensionless_torque(self.state.torque.value, self.engine.config.mean_motion)
-            count = int(classify_batch(np.array([a]), np.array([b]), np.array([c]))[0])
+            abc = np.array(sc.dimensionless_torque(self.state.torque.value, self.engine.config.mean_motion))
+            if self._latched_abc is not None and float(np.linalg.norm(abc - self._latched_abc)) < self._latched_reach:
+                return False  # closer than the nearest fold was: the count cannot have changed (1-Lipschitz)
+            count = int(classify_batch(abc[:1], abc[1:2], abc[2:])[0])
         except (ArithmeticError, ValueError):
             return True
         return count != self._latched_count
@@ -229,8 +236,12 @@ class AdvisorLoop:
 
     # ------------------------------------------------------------------ deciding
     def _maybe_decide(self, now_ns: int, force: bool = False, at_tick: bool = False) -> list[Output]:
-        if not self.active or not self._pending or self.stale_inputs(now_ns):
-            return []  # (inactive: on activation; stale: the next fresh torque or inertia decides)
+        if not self.active or not self._pending:
+            return []  # (inactive: on activation)
+        if self.stale_inputs(now_ns):  # the next fresh torque or inertia decides; the tick withdraws
+            self._pending = False
+            self._deferred_at_ns = None
+            return []
         last = self._last_solve_ns
         due = force or last is None or now_ns - last >= self.period_ns or now_ns < last
         if not due and at_tick and self._deferred_at_ns is not None and now_ns == self._deferred_at_ns:
@@ -242,7 +253,10 @@ class AdvisorLoop:
         self._pending = False
         self._deferred_at_ns = None
         self._last_solve_ns = now_ns
-        self.decision_age_ns = None if self._pending_since_ns is None else now_ns - self._pending_since_ns
+        # the age of the freshest input behind the decision (its arrival to now): small while the
+        # node keeps up, growing when it falls behind its inputs
+        arrivals = [s.received_ns for s in self.state.slots.values() if s.received_ns is not None]
+        self.decision_age_ns = now_ns - max(arrivals) if arrivals else None
         self._pending_since_ns = None
         stamp = self.state.newest_stamp_ns
         try:
@@ -260,6 +274,14 @@ class AdvisorLoop:
         self.decisions += 1
         self.target_valid = advice.target_index is not None
         self._latched_count = advice.solution.count if self.target_valid else None
+        abc = getattr(advice.solution, "abc", None)
+        # how far a, b, c may move before the count check is worth its cost: a quarter of the
+        # distance to the nearest fold (regions.boundary_distance: first-order fold projection and
+        # shells of doubling radius — so d/2 had no count change in 512 directions; a quarter
+        # leaves a margin); the rate limit decides within one period in any case
+        d = advice.boundary_distance
+        self._latched_abc = None if abc is None or math.isnan(d) else np.array(abc)
+        self._latched_reach = 0.25 * min(d, BOUNDARY_SEARCH) if not math.isnan(d) else 0.0
         self._follow = _FollowUp(self.decisions, stamp_ns, advice)
         values = {**advice.values(), "stamp_ns": str(int(stamp_ns)), "decision": str(self.decisions)}
         return Decision(self.decisions, stamp_ns, advice, advice.level, advice.message, values)
@@ -270,6 +292,7 @@ class AdvisorLoop:
         self._follow = None
         self.target_valid = False
         self._latched_count = None
+        self._latched_abc = None
         self._markers_shown = None
         values = {**values, "stamp_ns": str(int(stamp_ns)), "decision": str(self.decisions)}
         return Decision(self.decisions, stamp_ns, None, level, message, values, why)
@@ -373,21 +396,26 @@ class AdvisorLoop:
         self._next_stage(f, advice)
         if self._follow is None and self.last_advice is not advice:  # the confidence memo applied at once
             advice = self.last_advice
-        return [self._update(f, advice, markers=self._markers_changed(advice))]
+        return [self._update(f, advice, markers=self._markers_changed(advice, now_ns))]
 
     def _update(self, f: _FollowUp, advice: Advice, markers: bool) -> ClassificationUpdate:
         values = {**advice.values(), "stamp_ns": str(int(f.stamp_ns)), "decision": str(f.seq)}
         return ClassificationUpdate(f.seq, f.stamp_ns, advice, advice.level, advice.message, values, markers)
 
-    def _markers_changed(self, advice: Advice) -> bool:
-        """Whether the 3D picture of ``advice`` differs from the latched one: other equilibria
-        (by more than ``MARKER_STILL_RAD``), verdicts or target."""
+    def _markers_changed(self, advice: Advice, now_ns: int | None = None) -> bool:
+        """Whether the 3D picture of ``advice`` is to be drawn again: other verdicts or target at
+        once; equilibria that turned by more than ``MARKER_STILL_RAD`` at most every
+        ``MARKER_PERIOD_NS`` of the clock (a picture for people: ~100 markers each time)."""
         key = (tuple(advice.stability.verdicts), advice.target_index)
         last = self._markers_shown
-        if last is not None and last[0] == key and len(last[1]) == len(advice.dcm) and (
-                len(advice.dcm) == 0 or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD):
-            return False
+        if last is not None and last[0] == key and len(last[1]) == len(advice.dcm):
+            if len(advice.dcm) == 0 or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD:
+                return False
+            shown = self._markers_ns
+            if now_ns is not None and shown is not None and 0 <= now_ns - shown < MARKER_PERIOD_NS:
+                return False
         self._markers_shown = (key, np.array(advice.dcm, copy=True))
+        self._markers_ns = now_ns
         return True
 
     # ------------------------------------------------------------------ parameters, clock, lifecycle

@@ -91,7 +91,8 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
     _p("forecast.warn_s", 1800.0, "WARN when the target is forecast to be lost within this, s", 0.0, 1e9),
     _p("forecast.period_s", 10.0, "recompute the forecast at most this often while target and trend stay (reused, "
                                   "counted down, in between), s", 0.0, 1e6),
-    _p("forecast.budget_ms", 100.0, "wall-time budget of one forecast, ms", 1.0, 60_000.0),
+    _p("forecast.budget_ms", 50.0, "wall-time budget of one forecast (it runs between two input turns: the "
+                                   "inputs behind the next decision wait at most this), ms", 1.0, 60_000.0),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
     _p("mcap.path", "out/advisor", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; an existing, non-empty "
                                    "DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
@@ -158,7 +159,7 @@ def engine_config(params: dict) -> EngineConfig:
                         horizon_s=float(params.get("forecast.horizon_s", 86_400.0)),
                         warn_s=float(params.get("forecast.warn_s", 1800.0)),
                         period_s=float(params.get("forecast.period_s", 10.0)),
-                        budget_ms=float(params.get("forecast.budget_ms", 100.0)))
+                        budget_ms=float(params.get("forecast.budget_ms", 50.0)))
     return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
                         hysteresis_deg=float(params["hysteresis_deg"]), environment=environment,
                         confidence=confidence if confidence.enabled else None, forecast=fc if fc.enabled else None)

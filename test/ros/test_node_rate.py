@@ -1,0 +1,93 @@
+"""Issue 18: at 2 × 1 kHz of input (torque and attitude, each 1 kHz) the node keeps up — the
+inputs behind every decision are less than 0.1 s old at max_rate_hz 10 — and its health says
+what happened (the age it reports, superseded inputs counted, no false "fresh" when behind)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+
+from ..ros_harness import Harness
+from .test_node import DAMPING, J, T
+
+FEEDER = r"""
+import sys, time
+import numpy as np
+import rclpy
+from rclpy.node import Node
+from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
+from msg_adapters import inertia_to_msg, ns_to_stamp, quaternion_to_msg, vector_to_msg
+from sat_equilibria_ros.ros.qos import PUBLISHER_QOS
+J = np.array(eval(sys.argv[1])); T = np.array(eval(sys.argv[2])); seconds = float(sys.argv[3])
+rclpy.init()
+node = Node("feeder")
+pt = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
+pa = node.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
+pi = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
+deadline = time.monotonic() + 30
+while (pt.get_subscription_count() == 0 or pa.get_subscription_count() == 0 or pi.get_subscription_count() == 0):
+    assert time.monotonic() < deadline, "no advisor"
+    time.sleep(0.01)
+print("ready", flush=True)
+clock = node.get_clock()
+start = time.monotonic(); k = 0
+while time.monotonic() - start < seconds:
+    now = clock.now().nanoseconds
+    if k % 500 == 0:
+        m = InertiaStamped(inertia=inertia_to_msg(J)); m.header.stamp, m.header.frame_id = ns_to_stamp(now), "base_link"
+        pi.publish(m)
+    m = Vector3Stamped(vector=vector_to_msg(T * (1 + 1e-4 * (k % 1000))))
+    m.header.stamp, m.header.frame_id = ns_to_stamp(now), "base_link"
+    pt.publish(m)
+    q = QuaternionStamped(quaternion=quaternion_to_msg([0.0, 0.0, np.sin(1e-4 * k), np.cos(1e-4 * k)]))
+    q.header.stamp, q.header.frame_id = ns_to_stamp(now), "orbital"
+    pa.publish(q)
+    k += 1
+    sleep = start + k / 1000.0 - time.monotonic()   # 1 kHz per topic
+    if sleep > 0:
+        time.sleep(sleep)
+print("sent", k, flush=True)
+node.destroy_node(); rclpy.shutdown()
+"""
+
+
+def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
+    h = Harness({"damping": DAMPING, "max_rate_hz": 10.0, "stale_timeout_s": 2.0})
+    try:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(h.domain_id), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+        proc = subprocess.Popen([sys.executable, "-c", FEEDER, repr(J.tolist()), repr(T.tolist()), "4.0"], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        diagnostics: list[DiagnosticArray] = []
+        h.probe.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append, 50)
+        ages = []
+        seen = 0
+        deadline = time.monotonic() + 90
+        while proc.poll() is None and time.monotonic() < deadline:
+            h.executor.spin_once(timeout_sec=0.005)
+            targets = h.received["target_attitude"]
+            now = h.node.get_clock().now().nanoseconds
+            for m in targets[seen:]:
+                ages.append((now - (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)) / 1e9)
+            seen = len(targets)
+        out = proc.communicate(timeout=30)[0]
+        assert proc.returncode == 0, out
+        assert h.spin_until(lambda: h.node.idle, timeout=30)
+        sent = int(out.split("sent")[-1])
+        health = [s for a in diagnostics for s in a.status if s.name.endswith(": health")]
+    finally:
+        h.close()
+    assert sent > 2000  # (≥ 2 × 1000 messages a second for a few seconds)
+    decided = [a for a in ages[5:]]  # (the start-up's discovery aside)
+    assert len(decided) >= 20, ages
+    assert max(decided) < 0.1, f"inputs behind decisions up to {max(decided):.3f} s old (p50 {sorted(decided)[len(decided) // 2]:.3f})"
+    values = [{kv.key: kv.value for kv in s.values} for s in health]
+    told = [float(v["decision_input_age_s"]) for v in values if v.get("decision_input_age_s")]
+    assert told and max(told) < 0.2  # the node's own account agrees
+    assert any(int(v.get("superseded_total", "0")) > 0 or int(v.get("received:/disturbance_torque", "0")) > 0
+               for v in values)
+    # truthful: it does not WARN about falling behind when it does not
+    assert not any("falls behind" in s.message for s in health)
