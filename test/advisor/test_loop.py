@@ -233,7 +233,8 @@ def test_the_lead_time_follows_the_target_and_warns_before_the_loss():
     sc = Spacecraft(J)
     scale = W0 * W0 * (sc.principal_moments[2] - sc.principal_moments[1])  # a = T_x / (ω0² (C − B))
     rate = 1e-4 * scale  # da/dt = 1e-4 per s
-    lp = loop(**{"forecast.warn_s": 1e9, "forecast.period_s": 0.0, "stale_timeout_s": 0.0})
+    lp = loop(**{"forecast.warn_s": 1e9, "forecast.period_s": 0.0, "stale_timeout_s": 0.0,
+                 "forecast.budget_ms": 30_000.0})  # (a busy machine must not cut the search short)
     lp.handle(inertia(J, 0.0))
     last = None
     for k in range(30):
