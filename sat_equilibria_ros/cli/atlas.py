@@ -11,7 +11,7 @@ import math
 import sys
 import time
 from pathlib import Path
-from typing import TextIO
+from typing import TextIO, cast
 
 from ..core.environment import MU_EARTH, CircularOrbit
 from ..errors import UsageError
@@ -95,7 +95,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         if torque:
             w0 = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
                   else CircularOrbit.from_altitude(args.altitude, mu=args.mu)).mean_motion
-            cube = AtlasCube(args.resolution, args.torque_extent, spacecraft_of(args), w0)
+            cube = AtlasCube(args.resolution, cast(float, args.torque_extent),  # (checked above: not None)
+                             spacecraft_of(args), w0)
         else:
             cube = AtlasCube(args.resolution, DEFAULT_EXTENT if args.extent is None else args.extent)
     except ValueError as err:  # (InputError is one) an orbit or a cube that cannot be

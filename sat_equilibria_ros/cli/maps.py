@@ -53,7 +53,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         try:
             w0 = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
                   else CircularOrbit.from_altitude(args.altitude, mu=args.mu)).mean_motion
-            axes = tuple("xyz".index(a) for a in args.axes)
+            i, j = ("xyz".index(a) for a in args.axes)
+            axes = (i, j)
             regions = draw_torque_map(sc, w0, args.torque, axes=axes, extent_nm=args.extent_nm,
                                       out_png=str(args.out), resolution=args.resolution)
         except ValueError as err:

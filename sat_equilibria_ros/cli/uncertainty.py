@@ -123,7 +123,8 @@ def model_of(args: argparse.Namespace):
     if args.inertia_cov is not None and (args.moment_sigma is not None or args.misalignment_deg):
         raise UsageError("--inertia-cov replaces --moment-sigma and --misalignment-deg")
     try:
-        return UncertaintyModel(sc.inertia, args.torque, w0, torque_cov_nm2=cov, moment_rel_sigma=rel,
+        return UncertaintyModel(sc.inertia, args.torque, w0, torque_cov_nm2=cov,
+                                moment_rel_sigma=np.asarray(rel, dtype=float),
                                 misalignment_sigma_rad=math.radians(args.misalignment_deg),
                                 inertia_cov=None if args.inertia_cov is None else _inertia_cov(args.inertia_cov),
                                 mean_motion_sigma=args.mean_motion_sigma, damping=args.damping,

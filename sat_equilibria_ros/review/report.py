@@ -92,7 +92,8 @@ def timeline(files: list[Path]) -> Timeline:
                     f"0–{MAX_COUNT})")
                 continue
             tl.t_class.append(t)
-            tl.abc.append(tuple(_finite_or_nan(v.get(k, "")) for k in "abc"))
+            a, b, c = (_finite_or_nan(v.get(k, "")) for k in "abc")
+            tl.abc.append((a, b, c))
             tl.count.append(count)
             tl.stable.append(stable)
             region = v.get("region", "")

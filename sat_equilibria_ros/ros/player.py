@@ -8,6 +8,7 @@ from pathlib import Path
 
 import rclpy
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 
 from ..review.reading import INPUTS, ReadProblems, advisor_kind, leaf_kind, read_logs
 from .qos import PUBLISHER_QOS
@@ -21,7 +22,7 @@ def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print
         raise ValueError("rate must be positive")
     rclpy.init()
     node = Node("bag_player", namespace=namespace)
-    pubs: dict[str, object] = {}
+    pubs: dict[str, Publisher] = {}
     sent = 0
     try:
         msgs = [m for m in read_logs(files, problems) if advisor_kind(m, INPUTS, problems)]
@@ -30,6 +31,8 @@ def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print
         t0_log, t0_wall = msgs[0].log_time_ns, time.monotonic()
         for m in msgs:
             leaf = leaf_kind(m.topic, INPUTS)
+            if leaf is None:  # (never: advisor_kind kept only the inputs)
+                continue
             if leaf not in pubs:
                 pubs[leaf] = node.create_publisher(type(m.msg), leaf, PUBLISHER_QOS)
                 time.sleep(0.2)  # give discovery a moment before the first message

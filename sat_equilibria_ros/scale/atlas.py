@@ -319,7 +319,8 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
                                meta=np.empty((0, 0, 0), dtype=np.int8))
         hist = counts.map_blocks(_histogram_block, new_axis=3, chunks=(1, 1, 1, NBINS), dtype=np.int64,
                                  meta=np.empty((0, 0, 0, 0), dtype=np.int64))
-        stored = da.store(counts, target, lock=False, compute=False)  # zarr chunks = dask blocks: no lock
+        stored = da.store(counts, target, lock=False,  # type: ignore[arg-type]  # a zarr Array is a store target; dask types it as numpy ArrayLike
+                          compute=False)  # zarr chunks = dask blocks: no lock
         total = nblocks**3
         if client is None:
             bins = _compute_threads(stored, hist, total, progress,
