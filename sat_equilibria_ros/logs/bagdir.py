@@ -87,7 +87,9 @@ def log_files(paths: list[Path]) -> list[Path]:
 
 def write_metadata(directory: Path) -> Path:
     """Rewrite ``DIR/metadata.yaml`` from the complete files of the directory (counts, spans,
-    topics with their QoS and type hashes)."""
+    topics with their type hashes and the ``offered_qos_profiles`` of their channel in the
+    last file that has one — the recorder writes the offers known when it wrote that channel,
+    and its own metadata.yaml says the same)."""
     files: list[FileSummary] = []
     topics: dict[str, TopicSummary] = {}
     for f in bag_files(directory):
@@ -98,9 +100,10 @@ def write_metadata(directory: Path) -> Path:
         start, end = _span(f)
         files.append(FileSummary(f.name, start, end, result.message_count))
         for t in infos:
-            s = topics.setdefault(t.topic, TopicSummary(t.topic, t.type_name, t.message_encoding,
-                                                        parse_qos_yaml(t.metadata.get("offered_qos_profiles", "")),
+            qos = parse_qos_yaml(t.metadata.get("offered_qos_profiles", ""))
+            s = topics.setdefault(t.topic, TopicSummary(t.topic, t.type_name, t.message_encoding, qos,
                                                         t.metadata.get("topic_type_hash", ""), 0))
+            s.offered_qos_profiles = qos  # the latest file's: its publishers as known then (as the recorder writes)
             s.message_count += t.message_count
     path = directory / METADATA_FILE
     tmp = directory / (METADATA_FILE + ".tmp")

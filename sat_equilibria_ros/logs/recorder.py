@@ -80,9 +80,11 @@ class _Topic:
     msg_class: type
     type_name: str
     definition: bytes
-    metadata: dict[str, str]
+    metadata: dict[str, str]  # as the next channel of the topic will carry it
     sequence: int = 0
-    channel_id: int = field(default=0)
+    channel_id: int | None = field(default=None)  # in the current file (None: not written there yet)
+    deferred: bool = False  # the channel waits for the topic's first message in each file
+    written: dict[str, str] | None = None  # the metadata of the latest channel written
 
 
 class McapRecorder:
@@ -204,7 +206,9 @@ class McapRecorder:
         try:
             self._file = file
             for topic in self._topics.values():
-                self._register(topic)
+                topic.channel_id = None
+                if not topic.deferred:
+                    self._register(topic)
             for name, data in self._metadata.items():
                 file.add_metadata(name, data)
             file.flush(fsync=False)  # fail now, not at the first message, if the disk is full
@@ -231,10 +235,13 @@ class McapRecorder:
                                           self._file.message_count), {t.topic: t.message_count for t in s}))
             for t in s:
                 topics.setdefault(t.topic, replace(t, message_count=0))
-        for t in self._topics.values():  # topics of earlier files; counts summed below
-            qos = parse_qos_yaml(t.metadata.get("offered_qos_profiles", ""))
-            topics.setdefault(t.topic, TopicSummary(t.topic, t.type_name, MESSAGE_ENCODING, qos,
-                                                    t.metadata.get("topic_type_hash", ""), 0))
+        for entry in self._topics.values():  # topics of earlier files (or not written yet); counts summed below
+            meta = entry.metadata if entry.written is None else entry.written
+            qos = parse_qos_yaml(meta.get("offered_qos_profiles", ""))
+            topics.setdefault(entry.topic, TopicSummary(entry.topic, entry.type_name, MESSAGE_ENCODING, qos,
+                                                        meta.get("topic_type_hash", ""), 0))
+            # the QoS of the topic's latest channel, as bagdir.write_metadata reads it from the files
+            topics[entry.topic].offered_qos_profiles = qos
         for _, counts in summaries:
             for name, n in counts.items():
                 if name in topics:
@@ -280,17 +287,22 @@ class McapRecorder:
             self._last_flush = time.monotonic()
             return True
 
-    def _register(self, topic: _Topic) -> None:
+    def _register(self, topic: _Topic) -> int:
         assert self._file is not None
         schema_id = self._file.add_schema(topic.type_name, SCHEMA_ENCODING, topic.definition)
         topic.channel_id = self._file.add_channel(topic.topic, schema_id, topic.type_name, MESSAGE_ENCODING,
                                                   topic.metadata)
+        topic.written = dict(topic.metadata)
         self._dirty = True
+        return topic.channel_id
 
     def _finish_current(self) -> None:
         """Finish the current file (rosbag2 record, summary, footer) and note its counts."""
         file = self._file
         assert file is not None
+        for topic in self._topics.values():  # deferred topics without a message: listed all the same
+            if topic.channel_id is None:
+                self._register(topic)
         file.finish()
         self._finished.append((FileSummary(file.path.name, file.start_ns, file.end_ns, file.message_count),
                                {t.topic: t.message_count for t in file.topic_summaries()}))
@@ -326,6 +338,11 @@ class McapRecorder:
         """Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, a list of
         them, or the ``offered_qos_profiles`` YAML text as another bag recorded it).
 
+        ``qos`` None: the offers are not known yet (a subscription's publishers, as rosbag2
+        records them: every publisher's profile) — :meth:`set_offered_qos` gives them as they
+        come, and the topic's channel in each file is written at its first message there (or
+        when the file is finished), with the offers known then.
+
         Registering a topic again with the same type is a no-op; with another type, an error.
         """
         type_name = message_type_name(msg_class)
@@ -336,15 +353,26 @@ class McapRecorder:
                 if known.msg_class is not msg_class:
                     raise ValueError(f"topic {topic} already recorded as {known.type_name}, not {type_name}")
                 return
-            metadata = {"offered_qos_profiles": qos if isinstance(qos, str) else qos_profiles_yaml(qos),
-                        "topic_type_hash": type_description_hash(type_name)}
-            entry = _Topic(topic, msg_class, type_name, message_definition(type_name).encode("utf-8"), metadata)
+            offered = "" if qos is None else qos if isinstance(qos, str) else qos_profiles_yaml(qos)
+            metadata = {"offered_qos_profiles": offered, "topic_type_hash": type_description_hash(type_name)}
+            entry = _Topic(topic, msg_class, type_name, message_definition(type_name).encode("utf-8"), metadata,
+                           deferred=qos is None)
             self._topics[topic] = entry
-            if self._file is not None:  # (suspended: registered in the next file at resume)
+            if self._file is not None and not entry.deferred:  # (suspended: registered in the next file at resume)
                 try:
                     self._register(entry)
                 except OSError as err:
                     raise self._fail(err) from err
+
+    def set_offered_qos(self, topic: str, qos: Any) -> None:
+        """The profiles offered on ``topic`` (a QoSProfile, a list of them, or their YAML text)
+        as known now: carried by its channels written from now on (a topic registered with
+        ``qos`` None: its channel in the current file too, unless already written there)."""
+        with self._lock:
+            entry = self._topics.get(topic)
+            if entry is None:
+                raise KeyError(f"topic {topic} is not registered (call add_topic first)")
+            entry.metadata["offered_qos_profiles"] = qos if isinstance(qos, str) else qos_profiles_yaml(qos)
 
     def write(self, topic: str, msg: Any, log_time_ns: int, publish_time_ns: int | None = None) -> None:
         """Append ``msg`` (a message of the registered class, or its CDR bytes) to ``topic``."""
@@ -368,8 +396,9 @@ class McapRecorder:
                 assert self._file is not None
                 if self._file.message_count and self._file.size_estimate >= self.max_bytes:
                     self._rotate()
+                channel_id = entry.channel_id if entry.channel_id is not None else self._register(entry)
                 entry.sequence += 1
-                self._file.add_message(entry.channel_id, int(log_time_ns),
+                self._file.add_message(channel_id, int(log_time_ns),
                                        int(log_time_ns if publish_time_ns is None else publish_time_ns), data,
                                        entry.sequence)
                 added = True
