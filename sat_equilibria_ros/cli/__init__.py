@@ -24,13 +24,13 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from ..errors import RecorderError, SatEquilibriaError, SolverError
-from . import atlas, demo, forecast, gyrostat_map, libration, logs, maps, solve, uncertainty
+from . import atlas, demo, forecast, foxglove, gyrostat_map, libration, logs, maps, solve, uncertainty
 from .common import NEGATIVE_NUMBER
 
 #: subcommand → the module that runs it
 COMMANDS = {"solve": solve, "demo": demo, "replay": logs, "report": logs, "recover": logs, "libration": libration,
             "map": maps, "torque-map": maps, "gyrostat-map": gyrostat_map, "uncertainty": uncertainty, "atlas": atlas,
-            "forecast": forecast}
+            "forecast": forecast, "foxglove-layout": foxglove}
 
 
 class Parser(argparse.ArgumentParser):

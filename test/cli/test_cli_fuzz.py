@@ -33,7 +33,7 @@ SEED = int(os.environ.get("SAT_EQUILIBRIA_FUZZ_SEED", "1717"))
 PER_PROBLEM = ("replay", "report", "recover")
 TIMEOUT_S = 90.0
 CASES = {"solve": 14, "libration": 4, "map": 4, "torque-map": 4, "gyrostat-map": 8, "uncertainty": 14, "atlas": 10,
-         "replay": 3, "report": 3, "recover": 3, "demo": 3, "forecast": 4}
+         "replay": 3, "report": 3, "recover": 3, "demo": 3, "forecast": 4, "foxglove-layout": 3}
 
 #: numbers at and beyond every boundary
 BOUNDARY = ["0", "-0", "1", "-1", "2", "0.5", "1e-320", "-1e-300", "1e-12", "1e12", "1e300", "-1e300", "1e308",
@@ -234,10 +234,17 @@ def forecast_case(rng: random.Random) -> Case:
                   {"--damping": n(1), "--attitude": quaternion, "--bag": pick("missing", "garbage.bin")})
 
 
+def foxglove_case(rng: random.Random) -> Case:
+    return mutate(rng, Case("foxglove-layout", {"--namespace": ["/sat1"]}),
+                  {"--namespace": pick("/sat1", "sat1/", "/", "", "/a b", "//", "/1x", "/\u00fcn\u00ef"),
+                   "--hardware-id": pick("microsat-A", "", "\u00e9\"'"), "--orbital-frame": pick("orbital", "", " ")},
+                  {})
+
+
 MAKERS = {"solve": solve_case, "libration": libration_case, "map": map_case, "torque-map": torque_map_case,
           "gyrostat-map": gyrostat_map_case, "uncertainty": uncertainty_case, "atlas": atlas_case,
           "replay": replay_case, "report": report_case, "recover": recover_case, "demo": demo_case,
-          "forecast": forecast_case}
+          "forecast": forecast_case, "foxglove-layout": foxglove_case}
 
 
 def _cases() -> dict[str, list[list[str]]]:
