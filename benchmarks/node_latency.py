@@ -103,6 +103,25 @@ def target_latency_gyrostat(messages: int) -> list[float]:
     return lat
 
 
+def target_latency_forecast_off(n: int) -> list[float]:
+    """The same torque-to-target loop with the forecast off (the reference for its cost)."""
+    h = Harness({**NODE_PARAMS, "forecast.enabled": False})
+    lat: list[float] = []
+    try:
+        h.send_inertia(J, 1.0)
+        h.send_torque(T, 1.0)
+        await_target(h, 0, "the first torque")
+        for k in range(n):
+            n_before = len(h.received["target_attitude"])
+            t0 = time.perf_counter()
+            h.send_torque(T * (1.0 + 1e-3 * (k % 50)), 2.0 + k)
+            await_target(h, n_before, f"torque {k}")
+            lat.append(time.perf_counter() - t0)
+    finally:
+        h.close()
+    return lat
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--messages", type=int, default=400)
@@ -143,6 +162,12 @@ def main() -> int:
     p99 = np.percentile(node_lat, 99) * 1e3
     print(f"  ratio p50 node/echo {np.median(node_lat) / np.median(echo_lat):.1f}; "
           f"target p99 <= 5 ms -> {'met' if p99 <= 5 else 'NOT met'} ({p99:.2f} ms)")
+    off = target_latency_forecast_off(args.messages // 2)
+    print("  with the lead-time forecast off (forecast.enabled false; it runs after the target, as a follow-up):")
+    print(f"  node     {percentiles(off)}")
+    print(f"  ratio p50 {np.median(node_lat) / np.median(off):.2f}, p99 "
+          f"{np.percentile(node_lat, 99) / np.percentile(off, 99):.2f} with the forecast to without it (issue 21: "
+          "the target's latency unchanged)")
     unc = target_latency_with_uncertainty(args.messages // 2)
     print("  with the inputs' uncertainty on (Monte Carlo of 1000 samples + fold margin in sigma, in steps):")
     print(f"  node     {percentiles(unc)}")

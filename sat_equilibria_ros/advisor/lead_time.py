@@ -55,7 +55,7 @@ class ForecastConfig:
     window_s: float = 1800.0
     horizon_s: float = 86_400.0
     warn_s: float = 1800.0
-    period_s: float = 10.0
+    period_s: float = 120.0
     budget_ms: float = 50.0
 
 

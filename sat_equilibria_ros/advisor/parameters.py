@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from ..core.environment import MU_EARTH, CircularOrbit, check_mean_motion
 from ..errors import InputError
@@ -89,8 +90,9 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
     _p("forecast.window_s", 1800.0, "the torque trend's window on the node's clock, s", 1.0, 1e8),
     _p("forecast.horizon_s", 86_400.0, "how far ahead the forecast looks, s", 1.0, 1e9),
     _p("forecast.warn_s", 1800.0, "WARN when the target is forecast to be lost within this, s", 0.0, 1e9),
-    _p("forecast.period_s", 10.0, "recompute the forecast at most this often while target and trend stay (reused, "
-                                  "counted down, in between), s", 0.0, 1e6),
+    _p("forecast.period_s", 120.0, "recompute the forecast at most this often while target and trend stay (reused, "
+                                   "counted down, in between; a forecast takes up to forecast.budget_ms between two "
+                                   "input turns), s", 0.0, 1e6),
     _p("forecast.budget_ms", 50.0, "wall-time budget of one forecast (it runs between two input turns: the "
                                    "inputs behind the next decision wait at most this), ms", 1.0, 60_000.0),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
@@ -107,7 +109,7 @@ def defaults() -> dict[str, Value]:
     return {name: spec.default for name, spec in PARAMETERS.items()}
 
 
-def check_parameters(p: dict) -> None:
+def check_parameters(p: dict[str, Any]) -> None:
     """Raise ``InputError`` with the reason when a combination of values is not usable: types,
     ranges, non-empty frames, the orbit and the libration point (the node declares the ranges
     to ROS as well; this is the check the replay makes of a log's recorded values)."""
@@ -134,7 +136,7 @@ def check_parameters(p: dict) -> None:
     check_mean_motion(engine_config(p).mean_motion)  # the rate in force (an ω0² that underflows: no)
 
 
-def engine_config(params: dict) -> EngineConfig:
+def engine_config(params: dict[str, Any]) -> EngineConfig:
     """EngineConfig from parameter values (the node and the replay share it)."""
     w0 = params["orbit.mean_motion"] or CircularOrbit.from_altitude(params["orbit.altitude_m"],
                                                                      mu=params["orbit.mu"]).mean_motion
@@ -158,7 +160,7 @@ def engine_config(params: dict) -> EngineConfig:
                         window_s=float(params.get("forecast.window_s", 1800.0)),
                         horizon_s=float(params.get("forecast.horizon_s", 86_400.0)),
                         warn_s=float(params.get("forecast.warn_s", 1800.0)),
-                        period_s=float(params.get("forecast.period_s", 10.0)),
+                        period_s=float(params.get("forecast.period_s", 120.0)),
                         budget_ms=float(params.get("forecast.budget_ms", 50.0)))
     return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
                         hysteresis_deg=float(params["hysteresis_deg"]), environment=environment,

@@ -31,6 +31,8 @@ undecided, as it should be (a fold equilibrium's double zero eigenvalue is one).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 EPS = float(np.finfo(float).eps)
@@ -39,6 +41,10 @@ EPS = float(np.finfo(float).eps)
 EIG_BACKWARD = 60.0
 #: The same constant for the entries as they are formed (products and sums of a few terms).
 ENTRY_ROUNDING = 16.0
+#: Sweeps of the balancing (each scales by powers of two only: exact, so the bound holds after
+#: any number; a few sweeps take the 1e8-scaled gyrostat matrices to within a factor ~2 of
+#: gebal's norm, more only cost time)
+BALANCE_SWEEPS = 4
 
 
 def balance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -52,7 +58,7 @@ def balance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     n, m = B.shape[0], B.shape[1]
     d = np.ones((n, m))
     off = 1.0 - np.eye(m)
-    for _ in range(20):
+    for _ in range(BALANCE_SWEEPS):
         B2 = B * B * off
         c = np.sqrt(B2.sum(axis=1))  # column norms without the diagonal, (n, m)
         r = np.sqrt(B2.sum(axis=2))  # row norms
@@ -159,7 +165,8 @@ def mirror_partners(dcm: np.ndarray, atol: float = 1e-7) -> np.ndarray:
 
 
 def decide(A: np.ndarray, entry_error: np.ndarray | None, partner: np.ndarray, tol: float,
-           escalate=None, budget: int = 0):
+           escalate: Callable[[int], tuple[float, float] | None] | None = None, budget: int = 0
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The verdict codes of a stack of state matrices A/ω0 (n, 6, 6) with their bounds:
     ``eigen_bounds`` → intervals of the largest real part → mirror partners joined
     (``partner``, see ``join_mirrors``) → codes; then up to ``budget`` undecided ones (one
