@@ -39,6 +39,15 @@ class Input:
 
 
 @dataclass(frozen=True)
+class Inputs:
+    """The inputs of one topic taken in one executor turn, oldest first: each goes through the
+    input gate (every rejection counted), then one decision on the state they leave — the
+    older ones are *superseded* (gated and logged, not decided on one by one)."""
+
+    inputs: tuple[Input, ...]
+
+
+@dataclass(frozen=True)
 class ParametersChanged:
     """Accepted parameter values (name → value; only the changed ones), at ``now_ns``."""
 
@@ -86,7 +95,7 @@ class Shutdown:
     reason: str = "advisor shutting down: no target"
 
 
-Event = Input | ParametersChanged | Tick | Continue | ClockJump | Lifecycle | Shutdown
+Event = Input | Inputs | ParametersChanged | Tick | Continue | ClockJump | Lifecycle | Shutdown
 
 
 # ------------------------------------------------------------------------------ decisions

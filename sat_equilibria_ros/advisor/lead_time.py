@@ -56,7 +56,7 @@ class ForecastConfig:
     horizon_s: float = 86_400.0
     warn_s: float = 1800.0
     period_s: float = 120.0
-    budget_ms: float = 50.0
+    budget_ms: float = 1000.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +64,7 @@ class _Memo:
     t_s: float
     target_dcm: np.ndarray | None
     restarts: int
+    key: tuple[bytes, object]  # the inertia's bytes and the engine configuration it was made with
     forecast: Forecast
 
 
@@ -78,12 +79,14 @@ class LeadTime:
         self.config = config
         self.trend = TorqueTrend(config.window_s)
         self._memo: _Memo | None = None
-        self._last_s: float | None = None
+        self._last_s: float | None = None  # the last torque the trend took
+        self._newest_s: float | None = None  # the newest accepted torque (the forecast counts from it)
 
     def add(self, stamp_s: float, torque: np.ndarray) -> None:
         """An accepted torque (N·m, body axes) at its stamp (s).  At most ``SAMPLES_PER_WINDOW``
         per window go into the trend (a kHz estimator is decimated: the trend is slow, its fit
         is not worth a refit per message); slower inputs all go in, without lag."""
+        self._newest_s = stamp_s if self._newest_s is None else max(self._newest_s, stamp_s)
         if self._last_s is not None and 0.0 <= stamp_s - self._last_s < self.config.window_s / SAMPLES_PER_WINDOW:
             return
         try:
@@ -97,6 +100,7 @@ class LeadTime:
         self.trend.reset()
         self._memo = None
         self._last_s = None
+        self._newest_s = None
 
     def forecast_for(self, advice: Advice) -> Forecast | None:
         """The forecast for ``advice`` from the newest accepted torque (its stamp is "now": the
@@ -110,11 +114,14 @@ class LeadTime:
         est = self.trend.estimate()
         if est is None or not np.any(est.rate):
             return None
+        if self._newest_s is not None and self._newest_s > est.t_ref_s:
+            est = est.shifted(self._newest_s)  # times count from the newest accepted torque (decimation aside)
         now_s = est.t_ref_s
         target = None if advice.target_index is None else advice.dcm[advice.target_index]
+        key = (sol.spacecraft.inertia.tobytes(), ac)
         memo = self._memo
         if memo is not None and memo.restarts == self.trend.restarts and 0.0 <= now_s - memo.t_s < cfg.period_s \
-                and _same(memo.target_dcm, target):
+                and _same(memo.target_dcm, target) and memo.key[0] == key[0] and memo.key[1] is key[1]:
             dt = now_s - memo.t_s
             f = memo.forecast
             return replace(f, time_to_target_loss_s=_shifted(f.time_to_target_loss_s, dt),
@@ -129,7 +136,8 @@ class LeadTime:
                          budget_s=cfg.budget_ms / 1e3, regions_only=target is None)
         except (InputError, ArithmeticError, ValueError, np.linalg.LinAlgError):
             return None  # advisory: never lose the classification for it
-        self._memo = _Memo(now_s, None if target is None else target.copy(), self.trend.restarts, f)
+        if f.complete:  # (an incomplete search is not reused: the next decision tries again)
+            self._memo = _Memo(now_s, None if target is None else target.copy(), self.trend.restarts, key, f)
         return f
 
 
@@ -138,9 +146,14 @@ def with_forecast(advice: Advice, fc: Forecast, warn_s: float) -> Advice:
     within ``warn_s``."""
     level, message = advice.level, advice.message
     t = fc.time_to_target_loss_s
-    if t is not None and t < warn_s and advice.target_index is not None:
-        from .engine import Level
+    from .engine import Level
 
+    if t is None and not fc.complete and advice.target_index is not None:
+        # cut by forecast.budget_ms before it could rule out a loss: say so (never a silent OK)
+        message += "; the lead-time forecast is incomplete (forecast.budget_ms): a loss of the target is not ruled out"
+        if level is Level.OK:
+            level = Level.WARN
+    if t is not None and t < warn_s and advice.target_index is not None:
         lo, hi = fc.time_to_target_loss_low_s, fc.time_to_target_loss_high_s
         interval = f" [{duration_text(lo)}, {duration_text(hi)}]"
         what = "vanish at a fold" if fc.cause == "fold" else "stop being asymptotically stable"

@@ -43,6 +43,7 @@ from .events import (
     Decision,
     Event,
     Input,
+    Inputs,
     Lifecycle,
     Output,
     ParametersChanged,
@@ -148,6 +149,8 @@ class AdvisorLoop:
         """The decisions that ``event`` makes, in the order they are to be published."""
         if isinstance(event, Input):
             return self._input(event)
+        if isinstance(event, Inputs):
+            return self._inputs(event)
         if isinstance(event, Tick):
             return self._tick(event.now_ns)
         if isinstance(event, Continue):
@@ -170,6 +173,32 @@ class AdvisorLoop:
 
     # ------------------------------------------------------------------ inputs
     def _input(self, ev: Input) -> list[Output]:
+        out, changed = self._offer(ev)
+        if changed:
+            invalidates = ev.kind != "attitude" and self._invalidates_latched()  # (an attitude changes no region)
+            out += self._maybe_decide(ev.arrival_ns, force=invalidates)
+        return out
+
+    def _inputs(self, batch: Inputs) -> list[Output]:
+        """Every input of the batch through the gate, in order; then one decision (``Inputs``)."""
+        out: list[Output] = []
+        changed, last = False, None
+        for ev in batch.inputs:
+            o, c = self._offer(ev)
+            out += o
+            changed |= c
+            last = ev
+        if last is None:
+            return out
+        if len(batch.inputs) > 1:
+            self.superseded[last.topic or last.kind] += len(batch.inputs) - 1
+        if changed:
+            invalidates = last.kind != "attitude" and self._invalidates_latched()
+            out += self._maybe_decide(last.arrival_ns, force=invalidates)
+        return out
+
+    def _offer(self, ev: Input) -> tuple[list[Output], bool]:
+        """One input through the gate: (rejections and drops, whether the advice must be redone)."""
         topic = ev.topic or ev.kind
         self._topics[ev.kind] = topic
         self.received[topic] += 1
@@ -177,7 +206,7 @@ class AdvisorLoop:
             self.superseded[topic] += ev.superseded
         out: list[Output] = []
         if ev.invalid is not None:
-            return self._reject(topic, ev.invalid, ev.arrival_ns)
+            return self._reject(topic, ev.invalid, ev.arrival_ns), False
         changed = False
         try:
             changed = self.state.offer(ev.kind, ev.value, ev.frame_id, ev.stamp_ns, ev.arrival_ns)
@@ -192,9 +221,7 @@ class AdvisorLoop:
             if not self._pending:
                 self._pending_since_ns = ev.arrival_ns
             self._pending = True
-            invalidates = ev.kind != "attitude" and self._invalidates_latched()  # (an attitude changes no region)
-            out += self._maybe_decide(ev.arrival_ns, force=invalidates)
-        return out
+        return out, changed
 
     def _invalidates_latched(self) -> bool:
         """A cheap check that the inputs in force no longer have the latched target's region:
@@ -245,10 +272,10 @@ class AdvisorLoop:
         last = self._last_solve_ns
         due = force or last is None or now_ns - last >= self.period_ns or now_ns < last
         if not due and at_tick and self._deferred_at_ns is not None and now_ns == self._deferred_at_ns:
-            due = True  # the clock has not moved since the solve was deferred: never wait for it
+            due = True  # the clock has not moved since the last look: never wait for a paused clock
         if not due:
-            if self._deferred_at_ns is None:
-                self._deferred_at_ns = now_ns
+            if self._deferred_at_ns is None or at_tick:
+                self._deferred_at_ns = now_ns  # (a tick that finds the clock moved looks again at the next)
             return []
         self._pending = False
         self._deferred_at_ns = None

@@ -93,8 +93,9 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
     _p("forecast.period_s", 120.0, "recompute the forecast at most this often while target and trend stay (reused, "
                                    "counted down, in between; a forecast takes up to forecast.budget_ms between two "
                                    "input turns), s", 0.0, 1e6),
-    _p("forecast.budget_ms", 50.0, "wall-time budget of one forecast (it runs between two input turns: the "
-                                   "inputs behind the next decision wait at most this), ms", 1.0, 60_000.0),
+    _p("forecast.budget_ms", 1000.0, "a cap on one forecast's wall time (its work is bounded by its grid and "
+                                     "bisections, ~30-200 ms; a forecast cut by the cap is incomplete: not reused, "
+                                     "and WARN if it could not rule out losing the target), ms", 1.0, 60_000.0),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
     _p("mcap.path", "out/advisor", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; an existing, non-empty "
                                    "DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
@@ -161,7 +162,7 @@ def engine_config(params: dict[str, Any]) -> EngineConfig:
                         horizon_s=float(params.get("forecast.horizon_s", 86_400.0)),
                         warn_s=float(params.get("forecast.warn_s", 1800.0)),
                         period_s=float(params.get("forecast.period_s", 120.0)),
-                        budget_ms=float(params.get("forecast.budget_ms", 50.0)))
+                        budget_ms=float(params.get("forecast.budget_ms", 1000.0)))
     return EngineConfig(mean_motion=float(w0), damping=float(params["damping"]),
                         hysteresis_deg=float(params["hysteresis_deg"]), environment=environment,
                         confidence=confidence if confidence.enabled else None, forecast=fc if fc.enabled else None)

@@ -34,7 +34,7 @@ import numpy as np
 from msg_adapters import input_event, stamp_to_ns, target_from_msg
 from msg_adapters.decisions import decision_messages
 
-from ..advisor.events import ClassificationUpdate, Continue, Decision, Output, ParametersChanged, Tick
+from ..advisor.events import ClassificationUpdate, Continue, Decision, Inputs, Output, ParametersChanged, Tick
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
@@ -192,7 +192,7 @@ class _Replay:
         if g is None:
             return
         self.report.inputs += len(g.messages)
-        self._feed(input_event(g.kind, g.messages[-1], g.log_ns, g.topic, superseded=len(g.messages) - 1), g.log_ns)
+        self._feed(Inputs(tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in g.messages)), g.log_ns)
 
     def _parameter_event(self, m: BagMessage) -> None:
         if self.node_name and m.msg.node != self.node_name:
