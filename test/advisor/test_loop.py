@@ -252,3 +252,26 @@ def test_the_lead_time_follows_the_target_and_warns_before_the_loss():
     expected = (0.5 - a_now) / 1e-4 if a_now < 0.5 else (1.5 - a_now) / 1e-4
     assert v["time_to_region_change_s"] != "" and abs(float(v["time_to_region_change_s"]) - expected) < 1e-6 * expected
     assert last[-1].level is Level.WARN and "forecast to" in last[-1].message
+
+
+def test_a_rejected_newest_input_does_not_hide_a_valid_one_queued_before_it():
+    """Review of issue 18: one turn brings a torque beyond the existence bound, then a NaN one;
+    both go through the gate, the valid one is in force and decided at once."""
+    from sat_equilibria_ros.advisor.events import Inputs
+
+    lp = loop()
+    started(lp)
+    outs = lp.handle(Inputs((torque(BEYOND, 1.01), torque([np.nan, 0, 0], 1.01))))
+    (d,) = decisions(outs)
+    assert not d.has_target and [type(o) for o in outs].count(Rejection) == 1
+    np.testing.assert_array_equal(lp.state.torque.value, BEYOND)
+    assert lp.superseded["/disturbance_torque"] == 1 and lp.rejected["/disturbance_torque"] == 1
+
+
+def test_a_clock_that_stepped_once_and_paused_does_not_hold_a_deferred_solve():
+    lp = loop()
+    started(lp, 1.0)
+    assert lp.handle(torque(T * 1.01, 1.0)) == []  # deferred at 1.00 s
+    assert decisions(lp.handle(Tick(int(1.01 * S)))) == []  # the clock moved: not yet due
+    (d,) = decisions(lp.handle(Tick(int(1.01 * S))))  # paused at 1.01 s: decided
+    assert d.has_target
