@@ -49,13 +49,13 @@ def recorded_parameters(files: list[Path]) -> dict[str, object]:
     params: dict[str, object] = dict(defaults())
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
     for key, text in meta.items():
-        if key not in params and key != "__node":
+        if key not in params and key not in ("__node", "__managed"):
             continue  # a parameter this version does not have
         try:
             value = json.loads(text)
         except ValueError:
             raise LogError(f"{files[0]}: recorded parameter {key} is not JSON: {text[:80]!r}") from None
-        want = type(params.get(key, ""))
+        want = bool if key == "__managed" else type(params.get(key, ""))
         if want is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if not isinstance(value, want):

@@ -34,7 +34,18 @@ import numpy as np
 from msg_adapters import input_event, stamp_to_ns, target_from_msg
 from msg_adapters.decisions import decision_messages
 
-from ..advisor.events import ClassificationUpdate, Continue, Decision, Inputs, Output, ParametersChanged, Tick
+from ..advisor.events import (
+    ClassificationUpdate,
+    ClockJump,
+    Continue,
+    Decision,
+    Inputs,
+    Lifecycle,
+    Output,
+    ParametersChanged,
+    Shutdown,
+    Tick,
+)
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
@@ -131,9 +142,10 @@ class _Replay:
     def __init__(self, files: list[Path], out: Path | None, overrides: dict[str, object]) -> None:
         params = recorded_parameters(files)
         self.node_name = str(params.pop("__node", "") or "")
+        managed = bool(params.pop("__managed", False))  # a lifecycle node: inactive until activated
         params.update(overrides)
         try:
-            self.loop = AdvisorLoop(params, node_name=self.node_name or NODE_NAME)
+            self.loop = AdvisorLoop(params, active=not managed, node_name=self.node_name or NODE_NAME)
         except (ValueError, TypeError) as err:
             raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
         self.overrides = overrides
@@ -151,10 +163,16 @@ class _Replay:
             self.recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in self.loop.params.items()})
         self.names, self.recorded_qos = _topic_names(files)
         self.registered: set[str] = set()
+        self.last_log_ns: int | None = None
+        self.awaiting: int | None = None  # a recorded decision no tick reproduced: its classification says why
 
     # ------------------------------------------------------------------ feeding the loop
     def take(self, m: BagMessage) -> None:
         problems = self.report.problems
+        if self.last_log_ns is not None and m.log_time_ns < self.last_log_ns:
+            self._flush()  # the node's clock went back (a /clock reset): as the node did
+            self._feed(ClockJump(m.log_time_ns), m.log_time_ns)
+        self.last_log_ns = m.log_time_ns
         kind_in = advisor_kind(m, INPUTS, problems)
         if kind_in is not None:
             g = self.group
@@ -178,14 +196,29 @@ class _Replay:
                 before = len(self.new_decisions)
                 self._feed(Tick(m.log_time_ns), m.log_time_ns)
                 if len(self.new_decisions) == before:
+                    self.awaiting = len(self.recorded_targets)  # a lifecycle change or the exit (below)
                     break
         elif kind_out == "classification" and self._is_ours(m.msg.name):
             values = {kv.key: kv.value for kv in m.msg.values}
+            if self.awaiting is not None:  # the decision the node made outside the loop's own timing
+                self._transition(values.get("status", ""), m.msg.message, m.log_time_ns)
             self.recorded_classes.append((m.log_time_ns, values, int.from_bytes(m.msg.level, "little")))
             while len(self.new_classes) < len(self.recorded_classes) and self.loop.wants_continue:
                 self._feed(Continue(m.log_time_ns, steps=None), m.log_time_ns)
         elif m.topic.endswith("/diagnostics") and m.type_name == "diagnostic_msgs/msg/DiagnosticArray":
             self._health(m)
+
+    def _transition(self, status: str, message: str, log_ns: int) -> None:
+        """A recorded decision that no input, tick or parameter explains: the node was
+        deactivated (``inactive``), shut down (``shutdown``: the NO TARGET before exit) or
+        activated (a decision while the replay's loop is inactive) — fed as those events."""
+        self.awaiting = None
+        if status == "shutdown":
+            self._feed(Shutdown(log_ns, message), log_ns)
+        elif status == "inactive":
+            self._feed(Lifecycle("deactivate", log_ns), log_ns)
+        elif not self.loop.active:
+            self._feed(Lifecycle("activate", log_ns), log_ns)
 
     def _flush(self) -> None:
         g, self.group = self.group, None

@@ -6,6 +6,7 @@ ParameterEvents, and the MCAP recorder opened (or its failure reported and retri
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 from rcl_interfaces.msg import (
@@ -22,6 +23,21 @@ from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA, ParameterSpec
 from ..errors import RecorderError
 from .qos import DIAGNOSTICS_QOS
+
+#: Under the ROS home: where an empty ``mcap.path`` records (``<ROS home>/sat_equilibria_ros/advisor``).
+LOG_SUBDIRECTORY = "sat_equilibria_ros"
+
+
+def ros_home() -> Path:
+    """``$ROS_HOME``, default ``~/.ros`` (as rcl and ros2cli resolve it)."""
+    return Path(os.environ.get("ROS_HOME") or "~/.ros").expanduser()
+
+
+def default_log_path(namespace: str) -> Path:
+    """Where an empty ``mcap.path`` records: ``<ROS home>/sat_equilibria_ros/advisor``, or
+    ``…/sat1_advisor`` under the namespace /sat1 (the launch file's ``log_dir`` naming)."""
+    ns = namespace.strip("/").replace("/", "_")
+    return ros_home() / LOG_SUBDIRECTORY / (f"{ns}_advisor" if ns else "advisor")
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
@@ -45,6 +61,26 @@ class ParameterWiring:
 
     def _params(self) -> dict:
         return {n: self._param(n) for n in PARAMETERS}
+
+    def _coerce_integer_overrides(self) -> None:
+        """An integer given for a double parameter (``damping: 0`` in a YAML file, ``-p
+        damping:=0``) is taken as that double, before it is declared (rclpy would refuse the
+        type)."""
+        overrides = getattr(self, "_parameter_overrides", None)
+        if not isinstance(overrides, dict):
+            return
+        from rclpy.parameter import Parameter
+
+        for name, spec in PARAMETERS.items():
+            given = overrides.get(name)
+            if (type(spec.default) is float and given is not None and given.type_ == Parameter.Type.INTEGER):
+                overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(given.value))
+
+    def log_path(self) -> Path:
+        """The bag directory asked for: ``mcap.path``, or under the ROS home when it is empty
+        (``default_log_path``); the recorder picks ``<path>_<UTC stamp>`` if it is taken."""
+        path = str(self._param("mcap.path")).strip()
+        return Path(path).expanduser() if path else default_log_path(self.get_namespace())
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         """Validation only: a set that fails ``check_parameters`` is refused, the old values stay."""
@@ -82,6 +118,8 @@ class ParameterWiring:
         values.update(changed or {})
         meta = {n: json.dumps(v) for n, v in values.items()}
         meta["__node"] = json.dumps(self.full_name)
+        # a managed node starts inactive: its replay must too (review/replay.py)
+        meta["__managed"] = json.dumps(hasattr(self, "trigger_activate"))
         return meta
 
     def _record_parameter_change(self, params) -> None:
@@ -106,7 +144,7 @@ class ParameterWiring:
         from ..logs.recorder import McapRecorder
 
         try:
-            recorder = McapRecorder(Path(str(self._param("mcap.path"))),
+            recorder = McapRecorder(self.log_path(),
                                     flush_period_s=self._param("mcap.flush_period_s"),
                                     max_file_mb=self._param("mcap.max_file_mb"))
             recorder.add_metadata(PARAMETERS_METADATA, self._parameters_metadata())
@@ -134,6 +172,8 @@ class ParameterWiring:
         for topic, msg_type, qos in self._recorded_topics:
             recorder.add_topic(topic, msg_type, qos)
         self.recorder, self.recording_error = recorder, ""
+        for topic in self._offers:
+            self._push_offers(topic)
         self.get_logger().warn(f"MCAP recording started late, in {recorder.directory}")
         return True
 
