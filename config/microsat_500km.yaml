@@ -19,7 +19,10 @@
     hysteresis_deg: 2.0
     mcap:
       enabled: true
-      path: out/advisor          # a bag directory: out/advisor/advisor_0.mcap ..., metadata.yaml
+      # a bag directory (DIR/DIR_0.mcap ..., metadata.yaml); empty: under the ROS home,
+      # $ROS_HOME (default ~/.ros)/sat_equilibria_ros/advisor (sat1_advisor under /sat1);
+      # the start line says where.  A taken directory is never overwritten (DIR_<UTC stamp>).
+      path: ""
       flush_period_s: 1.0
       max_file_mb: 64.0
     # QoS of any topic can be set here too (read at start).  Keys are RESOLVED topic names:

@@ -19,9 +19,13 @@ Topics (relative names: they follow the namespace and remaps):
 * out ``equilibria_markers`` visualization_msgs/MarkerArray — the advice in 3D (``markers.py``);
 * out ``advice_values``      std_msgs/Float64MultiArray — the classification's numbers, for plots;
 * out ``/diagnostics``       diagnostic_msgs/DiagnosticArray — ``<node>: health`` (inputs,
-  losses), ``<node>: recording`` and ``<node>: classification`` (the advice's level and
-  key/values, for rqt_robot_monitor and diagnostic_aggregator), 1 Hz on the steady clock (it
-  runs without /clock too), and each rejected input and each classification at once.
+  losses), ``<node>: recording``, ``<node>: classification`` (the advice's level and
+  key/values, for rqt_robot_monitor and diagnostic_aggregator), ``<node>: input`` and
+  ``<node>: solver`` (ERROR for a hold time after a rejected input / a solver failure, then
+  OK with the counts) and, for the managed node, ``<node>: lifecycle``: every status ever
+  sent is sent again at 1 Hz on the steady clock (it runs without /clock too) for as long as
+  the node runs, in every lifecycle state, so that no monitor sees one go stale; rejected
+  inputs, solver failures and classifications also at once (``ros/publishing.py``).
 
 Every publisher and subscription takes ``qos_overrides`` parameters (``ros/qos.py``); the
 statuses carry ``diagnostics.hardware_id`` (default: the node's full name).  This module is
@@ -40,6 +44,7 @@ callback lets an exception escape.
 
 from __future__ import annotations
 
+import re
 import signal
 import sys
 import threading
@@ -92,17 +97,78 @@ def spin_guarded(node, executor: SingleThreadedExecutor | None = None,
 
 
 def start_line(node, argv: list[str]) -> str:
-    """The one INFO line at start: name, namespace, parameter files, where the log goes."""
+    """The one INFO line at start: name, namespace, parameter files, where the log goes (and,
+    for the managed node, its state and where configure will record)."""
     files = [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == "--params-file"]
     recorder = getattr(node, "recorder", None)
-    log = str(recorder.directory) if recorder is not None else (
-        getattr(node, "recording_error", "") or "recording off (mcap.enabled false)")
+    if recorder is not None:
+        log = str(recorder.directory)
+    elif getattr(node, "recording_error", ""):
+        log = node.recording_error
+    elif not node.get_parameter("mcap.enabled").value:
+        log = "recording off (mcap.enabled false)"
+    else:
+        log = f"{node.log_path()} (opened at configure)"
     state = "active" if getattr(node, "active", False) else "unconfigured (lifecycle: configure, then activate)"
     return (f"started {node.get_fully_qualified_name()} (namespace {node.get_namespace()}), "
             f"parameters from {', '.join(files) or 'defaults and -p'}, log {log}; {state}")
 
 
-def run(node_factory, argv: list[str] | None = None) -> int:
+def _own_args(argv: list[str]) -> list[str]:
+    """The arguments before ``--ros-args`` (those after it, up to ``--``, are ROS's)."""
+    out, ros = [], False
+    for a in argv[1:]:
+        if a == "--ros-args":
+            ros = True
+        elif a == "--" and ros:
+            ros = False
+        elif not ros:
+            out.append(a)
+    return out
+
+
+def usage(prog: str) -> str:
+    """``--help``: how to run the node and every parameter (``advisor.parameters.PARAMETERS``)."""
+    from ..advisor.parameters import PARAMETERS
+
+    lines = [f"usage: {prog} [--help] [--ros-args [-r __ns:=/NAMESPACE] [--params-file FILE] [-p NAME:=VALUE] ...]",
+             "",
+             f"The equilibrium advisor ({'managed: configure, then activate' if 'lifecycle' in prog else 'plain'}"
+             "): subscribes to disturbance_torque, inertia, attitude (and rotor_momentum), publishes",
+             "target_attitude, equilibria, classification, equilibria_markers, advice_values and /diagnostics.",
+             "Parameter files are keyed /** (config/microsat_500km.yaml); an integer is accepted for a double.",
+             "A parameter or QoS override that is refused: one line on stderr, exit status 1.",
+             "An empty mcap.path records under the ROS home: $ROS_HOME (default ~/.ros)/sat_equilibria_ros/advisor",
+             "(<namespace>_advisor under a namespace).",
+             "",
+             "parameters (name  type  default  [range]  description):"]
+    for name, spec in PARAMETERS.items():
+        kind = {bool: "bool", float: "double", int: "integer", str: "string"}[type(spec.default)]
+        default = "''" if spec.default == "" else str(spec.default).lower() if isinstance(spec.default, bool) \
+            else f"{spec.default:g}" if isinstance(spec.default, float) else str(spec.default)
+        rng = f"  [{spec.range[0]:g}, {spec.range[1]:g}]" if spec.range is not None else ""
+        ro = " (read-only: set at start)" if spec.read_only else ""
+        lines.append(f"  {name}  {kind}  {default}{rng}  {spec.description}{ro}")
+    lines += ["", "QoS of every topic: qos_overrides./<resolved topic>.<publisher|subscription>."
+                  "<history|depth|reliability|durability> (read at start)."]
+    return "\n".join(lines)
+
+
+def _refusal(err: BaseException) -> str:
+    """One line for a refused parameter or QoS override (rclpy's texts, with the parameter's
+    name first: ``Invalid parameter value (V) for parameter. Reason: R: NAME`` becomes
+    ``parameter NAME = V refused: R``)."""
+    text = " ".join(str(err).split())
+    m = re.fullmatch(r"Invalid parameter value \((.*)\) for parameter\. Reason: (.*): ([\w.]+)", text)
+    if m:
+        return f"parameter {m.group(3)} = {m.group(1)} refused: {m.group(2)}"
+    m = re.fullmatch(r"(Trying to set parameter .*): ([\w.]+)", text)
+    if m:
+        return f"parameter {m.group(2)} refused: {m.group(1)}"
+    return text
+
+
+def run(node_factory, argv: list[str] | None = None, prog: str = "") -> int:
     """Spin one advisor until SIGINT/SIGTERM (or an external shutdown), then finish its log.
 
     SIGINT and SIGTERM only set a flag: the spin loop ends at its next wake-up (≤ 0.25 s),
@@ -114,8 +180,21 @@ def run(node_factory, argv: list[str] | None = None) -> int:
     would release it (CPython cannot guarantee that ``with`` exits on an asynchronous
     exception) — the recorder's lock stays held and ``close`` waits for it forever: the node
     alive after SIGINT, its file without footer.)  A parameter or QoS override that stops
-    the node from starting is one line on stderr and exit status 1."""
-    rclpy.init(args=argv if argv is not None else sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    the node from starting is one line on stderr and exit status 1; ``--help`` (before
+    ``--ros-args``) prints the usage and the parameters and exits 0 without starting ROS."""
+    args = list(argv if argv is not None else sys.argv)
+    prog = prog or NODE_NAME
+    if {"-h", "--help"} & set(_own_args(args)):
+        print(usage(prog))
+        return 0
+    from rclpy.exceptions import ParameterException
+    from rclpy.qos_overriding_options import InvalidQosOverridesError
+
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as err:  # malformed --ros-args (rcl's parser)
+        print(f"{prog}: cannot start: {_refusal(err)}", file=sys.stderr)
+        return 1
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())
@@ -123,10 +202,10 @@ def run(node_factory, argv: list[str] | None = None) -> int:
     try:
         try:
             node = node_factory()
-        except (ValueError, TypeError, RuntimeError) as err:  # bad parameters or QoS overrides
-            print(f"{NODE_NAME}: cannot start: {err}", file=sys.stderr)
+        except (ParameterException, InvalidQosOverridesError, ValueError, TypeError, RuntimeError) as err:
+            print(f"{prog}: cannot start: {_refusal(err)}", file=sys.stderr)  # a refused parameter or QoS override
             return 1
-        node.get_logger().info(start_line(node, argv if argv is not None else sys.argv))
+        node.get_logger().info(start_line(node, args))
         spin_guarded(node, stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -8,7 +8,8 @@ subscribe → ``msg_adapters`` → loop → publish the decisions.  No decision 
   (the ones it replaced are counted as *superseded* — every one of them is still in the log);
 * the loop's decisions are converted and published (``_publish_outputs``); a deferred solve
   gets a one-shot ``Tick`` one rate period later on the steady clock, the follow-up of a
-  decision a ``Continue`` per executor turn (guard condition), health a ``Tick`` every second;
+  decision a ``Continue`` per executor turn (guard condition), the /diagnostics timer a
+  ``Tick`` every second (``publishing.py``: every status, in every lifecycle state);
 * parameter events become ``ParametersChanged`` (``parameter_wiring.py``), clock jumps
   ``ClockJump``, the lifecycle ``Lifecycle``, exit ``Shutdown``.
 """
@@ -35,7 +36,7 @@ from ..logs.cdr import serialize
 from .inputs import Inputs
 from .parameter_wiring import ParameterWiring, descriptor
 from .publishing import Publishing
-from .qos import DIAGNOSTICS_QOS, LATCHED_QOS, fresh, overridable
+from .qos import LATCHED_QOS, fresh, overridable
 
 __all__ = ["AdvisorWiring", "descriptor"]
 
@@ -45,16 +46,20 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     # -------------------------------------------------------------- set-up and tear-down
     def _declare(self) -> None:
+        self._coerce_integer_overrides()
         for name, spec in PARAMETERS.items():
             self.declare_parameter(name, spec.default, descriptor(spec))
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.add_post_set_parameters_callback(self._after_parameters_set)
         self.loop: AdvisorLoop | None = None
         self.recorder = None
         self.recording_error = ""  # why recording is off ("" when on or disabled)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._entities: list = []  # publishers, subscriptions, timers, guards made by _build
         self._active = False
+        # /diagnostics in every lifecycle state (publishing.py); before the parameter check,
+        # which would refuse its QoS parameters when the advisor's values are not usable
+        self._init_diagnostics()
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._after_parameters_set)
 
     def _build(self, active: bool = True) -> None:
         """Loop, recorder, publishers, subscriptions and timers (raises ``InputError`` for
@@ -65,7 +70,6 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self._inbox: dict[str, tuple[str, list[bytes]]] = {}  # topic → (kind, raw messages since the last turn)
         self._started_steady_ns = self._steady.now().nanoseconds
         self._no_clock_warned = False
-        self._classification_status: DiagnosticStatus | None = None  # the latest, repeated on /diagnostics
         self.recording_error = ""
         self._recorder_retry = False
         self._recorded_topics: list[tuple] = []  # (topic, type, QoS) of every publisher and subscription
@@ -75,16 +79,15 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self.pub_classification = self._publisher(DiagnosticStatus, "classification", LATCHED_QOS)
         self.pub_markers = self._publisher(MarkerArray, "equilibria_markers", LATCHED_QOS)
         self.pub_values = self._publisher(Float64MultiArray, "advice_values", LATCHED_QOS)
-        self.pub_diagnostics = self._publisher(DiagnosticArray, "/diagnostics", DIAGNOSTICS_QOS)
+        self._register_topic(self.pub_diagnostics.topic_name, DiagnosticArray, self.pub_diagnostics.qos_profile)
         self._input_subscriptions: dict[str, object] = {}
+        self._offers: dict[str, dict[bytes, QoSProfile]] = {}  # input topic → publisher gid → its QoS
         for kind, msg_type in INPUT_TYPES.items():
             self._subscribe(msg_type, kind)
         self._warn_unmatched_qos_overrides()
         self._work_guard = self.create_guard_condition(self._on_work)
         self._rate_timer = self._make_rate_timer()
-        # health on the steady clock: it keeps coming with use_sim_time and no /clock
-        self._health_timer = self.create_timer(1.0, self._publish_health, clock=self._steady)
-        self._entities += [self._work_guard, self._health_timer]
+        self._entities.append(self._work_guard)
         self._jump_handler = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1), on_clock_change=True),
             post_callback=self._on_clock_jump)
@@ -109,6 +112,8 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         if handler is not None:
             handler.unregister()
             self._jump_handler = None
+        if self.recorder is not None:
+            self._last_bag = str(self.recorder.directory)  # (said on /diagnostics after the close)
         self.close()
         self.recorder = None
         self.loop = None
@@ -202,10 +207,14 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         return pub
 
     def _register_topic(self, name: str, msg_type, qos) -> None:
+        """``qos``: the publisher's (after the overrides); None for an input — its publishers'
+        offers (``inputs.py``)."""
         self._recorded_topics.append((name, msg_type, qos))
         if self.recorder is not None:
             try:
-                self.recorder.add_topic(name, msg_type, qos)  # (after the overrides)
+                self.recorder.add_topic(name, msg_type, qos)
+                if qos is None:
+                    self._push_offers(name)
             except RecorderError as err:
                 self.get_logger().error(f"MCAP: {err}")
 
