@@ -141,3 +141,23 @@ def test_no_module_of_the_core_is_over_400_lines():
     long = {str(p.relative_to(PACKAGE)): n for p in (PACKAGE / "core").rglob("*.py")
             if (n := len(p.read_text(encoding="utf-8").splitlines())) > 420}
     assert not long
+
+
+def test_mypy_checks_every_layer_and_core_and_advisor_strictly():
+    """pyproject's [tool.mypy] ``files`` covers each layer (and msg_adapters); core/ and advisor/
+    have the per-module flags of --strict."""
+    import tomllib
+
+    root = Path(__file__).resolve().parents[1]
+    if not (root / "pyproject.toml").is_file():
+        pytest.skip("no pyproject.toml beside the tests (an install space)")
+    mypy = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mypy"]
+    files = [Path(f).as_posix().rstrip("/") for f in mypy["files"]]
+    layers = {p.name for p in (root / "sat_equilibria_ros").iterdir() if (p / "__init__.py").is_file()}
+    assert layers == set(ALLOWED)  # a new layer: give it its import rules (and it is checked below)
+    wanted = [f"sat_equilibria_ros/{layer}" for layer in sorted(layers)] + ["msg_adapters"]
+    uncovered = [w for w in wanted if not any(w == f or w.startswith(f + "/") for f in files)]
+    assert not uncovered
+    strict = {m for o in mypy["overrides"] if o.get("disallow_untyped_defs") and o.get("disallow_any_generics")
+              and o.get("warn_return_any") for m in ([o["module"]] if isinstance(o["module"], str) else o["module"])}
+    assert {"sat_equilibria_ros.core.*", "sat_equilibria_ros.advisor.*"} <= strict

@@ -20,6 +20,7 @@ import math
 import time
 from collections.abc import Generator
 from dataclasses import dataclass
+from typing import TypeGuard, cast
 
 import numpy as np
 
@@ -96,7 +97,7 @@ EMPTY_VALUES = {k: "" for k in ("p_region", "p_region_low", "p_region_high", "p_
                                 "uncertainty_partial")}
 
 
-def applicable(sol) -> bool:
+def applicable(sol: object) -> TypeGuard[DimensionalSolution]:
     """Seed 000 only: an isolated dimensional solution with a dimensionless torque."""
     return isinstance(sol, DimensionalSolution) and sol.status is Status.ISOLATED and sol.abc is not None
 
@@ -152,4 +153,4 @@ def assess_confidence(sol: DimensionalSolution, stable: np.ndarray, target: int 
         try:
             next(steps)
         except StopIteration as done:
-            return done.value
+            return cast(Confidence, done.value)  # (confidence_steps' return value)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import enum
 import math
 import time
+from collections.abc import Callable, Generator
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
@@ -22,7 +23,7 @@ from ..core.forecast import Forecast
 from ..core.margins import Margin, equilibrium_margin
 from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
-from ..core.solve import DimensionalSolution, Status, solve_dimensional
+from ..core.solve import DimensionalSolution, EquilibriumSolution, Status, solve_dimensional
 from ..core.stability import DEFAULT_TOL, StabilityBatch, assess_batch
 from ..errors import SolverError
 from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, confidence_steps
@@ -63,7 +64,7 @@ class EngineConfig:
 class Advice:
     """Everything the node publishes for one set of inputs."""
 
-    solution: DimensionalSolution
+    solution: EquilibriumSolution  # DimensionalSolution, or GyrostatSolution with a rotor or an environment
     dcm: np.ndarray  # (n, 3, 3) the isolated equilibria advised on (body frame), n = count
     stability: StabilityBatch
     target_index: int | None
@@ -131,9 +132,9 @@ class Advice:
 class _Solved:
     """The last solve, reused for an attitude-only update (same inputs, same configuration)."""
 
-    key: tuple
+    key: tuple[bytes, bytes, bytes | None]
     config: EngineConfig
-    solution: DimensionalSolution
+    solution: EquilibriumSolution
     dcm: np.ndarray
     stability: StabilityBatch
 
@@ -249,7 +250,7 @@ class AdvisorEngine:
         return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events,
                       config=self.config)
 
-    def stability(self, sol: DimensionalSolution) -> tuple[np.ndarray, StabilityBatch]:
+    def stability(self, sol: EquilibriumSolution) -> tuple[np.ndarray, StabilityBatch]:
         """(the equilibria advised on, their stability with this configuration's damping): a
         continuum's members are representatives, not targets — isolated equilibria only."""
         dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
@@ -267,7 +268,8 @@ class AdvisorEngine:
         index, angle = nearest_stable(dcms, stab.stable_mask, reference)
         return dcms, stab, index, angle
 
-    def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None):
+    def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None
+                  ) -> tuple[EquilibriumSolution, np.ndarray, StabilityBatch]:
         """Seed 001 path: every equilibrium of the gyrostat (certified homotopy, continued from
         the previous solve; for large rotor momentum a proof that the real equilibria found
         are all of them) and its stability."""
@@ -311,7 +313,8 @@ class AdvisorEngine:
         level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate, cfg,
                                        undecided=advice.undecided_count)
         value = None
-        if margin and advice.target_index is not None:
+        # (margin: a DimensionalSolution's only — abc is one's — the isinstance says it to the types)
+        if margin and advice.target_index is not None and isinstance(sol, DimensionalSolution):
             i = advice.target_index
             inertia = sol.spacecraft.inertia.tobytes()
             memo = self._margin
@@ -360,7 +363,7 @@ class AdvisorEngine:
 
         return ConfidenceJob(advice, conf, steps, remember)
 
-    def _boundary_distance(self, abc, cfg: EngineConfig) -> float:
+    def _boundary_distance(self, abc: tuple[float, float, float], cfg: EngineConfig) -> float:
         """``regions.boundary_distance``, reused while it cannot matter: the distance to a
         set is 1-Lipschitz, so after a move δ the true value lies within d_cached ± δ.  It
         is recomputed when δ exceeds a quarter of the cached value (the reported number is
@@ -381,7 +384,7 @@ class AdvisorEngine:
         self._boundary = _Boundary(p, d, cfg) if not math.isnan(d) else None
         return d
 
-    def _verdict(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
+    def _verdict(self, sol: EquilibriumSolution, n_stable: int, index: int | None, distance: float,
                  degenerate: bool, cfg: EngineConfig | None = None, undecided: int = 0) -> tuple[Level, str]:
         cfg = cfg or self.config
         level, message = self._verdict_base(sol, n_stable, index, distance, degenerate, cfg)
@@ -392,7 +395,7 @@ class AdvisorEngine:
             level = Level.WARN
         return level, message
 
-    def _verdict_base(self, sol: DimensionalSolution, n_stable: int, index: int | None, distance: float,
+    def _verdict_base(self, sol: EquilibriumSolution, n_stable: int, index: int | None, distance: float,
                       degenerate: bool, cfg: EngineConfig) -> tuple[Level, str]:
         if sol.status is Status.INCOMPLETE:
             return Level.ERROR, f"solver failed: {sol.message}; no target"
@@ -413,7 +416,8 @@ class ConfidenceJob:
     then the advice with it).  A step that fails ends the job with the advice unchanged: the
     confidence is advisory, the classification is never lost for it."""
 
-    def __init__(self, advice: Advice, conf: ConfidenceConfig, steps, remember) -> None:
+    def __init__(self, advice: Advice, conf: ConfidenceConfig, steps: Generator[None, None, Confidence],
+                 remember: Callable[[Confidence], None]) -> None:
         self.advice, self.conf, self._steps, self._remember = advice, conf, steps, remember
 
     def step(self) -> Advice | None:

@@ -111,7 +111,7 @@ class AdvisorState:
         return out
 
     # ----------------------------------------------------------------- offers
-    def offer(self, kind: str, value, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
+    def offer(self, kind: str, value: Any, frame_id: str, stamp_ns: int, now_ns: int = 0) -> bool:
         """``offer_<kind>`` by input name (``events.INPUT_KINDS``)."""
         if kind == "disturbance_torque":
             return self.offer_torque(value, frame_id, stamp_ns, now_ns)
@@ -240,7 +240,8 @@ class AdvisorState:
             else:
                 raise InputError(f"stamp {stamp_ns} ns is older than the last accepted {slot.stamp_ns} ns")
 
-    def _store(self, slot: InputSlot, value, stamp_ns: int, now_ns: int, checked: bool) -> bool:
+    def _store(self, slot: InputSlot, value: Spacecraft | np.ndarray, stamp_ns: int, now_ns: int,
+               checked: bool) -> bool:
         changed = slot.value is None or not _same(slot.value, value)
         newer = slot.stamp_ns is None or stamp_ns > slot.stamp_ns
         if changed or newer:  # (the same message again does not make the input fresh)
@@ -259,7 +260,7 @@ class AdvisorState:
                                                                      source.received_ns, source.checked)
 
 
-def _same(a, b) -> bool:
+def _same(a: Any, b: Any) -> bool:  # (two values of one slot: Spacecraft or arrays)
     if isinstance(a, Spacecraft):
         return np.array_equal(a.inertia, b.inertia)
     return np.array_equal(a, b)

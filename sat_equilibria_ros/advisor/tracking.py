@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.attitude import rotation_angle
 
@@ -34,11 +35,12 @@ ACQUIRED = "acquired"
 NO_STABLE_EQUILIBRIUM = "no_stable_equilibrium"
 
 
-def _stack(dcm) -> np.ndarray:
+def _stack(dcm: ArrayLike) -> np.ndarray:
     return np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
 
 
-def nearest_stable(equilibria_dcm, stable_mask, current_dcm) -> tuple[int | None, float]:
+def nearest_stable(equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike
+                   ) -> tuple[int | None, float]:
     """(index, angle in rad) of the stable equilibrium nearest ``current_dcm``; (None, inf) if none."""
     R = _stack(equilibria_dcm)
     mask = np.asarray(stable_mask, dtype=bool).reshape(-1)
@@ -79,7 +81,8 @@ class TargetTracker:
     def reset(self) -> None:
         self._target = None
 
-    def update(self, equilibria_dcm, stable_mask, current_dcm=None) -> TargetUpdate:
+    def update(self, equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike | None = None
+               ) -> TargetUpdate:
         R = _stack(equilibria_dcm)
         mask = np.asarray(stable_mask, dtype=bool).reshape(-1)
         if mask.shape[0] != R.shape[0]:

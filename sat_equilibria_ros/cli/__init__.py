@@ -76,3 +76,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except MemoryError:  # beyond the estimates that refuse a run up front (check_run_size, ...): still one line
         parser.exit(2, "sat-equilibria: error: out of memory: ask for a smaller run (fewer samples or points, "
                        "a smaller --chunk)\n")
+
+
+__all__ = ["COMMANDS", "Parser", "build_parser", "main"]

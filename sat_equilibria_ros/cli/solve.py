@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from typing import TextIO
+from typing import TextIO, cast
 
 import numpy as np
 
@@ -95,7 +95,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
                  else CircularOrbit.from_altitude(args.altitude, mu=args.mu))
     except ValueError as err:
         raise UsageError(str(err)) from None
-    sol = solve_dimensional(sc, args.torque, orbit)
+    sol = solve_dimensional(sc, cast(list[float], args.torque), orbit)  # (checked above: given)
     record = dimensional_record(sol)
     header = dimensional_header(sol)
     verdicts = None

@@ -6,3 +6,7 @@ conventions, the skew operator), ``libration`` (the points of seed 001), ``solve
 equilibrium of seed 000), ``stability`` (linearization, verdicts), ``dynamics`` (the full
 nonlinear equations, simulation), ``regions``, ``margins``, ``maps``, ``gyrostat/`` (seed 001).
 """
+
+#: the physics core's public modules (imported on use: ``import sat_equilibria_ros.core`` stays light)
+__all__ = ["attitude", "dynamics", "environment", "forecast", "gyrostat", "libration", "maps", "margins", "model",
+           "regions", "solve", "stability", "trend", "uncertainty"]

@@ -9,16 +9,15 @@ velocity, Y along the orbit normal.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
-
-if TYPE_CHECKING:
-    from scipy.spatial.transform import Rotation
+from numpy.typing import ArrayLike
 
 
-def _rotation() -> type[Rotation]:
-    """scipy's Rotation, imported on first use (scipy.spatial costs ~0.2 s at start-up)."""
+def _rotation() -> Any:
+    """scipy's Rotation, imported on first use (scipy.spatial costs ~0.2 s at start-up); Any:
+    scipy has no type stubs here."""
     from scipy.spatial.transform import Rotation
 
     return Rotation
@@ -32,7 +31,8 @@ def quaternions_xyzw(dcm: np.ndarray) -> np.ndarray:
     """Hamilton quaternions (x, y, z, w), w ≥ 0, of DCMs of shape (n, 3, 3) → (n, 4)."""
     if len(dcm) == 0:
         return np.empty((0, 4))
-    return _rotation().from_matrix(dcm).as_quat(canonical=True)
+    q: np.ndarray = _rotation().from_matrix(dcm).as_quat(canonical=True)
+    return q
 
 
 def pitch_yaw_roll(dcm: np.ndarray) -> np.ndarray:
@@ -42,12 +42,14 @@ def pitch_yaw_roll(dcm: np.ndarray) -> np.ndarray:
     """
     if len(dcm) == 0:
         return np.empty((0, 3))
-    return _rotation().from_matrix(dcm).as_euler(EULER_SEQUENCE, suppress_warnings=True)
+    angles: np.ndarray = _rotation().from_matrix(dcm).as_euler(EULER_SEQUENCE, suppress_warnings=True)
+    return angles
 
 
 def dcm_from_quaternion_xyzw(q: np.ndarray) -> np.ndarray:
     """DCM (v_orbital = dcm · v_body) of a Hamilton x, y, z, w quaternion (normalized here)."""
-    return _rotation().from_quat(q).as_matrix()
+    dcm: np.ndarray = _rotation().from_quat(q).as_matrix()
+    return dcm
 
 
 def rotation_angle(dcm_a: np.ndarray, dcm_b: np.ndarray) -> np.ndarray:
@@ -60,7 +62,8 @@ def rotation_angle(dcm_a: np.ndarray, dcm_b: np.ndarray) -> np.ndarray:
     s = 0.5 * np.sqrt((M[..., 2, 1] - M[..., 1, 2]) ** 2 + (M[..., 0, 2] - M[..., 2, 0]) ** 2
                       + (M[..., 1, 0] - M[..., 0, 1]) ** 2)
     c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
-    return np.arctan2(s, c)
+    angle: np.ndarray = np.arctan2(s, c)
+    return angle
 
 
 SKEW_BASIS = np.zeros((3, 9))
@@ -73,17 +76,19 @@ del _k, _i, _j, _sign
 _CYC1, _CYC2 = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
-def cross(u, v) -> np.ndarray:
+def cross(u: ArrayLike, v: ArrayLike) -> np.ndarray:
     """u × v over the last axis (..., 3), broadcast: ``np.cross`` without its axis handling
     (3x faster on the small stacks of the gyrostat's hot path; equal to it, tested)."""
-    u, v = np.asarray(u), np.asarray(v)
-    if u.shape[-1:] != (3,) or v.shape[-1:] != (3,):
-        raise ValueError(f"cross of shapes {u.shape} and {v.shape}: the last axis must have length 3")
-    return u[..., _CYC1] * v[..., _CYC2] - u[..., _CYC2] * v[..., _CYC1]
+    U, V = np.asarray(u), np.asarray(v)
+    if U.shape[-1:] != (3,) or V.shape[-1:] != (3,):
+        raise ValueError(f"cross of shapes {U.shape} and {V.shape}: the last axis must have length 3")
+    w: np.ndarray = U[..., _CYC1] * V[..., _CYC2] - U[..., _CYC2] * V[..., _CYC1]
+    return w
 
 
-def skew(v) -> np.ndarray:
+def skew(v: ArrayLike) -> np.ndarray:
     """[v]× (the cross-product matrix, [v]× u = v × u) for v of shape (..., 3) → (..., 3, 3).
     The package's one skew operator (stability, gyrostat, certificates)."""
-    v = np.asarray(v, dtype=float)
-    return (v @ SKEW_BASIS).reshape(v.shape[:-1] + (3, 3))
+    V = np.asarray(v, dtype=float)
+    S: np.ndarray = (V @ SKEW_BASIS).reshape(V.shape[:-1] + (3, 3))
+    return S

@@ -21,11 +21,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from .attitude import rotation_angle, skew
-from .environment import as_environment
+from .environment import EnvironmentLike, as_environment
 from .stability import DampingModel, _as_stack, _inertia
 
 
@@ -46,7 +47,8 @@ def rhs_scaled(R: np.ndarray, Omega: np.ndarray, J: np.ndarray, Jinv: np.ndarray
     return dR, torque @ Jinv
 
 
-def rhs(R: np.ndarray, omega: np.ndarray, inertia, torque, mean_motion: float, damping=None):
+def rhs(R: np.ndarray, omega: np.ndarray, inertia: ArrayLike, torque: ArrayLike, mean_motion: float,
+        damping: DampingModel | float | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Full nonlinear equations in SI units for one attitude: (Ṙ, ω̇)."""
     w0 = float(mean_motion)
     J = _inertia(inertia)
@@ -74,8 +76,10 @@ class SimulationResult:
     message: str
 
 
-def simulate(inertia, torque, mean_motion: float, equilibrium_dcm, damping=None, *,
-             duration: float | None = None, perturbation=None, omega_rel=None, t_eval=None,
+def simulate(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, equilibrium_dcm: ArrayLike,
+             damping: DampingModel | float | np.ndarray | None = None, *, duration: float | None = None,
+             perturbation: ArrayLike | None = None, omega_rel: ArrayLike | None = None,
+             t_eval: ArrayLike | None = None,
              n_samples: int = 201, rtol: float = 1e-11, atol: float = 1e-13,
              method: str = "DOP853") -> SimulationResult:
     """Integrate the full nonlinear equations from (near) an equilibrium.
@@ -105,7 +109,7 @@ def simulate(inertia, torque, mean_motion: float, equilibrium_dcm, damping=None,
     tau_eval = (np.linspace(0.0, tau_end, n_samples) if t_eval is None
                 else np.asarray(t_eval, dtype=float) * w0)
 
-    def f(_tau, s):
+    def f(_tau: float, s: np.ndarray) -> np.ndarray:
         st = s.reshape(n, 12)
         dR, dW = rhs_scaled(st[:, :9].reshape(n, 3, 3), st[:, 9:], J, Jinv, T_hat, D_hat)
         return np.concatenate([dR.reshape(n, 9), dW], axis=1).ravel()
@@ -122,7 +126,9 @@ def simulate(inertia, torque, mean_motion: float, equilibrium_dcm, damping=None,
                             W_end[0] if single else W_end, int(sol.nfev), bool(sol.success), sol.message)
 
 
-def gyrostat_rhs(R, omega, inertia, rotor_momentum, environment, torque=(0.0, 0.0, 0.0), damping=None):
+def gyrostat_rhs(R: ArrayLike, omega: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike,
+                 environment: EnvironmentLike, torque: ArrayLike = (0.0, 0.0, 0.0),
+                 damping: DampingModel | float | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Full nonlinear equations (SI) of a gyrostat in the rotating frame:
 
         J ω̇ = −ω × (J ω + k) + τ_g(R) + T − D ω_rel,   Ṙ = R [ω_rel]×,   ω_rel = ω − ω0 y,
@@ -144,7 +150,7 @@ def gyrostat_rhs(R, omega, inertia, rotor_momentum, environment, torque=(0.0, 0.
 class SpacecraftSimulator:
     """State: DCM R (v_orbital = R v_body) and absolute body rate ω (rad/s)."""
 
-    def __init__(self, inertia: np.ndarray, mean_motion: float, damping=0.0,
+    def __init__(self, inertia: np.ndarray, mean_motion: float, damping: DampingModel | float | np.ndarray | None = 0.0,
                  initial_dcm: np.ndarray | None = None, initial_omega_rel: np.ndarray | None = None) -> None:
         self.J = np.asarray(inertia, dtype=float)
         self.Jinv = np.linalg.inv(self.J)
@@ -160,7 +166,7 @@ class SpacecraftSimulator:
         """Advance by ``dt`` seconds under the body torque ``torque`` (N·m)."""
         T_hat = np.asarray(torque, dtype=float) / self.w0**2
 
-        def f(_tau, s):
+        def f(_tau: float, s: np.ndarray) -> np.ndarray:
             dR, dW = rhs_scaled(s[:9].reshape(1, 3, 3), s[9:].reshape(1, 3), self.J, self.Jinv, T_hat, self.D_hat)
             return np.concatenate([dR.ravel(), dW.ravel()])
 
@@ -176,4 +182,5 @@ class SpacecraftSimulator:
 
     @property
     def quaternion_xyzw(self) -> np.ndarray:
-        return Rotation.from_matrix(self.R).as_quat(canonical=True)
+        result: np.ndarray = Rotation.from_matrix(self.R).as_quat(canonical=True)
+        return result

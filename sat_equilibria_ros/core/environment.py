@@ -54,8 +54,10 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InputError
 from .attitude import cross
@@ -182,7 +184,8 @@ class TidalEnvironment:
 
     # -- physics ------------------------------------------------------------------------
 
-    def potential(self, dcm, inertia, rotor_momentum=(0.0, 0.0, 0.0)) -> np.ndarray:
+    def potential(self, dcm: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0)
+                  ) -> np.ndarray:
         """V(R) in J (module docstring) for DCMs (n, 3, 3) or (3, 3), body-frame J and k."""
         R = np.asarray(dcm, dtype=float)
         J = np.asarray(inertia, dtype=float)
@@ -190,9 +193,11 @@ class TidalEnvironment:
         w0 = self.mean_motion
         RJR = R @ J @ np.swapaxes(R, -1, -2)
         y = R[..., 1, :]
-        return w0 * w0 * (1.5 * np.einsum("ij,...ij->...", self.tidal, RJR) - 0.5 * RJR[..., 1, 1]) - w0 * (y @ k)
+        V: np.ndarray = (w0 * w0 * (1.5 * np.einsum("ij,...ij->...", self.tidal, RJR) - 0.5 * RJR[..., 1, 1])
+                         - w0 * (y @ k))
+        return V
 
-    def gravity_torque(self, dcm, inertia) -> np.ndarray:
+    def gravity_torque(self, dcm: ArrayLike, inertia: ArrayLike) -> np.ndarray:
         """Gravity-gradient torque (N·m, body axes) 3 ω0² vee(J N − N J), N = Rᵀ H R.
 
         For H = Σ h_i u_i u_iᵀ this is 3 ω0² Σ h_i ũ_i × J ũ_i (ũ_i in body axes): for the
@@ -204,7 +209,8 @@ class TidalEnvironment:
         C = J @ N - N @ J
         return 3.0 * self.mean_motion**2 * np.stack((C[..., 2, 1], C[..., 0, 2], C[..., 1, 0]), axis=-1)
 
-    def equilibrium_residual(self, dcm, inertia, rotor_momentum=(0.0, 0.0, 0.0), torque=(0.0, 0.0, 0.0)) -> np.ndarray:
+    def equilibrium_residual(self, dcm: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0),
+                             torque: ArrayLike = (0.0, 0.0, 0.0)) -> np.ndarray:
         """Torque balance (N·m, body axes) of an attitude at rest in the frame, zero at equilibrium:
 
             ω0² y × Jy + ω0 y × k − τ_g(R) − T    (Euler's equation with ω = ω0 y, L = Jω + k).
@@ -214,21 +220,29 @@ class TidalEnvironment:
         y = R[..., 1, :]
         w0 = self.mean_motion
         k = np.asarray(rotor_momentum, dtype=float)
-        return (w0 * w0 * cross(y, y @ J.T) + w0 * cross(y, k)
+        result: np.ndarray = (w0 * w0 * cross(y, y @ J.T) + w0 * cross(y, k)
                 - self.gravity_torque(R, J) - np.asarray(torque, dtype=float))
+        return result
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"kind": self.kind, "point": self.point, "mass_ratio": self.mass_ratio,
                 "mean_motion": self.mean_motion, "tidal_tensor": self.tidal.tolist(),
                 "q": self.q, "h_eff": self.h_eff, "tidal_axis": self.tidal_frame[2].tolist()}
 
 
-def as_environment(environment) -> TidalEnvironment:
-    """A TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular)."""
+#: what takes the place of an environment: itself, a circular orbit, or its mean motion (rad/s)
+EnvironmentLike = TidalEnvironment | CircularOrbit | float
+
+
+def as_environment(environment: EnvironmentLike | None) -> TidalEnvironment:
+    """A TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular); None
+    (a caller given neither an environment nor a mean motion): TypeError."""
     if isinstance(environment, TidalEnvironment):
         return environment
     if isinstance(environment, CircularOrbit):
         return TidalEnvironment.circular(environment.mean_motion)
+    if environment is None:
+        raise TypeError("an environment or a mean motion is needed")
     return TidalEnvironment.circular(float(environment))
 
 

@@ -19,9 +19,12 @@ D_s = α_s² + 2√3 p α_s β_s sign y' + 3 β_s² ("d_s²" is α_s²); (4.3) i
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Earth–Moon mass ratio m_Moon / (m_Earth + m_Moon).
 MU_EARTH_MOON = 0.012150584
@@ -81,6 +84,7 @@ def collinear_point(mu: float, name: str) -> float:
     primaries and outside them (∂²W1/∂x'² = −1 − 2h⁰ < 0, (2.12) of seed 001).
     """
     mu = _check_mu(mu)
+    to_x: Callable[[float], float]
     if name == "L1":
         c, to_x = [1, -(3 - mu), 3 - 2 * mu, -mu, 2 * mu, -mu], lambda g: 1 - mu - g
     elif name == "L2":
@@ -126,7 +130,7 @@ def primaries(mu: float) -> tuple[tuple[float, float], tuple[float, float]]:
     return (1.0 - mu, -mu), (mu, 1.0 - mu)
 
 
-def tidal_tensor_seed(mu: float, position) -> np.ndarray:
+def tidal_tensor_seed(mu: float, position: ArrayLike) -> np.ndarray:
     """H = Σ μ_i' d_i d_iᵀ / r_i^5 (d_i = position − G_i), seed (x, y, z) components.
 
     Its entries are h_α, h_β, h_γ, h_αβ, h_βγ, h_γα of (1.7) of seed 001 (H_xx = h_α, ...);
@@ -141,13 +145,13 @@ def tidal_tensor_seed(mu: float, position) -> np.ndarray:
     return H
 
 
-def w1(mu: float, position) -> float:
+def w1(mu: float, position: ArrayLike) -> float:
     """W1 of (1.6) of seed 001: −(x'² + y'²)/2 − Σ μ_i'/r_i'."""
     P = np.asarray(position, dtype=float).reshape(3)
     return float(-0.5 * (P[0] ** 2 + P[1] ** 2) - sum(m / np.linalg.norm(P - (a, 0.0, 0.0)) for m, a in primaries(mu)))
 
 
-def hessian_w1(mu: float, position) -> np.ndarray:
+def hessian_w1(mu: float, position: ArrayLike) -> np.ndarray:
     """∂²W1/∂x'_i∂x'_j (seed frame): −diag(1, 1, 0) − Σ μ_i' (3 d dᵀ − r² I)/r^5.
 
     On the x axis this is (2.12) of seed 001: diag(−1 − 2h⁰, −1 + h⁰, h⁰).
@@ -161,7 +165,7 @@ def hessian_w1(mu: float, position) -> np.ndarray:
     return Hs
 
 
-def gradient_w2(mu: float, position, N: np.ndarray, trace_J: float) -> np.ndarray:
+def gradient_w2(mu: float, position: ArrayLike, N: np.ndarray, trace_J: float) -> np.ndarray:
     """∂W2/∂(x', y', z') of (1.7) of seed 001 at fixed attitude, seed frame.
 
     W2 = Σ_i μ_i' [ (3/2) d_iᵀ N d_i / r_i^5 − ½ tr J / r_i^3 ] + (position-free terms), with
@@ -238,7 +242,7 @@ class LibrationPoint:
     def collinear(self) -> bool:
         return self.name in ("L1", "L2", "L3")
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         d = {k: getattr(self, k) for k in ("name", "mass_ratio", "p", "h0", "h_alpha", "dh_dx",
                                            "theta", "kappa", "kappa1", "x_C")}
         d["position"] = self.position.tolist()

@@ -39,10 +39,15 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .regions import classify_batch
+
+if TYPE_CHECKING:
+    from .model import Spacecraft
 
 #: Counts of open regions (folds give 4, 12, 20: merged equilibria, measure zero).
 REGION_COUNTS = (0, 8, 16, 24)
@@ -88,7 +93,7 @@ def region_map(a: float, extent: float = 2.0, resolution: int = 801,
     return g, gc, counts
 
 
-def label_regions(counts: np.ndarray, min_pixels: int | None = None, erode: bool = True) -> list[dict]:
+def label_regions(counts: np.ndarray, min_pixels: int | None = None, erode: bool = True) -> list[dict[str, Any]]:
     """Connected components of each count class 0/8/16/24 (4-connected).
 
     Returns one dict per component of at least ``min_pixels`` pixels: ``count``, ``pixels``,
@@ -99,7 +104,7 @@ def label_regions(counts: np.ndarray, min_pixels: int | None = None, erode: bool
 
     if min_pixels is None:
         min_pixels = default_min_pixels(counts.shape[0])
-    out: list[dict] = []
+    out: list[dict[str, Any]] = []
     for cnt in REGION_COUNTS:
         mask = counts == cnt
         if erode:
@@ -150,7 +155,7 @@ def count_regions(a: float, extent: float | None = None, resolution: int = 801,
     return result
 
 
-def _draw_counts(ax, x_grid: np.ndarray, y_grid: np.ndarray, counts: np.ndarray,
+def _draw_counts(ax: Any, x_grid: np.ndarray, y_grid: np.ndarray, counts: np.ndarray,
                  label_min_pixels: int | None = None) -> None:
     """counts[i, j] at (x_grid[j], y_grid[i]): filled classes, fold lines, labels."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
@@ -199,7 +204,7 @@ def draw_map(a: float, out_png: str, extent: float = 2.0, resolution: int = 801,
     return _save_and_count(fig, out_png, counts)
 
 
-def _save_and_count(fig, out_png: str, counts: np.ndarray) -> dict[int, int]:
+def _save_and_count(fig: Any, out_png: str, counts: np.ndarray) -> dict[int, int]:
     """Save and close the figure; the drawn square's region counts ``{count: n_regions}``."""
     import matplotlib.pyplot as plt
 
@@ -212,8 +217,9 @@ def _save_and_count(fig, out_png: str, counts: np.ndarray) -> dict[int, int]:
     return result
 
 
-def torque_grid_abc(spacecraft_inertia, mean_motion: float, fixed_torque: Sequence[float],
-                    axes: tuple[int, int], extent_nm: float, resolution: int):
+def torque_grid_abc(spacecraft_inertia: Spacecraft | ArrayLike, mean_motion: float, fixed_torque: Sequence[float],
+                    axes: tuple[int, int], extent_nm: float, resolution: int
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(u_grid, v_grid, a, b, c) for body torques T = fixed_torque with components
     axes[0] = u, axes[1] = v swept over [−extent_nm, extent_nm] (N·m); a, b, c have
     shape (resolution, resolution) with rows v (vertical), columns u (horizontal)."""
@@ -235,7 +241,7 @@ def torque_grid_abc(spacecraft_inertia, mean_motion: float, fixed_torque: Sequen
     return g, g.copy(), abc[..., 0], abc[..., 1], abc[..., 2]
 
 
-def draw_torque_map(spacecraft_inertia, mean_motion: float, fixed_torque: Sequence[float],
+def draw_torque_map(spacecraft_inertia: Spacecraft | ArrayLike, mean_motion: float, fixed_torque: Sequence[float],
                     axes: tuple[int, int] = (0, 1), extent_nm: float = 1e-6, out_png: str = "torque_map.png",
                     resolution: int = 401, title: str | None = None) -> dict[int, int]:
     """Number of equilibria over two body torque components (N·m), the third fixed.

@@ -20,7 +20,7 @@ import numpy as np
 from .attitude import rotation_angle
 from .regions import bracketing_critical_points, fold_distance, root_theta
 from .solve import DimensionalSolution, Status, solve_dimensional
-from .stability import assess_batch
+from .stability import DampingModel, assess_batch
 
 #: Relative size of the forward-difference torque steps (of ω0²·|moment differences|).
 _STEP = 1e-4
@@ -55,7 +55,7 @@ def torque_scale(solution: DimensionalSolution) -> np.ndarray:
     return solution.mean_motion**2 * np.array([C - B, A - C, B - A])
 
 
-def equilibrium_margin(solution: DimensionalSolution, index: int, damping,
+def equilibrium_margin(solution: DimensionalSolution, index: int, damping: DampingModel | float | np.ndarray | None,
                        max_real_part: float | None = None) -> Margin:
     """Margins of equilibrium ``index`` of an isolated ``solution`` (body-frame DCMs).
 
@@ -83,7 +83,9 @@ def _known(distance: float) -> float:
     return math.nan if math.isinf(distance) else distance
 
 
-def _stability_margin(solution: DimensionalSolution, dcm_body: np.ndarray, damping, re0: float, s_max: float) -> float:
+def _stability_margin(solution: DimensionalSolution, dcm_body: np.ndarray,
+                      damping: DampingModel | float | np.ndarray | None, re0: float,
+                      s_max: float) -> float:
     P = solution.spacecraft.body_from_principal
     h = _STEP * s_max
     grad = np.zeros(3)

@@ -21,8 +21,10 @@ import itertools
 import math
 import sys
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InputError, InvalidInertia
 
@@ -94,7 +96,8 @@ class Spacecraft:
         return ()
 
     def torque_to_principal(self, torque_body: np.ndarray) -> np.ndarray:
-        return self.body_from_principal.T @ np.asarray(torque_body, dtype=float)
+        result: np.ndarray = self.body_from_principal.T @ np.asarray(torque_body, dtype=float)
+        return result
 
     def dimensionless_torque(self, torque_body: np.ndarray, mean_motion: float) -> tuple[float, float, float]:
         """(a, b, c) of seed 000 §2: a = T_x/(ω0²(C−B)), b = T_y/(ω0²(A−C)), c = T_z/(ω0²(B−A)).
@@ -127,7 +130,10 @@ class Spacecraft:
         return _finite("ω0² · (moment differences)", s, InputError)
 
 
-def _finite(what: str, value, error: type[InputError] = InvalidInertia):
+_T = TypeVar("_T", bound=ArrayLike)
+
+
+def _finite(what: str, value: _T, error: type[InputError] = InvalidInertia) -> _T:
     """``value`` if every entry is finite, else ``error`` naming ``what``."""
     if not np.all(np.isfinite(value)):
         raise error(f"{what} not finite ({np.asarray(value).tolist()}): input out of range")
@@ -164,4 +170,5 @@ def gravity_gradient_balance(dcm_body: np.ndarray, inertia_body: np.ndarray, tor
     Jy = y @ inertia_body.T
     Jz = z @ inertia_body.T
     w2 = mean_motion * mean_motion
-    return w2 * (np.cross(y, Jy) - 3.0 * np.cross(z, Jz)) - np.asarray(torque_body, dtype=float)
+    result: np.ndarray = w2 * (np.cross(y, Jy) - 3.0 * np.cross(z, Jz)) - np.asarray(torque_body, dtype=float)
+    return result

@@ -11,9 +11,12 @@ steps (``project_to_fold``), in the dimensionless (a, b, c) or, with weights, in
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable
 from functools import partial
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import kernels
 from .solve.spectral import FOLD_TOL, K1, K3, RHO2_ROUNDING, TrigPolynomial
@@ -48,9 +51,9 @@ def f_gradient(a: float, b: float, c: float, t: float) -> tuple[float, tuple[flo
 _MAX_STEP = 0.05
 
 
-def project_to_fold(p0, theta0: float, weights=None, iterations: int = 80,
-                    give_up_beyond: float = math.inf, cov=None,
-                    start=None) -> tuple[tuple[float, float, float], float] | None:
+def project_to_fold(p0: Iterable[float], theta0: float, weights: Iterable[float] | None = None, iterations: int = 80,
+                    give_up_beyond: float = math.inf, cov: ArrayLike | None = None,
+                    start: Iterable[float] | None = None) -> tuple[tuple[float, float, float], float] | None:
     """Nearest point (weighted norm √Σ wᵢ Δpᵢ²) of the fold surface of the critical point
     that starts at θ0 for p0, by minimum-norm Newton steps tracking that critical point
     (steps ≤ 0.05 so that the tracking holds).  Returns (p_fold, distance), or None when
@@ -110,8 +113,9 @@ def project_to_fold(p0, theta0: float, weights=None, iterations: int = 80,
     return (a, b, c), norm(a - a0, b - b0, c - c0)
 
 
-def fold_distance(a: float, b: float, c: float, weights=None, thetas=None, limit: float = math.inf,
-                  axis_fallback: bool = True, cov=None) -> float:
+def fold_distance(a: float, b: float, c: float, weights: Iterable[float] | None = None,
+                  thetas: Iterable[float] | None = None,
+                  limit: float = math.inf, axis_fallback: bool = True, cov: ArrayLike | None = None) -> float:
     """Distance from (a, b, c) to the nearest fold (∞ if none is found).
 
     The minimum over the critical points θc (or the given ``thetas``) of the distance to
@@ -180,7 +184,8 @@ def _shift(a: float, b: float, c: float, k: int, h: float) -> tuple[float, float
     return v[0], v[1], v[2]
 
 
-def classify_batch(a, b, c, chunk: int = 16_384, progress=None) -> np.ndarray:
+def classify_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = 16_384,
+                   progress: Callable[[int, int], None] | None = None) -> np.ndarray:
     """Number of equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
 
     Vectorized form of the certified count of ``solve/spectral.py``: the critical points of
@@ -212,7 +217,7 @@ def classify_batch(a, b, c, chunk: int = 16_384, progress=None) -> np.ndarray:
     return out.reshape(shape)
 
 
-def _count_compiled(kernel, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+def _count_compiled(kernel: Any, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     """``_count_fast``'s count by the compiled kernel (``kernels._regions_nb.count_fast``): the
     same tests and thresholds; the rows it is not sure of go to the same exact ``_count_chunk``."""
     count = np.empty(a.size, dtype=np.int64)

@@ -49,8 +49,10 @@ import functools
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING, Any, TypeAlias, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidDamping, InvalidInertia, SolverError
 from .attitude import skew
@@ -58,6 +60,13 @@ from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: 
 from .environment import TidalEnvironment
 from .stability_error import entry_error, equilibrium_offset
 from .verdicts import ENTRY_ROUNDING, EPS, decide, mirror_partners
+
+if TYPE_CHECKING:
+    from .solve.result import EquilibriumSet, EquilibriumSolution
+
+    #: what ``assess`` and ``assess_batch`` take: a solution (inertia, ω0, body-frame DCMs and torque from
+    #: it: ``DimensionalSolution`` or ``GyrostatSolution``), an ``EquilibriumSet`` or DCMs (with inertia, ω0)
+    StabilitySource: TypeAlias = EquilibriumSolution | EquilibriumSet | ArrayLike
 
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
@@ -153,7 +162,7 @@ class StabilityResult:
     def asymptotically_stable(self) -> bool:
         return self.verdict is Verdict.ASYMPTOTICALLY_STABLE
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-friendly (the CLI's per-equilibrium ``stability`` object)."""
         return {"verdict": self.verdict.value, "max_real_part_per_s": self.max_real_part,
                 "max_real_part_per_w0": self.max_real_part_normalized,
@@ -164,7 +173,7 @@ class StabilityResult:
 
 # --------------------------------------------------------------------------- helpers
 
-def _as_stack(dcm) -> tuple[np.ndarray, bool]:
+def _as_stack(dcm: ArrayLike) -> tuple[np.ndarray, bool]:
     R = np.asarray(dcm, dtype=float)
     if R.shape == (3, 3):
         return R[None], True
@@ -173,7 +182,7 @@ def _as_stack(dcm) -> tuple[np.ndarray, bool]:
     return R, False
 
 
-def _inertia(inertia) -> np.ndarray:
+def _inertia(inertia: ArrayLike) -> np.ndarray:
     J = np.asarray(inertia, dtype=float)
     if J.shape != (3, 3) or not np.all(np.isfinite(J)):
         raise InvalidInertia("inertia must be a finite 3x3 tensor")
@@ -187,7 +196,7 @@ _INERTIA_CACHE: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 _INERTIA_CACHE_MAX = 64
 
 
-def _inertia_and_inverse(inertia) -> tuple[np.ndarray, np.ndarray]:
+def _inertia_and_inverse(inertia: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """(J symmetrized, J⁻¹), memoized on the tensor's bytes (a node re-assesses one spacecraft)."""
     J = np.asarray(inertia, dtype=float)
     key = J.tobytes() if J.shape == (3, 3) else b""
@@ -206,7 +215,8 @@ def _inertia_and_inverse(inertia) -> tuple[np.ndarray, np.ndarray]:
     return J, Jinv
 
 
-def _scaled_blocks(J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndarray | None):
+def _scaled_blocks(J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndarray | None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Blocks of A/ω0 in (δφ, δΩ = δω/ω0), τ = ω0 t; Dhat = D/ω0 (kg·m²) or None.
 
     Returns (A_pp, A_wp, A_ww) of the damped system (A_pφ-ω block is I), then the
@@ -223,7 +233,7 @@ def _scaled_blocks(J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndar
     return -Sy, A_wp_u + JiD @ Sy, A_ww_u - JiD, A_wp_u, A_ww_u, Sy
 
 
-def _assemble(A_pp, A_wp, A_ww) -> np.ndarray:
+def _assemble(A_pp: np.ndarray, A_wp: np.ndarray, A_ww: np.ndarray) -> np.ndarray:
     n = A_pp.shape[0]
     A = np.empty((n, 6, 6))
     A[:, :3, :3] = A_pp
@@ -235,7 +245,8 @@ def _assemble(A_pp, A_wp, A_ww) -> np.ndarray:
 
 # --------------------------------------------------------------------------- public API
 
-def linearize(inertia, torque, mean_motion: float, dcm, damping=None) -> np.ndarray:
+def linearize(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, dcm: ArrayLike,
+              damping: DampingModel | float | np.ndarray | None = None) -> np.ndarray:
     """State matrix A (SI: δφ in rad, δω in rad/s, time in s) at one or a stack of equilibria.
 
     ``inertia`` (3x3, kg·m²) and ``dcm`` (rows X, Y, Z in the same axes) share one frame;
@@ -302,12 +313,14 @@ class StabilityBatch:
 _QUADRUPLE_REP = np.tile(np.array([0, 1, 0, 1]), 6)
 
 
-def _source(source, inertia, mean_motion):
+def _source(source: StabilitySource, inertia: ArrayLike | None, mean_motion: float | None
+            ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
     """(J, J⁻¹, ω0, dcm stack) from a DimensionalSolution, an EquilibriumSet or DCMs."""
     sc = getattr(source, "spacecraft", None)
-    if sc is not None:  # DimensionalSolution
-        return (*_inertia_and_inverse(sc.inertia), float(source.mean_motion),
-                np.asarray(source.equilibria.dcm, float))
+    if sc is not None:  # DimensionalSolution (or GyrostatSolution: an EquilibriumSolution)
+        sol = cast("EquilibriumSolution", source)
+        return (*_inertia_and_inverse(sc.inertia), float(sol.mean_motion),
+                np.asarray(sol.equilibria.dcm, float))
     if inertia is None or mean_motion is None:
         raise ValueError("inertia (in the DCMs' frame) and mean_motion are needed unless a DimensionalSolution "
                          "is given")
@@ -330,8 +343,10 @@ def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> Non
                              f"spacecraft and ω0 = {w0:.3g} rad/s: D/(ω0·J) overflows the linearization")
 
 
-def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL,
-                 quadruples: bool | None = None, torque=None, escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
+def assess_batch(source: StabilitySource, damping: DampingModel | float | np.ndarray | None = None, *,
+                 inertia: ArrayLike | None = None, mean_motion: float | None = None, tol: float = DEFAULT_TOL,
+                 quadruples: bool | None = None, torque: ArrayLike | None = None,
+                 escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
     """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
 
     ``quadruples``: the stack is made of the solver's sign quadruples (y, z), (−y, z),
@@ -343,7 +358,7 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
     this many undecided mirror pairs are decided in higher precision (``stability_mp``).
     """
     if torque is None and getattr(source, "spacecraft", None) is not None:
-        torque = source.torque_body
+        torque = cast("EquilibriumSolution", source).torque_body
     J, Jinv, w0, R = _source(source, inertia, mean_motion)
     n = R.shape[0]
     if n == 0:
@@ -372,7 +387,7 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
     # mirror partners among the distinct matrices (bitwise ones are merged already)
     partner = mirror_partners(Ru)
 
-    def escalate_one(i: int):
+    def escalate_one(i: int) -> tuple[float, float] | None:
         from .stability_mp import max_real_part_interval_mp
         return max_real_part_interval_mp(env, J, None, torque, Dm, Ru[i], float(smin[i]), float(np.abs(A[i]).max()))
 
@@ -389,7 +404,9 @@ def assess_batch(source, damping=None, *, inertia=None, mean_motion=None, tol: f
     return StabilityBatch(w0, ev, mr, verdicts, undamped, back, interval=np.stack((lo, hi), axis=1))
 
 
-def assess(source, damping=None, *, inertia=None, mean_motion=None, tol: float = DEFAULT_TOL) -> list[StabilityResult]:
+def assess(source: StabilitySource, damping: DampingModel | float | np.ndarray | None = None, *,
+           inertia: ArrayLike | None = None, mean_motion: float | None = None,
+           tol: float = DEFAULT_TOL) -> list[StabilityResult]:
     """Stability of every equilibrium, one :class:`StabilityResult` each (same order).
 
     ``source``: a ``DimensionalSolution`` (inertia, ω0 and body-frame DCMs taken from it),

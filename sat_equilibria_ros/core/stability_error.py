@@ -24,20 +24,27 @@ Near a fold σ_min → 0 and δφ grows: the verdict becomes undecided there, as
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .attitude import skew
+
+if TYPE_CHECKING:
+    from .environment import TidalEnvironment
 from .verdicts import ENTRY_ROUNDING, EPS
 
 
-def _norm(M) -> float:
+def _norm(M: ArrayLike) -> float:
     """Frobenius norm: an upper bound of the spectral norm (every bound here stays valid), and
     cheap (no SVD)."""
     a = np.asarray(M, dtype=float)
     return float(np.sqrt(np.sum(a * a)))
 
 
-def equilibrium_offset(environment, inertia, rotor_momentum, torque, dcm) -> tuple[np.ndarray, np.ndarray]:
+def equilibrium_offset(environment: TidalEnvironment, inertia: ArrayLike, rotor_momentum: ArrayLike | None,
+                       torque: ArrayLike | None, dcm: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """(δφ, σ_min): δφ (rad, shape (n,)) ≥ the distance of each attitude ``dcm`` (n, 3, 3)
     from the true equilibrium of the torque balance, to first order (module docstring), ∞
     where the stiffness is singular to working precision; σ_min (N·m/rad) a lower bound of
@@ -72,7 +79,8 @@ def equilibrium_offset(environment, inertia, rotor_momentum, torque, dcm) -> tup
     return off, smin
 
 
-def stiffness(environment, inertia, rotor_momentum, dcm) -> np.ndarray:
+def stiffness(environment: TidalEnvironment, inertia: ArrayLike, rotor_momentum: ArrayLike | None, dcm: ArrayLike
+              ) -> np.ndarray:
     """K = ∂r/∂φ (n, 3, 3), N·m/rad, of the torque balance r (``equilibrium_residual``) at the
     attitudes ``dcm`` (n, 3, 3) under R = R0 exp([φ]×) (``equilibrium_offset``'s formula)."""
     R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
@@ -81,7 +89,7 @@ def stiffness(environment, inertia, rotor_momentum, dcm) -> np.ndarray:
     w0 = environment.mean_motion
     y = R[:, 1, :]
     Sy, SJy = skew(y), skew(y @ J.T)
-    K = w0 * w0 * (Sy @ J - SJy) @ Sy - w0 * skew(k) @ Sy
+    K: np.ndarray = w0 * w0 * (Sy @ J - SJy) @ Sy - w0 * skew(k) @ Sy
     hv, U = _tidal_eig(environment.tidal)
     for hi, ui in zip(hv, U.T):
         if hi == 0.0:
@@ -106,7 +114,8 @@ def _tidal_eig(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return hit
 
 
-def entry_error(inertia, inertia_inverse, mean_motion: float, tidal, rotor_momentum, damping_matrix,
+def entry_error(inertia: ArrayLike, inertia_inverse: ArrayLike, mean_motion: float, tidal: ArrayLike,
+                rotor_momentum: ArrayLike | None, damping_matrix: ArrayLike | None,
                 offset: np.ndarray, eps: float = EPS) -> np.ndarray:
     """Element-wise bound (n, 6, 6) on the error of A/ω0 (module docstring) for the
     equilibria whose offsets δφ are ``offset`` (n,); ``eps`` the unit roundoff of the

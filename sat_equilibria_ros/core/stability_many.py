@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import SolverError
 from .attitude import skew
@@ -43,22 +44,25 @@ class ManyStability:
 
     @property
     def asymptotically_stable(self) -> np.ndarray:
-        return self.code == 0
+        result: np.ndarray = self.code == 0
+        return result
 
     @property
     def undecided(self) -> np.ndarray:
-        return self.code == CODE_UNDECIDED
+        result: np.ndarray = self.code == CODE_UNDECIDED
+        return result
 
     def verdicts(self) -> list[Verdict]:
         return [VERDICTS[k] for k in self.code.tolist()]
 
 
-def _rows(v, n: int, shape: tuple[int, ...]) -> np.ndarray:
+def _rows(v: ArrayLike, n: int, shape: tuple[int, ...]) -> np.ndarray:
     out = np.broadcast_to(np.asarray(v, dtype=float), (n, *shape))
     return np.ascontiguousarray(out)
 
 
-def assess_many(inertia, mean_motion, dcm, damping=None, tol: float = DEFAULT_TOL) -> ManyStability:
+def assess_many(inertia: ArrayLike, mean_motion: ArrayLike, dcm: ArrayLike, damping: ArrayLike | None = None,
+                tol: float = DEFAULT_TOL) -> ManyStability:
     """Stability of the equilibrium ``dcm[i]`` of spacecraft i, for all i at once.
 
     ``inertia`` (N, 3, 3) kg·m² and ``dcm`` (N, 3, 3) (rows orbital X, Y, Z) in the same body

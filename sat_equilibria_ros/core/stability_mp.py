@@ -21,18 +21,23 @@ applies the same verdict rule.  Cost: ~0.1–0.3 s per equilibrium (6×6 at 40�
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import mpmath
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .stability_error import entry_error
 
+if TYPE_CHECKING:
+    from .environment import TidalEnvironment
 
-def _skew(v):
+
+def _skew(v: Any) -> Any:
     return mpmath.matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
-def _rodrigues(phi):
+def _rodrigues(phi: Any) -> Any:
     """exp([φ]×) in mpmath (Rodrigues' formula)."""
     t = mpmath.sqrt(sum(p * p for p in phi))
     S = _skew(phi)
@@ -41,15 +46,15 @@ def _rodrigues(phi):
     return mpmath.eye(3) + (mpmath.sin(t) / t) * S + ((1 - mpmath.cos(t)) / (t * t)) * (S * S)
 
 
-def _row(R, i):
+def _row(R: Any, i: int) -> list[Any]:
     return [R[i, 0], R[i, 1], R[i, 2]]
 
 
-def _cross(a, b):
+def _cross(a: Any, b: Any) -> list[Any]:
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
-def _residual(R, J, k, T, H, w0):
+def _residual(R: Any, J: Any, k: Any, T: Any, H: Any, w0: Any) -> list[Any]:
     """ω0² y × Jy + ω0 y × k − 3 ω0² vee(J N − N J) − T, N = Rᵀ H R (environment's form)."""
     y = _row(R, 1)
     Jy = list(J * mpmath.matrix(y))
@@ -61,7 +66,7 @@ def _residual(R, J, k, T, H, w0):
     return [w0 * w0 * a[i] + w0 * b[i] - 3 * w0 * w0 * g[i] - T[i] for i in range(3)]
 
 
-def _state_matrix(R, J, Jinv, k, H, D, w0):
+def _state_matrix(R: Any, J: Any, Jinv: Any, k: Any, H: Any, D: Any, w0: Any) -> Any:
     """A/ω0 (6×6, mpmath) at attitude R: the formula of ``gyrostat_linearize`` / stability.py."""
     Hs, U = mpmath.eigsy(H)
     y = _row(R, 1)
@@ -89,7 +94,8 @@ def _state_matrix(R, J, Jinv, k, H, D, w0):
     return A
 
 
-def max_real_part_interval_mp(environment, inertia, rotor_momentum, torque, damping_matrix, dcm,
+def max_real_part_interval_mp(environment: TidalEnvironment, inertia: ArrayLike, rotor_momentum: ArrayLike | None,
+                              torque: ArrayLike | None, damping_matrix: ArrayLike | None, dcm: ArrayLike,
                               stiffness_smin: float, scale: float) -> tuple[float, float] | None:
     """(lo, hi) of the largest Re λ/ω0 at the equilibrium near ``dcm`` (module docstring), or
     None when the polish does not converge.  ``stiffness_smin``: σ_min of the torque
@@ -102,8 +108,8 @@ def max_real_part_interval_mp(environment, inertia, rotor_momentum, torque, damp
         J = mpmath.matrix(np.asarray(inertia, float).tolist())
         J = (J + J.T) / 2
         H = mpmath.matrix(np.asarray(environment.tidal, float).tolist())
-        k = [mpf(float(c)) for c in (np.zeros(3) if rotor_momentum is None else rotor_momentum)]
-        T = [mpf(float(c)) for c in (np.zeros(3) if torque is None else torque)]
+        k = [mpf(float(c)) for c in (np.zeros(3) if rotor_momentum is None else np.asarray(rotor_momentum, float))]
+        T = [mpf(float(c)) for c in (np.zeros(3) if torque is None else np.asarray(torque, float))]
         Dm = np.zeros((3, 3)) if damping_matrix is None else np.asarray(damping_matrix, float)
         D = mpmath.matrix(Dm.tolist())
         R0 = mpmath.matrix(np.asarray(dcm, float).tolist())

@@ -24,7 +24,7 @@ from ..attitude import rotation_angle
 from ..environment import check_mean_motion
 from ..model import Spacecraft
 from ..regions import region_label
-from ..solve import Status, solve_dimensional
+from ..solve import EquilibriumSolution, Status, solve_dimensional
 from ..stability import DampingModel, assess_batch
 from ..trend import MIN_SAMPLES, TorqueTrend, TrendEstimate
 from .interval import fieller, fold_normal, stability_normal, t_quantile
@@ -63,7 +63,7 @@ def _check(trend: TrendEstimate, horizon_s: float, budget_s: float, confidence: 
 
 
 def _choose_target(path: TorquePath, eq0: FloatArray, target_dcm: FloatArray | None,
-                   attitude_dcm: FloatArray | None, solution: object) -> int | None:
+                   attitude_dcm: FloatArray | None, solution: EquilibriumSolution) -> int | None:
     """The target in force (the equilibrium nearest it), else the asymptotically stable one
     nearest the attitude (identity), as ``advisor.tracking`` chooses at start; None: none."""
     if eq0.shape[0] == 0:

@@ -24,7 +24,7 @@ from .conditions import (
                          seed_g_coefficients,
                          sufficient_conditions,
 )
-from .direct import GyrostatSolution, HomotopyReport, reduced_parameters, solve_gyrostat, solve_reduced
+from .direct import GyrostatSolution, reduced_parameters, solve_gyrostat, solve_reduced
 from .homotopy import GENERIC_COUNT
 from .inverse import (
                          InverseSolution,
@@ -37,6 +37,7 @@ from .inverse import (
 )
 from .maps import GyrostatMap, draw_gyrostat_map, gyrostat_map
 from .offset import com_offset
+from .reduced import HomotopyReport
 from .stability import assess_gyrostat, gyrostat_linearize, gyrostat_linearize_batch, potential_hessian
 from .sweep import GyrostatSweep, solve_gyrostat_many
 

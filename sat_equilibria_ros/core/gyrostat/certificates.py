@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..attitude import skew
 from .system import _EPS_LD, _LD, _hessian_rows, _jacobian, _Params, _params_at, _params_ld, _rep, _residual, _term_size
@@ -43,7 +44,8 @@ ALPHA0 = (13.0 - 3.0 * math.sqrt(17.0)) / 4.0
 ALPHA_REAL = 0.03
 
 
-def _refine(w, Pt: _Params, Pl: _Params, iters: int = 4, Jinv=None):
+def _refine(w: np.ndarray, Pt: _Params, Pl: _Params, iters: int = 4,
+            Jinv: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
     """Iterative refinement with the residual in long double: returns (x, F) — long double
     points accurate to about cond·eps_ld instead of cond·eps, and the long-double residual
     at x if the last iteration found nothing left to correct (else None).  With ``Jinv``
@@ -70,13 +72,14 @@ def _refine(w, Pt: _Params, Pl: _Params, iters: int = 4, Jinv=None):
     return x, None
 
 
-def _fro(X):
+def _fro(X: np.ndarray) -> np.ndarray:
     """Frobenius norms of a stack of matrices (an upper bound of the spectral norms)."""
-    return np.sqrt(np.sum(X.real ** 2 + X.imag ** 2, axis=(-2, -1)))
+    result: np.ndarray = np.sqrt(np.sum(X.real ** 2 + X.imag ** 2, axis=(-2, -1)))
+    return result
 
 
-def _alpha(x, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, with_inverse: bool = False,
-           residual=None):
+def _alpha(x: np.ndarray, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, with_inverse: bool = False,
+           residual: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
     """(α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
     bound of the extended-precision residual added (and the inverse Jacobians if
     ``with_inverse``).  The operator norms of Df⁻¹ and Df⁻¹M are bounded by their Frobenius
@@ -149,7 +152,7 @@ ASYMPTOTIC_KAPPA = 8.0e3
 _SAFETY = 1.0 + 1e-6
 
 
-def _refine_real(x, Pt: _Params, Pl: _Params, iters: int = 6):
+def _refine_real(x: ArrayLike, Pt: _Params, Pl: _Params, iters: int = 6) -> np.ndarray:
     """Real Newton with the residual in long double: (m, 6) long double points."""
     x = np.asarray(x, dtype=np.longdouble)
     for _ in range(iters):
@@ -159,7 +162,7 @@ def _refine_real(x, Pt: _Params, Pl: _Params, iters: int = 6):
     return x
 
 
-def _kantorovich(x, Pt: _Params, Pl: _Params):
+def _kantorovich(x: np.ndarray, Pt: _Params, Pl: _Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t*, t**, hk) of (K) at real long-double points x (m, 6); inf/nan where it fails."""
     m = len(x)
     xd = x.astype(float).astype(complex)
@@ -178,7 +181,7 @@ def _kantorovich(x, Pt: _Params, Pl: _Params):
     return t1, t2, hk
 
 
-def _real_certificate(A, h: float, kap, tau):
+def _real_certificate(A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray | None, bool]:
     """The large-|κ| real certificate (E1)–(K) above.  Returns (x (n, 6) float, ok) with ok
     True iff the real solutions are proved to be exactly the n returned; (None, False) if the
     bounds do not close (|κ| too small, |τ| too large, h = 0, ...)."""

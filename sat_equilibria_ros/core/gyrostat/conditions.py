@@ -5,19 +5,24 @@ completed conditions of the families (2.10) and (2.11)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
-def multipliers(moments, alpha, gamma, k_reduced) -> tuple[float, float, float]:
+def multipliers(moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, k_reduced: ArrayLike
+                ) -> tuple[float, float, float]:
     """σ, λ, ν of (2.2), (2.3) at an equilibrium: σ = Σ A α², λ = −Σ A α γ, ν = Σ A γ² + k'·γ."""
     A = np.asarray(moments, float)
     a, g, k = (np.asarray(v, float) for v in (alpha, gamma, k_reduced))
     return float(A @ (a * a)), float(-np.sum(A * a * g)), float(A @ (g * g) + k @ g)
 
 
-def second_variation(moments, alpha, gamma, sigma: float, lam: float, nu: float, h: float) -> np.ndarray:
+def second_variation(moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, sigma: float, lam: float, nu: float,
+                     h: float) -> np.ndarray:
     """δ²W2* of (3.1) of seed 001 on the manifold (3.2), as a 3x3 matrix K in the basis
     δφ = φ1 α + φ2 β + φ3 γ (β = γ × α) of the tangent rotations: ξ = φ2 γ − φ3 β,
     η = φ1 β − φ2 α.  K = K0 + ν diag(1, 1, 0), K33 = 3h Σ (A_s − σ) β_s² = 3h g0."""
@@ -48,12 +53,13 @@ class SufficientConditions:
     stable: bool
     hessian_eigenvalues: np.ndarray
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"g0": self.g0, "g1": self.g1, "g2": self.g2, "nu0": self.nu0, "nu1": self.nu1,
                 "nu2": self.nu2, "stable": self.stable, "hessian_eigenvalues": self.hessian_eigenvalues.tolist()}
 
 
-def sufficient_conditions(moments, alpha, gamma, k_reduced, h: float) -> SufficientConditions:
+def sufficient_conditions(moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, k_reduced: ArrayLike,
+                          h: float) -> SufficientConditions:
     """The conditions (3.3)–(3.4) of seed 001 (triangular points: α → β', h → κ, k' → k'').
 
     g0, g1, g2 are computed as the coefficients of det K(ν)/(3h) (``second_variation``); they
@@ -79,7 +85,8 @@ def sufficient_conditions(moments, alpha, gamma, k_reduced, h: float) -> Suffici
     return SufficientConditions(float(g0), float(g1), float(g2), nu, nu1, nu2, stable, ev)
 
 
-def seed_g_coefficients(moments, alpha, gamma, sigma: float, lam: float, h: float) -> tuple[float, float, float, float]:
+def seed_g_coefficients(moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, sigma: float, lam: float,
+                        h: float) -> tuple[float, float, float, float]:
     """g0 (both printed forms), g1, g2 of (3.3) of seed 001 exactly as printed (λ0 ≠ 0).
 
     Σ_(123) is the cyclic sum over (1, 2, 3); β = γ × α.  Note: the printed β_10 =
@@ -92,7 +99,7 @@ def seed_g_coefficients(moments, alpha, gamma, sigma: float, lam: float, h: floa
     g0 = float(np.sum((A - sigma) * b * b))
     g0b = float(np.prod(sigma - A) / lam**2)
 
-    def cyc(f):
+    def cyc(f: Callable[[int, int, int], float]) -> float:
         return sum(f(i, (i + 1) % 3, (i + 2) % 3) for i in range(3))
 
     S = cyc(lambda i, j, k: (A[j] - sigma) * (A[k] - sigma) * a[i] ** 2)
@@ -102,7 +109,7 @@ def seed_g_coefficients(moments, alpha, gamma, sigma: float, lam: float, h: floa
     return g0, g0b, float(g1), float(g2)
 
 
-def conditions_2_10(moments, theta: float, nu0: float, h: float = 1.0) -> tuple[bool, float, float, float]:
+def conditions_2_10(moments: ArrayLike, theta: float, nu0: float, h: float = 1.0) -> tuple[bool, float, float, float]:
     """(3.5) of seed 001 for the family (2.10), completed.  Returns (stable, g0, ν_a, ν_b).
 
     Printed: g0 = A2 cos ϑ + A3 sin ϑ − A1 > 0, ν0 > ν2 = A2 cos²ϑ + A3 sin²ϑ (the squares of
@@ -127,7 +134,7 @@ def conditions_2_10(moments, theta: float, nu0: float, h: float = 1.0) -> tuple[
     return bool(g0 > 0 and nu0 > nu_a and nu0 > nu_b), g0, nu_a, nu_b
 
 
-def conditions_2_11(moments, theta: float, nu0: float, h: float = 1.0) -> tuple[bool, float, float, float]:
+def conditions_2_11(moments: ArrayLike, theta: float, nu0: float, h: float = 1.0) -> tuple[bool, float, float, float]:
     """(3.6) of seed 001 for (2.11), α = (0, cos ϑ, −sin ϑ): g0 = A1 − A2 α2² − A3 α3² > 0,
     ν0 > ν1 = A1 + 3h (A2 − A3)² α2² α3² / g0, ν0 > ν2 = A2 α2² + A3 α3² + 3h (A2 − A3)(α2² − α3²).
     Returns (stable, g0, ν1, ν2)."""

@@ -31,18 +31,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import InputError
 from ..attitude import cross
-from ..environment import TidalEnvironment, as_environment, check_mean_motion
+from ..environment import EnvironmentLike, TidalEnvironment, as_environment, check_mean_motion
 from ..model import Spacecraft
 from ..solve.result import EquilibriumSet, Status
 from .reduced import KAPPA_MAX, HomotopyReport, WarmStart, _solve_reduced
 
 
-def solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
+def solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLike, warm: WarmStart | None = None,
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
     """All real (y, α) of (*) in principal axes for dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s)
     with moments Â = A/s (any common scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,),
@@ -95,7 +97,7 @@ class GyrostatSolution:
     def mean_motion(self) -> float:
         return self.environment.mean_motion
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-friendly record (the CLI's ``solve --rotor-momentum`` object)."""
         eq = self.equilibria
         q = eq.quaternions_xyzw
@@ -119,8 +121,8 @@ class GyrostatSolution:
         }
 
 
-def reduced_parameters(spacecraft: Spacecraft, rotor_momentum, environment: TidalEnvironment,
-                       torque=None) -> tuple[np.ndarray, np.ndarray, float]:
+def reduced_parameters(spacecraft: Spacecraft, rotor_momentum: ArrayLike, environment: TidalEnvironment,
+                       torque: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray, float]:
     """(κ, τ, s) of the reduced system: κ = Pᵀk/(q ω0 s), τ = PᵀT/(q ω0² s) in principal axes,
     s = the mean principal moment (kg·m²).  ``InputError`` for non-finite inputs, an ω0 out of
     range, reduced values that overflow, or |κ| beyond ``KAPPA_MAX``."""
@@ -143,7 +145,8 @@ def reduced_parameters(spacecraft: Spacecraft, rotor_momentum, environment: Tida
     return kap, tau, s
 
 
-def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum=(0.0, 0.0, 0.0), environment=None, torque=None,
+def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0),
+                   environment: EnvironmentLike | None = None, torque: ArrayLike | None = None,
                    *, mean_motion: float | None = None, warm_from: GyrostatSolution | None = None) -> GyrostatSolution:
     """Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
     gravity gradient of ``environment`` (TidalEnvironment, CircularOrbit or ω0 in rad/s) and a

@@ -31,8 +31,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..solve.spectral import solve_spectral
 from .system import _d, _jacobian, _Params, _residual, _residual_t, _term_size
@@ -45,17 +47,17 @@ GENERIC_COUNT = 24
 
 
 class _Segment:
-    def __init__(self, P0: tuple, P1: tuple, gamma: complex):
+    def __init__(self, P0: tuple[Any, ...], P1: tuple[Any, ...], gamma: complex) -> None:
         self.A0, self.h0, self.k0, self.t0 = (np.asarray(x, dtype=complex) for x in P0)
         A1, h1, k1, t1 = (np.asarray(x, dtype=complex) for x in P1)
         self.dA, self.dh, self.dk, self.dt = A1 - self.A0, h1 - self.h0, k1 - self.k0, t1 - self.t0
         self.gamma = gamma
 
-    def s(self, t):
+    def s(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         g = self.gamma
         return g * t / (1.0 + (g - 1.0) * t), g / (1.0 + (g - 1.0) * t) ** 2
 
-    def params(self, t) -> tuple[_Params, _Params]:
+    def params(self, t: ArrayLike) -> tuple[_Params, _Params]:
         """Parameters and their t-derivatives at times t (m,)."""
         s, ds = self.s(np.asarray(t, dtype=float))
         s, ds = s[:, None], ds[:, None]
@@ -75,13 +77,14 @@ _EPS_NOISE = 8.0 * np.finfo(float).eps
 _NOISE_PHASES = np.exp(1j * np.array([0.3, 2.9, -1.7, 1.1, -2.6, 0.7]))
 
 
-def _velocity(seg: _Segment, w, t):
+def _velocity(seg: _Segment, w: np.ndarray, t: ArrayLike) -> np.ndarray:
     P, dP = seg.params(t)
     return -np.linalg.solve(_jacobian(w, P), _residual_t(w, dP)[..., None])[..., 0]
 
 
-def _norm(v):
-    return np.max(np.abs(v), axis=-1)
+def _norm(v: np.ndarray) -> np.ndarray:
+    result: np.ndarray = np.max(np.abs(v), axis=-1)
+    return result
 
 
 @dataclass
@@ -163,10 +166,10 @@ def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 
     return _TrackResult(w, reached, diverged, t, it)
 
 
-_START_CACHE: dict = {}
+_START_CACHE: dict[str, Any] = {}
 
 
-def _start_system():
+def _start_system() -> tuple[tuple[Any, ...], np.ndarray]:
     """(P0, w0): the fixed start point and its 24 real solutions (core solver, seed 000)."""
     if not _START_CACHE:
         A0 = _START_MOMENTS

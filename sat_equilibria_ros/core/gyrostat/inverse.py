@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import InputError
 from ..attitude import quaternions_xyzw
@@ -34,7 +36,7 @@ class InverseSolution:
     h: float
 
 
-def lambda_squared(moments, alpha) -> float:
+def lambda_squared(moments: ArrayLike, alpha: ArrayLike) -> float:
     """λ0² of (2.9) of seed 001: Σ_(123) (A2 − A3)² α2² α3² (= Σ A_s² α_s² − σ0²), ≥ 0."""
     A = np.asarray(moments, float)
     a = np.asarray(alpha, float)
@@ -42,7 +44,8 @@ def lambda_squared(moments, alpha) -> float:
                      for i in range(3)))
 
 
-def inverse_problem(moments, alpha, nu0: float, h: float = 1.0, *, gamma=None,
+def inverse_problem(moments: ArrayLike, alpha: ArrayLike, nu0: float, h: float = 1.0, *,
+                    gamma: ArrayLike | None = None,
                     lambda_tol: float = 1e-12) -> list[InverseSolution]:
     """Seed 001 (2.4)–(2.8) (and (4.8) with h = κ): the orientations with the unit body
     direction ``alpha`` (principal axes) along the tidal axis and the rotor moments k' that
@@ -84,7 +87,7 @@ def inverse_problem(moments, alpha, nu0: float, h: float = 1.0, *, gamma=None,
     return out
 
 
-def family_2_10(moments, theta: float, nu0: float) -> InverseSolution:
+def family_2_10(moments: ArrayLike, theta: float, nu0: float) -> InverseSolution:
     """(2.10) of seed 001 (and (4.9)): x1 along the tidal axis, γ = (0, sin ϑ, cos ϑ)."""
     A = np.asarray(moments, float)
     g = np.array([0.0, math.sin(theta), math.cos(theta)])
@@ -92,7 +95,7 @@ def family_2_10(moments, theta: float, nu0: float) -> InverseSolution:
     return InverseSolution(np.array([1.0, 0.0, 0.0]), g, k, float(A[0]), 0.0, float(nu0), math.nan)
 
 
-def family_2_11(moments, theta: float, nu0: float, h: float = 1.0) -> InverseSolution:
+def family_2_11(moments: ArrayLike, theta: float, nu0: float, h: float = 1.0) -> InverseSolution:
     """(2.11) of seed 001 (and (4.10) with h = κ): α = (0, cos ϑ, −sin ϑ), γ = (0, sin ϑ, cos ϑ),
 
         k2' = [ν0 − A2 − 3(A2 − A3) h cos²ϑ] sin ϑ,   k3' = [ν0 − A3 − 3(A3 − A2) h sin²ϑ] cos ϑ.
@@ -111,14 +114,15 @@ def family_2_11(moments, theta: float, nu0: float, h: float = 1.0) -> InverseSol
     return InverseSolution(a, g, k, sigma, lam, float(nu0), h)
 
 
-def reduced_residual(moments, alpha, gamma, k_reduced, h: float) -> np.ndarray:
+def reduced_residual(moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, k_reduced: ArrayLike,
+                     h: float) -> np.ndarray:
     """(*) in reduced units, principal axes: y × Jy − 3h α × Jα + y × k' (zero at equilibrium)."""
     A = np.asarray(moments, float)
     a, g, k = (np.asarray(v, float) for v in (alpha, gamma, k_reduced))
     return np.cross(g, A * g) - 3.0 * h * np.cross(a, A * a) + np.cross(g, k)
 
 
-def _spacecraft(inertia) -> Spacecraft:
+def _spacecraft(inertia: Spacecraft | ArrayLike) -> Spacecraft:
     if isinstance(inertia, Spacecraft):
         return inertia
     J = np.asarray(inertia, dtype=float)
@@ -129,8 +133,10 @@ def _spacecraft(inertia) -> Spacecraft:
     return Spacecraft(J)
 
 
-def libration_inverse(inertia, direction, nu0: float, *, point: str = "L1", mass_ratio: float = MU_EARTH_MOON,
-                      mean_motion: float | None = None, gamma=None, circular: bool = False) -> dict:
+def libration_inverse(inertia: Spacecraft | ArrayLike, direction: ArrayLike, nu0: float, *, point: str = "L1",
+                      mass_ratio: float = MU_EARTH_MOON,
+                      mean_motion: float | None = None, gamma: ArrayLike | None = None,
+                      circular: bool = False) -> dict[str, Any]:
     """The inverse problem of seed 001 as a JSON-friendly dict (the CLI ``libration`` command).
 
     ``inertia``: principal moments (3,), tensor entries (6,: ixx iyy izz ixy ixz iyz) or 3x3,

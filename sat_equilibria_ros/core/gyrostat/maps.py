@@ -17,10 +17,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..environment import TidalEnvironment, as_environment
+from ..environment import EnvironmentLike, TidalEnvironment, as_environment
 from ..model import Spacecraft
 from .direct import GyrostatSolution, solve_gyrostat
 from .sweep import solve_gyrostat_many
@@ -61,7 +63,7 @@ class GyrostatMap:
         c = self.count[self.complete]
         return {int(k): float(np.mean(c == k)) for k in np.unique(c)} if c.size else {}
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return {"axes": [AXIS_NAMES[a] for a in self.axes], "base_rotor_momentum_nms": self.base.tolist(),
                 "torque_nm": self.torque.tolist(), "environment": self.environment.to_dict(),
                 "principal_moments": self.spacecraft.principal_moments.tolist(),
@@ -86,7 +88,9 @@ def _closest_pair(sol: GyrostatSolution) -> float:
     return float(d.min())
 
 
-def _bisect_fold(spacecraft, env, torque, k0, s0: GyrostatSolution, k1, s1: GyrostatSolution, iters: int):
+def _bisect_fold(spacecraft: Spacecraft, env: TidalEnvironment, torque: ArrayLike | None, k0: ArrayLike,
+                 s0: GyrostatSolution, k1: ArrayLike, s1: GyrostatSolution, iters: int
+                 ) -> tuple[np.ndarray, float, tuple[int, int], np.ndarray, GyrostatSolution, float]:
     """Locate a count change on the segment k0 → k1 (both ends complete) by bisection, each
     probe continued from the k0-side end of the bracket; returns (k at the fold, the merging
     pair's distance on the side with more equilibria, the counts on either side, the end
@@ -108,7 +112,9 @@ def _bisect_fold(spacecraft, env, torque, k0, s0: GyrostatSolution, k1, s1: Gyro
     return 0.5 * (a + b), _closest_pair(more), (sa.count, sb.count), b, sb, length
 
 
-def _edge_folds(spacecraft, env, torque, k0, s0, k1, s1, iters: int) -> list:
+def _edge_folds(spacecraft: Spacecraft, env: TidalEnvironment, torque: ArrayLike | None, k0: ArrayLike,
+                s0: GyrostatSolution, k1: ArrayLike, s1: GyrostatSolution, iters: int
+                ) -> list[tuple[np.ndarray, float, tuple[int, int], float]]:
     """Every fold found on one grid edge: after each located fold the rest of the edge is
     searched again while its ends still differ (several folds may fall in one grid step)."""
     found: list[tuple[np.ndarray, float, tuple[int, int], float]] = []
@@ -124,8 +130,9 @@ def _edge_folds(spacecraft, env, torque, k0, s0, k1, s1, iters: int) -> list:
     return found
 
 
-def gyrostat_map(spacecraft: Spacecraft, environment=None, *, u_range: Sequence[float], v_range: Sequence[float],
-                 resolution: int | Sequence[int] = 40, axes: Sequence[int] = (0, 1), base=None, torque=None,
+def gyrostat_map(spacecraft: Spacecraft, environment: EnvironmentLike | None = None, *, u_range: Sequence[float],
+                 v_range: Sequence[float], resolution: int | Sequence[int] = 40, axes: Sequence[int] = (0, 1),
+                 base: ArrayLike | None = None, torque: ArrayLike | None = None,
                  fold_iterations: int = 12, mean_motion: float | None = None,
                  progress: Callable[[int, int], None] | None = None) -> GyrostatMap:
     """The count of equilibria over k = base + u e_axes[0] + v e_axes[1] (N·m·s, body axes),

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..libration import SEED_FROM_FRAME, gradient_w2, hessian_w1, point_position
 
 
-def com_offset(point: str, mass_ratio: float, inertia, dcm, mass: float, distance: float) -> dict:
+def com_offset(point: str, mass_ratio: float, inertia: ArrayLike, dcm: ArrayLike, mass: float, distance: float
+               ) -> dict[str, Any]:
     """First-order (in ε = l²/a²) displacement of the centre of mass from Lk, (1.10) of seed 001.
 
     Hess(W1)₀ · x'(1) ε = −(1/m) ∇W2(A)/a² with A in kg·m² (ε A' = A/a²), so in metres

@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .certificates import ALPHA0, ALPHA_REAL, ASYMPTOTIC_KAPPA, _alpha, _fro, _real_certificate, _refine
 from .homotopy import _GAMMAS, GENERIC_COUNT, _Segment, _start_system, _track
@@ -90,7 +92,7 @@ class WarmStart:
             a.setflags(write=False)
             object.__setattr__(self, name, a)
 
-    def fits(self, moments, h: float) -> bool:
+    def fits(self, moments: ArrayLike, h: float) -> bool:
         """Same spacecraft and environment (the family of the continuation), and a usable set:
         24 finite solutions in 12 mirror pairs?"""
         return bool(np.array_equal(self.moments, moments) and self.h == h and self.solutions.shape == (24, 6)
@@ -116,7 +118,7 @@ class ReducedSolution:
     report: HomotopyReport
 
 
-def _start_ok(A, h: float) -> bool:
+def _start_ok(A: np.ndarray, h: float) -> bool:
     """Is the signed-permutation start nonsingular enough (distinct moments, h ≠ 0)?"""
     d = np.abs(A[[2, 0, 1]] - A[[1, 2, 0]])
     return bool(d.min() > 1e-6 * max(1.0, float(np.abs(A).max())) and abs(h) * d.min() > 1e-9)
@@ -144,10 +146,11 @@ def _half(x: np.ndarray) -> np.ndarray:
     d = np.abs(x[:, None] - (x * _P)[None]).max(axis=2)
     mirror = np.where(np.isfinite(d), d, np.inf).argmin(axis=1)
     paired = mirror[mirror] == np.arange(len(x))
-    return x[paired & (np.arange(len(x)) < mirror)]
+    result: np.ndarray = x[paired & (np.arange(len(x)) < mirror)]
+    return result
 
 
-def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None, *,
+def _solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLike, warm: WarmStart | None = None, *,
                    reference: bool = False) -> ReducedSolution:
     """``solve_reduced``; ``warm``: continue first from the certified complex solutions of a
     neighbouring (κ0, τ0) with the same moments and h (ignored if they differ or are not 24
@@ -167,7 +170,7 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
     Pl = _params_ld(A1, h, kap, tau)
     # the attempts, in order: (γ, tracker run) — warm continuation first if given, then the
     # permutation start with each γ (or, for a singular start, the general arc)
-    attempts: list = []
+    attempts: list[Any] = []
     n_warm = 0
     if _start_ok(A1, h) and not reference:
         G = hessian_matrix(A1, h)
@@ -232,7 +235,7 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
     # Frobenius bounds leave undecided are redone with the exact spectral norms
     conj = np.linalg.norm(w - w.conj(), axis=1) if len(w) else np.empty(0)
 
-    def decided(alpha, beta, gam):
+    def decided(alpha: np.ndarray, beta: np.ndarray, gam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         is_real = (alpha < ALPHA_REAL) & (conj < 1.0 / (20.0 * gam))
         not_real = (alpha < ALPHA0) & (conj > 4.0 * beta)
         return is_real, not_real
@@ -283,11 +286,11 @@ def _solve_reduced(moments, h: float, kappa, tau, warm: WarmStart | None = None,
     return ReducedSolution(yz[:, :3], yz[:, 3:], np.array(deg, bool), report)
 
 
-def _solve_asymptotic(A, h: float, kap, tau) -> ReducedSolution | None:
+def _solve_asymptotic(A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray) -> ReducedSolution | None:
     """Large |κ|: the real equilibria and their completeness proof (``_real_certificate``),
     or None if the certificate does not close (then the homotopy is used)."""
     x, ok = _real_certificate(A, h, kap, tau)
-    if not ok:
+    if not ok or x is None:  # (x is None only when not ok)
         return None
     m = len(x)
     if m:
@@ -323,7 +326,8 @@ def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
     return keep
 
 
-def _polish_real(X: np.ndarray, A, h: float, kap, tau, lstsq=None) -> np.ndarray:
+def _polish_real(X: np.ndarray, A: ArrayLike, h: float, kap: ArrayLike, tau: ArrayLike,
+                 lstsq: ArrayLike | None = None) -> np.ndarray:
     """The real equilibria from the real parts of refined endpoints X (n, 6): rows flagged
     ``lstsq`` (a near-singular Jacobian: a fold) get real least-squares Newton steps; the
     others are already accurate to ~cond·eps_ld (refined in long double, more than a

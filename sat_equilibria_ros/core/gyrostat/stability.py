@@ -4,17 +4,19 @@ Hessian of its potential on SO(3) (an independent check of the sufficient condit
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import SolverError
 from ..attitude import skew
-from ..environment import as_environment
+from ..environment import EnvironmentLike, as_environment
 from ..stability import DEFAULT_ESCALATE, DEFAULT_TOL, VERDICT_OF_CODE, DampingModel, StabilityBatch
 from ..stability_error import entry_error, equilibrium_offset
 from ..verdicts import decide, mirror_partners
 from .direct import GyrostatSolution
 
 
-def gyrostat_linearize(inertia, rotor_momentum, environment, dcm, damping=None) -> np.ndarray:
+def gyrostat_linearize(inertia: ArrayLike, rotor_momentum: ArrayLike, environment: EnvironmentLike, dcm: ArrayLike,
+                       damping: DampingModel | float | np.ndarray | None = None) -> np.ndarray:
     """State matrix (6x6, SI) in (δφ, δω) at an equilibrium (R = R0(I + [δφ]×), ω = ω0 y0 + δω):
 
         δφ̇ = −ω0 [y0]× δφ + δω,
@@ -46,13 +48,15 @@ def gyrostat_linearize(inertia, rotor_momentum, environment, dcm, damping=None) 
     return A
 
 
-def gyrostat_linearize_batch(inertia, rotor_momentum, environment, dcms, damping=None) -> np.ndarray:
+def gyrostat_linearize_batch(inertia: ArrayLike, rotor_momentum: ArrayLike, environment: EnvironmentLike,
+                             dcms: ArrayLike, damping: DampingModel | float | np.ndarray | None = None) -> np.ndarray:
     """``gyrostat_linearize`` for a stack of equilibria dcms (n, 3, 3) at once → (n, 6, 6)."""
     A0, Jinv, Sy, w0 = _undamped_batch(inertia, rotor_momentum, environment, dcms)
     return _with_damper(A0, Jinv, Sy, w0, damping)
 
 
-def _undamped_batch(inertia, rotor_momentum, environment, dcms) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+def _undamped_batch(inertia: ArrayLike, rotor_momentum: ArrayLike, environment: EnvironmentLike,
+                    dcms: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """The undamped state matrices (n, 6, 6) of ``gyrostat_linearize`` and what the damper's
     terms need: (A0, J⁻¹, [y0]× (n, 3, 3), ω0)."""
     env = as_environment(environment)
@@ -79,19 +83,21 @@ def _undamped_batch(inertia, rotor_momentum, environment, dcms) -> tuple[np.ndar
     return A, Jinv, Sy, w0
 
 
-def _with_damper(A0, Jinv, Sy, w0: float, damping) -> np.ndarray:
+def _with_damper(A0: np.ndarray, Jinv: np.ndarray, Sy: np.ndarray, w0: float,
+                 damping: DampingModel | float | np.ndarray | None) -> np.ndarray:
     """A0 plus the damper's terms J⁻¹ ω0 D [y0]× δφ − J⁻¹ D δω (a new array; A0 if D = 0)."""
     model = DampingModel.of(damping)
     if model.is_zero:
         return A0
     D = model.matrix
-    A = A0.copy()
+    A: np.ndarray = A0.copy()
     A[:, 3:, :3] += Jinv @ (w0 * D @ Sy)
     A[:, 3:, 3:] -= Jinv @ D
     return A
 
 
-def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAULT_TOL,
+def assess_gyrostat(solution: GyrostatSolution, damping: DampingModel | float | np.ndarray | None = None,
+                    tol: float = DEFAULT_TOL,
                     escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
     """The stability of every equilibrium of ``solution``, as for the rigid body
     (``stability.assess_batch``: the same result type and the one verdict rule, on the
@@ -118,7 +124,7 @@ def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAU
         offset, smin = equilibrium_offset(env, J, k, T, dcms)
         F = entry_error(J, Jinv, w0, env.tidal, k, Dm, offset)
 
-        def escalate_one(i: int):
+        def escalate_one(i: int) -> tuple[float, float] | None:
             from ..stability_mp import max_real_part_interval_mp
             return max_real_part_interval_mp(env, J, k, T, Dm, dcms[i], float(smin[i]), float(np.abs(An[i]).max()))
 
@@ -137,7 +143,8 @@ def assess_gyrostat(solution: GyrostatSolution, damping=None, tol: float = DEFAU
                           lagrange_stable=lagrange, interval=interval)
 
 
-def potential_hessian(inertia, rotor_momentum, environment, dcm, step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
+def potential_hessian(inertia: ArrayLike, rotor_momentum: ArrayLike, environment: EnvironmentLike, dcm: ArrayLike,
+                      step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues and matrix of the Hessian of V (J) on SO(3) in the body rotation vector δφ,
     R = R0 exp([δφ]×), by central differences of V (independent of the seed's formulas)."""
     from scipy.spatial.transform import Rotation
@@ -146,7 +153,7 @@ def potential_hessian(inertia, rotor_momentum, environment, dcm, step: float = 1
     J = np.asarray(inertia, float)
     k = np.asarray(rotor_momentum, float)
 
-    def V(phi):
+    def V(phi: np.ndarray) -> float:
         return float(env.potential(R0 @ Rotation.from_rotvec(phi).as_matrix(), J, k))
 
     Hm = np.zeros((3, 3))

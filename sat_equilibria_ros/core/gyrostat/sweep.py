@@ -19,8 +19,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ..environment import TidalEnvironment, as_environment
+from ..environment import EnvironmentLike, TidalEnvironment, as_environment
 from ..model import Spacecraft
 from .direct import GyrostatSolution, solve_gyrostat
 
@@ -46,7 +47,8 @@ class GyrostatSweep:
         return len(self.count)
 
 
-def solve_gyrostat_many(spacecraft: Spacecraft, rotor_momenta, environment=None, torques=None, *,
+def solve_gyrostat_many(spacecraft: Spacecraft, rotor_momenta: ArrayLike, environment: EnvironmentLike | None = None,
+                        torques: ArrayLike | None = None, *,
                         mean_motion: float | None = None, warm: bool = True, keep_solutions: bool = False,
                         progress: Callable[[int, int], None] | None = None) -> GyrostatSweep:
     """Every equilibrium at each of N rotor momenta (N, 3) (and torques: (3,) for all or

@@ -16,13 +16,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 _J = np.array([1, 2, 0])
 _K = np.array([2, 0, 1])
 
 
-def _d(A):
-    return A[..., [2, 0, 1]] - A[..., [1, 2, 0]]
+def _d(A: np.ndarray) -> np.ndarray:
+    result: np.ndarray = A[..., [2, 0, 1]] - A[..., [1, 2, 0]]
+    return result
 
 
 @dataclass
@@ -35,7 +37,7 @@ class _Params:
     tau: np.ndarray
 
 
-def _residual(w, P: _Params):
+def _residual(w: np.ndarray, P: _Params) -> np.ndarray:
     """F at a stack of points w (m, 6); P's arrays (m, 3) or (1, 3) (broadcast)."""
     y, z = w[:, :3], w[:, 3:]
     yJ, yK, zJ, zK = y[:, _J], y[:, _K], z[:, _J], z[:, _K]
@@ -47,7 +49,7 @@ def _residual(w, P: _Params):
     return F
 
 
-def _residual_t(w, dP: _Params):
+def _residual_t(w: np.ndarray, dP: _Params) -> np.ndarray:
     """∂F/∂t at fixed w (the constraints do not depend on t)."""
     y, z = w[:, :3], w[:, 3:]
     Ft = np.zeros(w.shape, dtype=complex)
@@ -56,7 +58,7 @@ def _residual_t(w, dP: _Params):
     return Ft
 
 
-def _term_size(w, P: _Params):
+def _term_size(w: np.ndarray, P: _Params) -> np.ndarray:
     """Per equation, the sum of the moduli of the terms of F (its rounding-error scale)."""
     y, z = np.abs(w[:, :3]), np.abs(w[:, 3:])
     yJ, yK = y[:, _J], y[:, _K]
@@ -70,7 +72,7 @@ def _term_size(w, P: _Params):
     return S
 
 
-def _jacobian(w, P: _Params):
+def _jacobian(w: np.ndarray, P: _Params) -> np.ndarray:
     m = w.shape[0]
     y, z = w[:, :3], w[:, 3:]
     Jm = np.zeros((m, 6, 6), dtype=np.result_type(w, P.d))
@@ -90,7 +92,7 @@ _LD = np.clongdouble
 _EPS_LD = float(np.finfo(np.longdouble).eps)
 
 
-def _params_ld(A, h, kap, tau) -> _Params:
+def _params_ld(A: ArrayLike, h: float, kap: ArrayLike, tau: ArrayLike) -> _Params:
     """Target parameters in long double (the same floats A, h, κ, τ, rounded less)."""
     A = np.asarray(A, dtype=np.longdouble)[None, :]
     d = _d(A)
@@ -115,7 +117,7 @@ def _rep(P: _Params, m: int) -> _Params:
     return _Params(*(np.repeat(v, m, axis=0) for v in (P.d, P.e, P.kap, P.tau)))
 
 
-def _params_at(A, h, kap, tau) -> _Params:
+def _params_at(A: ArrayLike, h: float, kap: ArrayLike, tau: ArrayLike) -> _Params:
     A = np.asarray(A)[None, :]
     d = _d(A)
     return _Params(d, 3.0 * float(h) * d, np.asarray(kap)[None, :], np.asarray(tau)[None, :])

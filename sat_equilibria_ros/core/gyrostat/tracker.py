@@ -53,8 +53,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .system import _J, _K, _d
 
@@ -92,18 +94,20 @@ def _bases() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 _GDE, _GC, _LK = _bases()
 
 
-def hessian_matrix(moments, h: float) -> np.ndarray:
+def hessian_matrix(moments: ArrayLike, h: float) -> np.ndarray:
     """G (6, 36) of the constant Hessian for moments Â (3,) and h: Df(w) − L = (w @ G).reshape(6, 6)."""
     d = _d(np.asarray(moments, dtype=float))
-    return _GC + (np.concatenate([d, 3.0 * float(h) * d]) @ _GDE).reshape(6, 36)
+    result: np.ndarray = _GC + (np.concatenate([d, 3.0 * float(h) * d]) @ _GDE).reshape(6, 36)
+    return result
 
 
-def rotor_matrix(kappa) -> np.ndarray:
+def rotor_matrix(kappa: ArrayLike) -> np.ndarray:
     """L(κ) (6, 6): L w = (y × κ, 0, 0, 0)."""
-    return (np.asarray(kappa) @ _LK).reshape(6, 6)
+    result: np.ndarray = (np.asarray(kappa) @ _LK).reshape(6, 6)
+    return result
 
 
-def constant_vector(tau) -> np.ndarray:
+def constant_vector(tau: ArrayLike) -> np.ndarray:
     tau = np.asarray(tau)
     return np.concatenate([-tau, np.array([-1.0, -1.0, 0.0], dtype=tau.dtype)])
 
@@ -138,7 +142,8 @@ class LinearFamily:
     gamma: complex
 
     @classmethod
-    def segment(cls, G, kappa0, tau0, kappa1, tau1, gamma: complex) -> LinearFamily:
+    def segment(cls, G: np.ndarray, kappa0: ArrayLike, tau0: ArrayLike, kappa1: ArrayLike, tau1: ArrayLike,
+                gamma: complex) -> LinearFamily:
         k0, k1 = np.asarray(kappa0, dtype=complex), np.asarray(kappa1, dtype=complex)
         t0, t1 = np.asarray(tau0, dtype=complex), np.asarray(tau1, dtype=complex)
         c0 = constant_vector(t0)
@@ -149,12 +154,13 @@ class LinearFamily:
         g = self.gamma
         return g * t / (1.0 + (g - 1.0) * t)
 
-    def M(self, u):
+    def M(self, u: np.ndarray) -> np.ndarray:
         """H u as a matrix: H(u, v) = M(u) v (stack (m, 6) -> (m, 6, 6))."""
-        return (u @ self.G).reshape(-1, 6, 6)
+        result: np.ndarray = (u @ self.G).reshape(-1, 6, 6)
+        return result
 
 
-def _inverse(Jm):
+def _inverse(Jm: np.ndarray) -> np.ndarray:
     """Batched inverse; a singular matrix gives NaNs (its path then fails the step)."""
     try:
         return np.linalg.inv(Jm)
@@ -204,17 +210,17 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     inf = math.inf
     w = W[..., None].copy()                      # column vectors (m, 6, 1) throughout
 
-    def Mh(u):                                   # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
+    def Mh(u: np.ndarray) -> np.ndarray:         # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
         return (u[..., 0] @ Gh).reshape(-1, 6, 6)
 
-    def taylor(w, Jinv) -> list:
+    def taylor(w: np.ndarray, Jinv: np.ndarray) -> list[Any]:
         # Taylor coefficients w0..w_p of w(s) at (w, s): Df w_k = −R_k, R_1 = c1 + L1 w0,
         # R_k = L1 w_{k−1} + ½ Σ_{j+l=k} H(w_j, w_l); with B = L1 + H(w1, ·):
         # R_2 = (L1 + ½ H(w1, ·)) w1 and, for k ≥ 3,
         # R_k = B w_{k−1} + Σ_{2 ≤ j < k/2} H(w_j, w_{k−j}) + [k even] ½ H(w_{k/2}, w_{k/2})
         nJ = -Jinv
         w1 = nJ @ (c1 + L1 @ w)
-        hM = [None, Mh(w1)]                      # hM[j] = ½ H w_j as a matrix
+        hM: list[Any] = [None, Mh(w1)]                      # hM[j] = ½ H w_j as a matrix
         ws = [w, w1, nJ @ ((L1 + hM[1]) @ w1)]
         NB = nJ @ (L1 + 2.0 * hM[1]) if order >= 3 else None
         for k in range(3, order + 1):
@@ -231,7 +237,9 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             ws.append(nxt if r is None else nxt + nJ @ r)
         return ws
 
-    def endgame(wq, ok, first, scale, fl, Ln, cn, Jpi, Mq):
+    def endgame(wq: np.ndarray, ok: np.ndarray, first: np.ndarray, scale: np.ndarray, fl: float, Ln: np.ndarray,
+                cn: np.ndarray, Jpi: np.ndarray, Mq: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         # at t = 1, paths whose chord corrector did not converge: Newton with the Jacobian
         # recomputed, contraction ≤ 0.8 — near a fold the endpoint is nearly singular and
         # Newton converges only linearly (rate ½) until it is closer than the two merging

@@ -8,7 +8,7 @@ import math
 
 from ...errors import InputError
 from .dimensional import DimensionalSolution, solve_dimensional
-from .result import EquilibriumSet, Status, equilibrium_residual
+from .result import EquilibriumSet, EquilibriumSolution, Status, equilibrium_residual
 from .spectral import solve_spectral
 
 
@@ -23,5 +23,5 @@ def solve(a: float, b: float, c: float) -> EquilibriumSet:
     return EquilibriumSet(a, b, c, dcm, degenerate, residual, quadruples=True)
 
 
-__all__ = ["DimensionalSolution", "EquilibriumSet", "Status", "equilibrium_residual",
+__all__ = ["DimensionalSolution", "EquilibriumSet", "EquilibriumSolution", "Status", "equilibrium_residual",
            "solve", "solve_dimensional", "solve_spectral"]

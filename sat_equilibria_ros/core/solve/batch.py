@@ -18,9 +18,12 @@ the same count, the same DCMs in the same order (to rounding), the same degenera
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import kernels
 from .result import EquilibriumSet
@@ -82,7 +85,8 @@ class EquilibriumBatch:
         x = np.cross(self.y, self.z)
         base = np.stack((x, self.y, self.z), axis=2)               # (N, 6, 3, 3)
         out = base[:, :, None, :, :] * _SIGNS[None, None, :, :, None]  # (N, 6, 4, 3, 3)
-        return out.reshape(len(self), 24, 3, 3)
+        result: np.ndarray = out.reshape(len(self), 24, 3, 3)
+        return result
 
     @property
     def degenerate(self) -> np.ndarray:
@@ -98,7 +102,8 @@ class EquilibriumBatch:
                               quadruples=True)
 
 
-def solve_batch(a, b, c, chunk: int = CHUNK, progress=None) -> EquilibriumBatch:
+def solve_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = CHUNK,
+                progress: Callable[[int, int], None] | None = None) -> EquilibriumBatch:
     """Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c): the
     vectorized ``solve`` (module docstring).  Non-finite entries raise ``ValueError``.
     ``progress(done, total)`` is called after each chunk.  Batches of ``kernels.MIN_POINTS`` or
@@ -130,7 +135,8 @@ def solve_batch(a, b, c, chunk: int = CHUNK, progress=None) -> EquilibriumBatch:
     return EquilibriumBatch(a, b, c, n_roots, theta, degenerate, y, z, residual)
 
 
-def _solve_compiled(kernel, a, b, c, n_roots, theta, degenerate, y, z, residual) -> None:
+def _solve_compiled(kernel: Any, a: np.ndarray, b: np.ndarray, c: np.ndarray, n_roots: np.ndarray, theta: np.ndarray,
+                    degenerate: np.ndarray, y: np.ndarray, z: np.ndarray, residual: np.ndarray) -> None:
     """The compiled scalar solver per point (``kernels._solve_nb``: ``solve()`` bit for bit)
     into the given rows; the points it hands back (the companion-eigenvalue path of tiny ρ)
     are solved here by the scalar solver itself."""
@@ -159,7 +165,8 @@ class _Roots:
     degenerate: np.ndarray
 
 
-def _coefficients(a, b, c):
+def _coefficients(a: np.ndarray, b: np.ndarray, c: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """TrigPolynomial.from_abc for arrays: (rho, F0, F3, Gr, Gi); ρ = −1: no circle."""
     with np.errstate(over="ignore", invalid="ignore"):
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
@@ -178,7 +185,7 @@ def _coefficients(a, b, c):
     return rho, F0, F3, Gr, Gi
 
 
-def _newton2(s, p, q):
+def _newton2(s: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:
     for _ in range(2):
         dg = (3.0 * s + 2.0 * p) * s + q
         ok = dg != 0
@@ -186,7 +193,7 @@ def _newton2(s, p, q):
     return s
 
 
-def _critical_points(F3, Gr, Gi):
+def _critical_points(F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray) -> np.ndarray:
     """TrigPolynomial.critical_points for arrays: (M, 6) sorted θ in [0, 2π), +inf padded."""
     m = F3.size
     alpha = 1.5 * F3
@@ -232,12 +239,13 @@ def _critical_points(F3, Gr, Gi):
     return pts
 
 
-def _f(F0, F3, Gr, Gi, t):
+def _f(F0: np.ndarray, F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray, t: np.ndarray) -> np.ndarray:
     st = np.sin(t)
-    return F0 + F3 * st * (3.0 - 4.0 * st * st) - Gr * np.cos(t) + Gi * st
+    result: np.ndarray = F0 + F3 * st * (3.0 - 4.0 * st * st) - Gr * np.cos(t) + Gi * st
+    return result
 
 
-def _roots_chunk(a, b, c) -> _Roots:
+def _roots_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> _Roots:
     n_pts = a.size
     rho, F0, F3, Gr, Gi = _coefficients(a, b, c)
     n = np.zeros(n_pts, dtype=np.int64)
@@ -294,7 +302,8 @@ def _roots_chunk(a, b, c) -> _Roots:
     return _Roots(rho, n, theta, degenerate)
 
 
-def _halley(lo, hi, f_lo, F0, F3, Gr, Gi) -> np.ndarray:
+def _halley(lo: np.ndarray, hi: np.ndarray, f_lo: np.ndarray, F0: np.ndarray, F3: np.ndarray, Gr: np.ndarray,
+            Gi: np.ndarray) -> np.ndarray:
     """TrigPolynomial._bracketed_root on arrays of brackets: Halley's method kept inside each
     bracket (bisection when a step leaves it), the same start, steps and stopping rules."""
     lo, hi = lo.copy(), hi.copy()
@@ -302,7 +311,7 @@ def _halley(lo, hi, f_lo, F0, F3, Gr, Gi) -> np.ndarray:
     r = f_lo / (f_lo - _f(F0, F3, Gr, Gi, hi))
     t = lo + (hi - lo) * (0.5 - np.sin(np.arcsin(np.clip(1.0 - 2.0 * r, -1.0, 1.0)) / 3.0))
     eps = 4e-16 * np.maximum(1.0, np.abs(hi))
-    out = t.copy()
+    out: np.ndarray = t.copy()
     act = np.arange(t.size)
     for _ in range(100):
         if act.size == 0:
@@ -336,7 +345,8 @@ def _halley(lo, hi, f_lo, F0, F3, Gr, Gi) -> np.ndarray:
     return out
 
 
-def _attitudes(a, b, c, rho, theta, n):
+def _attitudes(a: np.ndarray, b: np.ndarray, c: np.ndarray, rho: np.ndarray, theta: np.ndarray,
+               n: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """spectral.equilibria_at for (N, 6) roots: y, z of each root's first quadruple member
     (the adjugate null vectors) and the residual of (2.1) and orthonormality."""
     y = np.full(theta.shape + (3,), np.nan)
@@ -363,7 +373,8 @@ def _attitudes(a, b, c, rho, theta, n):
     return y, z, res
 
 
-def _null_vector(m11, m22, m33, a, b, c):
+def _null_vector(m11: np.ndarray, m22: np.ndarray, m33: np.ndarray, a: np.ndarray, b: np.ndarray,
+                 c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """spectral._null_vector on arrays: the adjugate column with the largest diagonal entry."""
     A11, A22, A33 = m22 * m33 - a * a, m11 * m33 - b * b, m11 * m22 - c * c
     first = (A11 >= A22) & (A11 >= A33)

@@ -15,6 +15,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...errors import InputError
 from ..environment import CircularOrbit
@@ -53,7 +54,8 @@ class DimensionalSolution:
         return self.equilibria.count if self.status is Status.ISOLATED else 0
 
 
-def solve_dimensional(spacecraft: Spacecraft, torque_body, orbit: CircularOrbit | float) -> DimensionalSolution:
+def solve_dimensional(spacecraft: Spacecraft, torque_body: ArrayLike, orbit: CircularOrbit | float
+                      ) -> DimensionalSolution:
     """Every equilibrium attitude of ``spacecraft`` under gravity gradient + constant torque."""
     w0 = orbit.mean_motion if isinstance(orbit, CircularOrbit) else CircularOrbit(float(orbit)).mean_motion
     T = np.asarray(torque_body, dtype=float).reshape(3)
@@ -134,7 +136,7 @@ def _empty() -> EquilibriumSet:
     return EquilibriumSet(math.nan, math.nan, math.nan, np.empty((0, 3, 3)), np.empty(0, bool), np.empty(0), "body")
 
 
-def _result(sc: Spacecraft, T: np.ndarray, w0: float, abc, status: Status, eq: EquilibriumSet,
-            msg: str) -> DimensionalSolution:
+def _result(sc: Spacecraft, T: np.ndarray, w0: float, abc: tuple[float, float, float] | None, status: Status,
+            eq: EquilibriumSet, msg: str) -> DimensionalSolution:
     res = gravity_gradient_balance(eq.dcm, sc.inertia, T, w0) if eq.count else np.empty((0, 3))
     return DimensionalSolution(sc, T, w0, abc, status, eq, np.linalg.norm(res, axis=1), msg)

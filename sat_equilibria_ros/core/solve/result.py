@@ -5,10 +5,14 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from ..attitude import pitch_yaw_roll, quaternions_xyzw
+
+if TYPE_CHECKING:
+    from ..model import Spacecraft
 
 
 def equilibrium_residual(dcm: np.ndarray, a: float, b: float, c: float) -> np.ndarray:
@@ -22,7 +26,8 @@ def equilibrium_residual(dcm: np.ndarray, a: float, b: float, c: float) -> np.nd
     S = y * np.transpose(y, (0, 2, 1)) - 3.0 * (z * np.transpose(z, (0, 2, 1)))
     eq = np.abs(S[:, _ROW, _COL] - (a, b, c)).max(axis=1)
     ortho = np.abs(dcm @ np.transpose(dcm, (0, 2, 1)) - _EYE).max(axis=(1, 2))
-    return np.maximum(eq, ortho)
+    result: np.ndarray = np.maximum(eq, ortho)
+    return result
 
 
 _ROW = np.array([1, 0, 0])
@@ -81,3 +86,26 @@ class Status(str, enum.Enum):
     #: a solver could not prove its list complete (gyrostat homotopy without a certificate):
     #: the listed equilibria exist, others may be missing — an error, never "none"
     INCOMPLETE = "incomplete"
+
+
+class EquilibriumSolution(Protocol):
+    """What every dimensional solve answers with, whichever the solver: ``DimensionalSolution``
+    (seed 000) or the gyrostat's ``GyrostatSolution`` (seed 001) — the advisor's contract for a
+    solution (its DCMs in the user's body frame)."""
+
+    @property
+    def spacecraft(self) -> Spacecraft: ...
+    @property
+    def torque_body(self) -> np.ndarray: ...
+    @property
+    def mean_motion(self) -> float: ...
+    @property
+    def status(self) -> Status: ...
+    @property
+    def equilibria(self) -> EquilibriumSet: ...
+    @property
+    def torque_residual(self) -> np.ndarray: ...
+    @property
+    def message(self) -> str: ...
+    @property
+    def count(self) -> int: ...

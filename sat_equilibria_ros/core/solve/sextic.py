@@ -137,7 +137,8 @@ def _jacobian(w: np.ndarray) -> np.ndarray:
 
 def _residual(w: np.ndarray, a: float, b: float, c: float) -> np.ndarray:
     """Residual (k, 6) of (2.1)+(2.2); F is quadratic so F = J(w) w / 2 - k."""
-    return 0.5 * (_jacobian(w) @ w[..., None])[..., 0] - np.array([a, b, c, 1.0, 1.0, 0.0])
+    result: np.ndarray = 0.5 * (_jacobian(w) @ w[..., None])[..., 0] - np.array([a, b, c, 1.0, 1.0, 0.0])
+    return result
 
 
 def _newton(w: np.ndarray, a: float, b: float, c: float, steps: int) -> np.ndarray:
@@ -252,4 +253,5 @@ def _dedup(R: np.ndarray) -> np.ndarray:
     if same.sum() == len(R):  # only the diagonal: nothing to drop
         return R
     keep = ~(same & (np.arange(len(R))[:, None] < np.arange(len(R)))).any(0)
-    return R[keep]
+    result: np.ndarray = R[keep]
+    return result

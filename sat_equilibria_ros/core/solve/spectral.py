@@ -262,7 +262,7 @@ def equilibria_at(a: float, b: float, c: float, rho: float, thetas: list[float])
     positive.  Scalar code: k ≤ 6 and this is the hot path of every solve.  The residual is
     that of ``equilibrium_residual``: (2.1) and orthonormality, the same for all four signs.
     """
-    rows: list[tuple] = []
+    rows: list[tuple[tuple[float, float, float], ...]] = []  # DCMs as rows X, Y, Z
     residuals: list[float] = []
     for t in thetas:
         cu, sw = rho * math.cos(t) * _INV_SQRT2, rho * math.sin(t) * _INV_SQRT6

@@ -20,6 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..attitude import rotation_angle
 from ..regions import classify_batch
@@ -48,7 +49,8 @@ class Nominal:
         return None if self.target is None else self.solution.equilibria.dcm[self.target]
 
 
-def nominal(model: UncertaintyModel, attitude_dcm=None, target_dcm=None) -> Nominal:
+def nominal(model: UncertaintyModel, attitude_dcm: ArrayLike | None = None, target_dcm: ArrayLike | None = None
+            ) -> Nominal:
     """The nominal advice (module docstring).  ``target_dcm``: the target in force (matched to
     the nearest nominal equilibrium); else the stable one nearest ``attitude_dcm`` (identity)."""
     sol = solve_dimensional(model.spacecraft, model.torque_nm, model.mean_motion)

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
 from ...errors import InputError
@@ -38,7 +39,7 @@ STATUS = ("ok", "not_positive_definite", "triangle_inequality", "equal_moments",
 OK, NOT_POSITIVE, TRIANGLE, EQUAL, BAD_RATE, BAD_DAMPING = range(6)
 
 
-def _matrix(value, shape: tuple[int, ...], what: str) -> np.ndarray:
+def _matrix(value: ArrayLike, shape: tuple[int, ...], what: str) -> np.ndarray:
     m = np.asarray(value, dtype=float)
     if m.shape != shape or not np.all(np.isfinite(m)):
         raise InputError(f"{what} must be a finite array of shape {shape}, got {np.asarray(value).tolist()}")
@@ -53,17 +54,19 @@ def _covariance_root(cov: np.ndarray, what: str) -> np.ndarray:
     lam, V = np.linalg.eigh(0.5 * (cov + cov.T))
     if lam[0] < -1e-12 * max(scale, 1e-300):
         raise InputError(f"{what} must be positive semidefinite (eigenvalues {lam.tolist()})")
-    return V * np.sqrt(np.maximum(lam, 0.0))
+    result: np.ndarray = V * np.sqrt(np.maximum(lam, 0.0))
+    return result
 
 
 def _right(M: np.ndarray, C: np.ndarray) -> np.ndarray:
     """M @ C for a stack M (..., k) and a small constant C (k, m): one BLAS call on the
     flattened stack (numpy's batched matmul is slow for such tiny matrices)."""
     M = np.ascontiguousarray(M)
-    return np.dot(M.reshape(-1, M.shape[-1]), C).reshape(M.shape[:-1] + (C.shape[1],))
+    result: np.ndarray = np.dot(M.reshape(-1, M.shape[-1]), C).reshape(M.shape[:-1] + (C.shape[1],))
+    return result
 
 
-def _sigma(value, what: str) -> float:
+def _sigma(value: float, what: str) -> float:
     v = float(value)
     if not (np.isfinite(v) and v >= 0.0):
         raise InputError(f"{what} must be a finite number ≥ 0, got {value!r}")
@@ -201,7 +204,7 @@ class Samples:
         A, B, C = self.moments[:, 0], self.moments[:, 1], self.moments[:, 2]
         s = (self.mean_motion ** 2)[:, None] * np.stack((C - B, A - C, B - A), axis=1)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            abc = Tp / s
+            abc: np.ndarray = Tp / s
         bad = (self.status != OK) | ~np.isfinite(abc).all(axis=1)
         abc[bad] = np.nan
         return abc

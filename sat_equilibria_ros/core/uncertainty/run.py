@@ -9,8 +9,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..regions import region_label
 from .evaluate import Evaluated, Nominal, evaluate, nominal
@@ -52,14 +54,15 @@ def run_chunk(chunk: tuple[int, int], job: Job) -> tuple[Tally, Samples, Evaluat
     return Tally.of(ev), samples, ev
 
 
-def make_job(model: UncertaintyModel, samples: int, seed: int = 0, attitude_dcm=None, target_dcm=None,
+def make_job(model: UncertaintyModel, samples: int, seed: int = 0, attitude_dcm: ArrayLike | None = None,
+             target_dcm: ArrayLike | None = None,
              regions_only: bool = False, chunk: int = CHUNK) -> Job:
     if samples < 1 or chunk < 1:
         raise ValueError("samples and chunk must be ≥ 1")
     return Job(model, nominal(model, attitude_dcm, target_dcm), int(seed), int(samples), int(chunk), regions_only)
 
 
-def report(job: Job, tally: Tally, fold_sigma: float | None = None) -> dict:
+def report(job: Job, tally: Tally, fold_sigma: float | None = None) -> dict[str, Any]:
     """The run's JSON summary: the nominal advice, the probabilities (``summary.summarize``)
     and the fold margin in sigma (``margin.fold_margin_sigma``, computed unless given)."""
     nom = job.nominal
@@ -80,7 +83,7 @@ def report(job: Job, tally: Tally, fold_sigma: float | None = None) -> dict:
 
 
 def monte_carlo(job: Job, progress: Callable[[int, int], None] | None = None,
-                keep: Callable[[int, Samples, Evaluated], None] | None = None) -> tuple[Tally, dict]:
+                keep: Callable[[int, Samples, Evaluated], None] | None = None) -> tuple[Tally, dict[str, Any]]:
     """Every chunk of ``job`` in this process, in order: (the merged tally, the report).
     ``keep(index, samples, evaluated)`` sees each chunk's per-sample results."""
     tally = Tally()

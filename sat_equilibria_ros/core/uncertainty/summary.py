@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -80,16 +81,16 @@ class Tally:
         return float(ANGLE_EDGES[i] + frac * (ANGLE_EDGES[i + 1] - ANGLE_EDGES[i]))
 
 
-def _prob(k: int, n: int) -> dict:
+def _prob(k: int, n: int) -> dict[str, Any]:
     p, lo, hi = wilson(k, n)
     return {"p": p, "low": lo, "high": hi, "k": int(k), "n": int(n)}
 
 
-def summarize(tally: Tally, nominal_count: int | None, has_target: bool) -> dict:
+def summarize(tally: Tally, nominal_count: int | None, has_target: bool) -> dict[str, Any]:
     """JSON-ready summary: P(count = k) for every k seen, P(nominal region), P(the target
     continues), P(it continues and is asymptotically stable), angle quantiles (deg)."""
     n = tally.usable
-    out: dict = {
+    out: dict[str, Any] = {
         "samples": tally.samples, "usable": n,
         "unusable": {STATUS[i]: int(tally.status[i]) for i in range(1, len(STATUS)) if tally.status[i]},
         "p_count": {str(k): _prob(int(tally.counts[k]), n) for k in range(25) if tally.counts[k]},
