@@ -97,8 +97,9 @@ PARAMETERS: dict[str, ParameterSpec] = dict([
                                      "bisections, ~30-200 ms; a forecast cut by the cap is incomplete: not reused, "
                                      "and WARN if it could not rule out losing the target), ms", 1.0, 60_000.0),
     _p("mcap.enabled", False, "record every input and output to MCAP", read_only=True),
-    _p("mcap.path", "out/advisor", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; an existing, non-empty "
-                                   "DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
+    _p("mcap.path", "", "bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; empty: "
+                        "$ROS_HOME/sat_equilibria_ros/[<namespace>_]advisor, ROS_HOME defaulting to ~/.ros; an "
+                        "existing, non-empty DIR is not overwritten: DIR_<UTC stamp> instead)", read_only=True),
     _p("mcap.flush_period_s", 1.0, "MCAP flush period, s", 0.01, 3600.0, read_only=True),
     _p("mcap.max_file_mb", 64.0, "rotate MCAP files at this size, MB", 0.01, 1e6, read_only=True),
 ])
