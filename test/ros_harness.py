@@ -62,7 +62,9 @@ class Harness:
             self.spin_until(lambda: self.pub_torque.get_subscription_count() > 0
                             and self.probe.count_publishers("classification") > 0, timeout=10.0)
 
-    def spin_until(self, predicate, timeout: float = 5.0) -> bool:
+    def spin_until(self, predicate, timeout: float = 20.0) -> bool:
+        """Spin until ``predicate()`` holds; False after ``timeout`` s (generous: a deadline for
+        something that must happen, on a loaded machine, not a measure of how fast it does)."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if predicate():
@@ -71,6 +73,8 @@ class Harness:
         return predicate()
 
     def spin_for(self, seconds: float) -> None:
+        """Spin for a fixed time: only to pace inputs or to show that something does *not*
+        happen — after the event that would have caused it has been seen to be processed."""
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             self.executor.spin_once(timeout_sec=0.01)

@@ -318,14 +318,14 @@ sys.path.insert(0, sys.argv[2])
 from test.logs.test_recorder import TOPICS, sample
 from sat_equilibria_ros.logs.recorder import McapRecorder
 
-rec = McapRecorder(sys.argv[1], flush_period_s=0.2)
+rec = McapRecorder(sys.argv[1], flush_period_s=1.0)  # (batch B below must be written within it: a loaded machine)
 for topic, (cls, qos) in TOPICS.items():
     rec.add_topic(topic, cls, qos)
 for i in range(10):                      # batch A, then an explicit flush
     rec.write("/equilibria", sample("/equilibria", i), 100 + i)
     rec.write("/diagnostics", sample("/diagnostics", i), 100 + i)
 rec.flush()
-time.sleep(0.3)                          # past flush_period_s: the next write flushes by itself
+time.sleep(1.1)                          # past flush_period_s: the next write flushes by itself
 rec.write("/torque", sample("/torque", 0), 200)
 for i in range(5):                       # batch B: within flush_period_s of that flush, not flushed
     rec.write("/torque", sample("/torque", i + 1), 300 + i)

@@ -20,6 +20,7 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
                  "stale_timeout_s": 0.0})
     try:
         now = lambda: h.node.get_clock().now().nanoseconds / 1e9  # noqa: E731 (stamps on the node's clock)
+        rejections = lambda: sum(h.node.rejected.values())  # noqa: E731
         h.send_inertia(J, now())
         h.send_torque(T, now())
         assert h.spin_until(lambda: h.received["target_attitude"], timeout=20)
@@ -28,23 +29,30 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
             h.send_torque(T * (1.0 + 0.05 * k), now())
             h.spin_for(0.02)
         # rejected inputs: non-finite, wrong frame, far in the future
-        h.send_torque([np.nan, 0.0, 0.0], now())
-        h.send_torque(T, now(), frame="map")
-        h.send_torque(T, now() + 1e5)
-        h.spin_for(0.2)
+        # (each taken in a turn of its own: inputs that arrive in one turn are conflated to the newest)
+        for k, (value, frame, ahead) in enumerate((([np.nan, 0.0, 0.0], "base_link", 0.0), (T, "map", 0.0),
+                                                   (T, "base_link", 1e5))):
+            h.send_torque(value, now() + ahead, frame=frame)
+            assert h.spin_until(lambda: rejections() == k + 1)
         for name, value in (("damping", 0.02), ("hysteresis_deg", 5.0), ("future_stamp_tolerance_s", 0.5)):
             assert h.node.set_parameters([Parameter(name, value=value)])[0].successful
+            n = h.node.received["/disturbance_torque"]
             h.send_torque(T * 1.5, now())
-            h.spin_for(0.15)
+            assert h.spin_until(lambda: h.node.received["/disturbance_torque"] == n + 1 and h.node.idle)
         assert h.node.set_parameters([Parameter("body_frame_id", value="body")])[0].successful
+        n = h.node.received["/disturbance_torque"]
         h.send_torque(T, now())  # still in the old frame: rejected
-        h.spin_for(0.2)
+        assert h.spin_until(lambda: h.node.received["/disturbance_torque"] == n + 1 and h.node.idle)
+        assert "is not body_frame_id 'body'" in h.node.last_rejection
         h.send_inertia(J, now(), frame="body")
         h.send_torque(T * 1.2, now(), frame="body")
         assert h.spin_until(lambda: h.node.idle and h.received["target_attitude"]
                             and not is_no_target(h.received["target_attitude"][-1]), timeout=20)
-        h.spin_for(1.2)  # a health status with the final counts
-        rejected = sum(h.node.rejected.values())
+        rejected = rejections()
+        n = len(h.received["/diagnostics"])  # a health status with the final counts, recorded
+        assert h.spin_until(lambda: any(kv.key == "rejected_total" and kv.value == str(rejected)
+                                        for arr in h.received["/diagnostics"][n:] for st in arr.status
+                                        for kv in st.values))
         decisions = h.node.loop.decisions
     finally:
         h.close()

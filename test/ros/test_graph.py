@@ -14,6 +14,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -38,7 +39,7 @@ from .test_node_hardening import expected_stable
 SHIPPED_DAMPING = 5.0e-3  # config/microsat_500km.yaml
 
 
-def _latched(node: Node, executor, msg_type, topic: str, timeout: float = 5.0):
+def _latched(node: Node, executor, msg_type, topic: str, timeout: float = 20.0):
     got: list = []
     sub = node.create_subscription(msg_type, topic, got.append, LATCHED_QOS)
     deadline = time.monotonic() + timeout
@@ -91,8 +92,9 @@ def test_two_advisors_in_two_namespaces_side_by_side():
         pubs = {ns: (probe.create_publisher(InertiaStamped, f"{ns}/inertia", PUBLISHER_QOS),
                      probe.create_publisher(Vector3Stamped, f"{ns}/disturbance_torque", PUBLISHER_QOS))
                 for ns in advisors}
-        deadline = time.monotonic() + 10
-        while any(p.get_subscription_count() == 0 for ps in pubs.values() for p in ps) and time.monotonic() < deadline:
+        deadline = time.monotonic() + 30
+        while any(p.get_subscription_count() == 0 for ps in pubs.values() for p in ps):
+            assert time.monotonic() < deadline, "the advisors' inputs never matched"
             executor.spin_once(timeout_sec=0.02)
         for ns, inertia in (("/sat1", J), ("/sat2", J2)):
             m = InertiaStamped(inertia=inertia_to_msg(inertia))
@@ -109,12 +111,11 @@ def test_two_advisors_in_two_namespaces_side_by_side():
             assert float(np.min(rotation_angle(stable, dcm_from_quaternion_xyzw(target_from_msg(msg))))) < 1e-9
             targets[ns] = target_from_msg(msg)
         assert not np.allclose(targets["/sat1"], targets["/sat2"])  # two spacecraft, two answers
-        deadline = time.monotonic() + 4
-        while time.monotonic() < deadline:
+        wanted = {f"{ns}/equilibrium_advisor: {what}" for ns in advisors for what in ("health", "classification")}
+        deadline = time.monotonic() + 30
+        while not wanted <= {s.name for s in statuses}:
+            assert time.monotonic() < deadline, wanted - {s.name for s in statuses}
             executor.spin_once(timeout_sec=0.05)
-        names = {s.name for s in statuses}
-        for ns in advisors:
-            assert {f"{ns}/equilibrium_advisor: health", f"{ns}/equilibrium_advisor: classification"} <= names
     finally:
         for n in (*advisors.values(), probe):
             n.destroy_node()
@@ -128,7 +129,10 @@ def test_a_best_effort_sensor_data_estimator_connects():
         torque = h.probe.create_publisher(Vector3Stamped, "disturbance_torque", qos_profile_sensor_data)
         inertia = h.probe.create_publisher(InertiaStamped, "inertia", qos_profile_sensor_data)
         assert h.spin_until(lambda: torque.get_subscription_count() > 0 and inertia.get_subscription_count() > 0)
-        h.spin_for(0.3)
+        # best effort: what is sent before the node's side of discovery completes is lost
+        subs = h.node._input_subscriptions
+        assert h.spin_until(lambda: subs["/inertia"].get_publisher_count() == 2
+                            and subs["/disturbance_torque"].get_publisher_count() == 2)
         m = InertiaStamped(inertia=inertia_to_msg(J))
         m.header.stamp, m.header.frame_id = stamp(1.0), "base_link"
         inertia.publish(m)
@@ -155,9 +159,11 @@ def test_qos_is_set_by_qos_overrides_parameters():
         assert [i.qos_profile.reliability for i in infos if i.node_name == "equilibrium_advisor"] == [
             ReliabilityPolicy.RELIABLE]
         # a reliable subscription now refuses a best-effort estimator (incompatible QoS) and takes a reliable one
+        refused: list = []
         best_effort = h.probe.create_publisher(Vector3Stamped, "disturbance_torque",
-                                               QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
-        h.spin_for(1.0)
+                                               QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT),
+                                               event_callbacks=PublisherEventCallbacks(incompatible_qos=refused.append))
+        assert h.spin_until(lambda: refused)  # the match was tried, and refused
         assert best_effort.get_subscription_count() == 0 and h.pub_torque.get_subscription_count() == 1
         # the recorded QoS is the one in force
         assert h.node._recorded_topics and any(
@@ -183,7 +189,7 @@ def test_the_classification_is_on_diagnostics_for_diagnostic_tools():
         # repeated with the 1 Hz health (diagnostic_aggregator marks a silent status stale)
         n = len(h.received["/diagnostics"])
         assert h.spin_until(lambda: any(st.name.endswith("classification") for arr in h.received["/diagnostics"][n:]
-                                        for st in arr.status), timeout=3.0)
+                                        for st in arr.status))
         assert all(st.hardware_id == "microsat-A" for arr in h.received["/diagnostics"] for st in arr.status)
     finally:
         h.close()
@@ -236,6 +242,7 @@ def test_the_managed_advisor_follows_its_lifecycle(tmp_path):
         assert h.spin_until(lambda: late) and is_no_target(late[-1])
         assert values(h.received["classification"][-1])["status"] == "inactive"
         h.send_torque(T * 1.01, 3.0)
+        assert h.spin_until(lambda: h.node.state.torque.stamp_ns == 3_000_000_000)  # taken
         h.spin_for(0.3)
         assert is_no_target(h.received["target_attitude"][-1])  # inactive: still nothing
         assert m.transition(Transition.TRANSITION_CLEANUP) and m.state() == "unconfigured"

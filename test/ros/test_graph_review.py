@@ -29,6 +29,7 @@ from sat_equilibria_ros.ros.node import LATCHED_QOS
 from ..ros_harness import Harness, stamp
 from .test_graph import _Manager
 from .test_node import DAMPING, J, T, values
+from .test_node_review import _lines_of
 
 
 def test_a_latched_inertia_published_before_the_node_arrives_with_the_overrides():
@@ -63,7 +64,7 @@ def test_a_latched_inertia_published_before_the_node_arrives_with_the_overrides(
 def _late(h: Harness, msg_type, topic: str):
     got: list = []
     sub = h.probe.create_subscription(msg_type, topic, got.append, LATCHED_QOS)
-    assert h.spin_until(lambda: got, timeout=5)
+    assert h.spin_until(lambda: got)
     h.probe.destroy_subscription(sub)
     return got[-1]
 
@@ -84,7 +85,7 @@ def test_a_stale_withdrawal_clears_the_markers_and_the_plotted_target():
         h.send_torque(T, 2.0)
         assert h.spin_until(lambda: h.received["target_attitude"])
         assert any(m.ns == "target" for m in _late(h, MarkerArray, "equilibria_markers").markers)
-        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]), timeout=5)
+        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]))
         _assert_cleared(h)
     finally:
         h.close()
@@ -101,7 +102,16 @@ def test_deactivate_and_shutdown_withdraw_and_inactive_records_nothing_unpublish
             assert m.transition(Transition.TRANSITION_CLEANUP) and m.transition(Transition.TRANSITION_CONFIGURE)
         assert len(h.node._managed_entities) == managed
         assert h.spin_until(lambda: h.pub_torque.get_subscription_count() > 0, timeout=10)
-        h.spin_for(1.5)  # inactive: /diagnostics is not published, so not recorded either
+        # inactive: /diagnostics is not published, so not recorded either (over two of its periods)
+        fired: list = []
+        slow = {t: t.callback for t in h.node.timers if t.timer_period_ns >= 500_000_000}  # the 1 Hz health
+        for t, inner in slow.items():
+            t.callback = lambda t=t, inner=inner: (fired.append(t), inner())
+        try:
+            assert h.spin_until(lambda: len(fired) >= 2)
+        finally:
+            for t, inner in slow.items():
+                t.callback = inner
         assert m.transition(Transition.TRANSITION_ACTIVATE)
         h.send_inertia(J, 1.0)
         h.send_torque(T, 2.0)
@@ -151,11 +161,12 @@ def test_an_override_for_a_topic_the_node_does_not_have_is_said(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "sat_equilibria_ros.ros.node", "--ros-args", "-r", "__ns:=/sat1",
                              "-p", "qos_overrides./disturbance_torque.subscription.reliability:=reliable"],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=tmp_path)
+    said = "qos_overrides./disturbance_torque.subscription.reliability matches no publisher or subscription"
     try:
-        import time
-        time.sleep(3.0)
+        lines = _lines_of(proc.stdout)
+        assert lines.wait_for("started ", timeout=120), lines.text()[-800:]
         proc.send_signal(signal.SIGINT)
-        out, _ = proc.communicate(timeout=30)
+        assert proc.wait(timeout=30) == 0
     finally:
         proc.kill()
-    assert "qos_overrides./disturbance_torque.subscription.reliability matches no publisher or subscription" in out
+    assert lines.wait_for(said, timeout=10), lines.text()[-800:]

@@ -61,8 +61,8 @@ def test_happy_path_publishes_what_the_core_computes(h):
 
 def test_nothing_but_diagnostics_before_the_first_valid_torque_and_inertia(h):
     h.send_torque(T, 1.0)
-    assert h.spin_until(lambda: h.received["/diagnostics"], timeout=3.0)
-    h.spin_for(0.3)
+    assert h.spin_until(lambda: h.received["/diagnostics"] and h.node.received["/disturbance_torque"] == 1)
+    h.spin_for(0.3)  # (a target it would have published would be on its way)
     assert not h.received["target_attitude"] and not h.received["equilibria"]
     assert not h.received["classification"]
     health = h.received["/diagnostics"][-1].status[0]
@@ -133,7 +133,7 @@ def test_bad_inputs_are_rejected_counted_and_the_last_good_state_kept(h, bad):
     expected = engine.advise(engine.spacecraft(J), T, np.eye(3)).target_quaternion_xyzw
     np.testing.assert_allclose(q_of(h.received["target_attitude"][-1]), expected, atol=1e-12)
     assert h.spin_until(lambda: any(kv.key.startswith("rejected:") for arr in h.received["/diagnostics"]
-                                    for kv in arr.status[0].values), timeout=3.0)
+                                    for kv in arr.status[0].values))
 
 
 def test_torque_beyond_the_existence_bound_gives_error_and_withdraws_the_target(h):

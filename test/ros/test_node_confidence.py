@@ -117,7 +117,7 @@ def test_an_input_during_the_monte_carlo_is_answered_before_it_ends():
         assert h.spin_until(lambda: h.received["target_attitude"] and h.node._confidence_job is not None)
         n = len(h.received["target_attitude"])
         h.send_torque(T * 1.001, 3.0)
-        assert h.spin_until(lambda: len(h.received["target_attitude"]) > n, timeout=5)
+        assert h.spin_until(lambda: len(h.received["target_attitude"]) > n)
         assert h.received["target_attitude"][-1].header.stamp.sec == 3
         assert h.node._confidence_job is not None  # still running: the target did not wait for it
         assert not any(values(s).get("p_region") for s in h.received["classification"])

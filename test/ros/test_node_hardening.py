@@ -184,7 +184,7 @@ def test_a_far_future_stamp_is_rejected_and_a_clock_reset_does_not_lock_a_topic(
 def test_use_sim_time_without_clock_keeps_diagnostics_coming_and_says_why():
     h = Harness({"use_sim_time": True})
     try:
-        assert h.spin_until(lambda: diagnostics_with(h, lambda st: "no /clock" in st.message), timeout=8.0)
+        assert h.spin_until(lambda: diagnostics_with(h, lambda st: "no /clock" in st.message), timeout=20.0)
         assert len(h.received["/diagnostics"]) >= 2  # the 1 Hz health does not freeze
     finally:
         h.close()
@@ -198,12 +198,13 @@ def test_stale_torque_withdraws_the_target_and_a_fresh_one_restores_it():
         assert h.spin_until(lambda: h.received["target_attitude"])
         assert not is_no_target(h.received["target_attitude"][-1])
         # inertia and torque stop: after the timeout the target is withdrawn, the classification STALE
-        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]), timeout=4.0)
+        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]))
         assert h.spin_until(lambda: h.received["classification"][-1].level == DiagnosticStatus.STALE)
         assert "stale" in h.received["classification"][-1].message
         n = len(h.received["target_attitude"])
         h.send_attitude([0.0, 0.0, 0.0, 1.0], 3.0)  # an attitude alone does not revive stale advice
-        h.spin_for(0.3)
+        assert h.spin_until(lambda: h.node.received["/attitude"] == 1 and h.node.idle)  # taken, decided on
+        h.spin_for(0.3)  # (what it would have published would be on its way)
         assert len(h.received["target_attitude"]) == n
         h.send_inertia(J, 4.0)
         h.send_torque(T, 4.0)
@@ -237,10 +238,11 @@ def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_l
         for k in range(extra):
             h.send_torque(T * (1 + 1e-4 * k), 10.0 + k * 1e-4)
         assert h.spin_until(lambda: h.node.received.get("/disturbance_torque") == n + 1 + INPUT_DEPTH, timeout=20.0)
-        h.spin_for(0.2)
+        assert h.spin_until(lambda: h.node.lost["/disturbance_torque"] == extra - INPUT_DEPTH)
+        h.spin_for(0.2)  # and no more
         assert h.node.lost["/disturbance_torque"] == extra - INPUT_DEPTH
         assert h.spin_until(lambda: diagnostics_with(
-            h, lambda st: "lost" in st.message and st.level == DiagnosticStatus.WARN), timeout=3.0)
+            h, lambda st: "lost" in st.message and st.level == DiagnosticStatus.WARN))
     finally:
         h.close()
     logged = sum(1 for f in sorted((tmp_path / "b").glob("*.mcap"))
@@ -250,8 +252,11 @@ def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_l
 
 # --------------------------------------------------------------------------- 9.5 recording failures
 
-@pytest.mark.parametrize("path", ["/proc/sat_equilibria_test/advisor", "FILE_AS_PARENT", ""])
-def test_an_unwritable_log_path_still_advises_and_says_recording_is_off(tmp_path, path):
+@pytest.mark.parametrize("path", ["/proc/sat_equilibria_test/advisor", "FILE_AS_PARENT", "UNDER_ROS_HOME"])
+def test_an_unwritable_log_path_still_advises_and_says_recording_is_off(tmp_path, path, monkeypatch):
+    if path == "UNDER_ROS_HOME":  # an empty mcap.path records under $ROS_HOME: here an unwritable one
+        monkeypatch.setenv("ROS_HOME", "/proc/sat_equilibria_test")
+        path = ""
     if path == "FILE_AS_PARENT":
         (tmp_path / "afile").write_text("x")
         path = str(tmp_path / "afile" / "advisor")
@@ -261,7 +266,7 @@ def test_an_unwritable_log_path_still_advises_and_says_recording_is_off(tmp_path
         assert h.node.recorder is None
         assert h.spin_until(lambda: diagnostics_with(
             h, lambda st: st.name.endswith("recording") and st.level == DiagnosticStatus.ERROR
-            and "recording off" in st.message), timeout=3.0)
+            and "recording off" in st.message))
     finally:
         h.close()
 
@@ -298,15 +303,14 @@ def _check_suspend_and_resume(h: Harness, make_full, make_space, files_glob) -> 
     for k in range(30):
         h.send_torque(T * (1 + 1e-3 * k), 3.0 + k)
         h.spin_for(0.02)
-    assert h.spin_until(lambda: h.node.recorder.error is not None, timeout=5.0)
+    assert h.spin_until(lambda: h.node.recorder.error is not None)
     assert h.spin_until(lambda: diagnostics_with(h, lambda st: st.name.endswith("recording")
                                                  and st.level == DiagnosticStatus.ERROR
-                                                 and "suspended" in st.message and "retrying" in st.message),
-                        timeout=3.0)
+                                                 and "suspended" in st.message and "retrying" in st.message))
     assert not is_no_target(h.received["target_attitude"][-1])  # advising goes on
     n_files = len(h.node.recorder.files)
     make_space()
-    assert h.spin_until(lambda: h.node.recorder.error is None, timeout=5.0)
+    assert h.spin_until(lambda: h.node.recorder.error is None)
     assert len(h.node.recorder.files) == n_files + 1
     h.send_torque(T, 100.0)
     assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec == 100)

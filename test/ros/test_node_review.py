@@ -56,16 +56,24 @@ def test_a_negative_clock_message_does_not_kill_the_node_process():
     node = Node("hostile_clock", context=ctx)
     try:
         clock = node.create_publisher(Clock, "/clock", 10)
-        deadline = time.monotonic() + 30
-        while clock.get_subscription_count() == 0 and time.monotonic() < deadline:
+        deadline = time.monotonic() + 60
+        while clock.get_subscription_count() == 0:
+            assert time.monotonic() < deadline and proc.poll() is None, "the node never subscribed to /clock"
             time.sleep(0.05)
         from builtin_interfaces.msg import Time
 
-        for sec in (5, -1, -7, 6):
-            clock.publish(Clock(clock=Time(sec=sec)))
-            time.sleep(0.2)
-        time.sleep(1.0)
-        assert proc.poll() is None, proc.stderr.read()[-800:]
+        # until the node took a negative one (its one line: what is published before its side of
+        # discovery completes never reaches it), then a good one; then it goes on: it still advises
+        lines = _lines_of(proc.stderr)
+        while True:
+            for sec in (5, -1, -7):
+                clock.publish(Clock(clock=Time(sec=sec)))
+            if lines.wait_for("the node goes on", timeout=1.0):
+                break
+            assert time.monotonic() < deadline and proc.poll() is None, lines.text()[-800:]
+        clock.publish(Clock(clock=Time(sec=6)))
+        targets = _advice_from(ctx, node, domain)
+        assert targets and not is_no_target(targets[-1]) and proc.poll() is None, lines.text()[-800:]
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
@@ -74,17 +82,72 @@ def test_a_negative_clock_message_does_not_kill_the_node_process():
     assert proc.returncode == 0
 
 
+class _lines_of:
+    """The lines of a text stream, read by a thread; ``wait_for`` a line containing a text."""
+
+    def __init__(self, stream) -> None:
+        import threading
+
+        self.lines: list[str] = []
+        self._new = threading.Condition()
+        threading.Thread(target=self._read, args=(stream,), daemon=True).start()
+
+    def _read(self, stream) -> None:
+        for line in stream:
+            with self._new:
+                self.lines.append(line)
+                self._new.notify_all()
+
+    def wait_for(self, text: str, timeout: float) -> bool:
+        with self._new:
+            return self._new.wait_for(lambda: any(text in line for line in self.lines), timeout=timeout)
+
+    def text(self) -> str:
+        return "".join(self.lines)
+
+
+def _advice_from(ctx, node, domain: int) -> list:
+    """An inertia and a torque to the node process (repeated until it answers: best effort),
+    and the targets it published within a generous deadline."""
+    from geometry_msgs.msg import InertiaStamped, QuaternionStamped
+    from rclpy.executors import SingleThreadedExecutor
+
+    from msg_adapters import inertia_to_msg
+    from sat_equilibria_ros.ros.qos import LATCHED_QOS
+
+    got: list = []
+    node.create_subscription(QuaternionStamped, "target_attitude", got.append, LATCHED_QOS)
+    p_i = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
+    p_t = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
+    j = InertiaStamped(inertia=inertia_to_msg(J))
+    j.header.stamp, j.header.frame_id = stamp(1.0), "base_link"
+    t = Vector3Stamped(vector=vector_to_msg(T))
+    t.header.stamp, t.header.frame_id = stamp(2.0), "base_link"
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    deadline = time.monotonic() + 60
+    while not got and time.monotonic() < deadline:
+        p_i.publish(j)
+        p_t.publish(t)
+        retry = time.monotonic() + 1.0
+        while not got and time.monotonic() < retry:
+            ex.spin_once(timeout_sec=0.05)
+    ex.remove_node(node)
+    return got
+
+
 def test_a_solve_deferred_before_a_clock_reset_still_happens():
     h, clock = _sim_harness(max_rate_hz=1.0)
     try:
         _set_clock(h, clock, 100.0)
         start(h, 99.0, 100.0)
+        n = h.node.received["/disturbance_torque"]
         h.send_torque(T * 1.5, 100.5)  # within the 1 s rate period: deferred
-        h.spin_for(0.2)
+        assert h.spin_until(lambda: h.node.received["/disturbance_torque"] == n + 1)
         assert not h.node.idle
         _set_clock(h, clock, 5.0)  # the simulation restarts before the period is over
         assert h.spin_until(lambda: h.node.idle and _target_is_stable_for(h.received["target_attitude"][-1],
-                                                                          J, T * 1.5), timeout=5.0)
+                                                                          J, T * 1.5))
     finally:
         h.close()
 
@@ -98,11 +161,11 @@ def test_inputs_go_stale_after_a_clock_reset_too():
         for t in range(6, 20):
             _set_clock(h, clock, float(t))
             h.spin_for(0.05)
-        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]), timeout=4.0)
+        assert h.spin_until(lambda: is_no_target(h.received["target_attitude"][-1]))
         assert h.spin_until(lambda: h.received["classification"][-1].level == DiagnosticStatus.STALE)
         n = len(h.received["/diagnostics"])
         assert h.spin_until(lambda: any(st.name.endswith("health") for arr in h.received["/diagnostics"][n:]
-                                        for st in arr.status), timeout=3.0)
+                                        for st in arr.status))
         health = [st for arr in h.received["/diagnostics"] for st in arr.status if st.name.endswith("health")][-1]
         assert all(not kv.value.startswith("-") for kv in health.values if kv.key.endswith("_age_s"))
     finally:
@@ -175,7 +238,7 @@ def test_a_megabyte_frame_id_is_quoted_short(h):
     h.send_torque(T, 3.0, frame="x" * 1_000_000)
     assert h.spin_until(lambda: h.node.rejected.get("/disturbance_torque") == 1)
     assert len(h.node.last_rejection) < 600
-    assert h.spin_until(lambda: len(h.received["/diagnostics"]) > 2, timeout=4.0)
+    assert h.spin_until(lambda: len(h.received["/diagnostics"]) > 2)
     assert max(len(kv.value) for arr in h.received["/diagnostics"] for st in arr.status for kv in st.values) < 600
 
 
@@ -194,14 +257,18 @@ def test_a_steady_input_keeps_refreshing_the_target_stamp(h):
     for k in range(3, 8):
         h.send_torque(T, float(k))  # the same value, newer stamps
         assert h.spin_until(lambda: h.received["target_attitude"][-1].header.stamp.sec == k)
-    n = len(h.received["target_attitude"])
+    n, taken = len(h.received["target_attitude"]), h.node.received["/disturbance_torque"]
     h.send_torque(T, 7.0)  # the same message again: nothing new to say
-    h.spin_for(0.3)
+    assert h.spin_until(lambda: h.node.received["/disturbance_torque"] == taken + 1 and h.node.idle)
+    h.spin_for(0.3)  # (a target it would have published would be on its way)
     assert len(h.received["target_attitude"]) == n
 
 
 def test_a_publisher_that_comes_and_goes_causes_no_false_losses(h):
+    # (taken: decided on, or superseded by a newer one that arrived in the same turn)
+    taken = lambda: h.node.received["/disturbance_torque"] + h.node.loop.superseded["/disturbance_torque"]  # noqa: E731
     start(h)
+    n0 = taken()
     for k in range(30):
         h.send_torque(T * (1 + 1e-4 * k), 3.0 + k * 0.01)
         h.spin_for(0.01)
@@ -210,11 +277,11 @@ def test_a_publisher_that_comes_and_goes_causes_no_false_losses(h):
     msg = Vector3Stamped(vector=vector_to_msg(T))
     msg.header.stamp, msg.header.frame_id = stamp(3.5), "base_link"
     other.publish(msg)
-    h.spin_for(0.2)
+    assert h.spin_until(lambda: taken() == n0 + 31)
     h.probe.destroy_publisher(other)
     assert h.spin_until(lambda: h.node._input_subscriptions["/disturbance_torque"].get_publisher_count() == 1)
     for k in range(30):
         h.send_torque(T * (1 + 1e-4 * k), 4.0 + k * 0.01)
         h.spin_for(0.01)
-    assert h.spin_until(lambda: h.node.received["/disturbance_torque"] >= 61, timeout=5.0)
+    assert h.spin_until(lambda: taken() == n0 + 61)
     assert sum(h.node.lost.values()) == 0

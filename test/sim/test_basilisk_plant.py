@@ -133,9 +133,15 @@ def test_no_target_never_slews_a_new_target_does_once(plant):
     assert node.slews == 0 and not node.control_on
     bad = QuaternionStamped(quaternion=Quaternion(x=0.0, y=0.0, z=0.0, w=2.0))  # not a unit quaternion
     bad.header.stamp.nanosec = 2
-    pub.publish(bad)
-    spin_until(lambda: False, timeout=0.3)
-    assert node.slews == 0
+    sub = next(s for s in node.subscriptions if s.topic_name == "/sat1/target_attitude")
+    inner, taken = sub.callback, []
+    sub.callback = lambda msg: (taken.append(msg.header.stamp.nanosec), inner(msg))
+    try:
+        pub.publish(bad)
+        assert spin_until(lambda: 2 in taken)  # the plant took it ...
+    finally:
+        sub.callback = inner
+    assert node.slews == 0 and node.target_stamp_ns == 1  # ... and ignored it
     q = Rotation.from_euler("YZX", [5.0, 1.0, -2.0], degrees=True).as_quat(canonical=True)
     pub.publish(target_msg(q, 3, "orbital"))
     assert spin_until(lambda: node.slews == 1) and node.control_on
