@@ -256,6 +256,7 @@ def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_l
 def test_an_unwritable_log_path_still_advises_and_says_recording_is_off(tmp_path, path, monkeypatch):
     if path == "UNDER_ROS_HOME":  # an empty mcap.path records under $ROS_HOME: here an unwritable one
         monkeypatch.setenv("ROS_HOME", "/proc/sat_equilibria_test")
+        monkeypatch.setenv("ROS_LOG_DIR", str(tmp_path / "ros_log"))  # (rcl's own log stays writable)
         path = ""
     if path == "FILE_AS_PARENT":
         (tmp_path / "afile").write_text("x")
