@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ament_python package definition: works with colcon and with plain pip."""
 from glob import glob
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Region atlas throughput (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the
 same graph) beside the raw kernel measured in the same run: classify_batch on the same voxel
 centres in the same blocks, one after the other in one thread, no Dask, nothing stored.

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Batch classification throughput (regions.classify_batch) beside baselines measured in the
 same run: the compiled kernel (core/kernels, numba) as classify_batch runs it; the previous
 implementation, the numpy path (``SAT_EQUILIBRIA_NUMBA=0``); the certified scalar solver in a

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The gyrostat's direct problem (issue 13), each figure beside baselines measured in the same run:
 
 * per point, by |κ| = |k|/(q ω0 Ī): this package's ``solve_gyrostat`` (lockstep tracker from

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Node latency: torque message in → target_attitude out, in-process, p50/p99.
 
 Beside it, measured in the same run: the engine's own compute time (solve, stability,

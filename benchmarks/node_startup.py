@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Node start-up to its first target (issue 22): a fresh process imports the node, builds it
 (in-process executor, test/ros_harness.py), sends the inertia and one torque and waits for the
 first target_attitude.  Wall time from the process spawn, split into the imports, the node's

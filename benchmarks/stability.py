@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Median time of ``stability.assess`` for all equilibria of one generic point vs. the solve.
 
 Both are measured in the same run (same machine load), and reported as a ratio.

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The benchmarks' one timing helper (this VM's speed drifts: take the best of a few runs)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in the same run:
 
 * all equilibria (DCMs) for N points: ``solve_batch`` vs the scalar ``solve()`` in a loop

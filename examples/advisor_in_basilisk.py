@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Put the equilibrium advisor into your own Basilisk scenario (issue 19 §4).
 
 A plain Basilisk attitude scenario — Spacecraft, point-mass Earth, GravityGradientEffector,

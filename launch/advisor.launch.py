@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Launch the equilibrium advisor, plain or managed (lifecycle), in any namespace.
 
     ros2 launch sat_equilibria_ros advisor.launch.py

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Launch the ground-simulation graph on Basilisk: the equilibrium advisor and the
 ``basilisk_plant`` node together, in one namespace, on the plant's /clock.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ROS message ⇄ plain values: the only package that knows both (conversions only — it calls
 nothing of the advisor's state; every outbound message is built here or in its modules
 ``markers`` and ``decisions``).

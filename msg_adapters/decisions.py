@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The loop's decisions as the messages the node publishes (the node and the replay share it).
 
 ``decision_messages`` returns (topic leaf, message) pairs in publication order:

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advice in 3D and as numbers: ``equilibria_markers`` (visualization_msgs/MarkerArray)
 for RViz and Foxglove, and ``advice_values`` (std_msgs/Float64MultiArray) for plots.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """sat_equilibria_ros: attitude equilibria under gravity-gradient and constant torque.
 
 The tree is the architecture (each layer imports only the ones below it):

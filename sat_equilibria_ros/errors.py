@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The package's exceptions: one base class, so callers (the CLI, the node) can tell an error
 of ours, with a reason fit for a user, from a bug.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Test-only helpers: independent of the solver's internals."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Launch-free ROS 2 test harness: a fresh context per test, an isolated domain id, the node
 under test and test publishers/subscribers in one process on one executor."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The layering of DESIGN.md, enforced: core ← advisor ← logs ← ros ← cli (each imports only
 the layers below it); core and advisor load no ROS and no mcap, checked in a fresh interpreter
 after importing every one of their modules."""

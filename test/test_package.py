@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """package.xml declares every dependency the code, the launch file and the tests import, by
 rosdep key, and nothing they do not (read from the sources with ast, not by hand)."""
 

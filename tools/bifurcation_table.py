@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Regenerate docs/bifurcation_table.md and docs/maps/*.png (seed 000 §3–§4).
 
 1. For every bifurcation value a of the seed's table ("Бифуркационные значения a") count

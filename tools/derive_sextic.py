@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Re-derive the sextic (2.4) of seed 000 and check it against the printed one.
 
 Seed 000: A. D. Guerman, S. A. Gutnik, V. A. Sarychev, "Dynamics of a

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Exact equilibrium counts on the diagonals b = ±c at fixed a (seed 000 §4), used to settle
 the region counts of docs/bifurcation_table.md that the grids cannot decide.
 

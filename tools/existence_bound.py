@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Tightest bounds on (a, b, c) for which equilibria exist (seed 000 (4.1)); writes
 docs/existence_bound.md.
 

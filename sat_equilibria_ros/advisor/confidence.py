@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How sure the advice is, for the node: the Monte Carlo of ``core.uncertainty`` around the
 inputs in force, within a time budget.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisory computation, free of ROS: inputs → equilibria, stability, target, verdict.
 
 The node and the offline replay both call ``AdvisorEngine.advise`` (through

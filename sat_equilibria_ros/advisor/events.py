@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What goes into ``loop.AdvisorLoop`` and what comes out (plain values, no ROS).
 
 Events carry the time of the clock the loop runs on (ns: the node's ROS clock — simulated

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advice's lead time (issue 21): when the target will vanish, stop being stable, or the
 region change, from the torque's trend — the node's policy around ``core.forecast``.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisor's one decision loop: events in, decisions out, deterministic (no ROS).
 
 The node (``ros/wiring.py``), the offline replay (``review/replay.py``) and the command line

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisor's parameters as plain data: names, defaults, ranges, meaning (no ROS).
 
 The node declares them from this table (``ros/node.py`` turns each entry into a ROS

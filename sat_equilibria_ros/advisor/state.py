@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What is in force: the input gate shared by the node and the offline replay (no ROS).
 
 Each input is validated (frame, stamp, values, and the derived quantities of it with the

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Choose a stable target equilibrium and keep it across updates (pure, no ROS).
 
 DCMs follow ``sat_equilibria_ros.attitude``: rows = orbital X, Y, Z in body axes.  Angles

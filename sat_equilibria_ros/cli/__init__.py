@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria``: command-line access to the solver (also ``python -m sat_equilibria_ros``).
 
 Frames and units of every output: DCM rows = orbital axes X, Y, Z in body axes

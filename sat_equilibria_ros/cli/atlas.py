@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria atlas``: the number of equilibria at every voxel of a cube of torques, on
 Dask, stored as a Zarr array (``scale/atlas.py``); a JSON summary on stdout.
 

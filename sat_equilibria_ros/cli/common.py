@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Shared pieces of the subcommands: number parsing, the spacecraft options, warnings."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``solve --abc-csv``: every good row answered in order, each bad row reported by line; the rows
 solved a chunk at a time by ``solve_batch`` (its compiled kernel: the scalar solver's numbers)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria forecast``: lead times from the torque's trend (issue 21), as JSON.
 
 The torques come from a CSV (header ``t,tx,ty,tz``: seconds and N·m, body frame) or from a

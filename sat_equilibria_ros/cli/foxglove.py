@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria foxglove-layout``: a Foxglove layout for the advisor in a namespace.
 
     sat-equilibria foxglove-layout --namespace /sat1 > layout.json

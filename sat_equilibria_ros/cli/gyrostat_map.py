@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria gyrostat-map``: the number of equilibria over two rotor-momentum components
 (N·m·s, body axes) of a gyrostat on a circular orbit or at a libration point (PNG + JSON)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria libration``: the inverse problem of seed 001 at a libration point."""
 
 from __future__ import annotations

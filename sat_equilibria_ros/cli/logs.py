@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria replay / report / recover``: offline work on the node's MCAP logs."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria map`` and ``torque-map``: region maps (seed 000 Figs. 1–8)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What ``solve`` prints: the JSON records and the readable table (frames and units in
 ``cli/__init__.py``)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria solve``: every equilibrium for one torque (dimensionless or of a
 spacecraft), a CSV sweep, or a gyrostat at a libration point (seed 001)."""
 

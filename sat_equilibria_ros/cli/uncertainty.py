@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria uncertainty``: how sure is the advice, by Monte Carlo over the uncertainty
 of the torque, the inertia, the orbital rate and the damping; in this process, on a local
 Dask cluster (``--workers K``) or on a cluster (``--scheduler tcp://host:8786``)."""

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The physics core: numpy/scipy only — no ROS, no mcap, nothing of this package above it.
 
 ``model`` (spacecraft, principal frame, dimensionless torque), ``environment`` (circular orbit,

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Attitude conventions shared by the solver, the CLI and the node.
 
 A DCM here always has rows = orbital axes X, Y, Z expressed in body axes (seed 000,

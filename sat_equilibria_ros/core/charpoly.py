@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The characteristic polynomial of the linearization's stacks, and the search for the
 matrices that mirror pairs share (``stability.py``'s helpers)."""
 

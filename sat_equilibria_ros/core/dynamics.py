@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The full nonlinear attitude dynamics, integrated (seed 000 (1.2)–(1.3), seed 001 for a gyrostat).
 
 Equations of motion (body axes, SI units) with a damping torque on the motion relative to

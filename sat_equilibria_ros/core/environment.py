@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Orbital environments: a circular orbit about one body (seed 000 §1) and, for every
 environment, the rotating frame and the tidal tensor of its gravity gradient (seed 001).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Libration points of the restricted circular three-body problem (seed 001 §1, §2, §4):
 positions, the potentials W1, W2, the tidal tensor in the seed's frame, h°_α, κ, κ1.
 

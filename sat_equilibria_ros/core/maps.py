@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Maps of the number of equilibria in the (b, c) plane at fixed a (seed 000 §4, Figs. 1–8).
 
 ``region_map(a)`` samples the certified count (``regions.classify_batch``, equal to the

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Torque margins of one equilibrium: how much the disturbance torque may change before the
 equilibrium vanishes (it merges with a neighbour at a fold) or loses asymptotic stability.
 

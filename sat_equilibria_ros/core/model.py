@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Spacecraft mass model and the dimensionless torque parameters of seed 000 §2.
 
 Frames: the *body* frame is the user's (the frame of the inertia tensor, the torque and

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Regions of parameter space (seed 000 §3–§4): classification, folds, margins.
 
 A region is a connected set of (a, b, c) with a fixed number of equilibria (24, 16, 8 or 0).

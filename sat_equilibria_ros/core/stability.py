@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Linear stability of the relative equilibria, with optional damping (seed 000 §1, §4).
 
 Equations of motion (body axes, SI units), seed 000 (1.2)–(1.3) in coordinate-free form

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How wrong can a computed state matrix be?  The element-wise error bound that
 ``verdicts.eigen_bounds`` needs, for the linearization of ``stability.py`` and
 ``gyrostat/stability.py`` in units of ω0 (issue 17):

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Damped linear stability of one chosen equilibrium each for N spacecraft at once: the
 linearization of ``stability.py`` (its module docstring: the equations, the units of ω0, the
 verdict rule) with a different inertia, orbital rate, damping and attitude per row, and one

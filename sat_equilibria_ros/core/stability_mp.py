@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Verdicts that double precision cannot decide, decided in higher precision (mpmath).
 
 Used for the few equilibria whose double-precision interval of the largest real part

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Trend of a slowly drifting input: x(t) ≈ x0 + ẋ (t − t_ref), fitted by weighted least
 squares over a sliding window of the node's clock, with its covariance (issue 21, item 1).
 

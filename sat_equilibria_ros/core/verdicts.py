@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Stability verdicts that carry their error bound (issue 17): rounding never decides one.
 
 A verdict compares the largest real part of the linearization's eigenvalues with the band

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Reading side of the recorder: MCAP files, finished or cut off by ``kill -9``.
 
 The file is read sequentially, one record at a time: this module frames each record

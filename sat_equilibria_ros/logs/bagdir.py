@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """rosbag2 bag directories: the files of a recording, and repairing one after a crash.
 
 A bag directory ``DIR/`` holds ``DIR_0.mcap``, ``DIR_1.mcap`` … and ``metadata.yaml``

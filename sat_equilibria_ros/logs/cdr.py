@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """CDR bytes of a ROS 2 message exactly as long as the message: rclpy serialization, cut.
 
 ``rclpy.serialization.serialize_message`` with rmw_fastrtps_cpp (Jazzy,

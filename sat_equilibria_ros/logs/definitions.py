@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What rosbag2 (Jazzy) stores about topics and bags, computed the way rosbag2 does:
 
 * message definitions — the complete ``ros2msg`` text of a type (its ``.msg`` and every

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One MCAP file being written in rosbag2's layout: chunked, flushed on demand, finished
 with a rosbag2 metadata record, the summary and the footer (``McapFile``)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Reading a sequence of logs message by message, noting what is skipped (format only: this
 module knows nothing of the advisor; ``review.reading`` picks the advisor's topics)."""
 

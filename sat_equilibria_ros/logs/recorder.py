@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Crash-tolerant MCAP recorder whose files rosbag2 (Jazzy) reads as its own.
 
 File layout (what rosbag2's MCAP storage plugin writes, ``rosbag2_storage_mcap``):

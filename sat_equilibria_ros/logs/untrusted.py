@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Opening and parsing what a log or a bag directory hands us, which may be hostile (issue 17.3).
 
 - :func:`regular_file` / :func:`open_regular` — only regular files are opened: a FIFO, a

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisor's topics in a recorded log: which messages are its inputs and outputs, and the
 parameters it recorded at start."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Replay of a recorded advisor run through the node's own decision loop (``advisor.loop``).
 
 The recorded events are fed to a fresh ``AdvisorLoop`` with the parameters recorded at start:

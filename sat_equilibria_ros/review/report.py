@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Offline review of an advisor log: a timeline picture (PNG) and a text summary.
 
 Panels: disturbance torque (N·m, body axes); dimensionless a, b, c; equilibrium and stable

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``AdvisorBridge``: a Basilisk Python module that connects a user's own Basilisk scenario to
 the equilibrium advisor over ROS 2 — no ZMQ bridge, no second simulator (imports Basilisk).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ROS 2 node ``basilisk_plant``: the spacecraft of the ground-simulation graph, flown in Basilisk.
 
     ros2 run sat_equilibria_ros basilisk_plant --ros-args --params-file config/basilisk_plant.yaml

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ground-simulation demo: advisor node + disturbance source + simulated spacecraft,
 one process, no ``ros2``/launch, simulated time on ``/clock``.
 

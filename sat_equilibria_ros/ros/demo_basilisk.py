@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``scripts/demo --plant basilisk``: the demo's story (the leak drifts across the 24 → 16
 boundary, the advisor re-targets) with the spacecraft flown in Basilisk by the
 ``basilisk_plant`` node; one process, simulated time on the plant's ``/clock``.

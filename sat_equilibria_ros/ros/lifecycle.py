@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The managed (lifecycle) advisor ``equilibrium_advisor_lifecycle``, for flight-like use as
 robot_localization and nav2 do it: the same topics and behaviour as ``ros/node.py``, driven
 through lifecycle_msgs/srv/ChangeState (``<node>/change_state``).

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ROS 2 node ``equilibrium_advisor``: thin wiring around ``engine.AdvisorEngine``.
 
 Topics (relative names: they follow the namespace and remaps):

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """QoS of the advisor's topics (the defaults; each is overridable by ``qos_overrides``).
 
 Inputs default to BEST_EFFORT so that both kinds of publisher connect: a best-effort

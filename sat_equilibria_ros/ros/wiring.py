@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What the plain and the managed (lifecycle) advisor share: rclpy wiring around the one
 decision loop ``advisor.loop.AdvisorLoop`` (topics and behaviour in ``ros/node.py``).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Region atlas: the number of equilibria at every voxel centre of a cube of torques,
 computed on Dask and stored as a chunked Zarr array of int8 counts.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Where batch work runs: Dask's local threaded scheduler in this process (the default), a
 ``distributed.LocalCluster`` of K worker processes, or an existing ``distributed`` scheduler
 given by its address (a cluster).  Never a home-made pool or protocol.

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A Monte Carlo run on Dask: the chunks of ``core.uncertainty.run.Job`` as independent tasks
 (``scale.cluster.run_chunks``: this process, a LocalCluster or a scheduler address), each
 returning its small ``Tally`` and, with an output directory, writing its samples as one

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Spacecraft simulators for the ground-simulation graph (DESIGN.md: the ``sim/`` layer).
 
 ``frames``: numpy-only conversions between Basilisk's inertial states (N frame: ``sigma_BN``,

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Python Basilisk modules (``sysModel.SysModel`` subclasses) of the plant; imports Basilisk.
 
 * ``TorqueProfile``: the disturbance T(t) (body axes, N·m) as a ``CmdTorqueBodyMsg`` for an

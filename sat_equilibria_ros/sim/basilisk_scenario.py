@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The Basilisk plant: a rigid spacecraft on a circular orbit about a point-mass Earth (imports Basilisk).
 
 Built from Basilisk's own modules: ``spacecraft.Spacecraft`` (full inertia tensor, kg·m²,

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Frames between Basilisk's inertial states and this package's orbital frame (numpy only).
 
 Basilisk (its naming, ``[XY]`` maps Y-frame components to X-frame components):

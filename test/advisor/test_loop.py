@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """advisor/loop.py without ROS: the decision rules, the three timing holes of issue 18, and
 determinism (the same events give the same decisions)."""
 

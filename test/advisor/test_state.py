@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ROS-free input gate and engine (``AdvisorState``, ``AdvisorEngine``): no ROS context.
 
 Issue 9: stamps ahead of the clock, clock resets, inputs whose derived quantities overflow,

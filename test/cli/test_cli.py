@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ``sat-equilibria`` command (cli.py), run as a user would: a subprocess."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 17 item 5: every subcommand with random and boundary arguments, run as a user runs it
 (a subprocess, memory bounded by RLIMIT_AS): it exits 0, 1, 2 or 3 with at most one line on
 stderr, never a traceback, within the time limit.  (The log commands and ``solve --abc-csv``

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 17 item 4: hostile command-line arguments, each repro of the issue as a test.  Every
 one is refused (or answered) before any work, with one line on stderr and the documented exit
 code, and what is on disk is never replaced or deleted unless it is this command's own."""

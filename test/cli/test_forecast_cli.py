@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria forecast`` (issue 21 item 4): CSV and bag inputs, JSON lead times, one-line
 errors with exit 2."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sat-equilibria gyrostat-map`` (issue 13): PNG + JSON, counts equal to the scalar solver, bad input."""
 
 from __future__ import annotations

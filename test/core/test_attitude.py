@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Frame conventions (attitude.py): table (1.1) of seed 000, Hamilton x y z w."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 21: the torque trend (core/trend.py) and the lead-time forecast (core/forecast/).
 
 Single-axis thresholds (checked against core/regions.py and seed 000 §4: on the a axis with

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Gyrostat (seed 001): inverse problem, sufficient conditions, centre-of-mass offset, the
 direct problem against msolve / multistart / the core solver, and the linearization."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 13: the sweep API and the gyrostat region maps, against the scalar solver point by point."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 13: the lockstep tracker (``core/gyrostat/tracker.py``), the reduced pipeline around it
 (``reduced.py``), and warm starts — checked against the previous implementation (the general
 arc of ``homotopy.py`` with RK4, kept as ``reference=True``), against the independent

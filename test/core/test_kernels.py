@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The compiled kernels (core/kernels) equal the numpy reference point for point: random
 points, the axes and their fold values, the bound 13/3, diagonals, tiny torques, and points
 on and within 1e-15..1e-5 of fold surfaces; where the compiled fast path is unsure, the

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Libration points, seed 001 quantities and the tidal-tensor environment."""
 
 from __future__ import annotations

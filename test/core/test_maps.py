@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Region maps (maps.py) and the existence bound (docs/existence_bound.md)."""
 
 from __future__ import annotations

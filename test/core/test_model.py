@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Spacecraft model, principal frame and dimensional entry (model.py, solve/dimensional.py)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Cross-checks of the two independent test oracles (msolve, multistart).
 
 Neither oracle imports ``sat_equilibria_ros``; these tests validate the

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Property tests (hypothesis) of solve(a, b, c) against the equations themselves."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Region classification (regions.py): the vectorized count equals the certified scalar
 solver everywhere, special sets and folds included; distance to a fold."""
 

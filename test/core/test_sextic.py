@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Tests for the sextic fast path ``sat_equilibria_ros.core.solve.sextic``.
 
 The reference is independent of the module: all 24 complex solutions of the

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """solve(a, b, c) against the independent oracles: msolve (exact real root isolation of
 (2.1)+(2.2) in the six direction cosines) and multistart least squares.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The spectral reduction and the certified root finder (sat_equilibria_ros/solve/spectral.py).
 
 Independent references used here: sympy for the reduction identity; the closed-form

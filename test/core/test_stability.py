@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Linear stability (analytic Jacobian, verdicts) and the nonlinear model behind it."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """stability_many.assess_many: one row per spacecraft (its own inertia, orbital rate, damping
 and equilibrium) equals assess_batch row by row, and its largest Re λ matches the eigenvalues
 of a finite-difference Jacobian of the full nonlinear equations (dynamics.rhs)."""

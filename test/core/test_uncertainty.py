@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """core/uncertainty: probabilities against closed forms (a torque along a principal axis with
 Gaussian sigma on that axis only: the counts change at |a| = 1/2, 3/2, 2 on the axes, seed 000
 §3), the per-sample results against the scalar solver, zero sigma against the deterministic

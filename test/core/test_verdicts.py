@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Stability verdicts with error bounds (issue 17.1): no verdict decided by rounding.
 
 The oracle is independent of the package's formulas: ``test/oracles/linearization_mp``

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Readers bounded by what they are given (issue 17.2, 17.3): a small file that expands without
 bound, hostile bag directories (an alias bomb, a FIFO, non-UTF-8, wrong types, deep nesting)
 and absurd numbers in recorded messages.  Every reader command (report, replay, recover,

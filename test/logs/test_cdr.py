@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """logs/cdr.py: the bytes the recorder writes are the message's exact CDR, byte for byte what
 rosbags' independent serializer writes, and decode back to the message with rclpy.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """replay, report and recover on hostile files (issue 9.6): every one gives a one-line error
 and a non-zero exit when the file is unreadable, a warning when a readable file has nothing
 to do, and a decompression bomb is stopped at the chunk limit (time and memory bounded)."""

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The demo graph end to end, and what its MCAP log supports: read-back by rosbags,
 offline replay round trip, the review report, kill -9 recovery and clean shutdown of the
 node process, and driving a running node from a log (replay --publish)."""

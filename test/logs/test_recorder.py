@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """McapRecorder and bag: rosbag2-compatible MCAP, checked by two independent readers.
 
 - ``rosbags`` (``AnyReader`` on the bare ``.mcap`` path: rosbags' ``rosbag2.Reader`` takes a

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """High-precision linearization from the nonlinear equations of motion (independent oracle).
 
 Independent of the package's formulas: the state matrix is the Jacobian, by central

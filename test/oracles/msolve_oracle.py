@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Independent msolve-based oracle for the satellite equilibrium system.
 
 Unknowns (direction cosines of the orbital axes Y and Z in the satellite's

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Naive multistart baseline for the satellite equilibrium system.
 
 Independent of ``sat_equilibria_ros``.  Random rotations (uniform on SO(3))

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Bags as rosbag2 writes them (issue 20.2): an input's ``offered_qos_profiles`` are what its
 publishers offered (not the advisor's best-effort subscription), in the MCAP channel and in
 metadata.yaml alike (``bagdir.write_metadata`` rebuilds the same), so that ``ros2 bag play``

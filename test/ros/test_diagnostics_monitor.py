@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """/diagnostics as monitors read it (issue 20.1): diagnostic_aggregator marks a status stale
 when it has not come for a few seconds, so every status the node has sent keeps coming once
 a period — after a rejected input and a solver failure too, whose statuses are ERROR for the

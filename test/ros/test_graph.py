@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 11: the advisor in a real ROS 2 graph — namespaces with the shipped parameter file,
 two spacecraft side by side, a best-effort estimator, QoS overrides, the classification on
 /diagnostics, the managed (lifecycle) node driven by ChangeState, and the 3D markers."""

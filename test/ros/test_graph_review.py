@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Review findings on the ROS graph (issue 11), each held by a test: a latched inertia publisher
 reached through qos_overrides; withdrawals that clear the 3D markers and the plotted target;
 NO TARGET before a managed node shuts down from active; nothing recorded that an inactive

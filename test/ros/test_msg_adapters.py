@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """msg_adapters: ROS messages ⇄ core arrays, with validation."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The equilibrium_advisor node, launch-free: happy path, each bad-input class, parameter
 rejection, late joiners; numbers checked against the core solver called directly."""
 

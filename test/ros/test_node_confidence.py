@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 12.6: with the inputs' uncertainty set, the classification carries p_region,
 p_target_stable and margin_sigma — the numbers an offline Monte Carlo of the core gives for the
 same model and seed —, WARNs when p_target_stable is low, says when the time budget cut the

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The node under attack (issue 9): withdrawn targets, poisoned state, far-future stamps and
 clock resets, lost inputs, log-path failures and a full disk, an idle rate timer, simulated
 time without /clock, and a fuzz run that checks the latched target after every message.

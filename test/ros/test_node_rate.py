@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 18: at 2 × 1 kHz of input (torque and attitude, each 1 kHz) the node keeps up — the
 inputs behind every decision are less than 0.1 s old at max_rate_hz 10 — and its health says
 what happened (the age it reports, superseded inputs counted, no false "fresh" when behind)."""
@@ -81,9 +83,10 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
     finally:
         h.close()
     assert sent > 2000  # (≥ 2 × 1000 messages a second for a few seconds)
-    decided = [a for a in ages[5:]]  # (the start-up's discovery aside)
+    decided = ages[5:]  # (the start-up's discovery aside)
     assert len(decided) >= 20, ages
-    assert max(decided) < 0.1, f"inputs behind decisions up to {max(decided):.3f} s old (p50 {sorted(decided)[len(decided) // 2]:.3f})"
+    p50 = sorted(decided)[len(decided) // 2]
+    assert max(decided) < 0.1, f"inputs behind decisions up to {max(decided):.3f} s old (p50 {p50:.3f})"
     values = [{kv.key: kv.value for kv in s.values} for s in health]
     told = [float(v["decision_input_age_s"]) for v in values if v.get("decision_input_age_s")]
     assert told and max(told) < 0.2  # the node's own account agrees

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What an independent hostile review of the hardening found, each fixed and held here:
 a /clock message that killed the node, clock resets that left an old target latched, a
 gyrostat solver failure that skipped the failure path, inputs whose order decided whether

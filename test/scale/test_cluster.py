@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """scale/cluster.run_chunks: results in chunk order, keyword arguments passed, progress after
 every chunk — in this process and on a real LocalCluster of two worker processes."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 19 §5, the project's own cross-check: every equilibrium of ``solve_dimensional`` flown
 in Basilisk (``sim.basilisk_scenario``: Basilisk's Spacecraft, point-mass Earth,
 GravityGradientEffector, ExtForceTorque) for one orbit holds; perturbed starts drift; the

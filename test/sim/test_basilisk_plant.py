@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Issue 19: the ``basilisk_plant`` node and the short closed loop (advisor + plant, Basilisk).
 
 The closed loop is the demo's story compressed: the leak ramps over one orbit (crossing the

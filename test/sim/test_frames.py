@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``sim.frames`` against Basilisk's own conversions, and the lazy import of Basilisk."""
 
 from __future__ import annotations

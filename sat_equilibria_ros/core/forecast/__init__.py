@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Lead time (issue 21): when the target will vanish or lose stability, and when the region
 will change, along the torque's extrapolated trend.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The interval of a crossing time from the trend's covariance (linearized, Fieller).
 
 At the crossing found on the estimated path, τ* = τ0 + τ̇ t*, the boundary is replaced by its

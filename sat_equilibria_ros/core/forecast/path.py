@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The extrapolated torque path τ(t) = τ0 + τ̇ t and what happens along it (issue 21, item 2).
 
 With the inertia held at its current value the dimensionless torque of seed 000 §2,

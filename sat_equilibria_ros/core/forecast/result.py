@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``Forecast``: the lead times of issue 21 and their two written forms.
 
 Times are seconds from "now" (the trend's reference: the newest torque sample used).

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``forecast``: lead times from a torque trend; ``forecast_from_samples``: the same from
 recorded torque samples (issue 21, items 2 and 4).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Gyrostat satellites (rotor momentum k) on a circular orbit or at a libration point
 (seed 001): one module per section of the seed, plus the direct problem.
 

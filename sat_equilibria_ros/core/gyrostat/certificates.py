@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Completeness certificates of the gyrostat's direct problem.
 
 * Smale's α-theory at every homotopy endpoint (all 24 complex solutions proved);

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Sufficient stability conditions of seed 001, (3.1)–(3.6): the second variation of the
 reduced potential on the manifold (3.2), the coefficients g0, g1, g2 of (3.3)–(3.4), and the
 completed conditions of the families (2.10) and (2.11)."""

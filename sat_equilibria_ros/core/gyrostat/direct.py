@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Gyrostat satellite (rotor momentum k, body axes) at rest in a rotating frame: circular orbit
 or a libration point of two primaries (seed 001, Rubanovsky; seed 000 for the orbit).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Path tracking of the gyrostat's parameter homotopy (the direct problem, not in the seeds).
 
 Parameter homotopy for (*) in principal axes.  Unknowns w = (y, z) ∈ C⁶ (z = α, the tidal

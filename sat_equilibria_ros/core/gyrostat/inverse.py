@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The inverse problem of seed 001: the rotor momentum that makes a given attitude an
 equilibrium, (2.4)–(2.9), (4.8), and the families (2.10), (2.11), (4.9), (4.10)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Region maps of the gyrostat (not in the seeds): the number of equilibria over a plane of
 two rotor-momentum components, for one spacecraft and environment.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The centre-of-mass offset from a libration point, (1.10) and (2.13) of seed 001."""
 
 from __future__ import annotations

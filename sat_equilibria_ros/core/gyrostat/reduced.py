@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The reduced direct problem of the gyrostat: every real (y, α) of (*) in principal axes.
 
 ``_solve_reduced`` runs the homotopy (``tracker.py`` from the signed permutation frames of

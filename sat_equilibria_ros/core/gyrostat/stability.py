@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Linear stability of a gyrostat's relative equilibria (seed 001 with a damper), and the
 Hessian of its potential on SO(3) (an independent check of the sufficient conditions)."""
 

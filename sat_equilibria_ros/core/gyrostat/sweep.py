@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Batch and sweep API of the gyrostat's direct problem: many rotor momenta (and torques) for
 one spacecraft and environment, each point continued from its neighbour.
 

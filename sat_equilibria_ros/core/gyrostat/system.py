@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The reduced equilibrium system (*) of a gyrostat in principal axes, and its derivatives.
 
 Unknowns w = (y, z) ∈ C⁶ (y the frame's rotation axis Y, z = α the tidal axis, both in

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fast path tracking of the gyrostat's direct problem: a linear family, all paths in lockstep.
 
 For ONE spacecraft and environment (moments Â and h fixed) the system (*) of ``system.py``

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Compiled (numba) forms of the core's hot batch loops, with the numpy code as the reference.
 
 Every kernel here computes exactly what its numpy twin computes (the tests compare them point

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """numba kernel of ``regions._count_fast`` (import through ``kernels.load()``, never directly).
 
 One point per iteration, the same tests as the numpy fast path with the same thresholds

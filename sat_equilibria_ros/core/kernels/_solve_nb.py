@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """numba port of the scalar spectral solver (``solve/spectral.py``), one point per iteration,
 operation for operation: the same floating-point operations in the same order, CPython's
 complex arithmetic written out (``_Py_c_prod``, ``_Py_c_quot``, ``_Py_c_pow``,

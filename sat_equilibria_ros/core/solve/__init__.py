@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """All equilibrium attitudes under gravity-gradient + constant torque (seed 000).
 
 ``solve(a, b, c)`` — dimensionless, principal axes; ``solve_dimensional(...)`` — a full

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """All equilibria of seed 000, eqs. (2.1)+(2.2), for arrays of (a, b, c): the vectorized
 form of ``solve/spectral.py``, step for step.
 

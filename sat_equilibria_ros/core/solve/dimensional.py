@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Dimensional entry: inertia tensor (kg·m²), torque (N·m, body axes), circular orbit.
 
 In principal axes the equilibrium conditions are (1.2) of seed 000 at rest in the orbital

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Sextic fast path for the equilibria (seed 000, Section 2; pure numpy).
 
 Unknowns are the direction cosines of the orbital axes Y and Z in the body

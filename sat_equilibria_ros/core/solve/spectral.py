@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """All equilibria of seed 000, eqs. (2.1)+(2.2), by the spectral reduction.
 
 Derivation (checked symbolically in ``test/test_spectral.py``)

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Per sample: the region, and what happens to the nominal target.
 
 The nominal advice is that of the model's means (``nominal``): all equilibria of the nominal

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The fold margin in sigma: how many standard deviations of the torque estimate lie between
 the nominal torque and the nearest fold surface (where the number of equilibria changes).
 

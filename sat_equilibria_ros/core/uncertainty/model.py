@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What the advisor is told, and how uncertain it is: a Gaussian model of the torque, the
 inertia, the orbital rate and the damping, and seeded samples of it.
 

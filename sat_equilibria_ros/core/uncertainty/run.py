@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A Monte Carlo run: N samples in chunks of fixed size, chunk i drawn from
 ``SeedSequence(seed, spawn_key=(i,))``, so that its samples depend only on (seed, i) and the
 merged tally is the same however the chunks are spread (``scale.montecarlo`` runs the same

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """From per-sample results to probabilities: mergeable tallies (a chunk's counts, so that a
 run split over any number of workers adds up to the same numbers), Wilson score intervals,
 and angle quantiles from a fine logarithmic histogram.
