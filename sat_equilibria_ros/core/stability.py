@@ -64,11 +64,8 @@ from .stability_error import entry_error, equilibrium_offset
 from .verdicts import ENTRY_ROUNDING, EPS, decide, mirror_partners
 
 if TYPE_CHECKING:
-    from .solve.result import EquilibriumSet, EquilibriumSolution
-
-    #: what ``assess`` and ``assess_batch`` take: a solution (inertia, ω0, body-frame DCMs and torque from
-    #: it: ``DimensionalSolution`` or ``GyrostatSolution``), an ``EquilibriumSet`` or DCMs (with inertia, ω0)
-    StabilitySource: TypeAlias = EquilibriumSolution | EquilibriumSet | ArrayLike
+    from .solve.result import EquilibriumSolution, StabilitySource
+    DampingLike: TypeAlias = "DampingModel | float | np.ndarray | None"  # what DampingModel.of takes
 
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
@@ -247,8 +244,8 @@ def _assemble(A_pp: np.ndarray, A_wp: np.ndarray, A_ww: np.ndarray) -> np.ndarra
 
 # --------------------------------------------------------------------------- public API
 
-def linearize(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, dcm: ArrayLike,
-              damping: DampingModel | float | np.ndarray | None = None) -> np.ndarray:
+def linearize(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, dcm: ArrayLike, damping: DampingLike = None
+              ) -> np.ndarray:
     """State matrix A (SI: δφ in rad, δω in rad/s, time in s) at one or a stack of equilibria.
 
     ``inertia`` (3x3, kg·m²) and ``dcm`` (rows X, Y, Z in the same axes) share one frame;
@@ -345,10 +342,9 @@ def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> Non
                              f"spacecraft and ω0 = {w0:.3g} rad/s: D/(ω0·J) overflows the linearization")
 
 
-def assess_batch(source: StabilitySource, damping: DampingModel | float | np.ndarray | None = None, *,
-                 inertia: ArrayLike | None = None, mean_motion: float | None = None, tol: float = DEFAULT_TOL,
-                 quadruples: bool | None = None, torque: ArrayLike | None = None,
-                 escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
+def assess_batch(source: StabilitySource, damping: DampingLike = None, *, inertia: ArrayLike | None = None,
+                 mean_motion: float | None = None, tol: float = DEFAULT_TOL, quadruples: bool | None = None,
+                 torque: ArrayLike | None = None, escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
     """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
 
     ``quadruples``: the stack is made of the solver's sign quadruples (y, z), (−y, z),
@@ -406,9 +402,8 @@ def assess_batch(source: StabilitySource, damping: DampingModel | float | np.nda
     return StabilityBatch(w0, ev, mr, verdicts, undamped, back, interval=np.stack((lo, hi), axis=1))
 
 
-def assess(source: StabilitySource, damping: DampingModel | float | np.ndarray | None = None, *,
-           inertia: ArrayLike | None = None, mean_motion: float | None = None,
-           tol: float = DEFAULT_TOL) -> list[StabilityResult]:
+def assess(source: StabilitySource, damping: DampingLike = None, *, inertia: ArrayLike | None = None,
+           mean_motion: float | None = None, tol: float = DEFAULT_TOL) -> list[StabilityResult]:
     """Stability of every equilibrium, one :class:`StabilityResult` each (same order).
 
     ``source``: a ``DimensionalSolution`` (inertia, ω0 and body-frame DCMs taken from it),

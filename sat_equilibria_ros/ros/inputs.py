@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisor's inputs, as the wiring takes them (a mixin of ``wiring.AdvisorWiring``): raw
 subscriptions whose messages wait in an inbox until the next executor turn; then each is
 logged at that turn's time and the newest of each topic goes to the loop (the older ones
@@ -25,13 +27,14 @@ from msg_adapters import INPUT_TYPES, input_event
 
 from ..advisor.events import Continue, Input
 from ..advisor.events import Inputs as InputBatch
+from ._mixin import NodeMixin
 from .qos import INPUT_QOS, fresh, overridable
 
 #: Inputs queued per topic between two executor turns, at most (beyond: the oldest dropped, counted lost).
 INBOX_MAX = 10_000
 
 
-class Inputs:
+class Inputs(NodeMixin):
     """Inputs of ``AdvisorWiring`` (uses its loop, recorder and guard condition)."""
 
     lost: Counter[str]
@@ -55,7 +58,8 @@ class Inputs:
         def on_matched(info, _name=name) -> None:
             self._update_offers(_name)
 
-        sub = self.create_subscription(msg_type, kind, callback, fresh(INPUT_QOS), raw=True,
+        # (rclpy hands a two-argument callback the MessageInfo too; its annotation has only the one-argument form)
+        sub = self.create_subscription(msg_type, kind, callback, fresh(INPUT_QOS), raw=True,  # type: ignore[arg-type]
                                        event_callbacks=SubscriptionEventCallbacks(message_lost=on_lost,
                                                                                  matched=on_matched),
                                        qos_overriding_options=overridable())

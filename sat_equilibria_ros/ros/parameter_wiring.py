@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisor's parameters and its log, as the plain and the managed node share them (a mixin
 of ``wiring.AdvisorWiring``): ROS descriptors from ``advisor.parameters.PARAMETERS``,
 validation before a set and application after it, accepted changes recorded as
@@ -22,6 +24,7 @@ from ..advisor.events import ParametersChanged
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA, ParameterSpec
 from ..errors import RecorderError
+from ._mixin import NodeMixin
 from .qos import DIAGNOSTICS_QOS
 
 #: Under the ROS home: where an empty ``mcap.path`` records (``<ROS home>/sat_equilibria_ros/advisor``).
@@ -52,7 +55,7 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     return d
 
 
-class ParameterWiring:
+class ParameterWiring(NodeMixin):
     """Parameters and recording of ``AdvisorWiring`` (uses its state, engine and timers)."""
 
     # ----------------------------------------------------------------- parameters

@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The advisor's outputs, as the wiring publishes them (a mixin of ``wiring.AdvisorWiring``):
 the loop's decisions converted by ``msg_adapters.decisions`` and published (and recorded), and
 the node's statuses on /diagnostics.
@@ -31,6 +33,7 @@ from msg_adapters.decisions import decision_messages
 
 from ..advisor.events import ClassificationUpdate, Decision, Rejection, SolverFailure, Tick
 from ..errors import RecorderError
+from ._mixin import NodeMixin
 from .diagnostics import recording_status
 from .qos import DIAGNOSTICS_QOS, fresh, overridable
 
@@ -54,7 +57,7 @@ class _Held:
     events: int = 0
 
 
-class Publishing:
+class Publishing(NodeMixin):
     """Outputs of ``AdvisorWiring`` (uses its loop, publishers and recorder)."""
 
     # ----------------------------------------------------------------- set-up (node lifetime)

@@ -22,9 +22,10 @@ from collections import Counter
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseArray, QuaternionStamped
-from rclpy.clock import Clock, ClockType, JumpThreshold
+from rclpy.clock import Clock, ClockType, JumpHandle, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
+from rclpy.subscription import Subscription
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
@@ -82,7 +83,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self.pub_markers = self._publisher(MarkerArray, "equilibria_markers", LATCHED_QOS)
         self.pub_values = self._publisher(Float64MultiArray, "advice_values", LATCHED_QOS)
         self._register_topic(self.pub_diagnostics.topic_name, DiagnosticArray, self.pub_diagnostics.qos_profile)
-        self._input_subscriptions: dict[str, object] = {}
+        self._input_subscriptions: dict[str, Subscription] = {}
         self._offers: dict[str, dict[bytes, QoSProfile]] = {}  # input topic → publisher gid → its QoS
         for kind, msg_type in INPUT_TYPES.items():
             self._subscribe(msg_type, kind)
@@ -90,7 +91,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self._work_guard = self.create_guard_condition(self._on_work)
         self._rate_timer = self._make_rate_timer()
         self._entities.append(self._work_guard)
-        self._jump_handler = self.get_clock().create_jump_callback(
+        self._jump_handler: JumpHandle | None = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1), on_clock_change=True),
             post_callback=self._on_clock_jump)
 

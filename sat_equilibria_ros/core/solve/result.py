@@ -7,13 +7,15 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Protocol, TypeAlias
 
 import numpy as np
 
 from ..attitude import pitch_yaw_roll, quaternions_xyzw
 
 if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
     from ..model import Spacecraft
 
 
@@ -111,3 +113,8 @@ class EquilibriumSolution(Protocol):
     def message(self) -> str: ...
     @property
     def count(self) -> int: ...
+
+
+#: what ``stability.assess`` and ``assess_batch`` take: a solution (inertia, ω0, body-frame DCMs and
+#: torque from it), an ``EquilibriumSet`` or DCMs (with the inertia in their frame and ω0)
+StabilitySource: TypeAlias = "EquilibriumSolution | EquilibriumSet | ArrayLike"
