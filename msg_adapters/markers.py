@@ -15,6 +15,7 @@ unstable, grey undecided) and a text ``#i``; the target is drawn again, larger, 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Protocol, SupportsInt
 
 import numpy as np
 from builtin_interfaces.msg import Duration
@@ -25,6 +26,35 @@ from visualization_msgs.msg import Marker, MarkerArray
 from sat_equilibria_ros.core.stability import Verdict
 
 from . import ns_to_stamp
+
+if TYPE_CHECKING:
+    from sat_equilibria_ros.core.margins import Margin
+    from sat_equilibria_ros.core.solve import EquilibriumSolution
+    from sat_equilibria_ros.core.stability import StabilityBatch
+
+
+class Advice(Protocol):
+    """What the markers and values read of an advice (``advisor.engine.Advice``, which this
+    package does not import: it takes the loop's event types only)."""
+
+    @property
+    def solution(self) -> EquilibriumSolution: ...
+    @property
+    def dcm(self) -> np.ndarray: ...
+    @property
+    def stability(self) -> StabilityBatch: ...
+    @property
+    def target_index(self) -> int | None: ...
+    @property
+    def target_angle_deg(self) -> float | None: ...
+    @property
+    def boundary_distance(self) -> float: ...
+    @property
+    def margin(self) -> Margin | None: ...
+    @property
+    def level(self) -> SupportsInt: ...
+    @property
+    def stable_count(self) -> int: ...
 
 #: radius of the ring of equilibria and the length of an axis arrow (display units)
 RING_RADIUS = 4.0
@@ -70,7 +100,7 @@ def ring_position(i: int, n: int) -> np.ndarray:
     return np.array([RING_RADIUS * math.cos(phi), 0.0, RING_RADIUS * math.sin(phi)])
 
 
-def equilibria_markers(advice, stamp_ns: int, frame: str) -> MarkerArray:
+def equilibria_markers(advice: Advice, stamp_ns: int, frame: str) -> MarkerArray:
     """The MarkerArray of an ``advisor.engine.Advice`` (module docstring)."""
     stamp = ns_to_stamp(stamp_ns)
     clear = Marker(action=Marker.DELETEALL)
@@ -99,14 +129,14 @@ def equilibria_markers(advice, stamp_ns: int, frame: str) -> MarkerArray:
     return MarkerArray(markers=markers)
 
 
-def _target_text(advice, index: int) -> str:
+def _target_text(advice: Advice, index: int) -> str:
     """``TARGET #i``, and the lead time when there is one (``advisor.lead_time``)."""
     fc = getattr(advice, "forecast", None)
     label = fc.label() if fc is not None else ""
     return f"TARGET #{index}" + (f" — {label}" if label else "")
 
 
-def advice_values(advice) -> Float64MultiArray:
+def advice_values(advice: Advice) -> Float64MultiArray:
     """The classification's numbers (``VALUE_NAMES``; NaN where there is none) for plots."""
     abc = getattr(advice.solution, "abc", None) or (math.nan, math.nan, math.nan)
     margin = advice.margin.margin_nm if advice.margin is not None else math.nan
@@ -157,3 +187,7 @@ def withdrawn_values(values: dict[str, str], level: int) -> Float64MultiArray:
     msg = Float64MultiArray(data=data)
     msg.layout.dim = [MultiArrayDimension(label=",".join(VALUE_NAMES), size=len(data), stride=len(data))]
     return msg
+
+
+__all__ = ["VALUE_NAMES", "advice_values", "equilibria_markers", "ring_position", "withdrawn_markers",
+           "withdrawn_values"]
