@@ -1,3 +1,5 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The package as a ROS user gets it: a real ``colcon build`` of this repository into a
 temporary workspace, executables found through the ament index (what ``ros2 run`` does),
 the node run from the install space under a namespace with the installed parameter file,
@@ -25,9 +27,12 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = "sat_equilibria_ros"
 
 # scripts/colcon-test runs the suite against an install space it built (the package sources
-# removed from its copy): building one more workspace from there is not this run's question
-pytestmark = pytest.mark.skipif(os.environ.get("SAT_EQUILIBRIA_INSTALLED_RUN") == "1",
-                                reason="the run of scripts/colcon-test is itself the install-space build")
+# removed from its copy) and names its workspace: these tests take that one, built by
+# `colcon build` as a user's is, rather than building one more (the suite runs once)
+INSTALLED_RUN = os.environ.get("SAT_EQUILIBRIA_INSTALLED_RUN") == "1"
+BUILT_WORKSPACE = os.environ.get("SAT_EQUILIBRIA_WORKSPACE") if INSTALLED_RUN else None
+pytestmark = pytest.mark.skipif(INSTALLED_RUN and not BUILT_WORKSPACE,
+                                reason="an install-space run that names no workspace (SAT_EQUILIBRIA_WORKSPACE)")
 EXECUTABLES = ("equilibrium_advisor", "equilibrium_advisor_lifecycle", "sat-equilibria")
 
 
@@ -56,6 +61,10 @@ def colcon() -> str:
 
 @pytest.fixture(scope="module")
 def workspace(tmp_path_factory) -> Path:
+    if BUILT_WORKSPACE:
+        ws = Path(BUILT_WORKSPACE)
+        assert (ws / "install" / PACKAGE / "share" / PACKAGE / "package.xml").is_file(), ws
+        return ws
     ws = tmp_path_factory.mktemp("ws")
     _copy_sources(ws / "src" / PACKAGE)
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
