@@ -135,9 +135,10 @@ def _spawn_node(tmp_path: Path, domain: int, flush: float, *extra: str) -> tuple
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT), prefix
 
 
-def _feed(domain: int, n: int) -> int:
+def _feed(domain: int, n: int, enough=None) -> int:
     """Publish an inertia and n torques to the node process, each torque once the previous one
-    is answered, and return how many targets the node published: exactly n.
+    is answered, and return how many targets the node published: exactly n (or, with
+    ``enough``, as many as torques were sent until ``enough(answers)`` held).
 
     The node's inputs are best effort: what is sent before its side of discovery has completed
     may be lost, so each input is repeated until the node answers — the *same* message (same
@@ -188,6 +189,9 @@ def _feed(domain: int, n: int) -> int:
                 until = time.monotonic() + 1.0
                 while len(got) <= k and time.monotonic() < until:
                     exe.spin_once(timeout_sec=0.05)
+            if enough is not None and enough(k + 1):
+                n = k + 1
+                break
         quiet = time.monotonic() + 1.0
         while time.monotonic() < quiet:
             exe.spin_once(timeout_sec=0.05)
@@ -271,18 +275,18 @@ def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
     domain = random.randint(1, 200)
     # a file every few solves (0.08 MB: a file's fixed part — schemas, channels, the parameters
     # record — is ~42 kB now; at 0.01 MB every message had a file of its own: ~300 files, two
-    # fsyncs each, 12 solves took minutes on a loaded machine)
+    # fsyncs each, 12 solves took minutes on a loaded machine); how many solves fill a file
+    # depends on how much of it the flushes compressed: solves until the third file (6 at least)
     proc, bag_dir = _spawn_node(tmp_path, domain, 0.2, "mcap.max_file_mb:=0.08")
     try:
-        answered = _feed(domain, 12)
+        answered = _feed(domain, 60, enough=lambda k: k >= 6 and len(list(bag_dir.glob("*.mcap"))) >= 3)
         _wait_until_on_disk(bag_dir, "/target_attitude", answered)
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=10)
     finally:
         proc.kill()
     files = sorted(bag_dir.glob("*.mcap"), key=lambda p: int(p.stem.rsplit("_", 1)[1]))
-    assert 3 <= len(files) < 40, f"{len(files)} files: not a file every few solves (raise mcap.max_file_mb)"
-    assert not scan(files[-1]).complete and all(scan(f).complete for f in files[:-1])
+    assert len(files) >= 3 and not scan(files[-1]).complete and all(scan(f).complete for f in files[:-1])
     p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "recover", str(bag_dir)],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode == 0, p.stderr
