@@ -37,6 +37,8 @@
   <exec_depend>mcap-ros2-support</exec_depend>
   <!-- scale-out (sat-equilibria uncertainty / atlas): dask, distributed, pyarrow, zarr
        have no rosdep keys: PyPI only, pinned in requirements.txt -->
+  <!-- the Basilisk plant (sim/, ros/basilisk_plant.py): bsk, and the compiled batch kernels
+       (core/kernels, optional): numba — no rosdep keys: PyPI only, pinned in requirements.txt -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>

@@ -32,11 +32,12 @@ MODULE_KEYS = {
     "pytest": "python3-pytest",
     "hypothesis": "python3-hypothesis",
     "sympy": "python3-sympy",
-    "mpmath": "python3-sympy",
+    "mpmath": "python3-mpmath",
     "rosbags": "python3-rosbags-pip",
 }
 #: modules without a rosdep key: pinned in requirements.txt and named in a package.xml comment
-PIP_ONLY = {"dask": "dask", "distributed": "distributed", "pyarrow": "pyarrow", "zarr": "zarr"}
+PIP_ONLY = {"dask": "dask", "distributed": "distributed", "pyarrow": "pyarrow", "zarr": "zarr",
+            "Basilisk": "bsk", "numba": "numba"}
 ROS_PACKAGES = {"rclpy", "builtin_interfaces", "diagnostic_msgs", "geometry_msgs", "lifecycle_msgs",
                 "rcl_interfaces", "rosgraph_msgs", "std_msgs", "visualization_msgs", "ament_index_python",
                 "launch", "launch_ros"}
