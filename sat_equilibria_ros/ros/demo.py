@@ -291,8 +291,11 @@ def _note_changes(summary: DemoSummary, last: dict, v: dict, orbit_no: float) ->
         last.update(count=count, stable=stable)
     if last["level"] is not None and level != last["level"]:
         summary.events.append(f"{where}: classification {last['level']} → {level}: {v['message']}")
-    for e in filter(None, v.get("events", "").split(",")):
-        summary.events.append(f"{where}: target event {e}")
+    decision = v.get("decision", "")
+    if not decision or decision != last.get("decision"):  # (an update repeats its decision's events)
+        for e in filter(None, v.get("events", "").split(",")):
+            summary.events.append(f"{where}: target event {e}")
+    last["decision"] = decision
     last["level"] = level
 
 
