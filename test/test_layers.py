@@ -155,7 +155,10 @@ def test_mypy_checks_every_layer_and_core_and_advisor_strictly():
         pytest.skip("no pyproject.toml beside the tests (an install space)")
     mypy = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mypy"]
     files = [Path(f).as_posix().rstrip("/") for f in mypy["files"]]
-    layers = {p.name for p in (root / "sat_equilibria_ros").iterdir() if (p / "__init__.py").is_file()}
+    import sat_equilibria_ros  # (the package under test: in scripts/colcon-test's run the installed one)
+
+    package = Path(sat_equilibria_ros.__file__).parent
+    layers = {p.name for p in package.iterdir() if (p / "__init__.py").is_file()}
     assert layers == set(ALLOWED)  # a new layer: give it its import rules (and it is checked below)
     wanted = [f"sat_equilibria_ros/{layer}" for layer in sorted(layers)] + ["msg_adapters"]
     uncovered = [w for w in wanted if not any(w == f or w.startswith(f + "/") for f in files)]

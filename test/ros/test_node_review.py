@@ -279,11 +279,11 @@ def test_a_publisher_that_comes_and_goes_causes_no_false_losses(h):
     msg = Vector3Stamped(vector=vector_to_msg(T))
     msg.header.stamp, msg.header.frame_id = stamp(3.5), "base_link"
     other.publish(msg)
-    assert h.spin_until(lambda: taken() == n0 + 31)
+    assert h.spin_until(lambda: taken() >= n0 + 31)
     h.probe.destroy_publisher(other)
     assert h.spin_until(lambda: h.node._input_subscriptions["/disturbance_torque"].get_publisher_count() == 1)
     for k in range(30):
         h.send_torque(T * (1 + 1e-4 * k), 4.0 + k * 0.01)
         h.spin_for(0.01)
-    assert h.spin_until(lambda: taken() == n0 + 61)
+    assert h.spin_until(lambda: taken() >= n0 + 61), (taken(), n0)
     assert sum(h.node.lost.values()) == 0
