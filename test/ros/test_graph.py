@@ -167,10 +167,10 @@ def test_qos_is_set_by_qos_overrides_parameters():
                                                event_callbacks=PublisherEventCallbacks(incompatible_qos=refused.append))
         assert h.spin_until(lambda: refused)  # the match was tried, and refused
         assert best_effort.get_subscription_count() == 0 and h.pub_torque.get_subscription_count() == 1
-        # the recorded QoS is the one in force
-        assert h.node._recorded_topics and any(
-            t == "/disturbance_torque" and q.reliability == ReliabilityPolicy.RELIABLE
-            for t, _, q in h.node._recorded_topics)
+        # the subscription's QoS in force is the overridden one (a bag records the publishers'
+        # offers for the inputs, as rosbag2: test_diagnostics_bag_qos.py)
+        sub = h.node._input_subscriptions["/disturbance_torque"]
+        assert sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
     finally:
         h.close()
 

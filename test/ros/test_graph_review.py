@@ -139,7 +139,10 @@ def test_deactivate_and_shutdown_withdraw_and_inactive_records_nothing_unpublish
     files = sorted((tmp_path / "a").glob("*.mcap"))
     assert files and all(scan(f).complete for f in files)
     first = [x for x in read_messages(files[0])]
-    assert not any(x.topic == "/diagnostics" for x in first)  # the first configurations were never active
+    # the first configurations were never active: nothing of the advice was published, so none
+    # is recorded (their /diagnostics were published — a monitor sees every lifecycle state —
+    # and are recorded as published)
+    assert not any(x.topic.endswith(("/target_attitude", "/classification", "/equilibria")) for x in first)
 
 
 def _node(*ros_args: str, tmp_path) -> subprocess.CompletedProcess:

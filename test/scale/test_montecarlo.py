@@ -37,10 +37,17 @@ def without_run(summary: dict) -> dict:
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
+    # the numpy batch path in this process and in the workers alike: a process that has the
+    # compiled solver loaded (another test loaded it) solves its chunks bit for bit like
+    # solve(), the numpy batch path only to rounding — the per-sample angles would then differ
+    # in their last bits between here and a fresh worker (the summary does not)
+    mp = pytest.MonkeyPatch()
+    mp.setenv("SAT_EQUILIBRIA_NUMBA", "0")
     job = make_job(model(), 40_000, seed=11, chunk=6000)
     local_dir, cluster_dir = tmp_path_factory.mktemp("local"), tmp_path_factory.mktemp("cluster")
     local = run_monte_carlo(job, out_dir=local_dir)
     cluster = run_monte_carlo(job, Where(workers=2), out_dir=cluster_dir)
+    mp.undo()
     return job, local, cluster, local_dir, cluster_dir
 
 
