@@ -41,13 +41,13 @@ from ..core.attitude import EULER_SEQUENCE, dcm_from_quaternion_xyzw, quaternion
 from ..core.environment import MU_EARTH, R_EARTH
 from ..core.model import Spacecraft
 from ..sim import require_basilisk
+from .demo_summary import LEVEL_NAMES
 from .qos import LATCHED_QOS, PUBLISHER_QOS
 
 CLOCK_QOS = QoSProfile(depth=10)
 NAME = "basilisk_plant"
 
 _INF = float("inf")
-LEVEL_NAMES = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
 #: name → (default, description, (min, max) or None); units in the descriptions
 PARAMETERS: dict[str, tuple[Any, str, tuple[float, float] | None]] = {
     "orbit.altitude_m": (500000.0, "circular orbit altitude above orbit.body_radius_m, m", (-1e6, 1e9)),

@@ -21,7 +21,8 @@ from rclpy.executors import SingleThreadedExecutor
 
 from ..core.attitude import rotation_angle
 from .basilisk_plant import BasiliskPlant
-from .demo import DEMO_MAX_FILE_MB, DemoSummary, _note_changes
+from .demo import DEMO_MAX_FILE_MB
+from .demo_summary import DemoSummary, close_graph, finish, note_changes
 from .node import EquilibriumAdvisor
 
 #: the Done-when of issue 19: after control is off the spacecraft stays this close to the target ...
@@ -86,7 +87,7 @@ def run_demo_basilisk(config: Path, out_dir: Path, orbits: float = 12.0, plant_c
             for _ in range(3):  # and the target, already on its way
                 executor.spin_once(timeout_sec=0.0)
             for values in plant.classifications[seen:]:
-                _note_changes(summary, last, values, plant.t / plant.period_s)
+                note_changes(summary, last, values, plant.t / plant.period_s)
             seen = len(plant.classifications)
             if k < n_steps:
                 plant.advance()
@@ -101,16 +102,5 @@ def run_demo_basilisk(config: Path, out_dir: Path, orbits: float = 12.0, plant_c
         summary.hold_max_deg = math.degrees(plant.hold_max_rad) if plant.switched_off_s is not None else None
         summary.real_time_factor = plant.real_time_factor
     finally:
-        if advisor is not None:
-            advisor.close()
-            if advisor.recorder is not None:
-                summary.mcap_files = list(advisor.recorder.files)
-                summary.bag_dir = advisor.recorder.directory
-        executor.shutdown()
-        rclpy.try_shutdown(context=context)
-    if report and summary.mcap_files:
-        from ..review.report import write_report
-
-        summary.report = write_report(summary.mcap_files, out_dir / "report.png")
-    summary.wall_s = time.perf_counter() - t_wall
-    return summary
+        close_graph(summary, advisor, executor, context)
+    return finish(summary, out_dir, report, t_wall)
