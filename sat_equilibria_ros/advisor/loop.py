@@ -106,7 +106,6 @@ class AdvisorLoop:
         self._latched_abc: np.ndarray | None = None  # the latched decision's a, b, c …
         self._latched_reach = 0.0  # … and how far they may move before a fold can be crossed
         self._pending = False
-        self._pending_since_ns: int | None = None  # arrival of the oldest input not yet decided on
         self._deferred_at_ns: int | None = None  # clock reading when a solve was deferred
         self._last_solve_ns: int | None = None
         self._last_margin_ns: int | None = None
@@ -220,8 +219,6 @@ class AdvisorLoop:
             out += self._reject(topic, f"internal error: {err!r}", ev.arrival_ns)
         out += self._dropped(ev.arrival_ns)
         if changed:
-            if not self._pending:
-                self._pending_since_ns = ev.arrival_ns
             self._pending = True
         return out, changed
 
@@ -286,7 +283,6 @@ class AdvisorLoop:
         # node keeps up, growing when it falls behind its inputs
         arrivals = [s.received_ns for s in self.state.slots.values() if s.received_ns is not None]
         self.decision_age_ns = now_ns - max(arrivals) if arrivals else None
-        self._pending_since_ns = None
         stamp = self.state.newest_stamp_ns
         try:
             advice = self.state.advise()
@@ -342,7 +338,6 @@ class AdvisorLoop:
         out += self._dropped(now_ns)
         if self.state.ready:
             self._pending = True
-            self._pending_since_ns = now_ns
             self._deferred_at_ns = None
         return out
 
@@ -478,8 +473,6 @@ class AdvisorLoop:
         for name, reason in dropped:
             out += self._reject(self._topics.get(name, name), f"dropped from the inputs in force: {reason}", ev.now_ns)
         if st.ready:
-            if not self._pending:
-                self._pending_since_ns = ev.now_ns
             self._pending = True
             out += self._maybe_decide(ev.now_ns, force=True)
         elif dropped and self.target_valid and self.active:
@@ -497,8 +490,6 @@ class AdvisorLoop:
         self._last_margin_ns = None
         self._deferred_at_ns = None
         self._last_rejection_report = {}
-        if self._pending_since_ns is not None:
-            self._pending_since_ns = min(self._pending_since_ns, now_ns)
         return self._maybe_decide(now_ns, force=True) if self._pending else []
 
     def _lifecycle(self, ev: Lifecycle) -> list[Output]:
@@ -506,7 +497,6 @@ class AdvisorLoop:
             self.active = True
             if self.state.ready:
                 self._pending = True
-                self._pending_since_ns = ev.now_ns
                 return self._maybe_decide(ev.now_ns, force=True)
             return []
         if ev.transition == "deactivate":

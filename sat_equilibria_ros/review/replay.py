@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -361,11 +360,6 @@ _LATCHED_QOS_YAML = qos_profiles_yaml_from_dicts([{
     "history": "keep_last", "depth": 1, "reliability": "reliable", "durability": "transient_local",
     "deadline": {"sec": 0, "nsec": 0}, "lifespan": {"sec": 0, "nsec": 0}, "liveliness": "system_default",
     "liveliness_lease_duration": {"sec": 0, "nsec": 0}, "avoid_ros_namespace_conventions": False}])
-
-
-def counts(report: ReplayReport) -> Counter[str]:
-    """The report's differences by kind (for scripts)."""
-    return Counter(what.split(":")[0] for _, what in report.differences)
 
 
 __all__ = ["COMPARED_KEYS", "ReplayReport", "replay_offline"]
