@@ -11,10 +11,13 @@ what the node publishes; the ROS wiring only converts them (``msg_adapters``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 from .engine import Advice, Level
+
+T_ = TypeVar("T_")
 
 #: Input kinds (the topics' relative names).
 INPUT_KINDS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
@@ -40,13 +43,31 @@ class Input:
     superseded: int = 0
 
 
+#: Inputs of one topic that one executor turn offers to the loop, at most: the newest; the older
+#: ones of the turn are *shed* (``Inputs.shed``: logged and counted, neither gated nor decided
+#: on).  Only a node that fell behind its inputs sheds — 0.1 s of input at 1 kHz, while a turn
+#: comes every few ms when it keeps up —; without it an overloaded node (its CPU taken by other
+#: work) spends each turn on the backlog and decides on ever older inputs.  The replay sheds
+#: the inputs logged at one time the same way (``newest``).
+TURN_MAX = 100
+
+
 @dataclass(frozen=True)
 class Inputs:
     """The inputs of one topic taken in one executor turn, oldest first: each goes through the
     input gate (every rejection counted), then one decision on the state they leave — the
-    older ones are *superseded* (gated and logged, not decided on one by one)."""
+    older ones are *superseded* (gated and logged, not decided on one by one).  ``shed``:
+    older inputs of the turn beyond ``TURN_MAX``, left out (``newest``), counted."""
 
     inputs: tuple[Input, ...]
+    shed: int = 0
+    topic: str = ""  # (names the shed count when no input is left)
+
+
+def newest(items: Sequence[T_]) -> tuple[Sequence[T_], int]:
+    """(the newest ``TURN_MAX`` of one turn's inputs of a topic, how many older ones are shed)."""
+    n = max(0, len(items) - TURN_MAX)
+    return items[n:], n
 
 
 @dataclass(frozen=True)

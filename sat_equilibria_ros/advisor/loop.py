@@ -39,6 +39,7 @@ from ..core.regions import classify_batch
 from ..errors import InputError
 from .engine import BOUNDARY_SEARCH, Advice, AdvisorEngine, ConfidenceJob, Level
 from .events import (
+    TURN_MAX,
     ClassificationUpdate,
     ClockJump,
     Continue,
@@ -62,6 +63,8 @@ from .state import AdvisorState
 REJECTION_REPORT_PERIOD_NS = 100_000_000
 #: Longest rejection reason kept (characters).
 REASON_MAX = 300
+#: Health WARNs for this long (ns of the loop's clock) after inputs were shed (``events.TURN_MAX``).
+SHED_WARN_NS = 10_000_000_000
 #: The markers are rebuilt when an equilibrium turned by more than this (rad) — at most every
 #: MARKER_PERIOD_NS —, or at once when the verdicts or the target changed.
 MARKER_STILL_RAD = 1e-3
@@ -96,6 +99,8 @@ class AdvisorLoop:
         self.received: Counter[str] = Counter()
         self.rejected: Counter[str] = Counter()
         self.superseded: Counter[str] = Counter()
+        self.shed: Counter[str] = Counter()  # inputs a turn behind its inputs left out (events.TURN_MAX)
+        self._shed_at_ns: int | None = None  # the clock when inputs were last shed
         self.solve_failures = 0
         self.last_rejection = ""
         self.decisions = 0
@@ -184,6 +189,11 @@ class AdvisorLoop:
         """Every input of the batch through the gate, in order; then one decision (``Inputs``)."""
         out: list[Output] = []
         changed, last = False, None
+        if batch.shed:
+            topic = batch.topic or (batch.inputs[0].topic or batch.inputs[0].kind if batch.inputs else "")
+            self.received[topic] += batch.shed
+            self.shed[topic] += batch.shed
+            self._shed_at_ns = batch.inputs[-1].arrival_ns if batch.inputs else self._shed_at_ns
         for ev in batch.inputs:
             o, c = self._offer(ev)
             out += o
@@ -522,8 +532,9 @@ class AdvisorLoop:
     def health(self, now_ns: int, lost: dict[str, int] | None = None,
                clock_problem: str = "") -> tuple[int, str, dict[str, str]]:
         """(level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status: input ages,
-        received / rejected / superseded / lost counts, solve failures, clock jumps, and the age
-        of the inputs behind the latest decision (WARN when it exceeds three rate periods)."""
+        received / rejected / superseded / lost / shed counts, solve failures, clock jumps, and the
+        age of the inputs behind the latest decision (WARN when it exceeds three rate periods, and
+        for ``SHED_WARN_NS`` after inputs were shed)."""
         st = self.state
         lost = lost or {}
         stale = st.stale(now_ns, int(float(self.params["stale_timeout_s"]) * 1e9))
@@ -537,6 +548,8 @@ class AdvisorLoop:
         values["superseded_total"] = str(sum(self.superseded.values()))
         values.update({f"lost:{t}": str(n) for t, n in sorted(lost.items())})
         values["lost_total"] = str(sum(lost.values()))
+        values.update({f"shed:{t}": str(n) for t, n in sorted(self.shed.items())})
+        values["shed_total"] = str(sum(self.shed.values()))
         values["solve_failures"] = str(self.solve_failures)
         values["clock_jumps_back"] = str(st.time_jumps)
         values["target_valid"] = str(self.target_valid).lower()
@@ -551,6 +564,10 @@ class AdvisorLoop:
             problems.append(f"stale or missing: {', '.join(stale)}")
         if sum(lost.values()):
             problems.append(f"{sum(lost.values())} inputs lost before reaching the node")
+        shed_ago = None if self._shed_at_ns is None else now_ns - self._shed_at_ns
+        if shed_ago is not None and shed_ago < SHED_WARN_NS:
+            problems.append(f"inputs shed {max(0, shed_ago) / 1e9:.1f} s ago (the node fell behind its inputs and "
+                            f"took the newest {TURN_MAX} of a topic per turn; {sum(self.shed.values())} in all)")
         limit = max(0.2e9, 3.0 * self.period_ns)
         if age is not None and age > limit:
             problems.append(f"the latest decision used inputs {age / 1e9:.3f} s old (more than {limit / 1e9:.3g} s: "

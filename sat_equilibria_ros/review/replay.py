@@ -46,6 +46,7 @@ from ..advisor.events import (
     ParametersChanged,
     Shutdown,
     Tick,
+    newest,
 )
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA
@@ -226,7 +227,9 @@ class _Replay:
         if g is None:
             return
         self.report.inputs += len(g.messages)
-        self._feed(Inputs(tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in g.messages)), g.log_ns)
+        kept, shed = newest(g.messages)  # (shed as the node did: a turn's inputs beyond events.TURN_MAX)
+        self._feed(Inputs(tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in kept), shed=shed, topic=g.topic),
+                   g.log_ns)
 
     def _parameter_event(self, m: BagMessage) -> None:
         if self.node_name and m.msg.node != self.node_name:

@@ -25,7 +25,7 @@ from rclpy.serialization import deserialize_message
 
 from msg_adapters import INPUT_TYPES, input_event
 
-from ..advisor.events import Continue, Input
+from ..advisor.events import Continue, Input, newest
 from ..advisor.events import Inputs as InputBatch
 from ._mixin import NodeMixin
 from .qos import INPUT_QOS, fresh, overridable
@@ -143,13 +143,15 @@ class Inputs(NodeMixin):
                 batch = []
                 for data in queued:
                     self._record(topic, data, now)
+                kept, shed = newest(queued)  # (a node behind its inputs: the newest events.TURN_MAX)
+                for data in kept:
                     try:
                         msg = deserialize_message(data, INPUT_TYPES[kind])
                     except Exception as err:
                         batch.append(Input(kind, None, "", 0, now, topic, invalid=f"undecodable: {err!r}"))
                         continue
                     batch.append(input_event(kind, msg, now, topic))
-                self._run(InputBatch(tuple(batch)))
+                self._run(InputBatch(tuple(batch), shed=shed, topic=topic))
             if self.loop is not None and self.loop.wants_continue and not self._inbox:
                 self._run(Continue(self._now_ns(), steps=1))
         except Exception as err:

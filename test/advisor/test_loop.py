@@ -277,3 +277,30 @@ def test_a_clock_that_stepped_once_and_paused_does_not_hold_a_deferred_solve():
     assert decisions(lp.handle(Tick(int(1.01 * S)))) == []  # the clock moved: not yet due
     (d,) = decisions(lp.handle(Tick(int(1.01 * S))))  # paused at 1.01 s: decided
     assert d.has_target
+
+
+def test_a_turn_behind_its_inputs_sheds_the_oldest_and_health_says_so_for_a_while():
+    """A turn with more than ``TURN_MAX`` inputs of a topic (a node that fell behind): the newest
+    ``TURN_MAX`` go through the gate, the older ones are shed — counted as received and shed,
+    never gated (a NaN among them is no rejection) nor decided on; health WARNs for
+    ``SHED_WARN_NS`` after, then is OK again; ``newest`` is the one rule for node and replay."""
+    from sat_equilibria_ros.advisor.events import TURN_MAX, Inputs, newest
+    from sat_equilibria_ros.advisor.loop import SHED_WARN_NS
+
+    lp = loop()
+    started(lp)
+    turn = [torque([np.nan, 0, 0] if k < 5 else T * (1 + 1e-3 * k), 2.0 + 1e-4 * k, arrival=2.1)
+            for k in range(TURN_MAX + 40)]
+    kept, shed = newest(turn)
+    assert shed == 40 and list(kept) == turn[40:] and newest(turn[:TURN_MAX]) == (turn[:TURN_MAX], 0)
+    outs = lp.handle(Inputs(tuple(kept), shed=shed, topic="/disturbance_torque"))
+    (d,) = decisions(outs)
+    np.testing.assert_array_equal(lp.state.torque.value, turn[-1].value)
+    assert lp.rejected["/disturbance_torque"] == 0 and not [o for o in outs if isinstance(o, Rejection)]
+    assert lp.shed["/disturbance_torque"] == 40 and lp.received["/disturbance_torque"] == 1 + TURN_MAX + 40
+    assert lp.superseded["/disturbance_torque"] == TURN_MAX - 1
+    level, message, values = lp.health(int(2.1 * S) + SHED_WARN_NS // 2)
+    assert level == 1 and "inputs shed" in message and values["shed_total"] == "40"
+    assert values["shed:/disturbance_torque"] == "40"
+    level, message, values = lp.health(int(2.1 * S) + SHED_WARN_NS + 1)
+    assert "shed" not in message and values["shed_total"] == "40"

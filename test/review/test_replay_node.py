@@ -7,6 +7,8 @@ recorded decision compared and none different, and the same rejections counted."
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from rclpy.parameter import Parameter
 
@@ -71,3 +73,62 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
     changed = replay_offline([tmp_path / "run"], overrides={"damping": 0.0})
     assert changed.changed_targets and changed.differences
     assert "first divergence at log time" in changed.text()
+
+
+def test_a_turn_that_sheds_replays_the_same(tmp_path):
+    """A node behind its inputs (300 torques taken in one turn, the oldest 150 NaN) sheds the
+    oldest beyond ``events.TURN_MAX`` — logged, neither gated nor decided on —; the replay
+    sheds the inputs logged at that time the same way: the same decisions and rejections."""
+    from geometry_msgs.msg import Vector3Stamped
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    from sat_equilibria_ros.advisor.events import TURN_MAX
+
+    h = Harness({"damping": DAMPING, "max_rate_hz": 10.0, "mcap.enabled": True, "mcap.path": str(tmp_path / "run"),
+                 "stale_timeout_s": 0.0})
+    watcher = Node("watcher", context=h.context)
+    seen: list = []
+    watcher.create_subscription(Vector3Stamped, "disturbance_torque", seen.append,
+                                QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT))
+    other = SingleThreadedExecutor(context=h.context)
+    other.add_node(watcher)
+    try:
+        now = lambda: h.node.get_clock().now().nanoseconds / 1e9  # noqa: E731
+        h.send_inertia(J, now())
+        h.send_torque(T, now())
+        assert h.spin_until(lambda: h.received["target_attitude"] and h.node.idle, timeout=20)
+        deadline, sent = time.monotonic() + 30, 1
+        while watcher.count_publishers("disturbance_torque") < 1 or len(seen) < 1:  # (matched)
+            h.send_torque(T, now())
+            sent += 1
+            other.spin_once(timeout_sec=0.05)
+            assert time.monotonic() < deadline
+        assert h.spin_until(lambda: h.node.idle and h.node.loop.received["/disturbance_torque"] == sent, timeout=20)
+        start, received = len(seen), sent
+        t0 = now()
+        for k in range(300):  # the node does not spin meanwhile: they wait for one turn
+            h.send_torque([np.nan, 0.0, 0.0] if k < 150 else T * (1 + 1e-4 * k), t0 + 1e-4 * k)
+        deadline = time.monotonic() + 30
+        while len(seen) < start + 300 and time.monotonic() < deadline:  # delivered (to the node's reader too)
+            other.spin_once(timeout_sec=0.05)
+        assert len(seen) == start + 300
+        ok = h.spin_until(lambda: h.node.idle and h.node.loop.received["/disturbance_torque"] == received + 300,
+                          timeout=30)
+        assert ok, (h.node.loop.received, received, h.node.lost, h.node.loop.shed, start, len(seen))
+        shed, rejected = h.node.loop.shed["/disturbance_torque"], sum(h.node.rejected.values())
+        n = len(h.received["/diagnostics"])
+        assert h.spin_until(lambda: any(kv.key == "shed_total" and kv.value == str(shed)
+                                        for arr in h.received["/diagnostics"][n:] for st in arr.status
+                                        for kv in st.values))
+        decisions = h.node.loop.decisions
+    finally:
+        other.remove_node(watcher)
+        watcher.destroy_node()
+        h.close()
+    assert shed >= 300 - TURN_MAX - 1 and rejected == max(0, 150 - shed)  # (all in one turn, or nearly)
+    report = replay_offline([tmp_path / "run"])
+    text = report.text()
+    assert report.recorded_outputs == decisions and report.differences == [], text
+    assert report.rejected == rejected == report.recorded_rejected, text
