@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Region atlas throughput (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the
+"""
+Region atlas throughput (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the
 same graph) beside the raw kernel measured in the same run: classify_batch on the same voxel
 centres in the same blocks, one after the other in one thread, no Dask, nothing stored.
 In-process (Dask threads) and on a distributed.LocalCluster of 1 and 2 single-threaded worker
@@ -13,10 +14,10 @@ from __future__ import annotations
 
 import argparse
 import os
+from pathlib import Path
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -29,8 +30,10 @@ from sat_equilibria_ros.scale.cluster import Where
 
 
 def _raw(cube: AtlasCube, chunk: int) -> tuple[float, np.ndarray]:
-    """classify_batch over the cube's voxel centres in the atlas's blocks (edge ``chunk``), one
-    after the other in this thread: points/s and the bincount."""
+    """
+    classify_batch over the cube's voxel centres in the atlas's blocks (edge ``chunk``), one
+    after the other in this thread: points/s and the bincount.
+    """
     x = cube.centres()
     starts = range(0, cube.resolution, chunk)
     bins = np.zeros(25, dtype=np.int64)
@@ -38,47 +41,65 @@ def _raw(cube: AtlasCube, chunk: int) -> tuple[float, np.ndarray]:
     for i in starts:
         for j in starts:
             for k in starts:
-                counts = classify_batch(x[i:i + chunk, None, None], x[None, j:j + chunk, None],
-                                        x[None, None, k:k + chunk])
+                counts = classify_batch(
+                    x[i : i + chunk, None, None],
+                    x[None, j : j + chunk, None],
+                    x[None, None, k : k + chunk],
+                )
                 bins += np.bincount(counts.ravel(), minlength=25)
     return cube.points / (time.perf_counter() - t), bins
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--resolution", type=int, default=200)
-    ap.add_argument("--chunk", type=int, default=50, help="block edge (default 50: 64 equal blocks at R = 200)")
+    ap.add_argument('--resolution', type=int, default=200)
+    ap.add_argument(
+        '--chunk', type=int, default=50, help='block edge (default 50: 64 equal blocks at R = 200)'
+    )
     args = ap.parse_args()
     cube = AtlasCube(args.resolution)
     kernels.warm()
     classify_batch(*np.zeros((3, 1000)))  # warm-up
     raw, bins = _raw(cube, args.chunk)
-    os.environ["SAT_EQUILIBRIA_NUMBA"] = "0"  # the previous implementation: the numpy kernel
+    os.environ['SAT_EQUILIBRIA_NUMBA'] = '0'  # the previous implementation: the numpy kernel
     raw_np, bins_np = _raw(cube, args.chunk)
-    os.environ["SAT_EQUILIBRIA_NUMBA"] = "1"
+    os.environ['SAT_EQUILIBRIA_NUMBA'] = '1'
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        for label, where in (("in-process, Dask threads", Where()), ("LocalCluster, 1 worker", Where(workers=1)),
-                             ("LocalCluster, 2 workers", Where(workers=2))):
+        for label, where in (
+            ('in-process, Dask threads', Where()),
+            ('LocalCluster, 1 worker', Where(workers=1)),
+            ('LocalCluster, 2 workers', Where(workers=2)),
+        ):
             t = time.perf_counter()
-            s = build_atlas(cube, Path(tmp) / f"{where.workers}.zarr", chunk=args.chunk, where=where)
+            s = build_atlas(
+                cube, Path(tmp) / f'{where.workers}.zarr', chunk=args.chunk, where=where
+            )
             wall = time.perf_counter() - t
             same = all(s.voxels.get(n, 0) == bins[n] for n in range(25))
             rows.append((label, s.points_per_s, wall - s.elapsed_s, same))
-    print(f"Region atlas, (a, b, c) cube R = {args.resolution} ({cube.points:,} voxels), chunk {args.chunk}, "
-          f"{os.cpu_count()} cores")
-    print(f"  raw classify_batch, same blocks, 1 core {raw:12,.0f} points/s   ratio 1.00")
-    print(f"  previous: the numpy kernel, 1 core      {raw_np:12,.0f} points/s   ratio {raw_np / raw:.2f}   "
-          f"(fractions {'equal' if np.array_equal(bins, bins_np) else 'DIFFER'})")
+    print(
+        f'Region atlas, (a, b, c) cube R = {args.resolution} ({cube.points:,} voxels), chunk {args.chunk}, '
+        f'{os.cpu_count()} cores'
+    )
+    print(f'  raw classify_batch, same blocks, 1 core {raw:12,.0f} points/s   ratio 1.00')
+    print(
+        f'  previous: the numpy kernel, 1 core      {raw_np:12,.0f} points/s   ratio {raw_np / raw:.2f}   '
+        f'(fractions {"equal" if np.array_equal(bins, bins_np) else "DIFFER"})'
+    )
     for label, pps, startup, same in rows:
-        print(f"  atlas, {label:<32} {pps:12,.0f} points/s   ratio {pps / raw:.2f}   "
-              f"(set-up + tear-down {startup:.1f} s not counted; fractions {'equal' if same else 'DIFFER'})")
+        print(
+            f'  atlas, {label:<32} {pps:12,.0f} points/s   ratio {pps / raw:.2f}   '
+            f'(set-up + tear-down {startup:.1f} s not counted; fractions {"equal" if same else "DIFFER"})'
+        )
     best = max(pps for _, pps, _, _ in rows)
     proj = 1e9 / best
-    print(f"  a 10^9-point atlas at the best rate here: {proj:.0f} s projected (the numpy kernel on the same "
-          f"workers: {proj * raw / raw_np:.0f} s); target <= 180 s -> {'met' if proj <= 180 else 'NOT met'}")
+    print(
+        f'  a 10^9-point atlas at the best rate here: {proj:.0f} s projected (the numpy kernel on the same '
+        f'workers: {proj * raw / raw_np:.0f} s); target <= 180 s -> {"met" if proj <= 180 else "NOT met"}'
+    )
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

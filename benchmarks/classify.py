@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Batch classification throughput (regions.classify_batch) beside baselines measured in the
+"""
+Batch classification throughput (regions.classify_batch) beside baselines measured in the
 same run: the compiled kernel (core/kernels, numba) as classify_batch runs it; the previous
 implementation, the numpy path (``SAT_EQUILIBRIA_NUMBA=0``); the certified scalar solver in a
 Python loop; and two floors: the numpy transcendental calls of the previous kernel alone
@@ -15,12 +16,12 @@ from __future__ import annotations
 
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import argparse
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -44,7 +45,7 @@ def timed(fn, repeats: int = 3) -> tuple[float, float, object]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--points", type=int, default=2_000_000)
+    ap.add_argument('--points', type=int, default=2_000_000)
     args = ap.parse_args()
     n = args.points
     rng = np.random.default_rng(7)
@@ -53,10 +54,10 @@ def main() -> int:
     compiled = kernels.warm()
     warm_s = time.perf_counter() - t
     w_new, c_new, counts = timed(lambda: classify_batch(a, b, c))
-    os.environ["SAT_EQUILIBRIA_NUMBA"] = "0"
+    os.environ['SAT_EQUILIBRIA_NUMBA'] = '0'
     classify_batch(a[:1000], b[:1000], c[:1000])  # warm-up
     w_old, c_old, old = timed(lambda: classify_batch(a, b, c))
-    os.environ["SAT_EQUILIBRIA_NUMBA"] = "1"
+    os.environ['SAT_EQUILIBRIA_NUMBA'] = '1'
     same = int(np.sum(np.asarray(old) == np.asarray(counts)))
     n_loop = 20000
     t = time.perf_counter()
@@ -66,7 +67,7 @@ def main() -> int:
 
     def transcendentals():
         for i in range(0, n, 16384):
-            x, y = a[i:i + 16384], b[i:i + 16384]
+            x, y = a[i : i + 16384], b[i : i + 16384]
             for _ in range(3):
                 np.arctan2(x, y)
                 np.sin(x)
@@ -81,24 +82,33 @@ def main() -> int:
     comp[:, np.arange(1, 6), np.arange(0, 5)] = 1.0
     w_eig, c_eig, _ = timed(lambda: np.linalg.eigvals(comp), 1)
     new_core = n / c_new
-    print(f"Batch classification, {n:,} random points in [-2.2, 2.2]^3 (one thread; points per CPU-second "
-          "= per core, and per wall second)")
-    print(f"  {'':40} {'per core':>12} {'wall':>12}   ratio (per core)")
+    print(
+        f'Batch classification, {n:,} random points in [-2.2, 2.2]^3 (one thread; points per CPU-second '
+        '= per core, and per wall second)'
+    )
+    print(f'  {"":40} {"per core":>12} {"wall":>12}   ratio (per core)')
 
-    def row(label: str, per_cpu: float, per_wall: float, extra: str = "") -> None:
-        print(f"  {label:<40} {per_cpu:12,.0f} {per_wall:12,.0f}   {per_cpu / new_core:7.3f}  {extra}")
+    def row(label: str, per_cpu: float, per_wall: float, extra: str = '') -> None:
+        print(
+            f'  {label:<40} {per_cpu:12,.0f} {per_wall:12,.0f}   {per_cpu / new_core:7.3f}  {extra}'
+        )
 
-    row("classify_batch (compiled kernel)" if compiled else "classify_batch (numba absent: numpy)", new_core,
-        n / w_new)
-    row("previous: the numpy path", n / c_old, n / w_old, f"(same counts {same:,}/{n:,})")
-    row("baseline: solve() in a loop", loop, loop, f"(agreement {agree}/{n_loop})")
+    row(
+        'classify_batch (compiled kernel)' if compiled else 'classify_batch (numba absent: numpy)',
+        new_core,
+        n / w_new,
+    )
+    row('previous: the numpy path', n / c_old, n / w_old, f'(same counts {same:,}/{n:,})')
+    row('baseline: solve() in a loop', loop, loop, f'(agreement {agree}/{n_loop})')
     row("floor: numpy's 11 transcendentals/point", n / c_tr, n / w_tr)
-    row("floor: batched 6x6 complex eigvals", m / c_eig, m / w_eig)
-    print(f"  kernel load at start (kernels.warm(): numba import + cache load) {warm_s:.2f} s")
-    print(f"  target >= 10,000,000 points/s per core -> {'met' if new_core >= 10e6 else 'NOT met'}"
-          f" ({new_core / 1e6:.1f} M; {new_core * c_old / n:.1f}x the numpy path)")
+    row('floor: batched 6x6 complex eigvals', m / c_eig, m / w_eig)
+    print(f'  kernel load at start (kernels.warm(): numba import + cache load) {warm_s:.2f} s')
+    print(
+        f'  target >= 10,000,000 points/s per core -> {"met" if new_core >= 10e6 else "NOT met"}'
+        f' ({new_core / 1e6:.1f} M; {new_core * c_old / n:.1f}x the numpy path)'
+    )
     return 0 if same == n else 1
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

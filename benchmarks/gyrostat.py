@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The gyrostat's direct problem (issue 13), each figure beside baselines measured in the same run:
+"""
+The gyrostat's direct problem (issue 13), each figure beside baselines measured in the same run:
 
 * per point, by |κ| = |k|/(q ω0 Ī): this package's ``solve_gyrostat`` (lockstep tracker from
   the target's own permutation frames), the previous implementation on the same points
@@ -20,22 +21,20 @@ from __future__ import annotations
 
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import argparse
+from fractions import Fraction
+from pathlib import Path
 import statistics
 import sys
 import time
-from fractions import Fraction
-from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from timing import best_of
 
 from sat_equilibria_ros.core.environment import TidalEnvironment
 from sat_equilibria_ros.core.gyrostat import reduced as R
@@ -44,6 +43,7 @@ from sat_equilibria_ros.core.gyrostat.maps import gyrostat_map
 from sat_equilibria_ros.core.gyrostat.sweep import solve_gyrostat_many
 from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
 from sat_equilibria_ros.core.model import Spacecraft
+from timing import best_of
 
 SC = Spacecraft.from_principal(10.0, 12.0, 3.0)
 
@@ -54,17 +54,26 @@ def best_ms(fn, repeats: int = 3) -> float:
 
 
 def _msolve_ms(A, h, kap) -> float:
-    """msolve on the same reduced system at a nearby rational point (exact, one call)."""
+    """Msolve on the same reduced system at a nearby rational point (exact, one call)."""
     from test.oracles.msolve_oracle import msolve_gyrostat
 
     q = [Fraction(float(v)).limit_denominator(1000) for v in kap]
-    return best_ms(lambda: msolve_gyrostat([Fraction(float(a)).limit_denominator(10_000) for a in A],
-                                           Fraction(float(h)).limit_denominator(10_000), q, (0, 0, 0)), 1)
+    return best_ms(
+        lambda: msolve_gyrostat(
+            [Fraction(float(a)).limit_denominator(10_000) for a in A],
+            Fraction(float(h)).limit_denominator(10_000),
+            q,
+            (0, 0, 0),
+        ),
+        1,
+    )
 
 
 def core_solve_us(rng, n: int = 300) -> float:
-    """Median µs of the core ``solve`` over generic points: a fixed workload, so the
-    absolute figures below can be read against the VM's speed in this run."""
+    """
+    Median µs of the core ``solve`` over generic points: a fixed workload, so the
+    absolute figures below can be read against the VM's speed in this run.
+    """
     from sat_equilibria_ros import solve
 
     pts = rng.uniform(-1.0, 1.0, (n, 3))
@@ -83,45 +92,71 @@ def per_point(env: TidalEnvironment, K: float, n: int, n_msolve: int, rng) -> di
         s = solve_gyrostat(SC, k, env)
         new.append(best_ms(lambda k=k: solve_gyrostat(SC, k, env)))
         ref = R._solve_reduced(A, env.h_eff, kap, np.zeros(3), reference=True)
-        old.append(best_ms(lambda kap=kap: R._solve_reduced(A, env.h_eff, kap, np.zeros(3), reference=True), 1))
-        same += (len(ref.y) == s.count and ref.report.certified == s.report.certified
-                 and ref.report.real_complete == s.report.real_complete)
+        old.append(
+            best_ms(
+                lambda kap=kap: R._solve_reduced(A, env.h_eff, kap, np.zeros(3), reference=True), 1
+            )
+        )
+        same += (
+            len(ref.y) == s.count
+            and ref.report.certified == s.report.certified
+            and ref.report.real_complete == s.report.real_complete
+        )
         if i < n_msolve:
             ms.append(_msolve_ms(A, env.h_eff, kap))
-    return {"new": statistics.median(new), "p90": float(np.percentile(new, 90)), "old": statistics.median(old),
-            "msolve": statistics.median(ms) if ms else float("nan"), "same": same, "n": n,
-            "certified": s.report.certified, "method": s.report.method}
+    return {
+        'new': statistics.median(new),
+        'p90': float(np.percentile(new, 90)),
+        'old': statistics.median(old),
+        'msolve': statistics.median(ms) if ms else float('nan'),
+        'same': same,
+        'n': n,
+        'certified': s.report.certified,
+        'method': s.report.method,
+    }
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--points", type=int, default=12)
-    ap.add_argument("--msolve-points", type=int, default=3)
+    ap.add_argument('--points', type=int, default=12)
+    ap.add_argument('--msolve-points', type=int, default=3)
     args = ap.parse_args()
     rng = np.random.default_rng(13)
-    envs = [("circular orbit", TidalEnvironment.circular(1.1e-3)),
-            ("Earth-Moon L1", TidalEnvironment.libration("L1", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)),
-            ("Earth-Moon L4", TidalEnvironment.libration("L4", MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON))]
+    envs = [
+        ('circular orbit', TidalEnvironment.circular(1.1e-3)),
+        ('Earth-Moon L1', TidalEnvironment.libration('L1', MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)),
+        ('Earth-Moon L4', TidalEnvironment.libration('L4', MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)),
+    ]
     solve_gyrostat(SC, [0.0, 0.01, 0.0], envs[0][1])  # warm-up
     gauge = core_solve_us(np.random.default_rng(0))
-    print(f"VM speed gauge: the core solve (seed 000) at 300 random points of (-1, 1)^3, {gauge:.1f} us median in this "
-          "run (the ms targets are absolute; this VM's speed drifts 1.5-3x between phases)")
-    print("Gyrostat direct problem per point (10/12/3 kg·m², zero torque), median of "
-          f"{args.points} random κ directions, ms")
-    print("  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   same answers  target")
+    print(
+        f'VM speed gauge: the core solve (seed 000) at 300 random points of (-1, 1)^3, {gauge:.1f} us median in this '
+        "run (the ms targets are absolute; this VM's speed drifts 1.5-3x between phases)"
+    )
+    print(
+        'Gyrostat direct problem per point (10/12/3 kg·m², zero torque), median of '
+        f'{args.points} random κ directions, ms'
+    )
+    print(
+        '  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   same answers  target'
+    )
     moderate, large = [], []
     for name, env in envs:
-        for K in ((0.1, 1.0, 10.0, 1e3, 5e3, 2e4) if name == "circular orbit" else (1.0, 10.0)):
+        for K in (0.1, 1.0, 10.0, 1e3, 5e3, 2e4) if name == 'circular orbit' else (1.0, 10.0):
             n = args.points if K < 1e4 else max(3, args.points // 3)
             r = per_point(env, K, n, args.msolve_points if K <= 10 else 0, rng)
             target = 5.0 if K <= 10 else 50.0
-            (moderate if K <= 10 else large).append(r["new"])
-            met = "met" if r["new"] <= target else "NOT met"
-            print(f"  {name:<15} {K:7.0e} {r['new']:9.2f} {r['p90']:6.2f} {r['old']:9.2f} {r['old'] / r['new']:6.1f}"
-                  f"  {r['msolve']:8.1f} {r['msolve'] / r['new']:6.0f}   {r['same']:>3}/{r['n']:<3}"
-                  f"        <= {target:g} ms {met}   ({r['method']})")
-    print(f"  median over the moderate rows {statistics.median(moderate):.2f} ms (target 5), "
-          f"over the large rows {statistics.median(large):.2f} ms (target 50)")
+            (moderate if K <= 10 else large).append(r['new'])
+            met = 'met' if r['new'] <= target else 'NOT met'
+            print(
+                f'  {name:<15} {K:7.0e} {r["new"]:9.2f} {r["p90"]:6.2f} {r["old"]:9.2f} {r["old"] / r["new"]:6.1f}'
+                f'  {r["msolve"]:8.1f} {r["msolve"] / r["new"]:6.0f}   {r["same"]:>3}/{r["n"]:<3}'
+                f'        <= {target:g} ms {met}   ({r["method"]})'
+            )
+    print(
+        f'  median over the moderate rows {statistics.median(moderate):.2f} ms (target 5), '
+        f'over the large rows {statistics.median(large):.2f} ms (target 50)'
+    )
 
     env = envs[0][1]
     unit = env.mean_motion * float(SC.principal_moments.mean())
@@ -135,19 +170,31 @@ def main() -> int:
     cold = solve_gyrostat_many(SC, Kline, env, warm=False)
     t_cold = (time.perf_counter() - t) / len(Kline) * 1e3
     assert np.array_equal(warm.count, cold.count)
-    print("Sweep of 200 rotor momenta along a line through every fold (|κ| up to 8), per point")
-    print(f"  continued from the neighbour   {t_warm:6.2f} ms   steps/point {warm.steps.mean():5.1f}   ratio 1.00")
-    print(f"  each point cold                {t_cold:6.2f} ms   steps/point {cold.steps.mean():5.1f}   "
-          f"ratio {t_cold / t_warm:.2f}   (the same counts and certificates)")
+    print('Sweep of 200 rotor momenta along a line through every fold (|κ| up to 8), per point')
+    print(
+        f'  continued from the neighbour   {t_warm:6.2f} ms   steps/point {warm.steps.mean():5.1f}   ratio 1.00'
+    )
+    print(
+        f'  each point cold                {t_cold:6.2f} ms   steps/point {cold.steps.mean():5.1f}   '
+        f'ratio {t_cold / t_warm:.2f}   (the same counts and certificates)'
+    )
     t = time.perf_counter()
-    gmap = gyrostat_map(SC, env, u_range=(-6 * unit, 6 * unit), v_range=(-6 * unit, 6 * unit), resolution=41,
-                        fold_iterations=10)
+    gmap = gyrostat_map(
+        SC,
+        env,
+        u_range=(-6 * unit, 6 * unit),
+        v_range=(-6 * unit, 6 * unit),
+        resolution=41,
+        fold_iterations=10,
+    )
     dt = time.perf_counter() - t
-    print(f"Map 41 x 41 (circular orbit, |κ| <= 8.5) with {len(gmap.folds)} folds bisected: {dt:.1f} s "
-          f"({dt / gmap.count.size * 1e3:.2f} ms per grid point incl. folds), {int(gmap.complete.sum())}/"
-          f"{gmap.count.size} certified complete")
+    print(
+        f'Map 41 x 41 (circular orbit, |κ| <= 8.5) with {len(gmap.folds)} folds bisected: {dt:.1f} s '
+        f'({dt / gmap.count.size * 1e3:.2f} ms per grid point incl. folds), {int(gmap.complete.sum())}/'
+        f'{gmap.count.size} certified complete'
+    )
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Node start-up to its first target (issue 22): a fresh process imports the node, builds it
+"""
+Node start-up to its first target (issue 22): a fresh process imports the node, builds it
 (in-process executor, test/ros_harness.py), sends the inertia and one torque and waits for the
 first target_attitude.  Wall time from the process spawn, split into the imports, the node's
 construction and discovery, and the first target; with the inputs' uncertainty on (its Monte
@@ -15,10 +16,10 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,8 +45,13 @@ print(json.dumps({{"imports": t1 - t0, "node": t2 - t1, "first_target": t3 - t2,
 
 def run(code: str) -> tuple[float, dict]:
     t = time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                         env={**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"})
+    out = subprocess.run(
+        [sys.executable, '-c', code],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST'},
+    )
     wall = time.perf_counter() - t
     return wall, json.loads(out.stdout.strip().splitlines()[-1]) if out.stdout.strip() else {}
 
@@ -55,19 +61,21 @@ def best(code: str, n: int = 3) -> tuple[float, dict]:
 
 
 def main() -> int:
-    floor, _ = best("import rclpy")
-    print("Node start-up: process spawn -> first target_attitude (wall, best of 3 processes)")
+    floor, _ = best('import rclpy')
+    print('Node start-up: process spawn -> first target_attitude (wall, best of 3 processes)')
     base = None
     for unc in (False, True):
-        wall, parts = best(CHILD.format(root=str(ROOT), bench=str(ROOT / "benchmarks"), unc=unc))
+        wall, parts = best(CHILD.format(root=str(ROOT), bench=str(ROOT / 'benchmarks'), unc=unc))
         base = base or wall
-        label = "with the inputs' uncertainty" if unc else "constant torque"
-        print(f"  {label:<30} {wall:7.2f} s   ratio {wall / base:.2f}   (imports {parts['imports']:.2f} s, "
-              f"node + discovery {parts['node']:.2f} s, first target {parts['first_target']:.2f} s; numba loaded: "
-              f"{'yes' if parts['numba'] else 'no'}; target {'received' if parts['ok'] else 'NOT received'})")
+        label = "with the inputs' uncertainty" if unc else 'constant torque'
+        print(
+            f'  {label:<30} {wall:7.2f} s   ratio {wall / base:.2f}   (imports {parts["imports"]:.2f} s, '
+            f'node + discovery {parts["node"]:.2f} s, first target {parts["first_target"]:.2f} s; numba loaded: '
+            f'{"yes" if parts["numba"] else "no"}; target {"received" if parts["ok"] else "NOT received"})'
+        )
     print(f"  floor: python -c 'import rclpy'  {floor:7.2f} s   ratio {floor / base:.2f}")
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Solver benchmark: per-point latency and --abc-csv throughput, each beside baselines
+"""
+Solver benchmark: per-point latency and --abc-csv throughput, each beside baselines
 measured in the same run (machines here are noisy: compare ratios, not absolute times).
 
     .venv/bin/python benchmarks/solve.py [--points N] [--csv-rows N]
@@ -13,12 +14,12 @@ companion-matrix eigenvalue solve of a degree-6 polynomial (np.roots).
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -26,15 +27,22 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sat_equilibria_ros.core.solve import solve  # noqa: E402
-from sat_equilibria_ros.core.solve.sextic import SexticDegenerate, sextic_coefficients, solve_sextic  # noqa: E402
+from sat_equilibria_ros.core.solve.sextic import (
+    sextic_coefficients,
+    SexticDegenerate,
+    solve_sextic,
+)
+
 from test.oracles.multistart import multistart_equilibria  # noqa: E402
 
 
-def _best_wall(cmd: list[str], repeats: int = 3, env: dict | None = None, out: Path | None = None) -> float:
+def _best_wall(
+    cmd: list[str], repeats: int = 3, env: dict | None = None, out: Path | None = None
+) -> float:
     """Best wall time of ``repeats`` runs of ``cmd`` (stdout to ``out``, rewritten each run)."""
-    best = float("inf")
+    best = float('inf')
     for _ in range(repeats):
-        with open(out if out is not None else "/dev/null", "w") as stdout:
+        with open(out if out is not None else '/dev/null', 'w') as stdout:
             t = time.perf_counter()
             subprocess.run(cmd, check=True, stdout=stdout, env=env)
             best = min(best, time.perf_counter() - t)
@@ -42,47 +50,54 @@ def _best_wall(cmd: list[str], repeats: int = 3, env: dict | None = None, out: P
 
 
 def _csv_and_startup(rng, n_rows: int) -> None:
-    """``solve --abc-csv`` (solve_batch, compiled) beside the previous implementation (the scalar
+    """
+    ``solve --abc-csv`` (solve_batch, compiled) beside the previous implementation (the scalar
     solve() per row: ``SAT_EQUILIBRIA_NUMBA=0``), the same bytes checked; the batched 6x6
     eigenvalue floor of the same size; start-up of ``solve --abc 0.1 0 0`` beside the
-    interpreter alone and the interpreter with numpy (each best of 3)."""
+    interpreter alone and the interpreter with numpy (each best of 3).
+    """
     import os
 
     py = sys.executable
     with tempfile.TemporaryDirectory() as tmp:
-        csv = Path(tmp) / "sweep.csv"
+        csv = Path(tmp) / 'sweep.csv'
         grid = rng.uniform(-1.5, 1.5, (n_rows, 3))
-        csv.write_text("a,b,c\n" + "".join(f"{a!r},{b!r},{c!r}\n" for a, b, c in grid.tolist()))
-        cmd = [py, "-m", "sat_equilibria_ros", "solve", "--abc-csv", str(csv), "--jsonl"]
+        csv.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in grid.tolist()))
+        cmd = [py, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(csv), '--jsonl']
         outs, walls = {}, {}
-        for label, flag in (("new", "1"), ("old", "0")):
-            path = Path(tmp) / f"{label}.jsonl"
-            walls[label] = _best_wall(cmd, 1 if label == "old" else 2, {**os.environ, "SAT_EQUILIBRIA_NUMBA": flag},
-                                      path)
+        for label, flag in (('new', '1'), ('old', '0')):
+            path = Path(tmp) / f'{label}.jsonl'
+            walls[label] = _best_wall(
+                cmd, 1 if label == 'old' else 2, {**os.environ, 'SAT_EQUILIBRIA_NUMBA': flag}, path
+            )
             outs[label] = path.read_bytes()
-        lines = outs["new"].count(b"\n")
-    same = outs["new"] == outs["old"]
+        lines = outs['new'].count(b'\n')
+    same = outs['new'] == outs['old']
     comp = np.zeros((n_rows, 6, 6), dtype=complex)
     comp[:, 0, :] = rng.normal(size=(n_rows, 6))
     comp[:, np.arange(1, 6), np.arange(0, 5)] = 1.0
     t = time.perf_counter()
     np.linalg.eigvals(comp)
     floor = time.perf_counter() - t
-    new, old = walls["new"], walls["old"]
-    print(f"Batch: {lines:,} rows through 'solve --abc-csv --jsonl', wall incl. start-up "
-          f"(output {len(outs['new']) / 1e6:.0f} MB, {'byte-identical' if same else 'DIFFERENT'} to the previous)")
-    print(f"  solve_batch (compiled kernel)             {new:8.2f} s   ratio 1.00")
-    print(f"  previous: solve() per row                 {old:8.2f} s   ratio {old / new:.2f}")
-    print(f"  floor: batched 6x6 eigvals, same size     {floor:8.2f} s   ratio {floor / new:.2f}")
-    print(f"  target: 20,000 rows <= 2 s -> {'met' if new <= 2.0 * n_rows / 20000 and same else 'NOT met'}")
-    bare = _best_wall([py, "-c", "pass"])
-    npy = _best_wall([py, "-c", "import numpy"])
-    one = _best_wall([str(Path(py).parent / "sat-equilibria"), "solve", "--abc", "0.1", "0", "0"])
+    new, old = walls['new'], walls['old']
+    print(
+        f"Batch: {lines:,} rows through 'solve --abc-csv --jsonl', wall incl. start-up "
+        f'(output {len(outs["new"]) / 1e6:.0f} MB, {"byte-identical" if same else "DIFFERENT"} to the previous)'
+    )
+    print(f'  solve_batch (compiled kernel)             {new:8.2f} s   ratio 1.00')
+    print(f'  previous: solve() per row                 {old:8.2f} s   ratio {old / new:.2f}')
+    print(f'  floor: batched 6x6 eigvals, same size     {floor:8.2f} s   ratio {floor / new:.2f}')
+    print(
+        f'  target: 20,000 rows <= 2 s -> {"met" if new <= 2.0 * n_rows / 20000 and same else "NOT met"}'
+    )
+    bare = _best_wall([py, '-c', 'pass'])
+    npy = _best_wall([py, '-c', 'import numpy'])
+    one = _best_wall([str(Path(py).parent / 'sat-equilibria'), 'solve', '--abc', '0.1', '0', '0'])
     print("Start-up: 'sat-equilibria solve --abc 0.1 0 0', wall (best of 3)")
-    print(f"  sat-equilibria solve --abc 0.1 0 0        {one:8.3f} s   ratio 1.00")
+    print(f'  sat-equilibria solve --abc 0.1 0 0        {one:8.3f} s   ratio 1.00')
     print(f"  floor: python -c 'import numpy'           {npy:8.3f} s   ratio {npy / one:.2f}")
-    print(f"  floor: python -c pass                     {bare:8.3f} s   ratio {bare / one:.2f}")
-    print(f"  target <= 0.35 s -> {'met' if one <= 0.35 else 'NOT met'}")
+    print(f'  floor: python -c pass                     {bare:8.3f} s   ratio {bare / one:.2f}')
+    print(f'  target <= 0.35 s -> {"met" if one <= 0.35 else "NOT met"}')
 
 
 def per_call_us(fn, args_list) -> list[float]:
@@ -103,23 +118,27 @@ def _gyrostat_latency(core_median_us: float) -> None:
 
     sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
     rng = np.random.default_rng(5)
-    cases = [("circular orbit, k/(w0 I) ~ 1", TidalEnvironment.circular(1.1e-3), 1.1e-3 * 8.0),
-             ("libration L1 (Earth-Moon), k/(w0 I) ~ 1", TidalEnvironment.libration("L1", 0.012150584,
-                                                                                  MEAN_MOTION_EARTH_MOON),
-              MEAN_MOTION_EARTH_MOON * 8.0)]
-    print("Gyrostat / libration direct problem (seed 001), per point")
+    cases = [
+        ('circular orbit, k/(w0 I) ~ 1', TidalEnvironment.circular(1.1e-3), 1.1e-3 * 8.0),
+        (
+            'libration L1 (Earth-Moon), k/(w0 I) ~ 1',
+            TidalEnvironment.libration('L1', 0.012150584, MEAN_MOTION_EARTH_MOON),
+            MEAN_MOTION_EARTH_MOON * 8.0,
+        ),
+    ]
+    print('Gyrostat / libration direct problem (seed 001), per point')
     for name, env, scale in cases:
         ks = [rng.normal(size=3) * scale for _ in range(8)]
         ts = per_call_us(lambda k: solve_gyrostat(sc, k, env), [(k,) for k in ks])
         m = statistics.median(ts)
-        print(f"  {name:<44} {m:10.1f} us   ratio to the core solve {m / core_median_us:8.1f}")
+        print(f'  {name:<44} {m:10.1f} us   ratio to the core solve {m / core_median_us:8.1f}')
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--points", type=int, default=5000)
-    ap.add_argument("--csv-rows", type=int, default=20000)
-    ap.add_argument("--baseline-points", type=int, default=12)
+    ap.add_argument('--points', type=int, default=5000)
+    ap.add_argument('--csv-rows', type=int, default=20000)
+    ap.add_argument('--baseline-points', type=int, default=12)
     args = ap.parse_args()
 
     rng = np.random.default_rng(2026)
@@ -138,9 +157,13 @@ def main() -> int:
         except SexticDegenerate:
             pass
     sextic = per_call_us(solve_sextic, sextic_pts)
-    floor = per_call_us(lambda a, b, c: np.roots(sextic_coefficients(a, b, c)), with_equilibria[:2000])
+    floor = per_call_us(
+        lambda a, b, c: np.roots(sextic_coefficients(a, b, c)), with_equilibria[:2000]
+    )
     base_pts = with_equilibria[: args.baseline_points]
-    multistart = per_call_us(lambda a, b, c: multistart_equilibria(a, b, c, n_starts=400), base_pts)
+    multistart = per_call_us(
+        lambda a, b, c: multistart_equilibria(a, b, c, n_starts=400), base_pts
+    )
     from fractions import Fraction
 
     from test.oracles.msolve_oracle import msolve_real_solutions
@@ -148,27 +171,28 @@ def main() -> int:
     def exact_solve(a, b, c):
         return msolve_real_solutions(*(Fraction(v).limit_denominator(1000) for v in (a, b, c)))
 
-    exact = per_call_us(exact_solve,
-                        base_pts)
+    exact = per_call_us(exact_solve, base_pts)
 
     med = statistics.median(spectral)
-    print("Per-point solve, generic points with equilibria in (-1, 1)^3")
-    print(f"  points {len(spectral)}, mean count {np.mean(counts):.1f}")
-    print(f"  {'method':<44} {'median us':>10} {'p90 us':>10} {'ratio':>8}")
-    rows = [("spectral solve() (this package)", spectral),
-            ("seed method: re-derived sextic (2.4)", sextic),
-            ("floor: np.roots of one sextic", floor),
-            ("baseline: multistart least squares, 400", multistart),
-            ("baseline: msolve (exact), rational point", exact)]
+    print('Per-point solve, generic points with equilibria in (-1, 1)^3')
+    print(f'  points {len(spectral)}, mean count {np.mean(counts):.1f}')
+    print(f'  {"method":<44} {"median us":>10} {"p90 us":>10} {"ratio":>8}')
+    rows = [
+        ('spectral solve() (this package)', spectral),
+        ('seed method: re-derived sextic (2.4)', sextic),
+        ('floor: np.roots of one sextic', floor),
+        ('baseline: multistart least squares, 400', multistart),
+        ('baseline: msolve (exact), rational point', exact),
+    ]
     for name, ts in rows:
         m = statistics.median(ts)
-        print(f"  {name:<44} {m:10.1f} {np.percentile(ts, 90):10.1f} {m / med:8.2f}")
-    print(f"  target: median <= 100 us -> {'met' if med <= 100 else 'NOT met'} ({med:.1f} us)")
+        print(f'  {name:<44} {m:10.1f} {np.percentile(ts, 90):10.1f} {m / med:8.2f}')
+    print(f'  target: median <= 100 us -> {"met" if med <= 100 else "NOT met"} ({med:.1f} us)')
     _gyrostat_latency(med)
 
     _csv_and_startup(rng, args.csv_rows)
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

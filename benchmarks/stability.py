@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Median time of ``stability.assess`` for all equilibria of one generic point vs. the solve.
+"""
+Median time of ``stability.assess`` for all equilibria of one generic point vs. the solve.
 
 Both are measured in the same run (same machine load), and reported as a ratio.
 Run: ``.venv/bin/python benchmarks/stability.py``.
@@ -12,10 +13,9 @@ import statistics
 import time
 
 import numpy as np
-
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve, solve_dimensional
-from sat_equilibria_ros.core.stability import DampingModel, assess, assess_batch
+from sat_equilibria_ros.core.stability import assess, assess_batch, DampingModel
 
 W0 = 1.1e-3
 A, B, C = 10.0, 12.0, 3.0
@@ -45,17 +45,19 @@ def main() -> None:
     t_assess_scalar = median_us(lambda: assess(sol, 0.01 * B * W0))
     t_undamped = median_us(lambda: assess(sol))
     t_batch = median_us(lambda: assess_batch(sol, damping))
-    print(f"point (a, b, c) = {ABC}: {sol.count} equilibria")
-    print(f"solve_dimensional            {t_solve:8.1f} us")
-    print(f"solve (dimensionless)        {t_solve_nd:8.1f} us")
-    print(f"assess_batch (verdicts, eigenvalues, max Re λ of all)  {t_batch:8.1f} us   "
-          f"ratio to solve_dimensional {t_batch / t_solve:5.2f}")
-    print(f"assess (+ per-equilibrium objects and a0..a6)          {t_assess:8.1f} us")
-    print(f"assess (scalar damping)      {t_assess_scalar:8.1f} us")
-    print(f"assess (undamped)            {t_undamped:8.1f} us")
+    print(f'point (a, b, c) = {ABC}: {sol.count} equilibria')
+    print(f'solve_dimensional            {t_solve:8.1f} us')
+    print(f'solve (dimensionless)        {t_solve_nd:8.1f} us')
+    print(
+        f'assess_batch (verdicts, eigenvalues, max Re λ of all)  {t_batch:8.1f} us   '
+        f'ratio to solve_dimensional {t_batch / t_solve:5.2f}'
+    )
+    print(f'assess (+ per-equilibrium objects and a0..a6)          {t_assess:8.1f} us')
+    print(f'assess (scalar damping)      {t_assess_scalar:8.1f} us')
+    print(f'assess (undamped)            {t_undamped:8.1f} us')
     added = _added_over_points(damping)
-    print(f"added to the solve, median over 200 generic points (same run): {added:8.1f} us")
-    print(f"target: stability adds <= 200 us -> {'met' if added <= 200.0 else 'NOT met'}")
+    print(f'added to the solve, median over 200 generic points (same run): {added:8.1f} us')
+    print(f'target: stability adds <= 200 us -> {"met" if added <= 200.0 else "NOT met"}')
 
 
 def _added_over_points(damping) -> float:
@@ -65,12 +67,14 @@ def _added_over_points(damping) -> float:
     diffs = []
     for _ in range(200):
         abc = rng.uniform(-0.4, 0.4, 3)
-        torque = np.array([abc[0] * W0**2 * (C - B), abc[1] * W0**2 * (A - C), abc[2] * W0**2 * (B - A)])
+        torque = np.array(
+            [abc[0] * W0**2 * (C - B), abc[1] * W0**2 * (A - C), abc[2] * W0**2 * (B - A)]
+        )
         t_s = median_us(lambda: solve_dimensional(sc, torque, W0))
         t_sa = median_us(lambda: assess_batch(solve_dimensional(sc, torque, W0), damping))
         diffs.append(t_sa - t_s)
     return statistics.median(diffs)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     main()

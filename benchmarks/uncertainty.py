@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in the same run:
+"""
+Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in the same run:
 
 * all equilibria (DCMs) for N points: ``solve_batch`` vs the scalar ``solve()`` in a loop
   (target ≥ 300,000 points/s on one core);
@@ -23,21 +24,19 @@ from __future__ import annotations
 
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
 
 import argparse
 import contextlib
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from timing import best_of
 
 from sat_equilibria_ros.core import kernels
 from sat_equilibria_ros.core.model import Spacecraft
@@ -48,6 +47,7 @@ from sat_equilibria_ros.core.uncertainty.model import UncertaintyModel
 from sat_equilibria_ros.core.uncertainty.run import chunk_rng, make_job, monte_carlo
 from sat_equilibria_ros.scale.cluster import Where
 from sat_equilibria_ros.scale.montecarlo import run_monte_carlo
+from timing import best_of
 
 W0 = 1.1e-3
 
@@ -55,11 +55,11 @@ W0 = 1.1e-3
 @contextlib.contextmanager
 def numpy_only():
     """The previous implementation: every kernel on its numpy path (SAT_EQUILIBRIA_NUMBA=0)."""
-    os.environ["SAT_EQUILIBRIA_NUMBA"] = "0"
+    os.environ['SAT_EQUILIBRIA_NUMBA'] = '0'
     try:
         yield
     finally:
-        os.environ["SAT_EQUILIBRIA_NUMBA"] = "1"
+        os.environ['SAT_EQUILIBRIA_NUMBA'] = '1'
 
 
 def _draws(job) -> None:
@@ -71,7 +71,7 @@ def _draws(job) -> None:
 
 
 def _summary(result) -> dict:
-    return {k: v for k, v in result[1].items() if k != "run"}
+    return {k: v for k, v in result[1].items() if k != 'run'}
 
 
 def _summary_np(job) -> dict:
@@ -81,18 +81,26 @@ def _summary_np(job) -> dict:
 
 def model() -> UncertaintyModel:
     J = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02).inertia
-    return UncertaintyModel(J, [-3.6e-6, 2e-7, 1e-8], W0, torque_cov_nm2=np.diag([1e-6, 1e-6, 1e-6]) ** 2,
-                            moment_rel_sigma=0.002, misalignment_sigma_rad=0.003, damping=5e-3, damping_sigma=5e-4)
+    return UncertaintyModel(
+        J,
+        [-3.6e-6, 2e-7, 1e-8],
+        W0,
+        torque_cov_nm2=np.diag([1e-6, 1e-6, 1e-6]) ** 2,
+        moment_rel_sigma=0.002,
+        misalignment_sigma_rad=0.003,
+        damping=5e-3,
+        damping_sigma=5e-4,
+    )
 
 
 def verdict(value: float, target: float) -> str:
-    return f"target >= {target:,.0f}/s -> {'met' if value >= target else 'NOT met'}"
+    return f'target >= {target:,.0f}/s -> {"met" if value >= target else "NOT met"}'
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--points", type=int, default=500_000)
-    ap.add_argument("--samples", type=int, default=1_000_000)
+    ap.add_argument('--points', type=int, default=500_000)
+    ap.add_argument('--samples', type=int, default=1_000_000)
     args = ap.parse_args()
     rng = np.random.default_rng(3)
     P = rng.uniform(-2.2, 2.2, (args.points, 3))
@@ -105,12 +113,18 @@ def main() -> int:
         batch_np = args.points / best_of(lambda: solve_batch(*P.T), 2)
     n_loop = 5000
     loop = n_loop / best_of(lambda: [solve(*p) for p in P[:n_loop]], 1)
-    print(f"All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 (one core; compiled kernels loaded "
-          f"in {warm_s:.2f} s at start: numba import + cache)")
-    print(f"  solve_batch (compiled: solve() bit for bit) {batch:12,.0f} points/s   ratio 1.00")
-    print(f"  previous: solve_batch, numpy              {batch_np:12,.0f} points/s   ratio {batch_np / batch:.4f}")
-    print(f"  baseline: solve() in a loop               {loop:12,.0f} points/s   ratio {loop / batch:.4f}")
-    print(f"  {verdict(batch, 300_000)}")
+    print(
+        f'All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 (one core; compiled kernels loaded '
+        f'in {warm_s:.2f} s at start: numba import + cache)'
+    )
+    print(f'  solve_batch (compiled: solve() bit for bit) {batch:12,.0f} points/s   ratio 1.00')
+    print(
+        f'  previous: solve_batch, numpy              {batch_np:12,.0f} points/s   ratio {batch_np / batch:.4f}'
+    )
+    print(
+        f'  baseline: solve() in a loop               {loop:12,.0f} points/s   ratio {loop / batch:.4f}'
+    )
+    print(f'  {verdict(batch, 300_000)}')
 
     m = model()
     regions = make_job(m, args.samples, seed=1, regions_only=True)
@@ -135,45 +149,70 @@ def main() -> int:
             assess_batch(sol, s.damping[i])
 
     scalar_rate = len(ok) / best_of(scalar, 1)
-    print("Monte Carlo of the microsatellite's inputs (torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, "
-          "damping 10 %)")
+    print(
+        "Monte Carlo of the microsatellite's inputs (torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, "
+        'damping 10 %)'
+    )
     threads = args.samples / best_of(lambda: run_monte_carlo(regions), 2)
-    print(f"  sampling + classification, one core      {r_rate:12,.0f} samples/s   ratio 1.00")
-    print(f"  previous: the numpy path, one core       {r_rate_np:12,.0f} samples/s   ratio {r_rate_np / r_rate:.2f}")
-    print(f"  floor: the random draws alone            {draws:12,.0f} samples/s   ratio {draws / r_rate:.2f}")
-    print(f"  as run (Dask threads)                    {threads:12,.0f} samples/s   ratio 1.00   "
-          f"{verdict(threads, 3_000_000)}")
-    print(f"  previous: the numpy path, Dask threads   {threads_np:12,.0f} samples/s   "
-          f"ratio {threads_np / threads:.2f}")
-    print(f"  sampling + solve + stability, one core   {f_rate:12,.0f} samples/s   ratio 1.00   "
-          f"{verdict(f_rate, 300_000)}")
-    print(f"  previous: the numpy path                 {f_rate_np:12,.0f} samples/s   ratio {f_rate_np / f_rate:.2f}   "
-          f"(the same summary: {'yes' if same else 'NO'})")
-    print(f"  baseline: scalar solve + assess          {scalar_rate:12,.0f} samples/s   "
-          f"ratio {scalar_rate / f_rate:.4f}")
+    print(f'  sampling + classification, one core      {r_rate:12,.0f} samples/s   ratio 1.00')
+    print(
+        f'  previous: the numpy path, one core       {r_rate_np:12,.0f} samples/s   ratio {r_rate_np / r_rate:.2f}'
+    )
+    print(
+        f'  floor: the random draws alone            {draws:12,.0f} samples/s   ratio {draws / r_rate:.2f}'
+    )
+    print(
+        f'  as run (Dask threads)                    {threads:12,.0f} samples/s   ratio 1.00   '
+        f'{verdict(threads, 3_000_000)}'
+    )
+    print(
+        f'  previous: the numpy path, Dask threads   {threads_np:12,.0f} samples/s   '
+        f'ratio {threads_np / threads:.2f}'
+    )
+    print(
+        f'  sampling + solve + stability, one core   {f_rate:12,.0f} samples/s   ratio 1.00   '
+        f'{verdict(f_rate, 300_000)}'
+    )
+    print(
+        f'  previous: the numpy path                 {f_rate_np:12,.0f} samples/s   ratio {f_rate_np / f_rate:.2f}   '
+        f'(the same summary: {"yes" if same else "NO"})'
+    )
+    print(
+        f'  baseline: scalar solve + assess          {scalar_rate:12,.0f} samples/s   '
+        f'ratio {scalar_rate / f_rate:.4f}'
+    )
 
     dask_n = max(args.samples, 200_000)
     job = make_job(m, dask_n, seed=1)
     local = run_monte_carlo(job)
-    rates = {"this process (Dask threads)": local["run"]["samples_per_s"]}
+    rates = {'this process (Dask threads)': local['run']['samples_per_s']}
     from distributed import LocalCluster
-
     from sat_equilibria_ros.scale.cluster import _glibc_malloc_defaults
 
     for k in (1, 2):  # a running cluster, reached by its address: its start-up is not timed
-        with _glibc_malloc_defaults(), LocalCluster(n_workers=k, threads_per_worker=1, processes=True,
-                                                    dashboard_address=":0") as cluster:
-            run_monte_carlo(make_job(m, 2000, seed=0), Where(scheduler=cluster.scheduler_address))  # warm-up
+        with (
+            _glibc_malloc_defaults(),
+            LocalCluster(
+                n_workers=k, threads_per_worker=1, processes=True, dashboard_address=':0'
+            ) as cluster,
+        ):
+            run_monte_carlo(
+                make_job(m, 2000, seed=0), Where(scheduler=cluster.scheduler_address)
+            )  # warm-up
             out = run_monte_carlo(job, Where(scheduler=cluster.scheduler_address))
-        assert {x: v for x, v in out.items() if x != "run"} == {x: v for x, v in local.items() if x != "run"}
-        rates[f"LocalCluster, {k} worker{'s' if k > 1 else ''}"] = out["run"]["samples_per_s"]
-    base = rates["this process (Dask threads)"]
-    print(f"Monte Carlo on Dask, {dask_n:,} samples with the target's continuation (wall time incl. scheduling, "
-          "cluster start-up excluded; the same summary each way)")
+        assert {x: v for x, v in out.items() if x != 'run'} == {
+            x: v for x, v in local.items() if x != 'run'
+        }
+        rates[f'LocalCluster, {k} worker{"s" if k > 1 else ""}'] = out['run']['samples_per_s']
+    base = rates['this process (Dask threads)']
+    print(
+        f"Monte Carlo on Dask, {dask_n:,} samples with the target's continuation (wall time incl. scheduling, "
+        'cluster start-up excluded; the same summary each way)'
+    )
     for name, rate in rates.items():
-        print(f"  {name:<36} {rate:12,.0f} samples/s   ratio {rate / base:.2f}")
+        print(f'  {name:<36} {rate:12,.0f} samples/s   ratio {rate / base:.2f}')
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The loop's decisions as the messages the node publishes (the node and the replay share it).
+"""
+The loop's decisions as the messages the node publishes (the node and the replay share it).
 
 ``decision_messages`` returns (topic leaf, message) pairs in publication order:
 
@@ -23,28 +24,47 @@ from . import advice_to_msgs, classification_msg, target_msg
 from .markers import advice_values, equilibria_markers, withdrawn_markers, withdrawn_values
 
 
-def decision_messages(output: Any, frame_id: str, node_name: str,
-                      hardware_id: str | None = None) -> list[tuple[str, Any]]:
-    """(topic leaf, message) of one ``advisor.events`` output (module docstring); other outputs
-    (rejections, solver failures: statuses on /diagnostics) give nothing here."""
+def decision_messages(
+    output: Any, frame_id: str, node_name: str, hardware_id: str | None = None
+) -> list[tuple[str, Any]]:
+    """
+    (topic leaf, message) of one ``advisor.events`` output (module docstring); other outputs
+    (rejections, solver failures: statuses on /diagnostics) give nothing here.
+    """
     from sat_equilibria_ros.advisor.events import ClassificationUpdate, Decision
 
     if isinstance(output, Decision):
-        status = classification_msg(int(output.level), output.message, output.values, node_name, hardware_id)
-        if output.why == "advice" and output.advice is not None:
+        status = classification_msg(
+            int(output.level), output.message, output.values, node_name, hardware_id
+        )
+        if output.why == 'advice' and output.advice is not None:
             poses, target, _ = advice_to_msgs(output.advice, output.stamp_ns, frame_id, node_name)
-            return [("equilibria", poses), ("target_attitude", target), ("classification", status),
-                    ("advice_values", advice_values(output.advice))]
-        return [("target_attitude", target_msg(None, output.stamp_ns, frame_id)), ("classification", status),
-                ("equilibria_markers", withdrawn_markers(output.stamp_ns, frame_id, output.message)),
-                ("advice_values", withdrawn_values(output.values, int(output.level)))]
+            return [
+                ('equilibria', poses),
+                ('target_attitude', target),
+                ('classification', status),
+                ('advice_values', advice_values(output.advice)),
+            ]
+        return [
+            ('target_attitude', target_msg(None, output.stamp_ns, frame_id)),
+            ('classification', status),
+            ('equilibria_markers', withdrawn_markers(output.stamp_ns, frame_id, output.message)),
+            ('advice_values', withdrawn_values(output.values, int(output.level))),
+        ]
     if isinstance(output, ClassificationUpdate):
-        status = classification_msg(int(output.level), output.message, output.values, node_name, hardware_id)
+        status = classification_msg(
+            int(output.level), output.message, output.values, node_name, hardware_id
+        )
         out: list[tuple[str, Any]] = []
         if output.markers:
-            out.append(("equilibria_markers", equilibria_markers(output.advice, output.stamp_ns, frame_id)))
-        return out + [("classification", status), ("advice_values", advice_values(output.advice))]
+            out.append(
+                (
+                    'equilibria_markers',
+                    equilibria_markers(output.advice, output.stamp_ns, frame_id),
+                )
+            )
+        return out + [('classification', status), ('advice_values', advice_values(output.advice))]
     return []
 
 
-__all__ = ["decision_messages"]
+__all__ = ['decision_messages']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""sat_equilibria_ros: attitude equilibria under gravity-gradient and constant torque.
+"""
+sat_equilibria_ros: attitude equilibria under gravity-gradient and constant torque.
 
 The tree is the architecture (each layer imports only the ones below it):
 
@@ -17,37 +18,82 @@ The public API below is the core's and the advisor's, loaded lazily on first use
 loads no ROS module.
 """
 
-__version__ = "0.1.0"
+__version__ = '0.1.0'
 
 from typing import TYPE_CHECKING
 
 # The public API is loaded on first use (module __getattr__, PEP 562): ``import
 # sat_equilibria_ros.core`` or ``sat-equilibria solve`` pays only for what it uses.
 _LAZY = {
-    "advisor": ("Advice", "AdvisorEngine", "AdvisorState", "EngineConfig", "Level", "TargetTracker"),
-    "core.attitude": ("dcm_from_quaternion_xyzw", "pitch_yaw_roll", "quaternions_xyzw", "rotation_angle"),
-    "core.environment": ("CircularOrbit", "TidalEnvironment"),
-    "core.gyrostat": ("assess_gyrostat", "libration_inverse", "solve_gyrostat"),
-    "core.margins": ("Margin", "equilibrium_margin"),
-    "core.model": ("Spacecraft",),
-    "core.regions": ("boundary_distance", "classify_batch", "fold_distance"),
-    "core.solve": ("DimensionalSolution", "EquilibriumSet", "Status", "solve", "solve_dimensional"),
-    "core.stability": ("DampingModel", "StabilityBatch", "StabilityResult", "Verdict", "assess", "assess_batch"),
-    "errors": ("InputError", "InvalidDamping", "InvalidInertia", "LogError", "RecorderError", "SatEquilibriaError",
-               "SolverError", "UsageError"),
+    'advisor': (
+        'Advice',
+        'AdvisorEngine',
+        'AdvisorState',
+        'EngineConfig',
+        'Level',
+        'TargetTracker',
+    ),
+    'core.attitude': (
+        'dcm_from_quaternion_xyzw',
+        'pitch_yaw_roll',
+        'quaternions_xyzw',
+        'rotation_angle',
+    ),
+    'core.environment': ('CircularOrbit', 'TidalEnvironment'),
+    'core.gyrostat': ('assess_gyrostat', 'libration_inverse', 'solve_gyrostat'),
+    'core.margins': ('Margin', 'equilibrium_margin'),
+    'core.model': ('Spacecraft',),
+    'core.regions': ('boundary_distance', 'classify_batch', 'fold_distance'),
+    'core.solve': (
+        'DimensionalSolution',
+        'EquilibriumSet',
+        'Status',
+        'solve',
+        'solve_dimensional',
+    ),
+    'core.stability': (
+        'DampingModel',
+        'StabilityBatch',
+        'StabilityResult',
+        'Verdict',
+        'assess',
+        'assess_batch',
+    ),
+    'errors': (
+        'InputError',
+        'InvalidDamping',
+        'InvalidInertia',
+        'LogError',
+        'RecorderError',
+        'SatEquilibriaError',
+        'SolverError',
+        'UsageError',
+    ),
 }
 _WHERE = {name: module for module, names in _LAZY.items() for name in names}
 
 if TYPE_CHECKING:  # the same names for type checkers and IDEs
     from .advisor import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, TargetTracker
-    from .core.attitude import dcm_from_quaternion_xyzw, pitch_yaw_roll, quaternions_xyzw, rotation_angle
+    from .core.attitude import (
+        dcm_from_quaternion_xyzw,
+        pitch_yaw_roll,
+        quaternions_xyzw,
+        rotation_angle,
+    )
     from .core.environment import CircularOrbit, TidalEnvironment
     from .core.gyrostat import assess_gyrostat, libration_inverse, solve_gyrostat
-    from .core.margins import Margin, equilibrium_margin
+    from .core.margins import equilibrium_margin, Margin
     from .core.model import Spacecraft
     from .core.regions import boundary_distance, classify_batch, fold_distance
-    from .core.solve import DimensionalSolution, EquilibriumSet, Status, solve, solve_dimensional
-    from .core.stability import DampingModel, StabilityBatch, StabilityResult, Verdict, assess, assess_batch
+    from .core.solve import DimensionalSolution, EquilibriumSet, solve, solve_dimensional, Status
+    from .core.stability import (
+        assess,
+        assess_batch,
+        DampingModel,
+        StabilityBatch,
+        StabilityResult,
+        Verdict,
+    )
     from .errors import (
         InputError,
         InvalidDamping,
@@ -63,10 +109,10 @@ if TYPE_CHECKING:  # the same names for type checkers and IDEs
 def __getattr__(name: str):
     module = _WHERE.get(name)
     if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
     import importlib
 
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    value = getattr(importlib.import_module(f'.{module}', __name__), name)
     globals()[name] = value  # once
     return value
 
@@ -75,10 +121,46 @@ def __dir__() -> list[str]:
     return sorted(set(globals()) | set(_WHERE))
 
 
-__all__ = ["Advice", "AdvisorEngine", "AdvisorState", "CircularOrbit", "DampingModel", "DimensionalSolution",
-           "EngineConfig", "EquilibriumSet", "InputError", "InvalidDamping", "InvalidInertia", "Level", "LogError",
-           "Margin", "RecorderError", "SatEquilibriaError", "SolverError", "Spacecraft", "StabilityBatch",
-           "StabilityResult", "Status", "TargetTracker", "TidalEnvironment", "UsageError", "Verdict", "__version__",
-           "assess", "assess_batch", "assess_gyrostat", "boundary_distance", "classify_batch",
-           "dcm_from_quaternion_xyzw", "equilibrium_margin", "fold_distance", "libration_inverse", "pitch_yaw_roll",
-           "quaternions_xyzw", "rotation_angle", "solve", "solve_dimensional", "solve_gyrostat"]
+__all__ = [
+    'Advice',
+    'AdvisorEngine',
+    'AdvisorState',
+    'CircularOrbit',
+    'DampingModel',
+    'DimensionalSolution',
+    'EngineConfig',
+    'EquilibriumSet',
+    'InputError',
+    'InvalidDamping',
+    'InvalidInertia',
+    'Level',
+    'LogError',
+    'Margin',
+    'RecorderError',
+    'SatEquilibriaError',
+    'SolverError',
+    'Spacecraft',
+    'StabilityBatch',
+    'StabilityResult',
+    'Status',
+    'TargetTracker',
+    'TidalEnvironment',
+    'UsageError',
+    'Verdict',
+    '__version__',
+    'assess',
+    'assess_batch',
+    'assess_gyrostat',
+    'boundary_distance',
+    'classify_batch',
+    'dcm_from_quaternion_xyzw',
+    'equilibrium_margin',
+    'fold_distance',
+    'libration_inverse',
+    'pitch_yaw_roll',
+    'quaternions_xyzw',
+    'rotation_angle',
+    'solve',
+    'solve_dimensional',
+    'solve_gyrostat',
+]

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The package's exceptions: one base class, so callers (the CLI, the node) can tell an error
+"""
+The package's exceptions: one base class, so callers (the CLI, the node) can tell an error
 of ours, with a reason fit for a user, from a bug.
 
 * input errors are also ``ValueError`` (they are bad values: an inertia that is not a
@@ -48,5 +49,13 @@ class RecorderError(SatEquilibriaError, RuntimeError):
     """Recording failed or is suspended (unwritable path, full disk); the reason is the message."""
 
 
-__all__ = ["InputError", "InvalidDamping", "InvalidInertia", "LogError", "RecorderError", "SatEquilibriaError",
-           "SolverError", "UsageError"]
+__all__ = [
+    'InputError',
+    'InvalidDamping',
+    'InvalidInertia',
+    'LogError',
+    'RecorderError',
+    'SatEquilibriaError',
+    'SolverError',
+    'UsageError',
+]

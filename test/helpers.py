@@ -12,8 +12,11 @@ from .oracles.multistart import _jac6
 def abc_of_attitude(dcm: np.ndarray) -> tuple[float, float, float]:
     """(a, b, c) for which ``dcm`` (rows X, Y, Z in principal axes) satisfies (2.1) of seed 000."""
     y, z = dcm[1], dcm[2]
-    return (float(y[1] * y[2] - 3 * z[1] * z[2]), float(y[2] * y[0] - 3 * z[2] * z[0]),
-            float(y[0] * y[1] - 3 * z[0] * z[1]))
+    return (
+        float(y[1] * y[2] - 3 * z[1] * z[2]),
+        float(y[2] * y[0] - 3 * z[2] * z[0]),
+        float(y[0] * y[1] - 3 * z[0] * z[1]),
+    )
 
 
 def contains_dcm(dcms: np.ndarray, target: np.ndarray, atol: float) -> bool:
@@ -36,6 +39,8 @@ def same_dcm_sets(a: np.ndarray, b: np.ndarray, atol: float) -> bool:
 
 
 def system_jacobian(dcm: np.ndarray) -> np.ndarray:
-    """6×6 Jacobian of (2.1)+(2.2) of seed 000 in (a21, a22, a23, a31, a32, a33): the
-    multistart oracle's own (one definition for the tests)."""
+    """
+    6×6 Jacobian of (2.1)+(2.2) of seed 000 in (a21, a22, a23, a31, a32, a33): the
+    multistart oracle's own (one definition for the tests).
+    """
     return _jac6(np.concatenate([dcm[1], dcm[2]]), 0.0, 0.0, 0.0).astype(float)

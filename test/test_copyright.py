@@ -1,30 +1,36 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The rule of ament_copyright (not on PyPI): every source file carries a copyright and license
-notice — here the SPDX form of the Apache-2.0 license that package.xml and LICENSE declare."""
+"""
+The rule of ament_copyright (not on PyPI): every source file carries a copyright and license
+notice — here the SPDX form of the Apache-2.0 license that package.xml and LICENSE declare.
+"""
 
 from __future__ import annotations
 
-import subprocess
 from pathlib import Path
+import subprocess
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTICE = ("# Copyright ", "# SPDX-License-Identifier: Apache-2.0")
+NOTICE = ('# Copyright ', '# SPDX-License-Identifier: Apache-2.0')
 
 
 def _sources() -> list[Path]:
-    out = subprocess.run(["git", "ls-files", "*.py", "scripts/*", "benchmarks/run", ".ci/run"], cwd=ROOT,
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        ['git', 'ls-files', '*.py', 'scripts/*', 'benchmarks/run', '.ci/run'],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     if out.returncode != 0:  # (an install space without git: its own files)
-        return sorted(p for p in ROOT.rglob("*.py") if "build" not in p.parts)
+        return sorted(p for p in ROOT.rglob('*.py') if 'build' not in p.parts)
     return [ROOT / n for n in out.stdout.split() if (ROOT / n).is_file()]
 
 
 def test_every_source_file_has_a_copyright_and_license_notice():
     missing = []
     for p in _sources():
-        head = p.read_text(encoding="utf-8").splitlines()[:4]
+        head = p.read_text(encoding='utf-8').splitlines()[:4]
         if not (any(line.startswith(NOTICE[0]) for line in head) and NOTICE[1] in head):
             missing.append(str(p.relative_to(ROOT)))
-    assert not missing, f"{len(missing)} files without the notice, e.g. {missing[:10]}"
-    assert (ROOT / "LICENSE").read_text(encoding="utf-8").lstrip().startswith("Apache License")
+    assert not missing, f'{len(missing)} files without the notice, e.g. {missing[:10]}'
+    assert (ROOT / 'LICENSE').read_text(encoding='utf-8').lstrip().startswith('Apache License')

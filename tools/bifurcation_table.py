@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Regenerate docs/bifurcation_table.md and docs/maps/*.png (seed 000 §3–§4).
+"""
+Regenerate docs/bifurcation_table.md and docs/maps/*.png (seed 000 §3–§4).
 
 1. For every bifurcation value a of the seed's table ("Бифуркационные значения a") count
    the connected regions with 24, 16, 8 and 0 equilibria in the (b, c) plane with
@@ -22,9 +23,9 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import sympy as sp
@@ -41,45 +42,52 @@ S193, S73, S22 = math.sqrt(193), math.sqrt(73), math.sqrt(22)
 #: The seed's table, transcribed: (label, a, {24, 16, 8, 0: entry}); "—" = none,
 #: "n т" = n isolated points (точка/точки), "n о" = n regions (область/области/областей).
 SEED_TABLE = [
-    ("−2", -2.0, {24: "—", 16: "—", 8: "1 point", 0: "1"}),
-    ("(−35+√193)/12", (-35 + S193) / 12, {24: "—", 16: "2 points", 8: "1", 0: "1"}),
-    ("−3/2", -1.5, {24: "—", 16: "2", 8: "2", 0: "1"}),
-    ("(−25+√73)/12", (-25 + S73) / 12, {24: "—", 16: "3", 8: "2", 0: "1"}),
-    ("−7/6", -7 / 6, {24: "4", 16: "11", 8: "2", 0: "1"}),
-    ("−(2+√22)/6", -(2 + S22) / 6, {24: "2", 16: "9", 8: "2", 0: "1"}),
-    ("−1", -1.0, {24: "2", 16: "9", 8: "2", 0: "1"}),
-    ("−35/39", -35 / 39, {24: "—", 16: "5", 8: "2 points", 0: "2 points"}),
-    ("−2/3", -2 / 3, {24: "—", 16: "5", 8: "4", 0: "3"}),
-    ("−1/2", -0.5, {24: "—", 16: "5", 8: "2", 0: "1"}),
-    ("−1/2 (2nd row)", -0.5, {24: "2", 16: "6", 8: "2", 0: "2 points"}),
-    ("(2−√22)/6", (2 - S22) / 6, {24: "1", 16: "4", 8: "2", 0: "1"}),
-    ("0", 0.0, {24: "1", 16: "4", 8: "2", 0: "1"}),
-    ("0 (2nd row)", 0.0, {24: "1", 16: "4", 8: "1", 0: "1"}),
+    ('−2', -2.0, {24: '—', 16: '—', 8: '1 point', 0: '1'}),
+    ('(−35+√193)/12', (-35 + S193) / 12, {24: '—', 16: '2 points', 8: '1', 0: '1'}),
+    ('−3/2', -1.5, {24: '—', 16: '2', 8: '2', 0: '1'}),
+    ('(−25+√73)/12', (-25 + S73) / 12, {24: '—', 16: '3', 8: '2', 0: '1'}),
+    ('−7/6', -7 / 6, {24: '4', 16: '11', 8: '2', 0: '1'}),
+    ('−(2+√22)/6', -(2 + S22) / 6, {24: '2', 16: '9', 8: '2', 0: '1'}),
+    ('−1', -1.0, {24: '2', 16: '9', 8: '2', 0: '1'}),
+    ('−35/39', -35 / 39, {24: '—', 16: '5', 8: '2 points', 0: '2 points'}),
+    ('−2/3', -2 / 3, {24: '—', 16: '5', 8: '4', 0: '3'}),
+    ('−1/2', -0.5, {24: '—', 16: '5', 8: '2', 0: '1'}),
+    ('−1/2 (2nd row)', -0.5, {24: '2', 16: '6', 8: '2', 0: '2 points'}),
+    ('(2−√22)/6', (2 - S22) / 6, {24: '1', 16: '4', 8: '2', 0: '1'}),
+    ('0', 0.0, {24: '1', 16: '4', 8: '2', 0: '1'}),
+    ('0 (2nd row)', 0.0, {24: '1', 16: '4', 8: '1', 0: '1'}),
 ]
 
 #: Figs. 1–8 of the seed.
 FIGURES = [
-    (1, "(−35+√193)/12", (-35 + S193) / 12), (2, "−3/2", -1.5), (3, "−1", -1.0), (4, "−2/3", -2 / 3),
-    (5, "−1/2", -0.5), (6, "−0.495", -0.495), (7, "(2−√22)/6", (2 - S22) / 6), (8, "0", 0.0),
+    (1, '(−35+√193)/12', (-35 + S193) / 12),
+    (2, '−3/2', -1.5),
+    (3, '−1', -1.0),
+    (4, '−2/3', -2 / 3),
+    (5, '−1/2', -0.5),
+    (6, '−0.495', -0.495),
+    (7, '(2−√22)/6', (2 - S22) / 6),
+    (8, '0', 0.0),
 ]
 
 #: Special points named by the seed (a, b, c, what the seed says).
 SPECIAL_POINTS = [
-    (-2.0, 0.0, 0.0, "a = −2: 4 equilibria at b = c = 0"),
-    (-1.5, 0.0, 0.0, "a = −3/2: the regions meet at b = c = 0"),
-    (-1.0, 1.0, 1.0, "a = −1: isolated point b = c = 1 (seed: 8 equilibria)"),
-    (-1.0, -1.0, -1.0, "a = −1: isolated point b = c = −1 (seed: 8 equilibria)"),
-    (-2 / 3, 2 / 3, 2 / 3, "a = −2/3: the 0-regions shrink to b = c = 2/3"),
-    (-2 / 3, -2 / 3, -2 / 3, "a = −2/3: the 0-regions shrink to b = c = −2/3"),
-    (-0.5, 0.0, 0.0, "a = −1/2: the two 24-regions merge (at b = c = 0)"),
-    (math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3, "on the sphere a²+b²+c² = 13/3"),
+    (-2.0, 0.0, 0.0, 'a = −2: 4 equilibria at b = c = 0'),
+    (-1.5, 0.0, 0.0, 'a = −3/2: the regions meet at b = c = 0'),
+    (-1.0, 1.0, 1.0, 'a = −1: isolated point b = c = 1 (seed: 8 equilibria)'),
+    (-1.0, -1.0, -1.0, 'a = −1: isolated point b = c = −1 (seed: 8 equilibria)'),
+    (-2 / 3, 2 / 3, 2 / 3, 'a = −2/3: the 0-regions shrink to b = c = 2/3'),
+    (-2 / 3, -2 / 3, -2 / 3, 'a = −2/3: the 0-regions shrink to b = c = −2/3'),
+    (-0.5, 0.0, 0.0, 'a = −1/2: the two 24-regions merge (at b = c = 0)'),
+    (math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3, 'on the sphere a²+b²+c² = 13/3'),
 ]
 
 
 # ----------------------------------------------------------------------------- counts
 
+
 def fmt_counts(d: dict[int, int]) -> dict[int, str]:
-    return {k: (str(v) if v else "—") for k, v in d.items()}
+    return {k: (str(v) if v else '—') for k, v in d.items()}
 
 
 def region_table(resolution: int, check_double: bool) -> list[dict]:
@@ -90,12 +98,26 @@ def region_table(resolution: int, check_double: bool) -> list[dict]:
         exact = count_regions(a, resolution=resolution)
         exact2 = count_regions(a, resolution=2 * resolution - 1) if check_double else exact
         nxt = values[k + 1] if k + 1 < len(values) else None
-        mid = 0.5 * (a + nxt) if nxt is not None else 0.25  # a > 0 mirrors a < 0; 0.25 for the record
+        mid = (
+            0.5 * (a + nxt) if nxt is not None else 0.25
+        )  # a > 0 mirrors a < 0; 0.25 for the record
         after = count_regions(mid, resolution=resolution)
         after2 = count_regions(mid, resolution=2 * resolution - 1) if check_double else after
-        rows.append({"a": a, "exact": exact, "exact2": exact2, "mid": mid, "after": after, "after2": after2})
-        print(f"  a = {a:+.5f}: exact {exact} (2N {exact2}); on ({a:.4f}, next) at {mid:+.4f}: {after} "
-              f"(2N {after2})  [{time.time() - t0:.1f} s]", flush=True)
+        rows.append(
+            {
+                'a': a,
+                'exact': exact,
+                'exact2': exact2,
+                'mid': mid,
+                'after': after,
+                'after2': after2,
+            }
+        )
+        print(
+            f'  a = {a:+.5f}: exact {exact} (2N {exact2}); on ({a:.4f}, next) at {mid:+.4f}: {after} '
+            f'(2N {after2})  [{time.time() - t0:.1f} s]',
+            flush=True,
+        )
     return rows
 
 
@@ -107,44 +129,59 @@ def special_points() -> list[tuple]:
     return out
 
 
-def birth_points(a: float, da: float, cnt: int, resolution: int = 801) -> list[tuple[float, float]]:
+def birth_points(
+    a: float, da: float, cnt: int, resolution: int = 801
+) -> list[tuple[float, float]]:
     """Centres of the small components of class ``cnt`` just past a (a + da)."""
     b, c, counts = region_map(a + da, 2.2, resolution)
-    regs = [r for r in label_regions(counts, 4) if r["count"] == cnt]
-    return [(float(b[r["index"][0]]), float(c[r["index"][1]])) for r in regs]
+    regs = [r for r in label_regions(counts, 4) if r['count'] == cnt]
+    return [(float(b[r['index'][0]]), float(c[r['index'][1]])) for r in regs]
 
 
 # ----------------------------------------------------------------------------- figures
+
 
 def draw_figures(out_dir: Path, resolution: int) -> list[tuple[int, str, float, dict, str]]:
     out_dir.mkdir(parents=True, exist_ok=True)
     made = []
     for n, label, a in FIGURES:
-        png = out_dir / f"fig{n}_a{a:+.4f}.png"
-        res = draw_map(a, str(png), extent=2.2, resolution=resolution,
-                       title=f"Fig. {n}: a = {label} ≈ {a:.4f} (b vertical, c horizontal)")
+        png = out_dir / f'fig{n}_a{a:+.4f}.png'
+        res = draw_map(
+            a,
+            str(png),
+            extent=2.2,
+            resolution=resolution,
+            title=f'Fig. {n}: a = {label} ≈ {a:.4f} (b vertical, c horizontal)',
+        )
         made.append((n, label, a, res, png.name))
-    for a, label in ((-1.0, "−1"), (-1.1409, "−1.1409"), (-1.0575, "−1.0575"), (-0.9487, "−0.9487")):
-        png = out_dir / f"zoom_star_a{a:+.4f}.png"
-        _draw_zoom(a, 1.07, 1.07, 0.3, png, f"a = {label}: zoom on the star near b = c ≈ 1.07")
+    for a, label in (
+        (-1.0, '−1'),
+        (-1.1409, '−1.1409'),
+        (-1.0575, '−1.0575'),
+        (-0.9487, '−0.9487'),
+    ):
+        png = out_dir / f'zoom_star_a{a:+.4f}.png'
+        _draw_zoom(a, 1.07, 1.07, 0.3, png, f'a = {label}: zoom on the star near b = c ≈ 1.07')
     return made
 
 
-def _draw_zoom(a: float, b0: float, c0: float, h: float, png: Path, title: str, n: int = 801) -> None:
+def _draw_zoom(
+    a: float, b0: float, c0: float, h: float, png: Path, title: str, n: int = 801
+) -> None:
     import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
     from sat_equilibria_ros.core.maps import _draw_counts
 
     bg = np.linspace(b0 - h, b0 + h, n)
     cg = np.linspace(c0 - h, c0 + h, n)
-    B, C = np.meshgrid(bg, cg, indexing="ij")
+    B, C = np.meshgrid(bg, cg, indexing='ij')
     counts = classify_batch(a, B, C)
     fig, ax = plt.subplots(figsize=(6, 6), dpi=100)
     _draw_counts(ax, cg, bg, counts, label_min_pixels=40)
-    ax.set_xlabel("c")
-    ax.set_ylabel("b")
+    ax.set_xlabel('c')
+    ax.set_ylabel('b')
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(png)
@@ -153,107 +190,240 @@ def _draw_zoom(a: float, b0: float, c0: float, h: float, png: Path, title: str, 
 
 # ----------------------------------------------------------------------------- P1, P2
 
-a_, b_, c_, x_ = sp.symbols("a b c x")
+a_, b_, c_, x_ = sp.symbols('a b c x')
 
 
 def printed_P1(fix: bool = False) -> sp.Expr:
     a, b, c = a_, b_, c_
     s = 1 if fix else -1  # the printed p_{1,1} has "− 2b²c²(…)"; the discriminant needs "+"
-    co = [8 * b**3 * c**3,
-          7 * (49 * (b**4 + c**4) + s * 2 * b**2 * c**2 * (12 * c**2 - 6 * b**2 - 1)),
-          -4 * b * c * (2 * b**4 * c**2 + 49 * (25 * c**2 - 72) + b**2 * (16 * c**4 + 636 * c**2 - 1813)),
-          14 * b**2 * (b**4 * (12 * c**2 - 49) + b**2 * (100 * c**4 + 393 * c**2 - 2401) + 2 * c**4 + 1035 * c**2 - 3528),
-          -4 * b**3 * c * (2 * b**4 * c**2 + 2 * b**2 * (16 * c**4 + 932 * c**2 - 2989) - 1029 * c**2 + 5929),
-          -7 * b**4 * (b**4 * (12 * c**2 - 49) - b**2 * (200 * c**4 + 786 * c**2 - 4802) + 90 * c**4 + 2964 * c**2 - 16513),
-          4 * b**5 * c * (2 * b**4 * c**2 - b**2 * (16 * c**4 + 636 * c**2 - 1813) + 49 * (21 * c**2 - 121)),
-          14 * b**6 * (2 * c**4 * (6 * b**2 + 1) - c**2 * (b**2 - 1035) - 3528),
-          196 * b**7 * c * (72 - 25 * c**2),
-          343 * b**8 * c**4]
-    return sp.expand(sum(k * a**(9 - i) for i, k in enumerate(co)))
+    co = [
+        8 * b**3 * c**3,
+        7 * (49 * (b**4 + c**4) + s * 2 * b**2 * c**2 * (12 * c**2 - 6 * b**2 - 1)),
+        -4
+        * b
+        * c
+        * (2 * b**4 * c**2 + 49 * (25 * c**2 - 72) + b**2 * (16 * c**4 + 636 * c**2 - 1813)),
+        14
+        * b**2
+        * (
+            b**4 * (12 * c**2 - 49)
+            + b**2 * (100 * c**4 + 393 * c**2 - 2401)
+            + 2 * c**4
+            + 1035 * c**2
+            - 3528
+        ),
+        -4
+        * b**3
+        * c
+        * (2 * b**4 * c**2 + 2 * b**2 * (16 * c**4 + 932 * c**2 - 2989) - 1029 * c**2 + 5929),
+        -7
+        * b**4
+        * (
+            b**4 * (12 * c**2 - 49)
+            - b**2 * (200 * c**4 + 786 * c**2 - 4802)
+            + 90 * c**4
+            + 2964 * c**2
+            - 16513
+        ),
+        4
+        * b**5
+        * c
+        * (2 * b**4 * c**2 - b**2 * (16 * c**4 + 636 * c**2 - 1813) + 49 * (21 * c**2 - 121)),
+        14 * b**6 * (2 * c**4 * (6 * b**2 + 1) - c**2 * (b**2 - 1035) - 3528),
+        196 * b**7 * c * (72 - 25 * c**2),
+        343 * b**8 * c**4,
+    ]
+    return sp.expand(sum(k * a ** (9 - i) for i, k in enumerate(co)))
 
 
 def printed_P2(fix: bool = False) -> sp.Expr:
     a, b, c = a_, b_, c_
     s = -1 if fix else 1  # the printed p_{2,8} has "b²(7456c⁸ + …)"; the discriminant needs −7456
-    co = [729 * (b**2 + c**2)**4,
-          15120 * b * c * (b**2 + c**2)**2,
-          729 * b**10 + 243 * b**8 * (24 * c**2 - 13) + 27 * b**6 * (513 * c**4 - 1638 * c**2 - 676)
-          + b**4 * (13851 * c**6 - 82134 * c**4 + 91260 * c**2 + 27376)
-          + b**2 * c**2 * (5832 * c**6 - 44226 * c**4 + 91260 * c**2 - 7456)
-          + c**4 * (729 * c**6 - 3159 * c**4 - 18252 * c**2 + 27376),
-          70 * b * c * (405 * b**6 + 9 * b**4 * (75 * c**2 - 338) + b**2 * (675 * c**4 - 3276 * c**2 + 2704)
-                        + 405 * c**6 - 3042 * c**4 + 2704 * c**2 - 1152),
-          2916 * b**10 * c**2 + 27 * b**8 * (513 * c**4 - 1638 * c**2 - 676)
-          + b**6 * (21870 * c**6 - 167427 * c**4 + 314847 * c**2 + 132619)
-          + b**4 * (13851 * c**8 - 167427 * c**6 + 771147 * c**4 - 903619 * c**2 - 118976)
-          + b**2 * (2916 * c**10 - 44226 * c**8 + 314847 * c**6 - 903619 * c**4 + 522288 * c**2 - 97344)
-          - 18252 * c**8 + 132619 * c**6 - 118976 * c**4 - 97344 * c**2 + 20736,
-          70 * b * c * (216 * b**8 + 9 * b**6 * (75 * c**2 - 338) + b**4 * (891 * c**4 - 3276 * c**2 + 15041)
-                        + b**2 * (675 * c**6 - 3276 * c**4 + 11492 * c**2 - 18440)
-                        + 216 * c**8 - 3042 * c**6 + 15041 * c**4 - 18440 * c**2 + 7488),
-          4374 * b**10 * c**4 + b**8 * (13851 * c**6 - 82134 * c**4 + 91260 * c**2 + 27376)
-          + b**6 * (13851 * c**8 - 167427 * c**6 + 771147 * c**4 - 903619 * c**2 - 118976)
-          + b**4 * (4374 * c**10 - 82134 * c**8 + 771147 * c**6 - 2647224 * c**4 + 3452995 * c**2 - 170183)
-          + b**2 * (91260 * c**8 - 903619 * c**6 + 3452995 * c**4 - 3298542 * c**2 + 648288)
-          + 27376 * c**8 - 118976 * c**6 - 170183 * c**4 + 648288 * c**2 - 134784,
-          70 * b * c * (432 * b**8 * c**2 + b**6 * (675 * c**4 - 3276 * c**2 + 2704)
-                        + b**4 * (675 * c**6 - 3276 * c**4 + 11492 * c**2 - 18440)
-                        + b**2 * (432 * c**8 - 3276 * c**6 + 11492 * c**4 - 11306 * c**2 + 29497)
-                        + 2704 * c**6 - 18440 * c**4 + 29497 * c**2 - 12168),
-          2916 * b**10 * c**6 + b**8 * c**2 * (5832 * c**6 - 44226 * c**4 + 91260 * c**2 - 7456)
-          + b**6 * (2916 * c**10 - 44226 * c**8 + 314847 * c**6 - 903619 * c**4 + 522288 * c**2 - 97344)
-          + b**4 * (91260 * c**8 - 903619 * c**6 + 3452995 * c**4 - 3298542 * c**2 + 648288)
-          + b**2 * (s * 7456 * c**8 + 522288 * c**6 - 3298542 * c**4 + 4826593 * c**2 - 1045044)
-          - 36 * (2704 * c**6 - 18008 * c**4 + 29029 * c**2 - 6084),
-          70 * b * c * (216 * b**8 * c**4 + b**6 * (405 * c**6 - 3042 * c**4 + 2704 * c**2 - 1152)
-                        + b**4 * (216 * c**8 - 3042 * c**6 + 15041 * c**4 - 18440 * c**2 + 7488)
-                        + b**2 * (2704 * c**6 - 18440 * c**4 + 29497 * c**2 - 12168)
-                        - 72 * (c**2 * (4 * c**2 - 13)**2 - 54)),
-          729 * b**10 * c**8 + b**8 * c**4 * (729 * c**6 - 3159 * c**4 - 18252 * c**2 + 27376)
-          - b**6 * (18252 * c**8 - 132619 * c**6 + 118976 * c**4 + 97344 * c**2 - 20736)
-          + b**4 * (27376 * c**8 - 118976 * c**6 - 170183 * c**4 + 648288 * c**2 - 134784)
-          - 36 * b**2 * (2704 * c**6 - 18008 * c**4 + 29029 * c**2 - 6084)
-          + 1296 * (c**2 * (4 * c**2 - 13)**2 - 36)]
-    return sp.expand(sum(k * a**(10 - i) for i, k in enumerate(co)))
+    co = [
+        729 * (b**2 + c**2) ** 4,
+        15120 * b * c * (b**2 + c**2) ** 2,
+        729 * b**10
+        + 243 * b**8 * (24 * c**2 - 13)
+        + 27 * b**6 * (513 * c**4 - 1638 * c**2 - 676)
+        + b**4 * (13851 * c**6 - 82134 * c**4 + 91260 * c**2 + 27376)
+        + b**2 * c**2 * (5832 * c**6 - 44226 * c**4 + 91260 * c**2 - 7456)
+        + c**4 * (729 * c**6 - 3159 * c**4 - 18252 * c**2 + 27376),
+        70
+        * b
+        * c
+        * (
+            405 * b**6
+            + 9 * b**4 * (75 * c**2 - 338)
+            + b**2 * (675 * c**4 - 3276 * c**2 + 2704)
+            + 405 * c**6
+            - 3042 * c**4
+            + 2704 * c**2
+            - 1152
+        ),
+        2916 * b**10 * c**2
+        + 27 * b**8 * (513 * c**4 - 1638 * c**2 - 676)
+        + b**6 * (21870 * c**6 - 167427 * c**4 + 314847 * c**2 + 132619)
+        + b**4 * (13851 * c**8 - 167427 * c**6 + 771147 * c**4 - 903619 * c**2 - 118976)
+        + b**2
+        * (2916 * c**10 - 44226 * c**8 + 314847 * c**6 - 903619 * c**4 + 522288 * c**2 - 97344)
+        - 18252 * c**8
+        + 132619 * c**6
+        - 118976 * c**4
+        - 97344 * c**2
+        + 20736,
+        70
+        * b
+        * c
+        * (
+            216 * b**8
+            + 9 * b**6 * (75 * c**2 - 338)
+            + b**4 * (891 * c**4 - 3276 * c**2 + 15041)
+            + b**2 * (675 * c**6 - 3276 * c**4 + 11492 * c**2 - 18440)
+            + 216 * c**8
+            - 3042 * c**6
+            + 15041 * c**4
+            - 18440 * c**2
+            + 7488
+        ),
+        4374 * b**10 * c**4
+        + b**8 * (13851 * c**6 - 82134 * c**4 + 91260 * c**2 + 27376)
+        + b**6 * (13851 * c**8 - 167427 * c**6 + 771147 * c**4 - 903619 * c**2 - 118976)
+        + b**4
+        * (4374 * c**10 - 82134 * c**8 + 771147 * c**6 - 2647224 * c**4 + 3452995 * c**2 - 170183)
+        + b**2 * (91260 * c**8 - 903619 * c**6 + 3452995 * c**4 - 3298542 * c**2 + 648288)
+        + 27376 * c**8
+        - 118976 * c**6
+        - 170183 * c**4
+        + 648288 * c**2
+        - 134784,
+        70
+        * b
+        * c
+        * (
+            432 * b**8 * c**2
+            + b**6 * (675 * c**4 - 3276 * c**2 + 2704)
+            + b**4 * (675 * c**6 - 3276 * c**4 + 11492 * c**2 - 18440)
+            + b**2 * (432 * c**8 - 3276 * c**6 + 11492 * c**4 - 11306 * c**2 + 29497)
+            + 2704 * c**6
+            - 18440 * c**4
+            + 29497 * c**2
+            - 12168
+        ),
+        2916 * b**10 * c**6
+        + b**8 * c**2 * (5832 * c**6 - 44226 * c**4 + 91260 * c**2 - 7456)
+        + b**6
+        * (2916 * c**10 - 44226 * c**8 + 314847 * c**6 - 903619 * c**4 + 522288 * c**2 - 97344)
+        + b**4 * (91260 * c**8 - 903619 * c**6 + 3452995 * c**4 - 3298542 * c**2 + 648288)
+        + b**2 * (s * 7456 * c**8 + 522288 * c**6 - 3298542 * c**4 + 4826593 * c**2 - 1045044)
+        - 36 * (2704 * c**6 - 18008 * c**4 + 29029 * c**2 - 6084),
+        70
+        * b
+        * c
+        * (
+            216 * b**8 * c**4
+            + b**6 * (405 * c**6 - 3042 * c**4 + 2704 * c**2 - 1152)
+            + b**4 * (216 * c**8 - 3042 * c**6 + 15041 * c**4 - 18440 * c**2 + 7488)
+            + b**2 * (2704 * c**6 - 18440 * c**4 + 29497 * c**2 - 12168)
+            - 72 * (c**2 * (4 * c**2 - 13) ** 2 - 54)
+        ),
+        729 * b**10 * c**8
+        + b**8 * c**4 * (729 * c**6 - 3159 * c**4 - 18252 * c**2 + 27376)
+        - b**6 * (18252 * c**8 - 132619 * c**6 + 118976 * c**4 + 97344 * c**2 - 20736)
+        + b**4 * (27376 * c**8 - 118976 * c**6 - 170183 * c**4 + 648288 * c**2 - 134784)
+        - 36 * b**2 * (2704 * c**6 - 18008 * c**4 + 29029 * c**2 - 6084)
+        + 1296 * (c**2 * (4 * c**2 - 13) ** 2 - 36),
+    ]
+    return sp.expand(sum(k * a ** (10 - i) for i, k in enumerate(co)))
 
 
 def sextic_expr(a0, b0, c0) -> sp.Expr:
     """The re-derived sextic (docs/sextic_derivation.md) in x = a33², exact."""
     u, v, c = a0 * b0, a0**2 + b0**2, c0
-    p = [12**6, -2 * 12**6, 12**4 * (25 * v - 6 * u**2 - 28 * u * c + 144),
-         -2 * 12**3 * (8 * c**2 * u**2 + u**2 * v - 24 * u**2 - 7 * c * u * v - 168 * u * c - c**2 * v**2 + 150 * v),
-         144 * (144 * v**2 - 51 * u**2 * v + 337 * u**2 + 9 * u**4 + 28 * c * u * v**2 - 28 * c * u**3
-                + 25 * c**2 * v**2 + 192 * c**2 * u**2 - 518 * c * u * v),
-         24 * (12 * u**2 * v**2 - 62 * u**4 - 150 * u**2 * v + 3 * u**4 * v + 3 * c**2 * u**2 * v**2 + 84 * c * u * v**2
-               + 182 * c * u**3 - 7 * c * u**3 * v - 100 * c**2 * u**2 * v - 12 * c**2 * v**3 + 14 * c**3 * u * v**2),
-         (c**2 * v**2 + v * u**2 + 12 * u**2 - 7 * c * u * v)**2]
-    return sum(pk * x_**(6 - k) for k, pk in enumerate(p))
+    p = [
+        12**6,
+        -2 * 12**6,
+        12**4 * (25 * v - 6 * u**2 - 28 * u * c + 144),
+        -2
+        * 12**3
+        * (
+            8 * c**2 * u**2
+            + u**2 * v
+            - 24 * u**2
+            - 7 * c * u * v
+            - 168 * u * c
+            - c**2 * v**2
+            + 150 * v
+        ),
+        144
+        * (
+            144 * v**2
+            - 51 * u**2 * v
+            + 337 * u**2
+            + 9 * u**4
+            + 28 * c * u * v**2
+            - 28 * c * u**3
+            + 25 * c**2 * v**2
+            + 192 * c**2 * u**2
+            - 518 * c * u * v
+        ),
+        24
+        * (
+            12 * u**2 * v**2
+            - 62 * u**4
+            - 150 * u**2 * v
+            + 3 * u**4 * v
+            + 3 * c**2 * u**2 * v**2
+            + 84 * c * u * v**2
+            + 182 * c * u**3
+            - 7 * c * u**3 * v
+            - 100 * c**2 * u**2 * v
+            - 12 * c**2 * v**3
+            + 14 * c**3 * u * v**2
+        ),
+        (c**2 * v**2 + v * u**2 + 12 * u**2 - 7 * c * u * v) ** 2,
+    ]
+    return sum(pk * x_ ** (6 - k) for k, pk in enumerate(p))
 
 
-def discriminant_check(lines=((sp.Rational(-3, 2), sp.Rational(5, 4)), (sp.Rational(3, 7), sp.Integer(-3)),
-                              (sp.Rational(2, 5), sp.Integer(1)), (sp.Integer(2), sp.Rational(1, 2)))) -> dict:
+def discriminant_check(
+    lines=(
+        (sp.Rational(-3, 2), sp.Rational(5, 4)),
+        (sp.Rational(3, 7), sp.Integer(-3)),
+        (sp.Rational(2, 5), sp.Integer(1)),
+        (sp.Integer(2), sp.Rational(1, 2)),
+    ),
+) -> dict:
     """Exact: on lines (b, c) = const (a free) compare Disc_x(sextic) with (a²−b²)⁶ P1² P2."""
     P1, P2 = printed_P1(), printed_P2()
     P1f, P2f = printed_P1(True), printed_P2(True)
     a = a_
-    out = {"lines": [], "sym": {}}
-    swaps = {"a↔b": {a_: b_, b_: a_}, "b↔c": {b_: c_, c_: b_}, "a↔c": {a_: c_, c_: a_}}
-    for name, P in (("P1 printed", P1), ("P1 corrected", P1f), ("P2 printed", P2), ("P2 corrected", P2f)):
-        out["sym"][name] = {k: sp.expand(P - P.subs(s, simultaneous=True)) == 0 for k, s in swaps.items()}
+    out = {'lines': [], 'sym': {}}
+    swaps = {'a↔b': {a_: b_, b_: a_}, 'b↔c': {b_: c_, c_: b_}, 'a↔c': {a_: c_, c_: a_}}
+    for name, P in (
+        ('P1 printed', P1),
+        ('P1 corrected', P1f),
+        ('P2 printed', P2),
+        ('P2 corrected', P2f),
+    ):
+        out['sym'][name] = {
+            k: sp.expand(P - P.subs(s, simultaneous=True)) == 0 for k, s in swaps.items()
+        }
     for b0, c0 in lines:
         D = sp.Poly(sp.discriminant(sp.Poly(sextic_expr(a, b0, c0), x_)), a)
         fl = sp.factor_list(D.as_expr())[1]
         sq = sp.Poly(sp.prod([f for f, m in fl if m == 2]), a)
         simple = sp.Poly(sp.prod([f for f, m in fl if m == 1]), a)
-        rec = {"b": b0, "c": c0, "factors": [(sp.Poly(f, a).degree(), m) for f, m in fl]}
-        for tag, p1, p2 in (("printed", P1, P2), ("corrected", P1f, P2f)):
+        rec = {'b': b0, 'c': c0, 'factors': [(sp.Poly(f, a).degree(), m) for f, m in fl]}
+        for tag, p1, p2 in (('printed', P1, P2), ('corrected', P1f, P2f)):
             q1 = sp.Poly(p1.subs({b_: b0, c_: c0}), a)
             q2 = sp.Poly(p2.subs({b_: b0, c_: c0}), a)
-            rec[tag + " P1 ∝ squared factor"] = _proportional(q1, sq)
-            rec[tag + " P2 ∝ simple factor"] = _proportional(q2, simple)
-            ratio = sp.cancel(D.as_expr() / ((a**2 - b0**2)**6 * q1.as_expr()**2 * q2.as_expr()))
-            rec[tag + " Disc/((a²−b²)⁶P1²P2) constant"] = bool(ratio.free_symbols == set())
-        out["lines"].append(rec)
+            rec[tag + ' P1 ∝ squared factor'] = _proportional(q1, sq)
+            rec[tag + ' P2 ∝ simple factor'] = _proportional(q2, simple)
+            ratio = sp.cancel(
+                D.as_expr() / ((a**2 - b0**2) ** 6 * q1.as_expr() ** 2 * q2.as_expr())
+            )
+            rec[tag + ' Disc/((a²−b²)⁶P1²P2) constant'] = bool(ratio.free_symbols == set())
+        out['lines'].append(rec)
     return out
 
 
@@ -264,8 +434,10 @@ def _proportional(p: sp.Poly, q: sp.Poly) -> bool:
 
 
 def fold_points(n_rays: int = 60, a_values=(-1.5, -1.0, -0.5, 0.0), seed: int = 3) -> np.ndarray:
-    """Points (a, b, c) on fold boundaries: bisection with classify_batch along random
-    segments in the (b, c) plane whose ends have different counts."""
+    """
+    Points (a, b, c) on fold boundaries: bisection with classify_batch along random
+    segments in the (b, c) plane whose ends have different counts.
+    """
     rng = np.random.default_rng(seed)
     pts = []
     for a in a_values:
@@ -291,15 +463,25 @@ def numeric_fold_check(pts: np.ndarray) -> dict:
     """|P| / Σ|terms| of printed and corrected P2 (and P1) on fold points, and on random points."""
     out = {}
     rng = np.random.default_rng(5)
-    rand = np.column_stack([rng.choice([-1.5, -1.0, -0.5, 0.0], len(pts)), rng.uniform(-1.8, 1.8, (len(pts), 2))])
-    for name, P in (("P2 printed", printed_P2()), ("P2 corrected", printed_P2(True)),
-                    ("P1 printed", printed_P1()), ("P1 corrected", printed_P1(True))):
+    rand = np.column_stack(
+        [rng.choice([-1.5, -1.0, -0.5, 0.0], len(pts)), rng.uniform(-1.8, 1.8, (len(pts), 2))]
+    )
+    for name, P in (
+        ('P2 printed', printed_P2()),
+        ('P2 corrected', printed_P2(True)),
+        ('P1 printed', printed_P1()),
+        ('P1 corrected', printed_P1(True)),
+    ):
         terms = sp.Add.make_args(P)
-        f = sp.lambdify((a_, b_, c_), P, "numpy")
-        fabs = sp.lambdify((a_, b_, c_), sum(sp.Abs(t) for t in terms), "numpy")
+        f = sp.lambdify((a_, b_, c_), P, 'numpy')
+        fabs = sp.lambdify((a_, b_, c_), sum(sp.Abs(t) for t in terms), 'numpy')
         rel_fold = np.abs(f(*pts.T)) / fabs(*pts.T)
         rel_rand = np.abs(f(*rand.T)) / fabs(*rand.T)
-        out[name] = (float(np.max(rel_fold)), float(np.median(rel_fold)), float(np.median(rel_rand)))
+        out[name] = (
+            float(np.max(rel_fold)),
+            float(np.median(rel_fold)),
+            float(np.median(rel_rand)),
+        )
     return out
 
 
@@ -412,126 +594,173 @@ six); the two rows for 0 are, by the same reading, just before 0 (the interval f
 
 
 def write_doc(path: Path, rows, specials, figs, disc, numeric, resolution, births) -> None:
-    by_a = {r["a"]: r for r in rows}
+    by_a = {r['a']: r for r in rows}
     L = []
-    L.append("# Bifurcation table of seed 000 §4, recomputed\n")
-    L.append("Generated by `tools/bifurcation_table.py` (do not edit by hand; the notes below are "
-             "part of the script). Counts: `sat_equilibria_ros.core.maps.count_regions` — connected "
-             "regions of the whole (b, c) plane (the square is sized to contain the existence disk "
-             "b² + c² ≤ 13/3 − a², so no region is cut by it), 4-connected after one pixel of "
-             "erosion (regions touching at a point count separately), components under 4 pixels "
-             f"dropped; grid {resolution}² and, in brackets where it differs, {2 * resolution - 1}². "
-             "Isolated points and other measure-zero sets are not regions; they are listed from "
-             "the exact solver (`sat_equilibria_ros.core.solve.solve`).\n")
-    L.append("## The table\n")
-    L.append("“seed” = the printed table (n = n regions, “n points” = n isolated points, — = none); "
-             "“at a” = this code at exactly that a; “just past a” = this code on the open interval "
-             "from a to the next listed value (at its midpoint, given), where the picture is generic.\n")
-    L.append("| a | ≈ | seed 24 / 16 / 8 / 0 | at a: 24 / 16 / 8 / 0 | just past a (at) : 24 / 16 / 8 / 0 |")
-    L.append("|---|---|---|---|---|")
+    L.append('# Bifurcation table of seed 000 §4, recomputed\n')
+    L.append(
+        'Generated by `tools/bifurcation_table.py` (do not edit by hand; the notes below are '
+        'part of the script). Counts: `sat_equilibria_ros.core.maps.count_regions` — connected '
+        'regions of the whole (b, c) plane (the square is sized to contain the existence disk '
+        'b² + c² ≤ 13/3 − a², so no region is cut by it), 4-connected after one pixel of '
+        'erosion (regions touching at a point count separately), components under 4 pixels '
+        f'dropped; grid {resolution}² and, in brackets where it differs, {2 * resolution - 1}². '
+        'Isolated points and other measure-zero sets are not regions; they are listed from '
+        'the exact solver (`sat_equilibria_ros.core.solve.solve`).\n'
+    )
+    L.append('## The table\n')
+    L.append(
+        '“seed” = the printed table (n = n regions, “n points” = n isolated points, — = none); '
+        '“at a” = this code at exactly that a; “just past a” = this code on the open interval '
+        'from a to the next listed value (at its midpoint, given), where the picture is generic.\n'
+    )
+    L.append(
+        '| a | ≈ | seed 24 / 16 / 8 / 0 | at a: 24 / 16 / 8 / 0 | just past a (at) : 24 / 16 / 8 / 0 |'
+    )
+    L.append('|---|---|---|---|---|')
 
     def cell(d1, d2):
         parts = []
         for k in (24, 16, 8, 0):
-            s = str(d1[k]) if d1[k] else "—"
+            s = str(d1[k]) if d1[k] else '—'
             if d2[k] != d1[k]:
-                s += f" [{d2[k] if d2[k] else '—'}]"
+                s += f' [{d2[k] if d2[k] else "—"}]'
             parts.append(s)
-        return " / ".join(parts)
+        return ' / '.join(parts)
 
     for label, a, seed in SEED_TABLE:
         r = by_a[a]
-        s = " / ".join(seed[k] for k in (24, 16, 8, 0))
-        L.append(f"| {label} | {a:+.4f} | {s} | {cell(r['exact'], r['exact2'])} | "
-                 f"({r['mid']:+.4f}) {cell(r['after'], r['after2'])} |")
-    L.append("")
-    L.append("Special points, exact solver (count, of which flagged degenerate):\n")
-    L.append("| (a, b, c) | what | equilibria | degenerate |")
-    L.append("|---|---|---|---|")
+        s = ' / '.join(seed[k] for k in (24, 16, 8, 0))
+        L.append(
+            f'| {label} | {a:+.4f} | {s} | {cell(r["exact"], r["exact2"])} | '
+            f'({r["mid"]:+.4f}) {cell(r["after"], r["after2"])} |'
+        )
+    L.append('')
+    L.append('Special points, exact solver (count, of which flagged degenerate):\n')
+    L.append('| (a, b, c) | what | equilibria | degenerate |')
+    L.append('|---|---|---|---|')
     for a, b, c, what, n, ndeg in specials:
-        L.append(f"| ({a:.4f}, {b:.4f}, {c:.4f}) | {what} | {n} | {ndeg} |")
-    L.append("")
+        L.append(f'| ({a:.4f}, {b:.4f}, {c:.4f}) | {what} | {n} | {ndeg} |')
+    L.append('')
     if births:
-        L.append("Where new regions are born (centres of the components of that class just past a):\n")
+        L.append(
+            'Where new regions are born (centres of the components of that class just past a):\n'
+        )
         for text, pts in births:
-            L.append(f"- {text}: " + ", ".join(f"(b, c) ≈ ({b:+.3f}, {c:+.3f})" for b, c in pts))
-        L.append("")
+            L.append(f'- {text}: ' + ', '.join(f'(b, c) ≈ ({b:+.3f}, {c:+.3f})' for b, c in pts))
+        L.append('')
     L.append(NOTES_TEXT)
-    L.append("## Figures\n")
-    L.append("Seed Figs. 1–8 redrawn (b vertical, c horizontal, dashed: the existence circle "
-             "b² + c² = 13/3 − a²; region counts of each picture in brackets):\n")
+    L.append('## Figures\n')
+    L.append(
+        'Seed Figs. 1–8 redrawn (b vertical, c horizontal, dashed: the existence circle '
+        'b² + c² = 13/3 − a²; region counts of each picture in brackets):\n'
+    )
     for n, label, _a, res, name in figs:
-        L.append(f"- Fig. {n}, a = {label}: `docs/maps/{name}` ({' / '.join(str(res[k]) for k in (24, 16, 8, 0))})")
-    L.append("- zooms on the star near b = c ≈ 1.07: `docs/maps/zoom_star_*.png`\n")
-    L.append("## The discriminant factors P1 (3.3) and P2 (3.4)\n")
-    L.append("The printed P1 and P2 were transcribed into the script and compared with the "
-             "discriminant (in x) of the re-derived sextic (docs/sextic_derivation.md), exactly, "
-             "with sympy, on lines (b, c) = const with a free:\n")
-    L.append("| line (b, c) | Disc factors (degree in a, multiplicity) | printed: P1 ∝ squared factor, P2 ∝ simple factor, Disc/((a²−b²)⁶P1²P2) const | corrected: same |")
-    L.append("|---|---|---|---|")
-    for rec in disc["lines"]:
-        pr = [rec[f"printed {k}"] for k in ("P1 ∝ squared factor", "P2 ∝ simple factor", "Disc/((a²−b²)⁶P1²P2) constant")]
-        co = [rec[f"corrected {k}"] for k in ("P1 ∝ squared factor", "P2 ∝ simple factor", "Disc/((a²−b²)⁶P1²P2) constant")]
-        L.append(f"| ({rec['b']}, {rec['c']}) | {rec['factors']} | {', '.join(map(str, pr))} | {', '.join(map(str, co))} |")
-    L.append("")
-    L.append("Symmetry (the fold surface P2 = 0 is intrinsic and must be invariant under every "
-             "permutation of (a, b, c); the sextic in a33² singles out axis 3, so P1 need only be "
-             "a ↔ b symmetric):\n")
-    L.append("| polynomial | a↔b | b↔c | a↔c |")
-    L.append("|---|---|---|---|")
-    for name, d in disc["sym"].items():
-        L.append(f"| {name} | {d['a↔b']} | {d['b↔c']} | {d['a↔c']} |")
-    L.append("")
-    L.append("Numerically, on fold points found by bisection of classify_batch between grid points "
-             "of different counts (a = −3/2, −1, −1/2, 0), |P| / Σ|terms of P| (max and median on "
-             "the folds; median on random points for scale):\n")
-    L.append("| polynomial | max on folds | median on folds | median on random points |")
-    L.append("|---|---|---|---|")
+        L.append(
+            f'- Fig. {n}, a = {label}: `docs/maps/{name}` ({" / ".join(str(res[k]) for k in (24, 16, 8, 0))})'
+        )
+    L.append('- zooms on the star near b = c ≈ 1.07: `docs/maps/zoom_star_*.png`\n')
+    L.append('## The discriminant factors P1 (3.3) and P2 (3.4)\n')
+    L.append(
+        'The printed P1 and P2 were transcribed into the script and compared with the '
+        'discriminant (in x) of the re-derived sextic (docs/sextic_derivation.md), exactly, '
+        'with sympy, on lines (b, c) = const with a free:\n'
+    )
+    L.append(
+        '| line (b, c) | Disc factors (degree in a, multiplicity) | printed: P1 ∝ squared factor, P2 ∝ simple factor, Disc/((a²−b²)⁶P1²P2) const | corrected: same |'
+    )
+    L.append('|---|---|---|---|')
+    for rec in disc['lines']:
+        pr = [
+            rec[f'printed {k}']
+            for k in ('P1 ∝ squared factor', 'P2 ∝ simple factor', 'Disc/((a²−b²)⁶P1²P2) constant')
+        ]
+        co = [
+            rec[f'corrected {k}']
+            for k in ('P1 ∝ squared factor', 'P2 ∝ simple factor', 'Disc/((a²−b²)⁶P1²P2) constant')
+        ]
+        L.append(
+            f'| ({rec["b"]}, {rec["c"]}) | {rec["factors"]} | {", ".join(map(str, pr))} | {", ".join(map(str, co))} |'
+        )
+    L.append('')
+    L.append(
+        'Symmetry (the fold surface P2 = 0 is intrinsic and must be invariant under every '
+        'permutation of (a, b, c); the sextic in a33² singles out axis 3, so P1 need only be '
+        'a ↔ b symmetric):\n'
+    )
+    L.append('| polynomial | a↔b | b↔c | a↔c |')
+    L.append('|---|---|---|---|')
+    for name, d in disc['sym'].items():
+        L.append(f'| {name} | {d["a↔b"]} | {d["b↔c"]} | {d["a↔c"]} |')
+    L.append('')
+    L.append(
+        'Numerically, on fold points found by bisection of classify_batch between grid points '
+        'of different counts (a = −3/2, −1, −1/2, 0), |P| / Σ|terms of P| (max and median on '
+        'the folds; median on random points for scale):\n'
+    )
+    L.append('| polynomial | max on folds | median on folds | median on random points |')
+    L.append('|---|---|---|---|')
     for name, (mx, med, rnd) in numeric.items():
-        L.append(f"| {name} | {mx:.1e} | {med:.1e} | {rnd:.1e} |")
-    L.append("")
-    L.append("**Result.** Two printed coefficients are wrong, one sign each; everything else in "
-             "(3.2)–(3.4) is right:\n")
-    L.append("- in P1, p₁,₁ = 7[49(b⁴ + c⁴) **−** 2b²c²(12c² − 6b² − 1)] must read "
-             "7[49(b⁴ + c⁴) **+** 2b²c²(12c² − 6b² − 1)];")
-    L.append("- in P2, p₂,₈ contains b²(**7456**c⁸ + 522288c⁶ − …), which must read "
-             "b²(**−7456**c⁸ + 522288c⁶ − …) (the mirror term b⁸c²(… − 7456) is printed right; "
-             "with the fix P2 is invariant under all permutations of a, b, c, as the fold surface "
-             "must be, and the printed one is not even b ↔ c symmetric).")
-    L.append("- with both fixes Disc_x P = const · (a² − b²)⁶ P1² P2 exactly on every test line "
-             "(the factorization (3.2) itself is right); the corrected P2 vanishes on the fold "
-             "points of the maps to rounding, the printed one does not (table above). P1 does not "
-             "vanish on the folds: as the seed says, P1 = 0 (two different equilibria with the same "
-             "a33²) does not change the count.\n")
-    path.write_text("\n".join(L) + "\n", encoding="utf-8")
+        L.append(f'| {name} | {mx:.1e} | {med:.1e} | {rnd:.1e} |')
+    L.append('')
+    L.append(
+        '**Result.** Two printed coefficients are wrong, one sign each; everything else in '
+        '(3.2)–(3.4) is right:\n'
+    )
+    L.append(
+        '- in P1, p₁,₁ = 7[49(b⁴ + c⁴) **−** 2b²c²(12c² − 6b² − 1)] must read '
+        '7[49(b⁴ + c⁴) **+** 2b²c²(12c² − 6b² − 1)];'
+    )
+    L.append(
+        '- in P2, p₂,₈ contains b²(**7456**c⁸ + 522288c⁶ − …), which must read '
+        'b²(**−7456**c⁸ + 522288c⁶ − …) (the mirror term b⁸c²(… − 7456) is printed right; '
+        'with the fix P2 is invariant under all permutations of a, b, c, as the fold surface '
+        'must be, and the printed one is not even b ↔ c symmetric).'
+    )
+    L.append(
+        '- with both fixes Disc_x P = const · (a² − b²)⁶ P1² P2 exactly on every test line '
+        '(the factorization (3.2) itself is right); the corrected P2 vanishes on the fold '
+        'points of the maps to rounding, the printed one does not (table above). P1 does not '
+        'vanish on the folds: as the seed says, P1 = 0 (two different equilibria with the same '
+        'a33²) does not change the count.\n'
+    )
+    path.write_text('\n'.join(L) + '\n', encoding='utf-8')
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--resolution", type=int, default=1201)
-    ap.add_argument("--quick", action="store_true", help="resolution 601, no doubled-resolution check")
-    ap.add_argument("--out", default=str(ROOT / "docs" / "bifurcation_table.md"))
+    ap.add_argument('--resolution', type=int, default=1201)
+    ap.add_argument(
+        '--quick', action='store_true', help='resolution 601, no doubled-resolution check'
+    )
+    ap.add_argument('--out', default=str(ROOT / 'docs' / 'bifurcation_table.md'))
     args = ap.parse_args(argv)
     res = 601 if args.quick else args.resolution
     t0 = time.time()
-    print("discriminant check (sympy) ...", flush=True)
+    print('discriminant check (sympy) ...', flush=True)
     disc = discriminant_check()
     numeric = numeric_fold_check(fold_points())
     for k, v in numeric.items():
-        print(f"  {k}: max/median on folds {v[0]:.1e}/{v[1]:.1e}, random {v[2]:.1e}")
-    print("region counts ...", flush=True)
+        print(f'  {k}: max/median on folds {v[0]:.1e}/{v[1]:.1e}, random {v[2]:.1e}')
+    print('region counts ...', flush=True)
     rows = region_table(res, check_double=not args.quick)
     specials = special_points()
-    births = [("16 on the interval after (−35+√193)/12 (a + 0.13, midway to −3/2)", birth_points((-35 + S193) / 12, 0.13, 16)),
-              ("24 just past a = −7/6 (a + 0.003)", birth_points(-7 / 6, 0.003, 24)),
-              ("0 (bounded holes) just past a = −1 (a + 0.05)",
-               [p for p in birth_points(-1.0, 0.05, 0) if math.hypot(*p) < 1.6])]
-    print("figures ...", flush=True)
-    figs = draw_figures(ROOT / "docs" / "maps", 801)
+    births = [
+        (
+            '16 on the interval after (−35+√193)/12 (a + 0.13, midway to −3/2)',
+            birth_points((-35 + S193) / 12, 0.13, 16),
+        ),
+        ('24 just past a = −7/6 (a + 0.003)', birth_points(-7 / 6, 0.003, 24)),
+        (
+            '0 (bounded holes) just past a = −1 (a + 0.05)',
+            [p for p in birth_points(-1.0, 0.05, 0) if math.hypot(*p) < 1.6],
+        ),
+    ]
+    print('figures ...', flush=True)
+    figs = draw_figures(ROOT / 'docs' / 'maps', 801)
     write_doc(Path(args.out), rows, specials, figs, disc, numeric, res, births)
-    print(f"wrote {args.out} in {time.time() - t0:.0f} s")
+    print(f'wrote {args.out} in {time.time() - t0:.0f} s')
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     raise SystemExit(main())

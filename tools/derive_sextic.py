@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Re-derive the sextic (2.4) of seed 000 and check it against the printed one.
+"""
+Re-derive the sextic (2.4) of seed 000 and check it against the printed one.
 
 Seed 000: A. D. Guerman, S. A. Gutnik, V. A. Sarychev, "Dynamics of a
 satellite subject to gravitational and constant torques" (2017).  Unknowns are
@@ -39,18 +40,18 @@ Run:  python tools/derive_sextic.py   (needs sympy and numpy; ~10 s)
 
 from __future__ import annotations
 
+from fractions import Fraction
 import random
 import sys
 import time
-from fractions import Fraction
 
 import numpy as np
 import sympy as sp
 
-a, b, c = sp.symbols("a b c")
-u, v = sp.symbols("u v")  # u = a*b, v = a^2 + b^2
-d1, d2, d3, x = sp.symbols("d1 d2 d3 x")
-A = sp.symbols("a21 a22 a23 a31 a32 a33")
+a, b, c = sp.symbols('a b c')
+u, v = sp.symbols('u v')  # u = a*b, v = a^2 + b^2
+d1, d2, d3, x = sp.symbols('d1 d2 d3 x')
+A = sp.symbols('a21 a22 a23 a31 a32 a33')
 a21, a22, a23, a31, a32, a33 = A
 
 
@@ -69,7 +70,7 @@ def system(pa, pb, pc) -> list[sp.Expr]:
 # ---------------------------------------------------------------- derivation
 def derive_q() -> sp.Poly:
     """Monic sextic in d3 = S33 from the spectrum {1, -3, 0} of S."""
-    lam = sp.Symbol("lam")
+    lam = sp.Symbol('lam')
     S = sp.Matrix([[d1, c, b], [c, d2, a], [b, a, d3]])
     charpoly = sp.expand((lam * sp.eye(3) - S).det())
     eqs = sp.Poly(charpoly - sp.expand(lam * (lam - 1) * (lam + 3)), lam).all_coeffs()
@@ -90,10 +91,10 @@ def derive_p() -> sp.Poly:
 
 def to_uvc(expr: sp.Expr) -> sp.Expr:
     """Rewrite a polynomial in a, b, c as one in u = ab, v = a^2+b^2, c."""
-    G = sp.groebner([u - a * b, v - a**2 - b**2], a, b, u, v, c, order="lex")
+    G = sp.groebner([u - a * b, v - a**2 - b**2], a, b, u, v, c, order='lex')
     r = sp.expand(G.reduce(sp.expand(expr))[1])
     if r.has(a) or r.has(b):
-        raise ValueError("not a polynomial in u, v, c")
+        raise ValueError('not a polynomial in u, v, c')
     assert sp.expand(r.subs({u: a * b, v: a**2 + b**2}) - expr) == 0
     return r
 
@@ -103,13 +104,41 @@ PRINTED: list[sp.Expr] = [
     sp.Integer(12) ** 6,
     -2 * sp.Integer(12) ** 6,
     12**4 * (25 * v - 6 * u**2 - 28 * u * c + 144),
-    -2 * 12**3 * (8 * c**2 * u**2 + u**2 * v - 24 * u**2 - 7 * c * u * v
-                  - 168 * u * c - c**2 * v**2 + 150 * v),
-    12**2 * (144 * v**2 - 51 * u**2 * v + 337 * u**2 + 28 * c * u * v**2
-             - 28 * c * u**3 + 25 * c**2 * v**2 + 192 * c**2 * u**2 + 518 * c * u * v),
-    24 * (12 * u**2 * v**2 - 62 * u**4 - 150 * u**2 * v + 3 * u**4 * v
-          + 3 * c**2 * u**2 * v**2 + 84 * c * u * v**2 + 182 * c * u**3
-          - 7 * c * u**3 * v - 136 * c**2 * u**2 + 14 * c**3 * u * v**2),
+    -2
+    * 12**3
+    * (
+        8 * c**2 * u**2
+        + u**2 * v
+        - 24 * u**2
+        - 7 * c * u * v
+        - 168 * u * c
+        - c**2 * v**2
+        + 150 * v
+    ),
+    12**2
+    * (
+        144 * v**2
+        - 51 * u**2 * v
+        + 337 * u**2
+        + 28 * c * u * v**2
+        - 28 * c * u**3
+        + 25 * c**2 * v**2
+        + 192 * c**2 * u**2
+        + 518 * c * u * v
+    ),
+    24
+    * (
+        12 * u**2 * v**2
+        - 62 * u**4
+        - 150 * u**2 * v
+        + 3 * u**4 * v
+        + 3 * c**2 * u**2 * v**2
+        + 84 * c * u * v**2
+        + 182 * c * u**3
+        - 7 * c * u**3 * v
+        - 136 * c**2 * u**2
+        + 14 * c**3 * u * v**2
+    ),
     (c**2 * v**2 + v * u**2 + 12 * u**2 - 7 * c * u * v) ** 2,
 ]
 # Bracket prefactors of the print, used to report terms inside the brackets.
@@ -122,7 +151,7 @@ def compare(derived: list[sp.Expr]) -> list[str]:
     for i, (mine, printed) in enumerate(zip(derived, PRINTED)):
         diff = sp.Poly(sp.expand(mine - printed), u, v, c)
         if diff.is_zero:
-            print(f"  p{i}: printed = derived")
+            print(f'  p{i}: printed = derived')
             continue
         pm = sp.Poly(sp.expand(printed / PREFACTOR[i]), u, v, c)
         dm = sp.Poly(sp.expand(mine / PREFACTOR[i]), u, v, c)
@@ -131,10 +160,9 @@ def compare(derived: list[sp.Expr]) -> list[str]:
             cp, cd = pm.coeff_monomial(m), dm.coeff_monomial(m)
             if cp != cd:
                 mono = sp.Mul(*(s**e for s, e in zip((u, v, c), m)))
-                msg = (f"p{i} (inside the bracket): term {mono}: printed {cp}, "
-                       f"derived {cd}")
+                msg = f'p{i} (inside the bracket): term {mono}: printed {cp}, derived {cd}'
                 out.append(msg)
-                print("  " + msg)
+                print('  ' + msg)
     return out
 
 
@@ -157,44 +185,67 @@ def standard_monomial_count(G: sp.polys.polytools.GroebnerBasis) -> int:
 def groebner_check(P: sp.Poly, point: tuple[Fraction, Fraction, Fraction]) -> dict:
     """Compare P with the a33-eliminant of the 6-variable system at a point."""
     pa, pb, pc = (sp.Rational(t.numerator, t.denominator) for t in point)
-    G = sp.groebner(system(pa, pb, pc), *A, order="grevlex")
+    G = sp.groebner(system(pa, pb, pc), *A, order='grevlex')
     dim = standard_monomial_count(G)
-    L = G.fglm("lex")
+    L = G.fglm('lex')
     uni = [g for g in L.exprs if g.free_symbols <= {a33}]
     assert len(uni) == 1
     elim = sp.Poly(uni[0], a33).monic()
     Px = sp.Poly(P.as_expr().subs({a: pa, b: pb, c: pc}).subs(x, a33**2), a33).monic()
     Pprinted = sp.Poly(
-        sum(co.subs({u: pa * pb, v: pa**2 + pb**2, c: pc}) * a33 ** (2 * (6 - i))
-            for i, co in enumerate(PRINTED)), a33).monic()
-    return {"point": (pa, pb, pc), "dim": dim, "elim_degree": elim.degree(),
-            "derived_equal": elim == Px, "printed_equal": elim == Pprinted,
-            "squarefree": sp.degree(sp.gcd(elim, elim.diff(a33)), a33) == 0}
+        sum(
+            co.subs({u: pa * pb, v: pa**2 + pb**2, c: pc}) * a33 ** (2 * (6 - i))
+            for i, co in enumerate(PRINTED)
+        ),
+        a33,
+    ).monic()
+    return {
+        'point': (pa, pb, pc),
+        'dim': dim,
+        'elim_degree': elim.degree(),
+        'derived_equal': elim == Px,
+        'printed_equal': elim == Pprinted,
+        'squarefree': sp.degree(sp.gcd(elim, elim.diff(a33)), a33) == 0,
+    }
 
 
 # ------------------------------------------------------------ numeric check
 def _residual(w: np.ndarray, pa: float, pb: float, pc: float) -> np.ndarray:
     y1, y2, y3, z1, z2, z3 = w.T
-    return np.stack([y2 * y3 - 3 * z2 * z3 - pa, y3 * y1 - 3 * z3 * z1 - pb,
-                     y1 * y2 - 3 * z1 * z2 - pc, y1**2 + y2**2 + y3**2 - 1,
-                     z1**2 + z2**2 + z3**2 - 1, y1 * z1 + y2 * z2 + y3 * z3], -1)
+    return np.stack(
+        [
+            y2 * y3 - 3 * z2 * z3 - pa,
+            y3 * y1 - 3 * z3 * z1 - pb,
+            y1 * y2 - 3 * z1 * z2 - pc,
+            y1**2 + y2**2 + y3**2 - 1,
+            z1**2 + z2**2 + z3**2 - 1,
+            y1 * z1 + y2 * z2 + y3 * z3,
+        ],
+        -1,
+    )
 
 
 def _jacobian(w: np.ndarray) -> np.ndarray:
     y1, y2, y3, z1, z2, z3 = w.T
     o = np.zeros_like(y1)
-    rows = [[o, y3, y2, o, -3 * z3, -3 * z2], [y3, o, y1, -3 * z3, o, -3 * z1],
-            [y2, y1, o, -3 * z2, -3 * z1, o], [2 * y1, 2 * y2, 2 * y3, o, o, o],
-            [o, o, o, 2 * z1, 2 * z2, 2 * z3], [z1, z2, z3, y1, y2, y3]]
+    rows = [
+        [o, y3, y2, o, -3 * z3, -3 * z2],
+        [y3, o, y1, -3 * z3, o, -3 * z1],
+        [y2, y1, o, -3 * z2, -3 * z1, o],
+        [2 * y1, 2 * y2, 2 * y3, o, o, o],
+        [o, o, o, 2 * z1, 2 * z2, 2 * z3],
+        [z1, z2, z3, y1, y2, y3],
+    ]
     return np.moveaxis(np.array(rows), -1, 0)
 
 
-def numeric_solutions(pa: float, pb: float, pc: float, seed: int = 0,
-                      starts: int = 4000, iters: int = 60) -> np.ndarray:
+def numeric_solutions(
+    pa: float, pb: float, pc: float, seed: int = 0, starts: int = 4000, iters: int = 60
+) -> np.ndarray:
     """All complex solutions by multistart complex Newton (independent of P)."""
     rng = np.random.default_rng(seed)
     w = rng.normal(size=(starts, 6)) + 1j * rng.normal(size=(starts, 6))
-    with np.errstate(all="ignore"):
+    with np.errstate(all='ignore'):
         for _ in range(iters):
             F = _residual(w, pa, pb, pc)
             J = _jacobian(w)
@@ -213,7 +264,7 @@ def numeric_solutions(pa: float, pb: float, pc: float, seed: int = 0,
 def numeric_check(Pnum, pa: float, pb: float, pc: float) -> float:
     """Max |x_i - nearest root of P| over all numeric solutions; asserts 24."""
     sols = numeric_solutions(pa, pb, pc)
-    assert len(sols) == 24, f"found {len(sols)} solutions"
+    assert len(sols) == 24, f'found {len(sols)} solutions'
     xs = sols[:, 5] ** 2
     roots = np.roots(Pnum(pa, pb, pc))
     err = max(np.abs(roots - xi).min() for xi in xs)
@@ -226,19 +277,31 @@ def numeric_check(Pnum, pa: float, pb: float, pc: float) -> float:
 # ------------------------------------------------------------ (2.3) and linear
 PRINTED_23 = [
     b * a22**2 - 3 * b * a32**2 + 12 * a31 * a33 - a * c + 3 * b,
-    144 * a32**2 * a33**2 + (84 * a - 24 * b * c) * a32 * a33
-    + 12 * a**2 * (a32**2 + a33**2) + a**2 * c**2 + a**2 * b**2 + b**2 * c**2 - 7 * a * b * c,
-    12 * c * a33**3 + 12 * b * a32 * a33**2 - b * (c**2 + 12) * a32 - c * (b**2 + 12) * a33
-    + 12 * c * a33 * a32**2 + 12 * b * a32**3 + (a * c**2 + a * b**2 - 7 * b * c) * a31,
-    12 * a * a31 * a33**2 + 12 * b * a32 * a33**2 + a**2 * b * a32 + a * b**2 * a31
+    144 * a32**2 * a33**2
+    + (84 * a - 24 * b * c) * a32 * a33
+    + 12 * a**2 * (a32**2 + a33**2)
+    + a**2 * c**2
+    + a**2 * b**2
+    + b**2 * c**2
+    - 7 * a * b * c,
+    12 * c * a33**3
+    + 12 * b * a32 * a33**2
+    - b * (c**2 + 12) * a32
+    - c * (b**2 + 12) * a33
+    + 12 * c * a33 * a32**2
+    + 12 * b * a32**3
+    + (a * c**2 + a * b**2 - 7 * b * c) * a31,
+    12 * a * a31 * a33**2
+    + 12 * b * a32 * a33**2
+    + a**2 * b * a32
+    + a * b**2 * a31
     - (c * b**2 + c * a**2 - 7 * a * b) * a33,
 ]
 
 
 def check_23() -> tuple[list[bool], sp.Poly]:
     """Ideal membership of printed (2.3) over QQ(a,b,c); derive linear row."""
-    G = sp.groebner(system(a, b, c), *A, order="grevlex",
-                    domain=sp.QQ.frac_field(a, b, c))
+    G = sp.groebner(system(a, b, c), *A, order='grevlex', domain=sp.QQ.frac_field(a, b, c))
     member = [sp.simplify(G.reduce(p)[1]) == 0 for p in PRINTED_23]
     # Second linear equation in (a31, a32): pseudo-remainder of (2.3c) by
     # (2.3b) w.r.t. a32 (a combination of ideal members, so a member itself).
@@ -252,9 +315,16 @@ def check_23_special() -> dict[tuple, list[bool]]:
     """Exact membership of printed (2.3) at special rational parameters."""
     h, t = sp.Rational(1, 3), sp.Rational(2, 5)
     out = {}
-    for pt in [(0, h, t), (h, 0, t), (h, t, 0), (h, h, t), (h, -h, t), (0, 0, 0),
-               (sp.Rational(1, 2), 0, 0)]:
-        G = sp.groebner(system(*pt), *A, order="grevlex")
+    for pt in [
+        (0, h, t),
+        (h, 0, t),
+        (h, t, 0),
+        (h, h, t),
+        (h, -h, t),
+        (0, 0, 0),
+        (sp.Rational(1, 2), 0, 0),
+    ]:
+        G = sp.groebner(system(*pt), *A, order='grevlex')
         sub = dict(zip((a, b, c), pt))
         out[pt] = [G.reduce(sp.expand(p.subs(sub)))[1] == 0 for p in PRINTED_23]
     return out
@@ -262,34 +332,37 @@ def check_23_special() -> dict[tuple, list[bool]]:
 
 def main() -> int:
     t0 = time.time()
-    print("Deriving Q(d3) and P(x) by resultants ...")
+    print('Deriving Q(d3) and P(x) by resultants ...')
     P = derive_p()
     derived = [to_uvc(co) for co in P.all_coeffs()]
     for i, co in enumerate(derived):
-        print(f"  p{i} = {sp.factor(co)}")
-    sym = all(sp.expand(co.subs({a: b, b: a}, simultaneous=True) - co) == 0
-              for co in P.all_coeffs())
-    print(f"  symmetric under a<->b: {sym}; all p_i polynomials in (u, v, c): True")
+        print(f'  p{i} = {sp.factor(co)}')
+    sym = all(
+        sp.expand(co.subs({a: b, b: a}, simultaneous=True) - co) == 0 for co in P.all_coeffs()
+    )
+    print(f'  symmetric under a<->b: {sym}; all p_i polynomials in (u, v, c): True')
     pab = sp.factor(P.as_expr().subs(b, a))
-    print(f"  at b = a: P = {pab}")
+    print(f'  at b = a: P = {pab}')
 
-    print("\nComparison with the printed coefficients of (2.4):")
+    print('\nComparison with the printed coefficients of (2.4):')
     diffs = compare(derived)
 
-    print("\nExact check vs lex Groebner basis of (2.1)+(2.2) at random rationals:")
+    print('\nExact check vs lex Groebner basis of (2.1)+(2.2) at random rationals:')
     rng = random.Random(20170601)
     ok = True
     for _ in range(4):
         pt = tuple(Fraction(rng.randint(-19, 19), rng.randint(1, 11)) for _ in range(3))
         r = groebner_check(P, pt)
-        ok &= r["derived_equal"] and r["dim"] == 24 and r["elim_degree"] == 12
-        print(f"  (a,b,c)={r['point']}: dim Q[A]/I={r['dim']}, deg eliminant="
-              f"{r['elim_degree']}, squarefree={r['squarefree']}, "
-              f"eliminant == P(a33^2): {r['derived_equal']}, "
-              f"== printed P(a33^2): {r['printed_equal']}")
+        ok &= r['derived_equal'] and r['dim'] == 24 and r['elim_degree'] == 12
+        print(
+            f'  (a,b,c)={r["point"]}: dim Q[A]/I={r["dim"]}, deg eliminant='
+            f'{r["elim_degree"]}, squarefree={r["squarefree"]}, '
+            f'eliminant == P(a33^2): {r["derived_equal"]}, '
+            f'== printed P(a33^2): {r["printed_equal"]}'
+        )
 
-    print("\nNumeric check (complex multistart Newton, 24 solutions):")
-    coeff_fns = [sp.lambdify((a, b, c), co, "numpy") for co in P.all_coeffs()]
+    print('\nNumeric check (complex multistart Newton, 24 solutions):')
+    coeff_fns = [sp.lambdify((a, b, c), co, 'numpy') for co in P.all_coeffs()]
 
     def pnum(pa, pb, pc):
         return np.array([float(f(pa, pb, pc)) for f in coeff_fns])
@@ -298,24 +371,28 @@ def main() -> int:
     for _ in range(3):
         pa, pb, pc = nrng.uniform(-1.5, 1.5, 3)
         err = numeric_check(pnum, pa, pb, pc)
-        print(f"  (a,b,c)=({pa:+.4f},{pb:+.4f},{pc:+.4f}): 24 solutions, "
-              f"4 per root of P, max |a33^2 - root| = {err:.1e}")
+        print(
+            f'  (a,b,c)=({pa:+.4f},{pb:+.4f},{pc:+.4f}): 24 solutions, '
+            f'4 per root of P, max |a33^2 - root| = {err:.1e}'
+        )
 
-    print("\nPrinted Groebner polynomials (2.3): ideal membership over QQ(a,b,c)")
+    print('\nPrinted Groebner polynomials (2.3): ideal membership over QQ(a,b,c)')
     member, lin = check_23()
     for k, m in enumerate(member):
-        print(f"  (2.3) polynomial {k + 1}: member = {m}")
+        print(f'  (2.3) polynomial {k + 1}: member = {m}')
     for pt, m in check_23_special().items():
-        print(f"  at (a,b,c)={pt}: members = {m}")
-    print("  Linear equation from prem((2.3)_3, (2.3)_2, a32)/144 (member = True):")
+        print(f'  at (a,b,c)={pt}: members = {m}')
+    print('  Linear equation from prem((2.3)_3, (2.3)_2, a32)/144 (member = True):')
     for mono, co in zip(lin.monoms(), lin.coeffs()):
-        name = {(1, 0): "a31", (0, 1): "a32", (0, 0): "1"}[mono]
-        print(f"    [{name}]: {sp.factor(co)}")
+        name = {(1, 0): 'a31', (0, 1): 'a32', (0, 0): '1'}[mono]
+        print(f'    [{name}]: {sp.factor(co)}')
 
-    print(f"\nSummary: {len(diffs)} printed term(s) differ; "
-          f"Groebner check {'passed' if ok else 'FAILED'}; {time.time() - t0:.1f} s")
+    print(
+        f'\nSummary: {len(diffs)} printed term(s) differ; '
+        f'Groebner check {"passed" if ok else "FAILED"}; {time.time() - t0:.1f} s'
+    )
     return 0 if ok else 1
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

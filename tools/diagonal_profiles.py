@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Exact equilibrium counts on the diagonals b = ±c at fixed a (seed 000 §4), used to settle
+"""
+Exact equilibrium counts on the diagonals b = ±c at fixed a (seed 000 §4), used to settle
 the region counts of docs/bifurcation_table.md that the grids cannot decide.
 
 On b = ±c = t the trigonometric polynomial of solve/spectral.py has Z = e^{-iπ/6}(a² − t²),
@@ -31,7 +32,7 @@ import mpmath as mp
 import sympy as sp
 
 mp.mp.dps = 50
-S = sp.Symbol("s", nonnegative=True)
+S = sp.Symbol('s', nonnegative=True)
 
 
 def _parts(a, s, sign):
@@ -45,7 +46,11 @@ def count_at(a, t, sign: int = 1) -> int:
     """Exact-model count at (a, t, sign·t), in 50-digit arithmetic."""
     a, t = mp.mpf(a), mp.mpf(t)
     s = t * t
-    eps, rho2, F0 = a * a - s, mp.mpf(26) / 3 - 2 * a * a - 4 * s, mp.mpf(70) / 27 + sign * 2 * a * s
+    eps, rho2, F0 = (
+        a * a - s,
+        mp.mpf(26) / 3 - 2 * a * a - 4 * s,
+        mp.mpf(70) / 27 + sign * 2 * a * s,
+    )
     if rho2 <= 0:
         return 0
     rho = mp.sqrt(rho2)
@@ -64,23 +69,32 @@ def count_at(a, t, sign: int = 1) -> int:
 
 
 def profile(a, sign: int = 1):
-    """[(t_lo, t_hi, count), …] for t ≥ 0 on b = sign·c = t up to the existence bound, and the
-    breakpoints with the polynomial (axis/pair/birth) that vanishes there."""
+    """
+    [(t_lo, t_hi, count), …] for t ≥ 0 on b = sign·c = t up to the existence bound, and the
+    breakpoints with the polynomial (axis/pair/birth) that vanishes there.
+    """
     a = sp.nsimplify(a) if not isinstance(a, sp.Basic) else a
     eps, rho2, F0 = _parts(a, S, sign)
-    polys = {"axis": sp.expand(54 * F0**2 - rho2 * (rho2 - 6 * eps) ** 2),
-             "pair": sp.expand(54 * F0**2 - (rho2 + 2 * eps) ** 3),
-             "k=-1": sp.expand(rho2 + 2 * eps), "k=3": sp.expand(2 * eps - 3 * rho2)}
+    polys = {
+        'axis': sp.expand(54 * F0**2 - rho2 * (rho2 - 6 * eps) ** 2),
+        'pair': sp.expand(54 * F0**2 - (rho2 + 2 * eps) ** 3),
+        'k=-1': sp.expand(rho2 + 2 * eps),
+        'k=3': sp.expand(2 * eps - 3 * rho2),
+    }
     smax = (sp.Rational(13, 3) - a**2) / 2
     brk = []
     for name, P in polys.items():
         P = sp.Poly(P, S)
         if P.is_zero:
             continue
-        for r, mult in sp.roots(P, filter=None, multiple=False).items() if False else _real_roots(P):
+        for r, mult in (
+            sp.roots(P, filter=None, multiple=False).items() if False else _real_roots(P)
+        ):
             if 0 < r < float(smax):
                 brk.append((r, name, mult))
-    ts = sorted({mp.sqrt(mp.mpf(r)) for r, _, _ in brk} | {mp.mpf(0), mp.sqrt(mp.mpf(sp.N(smax, 60)))})
+    ts = sorted(
+        {mp.sqrt(mp.mpf(r)) for r, _, _ in brk} | {mp.mpf(0), mp.sqrt(mp.mpf(sp.N(smax, 60)))}
+    )
     out = []
     for lo, hi in zip(ts[:-1], ts[1:]):
         out.append((lo, hi, count_at(sp.N(a, 60), (lo + hi) / 2, sign)))
@@ -113,23 +127,37 @@ def merged(prof):
     return out
 
 
-CASES = [("−7/6", sp.Rational(-7, 6)), ("−1.1409", sp.Rational(-11409, 10000)),
-         ("−(2+√22)/6", -(2 + sp.sqrt(22)) / 6), ("−1.0575", sp.Rational(-10575, 10000)),
-         ("−1", sp.Integer(-1)), ("−0.9487", sp.Rational(-9487, 10000)), ("−35/39", sp.Rational(-35, 39)),
-         ("−0.78", sp.Rational(-78, 100)), ("−2/3", sp.Rational(-2, 3)), ("−0.6", sp.Rational(-6, 10)),
-         ("−1.2", sp.Rational(-6, 5))]
+CASES = [
+    ('−7/6', sp.Rational(-7, 6)),
+    ('−1.1409', sp.Rational(-11409, 10000)),
+    ('−(2+√22)/6', -(2 + sp.sqrt(22)) / 6),
+    ('−1.0575', sp.Rational(-10575, 10000)),
+    ('−1', sp.Integer(-1)),
+    ('−0.9487', sp.Rational(-9487, 10000)),
+    ('−35/39', sp.Rational(-35, 39)),
+    ('−0.78', sp.Rational(-78, 100)),
+    ('−2/3', sp.Rational(-2, 3)),
+    ('−0.6', sp.Rational(-6, 10)),
+    ('−1.2', sp.Rational(-6, 5)),
+]
 
 
 def main(argv=None) -> int:
     for label, a in CASES:
-        for sign, name in ((1, "b = c"), (-1, "b = −c")):
+        for sign, name in ((1, 'b = c'), (-1, 'b = −c')):
             prof, brk = profile(a, sign)
             segs = merged(prof)
-            txt = " | ".join(f"{int(c) if c >= 0 else 'fold'} on ({float(lo):.9f}, {float(hi):.9f})" for lo, hi, c in segs)
-            print(f"a = {label:>11} {name}: t ≥ 0: {txt}")
-            print(f"{'':>17} breakpoints: " + ", ".join(f"{t:.12f} ({n}{'' if m == 1 else f', mult {m}'})" for t, n, m in brk))
+            txt = ' | '.join(
+                f'{int(c) if c >= 0 else "fold"} on ({float(lo):.9f}, {float(hi):.9f})'
+                for lo, hi, c in segs
+            )
+            print(f'a = {label:>11} {name}: t ≥ 0: {txt}')
+            print(
+                f'{"":>17} breakpoints: '
+                + ', '.join(f'{t:.12f} ({n}{"" if m == 1 else f", mult {m}"})' for t, n, m in brk)
+            )
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""How sure the advice is, for the node: the Monte Carlo of ``core.uncertainty`` around the
+"""
+How sure the advice is, for the node: the Monte Carlo of ``core.uncertainty`` around the
 inputs in force, within a time budget.
 
 With the torque sigmas (body axes, N·m, independent), a relative sigma of the principal
@@ -18,11 +19,11 @@ draws.  Seed 000 only: a circular orbit, no rotor momentum.
 
 from __future__ import annotations
 
-import math
-import time
 from collections.abc import Generator
 from dataclasses import dataclass
-from typing import TypeGuard, cast
+import math
+import time
+from typing import cast, TypeGuard
 
 import numpy as np
 
@@ -50,8 +51,12 @@ class ConfidenceConfig:
 
     @property
     def enabled(self) -> bool:
-        return any(s > 0 for s in self.torque_sigma_nm) or self.moment_rel_sigma > 0 or \
-            self.misalignment_sigma_deg > 0 or self.damping_sigma_nms > 0
+        return (
+            any(s > 0 for s in self.torque_sigma_nm)
+            or self.moment_rel_sigma > 0
+            or self.misalignment_sigma_deg > 0
+            or self.damping_sigma_nms > 0
+        )
 
 
 @dataclass(frozen=True)
@@ -70,15 +75,23 @@ class Confidence:
         f = number_text
 
         pt = self.p_target_stable or (math.nan, math.nan, math.nan)
-        return {"p_region": f(self.p_region[0]), "p_region_low": f(self.p_region[1]),
-                "p_region_high": f(self.p_region[2]), "p_target_stable": f(pt[0]),
-                "p_target_stable_low": f(pt[1]), "p_target_stable_high": f(pt[2]),
-                "margin_sigma": f(self.margin_sigma), "uncertainty_samples": str(self.samples),
-                "uncertainty_ms": f"{self.elapsed_ms:.1f}", "uncertainty_partial": str(self.partial).lower()}
+        return {
+            'p_region': f(self.p_region[0]),
+            'p_region_low': f(self.p_region[1]),
+            'p_region_high': f(self.p_region[2]),
+            'p_target_stable': f(pt[0]),
+            'p_target_stable_low': f(pt[1]),
+            'p_target_stable_high': f(pt[2]),
+            'margin_sigma': f(self.margin_sigma),
+            'uncertainty_samples': str(self.samples),
+            'uncertainty_ms': f'{self.elapsed_ms:.1f}',
+            'uncertainty_partial': str(self.partial).lower(),
+        }
 
 
 def number_text(v: float) -> str:
-    """A number of the classification's key/values: ``.6g``; ``inf``/``-inf`` for an infinite one
+    """
+    A number of the classification's key/values: ``.6g``; ``inf``/``-inf`` for an infinite one
     (``margin_sigma`` with no fold within reach); ``""`` for none (NaN).
 
     The one convention for non-finite numbers in the node's outputs: ``advice_values``
@@ -86,39 +99,55 @@ def number_text(v: float) -> str:
     means none), and these strings say the same: ``float("inf")`` reads ``inf`` back, as do
     C's ``strtod`` and numpy, and a string stays valid inside JSON (a bare ``Infinity`` is
     not), so a JSON export of the diagnostics keeps the value.  Never ``""`` for inf: that
-    would read as "no value" where the value is "unbounded"."""
+    would read as "no value" where the value is "unbounded".
+    """
     if math.isnan(v):
-        return ""
+        return ''
     if math.isinf(v):
-        return "inf" if v > 0 else "-inf"
-    return f"{v:.6g}"
+        return 'inf' if v > 0 else '-inf'
+    return f'{v:.6g}'
 
 
-EMPTY_VALUES = {k: "" for k in ("p_region", "p_region_low", "p_region_high", "p_target_stable", "p_target_stable_low",
-                                "p_target_stable_high", "margin_sigma", "uncertainty_samples", "uncertainty_ms",
-                                "uncertainty_partial")}
+EMPTY_VALUES = dict.fromkeys(('p_region', 'p_region_low', 'p_region_high', 'p_target_stable', 'p_target_stable_low', 'p_target_stable_high', 'margin_sigma', 'uncertainty_samples', 'uncertainty_ms', 'uncertainty_partial'), '')
 
 
 def applicable(sol: object) -> TypeGuard[DimensionalSolution]:
     """Seed 000 only: an isolated dimensional solution with a dimensionless torque."""
-    return isinstance(sol, DimensionalSolution) and sol.status is Status.ISOLATED and sol.abc is not None
+    return (
+        isinstance(sol, DimensionalSolution)
+        and sol.status is Status.ISOLATED
+        and sol.abc is not None
+    )
 
 
-def confidence_steps(sol: DimensionalSolution, stable: np.ndarray, target: int | None, damping: float,
-                     conf: ConfidenceConfig) -> Generator[None, None, Confidence]:
-    """The Monte Carlo around ``sol`` (module docstring) as a generator that yields after each
+def confidence_steps(
+    sol: DimensionalSolution,
+    stable: np.ndarray,
+    target: int | None,
+    damping: float,
+    conf: ConfidenceConfig,
+) -> Generator[None, None, Confidence]:
+    """
+    The Monte Carlo around ``sol`` (module docstring) as a generator that yields after each
     step (the fold margin's three, then each chunk): a node runs one step per executor turn,
     so that an input arriving meanwhile is answered after one step, not after the run.  Its
     return value is the :class:`Confidence`.  ``stable``: the nominal stability mask;
     ``target``: the index of the advised target in ``sol``'s equilibria (None: none).  The
-    budget counts the time spent in the steps."""
+    budget counts the time spent in the steps.
+    """
     spent = 0.0
     t = time.perf_counter()
     cov = np.diag(np.square(np.asarray(conf.torque_sigma_nm, dtype=float)))
-    model = UncertaintyModel(sol.spacecraft.inertia, sol.torque_body, sol.mean_motion, torque_cov_nm2=cov,
-                             moment_rel_sigma=np.full(3, conf.moment_rel_sigma),
-                             misalignment_sigma_rad=math.radians(conf.misalignment_sigma_deg),
-                             damping=damping, damping_sigma=conf.damping_sigma_nms)
+    model = UncertaintyModel(
+        sol.spacecraft.inertia,
+        sol.torque_body,
+        sol.mean_motion,
+        torque_cov_nm2=cov,
+        moment_rel_sigma=np.full(3, conf.moment_rel_sigma),
+        misalignment_sigma_rad=math.radians(conf.misalignment_sigma_deg),
+        damping=damping,
+        damping_sigma=conf.damping_sigma_nms,
+    )
     margin_steps = fold_margin_steps(model)
     while True:
         try:
@@ -129,7 +158,13 @@ def confidence_steps(sol: DimensionalSolution, stable: np.ndarray, target: int |
         spent += time.perf_counter() - t
         yield
         t = time.perf_counter()
-    job = Job(model, Nominal(sol, np.asarray(stable, dtype=bool), target), int(conf.seed), int(conf.samples), CHUNK)
+    job = Job(
+        model,
+        Nominal(sol, np.asarray(stable, dtype=bool), target),
+        int(conf.seed),
+        int(conf.samples),
+        CHUNK,
+    )
     tally = Tally()
     partial = False
     for chunk in job.chunks():
@@ -147,8 +182,13 @@ def confidence_steps(sol: DimensionalSolution, stable: np.ndarray, target: int |
     return Confidence(p_region, p_target, margin, tally.samples, n, spent * 1e3, partial)
 
 
-def assess_confidence(sol: DimensionalSolution, stable: np.ndarray, target: int | None, damping: float,
-                      conf: ConfidenceConfig) -> Confidence:
+def assess_confidence(
+    sol: DimensionalSolution,
+    stable: np.ndarray,
+    target: int | None,
+    damping: float,
+    conf: ConfidenceConfig,
+) -> Confidence:
     """``confidence_steps`` run to the end."""
     steps = confidence_steps(sol, stable, target, damping, conf)
     while True:

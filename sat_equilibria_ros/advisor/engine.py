@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The advisory computation, free of ROS: inputs → equilibria, stability, target, verdict.
+"""
+The advisory computation, free of ROS: inputs → equilibria, stability, target, verdict.
 
 The node and the offline replay both call ``AdvisorEngine.advise`` (through
 ``state.AdvisorState``), so a recorded log re-solved with the current code gives what the
@@ -10,27 +11,27 @@ Units: inertia kg·m² and torque N·m in body axes, mean motion rad/s, damping 
 
 from __future__ import annotations
 
-import enum
-import math
-import time
 from collections.abc import Callable, Generator
 from dataclasses import dataclass, field, replace
+import enum
 from functools import cached_property
+import math
+import time
 
 import numpy as np
 
 from ..core.attitude import quaternions_xyzw, rotation_angle
 from ..core.environment import TidalEnvironment
 from ..core.forecast import Forecast
-from ..core.margins import Margin, equilibrium_margin
+from ..core.margins import equilibrium_margin, Margin
 from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
-from ..core.solve import DimensionalSolution, EquilibriumSolution, Status, solve_dimensional
-from ..core.stability import DEFAULT_TOL, StabilityBatch, assess_batch
+from ..core.solve import DimensionalSolution, EquilibriumSolution, solve_dimensional, Status
+from ..core.stability import assess_batch, DEFAULT_TOL, StabilityBatch
 from ..errors import SolverError
-from .confidence import EMPTY_VALUES, Confidence, ConfidenceConfig, applicable, confidence_steps
+from .confidence import applicable, Confidence, confidence_steps, ConfidenceConfig, EMPTY_VALUES
 from .lead_time import EMPTY_FORECAST_VALUES, ForecastConfig
-from .tracking import TargetTracker, nearest_stable
+from .tracking import nearest_stable, TargetTracker
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
 BOUNDARY_SEARCH = 0.25
@@ -79,7 +80,9 @@ class Advice:
     events: tuple[str, ...] = field(default=())
     margin: Margin | None = None  # of the target; see AdvisorEngine.complete
     config: EngineConfig | None = None  # the configuration it was computed with
-    confidence: Confidence | None = None  # under the inputs' uncertainty; see AdvisorEngine.complete
+    confidence: Confidence | None = (
+        None  # under the inputs' uncertainty; see AdvisorEngine.complete
+    )
     forecast: Forecast | None = None  # the lead time (advisor/lead_time.py), after the target
 
     @cached_property
@@ -102,20 +105,24 @@ class Advice:
 
     def values(self) -> dict[str, str]:
         """The classification's key/values (strings, as DiagnosticStatus carries them)."""
-        abc = getattr(self.solution, "abc", None) or (math.nan, math.nan, math.nan)
+        abc = getattr(self.solution, 'abc', None) or (math.nan, math.nan, math.nan)
         return {
-            "equilibria_count": str(self.solution.count),
-            "stable_count": str(self.stable_count),
-            "undecided_count": str(self.undecided_count),
-            "region": self.region,
-            "a": f"{abc[0]:.9g}", "b": f"{abc[1]:.9g}", "c": f"{abc[2]:.9g}",
-            "target_index": "" if self.target_index is None else str(self.target_index),
-            "target_angle_deg": "" if self.target_angle_deg is None else f"{self.target_angle_deg:.6f}",
-            "solve_time_us": f"{self.solve_time_us:.1f}",
-            "degenerate": str(bool(self.solution.equilibria.degenerate.any())).lower(),
-            "boundary_distance": f"{self.boundary_distance:.6g}",
-            "status": self.solution.status.value,
-            "events": ",".join(self.events),
+            'equilibria_count': str(self.solution.count),
+            'stable_count': str(self.stable_count),
+            'undecided_count': str(self.undecided_count),
+            'region': self.region,
+            'a': f'{abc[0]:.9g}',
+            'b': f'{abc[1]:.9g}',
+            'c': f'{abc[2]:.9g}',
+            'target_index': '' if self.target_index is None else str(self.target_index),
+            'target_angle_deg': ''
+            if self.target_angle_deg is None
+            else f'{self.target_angle_deg:.6f}',
+            'solve_time_us': f'{self.solve_time_us:.1f}',
+            'degenerate': str(bool(self.solution.equilibria.degenerate.any())).lower(),
+            'boundary_distance': f'{self.boundary_distance:.6g}',
+            'status': self.solution.status.value,
+            'events': ','.join(self.events),
             **self._margin_values(),
             **(self.confidence.values() if self.confidence is not None else EMPTY_VALUES),
             **(self.forecast.values() if self.forecast is not None else EMPTY_FORECAST_VALUES),
@@ -123,11 +130,20 @@ class Advice:
 
     def _margin_values(self) -> dict[str, str]:
         if self.margin is None:
-            return {"margin_nm": "", "margin_fold_nm": "", "margin_fold_abc": "", "margin_stability_nm": ""}
+            return {
+                'margin_nm': '',
+                'margin_fold_nm': '',
+                'margin_fold_abc': '',
+                'margin_stability_nm': '',
+            }
         m = self.margin.as_dict()
-        fmt = {k: "" if v is None else f"{v:.6g}" for k, v in m.items()}
-        return {"margin_nm": fmt["margin_nm"], "margin_fold_nm": fmt["fold_nm"],
-                "margin_fold_abc": fmt["fold_abc"], "margin_stability_nm": fmt["stability_nm"]}
+        fmt = {k: '' if v is None else f'{v:.6g}' for k, v in m.items()}
+        return {
+            'margin_nm': fmt['margin_nm'],
+            'margin_fold_nm': fmt['fold_nm'],
+            'margin_fold_abc': fmt['fold_abc'],
+            'margin_stability_nm': fmt['stability_nm'],
+        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -173,8 +189,10 @@ class _MarginMemo:
 
 
 class AdvisorEngine:
-    """Stateful only through the target tracker (hysteresis, continuity) and three memos
-    that never change an answer (the last solve, boundary search and margin)."""
+    """
+    Stateful only through the target tracker (hysteresis, continuity) and three memos
+    that never change an answer (the last solve, boundary search and margin).
+    """
 
     def __init__(self, config: EngineConfig) -> None:
         self.config = config
@@ -195,8 +213,10 @@ class AdvisorEngine:
         return Spacecraft(inertia)
 
     def _environment(self) -> TidalEnvironment:
-        """The gyrostat's environment: the configured one, or the circular orbit of the mean
-        motion (built once per configuration)."""
+        """
+        The gyrostat's environment: the configured one, or the circular orbit of the mean
+        motion (built once per configuration).
+        """
         cfg = self.config
         if cfg.environment is not None:
             return cfg.environment
@@ -207,32 +227,55 @@ class AdvisorEngine:
         return cached[1]
 
     def _gyrostat_mode(self, rotor_momentum: np.ndarray | None) -> bool:
-        return self.config.environment is not None or (rotor_momentum is not None and bool(np.any(rotor_momentum)))
+        return self.config.environment is not None or (
+            rotor_momentum is not None and bool(np.any(rotor_momentum))
+        )
 
-    def check_inputs(self, spacecraft: Spacecraft, torque: np.ndarray,
-                     rotor_momentum: np.ndarray | None = None) -> None:
-        """Raise ``InputError`` unless these inputs give finite derived quantities (the
+    def check_inputs(
+        self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None = None
+    ) -> None:
+        """
+        Raise ``InputError`` unless these inputs give finite derived quantities (the
         dimensionless torque, or the gyrostat's reduced κ and τ): cheap, no solve — what the
-        input gate checks before an input may replace the one in force."""
+        input gate checks before an input may replace the one in force.
+        """
         if self._gyrostat_mode(rotor_momentum):
             from ..core.gyrostat import reduced_parameters
 
             env = self._environment()
-            reduced_parameters(spacecraft, np.zeros(3) if rotor_momentum is None else rotor_momentum, env, torque)
+            reduced_parameters(
+                spacecraft, np.zeros(3) if rotor_momentum is None else rotor_momentum, env, torque
+            )
         elif not spacecraft.equal_moments():
             spacecraft.dimensionless_torque(torque, self.config.mean_motion)
 
-    def advise(self, spacecraft: Spacecraft, torque: np.ndarray, attitude_dcm: np.ndarray | None,
-               rotor_momentum: np.ndarray | None = None) -> Advice:
-        """The advice for these inputs (target chosen, classification without the slower parts:
+    def advise(
+        self,
+        spacecraft: Spacecraft,
+        torque: np.ndarray,
+        attitude_dcm: np.ndarray | None,
+        rotor_momentum: np.ndarray | None = None,
+    ) -> Advice:
+        """
+        The advice for these inputs (target chosen, classification without the slower parts:
         see ``complete``).  Raises ``InputError`` for inputs that cannot be used and
-        ``SolverError`` when a solver fails on usable ones."""
+        ``SolverError`` when a solver fails on usable ones.
+        """
         t0 = time.perf_counter()
-        key = (spacecraft.inertia.tobytes(), np.asarray(torque, float).tobytes(),
-               None if rotor_momentum is None else np.asarray(rotor_momentum, float).tobytes())
-        solved = self._solved  # the configuration object itself (it may hold arrays) must be the same
+        key = (
+            spacecraft.inertia.tobytes(),
+            np.asarray(torque, float).tobytes(),
+            None if rotor_momentum is None else np.asarray(rotor_momentum, float).tobytes(),
+        )
+        solved = (
+            self._solved
+        )  # the configuration object itself (it may hold arrays) must be the same
         if solved is not None and solved.key == key and solved.config is self.config:
-            sol, dcms, stab = solved.solution, solved.dcm, solved.stability  # an attitude-only update
+            sol, dcms, stab = (
+                solved.solution,
+                solved.dcm,
+                solved.stability,
+            )  # an attitude-only update
         elif self._gyrostat_mode(rotor_momentum):
             sol, dcms, stab = self._gyrostat(spacecraft, torque, rotor_momentum)
         else:
@@ -246,53 +289,105 @@ class AdvisorEngine:
         elapsed_us = (time.perf_counter() - t0) * 1e6
         distance = math.nan  # filled in by ``complete`` (not needed for the target)
         degenerate = bool(sol.equilibria.degenerate.any())
-        region = sol.status.value if sol.status is not Status.ISOLATED else region_label(sol.count, degenerate)
-        level, message = self._verdict(sol, int(stable.sum()), index, distance, degenerate,
-                                       undecided=int(stab.undecided_mask.sum()))
-        return Advice(sol, dcms, stab, index, angle, level, message, region, distance, elapsed_us, update.events,
-                      config=self.config)
+        region = (
+            sol.status.value
+            if sol.status is not Status.ISOLATED
+            else region_label(sol.count, degenerate)
+        )
+        level, message = self._verdict(
+            sol,
+            int(stable.sum()),
+            index,
+            distance,
+            degenerate,
+            undecided=int(stab.undecided_mask.sum()),
+        )
+        return Advice(
+            sol,
+            dcms,
+            stab,
+            index,
+            angle,
+            level,
+            message,
+            region,
+            distance,
+            elapsed_us,
+            update.events,
+            config=self.config,
+        )
 
     def stability(self, sol: EquilibriumSolution) -> tuple[np.ndarray, StabilityBatch]:
-        """(the equilibria advised on, their stability with this configuration's damping): a
-        continuum's members are representatives, not targets — isolated equilibria only."""
+        """
+        (the equilibria advised on, their stability with this configuration's damping): a
+        continuum's members are representatives, not targets — isolated equilibria only.
+        """
         dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
-        return dcms, assess_batch(dcms, self.config.damping, inertia=sol.spacecraft.inertia,
-                                  mean_motion=sol.mean_motion, quadruples=sol.equilibria.quadruples,
-                                  torque=sol.torque_body)
+        return dcms, assess_batch(
+            dcms,
+            self.config.damping,
+            inertia=sol.spacecraft.inertia,
+            mean_motion=sol.mean_motion,
+            quadruples=sol.equilibria.quadruples,
+            torque=sol.torque_body,
+        )
 
-    def first_target(self, sol: DimensionalSolution, attitude_dcm: np.ndarray | None = None
-                     ) -> tuple[np.ndarray, StabilityBatch, int | None, float]:
-        """What a node starting on ``sol`` would advise: (equilibria, stability, the index of the
+    def first_target(
+        self, sol: DimensionalSolution, attitude_dcm: np.ndarray | None = None
+    ) -> tuple[np.ndarray, StabilityBatch, int | None, float]:
+        """
+        What a node starting on ``sol`` would advise: (equilibria, stability, the index of the
         asymptotically stable equilibrium nearest ``attitude_dcm`` (the identity without one) or
-        None, its angle in rad) — the command line's ``solve --damping`` uses it."""
+        None, its angle in rad) — the command line's ``solve --damping`` uses it.
+        """
         dcms, stab = self.stability(sol)
         reference = np.eye(3) if attitude_dcm is None else attitude_dcm
         index, angle = nearest_stable(dcms, stab.stable_mask, reference)
         return dcms, stab, index, angle
 
-    def _gyrostat(self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None
-                  ) -> tuple[EquilibriumSolution, np.ndarray, StabilityBatch]:
-        """Seed 001 path: every equilibrium of the gyrostat (certified homotopy, continued from
+    def _gyrostat(
+        self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None
+    ) -> tuple[EquilibriumSolution, np.ndarray, StabilityBatch]:
+        """
+        Seed 001 path: every equilibrium of the gyrostat (certified homotopy, continued from
         the previous solve; for large rotor momentum a proof that the real equilibria found
-        are all of them) and its stability."""
-        from ..core.gyrostat import GyrostatSolution, assess_gyrostat, solve_gyrostat
+        are all of them) and its stability.
+        """
+        from ..core.gyrostat import assess_gyrostat, GyrostatSolution, solve_gyrostat
 
         env = self._environment()
         k = np.zeros(3) if rotor_momentum is None else rotor_momentum
         # continue from the last solve (the inputs move a little between messages; every
         # answer is certified on its own, the warm start only makes it faster)
         last = self._solved.solution if self._solved is not None else None
-        sol = solve_gyrostat(spacecraft, k, env, torque, warm_from=last if isinstance(last, GyrostatSolution) else None)
+        sol = solve_gyrostat(
+            spacecraft,
+            k,
+            env,
+            torque,
+            warm_from=last if isinstance(last, GyrostatSolution) else None,
+        )
         if sol.status is Status.INCOMPLETE:  # a solver failure, never "no equilibria"
             raise SolverError(sol.message)
         if sol.status is not Status.ISOLATED:  # none: nothing to advise on
-            return sol, np.empty((0, 3, 3)), assess_batch(np.empty((0, 3, 3)), inertia=spacecraft.inertia,
-                                                          mean_motion=env.mean_motion)
+            return (
+                sol,
+                np.empty((0, 3, 3)),
+                assess_batch(
+                    np.empty((0, 3, 3)), inertia=spacecraft.inertia, mean_motion=env.mean_motion
+                ),
+            )
         return sol, sol.equilibria.dcm, assess_gyrostat(sol, self.config.damping)
 
-    def complete(self, advice: Advice, margin: bool = True, reuse_margin: bool = False,
-                 confidence: bool = True) -> Advice:
-        """The advice with what the target does not need: the distance to the nearest region
+    def complete(
+        self,
+        advice: Advice,
+        margin: bool = True,
+        reuse_margin: bool = False,
+        confidence: bool = True,
+    ) -> Advice:
+        """
+        The advice with what the target does not need: the distance to the nearest region
         boundary (``regions.boundary_distance`` up to ``BOUNDARY_SEARCH``; ∞ beyond, NaN beyond
         the existence bound), the verdict that depends on it, and the target's torque margins
         (``margins.equilibrium_margin``; ``margin=False`` skips them).  Milliseconds: the node
@@ -302,36 +397,60 @@ class AdvisorEngine:
         of the fold margin — which is 1-Lipschitz in the torque); the caller decides how old
         it may be.  A margin that cannot be computed is None; the rest is still completed.
         ``confidence``: also the inputs' uncertainty, at once (``confidence_job`` does it in
-        steps, for the node)."""
+        steps, for the node).
+        """
         cfg = advice.config or self.config
         sol = advice.solution
-        abc = getattr(sol, "abc", None)  # None: equal moments (no dimensionless form) or a gyrostat
+        abc = getattr(
+            sol, 'abc', None
+        )  # None: equal moments (no dimensionless form) or a gyrostat
         if abc is not None:
             distance = self._boundary_distance(abc, cfg)
         else:
             distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
             margin = margin and isinstance(sol, DimensionalSolution)
         degenerate = bool(sol.equilibria.degenerate.any())
-        level, message = self._verdict(sol, advice.stable_count, advice.target_index, distance, degenerate, cfg,
-                                       undecided=advice.undecided_count)
+        level, message = self._verdict(
+            sol,
+            advice.stable_count,
+            advice.target_index,
+            distance,
+            degenerate,
+            cfg,
+            undecided=advice.undecided_count,
+        )
         value = None
         # (margin: a DimensionalSolution's only — abc is one's — the isinstance says it to the types)
         if margin and advice.target_index is not None and isinstance(sol, DimensionalSolution):
             i = advice.target_index
             inertia = sol.spacecraft.inertia.tobytes()
             memo = self._margin
-            if (reuse_margin and memo is not None and memo.inertia == inertia and memo.config is cfg
-                    and float(rotation_angle(memo.target_dcm, advice.dcm[i])) < 1e-2
-                    and math.dist(sol.torque_body, memo.torque) < 0.05 * _finite_or(memo.margin.fold_nm, 0.0)):
+            if (
+                reuse_margin
+                and memo is not None
+                and memo.inertia == inertia
+                and memo.config is cfg
+                and float(rotation_angle(memo.target_dcm, advice.dcm[i])) < 1e-2
+                and math.dist(sol.torque_body, memo.torque)
+                < 0.05 * _finite_or(memo.margin.fold_nm, 0.0)
+            ):
                 value = memo.margin
             else:
                 try:
-                    value = equilibrium_margin(sol, i, cfg.damping,
-                                               float(advice.stability.max_real_part_normalized[i]) * sol.mean_motion)
-                    self._margin = _MarginMemo(inertia, cfg, advice.dcm[i], sol.torque_body.copy(), value)
+                    value = equilibrium_margin(
+                        sol,
+                        i,
+                        cfg.damping,
+                        float(advice.stability.max_real_part_normalized[i]) * sol.mean_motion,
+                    )
+                    self._margin = _MarginMemo(
+                        inertia, cfg, advice.dcm[i], sol.torque_body.copy(), value
+                    )
                 except (ArithmeticError, ValueError, np.linalg.LinAlgError):
                     value = None  # advisory: never lose the classification for it
-        done = replace(advice, boundary_distance=distance, level=level, message=message, margin=value)
+        done = replace(
+            advice, boundary_distance=distance, level=level, message=message, margin=value
+        )
         if not (margin and confidence):
             return done
         job = self.confidence_job(done, reuse_margin)
@@ -340,10 +459,12 @@ class AdvisorEngine:
         return job
 
     def confidence_job(self, advice: Advice, reuse: bool = False) -> Advice | ConfidenceJob:
-        """The completed ``advice`` with its confidence under the inputs' uncertainty: the
+        """
+        The completed ``advice`` with its confidence under the inputs' uncertainty: the
         advice itself when none is asked for (or applicable: seed 000 only) or when the last
         one still holds (``reuse``: the same configuration, inertia and target, the torque
-        within 5 % of its smallest nonzero sigma); else a :class:`ConfidenceJob` to step."""
+        within 5 % of its smallest nonzero sigma); else a :class:`ConfidenceJob` to step.
+        """
         cfg = advice.config or self.config
         conf = cfg.confidence
         sol = advice.solution
@@ -354,72 +475,121 @@ class AdvisorEngine:
         memo = self._confidence
         sigmas = [s for s in conf.torque_sigma_nm if s > 0]
         tol = 0.05 * min(sigmas) if sigmas else 0.0
-        if (reuse and memo is not None and memo.config is cfg and memo.inertia == inertia
-                and _same_target(memo.target_dcm, target) and math.dist(sol.torque_body, memo.torque) <= tol):
+        if (
+            reuse
+            and memo is not None
+            and memo.config is cfg
+            and memo.inertia == inertia
+            and _same_target(memo.target_dcm, target)
+            and math.dist(sol.torque_body, memo.torque) <= tol
+        ):
             return with_confidence(advice, memo.confidence, conf)
-        steps = confidence_steps(sol, advice.stability.stable_mask, advice.target_index, cfg.damping, conf)
+        steps = confidence_steps(
+            sol, advice.stability.stable_mask, advice.target_index, cfg.damping, conf
+        )
 
         def remember(value: Confidence) -> None:
-            self._confidence = _ConfidenceMemo(inertia, cfg, None if target is None else target.copy(),
-                                               sol.torque_body.copy(), value)
+            self._confidence = _ConfidenceMemo(
+                inertia,
+                cfg,
+                None if target is None else target.copy(),
+                sol.torque_body.copy(),
+                value,
+            )
 
         return ConfidenceJob(advice, conf, steps, remember)
 
     def _boundary_distance(self, abc: tuple[float, float, float], cfg: EngineConfig) -> float:
-        """``regions.boundary_distance``, reused while it cannot matter: the distance to a
+        """
+        ``regions.boundary_distance``, reused while it cannot matter: the distance to a
         set is 1-Lipschitz, so after a move δ the true value lies within d_cached ± δ.  It
         is recomputed when δ exceeds a quarter of the cached value (the reported number is
-        then within 25 %) or when the true distance could fall below the WARN threshold."""
+        then within 25 %) or when the true distance could fall below the WARN threshold.
+        """
         p = np.asarray(abc, dtype=float)
         memo = self._boundary
         if memo is not None and memo.config is cfg:
-            delta = math.dist(p, memo.abc)  # (hypot: no overflow for a torque far beyond the bound)
+            delta = math.dist(
+                p, memo.abc
+            )  # (hypot: no overflow for a torque far beyond the bound)
             d = memo.distance
             # the sampled part of d is an upper bound good to a factor 2 (shell radii double):
             # d/2 − δ is a lower bound of the true distance after the move
             if math.isinf(d):
-                if delta <= 0.25 * BOUNDARY_SEARCH and 0.5 * BOUNDARY_SEARCH - delta >= cfg.near_boundary:
+                if (
+                    delta <= 0.25 * BOUNDARY_SEARCH
+                    and 0.5 * BOUNDARY_SEARCH - delta >= cfg.near_boundary
+                ):
                     return d
             elif math.isfinite(d) and delta <= 0.25 * d and 0.5 * d - delta >= cfg.near_boundary:
                 return d
-        d = boundary_distance(float(p[0]), float(p[1]), float(p[2]), near=cfg.near_boundary, limit=BOUNDARY_SEARCH)
+        d = boundary_distance(
+            float(p[0]), float(p[1]), float(p[2]), near=cfg.near_boundary, limit=BOUNDARY_SEARCH
+        )
         self._boundary = _Boundary(p, d, cfg) if not math.isnan(d) else None
         return d
 
-    def _verdict(self, sol: EquilibriumSolution, n_stable: int, index: int | None, distance: float,
-                 degenerate: bool, cfg: EngineConfig | None = None, undecided: int = 0) -> tuple[Level, str]:
+    def _verdict(
+        self,
+        sol: EquilibriumSolution,
+        n_stable: int,
+        index: int | None,
+        distance: float,
+        degenerate: bool,
+        cfg: EngineConfig | None = None,
+        undecided: int = 0,
+    ) -> tuple[Level, str]:
         cfg = cfg or self.config
         level, message = self._verdict_base(sol, n_stable, index, distance, degenerate, cfg)
         if undecided and level is not Level.ERROR:
             # counted apart, never a target: the error bound straddles an edge of the band
-            message += (f"; {undecided} undecided (rounding could decide their stability: the error bound "
-                        f"straddles the ±{DEFAULT_TOL:g} ω0 band; never a target)")
+            message += (
+                f'; {undecided} undecided (rounding could decide their stability: the error bound '
+                f'straddles the ±{DEFAULT_TOL:g} ω0 band; never a target)'
+            )
             level = Level.WARN
         return level, message
 
-    def _verdict_base(self, sol: EquilibriumSolution, n_stable: int, index: int | None, distance: float,
-                      degenerate: bool, cfg: EngineConfig) -> tuple[Level, str]:
+    def _verdict_base(
+        self,
+        sol: EquilibriumSolution,
+        n_stable: int,
+        index: int | None,
+        distance: float,
+        degenerate: bool,
+        cfg: EngineConfig,
+    ) -> tuple[Level, str]:
         if sol.status is Status.INCOMPLETE:
-            return Level.ERROR, f"solver failed: {sol.message}; no target"
+            return Level.ERROR, f'solver failed: {sol.message}; no target'
         if sol.status is not Status.ISOLATED:
-            return Level.ERROR, f"{sol.status.value}: {sol.message}"
+            return Level.ERROR, f'{sol.status.value}: {sol.message}'
         if sol.count == 0:
-            return Level.ERROR, f"no equilibrium exists: {sol.message}; no new target"
-        base = f"{sol.count} equilibria, {n_stable} asymptotically stable"
+            return Level.ERROR, f'no equilibrium exists: {sol.message}; no new target'
+        base = f'{sol.count} equilibria, {n_stable} asymptotically stable'
         if n_stable == 0:
-            return Level.WARN, base + "; no stable equilibrium with this damping: no target"
+            return Level.WARN, base + '; no stable equilibrium with this damping: no target'
         if degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
-            return Level.WARN, base + f"; near a region boundary (distance {distance:.3g} in a, b, c)"
-        return Level.OK, base + f"; target #{index}"
+            return (
+                Level.WARN,
+                base + f'; near a region boundary (distance {distance:.3g} in a, b, c)',
+            )
+        return Level.OK, base + f'; target #{index}'
 
 
 class ConfidenceJob:
-    """The confidence of one advice, computed a step at a time (``step``: None while it runs,
+    """
+    The confidence of one advice, computed a step at a time (``step``: None while it runs,
     then the advice with it).  A step that fails ends the job with the advice unchanged: the
-    confidence is advisory, the classification is never lost for it."""
+    confidence is advisory, the classification is never lost for it.
+    """
 
-    def __init__(self, advice: Advice, conf: ConfidenceConfig, steps: Generator[None, None, Confidence],
-                 remember: Callable[[Confidence], None]) -> None:
+    def __init__(
+        self,
+        advice: Advice,
+        conf: ConfidenceConfig,
+        steps: Generator[None, None, Confidence],
+        remember: Callable[[Confidence], None],
+    ) -> None:
         self.advice, self.conf, self._steps, self._remember = advice, conf, steps, remember
 
     def step(self) -> Advice | None:
@@ -434,15 +604,22 @@ class ConfidenceJob:
 
 
 def with_confidence(advice: Advice, confidence: Confidence, conf: ConfidenceConfig) -> Advice:
-    """The advice carrying ``confidence``; WARN (if it was OK) when p_target_stable is below
-    ``conf.warn_below``."""
+    """
+    The advice carrying ``confidence``; WARN (if it was OK) when p_target_stable is below
+    ``conf.warn_below``.
+    """
     level, message = advice.level, advice.message
-    if confidence.p_target_stable is not None and confidence.p_target_stable[0] < conf.warn_below \
-            and level is Level.OK:
+    if (
+        confidence.p_target_stable is not None
+        and confidence.p_target_stable[0] < conf.warn_below
+        and level is Level.OK
+    ):
         p, lo, hi = confidence.p_target_stable
         level = Level.WARN
-        message += (f"; P(target stays asymptotically stable) = {p:.3f} [{lo:.3f}, {hi:.3f}] < "
-                    f"{conf.warn_below:g} under the input uncertainty")
+        message += (
+            f'; P(target stays asymptotically stable) = {p:.3f} [{lo:.3f}, {hi:.3f}] < '
+            f'{conf.warn_below:g} under the input uncertainty'
+        )
     return replace(advice, level=level, message=message, confidence=confidence)
 
 
@@ -454,5 +631,3 @@ def _same_target(a: np.ndarray | None, b: np.ndarray | None) -> bool:
 
 def _finite_or(value: float, default: float) -> float:
     return value if math.isfinite(value) else default
-
-

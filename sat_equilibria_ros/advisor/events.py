@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""What goes into ``loop.AdvisorLoop`` and what comes out (plain values, no ROS).
+"""
+What goes into ``loop.AdvisorLoop`` and what comes out (plain values, no ROS).
 
 Events carry the time of the clock the loop runs on (ns: the node's ROS clock — simulated
 time under ``use_sim_time`` —, or a log's receive times in a replay).  Inputs are plain
@@ -17,28 +18,31 @@ from typing import Any, TypeVar
 
 from .engine import Advice, Level
 
-T_ = TypeVar("T_")
+T_ = TypeVar('T_')
 
 #: Input kinds (the topics' relative names).
-INPUT_KINDS = ("disturbance_torque", "inertia", "attitude", "rotor_momentum")
+INPUT_KINDS = ('disturbance_torque', 'inertia', 'attitude', 'rotor_momentum')
 
 
 # ------------------------------------------------------------------------------ events
 
+
 @dataclass(frozen=True)
 class Input:
-    """One input message: ``kind`` (``INPUT_KINDS``), ``value`` (plain, see the module
+    """
+    One input message: ``kind`` (``INPUT_KINDS``), ``value`` (plain, see the module
     docstring; None with ``invalid`` when the message could not even be converted),
     ``frame_id``, header ``stamp_ns``, ``arrival_ns`` (the loop's clock when it was taken),
     ``topic`` (the resolved name, for reports), ``superseded``: newer messages of the same
-    topic replaced this many queued ones before it was offered (conflation: counted, not lost)."""
+    topic replaced this many queued ones before it was offered (conflation: counted, not lost).
+    """
 
     kind: str
     value: Any
     frame_id: str
     stamp_ns: int
     arrival_ns: int
-    topic: str = ""
+    topic: str = ''
     invalid: str | None = None
     superseded: int = 0
 
@@ -54,14 +58,16 @@ TURN_MAX = 100
 
 @dataclass(frozen=True)
 class Inputs:
-    """The inputs of one topic taken in one executor turn, oldest first: each goes through the
+    """
+    The inputs of one topic taken in one executor turn, oldest first: each goes through the
     input gate (every rejection counted), then one decision on the state they leave — the
     older ones are *superseded* (gated and logged, not decided on one by one).  ``shed``:
-    older inputs of the turn beyond ``TURN_MAX``, left out (``newest``), counted."""
+    older inputs of the turn beyond ``TURN_MAX``, left out (``newest``), counted.
+    """
 
     inputs: tuple[Input, ...]
     shed: int = 0
-    topic: str = ""  # (names the shed count when no input is left)
+    topic: str = ''  # (names the shed count when no input is left)
 
 
 def newest(items: Sequence[T_]) -> tuple[Sequence[T_], int]:
@@ -80,16 +86,20 @@ class ParametersChanged:
 
 @dataclass(frozen=True)
 class Tick:
-    """The clock reads ``now_ns``: a deferred decision or a staleness check may be due.  The
-    node sends one when the loop asks (``AdvisorLoop.wants_tick``) and once a second."""
+    """
+    The clock reads ``now_ns``: a deferred decision or a staleness check may be due.  The
+    node sends one when the loop asks (``AdvisorLoop.wants_tick``) and once a second.
+    """
 
     now_ns: int
 
 
 @dataclass(frozen=True)
 class Continue:
-    """Go on with the follow-up work of the latest decision (its classification's margins,
-    then the Monte Carlo confidence).  ``steps``: confidence steps to run (None: to the end)."""
+    """
+    Go on with the follow-up work of the latest decision (its classification's margins,
+    then the Monte Carlo confidence).  ``steps``: confidence steps to run (None: to the end).
+    """
 
     now_ns: int
     steps: int | None = 1
@@ -115,7 +125,7 @@ class Shutdown:
     """The node goes: the target is withdrawn (``reason`` says why)."""
 
     now_ns: int
-    reason: str = "advisor shutting down: no target"
+    reason: str = 'advisor shutting down: no target'
 
 
 Event = Input | Inputs | ParametersChanged | Tick | Continue | ClockJump | Lifecycle | Shutdown
@@ -123,14 +133,17 @@ Event = Input | Inputs | ParametersChanged | Tick | Continue | ClockJump | Lifec
 
 # ------------------------------------------------------------------------------ decisions
 
+
 @dataclass(frozen=True)
 class Decision:
-    """One decision: the target (``advice.target_index``) or the explicit NO TARGET
+    """
+    One decision: the target (``advice.target_index``) or the explicit NO TARGET
     (``advice`` None or without a target), and its classification (``level``, ``message``,
     ``values``) — published together.  ``seq`` numbers the decisions; ``stamp_ns`` is the
     newest input stamp used; ``why`` the kind: ``advice``, ``solver_failed``, ``stale``,
     ``inactive``, ``shutdown``, ``inputs_dropped``; ``equilibria``: whether the equilibria
-    are published with it (every solve)."""
+    are published with it (every solve).
+    """
 
     seq: int
     stamp_ns: int
@@ -138,18 +151,24 @@ class Decision:
     level: Level
     message: str
     values: dict[str, str]
-    why: str = "advice"
+    why: str = 'advice'
 
     @property
     def has_target(self) -> bool:
-        return self.advice is not None and self.advice.target_index is not None and self.why == "advice"
+        return (
+            self.advice is not None
+            and self.advice.target_index is not None
+            and self.why == 'advice'
+        )
 
 
 @dataclass(frozen=True)
 class ClassificationUpdate:
-    """The classification of decision ``seq`` completed (boundary distance and margins, then the
+    """
+    The classification of decision ``seq`` completed (boundary distance and margins, then the
     confidence): the latched classification is replaced; ``markers``: whether the 3D picture
-    changed (rebuild the markers)."""
+    changed (rebuild the markers).
+    """
 
     seq: int
     stamp_ns: int
@@ -162,8 +181,10 @@ class ClassificationUpdate:
 
 @dataclass(frozen=True)
 class Rejection:
-    """An input was rejected (or dropped from the inputs in force): ``report`` — whether an
-    ``input`` status goes to /diagnostics now (throttled per topic)."""
+    """
+    An input was rejected (or dropped from the inputs in force): ``report`` — whether an
+    ``input`` status goes to /diagnostics now (throttled per topic).
+    """
 
     topic: str
     reason: str
@@ -173,8 +194,10 @@ class Rejection:
 
 @dataclass(frozen=True)
 class SolverFailure:
-    """A solver failed on accepted inputs: ERROR ``solver`` status (the decision withdrawing the
-    target comes with it)."""
+    """
+    A solver failed on accepted inputs: ERROR ``solver`` status (the decision withdrawing the
+    target comes with it).
+    """
 
     message: str
     dropped: tuple[str, ...] = field(default=())

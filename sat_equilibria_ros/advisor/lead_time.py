@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The advice's lead time (issue 21): when the target will vanish, stop being stable, or the
+"""
+The advice's lead time (issue 21): when the target will vanish, stop being stable, or the
 region change, from the torque's trend — the node's policy around ``core.forecast``.
 
 * the trend (``core.trend.TorqueTrend``) takes the *accepted* torques at their header stamps
@@ -37,10 +38,7 @@ if TYPE_CHECKING:
     from .engine import Advice
 
 #: the classification's forecast keys, empty (no forecast)
-EMPTY_FORECAST_VALUES: dict[str, str] = {k: "" for k in (
-    "time_to_target_loss_s", "time_to_target_loss_low_s", "time_to_target_loss_high_s", "forecast_cause",
-    "time_to_region_change_s", "time_to_region_change_low_s", "time_to_region_change_high_s",
-    "forecast_region_now", "forecast_region_after", "forecast_horizon_s", "forecast_complete")}
+EMPTY_FORECAST_VALUES: dict[str, str] = dict.fromkeys(('time_to_target_loss_s', 'time_to_target_loss_low_s', 'time_to_target_loss_high_s', 'forecast_cause', 'time_to_region_change_s', 'time_to_region_change_low_s', 'time_to_region_change_high_s', 'forecast_region_now', 'forecast_region_after', 'forecast_horizon_s', 'forecast_complete'), '')
 
 
 #: the trend takes at most this many torques per window (``LeadTime.add``)
@@ -49,9 +47,11 @@ SAMPLES_PER_WINDOW = 512
 
 @dataclass(frozen=True)
 class ForecastConfig:
-    """``forecast.*`` parameters: the trend's window (s of the node's clock), how far ahead to
+    """
+    ``forecast.*`` parameters: the trend's window (s of the node's clock), how far ahead to
     look (s), the WARN threshold on the time to target loss (s), the refresh period (s) and
-    the wall-time budget of one forecast (ms)."""
+    the wall-time budget of one forecast (ms).
+    """
 
     enabled: bool = True
     window_s: float = 1800.0
@@ -82,14 +82,21 @@ class LeadTime:
         self.trend = TorqueTrend(config.window_s)
         self._memo: _Memo | None = None
         self._last_s: float | None = None  # the last torque the trend took
-        self._newest_s: float | None = None  # the newest accepted torque (the forecast counts from it)
+        self._newest_s: float | None = (
+            None  # the newest accepted torque (the forecast counts from it)
+        )
 
     def add(self, stamp_s: float, torque: np.ndarray) -> None:
-        """An accepted torque (N·m, body axes) at its stamp (s).  At most ``SAMPLES_PER_WINDOW``
+        """
+        An accepted torque (N·m, body axes) at its stamp (s).  At most ``SAMPLES_PER_WINDOW``
         per window go into the trend (a kHz estimator is decimated: the trend is slow, its fit
-        is not worth a refit per message); slower inputs all go in, without lag."""
+        is not worth a refit per message); slower inputs all go in, without lag.
+        """
         self._newest_s = stamp_s if self._newest_s is None else max(self._newest_s, stamp_s)
-        if self._last_s is not None and 0.0 <= stamp_s - self._last_s < self.config.window_s / SAMPLES_PER_WINDOW:
+        if (
+            self._last_s is not None
+            and 0.0 <= stamp_s - self._last_s < self.config.window_s / SAMPLES_PER_WINDOW
+        ):
             return
         try:
             self.trend.add(stamp_s, torque)
@@ -105,62 +112,93 @@ class LeadTime:
         self._newest_s = None
 
     def forecast_for(self, advice: Advice) -> Forecast | None:
-        """The forecast for ``advice`` from the newest accepted torque (its stamp is "now": the
+        """
+        The forecast for ``advice`` from the newest accepted torque (its stamp is "now": the
         times count from it), reused while it holds; None when there is none to make
-        (disabled, another path, too few samples, no drift)."""
+        (disabled, another path, too few samples, no drift).
+        """
         cfg = self.config
         sol = advice.solution
         ac = advice.config
-        if not cfg.enabled or ac is None or ac.environment is not None or getattr(sol, "abc", None) is None:
+        if (
+            not cfg.enabled
+            or ac is None
+            or ac.environment is not None
+            or getattr(sol, 'abc', None) is None
+        ):
             return None
         est = self.trend.estimate()
         if est is None or not np.any(est.rate):
             return None
         if self._newest_s is not None and self._newest_s > est.t_ref_s:
-            est = est.shifted(self._newest_s)  # times count from the newest accepted torque (decimation aside)
+            est = est.shifted(
+                self._newest_s
+            )  # times count from the newest accepted torque (decimation aside)
         now_s = est.t_ref_s
         target = None if advice.target_index is None else advice.dcm[advice.target_index]
         key = (sol.spacecraft.inertia.tobytes(), ac)
         memo = self._memo
-        if memo is not None and memo.restarts == self.trend.restarts and 0.0 <= now_s - memo.t_s < cfg.period_s \
-                and _same(memo.target_dcm, target) and memo.key[0] == key[0] and memo.key[1] is key[1]:
+        if (
+            memo is not None
+            and memo.restarts == self.trend.restarts
+            and 0.0 <= now_s - memo.t_s < cfg.period_s
+            and _same(memo.target_dcm, target)
+            and memo.key[0] == key[0]
+            and memo.key[1] is key[1]
+        ):
             dt = now_s - memo.t_s
             f = memo.forecast
-            return replace(f, time_to_target_loss_s=_shifted(f.time_to_target_loss_s, dt),
-                           time_to_target_loss_low_s=_shifted(f.time_to_target_loss_low_s, dt),
-                           time_to_target_loss_high_s=_shifted(f.time_to_target_loss_high_s, dt),
-                           time_to_region_change_s=_shifted(f.time_to_region_change_s, dt),
-                           time_to_region_change_low_s=_shifted(f.time_to_region_change_low_s, dt),
-                           time_to_region_change_high_s=_shifted(f.time_to_region_change_high_s, dt))
+            return replace(
+                f,
+                time_to_target_loss_s=_shifted(f.time_to_target_loss_s, dt),
+                time_to_target_loss_low_s=_shifted(f.time_to_target_loss_low_s, dt),
+                time_to_target_loss_high_s=_shifted(f.time_to_target_loss_high_s, dt),
+                time_to_region_change_s=_shifted(f.time_to_region_change_s, dt),
+                time_to_region_change_low_s=_shifted(f.time_to_region_change_low_s, dt),
+                time_to_region_change_high_s=_shifted(f.time_to_region_change_high_s, dt),
+            )
         try:
-            f = forecast(sol.spacecraft, sol.mean_motion, est,
-                         damping=ac.damping, horizon_s=cfg.horizon_s, target_dcm=target,
-                         budget_s=cfg.budget_ms / 1e3, regions_only=target is None)
+            f = forecast(
+                sol.spacecraft,
+                sol.mean_motion,
+                est,
+                damping=ac.damping,
+                horizon_s=cfg.horizon_s,
+                target_dcm=target,
+                budget_s=cfg.budget_ms / 1e3,
+                regions_only=target is None,
+            )
         except (InputError, ArithmeticError, ValueError, np.linalg.LinAlgError):
             return None  # advisory: never lose the classification for it
         if f.complete:  # (an incomplete search is not reused: the next decision tries again)
-            self._memo = _Memo(now_s, None if target is None else target.copy(), self.trend.restarts, key, f)
+            self._memo = _Memo(
+                now_s, None if target is None else target.copy(), self.trend.restarts, key, f
+            )
         return f
 
 
 def with_forecast(advice: Advice, fc: Forecast, warn_s: float) -> Advice:
-    """``advice`` carrying ``fc``; WARN (if it was OK) when the target is forecast to be lost
-    within ``warn_s``."""
+    """
+    ``advice`` carrying ``fc``; WARN (if it was OK) when the target is forecast to be lost
+    within ``warn_s``.
+    """
     level, message = advice.level, advice.message
     t = fc.time_to_target_loss_s
     from .engine import Level
 
     if t is None and not fc.complete and advice.target_index is not None:
         # cut by forecast.budget_ms before it could rule out a loss: say so (never a silent OK)
-        message += "; the lead-time forecast is incomplete (forecast.budget_ms): a loss of the target is not ruled out"
+        message += '; the lead-time forecast is incomplete (forecast.budget_ms): a loss of the target is not ruled out'
         if level is Level.OK:
             level = Level.WARN
     if t is not None and t < warn_s and advice.target_index is not None:
         lo, hi = fc.time_to_target_loss_low_s, fc.time_to_target_loss_high_s
-        interval = f" [{duration_text(lo)}, {duration_text(hi)}]"
-        what = "vanish at a fold" if fc.cause == "fold" else "stop being asymptotically stable"
-        message += (f"; the target is forecast to {what} in {duration_text(t)}{interval} "
-                    f"(forecast.warn_s = {warn_s:g} s)")
+        interval = f' [{duration_text(lo)}, {duration_text(hi)}]'
+        what = 'vanish at a fold' if fc.cause == 'fold' else 'stop being asymptotically stable'
+        message += (
+            f'; the target is forecast to {what} in {duration_text(t)}{interval} '
+            f'(forecast.warn_s = {warn_s:g} s)'
+        )
         if level is Level.OK:
             level = Level.WARN
     return replace(advice, level=level, message=message, forecast=fc)
@@ -172,4 +210,4 @@ def _same(a: np.ndarray | None, b: np.ndarray | None) -> bool:
     return float(rotation_angle(a, b)) < 1e-2
 
 
-__all__ = ["EMPTY_FORECAST_VALUES", "ForecastConfig", "LeadTime", "with_forecast"]
+__all__ = ['EMPTY_FORECAST_VALUES', 'ForecastConfig', 'LeadTime', 'with_forecast']

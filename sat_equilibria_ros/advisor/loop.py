@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The advisor's one decision loop: events in, decisions out, deterministic (no ROS).
+"""
+The advisor's one decision loop: events in, decisions out, deterministic (no ROS).
 
 The node (``ros/wiring.py``), the offline replay (``review/replay.py``) and the command line
 drive this same loop, so that a replay of a recorded run makes the node's decisions again,
@@ -27,9 +28,9 @@ one by one.  It owns every rule that decides (``events`` for the types):
 
 from __future__ import annotations
 
-import math
 from collections import Counter
 from dataclasses import dataclass, replace
+import math
 from typing import Any
 
 import numpy as np
@@ -37,9 +38,8 @@ import numpy as np
 from ..core.attitude import rotation_angle
 from ..core.regions import classify_batch
 from ..errors import InputError
-from .engine import BOUNDARY_SEARCH, Advice, AdvisorEngine, ConfidenceJob, Level
+from .engine import Advice, AdvisorEngine, BOUNDARY_SEARCH, ConfidenceJob, Level
 from .events import (
-    TURN_MAX,
     ClassificationUpdate,
     ClockJump,
     Continue,
@@ -54,9 +54,10 @@ from .events import (
     Shutdown,
     SolverFailure,
     Tick,
+    TURN_MAX,
 )
 from .lead_time import ForecastConfig, LeadTime, with_forecast
-from .parameters import NODE_NAME, check_parameters, defaults, engine_config
+from .parameters import check_parameters, defaults, engine_config, NODE_NAME
 from .state import AdvisorState
 
 #: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
@@ -76,16 +77,20 @@ class _FollowUp:
     seq: int
     stamp_ns: int
     advice: Advice
-    stage: str = "complete"  # then "confidence"
+    stage: str = 'complete'  # then "confidence"
     job: ConfidenceJob | None = None
 
 
 class AdvisorLoop:
-    """The decision loop (module docstring).  ``params``: every parameter of
+    """
+    The decision loop (module docstring).  ``params``: every parameter of
     ``advisor.parameters.PARAMETERS`` (defaults for the missing ones); ``InputError`` if they are
-    not usable.  ``active``: a plain node is active from the start, a managed one on activate."""
+    not usable.  ``active``: a plain node is active from the start, a managed one on activate.
+    """
 
-    def __init__(self, params: dict[str, Any] | None = None, active: bool = True, node_name: str = NODE_NAME) -> None:
+    def __init__(
+        self, params: dict[str, Any] | None = None, active: bool = True, node_name: str = NODE_NAME
+    ) -> None:
         p: dict[str, Any] = dict(defaults())
         p.update(params or {})
         check_parameters(p)
@@ -93,20 +98,28 @@ class AdvisorLoop:
         self.node_name = node_name
         self.engine = AdvisorEngine(engine_config(p))
         self.lead = LeadTime(self.engine.config.forecast or ForecastConfig(enabled=False))
-        self.state = AdvisorState(self.engine, str(p["body_frame_id"]), str(p["orbital_frame_id"]),
-                                  future_tolerance_ns=int(float(p["future_stamp_tolerance_s"]) * 1e9))
+        self.state = AdvisorState(
+            self.engine,
+            str(p['body_frame_id']),
+            str(p['orbital_frame_id']),
+            future_tolerance_ns=int(float(p['future_stamp_tolerance_s']) * 1e9),
+        )
         self.active = active
         self.received: Counter[str] = Counter()
         self.rejected: Counter[str] = Counter()
         self.superseded: Counter[str] = Counter()
-        self.shed: Counter[str] = Counter()  # inputs a turn behind its inputs left out (events.TURN_MAX)
+        self.shed: Counter[str] = (
+            Counter()
+        )  # inputs a turn behind its inputs left out (events.TURN_MAX)
         self._shed_at_ns: int | None = None  # the clock when inputs were last shed
         self.solve_failures = 0
-        self.last_rejection = ""
+        self.last_rejection = ''
         self.decisions = 0
         self.last_advice: Advice | None = None  # the latest completed advice
         self.target_valid = False  # the latched target_attitude is a target (not NO TARGET)
-        self.decision_age_ns: int | None = None  # age of the oldest input behind the latest decision
+        self.decision_age_ns: int | None = (
+            None  # age of the oldest input behind the latest decision
+        )
         self._latched_count: int | None = None
         self._latched_abc: np.ndarray | None = None  # the latched decision's a, b, c …
         self._latched_reach = 0.0  # … and how far they may move before a fold can be crossed
@@ -121,7 +134,7 @@ class AdvisorLoop:
         self._last_rejection_report: dict[str, int] = {}
         self._topics: dict[str, str] = {}  # input kind → the topic it came on (names the reports)
         self._reuse_confidence = False
-        self._label_shown = ""  # the lead time on the latched target marker
+        self._label_shown = ''  # the lead time on the latched target marker
 
     # ------------------------------------------------------------------ queries
     def param(self, name: str) -> Any:
@@ -129,7 +142,7 @@ class AdvisorLoop:
 
     @property
     def period_ns(self) -> float:
-        return 1e9 / float(self.params["max_rate_hz"])
+        return 1e9 / float(self.params['max_rate_hz'])
 
     @property
     def wants_tick(self) -> bool:
@@ -146,9 +159,9 @@ class AdvisorLoop:
         return not (self._pending and self.active) and self._follow is None
 
     def stale_inputs(self, now_ns: int) -> list[str]:
-        if not self.params["withdraw_when_stale"]:
+        if not self.params['withdraw_when_stale']:
             return []
-        return self.state.stale(now_ns, int(float(self.params["stale_timeout_s"]) * 1e9))
+        return self.state.stale(now_ns, int(float(self.params['stale_timeout_s']) * 1e9))
 
     # ------------------------------------------------------------------ the loop
     def handle(self, event: Event) -> list[Output]:
@@ -169,7 +182,7 @@ class AdvisorLoop:
             return self._lifecycle(event)
         if isinstance(event, Shutdown):
             return self._shutdown(event)
-        raise TypeError(f"not an advisor event: {event!r}")
+        raise TypeError(f'not an advisor event: {event!r}')
 
     @staticmethod
     def check(proposed: dict[str, Any]) -> None:
@@ -181,7 +194,9 @@ class AdvisorLoop:
     def _input(self, ev: Input) -> list[Output]:
         out, changed = self._offer(ev)
         if changed:
-            invalidates = ev.kind != "attitude" and self._invalidates_latched()  # (an attitude changes no region)
+            invalidates = (
+                ev.kind != 'attitude' and self._invalidates_latched()
+            )  # (an attitude changes no region)
             out += self._maybe_decide(ev.arrival_ns, force=invalidates)
         return out
 
@@ -190,7 +205,9 @@ class AdvisorLoop:
         out: list[Output] = []
         changed, last = False, None
         if batch.shed:
-            topic = batch.topic or (batch.inputs[0].topic or batch.inputs[0].kind if batch.inputs else "")
+            topic = batch.topic or (
+                batch.inputs[0].topic or batch.inputs[0].kind if batch.inputs else ''
+            )
             self.received[topic] += batch.shed
             self.shed[topic] += batch.shed
             self._shed_at_ns = batch.inputs[-1].arrival_ns if batch.inputs else self._shed_at_ns
@@ -204,7 +221,7 @@ class AdvisorLoop:
         if len(batch.inputs) > 1:
             self.superseded[last.topic or last.kind] += len(batch.inputs) - 1
         if changed:
-            invalidates = last.kind != "attitude" and self._invalidates_latched()
+            invalidates = last.kind != 'attitude' and self._invalidates_latched()
             out += self._maybe_decide(last.arrival_ns, force=invalidates)
         return out
 
@@ -221,20 +238,24 @@ class AdvisorLoop:
         changed = False
         try:
             changed = self.state.offer(ev.kind, ev.value, ev.frame_id, ev.stamp_ns, ev.arrival_ns)
-            if ev.kind == "disturbance_torque":  # accepted: the trend takes it (rejected ones never)
+            if (
+                ev.kind == 'disturbance_torque'
+            ):  # accepted: the trend takes it (rejected ones never)
                 self.lead.add(ev.stamp_ns / 1e9, self.state.torque.value)
         except (InputError, ValueError) as err:
             out += self._reject(topic, str(err), ev.arrival_ns)
         except Exception as err:  # never let one message take the loop down
-            out += self._reject(topic, f"internal error: {err!r}", ev.arrival_ns)
+            out += self._reject(topic, f'internal error: {err!r}', ev.arrival_ns)
         out += self._dropped(ev.arrival_ns)
         if changed:
             self._pending = True
         return out, changed
 
     def _invalidates_latched(self) -> bool:
-        """A cheap check that the inputs in force no longer have the latched target's region:
-        its number of equilibria differs (e.g. the torque went beyond the existence bound)."""
+        """
+        A cheap check that the inputs in force no longer have the latched target's region:
+        its number of equilibria differs (e.g. the torque went beyond the existence bound).
+        """
         if not self.target_valid or self._latched_count is None or not self.state.ready:
             return False
         if self.engine.config.environment is not None or self.state.rotor.value is not None:
@@ -243,8 +264,13 @@ class AdvisorLoop:
         try:
             if sc.equal_moments():
                 return False
-            abc = np.array(sc.dimensionless_torque(self.state.torque.value, self.engine.config.mean_motion))
-            if self._latched_abc is not None and float(np.linalg.norm(abc - self._latched_abc)) < self._latched_reach:
+            abc = np.array(
+                sc.dimensionless_torque(self.state.torque.value, self.engine.config.mean_motion)
+            )
+            if (
+                self._latched_abc is not None
+                and float(np.linalg.norm(abc - self._latched_abc)) < self._latched_reach
+            ):
                 return False  # closer than the nearest fold was: the count cannot have changed (1-Lipschitz)
             count = int(classify_batch(abc[:1], abc[1:2], abc[2:])[0])
         except (ArithmeticError, ValueError):
@@ -252,18 +278,22 @@ class AdvisorLoop:
         return count != self._latched_count
 
     def _dropped(self, now_ns: int) -> list[Output]:
-        """Inputs the state dropped (never usable, failing the solver, renamed frames) are
-        rejections too."""
+        """
+        Inputs the state dropped (never usable, failing the solver, renamed frames) are
+        rejections too.
+        """
         out: list[Output] = []
         for name, reason in self.state.take_dropped():
-            out += self._reject(self._topics.get(name, name), f"dropped from the inputs in force: {reason}", now_ns)
+            out += self._reject(
+                self._topics.get(name, name), f'dropped from the inputs in force: {reason}', now_ns
+            )
         return out
 
     def _reject(self, topic: str, reason: str, now_ns: int) -> list[Output]:
         if len(reason) > REASON_MAX:  # (a hostile message must not fill /diagnostics and the log)
-            reason = reason[:REASON_MAX] + f"… ({len(reason)} characters)"
+            reason = reason[:REASON_MAX] + f'… ({len(reason)} characters)'
         self.rejected[topic] += 1
-        self.last_rejection = f"{topic}: {reason}"
+        self.last_rejection = f'{topic}: {reason}'
         last = self._last_rejection_report.get(topic)
         report = last is None or not 0 <= now_ns - last < REJECTION_REPORT_PERIOD_NS
         if report:
@@ -271,20 +301,33 @@ class AdvisorLoop:
         return [Rejection(topic, reason, sum(self.rejected.values()), report)]
 
     # ------------------------------------------------------------------ deciding
-    def _maybe_decide(self, now_ns: int, force: bool = False, at_tick: bool = False) -> list[Output]:
+    def _maybe_decide(
+        self, now_ns: int, force: bool = False, at_tick: bool = False
+    ) -> list[Output]:
         if not self.active or not self._pending:
             return []  # (inactive: on activation)
-        if self.stale_inputs(now_ns):  # the next fresh torque or inertia decides; the tick withdraws
+        if self.stale_inputs(
+            now_ns
+        ):  # the next fresh torque or inertia decides; the tick withdraws
             self._pending = False
             self._deferred_at_ns = None
             return []
         last = self._last_solve_ns
         due = force or last is None or now_ns - last >= self.period_ns or now_ns < last
-        if not due and at_tick and self._deferred_at_ns is not None and now_ns == self._deferred_at_ns:
-            due = True  # the clock has not moved since the last look: never wait for a paused clock
+        if (
+            not due
+            and at_tick
+            and self._deferred_at_ns is not None
+            and now_ns == self._deferred_at_ns
+        ):
+            due = (
+                True  # the clock has not moved since the last look: never wait for a paused clock
+            )
         if not due:
             if self._deferred_at_ns is None or at_tick:
-                self._deferred_at_ns = now_ns  # (a tick that finds the clock moved looks again at the next)
+                self._deferred_at_ns = (
+                    now_ns  # (a tick that finds the clock moved looks again at the next)
+                )
             return []
         self._pending = False
         self._deferred_at_ns = None
@@ -309,7 +352,7 @@ class AdvisorLoop:
         self.decisions += 1
         self.target_valid = advice.target_index is not None
         self._latched_count = advice.solution.count if self.target_valid else None
-        abc = getattr(advice.solution, "abc", None)
+        abc = getattr(advice.solution, 'abc', None)
         # how far a, b, c may move before the count check is worth its cost: a quarter of the
         # distance to the nearest fold (regions.boundary_distance: first-order fold projection and
         # shells of doubling radius — so d/2 had no count change in 512 directions; a quarter
@@ -318,10 +361,16 @@ class AdvisorLoop:
         self._latched_abc = None if abc is None or math.isnan(d) else np.array(abc)
         self._latched_reach = 0.25 * min(d, BOUNDARY_SEARCH) if not math.isnan(d) else 0.0
         self._follow = _FollowUp(self.decisions, stamp_ns, advice)
-        values = {**advice.values(), "stamp_ns": str(int(stamp_ns)), "decision": str(self.decisions)}
+        values = {
+            **advice.values(),
+            'stamp_ns': str(int(stamp_ns)),
+            'decision': str(self.decisions),
+        }
         return Decision(self.decisions, stamp_ns, advice, advice.level, advice.message, values)
 
-    def _withdraw(self, stamp_ns: int, level: Level, message: str, values: dict[str, str], why: str) -> Decision:
+    def _withdraw(
+        self, stamp_ns: int, level: Level, message: str, values: dict[str, str], why: str
+    ) -> Decision:
         """NO TARGET and a classification saying why."""
         self.decisions += 1
         self._follow = None
@@ -329,22 +378,31 @@ class AdvisorLoop:
         self._latched_count = None
         self._latched_abc = None
         self._markers_shown = None
-        values = {**values, "stamp_ns": str(int(stamp_ns)), "decision": str(self.decisions)}
+        values = {**values, 'stamp_ns': str(int(stamp_ns)), 'decision': str(self.decisions)}
         return Decision(self.decisions, stamp_ns, None, level, message, values, why)
 
     def _solve_failed(self, err: Exception, stamp_ns: int, now_ns: int) -> list[Output]:
-        """ERROR in the classification and as a ``solver`` status, the target withdrawn, and the
+        """
+        ERROR in the classification and as a ``solver`` status, the target withdrawn, and the
         inputs of the last successful solve restored (the failing input never becomes the
-        state); the inputs left are decided one rate period later."""
+        state); the inputs left are decided one rate period later.
+        """
         self.solve_failures += 1
-        what = f"solver failed ({type(err).__name__}: {str(err)[:REASON_MAX]})"
+        what = f'solver failed ({type(err).__name__}: {str(err)[:REASON_MAX]})'
         dropped = self.state.isolate_failure(err)
-        decision = self._withdraw(stamp_ns, Level.ERROR,
-                                  f"{what}; target withdrawn; {', '.join(dropped) or 'nothing'} dropped",
-                                  {"status": "solver_failed", "events": "target_withdrawn",
-                                   "error": str(err)[:REASON_MAX], "dropped_inputs": ",".join(dropped)},
-                                  "solver_failed")
-        out: list[Output] = [decision, SolverFailure(f"{what}; target withdrawn", tuple(dropped))]
+        decision = self._withdraw(
+            stamp_ns,
+            Level.ERROR,
+            f'{what}; target withdrawn; {", ".join(dropped) or "nothing"} dropped',
+            {
+                'status': 'solver_failed',
+                'events': 'target_withdrawn',
+                'error': str(err)[:REASON_MAX],
+                'dropped_inputs': ','.join(dropped),
+            },
+            'solver_failed',
+        )
+        out: list[Output] = [decision, SolverFailure(f'{what}; target withdrawn', tuple(dropped))]
         out += self._dropped(now_ns)
         if self.state.ready:
             self._pending = True
@@ -364,20 +422,27 @@ class AdvisorLoop:
         if not stale:
             return []
         self._stale_reported = True
-        timeout = float(self.params["stale_timeout_s"])
-        message = f"inputs stale ({', '.join(stale)} older than stale_timeout_s = {timeout:g} s): target withdrawn"
+        timeout = float(self.params['stale_timeout_s'])
+        message = f'inputs stale ({", ".join(stale)} older than stale_timeout_s = {timeout:g} s): target withdrawn'
         values = dict(self.last_advice.values()) if self.last_advice is not None else {}
-        values.update({"status": "stale", "events": "target_withdrawn", "target_index": "",
-                       "target_angle_deg": "", "stale_inputs": ",".join(stale)})
-        return [self._withdraw(self.state.newest_stamp_ns, Level.STALE, message, values, "stale")]
+        values.update(
+            {
+                'status': 'stale',
+                'events': 'target_withdrawn',
+                'target_index': '',
+                'target_angle_deg': '',
+                'stale_inputs': ','.join(stale),
+            }
+        )
+        return [self._withdraw(self.state.newest_stamp_ns, Level.STALE, message, values, 'stale')]
 
     def _continue(self, ev: Continue) -> list[Output]:
         f = self._follow
         if f is None:
             return []
-        if f.stage == "complete":
+        if f.stage == 'complete':
             return self._complete(f, ev.now_ns)
-        if f.stage == "forecast":
+        if f.stage == 'forecast':
             return self._forecast(f)
         assert f.job is not None
         steps = math.inf if ev.steps is None else ev.steps
@@ -399,26 +464,28 @@ class AdvisorLoop:
         self._next_stage(f, advice)
         if fc is None:
             return self._continue(Continue(0, steps=1)) if self._follow is not None else []
-        label = fc.label()  # the target's marker says the lead time: redrawn when that text changes
+        label = (
+            fc.label()
+        )  # the target's marker says the lead time: redrawn when that text changes
         redraw = self._markers_changed(advice) or label != self._label_shown
         self._label_shown = label
         return [self._update(f, advice, markers=redraw)]
 
     def _next_stage(self, f: _FollowUp, advice: Advice) -> None:
         """After margins: the forecast; after the forecast: the confidence (if asked for)."""
-        if f.stage == "complete" and self.lead.config.enabled:
-            self._follow = replace(f, advice=advice, stage="forecast")
+        if f.stage == 'complete' and self.lead.config.enabled:
+            self._follow = replace(f, advice=advice, stage='forecast')
             return
         job = self.engine.confidence_job(advice, self._reuse_confidence)
         if isinstance(job, ConfidenceJob):
-            self._follow = replace(f, advice=advice, stage="confidence", job=job)
+            self._follow = replace(f, advice=advice, stage='confidence', job=job)
         else:
             self._follow = None
             self.last_advice = job
 
     def _complete(self, f: _FollowUp, now_ns: int) -> list[Output]:
         age = None if self._last_margin_ns is None else now_ns - self._last_margin_ns
-        reuse = age is not None and 0 <= age < float(self.params["margin_period_s"]) * 1e9
+        reuse = age is not None and 0 <= age < float(self.params['margin_period_s']) * 1e9
         try:
             advice = self.engine.complete(f.advice, reuse_margin=reuse, confidence=False)
         except Exception:
@@ -428,22 +495,31 @@ class AdvisorLoop:
         self.last_advice = advice
         self._reuse_confidence = reuse
         self._next_stage(f, advice)
-        if self._follow is None and self.last_advice is not advice:  # the confidence memo applied at once
+        if (
+            self._follow is None and self.last_advice is not advice
+        ):  # the confidence memo applied at once
             advice = self.last_advice
         return [self._update(f, advice, markers=self._markers_changed(advice, now_ns))]
 
     def _update(self, f: _FollowUp, advice: Advice, markers: bool) -> ClassificationUpdate:
-        values = {**advice.values(), "stamp_ns": str(int(f.stamp_ns)), "decision": str(f.seq)}
-        return ClassificationUpdate(f.seq, f.stamp_ns, advice, advice.level, advice.message, values, markers)
+        values = {**advice.values(), 'stamp_ns': str(int(f.stamp_ns)), 'decision': str(f.seq)}
+        return ClassificationUpdate(
+            f.seq, f.stamp_ns, advice, advice.level, advice.message, values, markers
+        )
 
     def _markers_changed(self, advice: Advice, now_ns: int | None = None) -> bool:
-        """Whether the 3D picture of ``advice`` is to be drawn again: other verdicts or target at
+        """
+        Whether the 3D picture of ``advice`` is to be drawn again: other verdicts or target at
         once; equilibria that turned by more than ``MARKER_STILL_RAD`` at most every
-        ``MARKER_PERIOD_NS`` of the clock (a picture for people: ~100 markers each time)."""
+        ``MARKER_PERIOD_NS`` of the clock (a picture for people: ~100 markers each time).
+        """
         key = (tuple(advice.stability.verdicts), advice.target_index)
         last = self._markers_shown
         if last is not None and last[0] == key and len(last[1]) == len(advice.dcm):
-            if len(advice.dcm) == 0 or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD:
+            if (
+                len(advice.dcm) == 0
+                or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD
+            ):
                 return False
             shown = self._markers_ns
             if now_ns is not None and shown is not None and 0 <= now_ns - shown < MARKER_PERIOD_NS:
@@ -454,8 +530,10 @@ class AdvisorLoop:
 
     # ------------------------------------------------------------------ parameters, clock, lifecycle
     def _parameters(self, ev: ParametersChanged) -> list[Output]:
-        """Apply accepted values: the engine's configuration, the frames (inputs given in a frame
-        that was renamed are dropped), then re-decide at once what is in force."""
+        """
+        Apply accepted values: the engine's configuration, the frames (inputs given in a frame
+        that was renamed are dropped), then re-decide at once what is in force.
+        """
         ours = {k: v for k, v in ev.values.items() if k in self.params}
         if not ours:
             return []
@@ -470,30 +548,47 @@ class AdvisorLoop:
             self.lead.config = fc
         self._last_margin_ns = None
         st = self.state
-        if str(trial["body_frame_id"]) != st.body_frame_id:
-            st.body_frame_id = str(trial["body_frame_id"])
-            st.drop_body_frame_inputs(f"body_frame_id changed to {st.body_frame_id!r}: given in the old frame")
+        if str(trial['body_frame_id']) != st.body_frame_id:
+            st.body_frame_id = str(trial['body_frame_id'])
+            st.drop_body_frame_inputs(
+                f'body_frame_id changed to {st.body_frame_id!r}: given in the old frame'
+            )
             self.lead.reset()
-        if str(trial["orbital_frame_id"]) != st.orbital_frame_id:
-            st.orbital_frame_id = str(trial["orbital_frame_id"])
-            st.drop_attitude(f"orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame")
-        st.future_tolerance_ns = int(float(trial["future_stamp_tolerance_s"]) * 1e9)
+        if str(trial['orbital_frame_id']) != st.orbital_frame_id:
+            st.orbital_frame_id = str(trial['orbital_frame_id'])
+            st.drop_attitude(
+                f'orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame'
+            )
+        st.future_tolerance_ns = int(float(trial['future_stamp_tolerance_s']) * 1e9)
         dropped = st.take_dropped()
         out: list[Output] = []
         for name, reason in dropped:
-            out += self._reject(self._topics.get(name, name), f"dropped from the inputs in force: {reason}", ev.now_ns)
+            out += self._reject(
+                self._topics.get(name, name),
+                f'dropped from the inputs in force: {reason}',
+                ev.now_ns,
+            )
         if st.ready:
             self._pending = True
             out += self._maybe_decide(ev.now_ns, force=True)
         elif dropped and self.target_valid and self.active:
-            names = ", ".join(n for n, _ in dropped)
-            out.append(self._withdraw(st.newest_stamp_ns, Level.ERROR, f"inputs dropped ({names}): no target",
-                                      {"status": "inputs_dropped", "events": "target_withdrawn"}, "inputs_dropped"))
+            names = ', '.join(n for n, _ in dropped)
+            out.append(
+                self._withdraw(
+                    st.newest_stamp_ns,
+                    Level.ERROR,
+                    f'inputs dropped ({names}): no target',
+                    {'status': 'inputs_dropped', 'events': 'target_withdrawn'},
+                    'inputs_dropped',
+                )
+            )
         return out
 
     def _clock_jump(self, now_ns: int) -> list[Output]:
-        """The clock went back or changed kind: ages and the rate limit re-based on the new clock
-        (nothing waits for time to return); a deferred solve is decided at once."""
+        """
+        The clock went back or changed kind: ages and the rate limit re-based on the new clock
+        (nothing waits for time to return); a deferred solve is decided at once.
+        """
         self.state.clock_jumped_back(now_ns)
         self.lead.reset()
         self._last_solve_ns = None
@@ -503,78 +598,106 @@ class AdvisorLoop:
         return self._maybe_decide(now_ns, force=True) if self._pending else []
 
     def _lifecycle(self, ev: Lifecycle) -> list[Output]:
-        if ev.transition == "activate":
+        if ev.transition == 'activate':
             self.active = True
             if self.state.ready:
                 self._pending = True
                 return self._maybe_decide(ev.now_ns, force=True)
             return []
-        if ev.transition == "deactivate":
+        if ev.transition == 'deactivate':
             out: list[Output] = []
             if self.state.ready and self.active:  # withdraw while the publishers still publish
-                out.append(self._withdraw(self.state.newest_stamp_ns, Level.WARN,
-                                          "advisor inactive (lifecycle): no target",
-                                          {"status": "inactive", "events": "target_withdrawn"}, "inactive"))
+                out.append(
+                    self._withdraw(
+                        self.state.newest_stamp_ns,
+                        Level.WARN,
+                        'advisor inactive (lifecycle): no target',
+                        {'status': 'inactive', 'events': 'target_withdrawn'},
+                        'inactive',
+                    )
+                )
             self.active = False
             self._follow = None
             return out
-        raise ValueError(f"unknown lifecycle transition {ev.transition!r}")
+        raise ValueError(f'unknown lifecycle transition {ev.transition!r}')
 
     def _shutdown(self, ev: Shutdown) -> list[Output]:
         if not self.active or not self.state.ready:
             return []
-        out: list[Output] = [self._withdraw(self.state.newest_stamp_ns, Level.WARN, ev.reason,
-                                            {"status": "shutdown", "events": "target_withdrawn"}, "shutdown")]
+        out: list[Output] = [
+            self._withdraw(
+                self.state.newest_stamp_ns,
+                Level.WARN,
+                ev.reason,
+                {'status': 'shutdown', 'events': 'target_withdrawn'},
+                'shutdown',
+            )
+        ]
         self.active = False
         return out
 
     # ------------------------------------------------------------------ health
-    def health(self, now_ns: int, lost: dict[str, int] | None = None,
-               clock_problem: str = "") -> tuple[int, str, dict[str, str]]:
-        """(level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status: input ages,
+    def health(
+        self, now_ns: int, lost: dict[str, int] | None = None, clock_problem: str = ''
+    ) -> tuple[int, str, dict[str, str]]:
+        """
+        (level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status: input ages,
         received / rejected / superseded / lost / shed counts, solve failures, clock jumps, and the
         age of the inputs behind the latest decision (WARN when it exceeds three rate periods, and
-        for ``SHED_WARN_NS`` after inputs were shed)."""
+        for ``SHED_WARN_NS`` after inputs were shed).
+        """
         st = self.state
         lost = lost or {}
-        stale = st.stale(now_ns, int(float(self.params["stale_timeout_s"]) * 1e9))
-        values = {f"{name}_age_s": "never" if slot.received_ns is None else f"{(now_ns - slot.received_ns) / 1e9:.3f}"
-                  for name, slot in st.slots.items()}
-        values.update({f"rejected:{t}": str(n) for t, n in sorted(self.rejected.items())})
-        values["rejected_total"] = str(sum(self.rejected.values()))
-        values["last_rejection"] = self.last_rejection
-        values.update({f"received:{t}": str(n) for t, n in sorted(self.received.items())})
-        values.update({f"superseded:{t}": str(n) for t, n in sorted(self.superseded.items())})
-        values["superseded_total"] = str(sum(self.superseded.values()))
-        values.update({f"lost:{t}": str(n) for t, n in sorted(lost.items())})
-        values["lost_total"] = str(sum(lost.values()))
-        values.update({f"shed:{t}": str(n) for t, n in sorted(self.shed.items())})
-        values["shed_total"] = str(sum(self.shed.values()))
-        values["solve_failures"] = str(self.solve_failures)
-        values["clock_jumps_back"] = str(st.time_jumps)
-        values["target_valid"] = str(self.target_valid).lower()
-        values["active"] = str(self.active).lower()
-        values["decisions"] = str(self.decisions)
+        stale = st.stale(now_ns, int(float(self.params['stale_timeout_s']) * 1e9))
+        values = {
+            f'{name}_age_s': 'never'
+            if slot.received_ns is None
+            else f'{(now_ns - slot.received_ns) / 1e9:.3f}'
+            for name, slot in st.slots.items()
+        }
+        values.update({f'rejected:{t}': str(n) for t, n in sorted(self.rejected.items())})
+        values['rejected_total'] = str(sum(self.rejected.values()))
+        values['last_rejection'] = self.last_rejection
+        values.update({f'received:{t}': str(n) for t, n in sorted(self.received.items())})
+        values.update({f'superseded:{t}': str(n) for t, n in sorted(self.superseded.items())})
+        values['superseded_total'] = str(sum(self.superseded.values()))
+        values.update({f'lost:{t}': str(n) for t, n in sorted(lost.items())})
+        values['lost_total'] = str(sum(lost.values()))
+        values.update({f'shed:{t}': str(n) for t, n in sorted(self.shed.items())})
+        values['shed_total'] = str(sum(self.shed.values()))
+        values['solve_failures'] = str(self.solve_failures)
+        values['clock_jumps_back'] = str(st.time_jumps)
+        values['target_valid'] = str(self.target_valid).lower()
+        values['active'] = str(self.active).lower()
+        values['decisions'] = str(self.decisions)
         age = self.decision_age_ns
-        values["decision_input_age_s"] = "" if age is None else f"{age / 1e9:.3f}"
+        values['decision_input_age_s'] = '' if age is None else f'{age / 1e9:.3f}'
         if self.last_advice is not None:
-            values["solve_time_us"] = f"{self.last_advice.solve_time_us:.1f}"
+            values['solve_time_us'] = f'{self.last_advice.solve_time_us:.1f}'
         problems = []
         if stale:
-            problems.append(f"stale or missing: {', '.join(stale)}")
+            problems.append(f'stale or missing: {", ".join(stale)}')
         if sum(lost.values()):
-            problems.append(f"{sum(lost.values())} inputs lost before reaching the node")
+            problems.append(f'{sum(lost.values())} inputs lost before reaching the node')
         shed_ago = None if self._shed_at_ns is None else now_ns - self._shed_at_ns
         if shed_ago is not None and shed_ago < SHED_WARN_NS:
-            problems.append(f"inputs shed {max(0, shed_ago) / 1e9:.1f} s ago (the node fell behind its inputs and "
-                            f"took the newest {TURN_MAX} of a topic per turn; {sum(self.shed.values())} in all)")
+            problems.append(
+                f'inputs shed {max(0, shed_ago) / 1e9:.1f} s ago (the node fell behind its inputs and '
+                f'took the newest {TURN_MAX} of a topic per turn; {sum(self.shed.values())} in all)'
+            )
         limit = max(0.2e9, 3.0 * self.period_ns)
         if age is not None and age > limit:
-            problems.append(f"the latest decision used inputs {age / 1e9:.3f} s old (more than {limit / 1e9:.3g} s: "
-                            f"the node falls behind its inputs)")
+            problems.append(
+                f'the latest decision used inputs {age / 1e9:.3f} s old (more than {limit / 1e9:.3g} s: '
+                f'the node falls behind its inputs)'
+            )
         if clock_problem:
             problems.append(clock_problem)
-        return (1 if problems else 0), ("; ".join(problems) if problems else "inputs fresh"), values
+        return (
+            (1 if problems else 0),
+            ('; '.join(problems) if problems else 'inputs fresh'),
+            values,
+        )
 
 
-__all__ = ["MARKER_STILL_RAD", "REASON_MAX", "REJECTION_REPORT_PERIOD_NS", "AdvisorLoop"]
+__all__ = ['MARKER_STILL_RAD', 'REASON_MAX', 'REJECTION_REPORT_PERIOD_NS', 'AdvisorLoop']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Choose a stable target equilibrium and keep it across updates (pure, no ROS).
+"""
+Choose a stable target equilibrium and keep it across updates (pure, no ROS).
 
 DCMs follow ``sat_equilibria_ros.attitude``: rows = orbital X, Y, Z in body axes.  Angles
 between attitudes are ``attitude.rotation_angle``.
@@ -22,32 +23,33 @@ between attitudes are ``attitude.rotation_angle``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..core.attitude import rotation_angle
 
-TARGET_VANISHED = "target_vanished"
-TARGET_LOST_STABILITY = "target_lost_stability"
-SWITCHED = "switched"
-ACQUIRED = "acquired"
-NO_STABLE_EQUILIBRIUM = "no_stable_equilibrium"
+TARGET_VANISHED = 'target_vanished'
+TARGET_LOST_STABILITY = 'target_lost_stability'
+SWITCHED = 'switched'
+ACQUIRED = 'acquired'
+NO_STABLE_EQUILIBRIUM = 'no_stable_equilibrium'
 
 
 def _stack(dcm: ArrayLike) -> np.ndarray:
     return np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
 
 
-def nearest_stable(equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike
-                   ) -> tuple[int | None, float]:
+def nearest_stable(
+    equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike
+) -> tuple[int | None, float]:
     """(index, angle in rad) of the stable equilibrium nearest ``current_dcm``; (None, inf) if none."""
     R = _stack(equilibria_dcm)
     mask = np.asarray(stable_mask, dtype=bool).reshape(-1)
     if mask.shape[0] != R.shape[0]:
-        raise ValueError(f"{R.shape[0]} equilibria but {mask.shape[0]} stability flags")
+        raise ValueError(f'{R.shape[0]} equilibria but {mask.shape[0]} stability flags')
     if not mask.any():
         return None, math.inf
     angles = np.where(mask, rotation_angle(R, np.asarray(current_dcm, dtype=float)), np.inf)
@@ -57,8 +59,10 @@ def nearest_stable(equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dc
 
 @dataclass(frozen=True)
 class TargetUpdate:
-    """Outcome of one update: ``index`` into the new list (None: no target), its DCM,
-    the angle from the current attitude (nan without one) and the events, in order."""
+    """
+    Outcome of one update: ``index`` into the new list (None: no target), its DCM,
+    the angle from the current attitude (nan without one) and the events, in order.
+    """
 
     index: int | None
     dcm: np.ndarray | None
@@ -69,9 +73,13 @@ class TargetUpdate:
 class TargetTracker:
     """Stateful target selection with hysteresis over a stream of equilibrium sets."""
 
-    def __init__(self, hysteresis_rad: float = math.radians(5.0), match_angle_rad: float = math.radians(10.0)):
+    def __init__(
+        self,
+        hysteresis_rad: float = math.radians(5.0),
+        match_angle_rad: float = math.radians(10.0),
+    ):
         if not (hysteresis_rad >= 0.0 and match_angle_rad > 0.0):
-            raise ValueError("hysteresis must be ≥ 0 and the matching angle > 0")
+            raise ValueError('hysteresis must be ≥ 0 and the matching angle > 0')
         self.hysteresis_rad = float(hysteresis_rad)
         self.match_angle_rad = float(match_angle_rad)
         self._target: np.ndarray | None = None
@@ -83,12 +91,16 @@ class TargetTracker:
     def reset(self) -> None:
         self._target = None
 
-    def update(self, equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike | None = None
-               ) -> TargetUpdate:
+    def update(
+        self,
+        equilibria_dcm: ArrayLike,
+        stable_mask: ArrayLike,
+        current_dcm: ArrayLike | None = None,
+    ) -> TargetUpdate:
         R = _stack(equilibria_dcm)
         mask = np.asarray(stable_mask, dtype=bool).reshape(-1)
         if mask.shape[0] != R.shape[0]:
-            raise ValueError(f"{R.shape[0]} equilibria but {mask.shape[0]} stability flags")
+            raise ValueError(f'{R.shape[0]} equilibria but {mask.shape[0]} stability flags')
         current = None if current_dcm is None else np.asarray(current_dcm, dtype=float)
         previous = self._target
         events: list[str] = []
@@ -113,7 +125,9 @@ class TargetTracker:
             events.append(NO_STABLE_EQUILIBRIUM)
             return TargetUpdate(None, None, math.nan, tuple(events))
 
-        reference = current if current is not None else (previous if previous is not None else np.eye(3))
+        reference = (
+            current if current is not None else (previous if previous is not None else np.eye(3))
+        )
         best, best_angle = nearest_stable(R, mask, reference)
         assert best is not None  # (mask.any())
         if keep is not None:
@@ -132,5 +146,13 @@ class TargetTracker:
         return TargetUpdate(int(chosen), R[chosen].copy(), angle, tuple(events))
 
 
-__all__ = ["ACQUIRED", "NO_STABLE_EQUILIBRIUM", "SWITCHED", "TARGET_LOST_STABILITY", "TARGET_VANISHED",
-           "TargetTracker", "TargetUpdate", "nearest_stable"]
+__all__ = [
+    'ACQUIRED',
+    'NO_STABLE_EQUILIBRIUM',
+    'SWITCHED',
+    'TARGET_LOST_STABILITY',
+    'TARGET_VANISHED',
+    'TargetTracker',
+    'TargetUpdate',
+    'nearest_stable',
+]

@@ -7,29 +7,41 @@ from __future__ import annotations
 import argparse
 import math
 import os
+from pathlib import Path
 import re
 import sys
-from pathlib import Path
 
 from ..core.model import Spacecraft
 from ..errors import InvalidInertia, UsageError
 
 #: argparse only takes "-1" and "-.5" for negative numbers; torques are written "-5e-7".
-NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+NEGATIVE_NUMBER = re.compile(r'^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$')
 
 
 def finite(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        raise argparse.ArgumentTypeError(f'not a number: {text!r}') from None
     if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
+        raise argparse.ArgumentTypeError(f'not a finite number: {text!r}')
     return value
 
 
 #: picture formats that matplotlib's Agg writes without LaTeX or other tools (``savefig`` by suffix)
-PICTURE_SUFFIXES = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff", ".webp")
+PICTURE_SUFFIXES = (
+    '.png',
+    '.pdf',
+    '.svg',
+    '.svgz',
+    '.eps',
+    '.ps',
+    '.jpg',
+    '.jpeg',
+    '.tif',
+    '.tiff',
+    '.webp',
+)
 #: the largest --seed: numpy's SeedSequence takes any non-negative integer; 128 bits are its entropy
 SEED_MAX = 2**128 - 1
 
@@ -38,13 +50,13 @@ def count(text: str) -> int:
     """A whole number, also written like a float (``1e6``, ``2.5e3``) as people write sample counts."""
     text = text.strip()
     try:
-        if re.fullmatch(r"[+-]?\d+(_\d+)*", text):
+        if re.fullmatch(r'[+-]?\d+(_\d+)*', text):
             return int(text)  # (ValueError beyond 4300 digits)
         value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+        raise argparse.ArgumentTypeError(f'not a whole number: {text!r}') from None
     if not math.isfinite(value) or value != math.floor(value):
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}")
+        raise argparse.ArgumentTypeError(f'not a whole number: {text!r}')
     return int(value)
 
 
@@ -53,75 +65,106 @@ def seed(text: str) -> int:
     try:
         value = int(text) if len(text) <= 100 else -1
     except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+        raise argparse.ArgumentTypeError(f'not a whole number: {text!r}') from None
     if not 0 <= value <= SEED_MAX:
-        raise argparse.ArgumentTypeError(f"a seed is a whole number in 0 … 2^128 − 1, got {text}")
+        raise argparse.ArgumentTypeError(f'a seed is a whole number in 0 … 2^128 − 1, got {text}')
     return value
 
 
 def check_writable(path: Path, what: str) -> None:
-    """``UsageError`` unless ``path`` could be created or replaced: its nearest existing
-    ancestor is a directory this process may write in (checked before any work)."""
+    """
+    ``UsageError`` unless ``path`` could be created or replaced: its nearest existing
+    ancestor is a directory this process may write in (checked before any work).
+    """
     parent = path.expanduser().absolute().parent
     while not parent.exists():
         if parent.is_symlink():
-            raise UsageError(f"{what} {path}: {parent} is a broken symbolic link")
+            raise UsageError(f'{what} {path}: {parent} is a broken symbolic link')
         parent = parent.parent
     if not parent.is_dir():
-        raise UsageError(f"{what} {path}: {parent} is not a directory")
+        raise UsageError(f'{what} {path}: {parent} is not a directory')
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise UsageError(f"{what} {path}: {parent} is not writable")
+        raise UsageError(f'{what} {path}: {parent} is not writable')
 
 
-def check_picture(path: Path, option: str = "--out") -> None:
-    """``UsageError`` unless ``path`` is a picture this command can write, before any work: a
-    known suffix (``PICTURE_SUFFIXES``), not a directory, in an existing writable directory."""
+def check_picture(path: Path, option: str = '--out') -> None:
+    """
+    ``UsageError`` unless ``path`` is a picture this command can write, before any work: a
+    known suffix (``PICTURE_SUFFIXES``), not a directory, in an existing writable directory.
+    """
     if path.suffix.lower() not in PICTURE_SUFFIXES:
-        raise UsageError(f"{option} {path}: the picture's suffix must be one of {', '.join(PICTURE_SUFFIXES)}")
+        raise UsageError(
+            f"{option} {path}: the picture's suffix must be one of {', '.join(PICTURE_SUFFIXES)}"
+        )
     if path.is_dir():
-        raise UsageError(f"{option} {path} is a directory")
+        raise UsageError(f'{option} {path} is a directory')
     parent = path.expanduser().absolute().parent
     if not parent.is_dir():
-        raise UsageError(f"{option} {path}: no directory {parent}")
+        raise UsageError(f'{option} {path}: no directory {parent}')
     check_writable(path, option)
 
 
 def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
     """The spacecraft of ``--inertia`` (principal moments) or ``--inertia-tensor`` (entries)."""
     try:
-        return (Spacecraft.from_principal(*args.inertia) if args.inertia is not None
-                else Spacecraft.from_tensor(*args.inertia_tensor))
+        return (
+            Spacecraft.from_principal(*args.inertia)
+            if args.inertia is not None
+            else Spacecraft.from_tensor(*args.inertia_tensor)
+        )
     except (InvalidInertia, ValueError) as err:
         raise UsageError(str(err)) from None
 
 
 def gyrostat_environment(args: argparse.Namespace):
-    """The TidalEnvironment of ``--libration-point Lk [--mass-ratio MU] [--mean-motion W0]``
-    (default the Earth–Moon primaries) or of a circular orbit (``--mean-motion``/``--altitude``)."""
+    """
+    The TidalEnvironment of ``--libration-point Lk [--mass-ratio MU] [--mean-motion W0]``
+    (default the Earth–Moon primaries) or of a circular orbit (``--mean-motion``/``--altitude``).
+    """
     from ..core.environment import CircularOrbit, environment
     from ..core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
 
     try:
         if args.libration_point is not None:
             if args.altitude is not None:
-                raise UsageError("--altitude is for a circular orbit; give --mean-motion of the primaries")
+                raise UsageError(
+                    '--altitude is for a circular orbit; give --mean-motion of the primaries'
+                )
             mu = MU_EARTH_MOON if args.mass_ratio is None else args.mass_ratio
             w0 = args.mean_motion if args.mean_motion is not None else MEAN_MOTION_EARTH_MOON
-            return environment("libration", mean_motion=w0, point=args.libration_point, mass_ratio=mu)
+            return environment(
+                'libration', mean_motion=w0, point=args.libration_point, mass_ratio=mu
+            )
         if args.mass_ratio is not None:
-            raise UsageError("--mass-ratio goes with --libration-point")
+            raise UsageError('--mass-ratio goes with --libration-point')
         if args.mean_motion is None and args.altitude is None:
-            raise UsageError("a circular orbit needs --mean-motion W0 or --altitude H")
-        orbit = (CircularOrbit(args.mean_motion) if args.mean_motion is not None
-                 else CircularOrbit.from_altitude(args.altitude, mu=args.mu))
-        return environment("circular", mean_motion=orbit.mean_motion)
+            raise UsageError('a circular orbit needs --mean-motion W0 or --altitude H')
+        orbit = (
+            CircularOrbit(args.mean_motion)
+            if args.mean_motion is not None
+            else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
+        )
+        return environment('circular', mean_motion=orbit.mean_motion)
     except ValueError as err:
         raise UsageError(str(err)) from None
 
 
 def warn(text: str) -> None:
-    sys.stderr.write(f"sat-equilibria: warning: {text}\n")
+    sys.stderr.write(f'sat-equilibria: warning: {text}\n')
 
 
-__all__ = ["NEGATIVE_NUMBER", "PICTURE_SUFFIXES", "SEED_MAX", "UsageError", "check_picture", "check_writable", "count",
-           "finite", "gyrostat_environment", "math", "seed", "spacecraft_of", "warn"]
+__all__ = [
+    'NEGATIVE_NUMBER',
+    'PICTURE_SUFFIXES',
+    'SEED_MAX',
+    'UsageError',
+    'check_picture',
+    'check_writable',
+    'count',
+    'finite',
+    'gyrostat_environment',
+    'math',
+    'seed',
+    'spacecraft_of',
+    'warn',
+]

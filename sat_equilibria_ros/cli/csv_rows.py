@@ -1,17 +1,19 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""``solve --abc-csv``: every good row answered in order, each bad row reported by line; the rows
-solved a chunk at a time by ``solve_batch`` (its compiled kernel: the scalar solver's numbers)."""
+"""
+``solve --abc-csv``: every good row answered in order, each bad row reported by line; the rows
+solved a chunk at a time by ``solve_batch`` (its compiled kernel: the scalar solver's numbers).
+"""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 import csv
+from dataclasses import dataclass
 import json
 import math
 import re
 import sys
-from collections.abc import Iterator
-from dataclasses import dataclass
 from typing import BinaryIO, TextIO
 
 import numpy as np
@@ -26,7 +28,9 @@ from .records import equilibrium_record
 #: Rows of --abc-csv solved together before their attitudes are converted in one call.
 CSV_CHUNK = 2048
 #: A CSV number: decimal or exponent notation, as a person writes it (not Python's "1_0").
-_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$|^\s*[-+]?(inf|infinity|nan)\s*$", re.I)
+_NUMBER = re.compile(
+    r'^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$|^\s*[-+]?(inf|infinity|nan)\s*$', re.I
+)
 
 
 def _number(text: str) -> float:
@@ -37,70 +41,84 @@ def _number(text: str) -> float:
 
 @dataclass
 class _CsvRows:
-    """Rows of an ``--abc-csv`` stream: the good ones as (line, (a, b, c)); each bad one is
-    reported on stderr with its line number and counted (the good rows go on)."""
+    """
+    Rows of an ``--abc-csv`` stream: the good ones as (line, (a, b, c)); each bad one is
+    reported on stderr with its line number and counted (the good rows go on).
+    """
 
     bad: int = 0
 
-    def read(self, stream: BinaryIO, err: TextIO) -> Iterator[tuple[int, tuple[float, float, float]]]:
+    def read(
+        self, stream: BinaryIO, err: TextIO
+    ) -> Iterator[tuple[int, tuple[float, float, float]]]:
         header: list[str] | None = None
         for line_no, raw in enumerate(stream, start=1):
             try:
-                text = raw.decode("utf-8")
+                text = raw.decode('utf-8')
             except UnicodeDecodeError as exc:
-                self._bad(err, line_no, f"not UTF-8 text ({exc.reason} at byte {exc.start})")
+                self._bad(err, line_no, f'not UTF-8 text ({exc.reason} at byte {exc.start})')
                 continue
             if line_no == 1:
-                text = text.removeprefix("\ufeff")  # a byte-order mark is not part of the header
+                text = text.removeprefix('\ufeff')  # a byte-order mark is not part of the header
             if not text.strip():
                 continue
             try:
                 fields = next(csv.reader([text]))
             except csv.Error as exc:
-                self._bad(err, line_no, f"not CSV ({exc})")
+                self._bad(err, line_no, f'not CSV ({exc})')
                 continue
             if header is None:
                 header = [f.strip().lower() for f in fields]
-                if not {"a", "b", "c"} <= set(header):
-                    raise UsageError(f"--abc-csv line {line_no}: the header must name the columns a,b,c "
-                                     f"(got {fields})")
+                if not {'a', 'b', 'c'} <= set(header):
+                    raise UsageError(
+                        f'--abc-csv line {line_no}: the header must name the columns a,b,c '
+                        f'(got {fields})'
+                    )
                 twice = sorted({n for n in header if header.count(n) > 1})
                 if twice:
-                    raise UsageError(f"--abc-csv line {line_no}: the header names {', '.join(twice)} twice")
+                    raise UsageError(
+                        f'--abc-csv line {line_no}: the header names {", ".join(twice)} twice'
+                    )
                 continue
             if len(fields) != len(header):
-                self._bad(err, line_no, f"{len(fields)} values for the {len(header)} columns {','.join(header)}")
+                self._bad(
+                    err,
+                    line_no,
+                    f'{len(fields)} values for the {len(header)} columns {",".join(header)}',
+                )
                 continue
             row = dict(zip(header, fields))
             try:
-                values = tuple(_number(row[k]) for k in ("a", "b", "c"))
+                values = tuple(_number(row[k]) for k in ('a', 'b', 'c'))
             except ValueError:
-                self._bad(err, line_no, f"a, b, c must be numbers, got {[row[k] for k in 'abc']}")
+                self._bad(err, line_no, f'a, b, c must be numbers, got {[row[k] for k in "abc"]}')
                 continue
             if not all(math.isfinite(v) for v in values):
-                self._bad(err, line_no, f"a, b, c must be finite, got {list(values)}")
+                self._bad(err, line_no, f'a, b, c must be finite, got {list(values)}')
                 continue
             yield line_no, values  # type: ignore[misc]
         if header is None:
-            raise UsageError("--abc-csv: no header line with columns a,b,c")
+            raise UsageError('--abc-csv: no header line with columns a,b,c')
 
     def _bad(self, err: TextIO, line_no: int, reason: str) -> None:
         self.bad += 1
-        err.write(f"sat-equilibria: --abc-csv line {line_no}: {reason}\n")
+        err.write(f'sat-equilibria: --abc-csv line {line_no}: {reason}\n')
 
 
 def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
-    """One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK);
-    exit code 2 at the end if any row was bad."""
+    """
+    One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK);
+    exit code 2 at the end if any row was bad.
+    """
     try:
-        stream = sys.stdin.buffer if path == "-" else open(path, "rb")
+        stream = sys.stdin.buffer if path == '-' else open(path, 'rb')
     except OSError as err:
-        raise UsageError(f"cannot read --abc-csv {path}: {err.strerror}") from None
+        raise UsageError(f'cannot read --abc-csv {path}: {err.strerror}') from None
     rows = _CsvRows()
     lines_seen = [0]
     with stream:
         if not jsonl:
-            out.write(f"{'line':>6} {'a':>12} {'b':>12} {'c':>12} {'count':>6}\n")
+            out.write(f'{"line":>6} {"a":>12} {"b":>12} {"c":>12} {"count":>6}\n')
         chunk: list[tuple[float, float, float]] = []
         lines: list[int] = []
         for line, abc in rows.read(stream, sys.stderr):
@@ -112,38 +130,53 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
                 chunk, lines = [], []
         _write_chunk(_solve_chunk(chunk), lines, out, jsonl)
     if not lines_seen[0] and not rows.bad:
-        sys.stderr.write("sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n")
+        sys.stderr.write(
+            'sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n'
+        )
     if rows.bad:
         out.flush()
-        sys.stderr.write(f"sat-equilibria: error: --abc-csv: {rows.bad} bad row(s) (reported above by line); "
-                         f"the good rows were answered\n")
+        sys.stderr.write(
+            f'sat-equilibria: error: --abc-csv: {rows.bad} bad row(s) (reported above by line); '
+            f'the good rows were answered\n'
+        )
         return 2
     return 0
 
 
 def _solve_chunk(rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
-    """``solve(*row)`` for every row, by ``solve_batch``: with the compiled kernel the same
+    """
+    ``solve(*row)`` for every row, by ``solve_batch``: with the compiled kernel the same
     numbers bit for bit (so the same output bytes); without numba (``kernels.load`` None), or
     for a chunk too small for it, the scalar solver itself (the numpy batch path equals it
-    only to rounding, and the output prints every digit)."""
+    only to rounding, and the output prints every digit).
+    """
     if not rows:
         return []
-    if len(rows) < kernels.MIN_POINTS or kernels.load("solve") is None:
+    if len(rows) < kernels.MIN_POINTS or kernels.load('solve') is None:
         return [solve(*abc) for abc in rows]
     a, b, c = np.array(rows, dtype=float).T
     batch = solve_batch(a, b, c)
     dcm = batch.dcm()
     degenerate, residual = batch.degenerate, np.repeat(batch.residual, 4, axis=1)
     counts = batch.count.tolist()
-    return [EquilibriumSet(abc[0], abc[1], abc[2], dcm[i, :k], degenerate[i, :k], residual[i, :k], quadruples=True)
-            for i, (abc, k) in enumerate(zip(rows, counts))]
+    return [
+        EquilibriumSet(
+            abc[0], abc[1], abc[2], dcm[i, :k], degenerate[i, :k], residual[i, :k], quadruples=True
+        )
+        for i, (abc, k) in enumerate(zip(rows, counts))
+    ]
 
 
 def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jsonl: bool) -> None:
     if not chunk:
         return
     if not jsonl:
-        out.write("".join(f"{ln:>6} {e.a:12.6g} {e.b:12.6g} {e.c:12.6g} {e.count:>6}\n" for ln, e in zip(lines, chunk)))
+        out.write(
+            ''.join(
+                f'{ln:>6} {e.a:12.6g} {e.b:12.6g} {e.c:12.6g} {e.count:>6}\n'
+                for ln, e in zip(lines, chunk)
+            )
+        )
         return
     dcm = np.concatenate([e.dcm for e in chunk])
     q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
@@ -153,4 +186,4 @@ def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jso
         stop = start + e.count
         parts.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])))
         start = stop
-    out.write("\n".join(parts) + "\n")
+    out.write('\n'.join(parts) + '\n')

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The physics core: numpy/scipy only — no ROS, no mcap, nothing of this package above it.
+"""
+The physics core: numpy/scipy only — no ROS, no mcap, nothing of this package above it.
 
 ``model`` (spacecraft, principal frame, dimensionless torque), ``environment`` (circular orbit,
 the rotating frame and tidal tensor of every environment), ``attitude`` (DCM/quaternion
@@ -10,5 +11,19 @@ nonlinear equations, simulation), ``regions``, ``margins``, ``maps``, ``gyrostat
 """
 
 #: the physics core's public modules (imported on use: ``import sat_equilibria_ros.core`` stays light)
-__all__ = ["attitude", "dynamics", "environment", "forecast", "gyrostat", "libration", "maps", "margins", "model",
-           "regions", "solve", "stability", "trend", "uncertainty"]
+__all__ = [
+    'attitude',
+    'dynamics',
+    'environment',
+    'forecast',
+    'gyrostat',
+    'libration',
+    'maps',
+    'margins',
+    'model',
+    'regions',
+    'solve',
+    'stability',
+    'trend',
+    'uncertainty',
+]

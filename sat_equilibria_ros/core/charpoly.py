@@ -1,7 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The characteristic polynomial of the linearization's stacks, and the search for the
-matrices that mirror pairs share (``stability.py``'s helpers)."""
+"""
+The characteristic polynomial of the linearization's stacks, and the search for the
+matrices that mirror pairs share (``stability.py``'s helpers).
+"""
 
 from __future__ import annotations
 
@@ -9,7 +11,8 @@ import numpy as np
 
 
 def _charpoly_fast(A: np.ndarray) -> np.ndarray:
-    """Monic characteristic polynomial a0..a6 of a stack (n, 6, 6) from power sums.
+    """
+    Monic characteristic polynomial a0..a6 of a stack (n, 6, 6) from power sums.
 
     p_k = tr(A^k), k ≤ 6, from A, A², A³ only (tr A⁴ = Σ A²∘A²ᵀ, ...), then Newton's
     identities k a_k = −Σ_{i=1..k} a_{k−i} p_i.  Agrees with Faddeev–LeVerrier and
@@ -18,8 +21,10 @@ def _charpoly_fast(A: np.ndarray) -> np.ndarray:
     n = A.shape[0]
     A2 = A @ A
     A3 = A2 @ A
-    p1, p2, p3 = np.einsum("nii->n", np.concatenate((A, A2, A3))).reshape(3, n)
-    p4, p5, p6 = np.einsum("nij,nji->n", np.concatenate((A2, A2, A3)), np.concatenate((A2, A3, A3))).reshape(3, n)
+    p1, p2, p3 = np.einsum('nii->n', np.concatenate((A, A2, A3))).reshape(3, n)
+    p4, p5, p6 = np.einsum(
+        'nij,nji->n', np.concatenate((A2, A2, A3)), np.concatenate((A2, A3, A3))
+    ).reshape(3, n)
     a1 = -p1
     a2 = -(a1 * p1 + p2) * 0.5
     a3 = -(a2 * p1 + a1 * p2 + p3) / 3.0
@@ -42,12 +47,21 @@ def _charpoly(M: np.ndarray) -> np.ndarray:
     return coeffs
 
 
-_KEY = np.array([0.7548776662466927, 0.5698402909980532, 0.3114287634212547,
-                 0.4301597090019468, 0.2451223337533073, 0.1294867652410985])
+_KEY = np.array(
+    [
+        0.7548776662466927,
+        0.5698402909980532,
+        0.3114287634212547,
+        0.4301597090019468,
+        0.2451223337533073,
+        0.1294867652410985,
+    ]
+)
 
 
 def _pair_representatives(R: np.ndarray) -> np.ndarray:
-    """rep[i] = the first j with (y_j, z_j) = (y_i, ±z_i) exactly (bitwise), else i.
+    """
+    rep[i] = the first j with (y_j, z_j) = (y_i, ±z_i) exactly (bitwise), else i.
 
     Attitudes related by the half-turn about the orbit normal, (X, Y, Z) → (−X, Y, −Z),
     have the same state matrix (A depends on z only through products z·z), damped or not;

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The full nonlinear attitude dynamics, integrated (seed 000 (1.2)–(1.3), seed 001 for a gyrostat).
+"""
+The full nonlinear attitude dynamics, integrated (seed 000 (1.2)–(1.3), seed 001 for a gyrostat).
 
 Equations of motion (body axes, SI units) with a damping torque on the motion relative to
 the orbital (rotating) frame:
@@ -19,8 +20,8 @@ The DCM maps body to orbital vectors.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -28,13 +29,20 @@ from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from .attitude import rotation_angle, skew
-from .environment import EnvironmentLike, as_environment
-from .stability import DampingModel, _as_stack, _inertia
+from .environment import as_environment, EnvironmentLike
+from .stability import _as_stack, _inertia, DampingModel
 
 
-def rhs_scaled(R: np.ndarray, Omega: np.ndarray, J: np.ndarray, Jinv: np.ndarray,
-               T_hat: np.ndarray, D_hat: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """Full nonlinear equations in orbital-rate units τ = ω0 t, Ω = ω/ω0 (stacked).
+def rhs_scaled(
+    R: np.ndarray,
+    Omega: np.ndarray,
+    J: np.ndarray,
+    Jinv: np.ndarray,
+    T_hat: np.ndarray,
+    D_hat: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Full nonlinear equations in orbital-rate units τ = ω0 t, Ω = ω/ω0 (stacked).
 
     R (n, 3, 3) = C_{orbital←body}, Omega (n, 3); T_hat = T/ω0² (kg·m²), D_hat = D/ω0.
     Returns (dR/dτ, dΩ/dτ).
@@ -49,14 +57,26 @@ def rhs_scaled(R: np.ndarray, Omega: np.ndarray, J: np.ndarray, Jinv: np.ndarray
     return dR, torque @ Jinv
 
 
-def rhs(R: np.ndarray, omega: np.ndarray, inertia: ArrayLike, torque: ArrayLike, mean_motion: float,
-        damping: DampingModel | float | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def rhs(
+    R: np.ndarray,
+    omega: np.ndarray,
+    inertia: ArrayLike,
+    torque: ArrayLike,
+    mean_motion: float,
+    damping: DampingModel | float | np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Full nonlinear equations in SI units for one attitude: (Ṙ, ω̇)."""
     w0 = float(mean_motion)
     J = _inertia(inertia)
     D = DampingModel.of(damping)
-    dR, dW = rhs_scaled(np.asarray(R, float)[None], np.asarray(omega, float)[None] / w0, J, np.linalg.inv(J),
-                        np.asarray(torque, float) / (w0 * w0), None if D.is_zero else D.matrix / w0)
+    dR, dW = rhs_scaled(
+        np.asarray(R, float)[None],
+        np.asarray(omega, float)[None] / w0,
+        J,
+        np.linalg.inv(J),
+        np.asarray(torque, float) / (w0 * w0),
+        None if D.is_zero else D.matrix / w0,
+    )
     return w0 * dR[0], (w0 * w0) * dW[0]
 
 
@@ -66,8 +86,10 @@ attitude_error = rotation_angle
 
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
-    """``t`` (s, shape (m,)); ``error`` attitude error angle (rad) w.r.t. the equilibrium,
-    shape (m,) for one equilibrium or (n, m) for a stack; ``dcm``/``omega`` final states."""
+    """
+    ``t`` (s, shape (m,)); ``error`` attitude error angle (rad) w.r.t. the equilibrium,
+    shape (m,) for one equilibrium or (n, m) for a stack; ``dcm``/``omega`` final states.
+    """
 
     t: np.ndarray
     error: np.ndarray
@@ -78,13 +100,24 @@ class SimulationResult:
     message: str
 
 
-def simulate(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, equilibrium_dcm: ArrayLike,
-             damping: DampingModel | float | np.ndarray | None = None, *, duration: float | None = None,
-             perturbation: ArrayLike | None = None, omega_rel: ArrayLike | None = None,
-             t_eval: ArrayLike | None = None,
-             n_samples: int = 201, rtol: float = 1e-11, atol: float = 1e-13,
-             method: str = "DOP853") -> SimulationResult:
-    """Integrate the full nonlinear equations from (near) an equilibrium.
+def simulate(
+    inertia: ArrayLike,
+    torque: ArrayLike,
+    mean_motion: float,
+    equilibrium_dcm: ArrayLike,
+    damping: DampingModel | float | np.ndarray | None = None,
+    *,
+    duration: float | None = None,
+    perturbation: ArrayLike | None = None,
+    omega_rel: ArrayLike | None = None,
+    t_eval: ArrayLike | None = None,
+    n_samples: int = 201,
+    rtol: float = 1e-11,
+    atol: float = 1e-13,
+    method: str = 'DOP853',
+) -> SimulationResult:
+    """
+    Integrate the full nonlinear equations from (near) an equilibrium.
 
     The start is R = R_eq · exp([δφ]×) (``perturbation`` δφ: rotation vector in body axes,
     rad, shape (3,) or (n, 3); default 0) released with ω_rel = ``omega_rel`` (rad/s, body
@@ -108,8 +141,11 @@ def simulate(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, equilibr
     if omega_rel is not None:
         W0 = W0 + np.broadcast_to(np.asarray(omega_rel, dtype=float), (n, 3)) / w0
     tau_end = 2.0 * math.pi if duration is None else float(duration) * w0
-    tau_eval = (np.linspace(0.0, tau_end, n_samples) if t_eval is None
-                else np.asarray(t_eval, dtype=float) * w0)
+    tau_eval = (
+        np.linspace(0.0, tau_end, n_samples)
+        if t_eval is None
+        else np.asarray(t_eval, dtype=float) * w0
+    )
 
     def f(_tau: float, s: np.ndarray) -> np.ndarray:
         st = s.reshape(n, 12)
@@ -124,19 +160,34 @@ def simulate(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, equilibr
     err = attitude_error(R_eq[:, None], R_t)
     R_end = R_t[:, -1] if m else R0
     W_end = st[:, 9:, -1] * w0 if m else W0 * w0
-    return SimulationResult(sol.t / w0, err[0] if single else err, R_end[0] if single else R_end,
-                            W_end[0] if single else W_end, int(sol.nfev), bool(sol.success), sol.message)
+    return SimulationResult(
+        sol.t / w0,
+        err[0] if single else err,
+        R_end[0] if single else R_end,
+        W_end[0] if single else W_end,
+        int(sol.nfev),
+        bool(sol.success),
+        sol.message,
+    )
 
 
-def gyrostat_rhs(R: ArrayLike, omega: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike,
-                 environment: EnvironmentLike, torque: ArrayLike = (0.0, 0.0, 0.0),
-                 damping: DampingModel | float | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Full nonlinear equations (SI) of a gyrostat in the rotating frame:
+def gyrostat_rhs(
+    R: ArrayLike,
+    omega: ArrayLike,
+    inertia: ArrayLike,
+    rotor_momentum: ArrayLike,
+    environment: EnvironmentLike,
+    torque: ArrayLike = (0.0, 0.0, 0.0),
+    damping: DampingModel | float | np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Full nonlinear equations (SI) of a gyrostat in the rotating frame:
 
         J ω̇ = −ω × (J ω + k) + τ_g(R) + T − D ω_rel,   Ṙ = R [ω_rel]×,   ω_rel = ω − ω0 y,
 
     ω the absolute angular velocity of the body (body axes), τ_g the tidal gravity-gradient
-    torque 3 ω0² vee(J N − N J), N = Rᵀ H R (``TidalEnvironment.gravity_torque``)."""
+    torque 3 ω0² vee(J N − N J), N = Rᵀ H R (``TidalEnvironment.gravity_torque``).
+    """
     env = as_environment(environment)
     R = np.asarray(R, float)
     w = np.asarray(omega, float)
@@ -152,15 +203,25 @@ def gyrostat_rhs(R: ArrayLike, omega: ArrayLike, inertia: ArrayLike, rotor_momen
 class SpacecraftSimulator:
     """State: DCM R (v_orbital = R v_body) and absolute body rate ω (rad/s)."""
 
-    def __init__(self, inertia: np.ndarray, mean_motion: float, damping: DampingModel | float | np.ndarray | None = 0.0,
-                 initial_dcm: np.ndarray | None = None, initial_omega_rel: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        inertia: np.ndarray,
+        mean_motion: float,
+        damping: DampingModel | float | np.ndarray | None = 0.0,
+        initial_dcm: np.ndarray | None = None,
+        initial_omega_rel: np.ndarray | None = None,
+    ) -> None:
         self.J = np.asarray(inertia, dtype=float)
         self.Jinv = np.linalg.inv(self.J)
         self.w0 = float(mean_motion)
         D = DampingModel.of(damping)
         self.D_hat = None if D.is_zero else D.matrix / self.w0
         self.R = np.eye(3) if initial_dcm is None else np.asarray(initial_dcm, dtype=float).copy()
-        rel = np.zeros(3) if initial_omega_rel is None else np.asarray(initial_omega_rel, dtype=float)
+        rel = (
+            np.zeros(3)
+            if initial_omega_rel is None
+            else np.asarray(initial_omega_rel, dtype=float)
+        )
         self.omega = self.w0 * self.R[1] + rel  # at rest in the orbital frame plus ω_rel
         self.t = 0.0
 
@@ -169,13 +230,15 @@ class SpacecraftSimulator:
         T_hat = np.asarray(torque, dtype=float) / self.w0**2
 
         def f(_tau: float, s: np.ndarray) -> np.ndarray:
-            dR, dW = rhs_scaled(s[:9].reshape(1, 3, 3), s[9:].reshape(1, 3), self.J, self.Jinv, T_hat, self.D_hat)
+            dR, dW = rhs_scaled(
+                s[:9].reshape(1, 3, 3), s[9:].reshape(1, 3), self.J, self.Jinv, T_hat, self.D_hat
+            )
             return np.concatenate([dR.ravel(), dW.ravel()])
 
         s0 = np.concatenate([self.R.ravel(), self.omega / self.w0])
-        sol = solve_ivp(f, (0.0, dt * self.w0), s0, method="DOP853", rtol=1e-10, atol=1e-12)
+        sol = solve_ivp(f, (0.0, dt * self.w0), s0, method='DOP853', rtol=1e-10, atol=1e-12)
         if not sol.success:
-            raise RuntimeError(f"attitude integration failed: {sol.message}")
+            raise RuntimeError(f'attitude integration failed: {sol.message}')
         s = sol.y[:, -1]
         # re-orthonormalize (drift is ~1e-12 per step; keep R a rotation over long runs)
         self.R = Rotation.from_matrix(s[:9].reshape(3, 3)).as_matrix()

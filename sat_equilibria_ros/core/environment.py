@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Orbital environments: a circular orbit about one body (seed 000 §1) and, for every
+"""
+Orbital environments: a circular orbit about one body (seed 000 §1) and, for every
 environment, the rotating frame and the tidal tensor of its gravity gradient (seed 001).
 
 Frame convention of this package (the same for every environment)
@@ -53,9 +54,9 @@ Units: rad/s (rates), m, m³/s²; the tidal tensor is dimensionless (units of ω
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 import math
 import sys
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -67,8 +68,8 @@ from .libration import (
     FRAME_FROM_SEED,
     MEAN_MOTION_EARTH_MOON,
     MU_EARTH_MOON,
-    SEED_FROM_FRAME,
     point_position,
+    SEED_FROM_FRAME,
     tidal_tensor_seed,
 )
 
@@ -79,15 +80,19 @@ R_EARTH = 6378137.0
 
 
 def check_mean_motion(mean_motion: float) -> float:
-    """ω0 (rad/s) if it is positive and finite and ω0² is a normal float, else ``InputError``.
+    """
+    ω0 (rad/s) if it is positive and finite and ω0² is a normal float, else ``InputError``.
 
     ω0² scales every gravity-gradient torque: an ω0 whose square underflows (≲ 1e-154 rad/s)
-    or overflows would turn the dimensionless torque into NaN or 0 (silently wrong)."""
+    or overflows would turn the dimensionless torque into NaN or 0 (silently wrong).
+    """
     w0 = float(mean_motion)
     if not (math.isfinite(w0) and w0 > 0.0):
-        raise InputError(f"mean motion must be a positive finite rad/s value, got {mean_motion!r}")
+        raise InputError(f'mean motion must be a positive finite rad/s value, got {mean_motion!r}')
     if not (math.isfinite(w0 * w0) and w0 * w0 >= sys.float_info.min):
-        raise InputError(f"mean motion {w0!r} rad/s is out of range: ω0² = {w0 * w0!r} is not a normal number")
+        raise InputError(
+            f'mean motion {w0!r} rad/s is out of range: ω0² = {w0 * w0!r} is not a normal number'
+        )
     return w0
 
 
@@ -101,16 +106,22 @@ class CircularOrbit:
         check_mean_motion(self.mean_motion)
 
     @classmethod
-    def from_altitude(cls, altitude_m: float, mu: float = MU_EARTH, body_radius_m: float = R_EARTH) -> CircularOrbit:
+    def from_altitude(
+        cls, altitude_m: float, mu: float = MU_EARTH, body_radius_m: float = R_EARTH
+    ) -> CircularOrbit:
         """ω0 = √(μ / r³), r = body radius + altitude (m); μ in m³/s²."""
         if not (math.isfinite(altitude_m) and altitude_m > -body_radius_m):
-            raise InputError(f"altitude must be finite and above the body's centre, got {altitude_m!r} m")
+            raise InputError(
+                f"altitude must be finite and above the body's centre, got {altitude_m!r} m"
+            )
         if not (math.isfinite(mu) and mu > 0.0):
-            raise InputError(f"gravitational parameter must be positive, got {mu!r} m^3/s^2")
+            raise InputError(f'gravitational parameter must be positive, got {mu!r} m^3/s^2')
         r = body_radius_m + altitude_m
         w2 = mu / r / r / r  # (r**3 may overflow; this underflows)
         if not w2 > 0.0:
-            raise InputError(f"altitude {altitude_m!r} m is out of range: the orbital rate underflows")
+            raise InputError(
+                f'altitude {altitude_m!r} m is out of range: the orbital rate underflows'
+            )
         return cls(math.sqrt(w2))
 
     @property
@@ -120,7 +131,8 @@ class CircularOrbit:
 
 @dataclass(frozen=True)
 class TidalEnvironment:
-    """A rotating frame (rate ω0 about Y, rad/s) and the tidal tensor H (frame components,
+    """
+    A rotating frame (rate ω0 about Y, rad/s) and the tidal tensor H (frame components,
     units of ω0²) of the gravity gradient acting on a body at rest in it.
 
     V(R) = ω0² [(3/2) tr(H R J Rᵀ) − ½ yᵀJy] − ω0 k·y (module docstring).  ``reduced``
@@ -130,7 +142,7 @@ class TidalEnvironment:
 
     mean_motion: float
     tidal: np.ndarray
-    kind: str = "circular"
+    kind: str = 'circular'
     point: str | None = None
     mass_ratio: float | None = None
     q: float = field(init=False)
@@ -140,14 +152,18 @@ class TidalEnvironment:
     def __post_init__(self) -> None:
         w0 = float(self.mean_motion)
         if not (math.isfinite(w0) and w0 > 0.0):
-            raise ValueError(f"mean motion must be a positive finite rad/s value, got {self.mean_motion!r}")
+            raise ValueError(
+                f'mean motion must be a positive finite rad/s value, got {self.mean_motion!r}'
+            )
         H = np.array(self.tidal, dtype=float)
         if H.shape != (3, 3) or not np.allclose(H, H.T, atol=1e-14 * max(1.0, np.abs(H).max())):
-            raise ValueError("tidal tensor must be a symmetric 3x3 matrix")
+            raise ValueError('tidal tensor must be a symmetric 3x3 matrix')
         H = 0.5 * (H + H.T)
         if abs(H[0, 1]) + abs(H[1, 2]) > 1e-12 * max(1.0, np.abs(H).max()):
-            raise ValueError("the frame's rotation axis Y must be an eigenvector of the tidal tensor "
-                             "(a point in the plane of the primaries)")
+            raise ValueError(
+                "the frame's rotation axis Y must be an eigenvector of the tidal tensor "
+                '(a point in the plane of the primaries)'
+            )
         block = H[np.ix_([0, 2], [0, 2])]
         vals, vecs = np.linalg.eigh(block)
         h_w, h_u = float(vals[0]), float(vals[1])
@@ -162,32 +178,37 @@ class TidalEnvironment:
         h_Y = float(H[1, 1])
         q = 1.0 + 3.0 * (h_w - h_Y)
         if not q > 0.0:
-            raise ValueError(f"tidal tensor gives a non-positive rate factor q = {q}")
+            raise ValueError(f'tidal tensor gives a non-positive rate factor q = {q}')
         Y = np.array([0.0, 1.0, 0.0])
         Q = np.array([np.cross(Y, U), Y, U])
-        object.__setattr__(self, "mean_motion", w0)
-        object.__setattr__(self, "tidal", H)
-        object.__setattr__(self, "q", q)
-        object.__setattr__(self, "h_eff", (h_u - h_w) / q)
-        object.__setattr__(self, "tidal_frame", Q)
+        object.__setattr__(self, 'mean_motion', w0)
+        object.__setattr__(self, 'tidal', H)
+        object.__setattr__(self, 'q', q)
+        object.__setattr__(self, 'h_eff', (h_u - h_w) / q)
+        object.__setattr__(self, 'tidal_frame', Q)
 
     @classmethod
     def circular(cls, mean_motion: float) -> TidalEnvironment:
         """Circular orbit about one body: H = Z Zᵀ (h°_α = 1), seed 000's orbital frame."""
-        return cls(mean_motion, np.diag([0.0, 0.0, 1.0]), "circular")
+        return cls(mean_motion, np.diag([0.0, 0.0, 1.0]), 'circular')
 
     @classmethod
-    def libration(cls, point: str, mass_ratio: float = MU_EARTH_MOON,
-                  mean_motion: float = MEAN_MOTION_EARTH_MOON) -> TidalEnvironment:
+    def libration(
+        cls,
+        point: str,
+        mass_ratio: float = MU_EARTH_MOON,
+        mean_motion: float = MEAN_MOTION_EARTH_MOON,
+    ) -> TidalEnvironment:
         """Centre of mass at Lk of primaries with μ = ``mass_ratio``, frame rate ``mean_motion``."""
         pos = point_position(mass_ratio, point)
         H = FRAME_FROM_SEED @ tidal_tensor_seed(mass_ratio, pos) @ SEED_FROM_FRAME
-        return cls(mean_motion, H, "libration", point, float(mass_ratio))
+        return cls(mean_motion, H, 'libration', point, float(mass_ratio))
 
     # -- physics ------------------------------------------------------------------------
 
-    def potential(self, dcm: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0)
-                  ) -> np.ndarray:
+    def potential(
+        self, dcm: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0)
+    ) -> np.ndarray:
         """V(R) in J (module docstring) for DCMs (n, 3, 3) or (3, 3), body-frame J and k."""
         R = np.asarray(dcm, dtype=float)
         J = np.asarray(inertia, dtype=float)
@@ -195,12 +216,14 @@ class TidalEnvironment:
         w0 = self.mean_motion
         RJR = R @ J @ np.swapaxes(R, -1, -2)
         y = R[..., 1, :]
-        V: np.ndarray = (w0 * w0 * (1.5 * np.einsum("ij,...ij->...", self.tidal, RJR) - 0.5 * RJR[..., 1, 1])
-                         - w0 * (y @ k))
+        V: np.ndarray = w0 * w0 * (
+            1.5 * np.einsum('ij,...ij->...', self.tidal, RJR) - 0.5 * RJR[..., 1, 1]
+        ) - w0 * (y @ k)
         return V
 
     def gravity_torque(self, dcm: ArrayLike, inertia: ArrayLike) -> np.ndarray:
-        """Gravity-gradient torque (N·m, body axes) 3 ω0² vee(J N − N J), N = Rᵀ H R.
+        """
+        Gravity-gradient torque (N·m, body axes) 3 ω0² vee(J N − N J), N = Rᵀ H R.
 
         For H = Σ h_i u_i u_iᵀ this is 3 ω0² Σ h_i ũ_i × J ũ_i (ũ_i in body axes): for the
         circular orbit 3 ω0² z × Jz (seed 000 (1.2)).
@@ -209,27 +232,48 @@ class TidalEnvironment:
         J = np.asarray(inertia, dtype=float)
         N = np.swapaxes(R, -1, -2) @ self.tidal @ R
         C = J @ N - N @ J
-        return 3.0 * self.mean_motion**2 * np.stack((C[..., 2, 1], C[..., 0, 2], C[..., 1, 0]), axis=-1)
+        return (
+            3.0
+            * self.mean_motion**2
+            * np.stack((C[..., 2, 1], C[..., 0, 2], C[..., 1, 0]), axis=-1)
+        )
 
-    def equilibrium_residual(self, dcm: ArrayLike, inertia: ArrayLike, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0),
-                             torque: ArrayLike = (0.0, 0.0, 0.0)) -> np.ndarray:
-        """Torque balance (N·m, body axes) of an attitude at rest in the frame, zero at equilibrium:
+    def equilibrium_residual(
+        self,
+        dcm: ArrayLike,
+        inertia: ArrayLike,
+        rotor_momentum: ArrayLike = (0.0, 0.0, 0.0),
+        torque: ArrayLike = (0.0, 0.0, 0.0),
+    ) -> np.ndarray:
+        """
+        Torque balance (N·m, body axes) of an attitude at rest in the frame, zero at equilibrium:
 
-            ω0² y × Jy + ω0 y × k − τ_g(R) − T    (Euler's equation with ω = ω0 y, L = Jω + k).
+        ω0² y × Jy + ω0 y × k − τ_g(R) − T    (Euler's equation with ω = ω0 y, L = Jω + k).
         """
         R = np.asarray(dcm, dtype=float)
         J = np.asarray(inertia, dtype=float)
         y = R[..., 1, :]
         w0 = self.mean_motion
         k = np.asarray(rotor_momentum, dtype=float)
-        result: np.ndarray = (w0 * w0 * cross(y, y @ J.T) + w0 * cross(y, k)
-                - self.gravity_torque(R, J) - np.asarray(torque, dtype=float))
+        result: np.ndarray = (
+            w0 * w0 * cross(y, y @ J.T)
+            + w0 * cross(y, k)
+            - self.gravity_torque(R, J)
+            - np.asarray(torque, dtype=float)
+        )
         return result
 
     def to_dict(self) -> dict[str, Any]:
-        return {"kind": self.kind, "point": self.point, "mass_ratio": self.mass_ratio,
-                "mean_motion": self.mean_motion, "tidal_tensor": self.tidal.tolist(),
-                "q": self.q, "h_eff": self.h_eff, "tidal_axis": self.tidal_frame[2].tolist()}
+        return {
+            'kind': self.kind,
+            'point': self.point,
+            'mass_ratio': self.mass_ratio,
+            'mean_motion': self.mean_motion,
+            'tidal_tensor': self.tidal.tolist(),
+            'q': self.q,
+            'h_eff': self.h_eff,
+            'tidal_axis': self.tidal_frame[2].tolist(),
+        }
 
 
 #: what takes the place of an environment: itself, a circular orbit, or its mean motion (rad/s)
@@ -237,25 +281,34 @@ EnvironmentLike = TidalEnvironment | CircularOrbit | float
 
 
 def as_environment(environment: EnvironmentLike | None) -> TidalEnvironment:
-    """A TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular); None
-    (a caller given neither an environment nor a mean motion): TypeError."""
+    """
+    A TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular); None
+    (a caller given neither an environment nor a mean motion): TypeError.
+    """
     if isinstance(environment, TidalEnvironment):
         return environment
     if isinstance(environment, CircularOrbit):
         return TidalEnvironment.circular(environment.mean_motion)
     if environment is None:
-        raise TypeError("an environment or a mean motion is needed")
+        raise TypeError('an environment or a mean motion is needed')
     return TidalEnvironment.circular(float(environment))
 
 
-def environment(orbit_type: str = "circular", *, mean_motion: float, point: str | None = None,
-                mass_ratio: float = MU_EARTH_MOON) -> TidalEnvironment:
-    """Factory for the node/CLI parameters ``orbit.type`` (circular | libration),
-    ``libration.point``, ``libration.mass_ratio``, ``libration.mean_motion``."""
-    if orbit_type == "circular":
+def environment(
+    orbit_type: str = 'circular',
+    *,
+    mean_motion: float,
+    point: str | None = None,
+    mass_ratio: float = MU_EARTH_MOON,
+) -> TidalEnvironment:
+    """
+    Factory for the node/CLI parameters ``orbit.type`` (circular | libration),
+    ``libration.point``, ``libration.mass_ratio``, ``libration.mean_motion``.
+    """
+    if orbit_type == 'circular':
         return TidalEnvironment.circular(mean_motion)
-    if orbit_type == "libration":
+    if orbit_type == 'libration':
         if point is None:
-            raise ValueError("a libration environment needs a point L1..L5")
+            raise ValueError('a libration environment needs a point L1..L5')
         return TidalEnvironment.libration(point, mass_ratio, mean_motion)
     raise ValueError(f"orbit type must be 'circular' or 'libration', got {orbit_type!r}")

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Libration points of the restricted circular three-body problem (seed 001 §1, §2, §4):
+"""
+Libration points of the restricted circular three-body problem (seed 001 §1, §2, §4):
 positions, the potentials W1, W2, the tidal tensor in the seed's frame, h°_α, κ, κ1.
 
 Seed 001 (Rubanovsky) frame G0xyz: origin at the barycentre of the primaries M1, M2, x
@@ -20,9 +21,9 @@ D_s = α_s² + 2√3 p α_s β_s sign y' + 3 β_s² ("d_s²" is α_s²); (4.3) i
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
@@ -41,7 +42,7 @@ DISTANCE_EARTH_MOON = 384400e3
 #: 1 au, m.
 DISTANCE_SUN_EARTH = 1.495978707e11
 
-POINTS = ("L1", "L2", "L3", "L4", "L5")
+POINTS = ('L1', 'L2', 'L3', 'L4', 'L5')
 
 #: v_seed = SEED_FROM_FRAME · v_frame: frame (X, Y, Z) = seed (y, z, x).
 SEED_FROM_FRAME = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
@@ -57,11 +58,12 @@ def p_of_mu(mu: float) -> float:
 def _check_mu(mu: float) -> float:
     mu = float(mu)
     if not (math.isfinite(mu) and 0.0 < mu <= 0.5):
-        raise ValueError(f"mass ratio μ = m2/(m1 + m2) must be in (0, 1/2], got {mu!r}")
+        raise ValueError(f'mass ratio μ = m2/(m1 + m2) must be in (0, 1/2], got {mu!r}')
     return mu
 
 
 # --------------------------------------------------------------------------- positions
+
 
 def _f_collinear(x: float, mu: float) -> float:
     """∂W1/∂x' on the x axis ((1.6) of seed 001): −x + (1−μ)(x+μ)/|x+μ|³ + μ(x−1+μ)/|x−1+μ|³."""
@@ -75,7 +77,8 @@ def _df_collinear(x: float, mu: float) -> float:
 
 
 def collinear_point(mu: float, name: str) -> float:
-    """x' of L1, L2 or L3 (barycentric, units of a) from the classical quintics, Newton-polished.
+    """
+    X' of L1, L2 or L3 (barycentric, units of a) from the classical quintics, Newton-polished.
 
     γ = distance to the nearer primary (M2 for L1, L2; M1 for L3) is the single positive
     root (Descartes) of
@@ -87,14 +90,14 @@ def collinear_point(mu: float, name: str) -> float:
     """
     mu = _check_mu(mu)
     to_x: Callable[[float], float]
-    if name == "L1":
+    if name == 'L1':
         c, to_x = [1, -(3 - mu), 3 - 2 * mu, -mu, 2 * mu, -mu], lambda g: 1 - mu - g
-    elif name == "L2":
+    elif name == 'L2':
         c, to_x = [1, 3 - mu, 3 - 2 * mu, -mu, -2 * mu, -mu], lambda g: 1 - mu + g
-    elif name == "L3":
+    elif name == 'L3':
         c, to_x = [1, 2 + mu, 1 + 2 * mu, -(1 - mu), -2 * (1 - mu), -(1 - mu)], lambda g: -mu - g
     else:
-        raise ValueError(f"not a collinear point: {name!r}")
+        raise ValueError(f'not a collinear point: {name!r}')
     roots = np.roots(c)
     real = [r.real for r in roots if abs(r.imag) <= 1e-9 * max(1.0, abs(r)) and r.real > 0]
     g = max(real)
@@ -108,16 +111,19 @@ def collinear_point(mu: float, name: str) -> float:
 
 
 def point_position(mu: float, name: str) -> np.ndarray:
-    """(x', y', z') of Lk in the seed's barycentric frame G0xyz, units of a.
+    """
+    (x', y', z') of Lk in the seed's barycentric frame G0xyz, units of a.
 
     L4, L5 (section 4 of seed 001): x' = p/2, y' = ±√3/2 (L4: +, ahead of M2).
     """
     mu = _check_mu(mu)
-    if name in ("L1", "L2", "L3"):
+    if name in ('L1', 'L2', 'L3'):
         return np.array([collinear_point(mu, name), 0.0, 0.0])
-    if name in ("L4", "L5"):
-        return np.array([0.5 * p_of_mu(mu), (1.0 if name == "L4" else -1.0) * math.sqrt(3.0) / 2.0, 0.0])
-    raise ValueError(f"libration point must be one of {POINTS}, got {name!r}")
+    if name in ('L4', 'L5'):
+        return np.array(
+            [0.5 * p_of_mu(mu), (1.0 if name == 'L4' else -1.0) * math.sqrt(3.0) / 2.0, 0.0]
+        )
+    raise ValueError(f'libration point must be one of {POINTS}, got {name!r}')
 
 
 def libration_points(mu: float = MU_EARTH_MOON) -> dict[str, np.ndarray]:
@@ -127,13 +133,15 @@ def libration_points(mu: float = MU_EARTH_MOON) -> dict[str, np.ndarray]:
 
 # --------------------------------------------------------------------------- potentials
 
+
 def primaries(mu: float) -> tuple[tuple[float, float], tuple[float, float]]:
     """((μ1', a1'), (μ2', a2')) of (1.1), (1.6) of seed 001."""
     return (1.0 - mu, -mu), (mu, 1.0 - mu)
 
 
 def tidal_tensor_seed(mu: float, position: ArrayLike) -> np.ndarray:
-    """H = Σ μ_i' d_i d_iᵀ / r_i^5 (d_i = position − G_i), seed (x, y, z) components.
+    """
+    H = Σ μ_i' d_i d_iᵀ / r_i^5 (d_i = position − G_i), seed (x, y, z) components.
 
     Its entries are h_α, h_β, h_γ, h_αβ, h_βγ, h_γα of (1.7) of seed 001 (H_xx = h_α, ...);
     tr H = h.  Dimensionless (units of Ω²).
@@ -150,11 +158,15 @@ def tidal_tensor_seed(mu: float, position: ArrayLike) -> np.ndarray:
 def w1(mu: float, position: ArrayLike) -> float:
     """W1 of (1.6) of seed 001: −(x'² + y'²)/2 − Σ μ_i'/r_i'."""
     P = np.asarray(position, dtype=float).reshape(3)
-    return float(-0.5 * (P[0] ** 2 + P[1] ** 2) - sum(m / np.linalg.norm(P - (a, 0.0, 0.0)) for m, a in primaries(mu)))
+    return float(
+        -0.5 * (P[0] ** 2 + P[1] ** 2)
+        - sum(m / np.linalg.norm(P - (a, 0.0, 0.0)) for m, a in primaries(mu))
+    )
 
 
 def hessian_w1(mu: float, position: ArrayLike) -> np.ndarray:
-    """∂²W1/∂x'_i∂x'_j (seed frame): −diag(1, 1, 0) − Σ μ_i' (3 d dᵀ − r² I)/r^5.
+    """
+    ∂²W1/∂x'_i∂x'_j (seed frame): −diag(1, 1, 0) − Σ μ_i' (3 d dᵀ − r² I)/r^5.
 
     On the x axis this is (2.12) of seed 001: diag(−1 − 2h⁰, −1 + h⁰, h⁰).
     """
@@ -168,7 +180,8 @@ def hessian_w1(mu: float, position: ArrayLike) -> np.ndarray:
 
 
 def gradient_w2(mu: float, position: ArrayLike, N: np.ndarray, trace_J: float) -> np.ndarray:
-    """∂W2/∂(x', y', z') of (1.7) of seed 001 at fixed attitude, seed frame.
+    """
+    ∂W2/∂(x', y', z') of (1.7) of seed 001 at fixed attitude, seed frame.
 
     W2 = Σ_i μ_i' [ (3/2) d_iᵀ N d_i / r_i^5 − ½ tr J / r_i^3 ] + (position-free terms), with
     N = R_s J R_sᵀ the inertia tensor in seed-frame components (R_s rows = seed axes in body).
@@ -179,14 +192,18 @@ def gradient_w2(mu: float, position: ArrayLike, N: np.ndarray, trace_J: float) -
     for m, a in primaries(mu):
         d = P - np.array([a, 0.0, 0.0])
         r = float(np.linalg.norm(d))
-        g += m * (3.0 * N @ d / r**5 - 7.5 * float(d @ N @ d) * d / r**7 + 1.5 * trace_J * d / r**5)
+        g += m * (
+            3.0 * N @ d / r**5 - 7.5 * float(d @ N @ d) * d / r**7 + 1.5 * trace_J * d / r**5
+        )
     return g
 
 
 # --------------------------------------------------------------------------- triangular quantities
 
+
 def theta_triangular(mu: float, sign_y: float) -> float:
-    """θ of (4.3) of seed 001: tg 2θ = −√3 p sign y'(0), θ ∈ (−π/4, π/4).
+    """
+    θ of (4.3) of seed 001: tg 2θ = −√3 p sign y'(0), θ ∈ (−π/4, π/4).
 
     (the transcription's "√3p" is √3·p: it is what cancels the α'β' term of D_s.)
     p: +1 → −1 takes θ from −π/6 to π/6 for L4 (y' > 0), as the seed says.
@@ -195,7 +212,8 @@ def theta_triangular(mu: float, sign_y: float) -> float:
 
 
 def kappa_triangular(mu: float) -> tuple[float, float]:
-    """(κ, κ1) of (4.5) of seed 001, re-derived from W2 (the printed line is garbled).
+    """
+    (κ, κ1) of (4.5) of seed 001, re-derived from W2 (the printed line is garbled).
 
     At L4/L5 H = ¼ [[1, √3 p s, 0], [√3 p s, 3, 0], [0, 0, 0]] (s = sign y'), eigenvalues
     (2 ∓ √(1+3p²))/4 along α', β' (rotation θ of (4.3)).  With α_s'² + β_s'² + γ_s² = 1,
@@ -212,7 +230,8 @@ def kappa_triangular(mu: float) -> tuple[float, float]:
 
 
 def x_C(mu: float) -> float:
-    """x'_C of section 4 of seed 001: x-axis crossing of the line through L4/L5 along β'.
+    """
+    x'_C of section 4 of seed 001: x-axis crossing of the line through L4/L5 along β'.
 
     x'_C = (1 + p² − √(1+3p²))/(2p), evaluated as p(p² − 1)/(2(1 + p² + √(1+3p²))) (no 0/0
     at p = 0, equal masses, where C = G0).  x'_C − a1' runs from 0 (p = 1) to 1 (p = −1).
@@ -223,32 +242,46 @@ def x_C(mu: float) -> float:
 
 # --------------------------------------------------------------------------- environments
 
+
 @dataclass(frozen=True)
 class LibrationPoint:
     """Everything seed 001 uses about one point (seed frame, units of a and Ω)."""
 
     name: str
     mass_ratio: float
-    position: np.ndarray          #: (x', y', z') seed frame
-    p: float                      #: (1.1)
-    h0: float                     #: h⁰ = Σ μ_i'/r_i'³ ((2.12)); = h°_α of (2.1) at L1–L3
-    h_alpha: float | None         #: h°_α of (2.1) (collinear), None at L4/L5
-    dh_dx: float | None           #: (∂h/∂x')₀ of (2.12) (collinear)
-    theta: float | None           #: θ of (4.3) (triangular)
-    kappa: float | None           #: κ of (4.5) (triangular)
-    kappa1: float | None          #: κ1 of (4.5) (triangular)
-    x_C: float | None             #: x'_C (triangular)
-    tidal_seed: np.ndarray        #: H in seed components
+    position: np.ndarray  #: (x', y', z') seed frame
+    p: float  #: (1.1)
+    h0: float  #: h⁰ = Σ μ_i'/r_i'³ ((2.12)); = h°_α of (2.1) at L1–L3
+    h_alpha: float | None  #: h°_α of (2.1) (collinear), None at L4/L5
+    dh_dx: float | None  #: (∂h/∂x')₀ of (2.12) (collinear)
+    theta: float | None  #: θ of (4.3) (triangular)
+    kappa: float | None  #: κ of (4.5) (triangular)
+    kappa1: float | None  #: κ1 of (4.5) (triangular)
+    x_C: float | None  #: x'_C (triangular)
+    tidal_seed: np.ndarray  #: H in seed components
 
     @property
     def collinear(self) -> bool:
-        return self.name in ("L1", "L2", "L3")
+        return self.name in ('L1', 'L2', 'L3')
 
     def to_dict(self) -> dict[str, Any]:
-        d = {k: getattr(self, k) for k in ("name", "mass_ratio", "p", "h0", "h_alpha", "dh_dx",
-                                           "theta", "kappa", "kappa1", "x_C")}
-        d["position"] = self.position.tolist()
-        d["tidal_tensor_seed"] = self.tidal_seed.tolist()
+        d = {
+            k: getattr(self, k)
+            for k in (
+                'name',
+                'mass_ratio',
+                'p',
+                'h0',
+                'h_alpha',
+                'dh_dx',
+                'theta',
+                'kappa',
+                'kappa1',
+                'x_C',
+            )
+        }
+        d['position'] = self.position.tolist()
+        d['tidal_tensor_seed'] = self.tidal_seed.tolist()
         return d
 
 
@@ -259,16 +292,40 @@ def libration_point(name: str, mass_ratio: float = MU_EARTH_MOON) -> LibrationPo
     H = tidal_tensor_seed(mu, pos)
     h0 = float(np.trace(H))
     p = p_of_mu(mu)
-    if name in ("L1", "L2", "L3"):
+    if name in ('L1', 'L2', 'L3'):
         x = pos[0]
         dh = -3.0 * sum(m * (x - a) / abs(x - a) ** 5 for m, a in primaries(mu))
-        return LibrationPoint(name, mu, pos, p, h0, float(H[0, 0]), float(dh), None, None, None, None, H)
+        return LibrationPoint(
+            name, mu, pos, p, h0, float(H[0, 0]), float(dh), None, None, None, None, H
+        )
     kap, kap1 = kappa_triangular(mu)
-    return LibrationPoint(name, mu, pos, p, h0, None, None, theta_triangular(mu, pos[1]), kap, kap1, x_C(mu), H)
+    return LibrationPoint(
+        name, mu, pos, p, h0, None, None, theta_triangular(mu, pos[1]), kap, kap1, x_C(mu), H
+    )
 
 
-__all__ = ["DISTANCE_EARTH_MOON", "DISTANCE_SUN_EARTH", "FRAME_FROM_SEED", "LibrationPoint",
-           "MEAN_MOTION_EARTH_MOON", "MEAN_MOTION_SUN_EARTH", "MU_EARTH_MOON", "MU_SUN_EARTH", "POINTS",
-           "SEED_FROM_FRAME", "collinear_point", "gradient_w2",
-           "hessian_w1", "kappa_triangular", "libration_point", "libration_points", "p_of_mu",
-           "point_position", "primaries", "theta_triangular", "tidal_tensor_seed", "w1", "x_C"]
+__all__ = [
+    'DISTANCE_EARTH_MOON',
+    'DISTANCE_SUN_EARTH',
+    'FRAME_FROM_SEED',
+    'LibrationPoint',
+    'MEAN_MOTION_EARTH_MOON',
+    'MEAN_MOTION_SUN_EARTH',
+    'MU_EARTH_MOON',
+    'MU_SUN_EARTH',
+    'POINTS',
+    'SEED_FROM_FRAME',
+    'collinear_point',
+    'gradient_w2',
+    'hessian_w1',
+    'kappa_triangular',
+    'libration_point',
+    'libration_points',
+    'p_of_mu',
+    'point_position',
+    'primaries',
+    'theta_triangular',
+    'tidal_tensor_seed',
+    'w1',
+    'x_C',
+]

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Torque margins of one equilibrium: how much the disturbance torque may change before the
+"""
+Torque margins of one equilibrium: how much the disturbance torque may change before the
 equilibrium vanishes (it merges with a neighbour at a fold) or loses asymptotic stability.
 
 Fold margin: the equilibrium is a root θ of f (``solve/spectral.py``) between two critical
@@ -14,15 +15,15 @@ the principal axes, the equilibrium followed by continuity (nearest attitude).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
 from .attitude import rotation_angle
 from .regions import bracketing_critical_points, fold_distance, root_theta
-from .solve import DimensionalSolution, Status, solve_dimensional
-from .stability import DampingModel, assess_batch
+from .solve import DimensionalSolution, solve_dimensional, Status
+from .stability import assess_batch, DampingModel
 
 #: Relative size of the forward-difference torque steps (of ω0²·|moment differences|).
 _STEP = 1e-4
@@ -32,8 +33,8 @@ _FOLLOW_RAD = 0.05
 
 @dataclass(frozen=True)
 class Margin:
-    fold_abc: float      #: dimensionless distance in (a, b, c) to the fold where it vanishes (nan: not found)
-    fold_nm: float       #: the smallest torque change (N·m) that makes it vanish (nan: not found)
+    fold_abc: float  #: dimensionless distance in (a, b, c) to the fold where it vanishes (nan: not found)
+    fold_nm: float  #: the smallest torque change (N·m) that makes it vanish (nan: not found)
     stability_nm: float  #: first-order torque change (N·m) that ends asymptotic stability (∞: not stable now)
 
     @property
@@ -44,28 +45,38 @@ class Margin:
 
     def as_dict(self) -> dict[str, float | None]:
         """JSON-friendly: null for "none" (∞: e.g. not stable now) and for "not found" (nan)."""
+
         def f(v: float) -> float | None:
             return None if not math.isfinite(v) else float(v)
 
-        return {"margin_nm": f(self.margin_nm), "fold_nm": f(self.fold_nm), "fold_abc": f(self.fold_abc),
-                "stability_nm": f(self.stability_nm)}
+        return {
+            'margin_nm': f(self.margin_nm),
+            'fold_nm': f(self.fold_nm),
+            'fold_abc': f(self.fold_abc),
+            'stability_nm': f(self.stability_nm),
+        }
 
 
 def torque_scale(solution: DimensionalSolution) -> np.ndarray:
-    """s with T_principal = s ⊙ (a, b, c): ω0² (C − B, A − C, B − A), N·m."""
+    """S with T_principal = s ⊙ (a, b, c): ω0² (C − B, A − C, B − A), N·m."""
     A, B, C = solution.spacecraft.principal_moments
     return solution.mean_motion**2 * np.array([C - B, A - C, B - A])
 
 
-def equilibrium_margin(solution: DimensionalSolution, index: int, damping: DampingModel | float | np.ndarray | None,
-                       max_real_part: float | None = None) -> Margin:
-    """Margins of equilibrium ``index`` of an isolated ``solution`` (body-frame DCMs).
+def equilibrium_margin(
+    solution: DimensionalSolution,
+    index: int,
+    damping: DampingModel | float | np.ndarray | None,
+    max_real_part: float | None = None,
+) -> Margin:
+    """
+    Margins of equilibrium ``index`` of an isolated ``solution`` (body-frame DCMs).
 
     ``max_real_part`` (1/s) of its linearization with ``damping``; when negative (stable),
     the stability margin is estimated, else it is ∞.
     """
     if solution.status is not Status.ISOLATED or solution.abc is None:
-        raise ValueError("margins need isolated equilibria")
+        raise ValueError('margins need isolated equilibria')
     P = solution.spacecraft.body_from_principal
     dcm_body = solution.equilibria.dcm[index]
     theta = root_theta(dcm_body @ P)
@@ -77,7 +88,9 @@ def equilibrium_margin(solution: DimensionalSolution, index: int, damping: Dampi
     fold_nm = _known(fold_distance(a, b, c, weights=s * s, thetas=thetas))
     stability_nm = math.inf
     if max_real_part is not None and max_real_part < 0.0:
-        stability_nm = _stability_margin(solution, dcm_body, damping, max_real_part, float(np.max(np.abs(s))))
+        stability_nm = _stability_margin(
+            solution, dcm_body, damping, max_real_part, float(np.max(np.abs(s)))
+        )
     return Margin(fold_abc, fold_nm, stability_nm)
 
 
@@ -85,9 +98,13 @@ def _known(distance: float) -> float:
     return math.nan if math.isinf(distance) else distance
 
 
-def _stability_margin(solution: DimensionalSolution, dcm_body: np.ndarray,
-                      damping: DampingModel | float | np.ndarray | None, re0: float,
-                      s_max: float) -> float:
+def _stability_margin(
+    solution: DimensionalSolution,
+    dcm_body: np.ndarray,
+    damping: DampingModel | float | np.ndarray | None,
+    re0: float,
+    s_max: float,
+) -> float:
     P = solution.spacecraft.body_from_principal
     h = _STEP * s_max
     grad = np.zeros(3)
@@ -100,8 +117,15 @@ def _stability_margin(solution: DimensionalSolution, dcm_body: np.ndarray,
         j = int(np.argmin(angles))
         if angles[j] > _FOLLOW_RAD:
             return 0.0  # it vanished within one step: no stability margin to speak of
-        re = assess_batch(moved.equilibria.dcm[j:j + 1], damping, inertia=solution.spacecraft.inertia,
-                          mean_motion=solution.mean_motion).max_real_part_normalized[0] * solution.mean_motion
+        re = (
+            assess_batch(
+                moved.equilibria.dcm[j : j + 1],
+                damping,
+                inertia=solution.spacecraft.inertia,
+                mean_motion=solution.mean_motion,
+            ).max_real_part_normalized[0]
+            * solution.mean_motion
+        )
         grad[k] = (re - re0) / h
     norm = float(np.linalg.norm(grad))
     return math.inf if norm == 0.0 else abs(re0) / norm

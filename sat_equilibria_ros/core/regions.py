@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Regions of parameter space (seed 000 §3–§4): classification, folds, margins.
+"""
+Regions of parameter space (seed 000 §3–§4): classification, folds, margins.
 
 A region is a connected set of (a, b, c) with a fixed number of equilibria (24, 16, 8 or 0).
 Its boundaries are folds: a critical value g = f(θc) of the trigonometric polynomial of
@@ -12,9 +13,9 @@ steps (``project_to_fold``), in the dimensionless (a, b, c) or, with weights, in
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterable
 from functools import partial
+import math
 from typing import Any
 
 import numpy as np
@@ -29,13 +30,15 @@ _SQ3 = math.sqrt(3.0)
 
 def region_label(count: int, degenerate: bool) -> str:
     """``R24``, ``R16``, ``R8``, ``R0``; ``fold`` on a boundary (merged equilibria)."""
-    return "fold" if degenerate else f"R{count}"
+    return 'fold' if degenerate else f'R{count}'
 
 
 def f_gradient(a: float, b: float, c: float, t: float) -> tuple[float, tuple[float, float, float]]:
-    """f(θ; a, b, c) and ∂f/∂(a, b, c) at fixed θ (ρ > 0): the closed form of spectral.py,
+    """
+    f(θ; a, b, c) and ∂f/∂(a, b, c) at fixed θ (ρ > 0): the closed form of spectral.py,
     f = 70/27 + 2abc + F3 sin 3θ − F1 (Zr cos θ − Zi sin θ), F1 = K1 ρ, F3 = K3 ρ³,
-    ρ² = 26/3 − 2(a²+b²+c²), Zr = (√3/2)(a² − b²), Zi = c² − (a²+b²)/2.  Scalar code (hot)."""
+    ρ² = 26/3 − 2(a²+b²+c²), Zr = (√3/2)(a² − b²), Zi = c² − (a²+b²)/2.  Scalar code (hot).
+    """
     rho = math.sqrt(26.0 / 3.0 - 2.0 * (a * a + b * b + c * c))
     ct, st, s3 = math.cos(t), math.sin(t), math.sin(3.0 * t)
     Zr, Zi = 0.5 * _SQ3 * (a * a - b * b), c * c - 0.5 * (a * a + b * b)
@@ -44,19 +47,28 @@ def f_gradient(a: float, b: float, c: float, t: float) -> tuple[float, tuple[flo
     # ∂ρ/∂p = −2p/ρ;  ∂f/∂p = ∂F0/∂p + (3 K3 ρ² s3 − K1 L) ∂ρ/∂p − K1 ρ ∂L/∂p
     k = (3.0 * _K3 * rho * rho * s3 - _K1 * L) * (-2.0 / rho)
     m = _K1 * rho
-    return f, (2.0 * b * c + k * a - m * (_SQ3 * a * ct + a * st),
-               2.0 * a * c + k * b - m * (-_SQ3 * b * ct + b * st),
-               2.0 * a * b + k * c - m * (-2.0 * c * st))
+    return f, (
+        2.0 * b * c + k * a - m * (_SQ3 * a * ct + a * st),
+        2.0 * a * c + k * b - m * (-_SQ3 * b * ct + b * st),
+        2.0 * a * b + k * c - m * (-2.0 * c * st),
+    )
 
 
 #: Largest change of a, b or c per Newton step in ``project_to_fold``.
 _MAX_STEP = 0.05
 
 
-def project_to_fold(p0: Iterable[float], theta0: float, weights: Iterable[float] | None = None, iterations: int = 80,
-                    give_up_beyond: float = math.inf, cov: ArrayLike | None = None,
-                    start: Iterable[float] | None = None) -> tuple[tuple[float, float, float], float] | None:
-    """Nearest point (weighted norm √Σ wᵢ Δpᵢ²) of the fold surface of the critical point
+def project_to_fold(
+    p0: Iterable[float],
+    theta0: float,
+    weights: Iterable[float] | None = None,
+    iterations: int = 80,
+    give_up_beyond: float = math.inf,
+    cov: ArrayLike | None = None,
+    start: Iterable[float] | None = None,
+) -> tuple[tuple[float, float, float], float] | None:
+    """
+    Nearest point (weighted norm √Σ wᵢ Δpᵢ²) of the fold surface of the critical point
     that starts at θ0 for p0, by minimum-norm Newton steps tracking that critical point
     (steps ≤ 0.05 so that the tracking holds).  Returns (p_fold, distance), or None when
     the critical point disappears on the way (it merges with another: a cusp, not a fold),
@@ -67,10 +79,15 @@ def project_to_fold(p0: Iterable[float], theta0: float, weights: Iterable[float]
     singular ``cov`` moves only within its range (directions without uncertainty are never
     taken), where the metric is its pseudo-inverse.  ``start``: begin the iteration there
     instead of at p0 (θ0 a critical point at ``start``; e.g. a sampled point near the fold,
-    when every gradient vanishes at p0)."""
+    when every gradient vanishes at p0).
+    """
     a0, b0, c0 = (float(v) for v in p0)
     w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
-    Minv = np.diag([1.0 / w[0], 1.0 / w[1], 1.0 / w[2]]) if cov is None else np.asarray(cov, dtype=float)
+    Minv = (
+        np.diag([1.0 / w[0], 1.0 / w[1], 1.0 / w[2]])
+        if cov is None
+        else np.asarray(cov, dtype=float)
+    )
     # the metric itself (cov's pseudo-inverse: every step stays in cov's range, where it is exact)
     M = np.diag(w) if cov is None else np.linalg.pinv(Minv, hermitian=True)
 
@@ -115,10 +132,18 @@ def project_to_fold(p0: Iterable[float], theta0: float, weights: Iterable[float]
     return (a, b, c), norm(a - a0, b - b0, c - c0)
 
 
-def fold_distance(a: float, b: float, c: float, weights: Iterable[float] | None = None,
-                  thetas: Iterable[float] | None = None,
-                  limit: float = math.inf, axis_fallback: bool = True, cov: ArrayLike | None = None) -> float:
-    """Distance from (a, b, c) to the nearest fold (∞ if none is found).
+def fold_distance(
+    a: float,
+    b: float,
+    c: float,
+    weights: Iterable[float] | None = None,
+    thetas: Iterable[float] | None = None,
+    limit: float = math.inf,
+    axis_fallback: bool = True,
+    cov: ArrayLike | None = None,
+) -> float:
+    """
+    Distance from (a, b, c) to the nearest fold (∞ if none is found).
 
     The minimum over the critical points θc (or the given ``thetas``) of the distance to
     that critical point's fold surface (``project_to_fold``), nearest first-order candidates
@@ -135,9 +160,13 @@ def fold_distance(a: float, b: float, c: float, weights: Iterable[float] | None 
     if poly.rho == 0.0:
         return 0.0
     w = (1.0, 1.0, 1.0) if weights is None else tuple(float(v) for v in weights)
-    Minv = np.diag([1.0 / w[0], 1.0 / w[1], 1.0 / w[2]]) if cov is None else np.asarray(cov, dtype=float)
+    Minv = (
+        np.diag([1.0 / w[0], 1.0 / w[1], 1.0 / w[2]])
+        if cov is None
+        else np.asarray(cov, dtype=float)
+    )
     candidates = []
-    for t in (poly.critical_points() if thetas is None else thetas):
+    for t in poly.critical_points() if thetas is None else thetas:
         g, grad = f_gradient(a, b, c, t)
         norm = math.sqrt(max(float(np.asarray(grad) @ Minv @ np.asarray(grad)), 0.0))
         candidates.append((abs(g) / norm if norm > 0 else math.inf, t))
@@ -146,15 +175,24 @@ def fold_distance(a: float, b: float, c: float, weights: Iterable[float] | None 
         found = project_to_fold((a, b, c), t, w, give_up_beyond=min(best, limit), cov=cov)
         if found is not None:
             best = min(best, found[1])
-    if cov is None and best == math.inf and axis_fallback and thetas is None and \
-            all(math.isinf(fo) for fo, _ in candidates):
-        best = _axis_search(a, b, c, reach=min(2.2, limit))  # every gradient vanishes (zero torque)
+    if (
+        cov is None
+        and best == math.inf
+        and axis_fallback
+        and thetas is None
+        and all(math.isinf(fo) for fo, _ in candidates)
+    ):
+        best = _axis_search(
+            a, b, c, reach=min(2.2, limit)
+        )  # every gradient vanishes (zero torque)
     return best if best <= limit else math.inf
 
 
 def _axis_search(a: float, b: float, c: float, reach: float = 2.2) -> float:
-    """Smallest step along ±a, ±b, ±c that changes the number of equilibria (an upper
-    bound of the distance to the nearest fold), by scanning then bisecting."""
+    """
+    Smallest step along ±a, ±b, ±c that changes the number of equilibria (an upper
+    bound of the distance to the nearest fold), by scanning then bisecting.
+    """
     from .solve.spectral import solve_spectral
 
     n0 = len(solve_spectral(a, b, c)[0])
@@ -186,9 +224,15 @@ def _shift(a: float, b: float, c: float, k: int, h: float) -> tuple[float, float
     return v[0], v[1], v[2]
 
 
-def classify_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = 16_384,
-                   progress: Callable[[int, int], None] | None = None) -> np.ndarray:
-    """Number of equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
+def classify_batch(
+    a: ArrayLike,
+    b: ArrayLike,
+    c: ArrayLike,
+    chunk: int = 16_384,
+    progress: Callable[[int, int], None] | None = None,
+) -> np.ndarray:
+    """
+    Number of equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
 
     Vectorized form of the certified count of ``solve/spectral.py``: the critical points of
     f come from the cubic s³ + p s² + q s + 1 (p = β̄/α, q = β/α) solved by Cardano for all
@@ -207,7 +251,7 @@ def classify_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = 16_384
     a, b, c = a.ravel(), b.ravel(), c.ravel()
     out = np.empty(a.size, dtype=np.int64)
     count = _count_fast
-    if (mod := kernels.for_batch("regions", a.size)) is not None:
+    if (mod := kernels.for_batch('regions', a.size)) is not None:
         a, b, c = (np.ascontiguousarray(v) for v in (a, b, c))
         count = partial(_count_compiled, mod.count_fast)
         chunk = max(chunk, 65_536)  # the compiled kernel holds no per-chunk temporaries
@@ -220,8 +264,10 @@ def classify_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = 16_384
 
 
 def _count_compiled(kernel: Any, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """``_count_fast``'s count by the compiled kernel (``kernels._regions_nb.count_fast``): the
-    same tests and thresholds; the rows it is not sure of go to the same exact ``_count_chunk``."""
+    """
+    ``_count_fast``'s count by the compiled kernel (``kernels._regions_nb.count_fast``): the
+    same tests and thresholds; the rows it is not sure of go to the same exact ``_count_chunk``.
+    """
     count = np.empty(a.size, dtype=np.int64)
     exact = np.empty(a.size, dtype=np.uint8)
     if kernel(a, b, c, count, exact):
@@ -238,11 +284,13 @@ _CLEAR_VALUE = 1e-7
 
 
 def _count_fast(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """``_count_chunk``'s count, about twice as fast for points with equilibria: Cardano's
+    """
+    ``_count_chunk``'s count, about twice as fast for points with equilibria: Cardano's
     roots unpolished (a critical value's error is second order in the critical point's), the
     cube root in polar form, sign changes of values known to be nonzero.  A row where any of
     that could matter — a root near the unit-circle threshold, a critical value within 1e-7
-    of zero (relative), the Cardano breakdown at tiny ρ — is counted by ``_count_chunk``."""
+    of zero (relative), the Cardano breakdown at tiny ρ — is counted by ``_count_chunk``.
+    """
     r2 = a * a + b * b + c * c
     rho2 = 26.0 / 3.0 - 2.0 * r2
     count = np.zeros(a.size, dtype=np.int64)
@@ -258,7 +306,7 @@ def _count_fast(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     idx = np.flatnonzero(live)
     if idx.size:
         F0l, F3l, Grl, Gil, hl = F0[idx], F3[idx], Gr[idx], Gi[idx], hyp[idx]
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide='ignore', invalid='ignore'):
             alpha = 1.5 * F3l
             beta = 0.5 * (Gil + 1j * Grl)
             p, q = np.conj(beta) / alpha, beta / alpha
@@ -272,14 +320,21 @@ def _count_fast(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
             s = Ck - (P[:, None] / 3.0) / Ck - p[:, None] / 3.0
         off = np.abs(np.abs(s) - 1.0)
         on = off < 1e-6
-        unsure = ((off > _CLEAR_CIRCLE[0]) & (off < _CLEAR_CIRCLE[1])).any(axis=1) | ~on.any(axis=1) | \
-            ~np.isfinite(off).all(axis=1)
+        unsure = (
+            ((off > _CLEAR_CIRCLE[0]) & (off < _CLEAR_CIRCLE[1])).any(axis=1)
+            | ~on.any(axis=1)
+            | ~np.isfinite(off).all(axis=1)
+        )
         theta = np.where(on, np.mod(0.5 * np.angle(s), np.pi), np.inf)
         theta.sort(axis=1)
         valid = np.isfinite(theta)
         t = np.where(valid, theta, 0.0)
         st = np.sin(t)
-        h = F3l[:, None] * st * (3.0 - 4.0 * st * st) - Grl[:, None] * np.cos(t) + Gil[:, None] * st
+        h = (
+            F3l[:, None] * st * (3.0 - 4.0 * st * st)
+            - Grl[:, None] * np.cos(t)
+            + Gil[:, None] * st
+        )
         h[:, 1] = np.where(valid[:, 1], h[:, 1], h[:, 0])
         h[:, 2] = np.where(valid[:, 2], h[:, 2], h[:, 1])
         seq = np.concatenate([F0l[:, None] + h, F0l[:, None] - h], axis=1)
@@ -306,12 +361,14 @@ def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     count = np.zeros(a.size, dtype=np.int64)
     # on the bound a²+b²+c² = 13/3 (to rounding) the circle is a point: a root iff F0 ≈ 0
     point = np.abs(rho2) <= RHO2_ROUNDING  # the rule of spectral.point_has_root, vectorized
-    count[point] = np.where(np.abs(F0[point]) <= FOLD_TOL * np.maximum(np.abs(F0[point]), 1.0), 4, 0)
+    count[point] = np.where(
+        np.abs(F0[point]) <= FOLD_TOL * np.maximum(np.abs(F0[point]), 1.0), 4, 0
+    )
     live = (rho2 > RHO2_ROUNDING) & (np.abs(F0) <= F3 + np.hypot(Gr, Gi) * (1 + 1e-12) + 1e-15)
     if not live.any():
         return count
     F0, F3, Gr, Gi = F0[live], F3[live], Gr[live], Gi[live]
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide='ignore', invalid='ignore'):
         alpha = 1.5 * F3
         beta = 0.5 * (Gi + 1j * Gr)
         p, q = np.conj(beta) / alpha, beta / alpha
@@ -354,8 +411,10 @@ def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 
 def root_theta(dcm_principal: np.ndarray) -> float:
-    """θ of the root of f that an equilibrium (DCM in principal axes) belongs to: the
-    diagonal of S = y yᵀ − 3 z zᵀ is −2/3 (1,1,1) + ρ (cos θ u + sin θ w)."""
+    """
+    θ of the root of f that an equilibrium (DCM in principal axes) belongs to: the
+    diagonal of S = y yᵀ − 3 z zᵀ is −2/3 (1,1,1) + ρ (cos θ u + sin θ w).
+    """
     y, z = dcm_principal[1], dcm_principal[2]
     d = y * y - 3.0 * z * z + 2.0 / 3.0
     u = (d[0] - d[1]) / math.sqrt(2.0)
@@ -379,14 +438,19 @@ def _fibonacci_sphere(n: int) -> np.ndarray:
     i = np.arange(n) + 0.5
     phi = np.arccos(1.0 - 2.0 * i / n)
     theta = math.pi * (1.0 + math.sqrt(5.0)) * i
-    return np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], axis=1)
+    return np.stack(
+        [np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], axis=1
+    )
 
 
 _DIRECTIONS = _fibonacci_sphere(512)
 
 
-def boundary_distance(a: float, b: float, c: float, near: float = 0.02, limit: float = 0.25) -> float:
-    """Distance (dimensionless) to the nearest region boundary, ∞ if none within ``limit``.
+def boundary_distance(
+    a: float, b: float, c: float, near: float = 0.02, limit: float = 0.25
+) -> float:
+    """
+    Distance (dimensionless) to the nearest region boundary, ∞ if none within ``limit``.
 
     The minimum of (i) ``fold_distance`` (projection onto the folds of the existing critical
     points: exact to first order and beyond) and (ii) a sampled search for any change of the
@@ -394,7 +458,9 @@ def boundary_distance(a: float, b: float, c: float, near: float = 0.02, limit: f
     512 directions each (``classify_batch``) — this catches boundaries where new equilibria
     are born, as an upper bound at the shell radius.  NaN beyond the bound 13/3.
     """
-    d = fold_distance(a, b, c, limit=limit, axis_fallback=False)  # the shells below cover that case
+    d = fold_distance(
+        a, b, c, limit=limit, axis_fallback=False
+    )  # the shells below cover that case
     if math.isnan(d) or d == 0.0:
         return d
     n0 = int(classify_batch(a, b, c))
@@ -402,8 +468,12 @@ def boundary_distance(a: float, b: float, c: float, near: float = 0.02, limit: f
     if radii and radii[-1] < limit:
         radii.append(limit)
     p = np.array([a, b, c])
-    pts = (p[None, None, :] + np.asarray(radii)[:, None, None] * _DIRECTIONS[None, :, :]).reshape(-1, 3)
-    changed = (classify_batch(pts[:, 0], pts[:, 1], pts[:, 2]) != n0).reshape(len(radii), -1).any(axis=1)
+    pts = (p[None, None, :] + np.asarray(radii)[:, None, None] * _DIRECTIONS[None, :, :]).reshape(
+        -1, 3
+    )
+    changed = (
+        (classify_batch(pts[:, 0], pts[:, 1], pts[:, 2]) != n0).reshape(len(radii), -1).any(axis=1)
+    )
     if changed.any():
         d = min(d, radii[int(np.argmax(changed))])
     return d

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Linear stability of the relative equilibria, with optional damping (seed 000 §1, §4).
+"""
+Linear stability of the relative equilibria, with optional damping (seed 000 §1, §4).
 
 Equations of motion (body axes, SI units), seed 000 (1.2)–(1.3) in coordinate-free form
 plus a damping torque on the motion relative to the orbital frame:
@@ -46,12 +47,12 @@ of the undamped system (an all-imaginary spectrum has an even polynomial).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 import enum
 import functools
-import math
-from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any, TypeAlias, cast
+import math
+from typing import Any, cast, TYPE_CHECKING, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -61,11 +62,14 @@ from .attitude import skew
 from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: F401 (_charpoly: the reference)
 from .environment import TidalEnvironment
 from .stability_error import entry_error, equilibrium_offset
-from .verdicts import ENTRY_ROUNDING, EPS, decide, mirror_partners
+from .verdicts import decide, ENTRY_ROUNDING, EPS, mirror_partners
 
 if TYPE_CHECKING:
     from .solve.result import EquilibriumSolution, StabilitySource
-    DampingLike: TypeAlias = "DampingModel | float | np.ndarray | None"  # what DampingModel.of takes
+
+    DampingLike: TypeAlias = (
+        'DampingModel | float | np.ndarray | None'  # what DampingModel.of takes
+    )
 
 #: Default half-width of the "imaginary axis" band, relative to ω0.
 DEFAULT_TOL = 1e-9
@@ -74,15 +78,20 @@ DAMPING_RTOL = 1e-12
 
 
 class Verdict(str, enum.Enum):
-    ASYMPTOTICALLY_STABLE = "asymptotically_stable"
-    MARGINAL = "marginal"
-    UNSTABLE = "unstable"
+    ASYMPTOTICALLY_STABLE = 'asymptotically_stable'
+    MARGINAL = 'marginal'
+    UNSTABLE = 'unstable'
     #: rounding could decide it (the error bound straddles an edge of the band): never a target
-    UNDECIDED = "undecided"
+    UNDECIDED = 'undecided'
 
 
 #: ``verdicts`` codes → Verdict
-VERDICT_OF_CODE = (Verdict.ASYMPTOTICALLY_STABLE, Verdict.MARGINAL, Verdict.UNSTABLE, Verdict.UNDECIDED)
+VERDICT_OF_CODE = (
+    Verdict.ASYMPTOTICALLY_STABLE,
+    Verdict.MARGINAL,
+    Verdict.UNSTABLE,
+    Verdict.UNDECIDED,
+)
 #: mirror pairs decided in higher precision per assessment, at most (~0.1–0.3 s each)
 DEFAULT_ESCALATE = 4
 
@@ -98,18 +107,20 @@ class DampingModel:
         if D.ndim == 0:
             D = float(D) * np.eye(3)
         if D.shape != (3, 3):
-            raise InvalidDamping(f"damping must be a scalar or a 3x3 matrix, got shape {D.shape}")
+            raise InvalidDamping(f'damping must be a scalar or a 3x3 matrix, got shape {D.shape}')
         if not np.all(np.isfinite(D)):
-            raise InvalidDamping("damping has non-finite entries")
+            raise InvalidDamping('damping has non-finite entries')
         scale = float(np.max(np.abs(D)))
         if not np.allclose(D, D.T, rtol=0.0, atol=DAMPING_RTOL * scale):
-            raise InvalidDamping("damping matrix must be symmetric")
+            raise InvalidDamping('damping matrix must be symmetric')
         D = 0.5 * (D + D.T)
         if scale > 0.0 and float(np.linalg.eigvalsh(D)[0]) < -DAMPING_RTOL * scale:
-            raise InvalidDamping(f"damping matrix must be positive semidefinite (eigenvalues "
-                                 f"{np.linalg.eigvalsh(D).tolist()})")
+            raise InvalidDamping(
+                f'damping matrix must be positive semidefinite (eigenvalues '
+                f'{np.linalg.eigvalsh(D).tolist()})'
+            )
         D.setflags(write=False)
-        object.__setattr__(self, "matrix", D)
+        object.__setattr__(self, 'matrix', D)
 
     @classmethod
     def of(cls, damping: DampingModel | float | np.ndarray | None) -> DampingModel:
@@ -122,7 +133,7 @@ class DampingModel:
                 model = object.__new__(cls)
                 D = d * np.eye(3)
                 D.setflags(write=False)
-                object.__setattr__(model, "matrix", D)
+                object.__setattr__(model, 'matrix', D)
                 return model
         return cls(np.zeros((3, 3)) if damping is None else np.asarray(damping, dtype=float))
 
@@ -140,7 +151,8 @@ def verdict_of(max_real_part_normalized: float, tol: float = DEFAULT_TOL) -> Ver
 
 @dataclass(slots=True, eq=False)
 class StabilityResult:
-    """Linear stability of one equilibrium.
+    """
+    Linear stability of one equilibrium.
 
     ``eigenvalues`` (1/s) of the damped linearization, sorted by decreasing real part;
     ``eigenvalues_normalized`` = eigenvalues / ω0.  ``charpoly`` = a0..a6 of the monic
@@ -163,31 +175,37 @@ class StabilityResult:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-friendly (the CLI's per-equilibrium ``stability`` object)."""
-        return {"verdict": self.verdict.value, "max_real_part_per_s": self.max_real_part,
-                "max_real_part_per_w0": self.max_real_part_normalized,
-                "max_real_part_interval_per_w0": list(self.max_real_part_interval),
-                "eigenvalues_per_w0": [[float(e.real), float(e.imag)] for e in self.eigenvalues_normalized],
-                "charpoly_undamped": self.charpoly.tolist()}
+        return {
+            'verdict': self.verdict.value,
+            'max_real_part_per_s': self.max_real_part,
+            'max_real_part_per_w0': self.max_real_part_normalized,
+            'max_real_part_interval_per_w0': list(self.max_real_part_interval),
+            'eigenvalues_per_w0': [
+                [float(e.real), float(e.imag)] for e in self.eigenvalues_normalized
+            ],
+            'charpoly_undamped': self.charpoly.tolist(),
+        }
 
 
 # --------------------------------------------------------------------------- helpers
+
 
 def _as_stack(dcm: ArrayLike) -> tuple[np.ndarray, bool]:
     R = np.asarray(dcm, dtype=float)
     if R.shape == (3, 3):
         return R[None], True
     if R.ndim != 3 or R.shape[1:] != (3, 3):
-        raise ValueError(f"dcm must have shape (3, 3) or (n, 3, 3), got {R.shape}")
+        raise ValueError(f'dcm must have shape (3, 3) or (n, 3, 3), got {R.shape}')
     return R, False
 
 
 def _inertia(inertia: ArrayLike) -> np.ndarray:
     J = np.asarray(inertia, dtype=float)
     if J.shape != (3, 3) or not np.all(np.isfinite(J)):
-        raise InvalidInertia("inertia must be a finite 3x3 tensor")
+        raise InvalidInertia('inertia must be a finite 3x3 tensor')
     J = 0.5 * J + 0.5 * J.T
     if not np.all(np.isfinite(J)):
-        raise InvalidInertia("inertia out of range (its symmetrized tensor is not finite)")
+        raise InvalidInertia('inertia out of range (its symmetrized tensor is not finite)')
     return J
 
 
@@ -198,14 +216,14 @@ _INERTIA_CACHE_MAX = 64
 def _inertia_and_inverse(inertia: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """(J symmetrized, J⁻¹), memoized on the tensor's bytes (a node re-assesses one spacecraft)."""
     J = np.asarray(inertia, dtype=float)
-    key = J.tobytes() if J.shape == (3, 3) else b""
+    key = J.tobytes() if J.shape == (3, 3) else b''
     hit = _INERTIA_CACHE.get(key)
     if hit is not None:
         return hit
     J = _inertia(J)
     Jinv = np.linalg.inv(J)
     if not np.all(np.isfinite(Jinv)):
-        raise InvalidInertia("inertia out of range (its inverse is not finite)")
+        raise InvalidInertia('inertia out of range (its inverse is not finite)')
     if len(_INERTIA_CACHE) >= _INERTIA_CACHE_MAX:
         _INERTIA_CACHE.clear()
     J.setflags(write=False)
@@ -214,9 +232,11 @@ def _inertia_and_inverse(inertia: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     return J, Jinv
 
 
-def _scaled_blocks(J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndarray | None
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Blocks of A/ω0 in (δφ, δΩ = δω/ω0), τ = ω0 t; Dhat = D/ω0 (kg·m²) or None.
+def _scaled_blocks(
+    J: np.ndarray, Jinv: np.ndarray, R: np.ndarray, Dhat: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """
+    Blocks of A/ω0 in (δφ, δΩ = δω/ω0), τ = ω0 t; Dhat = D/ω0 (kg·m²) or None.
 
     Returns (A_pp, A_wp, A_ww) of the damped system (A_pφ-ω block is I), then the
     undamped (A_wp_u, A_ww_u) and [y]×.
@@ -244,9 +264,16 @@ def _assemble(A_pp: np.ndarray, A_wp: np.ndarray, A_ww: np.ndarray) -> np.ndarra
 
 # --------------------------------------------------------------------------- public API
 
-def linearize(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, dcm: ArrayLike, damping: DampingLike = None
-              ) -> np.ndarray:
-    """State matrix A (SI: δφ in rad, δω in rad/s, time in s) at one or a stack of equilibria.
+
+def linearize(
+    inertia: ArrayLike,
+    torque: ArrayLike,
+    mean_motion: float,
+    dcm: ArrayLike,
+    damping: DampingLike = None,
+) -> np.ndarray:
+    """
+    State matrix A (SI: δφ in rad, δω in rad/s, time in s) at one or a stack of equilibria.
 
     ``inertia`` (3x3, kg·m²) and ``dcm`` (rows X, Y, Z in the same axes) share one frame;
     ``torque`` (N·m) enters only through the equilibrium and is not used by the formula
@@ -258,7 +285,9 @@ def linearize(inertia: ArrayLike, torque: ArrayLike, mean_motion: float, dcm: Ar
     J = _inertia(inertia)
     R, single = _as_stack(dcm)
     D = DampingModel.of(damping)
-    A_pp, A_wp, A_ww = _scaled_blocks(J, np.linalg.inv(J), R, None if D.is_zero else D.matrix / w0)[:3]
+    A_pp, A_wp, A_ww = _scaled_blocks(
+        J, np.linalg.inv(J), R, None if D.is_zero else D.matrix / w0
+    )[:3]
     A = _assemble(w0 * A_pp, (w0 * w0) * A_wp, w0 * A_ww)
     return A[0] if single else A
 
@@ -282,8 +311,10 @@ class StabilityBatch:
 
     @cached_property
     def charpoly(self) -> np.ndarray:
-        """(n, 7) a0..a6 of the undamped characteristic polynomial, computed on first use
-        (the node never needs it; reports do)."""
+        """
+        (n, 7) a0..a6 of the undamped characteristic polynomial, computed on first use
+        (the node never needs it; reports do).
+        """
         A = _assemble(*self.undamped) if isinstance(self.undamped, tuple) else self.undamped
         cp = _charpoly_fast(A) if len(A) else np.empty((0, 7))
         return cp if self.back is None else cp[self.back]
@@ -303,27 +334,48 @@ class StabilityBatch:
         mr = self.max_real_part_normalized
         cp = self.charpoly
         n = len(ev)
-        iv = [tuple(r) for r in self.interval.tolist()] if self.interval is not None else [(math.nan, math.nan)] * n
-        return [StabilityResult(*fields) for fields in
-                zip(range(n), list(evs), list(ev), (mr * w0).tolist(), mr.tolist(), list(cp), self.verdicts, iv)]
+        iv = (
+            [tuple(r) for r in self.interval.tolist()]
+            if self.interval is not None
+            else [(math.nan, math.nan)] * n
+        )
+        return [
+            StabilityResult(*fields)
+            for fields in zip(
+                range(n),
+                list(evs),
+                list(ev),
+                (mr * w0).tolist(),
+                mr.tolist(),
+                list(cp),
+                self.verdicts,
+                iv,
+            )
+        ]
 
 
 #: Representative of each member of a sign quadruple (see ``assess_batch``), tiled.
 _QUADRUPLE_REP = np.tile(np.array([0, 1, 0, 1]), 6)
 
 
-def _source(source: StabilitySource, inertia: ArrayLike | None, mean_motion: float | None
-            ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+def _source(
+    source: StabilitySource, inertia: ArrayLike | None, mean_motion: float | None
+) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
     """(J, J⁻¹, ω0, dcm stack) from a DimensionalSolution, an EquilibriumSet or DCMs."""
-    sc = getattr(source, "spacecraft", None)
+    sc = getattr(source, 'spacecraft', None)
     if sc is not None:  # DimensionalSolution (or GyrostatSolution: an EquilibriumSolution)
-        sol = cast("EquilibriumSolution", source)
-        return (*_inertia_and_inverse(sc.inertia), float(sol.mean_motion),
-                np.asarray(sol.equilibria.dcm, float))
+        sol = cast('EquilibriumSolution', source)
+        return (
+            *_inertia_and_inverse(sc.inertia),
+            float(sol.mean_motion),
+            np.asarray(sol.equilibria.dcm, float),
+        )
     if inertia is None or mean_motion is None:
-        raise ValueError("inertia (in the DCMs' frame) and mean_motion are needed unless a DimensionalSolution "
-                         "is given")
-    dcm = getattr(source, "dcm", source)
+        raise ValueError(
+            "inertia (in the DCMs' frame) and mean_motion are needed unless a DimensionalSolution "
+            'is given'
+        )
+    dcm = getattr(source, 'dcm', source)
     R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
     return (*_inertia_and_inverse(inertia), float(mean_motion), R)
 
@@ -335,17 +387,30 @@ def _circular(mean_motion: float) -> TidalEnvironment:
 
 
 def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> None:
-    """The linearization (units of ω0) must be finite: with inertia and ω0 validated, only a
-    damping D out of proportion (D/(ω0·J) overflowing) can make it not so."""
+    """
+    The linearization (units of ω0) must be finite: with inertia and ω0 validated, only a
+    damping D out of proportion (D/(ω0·J) overflowing) can make it not so.
+    """
     if not np.all(np.isfinite(A)):
-        raise InvalidDamping(f"damping up to {float(np.max(np.abs(D.matrix))):.3g} N·m·s is out of range for this "
-                             f"spacecraft and ω0 = {w0:.3g} rad/s: D/(ω0·J) overflows the linearization")
+        raise InvalidDamping(
+            f'damping up to {float(np.max(np.abs(D.matrix))):.3g} N·m·s is out of range for this '
+            f'spacecraft and ω0 = {w0:.3g} rad/s: D/(ω0·J) overflows the linearization'
+        )
 
 
-def assess_batch(source: StabilitySource, damping: DampingLike = None, *, inertia: ArrayLike | None = None,
-                 mean_motion: float | None = None, tol: float = DEFAULT_TOL, quadruples: bool | None = None,
-                 torque: ArrayLike | None = None, escalate: int = DEFAULT_ESCALATE) -> StabilityBatch:
-    """Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
+def assess_batch(
+    source: StabilitySource,
+    damping: DampingLike = None,
+    *,
+    inertia: ArrayLike | None = None,
+    mean_motion: float | None = None,
+    tol: float = DEFAULT_TOL,
+    quadruples: bool | None = None,
+    torque: ArrayLike | None = None,
+    escalate: int = DEFAULT_ESCALATE,
+) -> StabilityBatch:
+    """
+    Vectorized stability of every equilibrium of ``source`` (see :func:`assess`).
 
     ``quadruples``: the stack is made of the solver's sign quadruples (y, z), (−y, z),
     (y, −z), (−y, −z), so members 2, 3 share the matrices of 0, 1 and the pairs need not be
@@ -355,30 +420,44 @@ def assess_batch(source: StabilitySource, damping: DampingLike = None, *, inerti
     equilibria to a residual of a few ε of the torque balance's terms).  ``escalate``: at most
     this many undecided mirror pairs are decided in higher precision (``stability_mp``).
     """
-    if torque is None and getattr(source, "spacecraft", None) is not None:
-        torque = cast("EquilibriumSolution", source).torque_body
+    if torque is None and getattr(source, 'spacecraft', None) is not None:
+        torque = cast('EquilibriumSolution', source).torque_body
     J, Jinv, w0, R = _source(source, inertia, mean_motion)
     n = R.shape[0]
     if n == 0:
         return StabilityBatch(w0, np.empty((0, 6), complex), np.empty(0), (), np.empty((0, 6, 6)))
     D = DampingModel.of(damping)
     if quadruples is None:
-        eq = getattr(source, "equilibria", source)
-        quadruples = bool(getattr(eq, "quadruples", False))
-    rep = _QUADRUPLE_REP[:n] + np.repeat(np.arange(0, n, 4), 4)[:n] if quadruples and n % 4 == 0 \
+        eq = getattr(source, 'equilibria', source)
+        quadruples = bool(getattr(eq, 'quadruples', False))
+    rep = (
+        _QUADRUPLE_REP[:n] + np.repeat(np.arange(0, n, 4), 4)[:n]
+        if quadruples and n % 4 == 0
         else _pair_representatives(R)
+    )
     first = rep == np.arange(n)
     uniq = np.flatnonzero(first)
     Ru = R[uniq]
-    with np.errstate(over="ignore", invalid="ignore"):  # checked just below, with the reason
-        A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(J, Jinv, Ru, None if D.is_zero else D.matrix / w0)
+    with np.errstate(over='ignore', invalid='ignore'):  # checked just below, with the reason
+        A_pp, A_wp, A_ww, A_wp_u, A_ww_u, Sy = _scaled_blocks(
+            J, Jinv, Ru, None if D.is_zero else D.matrix / w0
+        )
         A = _assemble(A_pp, A_wp, A_ww)
     _check_finite_state_matrix(A, D, w0)
     undamped = A if D.is_zero else (A_pp, A_wp_u, A_ww_u)  # assembled only if a0..a6 are asked for
     env = _circular(w0)
     offset, smin = equilibrium_offset(env, J, None, torque, Ru)
-    if torque is None:  # no torque to check the balance against: a residual of a few ε of its terms
-        offset = ENTRY_ROUNDING * EPS * (1.0 + 4.0 * float(np.abs(J).sum())) * w0 * w0 / np.maximum(smin, 0.0)
+    if (
+        torque is None
+    ):  # no torque to check the balance against: a residual of a few ε of its terms
+        offset = (
+            ENTRY_ROUNDING
+            * EPS
+            * (1.0 + 4.0 * float(np.abs(J).sum()))
+            * w0
+            * w0
+            / np.maximum(smin, 0.0)
+        )
         offset[~np.isfinite(offset)] = np.inf
     Dm = None if D.is_zero else D.matrix
     F = entry_error(J, Jinv, w0, env.tidal, None, Dm, offset)
@@ -387,24 +466,36 @@ def assess_batch(source: StabilitySource, damping: DampingLike = None, *, inerti
 
     def escalate_one(i: int) -> tuple[float, float] | None:
         from .stability_mp import max_real_part_interval_mp
-        return max_real_part_interval_mp(env, J, None, torque, Dm, Ru[i], float(smin[i]), float(np.abs(A[i]).max()))
+
+        return max_real_part_interval_mp(
+            env, J, None, torque, Dm, Ru[i], float(smin[i]), float(np.abs(A[i]).max())
+        )
 
     try:
         ev, lo, hi, codes = decide(A, F, partner, tol, escalate_one, escalate)
     except np.linalg.LinAlgError as err:
-        raise SolverError(f"eigenvalues of the linearization did not converge: {err}") from None
+        raise SolverError(f'eigenvalues of the linearization did not converge: {err}') from None
     back = None
     if len(uniq) < n:
         back = (np.cumsum(first) - 1)[rep]
         ev, lo, hi, codes = ev[back], lo[back], hi[back], codes[back]
     mr = ev[:, 0].real
     verdicts = tuple(VERDICT_OF_CODE[c] for c in codes.tolist())
-    return StabilityBatch(w0, ev, mr, verdicts, undamped, back, interval=np.stack((lo, hi), axis=1))
+    return StabilityBatch(
+        w0, ev, mr, verdicts, undamped, back, interval=np.stack((lo, hi), axis=1)
+    )
 
 
-def assess(source: StabilitySource, damping: DampingLike = None, *, inertia: ArrayLike | None = None,
-           mean_motion: float | None = None, tol: float = DEFAULT_TOL) -> list[StabilityResult]:
-    """Stability of every equilibrium, one :class:`StabilityResult` each (same order).
+def assess(
+    source: StabilitySource,
+    damping: DampingLike = None,
+    *,
+    inertia: ArrayLike | None = None,
+    mean_motion: float | None = None,
+    tol: float = DEFAULT_TOL,
+) -> list[StabilityResult]:
+    """
+    Stability of every equilibrium, one :class:`StabilityResult` each (same order).
 
     ``source``: a ``DimensionalSolution`` (inertia, ω0 and body-frame DCMs taken from it),
     or an ``EquilibriumSet`` / array of DCMs together with ``inertia`` in the DCMs' frame
@@ -412,8 +503,22 @@ def assess(source: StabilitySource, damping: DampingLike = None, *, inertia: Arr
     ``damping``: None, a scalar D (N·m·s, D·I) or a 3x3 matrix / :class:`DampingModel` in
     the DCMs' frame.  One ``np.linalg.eigvals`` call over the (n, 6, 6) stack.
     """
-    return assess_batch(source, damping, inertia=inertia, mean_motion=mean_motion, tol=tol).results()
+    return assess_batch(
+        source, damping, inertia=inertia, mean_motion=mean_motion, tol=tol
+    ).results()
 
 
-__all__ = ["DEFAULT_ESCALATE", "DEFAULT_TOL", "VERDICT_OF_CODE", "DampingModel", "InvalidDamping", "StabilityBatch",
-           "StabilityResult", "Verdict", "assess", "assess_batch", "linearize", "verdict_of"]
+__all__ = [
+    'DEFAULT_ESCALATE',
+    'DEFAULT_TOL',
+    'VERDICT_OF_CODE',
+    'DampingModel',
+    'InvalidDamping',
+    'StabilityBatch',
+    'StabilityResult',
+    'Verdict',
+    'assess',
+    'assess_batch',
+    'linearize',
+    'verdict_of',
+]

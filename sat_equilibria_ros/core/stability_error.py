@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""How wrong can a computed state matrix be?  The element-wise error bound that
+"""
+How wrong can a computed state matrix be?  The element-wise error bound that
 ``verdicts.eigen_bounds`` needs, for the linearization of ``stability.py`` and
 ``gyrostat/stability.py`` in units of ω0 (issue 17):
 
@@ -39,15 +40,23 @@ from .verdicts import ENTRY_ROUNDING, EPS
 
 
 def _norm(M: ArrayLike) -> float:
-    """Frobenius norm: an upper bound of the spectral norm (every bound here stays valid), and
-    cheap (no SVD)."""
+    """
+    Frobenius norm: an upper bound of the spectral norm (every bound here stays valid), and
+    cheap (no SVD).
+    """
     a = np.asarray(M, dtype=float)
     return float(np.sqrt(np.sum(a * a)))
 
 
-def equilibrium_offset(environment: TidalEnvironment, inertia: ArrayLike, rotor_momentum: ArrayLike | None,
-                       torque: ArrayLike | None, dcm: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """(δφ, σ_min): δφ (rad, shape (n,)) ≥ the distance of each attitude ``dcm`` (n, 3, 3)
+def equilibrium_offset(
+    environment: TidalEnvironment,
+    inertia: ArrayLike,
+    rotor_momentum: ArrayLike | None,
+    torque: ArrayLike | None,
+    dcm: ArrayLike,
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    (δφ, σ_min): δφ (rad, shape (n,)) ≥ the distance of each attitude ``dcm`` (n, 3, 3)
     from the true equilibrium of the torque balance, to first order (module docstring), ∞
     where the stiffness is singular to working precision; σ_min (N·m/rad) a lower bound of
     the stiffness's smallest singular value.
@@ -67,7 +76,7 @@ def equilibrium_offset(environment: TidalEnvironment, inertia: ArrayLike, rotor_
     T = np.zeros(3) if torque is None else np.asarray(torque, dtype=float)
     env = environment
     w0 = env.mean_motion
-    with np.errstate(all="ignore"):
+    with np.errstate(all='ignore'):
         r = env.equilibrium_residual(R, J, k, T)  # (n, 3)
         nJ = _norm(J)
         terms = w0 * w0 * nJ * (1.0 + 6.0 * _norm(env.tidal)) + w0 * _norm(k) + _norm(T)
@@ -81,10 +90,16 @@ def equilibrium_offset(environment: TidalEnvironment, inertia: ArrayLike, rotor_
     return off, smin
 
 
-def stiffness(environment: TidalEnvironment, inertia: ArrayLike, rotor_momentum: ArrayLike | None, dcm: ArrayLike
-              ) -> np.ndarray:
-    """K = ∂r/∂φ (n, 3, 3), N·m/rad, of the torque balance r (``equilibrium_residual``) at the
-    attitudes ``dcm`` (n, 3, 3) under R = R0 exp([φ]×) (``equilibrium_offset``'s formula)."""
+def stiffness(
+    environment: TidalEnvironment,
+    inertia: ArrayLike,
+    rotor_momentum: ArrayLike | None,
+    dcm: ArrayLike,
+) -> np.ndarray:
+    """
+    K = ∂r/∂φ (n, 3, 3), N·m/rad, of the torque balance r (``equilibrium_residual``) at the
+    attitudes ``dcm`` (n, 3, 3) under R = R0 exp([φ]×) (``equilibrium_offset``'s formula).
+    """
     R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
     J = np.asarray(inertia, dtype=float)
     k = np.zeros(3) if rotor_momentum is None else np.asarray(rotor_momentum, dtype=float)
@@ -106,7 +121,7 @@ _TIDAL_EIG: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
 
 def _tidal_eig(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """eigh of the tidal tensor, memoized (one environment per node)."""
+    """Eigh of the tidal tensor, memoized (one environment per node)."""
     key = np.asarray(H, dtype=float).tobytes()
     hit = _TIDAL_EIG.get(key)
     if hit is None:
@@ -116,12 +131,21 @@ def _tidal_eig(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return hit
 
 
-def entry_error(inertia: ArrayLike, inertia_inverse: ArrayLike, mean_motion: float, tidal: ArrayLike,
-                rotor_momentum: ArrayLike | None, damping_matrix: ArrayLike | None,
-                offset: np.ndarray, eps: float = EPS) -> np.ndarray:
-    """Element-wise bound (n, 6, 6) on the error of A/ω0 (module docstring) for the
+def entry_error(
+    inertia: ArrayLike,
+    inertia_inverse: ArrayLike,
+    mean_motion: float,
+    tidal: ArrayLike,
+    rotor_momentum: ArrayLike | None,
+    damping_matrix: ArrayLike | None,
+    offset: np.ndarray,
+    eps: float = EPS,
+) -> np.ndarray:
+    """
+    Element-wise bound (n, 6, 6) on the error of A/ω0 (module docstring) for the
     equilibria whose offsets δφ are ``offset`` (n,); ``eps`` the unit roundoff of the
-    arithmetic the entries were formed in (0: offsets only)."""
+    arithmetic the entries were formed in (0: offsets only).
+    """
     nJ = _norm(inertia)
     nJi = _norm(inertia_inverse)
     w0 = float(mean_motion)
@@ -140,4 +164,4 @@ def entry_error(inertia: ArrayLike, inertia_inverse: ArrayLike, mean_motion: flo
     return F
 
 
-__all__ = ["entry_error", "equilibrium_offset", "stiffness"]
+__all__ = ['entry_error', 'equilibrium_offset', 'stiffness']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Damped linear stability of one chosen equilibrium each for N spacecraft at once: the
+"""
+Damped linear stability of one chosen equilibrium each for N spacecraft at once: the
 linearization of ``stability.py`` (its module docstring: the equations, the units of ω0, the
 verdict rule) with a different inertia, orbital rate, damping and attitude per row, and one
 batched eigen-decomposition over the (N, 6, 6) stack.  Row i's eigenvalues equal those of
@@ -19,13 +20,13 @@ from numpy.typing import ArrayLike
 
 from ..errors import SolverError
 from .attitude import skew
-from .stability import DEFAULT_TOL, VERDICT_OF_CODE, Verdict
+from .stability import DEFAULT_TOL, Verdict, VERDICT_OF_CODE
 from .verdicts import (
     CODE_UNDECIDED,
     CODE_UNSTABLE,
+    eigen_bounds,
     ENTRY_ROUNDING,
     EPS,
-    eigen_bounds,
     real_part_interval,
     verdict_codes,
 )
@@ -36,10 +37,12 @@ VERDICTS = VERDICT_OF_CODE
 
 @dataclass(frozen=True, eq=False)
 class ManyStability:
-    """Per row: the largest Re λ/ω0 of the damped linearization and the verdict code
+    """
+    Per row: the largest Re λ/ω0 of the damped linearization and the verdict code
     (0 asymptotically stable, 1 marginal, 2 unstable, 3 undecided — rounding could decide it,
     never counted as stable: ``VERDICTS``), decided on the interval that bounds the rounding
-    (``verdicts``)."""
+    (``verdicts``).
+    """
 
     max_real_part_normalized: np.ndarray
     code: np.ndarray
@@ -63,13 +66,20 @@ def _rows(v: ArrayLike, n: int, shape: tuple[int, ...]) -> np.ndarray:
     return np.ascontiguousarray(out)
 
 
-def assess_many(inertia: ArrayLike, mean_motion: ArrayLike, dcm: ArrayLike, damping: ArrayLike | None = None,
-                tol: float = DEFAULT_TOL) -> ManyStability:
-    """Stability of the equilibrium ``dcm[i]`` of spacecraft i, for all i at once.
+def assess_many(
+    inertia: ArrayLike,
+    mean_motion: ArrayLike,
+    dcm: ArrayLike,
+    damping: ArrayLike | None = None,
+    tol: float = DEFAULT_TOL,
+) -> ManyStability:
+    """
+    Stability of the equilibrium ``dcm[i]`` of spacecraft i, for all i at once.
 
     ``inertia`` (N, 3, 3) kg·m² and ``dcm`` (N, 3, 3) (rows orbital X, Y, Z) in the same body
     axes; ``mean_motion`` (N,) rad/s; ``damping`` None, (N,) N·m·s (D·I) or (N, 3, 3) N·m·s in
-    body axes.  The inputs are taken as valid (``uncertainty`` checks them per sample)."""
+    body axes.  The inputs are taken as valid (``uncertainty`` checks them per sample).
+    """
     R = np.asarray(dcm, dtype=float)
     n = R.shape[0]
     if n == 0:
@@ -79,7 +89,7 @@ def assess_many(inertia: ArrayLike, mean_motion: ArrayLike, dcm: ArrayLike, damp
     Jinv = np.linalg.inv(J)
     w0 = _rows(mean_motion, n, ())
     y, z = R[:, 1, :], R[:, 2, :]
-    Jy, Jz = np.einsum("nij,nj->ni", J, y), np.einsum("nij,nj->ni", J, z)
+    Jy, Jz = np.einsum('nij,nj->ni', J, y), np.einsum('nij,nj->ni', J, z)
     Sy, Sz, SJy, SJz = skew(np.stack((y, z, Jy, Jz)))
     A = np.empty((n, 6, 6))
     A[:, :3, :3] = -Sy
@@ -96,7 +106,9 @@ def assess_many(inertia: ArrayLike, mean_motion: ArrayLike, dcm: ArrayLike, damp
     A[:, 3:, 3:] = A_ww
     finite = np.isfinite(A).all(axis=(1, 2))
     mr = np.full(n, np.nan)
-    code = np.full(n, CODE_UNSTABLE, dtype=np.int8)  # an overflowing linearization is never called stable
+    code = np.full(
+        n, CODE_UNSTABLE, dtype=np.int8
+    )  # an overflowing linearization is never called stable
     if finite.any():
         # the entries' rounding per row (stability_error's bound without the offset term: the
         # equilibria here come polished from the batch solver, residual a few ε)
@@ -112,7 +124,9 @@ def assess_many(inertia: ArrayLike, mean_motion: ArrayLike, dcm: ArrayLike, damp
         try:
             ev, b = eigen_bounds(A[finite], F)
         except np.linalg.LinAlgError as err:
-            raise SolverError(f"eigenvalues of the linearization did not converge: {err}") from None
+            raise SolverError(
+                f'eigenvalues of the linearization did not converge: {err}'
+            ) from None
         lo, hi = real_part_interval(ev, b)
         mr[finite] = ev[:, 0].real
         code[finite] = verdict_codes(lo, hi, tol)

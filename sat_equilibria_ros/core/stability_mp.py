@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Verdicts that double precision cannot decide, decided in higher precision (mpmath).
+"""
+Verdicts that double precision cannot decide, decided in higher precision (mpmath).
 
 Used for the few equilibria whose double-precision interval of the largest real part
 straddles an edge of the band (``verdicts``): typically a gyrostat with a rotor momentum so
@@ -23,7 +24,7 @@ applies the same verdict rule.  Cost: ~0.1–0.3 s per equilibrium (6×6 at 40�
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any, TYPE_CHECKING
 
 import mpmath
 import numpy as np
@@ -85,7 +86,9 @@ def _state_matrix(R: Any, J: Any, Jinv: Any, k: Any, H: Any, D: Any, w0: Any) ->
     Dh = D / w0
     Jy = J * mpmath.matrix(y)
     lower_left = Jinv * (3 * Kg + Dh * Sy)
-    lower_right = Jinv * ((_skew([Jy[0], Jy[1], Jy[2]]) - Sy * J) + _skew([c / w0 for c in k]) - Dh)
+    lower_right = Jinv * (
+        (_skew([Jy[0], Jy[1], Jy[2]]) - Sy * J) + _skew([c / w0 for c in k]) - Dh
+    )
     A = mpmath.zeros(6, 6)
     for i in range(3):
         for j in range(3):
@@ -96,13 +99,22 @@ def _state_matrix(R: Any, J: Any, Jinv: Any, k: Any, H: Any, D: Any, w0: Any) ->
     return A
 
 
-def max_real_part_interval_mp(environment: TidalEnvironment, inertia: ArrayLike, rotor_momentum: ArrayLike | None,
-                              torque: ArrayLike | None, damping_matrix: ArrayLike | None, dcm: ArrayLike,
-                              stiffness_smin: float, scale: float) -> tuple[float, float] | None:
-    """(lo, hi) of the largest Re λ/ω0 at the equilibrium near ``dcm`` (module docstring), or
+def max_real_part_interval_mp(
+    environment: TidalEnvironment,
+    inertia: ArrayLike,
+    rotor_momentum: ArrayLike | None,
+    torque: ArrayLike | None,
+    damping_matrix: ArrayLike | None,
+    dcm: ArrayLike,
+    stiffness_smin: float,
+    scale: float,
+) -> tuple[float, float] | None:
+    """
+    (lo, hi) of the largest Re λ/ω0 at the equilibrium near ``dcm`` (module docstring), or
     None when the polish does not converge.  ``stiffness_smin``: σ_min of the torque
     balance's Jacobian (N·m/rad, from double precision; it only scales the offset bound);
-    ``scale``: the largest entry of A/ω0 (sets the working precision)."""
+    ``scale``: the largest entry of A/ω0 (sets the working precision).
+    """
     dps = int(30 + max(0.0, math.log10(max(scale, 1.0))))
     with mpmath.workdps(dps):
         mpf = mpmath.mpf
@@ -110,7 +122,10 @@ def max_real_part_interval_mp(environment: TidalEnvironment, inertia: ArrayLike,
         J = mpmath.matrix(np.asarray(inertia, float).tolist())
         J = (J + J.T) / 2
         H = mpmath.matrix(np.asarray(environment.tidal, float).tolist())
-        k = [mpf(float(c)) for c in (np.zeros(3) if rotor_momentum is None else np.asarray(rotor_momentum, float))]
+        k = [
+            mpf(float(c))
+            for c in (np.zeros(3) if rotor_momentum is None else np.asarray(rotor_momentum, float))
+        ]
         T = [mpf(float(c)) for c in (np.zeros(3) if torque is None else np.asarray(torque, float))]
         Dm = np.zeros((3, 3)) if damping_matrix is None else np.asarray(damping_matrix, float)
         D = mpmath.matrix(Dm.tolist())
@@ -118,7 +133,9 @@ def max_real_part_interval_mp(environment: TidalEnvironment, inertia: ArrayLike,
         # R0 is orthonormal only to ~1e-16: re-orthonormalize it (polar factor, Newton's iteration)
         for _ in range(4):
             R0 = (R0 + mpmath.inverse(R0).T) / 2
-        size = float(w0 * w0 * mpmath.mnorm(J, 1) * 4 + w0 * sum(abs(c) for c in k) + sum(abs(c) for c in T))
+        size = float(
+            w0 * w0 * mpmath.mnorm(J, 1) * 4 + w0 * sum(abs(c) for c in k) + sum(abs(c) for c in T)
+        )
         phi = [mpf(0)] * 3
         h = mpf(10) ** (-dps // 3)
         target = size * 10.0 ** (-dps + 8)
@@ -149,9 +166,17 @@ def max_real_part_interval_mp(environment: TidalEnvironment, inertia: ArrayLike,
         offset = float(norm_r) / stiffness_smin if stiffness_smin > 0 else math.inf
         # the entry error of the polished attitude: the offset terms of stability_error (the
         # rounding terms there are double precision's, far above this precision's: dropped)
-        F = entry_error(np.asarray(inertia, float), np.linalg.inv(np.asarray(inertia, float)),
-                        float(w0), environment.tidal, rotor_momentum, Dm, np.array([offset]), eps=0.0)[0]
-        size_e = 60 * mpf(10) ** (-dps) * mpmath.mnorm(A, "f") + mpf(float(np.linalg.norm(F)))
+        F = entry_error(
+            np.asarray(inertia, float),
+            np.linalg.inv(np.asarray(inertia, float)),
+            float(w0),
+            environment.tidal,
+            rotor_momentum,
+            Dm,
+            np.array([offset]),
+            eps=0.0,
+        )[0]
+        size_e = 60 * mpf(10) ** (-dps) * mpmath.mnorm(A, 'f') + mpf(float(np.linalg.norm(F)))
         lo, hi = -math.inf, -math.inf
         for i in range(6):
             x = ER[:, i]
@@ -165,4 +190,4 @@ def max_real_part_interval_mp(environment: TidalEnvironment, inertia: ArrayLike,
         return lo, hi
 
 
-__all__ = ["max_real_part_interval_mp"]
+__all__ = ['max_real_part_interval_mp']

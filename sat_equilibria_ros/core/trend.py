@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Trend of a slowly drifting input: x(t) ≈ x0 + ẋ (t − t_ref), fitted by weighted least
+"""
+Trend of a slowly drifting input: x(t) ≈ x0 + ẋ (t − t_ref), fitted by weighted least
 squares over a sliding window of the node's clock, with its covariance (issue 21, item 1).
 
 Used for the disturbance torque (N·m, body axes, ``TorqueTrend``: dim 3, rate in N·m/s) and,
@@ -32,9 +33,9 @@ a clock jump back).
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass
+import math
 
 import numpy as np
 from numpy.typing import NDArray
@@ -59,18 +60,20 @@ NOISE_FLOOR_RTOL = 1e-9
 REFIT_FRACTION = 256
 
 #: results of ``LinearTrend.add``
-ACCEPTED = "accepted"
-SUSPECT = "suspect"      # held back: an outlier or the start of a step
-OUTLIER = "outlier"      # accepted; the suspect(s) before it were dropped as outliers
-STEP = "step"            # a step change: the window restarted from the suspects
+ACCEPTED = 'accepted'
+SUSPECT = 'suspect'  # held back: an outlier or the start of a step
+OUTLIER = 'outlier'  # accepted; the suspect(s) before it were dropped as outliers
+STEP = 'step'  # a step change: the window restarted from the suspects
 
 
 @dataclass(frozen=True, eq=False)
 class TrendEstimate:
-    """x(t) ≈ value + rate · (t − t_ref_s): ``value`` (dim,) at ``t_ref_s`` (s, the newest
+    """
+    x(t) ≈ value + rate · (t − t_ref_s): ``value`` (dim,) at ``t_ref_s`` (s, the newest
     sample), ``rate`` (dim,) per second, ``covariance`` (2·dim, 2·dim) of (value, rate),
     ``noise_covariance`` (dim, dim) of one unit-weight sample, ``n_samples`` fitted over
-    ``span_s`` seconds, ``dof`` = n − 2."""
+    ``span_s`` seconds, ``dof`` = n − 2.
+    """
 
     t_ref_s: float
     value: FloatArray
@@ -90,40 +93,53 @@ class TrendEstimate:
         return self.value + self.rate * (float(t_s) - self.t_ref_s)
 
     def shifted(self, t_ref_s: float) -> TrendEstimate:
-        """The same line referred to ``t_ref_s``: value' = value + rate · Δt, covariance
-        through [[I, Δt I], [0, I]]."""
+        """
+        The same line referred to ``t_ref_s``: value' = value + rate · Δt, covariance
+        through [[I, Δt I], [0, I]].
+        """
         dt = float(t_ref_s) - self.t_ref_s
         n = self.dim
         J = np.eye(2 * n)
         J[:n, n:] = dt * np.eye(n)
-        return TrendEstimate(float(t_ref_s), self.at(t_ref_s), self.rate.copy(), J @ self.covariance @ J.T,
-                             self.noise_covariance, self.n_samples, self.span_s, self.dof)
+        return TrendEstimate(
+            float(t_ref_s),
+            self.at(t_ref_s),
+            self.rate.copy(),
+            J @ self.covariance @ J.T,
+            self.noise_covariance,
+            self.n_samples,
+            self.span_s,
+            self.dof,
+        )
 
 
-def fit_trend(t_s: FloatArray, x: FloatArray, weights: FloatArray | None = None,
-              t_ref_s: float | None = None) -> TrendEstimate:
-    """Weighted least-squares line through samples ``x`` (n, dim) at times ``t_s`` (n,) (module
+def fit_trend(
+    t_s: FloatArray, x: FloatArray, weights: FloatArray | None = None, t_ref_s: float | None = None
+) -> TrendEstimate:
+    """
+    Weighted least-squares line through samples ``x`` (n, dim) at times ``t_s`` (n,) (module
     docstring), referred to ``t_ref_s`` (default the newest sample).  ``InputError`` unless
     every value is finite, the times are non-decreasing, n ≥ 3, the times span > 0 s and the
-    weights are positive."""
+    weights are positive.
+    """
     t = np.asarray(t_s, dtype=float).reshape(-1)
     X = np.asarray(x, dtype=float)
     X = X.reshape(t.shape[0], -1) if X.ndim == 1 and t.shape[0] == X.shape[0] else X
     if X.ndim != 2 or X.shape[0] != t.shape[0]:
-        raise InputError(f"{t.shape[0]} times but values of shape {X.shape}")
+        raise InputError(f'{t.shape[0]} times but values of shape {X.shape}')
     n = t.shape[0]
     if n < MIN_SAMPLES:
-        raise InputError(f"a trend needs at least {MIN_SAMPLES} samples in its window, got {n}")
+        raise InputError(f'a trend needs at least {MIN_SAMPLES} samples in its window, got {n}')
     if not (np.isfinite(t).all() and np.isfinite(X).all()):
         raise InputError("the samples' times and values must be finite")
     if np.any(np.diff(t) < 0.0):
         raise InputError("the samples' times must be non-decreasing")
     span = float(t[-1] - t[0])
     if not span > 0.0:
-        raise InputError(f"the {n} samples share one time: no rate can be estimated")
+        raise InputError(f'the {n} samples share one time: no rate can be estimated')
     w = np.ones(n) if weights is None else np.asarray(weights, dtype=float).reshape(-1)
     if w.shape[0] != n or not (np.isfinite(w).all() and (w > 0.0).all()):
-        raise InputError("the weights must be positive and finite, one per sample")
+        raise InputError('the weights must be positive and finite, one per sample')
     ref = float(t[-1]) if t_ref_s is None else float(t_ref_s)
     W = float(w.sum())
     t_mean = float(w @ t) / W
@@ -140,18 +156,35 @@ def fit_trend(t_s: FloatArray, x: FloatArray, weights: FloatArray | None = None,
 
 
 class LinearTrend:
-    """The streaming estimator (module docstring): ``add`` accepted samples in time order,
+    """
+    The streaming estimator (module docstring): ``add`` accepted samples in time order,
     ``estimate`` the line over the last ``window_s`` seconds (None with fewer than 3 samples
-    or a zero time span)."""
+    or a zero time span).
+    """
 
-    def __init__(self, window_s: float, dim: int = 3, *, step_sigma: float = STEP_SIGMA,
-                 step_count: int = STEP_COUNT, max_samples: int = MAX_SAMPLES, noise_floor: float = 0.0) -> None:
+    def __init__(
+        self,
+        window_s: float,
+        dim: int = 3,
+        *,
+        step_sigma: float = STEP_SIGMA,
+        step_count: int = STEP_COUNT,
+        max_samples: int = MAX_SAMPLES,
+        noise_floor: float = 0.0,
+    ) -> None:
         if not (math.isfinite(window_s) and window_s > 0.0):
-            raise InputError(f"the trend's window must be a positive number of seconds, got {window_s!r}")
+            raise InputError(
+                f"the trend's window must be a positive number of seconds, got {window_s!r}"
+            )
         if dim < 1 or step_count < 1 or max_samples < MIN_SAMPLES:
-            raise InputError("dim ≥ 1, step_count ≥ 1 and max_samples ≥ 3 are needed")
-        if not (step_sigma > 0.0 and math.isfinite(step_sigma) and noise_floor >= 0.0 and math.isfinite(noise_floor)):
-            raise InputError("step_sigma must be positive and noise_floor ≥ 0, both finite")
+            raise InputError('dim ≥ 1, step_count ≥ 1 and max_samples ≥ 3 are needed')
+        if not (
+            step_sigma > 0.0
+            and math.isfinite(step_sigma)
+            and noise_floor >= 0.0
+            and math.isfinite(noise_floor)
+        ):
+            raise InputError('step_sigma must be positive and noise_floor ≥ 0, both finite')
         self.window_s = float(window_s)
         self.dim = int(dim)
         self.step_sigma = float(step_sigma)
@@ -163,8 +196,8 @@ class LinearTrend:
         self._fit: TrendEstimate | None = None
         self._adds_since_fit = 0
         self.last_t_s = -math.inf
-        self.restarts = 0   #: step changes detected (each restarted the window)
-        self.outliers = 0   #: suspect samples dropped as outliers
+        self.restarts = 0  #: step changes detected (each restarted the window)
+        self.outliers = 0  #: suspect samples dropped as outliers
 
     @property
     def n_samples(self) -> int:
@@ -178,20 +211,26 @@ class LinearTrend:
         self._fit = None
         self.last_t_s = -math.inf
 
-    def add(self, t_s: float, x: FloatArray | list[float] | tuple[float, ...], weight: float = 1.0) -> str:
-        """Take one accepted sample at ``t_s`` seconds; returns ``ACCEPTED``, ``SUSPECT`` (held
-        back), ``OUTLIER`` (accepted, the suspects before it dropped) or ``STEP`` (restarted)."""
+    def add(
+        self, t_s: float, x: FloatArray | list[float] | tuple[float, ...], weight: float = 1.0
+    ) -> str:
+        """
+        Take one accepted sample at ``t_s`` seconds; returns ``ACCEPTED``, ``SUSPECT`` (held
+        back), ``OUTLIER`` (accepted, the suspects before it dropped) or ``STEP`` (restarted).
+        """
         t = float(t_s)
         v = np.asarray(x, dtype=float).reshape(-1)
         if v.shape[0] != self.dim:
-            raise InputError(f"a sample of this trend has {self.dim} values, got {v.shape[0]}")
+            raise InputError(f'a sample of this trend has {self.dim} values, got {v.shape[0]}')
         if not (math.isfinite(t) and np.isfinite(v).all()):
-            raise InputError("a trend sample must have a finite time and finite values")
+            raise InputError('a trend sample must have a finite time and finite values')
         if not (math.isfinite(weight) and weight > 0.0):
             raise InputError(f"a sample's weight must be positive and finite, got {weight!r}")
         if t < self.last_t_s:
-            raise InputError(f"sample at {t} s is older than the newest ({self.last_t_s} s): reset() the trend "
-                             "after a clock jump back")
+            raise InputError(
+                f'sample at {t} s is older than the newest ({self.last_t_s} s): reset() the trend '
+                'after a clock jump back'
+            )
         self.last_t_s = t
         self._expire(t)
         sample = (t, v, float(weight))
@@ -205,7 +244,9 @@ class LinearTrend:
             self._append(sample)
             return result
         if self._pending and float(direction @ self._pending_direction) <= 0.0:
-            self.outliers += len(self._pending)  # deviating the other way: the earlier ones were outliers
+            self.outliers += len(
+                self._pending
+            )  # deviating the other way: the earlier ones were outliers
             self._pending.clear()
         if not self._pending:
             self._pending_direction = direction
@@ -221,8 +262,10 @@ class LinearTrend:
         return SUSPECT
 
     def estimate(self) -> TrendEstimate | None:
-        """The line over the window, referred to the newest fitted sample; None with fewer
-        than 3 samples or all at one time."""
+        """
+        The line over the window, referred to the newest fitted sample; None with fewer
+        than 3 samples or all at one time.
+        """
         return self._current_fit(force=True)
 
     # -- internals -------------------------------------------------------------------------
@@ -243,8 +286,12 @@ class LinearTrend:
         if n < MIN_SAMPLES:
             return None
         stale = self._fit is None or self._adds_since_fit > 0
-        if stale and (force or self._fit is None or n <= REFIT_FRACTION
-                      or self._adds_since_fit * REFIT_FRACTION >= n):
+        if stale and (
+            force
+            or self._fit is None
+            or n <= REFIT_FRACTION
+            or self._adds_since_fit * REFIT_FRACTION >= n
+        ):
             t = np.fromiter((s[0] for s in self._samples), dtype=float, count=n)
             if t[-1] <= t[0]:
                 return None
@@ -255,8 +302,10 @@ class LinearTrend:
         return self._fit
 
     def _deviation(self, t: float, v: FloatArray, weight: float) -> tuple[float, FloatArray]:
-        """Largest |residual| / predictive σ over the components, and the residual's direction
-        (0 and a zero vector while too few samples are fitted to test)."""
+        """
+        Largest |residual| / predictive σ over the components, and the residual's direction
+        (0 and a zero vector while too few samples are fitted to test).
+        """
         if len(self._samples) < DETECT_MIN_SAMPLES:
             return 0.0, np.zeros(self.dim)
         fit = self._current_fit(force=False)
@@ -271,7 +320,7 @@ class LinearTrend:
         noise_var = np.diag(fit.noise_covariance) / weight
         floor = self.noise_floor + NOISE_FLOOR_RTOL * np.maximum(np.abs(v), np.abs(fit.at(t)))
         sd = np.sqrt(np.maximum(line_var, 0.0) + np.maximum(noise_var, 0.0) + floor * floor)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide='ignore', invalid='ignore'):
             z = np.where(sd > 0.0, np.abs(e) / sd, np.where(e != 0.0, np.inf, 0.0))
         return float(np.max(z)), e
 
@@ -279,11 +328,37 @@ class LinearTrend:
 class TorqueTrend(LinearTrend):
     """The disturbance torque's trend: N·m in body axes, rate in N·m/s (``LinearTrend``, dim 3)."""
 
-    def __init__(self, window_s: float, *, step_sigma: float = STEP_SIGMA, step_count: int = STEP_COUNT,
-                 max_samples: int = MAX_SAMPLES, noise_floor: float = 0.0) -> None:
-        super().__init__(window_s, 3, step_sigma=step_sigma, step_count=step_count, max_samples=max_samples,
-                         noise_floor=noise_floor)
+    def __init__(
+        self,
+        window_s: float,
+        *,
+        step_sigma: float = STEP_SIGMA,
+        step_count: int = STEP_COUNT,
+        max_samples: int = MAX_SAMPLES,
+        noise_floor: float = 0.0,
+    ) -> None:
+        super().__init__(
+            window_s,
+            3,
+            step_sigma=step_sigma,
+            step_count=step_count,
+            max_samples=max_samples,
+            noise_floor=noise_floor,
+        )
 
 
-__all__ = ["ACCEPTED", "DETECT_MIN_SAMPLES", "MAX_SAMPLES", "MIN_SAMPLES", "OUTLIER", "STEP", "STEP_COUNT",
-           "STEP_SIGMA", "SUSPECT", "LinearTrend", "TorqueTrend", "TrendEstimate", "fit_trend"]
+__all__ = [
+    'ACCEPTED',
+    'DETECT_MIN_SAMPLES',
+    'MAX_SAMPLES',
+    'MIN_SAMPLES',
+    'OUTLIER',
+    'STEP',
+    'STEP_COUNT',
+    'STEP_SIGMA',
+    'SUSPECT',
+    'LinearTrend',
+    'TorqueTrend',
+    'TrendEstimate',
+    'fit_trend',
+]

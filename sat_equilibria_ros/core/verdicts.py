@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Stability verdicts that carry their error bound (issue 17): rounding never decides one.
+"""
+Stability verdicts that carry their error bound (issue 17): rounding never decides one.
 
 A verdict compares the largest real part of the linearization's eigenvalues with the band
 ±tol (units of ω0, ``stability.DEFAULT_TOL``).  The eigenvalues computed in double precision
@@ -50,12 +51,14 @@ BALANCE_SWEEPS = 4
 
 
 def balance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Diagonal balancing of a stack (n, m, m): B = D⁻¹ A D with D = diag(d) powers of two,
+    """
+    Diagonal balancing of a stack (n, m, m): B = D⁻¹ A D with D = diag(d) powers of two,
     so that each row and column have similar norms (LAPACK ``gebal``'s scaling step, the
     Parlett–Reinsch iteration, vectorized over the stack and over the indices — all indices
     updated at once, each only where it reduces its row and column norm by 5 %, as gebal
     tests; ``scipy.linalg.matrix_balance`` does one matrix per call).  Exact (powers of two):
-    the bounds stay valid however well it balances.  Returns (B, d)."""
+    the bounds stay valid however well it balances.  Returns (B, d).
+    """
     B = np.array(A, dtype=float, copy=True)
     n, m = B.shape[0], B.shape[1]
     d = np.ones((n, m))
@@ -65,8 +68,10 @@ def balance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         c = np.sqrt(B2.sum(axis=1))  # column norms without the diagonal, (n, m)
         r = np.sqrt(B2.sum(axis=2))  # row norms
         ok = (c > 0) & (r > 0) & np.isfinite(c) & np.isfinite(r)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            e = np.where(ok, np.round(0.5 * np.log2(np.where(ok, r, 1.0) / np.where(ok, c, 1.0))), 0.0)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            e = np.where(
+                ok, np.round(0.5 * np.log2(np.where(ok, r, 1.0) / np.where(ok, c, 1.0))), 0.0
+            )
         f = np.exp2(e)
         gain = ok & (e != 0) & (c * f + r / f < 0.95 * (c + r))
         if not gain.any():
@@ -77,12 +82,16 @@ def balance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return B, d
 
 
-def eigen_bounds(A: np.ndarray, entry_error: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues of a stack (n, m, m) sorted by decreasing real part, and for each a
+def eigen_bounds(
+    A: np.ndarray, entry_error: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Eigenvalues of a stack (n, m, m) sorted by decreasing real part, and for each a
     first-order bound on its error (module docstring): b_i = κ_i (‖D⁻¹ F D‖_F + p ε ‖B‖_F),
     F the caller's element-wise bound on the error of A's entries (None: exact entries).
     A matrix whose eigenvectors cannot be inverted (defective to working precision) gets
-    infinite bounds.  Returns (eigenvalues (n, m) complex, bounds (n, m) ≥ 0)."""
+    infinite bounds.  Returns (eigenvalues (n, m) complex, bounds (n, m) ≥ 0).
+    """
     A = np.asarray(A, dtype=float)
     B, d = balance(A)
     size = EIG_BACKWARD * EPS * np.sqrt(np.sum(B * B, axis=(1, 2)))
@@ -92,28 +101,30 @@ def eigen_bounds(A: np.ndarray, entry_error: np.ndarray | None = None) -> tuple[
         size = size + np.sqrt(np.sum(scaled * scaled, axis=(1, 2)))
     ev, V = np.linalg.eig(B)
     kappa = np.full(ev.shape, np.inf)
-    with np.errstate(all="ignore"):
+    with np.errstate(all='ignore'):
         try:
             W = np.linalg.inv(V)  # rows: left eigenvectors with y_iᴴ x_i = 1
         except np.linalg.LinAlgError:  # some V exactly singular: those rows get κ = ∞ below
             W = np.linalg.pinv(V)
         k = np.linalg.norm(V, axis=1) * np.linalg.norm(W, axis=2)  # ‖x_i‖ ‖y_i‖ / |y_iᴴ x_i|
         # the inverse of a numerically singular V is not one: check W V = I
-        good = np.abs(np.einsum("nij,njk->nik", W, V) - np.eye(A.shape[1])).max(axis=(1, 2)) < 1e-6
+        good = np.abs(np.einsum('nij,njk->nik', W, V) - np.eye(A.shape[1])).max(axis=(1, 2)) < 1e-6
     kappa[good] = k[good]
     bound = kappa * size[:, None]
     bound[~np.isfinite(bound)] = np.inf
-    order = np.argsort(-ev.real, axis=1, kind="stable")
+    order = np.argsort(-ev.real, axis=1, kind='stable')
     rows = np.arange(len(ev))[:, None]
     return ev[rows, order], bound[rows, order]
 
 
-def real_part_interval(eigenvalues: np.ndarray, bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def real_part_interval(
+    eigenvalues: np.ndarray, bounds: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi) of the largest real part per row: max (Re λ − b), max (Re λ + b)."""
     re = np.asarray(eigenvalues).real
     if re.shape[-1] == 0:
         return np.full(re.shape[:-1], -np.inf), np.full(re.shape[:-1], -np.inf)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid='ignore'):
         return (re - bounds).max(axis=-1), (re + bounds).max(axis=-1)
 
 
@@ -134,11 +145,15 @@ def verdict_codes(lo: np.ndarray, hi: np.ndarray, tol: float) -> np.ndarray:
     return code
 
 
-def join_mirrors(lo: np.ndarray, hi: np.ndarray, partner: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Intervals of mirror partners (the same true state matrix: the half-turn about the
+def join_mirrors(
+    lo: np.ndarray, hi: np.ndarray, partner: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Intervals of mirror partners (the same true state matrix: the half-turn about the
     orbit normal, ``stability._pair_representatives``) made one: the true value lies in
     both, so in their intersection; where they do not meet (a bound was too small) the
-    union is taken.  ``partner[i]`` = i's partner or i.  Both members then get one verdict."""
+    union is taken.  ``partner[i]`` = i's partner or i.  Both members then get one verdict.
+    """
     lo2, hi2 = lo[partner], hi[partner]
     ilo, ihi = np.maximum(lo, lo2), np.minimum(hi, hi2)
     meet = ilo <= ihi
@@ -146,8 +161,10 @@ def join_mirrors(lo: np.ndarray, hi: np.ndarray, partner: np.ndarray) -> tuple[n
 
 
 def mirror_partners(dcm: np.ndarray, atol: float = 1e-7) -> np.ndarray:
-    """partner[i] = j ≠ i with (y_j, z_j) ≈ (y_i, −z_i) (rows 1 and 2 of the DCMs, to
-    ``atol``), else i.  O(n²) on the few equilibria of one solve."""
+    """
+    partner[i] = j ≠ i with (y_j, z_j) ≈ (y_i, −z_i) (rows 1 and 2 of the DCMs, to
+    ``atol``), else i.  O(n²) on the few equilibria of one solve.
+    """
     R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
     n = len(R)
     partner = np.arange(n)
@@ -166,15 +183,22 @@ def mirror_partners(dcm: np.ndarray, atol: float = 1e-7) -> np.ndarray:
     return partner
 
 
-def decide(A: np.ndarray, entry_error: np.ndarray | None, partner: np.ndarray, tol: float,
-           escalate: Callable[[int], tuple[float, float] | None] | None = None, budget: int = 0
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The verdict codes of a stack of state matrices A/ω0 (n, 6, 6) with their bounds:
+def decide(
+    A: np.ndarray,
+    entry_error: np.ndarray | None,
+    partner: np.ndarray,
+    tol: float,
+    escalate: Callable[[int], tuple[float, float] | None] | None = None,
+    budget: int = 0,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """
+    The verdict codes of a stack of state matrices A/ω0 (n, 6, 6) with their bounds:
     ``eigen_bounds`` → intervals of the largest real part → mirror partners joined
     (``partner``, see ``join_mirrors``) → codes; then up to ``budget`` undecided ones (one
     per mirror pair) are handed to ``escalate(i) -> (lo, hi) | None`` (higher precision),
     whose interval is intersected with the double one for i and its partner.
-    Returns (eigenvalues (n, 6), lo (n,), hi (n,), codes (n,))."""
+    Returns (eigenvalues (n, 6), lo (n,), hi (n,), codes (n,)).
+    """
     ev, b = eigen_bounds(A, entry_error)
     lo, hi = real_part_interval(ev, b)
     lo, hi = join_mirrors(lo, hi, partner)
@@ -198,5 +222,17 @@ def decide(A: np.ndarray, entry_error: np.ndarray | None, partner: np.ndarray, t
     return ev, lo, hi, codes
 
 
-__all__ = ["CODE_MARGINAL", "CODE_STABLE", "CODE_UNDECIDED", "CODE_UNSTABLE", "EPS", "balance", "decide",
-           "eigen_bounds", "join_mirrors", "mirror_partners", "real_part_interval", "verdict_codes"]
+__all__ = [
+    'CODE_MARGINAL',
+    'CODE_STABLE',
+    'CODE_UNDECIDED',
+    'CODE_UNSTABLE',
+    'EPS',
+    'balance',
+    'decide',
+    'eigen_bounds',
+    'join_mirrors',
+    'mirror_partners',
+    'real_part_interval',
+    'verdict_codes',
+]

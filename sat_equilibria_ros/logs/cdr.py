@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""CDR bytes of a ROS 2 message exactly as long as the message: rclpy serialization, cut.
+"""
+CDR bytes of a ROS 2 message exactly as long as the message: rclpy serialization, cut.
 
 ``rclpy.serialization.serialize_message`` with rmw_fastrtps_cpp (Jazzy,
 ``rmw_fastrtps_cpp/src/rmw_serialize.cpp``) sets the buffer length to Fast-CDR's *estimated*
@@ -35,12 +36,24 @@ from typing import Any
 _HEADER = 4  # encapsulation: 00 01 (CDR_LE) 00 00 (options)
 
 _BASIC_SIZE = {
-    "boolean": 1, "octet": 1, "char": 1, "int8": 1, "uint8": 1,
-    "int16": 2, "uint16": 2, "wchar": 2, "int32": 4, "uint32": 4, "float": 4,
-    "int64": 8, "uint64": 8, "double": 8, "long double": 16,
+    'boolean': 1,
+    'octet': 1,
+    'char': 1,
+    'int8': 1,
+    'uint8': 1,
+    'int16': 2,
+    'uint16': 2,
+    'wchar': 2,
+    'int32': 4,
+    'uint32': 4,
+    'float': 4,
+    'int64': 8,
+    'uint64': 8,
+    'double': 8,
+    'long double': 16,
 }
-_SEQUENCES = ("UnboundedSequence", "BoundedSequence")
-_STRINGS = ("UnboundedString", "BoundedString")
+_SEQUENCES = ('UnboundedSequence', 'BoundedSequence')
+_STRINGS = ('UnboundedString', 'BoundedString')
 
 
 class CdrSizeUnknown(Exception):
@@ -56,29 +69,31 @@ def _fields(cls: type) -> list[tuple[str, Any]]:
     """(attribute, rosidl type) of each member, in declaration (= serialization) order."""
     cached = _FIELDS.get(cls)
     if cached is None:
-        names = [s for s in cls.__slots__ if s != "_check_fields"]  # type: ignore[attr-defined]
+        names = [s for s in cls.__slots__ if s != '_check_fields']  # type: ignore[attr-defined]
         cached = _FIELDS[cls] = list(zip(names, cls.SLOT_TYPES, strict=True))  # type: ignore[attr-defined]
     return cached
 
 
 def _class_of(t: Any) -> type:
     """The Python message class of a rosidl NamespacedType (``pkg.msg.Name``)."""
-    return getattr(importlib.import_module(".".join(t.namespaces)), t.name)
+    return getattr(importlib.import_module('.'.join(t.namespaces)), t.name)
 
 
 def _is_plain(cls: type) -> bool:
-    """Fixed layout: only primitives, fixed arrays of them, and plain structures (no string,
-    no sequence), so its bytes depend on the start offset modulo 8 alone."""
+    """
+    Fixed layout: only primitives, fixed arrays of them, and plain structures (no string,
+    no sequence), so its bytes depend on the start offset modulo 8 alone.
+    """
     plain = _PLAIN.get(cls)
     if plain is None:
         plain = True
         for _, t in _fields(cls):
             kind = type(t).__name__
-            if kind == "Array":
+            if kind == 'Array':
                 t, kind = t.value_type, type(t.value_type).__name__
-            if kind == "NamespacedType":
+            if kind == 'NamespacedType':
                 plain = _is_plain(_class_of(t))
-            elif kind != "BasicType":
+            elif kind != 'BasicType':
                 plain = False
             if not plain:
                 break
@@ -89,7 +104,7 @@ def _is_plain(cls: type) -> bool:
 class _Walk:
     """Offsets through a payload, noting every alignment gap."""
 
-    __slots__ = ("pads",)
+    __slots__ = ('pads',)
 
     def __init__(self) -> None:
         self.pads: list[tuple[int, int]] = []
@@ -106,7 +121,10 @@ class _Walk:
         if layout is None:  # walked once per class and start offset mod 8, then reused
             w = _Walk()
             end = w.struct(msg, pos % 8, plain_ok=False)
-            layout = _LAYOUT[key] = (end - pos % 8, tuple((a - pos % 8, b - pos % 8) for a, b in w.pads))
+            layout = _LAYOUT[key] = (
+                end - pos % 8,
+                tuple((a - pos % 8, b - pos % 8) for a, b in w.pads),
+            )
         size, pads = layout
         if pads:
             self.pads += [(pos + a, pos + b) for a, b in pads]
@@ -115,28 +133,28 @@ class _Walk:
     def value(self, t: Any, value: Any, pos: int) -> int:
         """Offset after ``value`` of rosidl type ``t`` serialized at payload offset ``pos``."""
         kind = type(t).__name__
-        if kind == "BasicType":
+        if kind == 'BasicType':
             n = _BASIC_SIZE[t.typename]
             return self.align(pos, n) + n
         if kind in _STRINGS:  # rclpy passes a C string: it ends at the first NUL
             pos = self.align(pos, 4) + 4
-            b = value.encode("utf-8")
-            return pos + (b.find(b"\0") if "\0" in value else len(b)) + 1
-        if kind == "NamespacedType":
+            b = value.encode('utf-8')
+            return pos + (b.find(b'\0') if '\0' in value else len(b)) + 1
+        if kind == 'NamespacedType':
             return self.struct(value, pos)
-        if kind in _SEQUENCES or kind == "Array":
-            if kind != "Array":
+        if kind in _SEQUENCES or kind == 'Array':
+            if kind != 'Array':
                 pos = self.align(pos, 4) + 4
             vt = t.value_type
             if len(value) == 0:
                 return pos
-            if type(vt).__name__ == "BasicType":
+            if type(vt).__name__ == 'BasicType':
                 n = _BASIC_SIZE[vt.typename]
                 return self.align(pos, n) + len(value) * n
             for item in value:
                 pos = self.value(vt, item, pos)
             return pos
-        raise CdrSizeUnknown(f"no CDR size rule for {kind}")
+        raise CdrSizeUnknown(f'no CDR size rule for {kind}')
 
     def struct(self, msg: Any, pos: int, plain_ok: bool = True) -> int:
         cls = type(msg)
@@ -154,20 +172,22 @@ _NEEDS_WALK: dict[type, bool] = {}
 
 
 def needs_walk(cls: type) -> bool:
-    """Whether ``cls`` contains, at any depth, a sequence of 8- or 16-byte primitives or a
-    structure without members (std_msgs/Empty: estimated 4 bytes, serialized 1)."""
+    """
+    Whether ``cls`` contains, at any depth, a sequence of 8- or 16-byte primitives or a
+    structure without members (std_msgs/Empty: estimated 4 bytes, serialized 1).
+    """
     hit = _NEEDS_WALK.get(cls)
     if hit is None:
         _NEEDS_WALK[cls] = False  # (recursive types: assume no while visiting)
         hit = not _fields(cls)
         for _, t in _fields(cls):
             kind = type(t).__name__
-            if kind in _SEQUENCES and type(t.value_type).__name__ == "BasicType":
+            if kind in _SEQUENCES and type(t.value_type).__name__ == 'BasicType':
                 hit = _BASIC_SIZE[t.value_type.typename] >= 8
-            elif kind in _SEQUENCES or kind == "Array":
+            elif kind in _SEQUENCES or kind == 'Array':
                 vt = t.value_type
-                hit = type(vt).__name__ == "NamespacedType" and needs_walk(_class_of(vt))
-            elif kind == "NamespacedType":
+                hit = type(vt).__name__ == 'NamespacedType' and needs_walk(_class_of(vt))
+            elif kind == 'NamespacedType':
                 hit = needs_walk(_class_of(t))
             if hit:
                 break
@@ -181,9 +201,11 @@ def cdr_size(msg: Any) -> int:
 
 
 def serialize(msg: Any) -> bytes:
-    """``rclpy.serialization.serialize_message(msg)``, for the types that need it cut to the
+    """
+    ``rclpy.serialization.serialize_message(msg)``, for the types that need it cut to the
     message's exact CDR length with the alignment padding zeroed (module docstring).  A type
-    with a member not sized here (wide strings) is returned as rclpy gives it."""
+    with a member not sized here (wide strings) is returned as rclpy gives it.
+    """
     from rclpy.serialization import serialize_message
 
     raw = serialize_message(msg)
@@ -198,5 +220,5 @@ def serialize(msg: Any) -> bytes:
         return raw
     out = bytearray(raw[:n])
     for a, b in walk.pads:
-        out[_HEADER + a:_HEADER + b] = bytes(b - a)
+        out[_HEADER + a : _HEADER + b] = bytes(b - a)
     return bytes(out)

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""What rosbag2 (Jazzy) stores about topics and bags, computed the way rosbag2 does:
+"""
+What rosbag2 (Jazzy) stores about topics and bags, computed the way rosbag2 does:
 
 * message definitions — the complete ``ros2msg`` text of a type (its ``.msg`` and every
   nested type, depth first, each once after a line of 80 ``=`` and ``MSG: pkg/Type``: rosbag2
@@ -14,13 +15,13 @@
 
 from __future__ import annotations
 
-import json
-import os
-import re
-import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
+import json
+import os
 from pathlib import Path
+import re
+import sys
 from typing import Any
 
 import yaml
@@ -28,29 +29,33 @@ import yaml
 from ..errors import LogError
 from .untrusted import load_yaml
 
-PROFILE = "ros2"
-SCHEMA_ENCODING = "ros2msg"
-MESSAGE_ENCODING = "cdr"
+PROFILE = 'ros2'
+SCHEMA_ENCODING = 'ros2msg'
+MESSAGE_ENCODING = 'cdr'
 METADATA_VERSION = 9  # rosbag2 Jazzy (QoS enums as strings; rosbag2 PR #1476)
+
+
 def _version() -> str:
     """The installed distribution's version (importlib.metadata: no import of the package root)."""
     from importlib.metadata import PackageNotFoundError, version
 
     try:
-        return version("sat_equilibria_ros")
+        return version('sat_equilibria_ros')
     except PackageNotFoundError:  # a source tree that was never installed
-        return "0+unknown"
+        return '0+unknown'
 
 
-LIBRARY = f"sat_equilibria_ros-{_version()}"
-_SEPARATOR = "=" * 80
+LIBRARY = f'sat_equilibria_ros-{_version()}'
+_SEPARATOR = '=' * 80
 
 # --------------------------------------------------------------------------------------
 # Message definitions
 # --------------------------------------------------------------------------------------
 
+
 def share_directory(package: str) -> Path:
-    """The ``share/<package>`` directory of an installed ROS package.
+    """
+    The ``share/<package>`` directory of an installed ROS package.
 
     ``ament_index_python`` first (needs ``AMENT_PREFIX_PATH``, as in a sourced ROS
     install); otherwise the ament resource index of this Python prefix (the PyPI wheels
@@ -64,33 +69,54 @@ def share_directory(package: str) -> Path:
     except Exception:  # PackageNotFoundError, or EnvironmentError when the variable is unset
         pass
     for prefix in dict.fromkeys((sys.prefix, sys.base_prefix)):
-        candidate = Path(prefix) / "share" / package
+        candidate = Path(prefix) / 'share' / package
         if candidate.is_dir():
             return candidate
-    raise LookupError(f"ROS package {package!r} not found (AMENT_PREFIX_PATH or {sys.prefix}/share)")
+    raise LookupError(
+        f'ROS package {package!r} not found (AMENT_PREFIX_PATH or {sys.prefix}/share)'
+    )
 
 
 # The field-type regex and the primitive list of rosbag2_cpp's LocalMessageDefinitionSource
 # (plus wstring, which is a ROS 2 primitive too).
-_FIELD_TYPE = re.compile(r"(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+")
-_PRIMITIVES = frozenset({"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
-                         "int32", "uint32", "int64", "uint64", "string", "wstring"})
-_NAME = re.compile(r"^([a-zA-Z][a-zA-Z0-9_]*)/(?:([a-zA-Z][a-zA-Z0-9_]*)/)?([a-zA-Z][a-zA-Z0-9_]*)$")
+_FIELD_TYPE = re.compile(r'(?:^|\n)\s*([a-zA-Z0-9_/]+)(?:\[[^\]]*\])?\s+')
+_PRIMITIVES = frozenset(
+    {
+        'bool',
+        'byte',
+        'char',
+        'float32',
+        'float64',
+        'int8',
+        'uint8',
+        'int16',
+        'uint16',
+        'int32',
+        'uint32',
+        'int64',
+        'uint64',
+        'string',
+        'wstring',
+    }
+)
+_NAME = re.compile(
+    r'^([a-zA-Z][a-zA-Z0-9_]*)/(?:([a-zA-Z][a-zA-Z0-9_]*)/)?([a-zA-Z][a-zA-Z0-9_]*)$'
+)
 
 
 def _split_type(type_name: str) -> tuple[str, str, str]:
     m = _NAME.match(type_name)
     if not m:
-        raise ValueError(f"not a ROS message type name: {type_name!r}")
-    return m.group(1), m.group(2) or "msg", m.group(3)
+        raise ValueError(f'not a ROS message type name: {type_name!r}')
+    return m.group(1), m.group(2) or 'msg', m.group(3)
 
 
 def _msg_text(type_name: str) -> str:
     package, namespace, name = _split_type(type_name)
-    path = share_directory(package) / namespace / f"{name}.msg"
+    path = share_directory(package) / namespace / f'{name}.msg'
     if not path.is_file():
-        raise LookupError(f"no .msg definition for {type_name} at {path}")
-    return path.read_text(encoding="utf-8")
+        raise LookupError(f'no .msg definition for {type_name} at {path}')
+    return path.read_text(encoding='utf-8')
 
 
 def _dependencies(text: str, package: str) -> list[str]:
@@ -99,12 +125,13 @@ def _dependencies(text: str, package: str) -> list[str]:
         t = m.group(1)
         if t in _PRIMITIVES:
             continue
-        deps.add(t if "/" in t else f"{package}/{t}")
+        deps.add(t if '/' in t else f'{package}/{t}')
     return sorted(deps)  # rosbag2 iterates a std::set: lexicographic order
 
 
 def message_definition(type_name: str) -> str:
-    """Complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``), nested types included.
+    """
+    Complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``), nested types included.
 
     The type's own ``.msg`` text first; then, depth first, every nested type once, each
     preceded by ``"\\n" + "=" * 80 + "\\n" + "MSG: pkg/Type\\n"`` (the name as the field
@@ -115,13 +142,13 @@ def message_definition(type_name: str) -> str:
 
     def full(name: str, depth: int) -> str:
         if depth <= 0:
-            raise RecursionError(f"message definition of {type_name} nests too deep")
+            raise RecursionError(f'message definition of {type_name} nests too deep')
         text = _msg_text(name)
         out = text
         for dep in _dependencies(text, _split_type(name)[0]):
             if dep not in seen:
                 seen.add(dep)
-                out += f"\n{_SEPARATOR}\nMSG: {dep}\n" + full(dep, depth - 1)
+                out += f'\n{_SEPARATOR}\nMSG: {dep}\n' + full(dep, depth - 1)
         return out
 
     return full(type_name, 50)
@@ -131,40 +158,44 @@ def type_description_hash(type_name: str) -> str:
     """``RIHS01_<sha256>`` of the type as installed (from ``share/<pkg>/msg/<Type>.json``), or ``""``."""
     try:
         package, namespace, name = _split_type(type_name)
-        data = json.loads((share_directory(package) / namespace / f"{name}.json").read_text(encoding="utf-8"))
+        data = json.loads(
+            (share_directory(package) / namespace / f'{name}.json').read_text(encoding='utf-8')
+        )
     except (LookupError, OSError, ValueError):
-        return ""
-    full_name = f"{package}/{namespace}/{name}"
-    for entry in data.get("type_hashes", []):
-        if entry.get("type_name") == full_name:
-            return str(entry.get("hash_string", ""))
-    return ""
+        return ''
+    full_name = f'{package}/{namespace}/{name}'
+    for entry in data.get('type_hashes', []):
+        if entry.get('type_name') == full_name:
+            return str(entry.get('hash_string', ''))
+    return ''
 
 
 def message_type_name(msg_class: type) -> str:
     """``pkg/msg/Type`` of a generated rclpy message class."""
-    module = msg_class.__module__.split(".")  # e.g. geometry_msgs.msg._vector3_stamped
-    if len(module) < 2 or module[1] not in ("msg", "srv", "action"):
-        raise TypeError(f"{msg_class!r} is not a generated ROS message class")
-    return f"{module[0]}/{module[1]}/{msg_class.__name__}"
+    module = msg_class.__module__.split('.')  # e.g. geometry_msgs.msg._vector3_stamped
+    if len(module) < 2 or module[1] not in ('msg', 'srv', 'action'):
+        raise TypeError(f'{msg_class!r} is not a generated ROS message class')
+    return f'{module[0]}/{module[1]}/{msg_class.__name__}'
 
 
 # --------------------------------------------------------------------------------------
 # QoS
 # --------------------------------------------------------------------------------------
 
+
 def _policy_name(policy: Any) -> str:
-    key = getattr(policy, "short_key", None)  # rclpy: rmw_qos_*_policy_to_str spelling
+    key = getattr(policy, 'short_key', None)  # rclpy: rmw_qos_*_policy_to_str spelling
     return str(key) if key else str(policy.name).lower()
 
 
 def _time(duration: Any) -> dict[str, int]:
-    ns = int(getattr(duration, "nanoseconds", duration))
-    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+    ns = int(getattr(duration, 'nanoseconds', duration))
+    return {'sec': ns // 1_000_000_000, 'nsec': ns % 1_000_000_000}
 
 
 def qos_profile_dicts(profiles: Any) -> list[dict[str, Any]]:
-    """QoS profiles (one ``rclpy.qos.QoSProfile`` or several) as rosbag2 Jazzy's YAML mappings.
+    """
+    QoS profiles (one ``rclpy.qos.QoSProfile`` or several) as rosbag2 Jazzy's YAML mappings.
 
     Keys and order of ``YAML::convert<rosbag2_storage::Rosbag2QoS>::encode``
     (``rosbag2_storage/src/rosbag2_storage/qos.cpp``): policies by their
@@ -174,17 +205,20 @@ def qos_profile_dicts(profiles: Any) -> list[dict[str, Any]]:
     """
     if not isinstance(profiles, (list, tuple)):
         profiles = [profiles]
-    return [{
-        "history": _policy_name(p.history),
-        "depth": int(p.depth),
-        "reliability": _policy_name(p.reliability),
-        "durability": _policy_name(p.durability),
-        "deadline": _time(p.deadline),
-        "lifespan": _time(p.lifespan),
-        "liveliness": _policy_name(p.liveliness),
-        "liveliness_lease_duration": _time(p.liveliness_lease_duration),
-        "avoid_ros_namespace_conventions": bool(p.avoid_ros_namespace_conventions),
-    } for p in profiles]
+    return [
+        {
+            'history': _policy_name(p.history),
+            'depth': int(p.depth),
+            'reliability': _policy_name(p.reliability),
+            'durability': _policy_name(p.durability),
+            'deadline': _time(p.deadline),
+            'lifespan': _time(p.lifespan),
+            'liveliness': _policy_name(p.liveliness),
+            'liveliness_lease_duration': _time(p.liveliness_lease_duration),
+            'avoid_ros_namespace_conventions': bool(p.avoid_ros_namespace_conventions),
+        }
+        for p in profiles
+    ]
 
 
 def _dump_yaml(data: Any) -> str:
@@ -194,14 +228,15 @@ def _dump_yaml(data: Any) -> str:
 def parse_qos_yaml(text: str) -> list[dict[str, Any]]:
     """``offered_qos_profiles`` text back to its list of mappings ([] when empty or not YAML)."""
     try:  # (the text comes from a file: no aliases, bounded, as metadata.yaml)
-        qos = load_yaml(text, "offered_qos_profiles") if text else []
+        qos = load_yaml(text, 'offered_qos_profiles') if text else []
     except LogError:
         return []
     return qos if isinstance(qos, list) else []
 
 
 def qos_profiles_yaml(profiles: Any) -> str:
-    """The ``offered_qos_profiles`` channel metadata string: a YAML block sequence, e.g.::
+    """
+    The ``offered_qos_profiles`` channel metadata string: a YAML block sequence, e.g.::
 
         - history: keep_last
           depth: 1
@@ -219,7 +254,7 @@ def qos_profiles_yaml(profiles: Any) -> str:
 
 def qos_profiles_yaml_from_dicts(dicts: list[dict[str, Any]]) -> str:
     """``qos_profiles_yaml`` of profiles already in rosbag2's mapping form (``qos_profile_dicts``)."""
-    return _dump_yaml(dicts).rstrip("\n") if dicts else ""
+    return _dump_yaml(dicts).rstrip('\n') if dicts else ''
 
 
 @dataclass
@@ -245,52 +280,69 @@ class FileSummary:
 
 
 def bag_metadata(files: Iterable[FileSummary], topics: Iterable[TopicSummary]) -> dict[str, Any]:
-    """The bag metadata (version 9), fields and order of
+    """
+    The bag metadata (version 9), fields and order of
     ``YAML::convert<rosbag2_storage::BagMetadata>::encode``; chunk compression is MCAP-internal,
-    so ``compression_format``/``compression_mode`` are empty as rosbag2 writes them for MCAP."""
+    so ``compression_format``/``compression_mode`` are empty as rosbag2 writes them for MCAP.
+    """
     files = list(files)
     used = [f for f in files if f.message_count]
     start = min((f.start_ns for f in used), default=0)
     end = max((f.end_ns for f in used), default=0)
     return {
-        "version": METADATA_VERSION,
-        "storage_identifier": "mcap",
-        "duration": {"nanoseconds": max(0, end - start)},
-        "starting_time": {"nanoseconds_since_epoch": start},
-        "message_count": sum(f.message_count for f in files),
-        "topics_with_message_count": [{
-            "topic_metadata": {
-                "name": t.topic,
-                "type": t.type_name,
-                "serialization_format": t.message_encoding,
-                "offered_qos_profiles": t.offered_qos_profiles,
-                "type_description_hash": t.type_description_hash,
-            },
-            "message_count": t.message_count,
-        } for t in topics],
-        "compression_format": "",
-        "compression_mode": "",
-        "relative_file_paths": [f.path for f in files],
-        "files": [{
-            "path": f.path,
-            "starting_time": {"nanoseconds_since_epoch": f.start_ns if f.message_count else 0},
-            "duration": {"nanoseconds": max(0, f.end_ns - f.start_ns) if f.message_count else 0},
-            "message_count": f.message_count,
-        } for f in files],
-        "custom_data": {},
-        "ros_distro": os.environ.get("ROS_DISTRO") or "jazzy",
+        'version': METADATA_VERSION,
+        'storage_identifier': 'mcap',
+        'duration': {'nanoseconds': max(0, end - start)},
+        'starting_time': {'nanoseconds_since_epoch': start},
+        'message_count': sum(f.message_count for f in files),
+        'topics_with_message_count': [
+            {
+                'topic_metadata': {
+                    'name': t.topic,
+                    'type': t.type_name,
+                    'serialization_format': t.message_encoding,
+                    'offered_qos_profiles': t.offered_qos_profiles,
+                    'type_description_hash': t.type_description_hash,
+                },
+                'message_count': t.message_count,
+            }
+            for t in topics
+        ],
+        'compression_format': '',
+        'compression_mode': '',
+        'relative_file_paths': [f.path for f in files],
+        'files': [
+            {
+                'path': f.path,
+                'starting_time': {'nanoseconds_since_epoch': f.start_ns if f.message_count else 0},
+                'duration': {
+                    'nanoseconds': max(0, f.end_ns - f.start_ns) if f.message_count else 0
+                },
+                'message_count': f.message_count,
+            }
+            for f in files
+        ],
+        'custom_data': {},
+        'ros_distro': os.environ.get('ROS_DISTRO') or 'jazzy',
     }
 
 
-def rosbag2_serialized_metadata(file_name: str, topics: Iterable[TopicSummary], message_count: int,
-                                start_ns: int, end_ns: int) -> str:
-    """The ``serialized_metadata`` value of one file's ``"rosbag2"`` MCAP metadata record (as
+def rosbag2_serialized_metadata(
+    file_name: str, topics: Iterable[TopicSummary], message_count: int, start_ns: int, end_ns: int
+) -> str:
+    """
+    The ``serialized_metadata`` value of one file's ``"rosbag2"`` MCAP metadata record (as
     ``MCAPStorage::update_metadata`` writes it: that file as a bag of its own, so every file
-    of a split bag also opens alone)."""
-    return _dump_yaml(bag_metadata([FileSummary(file_name, start_ns, end_ns, message_count)], topics))
+    of a split bag also opens alone).
+    """
+    return _dump_yaml(
+        bag_metadata([FileSummary(file_name, start_ns, end_ns, message_count)], topics)
+    )
 
 
 def metadata_yaml(files: Iterable[FileSummary], topics: Iterable[TopicSummary]) -> str:
-    """A bag directory's ``metadata.yaml``: ``rosbag2_bagfile_information:`` and the metadata
-    (``MetadataIo::write_metadata``)."""
-    return _dump_yaml({"rosbag2_bagfile_information": bag_metadata(files, topics)})
+    """
+    A bag directory's ``metadata.yaml``: ``rosbag2_bagfile_information:`` and the metadata
+    (``MetadataIo::write_metadata``).
+    """
+    return _dump_yaml({'rosbag2_bagfile_information': bag_metadata(files, topics)})

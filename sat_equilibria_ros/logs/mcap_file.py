@@ -1,17 +1,25 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""One MCAP file being written in rosbag2's layout: chunked, flushed on demand, finished
-with a rosbag2 metadata record, the summary and the footer (``McapFile``)."""
+"""
+One MCAP file being written in rosbag2's layout: chunked, flushed on demand, finished
+with a rosbag2 metadata record, the summary and the footer (``McapFile``).
+"""
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
+import os
 from pathlib import Path
 
 from mcap.writer import CompressionType, Writer
 
-from .definitions import LIBRARY, PROFILE, TopicSummary, parse_qos_yaml, rosbag2_serialized_metadata
+from .definitions import (
+    LIBRARY,
+    parse_qos_yaml,
+    PROFILE,
+    rosbag2_serialized_metadata,
+    TopicSummary,
+)
 
 _MiB = 1024 * 1024
 # Overhead of an MCAP Message record besides its payload: opcode 1, length 8, channel id 2,
@@ -21,16 +29,18 @@ _MESSAGE_RECORD_OVERHEAD = 31
 
 def compression_type(name: str) -> CompressionType:
     """Requested chunk compression, falling back to what is importable (zstd → lz4 → none)."""
-    order = {"zstd": ["zstd", "lz4", "none"], "lz4": ["lz4", "zstd", "none"], "none": ["none"]}
+    order = {'zstd': ['zstd', 'lz4', 'none'], 'lz4': ['lz4', 'zstd', 'none'], 'none': ['none']}
     if name not in order:
         raise ValueError(f"compression must be 'zstd', 'lz4' or 'none', not {name!r}")
     for candidate in order[name]:
         try:
-            if candidate == "zstd":
+            if candidate == 'zstd':
                 import zstandard  # noqa: F401
+
                 return CompressionType.ZSTD
-            if candidate == "lz4":
+            if candidate == 'lz4':
                 import lz4.frame  # noqa: F401
+
                 return CompressionType.LZ4
         except ImportError:
             continue
@@ -61,22 +71,31 @@ class _ChannelInfo:
 
 
 class McapFile:
-    """One MCAP file being written: chunked, flushed on demand, finished with a rosbag2 record.
+    """
+    One MCAP file being written: chunked, flushed on demand, finished with a rosbag2 record.
 
     The chunk is closed only by :meth:`flush` or when it reaches ``chunk_size`` bytes
     (uncompressed); after :meth:`flush` the file on disk ends with a complete record.
     Used by :class:`McapRecorder` and by ``bag.recover``.
     """
 
-    def __init__(self, path: str | Path, compression: str = "zstd", chunk_size: int = _MiB,
-                 library: str = LIBRARY, profile: str = PROFILE):
+    def __init__(
+        self,
+        path: str | Path,
+        compression: str = 'zstd',
+        chunk_size: int = _MiB,
+        library: str = LIBRARY,
+        profile: str = PROFILE,
+    ):
         self.path = Path(path)
         self.chunk_size = max(1, int(chunk_size))
-        self._fh = open(self.path, "xb")
+        self._fh = open(self.path, 'xb')
         try:
             _fsync_directory(self.path.parent)
             # The writer's own chunk limit is out of reach: this class decides when a chunk ends.
-            self._writer = Writer(self._fh, chunk_size=2 ** 62, compression=compression_type(compression))
+            self._writer = Writer(
+                self._fh, chunk_size=2**62, compression=compression_type(compression)
+            )
             self._writer.start(profile=profile, library=library)
         except BaseException:  # e.g. ENOSPC on the header: leave no empty file behind
             try:
@@ -103,7 +122,8 @@ class McapFile:
 
     @property
     def size_estimate(self) -> int:
-        """Upper estimate of the finished file's size if it were finished now.
+        """
+        Upper estimate of the finished file's size if it were finished now.
 
         Bytes written + the pending chunk uncompressed, with its message indexes + what
         :meth:`finish` adds (rosbag2 record, schemas and channels repeated, chunk indexes,
@@ -114,26 +134,53 @@ class McapFile:
     def add_schema(self, name: str, encoding: str, data: bytes) -> int:
         key = (encoding, name, bytes(data))
         if key not in self._schemas:
-            self._schemas[key] = self._writer.register_schema(name=name, encoding=encoding, data=data)
+            self._schemas[key] = self._writer.register_schema(
+                name=name, encoding=encoding, data=data
+            )
             self._pending += 40 + len(name) + len(encoding) + len(data)
-            self._finish_estimate += 40 + len(name) + len(encoding) + len(data)  # repeated in the summary
+            self._finish_estimate += (
+                40 + len(name) + len(encoding) + len(data)
+            )  # repeated in the summary
         return self._schemas[key]
 
-    def add_channel(self, topic: str, schema_id: int, type_name: str, message_encoding: str,
-                    metadata: dict[str, str]) -> int:
-        channel_id = self._writer.register_channel(topic=topic, message_encoding=message_encoding,
-                                                   schema_id=schema_id, metadata=dict(metadata))
-        self.channels[channel_id] = _ChannelInfo(topic, type_name, message_encoding, dict(metadata))
+    def add_channel(
+        self,
+        topic: str,
+        schema_id: int,
+        type_name: str,
+        message_encoding: str,
+        metadata: dict[str, str],
+    ) -> int:
+        channel_id = self._writer.register_channel(
+            topic=topic,
+            message_encoding=message_encoding,
+            schema_id=schema_id,
+            metadata=dict(metadata),
+        )
+        self.channels[channel_id] = _ChannelInfo(
+            topic, type_name, message_encoding, dict(metadata)
+        )
         size = 40 + len(topic) + sum(len(k) + len(v) + 8 for k, v in metadata.items())
         self._pending += size
         # repeated in the summary; the rosbag2 record restates name, type, QoS, hash; statistics count
         self._finish_estimate += size + 2 * size + len(type_name) + 300
         return channel_id
 
-    def add_message(self, channel_id: int, log_time_ns: int, publish_time_ns: int, data: bytes,
-                    sequence: int = 0) -> None:
-        self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
-                                 publish_time=publish_time_ns, sequence=sequence & 0xFFFFFFFF)
+    def add_message(
+        self,
+        channel_id: int,
+        log_time_ns: int,
+        publish_time_ns: int,
+        data: bytes,
+        sequence: int = 0,
+    ) -> None:
+        self._writer.add_message(
+            channel_id=channel_id,
+            log_time=log_time_ns,
+            data=data,
+            publish_time=publish_time_ns,
+            sequence=sequence & 0xFFFFFFFF,
+        )
         if self.message_count == 0:
             self.start_ns = self.end_ns = log_time_ns
         else:
@@ -144,7 +191,9 @@ class McapFile:
         self.channels[channel_id].pending += 1
         self._pending += _MESSAGE_RECORD_OVERHEAD + len(data) + 16  # + its message index entry
         if not self._pending_messages:
-            self._finish_estimate += 100 + 10 * len(self.channels)  # the chunk index of a new chunk
+            self._finish_estimate += 100 + 10 * len(
+                self.channels
+            )  # the chunk index of a new chunk
         self._pending_messages += 1
         if self._pending >= self.chunk_size:
             self._end_chunk()
@@ -171,14 +220,22 @@ class McapFile:
             os.fsync(self._fh.fileno())
 
     def topic_summaries(self, flushed_only: bool = False) -> list[TopicSummary]:
-        """Per channel; ``flushed_only``: count only the messages already on disk (the open
-        chunk's are lost when the file is abandoned)."""
+        """
+        Per channel; ``flushed_only``: count only the messages already on disk (the open
+        chunk's are lost when the file is abandoned).
+        """
         out = []
         for info in self.channels.values():
-            out.append(TopicSummary(info.topic, info.type_name, info.message_encoding,
-                                    parse_qos_yaml(info.metadata.get("offered_qos_profiles", "")),
-                                    info.metadata.get("topic_type_hash", ""),
-                                    info.count - (info.pending if flushed_only else 0)))
+            out.append(
+                TopicSummary(
+                    info.topic,
+                    info.type_name,
+                    info.message_encoding,
+                    parse_qos_yaml(info.metadata.get('offered_qos_profiles', '')),
+                    info.metadata.get('topic_type_hash', ''),
+                    info.count - (info.pending if flushed_only else 0),
+                )
+            )
         return out
 
     def finish(self) -> None:
@@ -186,8 +243,18 @@ class McapFile:
         if self.finished:
             return
         self._writer.flush()
-        self._writer.add_metadata("rosbag2", {"serialized_metadata": rosbag2_serialized_metadata(
-            self.path.name, self.topic_summaries(), self.message_count, self.start_ns, self.end_ns)})
+        self._writer.add_metadata(
+            'rosbag2',
+            {
+                'serialized_metadata': rosbag2_serialized_metadata(
+                    self.path.name,
+                    self.topic_summaries(),
+                    self.message_count,
+                    self.start_ns,
+                    self.end_ns,
+                )
+            },
+        )
         self._writer.finish()
         self._fh.flush()
         os.fsync(self._fh.fileno())

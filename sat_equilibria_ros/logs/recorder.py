@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Crash-tolerant MCAP recorder whose files rosbag2 (Jazzy) reads as its own.
+"""
+Crash-tolerant MCAP recorder whose files rosbag2 (Jazzy) reads as its own.
 
 File layout (what rosbag2's MCAP storage plugin writes, ``rosbag2_storage_mcap``):
 
@@ -48,33 +49,34 @@ also carries its own ``"rosbag2"`` record, so a single file opens alone too.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field, replace
 import errno
 import os
+from pathlib import Path
 import threading
 import time
-from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 from ..errors import RecorderError
 from .cdr import serialize
 from .definitions import (
-    MESSAGE_ENCODING,
-    SCHEMA_ENCODING,
     FileSummary,
-    TopicSummary,
     message_definition,
+    MESSAGE_ENCODING,
     message_type_name,
     metadata_yaml,
     parse_qos_yaml,
     qos_profiles_yaml,
+    SCHEMA_ENCODING,
+    TopicSummary,
     type_description_hash,
 )
-from .mcap_file import McapFile, _MiB, compression_type
+from .mcap_file import _MiB, compression_type, McapFile
 
 # --------------------------------------------------------------------------------------
 # The recorder
 # --------------------------------------------------------------------------------------
+
 
 @dataclass
 class _Topic:
@@ -84,13 +86,16 @@ class _Topic:
     definition: bytes
     metadata: dict[str, str]  # as the next channel of the topic will carry it
     sequence: int = 0
-    channel_id: int | None = field(default=None)  # in the current file (None: not written there yet)
+    channel_id: int | None = field(
+        default=None
+    )  # in the current file (None: not written there yet)
     deferred: bool = False  # the channel waits for the topic's first message in each file
     written: dict[str, str] | None = None  # the metadata of the latest channel written
 
 
 class McapRecorder:
-    """Records ROS messages to a rosbag2 bag directory of MCAP files (module docstring).
+    """
+    Records ROS messages to a rosbag2 bag directory of MCAP files (module docstring).
 
     ``directory``: the bag directory (created, with its parents).  ``flush_period_s``: at
     most this long between durable flushes while messages arrive (0 flushes after every
@@ -113,19 +118,27 @@ class McapRecorder:
     """
 
     #: errno values after which :meth:`resume` may succeed later (space or the device may come back).
-    RETRYABLE = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EAGAIN, errno.EINTR, errno.EFBIG})
+    RETRYABLE = frozenset(
+        {errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EAGAIN, errno.EINTR, errno.EFBIG}
+    )
 
-    def __init__(self, directory: str | Path, flush_period_s: float = 1.0, max_file_mb: float = 64.0,
-                 compression: str = "zstd", flush_thread: bool = False):
+    def __init__(
+        self,
+        directory: str | Path,
+        flush_period_s: float = 1.0,
+        max_file_mb: float = 64.0,
+        compression: str = 'zstd',
+        flush_thread: bool = False,
+    ):
         if not flush_period_s >= 0:
-            raise ValueError(f"flush_period_s must be >= 0, got {flush_period_s}")
+            raise ValueError(f'flush_period_s must be >= 0, got {flush_period_s}')
         if not max_file_mb > 0:
-            raise ValueError(f"max_file_mb must be > 0, got {max_file_mb}")
+            raise ValueError(f'max_file_mb must be > 0, got {max_file_mb}')
         if not str(directory).strip():
-            raise RecorderError("the recording path (mcap.path) is empty")
-        self.error: OSError | None = None   # why recording is suspended (None: recording)
-        self.dropped = 0                     # messages not recorded while suspended
-        self.requested = Path(directory)     # the directory asked for (``directory`` may differ)
+            raise RecorderError('the recording path (mcap.path) is empty')
+        self.error: OSError | None = None  # why recording is suspended (None: recording)
+        self.dropped = 0  # messages not recorded while suspended
+        self.requested = Path(directory)  # the directory asked for (``directory`` may differ)
         self.directory = self.requested
         self.flush_period_s = float(flush_period_s)
         self.max_bytes = int(max_file_mb * _MiB)
@@ -135,7 +148,9 @@ class McapRecorder:
         self._lock = threading.RLock()
         self._topics: dict[str, _Topic] = {}
         self._files: list[Path] = []
-        self._finished: list[tuple[FileSummary, dict[str, int]]] = []  # per closed file: summary, counts
+        self._finished: list[
+            tuple[FileSummary, dict[str, int]]
+        ] = []  # per closed file: summary, counts
         self._file: McapFile | None = None
         self._dirty = False
         self._closed = False
@@ -150,21 +165,30 @@ class McapRecorder:
             except FileExistsError:  # another recorder, starting at the same moment, claimed it
                 taken.append(self.directory)
             except OSError as err:
-                raise RecorderError(f"cannot create a recording file in {self.directory}: {err}") from err
+                raise RecorderError(
+                    f'cannot create a recording file in {self.directory}: {err}'
+                ) from err
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         if flush_thread:
-            self._thread = threading.Thread(target=self._flush_loop, name="mcap-flush", daemon=True)
+            self._thread = threading.Thread(
+                target=self._flush_loop, name='mcap-flush', daemon=True
+            )
             self._thread.start()
 
     @staticmethod
     def _new_directory(requested: Path, skip: list[Path]) -> Path:
-        """``requested``, created; or ``requested_<UTC stamp>[_n]`` when it exists and is not
+        """
+        ``requested``, created; or ``requested_<UTC stamp>[_n]`` when it exists and is not
         empty (an existing bag is never overwritten), or is in ``skip`` (another recorder
-        claimed it first: ``__init__`` creates the first file exclusively)."""
+        claimed it first: ``__init__`` creates the first file exclusively).
+        """
         candidates = [requested]
-        stamp = time.strftime("%Y%m%dT%H%M%S", time.gmtime())
-        candidates += [requested.with_name(f"{requested.name}_{stamp}" + (f"_{n}" if n else "")) for n in range(100)]
+        stamp = time.strftime('%Y%m%dT%H%M%S', time.gmtime())
+        candidates += [
+            requested.with_name(f'{requested.name}_{stamp}' + (f'_{n}' if n else ''))
+            for n in range(100)
+        ]
         for path in candidates:
             if path in skip:
                 continue
@@ -173,10 +197,10 @@ class McapRecorder:
                 if not any(path.iterdir()):
                     return path
             except NotADirectoryError as err:
-                raise RecorderError(f"cannot create the bag directory {path}: {err}") from err
+                raise RecorderError(f'cannot create the bag directory {path}: {err}') from err
             except OSError as err:
-                raise RecorderError(f"cannot create the bag directory {path}: {err}") from err
-        raise RecorderError(f"no free bag directory next to {requested}")
+                raise RecorderError(f'cannot create the bag directory {path}: {err}') from err
+        raise RecorderError(f'no free bag directory next to {requested}')
 
     # -- files -------------------------------------------------------------------------
 
@@ -196,12 +220,14 @@ class McapRecorder:
         return self.error is not None and self.error.errno in self.RETRYABLE
 
     def _file_path(self, index: int) -> Path:
-        return self.directory / f"{self.directory.name}_{index}.mcap"
+        return self.directory / f'{self.directory.name}_{index}.mcap'
 
     def _open_next_file(self, claim: bool = False) -> None:
         """The next file; ``claim``: the directory's first, created exclusively (no skipping)."""
         index = len(self._files)
-        while not claim and self._file_path(index).exists():  # (a file of a suspended run, retried)
+        while (
+            not claim and self._file_path(index).exists()
+        ):  # (a file of a suspended run, retried)
             index += 1
         path = self._file_path(index)
         file = McapFile(path, compression=self._compression, chunk_size=self._chunk_size)
@@ -233,15 +259,35 @@ class McapRecorder:
         summaries = list(self._finished)
         if self._file is not None:
             s = self._file.topic_summaries()
-            summaries.append((FileSummary(self._file.path.name, self._file.start_ns, self._file.end_ns,
-                                          self._file.message_count), {t.topic: t.message_count for t in s}))
+            summaries.append(
+                (
+                    FileSummary(
+                        self._file.path.name,
+                        self._file.start_ns,
+                        self._file.end_ns,
+                        self._file.message_count,
+                    ),
+                    {t.topic: t.message_count for t in s},
+                )
+            )
             for t in s:
                 topics.setdefault(t.topic, replace(t, message_count=0))
-        for entry in self._topics.values():  # topics of earlier files (or not written yet); counts summed below
+        for entry in (
+            self._topics.values()
+        ):  # topics of earlier files (or not written yet); counts summed below
             meta = entry.metadata if entry.written is None else entry.written
-            qos = parse_qos_yaml(meta.get("offered_qos_profiles", ""))
-            topics.setdefault(entry.topic, TopicSummary(entry.topic, entry.type_name, MESSAGE_ENCODING, qos,
-                                                        meta.get("topic_type_hash", ""), 0))
+            qos = parse_qos_yaml(meta.get('offered_qos_profiles', ''))
+            topics.setdefault(
+                entry.topic,
+                TopicSummary(
+                    entry.topic,
+                    entry.type_name,
+                    MESSAGE_ENCODING,
+                    qos,
+                    meta.get('topic_type_hash', ''),
+                    0,
+                ),
+            )
             # the QoS of the topic's latest channel, as bagdir.write_metadata reads it from the files
             topics[entry.topic].offered_qos_profiles = qos
         for _, counts in summaries:
@@ -249,34 +295,46 @@ class McapRecorder:
                 if name in topics:
                     topics[name].message_count += n
         text = metadata_yaml([f for f, _ in summaries], topics.values())
-        tmp = self.directory / "metadata.yaml.tmp"
-        with open(tmp, "w", encoding="utf-8") as f:
+        tmp = self.directory / 'metadata.yaml.tmp'
+        with open(tmp, 'w', encoding='utf-8') as f:
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, self.directory / "metadata.yaml")
+        os.replace(tmp, self.directory / 'metadata.yaml')
 
     def _fail(self, err: OSError) -> RecorderError:
-        """Suspend: keep the file as it is on disk (readable up to its last flush; it stays in
-        metadata.yaml with the counts of its last listing)."""
+        """
+        Suspend: keep the file as it is on disk (readable up to its last flush; it stays in
+        metadata.yaml with the counts of its last listing).
+        """
         self.error = err
         if self._file is not None:
             file = self._file
             file.abandon()
             self.dropped += file.unflushed  # the open chunk never reached the disk
-            self._finished.append((FileSummary(file.path.name, file.start_ns, file.end_ns,
-                                               file.message_count - file.unflushed),
-                                   {t.topic: t.message_count for t in file.topic_summaries(flushed_only=True)}))
+            self._finished.append(
+                (
+                    FileSummary(
+                        file.path.name,
+                        file.start_ns,
+                        file.end_ns,
+                        file.message_count - file.unflushed,
+                    ),
+                    {t.topic: t.message_count for t in file.topic_summaries(flushed_only=True)},
+                )
+            )
             self._file = None
-        return RecorderError(f"recording suspended: {err}")
+        return RecorderError(f'recording suspended: {err}')
 
     def _suspended(self) -> RecorderError:
         self.dropped += 1
-        return RecorderError(f"recording suspended: {self.error}")
+        return RecorderError(f'recording suspended: {self.error}')
 
     def resume(self) -> bool:
-        """Start the next file after a failure; True when recording again (or never suspended).
-        A new failure keeps the recorder suspended (``error`` updated)."""
+        """
+        Start the next file after a failure; True when recording again (or never suspended).
+        A new failure keeps the recorder suspended (``error`` updated).
+        """
         with self._lock:
             if self.error is None or self._closed:
                 return self.error is None
@@ -292,8 +350,9 @@ class McapRecorder:
     def _register(self, topic: _Topic) -> int:
         assert self._file is not None
         schema_id = self._file.add_schema(topic.type_name, SCHEMA_ENCODING, topic.definition)
-        topic.channel_id = self._file.add_channel(topic.topic, schema_id, topic.type_name, MESSAGE_ENCODING,
-                                                  topic.metadata)
+        topic.channel_id = self._file.add_channel(
+            topic.topic, schema_id, topic.type_name, MESSAGE_ENCODING, topic.metadata
+        )
         topic.written = dict(topic.metadata)
         self._dirty = True
         return topic.channel_id
@@ -302,12 +361,18 @@ class McapRecorder:
         """Finish the current file (rosbag2 record, summary, footer) and note its counts."""
         file = self._file
         assert file is not None
-        for topic in self._topics.values():  # deferred topics without a message: listed all the same
+        for (
+            topic
+        ) in self._topics.values():  # deferred topics without a message: listed all the same
             if topic.channel_id is None:
                 self._register(topic)
         file.finish()
-        self._finished.append((FileSummary(file.path.name, file.start_ns, file.end_ns, file.message_count),
-                               {t.topic: t.message_count for t in file.topic_summaries()}))
+        self._finished.append(
+            (
+                FileSummary(file.path.name, file.start_ns, file.end_ns, file.message_count),
+                {t.topic: t.message_count for t in file.topic_summaries()},
+            )
+        )
         self._file = None
 
     def _rotate(self) -> None:
@@ -318,8 +383,10 @@ class McapRecorder:
     # -- API ---------------------------------------------------------------------------
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
-        """A metadata record in this file and in every file rotation opens (e.g. the
-        recording node's parameters, so a replay can re-solve with them)."""
+        """
+        A metadata record in this file and in every file rotation opens (e.g. the
+        recording node's parameters, so a replay can re-solve with them).
+        """
         with self._lock:
             self._check_open()
             self._metadata[name] = dict(data)
@@ -331,13 +398,16 @@ class McapRecorder:
                 self._dirty = True
 
     def set_metadata_for_rotation(self, name: str, data: dict[str, str]) -> None:
-        """Replace what ``add_metadata`` gave for the files opened by later rotations (the
-        current file keeps its record; changes in it are recorded as messages)."""
+        """
+        Replace what ``add_metadata`` gave for the files opened by later rotations (the
+        current file keeps its record; changes in it are recorded as messages).
+        """
         with self._lock:
             self._metadata[name] = dict(data)
 
     def add_topic(self, topic: str, msg_class: type, qos: Any) -> None:
-        """Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, a list of
+        """
+        Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, a list of
         them, or the ``offered_qos_profiles`` YAML text as another bag recorded it).
 
         ``qos`` None: the offers are not known yet (a subscription's publishers, as rosbag2
@@ -353,44 +423,67 @@ class McapRecorder:
             known = self._topics.get(topic)
             if known is not None:
                 if known.msg_class is not msg_class:
-                    raise ValueError(f"topic {topic} already recorded as {known.type_name}, not {type_name}")
+                    raise ValueError(
+                        f'topic {topic} already recorded as {known.type_name}, not {type_name}'
+                    )
                 return
-            offered = "" if qos is None else qos if isinstance(qos, str) else qos_profiles_yaml(qos)
-            metadata = {"offered_qos_profiles": offered, "topic_type_hash": type_description_hash(type_name)}
-            entry = _Topic(topic, msg_class, type_name, message_definition(type_name).encode("utf-8"), metadata,
-                           deferred=qos is None)
+            offered = (
+                '' if qos is None else qos if isinstance(qos, str) else qos_profiles_yaml(qos)
+            )
+            metadata = {
+                'offered_qos_profiles': offered,
+                'topic_type_hash': type_description_hash(type_name),
+            }
+            entry = _Topic(
+                topic,
+                msg_class,
+                type_name,
+                message_definition(type_name).encode('utf-8'),
+                metadata,
+                deferred=qos is None,
+            )
             self._topics[topic] = entry
-            if self._file is not None and not entry.deferred:  # (suspended: registered in the next file at resume)
+            if (
+                self._file is not None and not entry.deferred
+            ):  # (suspended: registered in the next file at resume)
                 try:
                     self._register(entry)
                 except OSError as err:
                     raise self._fail(err) from err
 
     def set_offered_qos(self, topic: str, qos: Any) -> None:
-        """The profiles offered on ``topic`` (a QoSProfile, a list of them, or their YAML text)
+        """
+        The profiles offered on ``topic`` (a QoSProfile, a list of them, or their YAML text)
         as known now: carried by its channels written from now on (a topic registered with
-        ``qos`` None: its channel in the current file too, unless already written there)."""
+        ``qos`` None: its channel in the current file too, unless already written there).
+        """
         with self._lock:
             entry = self._topics.get(topic)
             if entry is None:
-                raise KeyError(f"topic {topic} is not registered (call add_topic first)")
-            entry.metadata["offered_qos_profiles"] = qos if isinstance(qos, str) else qos_profiles_yaml(qos)
+                raise KeyError(f'topic {topic} is not registered (call add_topic first)')
+            entry.metadata['offered_qos_profiles'] = (
+                qos if isinstance(qos, str) else qos_profiles_yaml(qos)
+            )
 
-    def write(self, topic: str, msg: Any, log_time_ns: int, publish_time_ns: int | None = None) -> None:
+    def write(
+        self, topic: str, msg: Any, log_time_ns: int, publish_time_ns: int | None = None
+    ) -> None:
         """Append ``msg`` (a message of the registered class, or its CDR bytes) to ``topic``."""
         if log_time_ns < 0 or (publish_time_ns is not None and publish_time_ns < 0):
-            raise ValueError("timestamps must be non-negative nanoseconds")
+            raise ValueError('timestamps must be non-negative nanoseconds')
         with self._lock:
             self._check_open()
             entry = self._topics.get(topic)
             if entry is None:
-                raise KeyError(f"topic {topic} is not registered (call add_topic first)")
+                raise KeyError(f'topic {topic} is not registered (call add_topic first)')
             if isinstance(msg, (bytes, bytearray, memoryview)):
                 data = bytes(msg)
             elif type(msg) is entry.msg_class:
                 data = serialize(msg)  # rclpy's bytes, cut to the exact length (cdr.py)
             else:
-                raise TypeError(f"topic {topic} records {entry.type_name}, got {type(msg).__name__}")
+                raise TypeError(
+                    f'topic {topic} records {entry.type_name}, got {type(msg).__name__}'
+                )
             if self.error is not None:
                 raise self._suspended()
             added = False
@@ -398,11 +491,17 @@ class McapRecorder:
                 assert self._file is not None
                 if self._file.message_count and self._file.size_estimate >= self.max_bytes:
                     self._rotate()
-                channel_id = entry.channel_id if entry.channel_id is not None else self._register(entry)
+                channel_id = (
+                    entry.channel_id if entry.channel_id is not None else self._register(entry)
+                )
                 entry.sequence += 1
-                self._file.add_message(channel_id, int(log_time_ns),
-                                       int(log_time_ns if publish_time_ns is None else publish_time_ns), data,
-                                       entry.sequence)
+                self._file.add_message(
+                    channel_id,
+                    int(log_time_ns),
+                    int(log_time_ns if publish_time_ns is None else publish_time_ns),
+                    data,
+                    entry.sequence,
+                )
                 added = True
                 self._dirty = True
                 self.flush_if_due()  # (a failing flush suspends: RecorderError, counted in _fail)
@@ -462,11 +561,10 @@ class McapRecorder:
 
     def _check_open(self) -> None:
         if self._closed:
-            raise RuntimeError("recorder is closed")
+            raise RuntimeError('recorder is closed')
 
     def __enter__(self) -> McapRecorder:
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Replay of a recorded advisor run through the node's own decision loop (``advisor.loop``).
+"""
+Replay of a recorded advisor run through the node's own decision loop (``advisor.loop``).
 
 The recorded events are fed to a fresh ``AdvisorLoop`` with the parameters recorded at start:
 
@@ -24,16 +25,15 @@ no differences; ``overrides`` (e.g. ``{"damping": 0.02}``) show what a change wo
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 import json
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from msg_adapters import input_event, stamp_to_ns, target_from_msg
 from msg_adapters.decisions import decision_messages
+import numpy as np
 
 from ..advisor.events import (
     ClassificationUpdate,
@@ -42,11 +42,11 @@ from ..advisor.events import (
     Decision,
     Inputs,
     Lifecycle,
+    newest,
     Output,
     ParametersChanged,
     Shutdown,
     Tick,
-    newest,
 )
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import NODE_NAME, PARAMETER_EVENTS_TOPIC, PARAMETERS_METADATA
@@ -56,21 +56,30 @@ from ..logs.bag import BagMessage
 from ..logs.bagdir import log_files
 from ..logs.definitions import qos_profiles_yaml_from_dicts
 from .reading import (
+    advisor_kind,
     INPUTS,
+    leaf_kind,
     OUTPUTS,
     PARAMETER_EVENT_TYPE,
-    ReadProblems,
-    advisor_kind,
-    leaf_kind,
     read_logs,
+    ReadProblems,
     recorded_parameters,
 )
 
 #: Targets closer than this are "the same" in the comparison.
 SAME_TARGET_RAD = 1e-9
 #: The classification's keys compared (timing and Monte Carlo sample counts are not decisions).
-COMPARED_KEYS = ("equilibria_count", "stable_count", "undecided_count", "region", "target_index", "status",
-                 "stamp_ns", "dropped_inputs", "stale_inputs")
+COMPARED_KEYS = (
+    'equilibria_count',
+    'stable_count',
+    'undecided_count',
+    'region',
+    'target_index',
+    'status',
+    'stamp_ns',
+    'dropped_inputs',
+    'stale_inputs',
+)
 
 
 @dataclass
@@ -81,42 +90,64 @@ class ReplayReport:
     solve_failures: int = 0
     recorded_outputs: int = 0  # recorded decisions (every target_attitude: targets and NO TARGETs)
     compared: int = 0
-    changed_counts: list[tuple[int, int, int]] = field(default_factory=list)  # stamp, recorded, new
-    changed_targets: list[tuple[int, float]] = field(default_factory=list)    # stamp, angle rad (inf: presence)
+    changed_counts: list[tuple[int, int, int]] = field(
+        default_factory=list
+    )  # stamp, recorded, new
+    changed_targets: list[tuple[int, float]] = field(
+        default_factory=list
+    )  # stamp, angle rad (inf: presence)
     unmatched: int = 0
     classifications: int = 0  # recorded classifications compared
-    differences: list[tuple[int, str]] = field(default_factory=list)  # (log time ns, what differs), in order
+    differences: list[tuple[int, str]] = field(
+        default_factory=list
+    )  # (log time ns, what differs), in order
     recorded_rejected: int | None = None  # the last recorded health status's rejected_total
     out_files: list[Path] = field(default_factory=list)
     problems: ReadProblems = field(default_factory=ReadProblems)
 
     def text(self) -> str:
-        lines = [f"inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} "
-                 f"({self.solve_failures} failed), "
-                 f"recorded outputs {self.recorded_outputs}, compared {self.compared}, unmatched {self.unmatched}",
-                 f"changed equilibrium counts: {len(self.changed_counts)}",
-                 *[f"  stamp {s / 1e9:.3f} s: {old} → {new}" for s, old, new in self.changed_counts[:20]],
-                 f"changed targets: {len(self.changed_targets)}",
-                 *[f"  stamp {s / 1e9:.3f} s: " + ("target appeared/disappeared" if math.isinf(a)
-                                                   else f"moved {math.degrees(a):.6f}°")
-                   for s, a in self.changed_targets[:20]],
-                 f"classifications compared {self.classifications}; rejections recorded "
-                 f"{'—' if self.recorded_rejected is None else self.recorded_rejected}, replayed {self.rejected}",
-                 f"differences: {len(self.differences)}"]
+        lines = [
+            f'inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} '
+            f'({self.solve_failures} failed), '
+            f'recorded outputs {self.recorded_outputs}, compared {self.compared}, unmatched {self.unmatched}',
+            f'changed equilibrium counts: {len(self.changed_counts)}',
+            *[
+                f'  stamp {s / 1e9:.3f} s: {old} → {new}'
+                for s, old, new in self.changed_counts[:20]
+            ],
+            f'changed targets: {len(self.changed_targets)}',
+            *[
+                f'  stamp {s / 1e9:.3f} s: '
+                + (
+                    'target appeared/disappeared'
+                    if math.isinf(a)
+                    else f'moved {math.degrees(a):.6f}°'
+                )
+                for s, a in self.changed_targets[:20]
+            ],
+            f'classifications compared {self.classifications}; rejections recorded '
+            f'{"—" if self.recorded_rejected is None else self.recorded_rejected}, replayed {self.rejected}',
+            f'differences: {len(self.differences)}',
+        ]
         if self.differences:
             t, what = self.differences[0]
-            lines.append(f"first divergence at log time {t / 1e9:.6f} s: {what}")
+            lines.append(f'first divergence at log time {t / 1e9:.6f} s: {what}')
         if self.out_files:
-            lines.append(f"outputs written to the bag {self.out_files[0].parent} "
-                         f"({', '.join(f.name for f in self.out_files)})")
-        return "\n".join(lines)
+            lines.append(
+                f'outputs written to the bag {self.out_files[0].parent} '
+                f'({", ".join(f.name for f in self.out_files)})'
+            )
+        return '\n'.join(lines)
 
 
-def replay_offline(files: list[Path], out: Path | None = None,
-                   overrides: dict[str, object] | None = None) -> ReplayReport:
-    """Replay ``files`` (MCAP files and/or bag directories, in order) through the decision loop
+def replay_offline(
+    files: list[Path], out: Path | None = None, overrides: dict[str, object] | None = None
+) -> ReplayReport:
+    """
+    Replay ``files`` (MCAP files and/or bag directories, in order) through the decision loop
     (module docstring); ``out``: a bag directory for the inputs and the replayed outputs;
-    ``overrides``: parameters that replace the recorded ones (and any recorded change of them)."""
+    ``overrides``: parameters that replace the recorded ones (and any recorded change of them).
+    """
     files = log_files([Path(f) for f in files])
     run = _Replay(files, out, dict(overrides or {}))
     for m in read_logs(files, run.report.problems):
@@ -125,8 +156,10 @@ def replay_offline(files: list[Path], out: Path | None = None,
         except (InputError, LogError):
             raise
         except Exception as err:  # a message of the right type but unusable: noted, not fatal
-            run.report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
-                                                   f"({type(err).__name__}: {str(err)[:200]})")
+            run.report.problems.undecodable.append(
+                f'{m.topic} at log time {m.log_time_ns}: unusable '
+                f'({type(err).__name__}: {str(err)[:200]})'
+            )
     return run.finish()
 
 
@@ -143,18 +176,26 @@ class _Replay:
 
     def __init__(self, files: list[Path], out: Path | None, overrides: dict[str, object]) -> None:
         params = recorded_parameters(files)
-        self.node_name = str(params.pop("__node", "") or "")
-        managed = bool(params.pop("__managed", False))  # a lifecycle node: inactive until activated
+        self.node_name = str(params.pop('__node', '') or '')
+        managed = bool(
+            params.pop('__managed', False)
+        )  # a lifecycle node: inactive until activated
         params.update(overrides)
         try:
-            self.loop = AdvisorLoop(params, active=not managed, node_name=self.node_name or NODE_NAME)
+            self.loop = AdvisorLoop(
+                params, active=not managed, node_name=self.node_name or NODE_NAME
+            )
         except (ValueError, TypeError) as err:
-            raise LogError(f"{files[0]}: the recorded parameters cannot be used: {err}") from None
+            raise LogError(f'{files[0]}: the recorded parameters cannot be used: {err}') from None
         self.overrides = overrides
         self.report = ReplayReport()
         self.group: _Group | None = None
-        self.recorded_targets: list[tuple[int, int, np.ndarray | None]] = []  # (log ns, stamp, DCM or None)
-        self.recorded_classes: list[tuple[int, dict[str, str], int]] = []  # (log ns, values, level)
+        self.recorded_targets: list[
+            tuple[int, int, np.ndarray | None]
+        ] = []  # (log ns, stamp, DCM or None)
+        self.recorded_classes: list[
+            tuple[int, dict[str, str], int]
+        ] = []  # (log ns, values, level)
         self.new_decisions: list[Decision] = []
         self.new_classes: list[tuple[dict[str, str], int]] = []
         self.recorder = None
@@ -162,11 +203,15 @@ class _Replay:
             from ..logs.recorder import McapRecorder
 
             self.recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
-            self.recorder.add_metadata(PARAMETERS_METADATA, {k: json.dumps(v) for k, v in self.loop.params.items()})
+            self.recorder.add_metadata(
+                PARAMETERS_METADATA, {k: json.dumps(v) for k, v in self.loop.params.items()}
+            )
         self.names, self.recorded_qos = _topic_names(files)
         self.registered: set[str] = set()
         self.last_log_ns: int | None = None
-        self.awaiting: int | None = None  # a recorded decision no tick reproduced: its classification says why
+        self.awaiting: int | None = (
+            None  # a recorded decision no tick reproduced: its classification says why
+        )
 
     # ------------------------------------------------------------------ feeding the loop
     def take(self, m: BagMessage) -> None:
@@ -190,46 +235,72 @@ class _Replay:
             self._parameter_event(m)
             return
         kind_out = advisor_kind(m, OUTPUTS, None)
-        if kind_out == "target_attitude":
+        if kind_out == 'target_attitude':
             q = target_from_msg(m.msg)
-            self.recorded_targets.append((m.log_time_ns, stamp_to_ns(m.msg.header.stamp),
-                                          None if q is None else dcm_from_quaternion_xyzw(q)))
-            while len(self.new_decisions) < len(self.recorded_targets):  # the node's timer decided here
+            self.recorded_targets.append(
+                (
+                    m.log_time_ns,
+                    stamp_to_ns(m.msg.header.stamp),
+                    None if q is None else dcm_from_quaternion_xyzw(q),
+                )
+            )
+            while len(self.new_decisions) < len(
+                self.recorded_targets
+            ):  # the node's timer decided here
                 before = len(self.new_decisions)
                 self._feed(Tick(m.log_time_ns), m.log_time_ns)
                 if len(self.new_decisions) == before:
-                    self.awaiting = len(self.recorded_targets)  # a lifecycle change or the exit (below)
+                    self.awaiting = len(
+                        self.recorded_targets
+                    )  # a lifecycle change or the exit (below)
                     break
-        elif kind_out == "classification" and self._is_ours(m.msg.name):
+        elif kind_out == 'classification' and self._is_ours(m.msg.name):
             values = {kv.key: kv.value for kv in m.msg.values}
-            if self.awaiting is not None:  # the decision the node made outside the loop's own timing
-                self._transition(values.get("status", ""), m.msg.message, m.log_time_ns)
-            self.recorded_classes.append((m.log_time_ns, values, int.from_bytes(m.msg.level, "little")))
+            if (
+                self.awaiting is not None
+            ):  # the decision the node made outside the loop's own timing
+                self._transition(values.get('status', ''), m.msg.message, m.log_time_ns)
+            self.recorded_classes.append(
+                (m.log_time_ns, values, int.from_bytes(m.msg.level, 'little'))
+            )
             while len(self.new_classes) < len(self.recorded_classes) and self.loop.wants_continue:
                 self._feed(Continue(m.log_time_ns, steps=None), m.log_time_ns)
-        elif m.topic.endswith("/diagnostics") and m.type_name == "diagnostic_msgs/msg/DiagnosticArray":
+        elif (
+            m.topic.endswith('/diagnostics')
+            and m.type_name == 'diagnostic_msgs/msg/DiagnosticArray'
+        ):
             self._health(m)
 
     def _transition(self, status: str, message: str, log_ns: int) -> None:
-        """A recorded decision that no input, tick or parameter explains: the node was
+        """
+        A recorded decision that no input, tick or parameter explains: the node was
         deactivated (``inactive``), shut down (``shutdown``: the NO TARGET before exit) or
-        activated (a decision while the replay's loop is inactive) — fed as those events."""
+        activated (a decision while the replay's loop is inactive) — fed as those events.
+        """
         self.awaiting = None
-        if status == "shutdown":
+        if status == 'shutdown':
             self._feed(Shutdown(log_ns, message), log_ns)
-        elif status == "inactive":
-            self._feed(Lifecycle("deactivate", log_ns), log_ns)
+        elif status == 'inactive':
+            self._feed(Lifecycle('deactivate', log_ns), log_ns)
         elif not self.loop.active:
-            self._feed(Lifecycle("activate", log_ns), log_ns)
+            self._feed(Lifecycle('activate', log_ns), log_ns)
 
     def _flush(self) -> None:
         g, self.group = self.group, None
         if g is None:
             return
         self.report.inputs += len(g.messages)
-        kept, shed = newest(g.messages)  # (shed as the node did: a turn's inputs beyond events.TURN_MAX)
-        self._feed(Inputs(tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in kept), shed=shed, topic=g.topic),
-                   g.log_ns)
+        kept, shed = newest(
+            g.messages
+        )  # (shed as the node did: a turn's inputs beyond events.TURN_MAX)
+        self._feed(
+            Inputs(
+                tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in kept),
+                shed=shed,
+                topic=g.topic,
+            ),
+            g.log_ns,
+        )
 
     def _parameter_event(self, m: BagMessage) -> None:
         if self.node_name and m.msg.node != self.node_name:
@@ -237,14 +308,19 @@ class _Replay:
         from rclpy.parameter import parameter_value_to_python
 
         try:
-            changed = {p.name: parameter_value_to_python(p.value) for p in m.msg.changed_parameters
-                       if p.name in self.loop.params and p.name not in self.overrides}
+            changed = {
+                p.name: parameter_value_to_python(p.value)
+                for p in m.msg.changed_parameters
+                if p.name in self.loop.params and p.name not in self.overrides
+            }
             self.emit(m.topic, m.msg, m.log_time_ns)
             if changed:
                 self._feed(ParametersChanged(changed, m.log_time_ns), m.log_time_ns)
         except (ValueError, TypeError, KeyError, AttributeError) as err:
-            self.report.problems.undecodable.append(f"{m.topic} at log time {m.log_time_ns}: unusable "
-                                                    f"parameter change ({type(err).__name__}: {err})")
+            self.report.problems.undecodable.append(
+                f'{m.topic} at log time {m.log_time_ns}: unusable '
+                f'parameter change ({type(err).__name__}: {err})'
+            )
 
     def _feed(self, event, log_ns: int) -> None:
         for out in self.loop.handle(event):
@@ -253,13 +329,13 @@ class _Replay:
     def _take_output(self, out: Output, log_ns: int) -> None:
         if isinstance(out, Decision):
             self.new_decisions.append(out)
-            if out.why == "advice":
+            if out.why == 'advice':
                 self.report.solves += 1
-            elif out.why == "solver_failed":
+            elif out.why == 'solver_failed':
                 self.report.solve_failures += 1
         if isinstance(out, Decision | ClassificationUpdate):
             self.new_classes.append((out.values, int(out.level)))
-            frame = str(self.loop.params["orbital_frame_id"])
+            frame = str(self.loop.params['orbital_frame_id'])
             for leaf, msg in decision_messages(out, frame, self.node_name or NODE_NAME):
                 if leaf in self.names:
                     self.emit(self.names[leaf], msg, log_ns)
@@ -267,26 +343,33 @@ class _Replay:
     def _health(self, m: BagMessage) -> None:
         """A recorded health status: its rejection counts against the replay's at that time."""
         for status in m.msg.status:
-            if not (self._is_ours(status.name) and status.name.endswith(": health")):
+            if not (self._is_ours(status.name) and status.name.endswith(': health')):
                 continue
             values = {kv.key: kv.value for kv in status.values}
-            if "rejected_total" not in values:
+            if 'rejected_total' not in values:
                 continue
-            self.report.recorded_rejected = int(values["rejected_total"])
+            self.report.recorded_rejected = int(values['rejected_total'])
             mine = sum(self.loop.rejected.values())
             if self.report.recorded_rejected != mine:
-                self._differ(m.log_time_ns, f"rejections counted: recorded {self.report.recorded_rejected}, "
-                                            f"replayed {mine} (last replayed: {self.loop.last_rejection[:120]})")
+                self._differ(
+                    m.log_time_ns,
+                    f'rejections counted: recorded {self.report.recorded_rejected}, '
+                    f'replayed {mine} (last replayed: {self.loop.last_rejection[:120]})',
+                )
 
     def _is_ours(self, status_name: str) -> bool:
-        return not self.node_name or status_name.startswith(f"{self.node_name}: ")
+        return not self.node_name or status_name.startswith(f'{self.node_name}: ')
 
     # ------------------------------------------------------------------ output and comparison
     def emit(self, topic: str, msg, log_ns: int) -> None:
         if self.recorder is None:
             return
-        if topic not in self.registered:  # offered as recorded (outputs absent from the log: latched)
-            self.recorder.add_topic(topic, type(msg), self.recorded_qos.get(topic) or _LATCHED_QOS_YAML)
+        if (
+            topic not in self.registered
+        ):  # offered as recorded (outputs absent from the log: latched)
+            self.recorder.add_topic(
+                topic, type(msg), self.recorded_qos.get(topic) or _LATCHED_QOS_YAML
+            )
             self.registered.add(topic)
         self.recorder.write(topic, msg, log_ns)
 
@@ -304,65 +387,111 @@ class _Replay:
         report.compared = min(len(self.recorded_targets), len(self.new_decisions))
         report.unmatched = abs(len(self.recorded_targets) - len(self.new_decisions))
         for (log_ns, stamp, old), new in zip(self.recorded_targets, self.new_decisions):
-            new_t = new.advice.dcm[new.advice.target_index] if new.has_target and new.advice is not None else None
+            new_t = (
+                new.advice.dcm[new.advice.target_index]
+                if new.has_target and new.advice is not None
+                else None
+            )
             if new.stamp_ns != stamp:
-                self._differ(log_ns, f"decision #{new.seq}: stamp recorded {stamp / 1e9:.9f} s, replayed "
-                                     f"{new.stamp_ns / 1e9:.9f} s")
+                self._differ(
+                    log_ns,
+                    f'decision #{new.seq}: stamp recorded {stamp / 1e9:.9f} s, replayed '
+                    f'{new.stamp_ns / 1e9:.9f} s',
+                )
             if (old is None) != (new_t is None):
                 report.changed_targets.append((stamp, math.inf))
-                self._differ(log_ns, f"decision #{new.seq}: recorded {'NO TARGET' if old is None else 'a target'}, "
-                                     f"replayed {'NO TARGET' if new_t is None else 'a target'} ({new.message[:120]})")
-            elif old is not None and new_t is not None and float(rotation_angle(old, new_t)) > SAME_TARGET_RAD:
+                self._differ(
+                    log_ns,
+                    f'decision #{new.seq}: recorded {"NO TARGET" if old is None else "a target"}, '
+                    f'replayed {"NO TARGET" if new_t is None else "a target"} ({new.message[:120]})',
+                )
+            elif (
+                old is not None
+                and new_t is not None
+                and float(rotation_angle(old, new_t)) > SAME_TARGET_RAD
+            ):
                 angle = float(rotation_angle(old, new_t))
                 report.changed_targets.append((stamp, angle))
-                self._differ(log_ns, f"decision #{new.seq}: target moved {math.degrees(angle):.6f}°")
-        for (log_ns, old_v, old_level), (new_v, new_level) in zip(self.recorded_classes, self.new_classes):
+                self._differ(
+                    log_ns, f'decision #{new.seq}: target moved {math.degrees(angle):.6f}°'
+                )
+        for (log_ns, old_v, old_level), (new_v, new_level) in zip(
+            self.recorded_classes, self.new_classes
+        ):
             report.classifications += 1
-            old_count, new_count = old_v.get("equilibria_count", ""), new_v.get("equilibria_count", "")
+            old_count, new_count = (
+                old_v.get('equilibria_count', ''),
+                new_v.get('equilibria_count', ''),
+            )
             if old_count != new_count and old_count.isdigit() and new_count.isdigit():
-                report.changed_counts.append((int(old_v.get("stamp_ns", "0") or 0), int(old_count), int(new_count)))
-            diff = [k for k in COMPARED_KEYS if old_v.get(k, "") != new_v.get(k, "")]
+                report.changed_counts.append(
+                    (int(old_v.get('stamp_ns', '0') or 0), int(old_count), int(new_count))
+                )
+            diff = [k for k in COMPARED_KEYS if old_v.get(k, '') != new_v.get(k, '')]
             if old_level != new_level:
-                diff.insert(0, "level")
+                diff.insert(0, 'level')
             if diff:
-                self._differ(log_ns, "classification differs in " + ", ".join(
-                    f"{k} ({old_v.get(k, old_level)!s:.40} → {new_v.get(k, new_level)!s:.40})" for k in diff))
+                self._differ(
+                    log_ns,
+                    'classification differs in '
+                    + ', '.join(
+                        f'{k} ({old_v.get(k, old_level)!s:.40} → {new_v.get(k, new_level)!s:.40})'
+                        for k in diff
+                    ),
+                )
         if len(self.recorded_classes) != len(self.new_classes):
-            self._differ(self.recorded_classes[-1][0] if self.recorded_classes else 0,
-                         f"{len(self.recorded_classes)} classifications recorded, {len(self.new_classes)} replayed")
+            self._differ(
+                self.recorded_classes[-1][0] if self.recorded_classes else 0,
+                f'{len(self.recorded_classes)} classifications recorded, {len(self.new_classes)} replayed',
+            )
         if report.unmatched:
-            self._differ(self.recorded_targets[-1][0] if self.recorded_targets else 0,
-                         f"{len(self.recorded_targets)} decisions recorded, {len(self.new_decisions)} replayed")
+            self._differ(
+                self.recorded_targets[-1][0] if self.recorded_targets else 0,
+                f'{len(self.recorded_targets)} decisions recorded, {len(self.new_decisions)} replayed',
+            )
         report.differences.sort(key=lambda d: d[0])
         return report
 
 
 def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:
-    """(leaf name → recorded topic name, topic → its recorded ``offered_qos_profiles``);
-    outputs missing from the log get the inputs' namespace."""
+    """
+    (leaf name → recorded topic name, topic → its recorded ``offered_qos_profiles``);
+    outputs missing from the log get the inputs' namespace.
+    """
     from ..logs.bag import list_topics
 
     names: dict[str, str] = {}
     qos: dict[str, str] = {}
-    leaves = INPUTS + OUTPUTS + ("equilibria_markers", "advice_values")
+    leaves = INPUTS + OUTPUTS + ('equilibria_markers', 'advice_values')
     for f in files:
         for info in list_topics(f):
-            qos.setdefault(info.topic, info.metadata.get("offered_qos_profiles", ""))
+            qos.setdefault(info.topic, info.metadata.get('offered_qos_profiles', ''))
             leaf = leaf_kind(info.topic, leaves)
             if leaf:
                 names.setdefault(leaf, info.topic)
-    namespace = next((names[k].rsplit("/", 1)[0] for k in INPUTS if k in names), "")
+    namespace = next((names[k].rsplit('/', 1)[0] for k in INPUTS if k in names), '')
     for leaf in leaves:
-        names.setdefault(leaf, f"{namespace}/{leaf}")
+        names.setdefault(leaf, f'{namespace}/{leaf}')
     return names, qos
 
 
 #: The advisor's output QoS (reliable, transient-local, depth 1) as rosbag2 metadata, for
 #: outputs a log does not contain (``ros/qos.py``'s LATCHED_QOS).
-_LATCHED_QOS_YAML = qos_profiles_yaml_from_dicts([{
-    "history": "keep_last", "depth": 1, "reliability": "reliable", "durability": "transient_local",
-    "deadline": {"sec": 0, "nsec": 0}, "lifespan": {"sec": 0, "nsec": 0}, "liveliness": "system_default",
-    "liveliness_lease_duration": {"sec": 0, "nsec": 0}, "avoid_ros_namespace_conventions": False}])
+_LATCHED_QOS_YAML = qos_profiles_yaml_from_dicts(
+    [
+        {
+            'history': 'keep_last',
+            'depth': 1,
+            'reliability': 'reliable',
+            'durability': 'transient_local',
+            'deadline': {'sec': 0, 'nsec': 0},
+            'lifespan': {'sec': 0, 'nsec': 0},
+            'liveliness': 'system_default',
+            'liveliness_lease_duration': {'sec': 0, 'nsec': 0},
+            'avoid_ros_namespace_conventions': False,
+        }
+    ]
+)
 
 
-__all__ = ["COMPARED_KEYS", "ReplayReport", "replay_offline"]
+__all__ = ['COMPARED_KEYS', 'ReplayReport', 'replay_offline']

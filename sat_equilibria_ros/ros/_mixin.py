@@ -1,12 +1,14 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""What the node's mixins (``inputs``, ``publishing``, ``parameter_wiring``) use of the node they
+"""
+What the node's mixins (``inputs``, ``publishing``, ``parameter_wiring``) use of the node they
 are mixed into — rclpy's Node and ``AdvisorWiring``'s state and helpers — declared for the type
-checker only: at run time ``NodeMixin`` is ``object`` and the mixins' MRO is unchanged."""
+checker only: at run time ``NodeMixin`` is ``object`` and the mixins' MRO is unchanged.
+"""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any, TYPE_CHECKING
 
 if TYPE_CHECKING:
     from collections import Counter
@@ -65,4 +67,4 @@ if TYPE_CHECKING:
 else:
     NodeMixin = object
 
-__all__ = ["NodeMixin"]
+__all__ = ['NodeMixin']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""``AdvisorBridge``: a Basilisk Python module that connects a user's own Basilisk scenario to
+"""
+``AdvisorBridge``: a Basilisk Python module that connects a user's own Basilisk scenario to
 the equilibrium advisor over ROS 2 — no ZMQ bridge, no second simulator (imports Basilisk).
 
 Inputs (Basilisk messages): ``scStateInMsg`` (SCStatesMsg of the spacecraft) and, optional,
@@ -18,17 +19,29 @@ nothing new to steer to).  ``target_dcm`` is the advised R* (None before any).
 
 from __future__ import annotations
 
-import numpy as np
 from Basilisk.architecture import messaging, sysModel
 from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
+from msg_adapters import (
+    inertia_to_msg,
+    InvalidMessage,
+    ns_to_stamp,
+    quaternion_to_msg,
+    target_from_msg,
+    vector_to_msg,
+)
+import numpy as np
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from msg_adapters import InvalidMessage, inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_to_msg
-
 from ..core.attitude import dcm_from_quaternion_xyzw, quaternions_xyzw
-from ..sim.frames import attitude_from_bn, bn_from_attitude, dcm_to_mrp, mrp_to_dcm, orbital_rate_inertial
+from ..sim.frames import (
+    attitude_from_bn,
+    bn_from_attitude,
+    dcm_to_mrp,
+    mrp_to_dcm,
+    orbital_rate_inertial,
+)
 from .basilisk_plant import CLOCK_QOS
 from .qos import LATCHED_QOS, PUBLISHER_QOS
 
@@ -36,23 +49,41 @@ from .qos import LATCHED_QOS, PUBLISHER_QOS
 class AdvisorBridge(sysModel.SysModel):
     """Add to a task (``scSim.AddModelToTask(task, bridge)``) after the spacecraft's state is written."""
 
-    def __init__(self, node: Node, inertia, publish_period_s: float = 60.0, inertia_period_s: float = 600.0,
-                 torque_nm=(0.0, 0.0, 0.0), body_frame_id: str = "base_link", orbital_frame_id: str = "orbital",
-                 publish_clock: bool = True, executor=None) -> None:
+    def __init__(
+        self,
+        node: Node,
+        inertia,
+        publish_period_s: float = 60.0,
+        inertia_period_s: float = 600.0,
+        torque_nm=(0.0, 0.0, 0.0),
+        body_frame_id: str = 'base_link',
+        orbital_frame_id: str = 'orbital',
+        publish_clock: bool = True,
+        executor=None,
+    ) -> None:
         super().__init__()
-        self.ModelTag = "advisorBridge"
+        self.ModelTag = 'advisorBridge'
         self.node, self.inertia = node, np.asarray(inertia, dtype=float).reshape(3, 3)
-        self.period_ns, self.inertia_period_ns = int(publish_period_s * 1e9), int(inertia_period_s * 1e9)
+        self.period_ns, self.inertia_period_ns = (
+            int(publish_period_s * 1e9),
+            int(inertia_period_s * 1e9),
+        )
         self.torque_nm = np.asarray(torque_nm, dtype=float).reshape(3)
         self.body, self.orbital = body_frame_id, orbital_frame_id
         self.scStateInMsg = messaging.SCStatesMsgReader()
         self.cmdTorqueInMsg = messaging.CmdTorqueBodyMsgReader()
         self.attRefOutMsg = messaging.AttRefMsg()
-        self.pub_clock = node.create_publisher(Clock, "/clock", CLOCK_QOS) if publish_clock else None
-        self.pub_attitude = node.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
-        self.pub_torque = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
-        self.pub_inertia = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
-        node.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
+        self.pub_clock = (
+            node.create_publisher(Clock, '/clock', CLOCK_QOS) if publish_clock else None
+        )
+        self.pub_attitude = node.create_publisher(QuaternionStamped, 'attitude', PUBLISHER_QOS)
+        self.pub_torque = node.create_publisher(
+            Vector3Stamped, 'disturbance_torque', PUBLISHER_QOS
+        )
+        self.pub_inertia = node.create_publisher(InertiaStamped, 'inertia', PUBLISHER_QOS)
+        node.create_subscription(
+            QuaternionStamped, 'target_attitude', self._on_target, LATCHED_QOS
+        )
         if executor is None:
             executor = SingleThreadedExecutor(context=node.context)
             executor.add_node(node)
@@ -67,7 +98,7 @@ class AdvisorBridge(sysModel.SysModel):
         try:
             q = target_from_msg(msg)
         except InvalidMessage as e:
-            self.node.get_logger().warning(f"target_attitude ignored: {e}")
+            self.node.get_logger().warning(f'target_attitude ignored: {e}')
             return
         self.targets_heard += 1
         if q is not None:
@@ -105,8 +136,11 @@ class AdvisorBridge(sysModel.SysModel):
             msg.header.stamp, msg.header.frame_id = stamp, self.body
             self.pub_inertia.publish(msg)
             self._next_inertia_ns = t_ns + self.inertia_period_ns
-        T = (np.asarray(self.cmdTorqueInMsg().torqueRequestBody, dtype=float) if self.cmdTorqueInMsg.isLinked()
-             else self.torque_nm)
+        T = (
+            np.asarray(self.cmdTorqueInMsg().torqueRequestBody, dtype=float)
+            if self.cmdTorqueInMsg.isLinked()
+            else self.torque_nm
+        )
         tq = Vector3Stamped(vector=vector_to_msg(T))
         tq.header.stamp, tq.header.frame_id = stamp, self.body
         self.pub_torque.publish(tq)
@@ -115,4 +149,4 @@ class AdvisorBridge(sysModel.SysModel):
         self.pub_attitude.publish(att)
 
 
-__all__ = ["AdvisorBridge"]
+__all__ = ['AdvisorBridge']

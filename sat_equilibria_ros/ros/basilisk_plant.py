@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The ROS 2 node ``basilisk_plant``: the spacecraft of the ground-simulation graph, flown in Basilisk.
+"""
+The ROS 2 node ``basilisk_plant``: the spacecraft of the ground-simulation graph, flown in Basilisk.
 
     ros2 run sat_equilibria_ros basilisk_plant --ros-args --params-file config/basilisk_plant.yaml
     (under a namespace: -r __ns:=/sat1, next to an advisor in the same namespace)
@@ -24,9 +25,17 @@ import math
 import time
 from typing import Any
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
+from msg_adapters import (
+    inertia_to_msg,
+    InvalidMessage,
+    ns_to_stamp,
+    quaternion_to_msg,
+    target_from_msg,
+    vector_to_msg,
+)
+import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.clock import Clock as RclClock
 from rclpy.clock import ClockType
@@ -35,9 +44,12 @@ from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 
-from msg_adapters import InvalidMessage, inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_to_msg
-
-from ..core.attitude import EULER_SEQUENCE, dcm_from_quaternion_xyzw, quaternions_xyzw, rotation_angle
+from ..core.attitude import (
+    dcm_from_quaternion_xyzw,
+    EULER_SEQUENCE,
+    quaternions_xyzw,
+    rotation_angle,
+)
 from ..core.environment import MU_EARTH, R_EARTH
 from ..core.model import Spacecraft
 from ..sim import require_basilisk
@@ -45,50 +57,113 @@ from .demo_summary import LEVEL_NAMES
 from .qos import LATCHED_QOS, PUBLISHER_QOS
 
 CLOCK_QOS = QoSProfile(depth=10)
-NAME = "basilisk_plant"
+NAME = 'basilisk_plant'
 
-_INF = float("inf")
+_INF = float('inf')
 #: name → (default, description, (min, max) or None); units in the descriptions
 PARAMETERS: dict[str, tuple[Any, str, tuple[float, float] | None]] = {
-    "orbit.altitude_m": (500000.0, "circular orbit altitude above orbit.body_radius_m, m", (-1e6, 1e9)),
-    "orbit.mu": (MU_EARTH, "gravitational parameter of the point-mass Earth, m^3/s^2 (the advisor's)", (1.0, 1e22)),
-    "orbit.body_radius_m": (R_EARTH, "Earth radius, m (the advisor's)", (0.0, 1e9)),
-    "orbit.inclination_deg": (51.6, "orbit inclination, deg (the attitude dynamics do not depend on it)",
-                              (0.0, 180.0)),
-    "inertia_tensor": ([10.2, 11.5, 1.8, 0.05, -0.03, 0.02], "ixx iyy izz ixy ixz iyz, kg*m^2, body axes", None),
-    "damping": (5.0e-3, "rate damper D on the motion relative to the orbital frame, N*m*s", (0.0, 1e9)),
-    "initial_pitch_yaw_roll_deg": ([12.0, -8.0, 10.0], "initial attitude, deg (YZX Euler angles of R)", None),
-    "torque_nm": ([-3.6e-6, 2.0e-7, 1.0e-8], "disturbance at t = 0, body axes, N*m", None),
-    "torque_end_nm": ([-1.2e-5, 2.0e-7, 1.0e-8], "disturbance after the ramp, body axes, N*m", None),
-    "ramp_orbits": (8.0, "linear ramp torque_nm -> torque_end_nm over this many orbits (0: torque_end_nm)",
-                    (0.0, 1e6)),
-    "step_s": (1.0, "Basilisk integration step (RK4) and FSW rate, s", (1e-3, 100.0)),
-    "output_period_s": (60.0, "simulated time between outputs (clock, attitude, torque), s", (1e-3, 1e5)),
-    "inertia_period_s": (600.0, "simulated time between inertia messages, s", (1e-3, 1e7)),
-    "real_time_factor": (0.0, "simulated seconds per wall second when self-driven (0: as fast as possible)",
-                         (0.0, 1e9)),
-    "lockstep": (True, "wait for the advisor's classification of each output before advancing", None),
-    "lockstep_timeout_s": (10.0, "wall seconds to wait in lockstep before advancing anyway", (0.0, 1e6)),
-    "duration_orbits": (0.0, "stop advancing after this many orbits (0: never)", (0.0, 1e9)),
-    "torque_noise_nm": (0.0, "white noise on the published torque, std per axis, N*m", (0.0, 1.0)),
-    "torque_bias_nm": ([0.0, 0.0, 0.0], "bias on the published torque, body axes, N*m", None),
-    "inertia_error": ([0.0] * 6, "added to the published tensor (ixx iyy izz ixy ixz iyz), kg*m^2", None),
-    "noise_seed": (0, "seed of the torque noise", None),
-    "body_frame_id": ("base_link", "frame of torque and inertia", None),
-    "orbital_frame_id": ("orbital", "frame of the attitude", None),
-    "slew.natural_frequency_rad_s": (0.02, "slew controller bandwidth on the largest moment, rad/s", (1e-6, 10.0)),
-    "slew.damping_ratio": (0.9, "slew controller damping ratio", (0.05, 10.0)),
-    "slew.off_angle_deg": (0.002, "switch control off below this error, deg", (0.0, 180.0)),
-    "slew.off_rate_rad_s": (2e-7, "... and below this rate relative to the target, rad/s", (0.0, 10.0)),
-    "slew.settle_s": (60.0, "... held for this long, simulated s", (0.0, 1e6)),
-    "slew.retarget_deg": (0.02, "a target this far from the last slew's starts a new slew, deg", (0.0, 180.0)),
+    'orbit.altitude_m': (
+        500000.0,
+        'circular orbit altitude above orbit.body_radius_m, m',
+        (-1e6, 1e9),
+    ),
+    'orbit.mu': (
+        MU_EARTH,
+        "gravitational parameter of the point-mass Earth, m^3/s^2 (the advisor's)",
+        (1.0, 1e22),
+    ),
+    'orbit.body_radius_m': (R_EARTH, "Earth radius, m (the advisor's)", (0.0, 1e9)),
+    'orbit.inclination_deg': (
+        51.6,
+        'orbit inclination, deg (the attitude dynamics do not depend on it)',
+        (0.0, 180.0),
+    ),
+    'inertia_tensor': (
+        [10.2, 11.5, 1.8, 0.05, -0.03, 0.02],
+        'ixx iyy izz ixy ixz iyz, kg*m^2, body axes',
+        None,
+    ),
+    'damping': (
+        5.0e-3,
+        'rate damper D on the motion relative to the orbital frame, N*m*s',
+        (0.0, 1e9),
+    ),
+    'initial_pitch_yaw_roll_deg': (
+        [12.0, -8.0, 10.0],
+        'initial attitude, deg (YZX Euler angles of R)',
+        None,
+    ),
+    'torque_nm': ([-3.6e-6, 2.0e-7, 1.0e-8], 'disturbance at t = 0, body axes, N*m', None),
+    'torque_end_nm': (
+        [-1.2e-5, 2.0e-7, 1.0e-8],
+        'disturbance after the ramp, body axes, N*m',
+        None,
+    ),
+    'ramp_orbits': (
+        8.0,
+        'linear ramp torque_nm -> torque_end_nm over this many orbits (0: torque_end_nm)',
+        (0.0, 1e6),
+    ),
+    'step_s': (1.0, 'Basilisk integration step (RK4) and FSW rate, s', (1e-3, 100.0)),
+    'output_period_s': (
+        60.0,
+        'simulated time between outputs (clock, attitude, torque), s',
+        (1e-3, 1e5),
+    ),
+    'inertia_period_s': (600.0, 'simulated time between inertia messages, s', (1e-3, 1e7)),
+    'real_time_factor': (
+        0.0,
+        'simulated seconds per wall second when self-driven (0: as fast as possible)',
+        (0.0, 1e9),
+    ),
+    'lockstep': (
+        True,
+        "wait for the advisor's classification of each output before advancing",
+        None,
+    ),
+    'lockstep_timeout_s': (
+        10.0,
+        'wall seconds to wait in lockstep before advancing anyway',
+        (0.0, 1e6),
+    ),
+    'duration_orbits': (0.0, 'stop advancing after this many orbits (0: never)', (0.0, 1e9)),
+    'torque_noise_nm': (0.0, 'white noise on the published torque, std per axis, N*m', (0.0, 1.0)),
+    'torque_bias_nm': ([0.0, 0.0, 0.0], 'bias on the published torque, body axes, N*m', None),
+    'inertia_error': (
+        [0.0] * 6,
+        'added to the published tensor (ixx iyy izz ixy ixz iyz), kg*m^2',
+        None,
+    ),
+    'noise_seed': (0, 'seed of the torque noise', None),
+    'body_frame_id': ('base_link', 'frame of torque and inertia', None),
+    'orbital_frame_id': ('orbital', 'frame of the attitude', None),
+    'slew.natural_frequency_rad_s': (
+        0.02,
+        'slew controller bandwidth on the largest moment, rad/s',
+        (1e-6, 10.0),
+    ),
+    'slew.damping_ratio': (0.9, 'slew controller damping ratio', (0.05, 10.0)),
+    'slew.off_angle_deg': (0.002, 'switch control off below this error, deg', (0.0, 180.0)),
+    'slew.off_rate_rad_s': (
+        2e-7,
+        '... and below this rate relative to the target, rad/s',
+        (0.0, 10.0),
+    ),
+    'slew.settle_s': (60.0, '... held for this long, simulated s', (0.0, 1e6)),
+    'slew.retarget_deg': (
+        0.02,
+        "a target this far from the last slew's starts a new slew, deg",
+        (0.0, 180.0),
+    ),
 }
 
 
 def _descriptor(description: str, bounds: tuple[float, float] | None) -> ParameterDescriptor:
     d = ParameterDescriptor(description=description, read_only=True)
     if bounds is not None:
-        d.floating_point_range = [FloatingPointRange(from_value=float(bounds[0]), to_value=float(bounds[1]))]
+        d.floating_point_range = [
+            FloatingPointRange(from_value=float(bounds[0]), to_value=float(bounds[1]))
+        ]
     return d
 
 
@@ -98,55 +173,81 @@ class BasiliskPlant(Node):
     def __init__(self, drive: bool = True, **kw) -> None:
         super().__init__(NAME, **kw)
         self.basilisk_version = require_basilisk()
-        from ..sim.basilisk_scenario import BasiliskScenario, PlantConfig, ramp  # Basilisk only now
+        from ..sim.basilisk_scenario import (
+            BasiliskScenario,
+            PlantConfig,
+            ramp,
+        )  # Basilisk only now
 
         for name, (default, text, bounds) in PARAMETERS.items():
-            self.declare_parameter(name, default, _descriptor(text, bounds if isinstance(default, float) else None))
+            self.declare_parameter(
+                name, default, _descriptor(text, bounds if isinstance(default, float) else None)
+            )
         p = {name: self.get_parameter(name).value for name in PARAMETERS}
         self.p = p
-        J = Spacecraft.from_tensor(*p["inertia_tensor"]).inertia
+        J = Spacecraft.from_tensor(*p['inertia_tensor']).inertia
         self.inertia = J
-        R0 = Rotation.from_euler(EULER_SEQUENCE, p["initial_pitch_yaw_roll_deg"], degrees=True).as_matrix()
-        cfg = PlantConfig(inertia=J, altitude_m=p["orbit.altitude_m"], mu=p["orbit.mu"],
-                          body_radius_m=p["orbit.body_radius_m"],
-                          inclination_rad=math.radians(p["orbit.inclination_deg"]),
-                          damping=p["damping"], step_s=p["step_s"], initial_dcm=R0,
-                          slew_natural_frequency_rad_s=p["slew.natural_frequency_rad_s"],
-                          slew_damping_ratio=p["slew.damping_ratio"],
-                          off_angle_rad=math.radians(p["slew.off_angle_deg"]),
-                          off_rate_rad_s=p["slew.off_rate_rad_s"], settle_s=p["slew.settle_s"])
-        cfg.torque = ramp(p["torque_nm"], p["torque_end_nm"], p["ramp_orbits"] * cfg.period_s)
+        R0 = Rotation.from_euler(
+            EULER_SEQUENCE, p['initial_pitch_yaw_roll_deg'], degrees=True
+        ).as_matrix()
+        cfg = PlantConfig(
+            inertia=J,
+            altitude_m=p['orbit.altitude_m'],
+            mu=p['orbit.mu'],
+            body_radius_m=p['orbit.body_radius_m'],
+            inclination_rad=math.radians(p['orbit.inclination_deg']),
+            damping=p['damping'],
+            step_s=p['step_s'],
+            initial_dcm=R0,
+            slew_natural_frequency_rad_s=p['slew.natural_frequency_rad_s'],
+            slew_damping_ratio=p['slew.damping_ratio'],
+            off_angle_rad=math.radians(p['slew.off_angle_deg']),
+            off_rate_rad_s=p['slew.off_rate_rad_s'],
+            settle_s=p['slew.settle_s'],
+        )
+        cfg.torque = ramp(p['torque_nm'], p['torque_end_nm'], p['ramp_orbits'] * cfg.period_s)
         self.period_s = cfg.period_s
         self.scenario = BasiliskScenario(cfg)
-        self.rng = np.random.default_rng(int(p["noise_seed"]))
-        self.dt = float(p["output_period_s"])
-        self.body, self.orbital = p["body_frame_id"], p["orbital_frame_id"]
+        self.rng = np.random.default_rng(int(p['noise_seed']))
+        self.dt = float(p['output_period_s'])
+        self.body, self.orbital = p['body_frame_id'], p['orbital_frame_id']
 
-        self.pub_clock = self.create_publisher(Clock, "/clock", CLOCK_QOS)
-        self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
-        self.pub_torque = self.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
-        self.pub_inertia = self.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
-        self.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
-        self.create_subscription(DiagnosticStatus, "classification", self._on_classification, LATCHED_QOS)
+        self.pub_clock = self.create_publisher(Clock, '/clock', CLOCK_QOS)
+        self.pub_attitude = self.create_publisher(QuaternionStamped, 'attitude', PUBLISHER_QOS)
+        self.pub_torque = self.create_publisher(
+            Vector3Stamped, 'disturbance_torque', PUBLISHER_QOS
+        )
+        self.pub_inertia = self.create_publisher(InertiaStamped, 'inertia', PUBLISHER_QOS)
+        self.create_subscription(
+            QuaternionStamped, 'target_attitude', self._on_target, LATCHED_QOS
+        )
+        self.create_subscription(
+            DiagnosticStatus, 'classification', self._on_classification, LATCHED_QOS
+        )
 
-        self.target: np.ndarray | None = None     # the advised target now (None: none, or NO TARGET)
+        self.target: np.ndarray | None = None  # the advised target now (None: none, or NO TARGET)
         self.target_stamp_ns = -1
         self.slew_target: np.ndarray | None = None
         self.slews = 0
         self.classified_stamp_ns = -1
         self.classifications: list[dict] = []
-        self.hold_max_rad = 0.0                    # max |attitude − target| since the controller went off
-        self.sim_wall_s = 0.0                      # wall time spent inside Basilisk
+        self.hold_max_rad = 0.0  # max |attitude − target| since the controller went off
+        self.sim_wall_s = 0.0  # wall time spent inside Basilisk
         self.last_output_ns = -1
         self._next_inertia_s = 0.0
         self._published_wall = 0.0
-        self.get_logger().info(f"Basilisk {self.basilisk_version}: orbit period {self.period_s:.1f} s, "
-                               f"step {cfg.step_s:g} s, outputs every {self.dt:g} s")
+        self.get_logger().info(
+            f'Basilisk {self.basilisk_version}: orbit period {self.period_s:.1f} s, '
+            f'step {cfg.step_s:g} s, outputs every {self.dt:g} s'
+        )
         self.publish_outputs()
         if drive:
-            rtf = float(p["real_time_factor"])
-            self.create_timer(self.dt / rtf if rtf > 0 else 0.001, self._tick,
-                              clock=RclClock(clock_type=ClockType.STEADY_TIME))
+            rtf = float(p['real_time_factor'])
+            self.create_timer(
+                self.dt / rtf if rtf > 0 else 0.001,
+                self._tick,
+                clock=RclClock(clock_type=ClockType.STEADY_TIME),
+            )
 
     # ------------------------------------------------------------------ time
     @property
@@ -162,11 +263,11 @@ class BasiliskPlant(Node):
         self.publish_outputs()
 
     def _tick(self) -> None:
-        limit = float(self.p["duration_orbits"]) * self.period_s
+        limit = float(self.p['duration_orbits']) * self.period_s
         if limit > 0 and self.t >= limit - 1e-9:
             return
-        if self.p["lockstep"] and self.classified_stamp_ns < self.last_output_ns:
-            if time.monotonic() - self._published_wall < float(self.p["lockstep_timeout_s"]):
+        if self.p['lockstep'] and self.classified_stamp_ns < self.last_output_ns:
+            if time.monotonic() - self._published_wall < float(self.p['lockstep_timeout_s']):
                 return
         self.advance()
 
@@ -176,18 +277,24 @@ class BasiliskPlant(Node):
         stamp = ns_to_stamp(ns)
         self.pub_clock.publish(Clock(clock=stamp))
         if self.t >= self._next_inertia_s - 1e-9:
-            J = Spacecraft.from_tensor(*np.add(self.p["inertia_tensor"], self.p["inertia_error"])).inertia
+            J = Spacecraft.from_tensor(
+                *np.add(self.p['inertia_tensor'], self.p['inertia_error'])
+            ).inertia
             msg = InertiaStamped(inertia=inertia_to_msg(J))
             msg.header.stamp, msg.header.frame_id = stamp, self.body
             self.pub_inertia.publish(msg)
-            self._next_inertia_s = self.t + float(self.p["inertia_period_s"])
-        T = self.scenario.disturbance.torque_of_t(self.t) + np.asarray(self.p["torque_bias_nm"], float)
-        if self.p["torque_noise_nm"] > 0:
-            T = T + self.rng.normal(0.0, float(self.p["torque_noise_nm"]), 3)
+            self._next_inertia_s = self.t + float(self.p['inertia_period_s'])
+        T = self.scenario.disturbance.torque_of_t(self.t) + np.asarray(
+            self.p['torque_bias_nm'], float
+        )
+        if self.p['torque_noise_nm'] > 0:
+            T = T + self.rng.normal(0.0, float(self.p['torque_noise_nm']), 3)
         tq = Vector3Stamped(vector=vector_to_msg(T))
         tq.header.stamp, tq.header.frame_id = stamp, self.body
         self.pub_torque.publish(tq)
-        att = QuaternionStamped(quaternion=quaternion_to_msg(quaternions_xyzw(self.scenario.dcm[None])[0]))
+        att = QuaternionStamped(
+            quaternion=quaternion_to_msg(quaternions_xyzw(self.scenario.dcm[None])[0])
+        )
         att.header.stamp, att.header.frame_id = stamp, self.orbital
         self.pub_attitude.publish(att)
         self.last_output_ns = ns
@@ -198,30 +305,40 @@ class BasiliskPlant(Node):
         try:
             q = target_from_msg(msg)
         except InvalidMessage as e:
-            self.get_logger().warning(f"target_attitude ignored: {e}")
+            self.get_logger().warning(f'target_attitude ignored: {e}')
             return
         self.target_stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         if q is None:  # NO TARGET: the advice was withdrawn; never steer on it
             self.target = None
             return
         self.target = dcm_from_quaternion_xyzw(q)
-        moved = math.inf if self.slew_target is None else float(rotation_angle(self.slew_target, self.target))
-        if moved > math.radians(float(self.p["slew.retarget_deg"])):
+        moved = (
+            math.inf
+            if self.slew_target is None
+            else float(rotation_angle(self.slew_target, self.target))
+        )
+        if moved > math.radians(float(self.p['slew.retarget_deg'])):
             self.slew_target = self.target
             self.scenario.slew_to(self.target)
             self.slews += 1
             self.hold_max_rad = 0.0
             away = math.degrees(float(rotation_angle(self.scenario.dcm, self.target)))
-            log = self.get_logger().info if away > 1.0 or self.slews == 1 else self.get_logger().debug
-            log(f"t = {self.t / self.period_s:.2f} orbits: slew #{self.slews} to the target ({away:.3f}° away)")
+            log = (
+                self.get_logger().info
+                if away > 1.0 or self.slews == 1
+                else self.get_logger().debug
+            )
+            log(
+                f't = {self.t / self.period_s:.2f} orbits: slew #{self.slews} to the target ({away:.3f}° away)'
+            )
 
     def _on_classification(self, msg: DiagnosticStatus) -> None:
         values = {kv.key: kv.value for kv in msg.values}
-        values["level"] = LEVEL_NAMES.get(int.from_bytes(msg.level, "little"), "?")
-        values["message"] = msg.message
+        values['level'] = LEVEL_NAMES.get(int.from_bytes(msg.level, 'little'), '?')
+        values['message'] = msg.message
         self.classifications.append(values)
-        if values.get("stamp_ns"):
-            self.classified_stamp_ns = max(self.classified_stamp_ns, int(values["stamp_ns"]))
+        if values.get('stamp_ns'):
+            self.classified_stamp_ns = max(self.classified_stamp_ns, int(values['stamp_ns']))
 
     # ------------------------------------------------------------------ the passive hold
     @property
@@ -241,7 +358,9 @@ class BasiliskPlant(Node):
 
     def _update_hold(self) -> None:
         if self.switched_off_s is not None and self.target is not None:
-            self.hold_max_rad = max(self.hold_max_rad, float(rotation_angle(self.scenario.dcm, self.target)))
+            self.hold_max_rad = max(
+                self.hold_max_rad, float(rotation_angle(self.scenario.dcm, self.target))
+            )
 
     @property
     def real_time_factor(self) -> float:
@@ -258,7 +377,7 @@ def main(args: list[str] | None = None) -> int:
     try:
         node = BasiliskPlant()
     except BasiliskUnavailable as e:
-        print(f"basilisk_plant: {e}")
+        print(f'basilisk_plant: {e}')
         rclpy.try_shutdown()
         return 2
     try:

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The ground-simulation demo: advisor node + disturbance source + simulated spacecraft,
+"""
+The ground-simulation demo: advisor node + disturbance source + simulated spacecraft,
 one process, no ``ros2``/launch, simulated time on ``/clock``.
 
 The disturbance torque ramps slowly across a region boundary (24 → 16 equilibria), the
@@ -14,27 +15,40 @@ from __future__ import annotations
 
 import math
 import os
-import time
 from pathlib import Path
+import time
 
-import numpy as np
-import rclpy
-import yaml
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
+from msg_adapters import (
+    inertia_to_msg,
+    ns_to_stamp,
+    quaternion_to_msg,
+    target_from_msg,
+    vector_from_msg,
+    vector_to_msg,
+)
+import numpy as np
+import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
-
-from msg_adapters import inertia_to_msg, ns_to_stamp, quaternion_to_msg, target_from_msg, vector_from_msg, vector_to_msg
+import yaml
 
 from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from ..core.dynamics import SpacecraftSimulator
-from ..core.environment import MU_EARTH, CircularOrbit
+from ..core.environment import CircularOrbit, MU_EARTH
 from ..core.model import Spacecraft
-from .demo_summary import LEVEL_NAMES, DemoSummary, close_graph, finish, note_changes, note_forecast
+from .demo_summary import (
+    close_graph,
+    DemoSummary,
+    finish,
+    LEVEL_NAMES,
+    note_changes,
+    note_forecast,
+)
 from .node import EquilibriumAdvisor
 from .qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS
 
@@ -49,10 +63,10 @@ class DisturbanceSource(Node):
     """Publishes the (true) disturbance torque, ramping between two values."""
 
     def __init__(self, torque_start, torque_end, ramp_s: float, frame_id: str, **kw) -> None:
-        super().__init__("disturbance_source", **kw)
+        super().__init__('disturbance_source', **kw)
         self.start, self.end = np.asarray(torque_start), np.asarray(torque_end)
         self.ramp_s, self.frame_id = ramp_s, frame_id
-        self.pub = self.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
+        self.pub = self.create_publisher(Vector3Stamped, 'disturbance_torque', PUBLISHER_QOS)
 
     def torque(self, t: float) -> np.ndarray:
         s = min(max(t / self.ramp_s, 0.0), 1.0)
@@ -67,39 +81,62 @@ class DisturbanceSource(Node):
 
 
 class SimulatedSpacecraft(Node):
-    """Integrates the attitude under the torque it hears on ``disturbance_torque``;
-    publishes ``inertia`` and ``attitude``; listens to ``target_attitude``."""
+    """
+    Integrates the attitude under the torque it hears on ``disturbance_torque``;
+    publishes ``inertia`` and ``attitude``; listens to ``target_attitude``.
+    """
 
-    def __init__(self, sim: SpacecraftSimulator, inertia: np.ndarray, body_frame: str, orbital_frame: str,
-                 **kw) -> None:
-        super().__init__("simulated_spacecraft", **kw)
-        self.sim, self.inertia, self.body_frame, self.orbital_frame = sim, inertia, body_frame, orbital_frame
+    def __init__(
+        self,
+        sim: SpacecraftSimulator,
+        inertia: np.ndarray,
+        body_frame: str,
+        orbital_frame: str,
+        **kw,
+    ) -> None:
+        super().__init__('simulated_spacecraft', **kw)
+        self.sim, self.inertia, self.body_frame, self.orbital_frame = (
+            sim,
+            inertia,
+            body_frame,
+            orbital_frame,
+        )
         self.torque = np.zeros(3)
         self.torque_stamp = -1.0
         self.target: np.ndarray | None = None
         self.target_stamp = -1.0
-        self.classifications: list[dict] = []  # every classification heard, as key/values + level/message
-        self.pub_inertia = self.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
-        self.pub_attitude = self.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
-        self.create_subscription(Vector3Stamped, "disturbance_torque", self._on_torque, INPUT_QOS)
-        self.create_subscription(QuaternionStamped, "target_attitude", self._on_target, LATCHED_QOS)
+        self.classifications: list[
+            dict
+        ] = []  # every classification heard, as key/values + level/message
+        self.pub_inertia = self.create_publisher(InertiaStamped, 'inertia', PUBLISHER_QOS)
+        self.pub_attitude = self.create_publisher(QuaternionStamped, 'attitude', PUBLISHER_QOS)
+        self.create_subscription(Vector3Stamped, 'disturbance_torque', self._on_torque, INPUT_QOS)
+        self.create_subscription(
+            QuaternionStamped, 'target_attitude', self._on_target, LATCHED_QOS
+        )
         # the demo's story needs every classification (a controller needs only the latest): a
         # deeper queue than the latched depth 1, so that a burst (a decision and its updates) is
         # heard whole
-        every = QoSProfile(depth=100, reliability=LATCHED_QOS.reliability, durability=LATCHED_QOS.durability,
-                           history=LATCHED_QOS.history)
-        self.create_subscription(DiagnosticStatus, "classification", self._on_classification, every)
+        every = QoSProfile(
+            depth=100,
+            reliability=LATCHED_QOS.reliability,
+            durability=LATCHED_QOS.durability,
+            history=LATCHED_QOS.history,
+        )
+        self.create_subscription(
+            DiagnosticStatus, 'classification', self._on_classification, every
+        )
 
     def _on_classification(self, msg: DiagnosticStatus) -> None:
         values = {kv.key: kv.value for kv in msg.values}
-        values["level"] = LEVEL_NAMES.get(int.from_bytes(msg.level, "little"), "?")
-        values["message"] = msg.message
+        values['level'] = LEVEL_NAMES.get(int.from_bytes(msg.level, 'little'), '?')
+        values['message'] = msg.message
         self.classifications.append(values)
 
     @property
     def classified_stamp_ns(self) -> int:
         """Stamp (newest input used) of the last classification of a solve heard, −1 before any."""
-        stamps = [int(v["stamp_ns"]) for v in self.classifications[-3:] if v.get("stamp_ns")]
+        stamps = [int(v['stamp_ns']) for v in self.classifications[-3:] if v.get('stamp_ns')]
         return max(stamps, default=-1)
 
     def _on_torque(self, msg: Vector3Stamped) -> None:
@@ -127,28 +164,50 @@ class SimulatedSpacecraft(Node):
 DEMO_MAX_FILE_MB = 1.0
 
 
-def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 60.0, report: bool = True,
-             log=print, max_file_mb: float = DEMO_MAX_FILE_MB) -> DemoSummary:
-    """Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds;
-    the advisor records to the bag directory ``out_dir/advisor/``, rotating at ``max_file_mb``."""
+def run_demo(
+    config: Path,
+    out_dir: Path,
+    orbits: float = 12.0,
+    step_s: float = 60.0,
+    report: bool = True,
+    log=print,
+    max_file_mb: float = DEMO_MAX_FILE_MB,
+) -> DemoSummary:
+    """
+    Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds;
+    the advisor records to the bag directory ``out_dir/advisor/``, rotating at ``max_file_mb``.
+    """
     t_wall = time.perf_counter()
     params = yaml.safe_load(Path(config).read_text())
     adv_p = advisor_parameters(params)
-    sc_p = params["simulated_spacecraft"]["ros__parameters"]
-    ds_p = params["disturbance_source"]["ros__parameters"]
-    orbit = CircularOrbit.from_altitude(adv_p["orbit"]["altitude_m"], mu=adv_p["orbit"].get("mu", MU_EARTH))
+    sc_p = params['simulated_spacecraft']['ros__parameters']
+    ds_p = params['disturbance_source']['ros__parameters']
+    orbit = CircularOrbit.from_altitude(
+        adv_p['orbit']['altitude_m'], mu=adv_p['orbit'].get('mu', MU_EARTH)
+    )
     period = orbit.period_s
     out_dir.mkdir(parents=True, exist_ok=True)
-    prefix = out_dir / "advisor"
+    prefix = out_dir / 'advisor'
 
-    args = ["demo", "--ros-args", "--params-file", str(config),
-            "-p", "use_sim_time:=true",
-            "-p", "equilibrium_advisor:mcap.enabled:=true",
-            "-p", f"equilibrium_advisor:mcap.path:={prefix}",
-            "-p", f"equilibrium_advisor:mcap.max_file_mb:={max_file_mb}",
-            "-p", f"equilibrium_advisor:stale_timeout_s:={10 * step_s}",
-            # one simulated minute per step: a forecast every 10 simulated minutes is plenty
-            "-p", "equilibrium_advisor:forecast.period_s:=600.0"]
+    args = [
+        'demo',
+        '--ros-args',
+        '--params-file',
+        str(config),
+        '-p',
+        'use_sim_time:=true',
+        '-p',
+        'equilibrium_advisor:mcap.enabled:=true',
+        '-p',
+        f'equilibrium_advisor:mcap.path:={prefix}',
+        '-p',
+        f'equilibrium_advisor:mcap.max_file_mb:={max_file_mb}',
+        '-p',
+        f'equilibrium_advisor:stale_timeout_s:={10 * step_s}',
+        # one simulated minute per step: a forecast every 10 simulated minutes is plenty
+        '-p',
+        'equilibrium_advisor:forecast.period_s:=600.0',
+    ]
     context = rclpy.context.Context()
     rclpy.init(args=args, context=context)
     executor = SingleThreadedExecutor(context=context)
@@ -156,15 +215,22 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
     advisor = None
     try:
         advisor = EquilibriumAdvisor(context=context)
-        J = Spacecraft.from_tensor(*sc_p["inertia_tensor"]).inertia
-        R0 = Rotation.from_euler("YZX", sc_p["initial_pitch_yaw_roll_deg"], degrees=True).as_matrix()
-        sim = SpacecraftSimulator(J, orbit.mean_motion, sc_p["damping"], initial_dcm=R0)
-        body, orbital = adv_p["body_frame_id"], adv_p["orbital_frame_id"]
-        source = DisturbanceSource(ds_p["torque_nm"], ds_p["torque_end_nm"], ds_p["ramp_orbits"] * period, body,
-                                   context=context)
+        J = Spacecraft.from_tensor(*sc_p['inertia_tensor']).inertia
+        R0 = Rotation.from_euler(
+            'YZX', sc_p['initial_pitch_yaw_roll_deg'], degrees=True
+        ).as_matrix()
+        sim = SpacecraftSimulator(J, orbit.mean_motion, sc_p['damping'], initial_dcm=R0)
+        body, orbital = adv_p['body_frame_id'], adv_p['orbital_frame_id']
+        source = DisturbanceSource(
+            ds_p['torque_nm'],
+            ds_p['torque_end_nm'],
+            ds_p['ramp_orbits'] * period,
+            body,
+            context=context,
+        )
         craft = SimulatedSpacecraft(sim, J, body, orbital, context=context)
-        clock_node = Node("demo_clock", context=context)
-        clock_pub = clock_node.create_publisher(Clock, "/clock", CLOCK_QOS)
+        clock_node = Node('demo_clock', context=context)
+        clock_pub = clock_node.create_publisher(Clock, '/clock', CLOCK_QOS)
         for n in (advisor, source, craft, clock_node):
             executor.add_node(n)
 
@@ -172,11 +238,11 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             deadline = time.monotonic() + timeout
             while not predicate():
                 if time.monotonic() > deadline:
-                    raise TimeoutError(f"demo graph did not deliver {what} within {timeout} s")
+                    raise TimeoutError(f'demo graph did not deliver {what} within {timeout} s')
                 executor.spin_once(timeout_sec=0.01)
 
         n_steps = int(round(orbits * period / step_s))
-        last: dict = {"count": None, "stable": None, "level": None}
+        last: dict = {'count': None, 'stable': None, 'level': None}
         seen = 0
         for k in range(n_steps + 1):
             t = k * step_s
@@ -184,10 +250,12 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             if k % 10 == 0:
                 craft.publish_inertia(t)
             source.publish(t)
-            spin_until(lambda: craft.torque_stamp >= t, "the torque")
+            spin_until(lambda: craft.torque_stamp >= t, 'the torque')
             craft.publish_attitude()
             # the advisor answers the step's inputs (stamped t) with a classification stamped t
-            spin_until(lambda: craft.classified_stamp_ns >= int(round(t * 1e9)), "the classification")
+            spin_until(
+                lambda: craft.classified_stamp_ns >= int(round(t * 1e9)), 'the classification'
+            )
             for _ in range(3):  # and whatever else is already on its way
                 executor.spin_once(timeout_sec=0.0)
             for values in craft.classifications[seen:]:
@@ -196,13 +264,15 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
             seen = len(craft.classifications)
             if k < n_steps:
                 sim.step(craft.torque, step_s)
-        spin_until(lambda: craft.target_stamp >= 0, "a target", timeout=5.0)
+        spin_until(lambda: craft.target_stamp >= 0, 'a target', timeout=5.0)
         # let the latest target arrive
         for _ in range(20):
             executor.spin_once(timeout_sec=0.01)
         if craft.target is not None:
             summary.final_angle_deg = math.degrees(float(rotation_angle(sim.R, craft.target)))
-        counts = [v["equilibria_count"] for v in craft.classifications if v.get("equilibria_count")]
+        counts = [
+            v['equilibria_count'] for v in craft.classifications if v.get('equilibria_count')
+        ]
         summary.final_count = int(counts[-1]) if counts else None
     finally:
         close_graph(summary, advisor, executor, context)
@@ -210,72 +280,100 @@ def run_demo(config: Path, out_dir: Path, orbits: float = 12.0, step_s: float = 
 
 
 def advisor_parameters(params: dict) -> dict:
-    """The advisor's ``ros__parameters`` of a parameter file, keyed ``/**`` (any namespace) or
-    by the node's name."""
-    for key in ("/**", "/**/equilibrium_advisor", "equilibrium_advisor", "/equilibrium_advisor"):
-        if isinstance(params.get(key), dict) and "ros__parameters" in params[key]:
-            return params[key]["ros__parameters"]
-    raise KeyError("no advisor parameters (a '/**:' or 'equilibrium_advisor:' section) in the parameter file")
+    """
+    The advisor's ``ros__parameters`` of a parameter file, keyed ``/**`` (any namespace) or
+    by the node's name.
+    """
+    for key in ('/**', '/**/equilibrium_advisor', 'equilibrium_advisor', '/equilibrium_advisor'):
+        if isinstance(params.get(key), dict) and 'ros__parameters' in params[key]:
+            return params[key]['ros__parameters']
+    raise KeyError(
+        "no advisor parameters (a '/**:' or 'equilibrium_advisor:' section) in the parameter file"
+    )
 
 
 def default_config() -> Path:
-    """config/microsat_500km.yaml of the source tree, else of the installed share directory
-    (found through the ament index, as in a colcon workspace, or under this Python prefix)."""
+    """
+    config/microsat_500km.yaml of the source tree, else of the installed share directory
+    (found through the ament index, as in a colcon workspace, or under this Python prefix).
+    """
     import sys
 
     from ..errors import UsageError
 
-    name = "microsat_500km.yaml"
-    bases = [Path(__file__).resolve().parents[2] / "config"]
+    name = 'microsat_500km.yaml'
+    bases = [Path(__file__).resolve().parents[2] / 'config']
     try:
         from ament_index_python.packages import get_package_share_directory
 
-        bases.append(Path(get_package_share_directory("sat_equilibria_ros")) / "config")
+        bases.append(Path(get_package_share_directory('sat_equilibria_ros')) / 'config')
     except Exception:  # not in an ament index (PackageNotFoundError, or no AMENT_PREFIX_PATH)
         pass
-    bases.append(Path(sys.prefix) / "share" / "sat_equilibria_ros" / "config")
+    bases.append(Path(sys.prefix) / 'share' / 'sat_equilibria_ros' / 'config')
     for base in bases:
         if (base / name).is_file():
             return base / name
-    raise UsageError(f"cannot find the default parameter file {name}")
+    raise UsageError(f'cannot find the default parameter file {name}')
 
 
-def main(config: Path | None = None, out_dir: Path | None = None, orbits: float = 12.0,
-         plant: str = "embedded") -> int:
+def main(
+    config: Path | None = None,
+    out_dir: Path | None = None,
+    orbits: float = 12.0,
+    plant: str = 'embedded',
+) -> int:
     config = config or default_config()
-    out_dir = out_dir or Path(os.environ.get("SAT_EQUILIBRIA_OUT") or "out/demo")
-    if plant == "basilisk":
+    out_dir = out_dir or Path(os.environ.get('SAT_EQUILIBRIA_OUT') or 'out/demo')
+    if plant == 'basilisk':
         from ..sim import require_basilisk
         from .demo_basilisk import run_demo_basilisk
 
         require_basilisk()  # one line if it cannot be imported (the CLI prints it)
-        print(f"demo: {config} — advisor and the basilisk_plant node (Basilisk) on simulated time")
+        print(f'demo: {config} — advisor and the basilisk_plant node (Basilisk) on simulated time')
         s = run_demo_basilisk(config, out_dir, orbits=orbits)
     else:
-        print(f"demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time")
+        print(
+            f'demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time'
+        )
         s = run_demo(config, out_dir, orbits=orbits)
-    print("what changed when:")
-    for e in s.events or ["(nothing changed)"]:
-        print(f"  {e}")
+    print('what changed when:')
+    for e in s.events or ['(nothing changed)']:
+        print(f'  {e}')
     if s.bag_dir is not None:
-        print(f"MCAP bag: {s.bag_dir}/ ({len(s.mcap_files)} files and metadata.yaml; "
-              f"ros2 bag info {s.bag_dir}, or sat-equilibria report {s.bag_dir})")
+        print(
+            f'MCAP bag: {s.bag_dir}/ ({len(s.mcap_files)} files and metadata.yaml; '
+            f'ros2 bag info {s.bag_dir}, or sat-equilibria report {s.bag_dir})'
+        )
     if s.report:
-        print(f"review report: {s.report}")
+        print(f'review report: {s.report}')
     if s.forecast_made_at is not None and s.forecast_crossing is not None:
-        band = "" if s.forecast_low is None or s.forecast_high is None else \
-            f" [{s.forecast_low:.2f}, {s.forecast_high:.2f}]"
-        came = "" if s.crossing_at is None else f"; it happened at {s.crossing_at:.2f} orbits"
-        print(f"lead time: at {s.forecast_made_at:.2f} orbits the forecast put the next region change at "
-              f"{s.forecast_crossing:.2f} orbits{band}{came}")
-    angle = "n/a" if s.final_angle_deg is None else f"{s.final_angle_deg:.3f}°"
-    line = (f"after {s.orbits:g} orbits the spacecraft is {angle} from the advised target "
-            f"({'settled at the target' if s.settled else 'NOT settled'})")
-    if s.plant != "basilisk":
-        print(f"{line}; wall time {s.wall_s:.1f} s")
+        band = (
+            ''
+            if s.forecast_low is None or s.forecast_high is None
+            else f' [{s.forecast_low:.2f}, {s.forecast_high:.2f}]'
+        )
+        came = '' if s.crossing_at is None else f'; it happened at {s.crossing_at:.2f} orbits'
+        print(
+            f'lead time: at {s.forecast_made_at:.2f} orbits the forecast put the next region change at '
+            f'{s.forecast_crossing:.2f} orbits{band}{came}'
+        )
+    angle = 'n/a' if s.final_angle_deg is None else f'{s.final_angle_deg:.3f}°'
+    line = (
+        f'after {s.orbits:g} orbits the spacecraft is {angle} from the advised target '
+        f'({"settled at the target" if s.settled else "NOT settled"})'
+    )
+    if s.plant != 'basilisk':
+        print(f'{line}; wall time {s.wall_s:.1f} s')
         return 0 if s.settled else 1
-    hold = "no passive hold" if s.hold_max_deg is None else (
-        f"passive hold with control off {s.hold_orbits:.2f} orbits, at most {s.hold_max_deg:.4f}° from the target")
-    print(f"{line}; flown in Basilisk {s.basilisk_version} ({s.slews} slews; {hold}); wall time {s.wall_s:.1f} s, "
-          f"Basilisk {s.real_time_factor:.0f}× real time")
+    hold = (
+        'no passive hold'
+        if s.hold_max_deg is None
+        else (
+            f'passive hold with control off {s.hold_orbits:.2f} orbits, at most {s.hold_max_deg:.4f}° from the target'
+        )
+    )
+    print(
+        f'{line}; flown in Basilisk {s.basilisk_version} ({s.slews} slews; {hold}); wall time {s.wall_s:.1f} s, '
+        f'Basilisk {s.real_time_factor:.0f}× real time'
+    )
     return 0 if s.settled and s.held else 1

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The managed (lifecycle) advisor ``equilibrium_advisor_lifecycle``, for flight-like use as
+"""
+The managed (lifecycle) advisor ``equilibrium_advisor_lifecycle``, for flight-like use as
 robot_localization and nav2 do it: the same topics and behaviour as ``ros/node.py``, driven
 through lifecycle_msgs/srv/ChangeState (``<node>/change_state``).
 
@@ -38,7 +39,9 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
 
     def __init__(self, **kwargs) -> None:
         LifecycleNode.__init__(self, NODE_NAME, **kwargs)
-        self._state_now = ""  # the state a transition is going to, for the statuses it sends at once
+        self._state_now = (
+            ''  # the state a transition is going to, for the statuses it sends at once
+        )
         self._declare()
 
     @property
@@ -46,66 +49,72 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
         return self._state_now or self._state_machine.current_state[1]
 
     def _say_state(self, state: str) -> None:
-        """/diagnostics at once with ``state`` (the transition's outcome; rclpy still reports
-        the transition state while its callback runs)."""
+        """
+        /diagnostics at once with ``state`` (the transition's outcome; rclpy still reports
+        the transition state while its callback runs).
+        """
         self._state_now = state
         try:
             self._publish_health(event=True)
         finally:
-            self._state_now = ""
+            self._state_now = ''
 
     def _make_publisher(self, msg_type, topic, qos):
         from .qos import overridable
 
-        return self.create_lifecycle_publisher(msg_type, topic, qos, qos_overriding_options=overridable())
+        return self.create_lifecycle_publisher(
+            msg_type, topic, qos, qos_overriding_options=overridable()
+        )
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         try:
             self._build(active=False)
         except (ValueError, TypeError) as err:
-            self.get_logger().error(f"configure failed: {err}")
+            self.get_logger().error(f'configure failed: {err}')
             self._teardown()
             self.configure_error = str(err)
             self.configure_failures += 1
-            self._say_state("unconfigured")
+            self._say_state('unconfigured')
             return TransitionCallbackReturn.FAILURE
-        self.configure_error = ""
-        self._say_state("inactive")
+        self.configure_error = ''
+        self._say_state('inactive')
         return super().on_configure(state)
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         result = super().on_activate(state)  # enables the lifecycle publishers
-        self._run(Lifecycle("activate", self._now_ns()))  # the inputs in force decided at once
-        self._say_state("active")
+        self._run(Lifecycle('activate', self._now_ns()))  # the inputs in force decided at once
+        self._say_state('active')
         return result
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
-        self._run(Lifecycle("deactivate", self._now_ns()))  # NO TARGET while the publishers still publish
-        self._say_state("inactive")
+        self._run(
+            Lifecycle('deactivate', self._now_ns())
+        )  # NO TARGET while the publishers still publish
+        self._say_state('inactive')
         return super().on_deactivate(state)
 
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
         self._teardown()
-        self._say_state("unconfigured")
+        self._say_state('unconfigured')
         return super().on_cleanup(state)
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
         self.withdraw_before_exit()  # from active: NO TARGET first (the publishers still publish)
         self._teardown()
-        self._say_state("finalized")
+        self._say_state('finalized')
         return super().on_shutdown(state)
 
     def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
-        self.withdraw_before_exit("advisor error (lifecycle): no target")
+        self.withdraw_before_exit('advisor error (lifecycle): no target')
         self._teardown()
-        self._say_state("unconfigured")
+        self._say_state('unconfigured')
         return TransitionCallbackReturn.SUCCESS
 
 
 def main(argv: list[str] | None = None) -> int:
     """Console script ``equilibrium_advisor_lifecycle``."""
-    return run(LifecycleAdvisor, argv, prog="equilibrium_advisor_lifecycle")
+    return run(LifecycleAdvisor, argv, prog='equilibrium_advisor_lifecycle')
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

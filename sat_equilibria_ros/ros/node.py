@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""ROS 2 node ``equilibrium_advisor``: thin wiring around ``engine.AdvisorEngine``.
+"""
+ROS 2 node ``equilibrium_advisor``: thin wiring around ``engine.AdvisorEngine``.
 
 Topics (relative names: they follow the namespace and remaps):
 
@@ -43,7 +44,6 @@ withdraws the target and is an ERROR on /diagnostics and in the classification. 
 callback lets an exception escape.
 """
 
-
 from __future__ import annotations
 
 import re
@@ -60,8 +60,17 @@ from ..advisor.parameters import NODE_NAME
 from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS
 from .wiring import AdvisorWiring, descriptor
 
-__all__ = ["DIAGNOSTICS_QOS", "INPUT_QOS", "LATCHED_QOS", "NODE_NAME", "PUBLISHER_QOS", "EquilibriumAdvisor",
-           "descriptor", "main", "run"]
+__all__ = [
+    'DIAGNOSTICS_QOS',
+    'INPUT_QOS',
+    'LATCHED_QOS',
+    'NODE_NAME',
+    'PUBLISHER_QOS',
+    'EquilibriumAdvisor',
+    'descriptor',
+    'main',
+    'run',
+]
 
 
 class EquilibriumAdvisor(AdvisorWiring, Node):
@@ -78,11 +87,14 @@ class EquilibriumAdvisor(AdvisorWiring, Node):
             raise
 
 
-def spin_guarded(node, executor: SingleThreadedExecutor | None = None,
-                 stop: threading.Event | None = None) -> None:
-    """Spin until ``stop`` is set or the context shuts down; an exception raised by a callback
+def spin_guarded(
+    node, executor: SingleThreadedExecutor | None = None, stop: threading.Event | None = None
+) -> None:
+    """
+    Spin until ``stop`` is set or the context shuts down; an exception raised by a callback
     that is not ours (rclpy's own /clock handler rejects a negative time, for instance) is
-    logged, not fatal — the node never dies on a message."""
+    logged, not fatal — the node never dies on a message.
+    """
     executor = executor or SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     try:
@@ -92,37 +104,47 @@ def spin_guarded(node, executor: SingleThreadedExecutor | None = None,
             except (KeyboardInterrupt, ExternalShutdownException):
                 raise
             except Exception as err:
-                node.get_logger().error(f"a callback raised {err!r}; the node goes on", throttle_duration_sec=5.0)
+                node.get_logger().error(
+                    f'a callback raised {err!r}; the node goes on', throttle_duration_sec=5.0
+                )
     finally:
         executor.remove_node(node)
         executor.shutdown(timeout_sec=0.5)
 
 
 def start_line(node, argv: list[str]) -> str:
-    """The one INFO line at start: name, namespace, parameter files, where the log goes (and,
-    for the managed node, its state and where configure will record)."""
-    files = [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == "--params-file"]
-    recorder = getattr(node, "recorder", None)
+    """
+    The one INFO line at start: name, namespace, parameter files, where the log goes (and,
+    for the managed node, its state and where configure will record).
+    """
+    files = [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == '--params-file']
+    recorder = getattr(node, 'recorder', None)
     if recorder is not None:
         log = str(recorder.directory)
-    elif getattr(node, "recording_error", ""):
+    elif getattr(node, 'recording_error', ''):
         log = node.recording_error
-    elif not node.get_parameter("mcap.enabled").value:
-        log = "recording off (mcap.enabled false)"
+    elif not node.get_parameter('mcap.enabled').value:
+        log = 'recording off (mcap.enabled false)'
     else:
-        log = f"{node.log_path()} (opened at configure)"
-    state = "active" if getattr(node, "active", False) else "unconfigured (lifecycle: configure, then activate)"
-    return (f"started {node.get_fully_qualified_name()} (namespace {node.get_namespace()}), "
-            f"parameters from {', '.join(files) or 'defaults and -p'}, log {log}; {state}")
+        log = f'{node.log_path()} (opened at configure)'
+    state = (
+        'active'
+        if getattr(node, 'active', False)
+        else 'unconfigured (lifecycle: configure, then activate)'
+    )
+    return (
+        f'started {node.get_fully_qualified_name()} (namespace {node.get_namespace()}), '
+        f'parameters from {", ".join(files) or "defaults and -p"}, log {log}; {state}'
+    )
 
 
 def _own_args(argv: list[str]) -> list[str]:
     """The arguments before ``--ros-args`` (those after it, up to ``--``, are ROS's)."""
     out, ros = [], False
     for a in argv[1:]:
-        if a == "--ros-args":
+        if a == '--ros-args':
             ros = True
-        elif a == "--" and ros:
+        elif a == '--' and ros:
             ros = False
         elif not ros:
             out.append(a)
@@ -133,45 +155,62 @@ def usage(prog: str) -> str:
     """``--help``: how to run the node and every parameter (``advisor.parameters.PARAMETERS``)."""
     from ..advisor.parameters import PARAMETERS
 
-    lines = [f"usage: {prog} [--help] [--ros-args [-r __ns:=/NAMESPACE] [--params-file FILE] [-p NAME:=VALUE] ...]",
-             "",
-             f"The equilibrium advisor ({'managed: configure, then activate' if 'lifecycle' in prog else 'plain'}"
-             "): subscribes to disturbance_torque, inertia, attitude (and rotor_momentum), publishes",
-             "target_attitude, equilibria, classification, equilibria_markers, advice_values and /diagnostics.",
-             "Parameter files are keyed /** (config/microsat_500km.yaml); an integer is accepted for a double.",
-             "A parameter or QoS override that is refused: one line on stderr, exit status 1.",
-             "An empty mcap.path records under the ROS home: $ROS_HOME (default ~/.ros)/sat_equilibria_ros/advisor",
-             "(<namespace>_advisor under a namespace).",
-             "",
-             "parameters (name  type  default  [range]  description):"]
+    lines = [
+        f'usage: {prog} [--help] [--ros-args [-r __ns:=/NAMESPACE] [--params-file FILE] [-p NAME:=VALUE] ...]',
+        '',
+        f'The equilibrium advisor ({"managed: configure, then activate" if "lifecycle" in prog else "plain"}'
+        '): subscribes to disturbance_torque, inertia, attitude (and rotor_momentum), publishes',
+        'target_attitude, equilibria, classification, equilibria_markers, advice_values and /diagnostics.',
+        'Parameter files are keyed /** (config/microsat_500km.yaml); an integer is accepted for a double.',
+        'A parameter or QoS override that is refused: one line on stderr, exit status 1.',
+        'An empty mcap.path records under the ROS home: $ROS_HOME (default ~/.ros)/sat_equilibria_ros/advisor',
+        '(<namespace>_advisor under a namespace).',
+        '',
+        'parameters (name  type  default  [range]  description):',
+    ]
     for name, spec in PARAMETERS.items():
-        kind = {bool: "bool", float: "double", int: "integer", str: "string"}[type(spec.default)]
-        default = "''" if spec.default == "" else str(spec.default).lower() if isinstance(spec.default, bool) \
-            else f"{spec.default:g}" if isinstance(spec.default, float) else str(spec.default)
-        rng = f"  [{spec.range[0]:g}, {spec.range[1]:g}]" if spec.range is not None else ""
-        ro = " (read-only: set at start)" if spec.read_only else ""
-        lines.append(f"  {name}  {kind}  {default}{rng}  {spec.description}{ro}")
-    lines += ["", "QoS of every topic: qos_overrides./<resolved topic>.<publisher|subscription>."
-                  "<history|depth|reliability|durability> (read at start)."]
-    return "\n".join(lines)
+        kind = {bool: 'bool', float: 'double', int: 'integer', str: 'string'}[type(spec.default)]
+        default = (
+            "''"
+            if spec.default == ''
+            else str(spec.default).lower()
+            if isinstance(spec.default, bool)
+            else f'{spec.default:g}'
+            if isinstance(spec.default, float)
+            else str(spec.default)
+        )
+        rng = f'  [{spec.range[0]:g}, {spec.range[1]:g}]' if spec.range is not None else ''
+        ro = ' (read-only: set at start)' if spec.read_only else ''
+        lines.append(f'  {name}  {kind}  {default}{rng}  {spec.description}{ro}')
+    lines += [
+        '',
+        'QoS of every topic: qos_overrides./<resolved topic>.<publisher|subscription>.'
+        '<history|depth|reliability|durability> (read at start).',
+    ]
+    return '\n'.join(lines)
 
 
 def _refusal(err: BaseException) -> str:
-    """One line for a refused parameter or QoS override (rclpy's texts, with the parameter's
+    """
+    One line for a refused parameter or QoS override (rclpy's texts, with the parameter's
     name first: ``Invalid parameter value (V) for parameter. Reason: R: NAME`` becomes
-    ``parameter NAME = V refused: R``)."""
-    text = " ".join(str(err).split())
-    m = re.fullmatch(r"Invalid parameter value \((.*)\) for parameter\. Reason: (.*): ([\w.]+)", text)
+    ``parameter NAME = V refused: R``).
+    """
+    text = ' '.join(str(err).split())
+    m = re.fullmatch(
+        r'Invalid parameter value \((.*)\) for parameter\. Reason: (.*): ([\w.]+)', text
+    )
     if m:
-        return f"parameter {m.group(3)} = {m.group(1)} refused: {m.group(2)}"
-    m = re.fullmatch(r"(Trying to set parameter .*): ([\w.]+)", text)
+        return f'parameter {m.group(3)} = {m.group(1)} refused: {m.group(2)}'
+    m = re.fullmatch(r'(Trying to set parameter .*): ([\w.]+)', text)
     if m:
-        return f"parameter {m.group(2)} refused: {m.group(1)}"
+        return f'parameter {m.group(2)} refused: {m.group(1)}'
     return text
 
 
-def run(node_factory, argv: list[str] | None = None, prog: str = "") -> int:
-    """Spin one advisor until SIGINT/SIGTERM (or an external shutdown), then finish its log.
+def run(node_factory, argv: list[str] | None = None, prog: str = '') -> int:
+    """
+    Spin one advisor until SIGINT/SIGTERM (or an external shutdown), then finish its log.
 
     SIGINT and SIGTERM only set a flag: the spin loop ends at its next wake-up (≤ 0.25 s),
     outside any callback; the target is withdrawn (NO TARGET, acknowledged or a second),
@@ -183,10 +222,11 @@ def run(node_factory, argv: list[str] | None = None, prog: str = "") -> int:
     exception) — the recorder's lock stays held and ``close`` waits for it forever: the node
     alive after SIGINT, its file without footer.)  A parameter or QoS override that stops
     the node from starting is one line on stderr and exit status 1; ``--help`` (before
-    ``--ros-args``) prints the usage and the parameters and exits 0 without starting ROS."""
+    ``--ros-args``) prints the usage and the parameters and exits 0 without starting ROS.
+    """
     args = list(argv if argv is not None else sys.argv)
     prog = prog or NODE_NAME
-    if {"-h", "--help"} & set(_own_args(args)):
+    if {'-h', '--help'} & set(_own_args(args)):
         print(usage(prog))
         return 0
     from rclpy.exceptions import ParameterException
@@ -195,7 +235,7 @@ def run(node_factory, argv: list[str] | None = None, prog: str = "") -> int:
     try:
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     except Exception as err:  # malformed --ros-args (rcl's parser)
-        print(f"{prog}: cannot start: {_refusal(err)}", file=sys.stderr)
+        print(f'{prog}: cannot start: {_refusal(err)}', file=sys.stderr)
         return 1
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -204,8 +244,16 @@ def run(node_factory, argv: list[str] | None = None, prog: str = "") -> int:
     try:
         try:
             node = node_factory()
-        except (ParameterException, InvalidQosOverridesError, ValueError, TypeError, RuntimeError) as err:
-            print(f"{prog}: cannot start: {_refusal(err)}", file=sys.stderr)  # a refused parameter or QoS override
+        except (
+            ParameterException,
+            InvalidQosOverridesError,
+            ValueError,
+            TypeError,
+            RuntimeError,
+        ) as err:
+            print(
+                f'{prog}: cannot start: {_refusal(err)}', file=sys.stderr
+            )  # a refused parameter or QoS override
             return 1
         node.get_logger().info(start_line(node, args))
         spin_guarded(node, stop=stop)
@@ -218,7 +266,7 @@ def run(node_factory, argv: list[str] | None = None, prog: str = "") -> int:
             try:
                 node.close()
             except Exception as err:
-                print(f"{NODE_NAME}: closing the MCAP log failed: {err!r}", file=sys.stderr)
+                print(f'{NODE_NAME}: closing the MCAP log failed: {err!r}', file=sys.stderr)
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
@@ -229,5 +277,5 @@ def main(argv: list[str] | None = None) -> int:
     return run(EquilibriumAdvisor, argv)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The advisor's parameters and its log, as the plain and the managed node share them (a mixin
+"""
+The advisor's parameters and its log, as the plain and the managed node share them (a mixin
 of ``wiring.AdvisorWiring``): ROS descriptors from ``advisor.parameters.PARAMETERS``,
 validation before a set and application after it, accepted changes recorded as
-ParameterEvents, and the MCAP recorder opened (or its failure reported and retried)."""
+ParameterEvents, and the MCAP recorder opened (or its failure reported and retried).
+"""
 
 from __future__ import annotations
 
@@ -22,36 +24,51 @@ from rcl_interfaces.msg import (
 
 from ..advisor.events import ParametersChanged
 from ..advisor.loop import AdvisorLoop
-from ..advisor.parameters import PARAMETER_EVENTS_TOPIC, PARAMETERS, PARAMETERS_METADATA, ParameterSpec
+from ..advisor.parameters import (
+    PARAMETER_EVENTS_TOPIC,
+    PARAMETERS,
+    PARAMETERS_METADATA,
+    ParameterSpec,
+)
 from ..errors import RecorderError
 from ._mixin import NodeMixin
 from .qos import DIAGNOSTICS_QOS
 
 #: Under the ROS home: where an empty ``mcap.path`` records (``<ROS home>/sat_equilibria_ros/advisor``).
-LOG_SUBDIRECTORY = "sat_equilibria_ros"
+LOG_SUBDIRECTORY = 'sat_equilibria_ros'
 
 
 def ros_home() -> Path:
     """``$ROS_HOME``, default ``~/.ros`` (as rcl and ros2cli resolve it)."""
-    return Path(os.environ.get("ROS_HOME") or "~/.ros").expanduser()
+    return Path(os.environ.get('ROS_HOME') or '~/.ros').expanduser()
 
 
 def default_log_path(namespace: str) -> Path:
-    """Where an empty ``mcap.path`` records: ``<ROS home>/sat_equilibria_ros/advisor``, or
-    ``…/sat1_advisor`` under the namespace /sat1 (the launch file's ``log_dir`` naming)."""
-    ns = namespace.strip("/").replace("/", "_")
-    return ros_home() / LOG_SUBDIRECTORY / (f"{ns}_advisor" if ns else "advisor")
+    """
+    Where an empty ``mcap.path`` records: ``<ROS home>/sat_equilibria_ros/advisor``, or
+    ``…/sat1_advisor`` under the namespace /sat1 (the launch file's ``log_dir`` naming).
+    """
+    ns = namespace.strip('/').replace('/', '_')
+    return ros_home() / LOG_SUBDIRECTORY / (f'{ns}_advisor' if ns else 'advisor')
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
     """The ROS descriptor of one entry of ``advisor.parameters.PARAMETERS`` (type, range, text)."""
-    kind = {bool: ParameterType.PARAMETER_BOOL, float: ParameterType.PARAMETER_DOUBLE,
-            int: ParameterType.PARAMETER_INTEGER, str: ParameterType.PARAMETER_STRING}[type(spec.default)]
+    kind = {
+        bool: ParameterType.PARAMETER_BOOL,
+        float: ParameterType.PARAMETER_DOUBLE,
+        int: ParameterType.PARAMETER_INTEGER,
+        str: ParameterType.PARAMETER_STRING,
+    }[type(spec.default)]
     d = ParameterDescriptor(type=kind, description=spec.description, read_only=spec.read_only)
     if spec.range is not None and kind == ParameterType.PARAMETER_INTEGER:
-        d.integer_range = [IntegerRange(from_value=int(spec.range[0]), to_value=int(spec.range[1]), step=1)]
+        d.integer_range = [
+            IntegerRange(from_value=int(spec.range[0]), to_value=int(spec.range[1]), step=1)
+        ]
     elif spec.range is not None:
-        d.floating_point_range = [FloatingPointRange(from_value=spec.range[0], to_value=spec.range[1], step=0.0)]
+        d.floating_point_range = [
+            FloatingPointRange(from_value=spec.range[0], to_value=spec.range[1], step=0.0)
+        ]
     return d
 
 
@@ -66,23 +83,31 @@ class ParameterWiring(NodeMixin):
         return {n: self._param(n) for n in PARAMETERS}
 
     def _coerce_integer_overrides(self) -> None:
-        """An integer given for a double parameter (``damping: 0`` in a YAML file, ``-p
+        """
+        An integer given for a double parameter (``damping: 0`` in a YAML file, ``-p
         damping:=0``) is taken as that double, before it is declared (rclpy would refuse the
-        type)."""
-        overrides = getattr(self, "_parameter_overrides", None)
+        type).
+        """
+        overrides = getattr(self, '_parameter_overrides', None)
         if not isinstance(overrides, dict):
             return
         from rclpy.parameter import Parameter
 
         for name, spec in PARAMETERS.items():
             given = overrides.get(name)
-            if (type(spec.default) is float and given is not None and given.type_ == Parameter.Type.INTEGER):
+            if (
+                type(spec.default) is float
+                and given is not None
+                and given.type_ == Parameter.Type.INTEGER
+            ):
                 overrides[name] = Parameter(name, Parameter.Type.DOUBLE, float(given.value))
 
     def log_path(self) -> Path:
-        """The bag directory asked for: ``mcap.path``, or under the ROS home when it is empty
-        (``default_log_path``); the recorder picks ``<path>_<UTC stamp>`` if it is taken."""
-        path = str(self._param("mcap.path")).strip()
+        """
+        The bag directory asked for: ``mcap.path``, or under the ROS home when it is empty
+        (``default_log_path``); the recorder picks ``<path>_<UTC stamp>`` if it is taken.
+        """
+        path = str(self._param('mcap.path')).strip()
         return Path(path).expanduser() if path else default_log_path(self.get_namespace())
 
     def _on_set_parameters(self, params) -> SetParametersResult:
@@ -98,75 +123,98 @@ class ParameterWiring(NodeMixin):
         return SetParametersResult(successful=True)
 
     def _after_parameters_set(self, params) -> None:
-        """Apply accepted values: recorded, then handed to the loop (``ParametersChanged``: the
+        """
+        Apply accepted values: recorded, then handed to the loop (``ParametersChanged``: the
         engine's configuration, the frames, a re-decision at once); the rate timer follows
-        ``max_rate_hz``.  A replay of the log does the same at the recorded change."""
+        ``max_rate_hz``.  A replay of the log does the same at the recorded change.
+        """
         try:
-            ours = {p.name: p.value for p in params if p.name in PARAMETERS}  # not use_sim_time and the like
+            ours = {
+                p.name: p.value for p in params if p.name in PARAMETERS
+            }  # not use_sim_time and the like
             if not ours:
                 return
             self._record_parameter_change(params)
             if self.loop is None:
                 return  # (a managed node not configured yet)
-            if "max_rate_hz" in ours:
+            if 'max_rate_hz' in ours:
                 self._entities.remove(self._rate_timer)
                 self.destroy_timer(self._rate_timer)
                 self._rate_timer = self._make_rate_timer()
             self._run(ParametersChanged(ours, self._now_ns()))
         except Exception as err:  # a callback must not take the node down
-            self.get_logger().error(f"applying parameters failed: {err!r}")
+            self.get_logger().error(f'applying parameters failed: {err!r}')
 
     def _parameters_metadata(self, changed: dict | None = None) -> dict[str, str]:
         values = self._params()
         values.update(changed or {})
         meta = {n: json.dumps(v) for n, v in values.items()}
-        meta["__node"] = json.dumps(self.full_name)
+        meta['__node'] = json.dumps(self.full_name)
         # a managed node starts inactive: its replay must too (review/replay.py)
-        meta["__managed"] = json.dumps(hasattr(self, "trigger_activate"))
+        meta['__managed'] = json.dumps(hasattr(self, 'trigger_activate'))
         return meta
 
     def _record_parameter_change(self, params) -> None:
-        """Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
-        replay re-solves every input with the parameters in force at that moment."""
+        """
+        Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
+        replay re-solves every input with the parameters in force at that moment.
+        """
         ours = [p for p in params if p.name in PARAMETERS]
         if self.recorder is None or not ours:
             return
-        event = ParameterEvent(node=self.full_name, changed_parameters=[p.to_parameter_msg() for p in ours])
+        event = ParameterEvent(
+            node=self.full_name, changed_parameters=[p.to_parameter_msg() for p in ours]
+        )
         event.stamp = self.get_clock().now().to_msg()
         self._record(PARAMETER_EVENTS_TOPIC, event)
         # files opened by later rotations start from the parameters in force then
         self.recorder.set_metadata_for_rotation(
-            PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in ours}))
+            PARAMETERS_METADATA, self._parameters_metadata({p.name: p.value for p in ours})
+        )
 
     # ----------------------------------------------------------------- recording
     def _open_recorder(self):
-        """The MCAP recorder, or None (disabled, or it cannot start: then ``recording_error``
-        says why, /diagnostics carries it as an ERROR, and the node advises all the same)."""
-        if not self._param("mcap.enabled"):
+        """
+        The MCAP recorder, or None (disabled, or it cannot start: then ``recording_error``
+        says why, /diagnostics carries it as an ERROR, and the node advises all the same).
+        """
+        if not self._param('mcap.enabled'):
             return None
         from ..logs.recorder import McapRecorder
 
         try:
-            recorder = McapRecorder(self.log_path(),
-                                    flush_period_s=self._param("mcap.flush_period_s"),
-                                    max_file_mb=self._param("mcap.max_file_mb"))
+            recorder = McapRecorder(
+                self.log_path(),
+                flush_period_s=self._param('mcap.flush_period_s'),
+                max_file_mb=self._param('mcap.max_file_mb'),
+            )
             recorder.add_metadata(PARAMETERS_METADATA, self._parameters_metadata())
             recorder.add_topic(PARAMETER_EVENTS_TOPIC, ParameterEvent, DIAGNOSTICS_QOS)
         except (RecorderError, OSError, ValueError) as err:
             cause = err.__cause__ if isinstance(err.__cause__, OSError) else err
-            self._recorder_retry = isinstance(cause, OSError) and cause.errno in McapRecorder.RETRYABLE
-            then = "retrying every second" if self._recorder_retry else "it will not retry (fix mcap.path and restart)"
-            self.recording_error = f"recording off: {err}; {then}"
+            self._recorder_retry = (
+                isinstance(cause, OSError) and cause.errno in McapRecorder.RETRYABLE
+            )
+            then = (
+                'retrying every second'
+                if self._recorder_retry
+                else 'it will not retry (fix mcap.path and restart)'
+            )
+            self.recording_error = f'recording off: {err}; {then}'
             self.get_logger().error(self.recording_error, throttle_duration_sec=30.0)
             return None
         self._recorder_retry = False
         if recorder.directory != recorder.requested:
-            self.get_logger().warn(f"{recorder.requested} exists: recording to the new bag {recorder.directory}")
+            self.get_logger().warn(
+                f'{recorder.requested} exists: recording to the new bag {recorder.directory}'
+            )
         return recorder
 
     def retry_recorder(self) -> bool:
-        """Once a second while the log could not be opened for a cause that may pass (a full
-        disk): try again, and register every topic; True when recording now."""
+        """
+        Once a second while the log could not be opened for a cause that may pass (a full
+        disk): try again, and register every topic; True when recording now.
+        """
         if self.recorder is not None or not self._recorder_retry:
             return False
         recorder = self._open_recorder()
@@ -174,10 +222,10 @@ class ParameterWiring(NodeMixin):
             return False
         for topic, msg_type, qos in self._recorded_topics:
             recorder.add_topic(topic, msg_type, qos)
-        self.recorder, self.recording_error = recorder, ""
+        self.recorder, self.recording_error = recorder, ''
         for topic in self._offers:
             self._push_offers(topic)
-        self.get_logger().warn(f"MCAP recording started late, in {recorder.directory}")
+        self.get_logger().warn(f'MCAP recording started late, in {recorder.directory}')
         return True
 
     def _record(self, topic: str, msg, log_time_ns: int | None = None) -> None:
@@ -186,6 +234,8 @@ class ParameterWiring(NodeMixin):
         try:
             self.recorder.write(topic, msg, self._now_ns() if log_time_ns is None else log_time_ns)
         except RecorderError as err:
-            self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
+            self.get_logger().error(f'MCAP: {err}', throttle_duration_sec=10.0)
         except Exception as err:
-            self.get_logger().error(f"MCAP write failed on {topic}: {err!r}", throttle_duration_sec=10.0)
+            self.get_logger().error(
+                f'MCAP write failed on {topic}: {err!r}', throttle_duration_sec=10.0
+            )

@@ -1,29 +1,38 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Republish a log's recorded inputs on their topics at the recorded timing (a stand-in for
-``ros2 bag play``), so a running advisor can be driven from a log: ``replay --publish``."""
+"""
+Republish a log's recorded inputs on their topics at the recorded timing (a stand-in for
+``ros2 bag play``), so a running advisor can be driven from a log: ``replay --publish``.
+"""
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
+import time
 
 import rclpy
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
-from ..review.reading import INPUTS, ReadProblems, advisor_kind, leaf_kind, read_logs
+from ..review.reading import advisor_kind, INPUTS, leaf_kind, read_logs, ReadProblems
 from .qos import PUBLISHER_QOS
 
 
-def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print,
-            problems: ReadProblems | None = None) -> int:
-    """Republish the recorded inputs at recorded timing / ``rate``; returns the count sent.
-    ``problems`` collects undecodable messages and damaged file ends."""
+def publish(
+    files: list[Path],
+    rate: float = 1.0,
+    namespace: str = '',
+    log=print,
+    problems: ReadProblems | None = None,
+) -> int:
+    """
+    Republish the recorded inputs at recorded timing / ``rate``; returns the count sent.
+    ``problems`` collects undecodable messages and damaged file ends.
+    """
     if not rate > 0:
-        raise ValueError("rate must be positive")
+        raise ValueError('rate must be positive')
     rclpy.init()
-    node = Node("bag_player", namespace=namespace)
+    node = Node('bag_player', namespace=namespace)
     pubs: dict[str, Publisher] = {}
     sent = 0
     try:
@@ -44,7 +53,7 @@ def publish(files: list[Path], rate: float = 1.0, namespace: str = "", log=print
                 time.sleep(delay)
             pubs[leaf].publish(m.msg)
             sent += 1
-        log(f"republished {sent} input messages from {len(files)} file(s) at rate {rate:g}")
+        log(f'republished {sent} input messages from {len(files)} file(s) at rate {rate:g}')
         return sent
     finally:
         node.destroy_node()

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The advisor's outputs, as the wiring publishes them (a mixin of ``wiring.AdvisorWiring``):
+"""
+The advisor's outputs, as the wiring publishes them (a mixin of ``wiring.AdvisorWiring``):
 the loop's decisions converted by ``msg_adapters.decisions`` and published (and recorded), and
 the node's statuses on /diagnostics.
 
@@ -28,7 +29,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-
 from msg_adapters.decisions import decision_messages
 
 from ..advisor.events import ClassificationUpdate, Decision, Rejection, SolverFailure, Tick
@@ -51,7 +51,7 @@ OK, WARN, ERROR = 0, 1, 2
 class _Held:
     """An event status (``input``, ``solver``): ERROR for ``STATUS_HOLD_S`` after ``last_ns``."""
 
-    message: str = ""
+    message: str = ''
     values: dict[str, str] = field(default_factory=dict)
     last_ns: int = 0  # steady clock
     events: int = 0
@@ -63,49 +63,74 @@ class Publishing(NodeMixin):
     # ----------------------------------------------------------------- set-up (node lifetime)
     def _init_diagnostics(self) -> None:
         """The /diagnostics publisher and its timer, for the node's whole life (``_declare``)."""
-        self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", fresh(DIAGNOSTICS_QOS),
-                                                     qos_overriding_options=overridable())
-        self._sent_statuses: dict[str, DiagnosticStatus] = {}  # every status ever sent, by its "what"
+        self.pub_diagnostics = self.create_publisher(
+            DiagnosticArray,
+            '/diagnostics',
+            fresh(DIAGNOSTICS_QOS),
+            qos_overriding_options=overridable(),
+        )
+        self._sent_statuses: dict[
+            str, DiagnosticStatus
+        ] = {}  # every status ever sent, by its "what"
         self._held: dict[str, _Held] = {}  # "input" / "solver"
         self._classification_status: DiagnosticStatus | None = None
-        self._last_bag = ""  # the directory of the latest recording (said after it is closed)
-        self.configure_error = ""  # why the last configure failed ("" when it did not)
+        self._last_bag = ''  # the directory of the latest recording (said after it is closed)
+        self.configure_error = ''  # why the last configure failed ("" when it did not)
         self.configure_failures = 0
-        self._diagnostics_timer = self.create_timer(DIAGNOSTICS_PERIOD_S, self._on_diagnostics_timer,
-                                                    clock=self._steady)
+        self._diagnostics_timer = self.create_timer(
+            DIAGNOSTICS_PERIOD_S, self._on_diagnostics_timer, clock=self._steady
+        )
 
     @property
     def lifecycle_state(self) -> str:
         """The lifecycle state's label ("" for the plain node)."""
-        return ""
+        return ''
 
     # ----------------------------------------------------------------- outputs
     def _publish_outputs(self, outputs: list) -> None:
-        frame = self._param("orbital_frame_id")
-        pubs = {"equilibria": self.pub_equilibria, "target_attitude": self.pub_target,
-                "classification": self.pub_classification, "equilibria_markers": self.pub_markers,
-                "advice_values": self.pub_values}
+        frame = self._param('orbital_frame_id')
+        pubs = {
+            'equilibria': self.pub_equilibria,
+            'target_attitude': self.pub_target,
+            'classification': self.pub_classification,
+            'equilibria_markers': self.pub_markers,
+            'advice_values': self.pub_values,
+        }
         for out in outputs:
             if isinstance(out, Decision | ClassificationUpdate):
-                if isinstance(out, Decision) and out.why == "stale":
+                if isinstance(out, Decision) and out.why == 'stale':
                     self.get_logger().warn(out.message)
                 for leaf, msg in decision_messages(out, frame, self.full_name, self.hardware_id):
                     self._publish(pubs[leaf], msg)
-                    if leaf == "classification":
+                    if leaf == 'classification':
                         self._classification_status = msg
-                        self._sent_statuses["classification"] = msg
+                        self._sent_statuses['classification'] = msg
                         self._publish_diagnostics([msg])  # diagnostic tools read only /diagnostics
             elif isinstance(out, Rejection):
-                self.get_logger().warn(f"rejected {out.topic}: {out.reason}", throttle_duration_sec=1.0)
-                self._hold("input", f"input rejected ({out.reason}); last good state kept",
-                           rejected_topic=out.topic, rejected_total=str(out.total))
-                if out.report:  # at once on /diagnostics; the latched classification keeps the last good state
+                self.get_logger().warn(
+                    f'rejected {out.topic}: {out.reason}', throttle_duration_sec=1.0
+                )
+                self._hold(
+                    'input',
+                    f'input rejected ({out.reason}); last good state kept',
+                    rejected_topic=out.topic,
+                    rejected_total=str(out.total),
+                )
+                if (
+                    out.report
+                ):  # at once on /diagnostics; the latched classification keeps the last good state
                     self._publish_health(event=True)
             elif isinstance(out, SolverFailure):
-                self.get_logger().error(f"{out.message}; dropped from the inputs in force: "
-                                        f"{', '.join(out.dropped) or 'none'}")
-                self._hold("solver", out.message, dropped_inputs=",".join(out.dropped),
-                           solve_failures=str(self.solve_failures))
+                self.get_logger().error(
+                    f'{out.message}; dropped from the inputs in force: '
+                    f'{", ".join(out.dropped) or "none"}'
+                )
+                self._hold(
+                    'solver',
+                    out.message,
+                    dropped_inputs=','.join(out.dropped),
+                    solve_failures=str(self.solve_failures),
+                )
                 self._publish_health(event=True)
 
     def _hold(self, what: str, message: str, **values: str) -> None:
@@ -116,20 +141,39 @@ class Publishing(NodeMixin):
 
     def _held_status(self, what: str, held: _Held, now_steady_ns: int) -> DiagnosticStatus:
         ago = (now_steady_ns - held.last_ns) / 1e9
-        values = {**held.values, "events": str(held.events), "last_event_s_ago": f"{ago:.1f}",
-                  "hold_s": f"{STATUS_HOLD_S:g}"}
+        values = {
+            **held.values,
+            'events': str(held.events),
+            'last_event_s_ago': f'{ago:.1f}',
+            'hold_s': f'{STATUS_HOLD_S:g}',
+        }
         if ago < STATUS_HOLD_S:
             return self._status(ERROR, what, held.message, values)
-        noun = "input rejected" if what == "input" else "solver failure"
-        return self._status(OK, what, f"no {noun} in the last {STATUS_HOLD_S:g} s ({held.events} in all; "
-                                      f"the latest {ago:.0f} s ago: {held.message})", values)
+        noun = 'input rejected' if what == 'input' else 'solver failure'
+        return self._status(
+            OK,
+            what,
+            f'no {noun} in the last {STATUS_HOLD_S:g} s ({held.events} in all; '
+            f'the latest {ago:.0f} s ago: {held.message})',
+            values,
+        )
 
-    def _status(self, level: int, what: str, message: str,
-                values: list[KeyValue] | dict[str, str] | None = None) -> DiagnosticStatus:
+    def _status(
+        self,
+        level: int,
+        what: str,
+        message: str,
+        values: list[KeyValue] | dict[str, str] | None = None,
+    ) -> DiagnosticStatus:
         if isinstance(values, dict):
             values = [KeyValue(key=k, value=v) for k, v in values.items()]
-        return DiagnosticStatus(level=bytes([level]), name=f"{self.full_name}: {what}", message=message,
-                                hardware_id=self.hardware_id, values=values or [])
+        return DiagnosticStatus(
+            level=bytes([level]),
+            name=f'{self.full_name}: {what}',
+            message=message,
+            hardware_id=self.hardware_id,
+            values=values or [],
+        )
 
     def _publish_diagnostics(self, statuses: list[DiagnosticStatus]) -> None:
         arr = DiagnosticArray(status=statuses)
@@ -138,12 +182,12 @@ class Publishing(NodeMixin):
 
     def _clock_status(self) -> str:
         """Non-empty when use_sim_time is on and no /clock has arrived (the ROS clock reads 0)."""
-        if not self.get_parameter("use_sim_time").value or self._now_ns() != 0:
-            return ""
+        if not self.get_parameter('use_sim_time').value or self._now_ns() != 0:
+            return ''
         waited = (self._steady.now().nanoseconds - self._started_steady_ns) / 1e9
         if waited < NO_CLOCK_WARN_S:
-            return ""
-        text = f"use_sim_time is true but no /clock has arrived in {waited:.0f} s: simulated time is frozen at 0"
+            return ''
+        text = f'use_sim_time is true but no /clock has arrived in {waited:.0f} s: simulated time is frozen at 0'
         if not self._no_clock_warned:
             self._no_clock_warned = True
             self.get_logger().warn(text)
@@ -153,59 +197,88 @@ class Publishing(NodeMixin):
     def _on_diagnostics_timer(self) -> None:
         """Every period: the staleness check (a ``Tick``), every status, the log's flush."""
         if self.loop is not None:
-            self._run(Tick(self._now_ns()))  # staleness (and a deferred solve) on the clock in force
+            self._run(
+                Tick(self._now_ns())
+            )  # staleness (and a deferred solve) on the clock in force
             self._update_offers()  # publishers that joined (in case a matched event was missed)
         self._publish_health()
 
     def _publish_health(self, event: bool = False) -> None:
-        """Every status this node has sent so far, current (``event``: sent at once for a
-        rejection or a solver failure, between two periods)."""
+        """
+        Every status this node has sent so far, current (``event``: sent at once for a
+        rejection or a solver failure, between two periods).
+        """
         try:
             self._publish_diagnostics(self._current_statuses())
             if not event and self.recorder is not None:
                 self.recorder.flush_if_due()
         except RecorderError as err:
-            self.get_logger().error(f"MCAP: {err}", throttle_duration_sec=10.0)
+            self.get_logger().error(f'MCAP: {err}', throttle_duration_sec=10.0)
         except Exception as err:
-            self.get_logger().error(f"/diagnostics failed: {err!r}", throttle_duration_sec=10.0)
+            self.get_logger().error(f'/diagnostics failed: {err!r}', throttle_duration_sec=10.0)
 
     def _current_statuses(self) -> list[DiagnosticStatus]:
         now_steady = self._steady.now().nanoseconds
         state = self.lifecycle_state
-        current: dict[str, DiagnosticStatus] = {"health": self._health_status(state)}
+        current: dict[str, DiagnosticStatus] = {'health': self._health_status(state)}
         if state:
-            current["lifecycle"] = self._lifecycle_status(state)
+            current['lifecycle'] = self._lifecycle_status(state)
         if self.loop is not None:
-            current["recording"] = recording_status(self)
+            current['recording'] = recording_status(self)
             if self.recorder is not None:
                 self._last_bag = str(self.recorder.directory)
-        elif "recording" in self._sent_statuses:
-            where = f": the bag is {self._last_bag}" if self._last_bag else ""
-            current["recording"] = self._status(OK, "recording", f"recording closed ({state or 'stopped'}){where}")
+        elif 'recording' in self._sent_statuses:
+            where = f': the bag is {self._last_bag}' if self._last_bag else ''
+            current['recording'] = self._status(
+                OK, 'recording', f'recording closed ({state or "stopped"}){where}'
+            )
         for what, held in self._held.items():
             current[what] = self._held_status(what, held, now_steady)
         self._sent_statuses.update(current)
-        order = {what: i for i, what in enumerate(("health", "lifecycle", "recording", "classification"))}
-        return [st for _, st in sorted(self._sent_statuses.items(), key=lambda kv: order.get(kv[0], len(order)))]
+        order = {
+            what: i
+            for i, what in enumerate(('health', 'lifecycle', 'recording', 'classification'))
+        }
+        return [
+            st
+            for _, st in sorted(
+                self._sent_statuses.items(), key=lambda kv: order.get(kv[0], len(order))
+            )
+        ]
 
     def _health_status(self, state: str) -> DiagnosticStatus:
         if self.loop is None:
-            return self._status(WARN, "health", f"not advising: lifecycle state {state or 'stopped'} (no inputs "
-                                                f"taken)", {"lifecycle_state": state, "active": "false"})
-        level, message, values = self.loop.health(self._now_ns(), dict(self.lost), self._clock_status())
+            return self._status(
+                WARN,
+                'health',
+                f'not advising: lifecycle state {state or "stopped"} (no inputs taken)',
+                {'lifecycle_state': state, 'active': 'false'},
+            )
+        level, message, values = self.loop.health(
+            self._now_ns(), dict(self.lost), self._clock_status()
+        )
         if state:
-            values = {**values, "lifecycle_state": state}
-        return self._status(level, "health", message, values)
+            values = {**values, 'lifecycle_state': state}
+        return self._status(level, 'health', message, values)
 
     def _lifecycle_status(self, state: str) -> DiagnosticStatus:
-        values = {"state": state, "configure_failures": str(self.configure_failures),
-                  "last_configure_error": self.configure_error}
-        if self.configure_error and state == "unconfigured":
-            return self._status(ERROR, "lifecycle", f"configure failed: {self.configure_error}; unconfigured",
-                                values)
-        if state == "active":
-            return self._status(OK, "lifecycle", "active: advising", values)
-        what = {"unconfigured": "unconfigured: not advising (configure, then activate)",
-                "inactive": "inactive: inputs taken and logged, nothing solved or published (activate)",
-                "finalized": "finalized: not advising (shut down)"}.get(state, f"{state}: in transition")
-        return self._status(WARN, "lifecycle", what, values)
+        values = {
+            'state': state,
+            'configure_failures': str(self.configure_failures),
+            'last_configure_error': self.configure_error,
+        }
+        if self.configure_error and state == 'unconfigured':
+            return self._status(
+                ERROR,
+                'lifecycle',
+                f'configure failed: {self.configure_error}; unconfigured',
+                values,
+            )
+        if state == 'active':
+            return self._status(OK, 'lifecycle', 'active: advising', values)
+        what = {
+            'unconfigured': 'unconfigured: not advising (configure, then activate)',
+            'inactive': 'inactive: inputs taken and logged, nothing solved or published (activate)',
+            'finalized': 'finalized: not advising (shut down)',
+        }.get(state, f'{state}: in transition')
+        return self._status(WARN, 'lifecycle', what, values)

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""QoS of the advisor's topics (the defaults; each is overridable by ``qos_overrides``).
+"""
+QoS of the advisor's topics (the defaults; each is overridable by ``qos_overrides``).
 
 Inputs default to BEST_EFFORT so that both kinds of publisher connect: a best-effort
 subscription matches reliable and best-effort publishers (a reliable one would refuse a
@@ -26,23 +27,47 @@ INPUT_DEPTH = MAX_INPUT_RATE_HZ
 
 #: Inputs: best effort (accepts reliable and best-effort publishers), volatile (a late joiner
 #: needs no old torque), a second of burst at 1 kHz.
-INPUT_QOS = QoSProfile(depth=INPUT_DEPTH, reliability=ReliabilityPolicy.BEST_EFFORT,
-                       durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+INPUT_QOS = QoSProfile(
+    depth=INPUT_DEPTH,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
+    history=HistoryPolicy.KEEP_LAST,
+)
 #: Outputs: the latest decision for late joiners.
-LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL, history=HistoryPolicy.KEEP_LAST)
+LATCHED_QOS = QoSProfile(
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    history=HistoryPolicy.KEEP_LAST,
+)
 #: What a typical estimator offers (reliable, volatile): the harness, the demo and the player use it.
-PUBLISHER_QOS = QoSProfile(depth=INPUT_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
-                           durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
-DIAGNOSTICS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+PUBLISHER_QOS = QoSProfile(
+    depth=INPUT_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+    history=HistoryPolicy.KEEP_LAST,
+)
+DIAGNOSTICS_QOS = QoSProfile(
+    depth=10,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+    history=HistoryPolicy.KEEP_LAST,
+)
 
 
 def overridable() -> QoSOverridingOptions:
-    """Every publisher and subscription of the advisor takes ``qos_overrides./<topic>.<entity>.<policy>``
-    parameters (read-only, set at start: a parameter file or ``-p``) for these policies."""
-    return QoSOverridingOptions(policy_kinds=(QoSPolicyKind.HISTORY, QoSPolicyKind.DEPTH,
-                                              QoSPolicyKind.RELIABILITY, QoSPolicyKind.DURABILITY))
+    """
+    Every publisher and subscription of the advisor takes ``qos_overrides./<topic>.<entity>.<policy>``
+    parameters (read-only, set at start: a parameter file or ``-p``) for these policies.
+    """
+    return QoSOverridingOptions(
+        policy_kinds=(
+            QoSPolicyKind.HISTORY,
+            QoSPolicyKind.DEPTH,
+            QoSPolicyKind.RELIABILITY,
+            QoSPolicyKind.DURABILITY,
+        )
+    )
 
 
 def fresh(profile: QoSProfile) -> QoSProfile:

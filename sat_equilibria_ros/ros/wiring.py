@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""What the plain and the managed (lifecycle) advisor share: rclpy wiring around the one
+"""
+What the plain and the managed (lifecycle) advisor share: rclpy wiring around the one
 decision loop ``advisor.loop.AdvisorLoop`` (topics and behaviour in ``ros/node.py``).
 
 subscribe → ``msg_adapters`` → loop → publish the decisions.  No decision is made here:
@@ -22,6 +23,7 @@ from collections import Counter
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PoseArray, QuaternionStamped
+from msg_adapters import INPUT_TYPES
 from rclpy.clock import Clock, ClockType, JumpHandle, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
@@ -29,19 +31,17 @@ from rclpy.subscription import Subscription
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
-from msg_adapters import INPUT_TYPES
-
 from ..advisor.events import ClockJump, Shutdown, Tick
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import PARAMETERS
 from ..errors import RecorderError
 from ..logs.cdr import serialize
 from .inputs import Inputs
-from .parameter_wiring import ParameterWiring, descriptor
+from .parameter_wiring import descriptor, ParameterWiring
 from .publishing import Publishing
-from .qos import LATCHED_QOS, fresh, overridable
+from .qos import fresh, LATCHED_QOS, overridable
 
-__all__ = ["AdvisorWiring", "descriptor"]
+__all__ = ['AdvisorWiring', 'descriptor']
 
 
 class AdvisorWiring(Inputs, Publishing, ParameterWiring):
@@ -54,7 +54,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
             self.declare_parameter(name, spec.default, descriptor(spec))
         self.loop: AdvisorLoop | None = None
         self.recorder = None
-        self.recording_error = ""  # why recording is off ("" when on or disabled)
+        self.recording_error = ''  # why recording is off ("" when on or disabled)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._entities: list = []  # publishers, subscriptions, timers, guards made by _build
         self._active = False
@@ -65,26 +65,36 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self.add_post_set_parameters_callback(self._after_parameters_set)
 
     def _build(self, active: bool = True) -> None:
-        """Loop, recorder, publishers, subscriptions and timers (raises ``InputError`` for
-        parameters that are not usable)."""
+        """
+        Loop, recorder, publishers, subscriptions and timers (raises ``InputError`` for
+        parameters that are not usable).
+        """
         self.loop = AdvisorLoop(self._params(), active=active, node_name=self.full_name)
         self.lost: Counter[str] = Counter()  # inputs that never reached the node, per topic
         self._sequence: dict[str, int] = {}  # last publication sequence number per input topic
-        self._inbox: dict[str, tuple[str, list[bytes]]] = {}  # topic → (kind, raw messages since the last turn)
+        self._inbox: dict[
+            str, tuple[str, list[bytes]]
+        ] = {}  # topic → (kind, raw messages since the last turn)
         self._started_steady_ns = self._steady.now().nanoseconds
         self._no_clock_warned = False
-        self.recording_error = ""
+        self.recording_error = ''
         self._recorder_retry = False
-        self._recorded_topics: list[tuple] = []  # (topic, type, QoS) of every publisher and subscription
+        self._recorded_topics: list[
+            tuple
+        ] = []  # (topic, type, QoS) of every publisher and subscription
         self.recorder = self._open_recorder()
-        self.pub_target = self._publisher(QuaternionStamped, "target_attitude", LATCHED_QOS)
-        self.pub_equilibria = self._publisher(PoseArray, "equilibria", LATCHED_QOS)
-        self.pub_classification = self._publisher(DiagnosticStatus, "classification", LATCHED_QOS)
-        self.pub_markers = self._publisher(MarkerArray, "equilibria_markers", LATCHED_QOS)
-        self.pub_values = self._publisher(Float64MultiArray, "advice_values", LATCHED_QOS)
-        self._register_topic(self.pub_diagnostics.topic_name, DiagnosticArray, self.pub_diagnostics.qos_profile)
+        self.pub_target = self._publisher(QuaternionStamped, 'target_attitude', LATCHED_QOS)
+        self.pub_equilibria = self._publisher(PoseArray, 'equilibria', LATCHED_QOS)
+        self.pub_classification = self._publisher(DiagnosticStatus, 'classification', LATCHED_QOS)
+        self.pub_markers = self._publisher(MarkerArray, 'equilibria_markers', LATCHED_QOS)
+        self.pub_values = self._publisher(Float64MultiArray, 'advice_values', LATCHED_QOS)
+        self._register_topic(
+            self.pub_diagnostics.topic_name, DiagnosticArray, self.pub_diagnostics.qos_profile
+        )
         self._input_subscriptions: dict[str, Subscription] = {}
-        self._offers: dict[str, dict[bytes, QoSProfile]] = {}  # input topic → publisher gid → its QoS
+        self._offers: dict[
+            str, dict[bytes, QoSProfile]
+        ] = {}  # input topic → publisher gid → its QoS
         for kind, msg_type in INPUT_TYPES.items():
             self._subscribe(msg_type, kind)
         self._warn_unmatched_qos_overrides()
@@ -92,14 +102,23 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self._rate_timer = self._make_rate_timer()
         self._entities.append(self._work_guard)
         self._jump_handler: JumpHandle | None = self.get_clock().create_jump_callback(
-            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1), on_clock_change=True),
-            post_callback=self._on_clock_jump)
+            JumpThreshold(
+                min_forward=None, min_backward=Duration(nanoseconds=-1), on_clock_change=True
+            ),
+            post_callback=self._on_clock_jump,
+        )
 
     def _make_rate_timer(self):
-        """One-shot: armed only while a solve is deferred by max_rate_hz (idle otherwise), on
-        the steady clock — a paused /clock must not hold a deferred solve."""
-        timer = self.create_timer(1.0 / self._param("max_rate_hz"), self._on_rate_timer, clock=self._steady,
-                                  autostart=False)
+        """
+        One-shot: armed only while a solve is deferred by max_rate_hz (idle otherwise), on
+        the steady clock — a paused /clock must not hold a deferred solve.
+        """
+        timer = self.create_timer(
+            1.0 / self._param('max_rate_hz'),
+            self._on_rate_timer,
+            clock=self._steady,
+            autostart=False,
+        )
         self._entities.append(timer)
         return timer
 
@@ -109,9 +128,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
             try:
                 self._destroy(entity)
             except Exception as err:
-                self.get_logger().error(f"destroying {entity!r} failed: {err!r}")
+                self.get_logger().error(f'destroying {entity!r} failed: {err!r}')
         self._entities = []
-        handler = getattr(self, "_jump_handler", None)
+        handler = getattr(self, '_jump_handler', None)
         if handler is not None:
             handler.unregister()
             self._jump_handler = None
@@ -123,13 +142,13 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def _destroy(self, entity) -> None:
         kind = type(entity).__name__
-        if kind == "GuardCondition":
+        if kind == 'GuardCondition':
             self.destroy_guard_condition(entity)
-        elif kind == "Timer":
+        elif kind == 'Timer':
             self.destroy_timer(entity)
-        elif kind == "Subscription":
+        elif kind == 'Subscription':
             self.destroy_subscription(entity)
-        elif kind == "LifecyclePublisher":
+        elif kind == 'LifecyclePublisher':
             self.destroy_lifecycle_publisher(entity)
         else:
             self.destroy_publisher(entity)
@@ -161,7 +180,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     @property
     def last_rejection(self) -> str:
-        return "" if self.loop is None else self.loop.last_rejection
+        return '' if self.loop is None else self.loop.last_rejection
 
     @property
     def last_advice(self):
@@ -178,9 +197,11 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     @property
     def idle(self) -> bool:
-        """No input waits in the inbox, no solve is deferred, no follow-up of the latest
-        decision is still to come."""
-        return self.loop is None or (not getattr(self, "_inbox", None) and self.loop.idle)
+        """
+        No input waits in the inbox, no solve is deferred, no follow-up of the latest
+        decision is still to come.
+        """
+        return self.loop is None or (not getattr(self, '_inbox', None) and self.loop.idle)
 
     @property
     def full_name(self) -> str:
@@ -189,7 +210,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     @property
     def hardware_id(self) -> str:
-        return str(self._param("diagnostics.hardware_id")) or self.full_name
+        return str(self._param('diagnostics.hardware_id')) or self.full_name
 
     def close(self) -> None:
         """Finish the MCAP log; idempotent."""
@@ -210,8 +231,10 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         return pub
 
     def _register_topic(self, name: str, msg_type, qos) -> None:
-        """``qos``: the publisher's (after the overrides); None for an input — its publishers'
-        offers (``inputs.py``)."""
+        """
+        ``qos``: the publisher's (after the overrides); None for an input — its publishers'
+        offers (``inputs.py``).
+        """
         self._recorded_topics.append((name, msg_type, qos))
         if self.recorder is not None:
             try:
@@ -219,20 +242,26 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
                 if qos is None:
                     self._push_offers(name)
             except RecorderError as err:
-                self.get_logger().error(f"MCAP: {err}")
+                self.get_logger().error(f'MCAP: {err}')
 
     def _warn_unmatched_qos_overrides(self) -> None:
-        """A ``qos_overrides.…`` given for a topic this node does not have is said once (rclpy
-        ignores it silently; topic names are resolved)."""
-        for name in getattr(self, "_parameter_overrides", {}):
-            if name.startswith("qos_overrides.") and not self.has_parameter(name):
-                self.get_logger().warn(f"{name} matches no publisher or subscription of this node (topic names "
-                                       f"are resolved: under a namespace the key names /<namespace>/<topic>)")
+        """
+        A ``qos_overrides.…`` given for a topic this node does not have is said once (rclpy
+        ignores it silently; topic names are resolved).
+        """
+        for name in getattr(self, '_parameter_overrides', {}):
+            if name.startswith('qos_overrides.') and not self.has_parameter(name):
+                self.get_logger().warn(
+                    f'{name} matches no publisher or subscription of this node (topic names '
+                    f'are resolved: under a namespace the key names /<namespace>/<topic>)'
+                )
 
     def _publish(self, pub, msg) -> None:
-        """Publish ``msg`` and record the same bytes (serialized once); a disabled lifecycle
-        publisher publishes nothing, and nothing is recorded."""
-        if not getattr(pub, "is_activated", True):
+        """
+        Publish ``msg`` and record the same bytes (serialized once); a disabled lifecycle
+        publisher publishes nothing, and nothing is recorded.
+        """
+        if not getattr(pub, 'is_activated', True):
             return
         data = serialize(msg)
         pub.publish(data)
@@ -246,8 +275,10 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         try:
             outputs = self.loop.handle(event)
         except Exception as err:  # a callback must not take the node down
-            self.get_logger().error(f"the advisor loop failed on {type(event).__name__}: {err!r}",
-                                    throttle_duration_sec=10.0)
+            self.get_logger().error(
+                f'the advisor loop failed on {type(event).__name__}: {err!r}',
+                throttle_duration_sec=10.0,
+            )
             return
         self._publish_outputs(outputs)
         if self.loop.wants_tick and self._rate_timer.is_canceled():
@@ -264,17 +295,21 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         if self.loop is None:
             return
         now = self._now_ns()
-        self.get_logger().warn(f"the ROS clock jumped back to {now / 1e9:.3f} s: arrival times re-based")
+        self.get_logger().warn(
+            f'the ROS clock jumped back to {now / 1e9:.3f} s: arrival times re-based'
+        )
         self._run(ClockJump(now))
 
-    def withdraw_before_exit(self, reason: str = "advisor shutting down: no target") -> None:
-        """NO TARGET before the node goes (shutdown, SIGINT/SIGTERM): a controller that holds
+    def withdraw_before_exit(self, reason: str = 'advisor shutting down: no target') -> None:
+        """
+        NO TARGET before the node goes (shutdown, SIGINT/SIGTERM): a controller that holds
         the last target must not keep steering to it.  Waits up to a second for the reliable
-        subscribers' acknowledgement."""
+        subscribers' acknowledgement.
+        """
         if self.loop is None:
             return
         try:
             self._run(Shutdown(self._now_ns(), reason))
             self.pub_target.wait_for_all_acked(Duration(seconds=1))
         except Exception as err:
-            self.get_logger().error(f"withdrawing the target at exit failed: {err!r}")
+            self.get_logger().error(f'withdrawing the target at exit failed: {err!r}')

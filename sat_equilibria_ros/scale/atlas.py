@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Region atlas: the number of equilibria at every voxel centre of a cube of torques,
+"""
+Region atlas: the number of equilibria at every voxel centre of a cube of torques,
 computed on Dask and stored as a chunked Zarr array of int8 counts.
 
 Two cubes (``AtlasCube``):
@@ -32,15 +33,15 @@ this process classifies no more blocks at once than fit.
 
 from __future__ import annotations
 
-import contextlib
-import json
-import math
-import shutil
-import time
 from collections.abc import Callable
+import contextlib
 from dataclasses import dataclass, field
 from functools import partial
+import json
+import math
 from pathlib import Path
+import shutil
+import time
 from typing import Any
 
 import dask
@@ -52,7 +53,7 @@ from ..core.environment import check_mean_motion
 from ..core.model import Spacecraft
 from ..core.regions import classify_batch
 from ..errors import InputError
-from .cluster import Where, check_run_memory, dask_client, run_threads
+from .cluster import check_run_memory, dask_client, run_threads, Where
 
 #: Half-width of the default (a, b, c) cube: the existence bound a² + b² + c² ≤ 13/3.
 DEFAULT_EXTENT = math.sqrt(13.0 / 3.0)
@@ -68,13 +69,14 @@ BLOCK_BYTES = 16_000
 FILL = -1
 #: Histogram bins per block: counts 0 … 24.
 NBINS = 25
-FORMAT = "sat_equilibria_ros.atlas"
+FORMAT = 'sat_equilibria_ros.atlas'
 FORMAT_VERSION = 1
 
 
 @dataclass(frozen=True)
 class AtlasCube:
-    """The sampled cube: ``resolution`` R voxels per side over [−extent, extent]³.
+    """
+    The sampled cube: ``resolution`` R voxels per side over [−extent, extent]³.
 
     Without ``spacecraft``: the dimensionless (a, b, c) cube (extent L, dimensionless).
     With it: the body-frame torque cube (extent T in N·m) of that spacecraft (inertia in body
@@ -90,40 +92,56 @@ class AtlasCube:
 
     def __post_init__(self) -> None:
         R = self.resolution
-        if isinstance(R, bool) or not isinstance(R, int | np.integer) or not 2 <= R <= MAX_RESOLUTION:
-            raise InputError(f"resolution must be an integer in [2, {MAX_RESOLUTION}] voxels per side, got {R!r}")
-        units = "N·m" if self.spacecraft is not None else "(dimensionless)"
+        if (
+            isinstance(R, bool)
+            or not isinstance(R, int | np.integer)
+            or not 2 <= R <= MAX_RESOLUTION
+        ):
+            raise InputError(
+                f'resolution must be an integer in [2, {MAX_RESOLUTION}] voxels per side, got {R!r}'
+            )
+        units = 'N·m' if self.spacecraft is not None else '(dimensionless)'
         if not (math.isfinite(self.extent) and 0.0 < self.extent <= 1e300):
-            raise InputError(f"the cube's half-width must be positive and finite, got {self.extent!r} {units}")
+            raise InputError(
+                f"the cube's half-width must be positive and finite, got {self.extent!r} {units}"
+            )
         if self.spacecraft is None:
             if self.mean_motion is not None:
-                raise InputError("a mean motion goes with a spacecraft (torque cube), not with the (a, b, c) cube")
+                raise InputError(
+                    'a mean motion goes with a spacecraft (torque cube), not with the (a, b, c) cube'
+                )
             return
         if self.mean_motion is None:
             raise InputError("a torque cube needs the orbit's mean motion ω0 (rad/s)")
         if equal := self.spacecraft.equal_moments():
-            raise InputError(f"principal moments {', '.join(str(i + 1) for i in equal)} are equal "
-                             f"({self.spacecraft.principal_moments.tolist()} kg·m²): the torque has no "
-                             "dimensionless form (a, b, c), so there is no torque atlas")
+            raise InputError(
+                f'principal moments {", ".join(str(i + 1) for i in equal)} are equal '
+                f'({self.spacecraft.principal_moments.tolist()} kg·m²): the torque has no '
+                'dimensionless form (a, b, c), so there is no torque atlas'
+            )
         s = self.spacecraft.torque_scale(check_mean_motion(self.mean_motion))
-        with np.errstate(over="ignore"):
-            reach = self.extent * np.abs(self.spacecraft.body_from_principal).sum(axis=0) / np.abs(s)
+        with np.errstate(over='ignore'):
+            reach = (
+                self.extent * np.abs(self.spacecraft.body_from_principal).sum(axis=0) / np.abs(s)
+            )
         if not np.all(np.isfinite(reach)):
-            raise InputError(f"a torque of {self.extent:g} N·m overflows the dimensionless form "
-                             f"(ω0² · moment differences = {s.tolist()} N·m)")
-        object.__setattr__(self, "scale_nm", s)
+            raise InputError(
+                f'a torque of {self.extent:g} N·m overflows the dimensionless form '
+                f'(ω0² · moment differences = {s.tolist()} N·m)'
+            )
+        object.__setattr__(self, 'scale_nm', s)
 
     @property
     def kind(self) -> str:
-        return "abc" if self.spacecraft is None else "torque"
+        return 'abc' if self.spacecraft is None else 'torque'
 
     @property
     def axes(self) -> tuple[str, str, str]:
-        return ("a", "b", "c") if self.spacecraft is None else ("Tx", "Ty", "Tz")
+        return ('a', 'b', 'c') if self.spacecraft is None else ('Tx', 'Ty', 'Tz')
 
     @property
     def units(self) -> str:
-        return "1" if self.spacecraft is None else "N·m"
+        return '1' if self.spacecraft is None else 'N·m'
 
     @property
     def points(self) -> int:
@@ -140,23 +158,40 @@ class AtlasCube:
         if self.spacecraft is None:
             return (self.extent,) * 3
         assert self.scale_nm is not None
-        r = self.extent * np.abs(self.spacecraft.body_from_principal).sum(axis=0) / np.abs(self.scale_nm)
+        r = (
+            self.extent
+            * np.abs(self.spacecraft.body_from_principal).sum(axis=0)
+            / np.abs(self.scale_nm)
+        )
         return float(r[0]), float(r[1]), float(r[2])
 
     def _block_function(self) -> Callable[..., np.ndarray]:
         if self.spacecraft is None:
             return partial(_classify_block, int(self.resolution), float(self.extent), None, None)
         assert self.scale_nm is not None
-        return partial(_classify_block, int(self.resolution), float(self.extent),
-                       np.array(self.spacecraft.body_from_principal.T), np.array(self.scale_nm))
+        return partial(
+            _classify_block,
+            int(self.resolution),
+            float(self.extent),
+            np.array(self.spacecraft.body_from_principal.T),
+            np.array(self.scale_nm),
+        )
 
 
-def _classify_block(R: int, E: float, principal_from_body: np.ndarray | None, s: np.ndarray | None,
-                    block_info: dict[Any, Any] | None = None) -> np.ndarray:
+def _classify_block(
+    R: int,
+    E: float,
+    principal_from_body: np.ndarray | None,
+    s: np.ndarray | None,
+    block_info: dict[Any, Any] | None = None,
+) -> np.ndarray:
     """Counts (int8) of one block, from its own voxel centres (``block_info`` location)."""
     assert block_info is not None
-    (i0, i1), (j0, j1), (k0, k1) = block_info[None]["array-location"]
-    x, y, z = ((2.0 * np.arange(lo, hi, dtype=float) + 1.0 - R) * E / R for lo, hi in ((i0, i1), (j0, j1), (k0, k1)))
+    (i0, i1), (j0, j1), (k0, k1) = block_info[None]['array-location']
+    x, y, z = (
+        (2.0 * np.arange(lo, hi, dtype=float) + 1.0 - R) * E / R
+        for lo, hi in ((i0, i1), (j0, j1), (k0, k1))
+    )
     x, y, z = x[:, None, None], y[None, :, None], z[None, None, :]
     if principal_from_body is None or s is None:
         counts = classify_batch(x, y, z)
@@ -175,43 +210,54 @@ def atlas_attributes(cube: AtlasCube, chunk: int) -> dict[str, Any]:
     """The Zarr attributes: what the stored array is, in its own words (JSON)."""
     R, E = int(cube.resolution), float(cube.extent)
     attrs: dict[str, Any] = {
-        "format": FORMAT, "format_version": FORMAT_VERSION,
-        "package": "sat_equilibria_ros", "package_version": __version__,
-        "kind": cube.kind,
-        "description": ("number of equilibria of a rigid satellite on a circular orbit under gravity gradient and a "
-                        "constant torque (seed 000), at each voxel centre of the cube"),
-        "values": "count of equilibria: 0, 8, 16, 24 (4, 12, 20 only within tolerance of a fold); -1 = not written",
-        "fill_value": FILL,
-        "axes": list(cube.axes),
-        "units": [cube.units] * 3,
-        "frame": ("dimensionless torque (a, b, c) of seed 000 §2, principal axes" if cube.spacecraft is None
-                  else "torque in body axes (the frame of the inertia tensor), N·m"),
-        "extent": E,
-        "resolution": R,
-        "spacing": 2.0 * E / R,
-        "voxel_centre": "x[i] = (2*i + 1 - resolution) * extent / resolution, i = 0 .. resolution-1, every axis",
-        "index_order": "array[i, j, k] is the voxel at (axes[0][i], axes[1][j], axes[2][k])",
-        "chunk": int(chunk),
-        "complete": False,
+        'format': FORMAT,
+        'format_version': FORMAT_VERSION,
+        'package': 'sat_equilibria_ros',
+        'package_version': __version__,
+        'kind': cube.kind,
+        'description': (
+            'number of equilibria of a rigid satellite on a circular orbit under gravity gradient and a '
+            'constant torque (seed 000), at each voxel centre of the cube'
+        ),
+        'values': 'count of equilibria: 0, 8, 16, 24 (4, 12, 20 only within tolerance of a fold); -1 = not written',
+        'fill_value': FILL,
+        'axes': list(cube.axes),
+        'units': [cube.units] * 3,
+        'frame': (
+            'dimensionless torque (a, b, c) of seed 000 §2, principal axes'
+            if cube.spacecraft is None
+            else 'torque in body axes (the frame of the inertia tensor), N·m'
+        ),
+        'extent': E,
+        'resolution': R,
+        'spacing': 2.0 * E / R,
+        'voxel_centre': 'x[i] = (2*i + 1 - resolution) * extent / resolution, i = 0 .. resolution-1, every axis',
+        'index_order': 'array[i, j, k] is the voxel at (axes[0][i], axes[1][j], axes[2][k])',
+        'chunk': int(chunk),
+        'complete': False,
     }
     sc, w0, s = cube.spacecraft, cube.mean_motion, cube.scale_nm
     if sc is not None and w0 is not None and s is not None:
-        attrs.update({
-            "inertia_kg_m2": sc.inertia.tolist(),
-            "principal_moments_kg_m2": sc.principal_moments.tolist(),
-            "body_from_principal": sc.body_from_principal.tolist(),
-            "mean_motion_rad_s": float(w0),
-            "torque_scale_nm": s.tolist(),
-            "abc_of_torque": "(a, b, c) = (body_from_principal^T T) / torque_scale_nm, elementwise",
-        })
+        attrs.update(
+            {
+                'inertia_kg_m2': sc.inertia.tolist(),
+                'principal_moments_kg_m2': sc.principal_moments.tolist(),
+                'body_from_principal': sc.body_from_principal.tolist(),
+                'mean_motion_rad_s': float(w0),
+                'torque_scale_nm': s.tolist(),
+                'abc_of_torque': '(a, b, c) = (body_from_principal^T T) / torque_scale_nm, elementwise',
+            }
+        )
     return attrs
 
 
 @dataclass(frozen=True)
 class AtlasSummary:
-    """What an atlas run did: ``voxels`` and ``fractions`` (of the cube's volume) per count of
+    """
+    What an atlas run did: ``voxels`` and ``fractions`` (of the cube's volume) per count of
     equilibria, ``abc_reach`` (largest |a|, |b|, |c| in the cube), the compute time ``elapsed_s``
-    (store creation to the last write; not a cluster's start-up) and where it ran."""
+    (store creation to the last write; not a cluster's start-up) and where it ran.
+    """
 
     out: str
     kind: str
@@ -231,73 +277,115 @@ class AtlasSummary:
 
     def to_json(self) -> dict[str, Any]:
         d = dict(self.__dict__)
-        d["voxels"] = {str(k): v for k, v in self.voxels.items()}
-        d["fractions"] = {str(k): v for k, v in self.fractions.items()}
-        d["abc_reach"] = list(self.abc_reach)
+        d['voxels'] = {str(k): v for k, v in self.voxels.items()}
+        d['fractions'] = {str(k): v for k, v in self.fractions.items()}
+        d['abc_reach'] = list(self.abc_reach)
         return d
 
 
-def check_atlas_size(resolution: int, chunk: int, where: Where | None = None, budget: int | None = None) -> None:
-    """``InputError`` unless an atlas of ``resolution``³ voxels in blocks of edge ``chunk``
+def check_atlas_size(
+    resolution: int, chunk: int, where: Where | None = None, budget: int | None = None
+) -> None:
+    """
+    ``InputError`` unless an atlas of ``resolution``³ voxels in blocks of edge ``chunk``
     fits the memory budget (``cluster.check_run_memory``; module docstring) and the graph's
-    block limit.  Nothing is allocated."""
+    block limit.  Nothing is allocated.
+    """
     R, edge = int(resolution), min(int(chunk), int(resolution))
     nblocks = -(-R // edge)
     if nblocks**3 > MAX_BLOCKS:
-        raise InputError(f"{nblocks}³ blocks are too many for one graph (at most {MAX_BLOCKS}): "
-                         f"use a larger chunk than {edge}")
-    check_run_memory(f"an atlas of {R}³ voxels in blocks of {edge}³ ({nblocks**3} blocks)", nblocks**3, BLOCK_BYTES,
-                     edge**3 * VOXEL_BYTES, Where() if where is None else where, budget)
+        raise InputError(
+            f'{nblocks}³ blocks are too many for one graph (at most {MAX_BLOCKS}): '
+            f'use a larger chunk than {edge}'
+        )
+    check_run_memory(
+        f'an atlas of {R}³ voxels in blocks of {edge}³ ({nblocks**3} blocks)',
+        nblocks**3,
+        BLOCK_BYTES,
+        edge**3 * VOXEL_BYTES,
+        Where() if where is None else where,
+        budget,
+    )
 
 
 def is_atlas(path: Path) -> bool:
-    """True if ``path`` is a Zarr v3 array written by ``build_atlas`` (its ``format``
+    """
+    True if ``path`` is a Zarr v3 array written by ``build_atlas`` (its ``format``
     attribute in ``zarr.json``) holding nothing but that and its chunks (``c/``); no symbolic
-    link followed."""
-    meta = path / "zarr.json"
+    link followed.
+    """
+    meta = path / 'zarr.json'
     if path.is_symlink() or meta.is_symlink() or not meta.is_file():
         return False
     for entry in path.iterdir():
-        if not (entry.name == "zarr.json" or (entry.name == "c" and entry.is_dir() and not entry.is_symlink())):
+        if not (
+            entry.name == 'zarr.json'
+            or (entry.name == 'c' and entry.is_dir() and not entry.is_symlink())
+        ):
             return False
     try:
-        with meta.open("rb") as f:
-            data = json.loads(f.read(1 << 20).decode("utf-8"))
+        with meta.open('rb') as f:
+            data = json.loads(f.read(1 << 20).decode('utf-8'))
     except (OSError, UnicodeDecodeError, ValueError):
         return False
     if not isinstance(data, dict):
         return False
-    attrs = data.get("attributes")
-    return data.get("node_type") == "array" and isinstance(attrs, dict) and attrs.get("format") == FORMAT
+    attrs = data.get('attributes')
+    return (
+        data.get('node_type') == 'array'
+        and isinstance(attrs, dict)
+        and attrs.get('format') == FORMAT
+    )
 
 
 def check_output(path: Path, overwrite: bool = False) -> None:
-    """``InputError`` unless ``path`` is free: absent, an empty directory, or (``overwrite``)
+    """
+    ``InputError`` unless ``path`` is free: absent, an empty directory, or (``overwrite``)
     an atlas written here before (``is_atlas``).  Never replaces anything else (a file, a
-    directory of other things, a Zarr store or group that is not an atlas)."""
+    directory of other things, a Zarr store or group that is not an atlas).
+    """
     if not path.exists() and not path.is_symlink():
         return
     if not path.is_dir():
-        raise InputError(f"output path {path} exists and is not a directory (a Zarr store is one)")
+        raise InputError(f'output path {path} exists and is not a directory (a Zarr store is one)')
     if not any(path.iterdir()):
         return
     if not overwrite:
-        raise InputError(f"output path {path} exists and is not empty (--overwrite replaces an atlas there)")
+        raise InputError(
+            f'output path {path} exists and is not empty (--overwrite replaces an atlas there)'
+        )
     if not is_atlas(path):
-        raise InputError(f"refusing to overwrite {path}: it is not a Zarr store of an atlas (an array written by "
-                         f"sat-equilibria atlas, with nothing else in it)")
+        raise InputError(
+            f'refusing to overwrite {path}: it is not a Zarr store of an atlas (an array written by '
+            f'sat-equilibria atlas, with nothing else in it)'
+        )
 
 
-def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK, where: Where | None = None,
-                overwrite: bool = False, progress: Callable[[int, int], None] | None = None) -> AtlasSummary:
-    """Classify every voxel of ``cube`` and store the counts at ``out`` (a Zarr v3 array of
+def build_atlas(
+    cube: AtlasCube,
+    out: str | Path,
+    *,
+    chunk: int = DEFAULT_CHUNK,
+    where: Where | None = None,
+    overwrite: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> AtlasSummary:
+    """
+    Classify every voxel of ``cube`` and store the counts at ``out`` (a Zarr v3 array of
     int8, chunks of edge ``chunk``), computed ``where`` asked (``scale.cluster.Where``, default
     this process; for a scheduler the path must be on a file system that every worker shares).
 
     The volume fraction of each count comes from the same graph.  ``progress(done, total)``
-    after each finished block.  Raises ``InputError`` for a bad chunk or output path."""
-    if isinstance(chunk, bool) or not isinstance(chunk, int | np.integer) or not 1 <= chunk <= MAX_CHUNK:
-        raise InputError(f"chunk must be an integer edge in [1, {MAX_CHUNK}] voxels, got {chunk!r}")
+    after each finished block.  Raises ``InputError`` for a bad chunk or output path.
+    """
+    if (
+        isinstance(chunk, bool)
+        or not isinstance(chunk, int | np.integer)
+        or not 1 <= chunk <= MAX_CHUNK
+    ):
+        raise InputError(
+            f'chunk must be an integer edge in [1, {MAX_CHUNK}] voxels, got {chunk!r}'
+        )
     R = int(cube.resolution)
     chunk = min(int(chunk), R)
     nblocks = -(-R // chunk)
@@ -309,44 +397,91 @@ def build_atlas(cube: AtlasCube, out: str | Path, *, chunk: int = DEFAULT_CHUNK,
     import zarr
 
     with contextlib.ExitStack() as stack:
-        client = stack.enter_context(dask_client(where))  # InputError: a scheduler that does not answer
+        client = stack.enter_context(
+            dask_client(where)
+        )  # InputError: a scheduler that does not answer
         t0 = time.perf_counter()
         if path.exists() and any(path.iterdir()):
             shutil.rmtree(path)  # a Zarr store (check_output), to be replaced
-        target = zarr.create_array(store=str(path), shape=(R, R, R), chunks=(chunk,) * 3, dtype="int8",
-                                   fill_value=FILL, dimension_names=cube.axes,
-                                   attributes=atlas_attributes(cube, chunk))
+        target = zarr.create_array(
+            store=str(path),
+            shape=(R, R, R),
+            chunks=(chunk,) * 3,
+            dtype='int8',
+            fill_value=FILL,
+            dimension_names=cube.axes,
+            attributes=atlas_attributes(cube, chunk),
+        )
         edges = (chunk,) * (R // chunk) + ((R % chunk,) if R % chunk else ())
-        counts = da.map_blocks(cube._block_function(), chunks=(edges,) * 3, dtype=np.int8,
-                               meta=np.empty((0, 0, 0), dtype=np.int8))
-        hist = counts.map_blocks(_histogram_block, new_axis=3, chunks=(1, 1, 1, NBINS), dtype=np.int64,
-                                 meta=np.empty((0, 0, 0, 0), dtype=np.int64))
-        stored = da.store(counts, target, lock=False,  # type: ignore[arg-type]  # a zarr Array is a store target; dask types it as numpy ArrayLike
-                          compute=False)  # zarr chunks = dask blocks: no lock
+        counts = da.map_blocks(
+            cube._block_function(),
+            chunks=(edges,) * 3,
+            dtype=np.int8,
+            meta=np.empty((0, 0, 0), dtype=np.int8),
+        )
+        hist = counts.map_blocks(
+            _histogram_block,
+            new_axis=3,
+            chunks=(1, 1, 1, NBINS),
+            dtype=np.int64,
+            meta=np.empty((0, 0, 0, 0), dtype=np.int64),
+        )
+        # zarr chunks = dask blocks: no lock; a zarr Array is a store target (dask types it as numpy ArrayLike)
+        stored = da.store(counts, target, lock=False, compute=False)  # type: ignore[arg-type]
         total = nblocks**3
         if client is None:
-            bins = _compute_threads(stored, hist, total, progress,
-                                    run_threads(total, BLOCK_BYTES, chunk**3 * VOXEL_BYTES))
+            bins = _compute_threads(
+                stored,
+                hist,
+                total,
+                progress,
+                run_threads(total, BLOCK_BYTES, chunk**3 * VOXEL_BYTES),
+            )
             workers, threads = 1, dask.system.CPU_COUNT
         else:
             bins = _compute_client(client, stored, hist, total, progress)
-            info = client.scheduler_info()["workers"]
-            workers, threads = len(info), sum(int(w.get("nthreads", 1)) for w in info.values())
+            info = client.scheduler_info()['workers']
+            workers, threads = len(info), sum(int(w.get('nthreads', 1)) for w in info.values())
         elapsed = time.perf_counter() - t0
         voxels = {n: int(bins[n]) for n in range(NBINS) if bins[n] or n in (0, 8, 16, 24)}
         if sum(voxels.values()) != cube.points:
-            raise RuntimeError(f"histogram of {sum(voxels.values())} voxels, expected {cube.points}")
+            raise RuntimeError(
+                f'histogram of {sum(voxels.values())} voxels, expected {cube.points}'
+            )
         fractions = {n: v / cube.points for n, v in voxels.items()}
-        target.update_attributes({"complete": True, "voxels": {str(k): v for k, v in voxels.items()},
-                                  "fractions": {str(k): v for k, v in fractions.items()}})
-    return AtlasSummary(out=str(path), kind=cube.kind, resolution=R, extent=float(cube.extent), units=cube.units,
-                        chunk=chunk, points=cube.points, voxels=voxels, fractions=fractions,
-                        abc_reach=cube.abc_reach(), elapsed_s=elapsed, points_per_s=cube.points / elapsed,
-                        where=where.describe(), workers=workers, threads=threads)
+        target.update_attributes(
+            {
+                'complete': True,
+                'voxels': {str(k): v for k, v in voxels.items()},
+                'fractions': {str(k): v for k, v in fractions.items()},
+            }
+        )
+    return AtlasSummary(
+        out=str(path),
+        kind=cube.kind,
+        resolution=R,
+        extent=float(cube.extent),
+        units=cube.units,
+        chunk=chunk,
+        points=cube.points,
+        voxels=voxels,
+        fractions=fractions,
+        abc_reach=cube.abc_reach(),
+        elapsed_s=elapsed,
+        points_per_s=cube.points / elapsed,
+        where=where.describe(),
+        workers=workers,
+        threads=threads,
+    )
 
 
-def _compute_threads(stored: Any, hist: Any, total: int, progress: Callable[[int, int], None] | None,
-                     num_workers: int | None = None) -> np.ndarray:
+def _compute_threads(
+    stored: Any,
+    hist: Any,
+    total: int,
+    progress: Callable[[int, int], None] | None,
+    num_workers: int | None = None,
+) -> np.ndarray:
     from dask.diagnostics import Callback
 
     done = [0]
@@ -359,12 +494,13 @@ def _compute_threads(stored: Any, hist: Any, total: int, progress: Callable[[int
                 progress(done[0], total)
 
     with Callback(posttask=_posttask):
-        _, blocks = dask.compute(stored, hist, scheduler="threads", num_workers=num_workers)
+        _, blocks = dask.compute(stored, hist, scheduler='threads', num_workers=num_workers)
     return np.asarray(blocks).sum(axis=(0, 1, 2))
 
 
-def _compute_client(client: Any, stored: Any, hist: Any, total: int,
-                    progress: Callable[[int, int], None] | None) -> np.ndarray:
+def _compute_client(
+    client: Any, stored: Any, hist: Any, total: int, progress: Callable[[int, int], None] | None
+) -> np.ndarray:
     from distributed import as_completed, futures_of
 
     stored_p, hist_p = client.persist([stored, hist])  # one graph: each block classified once

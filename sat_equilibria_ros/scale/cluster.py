@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Where batch work runs: Dask's local threaded scheduler in this process (the default), a
+"""
+Where batch work runs: Dask's local threaded scheduler in this process (the default), a
 ``distributed.LocalCluster`` of K worker processes, or an existing ``distributed`` scheduler
 given by its address (a cluster).  Never a home-made pool or protocol.
 
@@ -10,17 +11,17 @@ so the answer does not depend on where or in which order the chunks ran.
 
 from __future__ import annotations
 
-import contextlib
-import os
 from collections.abc import Callable, Iterator, Sequence
+import contextlib
 from dataclasses import dataclass
+import os
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
 
 #: the schemes of ``distributed``'s comm backends that reach another process (not ``inproc``)
-SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+SCHEMES = ('tcp', 'tls', 'ws', 'wss', 'ucx')
 #: resident memory of this process before any work (Python, numpy, dask), bytes (measured ≈ 110 MB)
 CLIENT_BASE_BYTES = 200 * 2**20
 #: resident memory of one idle LocalCluster worker process (nanny and worker), bytes (measured ≈ 150 MB)
@@ -29,18 +30,20 @@ WORKER_BASE_BYTES = 200 * 2**20
 
 @dataclass(frozen=True)
 class Where:
-    """``workers`` = 0 and no ``scheduler``: this process (threads); ``workers`` = K: a
+    """
+    ``workers`` = 0 and no ``scheduler``: this process (threads); ``workers`` = K: a
     LocalCluster of K single-threaded worker processes; ``scheduler``: that cluster's address
-    (``tcp://host:8786``)."""
+    (``tcp://host:8786``).
+    """
 
     workers: int = 0
     scheduler: str | None = None
 
     def describe(self) -> str:
         if self.scheduler:
-            return f"the Dask scheduler at {self.scheduler}"
+            return f'the Dask scheduler at {self.scheduler}'
         if self.workers:
-            return f"a local Dask cluster of {self.workers} worker processes"
+            return f'a local Dask cluster of {self.workers} worker processes'
         return f"this process (Dask's threaded scheduler, {os.cpu_count() or 1} threads)"
 
 
@@ -49,8 +52,10 @@ IN_PROCESS = Where()
 
 
 def threads() -> int:
-    """Threads of Dask's threaded scheduler in this process (its ``CPU_COUNT``: the CPUs this
-    process may run on), without importing dask."""
+    """
+    Threads of Dask's threaded scheduler in this process (its ``CPU_COUNT``: the CPUs this
+    process may run on), without importing dask.
+    """
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):
@@ -60,10 +65,10 @@ def threads() -> int:
 def memory_bytes() -> int:
     """The memory this process may use: physical memory, or less if a cgroup (v2 or v1) limits it."""
     try:
-        total = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+        total = os.sysconf('SC_PHYS_PAGES') * os.sysconf('SC_PAGE_SIZE')
     except (AttributeError, OSError, ValueError):
         total = 8 * 2**30
-    for limit in ("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"):
+    for limit in ('/sys/fs/cgroup/memory.max', '/sys/fs/cgroup/memory/memory.limit_in_bytes'):
         try:
             text = Path(limit).read_text().strip()
         except OSError:
@@ -74,82 +79,105 @@ def memory_bytes() -> int:
 
 
 def memory_budget() -> int:
-    """What one run may ask for: half of ``memory_bytes`` (the other half for the system and
-    whatever else runs; a run beyond it would swap or be killed, so it is refused instead)."""
+    """
+    What one run may ask for: half of ``memory_bytes`` (the other half for the system and
+    whatever else runs; a run beyond it would swap or be killed, so it is refused instead).
+    """
     return memory_bytes() // 2
 
 
 def size_text(n: float) -> str:
     """Bytes in binary units, three significant digits (``1.5 GiB``)."""
-    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
-        if abs(n) < 1024 or unit == "PiB":
-            return f"{n:.0f} {unit}" if unit == "B" else f"{n:.3g} {unit}"
+    for unit in ('B', 'KiB', 'MiB', 'GiB', 'TiB', 'PiB'):
+        if abs(n) < 1024 or unit == 'PiB':
+            return f'{n:.0f} {unit}' if unit == 'B' else f'{n:.3g} {unit}'
         n /= 1024
-    return f"{n:.3g} EiB"  # not reached
+    return f'{n:.3g} EiB'  # not reached
 
 
 def check_memory(needed: float, what: str, budget: int | None = None) -> None:
-    """``InputError`` naming ``what``, the estimate and the limit if ``needed`` bytes exceed the
-    budget (``memory_budget`` unless given)."""
+    """
+    ``InputError`` naming ``what``, the estimate and the limit if ``needed`` bytes exceed the
+    budget (``memory_budget`` unless given).
+    """
     limit = memory_budget() if budget is None else budget
     if needed > limit:
-        raise InputError(f"{what} needs about {size_text(needed)} of memory, more than the limit of "
-                         f"{size_text(limit)} (half of this machine's memory)")
+        raise InputError(
+            f'{what} needs about {size_text(needed)} of memory, more than the limit of '
+            f"{size_text(limit)} (half of this machine's memory)"
+        )
 
 
 def run_threads(n_tasks: int, task_bytes: int, work_bytes: int, budget: int | None = None) -> int:
-    """How many of ``n_tasks`` tasks this process runs at once: one per CPU (``threads``),
+    """
+    How many of ``n_tasks`` tasks this process runs at once: one per CPU (``threads``),
     fewer if that many (each ``work_bytes`` while it runs, ``task_bytes`` each in the client all
-    along) would exceed the budget; at least one."""
+    along) would exceed the budget; at least one.
+    """
     limit = memory_budget() if budget is None else budget
     fit = (limit - CLIENT_BASE_BYTES - n_tasks * task_bytes) // max(1, work_bytes)
     return int(max(1, min(threads(), n_tasks, fit)))
 
 
-def check_run_memory(what: str, n_tasks: int, task_bytes: int, work_bytes: int, where: Where,
-                     budget: int | None = None) -> None:
-    """``InputError`` unless a run of ``n_tasks`` tasks fits the memory budget: this process
+def check_run_memory(
+    what: str,
+    n_tasks: int,
+    task_bytes: int,
+    work_bytes: int,
+    where: Where,
+    budget: int | None = None,
+) -> None:
+    """
+    ``InputError`` unless a run of ``n_tasks`` tasks fits the memory budget: this process
     holds every task (``task_bytes`` each: its graph entry, its result) and, unless a scheduler
     runs them elsewhere, the tasks in evaluation (``work_bytes`` each; one at least here —
     ``run_threads`` says how many —, one per worker process of a local cluster).  On a
-    scheduler's cluster each worker must hold one task at least."""
+    scheduler's cluster each worker must hold one task at least.
+    """
     client = CLIENT_BASE_BYTES + n_tasks * task_bytes
     if where.scheduler:
         check_memory(client, what, budget)
-        check_memory(work_bytes, f"one task of {what} on a worker", budget)
+        check_memory(work_bytes, f'one task of {what} on a worker', budget)
     elif where.workers:
-        check_memory(client + where.workers * (WORKER_BASE_BYTES + work_bytes),
-                     f"{what} on {where.workers} local worker processes", budget)
+        check_memory(
+            client + where.workers * (WORKER_BASE_BYTES + work_bytes),
+            f'{what} on {where.workers} local worker processes',
+            budget,
+        )
     else:
         check_memory(client + work_bytes, what, budget)
 
 
 def check_scheduler_address(address: str) -> str:
-    """The address of a ``distributed`` scheduler, ``[scheme://]host:port`` (scheme ``tcp``
+    """
+    The address of a ``distributed`` scheduler, ``[scheme://]host:port`` (scheme ``tcp``
     when omitted, as ``distributed`` reads it; an IPv6 host in brackets), checked before any
-    connection is tried; ``InputError`` says what is wrong with it."""
+    connection is tried; ``InputError`` says what is wrong with it.
+    """
     text = address.strip()
-    scheme, sep, rest = text.partition("://")
+    scheme, sep, rest = text.partition('://')
     if not sep:
-        scheme, rest = "tcp", text
-    bad = f"scheduler address {address!r}"
+        scheme, rest = 'tcp', text
+    bad = f'scheduler address {address!r}'
     if scheme not in SCHEMES:
-        raise InputError(f"{bad}: the scheme must be one of {', '.join(SCHEMES)} (tcp://host:8786)")
-    if rest.startswith("["):
-        host, close, tail = rest[1:].partition("]")
-        if not close or not tail.startswith(":"):
-            raise InputError(f"{bad}: an IPv6 host needs brackets and a port ([::1]:8786)")
+        raise InputError(
+            f'{bad}: the scheme must be one of {", ".join(SCHEMES)} (tcp://host:8786)'
+        )
+    if rest.startswith('['):
+        host, close, tail = rest[1:].partition(']')
+        if not close or not tail.startswith(':'):
+            raise InputError(f'{bad}: an IPv6 host needs brackets and a port ([::1]:8786)')
         port = tail[1:]
     else:
-        host, colon, port = rest.rpartition(":")
+        host, colon, port = rest.rpartition(':')
         if not colon:
-            raise InputError(f"{bad}: no port (tcp://host:8786)")
-        if ":" in host:
-            raise InputError(f"{bad}: an IPv6 host needs brackets ([::1]:8786)")
-    if not host or any(ch.isspace() or ch in "/?#@[]" for ch in host):
-        raise InputError(f"{bad}: not a host name or address")
+            raise InputError(f'{bad}: no port (tcp://host:8786)')
+        if ':' in host:
+            raise InputError(f'{bad}: an IPv6 host needs brackets ([::1]:8786)')
+    if not host or any(ch.isspace() or ch in '/?#@[]' for ch in host):
+        raise InputError(f'{bad}: not a host name or address')
     if not (port.isascii() and port.isdigit() and 1 <= int(port) <= 65535):
-        raise InputError(f"{bad}: the port must be a number in 1 … 65535")
+        raise InputError(f'{bad}: the port must be a number in 1 … 65535')
     return text
 
 
@@ -163,7 +191,9 @@ def dask_client(where: Where) -> Iterator[Any]:
         try:
             client = Client(where.scheduler)
         except OSError as err:  # (TimeoutError too) a scheduler that does not answer
-            raise InputError(f"cannot reach the Dask scheduler at {where.scheduler}: {err}") from None
+            raise InputError(
+                f'cannot reach the Dask scheduler at {where.scheduler}: {err}'
+            ) from None
         try:
             yield client
         finally:
@@ -172,33 +202,51 @@ def dask_client(where: Where) -> Iterator[Any]:
         from distributed import Client, LocalCluster
 
         # the dashboard on a free port (two clusters at once must not fight over 8787)
-        with _glibc_malloc_defaults(), LocalCluster(n_workers=where.workers, threads_per_worker=1, processes=True,
-                                                    dashboard_address=":0") as cluster, Client(cluster) as client:
+        with (
+            _glibc_malloc_defaults(),
+            LocalCluster(
+                n_workers=where.workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=':0',
+            ) as cluster,
+            Client(cluster) as client,
+        ):
             yield client
     else:
         yield None
 
 
 def _glibc_malloc_defaults() -> Any:
-    """Worker processes of a LocalCluster started in this context keep glibc's own malloc
+    """
+    Worker processes of a LocalCluster started in this context keep glibc's own malloc
     thresholds.  distributed's nannies set MALLOC_TRIM_THRESHOLD_=65536, which also pins the
     mmap threshold at 128 KiB: every temporary array of a batch kernel is then a fresh mmap
     (page faults), ≈ 30 % slower per chunk than in this process (measured on a 50³ atlas
-    block).  Workers started by hand for a scheduler need the same in their Dask config."""
+    block).  Workers started by hand for a scheduler need the same in their Dask config.
+    """
     import dask
     import distributed  # noqa: F401  (registers the distributed.* configuration)
 
-    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
-    env.pop("MALLOC_TRIM_THRESHOLD_", None)
-    return dask.config.set({"distributed.nanny.pre-spawn-environ": env})
+    env = dict(dask.config.get('distributed.nanny.pre-spawn-environ', {}))
+    env.pop('MALLOC_TRIM_THRESHOLD_', None)
+    return dask.config.set({'distributed.nanny.pre-spawn-environ': env})
 
 
-def run_chunks(fn: Callable[..., Any], chunks: Sequence[Any], where: Where = IN_PROCESS, *,
-               progress: Callable[[int, int], None] | None = None, max_threads: int | None = None,
-               **kwargs: Any) -> list[Any]:
-    """``[fn(chunk, **kwargs) for chunk in chunks]``, computed where asked; results in chunk
+def run_chunks(
+    fn: Callable[..., Any],
+    chunks: Sequence[Any],
+    where: Where = IN_PROCESS,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+    max_threads: int | None = None,
+    **kwargs: Any,
+) -> list[Any]:
+    """
+    ``[fn(chunk, **kwargs) for chunk in chunks]``, computed where asked; results in chunk
     order.  ``progress(done, total)`` after each finished chunk.  ``max_threads``: at most
-    that many chunks at once in this process (a memory bound; default one per CPU)."""
+    that many chunks at once in this process (a memory bound; default one per CPU).
+    """
     total = len(chunks)
     with dask_client(where) as client:
         if client is None:
@@ -217,7 +265,7 @@ def run_chunks(fn: Callable[..., Any], chunks: Sequence[Any], where: Where = IN_
                     progress(done[0], total)
 
             with Callback(posttask=_posttask):
-                return list(dask.compute(*tasks, scheduler="threads", num_workers=max_threads))
+                return list(dask.compute(*tasks, scheduler='threads', num_workers=max_threads))
         from distributed import as_completed
 
         futures = client.map(fn, chunks, pure=False, **kwargs)

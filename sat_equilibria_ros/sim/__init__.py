@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Spacecraft simulators for the ground-simulation graph (DESIGN.md: the ``sim/`` layer).
+"""
+Spacecraft simulators for the ground-simulation graph (DESIGN.md: the ``sim/`` layer).
 
 ``frames``: numpy-only conversions between Basilisk's inertial states (N frame: ``sigma_BN``,
 ``omega_BN_B``, ``r_BN_N``, ``v_BN_N``) and this package's orbital frame and DCM
@@ -16,7 +17,7 @@ from __future__ import annotations
 from ..errors import SatEquilibriaError
 
 #: the Basilisk release this package is tested with (requirements.txt pins it)
-BASILISK_VERSION = "2.12.1"
+BASILISK_VERSION = '2.12.1'
 
 
 class BasiliskUnavailable(SatEquilibriaError, RuntimeError):
@@ -28,14 +29,16 @@ def require_basilisk() -> str:
     try:
         from Basilisk.simulation import spacecraft  # noqa: F401
     except Exception as e:  # ImportError, or a broken wheel (OSError of a shared library)
-        raise BasiliskUnavailable(f"Basilisk cannot be imported ({type(e).__name__}: {e}); install it with "
-                                  f"`.venv/bin/pip install bsk=={BASILISK_VERSION}` or scripts/setup") from None
+        raise BasiliskUnavailable(
+            f'Basilisk cannot be imported ({type(e).__name__}: {e}); install it with '
+            f'`.venv/bin/pip install bsk=={BASILISK_VERSION}` or scripts/setup'
+        ) from None
     try:
         from importlib.metadata import version
 
-        return version("bsk")
+        return version('bsk')
     except Exception:
-        return "unknown"
+        return 'unknown'
 
 
-__all__ = ["BASILISK_VERSION", "BasiliskUnavailable", "require_basilisk"]
+__all__ = ['BASILISK_VERSION', 'BasiliskUnavailable', 'require_basilisk']

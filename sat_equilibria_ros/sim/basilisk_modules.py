@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Python Basilisk modules (``sysModel.SysModel`` subclasses) of the plant; imports Basilisk.
+"""
+Python Basilisk modules (``sysModel.SysModel`` subclasses) of the plant; imports Basilisk.
 
 * ``TorqueProfile``: the disturbance T(t) (body axes, N·m) as a ``CmdTorqueBodyMsg`` for an
   ``ExtForceTorque`` (held over each task step: Basilisk reads effector inputs once a step).
@@ -15,11 +16,11 @@ Each module writes its output message at every update of its task (simulated tim
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
+import math
 
-import numpy as np
 from Basilisk.architecture import messaging, sysModel
+import numpy as np
 
 from .frames import mrp_to_dcm, omega_relative
 
@@ -33,12 +34,14 @@ def _write_torque(msg, torque, t_ns: int, module_id: int) -> None:
 
 
 class TorqueProfile(sysModel.SysModel):
-    """Writes ``torque_of_t(t_s)`` (body axes, N·m) to ``cmdTorqueOutMsg`` at every update;
-    ``last_torque`` is the truth most recently applied."""
+    """
+    Writes ``torque_of_t(t_s)`` (body axes, N·m) to ``cmdTorqueOutMsg`` at every update;
+    ``last_torque`` is the truth most recently applied.
+    """
 
     def __init__(self, torque_of_t: Callable[[float], np.ndarray]) -> None:
         super().__init__()
-        self.ModelTag = "disturbanceProfile"
+        self.ModelTag = 'disturbanceProfile'
         self.torque_of_t = torque_of_t
         self.cmdTorqueOutMsg = messaging.CmdTorqueBodyMsg()
         self.last_torque = np.asarray(torque_of_t(0.0), dtype=float).reshape(3)
@@ -47,7 +50,9 @@ class TorqueProfile(sysModel.SysModel):
         self.UpdateState(CurrentSimNanos)
 
     def UpdateState(self, CurrentSimNanos: int) -> None:
-        self.last_torque = np.asarray(self.torque_of_t(CurrentSimNanos * NS), dtype=float).reshape(3)
+        self.last_torque = np.asarray(self.torque_of_t(CurrentSimNanos * NS), dtype=float).reshape(
+            3
+        )
         _write_torque(self.cmdTorqueOutMsg, self.last_torque, CurrentSimNanos, self.moduleID)
 
 
@@ -56,7 +61,7 @@ class RateDamper(sysModel.SysModel):
 
     def __init__(self, damping_matrix: np.ndarray) -> None:
         super().__init__()
-        self.ModelTag = "rateDamper"
+        self.ModelTag = 'rateDamper'
         self.D = np.asarray(damping_matrix, dtype=float).reshape(3, 3)
         self.scStateInMsg = messaging.SCStatesMsgReader()
         self.cmdTorqueOutMsg = messaging.CmdTorqueBodyMsg()
@@ -74,17 +79,23 @@ class RateDamper(sysModel.SysModel):
 
 
 class ControlGate(sysModel.SysModel):
-    """On/off switch between ``mrpFeedback`` and the control ``ExtForceTorque``.
+    """
+    On/off switch between ``mrpFeedback`` and the control ``ExtForceTorque``.
 
     While ``active``: passes ``torqueInMsg``; switches itself off when the error angle
     4·atan|σ_BR| < ``off_angle_rad`` and |ω_BR| < ``off_rate_rad_s`` have held for
     ``settle_s`` (simulated seconds); off: writes zero.  ``switched_off_s``: simulated time of
-    the last switch-off (None while a slew is on or before any)."""
+    the last switch-off (None while a slew is on or before any).
+    """
 
     def __init__(self, off_angle_rad: float, off_rate_rad_s: float, settle_s: float) -> None:
         super().__init__()
-        self.ModelTag = "controlGate"
-        self.off_angle_rad, self.off_rate_rad_s, self.settle_s = off_angle_rad, off_rate_rad_s, settle_s
+        self.ModelTag = 'controlGate'
+        self.off_angle_rad, self.off_rate_rad_s, self.settle_s = (
+            off_angle_rad,
+            off_rate_rad_s,
+            settle_s,
+        )
         self.guidInMsg = messaging.AttGuidMsgReader()
         self.torqueInMsg = messaging.CmdTorqueBodyMsgReader()
         self.cmdTorqueOutMsg = messaging.CmdTorqueBodyMsg()
@@ -95,7 +106,12 @@ class ControlGate(sysModel.SysModel):
         self.error_angle_rad = math.nan
 
     def start(self, t_s: float) -> None:
-        self.active, self.started_s, self.switched_off_s, self._within_since = True, t_s, None, None
+        self.active, self.started_s, self.switched_off_s, self._within_since = (
+            True,
+            t_s,
+            None,
+            None,
+        )
 
     def Reset(self, CurrentSimNanos: int) -> None:
         _write_torque(self.cmdTorqueOutMsg, np.zeros(3), CurrentSimNanos, self.moduleID)
@@ -106,8 +122,10 @@ class ControlGate(sysModel.SysModel):
         if self.active:
             g = self.guidInMsg()
             self.error_angle_rad = 4.0 * math.atan(float(np.linalg.norm(g.sigma_BR)))
-            within = (self.error_angle_rad < self.off_angle_rad
-                      and float(np.linalg.norm(g.omega_BR_B)) < self.off_rate_rad_s)
+            within = (
+                self.error_angle_rad < self.off_angle_rad
+                and float(np.linalg.norm(g.omega_BR_B)) < self.off_rate_rad_s
+            )
             if not within:
                 self._within_since = None
             elif self._within_since is None:
@@ -119,4 +137,4 @@ class ControlGate(sysModel.SysModel):
         _write_torque(self.cmdTorqueOutMsg, torque, CurrentSimNanos, self.moduleID)
 
 
-__all__ = ["ControlGate", "RateDamper", "TorqueProfile"]
+__all__ = ['ControlGate', 'RateDamper', 'TorqueProfile']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The Basilisk plant: a rigid spacecraft on a circular orbit about a point-mass Earth (imports Basilisk).
+"""
+The Basilisk plant: a rigid spacecraft on a circular orbit about a point-mass Earth (imports Basilisk).
 
 Built from Basilisk's own modules: ``spacecraft.Spacecraft`` (full inertia tensor, kg·m²,
 about the centre of mass B), a point-mass Earth from ``simIncludeGravBody`` with the μ
@@ -17,15 +18,21 @@ Attitudes in and out are this package's R = C_{O←B} (``sim.frames``, ``core.at
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+import math
 
-import numpy as np
 from Basilisk.architecture import messaging
 from Basilisk.fswAlgorithms import attTrackingError, hillPoint, mrpFeedback
-from Basilisk.simulation import GravityGradientEffector, extForceTorque, simpleNav, spacecraft, svIntegrators
-from Basilisk.utilities import SimulationBaseClass, simIncludeGravBody
+from Basilisk.simulation import (
+    extForceTorque,
+    GravityGradientEffector,
+    simpleNav,
+    spacecraft,
+    svIntegrators,
+)
+from Basilisk.utilities import simIncludeGravBody, SimulationBaseClass
+import numpy as np
 
 from ..core.environment import MU_EARTH, R_EARTH
 from ..core.stability import DampingModel
@@ -41,8 +48,11 @@ from .frames import (
     orbital_rate_inertial,
 )
 
-INTEGRATORS = {"rk4": svIntegrators.svIntegratorRK4, "rkf78": svIntegrators.svIntegratorRKF78,
-               "rk2": svIntegrators.svIntegratorRK2}
+INTEGRATORS = {
+    'rk4': svIntegrators.svIntegratorRK4,
+    'rkf78': svIntegrators.svIntegratorRKF78,
+    'rk2': svIntegrators.svIntegratorRK2,
+}
 
 
 def ramp(start, end, ramp_s: float) -> Callable[[float], np.ndarray]:
@@ -62,20 +72,20 @@ def _constant(torque) -> Callable[[float], np.ndarray]:
 class PlantConfig:
     """What the plant flies.  SI units; body axes for J, D and T; angles in rad unless named."""
 
-    inertia: np.ndarray                       # 3×3 tensor about the centre of mass, kg·m²
+    inertia: np.ndarray  # 3×3 tensor about the centre of mass, kg·m²
     altitude_m: float
-    mu: float = MU_EARTH                      # m³/s², the solver's
-    body_radius_m: float = R_EARTH            # m, the solver's
+    mu: float = MU_EARTH  # m³/s², the solver's
+    body_radius_m: float = R_EARTH  # m, the solver's
     inclination_rad: float = math.radians(51.6)
     raan_rad: float = 0.0
-    damping: float | np.ndarray = 0.0         # N·m·s, scalar D·I or 3×3
+    damping: float | np.ndarray = 0.0  # N·m·s, scalar D·I or 3×3
     torque: Callable[[float], np.ndarray] | np.ndarray = field(default_factory=lambda: np.zeros(3))
     initial_dcm: np.ndarray = field(default_factory=lambda: np.eye(3))
     initial_omega_rel: np.ndarray = field(default_factory=lambda: np.zeros(3))  # rad/s, body axes
     step_s: float = 1.0
-    integrator: str = "rk4"
+    integrator: str = 'rk4'
     mass_kg: float = 50.0
-    controller: bool = True                   # False: no FSW modules at all (a passive spacecraft)
+    controller: bool = True  # False: no FSW modules at all (a passive spacecraft)
     # slew controller: mrpFeedback K = 4 J_max ωn², P = 2 J_max ζ ωn (linearized σ ≈ θ/4)
     slew_natural_frequency_rad_s: float = 0.02
     slew_damping_ratio: float = 0.9
@@ -98,21 +108,23 @@ class PlantConfig:
 
 
 class BasiliskScenario:
-    """One Basilisk simulation of a ``PlantConfig``; ``t`` simulated seconds since the start.
+    """
+    One Basilisk simulation of a ``PlantConfig``; ``t`` simulated seconds since the start.
 
-    ``record_s`` > 0 adds a state recorder sampling every that many seconds (``samples``)."""
+    ``record_s`` > 0 adds a state recorder sampling every that many seconds (``samples``).
+    """
 
-    TASK = "plantTask"
+    TASK = 'plantTask'
 
     def __init__(self, config: PlantConfig, record_s: float = 0.0) -> None:
         self.config = c = config
         J = np.asarray(c.inertia, dtype=float).reshape(3, 3)
         self.sim = sim = SimulationBaseClass.SimBaseClass()
         self.step_ns = int(round(c.step_s * 1e9))
-        sim.CreateNewProcess("plant").addTask(sim.CreateNewTask(self.TASK, self.step_ns))
+        sim.CreateNewProcess('plant').addTask(sim.CreateNewTask(self.TASK, self.step_ns))
 
         sc = self.spacecraft = spacecraft.Spacecraft()
-        sc.ModelTag = "spacecraft"
+        sc.ModelTag = 'spacecraft'
         sc.hub.mHub = c.mass_kg
         sc.hub.r_BcB_B = [[0.0], [0.0], [0.0]]
         sc.hub.IHubPntBc_B = J.tolist()
@@ -133,7 +145,7 @@ class BasiliskScenario:
         sc.hub.omega_BN_BInit = [[x] for x in w0]
 
         gg = self.gravity_gradient = GravityGradientEffector.GravityGradientEffector()
-        gg.ModelTag = "gravityGradient"
+        gg.ModelTag = 'gravityGradient'
         gg.addPlanetName(earth.planetName)
         sc.addDynamicEffector(gg)
 
@@ -143,19 +155,19 @@ class BasiliskScenario:
 
         # the attitude controller: Basilisk's FSW modules, gated
         self.nav = simpleNav.SimpleNav()
-        self.nav.ModelTag = "simpleNav"
+        self.nav.ModelTag = 'simpleNav'
         self.nav.scStateInMsg.subscribeTo(sc.scStateOutMsg)
         self.hill = hillPoint.hillPoint()
-        self.hill.ModelTag = "hillPoint"
+        self.hill.ModelTag = 'hillPoint'
         self.hill.transNavInMsg.subscribeTo(self.nav.transOutMsg)
         self.tracking = attTrackingError.attTrackingError()
-        self.tracking.ModelTag = "attTrackingError"
+        self.tracking.ModelTag = 'attTrackingError'
         self.tracking.attNavInMsg.subscribeTo(self.nav.attOutMsg)
         self.tracking.attRefInMsg.subscribeTo(self.hill.attRefOutMsg)
         Jmax = float(np.max(np.linalg.eigvalsh(J)))
         wn, zeta = c.slew_natural_frequency_rad_s, c.slew_damping_ratio
         self.feedback = mrpFeedback.mrpFeedback()
-        self.feedback.ModelTag = "mrpFeedback"
+        self.feedback.ModelTag = 'mrpFeedback'
         self.feedback.K, self.feedback.P = 4.0 * Jmax * wn * wn, 2.0 * Jmax * zeta * wn
         self.feedback.Ki = -1.0  # no integral term: the target is an equilibrium, nothing to trim
         self.feedback.guidInMsg.subscribeTo(self.tracking.attGuidOutMsg)
@@ -169,21 +181,25 @@ class BasiliskScenario:
         # three ExtForceTorque effectors; a constant disturbance and a zero damper need no Python module
         # (each Python module costs ~50 µs a step), nor does a passive spacecraft a controller
         self.effectors = {}
-        sources = [("disturbance", self.disturbance if callable(c.torque) else None),
-                   ("damper", None if DampingModel.of(c.damping).is_zero else self.damper),
-                   ("control", self.gate if c.controller else None)]
+        sources = [
+            ('disturbance', self.disturbance if callable(c.torque) else None),
+            ('damper', None if DampingModel.of(c.damping).is_zero else self.damper),
+            ('control', self.gate if c.controller else None),
+        ]
         for name, source in sources:
             eff = extForceTorque.ExtForceTorque()
             eff.ModelTag = name
             if source is not None:
                 eff.cmdTorqueInMsg.subscribeTo(source.cmdTorqueOutMsg)
-            elif name == "disturbance":
+            elif name == 'disturbance':
                 eff.extTorquePntB_B = [[float(x)] for x in self.disturbance.last_torque]
             sc.addDynamicEffector(eff)
             self.effectors[name] = eff
 
         # execution order within the step: higher priority first; outputs before their readers
-        fsw = [self.nav, self.hill, self.tracking, self.feedback, self.gate] if c.controller else []
+        fsw = (
+            [self.nav, self.hill, self.tracking, self.feedback, self.gate] if c.controller else []
+        )
         models = [m for _, m in sources[:2] if m is not None]
         order = [*models, *fsw, *self.effectors.values(), gg, sc]
         for prio, model in enumerate(reversed(order), start=1):
@@ -207,24 +223,30 @@ class BasiliskScenario:
         self.t = n * self.step_ns * 1e-9
 
     def slew_to(self, R_target: np.ndarray) -> None:
-        """Track the attitude R* = C_{O←B*} (rows = orbital axes in body axes) until the gate
-        switches the controller off."""
+        """
+        Track the attitude R* = C_{O←B*} (rows = orbital axes in body axes) until the gate
+        switches the controller off.
+        """
         self.tracking.sigma_R0R = dcm_to_mrp(hill_from_target(R_target)).tolist()
         self.target = np.asarray(R_target, dtype=float).copy()
         if not self.config.controller:
-            raise RuntimeError("this scenario was built without a controller (PlantConfig.controller)")
+            raise RuntimeError(
+                'this scenario was built without a controller (PlantConfig.controller)'
+            )
         self.gate.start(self.t)
         self._feed_forward()
 
     def _feed_forward(self) -> None:
-        """``mrpFeedback.knownTorquePntB_B`` = the environment's torque at the target,
+        """
+        ``mrpFeedback.knownTorquePntB_B`` = the environment's torque at the target,
         3 ω0² z* × (J z*) + T(t) (N·m, body axes; z* = R*[2]): it balances the gyroscopic term
         the controller adds for the rotating reference, so the slew ends on the target (without
-        it the error stalls where K σ meets that term, ~0.04° for the demo's spacecraft)."""
+        it the error stalls where K σ meets that term, ~0.04° for the demo's spacecraft).
+        """
         assert self.target is not None
         J = np.asarray(self.config.inertia, dtype=float)
         z = self.target[2]
-        gg = 3.0 * self.config.mean_motion ** 2 * np.cross(z, J @ z)
+        gg = 3.0 * self.config.mean_motion**2 * np.cross(z, J @ z)
         T = np.asarray(self.disturbance.torque_of_t(self.t), dtype=float)
         self.feedback.knownTorquePntB_B = (gg + T).tolist()
 
@@ -237,7 +259,9 @@ class BasiliskScenario:
         """(R = C_{O←B}, ω_rel in body axes, rad/s) now."""
         s = self.spacecraft.scStateOutMsg.read()
         BN = mrp_to_dcm(s.sigma_BN)
-        return attitude_from_bn(BN, s.r_BN_N, s.v_BN_N), omega_relative(s.omega_BN_B, BN, s.r_BN_N, s.v_BN_N)
+        return attitude_from_bn(BN, s.r_BN_N, s.v_BN_N), omega_relative(
+            s.omega_BN_B, BN, s.r_BN_N, s.v_BN_N
+        )
 
     @property
     def dcm(self) -> np.ndarray:
@@ -246,11 +270,16 @@ class BasiliskScenario:
     def samples(self) -> tuple[np.ndarray, np.ndarray]:
         """(t (m,) s, R (m, 3, 3)) of the recorder (``record_s``)."""
         if self.recorder is None:
-            raise RuntimeError("no recorder: build the scenario with record_s > 0")
+            raise RuntimeError('no recorder: build the scenario with record_s > 0')
         rec = self.recorder
         t = rec.times() * 1e-9
-        R = np.array([attitude_from_bn(mrp_to_dcm(s), r, v) for s, r, v in zip(rec.sigma_BN, rec.r_BN_N, rec.v_BN_N)])
+        R = np.array(
+            [
+                attitude_from_bn(mrp_to_dcm(s), r, v)
+                for s, r, v in zip(rec.sigma_BN, rec.r_BN_N, rec.v_BN_N)
+            ]
+        )
         return t, R
 
 
-__all__ = ["INTEGRATORS", "BasiliskScenario", "PlantConfig", "ramp"]
+__all__ = ['INTEGRATORS', 'BasiliskScenario', 'PlantConfig', 'ramp']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Frames between Basilisk's inertial states and this package's orbital frame (numpy only).
+"""
+Frames between Basilisk's inertial states and this package's orbital frame (numpy only).
 
 Basilisk (its naming, ``[XY]`` maps Y-frame components to X-frame components):
 ``sigma_BN`` ↔ ``[BN]`` (v_B = [BN] v_N), ``omega_BN_B`` the body's inertial rate in body
@@ -23,9 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 #: v_H = C_HO v_O: orbital X = i_θ (Hill row 1), Y = i_h (row 2), Z = i_r (row 0)
-C_HO = np.array([[0.0, 0.0, 1.0],
-                 [1.0, 0.0, 0.0],
-                 [0.0, 1.0, 0.0]])
+C_HO = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 
 
 def orbital_from_inertial(r_N, v_N) -> np.ndarray:
@@ -61,17 +60,24 @@ def hill_from_target(R_target) -> np.ndarray:
 
 
 def omega_relative(omega_BN_B, BN, r_N, v_N) -> np.ndarray:
-    """ω_rel = ω_{B/N} − [BN] ω_{O/N} (body axes, rad/s): the body rate relative to the orbital
-    frame, the rate the damper acts on (``core.stability``: ω_rel = ω − ω0 y)."""
+    """
+    ω_rel = ω_{B/N} − [BN] ω_{O/N} (body axes, rad/s): the body rate relative to the orbital
+    frame, the rate the damper acts on (``core.stability``: ω_rel = ω − ω0 y).
+    """
     w_ON_N = orbital_rate_inertial(r_N, v_N)
     return np.asarray(omega_BN_B, dtype=float).reshape(3) - np.asarray(BN, dtype=float) @ w_ON_N
 
 
-def circular_orbit_state(mu: float, radius_m: float, inclination_rad: float = 0.0, raan_rad: float = 0.0,
-                         argument_of_latitude_rad: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+def circular_orbit_state(
+    mu: float,
+    radius_m: float,
+    inclination_rad: float = 0.0,
+    raan_rad: float = 0.0,
+    argument_of_latitude_rad: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray]:
     """(r_N, v_N) on a circular orbit of radius ``radius_m`` (m) about a body of μ (m³/s²)."""
     u, i, O = argument_of_latitude_rad, inclination_rad, raan_rad
-    p = np.array([np.cos(u), np.sin(u), 0.0])      # in the orbit plane's perifocal-like frame
+    p = np.array([np.cos(u), np.sin(u), 0.0])  # in the orbit plane's perifocal-like frame
     t = np.array([-np.sin(u), np.cos(u), 0.0])
     Rz_O = np.array([[np.cos(O), -np.sin(O), 0.0], [np.sin(O), np.cos(O), 0.0], [0.0, 0.0, 1.0]])
     Rx_i = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(i), -np.sin(i)], [0.0, np.sin(i), np.cos(i)]])
@@ -81,8 +87,10 @@ def circular_orbit_state(mu: float, radius_m: float, inclination_rad: float = 0.
 
 
 def mrp_to_dcm(sigma) -> np.ndarray:
-    """Basilisk's ``MRP2C``: the DCM [BN] of the MRP σ_BN (Schaub & Junkins (3.153)),
-    C = I + (8 [σ×]² − 4 (1 − σ²) [σ×]) / (1 + σ²)²."""
+    """
+    Basilisk's ``MRP2C``: the DCM [BN] of the MRP σ_BN (Schaub & Junkins (3.153)),
+    C = I + (8 [σ×]² − 4 (1 − σ²) [σ×]) / (1 + σ²)².
+    """
     s = np.asarray(sigma, dtype=float).reshape(3)
     S = np.array([[0.0, -s[2], s[1]], [s[2], 0.0, -s[0]], [-s[1], s[0], 0.0]])
     n2 = float(s @ s)
@@ -90,9 +98,11 @@ def mrp_to_dcm(sigma) -> np.ndarray:
 
 
 def dcm_to_mrp(C) -> np.ndarray:
-    """Basilisk's ``C2MRP`` (shadow set chosen so that |σ| ≤ 1): the MRP of a DCM [BN].
+    """
+    Basilisk's ``C2MRP`` (shadow set chosen so that |σ| ≤ 1): the MRP of a DCM [BN].
 
-    Basilisk's C(σ) is scipy's active rotation matrix of −σ, hence the sign."""
+    Basilisk's C(σ) is scipy's active rotation matrix of −σ, hence the sign.
+    """
     from scipy.spatial.transform import Rotation
 
     return -Rotation.from_matrix(np.asarray(C, dtype=float)).as_mrp()

@@ -8,20 +8,19 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from sat_equilibria_ros.advisor.tracking import (
     ACQUIRED,
+    nearest_stable,
     NO_STABLE_EQUILIBRIUM,
     SWITCHED,
     TARGET_LOST_STABILITY,
     TARGET_VANISHED,
     TargetTracker,
-    nearest_stable,
 )
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve_dimensional
 from sat_equilibria_ros.core.stability import assess_batch
+from scipy.spatial.transform import Rotation
 
 
 def rot(axis, deg):
@@ -33,7 +32,10 @@ X, Y, Z = np.eye(3)
 
 def test_nearest_stable():
     eq = np.stack([np.eye(3), rot(Z, 90), rot(Z, 180), rot(X, 30)])
-    assert nearest_stable(eq, [True, True, True, True], rot(Z, 80)) == (1, pytest.approx(math.radians(10)))
+    assert nearest_stable(eq, [True, True, True, True], rot(Z, 80)) == (
+        1,
+        pytest.approx(math.radians(10)),
+    )
     idx, ang = nearest_stable(eq, [True, False, True, False], rot(Z, 80))
     assert idx == 0 and ang == pytest.approx(math.radians(80))
     assert nearest_stable(eq, [False] * 4, np.eye(3)) == (None, math.inf)

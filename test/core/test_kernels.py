@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The compiled kernels (core/kernels) equal the numpy reference point for point: random
+"""
+The compiled kernels (core/kernels) equal the numpy reference point for point: random
 points, the axes and their fold values, the bound 13/3, diagonals, tiny torques, and points
 on and within 1e-15..1e-5 of fold surfaces; where the compiled fast path is unsure, the
-numpy exact path decides (so both paths give that path's count)."""
+numpy exact path decides (so both paths give that path's count).
+"""
 
 from __future__ import annotations
 
@@ -14,18 +16,21 @@ import sys
 
 import numpy as np
 import pytest
-
 from sat_equilibria_ros.core import kernels, regions
 from sat_equilibria_ros.core.solve import solve
 from sat_equilibria_ros.core.solve.spectral import TrigPolynomial
 
 mod = kernels.load()
-needs_numba = pytest.mark.skipif(mod is None, reason="numba not installed (the numpy path alone runs)")
+needs_numba = pytest.mark.skipif(
+    mod is None, reason='numba not installed (the numpy path alone runs)'
+)
 
 
 def numpy_count(P: np.ndarray) -> np.ndarray:
     """The reference: regions._count_fast in its own chunks (numpy fast path + exact path)."""
-    return np.concatenate([regions._count_fast(*P[i:i + 16384].T) for i in range(0, len(P), 16384)])
+    return np.concatenate(
+        [regions._count_fast(*P[i : i + 16384].T) for i in range(0, len(P), 16384)]
+    )
 
 
 def compiled(P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -37,24 +42,52 @@ def compiled(P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def special_points() -> np.ndarray:
-    t = np.concatenate([np.linspace(-2.6, 2.6, 2081), [0.5, 1.5, 2.0, -0.5, -1.5, -2.0, math.sqrt(13 / 3)]])
-    t = np.concatenate([t, [f * (1 + e) for f in (0.5, 1.5, 2.0, -0.5, -1.5, -2.0, math.sqrt(13 / 3))
-                            for e in (1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6)]])
+    t = np.concatenate(
+        [np.linspace(-2.6, 2.6, 2081), [0.5, 1.5, 2.0, -0.5, -1.5, -2.0, math.sqrt(13 / 3)]]
+    )
+    t = np.concatenate(
+        [
+            t,
+            [
+                f * (1 + e)
+                for f in (0.5, 1.5, 2.0, -0.5, -1.5, -2.0, math.sqrt(13 / 3))
+                for e in (1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6)
+            ],
+        ]
+    )
     z = np.zeros_like(t)
-    pts = [np.stack(v, axis=1) for v in ((t, z, z), (z, t, z), (z, z, t), (t, t, t), (t, t, z), (t, -t, z),
-                                         (t, z, -t), (t, t, -t), (1e-9 * t, 1e-9 * t, 1e-9 * t))]
+    pts = [
+        np.stack(v, axis=1)
+        for v in (
+            (t, z, z),
+            (z, t, z),
+            (z, z, t),
+            (t, t, t),
+            (t, t, z),
+            (t, -t, z),
+            (t, z, -t),
+            (t, t, -t),
+            (1e-9 * t, 1e-9 * t, 1e-9 * t),
+        )
+    ]
     # the bound a² + b² + c² = 13/3 on abc = −35/27 and around it
     base = np.array([math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3])
-    bound = [np.roll(base * s, k) * (1 + e) for s in ([1, 1, 1], [-1, -1, 1], [-1, 1, -1], [1, -1, -1])
-             for k in range(3) for e in (0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14, -1e-7, 1e-7, -1e-6)]
+    bound = [
+        np.roll(base * s, k) * (1 + e)
+        for s in ([1, 1, 1], [-1, -1, 1], [-1, 1, -1], [1, -1, -1])
+        for k in range(3)
+        for e in (0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14, -1e-7, 1e-7, -1e-6)
+    ]
     pts.append(np.array(bound))
     pts.append(np.zeros((1, 3)))
     return np.concatenate(pts)
 
 
 def fold_points(n: int = 120, seed: int = 5) -> np.ndarray:
-    """Points on fold surfaces (regions.project_to_fold from random starts) and at distances
-    1e-15..1e-5 from them along the fold's normal and along random directions."""
+    """
+    Points on fold surfaces (regions.project_to_fold from random starts) and at distances
+    1e-15..1e-5 from them along the fold's normal and along random directions.
+    """
     rng = np.random.default_rng(seed)
     folds, normals = [], []
     while len(folds) < n:
@@ -85,8 +118,13 @@ def fold_points(n: int = 120, seed: int = 5) -> np.ndarray:
 @needs_numba
 def test_compiled_count_equals_numpy_on_random_points():
     rng = np.random.default_rng(11)
-    P = np.concatenate([rng.uniform(-2.2, 2.2, (400_000, 3)), rng.uniform(-0.3, 0.3, (100_000, 3)),
-                        rng.normal(scale=1e-4, size=(20_000, 3))])
+    P = np.concatenate(
+        [
+            rng.uniform(-2.2, 2.2, (400_000, 3)),
+            rng.uniform(-0.3, 0.3, (100_000, 3)),
+            rng.normal(scale=1e-4, size=(20_000, 3)),
+        ]
+    )
     n, _ = compiled(P)
     np.testing.assert_array_equal(n, numpy_count(P))
 
@@ -123,27 +161,42 @@ def test_classify_batch_uses_the_compiled_kernel_and_the_switch_turns_it_off(mon
         calls.append(1)
         return real(*args)
 
-    monkeypatch.setattr(regions, "_count_compiled", spy)
+    monkeypatch.setattr(regions, '_count_compiled', spy)
     on = regions.classify_batch(*P.T)
     assert calls
-    monkeypatch.setenv("SAT_EQUILIBRIA_NUMBA", "0")
+    monkeypatch.setenv('SAT_EQUILIBRIA_NUMBA', '0')
     calls.clear()
     off = regions.classify_batch(*P.T)
     assert not calls
     np.testing.assert_array_equal(on, off)
 
 
-@pytest.mark.parametrize("points, loads", [(10, False), (kernels.AUTOLOAD_POINTS - 1, False),
-                                           (kernels.AUTOLOAD_POINTS, mod is not None)])
+@pytest.mark.parametrize(
+    'points, loads',
+    [
+        (10, False),
+        (kernels.AUTOLOAD_POINTS - 1, False),
+        (kernels.AUTOLOAD_POINTS, mod is not None),
+    ],
+)
 def test_only_big_batches_load_numba_themselves(points, loads):
-    """A node's small batches (the boundary search's 4608 points, a Monte Carlo of 1000) never
-    pay numba's import; a batch tool's chunk does (unless something loaded it before)."""
-    code = ("import sys, numpy as np; from sat_equilibria_ros.core.regions import classify_batch; "
-            "from sat_equilibria_ros.core.solve.batch import solve_batch; "
-            f"classify_batch(np.zeros({points}), 0.1, 0.2); solve_batch(np.zeros({points}), 0.1, 0.2); "
-            "print('numba' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                         env={**os.environ, "SAT_EQUILIBRIA_NUMBA": "1"})
+    """
+    A node's small batches (the boundary search's 4608 points, a Monte Carlo of 1000) never
+    pay numba's import; a batch tool's chunk does (unless something loaded it before).
+    """
+    code = (
+        'import sys, numpy as np; from sat_equilibria_ros.core.regions import classify_batch; '
+        'from sat_equilibria_ros.core.solve.batch import solve_batch; '
+        f'classify_batch(np.zeros({points}), 0.1, 0.2); solve_batch(np.zeros({points}), 0.1, 0.2); '
+        "print('numba' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, '-c', code],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, 'SAT_EQUILIBRIA_NUMBA': '1'},
+    )
     assert out.stdout.strip() == str(loads)
 
 
@@ -152,4 +205,4 @@ def test_warm_in_background_loads_every_kernel():
     thread = kernels.warm_in_background()
     thread.join(timeout=120)
     assert not thread.is_alive()
-    assert kernels.load("regions") is not None and kernels.load("solve") is not None
+    assert kernels.load('regions') is not None and kernels.load('solve') is not None

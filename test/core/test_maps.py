@@ -8,7 +8,6 @@ import math
 
 import numpy as np
 import pytest
-
 from sat_equilibria_ros.core.maps import count_regions, draw_map, draw_torque_map, region_map
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.regions import classify_batch
@@ -18,9 +17,9 @@ S193, S22 = math.sqrt(193), math.sqrt(22)
 FIGURE_VALUES = [(-35 + S193) / 12, -1.5, -1.0, -2 / 3, -0.5, -0.495, (2 - S22) / 6, 0.0]
 
 
-@pytest.mark.parametrize("a", FIGURE_VALUES)
+@pytest.mark.parametrize('a', FIGURE_VALUES)
 def test_figure_maps_are_drawn_and_not_trivial(a, tmp_path):
-    png = tmp_path / "map.png"
+    png = tmp_path / 'map.png'
     regions = draw_map(a, str(png), extent=2.2, resolution=151)
     assert png.stat().st_size > 5000
     assert regions[0] >= 1 and regions[8] >= 1  # always a region without and one with 8
@@ -38,18 +37,21 @@ def test_region_map_orientation_and_solver_agreement():
         assert counts[i, j] == solve(-1.0, b[i], c[j]).count  # rows b, columns c
 
 
-@pytest.mark.parametrize("a, expected", [
-    (-1.5, {24: 0, 16: 2, 8: 2, 0: 1}),    # the seed's row −3/2: lenses meet at b = c = 0
-    (-1.6295, {24: 0, 16: 2, 8: 1, 0: 1}),  # between (−35+√193)/12 and −3/2
-    (0.0, {24: 1, 16: 4, 8: 1, 0: 1}),     # Fig. 8 / the seed's second row for a = 0
-    (-0.2242, {24: 1, 16: 4, 8: 1, 0: 1}),
-])
+@pytest.mark.parametrize(
+    'a, expected',
+    [
+        (-1.5, {24: 0, 16: 2, 8: 2, 0: 1}),  # the seed's row −3/2: lenses meet at b = c = 0
+        (-1.6295, {24: 0, 16: 2, 8: 1, 0: 1}),  # between (−35+√193)/12 and −3/2
+        (0.0, {24: 1, 16: 4, 8: 1, 0: 1}),  # Fig. 8 / the seed's second row for a = 0
+        (-0.2242, {24: 1, 16: 4, 8: 1, 0: 1}),
+    ],
+)
 def test_count_regions_matches_the_table(a, expected):
     assert count_regions(a, resolution=601) == expected
 
 
 def test_count_regions_is_symmetric_in_a():
-    """a → −a mirrors the picture (b → −b): the region counts are the same."""
+    """A → −a mirrors the picture (b → −b): the region counts are the same."""
     assert count_regions(0.3, resolution=401) == count_regions(-0.3, resolution=401)
 
 
@@ -63,18 +65,27 @@ def test_minus_two_is_a_single_point_with_four_degenerate_equilibria():
 def test_torque_map_uses_the_dimensionless_torque(tmp_path):
     sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
     n = 1.1e-3
-    png = tmp_path / "t.png"
+    png = tmp_path / 't.png'
     scale = n * n * 9.0  # |C − B| ω0²: a = Tx / (ω0² (C − B))
-    regions = draw_torque_map(sc, n, [0.0, 0.0, 0.0], axes=(0, 1), extent_nm=2.5 * scale, out_png=str(png),
-                              resolution=121)
+    regions = draw_torque_map(
+        sc,
+        n,
+        [0.0, 0.0, 0.0],
+        axes=(0, 1),
+        extent_nm=2.5 * scale,
+        out_png=str(png),
+        resolution=121,
+    )
     assert png.stat().st_size > 5000 and regions[24] >= 1 and regions[0] >= 1
     from sat_equilibria_ros.core.maps import torque_grid_abc
+
     u, v, a, b, c = torque_grid_abc(sc, n, [0.0, 0.0, 1e-7], (0, 1), scale, 5)
     ref = sc.dimensionless_torque(np.array([u[4], v[0], 1e-7]), n)
     np.testing.assert_allclose((a[0, 4], b[0, 4], c[0, 4]), ref, rtol=1e-12)
 
 
 # ------------------------------------------------------------------ existence bound
+
 
 def test_nothing_exists_beyond_13_over_3():
     rng = np.random.default_rng(7)

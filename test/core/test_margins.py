@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Torque margins (margins.py, regions.project_to_fold): the fold found is a fold of this
+"""
+Torque margins (margins.py, regions.project_to_fold): the fold found is a fold of this
 equilibrium (a pair vanishes across it), distances are minimal against ray sweeps, the N·m
-metric is the torque's, and the node and CLI carry them."""
+metric is the torque's, and the node and CLI carry them.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +12,6 @@ import math
 
 import numpy as np
 import pytest
-
 from sat_equilibria_ros.core.margins import equilibrium_margin, torque_scale
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.regions import (
@@ -32,7 +33,10 @@ def test_analytic_gradient_matches_finite_differences():
         t = rng.uniform(0, 2 * np.pi)
         _, g = f_gradient(*p, t)
         h = 1e-6
-        num = [(f_gradient(*(p + h * e), t)[0] - f_gradient(*(p - h * e), t)[0]) / (2 * h) for e in np.eye(3)]
+        num = [
+            (f_gradient(*(p + h * e), t)[0] - f_gradient(*(p - h * e), t)[0]) / (2 * h)
+            for e in np.eye(3)
+        ]
         np.testing.assert_allclose(g, num, rtol=1e-6, atol=1e-8)
 
 
@@ -53,15 +57,17 @@ def _follow(p0: np.ndarray, d: np.ndarray, dcm0: np.ndarray, upto: float, steps:
     return current
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize('seed', range(6))
 def test_the_fold_found_is_where_this_equilibrium_merges(seed):
-    """Followed by continuation, the equilibrium survives to 0.97 of the way to the fold
-    point found for it and is gone at 1.03 (other pairs may vanish earlier on the way)."""
+    """
+    Followed by continuation, the equilibrium survives to 0.97 of the way to the fold
+    point found for it and is gone at 1.03 (other pairs may vanish earlier on the way).
+    """
     rng = np.random.default_rng(seed)
     p0 = rng.uniform(-0.8, 0.8, 3)
     eq = solve(*p0)
     if eq.count == 0:
-        pytest.skip("no equilibrium here")
+        pytest.skip('no equilibrium here')
     theta = root_theta(eq.dcm[0])
     found = [project_to_fold(p0, t) for t in bracketing_critical_points(*p0, theta)]
     found = [f for f in found if f is not None]
@@ -82,9 +88,11 @@ def test_fold_distance_is_not_beaten_by_random_rays():
         dirs = rng.normal(size=(3000, 3))
         dirs /= np.linalg.norm(dirs, axis=1)[:, None]
         ts = np.linspace(0, 1.5, 751)
-        cnt = classify_batch(*(p[None, None, :] + ts[None, :, None] * dirs[:, None, :]).transpose(2, 0, 1))
+        cnt = classify_batch(
+            *(p[None, None, :] + ts[None, :, None] * dirs[:, None, :]).transpose(2, 0, 1)
+        )
         first = min(ts[np.argmax(row != n0)] for row in cnt if (row != n0).any())
-        assert d <= first + 2e-3          # no ray finds a nearer fold
+        assert d <= first + 2e-3  # no ray finds a nearer fold
         assert d >= 0.9 * first  # and the best of the rays comes close to it
 
 
@@ -97,11 +105,17 @@ def test_margins_in_newton_metres_and_the_stability_margin():
     batch = assess_batch(sol, 0.01)
     i = int(np.flatnonzero(batch.stable_mask)[0])
     m = equilibrium_margin(sol, i, 0.01, float(batch.max_real_part_normalized[i]) * w0)
-    assert np.min(np.abs(s)) * m.fold_abc * 0.999 <= m.fold_nm <= np.max(np.abs(s)) * m.fold_abc * 1.001
+    assert (
+        np.min(np.abs(s)) * m.fold_abc * 0.999
+        <= m.fold_nm
+        <= np.max(np.abs(s)) * m.fold_abc * 1.001
+    )
     assert 0 < m.stability_nm < math.inf and m.margin_nm == min(m.fold_nm, m.stability_nm)
     # first-order check of the stability margin: max Re λ moves linearly for a small step
     unstable = [j for j in range(sol.count) if not batch.stable_mask[j]]
-    mu = equilibrium_margin(sol, unstable[0], 0.01, float(batch.max_real_part_normalized[unstable[0]]) * w0)
+    mu = equilibrium_margin(
+        sol, unstable[0], 0.01, float(batch.max_real_part_normalized[unstable[0]]) * w0
+    )
     assert math.isinf(mu.stability_nm)  # not stable now: no stability margin
 
 
@@ -110,11 +124,32 @@ def test_margin_in_cli_json():
     import subprocess
     import sys
 
-    p = subprocess.run([sys.executable, "-m", "sat_equilibria_ros", "solve", "--inertia", "10", "12", "3",
-                        "--torque", "-2.9e-6", "8.5e-7", "-1.2e-7", "--mean-motion", "1.1e-3", "--damping", "0.01",
-                        "--json"], capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [
+            sys.executable,
+            '-m',
+            'sat_equilibria_ros',
+            'solve',
+            '--inertia',
+            '10',
+            '12',
+            '3',
+            '--torque',
+            '-2.9e-6',
+            '8.5e-7',
+            '-1.2e-7',
+            '--mean-motion',
+            '1.1e-3',
+            '--damping',
+            '0.01',
+            '--json',
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 0, p.stderr
     rec = json.loads(p.stdout)
-    target = rec["equilibria"][rec["target_index"]]
-    assert target["margin"]["margin_nm"] is not None and target["margin"]["margin_nm"] > 0
-    assert set(target["margin"]) == {"margin_nm", "fold_nm", "fold_abc", "stability_nm"}
+    target = rec['equilibria'][rec['target_index']]
+    assert target['margin']['margin_nm'] is not None and target['margin']['margin_nm'] > 0
+    assert set(target['margin']) == {'margin_nm', 'fold_nm', 'fold_abc', 'stability_nm'}

@@ -6,15 +6,14 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.spatial.transform import Rotation
-
-from sat_equilibria_ros.core.environment import MU_EARTH, R_EARTH, CircularOrbit
+import numpy as np
+import pytest
+from sat_equilibria_ros.core.environment import CircularOrbit, MU_EARTH, R_EARTH
 from sat_equilibria_ros.core.model import InvalidInertia, Spacecraft
-from sat_equilibria_ros.core.solve import Status, solve, solve_dimensional
+from sat_equilibria_ros.core.solve import solve, solve_dimensional, Status
+from scipy.spatial.transform import Rotation
 
 from ..helpers import same_dcm_sets
 
@@ -25,14 +24,17 @@ def test_diagonal_tensor_keeps_the_body_axes():
     np.testing.assert_array_equal(sc.principal_moments, [10.0, 12.0, 3.0])
 
 
-@pytest.mark.parametrize("J, why", [
-    (np.diag([1.0, -2.0, 3.0]), "positive definite"),
-    (np.diag([1.0, 2.0, 5.0]), "triangle"),
-    (np.array([[2.0, 0.1, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]]), "symmetric"),
-    (np.diag([1.0, np.nan, 1.0]), "non-finite"),
-    (np.zeros((3, 3)), "symmetric"),
-    (np.ones((2, 2)), "3x3"),
-])
+@pytest.mark.parametrize(
+    'J, why',
+    [
+        (np.diag([1.0, -2.0, 3.0]), 'positive definite'),
+        (np.diag([1.0, 2.0, 5.0]), 'triangle'),
+        (np.array([[2.0, 0.1, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 2.0]]), 'symmetric'),
+        (np.diag([1.0, np.nan, 1.0]), 'non-finite'),
+        (np.zeros((3, 3)), 'symmetric'),
+        (np.ones((2, 2)), '3x3'),
+    ],
+)
 def test_unphysical_inertia_is_rejected_with_a_reason(J, why):
     with pytest.raises(InvalidInertia, match=why):
         Spacecraft(J)
@@ -61,14 +63,20 @@ def test_dimensionless_parameters_follow_seed_000_section_2():
 
 
 moments = st.tuples(*[st.floats(1.0, 20.0) for _ in range(3)]).filter(
-    lambda m: max(m) <= sum(m) - max(m) and min(abs(m[0] - m[1]), abs(m[1] - m[2]), abs(m[0] - m[2])) > 0.05)
+    lambda m: (
+        max(m) <= sum(m) - max(m)
+        and min(abs(m[0] - m[1]), abs(m[1] - m[2]), abs(m[0] - m[2])) > 0.05
+    )
+)
 
 
 @settings(max_examples=60, deadline=None)
 @given(moments, st.integers(0, 10_000), st.tuples(*[st.floats(-1.0, 1.0) for _ in range(3)]))
 def test_dimensional_and_dimensionless_entry_agree(m, seed, tau):
-    """A rotated tensor and a body torque give the dimensionless solutions, rotated back;
-    every attitude balances the torque in N·m in the body frame."""
+    """
+    A rotated tensor and a body torque give the dimensionless solutions, rotated back;
+    every attitude balances the torque in N·m in the body frame.
+    """
     w0 = 1.1e-3
     Q = Rotation.random(random_state=seed).as_matrix()
     J = Q @ np.diag(m) @ Q.T
@@ -87,7 +95,7 @@ def test_dimensional_and_dimensionless_entry_agree(m, seed, tau):
 def test_equal_moments_with_axial_torque_have_no_equilibrium():
     sol = solve_dimensional(Spacecraft.from_principal(10.0, 10.0, 4.0), [0.0, 0.0, 1e-7], 1e-3)
     assert sol.status is Status.NONE and sol.count == 0
-    assert "cannot be balanced" in sol.message
+    assert 'cannot be balanced' in sol.message
 
 
 def test_equal_moments_give_a_continuum_of_true_equilibria():
@@ -111,4 +119,4 @@ def test_sphere():
 def test_large_torque_is_beyond_the_bound():
     sol = solve_dimensional(Spacecraft.from_principal(10.0, 12.0, 3.0), [1e-3, 0, 0], 1e-3)
     assert sol.status is Status.ISOLATED and sol.count == 0
-    assert "13/3" in sol.message
+    assert '13/3' in sol.message

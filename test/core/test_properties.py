@@ -4,10 +4,9 @@
 
 from __future__ import annotations
 
-import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
+import numpy as np
 from sat_equilibria_ros.core.solve import solve
 
 from ..helpers import abc_of_attitude, same_dcm_sets

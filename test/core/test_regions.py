@@ -1,7 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Region classification (regions.py): the vectorized count equals the certified scalar
-solver everywhere, special sets and folds included; distance to a fold."""
+"""
+Region classification (regions.py): the vectorized count equals the certified scalar
+solver everywhere, special sets and folds included; distance to a fold.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +11,6 @@ import math
 
 import numpy as np
 import pytest
-
 from sat_equilibria_ros.core.regions import classify_batch, fold_distance, region_label
 from sat_equilibria_ros.core.solve import solve
 
@@ -23,12 +24,26 @@ def test_batch_count_equals_the_scalar_solver_on_random_points():
     assert set(np.unique(n)) == {0, 8, 16, 24}
 
 
-SPECIAL = [(0, 0, 0), (0.5, 0, 0), (-2, 0, 0), (1.5, 0, 0), (0, 1.5, 0), (0, 0, -0.5), (1, 1, -1), (-1, -1, -1),
-           (2 / 3, 2 / 3, -2 / 3), (0.3, 0.3, 0.1), (0.3, -0.3, 0.1), (0, 0.2, -0.3), (0.4, 0, 0.7),
-           (math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3), (2.1, 0, 0)]
+SPECIAL = [
+    (0, 0, 0),
+    (0.5, 0, 0),
+    (-2, 0, 0),
+    (1.5, 0, 0),
+    (0, 1.5, 0),
+    (0, 0, -0.5),
+    (1, 1, -1),
+    (-1, -1, -1),
+    (2 / 3, 2 / 3, -2 / 3),
+    (0.3, 0.3, 0.1),
+    (0.3, -0.3, 0.1),
+    (0, 0.2, -0.3),
+    (0.4, 0, 0.7),
+    (math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3),
+    (2.1, 0, 0),
+]
 
 
-@pytest.mark.parametrize("abc", SPECIAL)
+@pytest.mark.parametrize('abc', SPECIAL)
 def test_batch_count_equals_the_scalar_solver_on_special_sets(abc):
     assert int(classify_batch(*abc)) == solve(*abc).count
 
@@ -43,22 +58,29 @@ def test_beyond_the_bound_nothing_exists_even_where_70_27_plus_2abc_vanishes():
 
 def test_batch_shapes_and_progress():
     seen = []
-    out = classify_batch(np.zeros((3, 4)), 0.1, np.linspace(-1, 1, 4), chunk=5, progress=lambda d, t: seen.append((d,
-                                                                                                                   t)))
+    out = classify_batch(
+        np.zeros((3, 4)),
+        0.1,
+        np.linspace(-1, 1, 4),
+        chunk=5,
+        progress=lambda d, t: seen.append((d, t)),
+    )
     assert out.shape == (3, 4)
     assert seen[-1] == (12, 12)
 
 
-@pytest.mark.parametrize("a, fold", [(0.3, 0.5), (0.45, 0.5), (1.0, 1.5), (1.8, 2.0)])
+@pytest.mark.parametrize('a, fold', [(0.3, 0.5), (0.45, 0.5), (1.0, 1.5), (1.8, 2.0)])
 def test_fold_distance_on_the_principal_axis(a, fold):
-    """Along x the folds are |a| = 1/2, 3/2, 2; the first-order estimate is close to exact
-    (it may see a nearer fold off the axis, never a farther one by much)."""
+    """
+    Along x the folds are |a| = 1/2, 3/2, 2; the first-order estimate is close to exact
+    (it may see a nearer fold off the axis, never a farther one by much).
+    """
     d = fold_distance(a, 0.0, 0.0)
     assert d <= (fold - a) * 1.05
 
 
 def test_region_labels():
-    assert region_label(24, False) == "R24" and region_label(20, True) == "fold"
+    assert region_label(24, False) == 'R24' and region_label(20, True) == 'fold'
 
 
 def test_boundary_distance_sees_where_new_equilibria_are_born():
@@ -68,7 +90,9 @@ def test_boundary_distance_sees_where_new_equilibria_are_born():
     p = (0.80014, 1.13612, -1.27168)
     assert boundary_distance(*p) <= 0.01
     assert math.isnan(boundary_distance(2.1, 0.0, 0.0))  # beyond the bound: no region boundary
-    assert boundary_distance(0.0, 0.0, 0.0) == math.inf  # nothing within 0.25 (the nearest fold is 0.5 away)
+    assert (
+        boundary_distance(0.0, 0.0, 0.0) == math.inf
+    )  # nothing within 0.25 (the nearest fold is 0.5 away)
 
 
 def test_fold_distance_has_a_lower_bound_too():
@@ -82,13 +106,19 @@ def test_fold_distance_has_a_lower_bound_too():
         assert np.all(classify_batch(*pts.T) == classify_batch(a, 0.0, 0.0))
 
 
-@pytest.mark.parametrize("sign", [(1, 1, 1), (-1, -1, 1), (-1, 1, -1), (1, -1, -1)])
-@pytest.mark.parametrize("perm", [(0, 1, 2), (2, 0, 1), (1, 2, 0)])
-@pytest.mark.parametrize("eps", [0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14])
+@pytest.mark.parametrize('sign', [(1, 1, 1), (-1, -1, 1), (-1, 1, -1), (1, -1, -1)])
+@pytest.mark.parametrize('perm', [(0, 1, 2), (2, 0, 1), (1, 2, 0)])
+@pytest.mark.parametrize('eps', [0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14])
 def test_on_and_near_the_bound_scalar_and_batch_agree(sign, perm, eps):
-    """Review finding: points of the bound 13/3 (the curve abc = −35/27) and just inside or
-    outside it, all permutations and sign pairs: one rule for both counts."""
-    base = np.array([math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3])[list(perm)] * np.array(sign) * (1 + eps)
+    """
+    Review finding: points of the bound 13/3 (the curve abc = −35/27) and just inside or
+    outside it, all permutations and sign pairs: one rule for both counts.
+    """
+    base = (
+        np.array([math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3])[list(perm)]
+        * np.array(sign)
+        * (1 + eps)
+    )
     n = solve(*base).count
     assert n == int(classify_batch(*base))
     if eps == 0.0:

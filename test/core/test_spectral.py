@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The spectral reduction and the certified root finder (sat_equilibria_ros/solve/spectral.py).
+"""
+The spectral reduction and the certified root finder (sat_equilibria_ros/solve/spectral.py).
 
 Independent references used here: sympy for the reduction identity; the closed-form
 solution of a torque along one principal axis (two of a, b, c zero) derived by hand below;
@@ -14,18 +15,17 @@ import math
 
 import numpy as np
 import pytest
-import sympy as sp
-from scipy.spatial.transform import Rotation
-
 from sat_equilibria_ros.core.solve import solve
 from sat_equilibria_ros.core.solve.spectral import FOLD_TOL, TORQUE_NORM2_MAX, TrigPolynomial
+from scipy.spatial.transform import Rotation
+import sympy as sp
 
 from ..helpers import abc_of_attitude, contains_dcm, system_jacobian
 
 
 def test_reduction_identity_symbolic():
-    """det S on the parametrized circle equals the printed f(θ), and tr S, σ2(S) are −2, −3."""
-    a, b, c, t = sp.symbols("a b c theta", real=True)
+    """Det S on the parametrized circle equals the printed f(θ), and tr S, σ2(S) are −2, −3."""
+    a, b, c, t = sp.symbols('a b c theta', real=True)
     rho = sp.sqrt(sp.Rational(26, 3) - 2 * (a**2 + b**2 + c**2))
     u = sp.Matrix([1, -1, 0]) / sp.sqrt(2)
     w = sp.Matrix([1, 1, -2]) / sp.sqrt(6)
@@ -38,7 +38,12 @@ def test_reduction_identity_symbolic():
     F3 = rho**3 * sp.Rational(2, 3) ** sp.Rational(3, 2) / 4
     Zr = sp.sqrt(3) / 2 * (a**2 - b**2)
     Zi = c**2 - (a**2 + b**2) / 2
-    f = sp.Rational(70, 27) + 2 * a * b * c + F3 * sp.sin(3 * t) - F1 * (Zr * sp.cos(t) - Zi * sp.sin(t))
+    f = (
+        sp.Rational(70, 27)
+        + 2 * a * b * c
+        + F3 * sp.sin(3 * t)
+        - F1 * (Zr * sp.cos(t) - Zi * sp.sin(t))
+    )
     diff = sp.expand(sp.expand_trig(S.det() - f))
     assert sp.simplify(diff) == 0
 
@@ -53,7 +58,7 @@ def test_spectrum_of_equilibria_is_1_minus3_0():
 
 
 def test_zero_torque_gives_the_24_classical_equilibria():
-    """a = b = c = 0: the 24 proper signed permutation matrices (principal axes along orbital axes)."""
+    """A = b = c = 0: the 24 proper signed permutation matrices (principal axes along orbital axes)."""
     eq = solve(0.0, 0.0, 0.0)
     assert eq.count == 24
     assert not eq.degenerate.any()
@@ -65,7 +70,8 @@ def test_zero_torque_gives_the_24_classical_equilibria():
 
 
 def axis_torque_count(a: float) -> tuple[int, int]:
-    """Torque along principal x (b = c = 0), by hand: S = diag(d1) ⊕ [[d2, a], [a, d3]].
+    """
+    Torque along principal x (b = c = 0), by hand: S = diag(d1) ⊕ [[d2, a], [a, d3]].
 
     d1 is one eigenvalue e of {1, −3, 0}; the 2×2 block carries the other two, λ, μ, and
     has the off-diagonal a iff |a| ≤ |λ − μ|/2, with two diagonal orderings when strict and
@@ -82,9 +88,9 @@ def axis_torque_count(a: float) -> tuple[int, int]:
     return count, degenerate
 
 
-@pytest.mark.parametrize("a", [0.0, 0.1, 0.49, 0.5, 0.51, 1.0, 1.4999, 1.5, 1.7, 2.0, 2.0001, 3.0])
-@pytest.mark.parametrize("axis", [0, 1, 2])
-@pytest.mark.parametrize("sign", [1.0, -1.0])
+@pytest.mark.parametrize('a', [0.0, 0.1, 0.49, 0.5, 0.51, 1.0, 1.4999, 1.5, 1.7, 2.0, 2.0001, 3.0])
+@pytest.mark.parametrize('axis', [0, 1, 2])
+@pytest.mark.parametrize('sign', [1.0, -1.0])
 def test_torque_along_a_principal_axis_matches_closed_form(a, axis, sign):
     abc = [0.0, 0.0, 0.0]
     abc[axis] = sign * a
@@ -104,8 +110,10 @@ def test_beyond_the_existence_bound_there_is_nothing():
 
 
 def test_the_existence_bound_13_3_is_attained():
-    """ρ = 0 needs d = −2/3 (1,1,1) and abc = −35/27 on a²+b²+c² = 13/3: e.g. a = b = √7/3,
-    c = −5/3 (check: 2·7/9 + 25/9 = 13/3, (7/9)(−5/3) = −35/27).  One merged quadruple."""
+    """
+    ρ = 0 needs d = −2/3 (1,1,1) and abc = −35/27 on a²+b²+c² = 13/3: e.g. a = b = √7/3,
+    c = −5/3 (check: 2·7/9 + 25/9 = 13/3, (7/9)(−5/3) = −35/27).  One merged quadruple.
+    """
     a = b = math.sqrt(7.0) / 3.0
     c = -5.0 / 3.0
     eq = solve(a, b, c)
@@ -114,7 +122,7 @@ def test_the_existence_bound_13_3_is_attained():
     assert solve(a * 1.001, b * 1.001, c * 1.001).count == 0
 
 
-@pytest.mark.parametrize("seed", range(40))
+@pytest.mark.parametrize('seed', range(40))
 def test_every_attitude_is_found_for_its_own_torque(seed):
     """Inverse problem: an arbitrary attitude is an equilibrium of the (a, b, c) it defines."""
     R = Rotation.random(random_state=seed).as_matrix()
@@ -138,10 +146,12 @@ def _fold_on_line(a: float, b: float, c_lo: float, c_hi: float) -> float:
     return c_hi
 
 
-@pytest.mark.parametrize("a,b", [(0.3, 0.2), (-0.7, 0.4), (1.1, -0.2), (0.05, 0.9)])
+@pytest.mark.parametrize('a,b', [(0.3, 0.2), (-0.7, 0.4), (1.1, -0.2), (0.05, 0.9)])
 def test_fold_points_give_one_degenerate_quadruple(a, b):
-    """At a fold two equilibria merge: reported once, flagged degenerate, with a singular
-    Jacobian of the original system (2.1)+(2.2); on both sides the counts differ by 8."""
+    """
+    At a fold two equilibria merge: reported once, flagged degenerate, with a singular
+    Jacobian of the original system (2.1)+(2.2); on both sides the counts differ by 8.
+    """
     cs = np.linspace(-2.0, 2.0, 401)
     counts = [solve(a, b, c).count for c in cs]
     k = next(i for i in range(400) if counts[i] != counts[i + 1])
@@ -153,7 +163,7 @@ def test_fold_points_give_one_degenerate_quadruple(a, b):
         eq = solve(a, b, c)
         if eq.degenerate.any():
             hits.append(eq)
-    assert hits, "no representable torque near the fold was reported as degenerate"
+    assert hits, 'no representable torque near the fold was reported as degenerate'
     eq = hits[len(hits) // 2]
     low, high = sorted([counts[k], counts[k + 1]])
     assert high - low == 8

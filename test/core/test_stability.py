@@ -8,21 +8,20 @@ import math
 
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from sat_equilibria_ros.core.attitude import rotation_angle
 from sat_equilibria_ros.core.dynamics import attitude_error, rhs, simulate
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve, solve_dimensional
 from sat_equilibria_ros.core.stability import (
-    DampingModel,
-    InvalidDamping,
-    Verdict,
     _charpoly,
     assess,
     assess_batch,
+    DampingModel,
+    InvalidDamping,
     linearize,
+    Verdict,
 )
+from scipy.spatial.transform import Rotation
 
 W0 = 1.1e-3
 MOMENTS = (10.0, 12.0, 3.0)  # A (x), B (y), C (z), kg m²
@@ -51,6 +50,7 @@ def random_problem(rng):
 
 # ----------------------------------------------------------------------------- the model itself
 
+
 def test_rhs_vanishes_at_the_solver_equilibria():
     rng = np.random.default_rng(1)
     J, P = random_problem(rng)
@@ -68,7 +68,7 @@ def jacobi(R, omega, J, w0):
     """Jacobi integral ½ ω_relᵀ J ω_rel + (3/2) ω0² zᵀJz − ½ ω0² yᵀJy (conserved for T = 0, D = 0)."""
     y, z = R[1], R[2]
     wr = omega - w0 * y
-    return 0.5 * wr @ J @ wr + 1.5 * w0 ** 2 * z @ J @ z - 0.5 * w0 ** 2 * y @ J @ y
+    return 0.5 * wr @ J @ wr + 1.5 * w0**2 * z @ J @ z - 0.5 * w0**2 * y @ J @ y
 
 
 def test_energy_balance_of_the_rhs():
@@ -78,25 +78,34 @@ def test_energy_balance_of_the_rhs():
         J, _ = random_problem(rng)
         R = Rotation.random(random_state=rng).as_matrix()
         omega = rng.normal(size=3) * W0
-        T = rng.normal(size=3) * W0 ** 2
+        T = rng.normal(size=3) * W0**2
         L = rng.normal(size=(3, 3))
         D = (L @ L.T) * W0
         dR, dw = rhs(R, omega, J, T, W0, D)
         h = 1e-3 / W0
-        dH = (jacobi(R + h * dR, omega + h * dw, J, W0) - jacobi(R - h * dR, omega - h * dw, J, W0)) / (2 * h)
+        dH = (
+            jacobi(R + h * dR, omega + h * dw, J, W0) - jacobi(R - h * dR, omega - h * dw, J, W0)
+        ) / (2 * h)
         wr = omega - W0 * R[1]
         expected = T @ wr - wr @ D @ wr
-        assert dH == pytest.approx(expected, rel=1e-6, abs=1e-9 * W0 ** 3 * np.abs(J).max())
+        assert dH == pytest.approx(expected, rel=1e-6, abs=1e-9 * W0**3 * np.abs(J).max())
 
 
 # ----------------------------------------------------------------------------- damping model
+
 
 def test_damping_model_validation():
     assert np.array_equal(DampingModel(2.0).matrix, 2.0 * np.eye(3))
     assert np.array_equal(DampingModel.of(None).matrix, np.zeros((3, 3)))
     assert DampingModel.of(0.5).matrix[1, 1] == 0.5
     DampingModel(np.diag([1.0, 0.0, 2.0]))  # semidefinite is fine
-    for bad in (-1.0, np.nan, [[1, 2, 0], [0, 1, 0], [0, 0, 1]], np.diag([1.0, -1.0, 1.0]), np.eye(2)):
+    for bad in (
+        -1.0,
+        np.nan,
+        [[1, 2, 0], [0, 1, 0], [0, 0, 1]],
+        np.diag([1.0, -1.0, 1.0]),
+        np.eye(2),
+    ):
         with pytest.raises(InvalidDamping):
             DampingModel(bad)
     with pytest.raises(InvalidDamping):
@@ -104,6 +113,7 @@ def test_damping_model_validation():
 
 
 # ----------------------------------------------------------------------------- linearization
+
 
 def fd_jacobian(J, T, w0, R0, D, h=1e-6):
     """Central differences of the full nonlinear RHS along R = R0 exp([δφ]×), ω = ω0 y0 + δω."""
@@ -120,7 +130,11 @@ def fd_jacobian(J, T, w0, R0, D, h=1e-6):
                 omega = omega0 + s * h * w0 * np.eye(3)[k - 3]
             dR, dw = rhs(R, omega, J, T, w0, D)
             M = R0.T @ dR
-            cols.append(np.concatenate([0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]]), dw]))
+            cols.append(
+                np.concatenate(
+                    [0.5 * np.array([M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]]), dw]
+                )
+            )
         A[:, k] = (cols[0] - cols[1]) / (2 * h * (1.0 if k < 3 else w0))
     return A
 
@@ -163,7 +177,11 @@ def test_charpoly_and_eigenvalues_are_consistent():
         assert r.charpoly[0] == 1.0
         assert abs(r.charpoly[1]) < 1e-12  # trace zero (seed 000 (4.3): a1 = 0)
         assert np.allclose(r.charpoly, ref[r.index], atol=1e-12)
-        assert np.allclose(np.sort_complex(np.roots(r.charpoly)), np.sort_complex(r.eigenvalues_normalized), atol=1e-6)
+        assert np.allclose(
+            np.sort_complex(np.roots(r.charpoly)),
+            np.sort_complex(r.eigenvalues_normalized),
+            atol=1e-6,
+        )
         assert np.allclose(r.eigenvalues, r.eigenvalues_normalized * W0)
         assert r.max_real_part == pytest.approx(r.eigenvalues.real.max())
 
@@ -180,6 +198,7 @@ def test_assess_accepts_sets_and_arrays():
 
 
 # ----------------------------------------------------------------------------- classical results
+
 
 def test_zero_torque_beletsky_likins():
     sol = solve_dimensional(SC, np.zeros(3), W0)
@@ -204,13 +223,22 @@ def test_zero_torque_beletsky_likins():
     assert np.array_equal(assess_batch(sol, D_REF).stable_mask, classical)
 
 
-GENERIC_TORQUES = [(0.12, -0.07, 0.05), (0.3, 0.2, -0.25), (-0.5, 0.1, 0.4), (0.05, 0.4, 0.1), (0.9, -0.6, 0.3)]
+GENERIC_TORQUES = [
+    (0.12, -0.07, 0.05),
+    (0.3, 0.2, -0.25),
+    (-0.5, 0.1, 0.4),
+    (0.05, 0.4, 0.1),
+    (0.9, -0.6, 0.3),
+]
 
 
-@pytest.mark.parametrize("abc", GENERIC_TORQUES + [(0.1, 0, 0), (0, 0.1, 0), (0, 0, 0.1), (0.1, 0.07, 0), (0.2, 0.2,
-                                                                                                           -0.1)])
+@pytest.mark.parametrize(
+    'abc',
+    GENERIC_TORQUES + [(0.1, 0, 0), (0, 0.1, 0), (0, 0, 0.1), (0.1, 0.07, 0), (0.2, 0.2, -0.1)],
+)
 def test_constant_torque_without_damping_is_never_asymptotically_stable(abc):
-    """Trace A = 0 (a1 = 0) undamped, so Σ Re λ = 0: no equilibrium can be asymptotically stable.
+    """
+    Trace A = 0 (a1 = 0) undamped, so Σ Re λ = 0: no equilibrium can be asymptotically stable.
 
     Observed (and asserted): for a GENERIC torque every equilibrium is unstable — a3 or a5
     is nonzero (seed 000 §4: then instability), the constant body torque being circulatory
@@ -236,8 +264,9 @@ def test_constant_torque_without_damping_is_never_asymptotically_stable(abc):
     if single_axis and abc[1] == 0:
         assert marginal == 4
         near = [r.index for r in res if r.verdict is Verdict.MARGINAL]
-        classical = solve_dimensional(SC, np.zeros(3), W0).equilibria.dcm[classical_stable(
-            solve_dimensional(SC, np.zeros(3), W0).equilibria.dcm)]
+        classical = solve_dimensional(SC, np.zeros(3), W0).equilibria.dcm[
+            classical_stable(solve_dimensional(SC, np.zeros(3), W0).equilibria.dcm)
+        ]
         for i in near:
             assert rotation_angle(classical, sol.equilibria.dcm[i]).min() < 0.2
     else:
@@ -258,8 +287,14 @@ DAMPING_CEILING = 10.0 * max(MOMENTS) * W0
 
 def critical_damping(sol, idx, hi=DAMPING_CEILING) -> float:
     """Smallest scalar D (N·m·s) making all equilibria ``idx`` asymptotically stable (bisection)."""
+
     def ok(d):
-        return all(assess_batch(sol.equilibria.dcm[idx], d, inertia=SC.inertia, mean_motion=W0).stable_mask)
+        return all(
+            assess_batch(
+                sol.equilibria.dcm[idx], d, inertia=SC.inertia, mean_motion=W0
+            ).stable_mask
+        )
+
     assert ok(hi)
     lo = 0.0
     for _ in range(60):
@@ -281,11 +316,15 @@ def test_damping_stabilizes_continuations_and_the_threshold_grows_with_torque():
         thresholds.append(d_star)
         res = assess(sol, 1.01 * d_star)
         assert all(res[i].verdict is Verdict.ASYMPTOTICALLY_STABLE for i in idx)
-        assert not all(assess(sol, 0.98 * d_star)[i].verdict is Verdict.ASYMPTOTICALLY_STABLE for i in idx)
+        assert not all(
+            assess(sol, 0.98 * d_star)[i].verdict is Verdict.ASYMPTOTICALLY_STABLE for i in idx
+        )
         # small torque: the reference damping suffices, and only the continuations are stable
         if s <= 0.03:
             ref = assess(sol, D_REF)
-            assert sorted(r.index for r in ref if r.verdict is Verdict.ASYMPTOTICALLY_STABLE) == sorted(idx.tolist())
+            assert sorted(
+                r.index for r in ref if r.verdict is Verdict.ASYMPTOTICALLY_STABLE
+            ) == sorted(idx.tolist())
     assert all(b > a for a, b in zip(thresholds, thresholds[1:])), thresholds
     # for small torque the threshold is ~ linear in |T|
     assert thresholds[1] / thresholds[0] == pytest.approx(3.0, rel=0.2)
@@ -293,22 +332,25 @@ def test_damping_stabilizes_continuations_and_the_threshold_grows_with_torque():
 
 # ----------------------------------------------------------------------------- nonlinear simulation
 
-SIM_TORQUES = (GENERIC_TORQUES + [(0.2, -0.15, 0.1), (-0.35, -0.3, 0.2), (0.02, 0.03, -0.01)]  # generic
-               + [(0.3, 0, 0), (0, -0.3, 0), (0, 0, 0.5)]                                   # one axis
-               + [(0.2, 0.3, 0), (0, 0.25, -0.2), (-0.3, 0, 0.2)]                             # one plane
-               + [(0.2, 0.2, 0.1), (0.3, -0.3, -0.2), (0.15, 0.15, 0)]                       # |a| = |b|
-               + [(0, 0, 0), (0.6, 0.5, 0.4), (1.2, 0.2, -0.3)])
+SIM_TORQUES = (
+    GENERIC_TORQUES
+    + [(0.2, -0.15, 0.1), (-0.35, -0.3, 0.2), (0.02, 0.03, -0.01)]  # generic
+    + [(0.3, 0, 0), (0, -0.3, 0), (0, 0, 0.5)]  # one axis
+    + [(0.2, 0.3, 0), (0, 0.25, -0.2), (-0.3, 0, 0.2)]  # one plane
+    + [(0.2, 0.2, 0.1), (0.3, -0.3, -0.2), (0.15, 0.15, 0)]  # |a| = |b|
+    + [(0, 0, 0), (0.6, 0.5, 0.4), (1.2, 0.2, -0.3)]
+)
 assert len(SIM_TORQUES) >= 20
 
 D_SIM = 1.0 * max(MOMENTS) * W0  # strong enough that most stable ones decay within 4 orbits
 
 
-@pytest.mark.parametrize("abc", SIM_TORQUES)
+@pytest.mark.parametrize('abc', SIM_TORQUES)
 def test_nonlinear_simulation_agrees_with_the_verdicts(abc):
     T = torque_of(*abc)
     sol = solve_dimensional(SC, T, W0)
     if sol.count == 0:
-        pytest.skip("no equilibrium")
+        pytest.skip('no equilibrium')
     R_eq = sol.equilibria.dcm
     # 1) started exactly, every equilibrium stays put over one orbit
     still = simulate(SC.inertia, T, W0, R_eq, D_SIM)
@@ -327,17 +369,19 @@ def test_nonlinear_simulation_agrees_with_the_verdicts(abc):
     sel = np.flatnonzero(check)
     # three orthogonal perturbation axes per equilibrium (a random set), released at rest in
     # the orbital frame: an unstable mode cannot hide from all three
-    rng = np.random.default_rng(sum(int(1000 * v) * 7 ** k for k, v in enumerate(abc)) % 2**32)
+    rng = np.random.default_rng(sum(int(1000 * v) * 7**k for k, v in enumerate(abc)) % 2**32)
     frames = Rotation.random(len(sel), random_state=rng).as_matrix()  # columns = axes
     dphi = 1e-4 * np.transpose(frames, (0, 2, 1)).reshape(-1, 3)
     eq = np.repeat(sel, 3)
     horizon = tau[sel].max()
-    run = simulate(SC.inertia, T, W0, R_eq[eq], D_SIM, perturbation=dphi, duration=horizon / W0, n_samples=600)
+    run = simulate(
+        SC.inertia, T, W0, R_eq[eq], D_SIM, perturbation=dphi, duration=horizon / W0, n_samples=600
+    )
     assert run.success
     assert np.allclose(run.error[:, 0], 1e-4, rtol=1e-6)
     tt = run.t * W0
     for k, i in enumerate(sel):
-        err = run.error[3 * k:3 * k + 3]
+        err = run.error[3 * k : 3 * k + 3]
         window = tt <= tau[i] + 1e-12
         if verdict[i] is Verdict.ASYMPTOTICALLY_STABLE:
             late = window & (tt >= 0.8 * tau[i])
@@ -369,5 +413,7 @@ def test_the_quadruple_shortcut_gives_the_same_verdicts_as_the_pair_search():
         fast = assess_batch(sol, 3e-3)
         slow = assess_batch(sol.equilibria.dcm, 3e-3, inertia=J, mean_motion=w0, quadruples=False)
         assert fast.verdicts == slow.verdicts
-        np.testing.assert_allclose(fast.eigenvalues_normalized, slow.eigenvalues_normalized, atol=1e-12)
+        np.testing.assert_allclose(
+            fast.eigenvalues_normalized, slow.eigenvalues_normalized, atol=1e-12
+        )
         np.testing.assert_allclose(fast.charpoly, slow.charpoly, atol=1e-12)

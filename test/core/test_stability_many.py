@@ -1,17 +1,18 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""stability_many.assess_many: one row per spacecraft (its own inertia, orbital rate, damping
+"""
+stability_many.assess_many: one row per spacecraft (its own inertia, orbital rate, damping
 and equilibrium) equals assess_batch row by row, and its largest Re λ matches the eigenvalues
-of a finite-difference Jacobian of the full nonlinear equations (dynamics.rhs)."""
+of a finite-difference Jacobian of the full nonlinear equations (dynamics.rhs).
+"""
 
 from __future__ import annotations
 
 import numpy as np
-
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve_dimensional
 from sat_equilibria_ros.core.stability import assess_batch
-from sat_equilibria_ros.core.stability_many import VERDICTS, assess_many
+from sat_equilibria_ros.core.stability_many import assess_many, VERDICTS
 
 from .test_stability import fd_jacobian, random_problem, torque_of
 

@@ -1,18 +1,19 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Stability verdicts with error bounds (issue 17.1): no verdict decided by rounding.
+"""
+Stability verdicts with error bounds (issue 17.1): no verdict decided by rounding.
 
 The oracle is independent of the package's formulas: ``test/oracles/linearization_mp``
 differentiates the full nonlinear equations of motion in mpmath (central differences at
 60–80 digits) at the equilibrium polished there.  A decided verdict must agree with it;
 where double precision cannot decide, the verdict is ``undecided`` (or decided in higher
-precision), never a guess; mirror partners always share one verdict."""
+precision), never a guess; mirror partners always share one verdict.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from sat_equilibria_ros.advisor.engine import AdvisorEngine, EngineConfig, Level
 from sat_equilibria_ros.core import stability_mp
 from sat_equilibria_ros.core.environment import CircularOrbit, TidalEnvironment
@@ -20,11 +21,11 @@ from sat_equilibria_ros.core.gyrostat import assess_gyrostat, solve_gyrostat
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.stability import DEFAULT_TOL, Verdict
 from sat_equilibria_ros.core.verdicts import (
+    balance,
     CODE_MARGINAL,
     CODE_STABLE,
     CODE_UNDECIDED,
     CODE_UNSTABLE,
-    balance,
     eigen_bounds,
     join_mirrors,
     mirror_partners,
@@ -53,25 +54,45 @@ def _agrees(verdict: Verdict, truth: float, tol: float = DEFAULT_TOL) -> bool:
 
 def _check_solution(sol, damping, dps=60, escalate=4):
     stab = assess_gyrostat(sol, damping, escalate=escalate)
-    truths = [max_real_part_mp(sol.spacecraft.inertia, sol.rotor_momentum, sol.torque_body, ENV.tidal,
-                               ENV.mean_motion, damping, R, dps=dps) for R in sol.equilibria.dcm]
+    truths = [
+        max_real_part_mp(
+            sol.spacecraft.inertia,
+            sol.rotor_momentum,
+            sol.torque_body,
+            ENV.tidal,
+            ENV.mean_motion,
+            damping,
+            R,
+            dps=dps,
+        )
+        for R in sol.equilibria.dcm
+    ]
     for i, (v, t) in enumerate(zip(stab.verdicts, truths)):
         lo, hi = stab.interval[i]
         assert _agrees(v, t), (i, v, t, lo, hi)
-        assert lo <= t + 1e-12 * max(1.0, abs(t)) and t - 1e-12 * max(1.0, abs(t)) <= hi, (i, lo, t, hi)
+        assert lo <= t + 1e-12 * max(1.0, abs(t)) and t - 1e-12 * max(1.0, abs(t)) <= hi, (
+            i,
+            lo,
+            t,
+            hi,
+        )
     partner = mirror_partners(sol.equilibria.dcm)
     assert all(stab.verdicts[i] is stab.verdicts[j] for i, j in enumerate(partner.tolist()))
     return stab, truths
 
 
 def test_repro_unstable_pair_is_not_called_stable():
-    """k = (1e6, 6e5, 2e5) N·m·s: #6 and #7 were called asymptotically stable (the node
-    published #6); the truth is max Re λ = +3.05e-9 ω0, unstable by the ±1e-9 band."""
+    """
+    K = (1e6, 6e5, 2e5) N·m·s: #6 and #7 were called asymptotically stable (the node
+    published #6); the truth is max Re λ = +3.05e-9 ω0, unstable by the ±1e-9 band.
+    """
     sol = solve_gyrostat(SC, [1e6, 6e5, 2e5], ENV, TORQUE)
     stab, truths = _check_solution(sol, DAMPING, dps=80)
     unstable_small = [i for i, t in enumerate(truths) if DEFAULT_TOL < t < 1e-8]
     assert len(unstable_small) == 2
-    assert all(stab.verdicts[i] is Verdict.UNSTABLE for i in unstable_small)  # decided in higher precision
+    assert all(
+        stab.verdicts[i] is Verdict.UNSTABLE for i in unstable_small
+    )  # decided in higher precision
     # without the higher precision they are undecided — never stable
     plain = assess_gyrostat(sol, DAMPING, escalate=0)
     assert all(plain.verdicts[i] is Verdict.UNDECIDED for i in unstable_small)
@@ -79,8 +100,10 @@ def test_repro_unstable_pair_is_not_called_stable():
 
 
 def test_repro_mirror_pair_gets_one_verdict():
-    """k = (5e7, 3e7, 1e7): a mirror pair got +4.1e-8 / −4.5e-8 (opposite verdicts); the truth
-    for both is −1.08e-10 ω0, inside the band: marginal."""
+    """
+    K = (5e7, 3e7, 1e7): a mirror pair got +4.1e-8 / −4.5e-8 (opposite verdicts); the truth
+    for both is −1.08e-10 ω0, inside the band: marginal.
+    """
     sol = solve_gyrostat(SC, [5e7, 3e7, 1e7], ENV, TORQUE)
     stab, truths = _check_solution(sol, DAMPING, dps=80)
     inside = [i for i, t in enumerate(truths) if abs(t) <= DEFAULT_TOL]
@@ -88,10 +111,12 @@ def test_repro_mirror_pair_gets_one_verdict():
     assert all(stab.verdicts[i] is Verdict.MARGINAL for i in inside)
 
 
-@pytest.mark.parametrize("magnitude", [1.0, 1e2, 1e4, 1e5, 1e6, 1e7, 1e8])
+@pytest.mark.parametrize('magnitude', [1.0, 1e2, 1e4, 1e5, 1e6, 1e7, 1e8])
 def test_sweep_of_rotor_momenta_no_decided_verdict_disagrees(magnitude):
-    """|k| from 1 to 1e8 N·m·s in seeded random directions: every decided verdict agrees with
-    the high-precision linearization of the nonlinear equations, mirror pairs agree."""
+    """
+    |k| from 1 to 1e8 N·m·s in seeded random directions: every decided verdict agrees with
+    the high-precision linearization of the nonlinear equations, mirror pairs agree.
+    """
     rng = np.random.default_rng(int(np.log10(magnitude)) + 17)
     direction = rng.normal(size=3)
     k = magnitude * direction / np.linalg.norm(direction)
@@ -103,18 +128,21 @@ def test_sweep_of_rotor_momenta_no_decided_verdict_disagrees(magnitude):
 
 
 def test_engine_never_targets_an_undecided_equilibrium_and_warns(monkeypatch):
-    """When higher precision cannot help (here: its polish reports failure), the verdict stays
-    undecided: counted apart, never the target, WARN with the reason."""
-    monkeypatch.setattr(stability_mp, "max_real_part_interval_mp", lambda *a, **k: None)
+    """
+    When higher precision cannot help (here: its polish reports failure), the verdict stays
+    undecided: counted apart, never the target, WARN with the reason.
+    """
+    monkeypatch.setattr(stability_mp, 'max_real_part_interval_mp', lambda *a, **k: None)
     engine = AdvisorEngine(EngineConfig(mean_motion=ENV.mean_motion, damping=DAMPING))
     advice = engine.advise(SC, TORQUE, None, np.array([1e6, 6e5, 2e5]))
     assert advice.undecided_count >= 2
     assert advice.target_index is None or not advice.stability.undecided_mask[advice.target_index]
-    assert advice.level is Level.WARN and "undecided" in advice.message
-    assert advice.values()["undecided_count"] == str(advice.undecided_count)
+    assert advice.level is Level.WARN and 'undecided' in advice.message
+    assert advice.values()['undecided_count'] == str(advice.undecided_count)
 
 
 # ------------------------------------------------------------------ the bound's machinery
+
 
 def test_balance_is_an_exact_similarity():
     rng = np.random.default_rng(3)
@@ -126,8 +154,10 @@ def test_balance_is_an_exact_similarity():
 
 
 def test_bounds_cover_the_true_eigenvalues_of_a_perturbed_matrix():
-    """The first-order bound covers the eigenvalues' true movement under a perturbation of the
-    size claimed (a random E with |E| ≤ F element-wise), on well- and ill-conditioned matrices."""
+    """
+    The first-order bound covers the eigenvalues' true movement under a perturbation of the
+    size claimed (a random E with |E| ≤ F element-wise), on well- and ill-conditioned matrices.
+    """
     rng = np.random.default_rng(5)
     for scale in (1.0, 1e4, 1e8):
         A = rng.normal(size=(30, 6, 6))
@@ -153,8 +183,13 @@ def test_a_defective_matrix_is_undecided():
 def test_verdict_rule_on_intervals():
     lo = np.array([2e-9, -3e-9, -5e-10, -2e-9, 5e-10])
     hi = np.array([3e-9, -2e-9, 5e-10, 5e-10, 2e-9])
-    assert verdict_codes(lo, hi, 1e-9).tolist() == [CODE_UNSTABLE, CODE_STABLE, CODE_MARGINAL, CODE_UNDECIDED,
-                                                    CODE_UNDECIDED]
+    assert verdict_codes(lo, hi, 1e-9).tolist() == [
+        CODE_UNSTABLE,
+        CODE_STABLE,
+        CODE_MARGINAL,
+        CODE_UNDECIDED,
+        CODE_UNDECIDED,
+    ]
 
 
 def test_mirror_intervals_are_intersected_or_joined():
@@ -165,13 +200,14 @@ def test_mirror_intervals_are_intersected_or_joined():
     assert nlo.tolist() == [0.0, 0.0] and nhi.tolist() == [3.0, 3.0]  # disjoint: the union
 
 
-@pytest.mark.parametrize("point", [None, "L1", "L4"])
+@pytest.mark.parametrize('point', [None, 'L1', 'L4'])
 def test_stiffness_is_the_jacobian_of_the_torque_balance(point):
-    """The analytic K of stability_error against central differences of
-    environment.equilibrium_residual, on random attitudes, a full tensor and a rotor."""
-    from scipy.spatial.transform import Rotation
-
+    """
+    The analytic K of stability_error against central differences of
+    environment.equilibrium_residual, on random attitudes, a full tensor and a rotor.
+    """
     from sat_equilibria_ros.core.stability_error import stiffness
+    from scipy.spatial.transform import Rotation
 
     env = ENV if point is None else TidalEnvironment.libration(point)
     rng = np.random.default_rng(11)
@@ -184,6 +220,8 @@ def test_stiffness_is_the_jacobian_of_the_torque_balance(point):
         e[j] = h
         Rp = R @ Rotation.from_rotvec(e).as_matrix()
         Rm = R @ Rotation.from_rotvec(-e).as_matrix()
-        fd = (env.equilibrium_residual(Rp, SC.inertia, k, TORQUE)
-              - env.equilibrium_residual(Rm, SC.inertia, k, TORQUE)) / (2 * h)
+        fd = (
+            env.equilibrium_residual(Rp, SC.inertia, k, TORQUE)
+            - env.equilibrium_residual(Rm, SC.inertia, k, TORQUE)
+        ) / (2 * h)
         np.testing.assert_allclose(K[:, :, j], fd, rtol=1e-6, atol=1e-8 * np.abs(K).max())

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""High-precision linearization from the nonlinear equations of motion (independent oracle).
+"""
+High-precision linearization from the nonlinear equations of motion (independent oracle).
 
 Independent of the package's formulas: the state matrix is the Jacobian, by central
 differences in mpmath at 80 digits, of the full rigid-body/gyrostat dynamics
@@ -19,7 +20,7 @@ from __future__ import annotations
 import mpmath as mp
 import numpy as np
 
-__all__ = ["max_real_part_mp"]
+__all__ = ['max_real_part_mp']
 
 
 def _skew(v):
@@ -66,10 +67,14 @@ class _Problem:
         C = self.J * N - N * self.J
         g = mp.matrix([C[2, 1], C[0, 2], C[1, 0]])
         L = self.J * w + self.k
-        cr = mp.matrix([w[1] * L[2] - w[2] * L[1], w[2] * L[0] - w[0] * L[2], w[0] * L[1] - w[1] * L[0]])
+        cr = mp.matrix(
+            [w[1] * L[2] - w[2] * L[1], w[2] * L[0] - w[0] * L[2], w[0] * L[1] - w[1] * L[0]]
+        )
         wdot = self.Ji * (-cr + 3 * self.w0**2 * g + self.T - self.D * wr)
         # the state is δω = ω − ω0 y(φ): its rate is ω̇ − ω0 ẏ, ẏ = y × ω_rel (rows of Ṙ = R[ω_rel]×)
-        ydot = mp.matrix([y[1] * wr[2] - y[2] * wr[1], y[2] * wr[0] - y[0] * wr[2], y[0] * wr[1] - y[1] * wr[0]])
+        ydot = mp.matrix(
+            [y[1] * wr[2] - y[2] * wr[1], y[2] * wr[0] - y[0] * wr[2], y[0] * wr[1] - y[1] * wr[0]]
+        )
         return _jr_inv(phi) * wr, wdot - self.w0 * ydot
 
     def polish(self, iters=30):
@@ -103,10 +108,14 @@ class _Problem:
         return A
 
 
-def max_real_part_mp(inertia, rotor_momentum, torque, tidal, mean_motion, damping, dcm, dps: int = 80) -> float:
-    """max Re λ / ω0 of the linearized dynamics at the equilibrium near ``dcm`` (module
+def max_real_part_mp(
+    inertia, rotor_momentum, torque, tidal, mean_motion, damping, dcm, dps: int = 80
+) -> float:
+    """
+    Max Re λ / ω0 of the linearized dynamics at the equilibrium near ``dcm`` (module
     docstring); inertia kg·m², rotor N·m·s, torque N·m, damping (3x3 or scalar) N·m·s,
-    all in body axes; tidal tensor in the frame (circular orbit: diag(0, 0, 1))."""
+    all in body axes; tidal tensor in the frame (circular orbit: diag(0, 0, 1)).
+    """
     D = np.asarray(damping, float)
     D = D * np.eye(3) if D.ndim == 0 else D
     with mp.workdps(dps):

@@ -6,19 +6,18 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-import pytest
 from geometry_msgs.msg import Inertia, Quaternion, Vector3
-
 from msg_adapters import (
-    InvalidMessage,
     inertia_from_msg,
     inertia_to_msg,
+    InvalidMessage,
     quaternion_from_msg,
     quaternion_to_msg,
     vector_from_msg,
     vector_to_msg,
 )
+import numpy as np
+import pytest
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve
 
@@ -26,8 +25,8 @@ from sat_equilibria_ros.core.solve import solve
 def test_vector_round_trip_and_rejection():
     v = vector_from_msg(vector_to_msg([1e-7, -2.5e-7, 0.0]))
     np.testing.assert_array_equal(v, [1e-7, -2.5e-7, 0.0])
-    with pytest.raises(InvalidMessage, match="non-finite"):
-        vector_from_msg(Vector3(x=math.nan, y=0.0, z=0.0), "torque")
+    with pytest.raises(InvalidMessage, match='non-finite'):
+        vector_from_msg(Vector3(x=math.nan, y=0.0, z=0.0), 'torque')
 
 
 def test_inertia_uses_the_tensor_entries_of_geometry_msgs():
@@ -43,5 +42,5 @@ def test_inertia_uses_the_tensor_entries_of_geometry_msgs():
 def test_quaternions_of_the_solver_survive_the_message():
     q = solve(0.2, -0.1, 0.3).quaternions_xyzw[0]
     np.testing.assert_allclose(quaternion_from_msg(quaternion_to_msg(q)), q, atol=1e-15)
-    with pytest.raises(InvalidMessage, match="norm"):
+    with pytest.raises(InvalidMessage, match='norm'):
         quaternion_from_msg(Quaternion(x=0.0, y=0.0, z=0.0, w=2.0))

@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Issue 18: at 2 × 1 kHz of input (torque and attitude, each 1 kHz) the node keeps up — the
+"""
+Issue 18: at 2 × 1 kHz of input (torque and attitude, each 1 kHz) the node keeps up — the
 inputs behind nine decisions in ten are less than 0.1 s old at max_rate_hz 10 — or, when other
 work takes its CPU, says that it does not (inputs shed, counted, health WARN) and still decides
 on inputs less than a second old; its health says what happened (the age it reports,
-superseded inputs counted, no false "falls behind"), and every input sent is accounted for."""
+superseded inputs counted, no false "falls behind"), and every input sent is accounted for.
+"""
 
 from __future__ import annotations
 
@@ -60,25 +62,34 @@ node.destroy_node(); rclpy.shutdown()
 
 
 def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
-    h = Harness({"damping": DAMPING, "max_rate_hz": 10.0, "stale_timeout_s": 2.0})
+    h = Harness({'damping': DAMPING, 'max_rate_hz': 10.0, 'stale_timeout_s': 2.0})
     try:
         # warm: the first decision and its follow-ups load what they use (margins, the fold search)
         now = h.node.get_clock().now().nanoseconds / 1e9
         h.send_inertia(J, now)
         h.send_torque(T, now)
-        assert h.spin_until(lambda: h.received["target_attitude"] and h.node.idle, timeout=60)
-        h.received["target_attitude"].clear()
-        env = {**os.environ, "ROS_DOMAIN_ID": str(h.domain_id), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-        proc = subprocess.Popen([sys.executable, "-c", FEEDER, repr(J.tolist()), repr(T.tolist()), "4.0"], env=env,
-                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        assert h.spin_until(lambda: h.received['target_attitude'] and h.node.idle, timeout=60)
+        h.received['target_attitude'].clear()
+        env = {
+            **os.environ,
+            'ROS_DOMAIN_ID': str(h.domain_id),
+            'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST',
+        }
+        proc = subprocess.Popen(
+            [sys.executable, '-c', FEEDER, repr(J.tolist()), repr(T.tolist()), '4.0'],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
         diagnostics: list[DiagnosticArray] = []
-        h.probe.create_subscription(DiagnosticArray, "/diagnostics", diagnostics.append, 50)
+        h.probe.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 50)
         ages = []
         seen = 0
         deadline = time.monotonic() + 90
         while proc.poll() is None and time.monotonic() < deadline:
             h.executor.spin_once(timeout_sec=0.005)
-            targets = h.received["target_attitude"]
+            targets = h.received['target_attitude']
             now = h.node.get_clock().now().nanoseconds
             for m in targets[seen:]:
                 ages.append((now - (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)) / 1e9)
@@ -86,21 +97,26 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
         out = proc.communicate(timeout=30)[0]
         assert proc.returncode == 0, out
         assert h.spin_until(lambda: h.node.idle, timeout=30)
-        sent = int(out.split("sent")[-1])
-        health = [s for a in diagnostics for s in a.status if s.name.endswith(": health")]
-        topic = h.node.resolve_topic_name("disturbance_torque")
+        sent = int(out.split('sent')[-1])
+        health = [s for a in diagnostics for s in a.status if s.name.endswith(': health')]
+        topic = h.node.resolve_topic_name('disturbance_torque')
         loop = h.node.loop
         taken, shed, lost = loop.received[topic], loop.shed[topic], h.node.lost[topic]
         shed_total = sum(loop.shed.values())
         # (the health sent after the last shed input says so, with the count)
 
         def told_shed() -> bool:
-            return any(s.name.endswith(": health") and s.level == b"\x01" and "shed" in s.message
-                       and any(kv.key == "shed_total" and kv.value == str(shed_total) for kv in s.values)
-                       for a in diagnostics[-3:] for s in a.status)
+            return any(
+                s.name.endswith(': health')
+                and s.level == b'\x01'
+                and 'shed' in s.message
+                and any(kv.key == 'shed_total' and kv.value == str(shed_total) for kv in s.values)
+                for a in diagnostics[-3:]
+                for s in a.status
+            )
 
         assert not shed or h.spin_until(told_shed, timeout=30)
-        health = [s for a in diagnostics for s in a.status if s.name.endswith(": health")]
+        health = [s for a in diagnostics for s in a.status if s.name.endswith(': health')]
     finally:
         h.close()
     assert sent > 2000  # (≥ 2 × 1000 messages a second for a few seconds)
@@ -115,18 +131,23 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
     # every torque sent reached the node (taken, or shed when behind) or was counted lost (the
     # feeder's sequence numbers)
     assert taken + lost == sent + 1, (taken, shed, lost, sent)  # (+ the warm-up torque)
-    summary = f"p50 {p50:.3f} s, p90 {p90:.3f} s, max {max(decided):.3f} s, shed {shed}"
-    assert max(decided) < 1.0, f"inputs behind decisions: {summary}"
-    assert p90 < 0.1 or shed > 0, f"inputs behind decisions: {summary}, and no input shed"
+    summary = f'p50 {p50:.3f} s, p90 {p90:.3f} s, max {max(decided):.3f} s, shed {shed}'
+    assert max(decided) < 1.0, f'inputs behind decisions: {summary}'
+    assert p90 < 0.1 or shed > 0, f'inputs behind decisions: {summary}, and no input shed'
     values = [{kv.key: kv.value for kv in s.values} for s in health]
-    told = sorted(float(v["decision_input_age_s"]) for v in values if v.get("decision_input_age_s"))
+    told = sorted(
+        float(v['decision_input_age_s']) for v in values if v.get('decision_input_age_s')
+    )
     assert told and told[int(0.9 * (len(told) - 1))] < 0.2  # the node's own account agrees
-    assert any(int(v.get("superseded_total", "0")) > 0 or int(v.get("received:/disturbance_torque", "0")) > 0
-               for v in values)
+    assert any(
+        int(v.get('superseded_total', '0')) > 0
+        or int(v.get('received:/disturbance_torque', '0')) > 0
+        for v in values
+    )
     # truthful both ways: "falls behind" exactly when the age it reports is over its limit
     # (max(0.2 s, 3 rate periods) = 0.3 s at 10 Hz)
     for status, v in zip(health, values):
-        age = float(v["decision_input_age_s"]) if v.get("decision_input_age_s") else 0.0
-        assert ("falls behind" in status.message) == (age > 0.3), (age, status.message)
-        if int(v.get("shed_total", "0")) == 0:
-            assert "shed" not in status.message
+        age = float(v['decision_input_age_s']) if v.get('decision_input_age_s') else 0.0
+        assert ('falls behind' in status.message) == (age > 0.3), (age, status.message)
+        if int(v.get('shed_total', '0')) == 0:
+            assert 'shed' not in status.message

@@ -1,19 +1,21 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Issue 19 §4: the advisor inside a user's own Basilisk scenario (examples/advisor_in_basilisk.py):
-``AdvisorBridge`` publishes the state, reads the target back as the tracking reference."""
+"""
+Issue 19 §4: the advisor inside a user's own Basilisk scenario (examples/advisor_in_basilisk.py):
+``AdvisorBridge`` publishes the state, reads the target back as the tracking reference.
+"""
 
 from __future__ import annotations
 
 import importlib.util
-import random
 from pathlib import Path
+import random
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "advisor_in_basilisk.py"
+EXAMPLE = Path(__file__).resolve().parents[2] / 'examples' / 'advisor_in_basilisk.py'
 
 
 def test_the_example_scenario_flies_to_the_advised_target():
-    spec = importlib.util.spec_from_file_location("advisor_in_basilisk", EXAMPLE)
+    spec = importlib.util.spec_from_file_location('advisor_in_basilisk', EXAMPLE)
     assert spec is not None and spec.loader is not None
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)

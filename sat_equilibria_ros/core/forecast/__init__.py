@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Lead time (issue 21): when the target will vanish or lose stability, and when the region
+"""
+Lead time (issue 21): when the target will vanish or lose stability, and when the region
 will change, along the torque's extrapolated trend.
 
 ``forecast(spacecraft, mean_motion, trend, ...)`` → ``Forecast``; ``forecast_from_samples``
@@ -9,15 +10,24 @@ See ``run`` (the method), ``path`` (the crossings), ``interval`` (the bounds) an
 docs/forecast.md.
 """
 
-from .result import FOLD, STABILITY, Forecast
+from .result import FOLD, Forecast, STABILITY
 from .run import (
-           DEFAULT_BUDGET_S,
-           DEFAULT_HORIZON_S,
-           MAX_SAMPLES_IN,
-           forecast,
-           forecast_from_samples,
-           trend_from_samples,
+    DEFAULT_BUDGET_S,
+    DEFAULT_HORIZON_S,
+    forecast,
+    forecast_from_samples,
+    MAX_SAMPLES_IN,
+    trend_from_samples,
 )
 
-__all__ = ["DEFAULT_BUDGET_S", "DEFAULT_HORIZON_S", "FOLD", "MAX_SAMPLES_IN", "STABILITY", "Forecast", "forecast",
-           "forecast_from_samples", "trend_from_samples"]
+__all__ = [
+    'DEFAULT_BUDGET_S',
+    'DEFAULT_HORIZON_S',
+    'FOLD',
+    'MAX_SAMPLES_IN',
+    'STABILITY',
+    'Forecast',
+    'forecast',
+    'forecast_from_samples',
+    'trend_from_samples',
+]

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The interval of a crossing time from the trend's covariance (linearized, Fieller).
+"""
+The interval of a crossing time from the trend's covariance (linearized, Fieller).
 
 At the crossing found on the estimated path, τ* = τ0 + τ̇ t*, the boundary is replaced by its
 tangent plane nᵀ(τ − τ*) = 0 (n its normal in body-frame torque, any scale).  A path with
@@ -30,7 +31,7 @@ from ..regions import bracketing_critical_points, f_gradient, root_theta
 from ..solve import solve_dimensional
 from ..solve.spectral import TrigPolynomial
 from ..stability_many import assess_many
-from .path import TorquePath, follow
+from .path import follow, TorquePath
 
 FloatArray = NDArray[np.float64]
 
@@ -46,10 +47,14 @@ def t_quantile(confidence: float, dof: int | None) -> float:
     return float(ndtri(p) if dof is None else stdtrit(dof, p))
 
 
-def fold_normal(path: TorquePath, t: float, target_dcm: FloatArray | None = None) -> FloatArray | None:
-    """Body-frame torque normal of the fold crossed at ``t``: of the critical point whose value
+def fold_normal(
+    path: TorquePath, t: float, target_dcm: FloatArray | None = None
+) -> FloatArray | None:
+    """
+    Body-frame torque normal of the fold crossed at ``t``: of the critical point whose value
     is nearest zero (among the target's two bracketing critical points when ``target_dcm`` is
-    given); None when the gradient vanishes or is not finite."""
+    given); None when the gradient vanishes or is not finite.
+    """
     a, b, c = (float(v) for v in path.abc(np.array([t]))[0])
     poly = TrigPolynomial.from_abc(a, b, c)
     if not poly.rho > 0.0:
@@ -66,9 +71,13 @@ def fold_normal(path: TorquePath, t: float, target_dcm: FloatArray | None = None
     return n if np.isfinite(n).all() and np.any(n) else None
 
 
-def stability_normal(path: TorquePath, t: float, equilibria: FloatArray, index: int) -> FloatArray | None:
-    """∇_τ of the continuation's largest Re λ at τ(t) (body axes), central differences; None
-    when the continuation is lost within a step."""
+def stability_normal(
+    path: TorquePath, t: float, equilibria: FloatArray, index: int
+) -> FloatArray | None:
+    """
+    ∇_τ of the continuation's largest Re λ at τ(t) (body axes), central differences; None
+    when the continuation is lost within a step.
+    """
     h = STABILITY_STEP * float(np.max(np.abs(path.scale)))
     tau = path.torque(t)
     grad = np.zeros(3)
@@ -82,24 +91,36 @@ def stability_normal(path: TorquePath, t: float, equilibria: FloatArray, index: 
             j = follow(equilibria, index, eq) if sol.count else None
             if j is None:
                 return None
-            many = assess_many(path.spacecraft.inertia[None], np.array([path.mean_motion]), eq[j:j + 1],
-                               path.damping.matrix[None])
+            many = assess_many(
+                path.spacecraft.inertia[None],
+                np.array([path.mean_motion]),
+                eq[j : j + 1],
+                path.damping.matrix[None],
+            )
             re.append(float(many.max_real_part_normalized[0]))
         grad[k] = (re[0] - re[1]) / (2.0 * h)
     return grad if np.isfinite(grad).all() and np.any(grad) else None
 
 
-def fieller(normal: FloatArray, tau_star: FloatArray, torque0: FloatArray, rate: FloatArray,
-            covariance: FloatArray, q: float) -> tuple[float, float]:
-    """(low, high) of {t ≥ 0 : (N̂ − t D̂)² ≤ q² Var(N − t D)} (module docstring); high = ∞ when
-    unbounded.  ``covariance`` (6, 6) of (τ0, τ̇)."""
+def fieller(
+    normal: FloatArray,
+    tau_star: FloatArray,
+    torque0: FloatArray,
+    rate: FloatArray,
+    covariance: FloatArray,
+    q: float,
+) -> tuple[float, float]:
+    """
+    (low, high) of {t ≥ 0 : (N̂ − t D̂)² ≤ q² Var(N − t D)} (module docstring); high = ∞ when
+    unbounded.  ``covariance`` (6, 6) of (τ0, τ̇).
+    """
     n = np.asarray(normal, dtype=float)
     N = float(n @ (tau_star - torque0))
     D = float(n @ rate)
     C00, C01, C11 = covariance[:3, :3], covariance[:3, 3:], covariance[3:, 3:]
     vNN, vND, vDD = float(n @ C00 @ n), -float(n @ C01 @ n), float(n @ C11 @ n)
     q2 = q * q
-    A = D * D - q2 * vDD          # Q(t) = A t² − 2 B t + Cq ≤ 0
+    A = D * D - q2 * vDD  # Q(t) = A t² − 2 B t + Cq ≤ 0
     B = N * D - q2 * vND
     Cq = N * N - q2 * vNN
     if A > 0.0:
@@ -114,4 +135,5 @@ def fieller(normal: FloatArray, tau_star: FloatArray, torque0: FloatArray, rate:
     # the set is t ≤ r1 or t ≥ r2 (the second part always reaches beyond any horizon)
     return (0.0 if r1 >= 0.0 else max(r2, 0.0)), math.inf
 
-__all__ = ["STABILITY_STEP", "fieller", "fold_normal", "stability_normal", "t_quantile"]
+
+__all__ = ['STABILITY_STEP', 'fieller', 'fold_normal', 'stability_normal', 't_quantile']

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The extrapolated torque path τ(t) = τ0 + τ̇ t and what happens along it (issue 21, item 2).
+"""
+The extrapolated torque path τ(t) = τ0 + τ̇ t and what happens along it (issue 21, item 2).
 
 With the inertia held at its current value the dimensionless torque of seed 000 §2,
 (a, b, c) = (Pᵀ τ) ⊘ s with s = ω0² (C − B, A − C, B − A), is linear in t too:
@@ -27,9 +28,9 @@ thinner than 0.005 along the path, a grazing fold) can be missed.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 import math
 import time
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,7 +40,7 @@ from ..regions import classify_batch
 from ..solve import solve_dimensional
 from ..solve.batch import solve_batch
 from ..solve.spectral import TORQUE_NORM2_MAX
-from ..stability import DampingModel, Verdict, assess_batch
+from ..stability import assess_batch, DampingModel, Verdict
 from ..stability_many import assess_many
 
 FloatArray = NDArray[np.float64]
@@ -56,8 +57,10 @@ STABLE, NOT_STABLE, VANISHED = 0, 1, 2
 
 @dataclass(frozen=True, eq=False)
 class TorquePath:
-    """τ(t) = ``torque0`` + ``rate`` · t (N·m, N·m/s, body axes; t in s from now) for
-    ``spacecraft`` (inertia held) at ``mean_motion`` ω0 (rad/s) with ``damping``."""
+    """
+    τ(t) = ``torque0`` + ``rate`` · t (N·m, N·m/s, body axes; t in s from now) for
+    ``spacecraft`` (inertia held) at ``mean_motion`` ω0 (rad/s) with ``damping``.
+    """
 
     spacecraft: Spacecraft
     mean_motion: float
@@ -67,7 +70,7 @@ class TorquePath:
 
     @property
     def scale(self) -> FloatArray:
-        """s (principal axes, N·m): T_principal = s ⊙ (a, b, c)."""
+        """S (principal axes, N·m): T_principal = s ⊙ (a, b, c)."""
         return self.spacecraft.torque_scale(self.mean_motion)
 
     def torque(self, t: float) -> FloatArray:
@@ -134,7 +137,9 @@ def count_now(path: TorquePath, t: FloatArray) -> NDArray[np.int64]:
     return np.asarray(classify_batch(ab[:, 0], ab[:, 1], ab[:, 2]), dtype=np.int64)
 
 
-def region_crossing(path: TorquePath, grid: FloatArray, deadline: float) -> tuple[int, Bracket | None]:
+def region_crossing(
+    path: TorquePath, grid: FloatArray, deadline: float
+) -> tuple[int, Bracket | None]:
     """(count now, the first region change along the path or None within the grid)."""
     counts = count_now(path, grid)
     n0 = int(counts[0])
@@ -155,10 +160,12 @@ def region_crossing(path: TorquePath, grid: FloatArray, deadline: float) -> tupl
 
 
 def count_after(path: TorquePath, t: float) -> int:
-    """The count just past a crossing at ``t``: the first probe t·(1 + 2^j·1e-9) (or + 2^j·1e-9 s)
-    off the fold's tolerance band (a multiple of 8)."""
+    """
+    The count just past a crossing at ``t``: the first probe t·(1 + 2^j·1e-9) (or + 2^j·1e-9 s)
+    off the fold's tolerance band (a multiple of 8).
+    """
     for j in range(40):
-        step = (2.0 ** j) * 1e-9 * max(abs(t), 1.0)
+        step = (2.0**j) * 1e-9 * max(abs(t), 1.0)
         n = int(count_now(path, np.array([t + step]))[0])
         if n % 8 == 0:
             return n
@@ -166,13 +173,15 @@ def count_after(path: TorquePath, t: float) -> int:
 
 
 def follow(previous: FloatArray, index: int, current: FloatArray) -> int | None:
-    """Index in ``current`` of the continuation of ``previous[index]`` (nearest in rotation
-    angle, mutual), or None (vanished)."""
+    """
+    Index in ``current`` of the continuation of ``previous[index]`` (nearest in rotation
+    angle, mutual), or None (vanished).
+    """
     if current.shape[0] == 0:
         return None
     target = previous[index]
-    j = int(np.argmax(np.einsum("nij,ij->n", current, target)))   # max trace(E Rᵀ): least angle
-    back = int(np.argmax(np.einsum("nij,ij->n", previous, current[j])))
+    j = int(np.argmax(np.einsum('nij,ij->n', current, target)))  # max trace(E Rᵀ): least angle
+    back = int(np.argmax(np.einsum('nij,ij->n', previous, current[j])))
     return j if back == index else None
 
 
@@ -188,27 +197,38 @@ def body_equilibria(path: TorquePath, t: FloatArray) -> list[FloatArray]:
     return out
 
 
-def scalar_state(path: TorquePath, t: float, previous: FloatArray, index: int
-                 ) -> tuple[int, FloatArray, int | None, bool]:
-    """(state, equilibria at t, the continuation's index or None, its degenerate flag): the
-    scalar solver and ``assess_batch`` (no escalation)."""
+def scalar_state(
+    path: TorquePath, t: float, previous: FloatArray, index: int
+) -> tuple[int, FloatArray, int | None, bool]:
+    """
+    (state, equilibria at t, the continuation's index or None, its degenerate flag): the
+    scalar solver and ``assess_batch`` (no escalation).
+    """
     tau = path.torque(t)
     sol = solve_dimensional(path.spacecraft, tau, path.mean_motion)
     eq = np.asarray(sol.equilibria.dcm, dtype=float)
     j = follow(previous, index, eq) if sol.count else None
     if j is None:
         return VANISHED, eq, None, False
-    verdict = assess_batch(eq[j:j + 1], path.damping, inertia=path.spacecraft.inertia,
-                           mean_motion=path.mean_motion, torque=tau, escalate=0).verdicts[0]
+    verdict = assess_batch(
+        eq[j : j + 1],
+        path.damping,
+        inertia=path.spacecraft.inertia,
+        mean_motion=path.mean_motion,
+        torque=tau,
+        escalate=0,
+    ).verdicts[0]
     state = STABLE if verdict is Verdict.ASYMPTOTICALLY_STABLE else NOT_STABLE
     return state, eq, j, bool(sol.equilibria.degenerate[j])
 
 
 @dataclass
 class TargetCrossing:
-    """The target's first loss: the bracket, the state just after (1 or 2), the equilibria
+    """
+    The target's first loss: the bracket, the state just after (1 or 2), the equilibria
     and continuation index at the bracket's early end, and whether it vanishes within
-    ``FOLD_MERGE_RTOL`` after losing stability (then the cause is the fold)."""
+    ``FOLD_MERGE_RTOL`` after losing stability (then the cause is the fold).
+    """
 
     bracket: Bracket
     state_after: int
@@ -217,12 +237,15 @@ class TargetCrossing:
     degenerate_after: bool
 
 
-def target_crossing(path: TorquePath, grid: FloatArray, eq0: FloatArray, index0: int, deadline: float
-                    ) -> tuple[TargetCrossing | None, bool]:
-    """(the first time along the grid, bisected, at which the target's continuation is not
+def target_crossing(
+    path: TorquePath, grid: FloatArray, eq0: FloatArray, index0: int, deadline: float
+) -> tuple[TargetCrossing | None, bool]:
+    """
+    (the first time along the grid, bisected, at which the target's continuation is not
     asymptotically stable or is gone — module docstring — or None if it stays within the
     grid; False when the time budget ran out first).  ``eq0`` the equilibria now (body
-    frame), ``index0`` the target among them."""
+    frame), ``index0`` the target among them.
+    """
     sets = body_equilibria(path, grid)
     prev, idx = eq0, index0
     chain: list[tuple[FloatArray, int]] = []
@@ -235,8 +258,12 @@ def target_crossing(path: TorquePath, grid: FloatArray, eq0: FloatArray, index0:
         chain.append((sets[k], j))
         prev, idx = sets[k], j
     m = len(chain)
-    codes = assess_many(np.broadcast_to(path.spacecraft.inertia, (m, 3, 3)), np.full(m, path.mean_motion),
-                        np.stack([s[i] for s, i in chain]), np.broadcast_to(path.damping.matrix, (m, 3, 3))).code
+    codes = assess_many(
+        np.broadcast_to(path.spacecraft.inertia, (m, 3, 3)),
+        np.full(m, path.mean_motion),
+        np.stack([s[i] for s, i in chain]),
+        np.broadcast_to(path.damping.matrix, (m, 3, 3)),
+    ).code
     bad = np.flatnonzero(codes != 0)
     first = int(bad[0]) if bad.size else vanished_at
     if first is None:
@@ -278,16 +305,36 @@ FOLD_MERGE_RTOL = 1e-6
 
 
 def loss_cause(path: TorquePath, crossing: TargetCrossing) -> str:
-    """'fold' when the continuation is gone just after the loss (or is degenerate there, or is
-    gone within ``FOLD_MERGE_RTOL`` of it), else 'stability'."""
+    """
+    'fold' when the continuation is gone just after the loss (or is degenerate there, or is
+    gone within ``FOLD_MERGE_RTOL`` of it), else 'stability'.
+    """
     if crossing.state_after == VANISHED or crossing.degenerate_after:
-        return "fold"
+        return 'fold'
     t = crossing.bracket.hi
     probe = t + FOLD_MERGE_RTOL * max(abs(t), 1.0)
     state = scalar_state(path, probe, crossing.lo_equilibria, crossing.lo_index)[0]
-    return "fold" if state == VANISHED else "stability"
+    return 'fold' if state == VANISHED else 'stability'
 
 
-__all__ = ["ATOL_S", "FOLD_MERGE_RTOL", "MAX_ITER", "NOT_STABLE", "RTOL", "STABLE", "STEP_ABC", "VANISHED", "Bracket",
-           "TargetCrossing", "TorquePath", "body_equilibria", "count_after", "count_now", "follow", "loss_cause",
-           "region_crossing", "scalar_state", "target_crossing"]
+__all__ = [
+    'ATOL_S',
+    'FOLD_MERGE_RTOL',
+    'MAX_ITER',
+    'NOT_STABLE',
+    'RTOL',
+    'STABLE',
+    'STEP_ABC',
+    'VANISHED',
+    'Bracket',
+    'TargetCrossing',
+    'TorquePath',
+    'body_equilibria',
+    'count_after',
+    'count_now',
+    'follow',
+    'loss_cause',
+    'region_crossing',
+    'scalar_state',
+    'target_crossing',
+]

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""``Forecast``: the lead times of issue 21 and their two written forms.
+"""
+``Forecast``: the lead times of issue 21 and their two written forms.
 
 Times are seconds from "now" (the trend's reference: the newest torque sample used).
 **None** means *none within the horizon* (nothing is crossed before ``horizon_s``, or there is
@@ -20,12 +21,13 @@ import numpy as np
 from ..trend import TrendEstimate
 
 #: the causes of a target loss
-FOLD, STABILITY = "fold", "stability"
+FOLD, STABILITY = 'fold', 'stability'
 
 
 @dataclass(frozen=True, eq=False)
 class Forecast:
-    """Lead times along τ(t) = τ0 + τ̇ t (module docstring for None).
+    """
+    Lead times along τ(t) = τ0 + τ̇ t (module docstring for None).
 
     ``cause``: 'fold' (the target's continuation vanishes: its root merges with a neighbour),
     'stability' (it continues but is no longer asymptotically stable; UNDECIDED counts), or
@@ -53,60 +55,77 @@ class Forecast:
     trend: TrendEstimate | None = field(default=None, repr=False)
 
     def values(self) -> dict[str, str]:
-        """The node's classification key/values: times in keys ending in ``_s`` ('' = none
+        """
+        The node's classification key/values: times in keys ending in ``_s`` ('' = none
         within the horizon), ``forecast_cause`` ('fold', 'stability' or ''), the regions,
-        ``forecast_complete`` ('true'/'false')."""
-        def num(v: float | None) -> str:
-            return "" if v is None else f"{v:.6g}"
+        ``forecast_complete`` ('true'/'false').
+        """
 
-        return {"time_to_target_loss_s": num(self.time_to_target_loss_s),
-                "time_to_target_loss_low_s": num(self.time_to_target_loss_low_s),
-                "time_to_target_loss_high_s": num(self.time_to_target_loss_high_s),
-                "forecast_cause": self.cause or "",
-                "time_to_region_change_s": num(self.time_to_region_change_s),
-                "time_to_region_change_low_s": num(self.time_to_region_change_low_s),
-                "time_to_region_change_high_s": num(self.time_to_region_change_high_s),
-                "forecast_region_now": self.region_now, "forecast_region_after": self.region_after or "",
-                "forecast_horizon_s": num(self.horizon_s),
-                "forecast_complete": "true" if self.complete else "false"}
+        def num(v: float | None) -> str:
+            return '' if v is None else f'{v:.6g}'
+
+        return {
+            'time_to_target_loss_s': num(self.time_to_target_loss_s),
+            'time_to_target_loss_low_s': num(self.time_to_target_loss_low_s),
+            'time_to_target_loss_high_s': num(self.time_to_target_loss_high_s),
+            'forecast_cause': self.cause or '',
+            'time_to_region_change_s': num(self.time_to_region_change_s),
+            'time_to_region_change_low_s': num(self.time_to_region_change_low_s),
+            'time_to_region_change_high_s': num(self.time_to_region_change_high_s),
+            'forecast_region_now': self.region_now,
+            'forecast_region_after': self.region_after or '',
+            'forecast_horizon_s': num(self.horizon_s),
+            'forecast_complete': 'true' if self.complete else 'false',
+        }
 
     def label(self) -> str:
         """A short text for the target's marker ('' when nothing is forecast within the horizon)."""
         if self.time_to_target_loss_s is not None:
-            return f"lost in {duration_text(self.time_to_target_loss_s)} ({self.cause})"
+            return f'lost in {duration_text(self.time_to_target_loss_s)} ({self.cause})'
         if self.time_to_region_change_s is not None:
-            return f"region change in {duration_text(self.time_to_region_change_s)}"
-        return ""
+            return f'region change in {duration_text(self.time_to_region_change_s)}'
+        return ''
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready (None → null), with the trend used when known."""
         out: dict[str, Any] = {
-            "time_to_target_loss_s": self.time_to_target_loss_s,
-            "time_to_target_loss_low_s": self.time_to_target_loss_low_s,
-            "time_to_target_loss_high_s": self.time_to_target_loss_high_s,
-            "cause": self.cause, "target_index": self.target_index,
-            "time_to_region_change_s": self.time_to_region_change_s,
-            "time_to_region_change_low_s": self.time_to_region_change_low_s,
-            "time_to_region_change_high_s": self.time_to_region_change_high_s,
-            "region_now": self.region_now, "region_after": self.region_after,
-            "horizon_s": self.horizon_s, "confidence": self.confidence, "complete": self.complete,
-            "elapsed_s": self.elapsed_s}
+            'time_to_target_loss_s': self.time_to_target_loss_s,
+            'time_to_target_loss_low_s': self.time_to_target_loss_low_s,
+            'time_to_target_loss_high_s': self.time_to_target_loss_high_s,
+            'cause': self.cause,
+            'target_index': self.target_index,
+            'time_to_region_change_s': self.time_to_region_change_s,
+            'time_to_region_change_low_s': self.time_to_region_change_low_s,
+            'time_to_region_change_high_s': self.time_to_region_change_high_s,
+            'region_now': self.region_now,
+            'region_after': self.region_after,
+            'horizon_s': self.horizon_s,
+            'confidence': self.confidence,
+            'complete': self.complete,
+            'elapsed_s': self.elapsed_s,
+        }
         if self.trend is not None:
             tr = self.trend
             sd = np.sqrt(np.maximum(np.diag(tr.covariance), 0.0))
-            out["trend"] = {"t_ref_s": tr.t_ref_s, "torque_nm": tr.value.tolist(), "torque_sigma_nm": sd[:3].tolist(),
-                            "rate_nm_s": tr.rate.tolist(), "rate_sigma_nm_s": sd[3:].tolist(),
-                            "samples": tr.n_samples, "span_s": tr.span_s}
+            out['trend'] = {
+                't_ref_s': tr.t_ref_s,
+                'torque_nm': tr.value.tolist(),
+                'torque_sigma_nm': sd[:3].tolist(),
+                'rate_nm_s': tr.rate.tolist(),
+                'rate_sigma_nm_s': sd[3:].tolist(),
+                'samples': tr.n_samples,
+                'span_s': tr.span_s,
+            }
         return out
 
 
-__all__ = ["FOLD", "STABILITY", "Forecast"]
+__all__ = ['FOLD', 'STABILITY', 'Forecast']
 
 
 def duration_text(seconds: float | None) -> str:
     """A lead time for people: s below 2 min, min below 2 h, else h ('beyond the horizon': None)."""
     if seconds is None:
-        return "beyond the horizon"
+        return 'beyond the horizon'
     if seconds < 120:
-        return f"{seconds:.0f} s"
-    return f"{seconds / 60:.1f} min" if seconds < 7200 else f"{seconds / 3600:.1f} h"
+        return f'{seconds:.0f} s'
+    return f'{seconds / 60:.1f} min' if seconds < 7200 else f'{seconds / 3600:.1f} h'

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Gyrostat satellites (rotor momentum k) on a circular orbit or at a libration point
+"""
+Gyrostat satellites (rotor momentum k) on a circular orbit or at a libration point
 (seed 001): one module per section of the seed, plus the direct problem.
 
 * ``direct``      — every equilibrium for given k (and a torque): ``solve_gyrostat``;
@@ -18,34 +19,65 @@
 """
 
 from .conditions import (
-                         SufficientConditions,
-                         conditions_2_10,
-                         conditions_2_11,
-                         multipliers,
-                         second_variation,
-                         seed_g_coefficients,
-                         sufficient_conditions,
+    conditions_2_10,
+    conditions_2_11,
+    multipliers,
+    second_variation,
+    seed_g_coefficients,
+    sufficient_conditions,
+    SufficientConditions,
 )
 from .direct import GyrostatSolution, reduced_parameters, solve_gyrostat, solve_reduced
 from .homotopy import GENERIC_COUNT
 from .inverse import (
-                         InverseSolution,
-                         family_2_10,
-                         family_2_11,
-                         inverse_problem,
-                         lambda_squared,
-                         libration_inverse,
-                         reduced_residual,
+    family_2_10,
+    family_2_11,
+    inverse_problem,
+    InverseSolution,
+    lambda_squared,
+    libration_inverse,
+    reduced_residual,
 )
-from .maps import GyrostatMap, draw_gyrostat_map, gyrostat_map
+from .maps import draw_gyrostat_map, gyrostat_map, GyrostatMap
 from .offset import com_offset
 from .reduced import HomotopyReport
-from .stability import assess_gyrostat, gyrostat_linearize, gyrostat_linearize_batch, potential_hessian
+from .stability import (
+    assess_gyrostat,
+    gyrostat_linearize,
+    gyrostat_linearize_batch,
+    potential_hessian,
+)
 from .sweep import GyrostatSweep, solve_gyrostat_many
 
-__all__ = ["GENERIC_COUNT", "GyrostatMap", "GyrostatSolution", "GyrostatSweep", "HomotopyReport", "InverseSolution",
-           "SufficientConditions", "assess_gyrostat", "com_offset", "conditions_2_10", "conditions_2_11",
-           "draw_gyrostat_map", "family_2_10", "family_2_11", "gyrostat_linearize", "gyrostat_linearize_batch",
-           "gyrostat_map", "inverse_problem", "lambda_squared", "libration_inverse", "multipliers",
-           "potential_hessian", "reduced_parameters", "reduced_residual", "second_variation", "seed_g_coefficients",
-           "solve_gyrostat", "solve_gyrostat_many", "solve_reduced", "sufficient_conditions"]
+__all__ = [
+    'GENERIC_COUNT',
+    'GyrostatMap',
+    'GyrostatSolution',
+    'GyrostatSweep',
+    'HomotopyReport',
+    'InverseSolution',
+    'SufficientConditions',
+    'assess_gyrostat',
+    'com_offset',
+    'conditions_2_10',
+    'conditions_2_11',
+    'draw_gyrostat_map',
+    'family_2_10',
+    'family_2_11',
+    'gyrostat_linearize',
+    'gyrostat_linearize_batch',
+    'gyrostat_map',
+    'inverse_problem',
+    'lambda_squared',
+    'libration_inverse',
+    'multipliers',
+    'potential_hessian',
+    'reduced_parameters',
+    'reduced_residual',
+    'second_variation',
+    'seed_g_coefficients',
+    'solve_gyrostat',
+    'solve_gyrostat_many',
+    'solve_reduced',
+    'sufficient_conditions',
+]

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Completeness certificates of the gyrostat's direct problem.
+"""
+Completeness certificates of the gyrostat's direct problem.
 
 * Smale's α-theory at every homotopy endpoint (all 24 complex solutions proved);
 * for very large rotor momentum, the real-completeness certificate: exclusion balls and
@@ -15,7 +16,18 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..attitude import skew
-from .system import _EPS_LD, _LD, _hessian_rows, _jacobian, _Params, _params_at, _params_ld, _rep, _residual, _term_size
+from .system import (
+    _EPS_LD,
+    _hessian_rows,
+    _jacobian,
+    _LD,
+    _Params,
+    _params_at,
+    _params_ld,
+    _rep,
+    _residual,
+    _term_size,
+)
 
 # --------------------------------------------------------------------------- endpoint certificate
 #
@@ -46,16 +58,19 @@ ALPHA0 = (13.0 - 3.0 * math.sqrt(17.0)) / 4.0
 ALPHA_REAL = 0.03
 
 
-def _refine(w: np.ndarray, Pt: _Params, Pl: _Params, iters: int = 4,
-            Jinv: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
-    """Iterative refinement with the residual in long double: returns (x, F) — long double
+def _refine(
+    w: np.ndarray, Pt: _Params, Pl: _Params, iters: int = 4, Jinv: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """
+    Iterative refinement with the residual in long double: returns (x, F) — long double
     points accurate to about cond·eps_ld instead of cond·eps, and the long-double residual
     at x if the last iteration found nothing left to correct (else None).  With ``Jinv``
     (the inverse Jacobian at w, e.g. the tracker's) every iteration reuses it (a chord step:
     the error contracts by ~cond·eps per iteration); without it, Newton with the Jacobian
-    recomputed."""
+    recomputed.
+    """
     x = np.asarray(w).astype(_LD)
-    PtR, PlR = Pt, Pl        # (1, 3) parameter arrays broadcast over the points
+    PtR, PlR = Pt, Pl  # (1, 3) parameter arrays broadcast over the points
     tiny = 1e-16 * (1.0 + np.abs(np.asarray(w, dtype=complex)).max(axis=1))
     for _ in range(iters):
         F = _residual(x, PlR)
@@ -65,48 +80,64 @@ def _refine(w: np.ndarray, Pt: _Params, Pl: _Params, iters: int = 4,
             try:
                 delta = np.linalg.solve(Jm, Fd[..., None])[..., 0]
             except np.linalg.LinAlgError:
-                delta = np.stack([np.linalg.lstsq(Jm[i], Fd[i], rcond=None)[0] for i in range(len(Fd))])
+                delta = np.stack(
+                    [np.linalg.lstsq(Jm[i], Fd[i], rcond=None)[0] for i in range(len(Fd))]
+                )
         else:
             delta = (Jinv @ Fd[..., None])[..., 0]
             if np.all(np.abs(delta).max(axis=1) <= tiny):
-                return x, F   # the next correction would be ~cond·eps·|δ|, below the long-double floor
+                return (
+                    x,
+                    F,
+                )  # the next correction would be ~cond·eps·|δ|, below the long-double floor
         x = x - delta.astype(_LD)
     return x, None
 
 
 def _fro(X: np.ndarray) -> np.ndarray:
     """Frobenius norms of a stack of matrices (an upper bound of the spectral norms)."""
-    result: np.ndarray = np.sqrt(np.sum(X.real ** 2 + X.imag ** 2, axis=(-2, -1)))
+    result: np.ndarray = np.sqrt(np.sum(X.real**2 + X.imag**2, axis=(-2, -1)))
     return result
 
 
-def _alpha(x: np.ndarray, Pt: _Params, Pl: _Params, *, spectral: bool | np.ndarray = False, with_inverse: bool = False,
-           residual: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
-    """(α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
+def _alpha(
+    x: np.ndarray,
+    Pt: _Params,
+    Pl: _Params,
+    *,
+    spectral: bool | np.ndarray = False,
+    with_inverse: bool = False,
+    residual: np.ndarray | None = None,
+) -> tuple[np.ndarray, ...]:
+    """
+    (α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
     bound of the extended-precision residual added (and the inverse Jacobians if
     ``with_inverse``).  The operator norms of Df⁻¹ and Df⁻¹M are bounded by their Frobenius
     norms (≥ the spectral norms, so still a proof, 20x cheaper); ``spectral`` (True or a
     mask) recomputes those points with the exact spectral norms, the tighter bound.
-    ``residual``: the long-double residual at x if already computed (``_refine``)."""
+    ``residual``: the long-double residual at x if already computed (``_refine``).
+    """
     m = len(x)
     xd = x.astype(complex)
-    Jm = _jacobian(xd, Pt)      # (1, 3) parameter arrays broadcast over the points
+    Jm = _jacobian(xd, Pt)  # (1, 3) parameter arrays broadcast over the points
     F = (_residual(x, Pl) if residual is None else residual).astype(complex)
-    err = np.linalg.norm(4.0 * _EPS_LD * _term_size(xd, Pt), axis=1)   # |fl(F) − F| bound
+    err = np.linalg.norm(4.0 * _EPS_LD * _term_size(xd, Pt), axis=1)  # |fl(F) − F| bound
     try:
         Jinv = np.linalg.inv(Jm)
-    except np.linalg.LinAlgError:     # one singular point: invert the others one by one
+    except np.linalg.LinAlgError:  # one singular point: invert the others one by one
         Jinv = np.full_like(Jm, np.nan)
         for i in range(m):
             try:
                 Jinv[i] = np.linalg.inv(Jm[i])
             except np.linalg.LinAlgError:
-                pass                  # α = ∞ there (NaN below)
+                pass  # α = ∞ there (NaN below)
     newton = np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1)
     JM = Jinv @ _hessian_rows(Pt)
     nJ, nJM = _fro(Jinv), _fro(JM)
     mask = np.broadcast_to(np.asarray(spectral, bool), (m,)) if spectral is not False else None
-    if mask is not None:  # a singular point's NaN inverse has no SVD ("did not converge"): α = ∞ there anyway
+    if (
+        mask is not None
+    ):  # a singular point's NaN inverse has no SVD ("did not converge"): α = ∞ there anyway
         mask = mask & np.isfinite(Jinv).all(axis=(1, 2)) & np.isfinite(JM).all(axis=(1, 2))
     if mask is not None and mask.any():
         nJ, nJM = nJ.copy(), nJM.copy()
@@ -164,7 +195,9 @@ def _refine_real(x: ArrayLike, Pt: _Params, Pl: _Params, iters: int = 6) -> np.n
     return x
 
 
-def _kantorovich(x: np.ndarray, Pt: _Params, Pl: _Params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _kantorovich(
+    x: np.ndarray, Pt: _Params, Pl: _Params
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t*, t**, hk) of (K) at real long-double points x (m, 6); inf/nan where it fails."""
     m = len(x)
     xd = x.astype(float).astype(complex)
@@ -173,7 +206,9 @@ def _kantorovich(x: np.ndarray, Pt: _Params, Pl: _Params) -> tuple[np.ndarray, n
     err = 4.0 * _EPS_LD * _term_size(xd, _rep(Pt, m))
     Jinv = np.linalg.inv(Jm)
     b = np.linalg.norm(Jinv, ord=2, axis=(1, 2)) * _SAFETY
-    eta = (np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1) + b * np.linalg.norm(err, axis=1)) * _SAFETY
+    eta = (
+        np.linalg.norm((Jinv @ F[..., None])[..., 0], axis=1) + b * np.linalg.norm(err, axis=1)
+    ) * _SAFETY
     H = _hessian_rows(Pt).reshape(6, 6, 6).real
     L = float(np.sqrt(np.sum(np.max(np.abs(np.linalg.eigvalsh(H)), axis=1) ** 2))) * _SAFETY
     hk = b * L * eta
@@ -183,10 +218,14 @@ def _kantorovich(x: np.ndarray, Pt: _Params, Pl: _Params) -> tuple[np.ndarray, n
     return t1, t2, hk
 
 
-def _real_certificate(A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray | None, bool]:
-    """The large-|κ| real certificate (E1)–(K) above.  Returns (x (n, 6) float, ok) with ok
+def _real_certificate(
+    A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray
+) -> tuple[np.ndarray | None, bool]:
+    """
+    The large-|κ| real certificate (E1)–(K) above.  Returns (x (n, 6) float, ok) with ok
     True iff the real solutions are proved to be exactly the n returned; (None, False) if the
-    bounds do not close (|κ| too small, |τ| too large, h = 0, ...)."""
+    bounds do not close (|κ| too small, |τ| too large, h = 0, ...).
+    """
     K = float(np.linalg.norm(kap))
     if not (K > 0 and h != 0 and np.all(np.isfinite(kap))):
         return None, False
@@ -215,15 +254,20 @@ def _real_certificate(A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray)
     c = -(a0 + float(n @ tau) / (3.0 * h)) / rho
     etap = eta / (3.0 * abs(h) * rho) * _SAFETY + 1e-14 * (1.0 + abs(c))
     if c - etap > 1.0 or c + etap < -1.0:
-        return np.empty((0, 6)), True          # |cos ψ| would exceed 1: no real solution
+        return np.empty((0, 6)), True  # |cos ψ| would exceed 1: no real solution
     if abs(c) + etap >= 1.0:
         return None, False
     lo, hi = math.acos(c + etap), math.acos(c - etap)
-    width = 0.5 * (hi - lo) * _SAFETY + 1e-15   # φ-width of each arc
+    width = 0.5 * (hi - lo) * _SAFETY + 1e-15  # φ-width of each arc
     psis = (0.5 * (lo + hi), -0.5 * (lo + hi))
     phis = [(p + phi0) / 2.0 + j * math.pi for p in psis for j in (0, 1)]
-    centres = np.array([np.concatenate([s * n, math.cos(p) * e1 + math.sin(p) * e2])
-                        for s in (1.0, -1.0) for p in phis])
+    centres = np.array(
+        [
+            np.concatenate([s * n, math.cos(p) * e1 + math.sin(p) * e2])
+            for s in (1.0, -1.0)
+            for p in phis
+        ]
+    )
     radius = math.sqrt(dy * dy + (0.5 * width + dz) ** 2) * _SAFETY
     Pt, Pl = _params_at(A, h, kap, tau), _params_ld(A, h, kap, tau)
     try:

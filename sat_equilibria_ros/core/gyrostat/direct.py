@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Gyrostat satellite (rotor momentum k, body axes) at rest in a rotating frame: circular orbit
+"""
+Gyrostat satellite (rotor momentum k, body axes) at rest in a rotating frame: circular orbit
 or a libration point of two primaries (seed 001, Rubanovsky; seed 000 for the orbit).
 
 Physics (see ``libration.py`` for the frame and the tidal tensor H).  The attitude potential
@@ -31,8 +32,8 @@ in the reduced units of (4.4), i.e. of κ1⁻¹ W2°).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
@@ -40,15 +41,21 @@ from numpy.typing import ArrayLike
 
 from ...errors import InputError
 from ..attitude import cross
-from ..environment import EnvironmentLike, TidalEnvironment, as_environment, check_mean_motion
+from ..environment import as_environment, check_mean_motion, EnvironmentLike, TidalEnvironment
 from ..model import Spacecraft
 from ..solve.result import EquilibriumSet, Status
-from .reduced import KAPPA_MAX, HomotopyReport, WarmStart, _solve_reduced
+from .reduced import _solve_reduced, HomotopyReport, KAPPA_MAX, WarmStart
 
 
-def solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLike, warm: WarmStart | None = None,
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
-    """All real (y, α) of (*) in principal axes for dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s)
+def solve_reduced(
+    moments: ArrayLike,
+    h: float,
+    kappa: ArrayLike,
+    tau: ArrayLike,
+    warm: WarmStart | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
+    """
+    All real (y, α) of (*) in principal axes for dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s)
     with moments Â = A/s (any common scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,),
     report).
 
@@ -74,7 +81,8 @@ def solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLike
 
 @dataclass(frozen=True, eq=False)
 class GyrostatSolution:
-    """Every equilibrium of a gyrostat in ``environment``; DCMs in the user's body frame.
+    """
+    Every equilibrium of a gyrostat in ``environment``; DCMs in the user's body frame.
 
     ``equilibria.dcm[i]``: rows = rotating-frame axes X, Y, Z in body axes (v_frame = R·v_body);
     ``torque_residual`` (n,) is |Euler's equation (*)| at rest, N·m; ``report`` how the
@@ -105,52 +113,88 @@ class GyrostatSolution:
         q = eq.quaternions_xyzw
         deg = np.degrees(eq.pitch_yaw_roll)
         return {
-            "count": self.count, "status": self.status.value, "message": self.message, "frame": "body",
-            "method": self.report.method, "certified": self.report.certified,
-            "real_complete": self.report.real_complete,
-            "homotopy": {"finite": self.report.finite, "diverged": self.report.diverged,
-                         "failed": self.report.failed, "distinct_complex": self.report.distinct,
-                         "alpha_certified": self.report.alpha_certified, "real_certified": self.report.real_certified},
-            "environment": self.environment.to_dict(),
-            "principal_moments": self.spacecraft.principal_moments.tolist(),
-            "body_from_principal": self.spacecraft.body_from_principal.tolist(),
-            "rotor_momentum_nms": self.rotor_momentum.tolist(), "torque_body_nm": self.torque_body.tolist(),
-            "mean_motion": self.mean_motion,
-            "equilibria": [{"dcm": eq.dcm[i].tolist(), "quaternion_xyzw": q[i].tolist(),
-                            "pitch_yaw_roll_deg": deg[i].tolist(), "residual": float(eq.residual[i]),
-                            "torque_residual_nm": float(self.torque_residual[i]),
-                            "degenerate": bool(eq.degenerate[i])} for i in range(eq.count)],
+            'count': self.count,
+            'status': self.status.value,
+            'message': self.message,
+            'frame': 'body',
+            'method': self.report.method,
+            'certified': self.report.certified,
+            'real_complete': self.report.real_complete,
+            'homotopy': {
+                'finite': self.report.finite,
+                'diverged': self.report.diverged,
+                'failed': self.report.failed,
+                'distinct_complex': self.report.distinct,
+                'alpha_certified': self.report.alpha_certified,
+                'real_certified': self.report.real_certified,
+            },
+            'environment': self.environment.to_dict(),
+            'principal_moments': self.spacecraft.principal_moments.tolist(),
+            'body_from_principal': self.spacecraft.body_from_principal.tolist(),
+            'rotor_momentum_nms': self.rotor_momentum.tolist(),
+            'torque_body_nm': self.torque_body.tolist(),
+            'mean_motion': self.mean_motion,
+            'equilibria': [
+                {
+                    'dcm': eq.dcm[i].tolist(),
+                    'quaternion_xyzw': q[i].tolist(),
+                    'pitch_yaw_roll_deg': deg[i].tolist(),
+                    'residual': float(eq.residual[i]),
+                    'torque_residual_nm': float(self.torque_residual[i]),
+                    'degenerate': bool(eq.degenerate[i]),
+                }
+                for i in range(eq.count)
+            ],
         }
 
 
-def reduced_parameters(spacecraft: Spacecraft, rotor_momentum: ArrayLike, environment: TidalEnvironment,
-                       torque: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray, float]:
-    """(κ, τ, s) of the reduced system: κ = Pᵀk/(q ω0 s), τ = PᵀT/(q ω0² s) in principal axes,
+def reduced_parameters(
+    spacecraft: Spacecraft,
+    rotor_momentum: ArrayLike,
+    environment: TidalEnvironment,
+    torque: ArrayLike | None = None,
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """
+    (κ, τ, s) of the reduced system: κ = Pᵀk/(q ω0 s), τ = PᵀT/(q ω0² s) in principal axes,
     s = the mean principal moment (kg·m²).  ``InputError`` for non-finite inputs, an ω0 out of
-    range, reduced values that overflow, or |κ| beyond ``KAPPA_MAX``."""
+    range, reduced values that overflow, or |κ| beyond ``KAPPA_MAX``.
+    """
     k = np.asarray(rotor_momentum, dtype=float).reshape(3)
     T = np.zeros(3) if torque is None else np.asarray(torque, dtype=float).reshape(3)
     if not (np.all(np.isfinite(k)) and np.all(np.isfinite(T))):
-        raise InputError(f"rotor momentum {k.tolist()} N·m·s and torque {T.tolist()} N·m must be finite")
+        raise InputError(
+            f'rotor momentum {k.tolist()} N·m·s and torque {T.tolist()} N·m must be finite'
+        )
     P = spacecraft.body_from_principal
     s = float(np.mean(spacecraft.principal_moments))
     w0, q = check_mean_motion(environment.mean_motion), environment.q
-    with np.errstate(over="ignore"):
+    with np.errstate(over='ignore'):
         kap = P.T @ k / (q * w0 * s)
         tau = P.T @ T / (q * w0 * w0 * s)
     if not (np.all(np.isfinite(kap)) and np.all(np.isfinite(tau))):
-        raise InputError(f"rotor momentum {k.tolist()} N·m·s or torque {T.tolist()} N·m is out of range: the "
-                         f"reduced κ = k/(q ω0 Ī) = {kap.tolist()}, τ = T/(q ω0² Ī) = {tau.tolist()} overflow")
+        raise InputError(
+            f'rotor momentum {k.tolist()} N·m·s or torque {T.tolist()} N·m is out of range: the '
+            f'reduced κ = k/(q ω0 Ī) = {kap.tolist()}, τ = T/(q ω0² Ī) = {tau.tolist()} overflow'
+        )
     if float(np.max(np.abs(kap))) > KAPPA_MAX:
-        raise InputError(f"rotor momentum {k.tolist()} N·m·s is out of range: |κ| = |k|/(q ω0 Ī) = "
-                         f"{float(np.linalg.norm(kap)):.3g} exceeds {KAPPA_MAX:g} (certificates not validated beyond)")
+        raise InputError(
+            f'rotor momentum {k.tolist()} N·m·s is out of range: |κ| = |k|/(q ω0 Ī) = '
+            f'{float(np.linalg.norm(kap)):.3g} exceeds {KAPPA_MAX:g} (certificates not validated beyond)'
+        )
     return kap, tau, s
 
 
-def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum: ArrayLike = (0.0, 0.0, 0.0),
-                   environment: EnvironmentLike | None = None, torque: ArrayLike | None = None,
-                   *, mean_motion: float | None = None, warm_from: GyrostatSolution | None = None) -> GyrostatSolution:
-    """Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
+def solve_gyrostat(
+    spacecraft: Spacecraft,
+    rotor_momentum: ArrayLike = (0.0, 0.0, 0.0),
+    environment: EnvironmentLike | None = None,
+    torque: ArrayLike | None = None,
+    *,
+    mean_motion: float | None = None,
+    warm_from: GyrostatSolution | None = None,
+) -> GyrostatSolution:
+    """
+    Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
     gravity gradient of ``environment`` (TidalEnvironment, CircularOrbit or ω0 in rad/s) and a
     constant body torque T (N·m): all real solutions of (*).
 
@@ -171,30 +215,55 @@ def solve_gyrostat(spacecraft: Spacecraft, rotor_momentum: ArrayLike = (0.0, 0.0
     A = spacecraft.principal_moments
     w0, q, h = env.mean_motion, env.q, env.h_eff
     # a certified neighbour's solutions, used if Â and h fit (reduced.WarmStart.fits)
-    warm = warm_from.report.warm_start if warm_from is not None and warm_from.report.certified else None
+    warm = (
+        warm_from.report.warm_start
+        if warm_from is not None and warm_from.report.certified
+        else None
+    )
     y, alpha, degenerate, report = solve_reduced(A / s, h, kap, tau, warm)
     n = len(y)
     # tidal-frame DCM (rows X' = Y × U, Y, U) in principal axes, then the frame DCM R = Qᵀ R'
     Rt = np.stack([cross(y, alpha), y, alpha], axis=1) if n else np.empty((0, 3, 3))
     R = env.tidal_frame.T @ Rt @ P.T if n else Rt
-    res = np.linalg.norm(env.equilibrium_residual(R, spacecraft.inertia, k, T), axis=-1) if n else np.empty(0)
+    res = (
+        np.linalg.norm(env.equilibrium_residual(R, spacecraft.inertia, k, T), axis=-1)
+        if n
+        else np.empty(0)
+    )
     scale = q * w0 * w0 * s
     ortho = np.abs(R @ np.swapaxes(R, 1, 2) - np.eye(3)).max(axis=(1, 2)) if n else np.empty(0)
-    eq = EquilibriumSet(math.nan, math.nan, math.nan, R, degenerate, np.maximum(res / scale, ortho), "body", "homotopy")
+    eq = EquilibriumSet(
+        math.nan,
+        math.nan,
+        math.nan,
+        R,
+        degenerate,
+        np.maximum(res / scale, ortho),
+        'body',
+        'homotopy',
+    )
     if report.certified:
-        msg = f"{n} isolated equilibria (all 24 complex solutions found and α-certified: complete)"
+        msg = f'{n} isolated equilibria (all 24 complex solutions found and α-certified: complete)'
     elif report.real_complete:
-        msg = (f"{n} isolated equilibria (large rotor: real solutions certified complete by the "
-               f"exclusion bound and Newton–Kantorovich; complex solutions not computed)")
+        msg = (
+            f'{n} isolated equilibria (large rotor: real solutions certified complete by the '
+            f'exclusion bound and Newton–Kantorovich; complex solutions not computed)'
+        )
     else:
         # neither certificate closed: what was found are equilibria, but not provably all of
         # them — a solver failure, never "no equilibrium" (the node makes it an ERROR); equal
         # moments: continua are not resolved, so the same holds
         if spacecraft.equal_moments():
-            msg = (f"{n} equilibria found; two principal moments are equal: continua are not resolved, "
-                   f"completeness NOT proved")
+            msg = (
+                f'{n} equilibria found; two principal moments are equal: continua are not resolved, '
+                f'completeness NOT proved'
+            )
         else:
-            msg = (f"solver incomplete: {n} equilibria found, completeness NOT proved ({report.distinct} distinct "
-                   f"complex solutions, {report.diverged} paths at infinity, {report.failed} paths failed)")
+            msg = (
+                f'solver incomplete: {n} equilibria found, completeness NOT proved ({report.distinct} distinct '
+                f'complex solutions, {report.diverged} paths at infinity, {report.failed} paths failed)'
+            )
         return GyrostatSolution(spacecraft, k, T, env, Status.INCOMPLETE, eq, res, report, msg)
-    return GyrostatSolution(spacecraft, k, T, env, Status.ISOLATED if n else Status.NONE, eq, res, report, msg)
+    return GyrostatSolution(
+        spacecraft, k, T, env, Status.ISOLATED if n else Status.NONE, eq, res, report, msg
+    )

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Path tracking of the gyrostat's parameter homotopy (the direct problem, not in the seeds).
+"""
+Path tracking of the gyrostat's parameter homotopy (the direct problem, not in the seeds).
 
 Parameter homotopy for (*) in principal axes.  Unknowns w = (y, z) ∈ C⁶ (z = α, the tidal
 axis).  Dimensionless system (Â = A/s, κ = k/(q ω0 s), τ = T/(q ω0² s)):
@@ -31,8 +32,8 @@ per path as |J⁻¹ r|, r = a few ulps of F's terms: it reaches ~1e-10 relative 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
@@ -44,7 +45,9 @@ from .system import _d, _jacobian, _Params, _residual, _residual_t, _term_size
 #: Generic start point (principal moments, h, torque as seed-000 (a, b, c)): 24 real roots.
 _START_MOMENTS = np.array([0.9137, 1.2461, 0.8402])
 _START_ABC = (0.1173, -0.0821, 0.0637)
-_GAMMAS = tuple(complex(math.cos(t), math.sin(t)) for t in (2.113, -1.271, 0.731, -2.437, 1.509, -0.389))
+_GAMMAS = tuple(
+    complex(math.cos(t), math.sin(t)) for t in (2.113, -1.271, 0.731, -2.437, 1.509, -0.389)
+)
 GENERIC_COUNT = 24
 
 
@@ -91,15 +94,23 @@ def _norm(v: np.ndarray) -> np.ndarray:
 
 @dataclass
 class _TrackResult:
-    w: np.ndarray        # (m, 6) endpoints (complex)
+    w: np.ndarray  # (m, 6) endpoints (complex)
     reached: np.ndarray  # (m,) bool: tracked to t = 1
     diverged: np.ndarray  # (m,) bool: left every bounded set (solution at infinity)
-    t: np.ndarray        # (m,) last accepted t
+    t: np.ndarray  # (m,) last accepted t
     steps: int
 
 
-def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 0.05,
-          dt_max: float = 0.2, dt_min: float = 1e-9, big: float = 1e7) -> _TrackResult:
+def _track(
+    seg: _Segment,
+    w0: np.ndarray,
+    *,
+    max_iter: int = 2000,
+    dt0: float = 0.05,
+    dt_max: float = 0.2,
+    dt_min: float = 1e-9,
+    big: float = 1e7,
+) -> _TrackResult:
     m = w0.shape[0]
     w = w0.astype(complex).copy()
     t = np.zeros(m)
@@ -139,7 +150,9 @@ def _track(seg: _Segment, w0: np.ndarray, *, max_iter: int = 2000, dt0: float = 
             try:
                 sol = np.linalg.solve(Jm, rhs)
             except np.linalg.LinAlgError:
-                sol = np.stack([np.linalg.lstsq(Jm[i], rhs[i], rcond=None)[0] for i in range(len(F))])
+                sol = np.stack(
+                    [np.linalg.lstsq(Jm[i], rhs[i], rcond=None)[0] for i in range(len(F))]
+                )
             delta = sol[..., 0]
             if n == 0:
                 floor = _norm(sol[..., 1]) / scale
@@ -179,6 +192,6 @@ def _start_system() -> tuple[tuple[Any, ...], np.ndarray]:
         dcm = solve_spectral(a, b, c)[0]
         assert len(dcm) == GENERIC_COUNT
         tau0 = _d(A0) * np.array([a, b, c])
-        _START_CACHE["P0"] = (A0, 1.0, np.zeros(3), tau0)
-        _START_CACHE["w0"] = np.concatenate([dcm[:, 1], dcm[:, 2]], axis=1)
-    return _START_CACHE["P0"], _START_CACHE["w0"]
+        _START_CACHE['P0'] = (A0, 1.0, np.zeros(3), tau0)
+        _START_CACHE['w0'] = np.concatenate([dcm[:, 1], dcm[:, 2]], axis=1)
+    return _START_CACHE['P0'], _START_CACHE['w0']

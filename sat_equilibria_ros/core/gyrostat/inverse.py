@@ -1,12 +1,14 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The inverse problem of seed 001: the rotor momentum that makes a given attitude an
-equilibrium, (2.4)–(2.9), (4.8), and the families (2.10), (2.11), (4.9), (4.10)."""
+"""
+The inverse problem of seed 001: the rotor momentum that makes a given attitude an
+equilibrium, (2.4)–(2.9), (4.8), and the families (2.10), (2.11), (4.9), (4.10).
+"""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
@@ -15,14 +17,15 @@ from numpy.typing import ArrayLike
 from ...errors import InputError
 from ..attitude import quaternions_xyzw
 from ..environment import TidalEnvironment
-from ..libration import MU_EARTH_MOON, libration_point
+from ..libration import libration_point, MU_EARTH_MOON
 from ..model import Spacecraft
 from .conditions import sufficient_conditions
 
 
 @dataclass(frozen=True)
 class InverseSolution:
-    """One equilibrium of the inverse problem (seed 001 (2.4)–(2.8)), principal axes.
+    """
+    One equilibrium of the inverse problem (seed 001 (2.4)–(2.8)), principal axes.
 
     ``alpha`` = the tidal axis in body axes (given), ``gamma`` = the rotation axis Y in body
     axes, ``k_reduced`` = k' of (2.7) (k'' of (4.8) at L4/L5) in kg·m² (the same units as A),
@@ -42,14 +45,25 @@ def lambda_squared(moments: ArrayLike, alpha: ArrayLike) -> float:
     """λ0² of (2.9) of seed 001: Σ_(123) (A2 − A3)² α2² α3² (= Σ A_s² α_s² − σ0²), ≥ 0."""
     A = np.asarray(moments, float)
     a = np.asarray(alpha, float)
-    return float(sum((A[(i + 1) % 3] - A[(i + 2) % 3]) ** 2 * a[(i + 1) % 3] ** 2 * a[(i + 2) % 3] ** 2
-                     for i in range(3)))
+    return float(
+        sum(
+            (A[(i + 1) % 3] - A[(i + 2) % 3]) ** 2 * a[(i + 1) % 3] ** 2 * a[(i + 2) % 3] ** 2
+            for i in range(3)
+        )
+    )
 
 
-def inverse_problem(moments: ArrayLike, alpha: ArrayLike, nu0: float, h: float = 1.0, *,
-                    gamma: ArrayLike | None = None,
-                    lambda_tol: float = 1e-12) -> list[InverseSolution]:
-    """Seed 001 (2.4)–(2.8) (and (4.8) with h = κ): the orientations with the unit body
+def inverse_problem(
+    moments: ArrayLike,
+    alpha: ArrayLike,
+    nu0: float,
+    h: float = 1.0,
+    *,
+    gamma: ArrayLike | None = None,
+    lambda_tol: float = 1e-12,
+) -> list[InverseSolution]:
+    """
+    Seed 001 (2.4)–(2.8) (and (4.8) with h = κ): the orientations with the unit body
     direction ``alpha`` (principal axes) along the tidal axis and the rotor moments k' that
     make them equilibria, for the multiplier ν0.
 
@@ -61,15 +75,15 @@ def inverse_problem(moments: ArrayLike, alpha: ArrayLike, nu0: float, h: float =
     A = np.asarray(moments, dtype=float).reshape(3)
     a = np.asarray(alpha, dtype=float).reshape(3)
     a = a / np.linalg.norm(a)
-    sigma = float(A @ (a * a))                                   # (2.4)
-    lam2 = lambda_squared(A, a)                                 # (2.5), (2.9)
+    sigma = float(A @ (a * a))  # (2.4)
+    lam2 = lambda_squared(A, a)  # (2.5), (2.9)
     scale = float(np.max(np.abs(A)))
     out = []
     if lam2 > (lambda_tol * scale) ** 2:
         lam0 = math.sqrt(lam2)
         for lam in (lam0, -lam0):
-            g = (sigma - A) * a / lam                           # (2.6)
-            k = 3.0 * lam * h * a + (nu0 - A) * g               # (2.7)
+            g = (sigma - A) * a / lam  # (2.6)
+            k = 3.0 * lam * h * a + (nu0 - A) * g  # (2.7)
             out.append(InverseSolution(a, g, k, sigma, lam, float(nu0), h))
         return out
     if gamma is None:
@@ -98,26 +112,34 @@ def family_2_10(moments: ArrayLike, theta: float, nu0: float) -> InverseSolution
 
 
 def family_2_11(moments: ArrayLike, theta: float, nu0: float, h: float = 1.0) -> InverseSolution:
-    """(2.11) of seed 001 (and (4.10) with h = κ): α = (0, cos ϑ, −sin ϑ), γ = (0, sin ϑ, cos ϑ),
+    """
+    (2.11) of seed 001 (and (4.10) with h = κ): α = (0, cos ϑ, −sin ϑ), γ = (0, sin ϑ, cos ϑ),
 
         k2' = [ν0 − A2 − 3(A2 − A3) h cos²ϑ] sin ϑ,   k3' = [ν0 − A3 − 3(A3 − A2) h sin²ϑ] cos ϑ.
 
     The transcription prints "+3(A2 − A3)" and "+3(A3 − A2)": with those signs (*) fails
     (``test_family_2_11_printed_signs_fail``); (2.7) with λ0 = −Σ A α γ = −(A2 − A3) sin ϑ cos ϑ
-    gives the minus signs, i.e. k_i' = [ν0 − A_i − 3h(A_i − A_j) α_i²] γ_i."""
+    gives the minus signs, i.e. k_i' = [ν0 − A_i − 3h(A_i − A_j) α_i²] γ_i.
+    """
     A = np.asarray(moments, float)
     s, c = math.sin(theta), math.cos(theta)
     a = np.array([0.0, c, -s])
     g = np.array([0.0, s, c])
-    k = np.array([0.0, (nu0 - A[1] - 3.0 * (A[1] - A[2]) * h * c * c) * s,
-                  (nu0 - A[2] - 3.0 * (A[2] - A[1]) * h * s * s) * c])
+    k = np.array(
+        [
+            0.0,
+            (nu0 - A[1] - 3.0 * (A[1] - A[2]) * h * c * c) * s,
+            (nu0 - A[2] - 3.0 * (A[2] - A[1]) * h * s * s) * c,
+        ]
+    )
     sigma = float(A @ (a * a))
     lam = -float(np.sum(A * a * g))
     return InverseSolution(a, g, k, sigma, lam, float(nu0), h)
 
 
-def reduced_residual(moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, k_reduced: ArrayLike,
-                     h: float) -> np.ndarray:
+def reduced_residual(
+    moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, k_reduced: ArrayLike, h: float
+) -> np.ndarray:
     """(*) in reduced units, principal axes: y × Jy − 3h α × Jα + y × k' (zero at equilibrium)."""
     A = np.asarray(moments, float)
     a, g, k = (np.asarray(v, float) for v in (alpha, gamma, k_reduced))
@@ -135,11 +157,19 @@ def _spacecraft(inertia: Spacecraft | ArrayLike) -> Spacecraft:
     return Spacecraft(J)
 
 
-def libration_inverse(inertia: Spacecraft | ArrayLike, direction: ArrayLike, nu0: float, *, point: str = "L1",
-                      mass_ratio: float = MU_EARTH_MOON,
-                      mean_motion: float | None = None, gamma: ArrayLike | None = None,
-                      circular: bool = False) -> dict[str, Any]:
-    """The inverse problem of seed 001 as a JSON-friendly dict (the CLI ``libration`` command).
+def libration_inverse(
+    inertia: Spacecraft | ArrayLike,
+    direction: ArrayLike,
+    nu0: float,
+    *,
+    point: str = 'L1',
+    mass_ratio: float = MU_EARTH_MOON,
+    mean_motion: float | None = None,
+    gamma: ArrayLike | None = None,
+    circular: bool = False,
+) -> dict[str, Any]:
+    """
+    The inverse problem of seed 001 as a JSON-friendly dict (the CLI ``libration`` command).
 
     ``inertia``: principal moments (3,), tensor entries (6,: ixx iyy izz ixy ixz iyz) or 3x3,
     kg·m²; ``direction``: the body direction (body axes) to put along the x axis (L1–L3:
@@ -151,30 +181,56 @@ def libration_inverse(inertia: Spacecraft | ArrayLike, direction: ArrayLike, nu0
     sc = _spacecraft(inertia)
     from ..environment import check_mean_motion
     from ..libration import MEAN_MOTION_EARTH_MOON
+
     w0 = check_mean_motion(mean_motion if mean_motion is not None else MEAN_MOTION_EARTH_MOON)
     if not math.isfinite(nu0) or abs(nu0) > 1e6 * float(np.max(sc.principal_moments)):
-        raise InputError(f"ν0 = {nu0!r} kg·m² is out of range (at most 1e6 × the largest moment)")
-    env = TidalEnvironment.circular(w0) if circular else TidalEnvironment.libration(point, mass_ratio, w0)
+        raise InputError(f'ν0 = {nu0!r} kg·m² is out of range (at most 1e6 × the largest moment)')
+    env = (
+        TidalEnvironment.circular(w0)
+        if circular
+        else TidalEnvironment.libration(point, mass_ratio, w0)
+    )
     P = sc.body_from_principal
     A = sc.principal_moments
     alpha = P.T @ np.asarray(direction, float)
-    sols = inverse_problem(A, alpha, nu0, env.h_eff, gamma=None if gamma is None else P.T @ np.asarray(gamma, float))
+    sols = inverse_problem(
+        A, alpha, nu0, env.h_eff, gamma=None if gamma is None else P.T @ np.asarray(gamma, float)
+    )
     items = []
     for s in sols:
-        Rt = np.array([np.cross(s.gamma, s.alpha), s.gamma, s.alpha])   # tidal frame, principal axes
-        R = env.tidal_frame.T @ Rt @ P.T                                   # frame DCM, body axes
-        k = env.q * w0 * (P @ s.k_reduced)                                 # N·m·s
+        Rt = np.array(
+            [np.cross(s.gamma, s.alpha), s.gamma, s.alpha]
+        )  # tidal frame, principal axes
+        R = env.tidal_frame.T @ Rt @ P.T  # frame DCM, body axes
+        k = env.q * w0 * (P @ s.k_reduced)  # N·m·s
         if not np.all(np.isfinite(k)):
-            raise InputError(f"the rotor momentum for ν0 = {nu0!r} overflows: out of range")
+            raise InputError(f'the rotor momentum for ν0 = {nu0!r} overflows: out of range')
         res = np.linalg.norm(env.equilibrium_residual(R, sc.inertia, k))
         cond = sufficient_conditions(A, s.alpha, s.gamma, s.k_reduced, env.h_eff)
-        items.append({"lambda0": s.lam, "sigma0": s.sigma, "nu0": s.nu, "dcm": R.tolist(),
-                      "quaternion_xyzw": quaternions_xyzw(R[None])[0].tolist(),
-                      "gamma_principal": s.gamma.tolist(), "alpha_principal": s.alpha.tolist(),
-                      "k_reduced": s.k_reduced.tolist(), "rotor_momentum_nms": k.tolist(),
-                      "torque_residual_nm": float(res), "sufficient_conditions": cond.to_dict()})
-    info = {"circular": True} if circular else libration_point(point, mass_ratio).to_dict()
-    return {"point": None if circular else point, "mass_ratio": None if circular else mass_ratio,
-            "mean_motion": w0, "q": env.q, "h_eff": env.h_eff, "point_data": info,
-            "principal_moments": A.tolist(), "lambda0_zero": len(sols) > 0 and sols[0].lam == 0.0,
-            "solutions": items}
+        items.append(
+            {
+                'lambda0': s.lam,
+                'sigma0': s.sigma,
+                'nu0': s.nu,
+                'dcm': R.tolist(),
+                'quaternion_xyzw': quaternions_xyzw(R[None])[0].tolist(),
+                'gamma_principal': s.gamma.tolist(),
+                'alpha_principal': s.alpha.tolist(),
+                'k_reduced': s.k_reduced.tolist(),
+                'rotor_momentum_nms': k.tolist(),
+                'torque_residual_nm': float(res),
+                'sufficient_conditions': cond.to_dict(),
+            }
+        )
+    info = {'circular': True} if circular else libration_point(point, mass_ratio).to_dict()
+    return {
+        'point': None if circular else point,
+        'mass_ratio': None if circular else mass_ratio,
+        'mean_motion': w0,
+        'q': env.q,
+        'h_eff': env.h_eff,
+        'point_data': info,
+        'principal_moments': A.tolist(),
+        'lambda0_zero': len(sols) > 0 and sols[0].lam == 0.0,
+        'solutions': items,
+    }

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The reduced direct problem of the gyrostat: every real (y, α) of (*) in principal axes.
+"""
+The reduced direct problem of the gyrostat: every real (y, α) of (*) in principal axes.
 
 ``_solve_reduced`` runs the homotopy (``tracker.py`` from the signed permutation frames of
 the target's own moments, or ``homotopy.py``'s general arc for a singular start), pools the
@@ -12,25 +13,33 @@ solutions.  ``direct.solve_reduced`` is its public face (the system (*) is docum
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .certificates import ALPHA0, ALPHA_REAL, ASYMPTOTIC_KAPPA, _alpha, _fro, _real_certificate, _refine
-from .homotopy import _GAMMAS, GENERIC_COUNT, _Segment, _start_system, _track
-from .system import _LD, _jacobian, _params_at, _params_ld, _rep
+from .certificates import (
+    _alpha,
+    _fro,
+    _real_certificate,
+    _refine,
+    ALPHA0,
+    ALPHA_REAL,
+    ASYMPTOTIC_KAPPA,
+)
+from .homotopy import _GAMMAS, _Segment, _start_system, _track, GENERIC_COUNT
+from .system import _jacobian, _LD, _params_at, _params_ld, _rep
 from .tracker import (
-    GAMMAS,
-    LinearFamily,
-    TrackResult,
     constant_vector,
+    GAMMAS,
     hessian_matrix,
+    LinearFamily,
     permutation_start,
     rotor_matrix,
     track,
+    TrackResult,
 )
 
 #: |Im w| below which a homotopy endpoint is real (after Newton polishing).
@@ -46,7 +55,8 @@ KAPPA_MAX = 1.0e12
 
 @dataclass(frozen=True)
 class HomotopyReport:
-    """How the paths ended (``gamma_index``: the attempt that closed — with a warm start,
+    """
+    How the paths ended (``gamma_index``: the attempt that closed — with a warm start,
     0 is the warm run and k ≥ 1 the cold run with γ_(k−1)): ``finite`` = distinct finite
     endpoints pooled over the γ tried,
     ``diverged`` went to infinity in the last run (a non-generic target), ``failed`` neither
@@ -59,7 +69,8 @@ class HomotopyReport:
     iterations in all runs.  ``real_complete`` = the returned real equilibria are provably
     all of them (implied by ``certified``; for |κ| ≥ ASYMPTOTIC_KAPPA proved directly by the
     exclusion + Kantorovich certificate, ``method = "asymptotic"``, without the complex
-    solutions: then ``certified`` is False and the counts refer to the real solutions)."""
+    solutions: then ``certified`` is False and the counts refer to the real solutions).
+    """
 
     finite: int
     diverged: int
@@ -72,7 +83,7 @@ class HomotopyReport:
     alpha_max: float = math.nan
     real_certified: int = 0
     real_complete: bool = False
-    method: str = "homotopy"
+    method: str = 'homotopy'
     #: when ``certified``: the 24 complex solutions, the start of a warm continuation to a
     #: neighbouring rotor momentum or torque (``solve_gyrostat(..., warm_from=...)``)
     warm_start: WarmStart | None = field(default=None, repr=False, compare=False)
@@ -88,25 +99,32 @@ class WarmStart:
     tau: np.ndarray
     solutions: np.ndarray
 
-    def __post_init__(self) -> None:   # own read-only copies: a caller's buffer may be reused
-        for name in ("moments", "kappa", "tau", "solutions"):
-            a = np.array(getattr(self, name), dtype=complex if name == "solutions" else float)
+    def __post_init__(self) -> None:  # own read-only copies: a caller's buffer may be reused
+        for name in ('moments', 'kappa', 'tau', 'solutions'):
+            a = np.array(getattr(self, name), dtype=complex if name == 'solutions' else float)
             a.setflags(write=False)
             object.__setattr__(self, name, a)
 
     def fits(self, moments: ArrayLike, h: float) -> bool:
-        """Same spacecraft and environment (the family of the continuation), and a usable set:
-        24 finite solutions in 12 mirror pairs?"""
-        return bool(np.array_equal(self.moments, moments) and self.h == h and self.solutions.shape == (24, 6)
-                    and np.isfinite(self.solutions).all() and len(self.half) == 12)
+        """
+        Same spacecraft and environment (the family of the continuation), and a usable set:
+        24 finite solutions in 12 mirror pairs?
+        """
+        return bool(
+            np.array_equal(self.moments, moments)
+            and self.h == h
+            and self.solutions.shape == (24, 6)
+            and np.isfinite(self.solutions).all()
+            and len(self.half) == 12
+        )
 
     @property
     def half(self) -> np.ndarray:
         """One of each mirror pair (``_half``), computed once."""
-        cached = self.__dict__.get("_half")
+        cached = self.__dict__.get('_half')
         if cached is None:
             cached = _half(self.solutions)
-            object.__setattr__(self, "_half", cached)
+            object.__setattr__(self, '_half', cached)
         return cached
 
 
@@ -134,16 +152,25 @@ _D = np.array([1.0, 1.0, 1.0, 1.0, 1.0, -1.0])
 
 
 def _mirrored(res: TrackResult) -> TrackResult:
-    """The tracked paths and their mirrors (y, −z): Df(y, −z) = D Df(y, z) P, so the
-    inverse is P Df⁻¹ D."""
-    return TrackResult(np.concatenate([res.w, res.w * _P]), np.concatenate([res.Jinv, res.Jinv * np.outer(_P, _D)]),
-                       np.concatenate([res.reached, res.reached]), np.concatenate([res.diverged, res.diverged]),
-                       np.concatenate([res.t, res.t]), res.steps)
+    """
+    The tracked paths and their mirrors (y, −z): Df(y, −z) = D Df(y, z) P, so the
+    inverse is P Df⁻¹ D.
+    """
+    return TrackResult(
+        np.concatenate([res.w, res.w * _P]),
+        np.concatenate([res.Jinv, res.Jinv * np.outer(_P, _D)]),
+        np.concatenate([res.reached, res.reached]),
+        np.concatenate([res.diverged, res.diverged]),
+        np.concatenate([res.t, res.t]),
+        res.steps,
+    )
 
 
 def _half(x: np.ndarray) -> np.ndarray:
-    """One of each mirror pair (y, ±z) of a certified solution set (24, 6) (fewer than 12
-    rows if the set is not made of mirror pairs: then it is no warm start)."""
+    """
+    One of each mirror pair (y, ±z) of a certified solution set (24, 6) (fewer than 12
+    rows if the set is not made of mirror pairs: then it is no warm start).
+    """
     x = np.asarray(x, dtype=complex)
     d = np.abs(x[:, None] - (x * _P)[None]).max(axis=2)
     mirror = np.where(np.isfinite(d), d, np.inf).argmin(axis=1)
@@ -152,14 +179,23 @@ def _half(x: np.ndarray) -> np.ndarray:
     return result
 
 
-def _solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLike, warm: WarmStart | None = None, *,
-                   reference: bool = False) -> ReducedSolution:
-    """``solve_reduced``; ``warm``: continue first from the certified complex solutions of a
+def _solve_reduced(
+    moments: ArrayLike,
+    h: float,
+    kappa: ArrayLike,
+    tau: ArrayLike,
+    warm: WarmStart | None = None,
+    *,
+    reference: bool = False,
+) -> ReducedSolution:
+    """
+    ``solve_reduced``; ``warm``: continue first from the certified complex solutions of a
     neighbouring (κ0, τ0) with the same moments and h (ignored if they differ or are not 24
     finite solutions in mirror pairs, for a singular start and with ``reference``).
     ``reference``: the previous implementation's paths (``homotopy.py``: a fixed generic
     start, the general arc, RK4, per-path steps) for every target, with the same
-    certificate — the independent second method of the tests and the benchmark's baseline."""
+    certificate — the independent second method of the tests and the benchmark's baseline.
+    """
     A1 = np.asarray(moments, dtype=float).reshape(3)
     kap = np.asarray(kappa, dtype=float).reshape(3)
     tau = np.asarray(tau, dtype=float).reshape(3)
@@ -179,10 +215,17 @@ def _solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLik
         if warm is not None and warm.fits(A1, h):
             n_warm = 1
             x0 = warm.half
-            attempts.append(lambda g: _mirrored(track(LinearFamily.segment(G, warm.kappa, warm.tau, kap, tau, g), x0)))
-        w_half = permutation_start()[::2]        # z = +e_j; the z → −z mirrors follow
-        attempts += [lambda g: _mirrored(track(LinearFamily.segment(G, np.zeros(3), np.zeros(3), kap, tau, g),
-                                               w_half))] * len(GAMMAS)
+            attempts.append(
+                lambda g: _mirrored(
+                    track(LinearFamily.segment(G, warm.kappa, warm.tau, kap, tau, g), x0)
+                )
+            )
+        w_half = permutation_start()[::2]  # z = +e_j; the z → −z mirrors follow
+        attempts += [
+            lambda g: _mirrored(
+                track(LinearFamily.segment(G, np.zeros(3), np.zeros(3), kap, tau, g), w_half)
+            )
+        ] * len(GAMMAS)
         gammas = [GAMMAS[0]] * n_warm + list(GAMMAS)
     else:
         P0, w0 = _start_system()
@@ -211,33 +254,47 @@ def _solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLik
             cert = ar < ALPHA0
             keep = _distinct(xr, relative=True)
             # two certified endpoints of this run at one zero: a path jumped
-            n_good = int(cert[keep].sum()) if cert.all() else len(_distinct(xr[cert], relative=True))
+            n_good = (
+                int(cert[keep].sum()) if cert.all() else len(_distinct(xr[cert], relative=True))
+            )
             jumped = int(cert.sum()) - n_good
             if len(pooled):
                 xr = np.concatenate([pooled, xr])
                 ar, br, gr = (np.concatenate(v) for v in ((alpha, ar), (beta, br), (gam, gr)))
                 jr = np.concatenate([Jinv, jr])
-                order = np.argsort(ar, kind="stable")   # of two close points keep the better certified
+                order = np.argsort(
+                    ar, kind='stable'
+                )  # of two close points keep the better certified
                 xr, ar, br, gr, jr = xr[order], ar[order], br[order], gr[order], jr[order]
                 keep = _distinct(xr, relative=True)
             pooled, alpha, beta, gam, Jinv = xr[keep], ar[keep], br[keep], gr[keep], jr[keep]
         # done: 24 α-certified endpoints pooled, or a complete cold run (no failed path, no
         # jump: a non-generic target's solutions at infinity are then all that is missing);
         # a warm run that does not bring 24 certified points goes on to the cold runs
-        if int(np.sum(alpha < ALPHA0)) >= GENERIC_COUNT or (gi >= n_warm and failed == 0 and jumped == 0):
+        if int(np.sum(alpha < ALPHA0)) >= GENERIC_COUNT or (
+            gi >= n_warm and failed == 0 and jumped == 0
+        ):
             break
     # the certificate needs only the α-certified points: 24 of them, pairwise apart, are every
     # isolated solution (an uncertified extra endpoint is a poor copy of one of them or junk)
     if int(np.sum(alpha < ALPHA0)) >= GENERIC_COUNT and len(pooled) > GENERIC_COUNT:
         good = alpha < ALPHA0
-        pooled, alpha, beta, gam, Jinv = pooled[good], alpha[good], beta[good], gam[good], Jinv[good]
+        pooled, alpha, beta, gam, Jinv = (
+            pooled[good],
+            alpha[good],
+            beta[good],
+            gam[good],
+            Jinv[good],
+        )
     x = pooled
     w = x.astype(complex)
     # certificate: α-theory at every distinct endpoint (see certificates.py); the points the
     # Frobenius bounds leave undecided are redone with the exact spectral norms
     conj = np.linalg.norm(w - w.conj(), axis=1) if len(w) else np.empty(0)
 
-    def decided(alpha: np.ndarray, beta: np.ndarray, gam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def decided(
+        alpha: np.ndarray, beta: np.ndarray, gam: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         is_real = (alpha < ALPHA_REAL) & (conj < 1.0 / (20.0 * gam))
         not_real = (alpha < ALPHA0) & (conj > 4.0 * beta)
         return is_real, not_real
@@ -249,33 +306,58 @@ def _solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLik
         is_real, not_real = decided(alpha, beta, gam)
     ok = alpha < ALPHA0
     sep = np.linalg.norm(w[:, None, :] - w[None, :, :], axis=2) if len(w) else np.empty((0, 0))
-    sep_ok = bool(np.all((sep > 2.0 * (beta[:, None] + beta[None, :])) | np.eye(len(w), dtype=bool)))
+    sep_ok = bool(
+        np.all((sep > 2.0 * (beta[:, None] + beta[None, :])) | np.eye(len(w), dtype=bool))
+    )
     n_cert = int(ok.sum())
-    certified = bool(len(w) == GENERIC_COUNT and n_cert == GENERIC_COUNT and sep_ok and np.all(is_real | not_real))
+    certified = bool(
+        len(w) == GENERIC_COUNT
+        and n_cert == GENERIC_COUNT
+        and sep_ok
+        and np.all(is_real | not_real)
+    )
     if not certified and np.linalg.norm(kap) > 0:
         # the homotopy did not close: the real certificate may still prove the real set
         out = _solve_asymptotic(A1, h, kap, tau)
         if out is not None:
             return out
     warm_next = WarmStart(A1, h, kap, tau, w) if certified else None
-    report = HomotopyReport(len(w), diverged, failed, len(w), certified, gi, steps, n_cert,
-                            float(alpha.max()) if len(w) else math.nan, int(is_real.sum()), certified, "homotopy",
-                            warm_next)
+    report = HomotopyReport(
+        len(w),
+        diverged,
+        failed,
+        len(w),
+        certified,
+        gi,
+        steps,
+        n_cert,
+        float(alpha.max()) if len(w) else math.nan,
+        int(is_real.sum()),
+        certified,
+        'homotopy',
+        warm_next,
+    )
     # real solutions: polish in real arithmetic, merge coincident ones
-    real = np.abs(w.imag).max(axis=1) <= REAL_TOL * (1.0 + np.abs(w).max(axis=1)) if len(w) else np.zeros(0, bool)
+    real = (
+        np.abs(w.imag).max(axis=1) <= REAL_TOL * (1.0 + np.abs(w).max(axis=1))
+        if len(w)
+        else np.zeros(0, bool)
+    )
     real = (real | is_real) & ~not_real
     if not real.any():
         return ReducedSolution(np.empty((0, 3)), np.empty((0, 3)), np.empty(0, bool), report)
     # smallest singular value: 1/‖Df⁻¹‖_F bounds it from below; the exact SVD where that is small
     sv = 1.0 / _fro(Jinv[real])
-    near = ~(sv > SINGULAR_TOL * 1e3)       # small, or NaN (no inverse): the exact SVD decides
+    near = ~(sv > SINGULAR_TOL * 1e3)  # small, or NaN (no inverse): the exact SVD decides
     if near.any():
-        sv[near] = np.linalg.svd(_jacobian(w[real][near], _rep(Pt, int(near.sum()))), compute_uv=False)[:, -1]
+        sv[near] = np.linalg.svd(
+            _jacobian(w[real][near], _rep(Pt, int(near.sum()))), compute_uv=False
+        )[:, -1]
     X = _polish_real(w[real].real, A1, h, kap, tau, lstsq=near)
     kept: list[int] = []
     deg: list[bool] = []
     close = np.abs(X[:, None] - X[None]).max(axis=2) <= MERGE_TOL
-    if close.sum() == len(X):    # only the diagonal: nothing to merge
+    if close.sum() == len(X):  # only the diagonal: nothing to merge
         return ReducedSolution(X[:, :3], X[:, 3:], sv <= SINGULAR_TOL, report)
     for i in range(len(X)):
         dup = [j for j in kept if close[i, j]]
@@ -288,9 +370,13 @@ def _solve_reduced(moments: ArrayLike, h: float, kappa: ArrayLike, tau: ArrayLik
     return ReducedSolution(yz[:, :3], yz[:, 3:], np.array(deg, bool), report)
 
 
-def _solve_asymptotic(A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray) -> ReducedSolution | None:
-    """Large |κ|: the real equilibria and their completeness proof (``_real_certificate``),
-    or None if the certificate does not close (then the homotopy is used)."""
+def _solve_asymptotic(
+    A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray
+) -> ReducedSolution | None:
+    """
+    Large |κ|: the real equilibria and their completeness proof (``_real_certificate``),
+    or None if the certificate does not close (then the homotopy is used).
+    """
     x, ok = _real_certificate(A, h, kap, tau)
     if not ok or x is None:  # (x is None only when not ok)
         return None
@@ -304,17 +390,31 @@ def _solve_asymptotic(A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray)
         z = z / np.linalg.norm(z, axis=1, keepdims=True)
     else:
         alpha, y, z = np.empty(0), np.empty((0, 3)), np.empty((0, 3))
-    report = HomotopyReport(m, 0, 0, m, False, -1, 0, int(np.sum(alpha < ALPHA0)),
-                            float(alpha.max()) if m else math.nan, m, True, "asymptotic")
+    report = HomotopyReport(
+        m,
+        0,
+        0,
+        m,
+        False,
+        -1,
+        0,
+        int(np.sum(alpha < ALPHA0)),
+        float(alpha.max()) if m else math.nan,
+        m,
+        True,
+        'asymptotic',
+    )
     return ReducedSolution(y, z, np.zeros(m, bool), report)
 
 
 def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
-    """Indices of the first of each group of points closer than MERGE_TOL (max-abs; times
-    1 + |w| if ``relative``: the complex endpoints grow like |κ|)."""
+    """
+    Indices of the first of each group of points closer than MERGE_TOL (max-abs; times
+    1 + |w| if ``relative``: the complex endpoints grow like |κ|).
+    """
     if not len(w):
         return []
-    w = np.asarray(w).astype(complex)    # a tolerance of 1e-6: double precision is plenty
+    w = np.asarray(w).astype(complex)  # a tolerance of 1e-6: double precision is plenty
     mag = np.abs(w).max(axis=1)
     tol = MERGE_TOL * (1.0 + mag) if relative else np.full(len(w), MERGE_TOL)
     close = np.abs(w[:, None] - w[None]).max(axis=2) <= tol[:, None]
@@ -328,16 +428,28 @@ def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
     return keep
 
 
-def _polish_real(X: np.ndarray, A: ArrayLike, h: float, kap: ArrayLike, tau: ArrayLike,
-                 lstsq: ArrayLike | None = None) -> np.ndarray:
-    """The real equilibria from the real parts of refined endpoints X (n, 6): rows flagged
+def _polish_real(
+    X: np.ndarray,
+    A: ArrayLike,
+    h: float,
+    kap: ArrayLike,
+    tau: ArrayLike,
+    lstsq: ArrayLike | None = None,
+) -> np.ndarray:
+    """
+    The real equilibria from the real parts of refined endpoints X (n, 6): rows flagged
     ``lstsq`` (a near-singular Jacobian: a fold) get real least-squares Newton steps; the
     others are already accurate to ~cond·eps_ld (refined in long double, more than a
-    double-precision Newton step could give).  Then y, z re-orthonormalized."""
+    double-precision Newton step could give).  Then y, z re-orthonormalized.
+    """
     x = np.array(X, dtype=float)
     ls = np.zeros(len(x), bool) if lstsq is None else np.asarray(lstsq, bool)
     if ls.any():
-        G, L, c = hessian_matrix(A, h), rotor_matrix(kap), constant_vector(np.asarray(tau, dtype=float))
+        G, L, c = (
+            hessian_matrix(A, h),
+            rotor_matrix(kap),
+            constant_vector(np.asarray(tau, dtype=float)),
+        )
         for i in np.flatnonzero(ls):
             for _ in range(4):
                 Jm = L + (x[i] @ G).reshape(6, 6)

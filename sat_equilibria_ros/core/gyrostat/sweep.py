@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Batch and sweep API of the gyrostat's direct problem: many rotor momenta (and torques) for
+"""
+Batch and sweep API of the gyrostat's direct problem: many rotor momenta (and torques) for
 one spacecraft and environment, each point continued from its neighbour.
 
 ``solve_gyrostat_many`` solves the points in the order given, starting each from the
@@ -23,25 +24,27 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..environment import EnvironmentLike, TidalEnvironment, as_environment
+from ..environment import as_environment, EnvironmentLike, TidalEnvironment
 from ..model import Spacecraft
 from .direct import GyrostatSolution, solve_gyrostat
 
 
 @dataclass(frozen=True, eq=False)
 class GyrostatSweep:
-    """Per point i: ``count[i]`` equilibria, ``certified[i]`` (all 24 complex solutions
+    """
+    Per point i: ``count[i]`` equilibria, ``certified[i]`` (all 24 complex solutions
     α-certified), ``complete[i]`` (the real set proved complete: certified, or the large-|κ|
     certificate), ``status[i]`` (Status value), ``steps[i]`` predictor–corrector steps
-    (0: the large-|κ| certificate); ``solutions`` the full answers if kept."""
+    (0: the large-|κ| certificate); ``solutions`` the full answers if kept.
+    """
 
-    rotor_momentum: np.ndarray   # (N, 3) N·m·s, body axes
-    torque: np.ndarray           # (N, 3) N·m, body axes
-    count: np.ndarray            # (N,) int
-    certified: np.ndarray        # (N,) bool
-    complete: np.ndarray         # (N,) bool
-    status: np.ndarray           # (N,) str
-    steps: np.ndarray            # (N,) int
+    rotor_momentum: np.ndarray  # (N, 3) N·m·s, body axes
+    torque: np.ndarray  # (N, 3) N·m, body axes
+    count: np.ndarray  # (N,) int
+    certified: np.ndarray  # (N,) bool
+    complete: np.ndarray  # (N,) bool
+    status: np.ndarray  # (N,) str
+    steps: np.ndarray  # (N,) int
     environment: TidalEnvironment
     solutions: list[GyrostatSolution] | None = None
 
@@ -49,20 +52,35 @@ class GyrostatSweep:
         return len(self.count)
 
 
-def solve_gyrostat_many(spacecraft: Spacecraft, rotor_momenta: ArrayLike, environment: EnvironmentLike | None = None,
-                        torques: ArrayLike | None = None, *,
-                        mean_motion: float | None = None, warm: bool = True, keep_solutions: bool = False,
-                        progress: Callable[[int, int], None] | None = None) -> GyrostatSweep:
-    """Every equilibrium at each of N rotor momenta (N, 3) (and torques: (3,) for all or
+def solve_gyrostat_many(
+    spacecraft: Spacecraft,
+    rotor_momenta: ArrayLike,
+    environment: EnvironmentLike | None = None,
+    torques: ArrayLike | None = None,
+    *,
+    mean_motion: float | None = None,
+    warm: bool = True,
+    keep_solutions: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> GyrostatSweep:
+    """
+    Every equilibrium at each of N rotor momenta (N, 3) (and torques: (3,) for all or
     (N, 3)), continuing from neighbour to neighbour in the order given (``warm=False``:
     every point from zero rotor momentum, the reference).  ``InputError`` for an invalid
-    point, as ``solve_gyrostat``; a point that certifies nothing has status "incomplete"."""
+    point, as ``solve_gyrostat``; a point that certifies nothing has status "incomplete".
+    """
     env = as_environment(environment if environment is not None else mean_motion)
     K = np.atleast_2d(np.asarray(rotor_momenta, dtype=float))
     if K.shape[1:] != (3,):
-        raise ValueError(f"rotor momenta must be (N, 3) N·m·s, got shape {np.shape(rotor_momenta)}")
+        raise ValueError(
+            f'rotor momenta must be (N, 3) N·m·s, got shape {np.shape(rotor_momenta)}'
+        )
     n = len(K)
-    T = np.zeros((n, 3)) if torques is None else np.broadcast_to(np.asarray(torques, dtype=float), (n, 3)).copy()
+    T = (
+        np.zeros((n, 3))
+        if torques is None
+        else np.broadcast_to(np.asarray(torques, dtype=float), (n, 3)).copy()
+    )
     count = np.zeros(n, int)
     certified = np.zeros(n, bool)
     complete = np.zeros(n, bool)
@@ -72,12 +90,25 @@ def solve_gyrostat_many(spacecraft: Spacecraft, rotor_momenta: ArrayLike, enviro
     prev: GyrostatSolution | None = None
     for i in range(n):
         sol = solve_gyrostat(spacecraft, K[i], env, T[i], warm_from=prev if warm else None)
-        count[i], certified[i], complete[i] = sol.count, sol.report.certified, sol.report.real_complete
+        count[i], certified[i], complete[i] = (
+            sol.count,
+            sol.report.certified,
+            sol.report.real_complete,
+        )
         status[i], steps[i] = sol.status.value, sol.report.steps
         prev = sol if sol.report.certified and sol.report.warm_start is not None else None
         if keep_solutions:
             kept.append(sol)
         if progress is not None:
             progress(i + 1, n)
-    return GyrostatSweep(K, T, count, certified, complete, status.astype(str), steps, env,
-                         kept if keep_solutions else None)
+    return GyrostatSweep(
+        K,
+        T,
+        count,
+        certified,
+        complete,
+        status.astype(str),
+        steps,
+        env,
+        kept if keep_solutions else None,
+    )

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The reduced equilibrium system (*) of a gyrostat in principal axes, and its derivatives.
+"""
+The reduced equilibrium system (*) of a gyrostat in principal axes, and its derivatives.
 
 Unknowns w = (y, z) ∈ C⁶ (y the frame's rotation axis Y, z = α the tidal axis, both in
 principal body axes); dimensionless parameters Â = A/s, κ = k/(q ω0 s), τ = T/(q ω0² s):
@@ -55,8 +56,13 @@ def _residual_t(w: np.ndarray, dP: _Params) -> np.ndarray:
     """∂F/∂t at fixed w (the constraints do not depend on t)."""
     y, z = w[:, :3], w[:, 3:]
     Ft = np.zeros(w.shape, dtype=complex)
-    Ft[:, :3] = (dP.d * y[:, _J] * y[:, _K] - dP.e * z[:, _J] * z[:, _K]
-                 + y[:, _J] * dP.kap[:, _K] - y[:, _K] * dP.kap[:, _J] - dP.tau)
+    Ft[:, :3] = (
+        dP.d * y[:, _J] * y[:, _K]
+        - dP.e * z[:, _J] * z[:, _K]
+        + y[:, _J] * dP.kap[:, _K]
+        - y[:, _K] * dP.kap[:, _J]
+        - dP.tau
+    )
     return Ft
 
 
@@ -66,8 +72,13 @@ def _term_size(w: np.ndarray, P: _Params) -> np.ndarray:
     yJ, yK = y[:, _J], y[:, _K]
     ak = np.abs(P.kap)
     S = np.empty(w.shape)
-    S[:, :3] = (np.abs(P.d) * (yJ * yK) + np.abs(P.e) * (z[:, _J] * z[:, _K])
-                + yJ * ak[:, _K] + yK * ak[:, _J] + np.abs(P.tau))
+    S[:, :3] = (
+        np.abs(P.d) * (yJ * yK)
+        + np.abs(P.e) * (z[:, _J] * z[:, _K])
+        + yJ * ak[:, _K]
+        + yK * ak[:, _J]
+        + np.abs(P.tau)
+    )
     S[:, 3] = np.sum(y * y, axis=1) + 1.0
     S[:, 4] = np.sum(z * z, axis=1) + 1.0
     S[:, 5] = np.sum(y * z, axis=1)
@@ -99,8 +110,12 @@ def _params_ld(A: ArrayLike, h: float, kap: ArrayLike, tau: ArrayLike) -> _Param
     A = np.asarray(A, dtype=np.longdouble)[None, :]
     d = _d(A)
     e = 3 * np.longdouble(h) * d
-    return _Params(d.astype(_LD), e.astype(_LD), np.asarray(kap, dtype=np.longdouble)[None, :].astype(_LD),
-                   np.asarray(tau, dtype=np.longdouble)[None, :].astype(_LD))
+    return _Params(
+        d.astype(_LD),
+        e.astype(_LD),
+        np.asarray(kap, dtype=np.longdouble)[None, :].astype(_LD),
+        np.asarray(tau, dtype=np.longdouble)[None, :].astype(_LD),
+    )
 
 
 def _hessian_rows(P: _Params) -> np.ndarray:

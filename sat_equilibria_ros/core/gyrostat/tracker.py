@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Fast path tracking of the gyrostat's direct problem: a linear family, all paths in lockstep.
+"""
+Fast path tracking of the gyrostat's direct problem: a linear family, all paths in lockstep.
 
 For ONE spacecraft and environment (moments Â and h fixed) the system (*) of ``system.py``
 is quadratic in w = (y, z) ∈ C⁶ with a CONSTANT Hessian and the rotor and torque terms
@@ -53,14 +54,14 @@ tracking error can cost a retry with the next γ, never a wrong certificate.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .system import _J, _K, _d
+from .system import _d, _J, _K
 
 #: γ values of the arc, tried in turn (phases near ±1 rad gave the fewest steps on random
 #: rotor momenta: the arc stays clear of the real folds without a long complex detour).
@@ -72,20 +73,22 @@ _I2 = 2.0 * np.eye(6)
 
 
 def _bases() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(Gde (6, 216), Gc (6, 36), Lk (3, 36)): Df(w) = L + (w @ G).reshape(6, 6) with
-    G = Gc + (d, e) @ Gde, L = (κ @ Lk).reshape(6, 6); G[n, 6 i + l] = H_i[l, n]."""
-    Gde = np.zeros((6, 6, 6, 6))   # [(d|e) index, n, i, l]
+    """
+    (Gde (6, 216), Gc (6, 36), Lk (3, 36)): Df(w) = L + (w @ G).reshape(6, 6) with
+    G = Gc + (d, e) @ Gde, L = (κ @ Lk).reshape(6, 6); G[n, 6 i + l] = H_i[l, n].
+    """
+    Gde = np.zeros((6, 6, 6, 6))  # [(d|e) index, n, i, l]
     for i in range(3):
         j, k = _J[i], _K[i]
-        Gde[i, k, i, j] = Gde[i, j, i, k] = 1.0                           # d_i y_j y_k
+        Gde[i, k, i, j] = Gde[i, j, i, k] = 1.0  # d_i y_j y_k
         Gde[3 + i, 3 + k, i, 3 + j] = Gde[3 + i, 3 + j, i, 3 + k] = -1.0  # −e_i z_j z_k
     Gc = np.zeros((6, 6, 6))
     for r in range(3):
-        Gc[r, 3, r] = 2.0          # y·y − 1
+        Gc[r, 3, r] = 2.0  # y·y − 1
         Gc[3 + r, 4, 3 + r] = 2.0  # z·z − 1
-        Gc[3 + r, 5, r] = 1.0      # y·z
+        Gc[3 + r, 5, r] = 1.0  # y·z
         Gc[r, 5, 3 + r] = 1.0
-    Lk = np.zeros((3, 6, 6))        # [κ index, i, l]: row i of y × κ
+    Lk = np.zeros((3, 6, 6))  # [κ index, i, l]: row i of y × κ
     for i in range(3):
         j, k = _J[i], _K[i]
         Lk[k, i, j] += 1.0
@@ -116,8 +119,16 @@ def constant_vector(tau: ArrayLike) -> np.ndarray:
 
 def _permutations() -> np.ndarray:
     E = np.eye(3)
-    out = np.array([np.concatenate([sy * E[i], sz * E[j]]) for i in range(3) for j in range(3) if i != j
-                    for sy in (1.0, -1.0) for sz in (1.0, -1.0)])
+    out = np.array(
+        [
+            np.concatenate([sy * E[i], sz * E[j]])
+            for i in range(3)
+            for j in range(3)
+            if i != j
+            for sy in (1.0, -1.0)
+            for sz in (1.0, -1.0)
+        ]
+    )
     out.flags.writeable = False
     return out
 
@@ -126,15 +137,19 @@ _PERMUTATIONS = _permutations()
 
 
 def permutation_start() -> np.ndarray:
-    """The 24 solutions at κ = τ = 0 for any moments and h: y = ±e_i, z = ±e_j, i ≠ j (24, 6;
-    z's sign alternates: [::2] is one of each mirror pair (y, ±z)).  Read-only."""
+    """
+    The 24 solutions at κ = τ = 0 for any moments and h: y = ±e_i, z = ±e_j, i ≠ j (24, 6;
+    z's sign alternates: [::2] is one of each mirror pair (y, ±z)).  Read-only.
+    """
     return _PERMUTATIONS
 
 
 @dataclass(frozen=True)
 class LinearFamily:
-    """F(w, s) = c0 + s c1 + (L0 + s L1) w + ½ H(w, w) for one spacecraft (G fixed):
-    the segment from (κ0, τ0) to (κ1, τ1), with the γ-arc s(t)."""
+    """
+    F(w, s) = c0 + s c1 + (L0 + s L1) w + ½ H(w, w) for one spacecraft (G fixed):
+    the segment from (κ0, τ0) to (κ1, τ1), with the γ-arc s(t).
+    """
 
     G: np.ndarray
     L0: np.ndarray
@@ -144,13 +159,26 @@ class LinearFamily:
     gamma: complex
 
     @classmethod
-    def segment(cls, G: np.ndarray, kappa0: ArrayLike, tau0: ArrayLike, kappa1: ArrayLike, tau1: ArrayLike,
-                gamma: complex) -> LinearFamily:
+    def segment(
+        cls,
+        G: np.ndarray,
+        kappa0: ArrayLike,
+        tau0: ArrayLike,
+        kappa1: ArrayLike,
+        tau1: ArrayLike,
+        gamma: complex,
+    ) -> LinearFamily:
         k0, k1 = np.asarray(kappa0, dtype=complex), np.asarray(kappa1, dtype=complex)
         t0, t1 = np.asarray(tau0, dtype=complex), np.asarray(tau1, dtype=complex)
         c0 = constant_vector(t0)
-        return cls(np.asarray(G, dtype=complex), rotor_matrix(k0), rotor_matrix(k1 - k0), c0,
-                   constant_vector(t1) - c0, complex(gamma))
+        return cls(
+            np.asarray(G, dtype=complex),
+            rotor_matrix(k0),
+            rotor_matrix(k1 - k0),
+            c0,
+            constant_vector(t1) - c0,
+            complex(gamma),
+        )
 
     def s(self, t: float) -> complex:
         g = self.gamma
@@ -178,28 +206,41 @@ def _inverse(Jm: np.ndarray) -> np.ndarray:
 
 @dataclass
 class TrackResult:
-    w: np.ndarray         # (m, 6) endpoints (complex), converged to the rounding floor at t = 1
-    Jinv: np.ndarray      # (m, 6, 6) the inverse Jacobian at the endpoints
-    reached: np.ndarray   # (m,) bool: tracked to t = 1
+    w: np.ndarray  # (m, 6) endpoints (complex), converged to the rounding floor at t = 1
+    Jinv: np.ndarray  # (m, 6, 6) the inverse Jacobian at the endpoints
+    reached: np.ndarray  # (m,) bool: tracked to t = 1
     diverged: np.ndarray  # (m,) bool: left every bounded set (solution at infinity)
-    t: np.ndarray         # (m,) last accepted t
-    steps: int            # predictor–corrector iterations (accepted + rejected)
+    t: np.ndarray  # (m,) last accepted t
+    steps: int  # predictor–corrector iterations (accepted + rejected)
 
 
-def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: float = 1e-2,
-          radius_frac: float = 0.8, delta_max: float = 3e-2, max_iter: int = 1500, tol: float = 1e-4,
-          order: int = 4,
-          big: float = 1e7) -> TrackResult:
-    """Track the solutions w0 (m, 6) of F(·, 0) to t = 1 (see the module docstring).
+def track(
+    fam: LinearFamily,
+    w0: np.ndarray,
+    *,
+    h_min: float = 1e-7,
+    pred_tol: float = 1e-2,
+    radius_frac: float = 0.8,
+    delta_max: float = 3e-2,
+    max_iter: int = 1500,
+    tol: float = 1e-4,
+    order: int = 4,
+    big: float = 1e7,
+) -> TrackResult:
+    """
+    Track the solutions w0 (m, 6) of F(·, 0) to t = 1 (see the module docstring).
     Relative norms |·|∞ / (1 + |w|∞) per path.  The step is chosen before it is taken:
     |Δs| ≤ (pred_tol / |w4|)^¼ (the Taylor remainder) and ≤ radius_frac |w3|/|w4| (the
     ratio estimate of the distance to the nearest branch point), for every path; a step
     whose corrector does not contract is halved.  On the way the corrector stops at ``tol``
     (or the path's rounding floor: the next step's predictor starts from there and its
     corrector removes the rest); at t = 1 it iterates down to the floor.  The Taylor
-    recursion shares B = L1 + H(w1, ·) between orders (fewer small numpy calls per step)."""
+    recursion shares B = L1 + H(w1, ·) between orders (fewer small numpy calls per step).
+    """
     if order < 2:
-        raise ValueError(f"Taylor order {order}: at least 2 (the step control uses the last two coefficients)")
+        raise ValueError(
+            f'Taylor order {order}: at least 2 (the step control uses the last two coefficients)'
+        )
     m = w0.shape[0]
     W, JI = w0.astype(complex).copy(), np.full((m, 6, 6), np.nan, complex)
     T = np.zeros(m)
@@ -210,9 +251,9 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
     absGh = np.abs(Gh)
     g = fam.gamma
     inf = math.inf
-    w = W[..., None].copy()                      # column vectors (m, 6, 1) throughout
+    w = W[..., None].copy()  # column vectors (m, 6, 1) throughout
 
-    def Mh(u: np.ndarray) -> np.ndarray:         # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
+    def Mh(u: np.ndarray) -> np.ndarray:  # ½ H u as a matrix, u (k, 6, 1): ½ H(u, v) = Mh(u) v
         return (u[..., 0] @ Gh).reshape(-1, 6, 6)
 
     def taylor(w: np.ndarray, Jinv: np.ndarray) -> list[Any]:
@@ -222,7 +263,7 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
         # R_k = B w_{k−1} + Σ_{2 ≤ j < k/2} H(w_j, w_{k−j}) + [k even] ½ H(w_{k/2}, w_{k/2})
         nJ = -Jinv
         w1 = nJ @ (c1 + L1 @ w)
-        hM: list[Any] = [None, Mh(w1)]                      # hM[j] = ½ H w_j as a matrix
+        hM: list[Any] = [None, Mh(w1)]  # hM[j] = ½ H w_j as a matrix
         ws = [w, w1, nJ @ ((L1 + hM[1]) @ w1)]
         NB = nJ @ (L1 + 2.0 * hM[1]) if order >= 3 else None
         for k in range(3, order + 1):
@@ -239,9 +280,17 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             ws.append(nxt if r is None else nxt + nJ @ r)
         return ws
 
-    def endgame(wq: np.ndarray, ok: np.ndarray, first: np.ndarray, scale: np.ndarray, fl: float, Ln: np.ndarray,
-                cn: np.ndarray, Jpi: np.ndarray, Mq: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def endgame(
+        wq: np.ndarray,
+        ok: np.ndarray,
+        first: np.ndarray,
+        scale: np.ndarray,
+        fl: float,
+        Ln: np.ndarray,
+        cn: np.ndarray,
+        Jpi: np.ndarray,
+        Mq: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         # at t = 1, paths whose chord corrector did not converge: Newton with the Jacobian
         # recomputed, contraction ≤ 0.8 — near a fold the endpoint is nearly singular and
         # Newton converges only linearly (rate ½) until it is closer than the two merging
@@ -251,12 +300,16 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
             return wq, ok, Jpi, Mq
         wf, sf = wq[fix], scale[fix]
         ff = np.broadcast_to(fl, ok.shape)[fix]
-        alive, done, lastf = np.ones(len(fix), bool), np.zeros(len(fix), bool), np.full(len(fix), inf)
+        alive, done, lastf = (
+            np.ones(len(fix), bool),
+            np.zeros(len(fix), bool),
+            np.full(len(fix), inf),
+        )
         for _ in range(40):
             Mw = Mh(wf)
             d = _inverse(Ln + 2.0 * Mw) @ (cn + (Ln + Mw) @ wf)
             nd = np.abs(d).max(axis=(1, 2)) / sf
-            move = alive & ~done & (nd <= 0.8 * lastf + 1e-13 + ff)   # NaN never moves
+            move = alive & ~done & (nd <= 0.8 * lastf + 1e-13 + ff)  # NaN never moves
             alive &= done | move
             wf = np.where(move[:, None, None], wf - d, wf)
             lastf = np.where(move, nd, lastf)
@@ -265,7 +318,9 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
                 break
         wq, ok, Mq = wq.copy(), ok.copy(), Mq.copy()
         wq[fix], Mq[fix] = wf, Mh(wf)
-        ok[fix] = lastf < np.maximum(1e-9, 4.0 * ff)     # the last step taken, as the corrector's test
+        ok[fix] = lastf < np.maximum(
+            1e-9, 4.0 * ff
+        )  # the last step taken, as the corrector's test
         Jpi = Jpi.copy()
         Jpi[fix] = _inverse(Ln + 2.0 * Mq[fix])
         return wq, ok, Jpi, Mq
@@ -281,8 +336,11 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
         # the ratio bound of every path that moves (a path with all w_k = 0 is a solution for
         # every s — e.g. y ∥ κ on a principal axis — and has no branch point to keep away from)
         ratio = float(np.min(n_prev / n_last, where=n_last > 1e-280, initial=inf))
-        ds_max = min(float((pred_tol / n_last.max()) ** (1.0 / order)), radius_frac * ratio if ratio > 0 else inf)
-        speed = abs(g / (1.0 + (g - 1.0) * t) ** 2)     # |ds/dt|
+        ds_max = min(
+            float((pred_tol / n_last.max()) ** (1.0 / order)),
+            radius_frac * ratio if ratio > 0 else inf,
+        )
+        speed = abs(g / (1.0 + (g - 1.0) * t) ** 2)  # |ds/dt|
         h = min(ds_max / speed if ds_max < inf else 1.0, 3.0 * h, 1.0 - t)
         while True:
             it += 1
@@ -321,24 +379,31 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
                     # J⁻¹: the level below which Newton cannot converge (large |κ|)
                     aw = np.abs(wp)
                     size = np.abs(cn) + (np.abs(Ln) + (aw[..., 0] @ absGh).reshape(-1, 6, 6)) @ aw
-                    floor = np.abs(Jpi @ (_NOISE_PHASES[:, None] * _EPS_NOISE * size)).max(axis=(1, 2)) / scale
+                    floor = (
+                        np.abs(Jpi @ (_NOISE_PHASES[:, None] * _EPS_NOISE * size)).max(axis=(1, 2))
+                        / scale
+                    )
                     ok = ok & (floor < 1e-6)
                     fl = floor
-                ok = ok & (nd <= 0.5 * last + 1e-13 + fl)     # contraction, down to the floor
+                ok = ok & (nd <= 0.5 * last + 1e-13 + fl)  # contraction, down to the floor
                 last = nd
                 if floor is None:
                     if nd.max() <= goal:
                         break
                 elif np.all(~ok | (nd <= np.maximum(goal, fl))):
                     break
-            ok = ok & (first < delta_max) & (last < np.maximum(1e-9 if final else 10.0 * tol, 4.0 * fl))
+            ok = (
+                ok
+                & (first < delta_max)
+                & (last < np.maximum(1e-9 if final else 10.0 * tol, 4.0 * fl))
+            )
             if final and not ok.all():
                 wq, ok, Jpi, Mq = endgame(wq, ok, first, scale, fl, Ln, cn, Jpi, Mq)
             if ok.all() or h < h_min or it >= max_iter:
                 break
             h *= 0.5
-        if not ok.all():                    # at the smallest step: the failing paths are
-            bad = ~ok                       # given up, the rest go on from where they are
+        if not ok.all():  # at the smallest step: the failing paths are
+            bad = ~ok  # given up, the rest go on from where they are
             W[live[bad]], T[live[bad]] = w[bad, :, 0], t
             live, w, Jinv = live[ok], w[ok], Jinv[ok]
             h = 1e-3
@@ -348,7 +413,7 @@ def track(fam: LinearFamily, w0: np.ndarray, *, h_min: float = 1e-7, pred_tol: f
         # corrector step ≤ 10·tol away — the Taylor coefficients need no more)
         Jinv = Jpi @ (_I2 - (Ln + 2.0 * Mq) @ Jpi)
         gone = np.abs(w).max(axis=(1, 2)) > big
-        if gone.any():                      # to infinity: drop those paths
+        if gone.any():  # to infinity: drop those paths
             W[live[gone]], T[live[gone]] = w[gone, :, 0], t
             diverged[live[gone]] = True
             keep = ~gone

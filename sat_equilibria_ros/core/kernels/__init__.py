@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Compiled (numba) forms of the core's hot batch loops, with the numpy code as the reference.
+"""
+Compiled (numba) forms of the core's hot batch loops, with the numpy code as the reference.
 
 Every kernel here computes exactly what its numpy twin computes (the tests compare them point
 for point); where a compiled fast path is not sure of a point it hands the point back to the
@@ -45,15 +46,22 @@ AUTOLOAD_POINTS = 32_768
 
 def enabled() -> bool:
     """False when ``SAT_EQUILIBRIA_NUMBA`` is 0/false/no/off (the numpy reference path only)."""
-    return os.environ.get("SAT_EQUILIBRIA_NUMBA", "1").strip().lower() not in ("0", "false", "no", "off")
+    return os.environ.get('SAT_EQUILIBRIA_NUMBA', '1').strip().lower() not in (
+        '0',
+        'false',
+        'no',
+        'off',
+    )
 
 
-_MODULES = {"regions": "_regions_nb", "solve": "_solve_nb"}
+_MODULES = {'regions': '_regions_nb', 'solve': '_solve_nb'}
 
 
-def load(name: str = "regions") -> ModuleType | None:
-    """The compiled kernels module ``name`` (``regions``: the classification count; ``solve``:
-    the scalar solver per point), or None (numpy / the scalar solver only): see above."""
+def load(name: str = 'regions') -> ModuleType | None:
+    """
+    The compiled kernels module ``name`` (``regions``: the classification count; ``solve``:
+    the scalar solver per point), or None (numpy / the scalar solver only): see above.
+    """
     if not enabled():
         return None
     if name in _state:
@@ -61,7 +69,7 @@ def load(name: str = "regions") -> ModuleType | None:
     with _lock:
         if name not in _state:
             try:
-                mod: ModuleType | None = importlib.import_module(f".{_MODULES[name]}", __name__)
+                mod: ModuleType | None = importlib.import_module(f'.{_MODULES[name]}', __name__)
             except Exception:  # numba absent or unable to compile here: numpy stays correct
                 mod = None
             _state[name] = mod
@@ -69,8 +77,10 @@ def load(name: str = "regions") -> ModuleType | None:
 
 
 def for_batch(name: str, points: int) -> ModuleType | None:
-    """The kernels module ``name`` for a batch call of ``points`` points, or None (numpy): by
-    ``MIN_POINTS`` and ``AUTOLOAD_POINTS`` above."""
+    """
+    The kernels module ``name`` for a batch call of ``points`` points, or None (numpy): by
+    ``MIN_POINTS`` and ``AUTOLOAD_POINTS`` above.
+    """
     if points < MIN_POINTS or not enabled():
         return None
     if name in _state:
@@ -80,7 +90,7 @@ def for_batch(name: str, points: int) -> ModuleType | None:
 
 def warm_in_background() -> threading.Thread:
     """``warm()`` in a daemon thread (started; join it to wait)."""
-    thread = threading.Thread(target=warm, name="sat-equilibria-kernels-warm", daemon=True)
+    thread = threading.Thread(target=warm, name='sat-equilibria-kernels-warm', daemon=True)
     thread.start()
     return thread
 

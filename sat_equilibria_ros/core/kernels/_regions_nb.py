@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""numba kernel of ``regions._count_fast`` (import through ``kernels.load()``, never directly).
+"""
+numba kernel of ``regions._count_fast`` (import through ``kernels.load()``, never directly).
 
 One point per iteration, the same tests as the numpy fast path with the same thresholds
 (``regions._CLEAR_CIRCLE``, ``_CLEAR_VALUE``): Cardano's roots of s³ + p s² + q s + 1 (one
@@ -25,13 +26,15 @@ _SQ3H = math.sqrt(3.0) / 2.0
 _OFF_LO, _OFF_HI = _CLEAR_CIRCLE
 
 # no nnan/ninf: the non-finite tests must stay
-_FLAGS = {"nsz", "arcp", "contract", "afn"}
+_FLAGS = {'nsz', 'arcp', 'contract', 'afn'}
 
 
-@nb.njit(cache=True, nogil=True, error_model="numpy", fastmath=_FLAGS)
+@nb.njit(cache=True, nogil=True, error_model='numpy', fastmath=_FLAGS)
 def count_fast(a, b, c, count, exact):  # pragma: no cover - compiled
-    """count[i] (4 × sign changes) for the points the fast path is sure of; exact[i] = 1 (and
-    count[i] = 0) for the others.  Returns the number flagged."""
+    """
+    count[i] (4 × sign changes) for the points the fast path is sure of; exact[i] = 1 (and
+    count[i] = 0) for the others.  Returns the number flagged.
+    """
     n_exact = 0
     hs = np.empty(3)
     ks = np.empty(3)

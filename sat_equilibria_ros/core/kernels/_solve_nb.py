@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""numba port of the scalar spectral solver (``solve/spectral.py``), one point per iteration,
+"""
+numba port of the scalar spectral solver (``solve/spectral.py``), one point per iteration,
 operation for operation: the same floating-point operations in the same order, CPython's
 complex arithmetic written out (``_Py_c_prod``, ``_Py_c_quot``, ``_Py_c_pow``,
 ``cmath.sqrt``), libm's sin/cos/asin/atan2/hypot/pow, Python's float ``%`` — so that a point's
@@ -35,8 +36,8 @@ from ..solve.spectral import (
 )
 
 _DBL_MIN = 2.2250738585072014e-308
-_jit = nb.njit(cache=True, nogil=True, error_model="numpy")
-_inline = nb.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+_jit = nb.njit(cache=True, nogil=True, error_model='numpy')
+_inline = nb.njit(cache=True, nogil=True, error_model='numpy', inline='always')
 _W1R, _W1I = -0.5, math.sqrt(3.0) / 2.0  # _CUBE_ROOTS_OF_UNITY[1]; [2] is its conjugate
 
 
@@ -84,8 +85,8 @@ def _bracketed_root(F0, F3, Gr, Gi, lo, hi, f_lo):  # pragma: no cover - compile
     increasing = f_lo < 0.0
     r = f_lo / (f_lo - _f(F0, F3, Gr, Gi, hi))
     x = 1.0 - 2.0 * r
-    x = x if x > -1.0 else -1.0   # max(-1.0, x)
-    x = x if x < 1.0 else 1.0     # min(1.0, x)
+    x = x if x > -1.0 else -1.0  # max(-1.0, x)
+    x = x if x < 1.0 else 1.0  # min(1.0, x)
     t = lo + (hi - lo) * (0.5 - math.sin(math.asin(x) / 3.0))
     ah = abs(hi)
     eps = 4e-16 * (ah if ah > 1.0 else 1.0)
@@ -244,10 +245,14 @@ def _null_vector(m11, m22, m33, a, b, c):  # pragma: no cover - compiled
 
 
 @_jit
-def solve_points(a, b, c, n_roots, theta, degenerate, y, z, residual, fallback):  # pragma: no cover
-    """Per point i: n_roots[i], theta[i, :k], degenerate[i, :k], y/z[i, :k] (the first member of
+def solve_points(
+    a, b, c, n_roots, theta, degenerate, y, z, residual, fallback
+):  # pragma: no cover
+    """
+    Per point i: n_roots[i], theta[i, :k], degenerate[i, :k], y/z[i, :k] (the first member of
     each sign quadruple), residual[i, :k] as ``solve_spectral``; fallback[i] = 1 where the
-    caller must run the scalar solver.  Rows are fully written (NaN / False padding)."""
+    caller must run the scalar solver.  Rows are fully written (NaN / False padding).
+    """
     crit = np.empty(6)
     fc = np.empty(6)
     sign = np.empty(6, dtype=np.int64)
@@ -320,11 +325,18 @@ def solve_points(a, b, c, n_roots, theta, degenerate, y, z, residual, fallback):
                 if sign[k] * sign[j] < 0:
                     lo = crit[k]
                     hi = crit[j] if j > k else crit[j] + _TWO_PI
-                    roots[nroot] = _fmod_py(_bracketed_root(F0, F3, Gr, Gi, lo, hi, fc[k]), _TWO_PI)
+                    roots[nroot] = _fmod_py(
+                        _bracketed_root(F0, F3, Gr, Gi, lo, hi, fc[k]), _TWO_PI
+                    )
                     degs[nroot] = False
                     nroot += 1
             first = 0
-            if n > 1 and sign[0] == 0 and sign[n - 1] == 0 and crit[0] + _TWO_PI - crit[n - 1] < 1e-6:
+            if (
+                n > 1
+                and sign[0] == 0
+                and sign[n - 1] == 0
+                and crit[0] + _TWO_PI - crit[n - 1] < 1e-6
+            ):
                 first = 1  # roots.pop(0)
             if first:
                 for k in range(1, nroot):
@@ -342,11 +354,19 @@ def solve_points(a, b, c, n_roots, theta, degenerate, y, z, residual, fallback):
             y1, y2, y3 = _null_vector(d1 - 1.0, d2 - 1.0, d3 - 1.0, ai, bi, ci)
             z1, z2, z3 = _null_vector(d1 + 3.0, d2 + 3.0, d3 + 3.0, ai, bi, ci)
             x1, x2, x3 = y2 * z3 - y3 * z2, y3 * z1 - y1 * z3, y1 * z2 - y2 * z1
-            r = abs(y2 * y3 - 3.0 * z2 * z3 - ai)  # Python's max(): the first largest, NaN kept first
-            for v in (abs(y3 * y1 - 3.0 * z3 * z1 - bi), abs(y1 * y2 - 3.0 * z1 * z2 - ci),
-                      abs(x1 * x1 + x2 * x2 + x3 * x3 - 1.0), abs(y1 * y1 + y2 * y2 + y3 * y3 - 1.0),
-                      abs(z1 * z1 + z2 * z2 + z3 * z3 - 1.0), abs(x1 * y1 + x2 * y2 + x3 * y3),
-                      abs(x1 * z1 + x2 * z2 + x3 * z3), abs(y1 * z1 + y2 * z2 + y3 * z3)):
+            r = abs(
+                y2 * y3 - 3.0 * z2 * z3 - ai
+            )  # Python's max(): the first largest, NaN kept first
+            for v in (
+                abs(y3 * y1 - 3.0 * z3 * z1 - bi),
+                abs(y1 * y2 - 3.0 * z1 * z2 - ci),
+                abs(x1 * x1 + x2 * x2 + x3 * x3 - 1.0),
+                abs(y1 * y1 + y2 * y2 + y3 * y3 - 1.0),
+                abs(z1 * z1 + z2 * z2 + z3 * z3 - 1.0),
+                abs(x1 * y1 + x2 * y2 + x3 * y3),
+                abs(x1 * z1 + x2 * z2 + x3 * z3),
+                abs(y1 * z1 + y2 * z2 + y3 * z3),
+            ):
                 if v > r:
                     r = v
             theta[i, k] = t
@@ -361,5 +381,15 @@ def warm() -> None:
     """Run the kernel once (compiles, or loads the cache)."""
     x = np.array([0.1, 0.0, 2.5, 0.3])
     n = x.size
-    solve_points(x, x * 0.5, -x, np.empty(n, dtype=np.int64), np.empty((n, 6)), np.empty((n, 6), dtype=np.bool_),
-                 np.empty((n, 6, 3)), np.empty((n, 6, 3)), np.empty((n, 6)), np.empty(n, dtype=np.uint8))
+    solve_points(
+        x,
+        x * 0.5,
+        -x,
+        np.empty(n, dtype=np.int64),
+        np.empty((n, 6)),
+        np.empty((n, 6), dtype=np.bool_),
+        np.empty((n, 6, 3)),
+        np.empty((n, 6, 3)),
+        np.empty((n, 6)),
+        np.empty(n, dtype=np.uint8),
+    )

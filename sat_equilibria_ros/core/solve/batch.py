@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""All equilibria of seed 000, eqs. (2.1)+(2.2), for arrays of (a, b, c): the vectorized
+"""
+All equilibria of seed 000, eqs. (2.1)+(2.2), for arrays of (a, b, c): the vectorized
 form of ``solve/spectral.py``, step for step.
 
 Per point, the spectral solver (module docstring of ``spectral.py``) finds the critical
@@ -19,9 +20,9 @@ the same count, the same DCMs in the same order (to rounding), the same degenera
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
@@ -33,18 +34,20 @@ from .spectral import (
     _F3_FACTOR,
     _SQRT_2_3,
     D_CENTRE,
+    equilibria_at,
     FOLD_TOL,
+    point_has_root,
     RHO2_ROUNDING,
     RHO2_ZERO,
     TrigPolynomial,
-    equilibria_at,
-    point_has_root,
 )
 
 _FAR_BEYOND = 1e100
 _HALF_SQRT3 = math.sqrt(3.0) / 2.0
 _TWO_PI = 2.0 * math.pi
-_OMEGA = np.array([1.0 + 0j, complex(-0.5, math.sqrt(3.0) / 2.0), complex(-0.5, -math.sqrt(3.0) / 2.0)])
+_OMEGA = np.array(
+    [1.0 + 0j, complex(-0.5, math.sqrt(3.0) / 2.0), complex(-0.5, -math.sqrt(3.0) / 2.0)]
+)
 _INV_SQRT2 = 1.0 / math.sqrt(2.0)
 _INV_SQRT6 = 1.0 / math.sqrt(6.0)
 #: points per chunk (the (N, 6, 3) work arrays of a chunk stay within a few tens of MB)
@@ -55,7 +58,8 @@ _SIGNS = np.array([[1, 1, 1], [-1, -1, 1], [-1, 1, -1], [1, -1, -1]], dtype=floa
 
 @dataclass(frozen=True, eq=False)
 class EquilibriumBatch:
-    """Every equilibrium of N points (a, b, c), principal axes (see :class:`EquilibriumSet`).
+    """
+    Every equilibrium of N points (a, b, c), principal axes (see :class:`EquilibriumSet`).
 
     Point i has ``n_roots[i]`` ≤ 6 roots θ of f (``theta[i, :n_roots[i]]``, NaN after), in the
     scalar solver's order; each gives the sign quadruple of attitudes 4k … 4k+3.  ``y``, ``z``
@@ -82,10 +86,12 @@ class EquilibriumBatch:
         return int(self.n_roots.shape[0])
 
     def dcm(self) -> np.ndarray:
-        """(N, 24, 3, 3): rows X, Y, Z of every equilibrium (v_orbital = dcm · v_principal),
-        member 4k + m the sign pattern m of root k; NaN beyond ``count``.  Memory: 1.7 kB a point."""
+        """
+        (N, 24, 3, 3): rows X, Y, Z of every equilibrium (v_orbital = dcm · v_principal),
+        member 4k + m the sign pattern m of root k; NaN beyond ``count``.  Memory: 1.7 kB a point.
+        """
         x = np.cross(self.y, self.z)
-        base = np.stack((x, self.y, self.z), axis=2)               # (N, 6, 3, 3)
+        base = np.stack((x, self.y, self.z), axis=2)  # (N, 6, 3, 3)
         out = base[:, :, None, :, :] * _SIGNS[None, None, :, :, None]  # (N, 6, 4, 3, 3)
         result: np.ndarray = out.reshape(len(self), 24, 3, 3)
         return result
@@ -98,23 +104,40 @@ class EquilibriumBatch:
     def point(self, i: int) -> EquilibriumSet:
         """Point i as the scalar solver's :class:`EquilibriumSet`."""
         k = int(self.n_roots[i])
-        dcm = self.dcm()[i:i + 1].reshape(24, 3, 3)[:4 * k] if k else np.empty((0, 3, 3))
-        return EquilibriumSet(float(self.a[i]), float(self.b[i]), float(self.c[i]), dcm,
-                              np.repeat(self.root_degenerate[i, :k], 4), np.repeat(self.residual[i, :k], 4),
-                              quadruples=True)
+        dcm = self.dcm()[i : i + 1].reshape(24, 3, 3)[: 4 * k] if k else np.empty((0, 3, 3))
+        return EquilibriumSet(
+            float(self.a[i]),
+            float(self.b[i]),
+            float(self.c[i]),
+            dcm,
+            np.repeat(self.root_degenerate[i, :k], 4),
+            np.repeat(self.residual[i, :k], 4),
+            quadruples=True,
+        )
 
 
-def solve_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = CHUNK,
-                progress: Callable[[int, int], None] | None = None) -> EquilibriumBatch:
-    """Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c): the
+def solve_batch(
+    a: ArrayLike,
+    b: ArrayLike,
+    c: ArrayLike,
+    chunk: int = CHUNK,
+    progress: Callable[[int, int], None] | None = None,
+) -> EquilibriumBatch:
+    """
+    Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c): the
     vectorized ``solve`` (module docstring).  Non-finite entries raise ``ValueError``.
     ``progress(done, total)`` is called after each chunk.  Batches of ``kernels.MIN_POINTS`` or
     more run the compiled scalar solver when numba is there and loaded (``kernels.for_batch``):
-    then point i equals ``solve()`` bit for bit (else numpy, equal to it to rounding)."""
-    a, b, c = (np.ascontiguousarray(v, dtype=float).ravel() for v in np.broadcast_arrays(
-        np.asarray(a, dtype=float), np.asarray(b, dtype=float), np.asarray(c, dtype=float)))
+    then point i equals ``solve()`` bit for bit (else numpy, equal to it to rounding).
+    """
+    a, b, c = (
+        np.ascontiguousarray(v, dtype=float).ravel()
+        for v in np.broadcast_arrays(
+            np.asarray(a, dtype=float), np.asarray(b, dtype=float), np.asarray(c, dtype=float)
+        )
+    )
     if not (np.isfinite(a).all() and np.isfinite(b).all() and np.isfinite(c).all()):
-        raise ValueError("a, b, c must be finite")
+        raise ValueError('a, b, c must be finite')
     n = a.size
     n_roots = np.zeros(n, dtype=np.int64)
     theta = np.full((n, 6), np.nan)
@@ -122,26 +145,50 @@ def solve_batch(a: ArrayLike, b: ArrayLike, c: ArrayLike, chunk: int = CHUNK,
     y = np.full((n, 6, 3), np.nan)
     z = np.full((n, 6, 3), np.nan)
     residual = np.full((n, 6), np.nan)
-    compiled = kernels.for_batch("solve", n)
+    compiled = kernels.for_batch('solve', n)
     for start in range(0, n, chunk):
         sl = slice(start, min(start + chunk, n))
         if compiled is not None:
-            _solve_compiled(compiled.solve_points, a[sl], b[sl], c[sl], n_roots[sl], theta[sl], degenerate[sl],
-                            y[sl], z[sl], residual[sl])
+            _solve_compiled(
+                compiled.solve_points,
+                a[sl],
+                b[sl],
+                c[sl],
+                n_roots[sl],
+                theta[sl],
+                degenerate[sl],
+                y[sl],
+                z[sl],
+                residual[sl],
+            )
         else:
             roots = _roots_chunk(a[sl], b[sl], c[sl])
             n_roots[sl], theta[sl], degenerate[sl] = roots.n, roots.theta, roots.degenerate
-            y[sl], z[sl], residual[sl] = _attitudes(a[sl], b[sl], c[sl], roots.rho, roots.theta, roots.n)
+            y[sl], z[sl], residual[sl] = _attitudes(
+                a[sl], b[sl], c[sl], roots.rho, roots.theta, roots.n
+            )
         if progress is not None:
             progress(sl.stop, n)
     return EquilibriumBatch(a, b, c, n_roots, theta, degenerate, y, z, residual)
 
 
-def _solve_compiled(kernel: Any, a: np.ndarray, b: np.ndarray, c: np.ndarray, n_roots: np.ndarray, theta: np.ndarray,
-                    degenerate: np.ndarray, y: np.ndarray, z: np.ndarray, residual: np.ndarray) -> None:
-    """The compiled scalar solver per point (``kernels._solve_nb``: ``solve()`` bit for bit)
+def _solve_compiled(
+    kernel: Any,
+    a: np.ndarray,
+    b: np.ndarray,
+    c: np.ndarray,
+    n_roots: np.ndarray,
+    theta: np.ndarray,
+    degenerate: np.ndarray,
+    y: np.ndarray,
+    z: np.ndarray,
+    residual: np.ndarray,
+) -> None:
+    """
+    The compiled scalar solver per point (``kernels._solve_nb``: ``solve()`` bit for bit)
     into the given rows; the points it hands back (the companion-eigenvalue path of tiny ρ)
-    are solved here by the scalar solver itself."""
+    are solved here by the scalar solver itself.
+    """
     fallback = np.empty(a.size, dtype=np.uint8)
     kernel(a, b, c, n_roots, theta, degenerate, y, z, residual, fallback)
     for i in np.flatnonzero(fallback).tolist():
@@ -159,6 +206,7 @@ def _solve_compiled(kernel: Any, a: np.ndarray, b: np.ndarray, c: np.ndarray, n_
 # the steps of TrigPolynomial.real_roots, vectorized
 # --------------------------------------------------------------------------------------
 
+
 @dataclass
 class _Roots:
     rho: np.ndarray
@@ -167,13 +215,17 @@ class _Roots:
     degenerate: np.ndarray
 
 
-def _coefficients(a: np.ndarray, b: np.ndarray, c: np.ndarray
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _coefficients(
+    a: np.ndarray, b: np.ndarray, c: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """TrigPolynomial.from_abc for arrays: (rho, F0, F3, Gr, Gi); ρ = −1: no circle."""
-    with np.errstate(over="ignore", invalid="ignore"):
+    with np.errstate(over='ignore', invalid='ignore'):
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
-        rho = np.where(rho2 > RHO2_ROUNDING, np.sqrt(np.maximum(rho2, 0.0)),
-                       np.where(rho2 >= -RHO2_ROUNDING, 0.0, -1.0))
+        rho = np.where(
+            rho2 > RHO2_ROUNDING,
+            np.sqrt(np.maximum(rho2, 0.0)),
+            np.where(rho2 >= -RHO2_ROUNDING, 0.0, -1.0),
+        )
         far = np.maximum(np.maximum(np.abs(a), np.abs(b)), np.abs(c)) > _FAR_BEYOND
         rho[far] = -1.0
         rho_pos = np.maximum(rho, 0.0)
@@ -181,7 +233,7 @@ def _coefficients(a: np.ndarray, b: np.ndarray, c: np.ndarray
         Zr = _HALF_SQRT3 * (a * a - b * b)
         Zi = c * c - 0.5 * (a * a + b * b)
         F0 = 70.0 / 27.0 + 2.0 * a * b * c
-        F3 = _F3_FACTOR * rho_pos ** 3
+        F3 = _F3_FACTOR * rho_pos**3
         Gr, Gi = F1 * Zr, F1 * Zi
     F0[far] = F3[far] = Gr[far] = Gi[far] = 0.0
     return rho, F0, F3, Gr, Gi
@@ -210,7 +262,7 @@ def _critical_points(F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray) -> np.ndarr
         roots[tiny, 0] = r
     big = ~tiny
     if big.any():
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
             al = alpha[big]
             p, q = np.conj(beta[big]) / al, beta[big] / al
             P = q - p * p / 3.0
@@ -225,8 +277,10 @@ def _critical_points(F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray) -> np.ndarr
             pp, qq = p[:, None], q[:, None]
             s = _newton2(u - pp / 3.0, pp, qq)
             scale = 1.0 + np.abs(p) + np.abs(q)
-            bad = (np.abs(((s + pp) * s + qq) * s + 1.0)
-                   > 1e-10 * scale[:, None] * np.maximum(1.0, np.abs(s)) ** 3).any(axis=1)
+            bad = (
+                np.abs(((s + pp) * s + qq) * s + 1.0)
+                > 1e-10 * scale[:, None] * np.maximum(1.0, np.abs(s)) ** 3
+            ).any(axis=1)
         if bad.any():  # the balanced companion eigenvalues, polished the same way
             comp = np.zeros((int(bad.sum()), 3, 3), dtype=complex)
             comp[:, 0, 0], comp[:, 0, 1], comp[:, 0, 2] = -p[bad], -q[bad], -1.0
@@ -235,13 +289,20 @@ def _critical_points(F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray) -> np.ndarr
         roots[big] = s
     on_circle = np.abs(np.abs(roots) - 1.0) <= 1e-3
     t = np.where(on_circle, 0.5 * np.angle(roots), 0.0)
-    pts = np.concatenate((np.where(on_circle, np.mod(t, _TWO_PI), np.inf),
-                          np.where(on_circle, np.mod(t + math.pi, _TWO_PI), np.inf)), axis=1)
+    pts = np.concatenate(
+        (
+            np.where(on_circle, np.mod(t, _TWO_PI), np.inf),
+            np.where(on_circle, np.mod(t + math.pi, _TWO_PI), np.inf),
+        ),
+        axis=1,
+    )
     pts.sort(axis=1)
     return pts
 
 
-def _f(F0: np.ndarray, F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray, t: np.ndarray) -> np.ndarray:
+def _f(
+    F0: np.ndarray, F3: np.ndarray, Gr: np.ndarray, Gi: np.ndarray, t: np.ndarray
+) -> np.ndarray:
     st = np.sin(t)
     result: np.ndarray = F0 + F3 * st * (3.0 - 4.0 * st * st) - Gr * np.cos(t) + Gi * st
     return result
@@ -264,9 +325,15 @@ def _roots_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> _Roots:
     if live.size == 0:
         return _Roots(rho, n, theta, degenerate)
     F0l, F3l, Grl, Gil, tl = F0[live], F3[live], Gr[live], Gi[live], tol[live]
-    crit = _critical_points(F3l, Grl, Gil)                      # (M, 6), +inf padded
-    m = np.isfinite(crit).sum(axis=1)                            # 0, 2, 4 or 6
-    cv = _f(F0l[:, None], F3l[:, None], Grl[:, None], Gil[:, None], np.where(np.isfinite(crit), crit, 0.0))
+    crit = _critical_points(F3l, Grl, Gil)  # (M, 6), +inf padded
+    m = np.isfinite(crit).sum(axis=1)  # 0, 2, 4 or 6
+    cv = _f(
+        F0l[:, None],
+        F3l[:, None],
+        Grl[:, None],
+        Gil[:, None],
+        np.where(np.isfinite(crit), crit, 0.0),
+    )
     sign = np.where(np.abs(cv) <= tl[:, None], 0, np.where(cv > 0.0, 1, -1))
     k = np.arange(6)[None, :]
     valid = k < m[:, None]
@@ -274,15 +341,21 @@ def _roots_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> _Roots:
     rows = np.arange(live.size)[:, None]
     nxt = np.where(k + 1 < m[:, None], k + 1, 0)
     prev_zero = np.concatenate((np.zeros((live.size, 1), bool), sign[:, :-1] == 0), axis=1)
-    dcrit = np.concatenate((np.full((live.size, 1), np.inf), np.diff(np.where(valid, crit, 0.0), axis=1)), axis=1)
+    dcrit = np.concatenate(
+        (np.full((live.size, 1), np.inf), np.diff(np.where(valid, crit, 0.0), axis=1)), axis=1
+    )
     merged = valid & (sign == 0) & ~(prev_zero & (dcrit < 1e-6))
     s_next = sign[rows, nxt]
     bracket = valid & (sign != 0) & (sign * s_next < 0) & (s_next != 9)
     is_root = merged | bracket
     # a zero run that wraps around 2π was reported twice: drop the first root of the row
     last = np.maximum(m - 1, 0)
-    wrap = (m > 1) & (sign[:, 0] == 0) & (sign[rows[:, 0], last] == 0) & \
-        (crit[:, 0] + _TWO_PI - crit[rows[:, 0], last] < 1e-6)
+    wrap = (
+        (m > 1)
+        & (sign[:, 0] == 0)
+        & (sign[rows[:, 0], last] == 0)
+        & (crit[:, 0] + _TWO_PI - crit[rows[:, 0], last] < 1e-6)
+    )
     first_root = np.argmax(is_root, axis=1)
     is_root[wrap & is_root.any(axis=1), first_root[wrap & is_root.any(axis=1)]] = False
     root_theta = np.where(merged, crit, np.nan)
@@ -291,9 +364,11 @@ def _roots_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> _Roots:
         lo = crit[r, kk]
         j = nxt[r, kk]
         hi = np.where(j > kk, crit[r, j], crit[r, j] + _TWO_PI)
-        root_theta[r, kk] = np.mod(_halley(lo, hi, cv[r, kk], F0l[r], F3l[r], Grl[r], Gil[r]), _TWO_PI)
+        root_theta[r, kk] = np.mod(
+            _halley(lo, hi, cv[r, kk], F0l[r], F3l[r], Grl[r], Gil[r]), _TWO_PI
+        )
     # compact each row's roots to the front, in the scalar solver's order (k ascending)
-    order = np.argsort(~is_root, axis=1, kind="stable")
+    order = np.argsort(~is_root, axis=1, kind='stable')
     count = is_root.sum(axis=1)
     th = np.take_along_axis(root_theta, order, axis=1)
     dg = np.take_along_axis(merged & is_root, order, axis=1)
@@ -304,10 +379,19 @@ def _roots_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> _Roots:
     return _Roots(rho, n, theta, degenerate)
 
 
-def _halley(lo: np.ndarray, hi: np.ndarray, f_lo: np.ndarray, F0: np.ndarray, F3: np.ndarray, Gr: np.ndarray,
-            Gi: np.ndarray) -> np.ndarray:
-    """TrigPolynomial._bracketed_root on arrays of brackets: Halley's method kept inside each
-    bracket (bisection when a step leaves it), the same start, steps and stopping rules."""
+def _halley(
+    lo: np.ndarray,
+    hi: np.ndarray,
+    f_lo: np.ndarray,
+    F0: np.ndarray,
+    F3: np.ndarray,
+    Gr: np.ndarray,
+    Gi: np.ndarray,
+) -> np.ndarray:
+    """
+    TrigPolynomial._bracketed_root on arrays of brackets: Halley's method kept inside each
+    bracket (bisection when a step leaves it), the same start, steps and stopping rules.
+    """
     lo, hi = lo.copy(), hi.copy()
     increasing = f_lo < 0.0
     r = f_lo / (f_lo - _f(F0, F3, Gr, Gi, hi))
@@ -329,7 +413,7 @@ def _halley(lo: np.ndarray, hi: np.ndarray, f_lo: np.ndarray, F0: np.ndarray, F3
         hi[act] = np.where(below, hi[act], ta)
         d1 = 3.0 * F3a * ct * (4.0 * ct * ct - 3.0) + Gra * st + Gia * ct
         den = 2.0 * d1 * d1 - v * (g - 9.0 * F3a * s3)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide='ignore', invalid='ignore'):
             step = np.where(den != 0.0, 2.0 * v * d1 / np.where(den != 0.0, den, 1.0), np.inf)
         conv = ~exact & (np.abs(step) <= eps[act])
         t_new = ta - step
@@ -347,10 +431,13 @@ def _halley(lo: np.ndarray, hi: np.ndarray, f_lo: np.ndarray, F0: np.ndarray, F3
     return out
 
 
-def _attitudes(a: np.ndarray, b: np.ndarray, c: np.ndarray, rho: np.ndarray, theta: np.ndarray,
-               n: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """spectral.equilibria_at for (N, 6) roots: y, z of each root's first quadruple member
-    (the adjugate null vectors) and the residual of (2.1) and orthonormality."""
+def _attitudes(
+    a: np.ndarray, b: np.ndarray, c: np.ndarray, rho: np.ndarray, theta: np.ndarray, n: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """
+    spectral.equilibria_at for (N, 6) roots: y, z of each root's first quadruple member
+    (the adjugate null vectors) and the residual of (2.1) and orthonormality.
+    """
     y = np.full(theta.shape + (3,), np.nan)
     z = np.full(theta.shape + (3,), np.nan)
     res = np.full(theta.shape, np.nan)
@@ -366,17 +453,32 @@ def _attitudes(a: np.ndarray, b: np.ndarray, c: np.ndarray, rho: np.ndarray, the
     y1, y2, y3 = yv
     z1, z2, z3 = zv
     x1, x2, x3 = y2 * z3 - y3 * z2, y3 * z1 - y1 * z3, y1 * z2 - y2 * z1
-    res[r, k] = np.max(np.abs(np.stack((
-        y2 * y3 - 3.0 * z2 * z3 - ar, y3 * y1 - 3.0 * z3 * z1 - br, y1 * y2 - 3.0 * z1 * z2 - cr,
-        x1 * x1 + x2 * x2 + x3 * x3 - 1.0, y1 * y1 + y2 * y2 + y3 * y3 - 1.0, z1 * z1 + z2 * z2 + z3 * z3 - 1.0,
-        x1 * y1 + x2 * y2 + x3 * y3, x1 * z1 + x2 * z2 + x3 * z3, y1 * z1 + y2 * z2 + y3 * z3))), axis=0)
+    res[r, k] = np.max(
+        np.abs(
+            np.stack(
+                (
+                    y2 * y3 - 3.0 * z2 * z3 - ar,
+                    y3 * y1 - 3.0 * z3 * z1 - br,
+                    y1 * y2 - 3.0 * z1 * z2 - cr,
+                    x1 * x1 + x2 * x2 + x3 * x3 - 1.0,
+                    y1 * y1 + y2 * y2 + y3 * y3 - 1.0,
+                    z1 * z1 + z2 * z2 + z3 * z3 - 1.0,
+                    x1 * y1 + x2 * y2 + x3 * y3,
+                    x1 * z1 + x2 * z2 + x3 * z3,
+                    y1 * z1 + y2 * z2 + y3 * z3,
+                )
+            )
+        ),
+        axis=0,
+    )
     y[r, k] = np.stack(yv, axis=1)
     z[r, k] = np.stack(zv, axis=1)
     return y, z, res
 
 
-def _null_vector(m11: np.ndarray, m22: np.ndarray, m33: np.ndarray, a: np.ndarray, b: np.ndarray,
-                 c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _null_vector(
+    m11: np.ndarray, m22: np.ndarray, m33: np.ndarray, a: np.ndarray, b: np.ndarray, c: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """spectral._null_vector on arrays: the adjugate column with the largest diagonal entry."""
     A11, A22, A33 = m22 * m33 - a * a, m11 * m33 - b * b, m11 * m22 - c * c
     first = (A11 >= A22) & (A11 >= A33)

@@ -4,10 +4,10 @@
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
+import enum
 from functools import cached_property
-from typing import TYPE_CHECKING, Protocol, TypeAlias
+from typing import Protocol, TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
@@ -20,7 +20,8 @@ if TYPE_CHECKING:
 
 
 def equilibrium_residual(dcm: np.ndarray, a: float, b: float, c: float) -> np.ndarray:
-    """Per DCM (principal axes): max of |(2.1) of seed 000| and |D·Dᵀ − I|, shape (n,).
+    """
+    Per DCM (principal axes): max of |(2.1) of seed 000| and |D·Dᵀ − I|, shape (n,).
 
     (2.1) says that S = y yᵀ − 3 z zᵀ has the off-diagonals S23 = a, S13 = b, S12 = c.
     """
@@ -41,7 +42,8 @@ _EYE = np.eye(3)
 
 @dataclass(frozen=True, eq=False)
 class EquilibriumSet:
-    """Equilibria for one (a, b, c).
+    """
+    Equilibria for one (a, b, c).
 
     ``dcm[i]`` has rows = orbital axes X, Y, Z expressed in the axes named by ``frame``
     (``"principal"`` or ``"body"``): v_orbital = dcm[i] · v_frame.  ``degenerate[i]``
@@ -55,8 +57,8 @@ class EquilibriumSet:
     dcm: np.ndarray
     degenerate: np.ndarray
     residual: np.ndarray
-    frame: str = "principal"
-    method: str = "spectral"
+    frame: str = 'principal'
+    method: str = 'spectral'
     #: True when ``dcm`` is made of sign quadruples (y, z), (−y, z), (y, −z), (−y, −z) in
     #: that order, as the spectral solver emits them (stability uses it to halve its work).
     quadruples: bool = False
@@ -77,25 +79,38 @@ class EquilibriumSet:
 
     def rotated(self, body_from_principal: np.ndarray) -> EquilibriumSet:
         """The same equilibria with DCMs re-expressed in body axes (v_body = P · v_principal)."""
-        return EquilibriumSet(self.a, self.b, self.c, self.dcm @ body_from_principal.T,
-                              self.degenerate, self.residual, "body", self.method, self.quadruples)
+        return EquilibriumSet(
+            self.a,
+            self.b,
+            self.c,
+            self.dcm @ body_from_principal.T,
+            self.degenerate,
+            self.residual,
+            'body',
+            self.method,
+            self.quadruples,
+        )
 
 
 class Status(str, enum.Enum):
     """What the equilibrium set of a dimensional problem is."""
 
-    ISOLATED = "isolated"   #: finitely many equilibria (possibly zero of them: see count)
-    CONTINUUM = "continuum"  #: a continuous family (equal principal moments); representatives given
-    NONE = "none"            #: no equilibrium exists
+    ISOLATED = 'isolated'  #: finitely many equilibria (possibly zero of them: see count)
+    CONTINUUM = (
+        'continuum'  #: a continuous family (equal principal moments); representatives given
+    )
+    NONE = 'none'  #: no equilibrium exists
     #: a solver could not prove its list complete (gyrostat homotopy without a certificate):
     #: the listed equilibria exist, others may be missing — an error, never "none"
-    INCOMPLETE = "incomplete"
+    INCOMPLETE = 'incomplete'
 
 
 class EquilibriumSolution(Protocol):
-    """What every dimensional solve answers with, whichever the solver: ``DimensionalSolution``
+    """
+    What every dimensional solve answers with, whichever the solver: ``DimensionalSolution``
     (seed 000) or the gyrostat's ``GyrostatSolution`` (seed 001) — the advisor's contract for a
-    solution (its DCMs in the user's body frame)."""
+    solution (its DCMs in the user's body frame).
+    """
 
     @property
     def spacecraft(self) -> Spacecraft: ...
@@ -117,4 +132,4 @@ class EquilibriumSolution(Protocol):
 
 #: what ``stability.assess`` and ``assess_batch`` take: a solution (inertia, ω0, body-frame DCMs and
 #: torque from it), an ``EquilibriumSet`` or DCMs (with the inertia in their frame and ω0)
-StabilitySource: TypeAlias = "EquilibriumSolution | EquilibriumSet | ArrayLike"
+StabilitySource: TypeAlias = 'EquilibriumSolution | EquilibriumSet | ArrayLike'

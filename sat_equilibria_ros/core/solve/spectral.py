@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""All equilibria of seed 000, eqs. (2.1)+(2.2), by the spectral reduction.
+"""
+All equilibria of seed 000, eqs. (2.1)+(2.2), by the spectral reduction.
 
 Derivation (checked symbolically in ``test/test_spectral.py``)
 ---------------------------------------------------------------
@@ -41,8 +42,8 @@ Consequences used here:
 from __future__ import annotations
 
 import cmath
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -66,6 +67,7 @@ def point_has_root(F0: float) -> bool:
     """On the bound (ρ = 0): is 70/27 + 2abc zero to the fold tolerance (absolute scale)?"""
     return abs(F0) <= FOLD_TOL * max(1.0, abs(F0))
 
+
 #: f's constants: F1 = K1 ρ, F3 = K3 ρ³ (shared with regions.py)
 K1 = _SQRT_2_3 = math.sqrt(2.0 / 3.0)
 K3 = _F3_FACTOR = (2.0 / 3.0) ** 1.5 / 4.0
@@ -77,8 +79,10 @@ _TWO_PI = 2.0 * math.pi
 
 @dataclass(frozen=True)
 class TrigPolynomial:
-    """f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (``G = F1 Z``) and its circle radius ρ
-    (ρ = −1: a² + b² + c² > 13/3, no circle at all)."""
+    """
+    f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (``G = F1 Z``) and its circle radius ρ
+    (ρ = −1: a² + b² + c² > 13/3, no circle at all).
+    """
 
     rho: float
     F0: float
@@ -92,7 +96,9 @@ class TrigPolynomial:
             return cls(-1.0, 0.0, 0.0, 0.0, 0.0)  # far beyond the bound (and a² could overflow)
         rho2 = RHO2_ZERO - 2.0 * (a * a + b * b + c * c)
         # beyond the bound (beyond rounding of it) nothing exists: ρ = −1 marks the empty case
-        rho = math.sqrt(rho2) if rho2 > RHO2_ROUNDING else (0.0 if rho2 >= -RHO2_ROUNDING else -1.0)
+        rho = (
+            math.sqrt(rho2) if rho2 > RHO2_ROUNDING else (0.0 if rho2 >= -RHO2_ROUNDING else -1.0)
+        )
         Zr = _HALF_SQRT3 * (a * a - b * b)
         Zi = c * c - 0.5 * (a * a + b * b)
         rho_pos = max(rho, 0.0)
@@ -106,7 +112,9 @@ class TrigPolynomial:
 
     def f(self, t: float) -> float:
         st = math.sin(t)
-        return self.F0 + self.F3 * st * (3.0 - 4.0 * st * st) - self.Gr * math.cos(t) + self.Gi * st
+        return (
+            self.F0 + self.F3 * st * (3.0 - 4.0 * st * st) - self.Gr * math.cos(t) + self.Gi * st
+        )
 
     def df(self, t: float) -> float:
         return 3.0 * self.F3 * math.cos(3.0 * t) + self.Gr * math.sin(t) + self.Gi * math.cos(t)
@@ -115,7 +123,8 @@ class TrigPolynomial:
         return -9.0 * self.F3 * math.sin(3.0 * t) + self.Gr * math.cos(t) - self.Gi * math.sin(t)
 
     def critical_points(self) -> list[float]:
-        """Sorted θ in [0, 2π) that include every real zero of f' (extra points are harmless).
+        """
+        Sorted θ in [0, 2π) that include every real zero of f' (extra points are harmless).
 
         f' is antiperiodic with period π, so its zeros come in pairs θ, θ + π and are the
         arguments/2 of the unit-circle roots of α s³ + β̄ s² + β s + α, α = 3F3/2,
@@ -182,8 +191,10 @@ class TrigPolynomial:
         return roots, degenerate
 
     def _bracketed_root(self, lo: float, hi: float, f_lo: float) -> float:
-        """The single root of the monotone f on (lo, hi): Halley's method kept in the bracket
-        (bisection when a step leaves it).  f, f', f'' are inlined (the hot loop)."""
+        """
+        The single root of the monotone f on (lo, hi): Halley's method kept in the bracket
+        (bisection when a step leaves it).  f, f', f'' are inlined (the hot loop).
+        """
         F0, F3, Gr, Gi = self.F0, self.F3, self.Gr, self.Gi
         sin, cos = math.sin, math.cos
         increasing = f_lo < 0.0
@@ -250,11 +261,18 @@ def _newton_cubic(s: complex, p: complex, q: complex) -> complex:
     return s
 
 
-_CUBE_ROOTS_OF_UNITY = (1.0 + 0j, complex(-0.5, math.sqrt(3.0) / 2.0), complex(-0.5, -math.sqrt(3.0) / 2.0))
+_CUBE_ROOTS_OF_UNITY = (
+    1.0 + 0j,
+    complex(-0.5, math.sqrt(3.0) / 2.0),
+    complex(-0.5, -math.sqrt(3.0) / 2.0),
+)
 
 
-def equilibria_at(a: float, b: float, c: float, rho: float, thetas: list[float]) -> tuple[np.ndarray, np.ndarray]:
-    """The four equilibria (±y, ±z) of each root θ and their residuals: (4k, 3, 3), (4k,).
+def equilibria_at(
+    a: float, b: float, c: float, rho: float, thetas: list[float]
+) -> tuple[np.ndarray, np.ndarray]:
+    """
+    The four equilibria (±y, ±z) of each root θ and their residuals: (4k, 3, 3), (4k,).
 
     S(θ) has the diagonal d = −2/3 (1,1,1) + ρ (cos θ u + sin θ w) and the off-diagonals
     S23 = a, S13 = b, S12 = c.  For an eigenvalue λ of S, adj(S − λI) = κ v vᵀ with
@@ -272,20 +290,32 @@ def equilibria_at(a: float, b: float, c: float, rho: float, thetas: list[float])
         y1, y2, y3 = _null_vector(d1 - 1.0, d2 - 1.0, d3 - 1.0, a, b, c)
         z1, z2, z3 = _null_vector(d1 + 3.0, d2 + 3.0, d3 + 3.0, a, b, c)
         x1, x2, x3 = y2 * z3 - y3 * z2, y3 * z1 - y1 * z3, y1 * z2 - y2 * z1
-        residuals.append(max(
-            abs(y2 * y3 - 3.0 * z2 * z3 - a), abs(y3 * y1 - 3.0 * z3 * z1 - b), abs(y1 * y2 - 3.0 * z1 * z2 - c),
-            abs(x1 * x1 + x2 * x2 + x3 * x3 - 1.0), abs(y1 * y1 + y2 * y2 + y3 * y3 - 1.0),
-            abs(z1 * z1 + z2 * z2 + z3 * z3 - 1.0), abs(x1 * y1 + x2 * y2 + x3 * y3),
-            abs(x1 * z1 + x2 * z2 + x3 * z3), abs(y1 * z1 + y2 * z2 + y3 * z3)))
+        residuals.append(
+            max(
+                abs(y2 * y3 - 3.0 * z2 * z3 - a),
+                abs(y3 * y1 - 3.0 * z3 * z1 - b),
+                abs(y1 * y2 - 3.0 * z1 * z2 - c),
+                abs(x1 * x1 + x2 * x2 + x3 * x3 - 1.0),
+                abs(y1 * y1 + y2 * y2 + y3 * y3 - 1.0),
+                abs(z1 * z1 + z2 * z2 + z3 * z3 - 1.0),
+                abs(x1 * y1 + x2 * y2 + x3 * y3),
+                abs(x1 * z1 + x2 * z2 + x3 * z3),
+                abs(y1 * z1 + y2 * z2 + y3 * z3),
+            )
+        )
         x, y, z = (x1, x2, x3), (y1, y2, y3), (z1, z2, z3)
         mx, my, mz = (-x1, -x2, -x3), (-y1, -y2, -y3), (-z1, -z2, -z3)
         rows += ((x, y, z), (mx, my, z), (mx, y, mz), (x, my, mz))  # X = Y × Z in each
     return np.array(rows), np.repeat(residuals, 4)
 
 
-def _null_vector(m11: float, m22: float, m33: float, a: float, b: float, c: float) -> tuple[float, float, float]:
-    """Unit null vector of the rank-2 symmetric [[m11, c, b], [c, m22, a], [b, a, m33]]
-    with positive-definite adjugate: the adjugate column with the largest diagonal entry."""
+def _null_vector(
+    m11: float, m22: float, m33: float, a: float, b: float, c: float
+) -> tuple[float, float, float]:
+    """
+    Unit null vector of the rank-2 symmetric [[m11, c, b], [c, m22, a], [b, a, m33]]
+    with positive-definite adjugate: the adjugate column with the largest diagonal entry.
+    """
     A11, A22, A33 = m22 * m33 - a * a, m11 * m33 - b * b, m11 * m22 - c * c
     if A11 >= A22 and A11 >= A33:
         col = (A11, a * b - c * m33, c * a - b * m22)
@@ -302,7 +332,8 @@ _INV_SQRT6 = 1.0 / math.sqrt(6.0)
 
 
 def solve_spectral(a: float, b: float, c: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every real equilibrium of (2.1)+(2.2) of seed 000 for any real (a, b, c).
+    """
+    Every real equilibrium of (2.1)+(2.2) of seed 000 for any real (a, b, c).
 
     Returns ``(dcm, degenerate, residual)``: ``dcm`` of shape (n, 3, 3) with rows = orbital
     axes X, Y, Z expressed in principal body axes (the seed's a_ij, table (1.1)), so that

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Per sample: the region, and what happens to the nominal target.
+"""
+Per sample: the region, and what happens to the nominal target.
 
 The nominal advice is that of the model's means (``nominal``): all equilibria of the nominal
 spacecraft (``solve_dimensional``), their damped stability (``assess_batch``) and the target —
@@ -18,15 +19,15 @@ frame, rows orbital X, Y, Z (v_orbital = R · v_body).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..attitude import rotation_angle
 from ..regions import classify_batch
-from ..solve import DimensionalSolution, Status, solve_dimensional
+from ..solve import DimensionalSolution, solve_dimensional, Status
 from ..solve.batch import _SIGNS, solve_batch
 from ..stability import assess_batch
 from ..stability_many import assess_many
@@ -35,8 +36,10 @@ from .model import OK, Samples, UncertaintyModel
 
 @dataclass(frozen=True, eq=False)
 class Nominal:
-    """The advice for the model's means: ``solution`` (body-frame DCMs), ``stable`` (n,) mask,
-    ``target`` index into it (None: no stable equilibrium) and its DCM."""
+    """
+    The advice for the model's means: ``solution`` (body-frame DCMs), ``stable`` (n,) mask,
+    ``target`` index into it (None: no stable equilibrium) and its DCM.
+    """
 
     solution: DimensionalSolution
     stable: np.ndarray
@@ -51,10 +54,15 @@ class Nominal:
         return None if self.target is None else self.solution.equilibria.dcm[self.target]
 
 
-def nominal(model: UncertaintyModel, attitude_dcm: ArrayLike | None = None, target_dcm: ArrayLike | None = None
-            ) -> Nominal:
-    """The nominal advice (module docstring).  ``target_dcm``: the target in force (matched to
-    the nearest nominal equilibrium); else the stable one nearest ``attitude_dcm`` (identity)."""
+def nominal(
+    model: UncertaintyModel,
+    attitude_dcm: ArrayLike | None = None,
+    target_dcm: ArrayLike | None = None,
+) -> Nominal:
+    """
+    The nominal advice (module docstring).  ``target_dcm``: the target in force (matched to
+    the nearest nominal equilibrium); else the stable one nearest ``attitude_dcm`` (identity).
+    """
     sol = solve_dimensional(model.spacecraft, model.torque_nm, model.mean_motion)
     if sol.status is not Status.ISOLATED or sol.count == 0:
         return Nominal(sol, np.zeros(sol.equilibria.count, dtype=bool), None)
@@ -72,9 +80,11 @@ def nominal(model: UncertaintyModel, attitude_dcm: ArrayLike | None = None, targ
 
 @dataclass(frozen=True, eq=False)
 class Evaluated:
-    """Per sample (n,): ``status`` (model.STATUS), ``abc`` (n, 3) (NaN unless ok), ``count``
+    """
+    Per sample (n,): ``status`` (model.STATUS), ``abc`` (n, 3) (NaN unless ok), ``count``
     (−1 unless ok), ``continues``, ``stable`` (the continuation is asymptotically stable),
-    ``angle_rad`` from the nominal target (NaN without a continuation)."""
+    ``angle_rad`` from the nominal target (NaN without a continuation).
+    """
 
     status: np.ndarray
     abc: np.ndarray
@@ -85,8 +95,10 @@ class Evaluated:
 
 
 def evaluate(samples: Samples, nom: Nominal | None, regions_only: bool = False) -> Evaluated:
-    """Region, continuation, stability and angle of every sample (module docstring).
-    ``regions_only``: the count alone (``classify_batch``: no attitudes, no stability)."""
+    """
+    Region, continuation, stability and angle of every sample (module docstring).
+    ``regions_only``: the count alone (``classify_batch``: no attitudes, no stability).
+    """
     n = len(samples)
     abc = samples.abc()
     ok = np.flatnonzero((samples.status == OK) & np.isfinite(abc).all(axis=1))
@@ -103,20 +115,27 @@ def evaluate(samples: Samples, nom: Nominal | None, regions_only: bool = False) 
     assert target is not None
     # trace(E_body R*ᵀ) = trace(E_p M), M = Pᵀ R*ᵀ, for the rows x, y, z of E_p with signs
     P = samples.frame[ok]
-    M = np.einsum("nji,kj->nik", P, target)
+    M = np.einsum('nji,kj->nik', P, target)
     x = np.cross(batch.y, batch.z)
-    dots = np.stack([np.einsum("nkj,nj->nk", v, M[:, :, i]) for i, v in enumerate((x, batch.y, batch.z))], axis=2)
+    dots = np.stack(
+        [np.einsum('nkj,nj->nk', v, M[:, :, i]) for i, v in enumerate((x, batch.y, batch.z))],
+        axis=2,
+    )
     traces = (dots[:, :, None, :] * _SIGNS[None, None, :, :]).sum(axis=3).reshape(len(ok), 24)
     traces = np.where(np.isnan(traces), -np.inf, traces)
     best = np.argmax(traces, axis=1)
     has = batch.count > 0
     k, m = best // 4, best % 4
     rows = np.arange(len(ok))
-    E_p = np.stack((x[rows, k], batch.y[rows, k], batch.z[rows, k]), axis=1) * _SIGNS[m][:, :, None]
-    E = np.einsum("nij,nkj->nik", E_p, P)  # E_body = E_p Pᵀ
+    E_p = (
+        np.stack((x[rows, k], batch.y[rows, k], batch.z[rows, k]), axis=1) * _SIGNS[m][:, :, None]
+    )
+    E = np.einsum('nij,nkj->nik', E_p, P)  # E_body = E_p Pᵀ
     # mutual: the nominal equilibrium nearest to E is the target
     nominal_R = nom.solution.equilibria.dcm
-    back = np.argmax(np.einsum("nij,kij->nk", np.where(has[:, None, None], E, 0.0), nominal_R), axis=1)
+    back = np.argmax(
+        np.einsum('nij,kij->nk', np.where(has[:, None, None], E, 0.0), nominal_R), axis=1
+    )
     cont = has & (back == nom.target)
     idx = ok[cont]
     continues[idx] = True
@@ -124,7 +143,8 @@ def evaluate(samples: Samples, nom: Nominal | None, regions_only: bool = False) 
     chord = np.sqrt(((E[cont] - target) ** 2).sum(axis=(1, 2))) / (2.0 * math.sqrt(2.0))
     angle[idx] = 2.0 * np.arcsin(np.minimum(chord, 1.0))
     if idx.size:
-        s = assess_many(samples.inertia[idx], samples.mean_motion[idx], E[cont], samples.damping[idx])
+        s = assess_many(
+            samples.inertia[idx], samples.mean_motion[idx], E[cont], samples.damping[idx]
+        )
         stable[idx] = s.asymptotically_stable
     return Evaluated(samples.status, abc, count, continues, stable, angle)
-

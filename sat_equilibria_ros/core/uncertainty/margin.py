@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The fold margin in sigma: how many standard deviations of the torque estimate lie between
+"""
+The fold margin in sigma: how many standard deviations of the torque estimate lie between
 the nominal torque and the nearest fold surface (where the number of equilibria changes).
 
 The distance is Mahalanobis, √(ΔTᵀ Σ⁻¹ ΔT), under the torque covariance Σ (N²·m², body
@@ -26,14 +27,14 @@ not part of this number (it is in the Monte Carlo).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Generator
+import math
 
 import numpy as np
 
 from ..regions import _fibonacci_sphere, classify_batch, fold_distance, project_to_fold
 from ..solve.spectral import TrigPolynomial
-from .model import UncertaintyModel, _covariance_root
+from .model import _covariance_root, UncertaintyModel
 
 #: how far (sigma) the sampled search looks, and its grid
 REACH_SIGMA = 12.0
@@ -52,9 +53,11 @@ def abc_covariance(model: UncertaintyModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def fold_margin_sigma(model: UncertaintyModel, reach: float = REACH_SIGMA) -> float:
-    """Mahalanobis distance (in sigma) from the nominal torque to the nearest fold (module
+    """
+    Mahalanobis distance (in sigma) from the nominal torque to the nearest fold (module
     docstring); ∞ without torque uncertainty or when no fold is within ``reach``; NaN when
-    the nominal point is beyond the existence bound (no equilibrium, no fold to cross)."""
+    the nominal point is beyond the existence bound (no equilibrium, no fold to cross).
+    """
     steps = fold_margin_steps(model, reach)
     while True:
         try:
@@ -63,10 +66,14 @@ def fold_margin_sigma(model: UncertaintyModel, reach: float = REACH_SIGMA) -> fl
             return float(done.value)
 
 
-def fold_margin_steps(model: UncertaintyModel, reach: float = REACH_SIGMA) -> Generator[None, None, float]:
-    """``fold_margin_sigma`` as a generator: it yields between the projection, the sampled
+def fold_margin_steps(
+    model: UncertaintyModel, reach: float = REACH_SIGMA
+) -> Generator[None, None, float]:
+    """
+    ``fold_margin_sigma`` as a generator: it yields between the projection, the sampled
     search and the polish (a caller can do other work in between); its return value (the
-    ``StopIteration`` value) is the margin."""
+    ``StopIteration`` value) is the margin.
+    """
     if not model.has_torque_uncertainty:
         return math.inf
     p0, cov = abc_covariance(model)
@@ -91,16 +98,24 @@ def fold_margin_steps(model: UncertaintyModel, reach: float = REACH_SIGMA) -> Ge
     return best
 
 
-def _sampled(p0: np.ndarray, cov: np.ndarray, reach: float, seeds: int = 6,
-             within: float = 1.1, apart_deg: float = 25.0) -> tuple[float, list[np.ndarray]]:
-    """Smallest t (sigma) along whitened directions at which the count changes (bisected),
+def _sampled(
+    p0: np.ndarray,
+    cov: np.ndarray,
+    reach: float,
+    seeds: int = 6,
+    within: float = 1.1,
+    apart_deg: float = 25.0,
+) -> tuple[float, list[np.ndarray]]:
+    """
+    Smallest t (sigma) along whitened directions at which the count changes (bisected),
     and boundary points to polish from: the best direction's, then those of up to ``seeds``
     directions within ``within`` × the best and ``apart_deg`` from each other (other sheets of
-    the boundary, e.g. the mirror image, may be nearer than the sampling can tell)."""
+    the boundary, e.g. the mirror image, may be nearer than the sampling can tell).
+    """
     if not reach > 0.0:
         return math.inf, []
-    L = _covariance_root(cov, "covariance of (a, b, c)")
-    dirs = _DIRECTIONS @ L.T                                    # (512, 3): p-space step per sigma
+    L = _covariance_root(cov, 'covariance of (a, b, c)')
+    dirs = _DIRECTIONS @ L.T  # (512, 3): p-space step per sigma
     n0 = int(classify_batch(*p0))
     ts = reach * np.arange(1, _GRID + 1) / _GRID
     pts = p0[None, None, :] + ts[None, :, None] * dirs[:, None, :]
@@ -122,7 +137,7 @@ def _sampled(p0: np.ndarray, cov: np.ndarray, reach: float, seeds: int = 6,
     # polish seeds: the nearest, then others within ``within`` × it and ``apart_deg`` apart
     cos_apart = math.cos(math.radians(apart_deg))
     chosen: list[int] = []
-    for k in np.argsort(hi, kind="stable"):
+    for k in np.argsort(hi, kind='stable'):
         if chosen and hi[k] > within * hi[chosen[0]]:
             break
         if all(float(_DIRECTIONS[idx[k]] @ _DIRECTIONS[idx[c]]) < cos_apart for c in chosen):

@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""A Monte Carlo run: N samples in chunks of fixed size, chunk i drawn from
+"""
+A Monte Carlo run: N samples in chunks of fixed size, chunk i drawn from
 ``SeedSequence(seed, spawn_key=(i,))``, so that its samples depend only on (seed, i) and the
 merged tally is the same however the chunks are spread (``scale.montecarlo`` runs the same
 ``run_chunk`` on Dask workers).  ``monte_carlo`` is the in-process loop.
@@ -8,19 +9,19 @@ merged tally is the same however the chunks are spread (``scale.montecarlo`` run
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..regions import region_label
-from .evaluate import Evaluated, Nominal, evaluate, nominal
+from .evaluate import evaluate, Evaluated, Nominal, nominal
 from .margin import fold_margin_sigma
 from .model import Samples, UncertaintyModel
-from .summary import Tally, summarize
+from .summary import summarize, Tally
 
 #: samples per chunk: large enough for numpy to run at full speed, small enough for the
 #: (chunk, 24, 3, 3) work arrays (~110 MB at the most) and for a fine progress report
@@ -56,38 +57,64 @@ def run_chunk(chunk: tuple[int, int], job: Job) -> tuple[Tally, Samples, Evaluat
     return Tally.of(ev), samples, ev
 
 
-def make_job(model: UncertaintyModel, samples: int, seed: int = 0, attitude_dcm: ArrayLike | None = None,
-             target_dcm: ArrayLike | None = None,
-             regions_only: bool = False, chunk: int = CHUNK) -> Job:
+def make_job(
+    model: UncertaintyModel,
+    samples: int,
+    seed: int = 0,
+    attitude_dcm: ArrayLike | None = None,
+    target_dcm: ArrayLike | None = None,
+    regions_only: bool = False,
+    chunk: int = CHUNK,
+) -> Job:
     if samples < 1 or chunk < 1:
-        raise ValueError("samples and chunk must be ≥ 1")
-    return Job(model, nominal(model, attitude_dcm, target_dcm), int(seed), int(samples), int(chunk), regions_only)
+        raise ValueError('samples and chunk must be ≥ 1')
+    return Job(
+        model,
+        nominal(model, attitude_dcm, target_dcm),
+        int(seed),
+        int(samples),
+        int(chunk),
+        regions_only,
+    )
 
 
 def report(job: Job, tally: Tally, fold_sigma: float | None = None) -> dict[str, Any]:
-    """The run's JSON summary: the nominal advice, the probabilities (``summary.summarize``)
-    and the fold margin in sigma (``margin.fold_margin_sigma``, computed unless given)."""
+    """
+    The run's JSON summary: the nominal advice, the probabilities (``summary.summarize``)
+    and the fold margin in sigma (``margin.fold_margin_sigma``, computed unless given).
+    """
     nom = job.nominal
     has_target = nom.target is not None and not job.regions_only
     abc = nom.solution.abc
     out = {
-        "seed": job.seed, "chunk": job.chunk,
-        "nominal": {"count": nom.count, "region": region_label(nom.count, False) if abc is not None else None,
-                    "abc": None if abc is None else [float(v) for v in abc],
-                    "stable": int(nom.stable.sum()), "target_index": nom.target,
-                    "target_quaternion_xyzw": None if nom.target is None else
-                    [float(v) for v in nom.solution.equilibria.quaternions_xyzw[nom.target]]},
+        'seed': job.seed,
+        'chunk': job.chunk,
+        'nominal': {
+            'count': nom.count,
+            'region': region_label(nom.count, False) if abc is not None else None,
+            'abc': None if abc is None else [float(v) for v in abc],
+            'stable': int(nom.stable.sum()),
+            'target_index': nom.target,
+            'target_quaternion_xyzw': None
+            if nom.target is None
+            else [float(v) for v in nom.solution.equilibria.quaternions_xyzw[nom.target]],
+        },
         **summarize(tally, nom.count if abc is not None else None, has_target),
     }
     sigma = fold_margin_sigma(job.model) if fold_sigma is None else fold_sigma
-    out["fold_margin_sigma"] = None if not math.isfinite(sigma) else float(sigma)
+    out['fold_margin_sigma'] = None if not math.isfinite(sigma) else float(sigma)
     return out
 
 
-def monte_carlo(job: Job, progress: Callable[[int, int], None] | None = None,
-                keep: Callable[[int, Samples, Evaluated], None] | None = None) -> tuple[Tally, dict[str, Any]]:
-    """Every chunk of ``job`` in this process, in order: (the merged tally, the report).
-    ``keep(index, samples, evaluated)`` sees each chunk's per-sample results."""
+def monte_carlo(
+    job: Job,
+    progress: Callable[[int, int], None] | None = None,
+    keep: Callable[[int, Samples, Evaluated], None] | None = None,
+) -> tuple[Tally, dict[str, Any]]:
+    """
+    Every chunk of ``job`` in this process, in order: (the merged tally, the report).
+    ``keep(index, samples, evaluated)`` sees each chunk's per-sample results.
+    """
     tally = Tally()
     chunks = job.chunks()
     for k, chunk in enumerate(chunks, start=1):

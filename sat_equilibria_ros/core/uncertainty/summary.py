@@ -1,6 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""From per-sample results to probabilities: mergeable tallies (a chunk's counts, so that a
+"""
+From per-sample results to probabilities: mergeable tallies (a chunk's counts, so that a
 run split over any number of workers adds up to the same numbers), Wilson score intervals,
 and angle quantiles from a fine logarithmic histogram.
 
@@ -13,8 +14,8 @@ Angle quantiles are read from a histogram with 2000 logarithmic bins from 1e-9 r
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 from typing import Any
 
 import numpy as np
@@ -28,9 +29,11 @@ QUANTILES = (0.5, 0.9, 0.95, 0.99)
 
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float, float]:
-    """(p̂, low, high): the estimate k/n and its Wilson score interval, low ≤ p̂ ≤ high always
+    """
+    (p̂, low, high): the estimate k/n and its Wilson score interval, low ≤ p̂ ≤ high always
     (at k = n the upper bound is 1 exactly, but centre + half rounds to 1 − ulp, below p̂ = 1:
-    hence the clamp); NaNs for n = 0."""
+    hence the clamp); NaNs for n = 0.
+    """
     if n <= 0:
         return math.nan, math.nan, math.nan
     p = k / n
@@ -46,23 +49,38 @@ class Tally:
 
     samples: int = 0
     status: np.ndarray = field(default_factory=lambda: np.zeros(len(STATUS), dtype=np.int64))
-    counts: np.ndarray = field(default_factory=lambda: np.zeros(25, dtype=np.int64))  #: by equilibria count
+    counts: np.ndarray = field(
+        default_factory=lambda: np.zeros(25, dtype=np.int64)
+    )  #: by equilibria count
     continues: int = 0
     stable: int = 0
-    angle_hist: np.ndarray = field(default_factory=lambda: np.zeros(len(ANGLE_EDGES) - 1, dtype=np.int64))
+    angle_hist: np.ndarray = field(
+        default_factory=lambda: np.zeros(len(ANGLE_EDGES) - 1, dtype=np.int64)
+    )
 
     @classmethod
     def of(cls, ev: Evaluated) -> Tally:
         ok = ev.count >= 0
         angles = ev.angle_rad[ev.continues]
         hist = np.histogram(np.clip(angles, 0.0, math.pi), bins=ANGLE_EDGES)[0]
-        return cls(len(ev.count), np.bincount(ev.status, minlength=len(STATUS)).astype(np.int64),
-                   np.bincount(ev.count[ok], minlength=25).astype(np.int64), int(ev.continues.sum()),
-                   int((ev.continues & ev.stable).sum()), hist.astype(np.int64))
+        return cls(
+            len(ev.count),
+            np.bincount(ev.status, minlength=len(STATUS)).astype(np.int64),
+            np.bincount(ev.count[ok], minlength=25).astype(np.int64),
+            int(ev.continues.sum()),
+            int((ev.continues & ev.stable).sum()),
+            hist.astype(np.int64),
+        )
 
     def __add__(self, other: Tally) -> Tally:
-        return Tally(self.samples + other.samples, self.status + other.status, self.counts + other.counts,
-                     self.continues + other.continues, self.stable + other.stable, self.angle_hist + other.angle_hist)
+        return Tally(
+            self.samples + other.samples,
+            self.status + other.status,
+            self.counts + other.counts,
+            self.continues + other.continues,
+            self.stable + other.stable,
+            self.angle_hist + other.angle_hist,
+        )
 
     @property
     def usable(self) -> int:
@@ -75,7 +93,7 @@ class Tally:
             return math.nan
         cum = np.cumsum(self.angle_hist)
         target = q * total
-        i = int(np.searchsorted(cum, target, side="left"))
+        i = int(np.searchsorted(cum, target, side='left'))
         i = min(i, len(self.angle_hist) - 1)
         before = cum[i - 1] if i > 0 else 0
         inside = self.angle_hist[i]
@@ -85,22 +103,29 @@ class Tally:
 
 def _prob(k: int, n: int) -> dict[str, Any]:
     p, lo, hi = wilson(k, n)
-    return {"p": p, "low": lo, "high": hi, "k": int(k), "n": int(n)}
+    return {'p': p, 'low': lo, 'high': hi, 'k': int(k), 'n': int(n)}
 
 
 def summarize(tally: Tally, nominal_count: int | None, has_target: bool) -> dict[str, Any]:
-    """JSON-ready summary: P(count = k) for every k seen, P(nominal region), P(the target
-    continues), P(it continues and is asymptotically stable), angle quantiles (deg)."""
+    """
+    JSON-ready summary: P(count = k) for every k seen, P(nominal region), P(the target
+    continues), P(it continues and is asymptotically stable), angle quantiles (deg).
+    """
     n = tally.usable
     out: dict[str, Any] = {
-        "samples": tally.samples, "usable": n,
-        "unusable": {STATUS[i]: int(tally.status[i]) for i in range(1, len(STATUS)) if tally.status[i]},
-        "p_count": {str(k): _prob(int(tally.counts[k]), n) for k in range(25) if tally.counts[k]},
+        'samples': tally.samples,
+        'usable': n,
+        'unusable': {
+            STATUS[i]: int(tally.status[i]) for i in range(1, len(STATUS)) if tally.status[i]
+        },
+        'p_count': {str(k): _prob(int(tally.counts[k]), n) for k in range(25) if tally.counts[k]},
     }
     if nominal_count is not None:
-        out["p_region"] = _prob(int(tally.counts[nominal_count]), n)
+        out['p_region'] = _prob(int(tally.counts[nominal_count]), n)
     if has_target:
-        out["p_target_continues"] = _prob(tally.continues, n)
-        out["p_target_stable"] = _prob(tally.stable, n)
-        out["target_angle_deg"] = {f"q{round(q * 100)}": math.degrees(tally.angle_quantile(q)) for q in QUANTILES}
+        out['p_target_continues'] = _prob(tally.continues, n)
+        out['p_target_stable'] = _prob(tally.stable, n)
+        out['target_angle_deg'] = {
+            f'q{round(q * 100)}': math.degrees(tally.angle_quantile(q)) for q in QUANTILES
+        }
     return out
