@@ -1,13 +1,14 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Batch classification throughput (regions.classify_batch) beside baselines measured in the
-same run: the compiled kernel (core/kernels, numba) as classify_batch runs it; the previous
-implementation, the numpy path (``SAT_EQUILIBRIA_NUMBA=0``); the certified scalar solver in a
-Python loop; and two floors: the numpy transcendental calls of the previous kernel alone
-(3 atan2 + 3 sin + 3 cos + cbrt + sqrt per point) and one batched companion-eigenvalue call
-per point (np.linalg.eigvals on an (N, 6, 6) stack).  Per core: CPU seconds of this process
-(single-threaded throughout), beside the wall-time figure.
+Batch classification throughput (regions.classify_batch) beside baselines measured in the same run.
+
+The compiled kernel (core/kernels, numba) as classify_batch runs it; the previous implementation,
+the numpy path (``SAT_EQUILIBRIA_NUMBA=0``); the certified scalar solver in a Python loop; and two
+floors: the numpy transcendental calls of the previous kernel alone (3 atan2 + 3 sin + 3 cos + cbrt
++ sqrt per point) and one batched companion-eigenvalue call per point (np.linalg.eigvals on an (N,
+6, 6) stack). Per core: CPU seconds of this process (single-threaded throughout), beside the
+wall-time figure.
 
     .venv/bin/python benchmarks/classify.py [--points N]
 """

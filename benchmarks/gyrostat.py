@@ -1,7 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The gyrostat's direct problem (issue 13), each figure beside baselines measured in the same run:
+The gyrostat's direct problem (issue 13), each figure beside baselines measured in the same run.
 
 * per point, by |κ| = |k|/(q ω0 Ī): this package's ``solve_gyrostat`` (lockstep tracker from
   the target's own permutation frames), the previous implementation on the same points
@@ -71,8 +71,9 @@ def _msolve_ms(A, h, kap) -> float:
 
 def core_solve_us(rng, n: int = 300) -> float:
     """
-    Median µs of the core ``solve`` over generic points: a fixed workload, so the
-    absolute figures below can be read against the VM's speed in this run.
+    Median µs of the core ``solve`` over generic points.
+
+    A fixed workload, so the absolute figures below can be read against the VM's speed in this run.
     """
     from sat_equilibria_ros import solve
 

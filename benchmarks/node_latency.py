@@ -36,7 +36,9 @@ NODE_PARAMS = {'damping': DAMPING, 'max_rate_hz': 1000.0, 'stale_timeout_s': 0.0
 
 
 def await_target(h: Harness, n_before: int, what: str) -> None:
-    """Spin until a new target arrives; a lost one stops the benchmark (never a silent 5 s sample)."""
+    """
+    Spin until a new target arrives; a lost one stops the benchmark (never a silent 5 s sample).
+    """
     if not h.spin_until(lambda: len(h.received['target_attitude']) > n_before, timeout=5):
         raise SystemExit(f'node_latency: no target_attitude within 5 s after {what}')
 
@@ -124,7 +126,7 @@ def target_latency_gyrostat(messages: int) -> list[float]:
 
 
 def target_latency_forecast_off(n: int) -> list[float]:
-    """The same torque-to-target loop with the forecast off (the reference for its cost)."""
+    """Return the same torque-to-target loop with the forecast off (the reference for its cost)."""
     h = Harness({**NODE_PARAMS, 'forecast.enabled': False})
     lat: list[float] = []
     try:

@@ -1,13 +1,14 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Node start-up to its first target (issue 22): a fresh process imports the node, builds it
-(in-process executor, test/ros_harness.py), sends the inertia and one torque and waits for the
-first target_attitude.  Wall time from the process spawn, split into the imports, the node's
-construction and discovery, and the first target; with the inputs' uncertainty on (its Monte
-Carlo of 1000 samples loads the compiled kernels on its first step unless they are warmed)
-and without.  Beside it, the floor of the same process that only imports rclpy.  Each the
-best of 3 processes.
+Node start-up to its first target (issue 22).
+
+A fresh process imports the node, builds it (in-process executor, test/ros_harness.py), sends the
+inertia and one torque and waits for the first target_attitude. Wall time from the process spawn,
+split into the imports, the node's construction and discovery, and the first target; with the
+inputs' uncertainty on (its Monte Carlo of 1000 samples loads the compiled kernels on its first
+step unless they are warmed) and without.  Beside it, the floor of the same process that only
+imports rclpy.  Each the best of 3 processes.
 
     .venv/bin/python benchmarks/node_startup.py
 """

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Solver benchmark: per-point latency and --abc-csv throughput, each beside baselines
-measured in the same run (machines here are noisy: compare ratios, not absolute times).
+Solver benchmark.
+
+per-point latency and --abc-csv throughput, each beside baselines measured in the same run
+(machines here are noisy: compare ratios, not absolute times).
 
     .venv/bin/python benchmarks/solve.py [--points N] [--csv-rows N]
 

@@ -1,7 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in the same run:
+Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in the same run.
 
 * all equilibria (DCMs) for N points: ``solve_batch`` vs the scalar ``solve()`` in a loop
   (target ≥ 300,000 points/s on one core);
@@ -54,7 +54,9 @@ W0 = 1.1e-3
 
 @contextlib.contextmanager
 def numpy_only():
-    """The previous implementation: every kernel on its numpy path (SAT_EQUILIBRIA_NUMBA=0)."""
+    """
+    Run the previous implementation: every kernel on its numpy path (SAT_EQUILIBRIA_NUMBA=0).
+    """
     os.environ['SAT_EQUILIBRIA_NUMBA'] = '0'
     try:
         yield
@@ -63,7 +65,9 @@ def numpy_only():
 
 
 def _draws(job) -> None:
-    """The floor of sampling: the model's standard-normal draws of every chunk, nothing else."""
+    """
+    Return the floor of sampling: the model's standard-normal draws of every chunk, nothing else.
+    """
     for index, size in job.chunks():
         rng = chunk_rng(job.seed, index)
         for k in (3, 3, 3, 1, 1):

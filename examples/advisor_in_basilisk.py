@@ -34,7 +34,9 @@ ALTITUDE = 500e3
 
 
 def run(orbits: float = 1.0, domain_id: int | None = None) -> tuple[AdvisorBridge, float]:
-    """Fly ``orbits`` orbits; returns the bridge and the final angle (deg) to the advised target."""
+    """
+    Fly ``orbits`` orbits; returns the bridge and the final angle (deg) to the advised target.
+    """
     scSim = SimulationBaseClass.SimBaseClass()
     scSim.CreateNewProcess('dyn').addTask(scSim.CreateNewTask('task', macros.sec2nano(1.0)))
     sc = spacecraft.Spacecraft()

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Launch the ground-simulation graph on Basilisk: the equilibrium advisor and the
-``basilisk_plant`` node together, in one namespace, on the plant's /clock.
+Launch the ground-simulation graph on Basilisk.
+
+The equilibrium advisor and the ``basilisk_plant`` node together, in one namespace, on the plant's
+/clock.
 
     ros2 launch sat_equilibria_ros basilisk_sim.launch.py
     ros2 launch sat_equilibria_ros basilisk_sim.launch.py namespace:=sat1 log_dir:=/data/logs
@@ -18,13 +20,12 @@ The advisor is advisor.launch.py's, with use_sim_time:=true.  This file imports 
 and launch_ros.
 """
 
+from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, IncludeLaunchDescription, OpaqueFunction
 from launch.launch_description_sources import PythonLaunchDescriptionSource
 from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
-
-from launch import LaunchDescription
 
 PACKAGE = 'sat_equilibria_ros'
 PLANT_EXECUTABLE = 'basilisk_plant'

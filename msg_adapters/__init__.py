@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-ROS message ⇄ plain values: the only package that knows both (conversions only — it calls
-nothing of the advisor's state; every outbound message is built here or in its modules
-``markers`` and ``decisions``).
+ROS message ⇄ plain values.
+
+The only package that knows both (conversions only — it calls nothing of the advisor's state; every
+outbound message is built here or in its modules ``markers`` and ``decisions``).
 
 Frames and units are those of the core: vectors in body axes (N·m, N·m·s), inertia
 tensors in body axes (kg·m², geometry_msgs/Inertia entry convention), quaternions
@@ -30,8 +31,9 @@ from sat_equilibria_ros.errors import InputError
 
 class InvalidMessage(InputError):
     """
-    A message whose content cannot be used; the text says why (an ``InputError``: the node
-    counts and reports it as a rejected input).
+    A message whose content cannot be used.
+
+    The text says why (an ``InputError``: the node counts and reports it as a rejected input).
     """
 
 
@@ -48,7 +50,9 @@ def vector_to_msg(v) -> Vector3:
 
 
 def inertia_from_msg(msg: Inertia) -> np.ndarray:
-    """The 3×3 tensor [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]] (m and com ignored)."""
+    """
+    Return the 3×3 tensor [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]] (m and com ignored).
+    """
     J = np.array(
         [[msg.ixx, msg.ixy, msg.ixz], [msg.ixy, msg.iyy, msg.iyz], [msg.ixz, msg.iyz, msg.izz]],
         dtype=float,
@@ -159,8 +163,9 @@ def classification_msg(
     hardware_id: str | None = None,
 ):
     """
-    DiagnosticStatus named ``<node>: classification`` (hardware_id: the node's name unless
-    given); level 0 OK, 1 WARN, 2 ERROR, 3 STALE.
+    DiagnosticStatus named ``<node>: classification`` (hardware_id: the node's name unless given).
+
+    Level 0 OK, 1 WARN, 2 ERROR, 3 STALE.
     """
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 
@@ -190,8 +195,9 @@ INPUT_TYPES = {
 
 def input_from_msg(kind: str, msg) -> tuple[np.ndarray, str, int]:
     """
-    (plain value, frame id, header stamp ns) of one input message (``INPUT_TYPES``): the
-    torque or rotor momentum vector, the 3×3 inertia, the attitude's DCM (v_orbital = R ·
+    (plain value, frame id, header stamp ns) of one input message (``INPUT_TYPES``).
+
+    The torque or rotor momentum vector, the 3×3 inertia, the attitude's DCM (v_orbital = R ·
     v_body); ``InvalidMessage`` with the reason when it cannot be converted.
     """
     from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw
@@ -215,8 +221,10 @@ def input_from_msg(kind: str, msg) -> tuple[np.ndarray, str, int]:
 
 def input_event(kind: str, msg, arrival_ns: int, topic: str = '', superseded: int = 0):
     """
-    The loop's ``events.Input`` for one input message; a message that cannot be converted
-    becomes an ``Input`` with ``invalid`` set (the loop counts and reports it).
+    Return the loop's ``events.Input`` for one input message.
+
+    A message that cannot be converted becomes an ``Input`` with ``invalid`` set (the loop counts
+    and reports it).
     """
     from sat_equilibria_ros.advisor.events import Input
 

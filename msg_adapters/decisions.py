@@ -28,8 +28,9 @@ def decision_messages(
     output: Any, frame_id: str, node_name: str, hardware_id: str | None = None
 ) -> list[tuple[str, Any]]:
     """
-    (topic leaf, message) of one ``advisor.events`` output (module docstring); other outputs
-    (rejections, solver failures: statuses on /diagnostics) give nothing here.
+    (topic leaf, message) of one ``advisor.events`` output (module docstring).
+
+    Other outputs (rejections, solver failures: statuses on /diagnostics) give nothing here.
     """
     from sat_equilibria_ros.advisor.events import ClassificationUpdate, Decision
 

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advice in 3D and as numbers: ``equilibria_markers`` (visualization_msgs/MarkerArray)
-for RViz and Foxglove, and ``advice_values`` (std_msgs/Float64MultiArray) for plots.
+The advice in 3D and as numbers.
+
+``equilibria_markers`` (visualization_msgs/MarkerArray) for RViz and Foxglove, and
+``advice_values`` (std_msgs/Float64MultiArray) for plots.
 
 Markers, all in ``orbital_frame_id`` (orbital frame: X along-track, Y orbit normal, Z
 radial; metres are nominal display units): every equilibrium is drawn as the three body
@@ -159,7 +161,7 @@ def ring_position(i: int, n: int) -> np.ndarray:
 
 
 def equilibria_markers(advice: Advice, stamp_ns: int, frame: str) -> MarkerArray:
-    """The MarkerArray of an ``advisor.engine.Advice`` (module docstring)."""
+    """Return the MarkerArray of an ``advisor.engine.Advice`` (module docstring)."""
     stamp = ns_to_stamp(stamp_ns)
     clear = Marker(action=Marker.DELETEALL)
     clear.header.frame_id, clear.header.stamp = frame, stamp
@@ -235,7 +237,7 @@ def _target_text(advice: Advice, index: int) -> str:
 
 
 def advice_values(advice: Advice) -> Float64MultiArray:
-    """The classification's numbers (``VALUE_NAMES``; NaN where there is none) for plots."""
+    """Return the classification's numbers (``VALUE_NAMES``; NaN where there is none) for plots."""
     abc = getattr(advice.solution, 'abc', None) or (math.nan, math.nan, math.nan)
     margin = advice.margin.margin_nm if advice.margin is not None else math.nan
     data = [
@@ -270,14 +272,16 @@ def advice_values(advice: Advice) -> Float64MultiArray:
 
 
 def _or_nan(v: float | None) -> float:
-    """A lead time for plotting: NaN for none within the horizon."""
+    """Return a lead time for plotting: NaN for none within the horizon."""
     return math.nan if v is None else float(v)
 
 
 def withdrawn_markers(stamp_ns: int, frame: str, reason: str) -> MarkerArray:
     """
-    What a withdrawal shows (it replaces the latched advice): DELETEALL, then a text
-    ``NO TARGET`` and the reason at the origin; no equilibrium, no highlighted target.
+    Return what a withdrawal shows (it replaces the latched advice).
+
+    DELETEALL, then a text ``NO TARGET`` and the reason at the origin; no equilibrium, no
+    highlighted target.
     """
     stamp = ns_to_stamp(stamp_ns)
     clear = Marker(action=Marker.DELETEALL)
@@ -299,8 +303,10 @@ def withdrawn_markers(stamp_ns: int, frame: str, reason: str) -> MarkerArray:
 
 def withdrawn_values(values: dict[str, str], level: int) -> Float64MultiArray:
     """
-    ``advice_values`` of a withdrawal: the target's entries NaN, the level the withdrawal's;
-    a, b, c and the counts as the withdrawal's classification states them (NaN if it does not).
+    ``advice_values`` of a withdrawal.
+
+    The target's entries NaN, the level the withdrawal's; a, b, c and the counts as the
+    withdrawal's classification states them (NaN if it does not).
     """
 
     def num(key: str) -> float:

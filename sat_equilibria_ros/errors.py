@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The package's exceptions: one base class, so callers (the CLI, the node) can tell an error
-of ours, with a reason fit for a user, from a bug.
+The package's exceptions.
+
+One base class, so callers (the CLI, the node) can tell an error of ours, with a reason fit for a
+user, from a bug.
 
 * input errors are also ``ValueError`` (they are bad values: an inertia that is not a
   physical tensor, a torque that overflows the dimensionless form, an unreadable log ...);
@@ -26,7 +28,9 @@ class InputError(SatEquilibriaError, ValueError):
 
 
 class InvalidInertia(InputError):
-    """The inertia tensor is not physical (not symmetric, not positive definite, out of range, ...)."""
+    """
+    The inertia tensor is not physical (not symmetric, not positive definite, out of range, ...).
+    """
 
 
 class InvalidDamping(InputError):

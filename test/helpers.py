@@ -40,7 +40,8 @@ def same_dcm_sets(a: np.ndarray, b: np.ndarray, atol: float) -> bool:
 
 def system_jacobian(dcm: np.ndarray) -> np.ndarray:
     """
-    6×6 Jacobian of (2.1)+(2.2) of seed 000 in (a21, a22, a23, a31, a32, a33): the
-    multistart oracle's own (one definition for the tests).
+    6×6 Jacobian of (2.1)+(2.2) of seed 000 in (a21, a22, a23, a31, a32, a33).
+
+    The multistart oracle's own (one definition for the tests).
     """
     return _jac6(np.concatenate([dcm[1], dcm[2]]), 0.0, 0.0, 0.0).astype(float)

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Launch-free ROS 2 test harness: a fresh context per test, an isolated domain id, the node
-under test and test publishers/subscribers in one process on one executor.
+Launch-free ROS 2 test harness.
+
+A fresh context per test, an isolated domain id, the node under test and test
+publishers/subscribers in one process on one executor.
 """
 
 from __future__ import annotations
@@ -100,8 +102,10 @@ class Harness:
 
     def spin_until(self, predicate, timeout: float = 20.0) -> bool:
         """
-        Spin until ``predicate()`` holds; False after ``timeout`` s (generous: a deadline for
-        something that must happen, on a loaded machine, not a measure of how fast it does).
+        Spin until ``predicate()`` holds.
+
+        False after ``timeout`` s (generous: a deadline for something that must happen, on a loaded
+        machine, not a measure of how fast it does).
         """
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
@@ -112,8 +116,10 @@ class Harness:
 
     def spin_for(self, seconds: float) -> None:
         """
-        Spin for a fixed time: only to pace inputs or to show that something does *not*
-        happen — after the event that would have caused it has been seen to be processed.
+        Spin for a fixed time.
+
+        Only to pace inputs or to show that something does *not* happen — after the event that
+        would have caused it has been seen to be processed.
         """
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The shipped files under config/: the parameter file is usable by the advisor in any
-namespace, and the Foxglove layout shows what the node publishes, where it publishes it.
+The shipped files under config/.
+
+The parameter file is usable by the advisor in any namespace, and the Foxglove layout shows what
+the node publishes, where it publishes it.
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The rule of ament_copyright (not on PyPI): every source file carries a copyright and license
-notice — here the SPDX form of the Apache-2.0 license that package.xml and LICENSE declare.
+The rule of ament_copyright (not on PyPI).
+
+Every source file carries a copyright and license notice — here the SPDX form of the Apache-2.0
+license that package.xml and LICENSE declare.
 """
 
 from __future__ import annotations

@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The package as a ROS user gets it: a real ``colcon build`` of this repository into a
-temporary workspace, executables found through the ament index (what ``ros2 run`` does),
-the node run from the install space under a namespace with the installed parameter file,
-and the installed launch file checked as far as it can be without launch_ros.
+The package as a ROS user gets it.
+
+A real ``colcon build`` of this repository into a temporary workspace, executables found through
+the ament index (what ``ros2 run`` does), the node run from the install space under a namespace
+with the installed parameter file, and the installed launch file checked as far as it can be
+without launch_ros.
 
 ``ros2 run PKG EXE`` is ``ros2run.api.get_executable_path``: the prefix of PKG from the ament
 index (``AMENT_PREFIX_PATH``, set by ``install/setup.sh``), then ``<prefix>/lib/PKG/EXE``.
@@ -41,8 +43,10 @@ EXECUTABLES = ('equilibrium_advisor', 'equilibrium_advisor_lifecycle', 'sat-equi
 
 def _copy_sources(dest: Path) -> None:
     """
-    The files of a clean clone: git's tracked (and unignored new) files, or, outside a git
-    checkout (inside ``colcon test``'s copy), the tree without build products.
+    Return the files of a clean clone.
+
+    git's tracked (and unignored new) files, or, outside a git checkout (inside ``colcon test``'s
+    copy), the tree without build products.
     """
     listing = subprocess.run(
         ['git', 'ls-files', '-co', '--exclude-standard'], cwd=ROOT, capture_output=True, text=True
@@ -104,7 +108,7 @@ def workspace(tmp_path_factory) -> Path:
 
 
 def sourced_env(ws: Path) -> dict[str, str]:
-    """The environment ``. install/setup.sh`` gives (asked of the script itself)."""
+    """Return the environment ``. install/setup.sh`` gives (asked of the script itself)."""
     p = subprocess.run(
         ['sh', '-c', '. ./install/setup.sh && env -0'],
         cwd=ws,
@@ -340,8 +344,9 @@ def test_the_launch_file_declares_the_arguments_of_the_readme(workspace):
 
 class _Recorded:
     """
-    A stand-in for a launch / launch_ros class: keeps its arguments (keyword-only, as the
-    Jazzy classes take them).
+    A stand-in for a launch / launch_ros class.
+
+    Keeps its arguments (keyword-only, as the Jazzy classes take them).
     """
 
     def __init__(self, *args, **kwargs) -> None:

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The layering of DESIGN.md, enforced: core ← advisor ← logs ← ros ← cli (each imports only
-the layers below it); core and advisor load no ROS and no mcap, checked in a fresh interpreter
-after importing every one of their modules.
+The layering of DESIGN.md, enforced.
+
+Core ← advisor ← logs ← ros ← cli (each imports only the layers below it); core and advisor load no
+ROS and no mcap, checked in a fresh interpreter after importing every one of their modules.
 """
 
 from __future__ import annotations
@@ -107,9 +108,10 @@ def test_msg_adapters_is_conversions_only():
 
 def test_ros_takes_only_the_loop_from_the_advisor():
     """
-    ros/ is wiring: it drives ``advisor.loop`` and converts; it calls no engine, state or
-    core decision code of its own (the Basilisk plant and the demo graph simulate, they do
-    not advise).
+    ros/ is wiring.
+
+    It drives ``advisor.loop`` and converts; it calls no engine, state or core decision code of its
+    own (the Basilisk plant and the demo graph simulate, they do not advise).
     """
     bad = []
     for path in sorted((PACKAGE / 'ros').rglob('*.py')):
@@ -181,8 +183,9 @@ def test_no_module_of_the_core_is_over_400_lines():
 
 def test_mypy_checks_every_layer_and_core_and_advisor_strictly():
     """
-    Pyproject's [tool.mypy] ``files`` covers each layer (and msg_adapters); core/ and advisor/
-    have the per-module flags of --strict.
+    Pyproject's [tool.mypy] ``files`` covers each layer (and msg_adapters).
+
+    core/ and advisor/ have the per-module flags of --strict.
     """
     import tomllib
 

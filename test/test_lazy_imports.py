@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Start-up (issue 22): ``import sat_equilibria_ros.core`` (and the package root) loads none of
-the scale-out, plotting or ROS stacks, nor numba (the compiled kernels load on first big batch);
-the root's public API still resolves, lazily.
+Start-up (issue 22).
+
+``import sat_equilibria_ros.core`` (and the package root) loads none of the scale-out, plotting or
+ROS stacks, nor numba (the compiled kernels load on first big batch); the root's public API still
+resolves, lazily.
 """
 
 from __future__ import annotations

@@ -104,8 +104,10 @@ def key_of(module: str) -> str:
 
 def declared() -> dict[str, set[str]]:
     """
-    The package.xml dependencies by tag; the pip-only ones (no rosdep key) as ``pip:NAME``
-    under exec_depend when a package.xml comment names them and requirements.txt pins them.
+    Return the package.xml dependencies by tag.
+
+    The pip-only ones (no rosdep key) as ``pip:NAME`` under exec_depend when a package.xml comment
+    names them and requirements.txt pins them.
     """
     text = (ROOT / 'package.xml').read_text()
     root = ET.parse(ROOT / 'package.xml').getroot()

@@ -337,7 +337,7 @@ def printed_P2(fix: bool = False) -> sp.Expr:
 
 
 def sextic_expr(a0, b0, c0) -> sp.Expr:
-    """The re-derived sextic (docs/sextic_derivation.md) in x = a33², exact."""
+    """Return the re-derived sextic (docs/sextic_derivation.md) in x = a33², exact."""
     u, v, c = a0 * b0, a0**2 + b0**2, c0
     p = [
         12**6,
@@ -435,8 +435,10 @@ def _proportional(p: sp.Poly, q: sp.Poly) -> bool:
 
 def fold_points(n_rays: int = 60, a_values=(-1.5, -1.0, -0.5, 0.0), seed: int = 3) -> np.ndarray:
     """
-    Points (a, b, c) on fold boundaries: bisection with classify_batch along random
-    segments in the (b, c) plane whose ends have different counts.
+    Points (a, b, c) on fold boundaries.
+
+    Bisection with classify_batch along random segments in the (b, c) plane whose ends have
+    different counts.
     """
     rng = np.random.default_rng(seed)
     pts = []

@@ -82,7 +82,7 @@ def derive_q() -> sp.Poly:
 
 
 def derive_p() -> sp.Poly:
-    """The sextic in x = a33^2 with leading coefficient 12^6."""
+    """Return the sextic in x = a33^2 with leading coefficient 12^6."""
     q = derive_q().as_expr()
     r = sp.Poly(sp.resultant(q, d3**2 - d3 + a**2 + b**2 - 12 * x, d3), x)
     assert r.degree() == 6

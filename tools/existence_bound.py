@@ -2,8 +2,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Tightest bounds on (a, b, c) for which equilibria exist (seed 000 (4.1)); writes
-docs/existence_bound.md.
+Tightest bounds on (a, b, c) for which equilibria exist (seed 000 (4.1)).
+
+Writes docs/existence_bound.md.
 
 Proofs (checked here symbolically and numerically).  S = y yᵀ − 3 z zᵀ with y ⊥ z unit
 has off-diagonals (S23, S13, S12) = (a, b, c) (eq. 2.1), S² = y yᵀ + 9 z zᵀ, tr S = −2,

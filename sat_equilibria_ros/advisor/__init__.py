@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The ROS-free decision layer: what is in force (``state``), inputs → advice (``engine``),
-target tracking with hysteresis (``tracking``), the parameter table (``parameters``).
-Imports only ``core``.
+The ROS-free decision layer.
+
+What is in force (``state``), inputs → advice (``engine``), target tracking with hysteresis
+(``tracking``), the parameter table (``parameters``). Imports only ``core``.
 """
 
 from .engine import Advice, AdvisorEngine, EngineConfig, Level

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-How sure the advice is, for the node: the Monte Carlo of ``core.uncertainty`` around the
-inputs in force, within a time budget.
+How sure the advice is, for the node.
+
+The Monte Carlo of ``core.uncertainty`` around the inputs in force, within a time budget.
 
 With the torque sigmas (body axes, N·m, independent), a relative sigma of the principal
 moments, a misalignment of the principal axes and a damping sigma (``ConfidenceConfig``), the
@@ -91,8 +92,10 @@ class Confidence:
 
 def number_text(v: float) -> str:
     """
-    A number of the classification's key/values: ``.6g``; ``inf``/``-inf`` for an infinite one
-    (``margin_sigma`` with no fold within reach); ``""`` for none (NaN).
+    Return a number of the classification's key/values.
+
+    ``.6g``; ``inf``/``-inf`` for an infinite one (``margin_sigma`` with no fold within reach);
+    ``""`` for none (NaN).
 
     The one convention for non-finite numbers in the node's outputs: ``advice_values``
     (Float64MultiArray, ``ros/markers.py``) carries them as IEEE doubles (inf stays inf, NaN

@@ -20,6 +20,9 @@ import time
 
 import numpy as np
 
+from .confidence import applicable, Confidence, confidence_steps, ConfidenceConfig, EMPTY_VALUES
+from .lead_time import EMPTY_FORECAST_VALUES, ForecastConfig
+from .tracking import nearest_stable, TargetTracker
 from ..core.attitude import quaternions_xyzw, rotation_angle
 from ..core.environment import TidalEnvironment
 from ..core.forecast import Forecast
@@ -29,9 +32,6 @@ from ..core.regions import boundary_distance, region_label
 from ..core.solve import DimensionalSolution, EquilibriumSolution, solve_dimensional, Status
 from ..core.stability import assess_batch, DEFAULT_TOL, StabilityBatch
 from ..errors import SolverError
-from .confidence import applicable, Confidence, confidence_steps, ConfidenceConfig, EMPTY_VALUES
-from .lead_time import EMPTY_FORECAST_VALUES, ForecastConfig
-from .tracking import nearest_stable, TargetTracker
 
 #: How far (dimensionless) ``complete`` looks for the nearest fold.
 BOUNDARY_SEARCH = 0.25
@@ -104,7 +104,7 @@ class Advice:
         return int(self.stability.undecided_mask.sum())
 
     def values(self) -> dict[str, str]:
-        """The classification's key/values (strings, as DiagnosticStatus carries them)."""
+        """Return the classification's key/values (strings, as DiagnosticStatus carries them)."""
         abc = getattr(self.solution, 'abc', None) or (math.nan, math.nan, math.nan)
         return {
             'equilibria_count': str(self.solution.count),
@@ -214,8 +214,10 @@ class AdvisorEngine:
 
     def _environment(self) -> TidalEnvironment:
         """
-        The gyrostat's environment: the configured one, or the circular orbit of the mean
-        motion (built once per configuration).
+        Return the gyrostat's environment.
+
+        The configured one, or the circular orbit of the mean motion (built once per
+        configuration).
         """
         cfg = self.config
         if cfg.environment is not None:
@@ -319,8 +321,9 @@ class AdvisorEngine:
 
     def stability(self, sol: EquilibriumSolution) -> tuple[np.ndarray, StabilityBatch]:
         """
-        (the equilibria advised on, their stability with this configuration's damping): a
-        continuum's members are representatives, not targets — isolated equilibria only.
+        Return (the equilibria advised on, their stability with this configuration's damping).
+
+        A continuum's members are representatives, not targets — isolated equilibria only.
         """
         dcms = sol.equilibria.dcm if sol.status is Status.ISOLATED else np.empty((0, 3, 3))
         return dcms, assess_batch(
@@ -336,9 +339,11 @@ class AdvisorEngine:
         self, sol: DimensionalSolution, attitude_dcm: np.ndarray | None = None
     ) -> tuple[np.ndarray, StabilityBatch, int | None, float]:
         """
-        What a node starting on ``sol`` would advise: (equilibria, stability, the index of the
-        asymptotically stable equilibrium nearest ``attitude_dcm`` (the identity without one) or
-        None, its angle in rad) — the command line's ``solve --damping`` uses it.
+        Return what a node starting on ``sol`` would advise.
+
+        (equilibria, stability, the index of the asymptotically stable equilibrium nearest
+        ``attitude_dcm`` (the identity without one) or None, its angle in rad) — the command line's
+        ``solve --damping`` uses it.
         """
         dcms, stab = self.stability(sol)
         reference = np.eye(3) if attitude_dcm is None else attitude_dcm
@@ -349,9 +354,11 @@ class AdvisorEngine:
         self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None
     ) -> tuple[EquilibriumSolution, np.ndarray, StabilityBatch]:
         """
-        Seed 001 path: every equilibrium of the gyrostat (certified homotopy, continued from
-        the previous solve; for large rotor momentum a proof that the real equilibria found
-        are all of them) and its stability.
+        Seed 001 path.
+
+        Every equilibrium of the gyrostat (certified homotopy, continued from the previous solve;
+        for large rotor momentum a proof that the real equilibria found are all of them) and its
+        stability.
         """
         from ..core.gyrostat import assess_gyrostat, GyrostatSolution, solve_gyrostat
 
@@ -387,17 +394,18 @@ class AdvisorEngine:
         confidence: bool = True,
     ) -> Advice:
         """
-        The advice with what the target does not need: the distance to the nearest region
-        boundary (``regions.boundary_distance`` up to ``BOUNDARY_SEARCH``; ∞ beyond, NaN beyond
-        the existence bound), the verdict that depends on it, and the target's torque margins
-        (``margins.equilibrium_margin``; ``margin=False`` skips them).  Milliseconds: the node
-        publishes the target first.  Everything uses the configuration the advice was made
-        with.  ``reuse_margin``: keep the last margin when nothing it depends on has changed
-        (same configuration and inertia, the same target, the torque moved by less than 5 %
-        of the fold margin — which is 1-Lipschitz in the torque); the caller decides how old
-        it may be.  A margin that cannot be computed is None; the rest is still completed.
-        ``confidence``: also the inputs' uncertainty, at once (``confidence_job`` does it in
-        steps, for the node).
+        Return the advice with what the target does not need.
+
+        The distance to the nearest region boundary (``regions.boundary_distance`` up to
+        ``BOUNDARY_SEARCH``; ∞ beyond, NaN beyond the existence bound), the verdict that depends on
+        it, and the target's torque margins (``margins.equilibrium_margin``; ``margin=False`` skips
+        them). Milliseconds: the node publishes the target first.  Everything uses the
+        configuration the advice was made with.  ``reuse_margin``: keep the last margin when
+        nothing it depends on has changed (same configuration and inertia, the same target, the
+        torque moved by less than 5 % of the fold margin — which is 1-Lipschitz in the torque); the
+        caller decides how old it may be.  A margin that cannot be computed is None; the rest is
+        still completed. ``confidence``: also the inputs' uncertainty, at once (``confidence_job``
+        does it in steps, for the node).
         """
         cfg = advice.config or self.config
         sol = advice.solution
@@ -460,10 +468,11 @@ class AdvisorEngine:
 
     def confidence_job(self, advice: Advice, reuse: bool = False) -> Advice | ConfidenceJob:
         """
-        The completed ``advice`` with its confidence under the inputs' uncertainty: the
-        advice itself when none is asked for (or applicable: seed 000 only) or when the last
-        one still holds (``reuse``: the same configuration, inertia and target, the torque
-        within 5 % of its smallest nonzero sigma); else a :class:`ConfidenceJob` to step.
+        Return the completed ``advice`` with its confidence under the inputs' uncertainty.
+
+        The advice itself when none is asked for (or applicable: seed 000 only) or when the last
+        one still holds (``reuse``: the same configuration, inertia and target, the torque within 5
+        % of its smallest nonzero sigma); else a :class:`ConfidenceJob` to step.
         """
         cfg = advice.config or self.config
         conf = cfg.confidence
@@ -501,9 +510,10 @@ class AdvisorEngine:
 
     def _boundary_distance(self, abc: tuple[float, float, float], cfg: EngineConfig) -> float:
         """
-        ``regions.boundary_distance``, reused while it cannot matter: the distance to a
-        set is 1-Lipschitz, so after a move δ the true value lies within d_cached ± δ.  It
-        is recomputed when δ exceeds a quarter of the cached value (the reported number is
+        ``regions.boundary_distance``, reused while it cannot matter.
+
+        The distance to a set is 1-Lipschitz, so after a move δ the true value lies within d_cached
+        ± δ. It is recomputed when δ exceeds a quarter of the cached value (the reported number is
         then within 25 %) or when the true distance could fall below the WARN threshold.
         """
         p = np.asarray(abc, dtype=float)
@@ -605,8 +615,9 @@ class ConfidenceJob:
 
 def with_confidence(advice: Advice, confidence: Confidence, conf: ConfidenceConfig) -> Advice:
     """
-    The advice carrying ``confidence``; WARN (if it was OK) when p_target_stable is below
-    ``conf.warn_below``.
+    Return the advice carrying ``confidence``.
+
+    WARN (if it was OK) when p_target_stable is below ``conf.warn_below``.
     """
     level, message = advice.level, advice.message
     if (

@@ -30,11 +30,13 @@ INPUT_KINDS = ('disturbance_torque', 'inertia', 'attitude', 'rotor_momentum')
 @dataclass(frozen=True)
 class Input:
     """
-    One input message: ``kind`` (``INPUT_KINDS``), ``value`` (plain, see the module
-    docstring; None with ``invalid`` when the message could not even be converted),
-    ``frame_id``, header ``stamp_ns``, ``arrival_ns`` (the loop's clock when it was taken),
-    ``topic`` (the resolved name, for reports), ``superseded``: newer messages of the same
-    topic replaced this many queued ones before it was offered (conflation: counted, not lost).
+    One input message.
+
+    ``kind`` (``INPUT_KINDS``), ``value`` (plain, see the module docstring; None with ``invalid``
+    when the message could not even be converted), ``frame_id``, header ``stamp_ns``,
+    ``arrival_ns`` (the loop's clock when it was taken), ``topic`` (the resolved name, for
+    reports), ``superseded``: newer messages of the same topic replaced this many queued ones
+    before it was offered (conflation: counted, not lost).
     """
 
     kind: str
@@ -59,10 +61,11 @@ TURN_MAX = 100
 @dataclass(frozen=True)
 class Inputs:
     """
-    The inputs of one topic taken in one executor turn, oldest first: each goes through the
-    input gate (every rejection counted), then one decision on the state they leave — the
-    older ones are *superseded* (gated and logged, not decided on one by one).  ``shed``:
-    older inputs of the turn beyond ``TURN_MAX``, left out (``newest``), counted.
+    The inputs of one topic taken in one executor turn, oldest first.
+
+    Each goes through the input gate (every rejection counted), then one decision on the state they
+    leave — the older ones are *superseded* (gated and logged, not decided on one by one).
+    ``shed``: older inputs of the turn beyond ``TURN_MAX``, left out (``newest``), counted.
     """
 
     inputs: tuple[Input, ...]
@@ -71,7 +74,9 @@ class Inputs:
 
 
 def newest(items: Sequence[T_]) -> tuple[Sequence[T_], int]:
-    """(the newest ``TURN_MAX`` of one turn's inputs of a topic, how many older ones are shed)."""
+    """
+    Return (the newest ``TURN_MAX`` of one turn's inputs of a topic, how many older ones are shed).
+    """
     n = max(0, len(items) - TURN_MAX)
     return items[n:], n
 
@@ -87,8 +92,9 @@ class ParametersChanged:
 @dataclass(frozen=True)
 class Tick:
     """
-    The clock reads ``now_ns``: a deferred decision or a staleness check may be due.  The
-    node sends one when the loop asks (``AdvisorLoop.wants_tick``) and once a second.
+    The clock reads ``now_ns``: a deferred decision or a staleness check may be due.
+
+    The node sends one when the loop asks (``AdvisorLoop.wants_tick``) and once a second.
     """
 
     now_ns: int
@@ -137,12 +143,13 @@ Event = Input | Inputs | ParametersChanged | Tick | Continue | ClockJump | Lifec
 @dataclass(frozen=True)
 class Decision:
     """
-    One decision: the target (``advice.target_index``) or the explicit NO TARGET
-    (``advice`` None or without a target), and its classification (``level``, ``message``,
-    ``values``) — published together.  ``seq`` numbers the decisions; ``stamp_ns`` is the
-    newest input stamp used; ``why`` the kind: ``advice``, ``solver_failed``, ``stale``,
-    ``inactive``, ``shutdown``, ``inputs_dropped``; ``equilibria``: whether the equilibria
-    are published with it (every solve).
+    One decision.
+
+    The target (``advice.target_index``) or the explicit NO TARGET (``advice`` None or without a
+    target), and its classification (``level``, ``message``, ``values``) — published together.
+    ``seq`` numbers the decisions; ``stamp_ns`` is the newest input stamp used; ``why`` the kind:
+    ``advice``, ``solver_failed``, ``stale``, ``inactive``, ``shutdown``, ``inputs_dropped``;
+    ``equilibria``: whether the equilibria are published with it (every solve).
     """
 
     seq: int
@@ -182,8 +189,9 @@ class ClassificationUpdate:
 @dataclass(frozen=True)
 class Rejection:
     """
-    An input was rejected (or dropped from the inputs in force): ``report`` — whether an
-    ``input`` status goes to /diagnostics now (throttled per topic).
+    An input was rejected (or dropped from the inputs in force).
+
+    ``report`` — whether an ``input`` status goes to /diagnostics now (throttled per topic).
     """
 
     topic: str
@@ -195,8 +203,9 @@ class Rejection:
 @dataclass(frozen=True)
 class SolverFailure:
     """
-    A solver failed on accepted inputs: ERROR ``solver`` status (the decision withdrawing the
-    target comes with it).
+    A solver failed on accepted inputs.
+
+    ERROR ``solver`` status (the decision withdrawing the target comes with it).
     """
 
     message: str

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advice's lead time (issue 21): when the target will vanish, stop being stable, or the
-region change, from the torque's trend — the node's policy around ``core.forecast``.
+The advice's lead time (issue 21).
+
+When the target will vanish, stop being stable, or the region change, from the torque's trend — the
+node's policy around ``core.forecast``.
 
 * the trend (``core.trend.TorqueTrend``) takes the *accepted* torques at their header stamps
   (s), at most ``SAMPLES_PER_WINDOW`` per window (faster inputs decimated); rejected inputs
@@ -48,9 +50,11 @@ SAMPLES_PER_WINDOW = 512
 @dataclass(frozen=True)
 class ForecastConfig:
     """
-    ``forecast.*`` parameters: the trend's window (s of the node's clock), how far ahead to
-    look (s), the WARN threshold on the time to target loss (s), the refresh period (s) and
-    the wall-time budget of one forecast (ms).
+    ``forecast.*`` parameters.
+
+    The trend's window (s of the node's clock), how far ahead to look (s), the WARN threshold on
+    the time to target loss (s), the refresh period (s) and the wall-time budget of one forecast
+    (ms).
     """
 
     enabled: bool = True
@@ -88,9 +92,11 @@ class LeadTime:
 
     def add(self, stamp_s: float, torque: np.ndarray) -> None:
         """
-        An accepted torque (N·m, body axes) at its stamp (s).  At most ``SAMPLES_PER_WINDOW``
-        per window go into the trend (a kHz estimator is decimated: the trend is slow, its fit
-        is not worth a refit per message); slower inputs all go in, without lag.
+        Take an accepted torque (N·m, body axes) at its stamp (s).
+
+        At most ``SAMPLES_PER_WINDOW`` per window go into the trend (a kHz estimator is decimated:
+        the trend is slow, its fit is not worth a refit per message); slower inputs all go in,
+        without lag.
         """
         self._newest_s = stamp_s if self._newest_s is None else max(self._newest_s, stamp_s)
         if (
@@ -179,8 +185,9 @@ class LeadTime:
 
 def with_forecast(advice: Advice, fc: Forecast, warn_s: float) -> Advice:
     """
-    ``advice`` carrying ``fc``; WARN (if it was OK) when the target is forecast to be lost
-    within ``warn_s``.
+    ``advice`` carrying ``fc``.
+
+    WARN (if it was OK) when the target is forecast to be lost within ``warn_s``.
     """
     level, message = advice.level, advice.message
     t = fc.time_to_target_loss_s

@@ -35,9 +35,6 @@ from typing import Any
 
 import numpy as np
 
-from ..core.attitude import rotation_angle
-from ..core.regions import classify_batch
-from ..errors import InputError
 from .engine import Advice, AdvisorEngine, BOUNDARY_SEARCH, ConfidenceJob, Level
 from .events import (
     ClassificationUpdate,
@@ -59,6 +56,9 @@ from .events import (
 from .lead_time import ForecastConfig, LeadTime, with_forecast
 from .parameters import check_parameters, defaults, engine_config, NODE_NAME
 from .state import AdvisorState
+from ..core.attitude import rotation_angle
+from ..core.regions import classify_batch
+from ..errors import InputError
 
 #: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
 REJECTION_REPORT_PERIOD_NS = 100_000_000
@@ -83,9 +83,11 @@ class _FollowUp:
 
 class AdvisorLoop:
     """
-    The decision loop (module docstring).  ``params``: every parameter of
-    ``advisor.parameters.PARAMETERS`` (defaults for the missing ones); ``InputError`` if they are
-    not usable.  ``active``: a plain node is active from the start, a managed one on activate.
+    The decision loop (module docstring).
+
+    ``params``: every parameter of ``advisor.parameters.PARAMETERS`` (defaults for the missing
+    ones); ``InputError`` if they are not usable.  ``active``: a plain node is active from the
+    start, a managed one on activate.
     """
 
     def __init__(
@@ -165,7 +167,7 @@ class AdvisorLoop:
 
     # ------------------------------------------------------------------ the loop
     def handle(self, event: Event) -> list[Output]:
-        """The decisions that ``event`` makes, in the order they are to be published."""
+        """Return the decisions that ``event`` makes, in the order they are to be published."""
         if isinstance(event, Input):
             return self._input(event)
         if isinstance(event, Inputs):
@@ -226,7 +228,9 @@ class AdvisorLoop:
         return out
 
     def _offer(self, ev: Input) -> tuple[list[Output], bool]:
-        """One input through the gate: (rejections and drops, whether the advice must be redone)."""
+        """
+        One input through the gate: (rejections and drops, whether the advice must be redone).
+        """
         topic = ev.topic or ev.kind
         self._topics[ev.kind] = topic
         self.received[topic] += 1
@@ -253,8 +257,9 @@ class AdvisorLoop:
 
     def _invalidates_latched(self) -> bool:
         """
-        A cheap check that the inputs in force no longer have the latched target's region:
-        its number of equilibria differs (e.g. the torque went beyond the existence bound).
+        Return a cheap check that the inputs in force no longer have the latched target's region.
+
+        Its number of equilibria differs (e.g. the torque went beyond the existence bound).
         """
         if not self.target_valid or self._latched_count is None or not self.state.ready:
             return False
@@ -415,7 +420,9 @@ class AdvisorLoop:
         return out + self._maybe_decide(now_ns, at_tick=True)
 
     def _withdraw_if_stale(self, now_ns: int) -> list[Output]:
-        """While the torque or the inertia is stale: NO TARGET (once) and a STALE classification."""
+        """
+        While the torque or the inertia is stale: NO TARGET (once) and a STALE classification.
+        """
         if not self.active or not self.state.ready or self._stale_reported:
             return []
         stale = self.stale_inputs(now_ns)
@@ -457,7 +464,7 @@ class AdvisorLoop:
         return []
 
     def _forecast(self, f: _FollowUp) -> list[Output]:
-        """The lead time of the decision's target (``lead_time``), then the confidence."""
+        """Return the lead time of the decision's target (``lead_time``), then the confidence."""
         fc = self.lead.forecast_for(f.advice)
         advice = f.advice if fc is None else with_forecast(f.advice, fc, self.lead.config.warn_s)
         self.last_advice = advice
@@ -509,9 +516,11 @@ class AdvisorLoop:
 
     def _markers_changed(self, advice: Advice, now_ns: int | None = None) -> bool:
         """
-        Whether the 3D picture of ``advice`` is to be drawn again: other verdicts or target at
-        once; equilibria that turned by more than ``MARKER_STILL_RAD`` at most every
-        ``MARKER_PERIOD_NS`` of the clock (a picture for people: ~100 markers each time).
+        Whether the 3D picture of ``advice`` is to be drawn again.
+
+        Other verdicts or target at once; equilibria that turned by more than ``MARKER_STILL_RAD``
+        at most every ``MARKER_PERIOD_NS`` of the clock (a picture for people: ~100 markers each
+        time).
         """
         key = (tuple(advice.stability.verdicts), advice.target_index)
         last = self._markers_shown
@@ -531,8 +540,10 @@ class AdvisorLoop:
     # ------------------------------------------------------------------ parameters, clock, lifecycle
     def _parameters(self, ev: ParametersChanged) -> list[Output]:
         """
-        Apply accepted values: the engine's configuration, the frames (inputs given in a frame
-        that was renamed are dropped), then re-decide at once what is in force.
+        Apply accepted values.
+
+        The engine's configuration, the frames (inputs given in a frame that was renamed are
+        dropped), then re-decide at once what is in force.
         """
         ours = {k: v for k, v in ev.values.items() if k in self.params}
         if not ours:
@@ -586,8 +597,10 @@ class AdvisorLoop:
 
     def _clock_jump(self, now_ns: int) -> list[Output]:
         """
-        The clock went back or changed kind: ages and the rate limit re-based on the new clock
-        (nothing waits for time to return); a deferred solve is decided at once.
+        Re-base on a clock that went back or changed kind.
+
+        Ages and the rate limit re-based on the new clock (nothing waits for time to return); a
+        deferred solve is decided at once.
         """
         self.state.clock_jumped_back(now_ns)
         self.lead.reset()
@@ -641,10 +654,11 @@ class AdvisorLoop:
         self, now_ns: int, lost: dict[str, int] | None = None, clock_problem: str = ''
     ) -> tuple[int, str, dict[str, str]]:
         """
-        (level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status: input ages,
-        received / rejected / superseded / lost / shed counts, solve failures, clock jumps, and the
-        age of the inputs behind the latest decision (WARN when it exceeds three rate periods, and
-        for ``SHED_WARN_NS`` after inputs were shed).
+        (level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status.
+
+        Input ages, received / rejected / superseded / lost / shed counts, solve failures, clock
+        jumps, and the age of the inputs behind the latest decision (WARN when it exceeds three
+        rate periods, and for ``SHED_WARN_NS`` after inputs were shed).
         """
         st = self.state
         lost = lost or {}

@@ -16,11 +16,11 @@ from dataclasses import dataclass
 import math
 from typing import Any
 
-from ..core.environment import check_mean_motion, CircularOrbit, MU_EARTH
-from ..errors import InputError
 from .confidence import ConfidenceConfig
 from .engine import EngineConfig
 from .lead_time import ForecastConfig
+from ..core.environment import check_mean_motion, CircularOrbit, MU_EARTH
+from ..errors import InputError
 
 #: The node's name, and the names its logs use.
 NODE_NAME = 'equilibrium_advisor'
@@ -35,8 +35,10 @@ Value = float | int | str | bool
 @dataclass(frozen=True)
 class ParameterSpec:
     """
-    One parameter: default (its type is the parameter's), meaning with units, the closed
-    range of a number, read-only (fixed at start).
+    One parameter.
+
+    Default (its type is the parameter's), meaning with units, the closed range of a number,
+    read-only (fixed at start).
     """
 
     name: str
@@ -270,9 +272,10 @@ def defaults() -> dict[str, Value]:
 
 def check_parameters(p: dict[str, Any]) -> None:
     """
-    Raise ``InputError`` with the reason when a combination of values is not usable: types,
-    ranges, non-empty frames, the orbit and the libration point (the node declares the ranges
-    to ROS as well; this is the check the replay makes of a log's recorded values).
+    Raise ``InputError`` with the reason when a combination of values is not usable.
+
+    types, ranges, non-empty frames, the orbit and the libration point (the node declares the
+    ranges to ROS as well; this is the check the replay makes of a log's recorded values).
     """
     for name, spec in PARAMETERS.items():
         value = p[name]

@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
+from .engine import Advice, AdvisorEngine
 from ..core.model import Spacecraft
 from ..errors import InputError
-from .engine import Advice, AdvisorEngine
 
 #: Longest frame id (characters) quoted in a rejection (a hostile one may be megabytes).
 QUOTE_MAX = 64
@@ -254,8 +254,9 @@ class AdvisorState:
 
     def drop_body_frame_inputs(self, reason: str) -> list[str]:
         """
-        Drop the inputs given in the body frame (torque, inertia, rotor momentum): after a
-        change of ``body_frame_id`` they no longer describe the named frame.
+        Drop the inputs given in the body frame (torque, inertia, rotor momentum).
+
+        After a change of ``body_frame_id`` they no longer describe the named frame.
         """
         return [
             n
@@ -277,8 +278,10 @@ class AdvisorState:
 
     def clock_jumped_back(self, now_ns: int) -> None:
         """
-        The receiver's clock went back (or changed kind): arrival times later than ``now_ns``
-        are re-based to it (ages count from the jump), the stamp order is released.
+        Note that the receiver's clock went back (or changed kind).
+
+        Arrival times later than ``now_ns`` are re-based to it (ages count from the jump), the
+        stamp order is released.
         """
         self.time_jumps += 1
         for slot in self.slots.values():

@@ -45,7 +45,9 @@ def _stack(dcm: ArrayLike) -> np.ndarray:
 def nearest_stable(
     equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike
 ) -> tuple[int | None, float]:
-    """(index, angle in rad) of the stable equilibrium nearest ``current_dcm``; (None, inf) if none."""
+    """
+    (index, angle in rad) of the stable equilibrium nearest ``current_dcm``; (None, inf) if none.
+    """
     R = _stack(equilibria_dcm)
     mask = np.asarray(stable_mask, dtype=bool).reshape(-1)
     if mask.shape[0] != R.shape[0]:
@@ -60,8 +62,10 @@ def nearest_stable(
 @dataclass(frozen=True)
 class TargetUpdate:
     """
-    Outcome of one update: ``index`` into the new list (None: no target), its DCM,
-    the angle from the current attitude (nan without one) and the events, in order.
+    Outcome of one update.
+
+    ``index`` into the new list (None: no target), its DCM, the angle from the current attitude
+    (nan without one) and the events, in order.
     """
 
     index: int | None

@@ -26,7 +26,6 @@ import sys
 from typing import NoReturn
 import warnings
 
-from ..errors import RecorderError, SatEquilibriaError, SolverError
 from . import (
     atlas,
     demo,
@@ -40,6 +39,7 @@ from . import (
     uncertainty,
 )
 from .common import NEGATIVE_NUMBER
+from ..errors import RecorderError, SatEquilibriaError, SolverError
 
 #: subcommand → the module that runs it
 COMMANDS = {

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria atlas``: the number of equilibria at every voxel of a cube of torques, on
-Dask, stored as a Zarr array (``scale/atlas.py``); a JSON summary on stdout.
+``sat-equilibria atlas``.
+
+The number of equilibria at every voxel of a cube of torques, on Dask, stored as a Zarr array
+(``scale/atlas.py``); a JSON summary on stdout.
 
 Dask is imported only when the command runs (``solve`` stays fast and ROS-free).
 """
@@ -17,9 +19,9 @@ import sys
 import time
 from typing import cast, TextIO
 
+from .common import check_writable, finite, spacecraft_of
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import UsageError
-from .common import check_writable, finite, spacecraft_of
 
 #: = scale.atlas.DEFAULT_EXTENT (not imported: that module loads dask)
 DEFAULT_EXTENT = math.sqrt(13.0 / 3.0)
@@ -197,7 +199,9 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
 
 
 class _ProgressLine:
-    """``atlas: 37/512 blocks (7%), 12 s`` rewritten in place on a stream (at most 5 times a second)."""
+    """
+    ``atlas: 37/512 blocks (7%), 12 s`` rewritten in place on a stream (at most 5 times a second).
+    """
 
     def __init__(self, stream: TextIO) -> None:
         self.stream, self.t0, self.last, self.drawn = stream, time.monotonic(), -math.inf, False

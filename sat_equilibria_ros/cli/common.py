@@ -61,7 +61,7 @@ def count(text: str) -> int:
 
 
 def seed(text: str) -> int:
-    """A random seed: a whole number in 0 … 2^128 − 1."""
+    """Return a random seed: a whole number in 0 … 2^128 − 1."""
     try:
         value = int(text) if len(text) <= 100 else -1
     except ValueError:
@@ -73,8 +73,10 @@ def seed(text: str) -> int:
 
 def check_writable(path: Path, what: str) -> None:
     """
-    ``UsageError`` unless ``path`` could be created or replaced: its nearest existing
-    ancestor is a directory this process may write in (checked before any work).
+    ``UsageError`` unless ``path`` could be created or replaced.
+
+    Its nearest existing ancestor is a directory this process may write in (checked before any
+    work).
     """
     parent = path.expanduser().absolute().parent
     while not parent.exists():
@@ -89,8 +91,9 @@ def check_writable(path: Path, what: str) -> None:
 
 def check_picture(path: Path, option: str = '--out') -> None:
     """
-    ``UsageError`` unless ``path`` is a picture this command can write, before any work: a
-    known suffix (``PICTURE_SUFFIXES``), not a directory, in an existing writable directory.
+    ``UsageError`` unless ``path`` is a picture this command can write, before any work.
+
+    A known suffix (``PICTURE_SUFFIXES``), not a directory, in an existing writable directory.
     """
     if path.suffix.lower() not in PICTURE_SUFFIXES:
         raise UsageError(
@@ -105,7 +108,9 @@ def check_picture(path: Path, option: str = '--out') -> None:
 
 
 def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
-    """The spacecraft of ``--inertia`` (principal moments) or ``--inertia-tensor`` (entries)."""
+    """
+    Return the spacecraft of ``--inertia`` (principal moments) or ``--inertia-tensor`` (entries).
+    """
     try:
         return (
             Spacecraft.from_principal(*args.inertia)

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``solve --abc-csv``: every good row answered in order, each bad row reported by line; the rows
-solved a chunk at a time by ``solve_batch`` (its compiled kernel: the scalar solver's numbers).
+``solve --abc-csv``.
+
+Every good row answered in order, each bad row reported by line; the rows solved a chunk at a time
+by ``solve_batch`` (its compiled kernel: the scalar solver's numbers).
 """
 
 from __future__ import annotations
@@ -18,12 +20,12 @@ from typing import BinaryIO, TextIO
 
 import numpy as np
 
+from .records import equilibrium_record
 from ..core import kernels
 from ..core.attitude import pitch_yaw_roll, quaternions_xyzw
 from ..core.solve import EquilibriumSet, solve
 from ..core.solve.batch import solve_batch
 from ..errors import UsageError
-from .records import equilibrium_record
 
 #: Rows of --abc-csv solved together before their attitudes are converted in one call.
 CSV_CHUNK = 2048
@@ -42,8 +44,10 @@ def _number(text: str) -> float:
 @dataclass
 class _CsvRows:
     """
-    Rows of an ``--abc-csv`` stream: the good ones as (line, (a, b, c)); each bad one is
-    reported on stderr with its line number and counted (the good rows go on).
+    Rows of an ``--abc-csv`` stream.
+
+    The good ones as (line, (a, b, c)); each bad one is reported on stderr with its line number and
+    counted (the good rows go on).
     """
 
     bad: int = 0
@@ -107,8 +111,9 @@ class _CsvRows:
 
 def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     """
-    One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK);
-    exit code 2 at the end if any row was bad.
+    One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK).
+
+    Exit code 2 at the end if any row was bad.
     """
     try:
         stream = sys.stdin.buffer if path == '-' else open(path, 'rb')
@@ -145,10 +150,11 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
 
 def _solve_chunk(rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
     """
-    ``solve(*row)`` for every row, by ``solve_batch``: with the compiled kernel the same
-    numbers bit for bit (so the same output bytes); without numba (``kernels.load`` None), or
-    for a chunk too small for it, the scalar solver itself (the numpy batch path equals it
-    only to rounding, and the output prints every digit).
+    ``solve(*row)`` for every row, by ``solve_batch``.
+
+    With the compiled kernel the same numbers bit for bit (so the same output bytes); without numba
+    (``kernels.load`` None), or for a chunk too small for it, the scalar solver itself (the numpy
+    batch path equals it only to rounding, and the output prints every digit).
     """
     if not rows:
         return []

@@ -8,8 +8,8 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
-from ..errors import UsageError
 from .common import check_writable, finite
+from ..errors import UsageError
 
 #: the longest demo: 60-second steps of simulated time, a few seconds of wall time per orbit
 MAX_ORBITS = 1000.0

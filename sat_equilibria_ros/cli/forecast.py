@@ -25,9 +25,9 @@ from typing import TextIO
 
 import numpy as np
 
+from .common import finite, spacecraft_of, warn
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import LogError, UsageError
-from .common import finite, spacecraft_of, warn
 
 #: the most rows (or bag messages) taken, and the largest CSV file read
 MAX_ROWS = 1_000_000
@@ -161,9 +161,11 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
 
 def read_torque_csv(path: str) -> tuple[np.ndarray, np.ndarray]:
     """
-    (t (n,), torques (n, 3)) of a ``t,tx,ty,tz`` CSV; ``UsageError`` naming the line of the
-    first bad row (not UTF-8, not 4 numbers, not finite, a time going back), a missing header,
-    more than ``MAX_ROWS`` rows or a file over ``MAX_CSV_BYTES``.
+    (t (n,), torques (n, 3)) of a ``t,tx,ty,tz`` CSV.
+
+    ``UsageError`` naming the line of the first bad row (not UTF-8, not 4 numbers, not finite, a
+    time going back), a missing header, more than ``MAX_ROWS`` rows or a file over
+    ``MAX_CSV_BYTES``.
     """
     if path == '-':
         data = sys.stdin.buffer.read(MAX_CSV_BYTES + 1)

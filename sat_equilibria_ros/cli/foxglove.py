@@ -51,7 +51,9 @@ def add_arguments(sub) -> None:
 
 
 def normalized_namespace(namespace: str) -> str:
-    """'' for the root; '/sat1' for 'sat1', '/sat1' or '/sat1/'; UsageError if not a ROS namespace."""
+    """
+    '' for the root; '/sat1' for 'sat1', '/sat1' or '/sat1/'; UsageError if not a ROS namespace.
+    """
     ns = '/' + namespace.strip().strip('/') if namespace.strip().strip('/') else ''
     if not _NAMESPACE.fullmatch(ns):
         raise UsageError(f'--namespace {namespace!r} is not a ROS namespace (e.g. /sat1)')
@@ -61,7 +63,7 @@ def normalized_namespace(namespace: str) -> str:
 def layout(
     namespace: str = '/', hardware_id: str = '', orbital_frame: str = ORBITAL_FRAME
 ) -> dict[str, Any]:
-    """The layout as a JSON-ready dict."""
+    """Return the layout as a JSON-ready dict."""
     from msg_adapters.markers import VALUE_NAMES
 
     from ..advisor.parameters import NODE_NAME
@@ -168,7 +170,9 @@ def layout(
 def layout_json(
     namespace: str = '/', hardware_id: str = '', orbital_frame: str = ORBITAL_FRAME
 ) -> str:
-    """The layout as config/foxglove_layout.json holds it (2-space indent, final newline)."""
+    """
+    Return the layout as config/foxglove_layout.json holds it (2-space indent, final newline).
+    """
     return (
         json.dumps(layout(namespace, hardware_id, orbital_frame), indent=2, ensure_ascii=False)
         + '\n'

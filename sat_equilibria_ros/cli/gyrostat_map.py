@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria gyrostat-map``: the number of equilibria over two rotor-momentum components
-(N·m·s, body axes) of a gyrostat on a circular orbit or at a libration point (PNG + JSON).
+``sat-equilibria gyrostat-map``.
+
+The number of equilibria over two rotor-momentum components (N·m·s, body axes) of a gyrostat on a
+circular orbit or at a libration point (PNG + JSON).
 """
 
 from __future__ import annotations
@@ -15,9 +17,9 @@ import sys
 import time
 from typing import TextIO
 
+from .common import check_picture, finite, gyrostat_environment, spacecraft_of
 from ..core.environment import MU_EARTH
 from ..errors import SolverError, UsageError
-from .common import check_picture, finite, gyrostat_environment, spacecraft_of
 
 
 def add_arguments(sub) -> None:

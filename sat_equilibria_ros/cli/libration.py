@@ -10,8 +10,8 @@ from typing import TextIO
 
 import numpy as np
 
-from ..errors import UsageError
 from .common import finite, spacecraft_of
+from ..errors import UsageError
 
 
 def add_arguments(sub) -> None:

@@ -8,8 +8,8 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
-from ..errors import LogError, UsageError
 from .common import check_picture, finite, warn
+from ..errors import LogError, UsageError
 
 
 def add_arguments(sub) -> None:
@@ -56,9 +56,11 @@ def add_arguments(sub) -> None:
 
 def run(args: argparse.Namespace, out: TextIO) -> int:
     """
-    Replay / report / recover.  A file that is not a readable MCAP: one line and exit 2;
-    undecodable messages (skipped): a warning and exit 1; a readable log with nothing to do
-    (no advisor inputs), or one cut off: a warning.  A bag directory counts as its files.
+    Replay / report / recover.
+
+    A file that is not a readable MCAP: one line and exit 2; undecodable messages (skipped): a
+    warning and exit 1; a readable log with nothing to do (no advisor inputs), or one cut off: a
+    warning.  A bag directory counts as its files.
     """
     from ..logs.bagdir import log_files
 

@@ -8,9 +8,9 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
+from .common import check_picture, finite, spacecraft_of
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import UsageError
-from .common import check_picture, finite, spacecraft_of
 
 
 def add_arguments(sub) -> None:

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What ``solve`` prints: the JSON records and the readable table (frames and units in
-``cli/__init__.py``).
+What ``solve`` prints.
+
+The JSON records and the readable table (frames and units in ``cli/__init__.py``).
 """
 
 from __future__ import annotations
@@ -26,7 +27,9 @@ def emit(
     verdicts: list[str] | None = None,
     empty: str = 'no equilibria',
 ) -> None:
-    """The record as JSON, or the header and the table (``empty``: what an empty table says)."""
+    """
+    Return the record as JSON, or the header and the table (``empty``: what an empty table says).
+    """
     if as_json:
         json.dump(record, out)
         out.write('\n')
@@ -38,7 +41,9 @@ def emit(
 def equilibrium_record(
     eq: EquilibriumSet, quaternions: np.ndarray | None = None, angles: np.ndarray | None = None
 ) -> dict:
-    """The JSON object of one solve: a, b, c, count and the equilibria with their attitudes."""
+    """
+    Return the JSON object of one solve: a, b, c, count and the equilibria with their attitudes.
+    """
     q = eq.quaternions_xyzw if quaternions is None else quaternions
     pyr = eq.pitch_yaw_roll if angles is None else angles
     deg = np.degrees(pyr)

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria solve``: every equilibrium for one torque (dimensionless or of a
-spacecraft), a CSV sweep, or a gyrostat at a libration point (seed 001).
+``sat-equilibria solve``.
+
+Every equilibrium for one torque (dimensionless or of a spacecraft), a CSV sweep, or a gyrostat at
+a libration point (seed 001).
 """
 
 from __future__ import annotations
@@ -14,10 +16,6 @@ from typing import cast, TextIO
 
 import numpy as np
 
-from ..core.attitude import dcm_from_quaternion_xyzw
-from ..core.environment import CircularOrbit, MU_EARTH
-from ..core.solve import solve, solve_dimensional, Status
-from ..errors import UsageError
 from .common import finite, gyrostat_environment, spacecraft_of
 from .records import (
     add_stability,
@@ -26,6 +24,10 @@ from .records import (
     emit,
     equilibrium_record,
 )
+from ..core.attitude import dcm_from_quaternion_xyzw
+from ..core.environment import CircularOrbit, MU_EARTH
+from ..core.solve import solve, solve_dimensional, Status
+from ..errors import UsageError
 
 
 def add_arguments(sub) -> None:
@@ -243,7 +245,7 @@ def _solve_gyrostat(args: argparse.Namespace, out: TextIO) -> int:
 
 
 def gyrostat_stability_records(batch) -> list[dict]:
-    """The per-equilibrium ``stability`` objects of ``solve --rotor-momentum --damping``."""
+    """Return the per-equilibrium ``stability`` objects of ``solve --rotor-momentum --damping``."""
     out = []
     for i, (ev, mr, verdict) in enumerate(
         zip(batch.eigenvalues_normalized, batch.max_real_part_normalized, batch.verdicts)

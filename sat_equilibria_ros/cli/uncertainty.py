@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria uncertainty``: how sure is the advice, by Monte Carlo over the uncertainty
-of the torque, the inertia, the orbital rate and the damping; in this process, on a local
-Dask cluster (``--workers K``) or on a cluster (``--scheduler tcp://host:8786``).
+``sat-equilibria uncertainty``.
+
+How sure is the advice, by Monte Carlo over the uncertainty of the torque, the inertia, the orbital
+rate and the damping; in this process, on a local Dask cluster (``--workers K``) or on a cluster
+(``--scheduler tcp://host:8786``).
 """
 
 from __future__ import annotations
@@ -18,9 +20,9 @@ from typing import TextIO
 
 import numpy as np
 
+from .common import check_writable, count, finite, seed, spacecraft_of
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import InputError, UsageError
-from .common import check_writable, count, finite, seed, spacecraft_of
 
 
 def add_arguments(sub) -> None:

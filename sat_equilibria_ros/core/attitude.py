@@ -20,8 +20,9 @@ from numpy.typing import ArrayLike
 
 def _rotation() -> Any:
     """
-    Scipy's Rotation, imported on first use (scipy.spatial costs ~0.2 s at start-up); Any:
-    scipy has no type stubs here.
+    Scipy's Rotation, imported on first use (scipy.spatial costs ~0.2 s at start-up).
+
+    Any: scipy has no type stubs here.
     """
     from scipy.spatial.transform import Rotation
 
@@ -93,8 +94,10 @@ _CYC1, _CYC2 = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 def cross(u: ArrayLike, v: ArrayLike) -> np.ndarray:
     """
-    U × v over the last axis (..., 3), broadcast: ``np.cross`` without its axis handling
-    (3x faster on the small stacks of the gyrostat's hot path; equal to it, tested).
+    U × v over the last axis (..., 3), broadcast.
+
+    ``np.cross`` without its axis handling (3x faster on the small stacks of the gyrostat's hot
+    path; equal to it, tested).
     """
     U, V = np.asarray(u), np.asarray(v)
     if U.shape[-1:] != (3,) or V.shape[-1:] != (3,):
@@ -108,6 +111,7 @@ def cross(u: ArrayLike, v: ArrayLike) -> np.ndarray:
 def skew(v: ArrayLike) -> np.ndarray:
     """
     [v]× (the cross-product matrix, [v]× u = v × u) for v of shape (..., 3) → (..., 3, 3).
+
     The package's one skew operator (stability, gyrostat, certificates).
     """
     V = np.asarray(v, dtype=float)

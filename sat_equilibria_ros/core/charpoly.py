@@ -35,7 +35,9 @@ def _charpoly_fast(A: np.ndarray) -> np.ndarray:
 
 
 def _charpoly(M: np.ndarray) -> np.ndarray:
-    """Monic characteristic polynomial (n, 7) of a stack (n, 6, 6), Faddeev–LeVerrier (reference)."""
+    """
+    Monic characteristic polynomial (n, 7) of a stack (n, 6, 6), Faddeev–LeVerrier (reference).
+    """
     n, m = M.shape[0], M.shape[1]
     coeffs = np.empty((n, m + 1))
     coeffs[:, 0] = 1.0

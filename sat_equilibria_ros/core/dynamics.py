@@ -87,8 +87,10 @@ attitude_error = rotation_angle
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
     """
-    ``t`` (s, shape (m,)); ``error`` attitude error angle (rad) w.r.t. the equilibrium,
-    shape (m,) for one equilibrium or (n, m) for a stack; ``dcm``/``omega`` final states.
+    ``t`` (s, shape (m,)).
+
+    ``error`` attitude error angle (rad) w.r.t. the equilibrium, shape (m,) for one equilibrium or
+    (n, m) for a stack; ``dcm``/``omega`` final states.
     """
 
     t: np.ndarray
@@ -181,7 +183,7 @@ def gyrostat_rhs(
     damping: DampingModel | float | np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    Full nonlinear equations (SI) of a gyrostat in the rotating frame:
+    Full nonlinear equations (SI) of a gyrostat in the rotating frame.
 
         J ω̇ = −ω × (J ω + k) + τ_g(R) + T − D ω_rel,   Ṙ = R [ω_rel]×,   ω_rel = ω − ω0 y,
 

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Orbital environments: a circular orbit about one body (seed 000 §1) and, for every
-environment, the rotating frame and the tidal tensor of its gravity gradient (seed 001).
+Orbital environments.
+
+A circular orbit about one body (seed 000 §1) and, for every environment, the rotating frame and
+the tidal tensor of its gravity gradient (seed 001).
 
 Frame convention of this package (the same for every environment)
 -----------------------------------------------------------------
@@ -62,7 +64,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import InputError
 from .attitude import cross
 from .libration import (
     FRAME_FROM_SEED,
@@ -72,6 +73,7 @@ from .libration import (
     SEED_FROM_FRAME,
     tidal_tensor_seed,
 )
+from ..errors import InputError
 
 #: Earth's gravitational parameter, m³/s² (EGM2008 / WGS-84).
 MU_EARTH = 3.986004418e14
@@ -199,7 +201,9 @@ class TidalEnvironment:
         mass_ratio: float = MU_EARTH_MOON,
         mean_motion: float = MEAN_MOTION_EARTH_MOON,
     ) -> TidalEnvironment:
-        """Centre of mass at Lk of primaries with μ = ``mass_ratio``, frame rate ``mean_motion``."""
+        """
+        Centre of mass at Lk of primaries with μ = ``mass_ratio``, frame rate ``mean_motion``.
+        """
         pos = point_position(mass_ratio, point)
         H = FRAME_FROM_SEED @ tidal_tensor_seed(mass_ratio, pos) @ SEED_FROM_FRAME
         return cls(mean_motion, H, 'libration', point, float(mass_ratio))
@@ -246,7 +250,7 @@ class TidalEnvironment:
         torque: ArrayLike = (0.0, 0.0, 0.0),
     ) -> np.ndarray:
         """
-        Torque balance (N·m, body axes) of an attitude at rest in the frame, zero at equilibrium:
+        Torque balance (N·m, body axes) of an attitude at rest in the frame, zero at equilibrium.
 
         ω0² y × Jy + ω0 y × k − τ_g(R) − T    (Euler's equation with ω = ω0 y, L = Jω + k).
         """
@@ -282,8 +286,9 @@ EnvironmentLike = TidalEnvironment | CircularOrbit | float
 
 def as_environment(environment: EnvironmentLike | None) -> TidalEnvironment:
     """
-    A TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular); None
-    (a caller given neither an environment nor a mean motion): TypeError.
+    Return a TidalEnvironment from itself, a CircularOrbit or a mean motion (rad/s, circular).
+
+    None (a caller given neither an environment nor a mean motion): TypeError.
     """
     if isinstance(environment, TidalEnvironment):
         return environment

@@ -1,7 +1,8 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Libration points of the restricted circular three-body problem (seed 001 §1, §2, §4):
+Libration points of the restricted circular three-body problem (seed 001 §1, §2, §4).
+
 positions, the potentials W1, W2, the tidal tensor in the seed's frame, h°_α, κ, κ1.
 
 Seed 001 (Rubanovsky) frame G0xyz: origin at the barycentre of the primaries M1, M2, x
@@ -51,7 +52,7 @@ FRAME_FROM_SEED = SEED_FROM_FRAME.T.copy()
 
 
 def p_of_mu(mu: float) -> float:
-    """The seed's p = (1 − w)/(1 + w), w = m2/m1, as 1 − 2μ ((1.1) of seed 001)."""
+    """Return the seed's p = (1 − w)/(1 + w), w = m2/m1, as 1 − 2μ ((1.1) of seed 001)."""
     return 1.0 - 2.0 * mu
 
 

@@ -81,7 +81,7 @@ def region_map(
     shift: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    Counts on the grid |b|, |c| ≤ extent: ``(b_grid, c_grid, counts)``.
+    Count on the grid |b|, |c| ≤ extent: ``(b_grid, c_grid, counts)``.
 
     ``b_grid`` and ``c_grid`` are 1-D (length ``resolution``), ``counts[i, j]`` is the
     number of equilibria at (a, b_grid[i], c_grid[j]) — rows b, columns c, as drawn
@@ -105,7 +105,7 @@ def label_regions(
     counts: np.ndarray, min_pixels: int | None = None, erode: bool = True
 ) -> list[dict[str, Any]]:
     """
-    Connected components of each count class 0/8/16/24 (4-connected).
+    Connect components of each count class 0/8/16/24 (4-connected).
 
     Returns one dict per component of at least ``min_pixels`` pixels: ``count``, ``pixels``,
     ``index`` (row, column of its most interior pixel, i.e. largest distance to any other
@@ -216,7 +216,9 @@ def draw_map(
     counts: np.ndarray | None = None,
 ) -> dict[int, int]:
     """
-    Draw the (b, c) map at a like Figs. 1–8 of seed 000 and save it to ``out_png``.
+    Draw the (b, c) map at a like Figs.
+
+    1–8 of seed 000 and save it to ``out_png``.
 
     b vertical, c horizontal; regions coloured by the number of equilibria and labelled
     with it; fold boundaries (P2 = 0) as dark contour lines; the existence circle

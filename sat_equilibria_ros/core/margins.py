@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Torque margins of one equilibrium: how much the disturbance torque may change before the
-equilibrium vanishes (it merges with a neighbour at a fold) or loses asymptotic stability.
+Torque margins of one equilibrium.
+
+How much the disturbance torque may change before the equilibrium vanishes (it merges with a
+neighbour at a fold) or loses asymptotic stability.
 
 Fold margin: the equilibrium is a root θ of f (``solve/spectral.py``) between two critical
 points; it vanishes when one of their critical values reaches zero.  The smallest change of

@@ -97,13 +97,14 @@ class Spacecraft:
         iyz: float = 0.0,
     ) -> Spacecraft:
         """
-        Tensor entries as in geometry_msgs/Inertia: the matrix
-        [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]].
+        Tensor entries as in geometry_msgs/Inertia.
+
+        The matrix [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]].
         """
         return cls(np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], dtype=float))
 
     def equal_moments(self) -> tuple[int, ...]:
-        """Indices (principal axes) of a group of equal moments, () when all differ."""
+        """Indicate (principal axes) of a group of equal moments, () when all differ."""
         A, B, C = self.principal_moments
         tol = EQUAL_MOMENTS_RTOL * (A + B + C)
         if abs(A - B) <= tol and abs(B - C) <= tol:
@@ -121,7 +122,9 @@ class Spacecraft:
         self, torque_body: np.ndarray, mean_motion: float
     ) -> tuple[float, float, float]:
         """
-        (a, b, c) of seed 000 §2: a = T_x/(ω0²(C−B)), b = T_y/(ω0²(A−C)), c = T_z/(ω0²(B−A)).
+        Return (a, b, c) of seed 000 §2.
+
+        A = T_x/(ω0²(C−B)), b = T_y/(ω0²(A−C)), c = T_z/(ω0²(B−A)).
 
         ``torque_body`` is the body-frame torque (N·m), converted here to principal axes;
         ω0 the orbital rate (rad/s).  Raises ``InputError`` (a ValueError) when two moments

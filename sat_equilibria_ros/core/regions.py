@@ -35,9 +35,11 @@ def region_label(count: int, degenerate: bool) -> str:
 
 def f_gradient(a: float, b: float, c: float, t: float) -> tuple[float, tuple[float, float, float]]:
     """
-    f(θ; a, b, c) and ∂f/∂(a, b, c) at fixed θ (ρ > 0): the closed form of spectral.py,
-    f = 70/27 + 2abc + F3 sin 3θ − F1 (Zr cos θ − Zi sin θ), F1 = K1 ρ, F3 = K3 ρ³,
-    ρ² = 26/3 − 2(a²+b²+c²), Zr = (√3/2)(a² − b²), Zi = c² − (a²+b²)/2.  Scalar code (hot).
+    f(θ; a, b, c) and ∂f/∂(a, b, c) at fixed θ (ρ > 0).
+
+    The closed form of spectral.py, f = 70/27 + 2abc + F3 sin 3θ − F1 (Zr cos θ − Zi sin θ), F1 =
+    K1 ρ, F3 = K3 ρ³, ρ² = 26/3 − 2(a²+b²+c²), Zr = (√3/2)(a² − b²), Zi = c² − (a²+b²)/2.  Scalar
+    code (hot).
     """
     rho = math.sqrt(26.0 / 3.0 - 2.0 * (a * a + b * b + c * c))
     ct, st, s3 = math.cos(t), math.sin(t), math.sin(3.0 * t)
@@ -265,8 +267,10 @@ def classify_batch(
 
 def _count_compiled(kernel: Any, a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     """
-    ``_count_fast``'s count by the compiled kernel (``kernels._regions_nb.count_fast``): the
-    same tests and thresholds; the rows it is not sure of go to the same exact ``_count_chunk``.
+    ``_count_fast``'s count by the compiled kernel (``kernels._regions_nb.count_fast``).
+
+    The same tests and thresholds; the rows it is not sure of go to the same exact
+    ``_count_chunk``.
     """
     count = np.empty(a.size, dtype=np.int64)
     exact = np.empty(a.size, dtype=np.uint8)
@@ -285,11 +289,12 @@ _CLEAR_VALUE = 1e-7
 
 def _count_fast(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     """
-    ``_count_chunk``'s count, about twice as fast for points with equilibria: Cardano's
-    roots unpolished (a critical value's error is second order in the critical point's), the
-    cube root in polar form, sign changes of values known to be nonzero.  A row where any of
-    that could matter — a root near the unit-circle threshold, a critical value within 1e-7
-    of zero (relative), the Cardano breakdown at tiny ρ — is counted by ``_count_chunk``.
+    ``_count_chunk``'s count, about twice as fast for points with equilibria.
+
+    Cardano's roots unpolished (a critical value's error is second order in the critical point's),
+    the cube root in polar form, sign changes of values known to be nonzero. A row where any of
+    that could matter — a root near the unit-circle threshold, a critical value within 1e-7 of zero
+    (relative), the Cardano breakdown at tiny ρ — is counted by ``_count_chunk``.
     """
     r2 = a * a + b * b + c * c
     rho2 = 26.0 / 3.0 - 2.0 * r2
@@ -412,8 +417,9 @@ def _count_chunk(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 def root_theta(dcm_principal: np.ndarray) -> float:
     """
-    θ of the root of f that an equilibrium (DCM in principal axes) belongs to: the
-    diagonal of S = y yᵀ − 3 z zᵀ is −2/3 (1,1,1) + ρ (cos θ u + sin θ w).
+    θ of the root of f that an equilibrium (DCM in principal axes) belongs to.
+
+    The diagonal of S = y yᵀ − 3 z zᵀ is −2/3 (1,1,1) + ρ (cos θ u + sin θ w).
     """
     y, z = dcm_principal[1], dcm_principal[2]
     d = y * y - 3.0 * z * z + 2.0 / 3.0
@@ -423,7 +429,7 @@ def root_theta(dcm_principal: np.ndarray) -> float:
 
 
 def bracketing_critical_points(a: float, b: float, c: float, theta: float) -> list[float]:
-    """The two critical points of f on either side of the root θ (its fold partners)."""
+    """Return the two critical points of f on either side of the root θ (its fold partners)."""
     crit = TrigPolynomial.from_abc(a, b, c).critical_points()
     if not crit:
         return []

@@ -57,12 +57,12 @@ from typing import Any, cast, TYPE_CHECKING, TypeAlias
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import InvalidDamping, InvalidInertia, SolverError
 from .attitude import skew
 from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: F401 (_charpoly: the reference)
 from .environment import TidalEnvironment
 from .stability_error import entry_error, equilibrium_offset
 from .verdicts import decide, ENTRY_ROUNDING, EPS, mirror_partners
+from ..errors import InvalidDamping, InvalidInertia, SolverError
 
 if TYPE_CHECKING:
     from .solve.result import EquilibriumSolution, StabilitySource
@@ -143,7 +143,7 @@ class DampingModel:
 
 
 def verdict_of(max_real_part_normalized: float, tol: float = DEFAULT_TOL) -> Verdict:
-    """The one verdict rule (module docstring): largest Re λ/ω0 against the band ±tol."""
+    """Return the one verdict rule (module docstring): largest Re λ/ω0 against the band ±tol."""
     if max_real_part_normalized > tol:
         return Verdict.UNSTABLE
     return Verdict.ASYMPTOTICALLY_STABLE if max_real_part_normalized < -tol else Verdict.MARGINAL
@@ -382,14 +382,16 @@ def _source(
 
 @functools.lru_cache(maxsize=16)
 def _circular(mean_motion: float) -> TidalEnvironment:
-    """The circular environment of ω0 (immutable; a node re-assesses at one ω0)."""
+    """Return the circular environment of ω0 (immutable; a node re-assesses at one ω0)."""
     return TidalEnvironment.circular(mean_motion)
 
 
 def _check_finite_state_matrix(A: np.ndarray, D: DampingModel, w0: float) -> None:
     """
-    The linearization (units of ω0) must be finite: with inertia and ω0 validated, only a
-    damping D out of proportion (D/(ω0·J) overflowing) can make it not so.
+    Check that the linearization (units of ω0) is finite.
+
+    With inertia and ω0 validated, only a damping D out of proportion (D/(ω0·J) overflowing) can
+    make it not so.
     """
     if not np.all(np.isfinite(A)):
         raise InvalidDamping(

@@ -41,8 +41,9 @@ from .verdicts import ENTRY_ROUNDING, EPS
 
 def _norm(M: ArrayLike) -> float:
     """
-    Frobenius norm: an upper bound of the spectral norm (every bound here stays valid), and
-    cheap (no SVD).
+    Frobenius norm.
+
+    An upper bound of the spectral norm (every bound here stays valid), and cheap (no SVD).
     """
     a = np.asarray(M, dtype=float)
     return float(np.sqrt(np.sum(a * a)))
@@ -56,10 +57,12 @@ def equilibrium_offset(
     dcm: ArrayLike,
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    (δφ, σ_min): δφ (rad, shape (n,)) ≥ the distance of each attitude ``dcm`` (n, 3, 3)
-    from the true equilibrium of the torque balance, to first order (module docstring), ∞
-    where the stiffness is singular to working precision; σ_min (N·m/rad) a lower bound of
-    the stiffness's smallest singular value.
+    (δφ, σ_min).
+
+    Δφ (rad, shape (n,)) ≥ the distance of each attitude ``dcm`` (n, 3, 3) from the true
+    equilibrium of the torque balance, to first order (module docstring), ∞ where the stiffness is
+    singular to working precision; σ_min (N·m/rad) a lower bound of the stiffness's smallest
+    singular value.
 
     The stiffness is analytic (a difference quotient cannot see a soft direction beside a
     large rotor term: its rounding is ε ω0 |k| / h): with R = R0 exp([φ]×) every row moves

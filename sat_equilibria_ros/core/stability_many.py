@@ -1,14 +1,15 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Damped linear stability of one chosen equilibrium each for N spacecraft at once: the
-linearization of ``stability.py`` (its module docstring: the equations, the units of ω0, the
-verdict rule) with a different inertia, orbital rate, damping and attitude per row, and one
-batched eigen-decomposition over the (N, 6, 6) stack.  Row i's eigenvalues equal those of
-``assess_batch(dcm[i], damping[i], inertia=inertia[i], mean_motion=mean_motion[i])``; its
-verdict is decided on the same kind of interval (``verdicts``), without the residual term
-(the batch solver's equilibria are polished) and without the higher-precision escalation:
-an undecided row stays undecided and is never counted as stable.
+Damped linear stability of one chosen equilibrium each for N spacecraft at once.
+
+The linearization of ``stability.py`` (its module docstring: the equations, the units of ω0, the
+verdict rule) with a different inertia, orbital rate, damping and attitude per row, and one batched
+eigen-decomposition over the (N, 6, 6) stack. Row i's eigenvalues equal those of
+``assess_batch(dcm[i], damping[i], inertia=inertia[i], mean_motion=mean_motion[i])``; its verdict
+is decided on the same kind of interval (``verdicts``), without the residual term (the batch
+solver's equilibria are polished) and without the higher-precision escalation: an undecided row
+stays undecided and is never counted as stable.
 """
 
 from __future__ import annotations
@@ -18,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import SolverError
 from .attitude import skew
 from .stability import DEFAULT_TOL, Verdict, VERDICT_OF_CODE
 from .verdicts import (
@@ -30,6 +30,7 @@ from .verdicts import (
     real_part_interval,
     verdict_codes,
 )
+from ..errors import SolverError
 
 #: verdict code → Verdict (``ManyStability.code``; ``verdicts``' codes)
 VERDICTS = VERDICT_OF_CODE
@@ -38,10 +39,11 @@ VERDICTS = VERDICT_OF_CODE
 @dataclass(frozen=True, eq=False)
 class ManyStability:
     """
-    Per row: the largest Re λ/ω0 of the damped linearization and the verdict code
-    (0 asymptotically stable, 1 marginal, 2 unstable, 3 undecided — rounding could decide it,
-    never counted as stable: ``VERDICTS``), decided on the interval that bounds the rounding
-    (``verdicts``).
+    Per row.
+
+    The largest Re λ/ω0 of the damped linearization and the verdict code (0 asymptotically stable,
+    1 marginal, 2 unstable, 3 undecided — rounding could decide it, never counted as stable:
+    ``VERDICTS``), decided on the interval that bounds the rounding (``verdicts``).
     """
 
     max_real_part_normalized: np.ndarray

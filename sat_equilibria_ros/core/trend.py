@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Trend of a slowly drifting input: x(t) ≈ x0 + ẋ (t − t_ref), fitted by weighted least
-squares over a sliding window of the node's clock, with its covariance (issue 21, item 1).
+Trend of a slowly drifting input.
+
+x(t) ≈ x0 + ẋ (t − t_ref), fitted by weighted least squares over a sliding window of the node's
+clock, with its covariance (issue 21, item 1).
 
 Used for the disturbance torque (N·m, body axes, ``TorqueTrend``: dim 3, rate in N·m/s) and,
 the same way, for the inertia tensor's entries where they change (``LinearTrend(dim=6)``,
@@ -69,10 +71,11 @@ STEP = 'step'  # a step change: the window restarted from the suspects
 @dataclass(frozen=True, eq=False)
 class TrendEstimate:
     """
-    x(t) ≈ value + rate · (t − t_ref_s): ``value`` (dim,) at ``t_ref_s`` (s, the newest
-    sample), ``rate`` (dim,) per second, ``covariance`` (2·dim, 2·dim) of (value, rate),
-    ``noise_covariance`` (dim, dim) of one unit-weight sample, ``n_samples`` fitted over
-    ``span_s`` seconds, ``dof`` = n − 2.
+    x(t) ≈ value + rate · (t − t_ref_s).
+
+    ``value`` (dim,) at ``t_ref_s`` (s, the newest sample), ``rate`` (dim,) per second,
+    ``covariance`` (2·dim, 2·dim) of (value, rate), ``noise_covariance`` (dim, dim) of one
+    unit-weight sample, ``n_samples`` fitted over ``span_s`` seconds, ``dof`` = n − 2.
     """
 
     t_ref_s: float
@@ -89,13 +92,14 @@ class TrendEstimate:
         return int(self.value.shape[0])
 
     def at(self, t_s: float) -> FloatArray:
-        """The extrapolated value at ``t_s`` (s, the samples' clock)."""
+        """Return the extrapolated value at ``t_s`` (s, the samples' clock)."""
         return self.value + self.rate * (float(t_s) - self.t_ref_s)
 
     def shifted(self, t_ref_s: float) -> TrendEstimate:
         """
-        The same line referred to ``t_ref_s``: value' = value + rate · Δt, covariance
-        through [[I, Δt I], [0, I]].
+        Return the same line referred to ``t_ref_s``.
+
+        value' = value + rate · Δt, covariance through [[I, Δt I], [0, I]].
         """
         dt = float(t_ref_s) - self.t_ref_s
         n = self.dim
@@ -157,9 +161,10 @@ def fit_trend(
 
 class LinearTrend:
     """
-    The streaming estimator (module docstring): ``add`` accepted samples in time order,
-    ``estimate`` the line over the last ``window_s`` seconds (None with fewer than 3 samples
-    or a zero time span).
+    The streaming estimator (module docstring).
+
+    ``add`` accepted samples in time order, ``estimate`` the line over the last ``window_s``
+    seconds (None with fewer than 3 samples or a zero time span).
     """
 
     def __init__(
@@ -215,8 +220,10 @@ class LinearTrend:
         self, t_s: float, x: FloatArray | list[float] | tuple[float, ...], weight: float = 1.0
     ) -> str:
         """
-        Take one accepted sample at ``t_s`` seconds; returns ``ACCEPTED``, ``SUSPECT`` (held
-        back), ``OUTLIER`` (accepted, the suspects before it dropped) or ``STEP`` (restarted).
+        Take one accepted sample at ``t_s`` seconds.
+
+        Returns ``ACCEPTED``, ``SUSPECT`` (held back), ``OUTLIER`` (accepted, the suspects before
+        it dropped) or ``STEP`` (restarted).
         """
         t = float(t_s)
         v = np.asarray(x, dtype=float).reshape(-1)
@@ -263,8 +270,9 @@ class LinearTrend:
 
     def estimate(self) -> TrendEstimate | None:
         """
-        The line over the window, referred to the newest fitted sample; None with fewer
-        than 3 samples or all at one time.
+        Return the line over the window, referred to the newest fitted sample.
+
+        None with fewer than 3 samples or all at one time.
         """
         return self._current_fit(force=True)
 

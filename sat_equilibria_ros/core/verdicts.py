@@ -52,12 +52,13 @@ BALANCE_SWEEPS = 4
 
 def balance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
-    Diagonal balancing of a stack (n, m, m): B = D⁻¹ A D with D = diag(d) powers of two,
-    so that each row and column have similar norms (LAPACK ``gebal``'s scaling step, the
-    Parlett–Reinsch iteration, vectorized over the stack and over the indices — all indices
-    updated at once, each only where it reduces its row and column norm by 5 %, as gebal
-    tests; ``scipy.linalg.matrix_balance`` does one matrix per call).  Exact (powers of two):
-    the bounds stay valid however well it balances.  Returns (B, d).
+    Diagonal balancing of a stack (n, m, m).
+
+    B = D⁻¹ A D with D = diag(d) powers of two, so that each row and column have similar norms
+    (LAPACK ``gebal``'s scaling step, the Parlett–Reinsch iteration, vectorized over the stack and
+    over the indices — all indices updated at once, each only where it reduces its row and column
+    norm by 5 %, as gebal tests; ``scipy.linalg.matrix_balance`` does one matrix per call). Exact
+    (powers of two): the bounds stay valid however well it balances.  Returns (B, d).
     """
     B = np.array(A, dtype=float, copy=True)
     n, m = B.shape[0], B.shape[1]
@@ -134,7 +135,7 @@ CODE_STABLE, CODE_MARGINAL, CODE_UNSTABLE, CODE_UNDECIDED = 0, 1, 2, 3
 
 
 def verdict_codes(lo: np.ndarray, hi: np.ndarray, tol: float) -> np.ndarray:
-    """The rule of the module docstring on intervals [lo, hi] of the largest real part."""
+    """Return the rule of the module docstring on intervals [lo, hi] of the largest real part."""
     lo = np.asarray(lo, dtype=float)
     hi = np.asarray(hi, dtype=float)
     code = np.full(lo.shape, CODE_UNDECIDED, dtype=np.int8)
@@ -192,12 +193,13 @@ def decide(
     budget: int = 0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """
-    The verdict codes of a stack of state matrices A/ω0 (n, 6, 6) with their bounds:
-    ``eigen_bounds`` → intervals of the largest real part → mirror partners joined
-    (``partner``, see ``join_mirrors``) → codes; then up to ``budget`` undecided ones (one
-    per mirror pair) are handed to ``escalate(i) -> (lo, hi) | None`` (higher precision),
-    whose interval is intersected with the double one for i and its partner.
-    Returns (eigenvalues (n, 6), lo (n,), hi (n,), codes (n,)).
+    Return the verdict codes of a stack of state matrices A/ω0 (n, 6, 6) with their bounds.
+
+    ``eigen_bounds`` → intervals of the largest real part → mirror partners joined (``partner``,
+    see ``join_mirrors``) → codes; then up to ``budget`` undecided ones (one per mirror pair) are
+    handed to ``escalate(i) -> (lo, hi) | None`` (higher precision), whose interval is intersected
+    with the double one for i and its partner. Returns (eigenvalues (n, 6), lo (n,), hi (n,), codes
+    (n,)).
     """
     ev, b = eigen_bounds(A, entry_error)
     lo, hi = real_part_interval(ev, b)

@@ -46,10 +46,10 @@ from mcap.records import (
 )
 from mcap.stream_reader import StreamReader
 
-from ..errors import LogError
 from .definitions import LIBRARY, share_directory
 from .mcap_file import McapFile
 from .untrusted import open_regular
+from ..errors import LogError
 
 __all__ = [
     'BagMessage',
@@ -142,7 +142,9 @@ class _State:
 
 
 def _parse_record(buf: bytes) -> McapRecord | None:
-    """Parse one complete record (head + body) with mcap's StreamReader; None for unknown opcodes."""
+    """
+    Parse one complete record (head + body) with mcap's StreamReader; None for unknown opcodes.
+    """
     reader = StreamReader(io.BytesIO(buf), skip_magic=True, emit_chunks=True)
     try:
         return next(iter(reader.records))
@@ -151,7 +153,7 @@ def _parse_record(buf: bytes) -> McapRecord | None:
 
 
 def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
-    """Records of the data section (chunks opened), up to the footer or the first damage."""
+    """Record of the data section (chunks opened), up to the footer or the first damage."""
     res = state.result
     with open_regular(path) as f:  # (a FIFO would block: refused)
         f.seek(0, io.SEEK_END)

@@ -18,10 +18,10 @@ import os
 from pathlib import Path
 import re
 
-from ..errors import LogError
 from .bag import list_topics, recover, scan
 from .definitions import FileSummary, metadata_yaml, parse_qos_yaml, TopicSummary
 from .untrusted import load_yaml, MAX_YAML_BYTES, read_regular, regular_file
+from ..errors import LogError
 
 METADATA_FILE = 'metadata.yaml'
 _INDEX = re.compile(r'_(\d+)\.mcap$')
@@ -64,9 +64,11 @@ def _describe(value: object) -> str:
 
 def bag_files(directory: Path) -> list[Path]:
     """
-    The MCAP files of a bag directory in order: those ``metadata.yaml`` lists (and exist),
-    then any other ``*.mcap`` (a file the metadata does not list yet: a crash), by index.
-    ``LogError`` for one that is not a regular file (a FIFO would block the read).
+    Return the MCAP files of a bag directory in order.
+
+    Those ``metadata.yaml`` lists (and exist), then any other ``*.mcap`` (a file the metadata does
+    not list yet: a crash), by index. ``LogError`` for one that is not a regular file (a FIFO would
+    block the read).
     """
     here = directory.resolve()
     listed: list[Path] = []

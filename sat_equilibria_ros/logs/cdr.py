@@ -75,14 +75,16 @@ def _fields(cls: type) -> list[tuple[str, Any]]:
 
 
 def _class_of(t: Any) -> type:
-    """The Python message class of a rosidl NamespacedType (``pkg.msg.Name``)."""
+    """Return the Python message class of a rosidl NamespacedType (``pkg.msg.Name``)."""
     return getattr(importlib.import_module('.'.join(t.namespaces)), t.name)
 
 
 def _is_plain(cls: type) -> bool:
     """
-    Fixed layout: only primitives, fixed arrays of them, and plain structures (no string,
-    no sequence), so its bytes depend on the start offset modulo 8 alone.
+    Fix layout.
+
+    Only primitives, fixed arrays of them, and plain structures (no string, no sequence), so its
+    bytes depend on the start offset modulo 8 alone.
     """
     plain = _PLAIN.get(cls)
     if plain is None:

@@ -1,7 +1,7 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What rosbag2 (Jazzy) stores about topics and bags, computed the way rosbag2 does:
+What rosbag2 (Jazzy) stores about topics and bags, computed the way rosbag2 does.
 
 * message definitions — the complete ``ros2msg`` text of a type (its ``.msg`` and every
   nested type, depth first, each once after a line of 80 ``=`` and ``MSG: pkg/Type``: rosbag2
@@ -26,8 +26,8 @@ from typing import Any
 
 import yaml
 
-from ..errors import LogError
 from .untrusted import load_yaml
+from ..errors import LogError
 
 PROFILE = 'ros2'
 SCHEMA_ENCODING = 'ros2msg'
@@ -55,7 +55,7 @@ _SEPARATOR = '=' * 80
 
 def share_directory(package: str) -> Path:
     """
-    The ``share/<package>`` directory of an installed ROS package.
+    Return the ``share/<package>`` directory of an installed ROS package.
 
     ``ament_index_python`` first (needs ``AMENT_PREFIX_PATH``, as in a sourced ROS
     install); otherwise the ament resource index of this Python prefix (the PyPI wheels
@@ -155,7 +155,9 @@ def message_definition(type_name: str) -> str:
 
 
 def type_description_hash(type_name: str) -> str:
-    """``RIHS01_<sha256>`` of the type as installed (from ``share/<pkg>/msg/<Type>.json``), or ``""``."""
+    """
+    ``RIHS01_<sha256>`` of the type as installed (from ``share/<pkg>/msg/<Type>.json``), or ``""``.
+    """
     try:
         package, namespace, name = _split_type(type_name)
         data = json.loads(
@@ -236,7 +238,9 @@ def parse_qos_yaml(text: str) -> list[dict[str, Any]]:
 
 def qos_profiles_yaml(profiles: Any) -> str:
     """
-    The ``offered_qos_profiles`` channel metadata string: a YAML block sequence, e.g.::
+    Return the ``offered_qos_profiles`` channel metadata string: a YAML block sequence.
+
+    For example::
 
         - history: keep_last
           depth: 1
@@ -253,7 +257,9 @@ def qos_profiles_yaml(profiles: Any) -> str:
 
 
 def qos_profiles_yaml_from_dicts(dicts: list[dict[str, Any]]) -> str:
-    """``qos_profiles_yaml`` of profiles already in rosbag2's mapping form (``qos_profile_dicts``)."""
+    """
+    ``qos_profiles_yaml`` of profiles already in rosbag2's mapping form (``qos_profile_dicts``).
+    """
     return _dump_yaml(dicts).rstrip('\n') if dicts else ''
 
 
@@ -342,7 +348,8 @@ def rosbag2_serialized_metadata(
 
 def metadata_yaml(files: Iterable[FileSummary], topics: Iterable[TopicSummary]) -> str:
     """
-    A bag directory's ``metadata.yaml``: ``rosbag2_bagfile_information:`` and the metadata
-    (``MetadataIo::write_metadata``).
+    Return a bag directory's ``metadata.yaml``.
+
+    ``rosbag2_bagfile_information:`` and the metadata (``MetadataIo::write_metadata``).
     """
     return _dump_yaml({'rosbag2_bagfile_information': bag_metadata(files, topics)})

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-One MCAP file being written in rosbag2's layout: chunked, flushed on demand, finished
-with a rosbag2 metadata record, the summary and the footer (``McapFile``).
+One MCAP file being written in rosbag2's layout.
+
+chunked, flushed on demand, finished with a rosbag2 metadata record, the summary and the footer
+(``McapFile``).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ _MESSAGE_RECORD_OVERHEAD = 31
 
 
 def compression_type(name: str) -> CompressionType:
-    """Requested chunk compression, falling back to what is importable (zstd → lz4 → none)."""
+    """Request chunk compression, falling back to what is importable (zstd → lz4 → none)."""
     order = {'zstd': ['zstd', 'lz4', 'none'], 'lz4': ['lz4', 'zstd', 'none'], 'none': ['none']}
     if name not in order:
         raise ValueError(f"compression must be 'zstd', 'lz4' or 'none', not {name!r}")
@@ -209,7 +211,7 @@ class McapFile:
                 info.pending = 0
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
-        """A metadata record (written outside chunks, indexed in the summary)."""
+        """Return a metadata record (written outside chunks, indexed in the summary)."""
         self._writer.add_metadata(name, dict(data))
 
     def flush(self, fsync: bool = True) -> None:
@@ -221,8 +223,10 @@ class McapFile:
 
     def topic_summaries(self, flushed_only: bool = False) -> list[TopicSummary]:
         """
-        Per channel; ``flushed_only``: count only the messages already on disk (the open
-        chunk's are lost when the file is abandoned).
+        Per channel.
+
+        ``flushed_only``: count only the messages already on disk (the open chunk's are lost when
+        the file is abandoned).
         """
         out = []
         for info in self.channels.values():

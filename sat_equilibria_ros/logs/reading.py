@@ -17,8 +17,10 @@ from .bag import BagMessage, read_messages, ScanResult
 @dataclass
 class ReadProblems:
     """
-    What reading a log met short of failing: undecodable messages (skipped) and files that
-    end without a footer or at damage (read up to there).
+    What reading a log met short of failing.
+
+    Undecodable messages (skipped) and files that end without a footer or at damage (read up to
+    there).
     """
 
     undecodable: list[str] = field(default_factory=list)
@@ -42,8 +44,10 @@ class ReadProblems:
 
 def read_logs(files: list[Path], problems: ReadProblems | None = None) -> Iterable[BagMessage]:
     """
-    Every message of ``files`` in order; undecodable ones skipped and damaged ends noted in
-    ``problems``; a file that is not MCAP raises ``LogError``.
+    Every message of ``files`` in order.
+
+    Undecodable ones skipped and damaged ends noted in ``problems``; a file that is not MCAP raises
+    ``LogError``.
     """
     problems = problems if problems is not None else ReadProblems()
     for f in files:

@@ -57,7 +57,6 @@ import threading
 import time
 from typing import Any
 
-from ..errors import RecorderError
 from .cdr import serialize
 from .definitions import (
     FileSummary,
@@ -72,6 +71,7 @@ from .definitions import (
     type_description_hash,
 )
 from .mcap_file import _MiB, compression_type, McapFile
+from ..errors import RecorderError
 
 # --------------------------------------------------------------------------------------
 # The recorder
@@ -179,9 +179,11 @@ class McapRecorder:
     @staticmethod
     def _new_directory(requested: Path, skip: list[Path]) -> Path:
         """
-        ``requested``, created; or ``requested_<UTC stamp>[_n]`` when it exists and is not
-        empty (an existing bag is never overwritten), or is in ``skip`` (another recorder
-        claimed it first: ``__init__`` creates the first file exclusively).
+        ``requested``, created.
+
+        Or ``requested_<UTC stamp>[_n]`` when it exists and is not empty (an existing bag is never
+        overwritten), or is in ``skip`` (another recorder claimed it first: ``__init__`` creates
+        the first file exclusively).
         """
         candidates = [requested]
         stamp = time.strftime('%Y%m%dT%H%M%S', time.gmtime())
@@ -206,7 +208,9 @@ class McapRecorder:
 
     @property
     def files(self) -> list[Path]:
-        """Every file this recorder has created, in order (the last one is being written until close)."""
+        """
+        Every file this recorder has created, in order (the last one is being written until close).
+        """
         with self._lock:
             return list(self._files)
 
@@ -223,7 +227,9 @@ class McapRecorder:
         return self.directory / f'{self.directory.name}_{index}.mcap'
 
     def _open_next_file(self, claim: bool = False) -> None:
-        """The next file; ``claim``: the directory's first, created exclusively (no skipping)."""
+        """
+        Return the next file; ``claim``: the directory's first, created exclusively (no skipping).
+        """
         index = len(self._files)
         while (
             not claim and self._file_path(index).exists()
@@ -333,6 +339,7 @@ class McapRecorder:
     def resume(self) -> bool:
         """
         Start the next file after a failure; True when recording again (or never suspended).
+
         A new failure keeps the recorder suspended (``error`` updated).
         """
         with self._lock:

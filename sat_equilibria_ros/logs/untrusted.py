@@ -50,9 +50,10 @@ def _one_line(text: object) -> str:
 
 def regular_file(path: str | Path, *, missing_ok: bool = False) -> bool:
     """
-    True if ``path`` (symbolic links followed) is a regular file; False if it does not exist
-    and ``missing_ok``; ``LogError`` otherwise (a FIFO, device, socket, directory, a link
-    loop, no permission).  Nothing is opened.
+    True if ``path`` (symbolic links followed) is a regular file.
+
+    False if it does not exist and ``missing_ok``; ``LogError`` otherwise (a FIFO, device, socket,
+    directory, a link loop, no permission). Nothing is opened.
     """
     try:
         mode = os.stat(path).st_mode
@@ -101,7 +102,9 @@ def open_regular(path: str | Path) -> BinaryIO:
 
 
 def read_regular(path: str | Path, max_bytes: int) -> bytes:
-    """The bytes of a regular file of at most ``max_bytes``; ``LogError`` for anything else."""
+    """
+    Return the bytes of a regular file of at most ``max_bytes``; ``LogError`` for anything else.
+    """
     with open_regular(path) as f:
         data = f.read(max_bytes + 1)
     if len(data) > max_bytes:

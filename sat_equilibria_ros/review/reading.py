@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advisor's topics in a recorded log: which messages are its inputs and outputs, and the
-parameters it recorded at start.
+The advisor's topics in a recorded log.
+
+Which messages are its inputs and outputs, and the parameters it recorded at start.
 """
 
 from __future__ import annotations
@@ -50,15 +51,18 @@ def advisor_kind(
 
 
 def leaf_kind(topic: str, names: Iterable[str]) -> str | None:
-    """The last name of ``topic`` if it is one of ``names`` (namespaces and remaps aside)."""
+    """
+    Return the last name of ``topic`` if it is one of ``names`` (namespaces and remaps aside).
+    """
     leaf = topic.rsplit('/', 1)[-1]
     return leaf if leaf in names else None
 
 
 def recorded_parameters(files: list[Path]) -> dict[str, object]:
     """
-    The node's parameters recorded at start (defaults for anything missing); ``LogError``
-    for recorded values that are not JSON or not of the parameter's type.
+    Return the node's parameters recorded at start (defaults for anything missing).
+
+    ``LogError`` for recorded values that are not JSON or not of the parameter's type.
     """
     params: dict[str, object] = dict(defaults())
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})

@@ -35,6 +35,16 @@ from msg_adapters import input_event, stamp_to_ns, target_from_msg
 from msg_adapters.decisions import decision_messages
 import numpy as np
 
+from .reading import (
+    advisor_kind,
+    INPUTS,
+    leaf_kind,
+    OUTPUTS,
+    PARAMETER_EVENT_TYPE,
+    read_logs,
+    ReadProblems,
+    recorded_parameters,
+)
 from ..advisor.events import (
     ClassificationUpdate,
     ClockJump,
@@ -55,16 +65,6 @@ from ..errors import InputError, LogError
 from ..logs.bag import BagMessage
 from ..logs.bagdir import log_files
 from ..logs.definitions import qos_profiles_yaml_from_dicts
-from .reading import (
-    advisor_kind,
-    INPUTS,
-    leaf_kind,
-    OUTPUTS,
-    PARAMETER_EVENT_TYPE,
-    read_logs,
-    ReadProblems,
-    recorded_parameters,
-)
 
 #: Targets closer than this are "the same" in the comparison.
 SAME_TARGET_RAD = 1e-9
@@ -273,9 +273,10 @@ class _Replay:
 
     def _transition(self, status: str, message: str, log_ns: int) -> None:
         """
-        A recorded decision that no input, tick or parameter explains: the node was
-        deactivated (``inactive``), shut down (``shutdown``: the NO TARGET before exit) or
-        activated (a decision while the replay's loop is inactive) — fed as those events.
+        Feed a recorded decision that no input, tick or parameter explains.
+
+        The node was deactivated (``inactive``), shut down (``shutdown``: the NO TARGET before
+        exit) or activated (a decision while the replay's loop is inactive) — fed as those events.
         """
         self.awaiting = None
         if status == 'shutdown':
@@ -341,7 +342,9 @@ class _Replay:
                     self.emit(self.names[leaf], msg, log_ns)
 
     def _health(self, m: BagMessage) -> None:
-        """A recorded health status: its rejection counts against the replay's at that time."""
+        """
+        Compare a recorded health status: its rejection counts against the replay's then.
+        """
         for status in m.msg.status:
             if not (self._is_ours(status.name) and status.name.endswith(': health')):
                 continue
@@ -455,8 +458,9 @@ class _Replay:
 
 def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:
     """
-    (leaf name → recorded topic name, topic → its recorded ``offered_qos_profiles``);
-    outputs missing from the log get the inputs' namespace.
+    (leaf name → recorded topic name, topic → its recorded ``offered_qos_profiles``).
+
+    Outputs missing from the log get the inputs' namespace.
     """
     from ..logs.bag import list_topics
 

@@ -48,8 +48,8 @@ class Timeline:
 
 
 def timeline(files: list[Path]) -> Timeline:
-    from ..advisor.parameters import engine_config
     from .reading import recorded_parameters
+    from ..advisor.parameters import engine_config
 
     tl = Timeline()
     try:
@@ -152,7 +152,9 @@ MAX_COUNT = 24
 
 
 def _count(text: str) -> int | None:
-    """A recorded count (0–``MAX_COUNT``), None for anything else (a long text is not parsed)."""
+    """
+    Return a recorded count (0–``MAX_COUNT``), None for anything else (a long text is not parsed).
+    """
     try:
         value = int(text) if len(text) <= 10 else -1
     except ValueError:
@@ -220,6 +222,7 @@ def summary_text(tl: Timeline) -> str:
 def write_report(files: list[Path], out: Path, tl: Timeline | None = None) -> Path:
     """
     PNG timeline at ``out`` and the summary beside it (``.txt``); returns ``out``.
+
     ``files``: MCAP files and/or bag directories; ``tl``: their ``timeline`` if already read.
     """
     import matplotlib

@@ -25,7 +25,9 @@ if TYPE_CHECKING:
     from ..logs.recorder import McapRecorder
 
     class NodeMixin(Node):
-        """The node as the mixins see it (``AdvisorWiring`` sets these up in ``_declare``/``_build``)."""
+        """
+        The node as the mixins see it (``AdvisorWiring`` sets these up in ``_declare``/``_build``).
+        """
 
         loop: AdvisorLoop | None
         recorder: McapRecorder | None

@@ -34,6 +34,8 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
+from .basilisk_plant import CLOCK_QOS
+from .qos import LATCHED_QOS, PUBLISHER_QOS
 from ..core.attitude import dcm_from_quaternion_xyzw, quaternions_xyzw
 from ..sim.frames import (
     attitude_from_bn,
@@ -42,12 +44,12 @@ from ..sim.frames import (
     mrp_to_dcm,
     orbital_rate_inertial,
 )
-from .basilisk_plant import CLOCK_QOS
-from .qos import LATCHED_QOS, PUBLISHER_QOS
 
 
 class AdvisorBridge(sysModel.SysModel):
-    """Add to a task (``scSim.AddModelToTask(task, bridge)``) after the spacecraft's state is written."""
+    """
+    Add to a task (``scSim.AddModelToTask(task, bridge)``) after the spacecraft's state is written.
+    """
 
     def __init__(
         self,

@@ -1,7 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The ROS 2 node ``basilisk_plant``: the spacecraft of the ground-simulation graph, flown in Basilisk.
+The ROS 2 node ``basilisk_plant``.
+
+The spacecraft of the ground-simulation graph, flown in Basilisk.
 
     ros2 run sat_equilibria_ros basilisk_plant --ros-args --params-file config/basilisk_plant.yaml
     (under a namespace: -r __ns:=/sat1, next to an advisor in the same namespace)
@@ -44,6 +46,8 @@ from rclpy.qos import QoSProfile
 from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 
+from .demo_summary import LEVEL_NAMES
+from .qos import LATCHED_QOS, PUBLISHER_QOS
 from ..core.attitude import (
     dcm_from_quaternion_xyzw,
     EULER_SEQUENCE,
@@ -53,8 +57,6 @@ from ..core.attitude import (
 from ..core.environment import MU_EARTH, R_EARTH
 from ..core.model import Spacecraft
 from ..sim import require_basilisk
-from .demo_summary import LEVEL_NAMES
-from .qos import LATCHED_QOS, PUBLISHER_QOS
 
 CLOCK_QOS = QoSProfile(depth=10)
 NAME = 'basilisk_plant'
@@ -352,7 +354,9 @@ class BasiliskPlant(Node):
 
     @property
     def hold_s(self) -> float:
-        """How long the spacecraft has been passive since its last slew ended (s of simulated time)."""
+        """
+        How long the spacecraft has been passive since its last slew ended (s of simulated time).
+        """
         off = self.switched_off_s
         return 0.0 if off is None else self.t - off
 

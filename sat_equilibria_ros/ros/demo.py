@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The ground-simulation demo: advisor node + disturbance source + simulated spacecraft,
-one process, no ``ros2``/launch, simulated time on ``/clock``.
+The ground-simulation demo.
+
+Advisor node + disturbance source + simulated spacecraft, one process, no ``ros2``/launch,
+simulated time on ``/clock``.
 
 The disturbance torque ramps slowly across a region boundary (24 → 16 equilibria), the
 spacecraft integrates the full attitude dynamics (gravity gradient, that torque, its damper)
@@ -37,10 +39,6 @@ from rosgraph_msgs.msg import Clock
 from scipy.spatial.transform import Rotation
 import yaml
 
-from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
-from ..core.dynamics import SpacecraftSimulator
-from ..core.environment import CircularOrbit, MU_EARTH
-from ..core.model import Spacecraft
 from .demo_summary import (
     close_graph,
     DemoSummary,
@@ -51,6 +49,10 @@ from .demo_summary import (
 )
 from .node import EquilibriumAdvisor
 from .qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS
+from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..core.dynamics import SpacecraftSimulator
+from ..core.environment import CircularOrbit, MU_EARTH
+from ..core.model import Spacecraft
 
 CLOCK_QOS = QoSProfile(depth=10)
 
@@ -82,8 +84,9 @@ class DisturbanceSource(Node):
 
 class SimulatedSpacecraft(Node):
     """
-    Integrates the attitude under the torque it hears on ``disturbance_torque``;
-    publishes ``inertia`` and ``attitude``; listens to ``target_attitude``.
+    Integrates the attitude under the torque it hears on ``disturbance_torque``.
+
+    Publishes ``inertia`` and ``attitude``; listens to ``target_attitude``.
     """
 
     def __init__(
@@ -174,8 +177,9 @@ def run_demo(
     max_file_mb: float = DEMO_MAX_FILE_MB,
 ) -> DemoSummary:
     """
-    Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds;
-    the advisor records to the bag directory ``out_dir/advisor/``, rotating at ``max_file_mb``.
+    Run the graph for ``orbits`` orbits of simulated time in steps of ``step_s`` seconds.
+
+    The advisor records to the bag directory ``out_dir/advisor/``, rotating at ``max_file_mb``.
     """
     t_wall = time.perf_counter()
     params = yaml.safe_load(Path(config).read_text())
@@ -325,8 +329,8 @@ def main(
     config = config or default_config()
     out_dir = out_dir or Path(os.environ.get('SAT_EQUILIBRIA_OUT') or 'out/demo')
     if plant == 'basilisk':
-        from ..sim import require_basilisk
         from .demo_basilisk import run_demo_basilisk
+        from ..sim import require_basilisk
 
         require_basilisk()  # one line if it cannot be imported (the CLI prints it)
         print(f'demo: {config} — advisor and the basilisk_plant node (Basilisk) on simulated time')

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``scripts/demo --plant basilisk``: the demo's story (the leak drifts across the 24 → 16
-boundary, the advisor re-targets) with the spacecraft flown in Basilisk by the
-``basilisk_plant`` node; one process, simulated time on the plant's ``/clock``.
+``scripts/demo --plant basilisk``.
+
+The demo's story (the leak drifts across the 24 → 16 boundary, the advisor re-targets) with the
+spacecraft flown in Basilisk by the ``basilisk_plant`` node; one process, simulated time on the
+plant's ``/clock``.
 
 The plant slews to each new target with Basilisk's FSW modules and switches its controller
 off on arrival; the summary says how long the last passive hold lasted and how far from the
@@ -20,11 +22,11 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 import yaml
 
-from ..core.attitude import rotation_angle
 from .basilisk_plant import BasiliskPlant
 from .demo import DEMO_MAX_FILE_MB
 from .demo_summary import close_graph, DemoSummary, finish, note_changes
 from .node import EquilibriumAdvisor
+from ..core.attitude import rotation_angle
 
 #: the Done-when of issue 19: after control is off the spacecraft stays this close to the target ...
 HOLD_LIMIT_DEG = 0.05
@@ -49,8 +51,9 @@ def run_demo_basilisk(
     domain_id: int | None = None,
 ) -> DemoSummary:
     """
-    Advisor + Basilisk plant for ``orbits`` orbits in lockstep (one output period at a time);
-    the advisor records to ``out_dir/advisor/``.  ``domain_id``: the ROS domain (default
+    Advisor + Basilisk plant for ``orbits`` orbits in lockstep (one output period at a time).
+
+    The advisor records to ``out_dir/advisor/``. ``domain_id``: the ROS domain (default
     $ROS_DOMAIN_ID): the plant publishes /clock, which another graph on the domain would hear.
     """
     t_wall = time.perf_counter()

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What a demo run (``demo.py``, ``demo_basilisk.py``) tells at its end: the summary, the
-changes noted from the classifications, the lead time, and the shared close of the graph
-(the advisor's log finished, the review report written).
+What a demo run (``demo.py``, ``demo_basilisk.py``) tells at its end.
+
+The summary, the changes noted from the classifications, the lead time, and the shared close of the
+graph (the advisor's log finished, the review report written).
 """
 
 from __future__ import annotations
@@ -84,7 +85,7 @@ LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
 
 
 def note_changes(summary: DemoSummary, last: dict, v: dict, orbit_no: float) -> None:
-    """What a classification (its key/values, level, message) changed since the last one."""
+    """Return what a classification (its key/values, level, message) changed since the last one."""
     where = f't = {orbit_no:5.2f} orbits'
     level = v['level']
     if v.get('equilibria_count'):
@@ -125,7 +126,7 @@ def close_graph(summary: DemoSummary, advisor: Any, executor: Any, context: Any)
 
 
 def finish(summary: DemoSummary, out_dir: Path, report: bool, t_wall: float) -> DemoSummary:
-    """The review report beside the bag (when asked for) and the wall time."""
+    """Return the review report beside the bag (when asked for) and the wall time."""
     if report and summary.mcap_files:
         from ..review.report import write_report
 

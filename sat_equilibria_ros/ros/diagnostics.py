@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advisor's own statuses on /diagnostics: ``<node>: health`` (inputs: ages, received /
-rejected / lost counts, solve failures, clock jumps; the clock) and ``<node>: recording``
-(on, disabled, off or suspended and why).  The classification goes there too (wiring.py).
+The advisor's own statuses on /diagnostics.
+
+``<node>: health`` (inputs: ages, received / rejected / lost counts, solve failures, clock jumps;
+the clock) and ``<node>: recording`` (on, disabled, off or suspended and why). The classification
+goes there too (wiring.py).
 """
 
 from __future__ import annotations

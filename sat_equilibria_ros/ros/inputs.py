@@ -1,12 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advisor's inputs, as the wiring takes them (a mixin of ``wiring.AdvisorWiring``): raw
-subscriptions whose messages wait in an inbox until the next executor turn; then each is
-logged at that turn's time and the newest of each topic goes to the loop (the older ones
-superseded: counted, logged, not decided on — the replay conflates the same way); losses
-between publisher and node counted from the publication sequence numbers and the RMW's
-message-lost events.
+The advisor's inputs, as the wiring takes them (a mixin of ``wiring.AdvisorWiring``).
+
+Raw subscriptions whose messages wait in an inbox until the next executor turn; then each is logged
+at that turn's time and the newest of each topic goes to the loop (the older ones superseded:
+counted, logged, not decided on — the replay conflates the same way); losses between publisher and
+node counted from the publication sequence numbers and the RMW's message-lost events.
 
 The log records an input topic as rosbag2 does: ``offered_qos_profiles`` = the profiles its
 publishers offer (``get_publishers_info_by_topic``; every publisher seen, also one that has
@@ -26,10 +26,10 @@ from msg_adapters import input_event, INPUT_TYPES
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.serialization import deserialize_message
 
-from ..advisor.events import Continue, Input, newest
-from ..advisor.events import Inputs as InputBatch
 from ._mixin import NodeMixin
 from .qos import fresh, INPUT_QOS, overridable
+from ..advisor.events import Continue, Input, newest
+from ..advisor.events import Inputs as InputBatch
 
 #: Inputs queued per topic between two executor turns, at most (beyond: the oldest dropped, counted lost).
 INBOX_MAX = 10_000
@@ -85,9 +85,10 @@ class Inputs(NodeMixin):
 
     def _drain(self, topic: str, queued: list[bytes]) -> None:
         """
-        Take what else is already waiting on the subscription, here and now: at kHz rates one
-        executor wake-up per message costs more than the message (rclpy's own take, as its
-        executor does it; each message still counted and, at the next turn, logged).
+        Take what else is already waiting on the subscription, here and now.
+
+        At kHz rates one executor wake-up per message costs more than the message (rclpy's own
+        take, as its executor does it; each message still counted and, at the next turn, logged).
         """
         sub = self._input_subscriptions.get(topic)
         if sub is None:
@@ -131,8 +132,10 @@ class Inputs(NodeMixin):
 
     def _count_gap(self, topic: str, info: dict) -> None:
         """
-        Inputs lost between the publisher and this node: gaps in the publication sequence
-        numbers (counted while the topic has exactly one publisher), besides the RMW's event.
+        Input lost between the publisher and this node.
+
+        Gaps in the publication sequence numbers (counted while the topic has exactly one
+        publisher), besides the RMW's event.
         """
         seq = info.get('publication_sequence_number') if isinstance(info, dict) else None
         if seq is None:
@@ -149,11 +152,13 @@ class Inputs(NodeMixin):
 
     def _on_work(self) -> None:
         """
-        Once per executor turn: the inputs queued since the last turn are logged (at this
-        turn's time, in order) and go to the loop as one batch per topic (``Inputs``): each
-        through the gate, one decision on the state they leave — the older ones *superseded*
-        (gated, counted, logged; a replay groups a topic's messages logged at one time the same
-        way); then one step of the latest decision's follow-up.
+        Once per executor turn.
+
+        The inputs queued since the last turn are logged (at this turn's time, in order) and go to
+        the loop as one batch per topic (``Inputs``): each through the gate, one decision on the
+        state they leave — the older ones *superseded* (gated, counted, logged; a replay groups a
+        topic's messages logged at one time the same way); then one step of the latest decision's
+        follow-up.
         """
         try:
             inbox = self._inbox

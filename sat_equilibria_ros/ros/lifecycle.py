@@ -28,10 +28,10 @@ import sys
 
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
-from ..advisor.events import Lifecycle
-from ..advisor.parameters import NODE_NAME
 from .node import run
 from .wiring import AdvisorWiring
+from ..advisor.events import Lifecycle
+from ..advisor.parameters import NODE_NAME
 
 
 class LifecycleAdvisor(AdvisorWiring, LifecycleNode):

@@ -56,9 +56,9 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
-from ..advisor.parameters import NODE_NAME
 from .qos import DIAGNOSTICS_QOS, INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS
 from .wiring import AdvisorWiring, descriptor
+from ..advisor.parameters import NODE_NAME
 
 __all__ = [
     'DIAGNOSTICS_QOS',
@@ -91,9 +91,10 @@ def spin_guarded(
     node, executor: SingleThreadedExecutor | None = None, stop: threading.Event | None = None
 ) -> None:
     """
-    Spin until ``stop`` is set or the context shuts down; an exception raised by a callback
-    that is not ours (rclpy's own /clock handler rejects a negative time, for instance) is
-    logged, not fatal — the node never dies on a message.
+    Spin until ``stop`` is set or the context shuts down.
+
+    An exception raised by a callback that is not ours (rclpy's own /clock handler rejects a
+    negative time, for instance) is logged, not fatal — the node never dies on a message.
     """
     executor = executor or SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
@@ -114,8 +115,10 @@ def spin_guarded(
 
 def start_line(node, argv: list[str]) -> str:
     """
-    The one INFO line at start: name, namespace, parameter files, where the log goes (and,
-    for the managed node, its state and where configure will record).
+    Return the one INFO line at start.
+
+    name, namespace, parameter files, where the log goes (and, for the managed node, its state and
+    where configure will record).
     """
     files = [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == '--params-file']
     recorder = getattr(node, 'recorder', None)
@@ -139,7 +142,7 @@ def start_line(node, argv: list[str]) -> str:
 
 
 def _own_args(argv: list[str]) -> list[str]:
-    """The arguments before ``--ros-args`` (those after it, up to ``--``, are ROS's)."""
+    """Return the arguments before ``--ros-args`` (those after it, up to ``--``, are ROS's)."""
     out, ros = [], False
     for a in argv[1:]:
         if a == '--ros-args':
@@ -273,7 +276,9 @@ def run(node_factory, argv: list[str] | None = None, prog: str = '') -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Console script ``equilibrium_advisor`` (``ros2 run sat_equilibria_ros equilibrium_advisor``)."""
+    """
+    Console script ``equilibrium_advisor`` (``ros2 run sat_equilibria_ros equilibrium_advisor``).
+    """
     return run(EquilibriumAdvisor, argv)
 
 

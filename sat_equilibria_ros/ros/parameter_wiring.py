@@ -22,6 +22,8 @@ from rcl_interfaces.msg import (
     SetParametersResult,
 )
 
+from ._mixin import NodeMixin
+from .qos import DIAGNOSTICS_QOS
 from ..advisor.events import ParametersChanged
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import (
@@ -31,8 +33,6 @@ from ..advisor.parameters import (
     ParameterSpec,
 )
 from ..errors import RecorderError
-from ._mixin import NodeMixin
-from .qos import DIAGNOSTICS_QOS
 
 #: Under the ROS home: where an empty ``mcap.path`` records (``<ROS home>/sat_equilibria_ros/advisor``).
 LOG_SUBDIRECTORY = 'sat_equilibria_ros'
@@ -45,8 +45,10 @@ def ros_home() -> Path:
 
 def default_log_path(namespace: str) -> Path:
     """
-    Where an empty ``mcap.path`` records: ``<ROS home>/sat_equilibria_ros/advisor``, or
-    ``…/sat1_advisor`` under the namespace /sat1 (the launch file's ``log_dir`` naming).
+    Where an empty ``mcap.path`` records.
+
+    ``<ROS home>/sat_equilibria_ros/advisor``, or ``…/sat1_advisor`` under the namespace /sat1 (the
+    launch file's ``log_dir`` naming).
     """
     ns = namespace.strip('/').replace('/', '_')
     return ros_home() / LOG_SUBDIRECTORY / (f'{ns}_advisor' if ns else 'advisor')
@@ -104,14 +106,16 @@ class ParameterWiring(NodeMixin):
 
     def log_path(self) -> Path:
         """
-        The bag directory asked for: ``mcap.path``, or under the ROS home when it is empty
-        (``default_log_path``); the recorder picks ``<path>_<UTC stamp>`` if it is taken.
+        Return the bag directory asked for.
+
+        ``mcap.path``, or under the ROS home when it is empty (``default_log_path``); the recorder
+        picks ``<path>_<UTC stamp>`` if it is taken.
         """
         path = str(self._param('mcap.path')).strip()
         return Path(path).expanduser() if path else default_log_path(self.get_namespace())
 
     def _on_set_parameters(self, params) -> SetParametersResult:
-        """Validation only: a set that fails ``check_parameters`` is refused, the old values stay."""
+        """Validate only: a set that fails ``check_parameters`` is refused, the old values stay."""
         proposed = self._params()
         for param in params:
             if param.name in PARAMETERS:
@@ -124,9 +128,11 @@ class ParameterWiring(NodeMixin):
 
     def _after_parameters_set(self, params) -> None:
         """
-        Apply accepted values: recorded, then handed to the loop (``ParametersChanged``: the
-        engine's configuration, the frames, a re-decision at once); the rate timer follows
-        ``max_rate_hz``.  A replay of the log does the same at the recorded change.
+        Apply accepted values.
+
+        recorded, then handed to the loop (``ParametersChanged``: the engine's configuration, the
+        frames, a re-decision at once); the rate timer follows ``max_rate_hz``. A replay of the log
+        does the same at the recorded change.
         """
         try:
             ours = {
@@ -212,8 +218,9 @@ class ParameterWiring(NodeMixin):
 
     def retry_recorder(self) -> bool:
         """
-        Once a second while the log could not be opened for a cause that may pass (a full
-        disk): try again, and register every topic; True when recording now.
+        Once a second while the log could not be opened for a cause that may pass (a full disk).
+
+        Try again, and register every topic; True when recording now.
         """
         if self.recorder is not None or not self._recorder_retry:
             return False

@@ -14,8 +14,8 @@ import rclpy
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
-from ..review.reading import advisor_kind, INPUTS, leaf_kind, read_logs, ReadProblems
 from .qos import PUBLISHER_QOS
+from ..review.reading import advisor_kind, INPUTS, leaf_kind, read_logs, ReadProblems
 
 
 def publish(
@@ -27,6 +27,7 @@ def publish(
 ) -> int:
     """
     Republish the recorded inputs at recorded timing / ``rate``; returns the count sent.
+
     ``problems`` collects undecodable messages and damaged file ends.
     """
     if not rate > 0:

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advisor's outputs, as the wiring publishes them (a mixin of ``wiring.AdvisorWiring``):
-the loop's decisions converted by ``msg_adapters.decisions`` and published (and recorded), and
-the node's statuses on /diagnostics.
+The advisor's outputs, as the wiring publishes them (a mixin of ``wiring.AdvisorWiring``).
+
+The loop's decisions converted by ``msg_adapters.decisions`` and published (and recorded), and the
+node's statuses on /diagnostics.
 
 /diagnostics is what monitors (diagnostic_aggregator, rqt_robot_monitor, Foxglove) read, and
 they mark a status *stale* when it has not come for a few seconds (the aggregator: 5 s).  So
@@ -31,11 +32,11 @@ from dataclasses import dataclass, field
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from msg_adapters.decisions import decision_messages
 
-from ..advisor.events import ClassificationUpdate, Decision, Rejection, SolverFailure, Tick
-from ..errors import RecorderError
 from ._mixin import NodeMixin
 from .diagnostics import recording_status
 from .qos import DIAGNOSTICS_QOS, fresh, overridable
+from ..advisor.events import ClassificationUpdate, Decision, Rejection, SolverFailure, Tick
+from ..errors import RecorderError
 
 #: With use_sim_time and no /clock for this long, the node says so on /rosout and /diagnostics.
 NO_CLOCK_WARN_S = 3.0
@@ -62,7 +63,9 @@ class Publishing(NodeMixin):
 
     # ----------------------------------------------------------------- set-up (node lifetime)
     def _init_diagnostics(self) -> None:
-        """The /diagnostics publisher and its timer, for the node's whole life (``_declare``)."""
+        """
+        Return the /diagnostics publisher and its timer, for the node's whole life (``_declare``).
+        """
         self.pub_diagnostics = self.create_publisher(
             DiagnosticArray,
             '/diagnostics',

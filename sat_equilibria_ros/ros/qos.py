@@ -71,5 +71,5 @@ def overridable() -> QoSOverridingOptions:
 
 
 def fresh(profile: QoSProfile) -> QoSProfile:
-    """A copy (rclpy applies the overrides to the profile object it is given)."""
+    """Return a copy (rclpy applies the overrides to the profile object it is given)."""
     return copy.copy(profile)

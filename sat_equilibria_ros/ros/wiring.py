@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What the plain and the managed (lifecycle) advisor share: rclpy wiring around the one
-decision loop ``advisor.loop.AdvisorLoop`` (topics and behaviour in ``ros/node.py``).
+What the plain and the managed (lifecycle) advisor share.
+
+Rclpy wiring around the one decision loop ``advisor.loop.AdvisorLoop`` (topics and behaviour in
+``ros/node.py``).
 
 subscribe → ``msg_adapters`` → loop → publish the decisions.  No decision is made here:
 
@@ -31,15 +33,15 @@ from rclpy.subscription import Subscription
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
+from .inputs import Inputs
+from .parameter_wiring import descriptor, ParameterWiring
+from .publishing import Publishing
+from .qos import fresh, LATCHED_QOS, overridable
 from ..advisor.events import ClockJump, Shutdown, Tick
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import PARAMETERS
 from ..errors import RecorderError
 from ..logs.cdr import serialize
-from .inputs import Inputs
-from .parameter_wiring import descriptor, ParameterWiring
-from .publishing import Publishing
-from .qos import fresh, LATCHED_QOS, overridable
 
 __all__ = ['AdvisorWiring', 'descriptor']
 
@@ -232,8 +234,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def _register_topic(self, name: str, msg_type, qos) -> None:
         """
-        ``qos``: the publisher's (after the overrides); None for an input — its publishers'
-        offers (``inputs.py``).
+        ``qos``: the publisher's (after the overrides).
+
+        None for an input — its publishers' offers (``inputs.py``).
         """
         self._recorded_topics.append((name, msg_type, qos))
         if self.recorder is not None:
@@ -258,8 +261,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def _publish(self, pub, msg) -> None:
         """
-        Publish ``msg`` and record the same bytes (serialized once); a disabled lifecycle
-        publisher publishes nothing, and nothing is recorded.
+        Publish ``msg`` and record the same bytes (serialized once).
+
+        A disabled lifecycle publisher publishes nothing, and nothing is recorded.
         """
         if not getattr(pub, 'is_activated', True):
             return
@@ -291,7 +295,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self._run(Tick(self._now_ns()))
 
     def _on_clock_jump(self, jump) -> None:
-        """The ROS clock went back or changed kind: the loop re-bases its ages and rate limit."""
+        """
+        Re-base the loop on a ROS clock that went back or changed kind (ages, rate limit).
+        """
         if self.loop is None:
             return
         now = self._now_ns()
@@ -302,9 +308,10 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def withdraw_before_exit(self, reason: str = 'advisor shutting down: no target') -> None:
         """
-        NO TARGET before the node goes (shutdown, SIGINT/SIGTERM): a controller that holds
-        the last target must not keep steering to it.  Waits up to a second for the reliable
-        subscribers' acknowledgement.
+        NO TARGET before the node goes (shutdown, SIGINT/SIGTERM).
+
+        A controller that holds the last target must not keep steering to it. Waits up to a second
+        for the reliable subscribers' acknowledgement.
         """
         if self.loop is None:
             return

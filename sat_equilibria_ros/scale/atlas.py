@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Region atlas: the number of equilibria at every voxel centre of a cube of torques,
-computed on Dask and stored as a chunked Zarr array of int8 counts.
+Region atlas.
+
+The number of equilibria at every voxel centre of a cube of torques, computed on Dask and stored as
+a chunked Zarr array of int8 counts.
 
 Two cubes (``AtlasCube``):
 
@@ -48,12 +50,12 @@ import dask
 import dask.array as da
 import numpy as np
 
+from .cluster import check_run_memory, dask_client, run_threads, Where
 from .. import __version__
 from ..core.environment import check_mean_motion
 from ..core.model import Spacecraft
 from ..core.regions import classify_batch
 from ..errors import InputError
-from .cluster import check_run_memory, dask_client, run_threads, Where
 
 #: Half-width of the default (a, b, c) cube: the existence bound a² + b² + c² ≤ 13/3.
 DEFAULT_EXTENT = math.sqrt(13.0 / 3.0)
@@ -185,7 +187,7 @@ def _classify_block(
     s: np.ndarray | None,
     block_info: dict[Any, Any] | None = None,
 ) -> np.ndarray:
-    """Counts (int8) of one block, from its own voxel centres (``block_info`` location)."""
+    """Count (int8) of one block, from its own voxel centres (``block_info`` location)."""
     assert block_info is not None
     (i0, i1), (j0, j1), (k0, k1) = block_info[None]['array-location']
     x, y, z = (
@@ -207,7 +209,7 @@ def _histogram_block(block: np.ndarray) -> np.ndarray:
 
 
 def atlas_attributes(cube: AtlasCube, chunk: int) -> dict[str, Any]:
-    """The Zarr attributes: what the stored array is, in its own words (JSON)."""
+    """Return the Zarr attributes: what the stored array is, in its own words (JSON)."""
     R, E = int(cube.resolution), float(cube.extent)
     attrs: dict[str, Any] = {
         'format': FORMAT,
@@ -254,9 +256,11 @@ def atlas_attributes(cube: AtlasCube, chunk: int) -> dict[str, Any]:
 @dataclass(frozen=True)
 class AtlasSummary:
     """
-    What an atlas run did: ``voxels`` and ``fractions`` (of the cube's volume) per count of
-    equilibria, ``abc_reach`` (largest |a|, |b|, |c| in the cube), the compute time ``elapsed_s``
-    (store creation to the last write; not a cluster's start-up) and where it ran.
+    What an atlas run did.
+
+    ``voxels`` and ``fractions`` (of the cube's volume) per count of equilibria, ``abc_reach``
+    (largest |a|, |b|, |c| in the cube), the compute time ``elapsed_s`` (store creation to the last
+    write; not a cluster's start-up) and where it ran.
     """
 
     out: str
@@ -340,9 +344,11 @@ def is_atlas(path: Path) -> bool:
 
 def check_output(path: Path, overwrite: bool = False) -> None:
     """
-    ``InputError`` unless ``path`` is free: absent, an empty directory, or (``overwrite``)
-    an atlas written here before (``is_atlas``).  Never replaces anything else (a file, a
-    directory of other things, a Zarr store or group that is not an atlas).
+    ``InputError`` unless ``path`` is free.
+
+    absent, an empty directory, or (``overwrite``) an atlas written here before (``is_atlas``).
+    Never replaces anything else (a file, a directory of other things, a Zarr store or group that
+    is not an atlas).
     """
     if not path.exists() and not path.is_symlink():
         return

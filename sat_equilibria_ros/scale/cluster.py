@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Where batch work runs: Dask's local threaded scheduler in this process (the default), a
-``distributed.LocalCluster`` of K worker processes, or an existing ``distributed`` scheduler
-given by its address (a cluster).  Never a home-made pool or protocol.
+Where batch work runs.
+
+Dask's local threaded scheduler in this process (the default), a ``distributed.LocalCluster`` of K
+worker processes, or an existing ``distributed`` scheduler given by its address (a cluster). Never
+a home-made pool or protocol.
 
 Every job here is a list of independent chunks whose results are combined in chunk order,
 so the answer does not depend on where or in which order the chunks ran.
@@ -31,9 +33,10 @@ WORKER_BASE_BYTES = 200 * 2**20
 @dataclass(frozen=True)
 class Where:
     """
-    ``workers`` = 0 and no ``scheduler``: this process (threads); ``workers`` = K: a
-    LocalCluster of K single-threaded worker processes; ``scheduler``: that cluster's address
-    (``tcp://host:8786``).
+    ``workers`` = 0 and no ``scheduler``.
+
+    This process (threads); ``workers`` = K: a LocalCluster of K single-threaded worker processes;
+    ``scheduler``: that cluster's address (``tcp://host:8786``).
     """
 
     workers: int = 0
@@ -80,8 +83,10 @@ def memory_bytes() -> int:
 
 def memory_budget() -> int:
     """
-    What one run may ask for: half of ``memory_bytes`` (the other half for the system and
-    whatever else runs; a run beyond it would swap or be killed, so it is refused instead).
+    Return what one run may ask for.
+
+    Half of ``memory_bytes`` (the other half for the system and whatever else runs; a run beyond it
+    would swap or be killed, so it is refused instead).
     """
     return memory_bytes() // 2
 
@@ -110,9 +115,10 @@ def check_memory(needed: float, what: str, budget: int | None = None) -> None:
 
 def run_threads(n_tasks: int, task_bytes: int, work_bytes: int, budget: int | None = None) -> int:
     """
-    How many of ``n_tasks`` tasks this process runs at once: one per CPU (``threads``),
-    fewer if that many (each ``work_bytes`` while it runs, ``task_bytes`` each in the client all
-    along) would exceed the budget; at least one.
+    How many of ``n_tasks`` tasks this process runs at once.
+
+    One per CPU (``threads``), fewer if that many (each ``work_bytes`` while it runs,
+    ``task_bytes`` each in the client all along) would exceed the budget; at least one.
     """
     limit = memory_budget() if budget is None else budget
     fit = (limit - CLIENT_BASE_BYTES - n_tasks * task_bytes) // max(1, work_bytes)
@@ -128,11 +134,12 @@ def check_run_memory(
     budget: int | None = None,
 ) -> None:
     """
-    ``InputError`` unless a run of ``n_tasks`` tasks fits the memory budget: this process
-    holds every task (``task_bytes`` each: its graph entry, its result) and, unless a scheduler
-    runs them elsewhere, the tasks in evaluation (``work_bytes`` each; one at least here —
-    ``run_threads`` says how many —, one per worker process of a local cluster).  On a
-    scheduler's cluster each worker must hold one task at least.
+    ``InputError`` unless a run of ``n_tasks`` tasks fits the memory budget.
+
+    This process holds every task (``task_bytes`` each: its graph entry, its result) and, unless a
+    scheduler runs them elsewhere, the tasks in evaluation (``work_bytes`` each; one at least here
+    — ``run_threads`` says how many —, one per worker process of a local cluster). On a scheduler's
+    cluster each worker must hold one task at least.
     """
     client = CLIENT_BASE_BYTES + n_tasks * task_bytes
     if where.scheduler:
@@ -183,7 +190,9 @@ def check_scheduler_address(address: str) -> str:
 
 @contextlib.contextmanager
 def dask_client(where: Where) -> Iterator[Any]:
-    """A ``distributed.Client`` for ``where`` (closed afterwards), or None for this process."""
+    """
+    Return a ``distributed.Client`` for ``where`` (closed afterwards), or None for this process.
+    """
     if where.scheduler:
         from distributed import Client
 
@@ -243,9 +252,10 @@ def run_chunks(
     **kwargs: Any,
 ) -> list[Any]:
     """
-    ``[fn(chunk, **kwargs) for chunk in chunks]``, computed where asked; results in chunk
-    order.  ``progress(done, total)`` after each finished chunk.  ``max_threads``: at most
-    that many chunks at once in this process (a memory bound; default one per CPU).
+    ``[fn(chunk, **kwargs) for chunk in chunks]``, computed where asked; results in chunk order.
+
+    ``progress(done, total)`` after each finished chunk.  ``max_threads``: at most that many chunks
+    at once in this process (a memory bound; default one per CPU).
     """
     total = len(chunks)
     with dask_client(where) as client:

@@ -1,12 +1,13 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-A Monte Carlo run on Dask: the chunks of ``core.uncertainty.run.Job`` as independent tasks
-(``scale.cluster.run_chunks``: this process, a LocalCluster or a scheduler address), each
-returning its small ``Tally`` and, with an output directory, writing its samples as one
-Parquet file ``samples/part-<chunk>.parquet`` itself (on a cluster the directory must be on a
-file system the workers share).  The merged tally, hence the summary, does not depend on
-where the chunks ran.
+A Monte Carlo run on Dask.
+
+The chunks of ``core.uncertainty.run.Job`` as independent tasks (``scale.cluster.run_chunks``: this
+process, a LocalCluster or a scheduler address), each returning its small ``Tally`` and, with an
+output directory, writing its samples as one Parquet file ``samples/part-<chunk>.parquet`` itself
+(on a cluster the directory must be on a file system the workers share). The merged tally, hence
+the summary, does not depend on where the chunks ran.
 
 Parquet columns (one row per sample): ``sample`` (global index), ``status`` (reason a sample
 is not usable, ``ok`` otherwise), ``torque_{x,y,z}_nm`` (body), ``moment_{1,2,3}_kgm2``
@@ -34,13 +35,13 @@ import time
 
 import numpy as np
 
+from .cluster import check_run_memory, IN_PROCESS, run_chunks, Where
+from .cluster import run_threads as cluster_threads
 from ..core.uncertainty.evaluate import Evaluated
 from ..core.uncertainty.model import Samples, STATUS
 from ..core.uncertainty.run import Job, report, run_chunk
 from ..core.uncertainty.summary import Tally
 from ..errors import InputError
-from .cluster import check_run_memory, IN_PROCESS, run_chunks, Where
-from .cluster import run_threads as cluster_threads
 
 #: working memory of one sample while its chunk is evaluated, bytes (measured ≈ 2.7 kB)
 SAMPLE_BYTES = 3_000
@@ -163,7 +164,7 @@ def _foreign(out_dir: Path, entry: Path) -> InputError:
 
 
 def samples_table(index: int, job: Job, samples: Samples, ev: Evaluated):
-    """A pyarrow Table of one chunk's samples (module docstring)."""
+    """Return a pyarrow Table of one chunk's samples (module docstring)."""
     import pyarrow as pa
 
     start = index * job.chunk
@@ -219,11 +220,13 @@ def run_monte_carlo(
     overwrite: bool = False,
 ) -> dict:
     """
-    Run ``job`` where asked; the report (``core.uncertainty.run.report``) with the
-    run's wall time, samples/s and where it ran.  With ``out_dir``: the Parquet samples, the
-    report as ``summary.json`` and the picture ``uncertainty.png`` (``check_output_dir``: an
-    earlier run there is replaced only with ``overwrite``, nothing else ever).  Raises
-    ``InputError`` for a run beyond the memory budget (``check_run_size``) or such a directory.
+    Run ``job`` where asked.
+
+    The report (``core.uncertainty.run.report``) with the run's wall time, samples/s and where it
+    ran. With ``out_dir``: the Parquet samples, the report as ``summary.json`` and the picture
+    ``uncertainty.png`` (``check_output_dir``: an earlier run there is replaced only with
+    ``overwrite``, nothing else ever).  Raises ``InputError`` for a run beyond the memory budget
+    (``check_run_size``) or such a directory.
     """
     check_run_size(job.samples, job.chunk, where)
     t0 = time.perf_counter()

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The picture of a Monte Carlo run: the count histogram with its Wilson intervals, the
-samples in the (a, b) plane coloured by their number of equilibria, and the distribution of
-the target continuation's angle (matplotlib, Agg).
+The picture of a Monte Carlo run.
+
+The count histogram with its Wilson intervals, the samples in the (a, b) plane coloured by their
+number of equilibria, and the distribution of the target continuation's angle (matplotlib, Agg).
 """
 
 from __future__ import annotations

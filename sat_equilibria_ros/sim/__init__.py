@@ -25,7 +25,9 @@ class BasiliskUnavailable(SatEquilibriaError, RuntimeError):
 
 
 def require_basilisk() -> str:
-    """The installed Basilisk's version, or ``BasiliskUnavailable`` with a one-line reason."""
+    """
+    Return the installed Basilisk's version, or ``BasiliskUnavailable`` with a one-line reason.
+    """
     try:
         from Basilisk.simulation import spacecraft  # noqa: F401
     except Exception as e:  # ImportError, or a broken wheel (OSError of a shared library)

@@ -35,7 +35,8 @@ def _write_torque(msg, torque, t_ns: int, module_id: int) -> None:
 
 class TorqueProfile(sysModel.SysModel):
     """
-    Writes ``torque_of_t(t_s)`` (body axes, N·m) to ``cmdTorqueOutMsg`` at every update;
+    Writes ``torque_of_t(t_s)`` (body axes, N·m) to ``cmdTorqueOutMsg`` at every update.
+
     ``last_torque`` is the truth most recently applied.
     """
 

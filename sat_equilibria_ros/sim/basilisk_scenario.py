@@ -1,7 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The Basilisk plant: a rigid spacecraft on a circular orbit about a point-mass Earth (imports Basilisk).
+The Basilisk plant.
+
+A rigid spacecraft on a circular orbit about a point-mass Earth (imports Basilisk).
 
 Built from Basilisk's own modules: ``spacecraft.Spacecraft`` (full inertia tensor, kg·m²,
 about the centre of mass B), a point-mass Earth from ``simIncludeGravBody`` with the μ
@@ -34,8 +36,6 @@ from Basilisk.simulation import (
 from Basilisk.utilities import simIncludeGravBody, SimulationBaseClass
 import numpy as np
 
-from ..core.environment import MU_EARTH, R_EARTH
-from ..core.stability import DampingModel
 from .basilisk_modules import ControlGate, RateDamper, TorqueProfile
 from .frames import (
     attitude_from_bn,
@@ -47,6 +47,8 @@ from .frames import (
     omega_relative,
     orbital_rate_inertial,
 )
+from ..core.environment import MU_EARTH, R_EARTH
+from ..core.stability import DampingModel
 
 INTEGRATORS = {
     'rk4': svIntegrators.svIntegratorRK4,

@@ -45,7 +45,7 @@ def orbital_rate_inertial(r_N, v_N) -> np.ndarray:
 
 
 def attitude_from_bn(BN, r_N, v_N) -> np.ndarray:
-    """This package's R = C_{O←B} = [ON] [BN]ᵀ from Basilisk's [BN] and the orbit state."""
+    """Return this package's R = C_{O←B} = [ON] [BN]ᵀ from Basilisk's [BN] and the orbit state."""
     return orbital_from_inertial(r_N, v_N) @ np.asarray(BN, dtype=float).T
 
 
@@ -61,8 +61,10 @@ def hill_from_target(R_target) -> np.ndarray:
 
 def omega_relative(omega_BN_B, BN, r_N, v_N) -> np.ndarray:
     """
-    ω_rel = ω_{B/N} − [BN] ω_{O/N} (body axes, rad/s): the body rate relative to the orbital
-    frame, the rate the damper acts on (``core.stability``: ω_rel = ω − ω0 y).
+    ω_rel = ω_{B/N} − [BN] ω_{O/N} (body axes, rad/s).
+
+    The body rate relative to the orbital frame, the rate the damper acts on (``core.stability``:
+    ω_rel = ω − ω0 y).
     """
     w_ON_N = orbital_rate_inertial(r_N, v_N)
     return np.asarray(omega_BN_B, dtype=float).reshape(3) - np.asarray(BN, dtype=float) @ w_ON_N
@@ -88,8 +90,10 @@ def circular_orbit_state(
 
 def mrp_to_dcm(sigma) -> np.ndarray:
     """
-    Basilisk's ``MRP2C``: the DCM [BN] of the MRP σ_BN (Schaub & Junkins (3.153)),
-    C = I + (8 [σ×]² − 4 (1 − σ²) [σ×]) / (1 + σ²)².
+    Basilisk's ``MRP2C``.
+
+    The DCM [BN] of the MRP σ_BN (Schaub & Junkins (3.153)), C = I + (8 [σ×]² − 4 (1 − σ²) [σ×]) /
+    (1 + σ²)².
     """
     s = np.asarray(sigma, dtype=float).reshape(3)
     S = np.array([[0.0, -s[2], s[1]], [s[2], 0.0, -s[0]], [-s[1], s[0], 0.0]])

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 17 item 4: an infinite number is written the same way in every output of the node —
-``inf`` in the classification's key/values (strings), IEEE inf in ``advice_values``; ``""``
-and NaN only for "no value".
+Issue 17 item 4.
+
+An infinite number is written the same way in every output of the node — ``inf`` in the
+classification's key/values (strings), IEEE inf in ``advice_values``; ``""`` and NaN only for "no
+value".
 """
 
 from __future__ import annotations

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-advisor/loop.py without ROS: the decision rules, the three timing holes of issue 18, and
-determinism (the same events give the same decisions).
+advisor/loop.py without ROS.
+
+The decision rules, the three timing holes of issue 18, and determinism (the same events give the
+same decisions).
 """
 
 from __future__ import annotations
@@ -85,8 +87,10 @@ def test_rate_limit_defers_and_a_tick_after_the_period_decides():
 
 def test_hole_1_a_paused_clock_never_holds_a_deferred_decision():
     """
-    use_sim_time with /clock paused: an input inside the rate window is decided at the next
-    tick that finds the clock where it stood — not never (issue 18: 8 s with the old target).
+    use_sim_time with /clock paused.
+
+    An input inside the rate window is decided at the next tick that finds the clock where it stood
+    — not never (issue 18: 8 s with the old target).
     """
     lp2 = loop()
     started(lp2, 1.0)
@@ -97,8 +101,9 @@ def test_hole_1_a_paused_clock_never_holds_a_deferred_decision():
 
 def test_hole_2_the_classification_is_the_targets_and_the_confidence_an_update():
     """
-    With the Monte Carlo on, the target's own classification comes with it; the confidence
-    follows as an update of the same decision and a newer decision makes it moot.
+    With the Monte Carlo on, the target's own classification comes with it.
+
+    The confidence follows as an update of the same decision and a newer decision makes it moot.
     """
     lp = loop(
         **{
@@ -272,10 +277,11 @@ def test_the_same_events_give_the_same_decisions():
 
 def test_the_lead_time_follows_the_target_and_warns_before_the_loss():
     """
-    A torque ramp along body x towards the single-axis fold a = −3/2 (seed 000 §2): the
-    decision's follow-up carries time_to_region_change_s, and the forecast made from the trend
-    of the accepted torques matches the ramp's own crossing time; a rejected torque does not
-    move it; within forecast.warn_s of losing the target the classification WARNs.
+    A torque ramp along body x towards the single-axis fold a = −3/2 (seed 000 §2).
+
+    The decision's follow-up carries time_to_region_change_s, and the forecast made from the trend
+    of the accepted torques matches the ramp's own crossing time; a rejected torque does not move
+    it; within forecast.warn_s of losing the target the classification WARNs.
     """
     from sat_equilibria_ros.core.model import Spacecraft
 
@@ -318,8 +324,10 @@ def test_the_lead_time_follows_the_target_and_warns_before_the_loss():
 
 def test_a_rejected_newest_input_does_not_hide_a_valid_one_queued_before_it():
     """
-    Review of issue 18: one turn brings a torque beyond the existence bound, then a NaN one;
-    both go through the gate, the valid one is in force and decided at once.
+    Review of issue 18.
+
+    One turn brings a torque beyond the existence bound, then a NaN one; both go through the gate,
+    the valid one is in force and decided at once.
     """
     from sat_equilibria_ros.advisor.events import Inputs
 
@@ -343,9 +351,10 @@ def test_a_clock_that_stepped_once_and_paused_does_not_hold_a_deferred_solve():
 
 def test_a_turn_behind_its_inputs_sheds_the_oldest_and_health_says_so_for_a_while():
     """
-    A turn with more than ``TURN_MAX`` inputs of a topic (a node that fell behind): the newest
-    ``TURN_MAX`` go through the gate, the older ones are shed — counted as received and shed,
-    never gated (a NaN among them is no rejection) nor decided on; health WARNs for
+    A turn with more than ``TURN_MAX`` inputs of a topic (a node that fell behind).
+
+    The newest ``TURN_MAX`` go through the gate, the older ones are shed — counted as received and
+    shed, never gated (a NaN among them is no rejection) nor decided on; health WARNs for
     ``SHED_WARN_NS`` after, then is OK again; ``newest`` is the one rule for node and replay.
     """
     from sat_equilibria_ros.advisor.events import Inputs, newest, TURN_MAX

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria`` run as a user runs it: a subprocess of the package in this tree (not
-whatever else is installed), with its memory bounded (RLIMIT_AS), so that a run that would
-allocate without end fails here instead of taking the machine down.
+``sat-equilibria`` run as a user runs it.
+
+A subprocess of the package in this tree (not whatever else is installed), with its memory bounded
+(RLIMIT_AS), so that a run that would allocate without end fails here instead of taking the machine
+down.
 """
 
 from __future__ import annotations

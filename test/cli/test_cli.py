@@ -145,8 +145,10 @@ def test_bad_csv_row_names_the_line(tmp_path):
 
 def test_damping_adds_stability_and_the_nearest_stable_target():
     """
-    Zero torque, damped: the 4 classical attitudes (largest axis normal, smallest radial)
-    are the stable ones; --attitude picks the one it is nearest to.
+    Zero torque, damped.
+
+    The 4 classical attitudes (largest axis normal, smallest radial) are the stable ones;
+    --attitude picks the one it is nearest to.
     """
     p = run(
         'solve',

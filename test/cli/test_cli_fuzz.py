@@ -1,11 +1,13 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 17 item 5: every subcommand with random and boundary arguments, run as a user runs it
-(a subprocess, memory bounded by RLIMIT_AS): it exits 0, 1, 2 or 3 with at most one line on
-stderr, never a traceback, within the time limit.  (The log commands and ``solve --abc-csv``
-are documented to say one line per problem: there every line is one of ours, "sat-equilibria:
-…", at most one of them an error, and no Python warning leaks.)
+Issue 17 item 5.
+
+Every subcommand with random and boundary arguments, run as a user runs it (a subprocess, memory
+bounded by RLIMIT_AS): it exits 0, 1, 2 or 3 with at most one line on stderr, never a traceback,
+within the time limit. (The log commands and ``solve --abc-csv`` are documented to say one line per
+problem: there every line is one of ours, "sat-equilibria: …", at most one of them an error, and no
+Python warning leaks.)
 
 Each case starts from a small valid command and replaces one to three of its options with
 boundary values (0, −1, NaN, ±inf, 1e308, a denormal, huge and fractional counts, text, empty,
@@ -493,7 +495,7 @@ ALL = _cases()
 
 
 def _files(here: Path, rng: random.Random) -> None:
-    """The files the cases name, in the case's own directory: hostile ones among them."""
+    """Return the files the cases name, in the case's own directory: hostile ones among them."""
     (here / 'file.txt').write_text('not a directory\n')
     (here / 'foreign').mkdir()
     (here / 'foreign' / 'notes.txt').write_text('keep me')

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 17 item 4: hostile command-line arguments, each repro of the issue as a test.  Every
-one is refused (or answered) before any work, with one line on stderr and the documented exit
+Issue 17 item 4: hostile command-line arguments, each repro of the issue as a test.
+
+Every one is refused (or answered) before any work, with one line on stderr and the documented exit
 code, and what is on disk is never replaced or deleted unless it is this command's own.
 """
 
@@ -142,7 +143,9 @@ ALL_IN_ONE_REGION = [*UNC, '--torque-sigma', '1e-8', '1e-8', '1e-8', '--samples'
 
 
 def test_every_sample_in_one_region_gives_a_summary_and_a_picture(tmp_path):
-    """P = 1: the Wilson upper bound rounded below p and matplotlib refused the negative error bar."""
+    """
+    P = 1: the Wilson upper bound rounded below p and matplotlib refused the negative error bar.
+    """
     out = tmp_path / 'u'
     p = run_cli(*ALL_IN_ONE_REGION, '--out', str(out), timeout=180)
     assert p.returncode == 0 and 'Traceback' not in p.stderr, p.stderr

@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``solve --abc-csv`` through ``solve_batch`` (issue 22): the output is byte for byte that of the
-scalar solver row by row, JSON lines and table alike, on random rows and edge rows (zero
-torque, the axes and their fold values, the bound 13/3 and just inside/outside it, tiny and
-huge torques, signed zeros); the compiled solver equals ``solve()`` bit for bit.
+``solve --abc-csv`` through ``solve_batch`` (issue 22).
+
+The output is byte for byte that of the scalar solver row by row, JSON lines and table alike, on
+random rows and edge rows (zero torque, the axes and their fold values, the bound 13/3 and just
+inside/outside it, tiny and huge torques, signed zeros); the compiled solver equals ``solve()`` bit
+for bit.
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria forecast`` (issue 21 item 4): CSV and bag inputs, JSON lead times, one-line
-errors with exit 2.
+``sat-equilibria forecast`` (issue 21 item 4).
+
+CSV and bag inputs, JSON lead times, one-line errors with exit 2.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ SC = Spacecraft.from_principal(10.0, 12.0, 3.0)
 
 
 def _ramp(n: int = 21, rate: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
-    """A = 0.1 + rate·t along x over the last 100 s (a = 1/2 at 4000 s for 1e-4/s)."""
+    """Return a = 0.1 + rate·t along x over the last 100 s (a = 1/2 at 4000 s for 1e-4/s)."""
     t = np.linspace(900.0, 1000.0, n)
     s = SC.torque_scale(W0)
     X = np.zeros((n, 3))

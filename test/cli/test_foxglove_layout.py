@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``sat-equilibria foxglove-layout`` (issue 20.5): the layout for a namespace, the shipped
-config/foxglove_layout.json equal to the one generated for the root namespace, and the
-diagnostics panel preselected on the advisor's classification status.
+``sat-equilibria foxglove-layout`` (issue 20.5).
+
+The layout for a namespace, the shipped config/foxglove_layout.json equal to the one generated for
+the root namespace, and the diagnostics panel preselected on the advisor's classification status.
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from sat_equilibria_ros.core.attitude import (
 
 
 def table_1_1(alpha: float, beta: float, gamma: float) -> np.ndarray:
-    """The direction cosines of (1.1), typed from the seed."""
+    """Return the direction cosines of (1.1), typed from the seed."""
     ca, sa, cb, sb, cg, sg = (
         np.cos(alpha),
         np.sin(alpha),

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-solve/batch.py: point i of the batch is the scalar solver's answer for point i — the same
-count, the same DCMs (1e-10, same order), the same degenerate flags — on random points and on
-the special sets where the scalar solver takes its rare branches; and the count equals
+solve/batch.py: point i of the batch is the scalar solver's answer for point i.
+
+The same count, the same DCMs (1e-10, same order), the same degenerate flags — on random points and
+on the special sets where the scalar solver takes its rare branches; and the count equals
 ``regions.classify_batch``'s.
 """
 

@@ -161,9 +161,11 @@ def test_ramp_crosses_the_single_axis_thresholds_at_the_known_times(axis, a0, th
 
 def test_target_loss_at_a_fold_and_by_stability():
     """
-    Moments 10, 12, 3 along b: the stable targets vanish at the fold b = 3/2 (t = 14000 s);
-    along a they lose asymptotic stability at a ≈ 1.478, before the fold at 3/2 (checked
-    independently: the continuation exists on both sides, assess_batch changes its verdict).
+    Moments 10, 12, 3 along b.
+
+    The stable targets vanish at the fold b = 3/2 (t = 14000 s); along a they lose asymptotic
+    stability at a ≈ 1.478, before the fold at 3/2 (checked independently: the continuation exists
+    on both sides, assess_batch changes its verdict).
     """
     sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
     t = np.linspace(-100.0, 0.0, 11)

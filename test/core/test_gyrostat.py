@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Gyrostat (seed 001): inverse problem, sufficient conditions, centre-of-mass offset, the
-direct problem against msolve / multistart / the core solver, and the linearization.
+Gyrostat (seed 001).
+
+Inverse problem, sufficient conditions, centre-of-mass offset, the direct problem against msolve /
+multistart / the core solver, and the linearization.
 """
 
 from __future__ import annotations
@@ -153,8 +155,9 @@ def test_family_2_11_printed_signs_fail():
 
 def test_sufficient_conditions_agree_with_the_hessian_and_the_printed_g():
     """
-    (3.3): g0 > 0, 2g0ν0 + g1 > 0, Δ > 0 ⇔ the numeric Hessian of W on SO(3) is positive definite;
-    the printed g0, g1, g2 equal the coefficients of det K(ν)/(3h).
+    (3.3): g0 > 0, 2g0ν0 + g1 > 0, Δ > 0 ⇔ the numeric Hessian of W on SO(3) is positive definite.
+
+    The printed g0, g1, g2 equal the coefficients of det K(ν)/(3h).
     """
     rng = np.random.default_rng(12)
     n_stable = 0
@@ -408,8 +411,10 @@ def test_jacobi_integral_of_the_gyrostat():
 
 def test_large_rotor_momentum_still_matches_msolve():
     """
-    |k| ≫ ω0·I (dimensionless κ ~ 100): the real equilibria match the oracle and the
-    complex count is certified (α-theory on all 24 endpoints).
+    |k| ≫ ω0·I (dimensionless κ ~ 100).
+
+    The real equilibria match the oracle and the complex count is certified (α-theory on all 24
+    endpoints).
     """
     A, kap = (10, 12, 3), (800, -300, 200)
     ref = msolve_gyrostat(A, 1, kap, (0, 0, 0))
@@ -575,8 +580,10 @@ def test_very_large_rotor_momentum_real_set_certified_and_matches_msolve(envspec
 
 def test_real_certificate_with_torque_and_its_limits():
     """
-    A torque at |κ| = 1e6 (msolve); the certificate agrees with the certified homotopy at
-    |κ| = 1000; it refuses small |κ| and proves 'no real solution' for a dominating torque.
+    A torque at |κ| = 1e6 (msolve).
+
+    The certificate agrees with the certified homotopy at |κ| = 1000; it refuses small |κ| and
+    proves 'no real solution' for a dominating torque.
     """
     from sat_equilibria_ros.core.gyrostat import certificates as C
     from sat_equilibria_ros.core.gyrostat import direct as D

@@ -1,6 +1,8 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""Issue 13: the sweep API and the gyrostat region maps, against the scalar solver point by point."""
+"""
+Issue 13: the sweep API and the gyrostat region maps, against the scalar solver point by point.
+"""
 
 from __future__ import annotations
 
@@ -20,8 +22,10 @@ UNIT = 1.1e-3 * 25.0 / 3.0  # ω0 Ī: κ = 1
 
 def test_sweep_along_a_line_equals_the_scalar_solver():
     """
-    A line through every fold (8 → 12 → 16 → 20 → 24 and back): per point the count, the
-    certificates and the equilibria of the warm sweep equal independent cold solves.
+    A line through every fold (8 → 12 → 16 → 20 → 24 and back).
+
+    Per point the count, the certificates and the equilibria of the warm sweep equal independent
+    cold solves.
     """
     t = np.linspace(-4.5, 4.5, 31) + 0.0123
     K = np.stack([t, 0.8 * t, 0.0 * t], axis=1) * UNIT

@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 13: the lockstep tracker (``core/gyrostat/tracker.py``), the reduced pipeline around it
-(``reduced.py``), and warm starts — checked against the previous implementation (the general
-arc of ``homotopy.py`` with RK4, kept as ``reference=True``), against the independent
-residual/Jacobian of ``system.py``, and against the problem's mirror symmetry.
+Issue 13.
+
+The lockstep tracker (``core/gyrostat/tracker.py``), the reduced pipeline around it
+(``reduced.py``), and warm starts — checked against the previous implementation (the general arc of
+``homotopy.py`` with RK4, kept as ``reference=True``), against the independent residual/Jacobian of
+``system.py``, and against the problem's mirror symmetry.
 """
 
 from __future__ import annotations
@@ -153,8 +155,10 @@ def test_equal_moments_keep_the_general_arc():
 
 def test_warm_start_gives_the_same_answer_in_fewer_steps():
     """
-    Continuing from a neighbour's certified solutions: the same certified answer as the
-    cold solve, in fewer predictor–corrector steps (a measured count, not a timing).
+    Continuing from a neighbour's certified solutions.
+
+    The same certified answer as the cold solve, in fewer predictor–corrector steps (a measured
+    count, not a timing).
     """
     sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
     env = TidalEnvironment.circular(1.1e-3)
@@ -213,10 +217,11 @@ def test_random_points_certified_and_equal_to_the_previous_solver():
 
 def test_an_exact_fold_is_incomplete_not_a_wrong_count():
     """
-    κ along a principal axis at exactly a moment difference (κ_y = Â2 − Â1) is a fold: two
-    equilibria merge into a singular one, which no certificate can prove; the answer is
-    status "incomplete" (an ERROR in the node), never a count presented as complete.  Just
-    off the fold both sides certify, with the two counts.
+    κ along a principal axis at exactly a moment difference (κ_y = Â2 − Â1) is a fold.
+
+    Two equilibria merge into a singular one, which no certificate can prove; the answer is status
+    "incomplete" (an ERROR in the node), never a count presented as complete. Just off the fold
+    both sides certify, with the two counts.
     """
     from sat_equilibria_ros.core.solve import Status
 
@@ -290,7 +295,9 @@ def test_near_a_fold_certified_with_the_previous_solvers_answer(A, h, kap, tau):
 
 
 def test_every_path_reaches_a_nearly_singular_endpoint():
-    """The last case above, one γ run: all 12 tracked paths end at t = 1 (10 without the endgame)."""
+    """
+    The last case above, one γ run: all 12 tracked paths end at t = 1 (10 without the endgame).
+    """
     A, h, kap, tau = (np.array(v) if isinstance(v, list) else v for v in NEAR_FOLDS[-1])
     res = T.track(
         T.LinearFamily.segment(
@@ -325,8 +332,10 @@ def test_a_warm_start_owns_its_arrays_and_checks_its_family():
 
 def test_a_broken_warm_start_falls_back_to_the_cold_runs():
     """
-    A warm start with a NaN row (or not in mirror pairs) is not used; a warm run that does
-    not bring 24 certified points goes on to the cold runs: certified either way.
+    A warm start with a NaN row (or not in mirror pairs) is not used.
+
+    A warm run that does not bring 24 certified points goes on to the cold runs: certified either
+    way.
     """
     A, k0, k1, ws = _warm_case()
     bad = ws.solutions.copy()
@@ -356,8 +365,10 @@ def test_one_singular_point_does_not_spoil_the_others():
 
 def test_equal_moments_without_a_certificate_are_incomplete():
     """
-    Two equal principal moments: continua are not resolved, so unless the homotopy still
-    certifies the answer is "incomplete" (exit 3, an ERROR in the node), not "isolated".
+    Two equal principal moments.
+
+    Continua are not resolved, so unless the homotopy still certifies the answer is "incomplete"
+    (exit 3, an ERROR in the node), not "isolated".
     """
     from sat_equilibria_ros.core.solve import Status
 

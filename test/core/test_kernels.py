@@ -1,10 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The compiled kernels (core/kernels) equal the numpy reference point for point: random
-points, the axes and their fold values, the bound 13/3, diagonals, tiny torques, and points
-on and within 1e-15..1e-5 of fold surfaces; where the compiled fast path is unsure, the
-numpy exact path decides (so both paths give that path's count).
+The compiled kernels (core/kernels) equal the numpy reference point for point.
+
+Random points, the axes and their fold values, the bound 13/3, diagonals, tiny torques, and points
+on and within 1e-15..1e-5 of fold surfaces; where the compiled fast path is unsure, the numpy exact
+path decides (so both paths give that path's count).
 """
 
 from __future__ import annotations
@@ -27,7 +28,9 @@ needs_numba = pytest.mark.skipif(
 
 
 def numpy_count(P: np.ndarray) -> np.ndarray:
-    """The reference: regions._count_fast in its own chunks (numpy fast path + exact path)."""
+    """
+    Return the reference: regions._count_fast in its own chunks (numpy fast path + exact path).
+    """
     return np.concatenate(
         [regions._count_fast(*P[i : i + 16384].T) for i in range(0, len(P), 16384)]
     )

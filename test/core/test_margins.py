@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Torque margins (margins.py, regions.project_to_fold): the fold found is a fold of this
-equilibrium (a pair vanishes across it), distances are minimal against ray sweeps, the N·m
-metric is the torque's, and the node and CLI carry them.
+Torque margins (margins.py, regions.project_to_fold).
+
+The fold found is a fold of this equilibrium (a pair vanishes across it), distances are minimal
+against ray sweeps, the N·m metric is the torque's, and the node and CLI carry them.
 """
 
 from __future__ import annotations

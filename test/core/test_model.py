@@ -74,8 +74,9 @@ moments = st.tuples(*[st.floats(1.0, 20.0) for _ in range(3)]).filter(
 @given(moments, st.integers(0, 10_000), st.tuples(*[st.floats(-1.0, 1.0) for _ in range(3)]))
 def test_dimensional_and_dimensionless_entry_agree(m, seed, tau):
     """
-    A rotated tensor and a body torque give the dimensionless solutions, rotated back;
-    every attitude balances the torque in N·m in the body frame.
+    A rotated tensor and a body torque give the dimensionless solutions, rotated back.
+
+    Every attitude balances the torque in N·m in the body frame.
     """
     w0 = 1.1e-3
     Q = Rotation.random(random_state=seed).as_matrix()

@@ -263,8 +263,10 @@ def _bc0_real_count(a):
 @pytest.mark.parametrize('a', Fs(0, '1/7', '-1/3', '1/2', '-4/5', '3/2', '-19/10', '-2', '21/10'))
 def test_bc0_closed_form(a):
     """
-    B = c = 0: axis X, Y or Z along body x with 2 sin 2phi = a,
-    -(3/2) sin 2phi = a, (1/2) sin 2phi = a respectively.
+    B = c = 0.
+
+    Axis X, Y or Z along body x with 2 sin 2phi = a, -(3/2) sin 2phi = a, (1/2) sin 2phi = a
+    respectively.
     """
     M = msolve_dcms(a, 0, 0)
     assert len(M) == _bc0_real_count(a)

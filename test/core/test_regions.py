@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Region classification (regions.py): the vectorized count equals the certified scalar
-solver everywhere, special sets and folds included; distance to a fold.
+Region classification (regions.py).
+
+The vectorized count equals the certified scalar solver everywhere, special sets and folds
+included; distance to a fold.
 """
 
 from __future__ import annotations
@@ -72,8 +74,10 @@ def test_batch_shapes_and_progress():
 @pytest.mark.parametrize('a, fold', [(0.3, 0.5), (0.45, 0.5), (1.0, 1.5), (1.8, 2.0)])
 def test_fold_distance_on_the_principal_axis(a, fold):
     """
-    Along x the folds are |a| = 1/2, 3/2, 2; the first-order estimate is close to exact
-    (it may see a nearer fold off the axis, never a farther one by much).
+    Along x the folds are |a| = 1/2, 3/2, 2.
+
+    The first-order estimate is close to exact (it may see a nearer fold off the axis, never a
+    farther one by much).
     """
     d = fold_distance(a, 0.0, 0.0)
     assert d <= (fold - a) * 1.05
@@ -111,8 +115,10 @@ def test_fold_distance_has_a_lower_bound_too():
 @pytest.mark.parametrize('eps', [0.0, 1e-15, -1e-15, -1e-14, -1e-12, 1e-14])
 def test_on_and_near_the_bound_scalar_and_batch_agree(sign, perm, eps):
     """
-    Review finding: points of the bound 13/3 (the curve abc = −35/27) and just inside or
-    outside it, all permutations and sign pairs: one rule for both counts.
+    Review finding.
+
+    Points of the bound 13/3 (the curve abc = −35/27) and just inside or outside it, all
+    permutations and sign pairs: one rule for both counts.
     """
     base = (
         np.array([math.sqrt(7) / 3, math.sqrt(7) / 3, -5 / 3])[list(perm)]

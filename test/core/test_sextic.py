@@ -250,8 +250,10 @@ def test_dedup_drops_repeats_only():
 
 def test_spectral_equilibria_are_roots_of_the_rederived_sextic_not_of_the_printed_one():
     """
-    Cross-check of two derivations: every a33² of the spectral solver's equilibria is a
-    root of the re-derived (2.4); the printed p4, p5 fail the same check.
+    Cross-check of two derivations.
+
+    Every a33² of the spectral solver's equilibria is a root of the re-derived (2.4); the printed
+    p4, p5 fail the same check.
     """
     from sat_equilibria_ros.core.solve import solve
 

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-solve(a, b, c) against the independent oracles: msolve (exact real root isolation of
-(2.1)+(2.2) in the six direction cosines) and multistart least squares.
+solve(a, b, c) against the independent oracles.
+
+Msolve (exact real root isolation of (2.1)+(2.2) in the six direction cosines) and multistart least
+squares.
 
 Every point is compared as a set of DCMs, one-to-one.  The special sets named in the
 issue are here: torque along a principal axis, in a principal plane, |a| = |b|, a = 0,

@@ -58,7 +58,9 @@ def test_spectrum_of_equilibria_is_1_minus3_0():
 
 
 def test_zero_torque_gives_the_24_classical_equilibria():
-    """A = b = c = 0: the 24 proper signed permutation matrices (principal axes along orbital axes)."""
+    """
+    A = b = c = 0: the 24 proper signed permutation matrices (principal axes along orbital axes).
+    """
     eq = solve(0.0, 0.0, 0.0)
     assert eq.count == 24
     assert not eq.degenerate.any()
@@ -111,8 +113,10 @@ def test_beyond_the_existence_bound_there_is_nothing():
 
 def test_the_existence_bound_13_3_is_attained():
     """
-    ρ = 0 needs d = −2/3 (1,1,1) and abc = −35/27 on a²+b²+c² = 13/3: e.g. a = b = √7/3,
-    c = −5/3 (check: 2·7/9 + 25/9 = 13/3, (7/9)(−5/3) = −35/27).  One merged quadruple.
+    ρ = 0 needs d = −2/3 (1,1,1) and abc = −35/27 on a²+b²+c² = 13/3.
+
+    e.g. a = b = √7/3, c = −5/3 (check: 2·7/9 + 25/9 = 13/3, (7/9)(−5/3) = −35/27). One merged
+    quadruple.
     """
     a = b = math.sqrt(7.0) / 3.0
     c = -5.0 / 3.0
@@ -149,8 +153,10 @@ def _fold_on_line(a: float, b: float, c_lo: float, c_hi: float) -> float:
 @pytest.mark.parametrize('a,b', [(0.3, 0.2), (-0.7, 0.4), (1.1, -0.2), (0.05, 0.9)])
 def test_fold_points_give_one_degenerate_quadruple(a, b):
     """
-    At a fold two equilibria merge: reported once, flagged degenerate, with a singular
-    Jacobian of the original system (2.1)+(2.2); on both sides the counts differ by 8.
+    At a fold two equilibria merge.
+
+    Reported once, flagged degenerate, with a singular Jacobian of the original system (2.1)+(2.2);
+    on both sides the counts differ by 8.
     """
     cs = np.linspace(-2.0, 2.0, 401)
     counts = [solve(a, b, c).count for c in cs]

@@ -36,7 +36,9 @@ def torque_of(a: float, b: float, c: float, moments=MOMENTS, w0: float = W0) -> 
 
 
 def classical_stable(dcm: np.ndarray) -> np.ndarray:
-    """Beletsky–Likins (Lagrange) attitudes of MOMENTS: B-axis (largest) on Y, C-axis (smallest) on Z."""
+    """
+    Beletsky–Likins (Lagrange) attitudes of MOMENTS: B-axis (largest) on Y, C-axis (smallest) on Z.
+    """
     return (np.abs(np.abs(dcm[:, 1, 1]) - 1) < 1e-12) & (np.abs(np.abs(dcm[:, 2, 2]) - 1) < 1e-12)
 
 
@@ -65,14 +67,18 @@ def test_rhs_vanishes_at_the_solver_equilibria():
 
 
 def jacobi(R, omega, J, w0):
-    """Jacobi integral ½ ω_relᵀ J ω_rel + (3/2) ω0² zᵀJz − ½ ω0² yᵀJy (conserved for T = 0, D = 0)."""
+    """
+    Jacobi integral ½ ω_relᵀ J ω_rel + (3/2) ω0² zᵀJz − ½ ω0² yᵀJy (conserved for T = 0, D = 0).
+    """
     y, z = R[1], R[2]
     wr = omega - w0 * y
     return 0.5 * wr @ J @ wr + 1.5 * w0**2 * z @ J @ z - 0.5 * w0**2 * y @ J @ y
 
 
 def test_energy_balance_of_the_rhs():
-    """dH/dt = T·ω_rel − ω_relᵀ D ω_rel: checks the signs of gyroscopic, gravity, damping, kinematics."""
+    """
+    dH/dt = T·ω_rel − ω_relᵀ D ω_rel: checks the signs of gyroscopic, gravity, damping, kinematics.
+    """
     rng = np.random.default_rng(2)
     for _ in range(5):
         J, _ = random_problem(rng)
@@ -274,7 +280,7 @@ def test_constant_torque_without_damping_is_never_asymptotically_stable(abc):
 
 
 def continuations(sol) -> np.ndarray:
-    """Indices of the 4 equilibria nearest the Beletsky–Likins attitudes (small torque)."""
+    """Indicate of the 4 equilibria nearest the Beletsky–Likins attitudes (small torque)."""
     zero = solve_dimensional(SC, np.zeros(3), W0).equilibria.dcm
     classical = zero[classical_stable(zero)]
     idx = [int(np.argmin(rotation_angle(sol.equilibria.dcm, R))) for R in classical]
@@ -286,7 +292,9 @@ DAMPING_CEILING = 10.0 * max(MOMENTS) * W0
 
 
 def critical_damping(sol, idx, hi=DAMPING_CEILING) -> float:
-    """Smallest scalar D (N·m·s) making all equilibria ``idx`` asymptotically stable (bisection)."""
+    """
+    Smallest scalar D (N·m·s) making all equilibria ``idx`` asymptotically stable (bisection).
+    """
 
     def ok(d):
         return all(

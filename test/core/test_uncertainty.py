@@ -200,7 +200,8 @@ def test_unusable_samples_are_counted_by_reason_never_dropped():
 
 def assert_covariance(samples: np.ndarray, cov: np.ndarray) -> None:
     """
-    Each entry of the sample covariance within 5 standard errors of the model's:
+    Each entry of the sample covariance within 5 standard errors of the model's.
+
     Var(ĉ_ij) = (c_ii c_jj + c_ij²)/n for Gaussian samples.
     """
     n = len(samples)
@@ -303,9 +304,11 @@ def test_tallies_merge_and_angle_quantiles_are_read_from_the_histogram():
 @pytest.mark.slow
 def test_fold_margin_at_zero_torque_is_the_minimum_over_directions():
     """
-    Zero nominal torque: every gradient vanishes there, so the margin comes from the
-    sampled search polished by the projection.  Independent check: Nelder–Mead over the
-    direction of the ray from 300 random starts' best, the boundary radius bisected.
+    Zero nominal torque.
+
+    Every gradient vanishes there, so the margin comes from the sampled search polished by the
+    projection. Independent check: Nelder–Mead over the direction of the ray from 300 random
+    starts' best, the boundary radius bisected.
     """
     from scipy.optimize import minimize
 

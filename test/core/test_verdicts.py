@@ -42,7 +42,9 @@ DAMPING = 5e-3
 
 
 def _agrees(verdict: Verdict, truth: float, tol: float = DEFAULT_TOL) -> bool:
-    """A decided verdict agrees with the oracle's largest Re λ/ω0; undecided claims nothing."""
+    """
+    Check that a decided verdict agrees with the oracle's largest Re λ/ω0 (undecided: nothing).
+    """
     if verdict is Verdict.ASYMPTOTICALLY_STABLE:
         return truth < -tol
     if verdict is Verdict.UNSTABLE:
@@ -83,8 +85,10 @@ def _check_solution(sol, damping, dps=60, escalate=4):
 
 def test_repro_unstable_pair_is_not_called_stable():
     """
-    K = (1e6, 6e5, 2e5) N·m·s: #6 and #7 were called asymptotically stable (the node
-    published #6); the truth is max Re λ = +3.05e-9 ω0, unstable by the ±1e-9 band.
+    K = (1e6, 6e5, 2e5) N·m·s.
+
+    #6 and #7 were called asymptotically stable (the node published #6); the truth is max Re λ =
+    +3.05e-9 ω0, unstable by the ±1e-9 band.
     """
     sol = solve_gyrostat(SC, [1e6, 6e5, 2e5], ENV, TORQUE)
     stab, truths = _check_solution(sol, DAMPING, dps=80)
@@ -101,8 +105,10 @@ def test_repro_unstable_pair_is_not_called_stable():
 
 def test_repro_mirror_pair_gets_one_verdict():
     """
-    K = (5e7, 3e7, 1e7): a mirror pair got +4.1e-8 / −4.5e-8 (opposite verdicts); the truth
-    for both is −1.08e-10 ω0, inside the band: marginal.
+    K = (5e7, 3e7, 1e7).
+
+    A mirror pair got +4.1e-8 / −4.5e-8 (opposite verdicts); the truth for both is −1.08e-10 ω0,
+    inside the band: marginal.
     """
     sol = solve_gyrostat(SC, [5e7, 3e7, 1e7], ENV, TORQUE)
     stab, truths = _check_solution(sol, DAMPING, dps=80)
@@ -114,8 +120,10 @@ def test_repro_mirror_pair_gets_one_verdict():
 @pytest.mark.parametrize('magnitude', [1.0, 1e2, 1e4, 1e5, 1e6, 1e7, 1e8])
 def test_sweep_of_rotor_momenta_no_decided_verdict_disagrees(magnitude):
     """
-    |k| from 1 to 1e8 N·m·s in seeded random directions: every decided verdict agrees with
-    the high-precision linearization of the nonlinear equations, mirror pairs agree.
+    |k| from 1 to 1e8 N·m·s in seeded random directions.
+
+    Every decided verdict agrees with the high-precision linearization of the nonlinear equations,
+    mirror pairs agree.
     """
     rng = np.random.default_rng(int(np.log10(magnitude)) + 17)
     direction = rng.normal(size=3)

@@ -1,11 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Readers bounded by what they are given (issue 17.2, 17.3): a small file that expands without
-bound, hostile bag directories (an alias bomb, a FIFO, non-UTF-8, wrong types, deep nesting)
-and absurd numbers in recorded messages.  Every reader command (report, replay, recover,
-replay --publish) refuses a hostile input in one line with exit 2, in bounded time and
-memory; honest recordings of repetitive messages still read.
+Readers bounded by what they are given (issue 17.2, 17.3).
+
+A small file that expands without bound, hostile bag directories (an alias bomb, a FIFO, non-UTF-8,
+wrong types, deep nesting) and absurd numbers in recorded messages. Every reader command (report,
+replay, recover, replay --publish) refuses a hostile input in one line with exit 2, in bounded time
+and memory; honest recordings of repetitive messages still read.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ _AS_LIMIT = 3 * 1024**3
 
 
 def run(*args: str, timeout: float = 120) -> tuple[subprocess.CompletedProcess, float]:
-    """The CLI in a child with an address-space limit; (result, seconds)."""
+    """Return the CLI in a child with an address-space limit; (result, seconds)."""
 
     def limit() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (_AS_LIMIT, _AS_LIMIT))
@@ -105,7 +106,7 @@ def _torque_records() -> tuple[bytes, bytes]:
 
 
 def _skippable(n: int) -> bytes:
-    """A zstd skippable frame of ``n`` >= 8 bytes (ignored by a decompressor)."""
+    """Return a zstd skippable frame of ``n`` >= 8 bytes (ignored by a decompressor)."""
     return struct.pack('<II', 0x184D2A50, n - 8) + b'\0' * (n - 8)
 
 
@@ -113,9 +114,11 @@ def chunk_bomb(
     path: Path, n_chunks: int = 40, ratio: float | None = None, chunk_bytes: int = 1 << 20
 ) -> Path:
     """
-    The issue's repro: ``n_chunks`` chunks of ``chunk_bytes`` of identical torque messages,
-    zstd at level 19 (~7000×: forty 1 MiB chunks in 8 KB); ``ratio``: padded (a skippable
-    frame) to expand just that many times instead.
+    Build the issue's repro.
+
+    ``n_chunks`` chunks of ``chunk_bytes`` of identical torque messages, zstd at level 19 (~7000×:
+    forty 1 MiB chunks in 8 KB); ``ratio``: padded (a skippable frame) to expand just that many
+    times instead.
     """
     first, record = _torque_records()
     body = record * (chunk_bytes // len(record))
@@ -142,7 +145,7 @@ def chunk_bomb(
 
 
 def test_forty_highly_compressed_1_mib_chunks_in_8_kb_are_refused_in_one_line(tmp_path):
-    """(issue 17.2: 8.6 KB expanding to 39 MiB; report took 25 s and 310 MB, replay > 120 s)"""
+    """(issue 17.2: 8.6 KB expanding to 39 MiB; report took 25 s and 310 MB, replay > 120 s)."""
     f = chunk_bomb(tmp_path / 'bomb.mcap')
     assert f.stat().st_size < 10_000
     assert_refused(f, tmp_path, 'decompression bomb')
@@ -169,8 +172,10 @@ def test_the_refusal_comes_before_anything_is_decompressed(tmp_path):
 
 def test_chunks_just_under_the_ratio_limit_meet_the_files_budget(tmp_path):
     """
-    Each chunk expands 900× (under the 1000× of a chunk): forty of them, 40 MiB from a 47 KB
-    file, are over the file's budget (200× its size, at least 8 MiB) and refused at once.
+    Each chunk expands 900× (under the 1000× of a chunk).
+
+    Forty of them, 40 MiB from a 47 KB file, are over the file's budget (200× its size, at least 8
+    MiB) and refused at once.
     """
     f = chunk_bomb(tmp_path / 'padded.mcap', ratio=900)
     assert f.stat().st_size < 50_000
@@ -181,8 +186,9 @@ def test_chunks_just_under_the_ratio_limit_meet_the_files_budget(tmp_path):
 
 def test_a_small_file_may_always_expand_to_the_floor(tmp_path):
     """
-    Seven 1 MiB chunks at 900× (7 MiB from 8 KB, over 200× the file): under the 8 MiB floor,
-    the file reads.
+    Seven 1 MiB chunks at 900× (7 MiB from 8 KB, over 200× the file).
+
+    Under the 8 MiB floor, the file reads.
     """
     f = chunk_bomb(tmp_path / 'small.mcap', n_chunks=7, ratio=900)
     assert 7 * (1 << 20) > bag.MAX_FILE_RATIO * f.stat().st_size
@@ -242,9 +248,11 @@ def test_the_recorders_most_repetitive_advisor_messages_stay_far_under_the_limit
     tmp_path, compression
 ):
     """
-    The justification of the limits, measured: constant equilibria (24 poses) and identical
-    classifications, stamps advancing, in ~1 MiB chunks: ~120× a chunk and ~50× the file
-    (zstd), a quarter of the limits or less; and every such file reads.
+    The justification of the limits, measured.
+
+    Constant equilibria (24 poses) and identical classifications, stamps advancing, in ~1 MiB
+    chunks: ~120× a chunk and ~50× the file (zstd), a quarter of the limits or less; and every such
+    file reads.
     """
     for name, topic, make, n in (
         ('poses', '/equilibria', _pose_array, 4000),
@@ -288,7 +296,7 @@ def test_an_honest_small_recording_of_large_constant_messages_reads_under_the_fl
 
 @pytest.fixture()
 def bag_dir(tmp_path) -> Path:
-    """A bag directory with one honest file (a few torques) and its metadata."""
+    """Return a bag directory with one honest file (a few torques) and its metadata."""
     from geometry_msgs.msg import Vector3Stamped
 
     d = _record(tmp_path / 'bag', '/disturbance_torque', lambda k: Vector3Stamped(), 5)
@@ -350,7 +358,7 @@ def _alias_bomb() -> str:
 
 
 def test_an_alias_bomb_in_metadata_yaml_is_refused_in_one_line(bag_dir, tmp_path):
-    """(issue 17.3: report past 1.9 GB and climbing; the same in replay and recover)"""
+    """(issue 17.3: report past 1.9 GB and climbing; the same in replay and recover)."""
     (bag_dir / 'metadata.yaml').write_text(_alias_bomb())
     assert_refused(bag_dir, tmp_path, 'alias')
 
@@ -359,7 +367,7 @@ def test_an_alias_bomb_in_metadata_yaml_is_refused_in_one_line(bag_dir, tmp_path
 def test_a_fifo_named_like_a_bag_file_is_refused_without_blocking(
     bag_dir, tmp_path, kind, unblock_fifos
 ):
-    """(issue 17.3: a FIFO named *_0.mcap hung report and recover)"""
+    """(issue 17.3: a FIFO named *_0.mcap hung report and recover)."""
     _mkfifo(bag_dir / 'bag_7.mcap', unblock_fifos)
     if kind == 'listed':
         meta = bag_dir / 'metadata.yaml'
@@ -435,7 +443,9 @@ def test_fifos_devices_and_directories_are_refused_as_logs_and_as_metadata(
     ],
 )
 def test_malformed_metadata_is_a_one_line_error(bag_dir, tmp_path, name, text, needle):
-    """(issue 17.3: non-UTF-8 metadata, relative_file_paths: 5 or 100k-deep nesting gave tracebacks)"""
+    """
+    (issue 17.3: non-UTF-8 metadata, relative_file_paths: 5 or 100k-deep nesting gave tracebacks).
+    """
     (bag_dir / 'metadata.yaml').write_bytes(text)
     with pytest.raises(LogError, match=needle):
         bagdir.bag_files(bag_dir)
@@ -477,7 +487,9 @@ def test_an_alias_in_a_channels_qos_text_is_not_expanded():
 def test_a_classification_with_a_309_digit_count_is_skipped_with_a_warning_and_the_report_made(
     tmp_path,
 ):
-    """(issue 17: one classification with a 309-digit equilibria_count made report produce nothing)"""
+    """
+    (issue 17: one classification with a 309-digit equilibria_count made report produce nothing).
+    """
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
     from geometry_msgs.msg import Vector3Stamped
     from msg_adapters import ns_to_stamp

@@ -42,9 +42,11 @@ def type_name(msg) -> str:
 
 def assert_exact(msg) -> bytes:
     """
-    Walked types: rosbags' bytes exactly.  The others: rclpy's own bytes, whose length is
-    then already the message's (the claim that decides which types are walked), and rosbags
-    reads them (its re-serialization has the same length; the alignment gaps may differ).
+    Walk types: rosbags' bytes exactly.
+
+    The others: rclpy's own bytes, whose length is then already the message's (the claim that
+    decides which types are walked), and rosbags reads them (its re-serialization has the same
+    length; the alignment gaps may differ).
     """
     data = serialize(msg)
     name = type_name(msg)
@@ -189,8 +191,10 @@ def test_the_node_outputs_and_inputs_are_exact(values, labels, frame):
 )
 def test_the_rmw_estimate_is_cut_to_the_message(value):
     """
-    The case that made rosbags refuse /parameter_events: rclpy's bytes are longer than the
-    message (if a future RMW serializes exactly, ``serialize`` leaves its bytes as they are).
+    The case that made rosbags refuse /parameter_events.
+
+    rclpy's bytes are longer than the message (if a future RMW serializes exactly, ``serialize``
+    leaves its bytes as they are).
     """
     raw = serialize_message(value)
     data = assert_exact(value)

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-replay, report and recover on hostile files (issue 9.6): every one gives a one-line error
-and a non-zero exit when the file is unreadable, a warning when a readable file has nothing
-to do, and a decompression bomb is stopped at the chunk limit (time and memory bounded).
+replay, report and recover on hostile files (issue 9.6).
+
+Every one gives a one-line error and a non-zero exit when the file is unreadable, a warning when a
+readable file has nothing to do, and a decompression bomb is stopped at the chunk limit (time and
+memory bounded).
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ def one_line_error(p: subprocess.CompletedProcess) -> bool:
 
 @pytest.fixture(scope='module')
 def node_log(tmp_path_factory) -> Path:
-    """A log the node's recorder would write: inertia and torques, in the rosbag2 layout."""
+    """Return a log the node's recorder would write: inertia and torques, in the rosbag2 layout."""
     from geometry_msgs.msg import InertiaStamped, Vector3Stamped
     from msg_adapters import inertia_to_msg, ns_to_stamp, vector_to_msg
     from sat_equilibria_ros.ros.node import INPUT_QOS
@@ -102,7 +104,7 @@ def test_random_bytes_are_unreadable_one_line_exit_2(tmp_path):
 
 
 def test_an_empty_file_is_a_log_cut_before_its_start_nothing_to_do_said(tmp_path):
-    """(kill -9 or a power loss right after the file was created leaves it empty)"""
+    """(kill -9 or a power loss right after the file was created leaves it empty)."""
     empty = tmp_path / 'empty.mcap'
     empty.write_bytes(b'')
     for args in (('replay', str(empty)), ('report', str(empty), '--out', str(tmp_path / 'r.png'))):
@@ -175,8 +177,9 @@ def test_a_complete_node_log_replays_without_warnings(node_log):
 
 def _bomb(path: Path, claim: int | None) -> Path:
     """
-    A chunk of 256 MiB of zeros, zstd-compressed to a few KB; ``claim``: the uncompressed
-    size it states (None: the truth).
+    Return a chunk of 256 MiB of zeros, zstd-compressed to a few KB.
+
+    ``claim``: the uncompressed size it states (None: the truth).
     """
     from mcap.data_stream import RecordBuilder
     from mcap.opcode import Opcode

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The demo graph end to end, and what its MCAP log supports: read-back by rosbags,
-offline replay round trip, the review report, kill -9 recovery and clean shutdown of the
-node process, and driving a running node from a log (replay --publish).
+The demo graph end to end, and what its MCAP log supports.
+
+read-back by rosbags, offline replay round trip, the review report, kill -9 recovery and clean
+shutdown of the node process, and driving a running node from a log (replay --publish).
 """
 
 from __future__ import annotations
@@ -49,8 +50,10 @@ def test_demo_crosses_a_boundary_and_the_spacecraft_settles_at_the_target(demo):
 
 def test_the_demo_forecast_at_1_5_orbits_puts_the_crossing_within_5_percent(demo):
     """
-    Issue 21: the lead time the node gives at 1.5 orbits, against when the 24 → 16 crossing
-    happened in the same run (2.23 orbits).
+    Issue 21.
+
+    The lead time the node gives at 1.5 orbits, against when the 24 → 16 crossing happened in the
+    same run (2.23 orbits).
     """
     assert demo.forecast_made_at is not None and 1.5 <= demo.forecast_made_at < 1.6
     assert demo.crossing_at is not None and abs(demo.crossing_at - 2.23) < 0.02
@@ -330,8 +333,10 @@ def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
 
 def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
     """
-    A rotating recording killed mid-file: ``recover DIR`` finishes the last file in place
-    and rewrites metadata.yaml; rosbags then reads the directory as one bag, every message.
+    A rotating recording killed mid-file.
+
+    ``recover DIR`` finishes the last file in place and rewrites metadata.yaml; rosbags then reads
+    the directory as one bag, every message.
     """
     from rosbags.rosbag2 import Reader
 

@@ -149,7 +149,9 @@ def assert_same(ref, other, where: str = 'msg') -> None:
 
 
 def record(prefix: Path, n: int, **kwargs) -> tuple[McapRecorder, dict[tuple[str, int], object]]:
-    """Record n messages per topic, interleaved; returns the (closed) recorder and what was sent."""
+    """
+    Record n messages per topic, interleaved; returns the (closed) recorder and what was sent.
+    """
     sent = {}
     with McapRecorder(prefix, **kwargs) as rec:
         for topic, (cls, qos) in TOPICS.items():
@@ -553,8 +555,10 @@ def test_after_a_failed_write_the_metadata_counts_only_what_reached_the_disk(
     tmp_path, monkeypatch
 ):
     """
-    Suspension by a full disk: the abandoned file's per-topic counts in metadata.yaml are
-    its flushed messages, equal to what a reader finds in it and to the file's total.
+    Suspension by a full disk.
+
+    The abandoned file's per-topic counts in metadata.yaml are its flushed messages, equal to what
+    a reader finds in it and to the file's total.
     """
     import errno
 

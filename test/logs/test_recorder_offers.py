@@ -1,10 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Offered QoS that comes after a topic is registered (issue 20.2): a topic registered with
-``qos=None`` gets its channel at its first message in each file, carrying the offers known
-then; later offers go to the next file's channel; metadata.yaml says what the latest channel
-says, as ``bagdir.write_metadata`` does.
+Offered QoS that comes after a topic is registered (issue 20.2).
+
+A topic registered with ``qos=None`` gets its channel at its first message in each file, carrying
+the offers known then; later offers go to the next file's channel; metadata.yaml says what the
+latest channel says, as ``bagdir.write_metadata`` does.
 """
 
 from __future__ import annotations

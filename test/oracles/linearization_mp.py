@@ -112,9 +112,10 @@ def max_real_part_mp(
     inertia, rotor_momentum, torque, tidal, mean_motion, damping, dcm, dps: int = 80
 ) -> float:
     """
-    Max Re λ / ω0 of the linearized dynamics at the equilibrium near ``dcm`` (module
-    docstring); inertia kg·m², rotor N·m·s, torque N·m, damping (3x3 or scalar) N·m·s,
-    all in body axes; tidal tensor in the frame (circular orbit: diag(0, 0, 1)).
+    Max Re λ / ω0 of the linearized dynamics at the equilibrium near ``dcm`` (module docstring).
+
+    Inertia kg·m², rotor N·m·s, torque N·m, damping (3x3 or scalar) N·m·s, all in body axes; tidal
+    tensor in the frame (circular orbit: diag(0, 0, 1)).
     """
     D = np.asarray(damping, float)
     D = D * np.eye(3) if D.ndim == 0 else D

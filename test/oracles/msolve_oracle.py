@@ -382,8 +382,10 @@ def solutions_to_dcm(sols: np.ndarray) -> np.ndarray:
 
 def msolve_gyrostat(A, h, kap, tau):
     """
-    Independent msolve oracle: y×(A∘y) − 3h z×(A∘z) + y×κ − τ = 0, |y| = |z| = 1, y·z = 0,
-    principal axes, exact rationals scaled to integer coefficients.
+    Independent msolve oracle.
+
+    y×(A∘y) − 3h z×(A∘z) + y×κ − τ = 0, |y| = |z| = 1, y·z = 0, principal axes, exact rationals
+    scaled to integer coefficients.
     """
     A, kap, tau = ([Fraction(v) for v in x] for x in (A, kap, tau))
     h = Fraction(h)

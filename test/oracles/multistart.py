@@ -29,7 +29,7 @@ __all__ = ['equilibrium_residual', 'multistart_equilibria', 'dcm_key_sort']
 
 
 def equilibrium_residual(dcm, a, b, c) -> np.ndarray:
-    """The 3 torque residuals (2.1) for a DCM (rows X, Y, Z)."""
+    """Return the 3 torque residuals (2.1) for a DCM (rows X, Y, Z)."""
     dcm = np.asarray(dcm, dtype=float)
     y, z = dcm[..., 1, :], dcm[..., 2, :]
     return np.stack(

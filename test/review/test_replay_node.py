@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 18: a run recorded through a real node — parameter changes (damping, hysteresis,
-future_stamp_tolerance_s), a body_frame_id rename, rejected and future-stamped inputs, a
-region crossing, a rate limit that defers — replays through the same decision loop with every
-recorded decision compared and none different, and the same rejections counted.
+Issue 18.
+
+A run recorded through a real node — parameter changes (damping, hysteresis,
+future_stamp_tolerance_s), a body_frame_id rename, rejected and future-stamped inputs, a region
+crossing, a rate limit that defers — replays through the same decision loop with every recorded
+decision compared and none different, and the same rejections counted.
 """
 
 from __future__ import annotations

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Review of issue 18: the replay is the node across what happens outside the inputs — the NO
-TARGET before exit, a lifecycle node's activate/deactivate (it starts inactive) — every
-recorded decision compared, none different.
+Review of issue 18.
+
+The replay is the node across what happens outside the inputs — the NO TARGET before exit, a
+lifecycle node's activate/deactivate (it starts inactive) — every recorded decision compared, none
+different.
 """
 
 from __future__ import annotations

@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Bags as rosbag2 writes them (issue 20.2): an input's ``offered_qos_profiles`` are what its
-publishers offered (not the advisor's best-effort subscription), in the MCAP channel and in
-metadata.yaml alike (``bagdir.write_metadata`` rebuilds the same), so that ``ros2 bag play``
-— ``Rosbag2QoS::adapt_offer_to_recorded_offers`` — offers a reliable publisher's profile again.
+Bags as rosbag2 writes them (issue 20.2).
+
+An input's ``offered_qos_profiles`` are what its publishers offered (not the advisor's best-effort
+subscription), in the MCAP channel and in metadata.yaml alike (``bagdir.write_metadata`` rebuilds
+the same), so that ``ros2 bag play`` — ``Rosbag2QoS::adapt_offer_to_recorded_offers`` — offers a
+reliable publisher's profile again.
 """
 
 from __future__ import annotations
@@ -31,8 +33,10 @@ COMPATIBILITY = (
 
 def played_offer(profiles: list[dict]) -> dict | None:
     """
-    rosbag2 Jazzy's player: the recorded offers' common profile when they agree on every
-    compatibility policy (history and lifespan excluded), else its default (None here).
+    rosbag2 Jazzy's player.
+
+    The recorded offers' common profile when they agree on every compatibility policy (history and
+    lifespan excluded), else its default (None here).
     """
     if not profiles:
         return None

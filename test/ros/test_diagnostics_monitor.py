@@ -1,11 +1,13 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-/diagnostics as monitors read it (issue 20.1): diagnostic_aggregator marks a status stale
-when it has not come for a few seconds, so every status the node has sent keeps coming once
-a period — after a rejected input and a solver failure too, whose statuses are ERROR for the
-hold time after the event and OK (with the counts) after it — and a managed node says its
-state from construction on, unconfigured and after a failed configure included.
+/diagnostics as monitors read it (issue 20.1).
+
+diagnostic_aggregator marks a status stale when it has not come for a few seconds, so every status
+the node has sent keeps coming once a period — after a rejected input and a solver failure too,
+whose statuses are ERROR for the hold time after the event and OK (with the counts) after it — and
+a managed node says its state from construction on, unconfigured and after a failed configure
+included.
 """
 
 from __future__ import annotations

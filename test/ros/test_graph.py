@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 11: the advisor in a real ROS 2 graph — namespaces with the shipped parameter file,
-two spacecraft side by side, a best-effort estimator, QoS overrides, the classification on
-/diagnostics, the managed (lifecycle) node driven by ChangeState, and the 3D markers.
+Issue 11.
+
+The advisor in a real ROS 2 graph — namespaces with the shipped parameter file, two spacecraft side
+by side, a best-effort estimator, QoS overrides, the classification on /diagnostics, the managed
+(lifecycle) node driven by ChangeState, and the 3D markers.
 """
 
 from __future__ import annotations
@@ -35,9 +37,9 @@ from sat_equilibria_ros.ros.lifecycle import LifecycleAdvisor
 from sat_equilibria_ros.ros.node import EquilibriumAdvisor, LATCHED_QOS, PUBLISHER_QOS
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..ros_harness import Harness, stamp
 from .test_node import DAMPING, J, T, values, W0
 from .test_node_hardening import expected_stable
+from ..ros_harness import Harness, stamp
 
 SHIPPED_DAMPING = 5.0e-3  # config/microsat_500km.yaml
 

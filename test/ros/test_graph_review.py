@@ -1,11 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Review findings on the ROS graph (issue 11), each held by a test: a latched inertia publisher
-reached through qos_overrides; withdrawals that clear the 3D markers and the plotted target;
-NO TARGET before a managed node shuts down from active; nothing recorded that an inactive
-node did not publish; no lifecycle publishers leaked and no old values shown across
-cleanup/configure; a node that cannot start says so in one line and leaves no unfinished
+Review findings on the ROS graph (issue 11), each held by a test.
+
+A latched inertia publisher reached through qos_overrides; withdrawals that clear the 3D markers
+and the plotted target; NO TARGET before a managed node shuts down from active; nothing recorded
+that an inactive node did not publish; no lifecycle publishers leaked and no old values shown
+across cleanup/configure; a node that cannot start says so in one line and leaves no unfinished
 log; an override that matches no topic is said.
 """
 
@@ -29,16 +30,17 @@ from sat_equilibria_ros.ros.node import LATCHED_QOS
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import Marker, MarkerArray
 
-from ..ros_harness import Harness, stamp
 from .test_graph import _Manager
 from .test_node import DAMPING, J, T, values
 from .test_node_review import _lines_of
+from ..ros_harness import Harness, stamp
 
 
 def test_a_latched_inertia_published_before_the_node_arrives_with_the_overrides():
     """
-    Mass properties published once, reliable + transient-local, before the advisor starts:
-    a best-effort reader gets no history; with the documented overrides it does.
+    Mass properties published once, reliable + transient-local, before the advisor starts.
+
+    A best-effort reader gets no history; with the documented overrides it does.
     """
     context = rclpy.context.Context()
     domain = random.randint(1, 200)

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The equilibrium_advisor node, launch-free: happy path, each bad-input class, parameter
-rejection, late joiners; numbers checked against the core solver called directly.
+The equilibrium_advisor node, launch-free.
+
+Happy path, each bad-input class, parameter rejection, late joiners; numbers checked against the
+core solver called directly.
 """
 
 from __future__ import annotations

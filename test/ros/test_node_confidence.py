@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 12.6: with the inputs' uncertainty set, the classification carries p_region,
-p_target_stable and margin_sigma — the numbers an offline Monte Carlo of the core gives for the
-same model and seed —, WARNs when p_target_stable is low, says when the time budget cut the
-run short, shows nothing without uncertainty, and the values are recorded and replayed.
+Issue 12.6.
+
+With the inputs' uncertainty set, the classification carries p_region, p_target_stable and
+margin_sigma — the numbers an offline Monte Carlo of the core gives for the same model and seed —,
+WARNs when p_target_stable is low, says when the time budget cut the run short, shows nothing
+without uncertainty, and the values are recorded and replayed.
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ from sat_equilibria_ros.core.uncertainty.run import make_job, monte_carlo
 from sat_equilibria_ros.logs.bag import read_messages
 from sat_equilibria_ros.review.replay import replay_offline
 
-from ..ros_harness import Harness
 from .test_node import DAMPING, J, T, values, W0
+from ..ros_harness import Harness
 
 SIGMA = {
     'uncertainty.torque_sigma_x_nm': 1e-6,
@@ -160,8 +162,10 @@ def test_without_uncertainty_there_is_no_probability_and_it_can_be_switched_on()
 
 def test_an_input_during_the_monte_carlo_is_answered_before_it_ends():
     """
-    The Monte Carlo runs a step per executor turn: a new torque gets its target while the
-    previous advice's confidence is still being computed (200,000 samples: seconds).
+    The Monte Carlo runs a step per executor turn.
+
+    A new torque gets its target while the previous advice's confidence is still being computed
+    (200,000 samples: seconds).
     """
     h = Harness(
         {'damping': DAMPING, **SIGMA, 'uncertainty.samples': 200_000, 'max_rate_hz': 1000.0}

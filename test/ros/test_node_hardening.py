@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The node under attack (issue 9): withdrawn targets, poisoned state, far-future stamps and
-clock resets, lost inputs, log-path failures and a full disk, an idle rate timer, simulated
-time without /clock, and a fuzz run that checks the latched target after every message.
+The node under attack (issue 9).
+
+Withdrawn targets, poisoned state, far-future stamps and clock resets, lost inputs, log-path
+failures and a full disk, an idle rate timer, simulated time without /clock, and a fuzz run that
+checks the latched target after every message.
 
 Each test fails without the fix it names.  Independent checks use the core solver directly
 (``solve_dimensional`` + ``assess_batch``), not the node's engine.
@@ -35,8 +37,8 @@ from sat_equilibria_ros.errors import SolverError
 from sat_equilibria_ros.logs.bag import read_messages
 from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS
 
-from ..ros_harness import Harness, stamp
 from .test_node import DAMPING, J, q_of, T, values, W0
+from ..ros_harness import Harness, stamp
 
 
 @pytest.fixture
@@ -526,7 +528,9 @@ def _dcm(q) -> np.ndarray:
 
 
 def _expected_stable_dcms(inputs: dict) -> np.ndarray:
-    """Independent: the asymptotically stable equilibria of the inputs the test knows are in force."""
+    """
+    Independent: the asymptotically stable equilibria of the inputs the test knows are in force.
+    """
     if inputs['rotor'] is not None and np.any(inputs['rotor']):
         from sat_equilibria_ros.core.gyrostat import assess_gyrostat, solve_gyrostat
 
@@ -557,11 +561,12 @@ def _check_latched(msg, inputs: dict, newest_ns: int) -> None:
 
 def test_fuzz_the_latched_target_is_withdrawn_or_a_stable_equilibrium_of_the_inputs_in_force():
     """
-    Random valid and invalid messages.  The test keeps its own account of what must be in
-    force (valid messages replace, invalid ones — non-finite, another frame, an older stamp,
-    a far-future stamp, an inertia out of range — never do) and checks, after each message,
-    the node's state against it and the latched target (for an early and, now and then, a
-    late subscriber) against the core solver on those inputs.
+    Random valid and invalid messages.
+
+    The test keeps its own account of what must be in force (valid messages replace, invalid ones —
+    non-finite, another frame, an older stamp, a far-future stamp, an inertia out of range — never
+    do) and checks, after each message, the node's state against it and the latched target (for an
+    early and, now and then, a late subscriber) against the core solver on those inputs.
     """
     from scipy.spatial.transform import Rotation
 

@@ -1,11 +1,13 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 18: at 2 × 1 kHz of input (torque and attitude, each 1 kHz) the node keeps up — the
-inputs behind nine decisions in ten are less than 0.1 s old at max_rate_hz 10 — or, when other
-work takes its CPU, says that it does not (inputs shed, counted, health WARN) and still decides
-on inputs less than a second old; its health says what happened (the age it reports,
-superseded inputs counted, no false "falls behind"), and every input sent is accounted for.
+Issue 18.
+
+At 2 × 1 kHz of input (torque and attitude, each 1 kHz) the node keeps up — the inputs behind nine
+decisions in ten are less than 0.1 s old at max_rate_hz 10 — or, when other work takes its CPU,
+says that it does not (inputs shed, counted, health WARN) and still decides on inputs less than a
+second old; its health says what happened (the age it reports, superseded inputs counted, no false
+"falls behind"), and every input sent is accounted for.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 
-from ..ros_harness import Harness
 from .test_node import DAMPING, J, T
+from ..ros_harness import Harness
 
 FEEDER = r"""
 import sys, time

@@ -1,12 +1,13 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What an independent hostile review of the hardening found, each fixed and held here:
-a /clock message that killed the node, clock resets that left an old target latched, a
-gyrostat solver failure that skipped the failure path, inputs whose order decided whether
-they poisoned the state, a rollback that threw good inputs away, parameters that made every
-solve fail, a frame id that filled the disk, a renamed frame keeping its old inputs, a target
-that never refreshed, and false losses from a second publisher.
+What an independent hostile review of the hardening found, each fixed and held here.
+
+A /clock message that killed the node, clock resets that left an old target latched, a gyrostat
+solver failure that skipped the failure path, inputs whose order decided whether they poisoned the
+state, a rollback that threw good inputs away, parameters that made every solve fail, a frame id
+that filled the disk, a renamed frame keeping its old inputs, a target that never refreshed, and
+false losses from a second publisher.
 """
 
 from __future__ import annotations
@@ -27,9 +28,9 @@ from rosgraph_msgs.msg import Clock
 from sat_equilibria_ros.core.attitude import dcm_from_quaternion_xyzw, rotation_angle
 from sat_equilibria_ros.ros.qos import PUBLISHER_QOS
 
-from ..ros_harness import Harness, stamp
 from .test_node import DAMPING, J, T, W0
 from .test_node_hardening import _set_clock, _sim_harness, diagnostics_with, expected_stable, start
+from ..ros_harness import Harness, stamp
 
 
 @pytest.fixture

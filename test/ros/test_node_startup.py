@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Start-up as ROS users expect (issue 20.3-4), the node run as a subprocess: a refused
-parameter is one line on stderr and exit 1; an integer in a parameter file where a double is
-declared starts; --help lists the parameters without starting ROS; the shipped file records
+Start-up as ROS users expect (issue 20.3-4), the node run as a subprocess.
+
+A refused parameter is one line on stderr and exit 1; an integer in a parameter file where a double
+is declared starts; --help lists the parameters without starting ROS; the shipped file records
 under the ROS home and the start line says where.
 """
 

@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 11.6: start/stop cycles of the node process under traffic (simulated time, MCAP on,
-SIGINT and SIGTERM at random moments): every run must exit promptly and every file must end
-with a valid summary and footer (rosbag2 metadata.yaml included).
+Issue 11.6.
+
+start/stop cycles of the node process under traffic (simulated time, MCAP on, SIGINT and SIGTERM at
+random moments): every run must exit promptly and every file must end with a valid summary and
+footer (rosbag2 metadata.yaml included).
 """
 
 from __future__ import annotations

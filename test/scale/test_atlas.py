@@ -1,10 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The region atlas (scale/atlas.py, ``sat-equilibria atlas``): every stored voxel against
-computations that do not use the atlas code — ``classify_batch`` on voxel centres built
-here with numpy, the scalar dimensional solver on torques built here — and a real
-``distributed.LocalCluster`` against the in-process run.
+The region atlas (scale/atlas.py, ``sat-equilibria atlas``).
+
+Every stored voxel against computations that do not use the atlas code — ``classify_batch`` on
+voxel centres built here with numpy, the scalar dimensional solver on torques built here — and a
+real ``distributed.LocalCluster`` against the in-process run.
 """
 
 from __future__ import annotations

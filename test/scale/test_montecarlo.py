@@ -1,10 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-scale/montecarlo and ``sat-equilibria uncertainty``: a real distributed.LocalCluster (two
-worker processes, no mocks) gives the same summary and the same Parquet samples as the
-in-process run for the same seed; the Parquet files hold every sample, usable or not; the CLI
-answers in JSON and refuses bad input in one line.
+scale/montecarlo and ``sat-equilibria uncertainty``.
+
+A real distributed.LocalCluster (two worker processes, no mocks) gives the same summary and the
+same Parquet samples as the in-process run for the same seed; the Parquet files hold every sample,
+usable or not; the CLI answers in JSON and refuses bad input in one line.
 """
 
 from __future__ import annotations

@@ -1,7 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 19 §4: the advisor inside a user's own Basilisk scenario (examples/advisor_in_basilisk.py):
+Issue 19 §4.
+
+The advisor inside a user's own Basilisk scenario (examples/advisor_in_basilisk.py):
 ``AdvisorBridge`` publishes the state, reads the target back as the tracking reference.
 """
 

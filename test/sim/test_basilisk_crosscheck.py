@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 19 §5, the project's own cross-check: every equilibrium of ``solve_dimensional`` flown
-in Basilisk (``sim.basilisk_scenario``: Basilisk's Spacecraft, point-mass Earth,
-GravityGradientEffector, ExtForceTorque) for one orbit holds; perturbed starts drift; the
-damped verdicts of ``core.stability`` agree (asymptotically stable returns, unstable departs).
+Issue 19 §5, the project's own cross-check.
+
+Every equilibrium of ``solve_dimensional`` flown in Basilisk (``sim.basilisk_scenario``: Basilisk's
+Spacecraft, point-mass Earth, GravityGradientEffector, ExtForceTorque) for one orbit holds;
+perturbed starts drift; the damped verdicts of ``core.stability`` agree (asymptotically stable
+returns, unstable departs).
 
 Spacecraft with full and diagonal tensors, on three orbits, with torques in two regions
 (24 and 16 equilibria).  A torque and a full tensor make the frame conventions visible: the
@@ -156,8 +158,10 @@ def test_every_equilibrium_holds_for_an_orbit_and_an_offset_start_drifts(case):
 
 def test_the_drift_of_an_equilibrium_is_the_integrators_fourth_order_error():
     """
-    Halving Basilisk's step divides the drift by ~16 (RK4): it is integration error, not a
-    residual of the equilibrium or a mismatch of the models (those would not depend on h).
+    Halving Basilisk's step divides the drift by ~16 (RK4).
+
+    It is integration error, not a residual of the equilibrium or a mismatch of the models (those
+    would not depend on h).
     """
     case = CASES[0]
     R = _solution(case).equilibria.dcm[20]  # the fastest instability: the largest drift
@@ -170,8 +174,9 @@ def test_the_drift_of_an_equilibrium_is_the_integrators_fourth_order_error():
 
 def test_the_conventions_a_full_tensor_and_a_torque_can_see():
     """
-    The transpose (R vs Rᵀ), the Hill axes taken for the orbital axes, the opposite torque:
-    none holds, while the equilibrium itself does (test above).
+    The transpose (R vs Rᵀ), the Hill axes taken for the orbital axes, the opposite torque.
+
+    None holds, while the equilibrium itself does (test above).
     """
     case = CASES[0]
     for R in _solution(case).equilibria.dcm[
@@ -185,10 +190,12 @@ def test_the_conventions_a_full_tensor_and_a_torque_can_see():
 @pytest.mark.parametrize('case', CASES, ids=lambda c: c.name)
 def test_the_damped_verdicts_agree(case):
     """
-    With the damper −D ω_rel (a Basilisk module): from a 0.5° offset about a generic axis an
-    asymptotically stable equilibrium returns (the offset at least halves in two orbits: every
-    decay rate ≥ 0.12 ω0 predicts a factor ≤ 0.22); an unstable one, displaced 0.1° along its
-    most unstable mode, departs (at least 2.5× in two orbits, where Re λ ≥ 0.12 ω0 predicts ≥ 4.5×).
+    With the damper −D ω_rel (a Basilisk module).
+
+    From a 0.5° offset about a generic axis an asymptotically stable equilibrium returns (the
+    offset at least halves in two orbits: every decay rate ≥ 0.12 ω0 predicts a factor ≤ 0.22); an
+    unstable one, displaced 0.1° along its most unstable mode, departs (at least 2.5× in two
+    orbits, where Re λ ≥ 0.12 ω0 predicts ≥ 4.5×).
     """
     sol = _solution(case)
     results = assess(sol, case.damping)

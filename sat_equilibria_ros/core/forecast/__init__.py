@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Lead time (issue 21): when the target will vanish or lose stability, and when the region
-will change, along the torque's extrapolated trend.
+Lead time (issue 21).
+
+When the target will vanish or lose stability, and when the region will change, along the torque's
+extrapolated trend.
 
 ``forecast(spacecraft, mean_motion, trend, ...)`` → ``Forecast``; ``forecast_from_samples``
 from recorded torques; the trend itself is ``core.trend`` (``TorqueTrend``, ``fit_trend``).

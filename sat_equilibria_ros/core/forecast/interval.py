@@ -27,11 +27,11 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from .path import follow, TorquePath
 from ..regions import bracketing_critical_points, f_gradient, root_theta
 from ..solve import solve_dimensional
 from ..solve.spectral import TrigPolynomial
 from ..stability_many import assess_many
-from .path import follow, TorquePath
 
 FloatArray = NDArray[np.float64]
 
@@ -51,9 +51,10 @@ def fold_normal(
     path: TorquePath, t: float, target_dcm: FloatArray | None = None
 ) -> FloatArray | None:
     """
-    Body-frame torque normal of the fold crossed at ``t``: of the critical point whose value
-    is nearest zero (among the target's two bracketing critical points when ``target_dcm`` is
-    given); None when the gradient vanishes or is not finite.
+    Body-frame torque normal of the fold crossed at ``t``.
+
+    Of the critical point whose value is nearest zero (among the target's two bracketing critical
+    points when ``target_dcm`` is given); None when the gradient vanishes or is not finite.
     """
     a, b, c = (float(v) for v in path.abc(np.array([t]))[0])
     poly = TrigPolynomial.from_abc(a, b, c)
@@ -75,8 +76,9 @@ def stability_normal(
     path: TorquePath, t: float, equilibria: FloatArray, index: int
 ) -> FloatArray | None:
     """
-    ∇_τ of the continuation's largest Re λ at τ(t) (body axes), central differences; None
-    when the continuation is lost within a step.
+    ∇_τ of the continuation's largest Re λ at τ(t) (body axes), central differences.
+
+    None when the continuation is lost within a step.
     """
     h = STABILITY_STEP * float(np.max(np.abs(path.scale)))
     tau = path.torque(t)
@@ -111,8 +113,9 @@ def fieller(
     q: float,
 ) -> tuple[float, float]:
     """
-    (low, high) of {t ≥ 0 : (N̂ − t D̂)² ≤ q² Var(N − t D)} (module docstring); high = ∞ when
-    unbounded.  ``covariance`` (6, 6) of (τ0, τ̇).
+    (low, high) of {t ≥ 0 : (N̂ − t D̂)² ≤ q² Var(N − t D)} (module docstring).
+
+    High = ∞ when unbounded. ``covariance`` (6, 6) of (τ0, τ̇).
     """
     n = np.asarray(normal, dtype=float)
     N = float(n @ (tau_star - torque0))

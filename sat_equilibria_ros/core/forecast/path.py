@@ -97,7 +97,7 @@ class TorquePath:
         return (-B - root) / A, (-B + root) / A
 
     def grid(self, horizon_s: float) -> FloatArray:
-        """Times 0 … ≤ horizon (s): fine (``STEP_ABC``) where equilibria can exist."""
+        """Time 0 … ≤ horizon (s): fine (``STEP_ABC``) where equilibria can exist."""
         span = self.ball_interval()
         if span is None or span[1] < 0.0:
             return np.array([0.0, horizon_s])
@@ -161,8 +161,10 @@ def region_crossing(
 
 def count_after(path: TorquePath, t: float) -> int:
     """
-    The count just past a crossing at ``t``: the first probe t·(1 + 2^j·1e-9) (or + 2^j·1e-9 s)
-    off the fold's tolerance band (a multiple of 8).
+    Return the count just past a crossing at ``t``.
+
+    The first probe t·(1 + 2^j·1e-9) (or + 2^j·1e-9 s) off the fold's tolerance band (a multiple of
+    8).
     """
     for j in range(40):
         step = (2.0**j) * 1e-9 * max(abs(t), 1.0)
@@ -201,8 +203,9 @@ def scalar_state(
     path: TorquePath, t: float, previous: FloatArray, index: int
 ) -> tuple[int, FloatArray, int | None, bool]:
     """
-    (state, equilibria at t, the continuation's index or None, its degenerate flag): the
-    scalar solver and ``assess_batch`` (no escalation).
+    (state, equilibria at t, the continuation's index or None, its degenerate flag).
+
+    The scalar solver and ``assess_batch`` (no escalation).
     """
     tau = path.torque(t)
     sol = solve_dimensional(path.spacecraft, tau, path.mean_motion)
@@ -225,9 +228,11 @@ def scalar_state(
 @dataclass
 class TargetCrossing:
     """
-    The target's first loss: the bracket, the state just after (1 or 2), the equilibria
-    and continuation index at the bracket's early end, and whether it vanishes within
-    ``FOLD_MERGE_RTOL`` after losing stability (then the cause is the fold).
+    The target's first loss.
+
+    The bracket, the state just after (1 or 2), the equilibria and continuation index at the
+    bracket's early end, and whether it vanishes within ``FOLD_MERGE_RTOL`` after losing stability
+    (then the cause is the fold).
     """
 
     bracket: Bracket

@@ -56,9 +56,10 @@ class Forecast:
 
     def values(self) -> dict[str, str]:
         """
-        The node's classification key/values: times in keys ending in ``_s`` ('' = none
-        within the horizon), ``forecast_cause`` ('fold', 'stability' or ''), the regions,
-        ``forecast_complete`` ('true'/'false').
+        Return the node's classification key/values.
+
+        Times in keys ending in ``_s`` ('' = none within the horizon), ``forecast_cause`` ('fold',
+        'stability' or ''), the regions, ``forecast_complete`` ('true'/'false').
         """
 
         def num(v: float | None) -> str:

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``forecast``: lead times from a torque trend; ``forecast_from_samples``: the same from
-recorded torque samples (issue 21, items 2 and 4).
+``forecast``: lead times from a torque trend.
+
+``forecast_from_samples``: the same from recorded torque samples (issue 21, items 2 and 4).
 
 Along τ(t) = τ0 + τ̇ t (the trend, inertia held at its current value) the forecast finds, each
 as the first crossing along the path (``path``: a grid, then bracket and bisect to 1e-9
@@ -22,7 +23,9 @@ import time
 import numpy as np
 from numpy.typing import NDArray
 
-from ...errors import InputError
+from .interval import fieller, fold_normal, stability_normal, t_quantile
+from .path import Bracket, count_after, loss_cause, region_crossing, target_crossing, TorquePath
+from .result import FOLD, Forecast
 from ..attitude import rotation_angle
 from ..environment import check_mean_motion
 from ..model import Spacecraft
@@ -30,9 +33,7 @@ from ..regions import region_label
 from ..solve import EquilibriumSolution, solve_dimensional, Status
 from ..stability import assess_batch, DampingModel
 from ..trend import MIN_SAMPLES, TorqueTrend, TrendEstimate
-from .interval import fieller, fold_normal, stability_normal, t_quantile
-from .path import Bracket, count_after, loss_cause, region_crossing, target_crossing, TorquePath
-from .result import FOLD, Forecast
+from ...errors import InputError
 
 FloatArray = NDArray[np.float64]
 
@@ -100,8 +101,10 @@ def _bounds(
     horizon_s: float,
 ) -> tuple[float, float | None, float | None]:
     """
-    (time, low, high): the Fieller interval (the time itself without a normal), holding the
-    time and, unconverged, the bracket; a high beyond the horizon is None.
+    (time, low, high).
+
+    The Fieller interval (the time itself without a normal), holding the time and, unconverged, the
+    bracket; a high beyond the horizon is None.
     """
     t = bracket.time_s
     low, high = t, t
@@ -264,8 +267,9 @@ def forecast_from_samples(
     confidence: float = 0.95,
 ) -> Forecast:
     """
-    ``forecast`` on the trend of recorded torques (``trend_from_samples``); times in the
-    result are from the newest sample.
+    ``forecast`` on the trend of recorded torques (``trend_from_samples``).
+
+    Times in the result are from the newest sample.
     """
     est, _ = trend_from_samples(t_s, torques_nm, window_s)
     return forecast(

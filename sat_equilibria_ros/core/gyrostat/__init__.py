@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Gyrostat satellites (rotor momentum k) on a circular orbit or at a libration point
-(seed 001): one module per section of the seed, plus the direct problem.
+Gyrostat satellites (rotor momentum k) on a circular orbit or at a libration point (seed 001).
+
+One module per section of the seed, plus the direct problem.
 
 * ``direct``      — every equilibrium for given k (and a torque): ``solve_gyrostat``;
 * ``reduced``     — the reduced problem behind it: paths, pooling, certificate, real solutions;

@@ -15,7 +15,6 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..attitude import skew
 from .system import (
     _EPS_LD,
     _hessian_rows,
@@ -28,6 +27,7 @@ from .system import (
     _residual,
     _term_size,
 )
+from ..attitude import skew
 
 # --------------------------------------------------------------------------- endpoint certificate
 #
@@ -62,11 +62,12 @@ def _refine(
     w: np.ndarray, Pt: _Params, Pl: _Params, iters: int = 4, Jinv: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """
-    Iterative refinement with the residual in long double: returns (x, F) — long double
-    points accurate to about cond·eps_ld instead of cond·eps, and the long-double residual
-    at x if the last iteration found nothing left to correct (else None).  With ``Jinv``
-    (the inverse Jacobian at w, e.g. the tracker's) every iteration reuses it (a chord step:
-    the error contracts by ~cond·eps per iteration); without it, Newton with the Jacobian
+    Iterate refinement with the residual in long double.
+
+    Returns (x, F) — long double points accurate to about cond·eps_ld instead of cond·eps, and the
+    long-double residual at x if the last iteration found nothing left to correct (else None). With
+    ``Jinv`` (the inverse Jacobian at w, e.g. the tracker's) every iteration reuses it (a chord
+    step: the error contracts by ~cond·eps per iteration); without it, Newton with the Jacobian
     recomputed.
     """
     x = np.asarray(w).astype(_LD)
@@ -222,9 +223,10 @@ def _real_certificate(
     A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray
 ) -> tuple[np.ndarray | None, bool]:
     """
-    The large-|κ| real certificate (E1)–(K) above.  Returns (x (n, 6) float, ok) with ok
-    True iff the real solutions are proved to be exactly the n returned; (None, False) if the
-    bounds do not close (|κ| too small, |τ| too large, h = 0, ...).
+    Return the large-|κ| real certificate (E1)–(K) above.
+
+    Returns (x (n, 6) float, ok) with ok True iff the real solutions are proved to be exactly the n
+    returned; (None, False) if the bounds do not close (|κ| too small, |τ| too large, h = 0, ...).
     """
     K = float(np.linalg.norm(kap))
     if not (K > 0 and h != 0 and np.all(np.isfinite(kap))):

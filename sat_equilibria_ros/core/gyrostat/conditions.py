@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Sufficient stability conditions of seed 001, (3.1)–(3.6): the second variation of the
-reduced potential on the manifold (3.2), the coefficients g0, g1, g2 of (3.3)–(3.4), and the
-completed conditions of the families (2.10) and (2.11).
+Sufficient stability conditions of seed 001, (3.1)–(3.6).
+
+The second variation of the reduced potential on the manifold (3.2), the coefficients g0, g1, g2 of
+(3.3)–(3.4), and the completed conditions of the families (2.10) and (2.11).
 """
 
 from __future__ import annotations
@@ -56,8 +57,10 @@ def second_variation(
 @dataclass(frozen=True)
 class SufficientConditions:
     """
-    (3.3)/(3.4) of seed 001 for one equilibrium: Δ(ν) = g0 ν² + g1 ν + g2 = det K(ν)/(3h);
-    ``stable`` ⇔ g0 > 0, 2 g0 ν0 + g1 > 0, Δ(ν0) > 0 ⇔ g0 > 0 and ν0 > ν2 (largest root).
+    (3.3)/(3.4) of seed 001 for one equilibrium.
+
+    Δ(ν) = g0 ν² + g1 ν + g2 = det K(ν)/(3h); ``stable`` ⇔ g0 > 0, 2 g0 ν0 + g1 > 0, Δ(ν0) > 0 ⇔ g0
+    > 0 and ν0 > ν2 (largest root).
     """
 
     g0: float
@@ -86,7 +89,7 @@ def sufficient_conditions(
     moments: ArrayLike, alpha: ArrayLike, gamma: ArrayLike, k_reduced: ArrayLike, h: float
 ) -> SufficientConditions:
     """
-    The conditions (3.3)–(3.4) of seed 001 (triangular points: α → β', h → κ, k' → k'').
+    Return the conditions (3.3)–(3.4) of seed 001 (triangular points: α → β', h → κ, k' → k'').
 
     g0, g1, g2 are computed as the coefficients of det K(ν)/(3h) (``second_variation``); they
     agree with the printed (3.3) (``seed_g_coefficients``, tested on random cases), but this
@@ -144,7 +147,9 @@ def conditions_2_10(
     moments: ArrayLike, theta: float, nu0: float, h: float = 1.0
 ) -> tuple[bool, float, float, float]:
     """
-    (3.5) of seed 001 for the family (2.10), completed.  Returns (stable, g0, ν_a, ν_b).
+    (3.5) of seed 001 for the family (2.10), completed.
+
+    Returns (stable, g0, ν_a, ν_b).
 
     Printed: g0 = A2 cos ϑ + A3 sin ϑ − A1 > 0, ν0 > ν2 = A2 cos²ϑ + A3 sin²ϑ (the squares of
     g0 are lost in the transcription: g0 = Σ(A_s − σ0)β_s², β = γ × α = (0, cos ϑ, −sin ϑ),
@@ -175,9 +180,10 @@ def conditions_2_11(
     moments: ArrayLike, theta: float, nu0: float, h: float = 1.0
 ) -> tuple[bool, float, float, float]:
     """
-    (3.6) of seed 001 for (2.11), α = (0, cos ϑ, −sin ϑ): g0 = A1 − A2 α2² − A3 α3² > 0,
-    ν0 > ν1 = A1 + 3h (A2 − A3)² α2² α3² / g0, ν0 > ν2 = A2 α2² + A3 α3² + 3h (A2 − A3)(α2² − α3²).
-    Returns (stable, g0, ν1, ν2).
+    (3.6) of seed 001 for (2.11), α = (0, cos ϑ, −sin ϑ).
+
+    g0 = A1 − A2 α2² − A3 α3² > 0, ν0 > ν1 = A1 + 3h (A2 − A3)² α2² α3² / g0, ν0 > ν2 = A2 α2² + A3
+    α3² + 3h (A2 − A3)(α2² − α3²). Returns (stable, g0, ν1, ν2).
     """
     A = np.asarray(moments, float)
     a2, a3 = math.cos(theta) ** 2, math.sin(theta) ** 2

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Gyrostat satellite (rotor momentum k, body axes) at rest in a rotating frame: circular orbit
-or a libration point of two primaries (seed 001, Rubanovsky; seed 000 for the orbit).
+Gyrostat satellite (rotor momentum k, body axes) at rest in a rotating frame.
+
+Circular orbit or a libration point of two primaries (seed 001, Rubanovsky; seed 000 for the
+orbit).
 
 Physics (see ``libration.py`` for the frame and the tidal tensor H).  The attitude potential
 is V(R) = ω0² [(3/2) tr(H R J Rᵀ) − ½ yᵀJy] − ω0 k·y ((1.5)–(1.7) of seed 001 in SI units,
@@ -39,12 +41,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...errors import InputError
+from .reduced import _solve_reduced, HomotopyReport, KAPPA_MAX, WarmStart
 from ..attitude import cross
 from ..environment import as_environment, check_mean_motion, EnvironmentLike, TidalEnvironment
 from ..model import Spacecraft
 from ..solve.result import EquilibriumSet, Status
-from .reduced import _solve_reduced, HomotopyReport, KAPPA_MAX, WarmStart
+from ...errors import InputError
 
 
 def solve_reduced(
@@ -155,9 +157,11 @@ def reduced_parameters(
     torque: ArrayLike | None = None,
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """
-    (κ, τ, s) of the reduced system: κ = Pᵀk/(q ω0 s), τ = PᵀT/(q ω0² s) in principal axes,
-    s = the mean principal moment (kg·m²).  ``InputError`` for non-finite inputs, an ω0 out of
-    range, reduced values that overflow, or |κ| beyond ``KAPPA_MAX``.
+    (κ, τ, s) of the reduced system.
+
+    Κ = Pᵀk/(q ω0 s), τ = PᵀT/(q ω0² s) in principal axes, s = the mean principal moment (kg·m²).
+    ``InputError`` for non-finite inputs, an ω0 out of range, reduced values that overflow, or |κ|
+    beyond ``KAPPA_MAX``.
     """
     k = np.asarray(rotor_momentum, dtype=float).reshape(3)
     T = np.zeros(3) if torque is None else np.asarray(torque, dtype=float).reshape(3)

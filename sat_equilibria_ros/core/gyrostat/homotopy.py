@@ -39,8 +39,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..solve.spectral import solve_spectral
 from .system import _d, _jacobian, _Params, _residual, _residual_t, _term_size
+from ..solve.spectral import solve_spectral
 
 #: Generic start point (principal moments, h, torque as seed-000 (a, b, c)): 24 real roots.
 _START_MOMENTS = np.array([0.9137, 1.2461, 0.8402])

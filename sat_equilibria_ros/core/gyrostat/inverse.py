@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The inverse problem of seed 001: the rotor momentum that makes a given attitude an
-equilibrium, (2.4)–(2.9), (4.8), and the families (2.10), (2.11), (4.9), (4.10).
+The inverse problem of seed 001.
+
+The rotor momentum that makes a given attitude an equilibrium, (2.4)–(2.9), (4.8), and the families
+(2.10), (2.11), (4.9), (4.10).
 """
 
 from __future__ import annotations
@@ -14,12 +16,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...errors import InputError
+from .conditions import sufficient_conditions
 from ..attitude import quaternions_xyzw
 from ..environment import TidalEnvironment
 from ..libration import libration_point, MU_EARTH_MOON
 from ..model import Spacecraft
-from .conditions import sufficient_conditions
+from ...errors import InputError
 
 
 @dataclass(frozen=True)
@@ -63,9 +65,10 @@ def inverse_problem(
     lambda_tol: float = 1e-12,
 ) -> list[InverseSolution]:
     """
-    Seed 001 (2.4)–(2.8) (and (4.8) with h = κ): the orientations with the unit body
-    direction ``alpha`` (principal axes) along the tidal axis and the rotor moments k' that
-    make them equilibria, for the multiplier ν0.
+    Seed 001 (2.4)–(2.8) (and (4.8) with h = κ).
+
+    The orientations with the unit body direction ``alpha`` (principal axes) along the tidal axis
+    and the rotor moments k' that make them equilibria, for the multiplier ν0.
 
     λ0 ≠ 0: two solutions, λ0 = ±√λ0², γ = λ0⁻¹(σ0 − A)α (2.6), k' = 3λ0 h α + (ν0 − A)γ (2.7);
     they differ by the half-turn about α and k' changes sign.  λ0 = 0 (α a principal axis,
@@ -169,7 +172,7 @@ def libration_inverse(
     circular: bool = False,
 ) -> dict[str, Any]:
     """
-    The inverse problem of seed 001 as a JSON-friendly dict (the CLI ``libration`` command).
+    Return the inverse problem of seed 001 as a JSON-friendly dict (the CLI ``libration`` command).
 
     ``inertia``: principal moments (3,), tensor entries (6,: ixx iyy izz ixy ixz iyz) or 3x3,
     kg·m²; ``direction``: the body direction (body axes) to put along the x axis (L1–L3:

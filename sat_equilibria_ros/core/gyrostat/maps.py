@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Region maps of the gyrostat (not in the seeds): the number of equilibria over a plane of
-two rotor-momentum components, for one spacecraft and environment.
+Region maps of the gyrostat (not in the seeds).
+
+The number of equilibria over a plane of two rotor-momentum components, for one spacecraft and
+environment.
 
 ``gyrostat_map`` solves a raster of rotor momenta k = base + u e_i + v e_j (N·m·s, body
 axes i, j) in boustrophedon order, each point continued from its neighbour
@@ -25,10 +27,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..environment import as_environment, EnvironmentLike, TidalEnvironment
-from ..model import Spacecraft
 from .direct import GyrostatSolution, solve_gyrostat
 from .sweep import solve_gyrostat_many
+from ..environment import as_environment, EnvironmentLike, TidalEnvironment
+from ..model import Spacecraft
 
 #: Colours of the count classes (folds carry odd merged counts only on measure zero).
 COLOURS = {
@@ -46,14 +48,16 @@ AXIS_NAMES = 'xyz'
 @dataclass(frozen=True, eq=False)
 class GyrostatMap:
     """
-    Counts on the grid (v rows, u columns); ``complete`` where the real set is proved
-    complete, ``certified`` where all 24 complex solutions are; ``folds`` (F, 2) the fold
-    points (u, v) in N·m·s on the grid edges whose ends differ in count (several per edge
-    if several folds fall in one grid step), ``fold_counts`` (F, 2) the counts just on
-    either side of each, ``fold_gap`` (F,) the distance between the two closest equilibria
-    on the side with more of them at the located fold (max-abs over the DCM entries), which
-    is small where the boundary is a fold, ``fold_bracket`` (F,) the bracket's length as a
-    fraction of the grid step (2^-iterations, more where a probe could not be certified).
+    Counts on the grid (v rows, u columns).
+
+    ``complete`` where the real set is proved complete, ``certified`` where all 24 complex
+    solutions are; ``folds`` (F, 2) the fold points (u, v) in N·m·s on the grid edges whose ends
+    differ in count (several per edge if several folds fall in one grid step), ``fold_counts`` (F,
+    2) the counts just on either side of each, ``fold_gap`` (F,) the distance between the two
+    closest equilibria on the side with more of them at the located fold (max-abs over the DCM
+    entries), which is small where the boundary is a fold, ``fold_bracket`` (F,) the bracket's
+    length as a fraction of the grid step (2^-iterations, more where a probe could not be
+    certified).
     """
 
     spacecraft: Spacecraft
@@ -151,8 +155,10 @@ def _edge_folds(
     iters: int,
 ) -> list[tuple[np.ndarray, float, tuple[int, int], float]]:
     """
-    Every fold found on one grid edge: after each located fold the rest of the edge is
-    searched again while its ends still differ (several folds may fall in one grid step).
+    Every fold found on one grid edge.
+
+    After each located fold the rest of the edge is searched again while its ends still differ
+    (several folds may fall in one grid step).
     """
     found: list[tuple[np.ndarray, float, tuple[int, int], float]] = []
     a, sa = np.asarray(k0, float), s0
@@ -272,8 +278,9 @@ def gyrostat_map(
 
 def draw_gyrostat_map(gmap: GyrostatMap, out_png: str, title: str | None = None) -> None:
     """
-    The map as a PNG: counts coloured, points not certified complete marked ×, folds as
-    black dots (matplotlib, Agg).
+    Return the map as a PNG.
+
+    Counts coloured, points not certified complete marked ×, folds as black dots (matplotlib, Agg).
     """
     import matplotlib
 

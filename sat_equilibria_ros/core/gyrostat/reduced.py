@@ -153,8 +153,9 @@ _D = np.array([1.0, 1.0, 1.0, 1.0, 1.0, -1.0])
 
 def _mirrored(res: TrackResult) -> TrackResult:
     """
-    The tracked paths and their mirrors (y, −z): Df(y, −z) = D Df(y, z) P, so the
-    inverse is P Df⁻¹ D.
+    Return the tracked paths and their mirrors (y, −z).
+
+    Df(y, −z) = D Df(y, z) P, so the inverse is P Df⁻¹ D.
     """
     return TrackResult(
         np.concatenate([res.w, res.w * _P]),
@@ -189,12 +190,14 @@ def _solve_reduced(
     reference: bool = False,
 ) -> ReducedSolution:
     """
-    ``solve_reduced``; ``warm``: continue first from the certified complex solutions of a
-    neighbouring (κ0, τ0) with the same moments and h (ignored if they differ or are not 24
-    finite solutions in mirror pairs, for a singular start and with ``reference``).
-    ``reference``: the previous implementation's paths (``homotopy.py``: a fixed generic
-    start, the general arc, RK4, per-path steps) for every target, with the same
-    certificate — the independent second method of the tests and the benchmark's baseline.
+    ``solve_reduced``; ``warm``.
+
+    Continue first from the certified complex solutions of a neighbouring (κ0, τ0) with the same
+    moments and h (ignored if they differ or are not 24 finite solutions in mirror pairs, for a
+    singular start and with ``reference``). ``reference``: the previous implementation's paths
+    (``homotopy.py``: a fixed generic start, the general arc, RK4, per-path steps) for every
+    target, with the same certificate — the independent second method of the tests and the
+    benchmark's baseline.
     """
     A1 = np.asarray(moments, dtype=float).reshape(3)
     kap = np.asarray(kappa, dtype=float).reshape(3)
@@ -374,8 +377,10 @@ def _solve_asymptotic(
     A: np.ndarray, h: float, kap: np.ndarray, tau: np.ndarray
 ) -> ReducedSolution | None:
     """
-    Large |κ|: the real equilibria and their completeness proof (``_real_certificate``),
-    or None if the certificate does not close (then the homotopy is used).
+    Large |κ|.
+
+    The real equilibria and their completeness proof (``_real_certificate``), or None if the
+    certificate does not close (then the homotopy is used).
     """
     x, ok = _real_certificate(A, h, kap, tau)
     if not ok or x is None:  # (x is None only when not ok)
@@ -437,10 +442,11 @@ def _polish_real(
     lstsq: ArrayLike | None = None,
 ) -> np.ndarray:
     """
-    The real equilibria from the real parts of refined endpoints X (n, 6): rows flagged
-    ``lstsq`` (a near-singular Jacobian: a fold) get real least-squares Newton steps; the
-    others are already accurate to ~cond·eps_ld (refined in long double, more than a
-    double-precision Newton step could give).  Then y, z re-orthonormalized.
+    Return the real equilibria from the real parts of refined endpoints X (n, 6).
+
+    Rows flagged ``lstsq`` (a near-singular Jacobian: a fold) get real least-squares Newton steps;
+    the others are already accurate to ~cond·eps_ld (refined in long double, more than a
+    double-precision Newton step could give). Then y, z re-orthonormalized.
     """
     x = np.array(X, dtype=float)
     ls = np.zeros(len(x), bool) if lstsq is None else np.asarray(lstsq, bool)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...errors import SolverError
+from .direct import GyrostatSolution
 from ..attitude import skew
 from ..environment import as_environment, EnvironmentLike
 from ..stability import (
@@ -22,7 +22,7 @@ from ..stability import (
 )
 from ..stability_error import entry_error, equilibrium_offset
 from ..verdicts import decide, mirror_partners
-from .direct import GyrostatSolution
+from ...errors import SolverError
 
 
 def gyrostat_linearize(
@@ -33,7 +33,7 @@ def gyrostat_linearize(
     damping: DampingModel | float | np.ndarray | None = None,
 ) -> np.ndarray:
     """
-    State matrix (6x6, SI) in (δφ, δω) at an equilibrium (R = R0(I + [δφ]×), ω = ω0 y0 + δω):
+    State matrix (6x6, SI) in (δφ, δω) at an equilibrium (R = R0(I + [δφ]×), ω = ω0 y0 + δω).
 
         δφ̇ = −ω0 [y0]× δφ + δω,
         δω̇ = J⁻¹ {3ω0² Σ h_i ([v_i]× J − [J v_i]×)[v_i]× + ω0 D [y0]×} δφ

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Batch and sweep API of the gyrostat's direct problem: many rotor momenta (and torques) for
-one spacecraft and environment, each point continued from its neighbour.
+Batch and sweep API of the gyrostat's direct problem.
+
+Many rotor momenta (and torques) for one spacecraft and environment, each point continued from its
+neighbour.
 
 ``solve_gyrostat_many`` solves the points in the order given, starting each from the
 certified complex solutions of the previous point (``solve_gyrostat(..., warm_from=...)``):
@@ -24,18 +26,20 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .direct import GyrostatSolution, solve_gyrostat
 from ..environment import as_environment, EnvironmentLike, TidalEnvironment
 from ..model import Spacecraft
-from .direct import GyrostatSolution, solve_gyrostat
 
 
 @dataclass(frozen=True, eq=False)
 class GyrostatSweep:
     """
-    Per point i: ``count[i]`` equilibria, ``certified[i]`` (all 24 complex solutions
-    α-certified), ``complete[i]`` (the real set proved complete: certified, or the large-|κ|
-    certificate), ``status[i]`` (Status value), ``steps[i]`` predictor–corrector steps
-    (0: the large-|κ| certificate); ``solutions`` the full answers if kept.
+    Per point i.
+
+    ``count[i]`` equilibria, ``certified[i]`` (all 24 complex solutions α-certified),
+    ``complete[i]`` (the real set proved complete: certified, or the large-|κ| certificate),
+    ``status[i]`` (Status value), ``steps[i]`` predictor–corrector steps (0: the large-|κ|
+    certificate); ``solutions`` the full answers if kept.
     """
 
     rotor_momentum: np.ndarray  # (N, 3) N·m·s, body axes

@@ -74,8 +74,10 @@ _I2 = 2.0 * np.eye(6)
 
 def _bases() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    (Gde (6, 216), Gc (6, 36), Lk (3, 36)): Df(w) = L + (w @ G).reshape(6, 6) with
-    G = Gc + (d, e) @ Gde, L = (κ @ Lk).reshape(6, 6); G[n, 6 i + l] = H_i[l, n].
+    (Gde (6, 216), Gc (6, 36), Lk (3, 36)).
+
+    Df(w) = L + (w @ G).reshape(6, 6) with G = Gc + (d, e) @ Gde, L = (κ @ Lk).reshape(6, 6); G[n,
+    6 i + l] = H_i[l, n].
     """
     Gde = np.zeros((6, 6, 6, 6))  # [(d|e) index, n, i, l]
     for i in range(3):
@@ -100,7 +102,9 @@ _GDE, _GC, _LK = _bases()
 
 
 def hessian_matrix(moments: ArrayLike, h: float) -> np.ndarray:
-    """G (6, 36) of the constant Hessian for moments Â (3,) and h: Df(w) − L = (w @ G).reshape(6, 6)."""
+    """
+    G (6, 36) of the constant Hessian for moments Â (3,) and h: Df(w) − L = (w @ G).reshape(6, 6).
+    """
     d = _d(np.asarray(moments, dtype=float))
     result: np.ndarray = _GC + (np.concatenate([d, 3.0 * float(h) * d]) @ _GDE).reshape(6, 36)
     return result
@@ -138,8 +142,10 @@ _PERMUTATIONS = _permutations()
 
 def permutation_start() -> np.ndarray:
     """
-    The 24 solutions at κ = τ = 0 for any moments and h: y = ±e_i, z = ±e_j, i ≠ j (24, 6;
-    z's sign alternates: [::2] is one of each mirror pair (y, ±z)).  Read-only.
+    Return the 24 solutions at κ = τ = 0 for any moments and h.
+
+    Y = ±e_i, z = ±e_j, i ≠ j (24, 6; z's sign alternates: [::2] is one of each mirror pair (y,
+    ±z)). Read-only.
     """
     return _PERMUTATIONS
 
@@ -147,8 +153,9 @@ def permutation_start() -> np.ndarray:
 @dataclass(frozen=True)
 class LinearFamily:
     """
-    F(w, s) = c0 + s c1 + (L0 + s L1) w + ½ H(w, w) for one spacecraft (G fixed):
-    the segment from (κ0, τ0) to (κ1, τ1), with the γ-arc s(t).
+    F(w, s) = c0 + s c1 + (L0 + s L1) w + ½ H(w, w) for one spacecraft (G fixed).
+
+    The segment from (κ0, τ0) to (κ1, τ1), with the γ-arc s(t).
     """
 
     G: np.ndarray
@@ -229,13 +236,14 @@ def track(
 ) -> TrackResult:
     """
     Track the solutions w0 (m, 6) of F(·, 0) to t = 1 (see the module docstring).
-    Relative norms |·|∞ / (1 + |w|∞) per path.  The step is chosen before it is taken:
-    |Δs| ≤ (pred_tol / |w4|)^¼ (the Taylor remainder) and ≤ radius_frac |w3|/|w4| (the
-    ratio estimate of the distance to the nearest branch point), for every path; a step
-    whose corrector does not contract is halved.  On the way the corrector stops at ``tol``
-    (or the path's rounding floor: the next step's predictor starts from there and its
-    corrector removes the rest); at t = 1 it iterates down to the floor.  The Taylor
-    recursion shares B = L1 + H(w1, ·) between orders (fewer small numpy calls per step).
+
+    Relative norms |·|∞ / (1 + |w|∞) per path.  The step is chosen before it is taken: |Δs| ≤
+    (pred_tol / |w4|)^¼ (the Taylor remainder) and ≤ radius_frac |w3|/|w4| (the ratio estimate of
+    the distance to the nearest branch point), for every path; a step whose corrector does not
+    contract is halved.  On the way the corrector stops at ``tol`` (or the path's rounding floor:
+    the next step's predictor starts from there and its corrector removes the rest); at t = 1 it
+    iterates down to the floor.  The Taylor recursion shares B = L1 + H(w1, ·) between orders
+    (fewer small numpy calls per step).
     """
     if order < 2:
         raise ValueError(

@@ -78,8 +78,9 @@ def load(name: str = 'regions') -> ModuleType | None:
 
 def for_batch(name: str, points: int) -> ModuleType | None:
     """
-    The kernels module ``name`` for a batch call of ``points`` points, or None (numpy): by
-    ``MIN_POINTS`` and ``AUTOLOAD_POINTS`` above.
+    Return the kernels module ``name`` for a batch call of ``points`` points, or None (numpy).
+
+    By ``MIN_POINTS`` and ``AUTOLOAD_POINTS`` above.
     """
     if points < MIN_POINTS or not enabled():
         return None

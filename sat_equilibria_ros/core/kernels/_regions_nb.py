@@ -32,8 +32,9 @@ _FLAGS = {'nsz', 'arcp', 'contract', 'afn'}
 @nb.njit(cache=True, nogil=True, error_model='numpy', fastmath=_FLAGS)
 def count_fast(a, b, c, count, exact):  # pragma: no cover - compiled
     """
-    count[i] (4 × sign changes) for the points the fast path is sure of; exact[i] = 1 (and
-    count[i] = 0) for the others.  Returns the number flagged.
+    count[i] (4 × sign changes) for the points the fast path is sure of.
+
+    exact[i] = 1 (and count[i] = 0) for the others. Returns the number flagged.
     """
     n_exact = 0
     hs = np.empty(3)

@@ -249,9 +249,11 @@ def solve_points(
     a, b, c, n_roots, theta, degenerate, y, z, residual, fallback
 ):  # pragma: no cover
     """
-    Per point i: n_roots[i], theta[i, :k], degenerate[i, :k], y/z[i, :k] (the first member of
-    each sign quadruple), residual[i, :k] as ``solve_spectral``; fallback[i] = 1 where the
-    caller must run the scalar solver.  Rows are fully written (NaN / False padding).
+    Per point i.
+
+    n_roots[i], theta[i, :k], degenerate[i, :k], y/z[i, :k] (the first member of each sign
+    quadruple), residual[i, :k] as ``solve_spectral``; fallback[i] = 1 where the caller must run
+    the scalar solver. Rows are fully written (NaN / False padding).
     """
     crit = np.empty(6)
     fc = np.empty(6)

@@ -9,10 +9,10 @@ inertia tensor, a torque in N·m and an orbit, answers in the user's body frame.
 
 import math
 
-from ...errors import InputError
 from .dimensional import DimensionalSolution, solve_dimensional
 from .result import equilibrium_residual, EquilibriumSet, EquilibriumSolution, Status
 from .spectral import solve_spectral
+from ...errors import InputError
 
 
 def solve(a: float, b: float, c: float) -> EquilibriumSet:

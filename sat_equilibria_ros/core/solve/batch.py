@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-All equilibria of seed 000, eqs. (2.1)+(2.2), for arrays of (a, b, c): the vectorized
-form of ``solve/spectral.py``, step for step.
+All equilibria of seed 000, eqs. (2.1)+(2.2), for arrays of (a, b, c).
+
+The vectorized form of ``solve/spectral.py``, step for step.
 
 Per point, the spectral solver (module docstring of ``spectral.py``) finds the critical
 points of the trigonometric polynomial f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (the
@@ -28,7 +29,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import kernels
 from .result import EquilibriumSet
 from .spectral import (
     _F3_FACTOR,
@@ -41,6 +41,7 @@ from .spectral import (
     RHO2_ZERO,
     TrigPolynomial,
 )
+from .. import kernels
 
 _FAR_BEYOND = 1e100
 _HALF_SQRT3 = math.sqrt(3.0) / 2.0
@@ -87,8 +88,10 @@ class EquilibriumBatch:
 
     def dcm(self) -> np.ndarray:
         """
-        (N, 24, 3, 3): rows X, Y, Z of every equilibrium (v_orbital = dcm · v_principal),
-        member 4k + m the sign pattern m of root k; NaN beyond ``count``.  Memory: 1.7 kB a point.
+        (N, 24, 3, 3).
+
+        Rows X, Y, Z of every equilibrium (v_orbital = dcm · v_principal), member 4k + m the sign
+        pattern m of root k; NaN beyond ``count``. Memory: 1.7 kB a point.
         """
         x = np.cross(self.y, self.z)
         base = np.stack((x, self.y, self.z), axis=2)  # (N, 6, 3, 3)
@@ -124,8 +127,9 @@ def solve_batch(
     progress: Callable[[int, int], None] | None = None,
 ) -> EquilibriumBatch:
     """
-    Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c): the
-    vectorized ``solve`` (module docstring).  Non-finite entries raise ``ValueError``.
+    Every real equilibrium for arrays (broadcast together, flattened) of (a, b, c).
+
+    The vectorized ``solve`` (module docstring). Non-finite entries raise ``ValueError``.
     ``progress(done, total)`` is called after each chunk.  Batches of ``kernels.MIN_POINTS`` or
     more run the compiled scalar solver when numba is there and loaded (``kernels.for_batch``):
     then point i equals ``solve()`` bit for bit (else numpy, equal to it to rounding).
@@ -389,8 +393,10 @@ def _halley(
     Gi: np.ndarray,
 ) -> np.ndarray:
     """
-    TrigPolynomial._bracketed_root on arrays of brackets: Halley's method kept inside each
-    bracket (bisection when a step leaves it), the same start, steps and stopping rules.
+    TrigPolynomial._bracketed_root on arrays of brackets.
+
+    Halley's method kept inside each bracket (bisection when a step leaves it), the same start,
+    steps and stopping rules.
     """
     lo, hi = lo.copy(), hi.copy()
     increasing = f_lo < 0.0
@@ -435,8 +441,10 @@ def _attitudes(
     a: np.ndarray, b: np.ndarray, c: np.ndarray, rho: np.ndarray, theta: np.ndarray, n: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
-    spectral.equilibria_at for (N, 6) roots: y, z of each root's first quadruple member
-    (the adjugate null vectors) and the residual of (2.1) and orthonormality.
+    spectral.equilibria_at for (N, 6) roots.
+
+    y, z of each root's first quadruple member (the adjugate null vectors) and the residual of
+    (2.1) and orthonormality.
     """
     y = np.full(theta.shape + (3,), np.nan)
     z = np.full(theta.shape + (3,), np.nan)

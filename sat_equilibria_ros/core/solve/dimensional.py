@@ -20,11 +20,11 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ...errors import InputError
-from ..environment import CircularOrbit
-from ..model import gravity_gradient_balance, Spacecraft
 from .result import equilibrium_residual, EquilibriumSet, Status
 from .spectral import solve_spectral, TORQUE_NORM2_MAX
+from ..environment import CircularOrbit
+from ..model import gravity_gradient_balance, Spacecraft
+from ...errors import InputError
 
 #: |T| / (ω0² · max moment) below which a torque component counts as zero.
 ZERO_TORQUE_RTOL = 1e-12
@@ -147,7 +147,7 @@ def solve_dimensional(
 
 
 def _continuum(moments: np.ndarray, T_p: np.ndarray, w0: float, k: int) -> EquilibriumSet:
-    """Representatives of the continuum when the moments other than k are equal."""
+    """Represent of the continuum when the moments other than k are equal."""
     abc = np.zeros(3)
     for m in range(3):
         if m != k:

@@ -78,7 +78,9 @@ class EquilibriumSet:
         return pitch_yaw_roll(self.dcm)
 
     def rotated(self, body_from_principal: np.ndarray) -> EquilibriumSet:
-        """The same equilibria with DCMs re-expressed in body axes (v_body = P · v_principal)."""
+        """
+        Return the same equilibria with DCMs re-expressed in body axes (v_body = P · v_principal).
+        """
         return EquilibriumSet(
             self.a,
             self.b,
@@ -107,9 +109,10 @@ class Status(str, enum.Enum):
 
 class EquilibriumSolution(Protocol):
     """
-    What every dimensional solve answers with, whichever the solver: ``DimensionalSolution``
-    (seed 000) or the gyrostat's ``GyrostatSolution`` (seed 001) — the advisor's contract for a
-    solution (its DCMs in the user's body frame).
+    What every dimensional solve answers with, whichever the solver.
+
+    ``DimensionalSolution`` (seed 000) or the gyrostat's ``GyrostatSolution`` (seed 001) — the
+    advisor's contract for a solution (its DCMs in the user's body frame).
     """
 
     @property

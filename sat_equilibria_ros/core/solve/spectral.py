@@ -192,8 +192,10 @@ class TrigPolynomial:
 
     def _bracketed_root(self, lo: float, hi: float, f_lo: float) -> float:
         """
-        The single root of the monotone f on (lo, hi): Halley's method kept in the bracket
-        (bisection when a step leaves it).  f, f', f'' are inlined (the hot loop).
+        Return the single root of the monotone f on (lo, hi).
+
+        Halley's method kept in the bracket (bisection when a step leaves it).  f, f', f'' are
+        inlined (the hot loop).
         """
         F0, F3, Gr, Gi = self.F0, self.F3, self.Gr, self.Gi
         sin, cos = math.sin, math.cos
@@ -272,7 +274,7 @@ def equilibria_at(
     a: float, b: float, c: float, rho: float, thetas: list[float]
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    The four equilibria (±y, ±z) of each root θ and their residuals: (4k, 3, 3), (4k,).
+    Return the four equilibria (±y, ±z) of each root θ and their residuals: (4k, 3, 3), (4k,).
 
     S(θ) has the diagonal d = −2/3 (1,1,1) + ρ (cos θ u + sin θ w) and the off-diagonals
     S23 = a, S13 = b, S12 = c.  For an eigenvalue λ of S, adj(S − λI) = κ v vᵀ with

@@ -25,20 +25,22 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .model import OK, Samples, UncertaintyModel
 from ..attitude import rotation_angle
 from ..regions import classify_batch
 from ..solve import DimensionalSolution, solve_dimensional, Status
 from ..solve.batch import _SIGNS, solve_batch
 from ..stability import assess_batch
 from ..stability_many import assess_many
-from .model import OK, Samples, UncertaintyModel
 
 
 @dataclass(frozen=True, eq=False)
 class Nominal:
     """
-    The advice for the model's means: ``solution`` (body-frame DCMs), ``stable`` (n,) mask,
-    ``target`` index into it (None: no stable equilibrium) and its DCM.
+    The advice for the model's means.
+
+    ``solution`` (body-frame DCMs), ``stable`` (n,) mask, ``target`` index into it (None: no stable
+    equilibrium) and its DCM.
     """
 
     solution: DimensionalSolution
@@ -60,8 +62,10 @@ def nominal(
     target_dcm: ArrayLike | None = None,
 ) -> Nominal:
     """
-    The nominal advice (module docstring).  ``target_dcm``: the target in force (matched to
-    the nearest nominal equilibrium); else the stable one nearest ``attitude_dcm`` (identity).
+    Return the nominal advice (module docstring).
+
+    ``target_dcm``: the target in force (matched to the nearest nominal equilibrium); else the
+    stable one nearest ``attitude_dcm`` (identity).
     """
     sol = solve_dimensional(model.spacecraft, model.torque_nm, model.mean_motion)
     if sol.status is not Status.ISOLATED or sol.count == 0:
@@ -81,9 +85,11 @@ def nominal(
 @dataclass(frozen=True, eq=False)
 class Evaluated:
     """
-    Per sample (n,): ``status`` (model.STATUS), ``abc`` (n, 3) (NaN unless ok), ``count``
-    (−1 unless ok), ``continues``, ``stable`` (the continuation is asymptotically stable),
-    ``angle_rad`` from the nominal target (NaN without a continuation).
+    Per sample (n,).
+
+    ``status`` (model.STATUS), ``abc`` (n, 3) (NaN unless ok), ``count`` (−1 unless ok),
+    ``continues``, ``stable`` (the continuation is asymptotically stable), ``angle_rad`` from the
+    nominal target (NaN without a continuation).
     """
 
     status: np.ndarray
@@ -97,6 +103,7 @@ class Evaluated:
 def evaluate(samples: Samples, nom: Nominal | None, regions_only: bool = False) -> Evaluated:
     """
     Region, continuation, stability and angle of every sample (module docstring).
+
     ``regions_only``: the count alone (``classify_batch``: no attitudes, no stability).
     """
     n = len(samples)

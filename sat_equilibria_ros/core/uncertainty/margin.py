@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The fold margin in sigma: how many standard deviations of the torque estimate lie between
-the nominal torque and the nearest fold surface (where the number of equilibria changes).
+The fold margin in sigma.
+
+How many standard deviations of the torque estimate lie between the nominal torque and the nearest
+fold surface (where the number of equilibria changes).
 
 The distance is Mahalanobis, √(ΔTᵀ Σ⁻¹ ΔT), under the torque covariance Σ (N²·m², body
 axes), computed in the dimensionless (a, b, c) of seed 000 §2 where the folds live:
@@ -32,9 +34,9 @@ import math
 
 import numpy as np
 
+from .model import _covariance_root, UncertaintyModel
 from ..regions import _fibonacci_sphere, classify_batch, fold_distance, project_to_fold
 from ..solve.spectral import TrigPolynomial
-from .model import _covariance_root, UncertaintyModel
 
 #: how far (sigma) the sampled search looks, and its grid
 REACH_SIGMA = 12.0
@@ -54,9 +56,10 @@ def abc_covariance(model: UncertaintyModel) -> tuple[np.ndarray, np.ndarray]:
 
 def fold_margin_sigma(model: UncertaintyModel, reach: float = REACH_SIGMA) -> float:
     """
-    Mahalanobis distance (in sigma) from the nominal torque to the nearest fold (module
-    docstring); ∞ without torque uncertainty or when no fold is within ``reach``; NaN when
-    the nominal point is beyond the existence bound (no equilibrium, no fold to cross).
+    Mahalanobis distance (in sigma) from the nominal torque to the nearest fold (module docstring).
+
+    ∞ without torque uncertainty or when no fold is within ``reach``; NaN when the nominal point is
+    beyond the existence bound (no equilibrium, no fold to cross).
     """
     steps = fold_margin_steps(model, reach)
     while True:
@@ -70,9 +73,10 @@ def fold_margin_steps(
     model: UncertaintyModel, reach: float = REACH_SIGMA
 ) -> Generator[None, None, float]:
     """
-    ``fold_margin_sigma`` as a generator: it yields between the projection, the sampled
-    search and the polish (a caller can do other work in between); its return value (the
-    ``StopIteration`` value) is the margin.
+    ``fold_margin_sigma`` as a generator.
+
+    It yields between the projection, the sampled search and the polish (a caller can do other work
+    in between); its return value (the ``StopIteration`` value) is the margin.
     """
     if not model.has_torque_uncertainty:
         return math.inf

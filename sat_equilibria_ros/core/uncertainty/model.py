@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What the advisor is told, and how uncertain it is: a Gaussian model of the torque, the
-inertia, the orbital rate and the damping, and seeded samples of it.
+What the advisor is told, and how uncertain it is.
+
+A Gaussian model of the torque, the inertia, the orbital rate and the damping, and seeded samples
+of it.
 
 Frames and units: body axes throughout; torque N·m (mean and 3×3 covariance, N²·m²);
 inertia tensor kg·m²; orbital rate rad/s; damping N·m·s (the scalar D of D·I).
@@ -33,8 +35,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
-from ...errors import InputError
 from ..model import EQUAL_MOMENTS_RTOL, Spacecraft, TRIANGLE_RTOL
+from ...errors import InputError
 
 #: sample status codes (``Samples.status``): 0 usable, the others why not
 STATUS = (
@@ -71,8 +73,9 @@ def _covariance_root(cov: np.ndarray, what: str) -> np.ndarray:
 
 def _right(M: np.ndarray, C: np.ndarray) -> np.ndarray:
     """
-    M @ C for a stack M (..., k) and a small constant C (k, m): one BLAS call on the
-    flattened stack (numpy's batched matmul is slow for such tiny matrices).
+    M @ C for a stack M (..., k) and a small constant C (k, m).
+
+    One BLAS call on the flattened stack (numpy's batched matmul is slow for such tiny matrices).
     """
     M = np.ascontiguousarray(M)
     result: np.ndarray = np.dot(M.reshape(-1, M.shape[-1]), C).reshape(
@@ -147,8 +150,10 @@ class UncertaintyModel:
 
     def sample(self, n: int, rng: np.random.Generator) -> Samples:
         """
-        N samples (module docstring); the draws, in this order: torque (n, 3), inertia
-        (n, 3) moments or (n, 6) entries, misalignment (n, 3), orbital rate (n,), damping (n,).
+        N samples (module docstring).
+
+        The draws, in this order: torque (n, 3), inertia (n, 3) moments or (n, 6) entries,
+        misalignment (n, 3), orbital rate (n,), damping (n,).
         """
         sc = self.spacecraft
         zT = rng.standard_normal((n, 3))
@@ -209,10 +214,11 @@ def _status(moments: np.ndarray, w0: np.ndarray, damping: np.ndarray) -> np.ndar
 @dataclass(frozen=True, eq=False)
 class Samples:
     """
-    n sampled spacecraft: ``torque`` (n, 3) N·m body; ``inertia`` (n, 3, 3) kg·m² body;
-    ``moments`` (n, 3) and ``frame`` (n, 3, 3) its principal moments and axes (v_body = frame ·
-    v_principal, a proper rotation); ``mean_motion`` (n,) rad/s; ``damping`` (n,) N·m·s;
-    ``status`` (n,) int8 (``STATUS``).
+    n sampled spacecraft.
+
+    ``torque`` (n, 3) N·m body; ``inertia`` (n, 3, 3) kg·m² body; ``moments`` (n, 3) and ``frame``
+    (n, 3, 3) its principal moments and axes (v_body = frame · v_principal, a proper rotation);
+    ``mean_motion`` (n,) rad/s; ``damping`` (n,) N·m·s; ``status`` (n,) int8 (``STATUS``).
     """
 
     torque: np.ndarray

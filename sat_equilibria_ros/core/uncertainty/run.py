@@ -1,10 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-A Monte Carlo run: N samples in chunks of fixed size, chunk i drawn from
-``SeedSequence(seed, spawn_key=(i,))``, so that its samples depend only on (seed, i) and the
-merged tally is the same however the chunks are spread (``scale.montecarlo`` runs the same
-``run_chunk`` on Dask workers).  ``monte_carlo`` is the in-process loop.
+A Monte Carlo run.
+
+N samples in chunks of fixed size, chunk i drawn from ``SeedSequence(seed, spawn_key=(i,))``, so
+that its samples depend only on (seed, i) and the merged tally is the same however the chunks are
+spread (``scale.montecarlo`` runs the same ``run_chunk`` on Dask workers). ``monte_carlo`` is the
+in-process loop.
 """
 
 from __future__ import annotations
@@ -17,11 +19,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..regions import region_label
 from .evaluate import evaluate, Evaluated, Nominal, nominal
 from .margin import fold_margin_sigma
 from .model import Samples, UncertaintyModel
 from .summary import summarize, Tally
+from ..regions import region_label
 
 #: samples per chunk: large enough for numpy to run at full speed, small enough for the
 #: (chunk, 24, 3, 3) work arrays (~110 MB at the most) and for a fine progress report
@@ -80,8 +82,10 @@ def make_job(
 
 def report(job: Job, tally: Tally, fold_sigma: float | None = None) -> dict[str, Any]:
     """
-    The run's JSON summary: the nominal advice, the probabilities (``summary.summarize``)
-    and the fold margin in sigma (``margin.fold_margin_sigma``, computed unless given).
+    Return the run's JSON summary.
+
+    The nominal advice, the probabilities (``summary.summarize``) and the fold margin in sigma
+    (``margin.fold_margin_sigma``, computed unless given).
     """
     nom = job.nominal
     has_target = nom.target is not None and not job.regions_only
@@ -113,6 +117,7 @@ def monte_carlo(
 ) -> tuple[Tally, dict[str, Any]]:
     """
     Every chunk of ``job`` in this process, in order: (the merged tally, the report).
+
     ``keep(index, samples, evaluated)`` sees each chunk's per-sample results.
     """
     tally = Tally()

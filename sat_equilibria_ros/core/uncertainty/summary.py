@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-From per-sample results to probabilities: mergeable tallies (a chunk's counts, so that a
-run split over any number of workers adds up to the same numbers), Wilson score intervals,
-and angle quantiles from a fine logarithmic histogram.
+From per-sample results to probabilities.
+
+Mergeable tallies (a chunk's counts, so that a run split over any number of workers adds up to the
+same numbers), Wilson score intervals, and angle quantiles from a fine logarithmic histogram.
 
 Probabilities are over the *usable* samples (status ``ok``: a rigid body, ω0 > 0, D ≥ 0);
 the unusable ones are counted by reason, never dropped silently.  Intervals are Wilson score
@@ -30,9 +31,11 @@ QUANTILES = (0.5, 0.9, 0.95, 0.99)
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float, float]:
     """
-    (p̂, low, high): the estimate k/n and its Wilson score interval, low ≤ p̂ ≤ high always
-    (at k = n the upper bound is 1 exactly, but centre + half rounds to 1 − ulp, below p̂ = 1:
-    hence the clamp); NaNs for n = 0.
+    (p̂, low, high).
+
+    The estimate k/n and its Wilson score interval, low ≤ p̂ ≤ high always (at k = n the upper
+    bound is 1 exactly, but centre + half rounds to 1 − ulp, below p̂ = 1: hence the clamp); NaNs
+    for n = 0.
     """
     if n <= 0:
         return math.nan, math.nan, math.nan
@@ -87,7 +90,7 @@ class Tally:
         return int(self.status[0])
 
     def angle_quantile(self, q: float) -> float:
-        """The q-quantile of the continuation's angle (rad), NaN without continuations."""
+        """Return the q-quantile of the continuation's angle (rad), NaN without continuations."""
         total = int(self.angle_hist.sum())
         if total == 0:
             return math.nan
@@ -108,8 +111,10 @@ def _prob(k: int, n: int) -> dict[str, Any]:
 
 def summarize(tally: Tally, nominal_count: int | None, has_target: bool) -> dict[str, Any]:
     """
-    JSON-ready summary: P(count = k) for every k seen, P(nominal region), P(the target
-    continues), P(it continues and is asymptotically stable), angle quantiles (deg).
+    JSON-ready summary.
+
+    P(count = k) for every k seen, P(nominal region), P(the target continues), P(it continues and
+    is asymptotically stable), angle quantiles (deg).
     """
     n = tally.usable
     out: dict[str, Any] = {
