@@ -10,10 +10,12 @@ ROS and no mcap, checked in a fresh interpreter after importing every one of the
 from __future__ import annotations
 
 import ast
+import io
 import json
 from pathlib import Path
 import subprocess
 import sys
+import tokenize
 
 import pytest
 import sat_equilibria_ros
@@ -122,7 +124,9 @@ def test_ros_takes_only_the_loop_from_the_advisor():
                 if base not in ROS_ADVISOR_MODULES:
                     bad.append(f'{path.relative_to(PACKAGE)} imports {mod}')
     assert not bad, '\n'.join(bad)
-    assert len((PACKAGE / 'ros' / 'wiring.py').read_text(encoding='utf-8').splitlines()) < 300
+    # thin: statements, not lines (the formatter's line breaks aside; 190 today)
+    wiring = ast.parse((PACKAGE / 'ros' / 'wiring.py').read_text(encoding='utf-8'))
+    assert sum(isinstance(n, ast.stmt) for n in ast.walk(wiring)) < 220
 
 
 def test_core_and_advisor_load_no_ros_and_no_mcap_in_a_fresh_interpreter():
@@ -172,11 +176,22 @@ def test_the_solve_command_loads_no_ros():
     assert p.stderr.strip() == '[]'
 
 
+def _logical_lines(text: str) -> int:
+    """Count the logical lines of a module (statements: the formatter's line breaks aside)."""
+    return sum(t.type == tokenize.NEWLINE for t in tokenize.generate_tokens(io.StringIO(text).readline))
+
+
 def test_no_module_of_the_core_is_over_400_lines():
+    """
+    Keep the core's modules small: about 400 lines as formatted before ruff format.
+
+    Counted in logical lines, which line breaks do not change: 420 lines then were at most 306
+    logical lines (core/kernels/_solve_nb.py).
+    """
     long = {
         str(p.relative_to(PACKAGE)): n
         for p in (PACKAGE / 'core').rglob('*.py')
-        if (n := len(p.read_text(encoding='utf-8').splitlines())) > 420
+        if (n := _logical_lines(p.read_text(encoding='utf-8'))) > 310
     }
     assert not long
 
