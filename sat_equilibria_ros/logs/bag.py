@@ -143,7 +143,9 @@ class _State:
 
 def _parse_record(buf: bytes) -> McapRecord | None:
     """
-    Parse one complete record (head + body) with mcap's StreamReader; None for unknown opcodes.
+    Parse one complete record (head + body) with mcap's StreamReader.
+
+    Return None for an unknown opcode.
     """
     reader = StreamReader(io.BytesIO(buf), skip_magic=True, emit_chunks=True)
     try:
@@ -188,7 +190,10 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
                 )
                 return
             if opcode == _CHUNK_OPCODE and length > MAX_CHUNK_BYTES:
-                res.reason = f'chunk at offset {start} is {length} bytes, over the limit of {MAX_CHUNK_BYTES}'
+                res.reason = (
+                    f'chunk at offset {start} is {length} bytes, '
+                    f'over the limit of {MAX_CHUNK_BYTES}'
+                )
                 return
             body = f.read(length)
             try:
@@ -219,7 +224,10 @@ def _records(path: str | Path, state: _State) -> Iterator[McapRecord]:
                 except StopIteration:
                     break
                 except Exception as exc:  # a malformed record inside a chunk whose CRC holds
-                    res.reason = f'unreadable record in the chunk at offset {start}: {type(exc).__name__}: {exc}'
+                    res.reason = (
+                        f'unreadable record in the chunk at offset {start}: '
+                        f'{type(exc).__name__}: {exc}'
+                    )
                     return
                 if isinstance(rec, Schema):
                     state.schemas[rec.id] = rec
@@ -259,9 +267,11 @@ def _check_ratio(path: str | Path, offset: int, claimed: int, compressed: int) -
 
 def _check_expansion(path: str | Path, f: BinaryIO, size: int) -> None:
     """
-    Refuse (``LogError``) a file whose chunks claim, together, more than ``MAX_FILE_RATIO``
-    times its size (or ``FILE_FLOOR_BYTES``), or one chunk over ``MAX_CHUNK_RATIO``: a pass
-    over the record heads that reads only the fixed fields of each chunk, before any data.
+    Refuse (``LogError``) a file whose chunks claim to decompress to too much.
+
+    Too much: more than ``MAX_FILE_RATIO`` times the file's size (or ``FILE_FLOOR_BYTES``)
+    for all its chunks together, or over ``MAX_CHUNK_RATIO`` for one chunk.  The check is a
+    pass over the record heads that reads only the fixed fields of each chunk, before any data.
 
     It frames records as ``_records`` does and stops where that read would (truncation, an
     opcode 0, a chunk over ``MAX_CHUNK_BYTES``, fields that do not fit the record: damage,
@@ -298,7 +308,8 @@ def _check_expansion(path: str | Path, f: BinaryIO, size: int) -> None:
             if total > budget:
                 raise LogError(
                     f'{path}: its chunks expand to more than {budget} bytes, over the limit of '
-                    f"{MAX_FILE_RATIO}× the file's {size} bytes (or {FILE_FLOOR_BYTES >> 20} MiB): "
+                    f"{MAX_FILE_RATIO}× the file's {size} bytes "
+                    f'(or {FILE_FLOOR_BYTES >> 20} MiB): '
                     'a decompression bomb? (refused)'
                 )
         offset = f.seek(end)
@@ -306,12 +317,15 @@ def _check_expansion(path: str | Path, f: BinaryIO, size: int) -> None:
 
 def _open_chunk(chunk: Chunk) -> Iterator[McapRecord]:
     """
-    The records of a chunk, decompressed with a hard output limit (what it claims, at most
-    ``MAX_CHUNK_BYTES``), CRC-checked, then parsed one record at a time (mcap's record readers).
+    Return the records of a chunk, decompressed with a hard output limit and CRC-checked.
+
+    The limit is what the chunk claims, at most ``MAX_CHUNK_BYTES``; the records are then
+    parsed one at a time (mcap's record readers).
     """
     if chunk.uncompressed_size > MAX_CHUNK_BYTES:
         raise LogError(
-            f'chunk claims {chunk.uncompressed_size} bytes uncompressed, over the limit {MAX_CHUNK_BYTES}'
+            f'chunk claims {chunk.uncompressed_size} bytes uncompressed, '
+            f'over the limit {MAX_CHUNK_BYTES}'
         )
     data = chunk.data
     if chunk.compression == 'zstd':
@@ -338,8 +352,9 @@ def _open_chunk(chunk: Chunk) -> Iterator[McapRecord]:
 
 def _chunk_records(data: bytes) -> Iterator[McapRecord]:
     """
-    The Schema, Channel and Message records of decompressed chunk data, one at a time (as
-    mcap's ``breakup_chunk``, without building the whole list).
+    Yield the Schema, Channel and Message records of decompressed chunk data, one at a time.
+
+    As mcap's ``breakup_chunk`` does, without building the whole list.
     """
     stream = ReadDataStream(io.BytesIO(data))
     end = len(data)
@@ -392,10 +407,11 @@ _TYPE_NAME = re.compile(r'^([a-z][a-z0-9_]*)/(?:(msg)/)?([A-Z][A-Za-z0-9]*)$')
 
 def message_class(type_name: str) -> type:
     """
-    The rclpy class of ``pkg/msg/Type`` (rosidl_runtime_py's get_message, or the same import).
+    Return the rclpy class of ``pkg/msg/Type``.
 
-    The name comes from a file, so it is checked first: only a ROS message name is imported,
-    and only a generated message class (it has rosidl's type support) is returned.
+    As rosidl_runtime_py's get_message finds it, or by the same import.  The name comes from
+    a file, so it is checked first: only a ROS message name is imported, and only a generated
+    message class (it has rosidl's type support) is returned.
     """
     cls = _CLASSES.get(type_name)
     if cls is None:
@@ -449,7 +465,8 @@ def read_messages(
             try:
                 if channel.message_encoding != 'cdr' or not type_name:
                     raise LogError(
-                        f'encoding {channel.message_encoding!r} with schema {type_name!r} is not ROS CDR'
+                        f'encoding {channel.message_encoding!r} with schema {type_name!r} '
+                        'is not ROS CDR'
                     )
                 msg = deserialize_message(message.data, message_class(type_name))
             except Exception as err:
@@ -514,12 +531,12 @@ def list_topics(path: str | Path) -> list[TopicInfo]:
 
 def recover(in_path: str | Path, out_path: str | Path, compression: str = 'zstd') -> int:
     """
-    Write to ``out_path`` (must not exist) a finished, indexed MCAP file with every readable message.
+    Write a finished, indexed MCAP file with every readable message to ``out_path``.
 
-    Schemas, channels (with their metadata: QoS, type hash), the header's profile, the
-    timestamps and sequence numbers are kept; metadata records other than ``rosbag2`` are
-    copied; a new ``rosbag2`` record and the summary are written.  Returns the number of
-    messages.
+    ``out_path`` must not exist.  Schemas, channels (with their metadata: QoS, type hash), the
+    header's profile, the timestamps and sequence numbers are kept; metadata records other
+    than ``rosbag2`` are copied; a new ``rosbag2`` record and the summary are written.
+    Returns the number of messages.
     """
     in_path, out_path = Path(in_path), Path(out_path)
     if in_path.resolve() == out_path.resolve():
