@@ -40,6 +40,8 @@
   <!-- the Basilisk plant (sim/, ros/basilisk_plant.py): bsk, and the compiled batch kernels
        (core/kernels, optional): numba — no rosdep keys: PyPI only, pinned in requirements.txt -->
 
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-sympy</test_depend>

@@ -66,6 +66,8 @@ ROS_PACKAGES = {
     'ament_index_python',
     'launch',
     'launch_ros',
+    'ament_flake8',
+    'ament_pep257',
 }
 
 
