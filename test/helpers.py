@@ -10,7 +10,11 @@ from .oracles.multistart import _jac6
 
 
 def abc_of_attitude(dcm: np.ndarray) -> tuple[float, float, float]:
-    """(a, b, c) for which ``dcm`` (rows X, Y, Z in principal axes) satisfies (2.1) of seed 000."""
+    """
+    Return the (a, b, c) for which ``dcm`` satisfies (2.1) of seed 000.
+
+    ``dcm`` has the rows X, Y, Z in principal axes.
+    """
     y, z = dcm[1], dcm[2]
     return (
         float(y[1] * y[2] - 3 * z[1] * z[2]),

@@ -313,7 +313,7 @@ def test_map_commands(tmp_path):
     assert p.returncode == 2 and 'equal' in p.stderr
 
 
-# --------------------------------------------------------------------------- issue 9: hostile input
+# -------------------------------------------------------------------------- issue 9: hostile input
 
 
 def _one_line_error(p: subprocess.CompletedProcess) -> bool:

@@ -34,7 +34,8 @@ from .process import run_cli
 
 #: the cases' seed (``SAT_EQUILIBRIA_FUZZ_SEED`` explores others; the suite runs this one)
 SEED = int(os.environ.get('SAT_EQUILIBRIA_FUZZ_SEED', '1717'))
-#: commands documented to say one line per problem (a log's warnings; ``solve --abc-csv``: one per bad row)
+#: commands documented to say one line per problem (a log's warnings; ``solve --abc-csv``:
+#: one per bad row)
 PER_PROBLEM = ('replay', 'report', 'recover')
 TIMEOUT_S = 90.0
 CASES = {
@@ -79,7 +80,8 @@ BOUNDARY = [
 ]
 #: things that are not numbers
 TEXT = ['abc', '', ' ', '0x10', '1e', '−1', '1,5', '--', '1\u200b']
-#: counts: small valid ones, and ones beyond every limit (never a valid count worth minutes of work)
+#: counts: small valid ones, and ones beyond every limit (never a valid count worth minutes of
+#: work)
 COUNTS = ['0', '-1', '1', '2', '3', '1.5', '1e15', str(2**70), 'x', '', '9' * 5000]
 
 
@@ -122,8 +124,9 @@ def mutate(
     keep: tuple[str, ...] = (),
 ) -> Case:
     """
-    Replace 1–3 options with hostile values, sometimes drop one (not those in ``keep``: their
-    defaults are minutes of work), sometimes add one.
+    Replace 1–3 options with hostile values, sometimes drop one, sometimes add one.
+
+    An option in ``keep`` is never dropped: its default is minutes of work.
     """
     for name in rng.sample(sorted(options), k=min(len(options), rng.randint(1, 3))):
         case.options[name] = options[name](rng)

@@ -144,7 +144,9 @@ ALL_IN_ONE_REGION = [*UNC, '--torque-sigma', '1e-8', '1e-8', '1e-8', '--samples'
 
 def test_every_sample_in_one_region_gives_a_summary_and_a_picture(tmp_path):
     """
-    P = 1: the Wilson upper bound rounded below p and matplotlib refused the negative error bar.
+    P = 1: the Wilson upper bound rounded below p.
+
+    Matplotlib then refused the negative error bar.
     """
     out = tmp_path / 'u'
     p = run_cli(*ALL_IN_ONE_REGION, '--out', str(out), timeout=180)
@@ -229,7 +231,7 @@ def test_atlas_overwrite_replaces_only_an_atlas(tmp_path):
     assert zarr.open_array(str(atlas), mode='r').shape == (6, 6, 6)
 
 
-# ----------------------------------------------------------------------------- pictures and gyrostats
+# -------------------------------------------------------------------------- pictures and gyrostats
 
 
 def test_gyrostat_map_checks_its_output_suffix_before_the_map(tmp_path):

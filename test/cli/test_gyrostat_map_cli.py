@@ -1,6 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""``sat-equilibria gyrostat-map`` (issue 13): PNG + JSON, counts equal to the scalar solver, bad input."""
+"""
+``sat-equilibria gyrostat-map`` (issue 13).
+
+PNG + JSON, counts equal to the scalar solver, bad input.
+"""
 
 from __future__ import annotations
 
@@ -49,7 +53,8 @@ def test_gyrostat_map_writes_a_png_and_a_summary(tmp_path):
     assert png.read_bytes()[:4] == b'\x89PNG' and rec['png'] == str(png)
     assert rec['points'] == 81 and rec['not_complete'] == 0 and rec['axes'] == ['x', 'z']
     assert abs(sum(rec['fractions'].values()) - 1.0) < 1e-12
-    # the centre of the square is zero rotor momentum: 24 equilibria, and the corner agrees with the solver
+    # the centre of the square is zero rotor momentum: 24 equilibria, and the corner agrees with
+    # the solver
     sc, env = Spacecraft.from_principal(10, 12, 3), TidalEnvironment.circular(1.1e-3)
     assert 24 in rec['counts_seen']
     assert solve_gyrostat(sc, [0.05, 0.0, 0.05], env).count in rec['counts_seen']

@@ -71,7 +71,8 @@ class _Problem:
             [w[1] * L[2] - w[2] * L[1], w[2] * L[0] - w[0] * L[2], w[0] * L[1] - w[1] * L[0]]
         )
         wdot = self.Ji * (-cr + 3 * self.w0**2 * g + self.T - self.D * wr)
-        # the state is δω = ω − ω0 y(φ): its rate is ω̇ − ω0 ẏ, ẏ = y × ω_rel (rows of Ṙ = R[ω_rel]×)
+        # the state is δω = ω − ω0 y(φ): its rate is ω̇ − ω0 ẏ, ẏ = y × ω_rel
+        # (rows of Ṙ = R[ω_rel]×)
         ydot = mp.matrix(
             [y[1] * wr[2] - y[2] * wr[1], y[2] * wr[0] - y[0] * wr[2], y[0] * wr[1] - y[1] * wr[0]]
         )

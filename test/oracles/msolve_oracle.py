@@ -183,7 +183,7 @@ def _tokenize(text):
             i += 1
         elif ch == "'" or ch == '"':
             j = text.index(ch, i + 1)
-            yield ('str', text[i + 1 : j])
+            yield ('str', text[i + 1:j])
             i = j + 1
         elif ch == '-' or ch.isdigit():
             j = i + 1
@@ -353,7 +353,7 @@ def msolve_real_solutions(
 
 def msolve_complex_count(a, b, c, timeout=DEFAULT_TIMEOUT, threads=1, multiplicity=True) -> int:
     """
-    Number of complex solutions, from msolve's parametrization (-P 1).
+    Return the number of complex solutions, from msolve's parametrization (-P 1).
 
     ``multiplicity=True``: the degree of the ideal (dimension of the quotient
     ring, i.e. solutions counted with multiplicity; 24 generically).
