@@ -51,7 +51,9 @@ def vector_to_msg(v) -> Vector3:
 
 def inertia_from_msg(msg: Inertia) -> np.ndarray:
     """
-    Return the 3×3 tensor [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]] (m and com ignored).
+    Return the 3×3 inertia tensor of an ``Inertia`` message.
+
+    The tensor is [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]; m and com are ignored.
     """
     J = np.array(
         [[msg.ixx, msg.ixy, msg.ixz], [msg.ixy, msg.iyy, msg.iyz], [msg.ixz, msg.iyz, msg.izz]],
@@ -70,7 +72,11 @@ def inertia_to_msg(J, mass: float = 0.0) -> Inertia:
 
 
 def quaternion_from_msg(msg: Quaternion) -> np.ndarray:
-    """Unit quaternion (x, y, z, w); rejects non-finite or far-from-unit norms (not a typo fix)."""
+    """
+    Return the unit quaternion (x, y, z, w) of a message.
+
+    Rejects non-finite components or far-from-unit norms (it is not a typo fix).
+    """
     q = np.array([msg.x, msg.y, msg.z, msg.w], dtype=float)
     if not np.all(np.isfinite(q)):
         raise InvalidMessage(f'quaternion has non-finite components {q.tolist()}')
@@ -113,15 +119,17 @@ def target_msg(quaternion_xyzw, stamp_ns: int, frame_id: str) -> QuaternionStamp
 
 
 def is_no_target(msg: QuaternionStamped) -> bool:
-    """True when a ``target_attitude`` message withdraws the target (all four components 0)."""
+    """Check whether a ``target_attitude`` message withdraws the target (all four components 0)."""
     q = msg.quaternion
     return q.x == 0.0 and q.y == 0.0 and q.z == 0.0 and q.w == 0.0
 
 
 def target_from_msg(msg: QuaternionStamped) -> np.ndarray | None:
     """
-    The unit target quaternion (x, y, z, w) of a ``target_attitude`` message, or None when it
-    says "no target"; ``InvalidMessage`` for anything else that is not a unit quaternion.
+    Return the unit target quaternion (x, y, z, w) of a ``target_attitude`` message.
+
+    None when it says "no target"; ``InvalidMessage`` for anything else that is not a unit
+    quaternion.
 
     This is the check a controller downstream makes before steering.
     """
@@ -132,9 +140,11 @@ def advice_to_msgs(
     advice, stamp_ns: int, frame_id: str, node_name: str, hardware_id: str | None = None
 ):
     """
-    (PoseArray of every equilibrium, QuaternionStamped target — the explicit no-target when
-    the advice has none —, DiagnosticStatus) for an ``engine.Advice``; stamp = newest input
-    stamp, frame = the orbital frame id.
+    Build the messages for an ``engine.Advice``.
+
+    Returns (PoseArray of every equilibrium, QuaternionStamped target — the explicit no-target
+    when the advice has none —, DiagnosticStatus); stamp = newest input stamp, frame = the
+    orbital frame id.
     """
     from geometry_msgs.msg import Pose, PoseArray
 
@@ -163,7 +173,9 @@ def classification_msg(
     hardware_id: str | None = None,
 ):
     """
-    DiagnosticStatus named ``<node>: classification`` (hardware_id: the node's name unless given).
+    Build the DiagnosticStatus named ``<node>: classification``.
+
+    hardware_id: the node's name unless given.
 
     Level 0 OK, 1 WARN, 2 ERROR, 3 STALE.
     """

@@ -11,8 +11,9 @@ radial; metres are nominal display units): every equilibrium is drawn as the thr
 axes it takes (arrows x red, y green, z blue, i.e. the columns of its DCM, since
 v_orbital = R · v_body) at a slot on a ring in the orbital X–Z plane around the origin, with
 a sphere coloured by its verdict (green asymptotically stable, amber marginal, red
-unstable, grey undecided) and a text ``#i``; the target is drawn again, larger, at the origin with a white
-``TARGET #i``.  Each array starts with a DELETEALL, so a smaller set leaves nothing stale.
+unstable, grey undecided) and a text ``#i``; the target is drawn again, larger, at the origin
+with a white ``TARGET #i``.  Each array starts with a DELETEALL, so a smaller set leaves
+nothing stale.
 """
 
 from __future__ import annotations
@@ -37,8 +38,10 @@ if TYPE_CHECKING:
 
 class Advice(Protocol):
     """
-    What the markers and values read of an advice (``advisor.engine.Advice``, which this
-    package does not import: it takes the loop's event types only).
+    What the markers and values read of an advice.
+
+    The advice is an ``advisor.engine.Advice``, which this package does not import: it takes
+    the loop's event types only.
     """
 
     @property

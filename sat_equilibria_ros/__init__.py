@@ -22,6 +22,40 @@ __version__ = '0.1.0'
 
 from typing import TYPE_CHECKING
 
+if TYPE_CHECKING:  # the same names for type checkers and IDEs
+    from .advisor import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, TargetTracker
+    from .core.attitude import (
+        dcm_from_quaternion_xyzw,
+        pitch_yaw_roll,
+        quaternions_xyzw,
+        rotation_angle,
+    )
+    from .core.environment import CircularOrbit, TidalEnvironment
+    from .core.gyrostat import assess_gyrostat, libration_inverse, solve_gyrostat
+    from .core.margins import equilibrium_margin, Margin
+    from .core.model import Spacecraft
+    from .core.regions import boundary_distance, classify_batch, fold_distance
+    from .core.solve import DimensionalSolution, EquilibriumSet, solve, solve_dimensional, Status
+    from .core.stability import (
+        assess,
+        assess_batch,
+        DampingModel,
+        StabilityBatch,
+        StabilityResult,
+        Verdict,
+    )
+    from .errors import (
+        InputError,
+        InvalidDamping,
+        InvalidInertia,
+        LogError,
+        RecorderError,
+        SatEquilibriaError,
+        SolverError,
+        UsageError,
+    )
+
+
 # The public API is loaded on first use (module __getattr__, PEP 562): ``import
 # sat_equilibria_ros.core`` or ``sat-equilibria solve`` pays only for what it uses.
 _LAZY = {
@@ -71,39 +105,6 @@ _LAZY = {
     ),
 }
 _WHERE = {name: module for module, names in _LAZY.items() for name in names}
-
-if TYPE_CHECKING:  # the same names for type checkers and IDEs
-    from .advisor import Advice, AdvisorEngine, AdvisorState, EngineConfig, Level, TargetTracker
-    from .core.attitude import (
-        dcm_from_quaternion_xyzw,
-        pitch_yaw_roll,
-        quaternions_xyzw,
-        rotation_angle,
-    )
-    from .core.environment import CircularOrbit, TidalEnvironment
-    from .core.gyrostat import assess_gyrostat, libration_inverse, solve_gyrostat
-    from .core.margins import equilibrium_margin, Margin
-    from .core.model import Spacecraft
-    from .core.regions import boundary_distance, classify_batch, fold_distance
-    from .core.solve import DimensionalSolution, EquilibriumSet, solve, solve_dimensional, Status
-    from .core.stability import (
-        assess,
-        assess_batch,
-        DampingModel,
-        StabilityBatch,
-        StabilityResult,
-        Verdict,
-    )
-    from .errors import (
-        InputError,
-        InvalidDamping,
-        InvalidInertia,
-        LogError,
-        RecorderError,
-        SatEquilibriaError,
-        SolverError,
-        UsageError,
-    )
 
 
 def __getattr__(name: str):

@@ -29,7 +29,9 @@ class InputError(SatEquilibriaError, ValueError):
 
 class InvalidInertia(InputError):
     """
-    The inertia tensor is not physical (not symmetric, not positive definite, out of range, ...).
+    The inertia tensor is not physical.
+
+    It is not symmetric, not positive definite, out of range, ...
     """
 
 
