@@ -10,7 +10,8 @@ equilibrium of seed 000), ``stability`` (linearization, verdicts), ``dynamics`` 
 nonlinear equations, simulation), ``regions``, ``margins``, ``maps``, ``gyrostat/`` (seed 001).
 """
 
-#: the physics core's public modules (imported on use: ``import sat_equilibria_ros.core`` stays light)
+#: the physics core's public modules (imported on use: ``import sat_equilibria_ros.core``
+#: stays light)
 __all__ = [
     'attitude',
     'dynamics',

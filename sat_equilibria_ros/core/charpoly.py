@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The characteristic polynomial of the linearization's stacks, and the search for the
-matrices that mirror pairs share (``stability.py``'s helpers).
+The characteristic polynomial of the linearization's stacks (``stability.py``'s helpers).
+
+Also the search for the matrices that mirror pairs share.
 """
 
 from __future__ import annotations
@@ -36,7 +37,9 @@ def _charpoly_fast(A: np.ndarray) -> np.ndarray:
 
 def _charpoly(M: np.ndarray) -> np.ndarray:
     """
-    Monic characteristic polynomial (n, 7) of a stack (n, 6, 6), Faddeev–LeVerrier (reference).
+    Return the monic characteristic polynomial (n, 7) of a stack (n, 6, 6).
+
+    Faddeev–LeVerrier: the reference (``_charpoly_fast`` is checked against it).
     """
     n, m = M.shape[0], M.shape[1]
     coeffs = np.empty((n, m + 1))

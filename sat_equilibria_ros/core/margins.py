@@ -121,7 +121,7 @@ def _stability_margin(
             return 0.0  # it vanished within one step: no stability margin to speak of
         re = (
             assess_batch(
-                moved.equilibria.dcm[j : j + 1],
+                moved.equilibria.dcm[j:j + 1],
                 damping,
                 inertia=solution.spacecraft.inertia,
                 mean_motion=solution.mean_motion,

@@ -58,7 +58,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .attitude import skew
-from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: F401 (_charpoly: the reference)
+# (_charpoly: the reference, imported from here by the tests)
+from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: F401
 from .environment import TidalEnvironment
 from .stability_error import entry_error, equilibrium_offset
 from .verdicts import decide, ENTRY_ROUNDING, EPS, mirror_partners
@@ -312,8 +313,9 @@ class StabilityBatch:
     @cached_property
     def charpoly(self) -> np.ndarray:
         """
-        (n, 7) a0..a6 of the undamped characteristic polynomial, computed on first use
-        (the node never needs it; reports do).
+        Coefficients a0..a6 (n, 7) of the undamped characteristic polynomial.
+
+        Computed on first use (the node never needs it; reports do).
         """
         A = _assemble(*self.undamped) if isinstance(self.undamped, tuple) else self.undamped
         cp = _charpoly_fast(A) if len(A) else np.empty((0, 7))

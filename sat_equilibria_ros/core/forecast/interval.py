@@ -96,7 +96,7 @@ def stability_normal(
             many = assess_many(
                 path.spacecraft.inertia[None],
                 np.array([path.mean_motion]),
-                eq[j : j + 1],
+                eq[j:j + 1],
                 path.damping.matrix[None],
             )
             re.append(float(many.max_real_part_normalized[0]))

@@ -214,7 +214,7 @@ def scalar_state(
     if j is None:
         return VANISHED, eq, None, False
     verdict = assess_batch(
-        eq[j : j + 1],
+        eq[j:j + 1],
         path.damping,
         inertia=path.spacecraft.inertia,
         mean_motion=path.mean_motion,

@@ -107,7 +107,7 @@ class EquilibriumBatch:
     def point(self, i: int) -> EquilibriumSet:
         """Point i as the scalar solver's :class:`EquilibriumSet`."""
         k = int(self.n_roots[i])
-        dcm = self.dcm()[i : i + 1].reshape(24, 3, 3)[: 4 * k] if k else np.empty((0, 3, 3))
+        dcm = self.dcm()[i:i + 1].reshape(24, 3, 3)[: 4 * k] if k else np.empty((0, 3, 3))
         return EquilibriumSet(
             float(self.a[i]),
             float(self.b[i]),
