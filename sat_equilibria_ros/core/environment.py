@@ -134,8 +134,9 @@ class CircularOrbit:
 @dataclass(frozen=True)
 class TidalEnvironment:
     """
-    A rotating frame (rate ω0 about Y, rad/s) and the tidal tensor H (frame components,
-    units of ω0²) of the gravity gradient acting on a body at rest in it.
+    A rotating frame and the tidal tensor H of the gravity gradient on a body at rest in it.
+
+    The frame rotates at ω0 (rad/s) about Y; H is in frame components, units of ω0².
 
     V(R) = ω0² [(3/2) tr(H R J Rᵀ) − ½ yᵀJy] − ω0 k·y (module docstring).  ``reduced``
     gives (q, h_eff, Q): Q rows = X', Y, U (the tidal frame, frame components), with
@@ -202,7 +203,9 @@ class TidalEnvironment:
         mean_motion: float = MEAN_MOTION_EARTH_MOON,
     ) -> TidalEnvironment:
         """
-        Centre of mass at Lk of primaries with μ = ``mass_ratio``, frame rate ``mean_motion``.
+        Return the environment with the centre of mass at Lk (``point``).
+
+        The primaries have μ = ``mass_ratio``; the frame rate is ``mean_motion``.
         """
         pos = point_position(mass_ratio, point)
         H = FRAME_FROM_SEED @ tidal_tensor_seed(mass_ratio, pos) @ SEED_FROM_FRAME
@@ -307,8 +310,10 @@ def environment(
     mass_ratio: float = MU_EARTH_MOON,
 ) -> TidalEnvironment:
     """
-    Factory for the node/CLI parameters ``orbit.type`` (circular | libration),
-    ``libration.point``, ``libration.mass_ratio``, ``libration.mean_motion``.
+    Build the environment the node/CLI parameters describe.
+
+    The parameters: ``orbit.type`` (circular | libration), ``libration.point``,
+    ``libration.mass_ratio``, ``libration.mean_motion``.
     """
     if orbit_type == 'circular':
         return TidalEnvironment.circular(mean_motion)

@@ -58,8 +58,9 @@ STABLE, NOT_STABLE, VANISHED = 0, 1, 2
 @dataclass(frozen=True, eq=False)
 class TorquePath:
     """
-    τ(t) = ``torque0`` + ``rate`` · t (N·m, N·m/s, body axes; t in s from now) for
-    ``spacecraft`` (inertia held) at ``mean_motion`` ω0 (rad/s) with ``damping``.
+    The torque ramp τ(t) = ``torque0`` + ``rate`` · t (N·m, N·m/s, body axes; t in s from now).
+
+    It acts on ``spacecraft`` (inertia held) at ``mean_motion`` ω0 (rad/s) with ``damping``.
     """
 
     spacecraft: Spacecraft
@@ -124,7 +125,7 @@ class Bracket:
 
     @property
     def time_s(self) -> float:
-        """The estimate: the midpoint once converged, else the early end (conservative)."""
+        """Time estimate: the midpoint once converged, else the early end (conservative)."""
         return 0.5 * (self.lo + self.hi) if self.converged else self.lo
 
 
@@ -176,8 +177,9 @@ def count_after(path: TorquePath, t: float) -> int:
 
 def follow(previous: FloatArray, index: int, current: FloatArray) -> int | None:
     """
-    Index in ``current`` of the continuation of ``previous[index]`` (nearest in rotation
-    angle, mutual), or None (vanished).
+    Return the index in ``current`` of the continuation of ``previous[index]``, or None.
+
+    The continuation is the nearest in rotation angle, mutually; None: it vanished.
     """
     if current.shape[0] == 0:
         return None
@@ -246,8 +248,10 @@ def target_crossing(
     path: TorquePath, grid: FloatArray, eq0: FloatArray, index0: int, deadline: float
 ) -> tuple[TargetCrossing | None, bool]:
     """
-    (the first time along the grid, bisected, at which the target's continuation is not
-    asymptotically stable or is gone — module docstring — or None if it stays within the
+    Find the first time along the grid at which the target is no longer asymptotically stable.
+
+    Return (the first time along the grid, bisected, at which the target's continuation is
+    not asymptotically stable or is gone — module docstring — or None if it stays within the
     grid; False when the time budget ran out first).  ``eq0`` the equilibria now (body
     frame), ``index0`` the target among them.
     """
@@ -273,7 +277,8 @@ def target_crossing(
     first = int(bad[0]) if bad.size else vanished_at
     if first is None:
         return None, True
-    # confirm on the scalar path (assess_batch) from the grid point before; advance while it is stable
+    # confirm on the scalar path (assess_batch) from the grid point before; advance while it is
+    # stable
     k = first
     if k == 0:
         state, eq, j, degenerate = scalar_state(path, 0.0, eq0, index0)
@@ -311,6 +316,8 @@ FOLD_MERGE_RTOL = 1e-6
 
 def loss_cause(path: TorquePath, crossing: TargetCrossing) -> str:
     """
+    Name the cause of the target's loss: 'fold' or 'stability'.
+
     'fold' when the continuation is gone just after the loss (or is degenerate there, or is
     gone within ``FOLD_MERGE_RTOL`` of it), else 'stability'.
     """

@@ -80,7 +80,11 @@ class Forecast:
         }
 
     def label(self) -> str:
-        """A short text for the target's marker ('' when nothing is forecast within the horizon)."""
+        """
+        Return a short text for the target's marker.
+
+        It is '' when nothing is forecast within the horizon.
+        """
         if self.time_to_target_loss_s is not None:
             return f'lost in {duration_text(self.time_to_target_loss_s)} ({self.cause})'
         if self.time_to_region_change_s is not None:
@@ -124,7 +128,11 @@ __all__ = ['FOLD', 'STABILITY', 'Forecast']
 
 
 def duration_text(seconds: float | None) -> str:
-    """A lead time for people: s below 2 min, min below 2 h, else h ('beyond the horizon': None)."""
+    """
+    Format a lead time for people: s below 2 min, min below 2 h, else h.
+
+    None gives 'beyond the horizon'.
+    """
     if seconds is None:
         return 'beyond the horizon'
     if seconds < 120:

@@ -78,8 +78,10 @@ def _choose_target(
     solution: EquilibriumSolution,
 ) -> int | None:
     """
+    Choose the target equilibrium as ``advisor.tracking`` does at start; None: none.
+
     The target in force (the equilibrium nearest it), else the asymptotically stable one
-    nearest the attitude (identity), as ``advisor.tracking`` chooses at start; None: none.
+    nearest the attitude (identity).
     """
     if eq0.shape[0] == 0:
         return None
@@ -211,11 +213,12 @@ def trend_from_samples(
     t_s: object, torques_nm: object, window_s: float | None = None
 ) -> tuple[TrendEstimate, TorqueTrend]:
     """
-    The trend of body-frame torque samples (N·m) at times ``t_s`` (s, non-decreasing),
-    streamed through ``TorqueTrend`` (a step restarts it, outliers are dropped) over the last
-    ``window_s`` seconds (default: all).  ``InputError`` for anything unusable: more than
-    ``MAX_SAMPLES_IN`` rows, non-finite values, times going back, fewer than 3 samples in the
-    window, a zero time span.
+    Estimate the trend of body-frame torque samples (N·m) at times ``t_s`` (s, non-decreasing).
+
+    The samples are streamed through ``TorqueTrend`` (a step restarts it, outliers are dropped)
+    over the last ``window_s`` seconds (default: all).  ``InputError`` for anything unusable:
+    more than ``MAX_SAMPLES_IN`` rows, non-finite values, times going back, fewer than 3
+    samples in the window, a zero time span.
     """
     t = np.asarray(t_s, dtype=float).reshape(-1)
     X = np.asarray(torques_nm, dtype=float)
@@ -230,7 +233,8 @@ def trend_from_samples(
     if np.any(np.diff(t) < 0.0):
         i = int(np.flatnonzero(np.diff(t) < 0.0)[0])
         raise InputError(
-            f'the times must be non-decreasing: sample {i + 1} at {t[i + 1]!r} s follows {t[i]!r} s'
+            f'the times must be non-decreasing: sample {i + 1} at {t[i + 1]!r} s '
+            f'follows {t[i]!r} s'
         )
     if window_s is not None and not (math.isfinite(window_s) and window_s > 0.0):
         raise InputError(f'the window must be a positive number of seconds, got {window_s!r}')
@@ -246,8 +250,9 @@ def trend_from_samples(
     est = trend.estimate()
     if est is None:
         raise InputError(
-            f'{trend.n_samples} usable sample(s) in the window of {window:g} s (after a step restart '
-            f'or over one instant): a trend needs at least {MIN_SAMPLES} at two times or more'
+            f'{trend.n_samples} usable sample(s) in the window of {window:g} s '
+            f'(after a step restart or over one instant): a trend needs at least '
+            f'{MIN_SAMPLES} at two times or more'
         )
     return est, trend
 
