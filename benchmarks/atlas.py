@@ -1,11 +1,12 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Region atlas throughput (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the
-same graph) beside the raw kernel measured in the same run: classify_batch on the same voxel
-centres in the same blocks, one after the other in one thread, no Dask, nothing stored.
-In-process (Dask threads) and on a distributed.LocalCluster of 1 and 2 single-threaded worker
-processes (set-up not counted).
+Region atlas throughput beside the raw kernel measured in the same run.
+
+The atlas (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the same graph)
+beside the raw kernel: classify_batch on the same voxel centres in the same blocks, one after
+the other in one thread, no Dask, nothing stored.  In-process (Dask threads) and on a
+distributed.LocalCluster of 1 and 2 single-threaded worker processes (set-up not counted).
 
     .venv/bin/python benchmarks/atlas.py [--resolution R] [--chunk N]
 """
@@ -23,16 +24,17 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from sat_equilibria_ros.core import kernels
-from sat_equilibria_ros.core.regions import classify_batch
-from sat_equilibria_ros.scale.atlas import AtlasCube, build_atlas
-from sat_equilibria_ros.scale.cluster import Where
+from sat_equilibria_ros.core import kernels  # noqa: E402
+from sat_equilibria_ros.core.regions import classify_batch  # noqa: E402
+from sat_equilibria_ros.scale.atlas import AtlasCube, build_atlas  # noqa: E402
+from sat_equilibria_ros.scale.cluster import Where  # noqa: E402
 
 
 def _raw(cube: AtlasCube, chunk: int) -> tuple[float, np.ndarray]:
     """
-    classify_batch over the cube's voxel centres in the atlas's blocks (edge ``chunk``), one
-    after the other in this thread: points/s and the bincount.
+    Run classify_batch over the cube's voxel centres in the atlas's blocks (edge ``chunk``).
+
+    One block after the other in this thread; return the points/s and the bincount.
     """
     x = cube.centres()
     starts = range(0, cube.resolution, chunk)
@@ -42,9 +44,9 @@ def _raw(cube: AtlasCube, chunk: int) -> tuple[float, np.ndarray]:
         for j in starts:
             for k in starts:
                 counts = classify_batch(
-                    x[i : i + chunk, None, None],
-                    x[None, j : j + chunk, None],
-                    x[None, None, k : k + chunk],
+                    x[i:i + chunk, None, None],
+                    x[None, j:j + chunk, None],
+                    x[None, None, k:k + chunk],
                 )
                 bins += np.bincount(counts.ravel(), minlength=25)
     return cube.points / (time.perf_counter() - t), bins
@@ -79,24 +81,27 @@ def main() -> int:
             same = all(s.voxels.get(n, 0) == bins[n] for n in range(25))
             rows.append((label, s.points_per_s, wall - s.elapsed_s, same))
     print(
-        f'Region atlas, (a, b, c) cube R = {args.resolution} ({cube.points:,} voxels), chunk {args.chunk}, '
-        f'{os.cpu_count()} cores'
+        f'Region atlas, (a, b, c) cube R = {args.resolution} ({cube.points:,} voxels), '
+        f'chunk {args.chunk}, {os.cpu_count()} cores'
     )
     print(f'  raw classify_batch, same blocks, 1 core {raw:12,.0f} points/s   ratio 1.00')
     print(
-        f'  previous: the numpy kernel, 1 core      {raw_np:12,.0f} points/s   ratio {raw_np / raw:.2f}   '
+        f'  previous: the numpy kernel, 1 core      {raw_np:12,.0f} points/s   '
+        f'ratio {raw_np / raw:.2f}   '
         f'(fractions {"equal" if np.array_equal(bins, bins_np) else "DIFFER"})'
     )
     for label, pps, startup, same in rows:
         print(
             f'  atlas, {label:<32} {pps:12,.0f} points/s   ratio {pps / raw:.2f}   '
-            f'(set-up + tear-down {startup:.1f} s not counted; fractions {"equal" if same else "DIFFER"})'
+            f'(set-up + tear-down {startup:.1f} s not counted; '
+            f'fractions {"equal" if same else "DIFFER"})'
         )
     best = max(pps for _, pps, _, _ in rows)
     proj = 1e9 / best
     print(
-        f'  a 10^9-point atlas at the best rate here: {proj:.0f} s projected (the numpy kernel on the same '
-        f'workers: {proj * raw / raw_np:.0f} s); target <= 180 s -> {"met" if proj <= 180 else "NOT met"}'
+        f'  a 10^9-point atlas at the best rate here: {proj:.0f} s projected '
+        f'(the numpy kernel on the same workers: {proj * raw / raw_np:.0f} s); '
+        f'target <= 180 s -> {"met" if proj <= 180 else "NOT met"}'
     )
     return 0
 

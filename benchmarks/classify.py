@@ -15,22 +15,21 @@ wall-time figure.
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
-
 import argparse
+import os
 from pathlib import Path
 import sys
 import time
 
-import numpy as np
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from sat_equilibria_ros.core import kernels
-from sat_equilibria_ros.core.regions import classify_batch
-from sat_equilibria_ros.core.solve import solve
+from sat_equilibria_ros.core import kernels  # noqa: E402
+from sat_equilibria_ros.core.regions import classify_batch  # noqa: E402
+from sat_equilibria_ros.core.solve import solve  # noqa: E402
 
 
 def timed(fn, repeats: int = 3) -> tuple[float, float, object]:
@@ -68,7 +67,7 @@ def main() -> int:
 
     def transcendentals():
         for i in range(0, n, 16384):
-            x, y = a[i : i + 16384], b[i : i + 16384]
+            x, y = a[i:i + 16384], b[i:i + 16384]
             for _ in range(3):
                 np.arctan2(x, y)
                 np.sin(x)
@@ -84,14 +83,15 @@ def main() -> int:
     w_eig, c_eig, _ = timed(lambda: np.linalg.eigvals(comp), 1)
     new_core = n / c_new
     print(
-        f'Batch classification, {n:,} random points in [-2.2, 2.2]^3 (one thread; points per CPU-second '
-        '= per core, and per wall second)'
+        f'Batch classification, {n:,} random points in [-2.2, 2.2]^3 '
+        '(one thread; points per CPU-second = per core, and per wall second)'
     )
     print(f'  {"":40} {"per core":>12} {"wall":>12}   ratio (per core)')
 
     def row(label: str, per_cpu: float, per_wall: float, extra: str = '') -> None:
         print(
-            f'  {label:<40} {per_cpu:12,.0f} {per_wall:12,.0f}   {per_cpu / new_core:7.3f}  {extra}'
+            f'  {label:<40} {per_cpu:12,.0f} {per_wall:12,.0f}   '
+            f'{per_cpu / new_core:7.3f}  {extra}'
         )
 
     row(

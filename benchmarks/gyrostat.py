@@ -19,31 +19,30 @@ speed drifts).  One core (BLAS threads pinned to 1).
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
-os.environ.setdefault('OMP_NUM_THREADS', '1')
-
 import argparse
 from fractions import Fraction
+import os
 from pathlib import Path
 import statistics
 import sys
 import time
 
-import numpy as np
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from sat_equilibria_ros.core.environment import TidalEnvironment
-from sat_equilibria_ros.core.gyrostat import reduced as R
-from sat_equilibria_ros.core.gyrostat import solve_gyrostat
-from sat_equilibria_ros.core.gyrostat.maps import gyrostat_map
-from sat_equilibria_ros.core.gyrostat.sweep import solve_gyrostat_many
-from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
-from sat_equilibria_ros.core.model import Spacecraft
-from timing import best_of
+from sat_equilibria_ros.core.environment import TidalEnvironment  # noqa: E402
+from sat_equilibria_ros.core.gyrostat import reduced as R  # noqa: E402
+from sat_equilibria_ros.core.gyrostat import solve_gyrostat  # noqa: E402
+from sat_equilibria_ros.core.gyrostat.maps import gyrostat_map  # noqa: E402
+from sat_equilibria_ros.core.gyrostat.sweep import solve_gyrostat_many  # noqa: E402
+from sat_equilibria_ros.core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON  # noqa: E402
+from sat_equilibria_ros.core.model import Spacecraft  # noqa: E402
+from timing import best_of  # noqa: E402
 
 SC = Spacecraft.from_principal(10.0, 12.0, 3.0)
 
@@ -131,15 +130,17 @@ def main() -> int:
     solve_gyrostat(SC, [0.0, 0.01, 0.0], envs[0][1])  # warm-up
     gauge = core_solve_us(np.random.default_rng(0))
     print(
-        f'VM speed gauge: the core solve (seed 000) at 300 random points of (-1, 1)^3, {gauge:.1f} us median in this '
-        "run (the ms targets are absolute; this VM's speed drifts 1.5-3x between phases)"
+        'VM speed gauge: the core solve (seed 000) at 300 random points of (-1, 1)^3, '
+        f'{gauge:.1f} us median in this run '
+        "(the ms targets are absolute; this VM's speed drifts 1.5-3x between phases)"
     )
     print(
         'Gyrostat direct problem per point (10/12/3 kg·m², zero torque), median of '
         f'{args.points} random κ directions, ms'
     )
     print(
-        '  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   same answers  target'
+        '  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   '
+        'same answers  target'
     )
     moderate, large = [], []
     for name, env in envs:
@@ -150,8 +151,10 @@ def main() -> int:
             (moderate if K <= 10 else large).append(r['new'])
             met = 'met' if r['new'] <= target else 'NOT met'
             print(
-                f'  {name:<15} {K:7.0e} {r["new"]:9.2f} {r["p90"]:6.2f} {r["old"]:9.2f} {r["old"] / r["new"]:6.1f}'
-                f'  {r["msolve"]:8.1f} {r["msolve"] / r["new"]:6.0f}   {r["same"]:>3}/{r["n"]:<3}'
+                f'  {name:<15} {K:7.0e} {r["new"]:9.2f} {r["p90"]:6.2f} {r["old"]:9.2f} '
+                f'{r["old"] / r["new"]:6.1f}'
+                f'  {r["msolve"]:8.1f} {r["msolve"] / r["new"]:6.0f}   '
+                f'{r["same"]:>3}/{r["n"]:<3}'
                 f'        <= {target:g} ms {met}   ({r["method"]})'
             )
     print(
@@ -173,10 +176,12 @@ def main() -> int:
     assert np.array_equal(warm.count, cold.count)
     print('Sweep of 200 rotor momenta along a line through every fold (|κ| up to 8), per point')
     print(
-        f'  continued from the neighbour   {t_warm:6.2f} ms   steps/point {warm.steps.mean():5.1f}   ratio 1.00'
+        f'  continued from the neighbour   {t_warm:6.2f} ms   '
+        f'steps/point {warm.steps.mean():5.1f}   ratio 1.00'
     )
     print(
-        f'  each point cold                {t_cold:6.2f} ms   steps/point {cold.steps.mean():5.1f}   '
+        f'  each point cold                {t_cold:6.2f} ms   '
+        f'steps/point {cold.steps.mean():5.1f}   '
         f'ratio {t_cold / t_warm:.2f}   (the same counts and certificates)'
     )
     t = time.perf_counter()
@@ -190,8 +195,9 @@ def main() -> int:
     )
     dt = time.perf_counter() - t
     print(
-        f'Map 41 x 41 (circular orbit, |κ| <= 8.5) with {len(gmap.folds)} folds bisected: {dt:.1f} s '
-        f'({dt / gmap.count.size * 1e3:.2f} ms per grid point incl. folds), {int(gmap.complete.sum())}/'
+        f'Map 41 x 41 (circular orbit, |κ| <= 8.5) with {len(gmap.folds)} folds bisected: '
+        f'{dt:.1f} s ({dt / gmap.count.size * 1e3:.2f} ms per grid point incl. folds), '
+        f'{int(gmap.complete.sum())}/'
         f'{gmap.count.size} certified complete'
     )
     return 0
