@@ -111,7 +111,21 @@ def number_text(v: float) -> str:
     return f'{v:.6g}'
 
 
-EMPTY_VALUES = dict.fromkeys(('p_region', 'p_region_low', 'p_region_high', 'p_target_stable', 'p_target_stable_low', 'p_target_stable_high', 'margin_sigma', 'uncertainty_samples', 'uncertainty_ms', 'uncertainty_partial'), '')
+EMPTY_VALUES = dict.fromkeys(
+    (
+        'p_region',
+        'p_region_low',
+        'p_region_high',
+        'p_target_stable',
+        'p_target_stable_low',
+        'p_target_stable_high',
+        'margin_sigma',
+        'uncertainty_samples',
+        'uncertainty_ms',
+        'uncertainty_partial',
+    ),
+    '',
+)
 
 
 def applicable(sol: object) -> TypeGuard[DimensionalSolution]:
@@ -131,12 +145,13 @@ def confidence_steps(
     conf: ConfidenceConfig,
 ) -> Generator[None, None, Confidence]:
     """
-    The Monte Carlo around ``sol`` (module docstring) as a generator that yields after each
-    step (the fold margin's three, then each chunk): a node runs one step per executor turn,
-    so that an input arriving meanwhile is answered after one step, not after the run.  Its
-    return value is the :class:`Confidence`.  ``stable``: the nominal stability mask;
-    ``target``: the index of the advised target in ``sol``'s equilibria (None: none).  The
-    budget counts the time spent in the steps.
+    Run the Monte Carlo around ``sol`` (module docstring) step by step, as a generator.
+
+    It yields after each step (the fold margin's three, then each chunk): a node runs one step
+    per executor turn, so that an input arriving meanwhile is answered after one step, not
+    after the run.  Its return value is the :class:`Confidence`.  ``stable``: the nominal
+    stability mask; ``target``: the index of the advised target in ``sol``'s equilibria (None:
+    none).  The budget counts the time spent in the steps.
     """
     spent = 0.0
     t = time.perf_counter()

@@ -67,7 +67,8 @@ class EngineConfig:
 class Advice:
     """Everything the node publishes for one set of inputs."""
 
-    solution: EquilibriumSolution  # DimensionalSolution, or GyrostatSolution with a rotor or an environment
+    # DimensionalSolution, or GyrostatSolution with a rotor or an environment
+    solution: EquilibriumSolution
     dcm: np.ndarray  # (n, 3, 3) the isolated equilibria advised on (body frame), n = count
     stability: StabilityBatch
     target_index: int | None
@@ -104,7 +105,7 @@ class Advice:
         return int(self.stability.undecided_mask.sum())
 
     def values(self) -> dict[str, str]:
-        """Return the classification's key/values (strings, as DiagnosticStatus carries them)."""
+        """Return the classification's key/value strings (as DiagnosticStatus carries them)."""
         abc = getattr(self.solution, 'abc', None) or (math.nan, math.nan, math.nan)
         return {
             'equilibria_count': str(self.solution.count),
@@ -190,8 +191,10 @@ class _MarginMemo:
 
 class AdvisorEngine:
     """
-    Stateful only through the target tracker (hysteresis, continuity) and three memos
-    that never change an answer (the last solve, boundary search and margin).
+    Inputs → advice, stateful only through the target tracker and three memos.
+
+    The tracker keeps the hysteresis and continuity; the three memos (the last solve, boundary
+    search and margin) never change an answer.
     """
 
     def __init__(self, config: EngineConfig) -> None:
@@ -237,9 +240,10 @@ class AdvisorEngine:
         self, spacecraft: Spacecraft, torque: np.ndarray, rotor_momentum: np.ndarray | None = None
     ) -> None:
         """
-        Raise ``InputError`` unless these inputs give finite derived quantities (the
-        dimensionless torque, or the gyrostat's reduced κ and τ): cheap, no solve — what the
-        input gate checks before an input may replace the one in force.
+        Raise ``InputError`` unless these inputs give finite derived quantities.
+
+        The quantities are the dimensionless torque, or the gyrostat's reduced κ and τ: cheap,
+        no solve — what the input gate checks before an input may replace the one in force.
         """
         if self._gyrostat_mode(rotor_momentum):
             from ..core.gyrostat import reduced_parameters
@@ -259,9 +263,10 @@ class AdvisorEngine:
         rotor_momentum: np.ndarray | None = None,
     ) -> Advice:
         """
-        The advice for these inputs (target chosen, classification without the slower parts:
-        see ``complete``).  Raises ``InputError`` for inputs that cannot be used and
-        ``SolverError`` when a solver fails on usable ones.
+        Return the advice for these inputs: target chosen, classification without the slower parts.
+
+        For the slower parts see ``complete``.  Raises ``InputError`` for inputs that cannot be
+        used and ``SolverError`` when a solver fails on usable ones.
         """
         t0 = time.perf_counter()
         key = (
@@ -428,7 +433,8 @@ class AdvisorEngine:
             undecided=advice.undecided_count,
         )
         value = None
-        # (margin: a DimensionalSolution's only — abc is one's — the isinstance says it to the types)
+        # (margin: a DimensionalSolution's only — abc is one's — the isinstance says it to the
+        # types)
         if margin and advice.target_index is not None and isinstance(sol, DimensionalSolution):
             i = advice.target_index
             inertia = sol.spacecraft.inertia.tobytes()
@@ -588,9 +594,10 @@ class AdvisorEngine:
 
 class ConfidenceJob:
     """
-    The confidence of one advice, computed a step at a time (``step``: None while it runs,
-    then the advice with it).  A step that fails ends the job with the advice unchanged: the
-    confidence is advisory, the classification is never lost for it.
+    The confidence of one advice, computed a step at a time.
+
+    ``step``: None while it runs, then the advice with it.  A step that fails ends the job with
+    the advice unchanged: the confidence is advisory, the classification is never lost for it.
     """
 
     def __init__(

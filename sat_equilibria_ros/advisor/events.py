@@ -75,7 +75,9 @@ class Inputs:
 
 def newest(items: Sequence[T_]) -> tuple[Sequence[T_], int]:
     """
-    Return (the newest ``TURN_MAX`` of one turn's inputs of a topic, how many older ones are shed).
+    Return the newest ``TURN_MAX`` of one turn's inputs of a topic.
+
+    Returns (those inputs, how many older ones are shed).
     """
     n = max(0, len(items) - TURN_MAX)
     return items[n:], n
@@ -103,8 +105,10 @@ class Tick:
 @dataclass(frozen=True)
 class Continue:
     """
-    Go on with the follow-up work of the latest decision (its classification's margins,
-    then the Monte Carlo confidence).  ``steps``: confidence steps to run (None: to the end).
+    Go on with the follow-up work of the latest decision.
+
+    The work is its classification's margins, then the Monte Carlo confidence.  ``steps``:
+    confidence steps to run (None: to the end).
     """
 
     now_ns: int
@@ -172,9 +176,10 @@ class Decision:
 @dataclass(frozen=True)
 class ClassificationUpdate:
     """
-    The classification of decision ``seq`` completed (boundary distance and margins, then the
-    confidence): the latched classification is replaced; ``markers``: whether the 3D picture
-    changed (rebuild the markers).
+    The classification of decision ``seq``, completed.
+
+    It gets the boundary distance and margins, then the confidence: the latched classification
+    is replaced; ``markers``: whether the 3D picture changed (rebuild the markers).
     """
 
     seq: int

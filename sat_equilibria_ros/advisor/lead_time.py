@@ -40,7 +40,22 @@ if TYPE_CHECKING:
     from .engine import Advice
 
 #: the classification's forecast keys, empty (no forecast)
-EMPTY_FORECAST_VALUES: dict[str, str] = dict.fromkeys(('time_to_target_loss_s', 'time_to_target_loss_low_s', 'time_to_target_loss_high_s', 'forecast_cause', 'time_to_region_change_s', 'time_to_region_change_low_s', 'time_to_region_change_high_s', 'forecast_region_now', 'forecast_region_after', 'forecast_horizon_s', 'forecast_complete'), '')
+EMPTY_FORECAST_VALUES: dict[str, str] = dict.fromkeys(
+    (
+        'time_to_target_loss_s',
+        'time_to_target_loss_low_s',
+        'time_to_target_loss_high_s',
+        'forecast_cause',
+        'time_to_region_change_s',
+        'time_to_region_change_low_s',
+        'time_to_region_change_high_s',
+        'forecast_region_now',
+        'forecast_region_after',
+        'forecast_horizon_s',
+        'forecast_complete',
+    ),
+    '',
+)
 
 
 #: the trend takes at most this many torques per window (``LeadTime.add``)
@@ -119,9 +134,11 @@ class LeadTime:
 
     def forecast_for(self, advice: Advice) -> Forecast | None:
         """
-        The forecast for ``advice`` from the newest accepted torque (its stamp is "now": the
-        times count from it), reused while it holds; None when there is none to make
-        (disabled, another path, too few samples, no drift).
+        Return the forecast for ``advice`` from the newest accepted torque.
+
+        The torque's stamp is "now": the times count from it.  The forecast is reused while it
+        holds; None when there is none to make (disabled, another path, too few samples, no
+        drift).
         """
         cfg = self.config
         sol = advice.solution
@@ -195,7 +212,10 @@ def with_forecast(advice: Advice, fc: Forecast, warn_s: float) -> Advice:
 
     if t is None and not fc.complete and advice.target_index is not None:
         # cut by forecast.budget_ms before it could rule out a loss: say so (never a silent OK)
-        message += '; the lead-time forecast is incomplete (forecast.budget_ms): a loss of the target is not ruled out'
+        message += (
+            '; the lead-time forecast is incomplete (forecast.budget_ms): a loss of the target'
+            ' is not ruled out'
+        )
         if level is Level.OK:
             level = Level.WARN
     if t is not None and t < warn_s and advice.target_index is not None:

@@ -60,11 +60,13 @@ from ..core.attitude import rotation_angle
 from ..core.regions import classify_batch
 from ..errors import InputError
 
-#: A rejected input is reported on /diagnostics at once, at most this often per topic (the counts add up).
+#: A rejected input is reported on /diagnostics at once, at most this often per topic (the
+#: counts add up).
 REJECTION_REPORT_PERIOD_NS = 100_000_000
 #: Longest rejection reason kept (characters).
 REASON_MAX = 300
-#: Health WARNs for this long (ns of the loop's clock) after inputs were shed (``events.TURN_MAX``).
+#: Health WARNs for this long (ns of the loop's clock) after inputs were shed
+#: (``events.TURN_MAX``).
 SHED_WARN_NS = 10_000_000_000
 #: The markers are rebuilt when an equilibrium turned by more than this (rad) — at most every
 #: MARKER_PERIOD_NS —, or at once when the verdicts or the target changed.
@@ -148,7 +150,11 @@ class AdvisorLoop:
 
     @property
     def wants_tick(self) -> bool:
-        """A solve is deferred by the rate limit: send a ``Tick`` one period from now."""
+        """
+        Check whether a solve is deferred by the rate limit.
+
+        If so, send a ``Tick`` one period from now.
+        """
         return self._pending and self.active
 
     @property
@@ -229,7 +235,9 @@ class AdvisorLoop:
 
     def _offer(self, ev: Input) -> tuple[list[Output], bool]:
         """
-        One input through the gate: (rejections and drops, whether the advice must be redone).
+        Pass one input through the gate.
+
+        Returns (rejections and drops, whether the advice must be redone).
         """
         topic = ev.topic or ev.kind
         self._topics[ev.kind] = topic
@@ -276,7 +284,8 @@ class AdvisorLoop:
                 self._latched_abc is not None
                 and float(np.linalg.norm(abc - self._latched_abc)) < self._latched_reach
             ):
-                return False  # closer than the nearest fold was: the count cannot have changed (1-Lipschitz)
+                # closer than the nearest fold was: the count cannot have changed (1-Lipschitz)
+                return False
             count = int(classify_batch(abc[:1], abc[1:2], abc[2:])[0])
         except (ArithmeticError, ValueError):
             return True
@@ -284,8 +293,9 @@ class AdvisorLoop:
 
     def _dropped(self, now_ns: int) -> list[Output]:
         """
-        Inputs the state dropped (never usable, failing the solver, renamed frames) are
-        rejections too.
+        Reject the inputs the state dropped, too.
+
+        Those are the inputs never usable, failing the solver, or with renamed frames.
         """
         out: list[Output] = []
         for name, reason in self.state.take_dropped():
@@ -346,7 +356,9 @@ class AdvisorLoop:
             advice = self.state.advise()
         except Exception as err:
             return self._solve_failed(err, stamp, now_ns)
-        try:  # the distance to the nearest fold is part of the verdict (WARN near one): with the target
+        # the distance to the nearest fold is part of the verdict (WARN near one): with the
+        # target
+        try:
             advice = self.engine.complete(advice, margin=False, confidence=False)
         except (ArithmeticError, ValueError):
             pass  # (the follow-up tries again)
@@ -388,6 +400,8 @@ class AdvisorLoop:
 
     def _solve_failed(self, err: Exception, stamp_ns: int, now_ns: int) -> list[Output]:
         """
+        Handle a solver failure.
+
         ERROR in the classification and as a ``solver`` status, the target withdrawn, and the
         inputs of the last successful solve restored (the failing input never becomes the
         state); the inputs left are decided one rate period later.
@@ -421,7 +435,9 @@ class AdvisorLoop:
 
     def _withdraw_if_stale(self, now_ns: int) -> list[Output]:
         """
-        While the torque or the inertia is stale: NO TARGET (once) and a STALE classification.
+        Withdraw the target while the torque or the inertia is stale.
+
+        NO TARGET (once) and a STALE classification.
         """
         if not self.active or not self.state.ready or self._stale_reported:
             return []
@@ -430,7 +446,10 @@ class AdvisorLoop:
             return []
         self._stale_reported = True
         timeout = float(self.params['stale_timeout_s'])
-        message = f'inputs stale ({", ".join(stale)} older than stale_timeout_s = {timeout:g} s): target withdrawn'
+        message = (
+            f'inputs stale ({", ".join(stale)} older than stale_timeout_s = {timeout:g} s):'
+            ' target withdrawn'
+        )
         values = dict(self.last_advice.values()) if self.last_advice is not None else {}
         values.update(
             {
@@ -537,7 +556,7 @@ class AdvisorLoop:
         self._markers_ns = now_ns
         return True
 
-    # ------------------------------------------------------------------ parameters, clock, lifecycle
+    # ---------------------------------------------------------------- parameters, clock, lifecycle
     def _parameters(self, ev: ParametersChanged) -> list[Output]:
         """
         Apply accepted values.
@@ -696,14 +715,15 @@ class AdvisorLoop:
         shed_ago = None if self._shed_at_ns is None else now_ns - self._shed_at_ns
         if shed_ago is not None and shed_ago < SHED_WARN_NS:
             problems.append(
-                f'inputs shed {max(0, shed_ago) / 1e9:.1f} s ago (the node fell behind its inputs and '
-                f'took the newest {TURN_MAX} of a topic per turn; {sum(self.shed.values())} in all)'
+                f'inputs shed {max(0, shed_ago) / 1e9:.1f} s ago (the node fell behind its inputs'
+                f' and took the newest {TURN_MAX} of a topic per turn;'
+                f' {sum(self.shed.values())} in all)'
             )
         limit = max(0.2e9, 3.0 * self.period_ns)
         if age is not None and age > limit:
             problems.append(
-                f'the latest decision used inputs {age / 1e9:.3f} s old (more than {limit / 1e9:.3g} s: '
-                f'the node falls behind its inputs)'
+                f'the latest decision used inputs {age / 1e9:.3f} s old'
+                f' (more than {limit / 1e9:.3g} s: the node falls behind its inputs)'
             )
         if clock_problem:
             problems.append(clock_problem)

@@ -141,8 +141,9 @@ PARAMETERS: dict[str, ParameterSpec] = dict(
             '',
             "hardware_id of the advisor's /diagnostics statuses (empty: the node's full name)",
         ),
-        # the inputs' uncertainty (all zero: off): the classification adds p_region, p_target_stable
-        # and margin_sigma (advisor/confidence.py), refreshed at most every margin_period_s
+        # the inputs' uncertainty (all zero: off): the classification adds p_region,
+        # p_target_stable and margin_sigma (advisor/confidence.py), refreshed at most every
+        # margin_period_s
         _p(
             'uncertainty.torque_sigma_x_nm',
             0.0,
@@ -247,8 +248,8 @@ PARAMETERS: dict[str, ParameterSpec] = dict(
             'mcap.path',
             '',
             'bag directory DIR (DIR/DIR_0.mcap …, metadata.yaml; empty: '
-            '$ROS_HOME/sat_equilibria_ros/[<namespace>_]advisor, ROS_HOME defaulting to ~/.ros; an '
-            'existing, non-empty DIR is not overwritten: DIR_<UTC stamp> instead)',
+            '$ROS_HOME/sat_equilibria_ros/[<namespace>_]advisor, ROS_HOME defaulting to ~/.ros;'
+            ' an existing, non-empty DIR is not overwritten: DIR_<UTC stamp> instead)',
             read_only=True,
         ),
         _p('mcap.flush_period_s', 1.0, 'MCAP flush period, s', 0.01, 3600.0, read_only=True),
@@ -309,7 +310,7 @@ def check_parameters(p: dict[str, Any]) -> None:
 
 
 def engine_config(params: dict[str, Any]) -> EngineConfig:
-    """EngineConfig from parameter values (the node and the replay share it)."""
+    """Build the EngineConfig from parameter values (the node and the replay share it)."""
     w0 = (
         params['orbit.mean_motion']
         or CircularOrbit.from_altitude(

@@ -27,9 +27,11 @@ QUOTE_MAX = 64
 @dataclass
 class InputSlot:
     """
-    The last accepted value of one input, its header stamp, its arrival time (ns, when an
-    input with a newer stamp last arrived: a repeated message does not make it fresh), and
-    whether it has been checked together with an inertia (torque, rotor momentum).
+    One input: its last accepted value, header stamp and arrival time, and a checked flag.
+
+    The arrival time is in ns, when an input with a newer stamp last arrived: a repeated message
+    does not make it fresh.  ``checked``: whether it has been checked together with an inertia
+    (torque, rotor momentum).
     """
 
     value: Any = None
@@ -106,7 +108,7 @@ class AdvisorState:
 
     @property
     def ready(self) -> bool:
-        """True once a valid torque and a valid inertia are in force."""
+        """Check whether a valid torque and a valid inertia are in force."""
         return self.torque.value is not None and self.inertia.value is not None
 
     @property
@@ -115,8 +117,10 @@ class AdvisorState:
 
     def stale(self, now_ns: int, timeout_ns: int) -> list[str]:
         """
-        Required inputs (torque, inertia) missing or not renewed (no newer stamp) for more than
-        ``timeout_ns`` before ``now_ns`` (``timeout_ns`` ≤ 0: nothing is ever stale, only missing).
+        Return the required inputs (torque, inertia) that are missing or stale.
+
+        Stale: not renewed (no newer stamp) for more than ``timeout_ns`` before ``now_ns``
+        (``timeout_ns`` ≤ 0: nothing is ever stale, only missing).
         """
         out = []
         for name in self.REQUIRED:
@@ -129,8 +133,10 @@ class AdvisorState:
 
     def take_dropped(self) -> list[tuple[str, str]]:
         """
-        (input name, reason) of inputs in force dropped since the last call (an unchecked
-        torque or rotor momentum that the new inertia cannot be used with, a failing input).
+        Return (input name, reason) of the inputs in force dropped since the last call.
+
+        Those are an unchecked torque or rotor momentum that the new inertia cannot be used
+        with, or a failing input.
         """
         out, self._dropped = self._dropped, []
         return out
@@ -299,8 +305,8 @@ class AdvisorState:
     def _check_stamp(self, slot: InputSlot, stamp_ns: int, now_ns: int) -> None:
         if stamp_ns > now_ns + self.future_tolerance_ns:
             raise InputError(
-                f'stamp {stamp_ns / 1e9:.9f} s is {(stamp_ns - now_ns) / 1e9:.3g} s ahead of the clock '
-                f'({now_ns / 1e9:.9f} s; tolerance {self.future_tolerance_ns / 1e9:g} s)'
+                f'stamp {stamp_ns / 1e9:.9f} s is {(stamp_ns - now_ns) / 1e9:.3g} s ahead of the'
+                f' clock ({now_ns / 1e9:.9f} s; tolerance {self.future_tolerance_ns / 1e9:g} s)'
             )
         if slot.stamp_ns is not None and stamp_ns < slot.stamp_ns:
             if slot.stamp_ns > now_ns + self.future_tolerance_ns:

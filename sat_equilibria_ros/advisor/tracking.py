@@ -46,7 +46,9 @@ def nearest_stable(
     equilibria_dcm: ArrayLike, stable_mask: ArrayLike, current_dcm: ArrayLike
 ) -> tuple[int | None, float]:
     """
-    (index, angle in rad) of the stable equilibrium nearest ``current_dcm``; (None, inf) if none.
+    Return the stable equilibrium nearest ``current_dcm``.
+
+    Returns (index, angle in rad); (None, inf) if none.
     """
     R = _stack(equilibria_dcm)
     mask = np.asarray(stable_mask, dtype=bool).reshape(-1)
