@@ -111,11 +111,13 @@ def _alpha(
     residual: np.ndarray | None = None,
 ) -> tuple[np.ndarray, ...]:
     """
-    (α, β, γ) per point x (long double (m, 6)) for the target system, β with the rounding
-    bound of the extended-precision residual added (and the inverse Jacobians if
-    ``with_inverse``).  The operator norms of Df⁻¹ and Df⁻¹M are bounded by their Frobenius
-    norms (≥ the spectral norms, so still a proof, 20x cheaper); ``spectral`` (True or a
-    mask) recomputes those points with the exact spectral norms, the tighter bound.
+    Return (α, β, γ) per point x (long double (m, 6)) for the target system.
+
+    β has the rounding bound of the extended-precision residual added (and the inverse
+    Jacobians are returned too if ``with_inverse``).  The operator norms of Df⁻¹ and Df⁻¹M
+    are bounded by their Frobenius norms (≥ the spectral norms, so still a proof, 20x
+    cheaper); ``spectral`` (True or a mask) recomputes those points with the exact spectral
+    norms, the tighter bound.
     ``residual``: the long-double residual at x if already computed (``_refine``).
     """
     m = len(x)
@@ -152,7 +154,7 @@ def _alpha(
     return (*out, Jinv) if with_inverse else out
 
 
-# --------------------------------------------------------------------------- large |κ|: real certificate
+# --------------------------------------------------------------------- large |κ|: real certificate
 #
 # Above ~1e4 the 16 large complex solutions (condition ~|κ|²) defeat double-precision
 # tracking, but the REAL equilibria stay well conditioned, and for them completeness has a

@@ -37,9 +37,10 @@ def second_variation(
     h: float,
 ) -> np.ndarray:
     """
-    δ²W2* of (3.1) of seed 001 on the manifold (3.2), as a 3x3 matrix K in the basis
-    δφ = φ1 α + φ2 β + φ3 γ (β = γ × α) of the tangent rotations: ξ = φ2 γ − φ3 β,
-    η = φ1 β − φ2 α.  K = K0 + ν diag(1, 1, 0), K33 = 3h Σ (A_s − σ) β_s² = 3h g0.
+    Return δ²W2* of (3.1) of seed 001 on the manifold (3.2) as a 3x3 matrix K.
+
+    K is in the basis δφ = φ1 α + φ2 β + φ3 γ (β = γ × α) of the tangent rotations:
+    ξ = φ2 γ − φ3 β, η = φ1 β − φ2 α.  K = K0 + ν diag(1, 1, 0), K33 = 3h Σ (A_s − σ) β_s² = 3h g0.
     """
     A = np.asarray(moments, float)
     a, g = np.asarray(alpha, float), np.asarray(gamma, float)

@@ -57,9 +57,10 @@ def solve_reduced(
     warm: WarmStart | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, HomotopyReport]:
     """
-    All real (y, α) of (*) in principal axes for dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s)
-    with moments Â = A/s (any common scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,),
-    report).
+    Find all real (y, α) of (*) in principal axes.
+
+    For dimensionless κ = k/(q ω0 s), τ = T/(q ω0² s) with moments Â = A/s (any common
+    scale s).  Returns (y (n,3), alpha (n,3), degenerate (n,), report).
 
     Distinct moments (the generic case): the 24 paths start at the signed permutation frames
     of the target's own moments and h with κ = τ = 0, and only (κ, τ) move (``tracker.py``:
@@ -183,7 +184,8 @@ def reduced_parameters(
     if float(np.max(np.abs(kap))) > KAPPA_MAX:
         raise InputError(
             f'rotor momentum {k.tolist()} N·m·s is out of range: |κ| = |k|/(q ω0 Ī) = '
-            f'{float(np.linalg.norm(kap)):.3g} exceeds {KAPPA_MAX:g} (certificates not validated beyond)'
+            f'{float(np.linalg.norm(kap)):.3g} exceeds {KAPPA_MAX:g} '
+            f'(certificates not validated beyond)'
         )
     return kap, tau, s
 
@@ -198,9 +200,11 @@ def solve_gyrostat(
     warm_from: GyrostatSolution | None = None,
 ) -> GyrostatSolution:
     """
-    Every equilibrium attitude of a gyrostat (rotor momentum k, N·m·s, body axes) under the
-    gravity gradient of ``environment`` (TidalEnvironment, CircularOrbit or ω0 in rad/s) and a
-    constant body torque T (N·m): all real solutions of (*).
+    Find every equilibrium attitude of a gyrostat: all real solutions of (*).
+
+    The gyrostat has rotor momentum k (N·m·s, body axes) and is under the gravity gradient of
+    ``environment`` (TidalEnvironment, CircularOrbit or ω0 in rad/s) and a constant body
+    torque T (N·m).
 
     With k = 0 on a circular orbit this is the core problem (seed 000) and returns the same
     attitudes as ``solve_dimensional``.  Equal principal moments: unless the homotopy still
@@ -259,13 +263,14 @@ def solve_gyrostat(
         # moments: continua are not resolved, so the same holds
         if spacecraft.equal_moments():
             msg = (
-                f'{n} equilibria found; two principal moments are equal: continua are not resolved, '
-                f'completeness NOT proved'
+                f'{n} equilibria found; two principal moments are equal: '
+                f'continua are not resolved, completeness NOT proved'
             )
         else:
             msg = (
-                f'solver incomplete: {n} equilibria found, completeness NOT proved ({report.distinct} distinct '
-                f'complex solutions, {report.diverged} paths at infinity, {report.failed} paths failed)'
+                f'solver incomplete: {n} equilibria found, completeness NOT proved '
+                f'({report.distinct} distinct complex solutions, {report.diverged} paths at '
+                f'infinity, {report.failed} paths failed)'
             )
         return GyrostatSolution(spacecraft, k, T, env, Status.INCOMPLETE, eq, res, report, msg)
     return GyrostatSolution(

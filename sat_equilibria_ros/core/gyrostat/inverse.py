@@ -116,7 +116,9 @@ def family_2_10(moments: ArrayLike, theta: float, nu0: float) -> InverseSolution
 
 def family_2_11(moments: ArrayLike, theta: float, nu0: float, h: float = 1.0) -> InverseSolution:
     """
-    (2.11) of seed 001 (and (4.10) with h = κ): α = (0, cos ϑ, −sin ϑ), γ = (0, sin ϑ, cos ϑ),
+    Return the family (2.11) of seed 001 (and (4.10) with h = κ).
+
+    α = (0, cos ϑ, −sin ϑ), γ = (0, sin ϑ, cos ϑ),
 
         k2' = [ν0 − A2 − 3(A2 − A3) h cos²ϑ] sin ϑ,   k3' = [ν0 − A3 − 3(A3 − A2) h sin²ϑ] cos ϑ.
 

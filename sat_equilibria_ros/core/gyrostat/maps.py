@@ -122,10 +122,11 @@ def _bisect_fold(
     iters: int,
 ) -> tuple[np.ndarray, float, tuple[int, int], np.ndarray, GyrostatSolution, float]:
     """
-    Locate a count change on the segment k0 → k1 (both ends complete) by bisection, each
-    probe continued from the k0-side end of the bracket; returns (k at the fold, the merging
-    pair's distance on the side with more equilibria, the counts on either side, the end
-    of the bracket on the k1 side and its solution, the bracket's length as a fraction of
+    Locate a count change on the segment k0 → k1 (both ends complete) by bisection.
+
+    Each probe is continued from the k0-side end of the bracket; returns (k at the fold, the
+    merging pair's distance on the side with more equilibria, the counts on either side, the
+    end of the bracket on the k1 side and its solution, the bracket's length as a fraction of
     the segment — larger than 2^-iters where a probe could not be certified).
     """
     a, b, sa, sb = np.asarray(k0, float), np.asarray(k1, float), s0, s1
@@ -190,11 +191,12 @@ def gyrostat_map(
     progress: Callable[[int, int], None] | None = None,
 ) -> GyrostatMap:
     """
-    The count of equilibria over k = base + u e_axes[0] + v e_axes[1] (N·m·s, body axes),
+    Count the equilibria over k = base + u e_axes[0] + v e_axes[1] (N·m·s, body axes).
+
     u ∈ u_range, v ∈ v_range (resolution points per side, or (nu, nv); an even count keeps a
-    symmetric grid off the principal axes, where folds sit at round values), with a constant body
-    torque (N·m) if given; folds located on the grid edges (``fold_iterations`` bisections
-    each: a fold is placed to 2^-iterations of a grid step; 0 = none).
+    symmetric grid off the principal axes, where folds sit at round values), with a constant
+    body torque (N·m) if given; folds located on the grid edges (``fold_iterations``
+    bisections each: a fold is placed to 2^-iterations of a grid step; 0 = none).
     """
     env = as_environment(environment if environment is not None else mean_motion)
     if isinstance(resolution, int | np.integer):

@@ -23,7 +23,8 @@ def com_offset(
     ``inertia``), ``mass`` kg, ``distance`` a (m).  The gyrostatic term does not depend on the
     position.  At L1–L3 this is (2.13): x'(1) = (∂h/∂x')₀ Σ(3α_s² − 1)A_s' / (2m(1 + 2h⁰)) —
     the printed "1 + h⁰" contradicts the seed's own (2.12), ∂²W1/∂x'² = −1 − 2h⁰ —, y'(1) = 0,
-    z'(1) = −λ0 (∂h/∂x')₀/(m h⁰); at L4/L5 z'(1) = −(3/2m)(p Σ A_s'α_sγ_s + √3 sign y' Σ A_s'β_sγ_s).
+    z'(1) = −λ0 (∂h/∂x')₀/(m h⁰);
+    at L4/L5 z'(1) = −(3/2m)(p Σ A_s'α_sγ_s + √3 sign y' Σ A_s'β_sγ_s).
     Returns the offset in seed components (units of a, and m) and in frame components (m).
     """
     pos = point_position(mass_ratio, point)

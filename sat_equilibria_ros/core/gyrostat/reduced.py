@@ -56,9 +56,10 @@ KAPPA_MAX = 1.0e12
 @dataclass(frozen=True)
 class HomotopyReport:
     """
-    How the paths ended (``gamma_index``: the attempt that closed — with a warm start,
-    0 is the warm run and k ≥ 1 the cold run with γ_(k−1)): ``finite`` = distinct finite
-    endpoints pooled over the γ tried,
+    How the homotopy's paths ended, and what their endpoints certify.
+
+    ``gamma_index``: the attempt that closed — with a warm start, 0 is the warm run and k ≥ 1
+    the cold run with γ_(k−1).  ``finite`` = distinct finite endpoints pooled over the γ tried,
     ``diverged`` went to infinity in the last run (a non-generic target), ``failed`` neither
     (then the next γ is tried and the endpoints pooled).  ``distinct`` = distinct finite
     complex endpoints; ``certified`` = 24 pairwise distinct endpoints, each an α-certified
@@ -107,8 +108,10 @@ class WarmStart:
 
     def fits(self, moments: ArrayLike, h: float) -> bool:
         """
-        Same spacecraft and environment (the family of the continuation), and a usable set:
-        24 finite solutions in 12 mirror pairs?
+        Check that this warm start fits: the same family, and a usable set.
+
+        The same spacecraft and environment (the family of the continuation), and a usable
+        set: 24 finite solutions in 12 mirror pairs.
         """
         return bool(
             np.array_equal(self.moments, moments)
@@ -139,7 +142,7 @@ class ReducedSolution:
 
 
 def _start_ok(A: np.ndarray, h: float) -> bool:
-    """Is the signed-permutation start nonsingular enough (distinct moments, h ≠ 0)?"""
+    """Check that the signed-permutation start is nonsingular enough (distinct moments, h ≠ 0)."""
     d = np.abs(A[[2, 0, 1]] - A[[1, 2, 0]])
     return bool(d.min() > 1e-6 * max(1.0, float(np.abs(A).max())) and abs(h) * d.min() > 1e-9)
 
@@ -169,8 +172,9 @@ def _mirrored(res: TrackResult) -> TrackResult:
 
 def _half(x: np.ndarray) -> np.ndarray:
     """
-    One of each mirror pair (y, ±z) of a certified solution set (24, 6) (fewer than 12
-    rows if the set is not made of mirror pairs: then it is no warm start).
+    Return one of each mirror pair (y, ±z) of a certified solution set (24, 6).
+
+    Fewer than 12 rows if the set is not made of mirror pairs: then it is no warm start.
     """
     x = np.asarray(x, dtype=complex)
     d = np.abs(x[:, None] - (x * _P)[None]).max(axis=2)
@@ -414,8 +418,10 @@ def _solve_asymptotic(
 
 def _distinct(w: np.ndarray, relative: bool = False) -> list[int]:
     """
-    Indices of the first of each group of points closer than MERGE_TOL (max-abs; times
-    1 + |w| if ``relative``: the complex endpoints grow like |κ|).
+    Return the indices of the first of each group of points closer than MERGE_TOL.
+
+    The distance is max-abs; the tolerance is times 1 + |w| if ``relative`` (the complex
+    endpoints grow like |κ|).
     """
     if not len(w):
         return []

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Linear stability of a gyrostat's relative equilibria (seed 001 with a damper), and the
-Hessian of its potential on SO(3) (an independent check of the sufficient conditions).
+Linear stability of a gyrostat's relative equilibria (seed 001 with a damper).
+
+Also the Hessian of its potential on SO(3) (an independent check of the sufficient
+conditions).
 """
 
 from __future__ import annotations
@@ -81,8 +83,9 @@ def _undamped_batch(
     inertia: ArrayLike, rotor_momentum: ArrayLike, environment: EnvironmentLike, dcms: ArrayLike
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """
-    The undamped state matrices (n, 6, 6) of ``gyrostat_linearize`` and what the damper's
-    terms need: (A0, J⁻¹, [y0]× (n, 3, 3), ω0).
+    Build the undamped state matrices (n, 6, 6) of ``gyrostat_linearize``.
+
+    Returns them with what the damper's terms need: (A0, J⁻¹, [y0]× (n, 3, 3), ω0).
     """
     env = as_environment(environment)
     J = np.asarray(inertia, float)
@@ -135,13 +138,14 @@ def assess_gyrostat(
     escalate: int = DEFAULT_ESCALATE,
 ) -> StabilityBatch:
     """
-    The stability of every equilibrium of ``solution``, as for the rigid body
-    (``stability.assess_batch``: the same result type and the one verdict rule, on the
-    interval that bounds the rounding — a large rotor momentum makes the entries of A/ω0
+    Assess the stability of every equilibrium of ``solution``, as for the rigid body.
+
+    As in ``stability.assess_batch``: the same result type and the one verdict rule, on the
+    interval that bounds the rounding (a large rotor momentum makes the entries of A/ω0
     reach 1e8–1e10 while the verdict turns on 1e-9, so double precision often cannot decide
-    and ``stability_mp`` does, for at most ``escalate`` mirror pairs): eigenvalues/ω0 of
-    ``gyrostat_linearize`` and, when T = 0, ``lagrange_stable``: V has a strict minimum on
-    SO(3) (the sufficient condition (3.3) of seed 001).
+    and ``stability_mp`` does, for at most ``escalate`` mirror pairs).  The eigenvalues/ω0
+    are those of ``gyrostat_linearize``; when T = 0, ``lagrange_stable``: V has a strict
+    minimum on SO(3) (the sufficient condition (3.3) of seed 001).
     """
     env = solution.environment
     w0 = env.mean_motion
@@ -210,8 +214,10 @@ def potential_hessian(
     step: float = 1e-4,
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    Eigenvalues and matrix of the Hessian of V (J) on SO(3) in the body rotation vector δφ,
-    R = R0 exp([δφ]×), by central differences of V (independent of the seed's formulas).
+    Return the eigenvalues and matrix of the Hessian of V (J) on SO(3).
+
+    In the body rotation vector δφ, R = R0 exp([δφ]×), by central differences of V
+    (independent of the seed's formulas).
     """
     from scipy.spatial.transform import Rotation
 

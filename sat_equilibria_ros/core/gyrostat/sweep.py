@@ -68,10 +68,12 @@ def solve_gyrostat_many(
     progress: Callable[[int, int], None] | None = None,
 ) -> GyrostatSweep:
     """
-    Every equilibrium at each of N rotor momenta (N, 3) (and torques: (3,) for all or
-    (N, 3)), continuing from neighbour to neighbour in the order given (``warm=False``:
-    every point from zero rotor momentum, the reference).  ``InputError`` for an invalid
-    point, as ``solve_gyrostat``; a point that certifies nothing has status "incomplete".
+    Find every equilibrium at each of N rotor momenta (N, 3) (and torques).
+
+    The torques: (3,) for all or (N, 3).  The points are continued from neighbour to
+    neighbour in the order given (``warm=False``: every point from zero rotor momentum, the
+    reference).  ``InputError`` for an invalid point, as ``solve_gyrostat``; a point that
+    certifies nothing has status "incomplete".
     """
     env = as_environment(environment if environment is not None else mean_motion)
     K = np.atleast_2d(np.asarray(rotor_momenta, dtype=float))

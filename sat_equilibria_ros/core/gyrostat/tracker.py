@@ -103,7 +103,9 @@ _GDE, _GC, _LK = _bases()
 
 def hessian_matrix(moments: ArrayLike, h: float) -> np.ndarray:
     """
-    G (6, 36) of the constant Hessian for moments Â (3,) and h: Df(w) − L = (w @ G).reshape(6, 6).
+    Return G (6, 36) of the constant Hessian for moments Â (3,) and h.
+
+    Df(w) − L = (w @ G).reshape(6, 6).
     """
     d = _d(np.asarray(moments, dtype=float))
     result: np.ndarray = _GC + (np.concatenate([d, 3.0 * float(h) * d]) @ _GDE).reshape(6, 36)
@@ -192,7 +194,7 @@ class LinearFamily:
         return g * t / (1.0 + (g - 1.0) * t)
 
     def M(self, u: np.ndarray) -> np.ndarray:
-        """H u as a matrix: H(u, v) = M(u) v (stack (m, 6) -> (m, 6, 6))."""
+        """Return H u as a matrix, so that H(u, v) = (H u) v (stack (m, 6) -> (m, 6, 6))."""
         result: np.ndarray = (u @ self.G).reshape(-1, 6, 6)
         return result
 
