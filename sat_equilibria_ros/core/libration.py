@@ -287,7 +287,11 @@ class LibrationPoint:
 
 
 def libration_point(name: str, mass_ratio: float = MU_EARTH_MOON) -> LibrationPoint:
-    """The quantities of seed 001 at Lk: h°_α (2.1), (∂h/∂x')₀ (2.12), θ (4.3), κ, κ1 (4.5), x'_C."""
+    """
+    Return the quantities of seed 001 at Lk.
+
+    h°_α (2.1), (∂h/∂x')₀ (2.12), θ (4.3), κ, κ1 (4.5), x'_C.
+    """
     mu = _check_mu(mass_ratio)
     pos = point_position(mu, name)
     H = tidal_tensor_seed(mu, pos)

@@ -158,7 +158,7 @@ def count_regions(
     a: float, extent: float | None = None, resolution: int = 801, min_pixels: int | None = None
 ) -> dict[int, int]:
     """
-    Number of connected regions with 0, 8, 16, 24 equilibria in the (b, c) plane at a.
+    Count the connected regions with 0, 8, 16, 24 equilibria in the (b, c) plane at a.
 
     ``extent=None`` (default): the whole plane (the square is sized to contain the
     existence disk, see the module docstring); otherwise the square |b|, |c| ≤ extent.
@@ -270,9 +270,11 @@ def torque_grid_abc(
     resolution: int,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """
-    (u_grid, v_grid, a, b, c) for body torques T = fixed_torque with components
-    axes[0] = u, axes[1] = v swept over [−extent_nm, extent_nm] (N·m); a, b, c have
-    shape (resolution, resolution) with rows v (vertical), columns u (horizontal).
+    Return (u_grid, v_grid, a, b, c) for body torques T = fixed_torque, two components swept.
+
+    The components axes[0] = u, axes[1] = v are swept over [−extent_nm, extent_nm] (N·m);
+    a, b, c have shape (resolution, resolution) with rows v (vertical), columns u
+    (horizontal).
     """
     from .model import Spacecraft
 
@@ -306,7 +308,7 @@ def draw_torque_map(
     title: str | None = None,
 ) -> dict[int, int]:
     """
-    Number of equilibria over two body torque components (N·m), the third fixed.
+    Draw the number of equilibria over two body torque components (N·m), the third fixed.
 
     ``spacecraft_inertia``: a ``model.Spacecraft`` or a 3×3 inertia tensor (kg·m², body
     axes); ``mean_motion`` ω0 (rad/s); ``fixed_torque`` the body torque (N·m) whose

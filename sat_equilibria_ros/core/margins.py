@@ -35,13 +35,16 @@ _FOLLOW_RAD = 0.05
 
 @dataclass(frozen=True)
 class Margin:
-    fold_abc: float  #: dimensionless distance in (a, b, c) to the fold where it vanishes (nan: not found)
-    fold_nm: float  #: the smallest torque change (N·m) that makes it vanish (nan: not found)
-    stability_nm: float  #: first-order torque change (N·m) that ends asymptotic stability (∞: not stable now)
+    #: dimensionless distance in (a, b, c) to the fold where it vanishes (nan: not found)
+    fold_abc: float
+    #: the smallest torque change (N·m) that makes it vanish (nan: not found)
+    fold_nm: float
+    #: first-order torque change (N·m) that ends asymptotic stability (∞: not stable now)
+    stability_nm: float
 
     @property
     def margin_nm(self) -> float:
-        """The smaller known margin (an upper bound when the fold was not found)."""
+        """Smaller known margin (an upper bound when the fold was not found)."""
         known = [v for v in (self.fold_nm, self.stability_nm) if not math.isnan(v)]
         return min(known) if known else math.nan
 

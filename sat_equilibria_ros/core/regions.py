@@ -70,11 +70,13 @@ def project_to_fold(
     start: Iterable[float] | None = None,
 ) -> tuple[tuple[float, float, float], float] | None:
     """
-    Nearest point (weighted norm √Σ wᵢ Δpᵢ²) of the fold surface of the critical point
-    that starts at θ0 for p0, by minimum-norm Newton steps tracking that critical point
-    (steps ≤ 0.05 so that the tracking holds).  Returns (p_fold, distance), or None when
-    the critical point disappears on the way (it merges with another: a cusp, not a fold),
-    the iteration does not settle, or the path leaves ``give_up_beyond``.
+    Find the nearest point of the fold surface of the critical point that starts at θ0 for p0.
+
+    Nearest in the weighted norm √Σ wᵢ Δpᵢ², found by minimum-norm Newton steps tracking
+    that critical point (steps ≤ 0.05 so that the tracking holds).  Returns (p_fold,
+    distance), or None when the critical point disappears on the way (it merges with
+    another: a cusp, not a fold), the iteration does not settle, or the path leaves
+    ``give_up_beyond``.
 
     ``cov`` (3×3, symmetric positive semidefinite) instead of ``weights``: the Mahalanobis
     distance √(Δpᵀ cov⁻¹ Δp) (a covariance of (a, b, c)); the steps are Δp = −λ cov ∇g, so a
@@ -192,8 +194,10 @@ def fold_distance(
 
 def _axis_search(a: float, b: float, c: float, reach: float = 2.2) -> float:
     """
-    Smallest step along ±a, ±b, ±c that changes the number of equilibria (an upper
-    bound of the distance to the nearest fold), by scanning then bisecting.
+    Find the smallest step along ±a, ±b, ±c that changes the number of equilibria.
+
+    It is an upper bound of the distance to the nearest fold; found by scanning then
+    bisecting.
     """
     from .solve.spectral import solve_spectral
 
@@ -234,7 +238,7 @@ def classify_batch(
     progress: Callable[[int, int], None] | None = None,
 ) -> np.ndarray:
     """
-    Number of equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
+    Count the equilibria (0, 8, 16, 24; 4·k at folds within tolerance) for arrays a, b, c.
 
     Vectorized form of the certified count of ``solve/spectral.py``: the critical points of
     f come from the cubic s³ + p s² + q s + 1 (p = β̄/α, q = β/α) solved by Cardano for all

@@ -45,7 +45,11 @@ AUTOLOAD_POINTS = 32_768
 
 
 def enabled() -> bool:
-    """False when ``SAT_EQUILIBRIA_NUMBA`` is 0/false/no/off (the numpy reference path only)."""
+    """
+    Return whether the compiled kernels may be used.
+
+    False when ``SAT_EQUILIBRIA_NUMBA`` is 0/false/no/off (the numpy reference path only).
+    """
     return os.environ.get('SAT_EQUILIBRIA_NUMBA', '1').strip().lower() not in (
         '0',
         'false',
@@ -59,8 +63,10 @@ _MODULES = {'regions': '_regions_nb', 'solve': '_solve_nb'}
 
 def load(name: str = 'regions') -> ModuleType | None:
     """
-    The compiled kernels module ``name`` (``regions``: the classification count; ``solve``:
-    the scalar solver per point), or None (numpy / the scalar solver only): see above.
+    Return the compiled kernels module ``name``, or None (numpy / the scalar solver only).
+
+    ``regions``: the classification count; ``solve``: the scalar solver per point.  See
+    above.
     """
     if not enabled():
         return None

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-numba port of the scalar spectral solver (``solve/spectral.py``), one point per iteration,
-operation for operation: the same floating-point operations in the same order, CPython's
+The numba port of the scalar spectral solver (``solve/spectral.py``), one point per iteration.
+
+Operation for operation: the same floating-point operations in the same order, CPython's
 complex arithmetic written out (``_Py_c_prod``, ``_Py_c_quot``, ``_Py_c_pow``,
 ``cmath.sqrt``), libm's sin/cos/asin/atan2/hypot/pow, Python's float ``%`` — so that a point's
 roots, attitudes and residuals equal ``solve(a, b, c)``'s bit for bit (``test_kernels.py``
@@ -48,7 +49,11 @@ def _prod(ar, ai, br, bi):  # pragma: no cover - compiled
 
 @_inline
 def _quot(ar, ai, br, bi):  # pragma: no cover - compiled
-    """CPython's _Py_c_quot (the caller never divides by zero: the scalar code would raise)."""
+    """
+    Divide two complex numbers as CPython's _Py_c_quot does.
+
+    The caller never divides by zero: the scalar code would raise.
+    """
     abr = -br if br < 0 else br
     abi = -bi if bi < 0 else bi
     if abr >= abi:
