@@ -16,19 +16,22 @@ import argparse
 import os
 from pathlib import Path
 import sys
-import time
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-
-from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: E402
-from sat_equilibria_ros.ros.qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS  # noqa: E402
 
 from test.ros.test_node import DAMPING, J, T  # noqa: E402
 from test.ros_harness import Harness  # noqa: E402
+
+# (a statement after test.*: flake8-import-order sorts test.* with the standard library, ruff
+# as first-party; test.ros_harness sets the same default when it is imported)
+os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+
+import time  # noqa: E402
+
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: E402
+import numpy as np  # noqa: E402
+from sat_equilibria_ros.ros.qos import INPUT_QOS, LATCHED_QOS, PUBLISHER_QOS  # noqa: E402
 
 #: The node's parameters here: the inertia is sent once, so it must not go stale (the default
 #: stale_timeout_s = 5 s) while a slow phase of the VM stretches the run; staleness has its tests.
@@ -37,7 +40,9 @@ NODE_PARAMS = {'damping': DAMPING, 'max_rate_hz': 1000.0, 'stale_timeout_s': 0.0
 
 def await_target(h: Harness, n_before: int, what: str) -> None:
     """
-    Spin until a new target arrives; a lost one stops the benchmark (never a silent 5 s sample).
+    Spin until a new target arrives.
+
+    A lost one stops the benchmark (never a silent 5 s sample).
     """
     if not h.spin_until(lambda: len(h.received['target_attitude']) > n_before, timeout=5):
         raise SystemExit(f'node_latency: no target_attitude within 5 s after {what}')
@@ -75,9 +80,10 @@ def torque_to_target(h: Harness, messages: int, pause_s: float = 0.0) -> list[fl
 
 def target_latency_with_uncertainty(messages: int) -> list[float]:
     """
-    Torque in → target out with the Monte Carlo on (1000 samples and the fold margin in
-    sigma, refreshed as the torque moves, as the node does): it runs a step per executor turn
-    after the target, so an input waits for at most one step.
+    Return the torque-in → target-out latencies with the Monte Carlo on.
+
+    1000 samples and the fold margin in sigma, refreshed as the torque moves, as the node does;
+    it runs a step per executor turn after the target, so an input waits for at most one step.
     """
     h = Harness({**NODE_PARAMS, **UNCERTAINTY})
     lat: list[float] = []
@@ -95,8 +101,10 @@ def target_latency_with_uncertainty(messages: int) -> list[float]:
 
 def target_latency_gyrostat(messages: int) -> list[float]:
     """
-    Torque in → target out in gyrostat mode (rotor momentum ~ ω0 Ī, |κ| ≈ 1.6: the certified
-    homotopy, continued from the previous solve as the node does).
+    Return the torque-in → target-out latencies in gyrostat mode.
+
+    Rotor momentum ~ ω0 Ī, |κ| ≈ 1.6: the certified homotopy, continued from the previous solve
+    as the node does.
     """
     from msg_adapters import vector_to_msg
 
@@ -192,30 +200,32 @@ def main() -> int:
     )
     off = target_latency_forecast_off(args.messages // 2)
     print(
-        '  with the lead-time forecast off (forecast.enabled false; it runs after the target, as a follow-up):'
+        '  with the lead-time forecast off (forecast.enabled false; '
+        'it runs after the target, as a follow-up):'
     )
     print(f'  node     {percentiles(off)}')
     print(
         f'  ratio p50 {np.median(node_lat) / np.median(off):.2f}, p99 '
-        f'{np.percentile(node_lat, 99) / np.percentile(off, 99):.2f} with the forecast to without it (issue 21: '
-        "the target's latency unchanged)"
+        f'{np.percentile(node_lat, 99) / np.percentile(off, 99):.2f} with the forecast to '
+        "without it (issue 21: the target's latency unchanged)"
     )
     unc = target_latency_with_uncertainty(args.messages // 2)
     print(
-        "  with the inputs' uncertainty on (Monte Carlo of 1000 samples + fold margin in sigma, in steps):"
+        "  with the inputs' uncertainty on "
+        '(Monte Carlo of 1000 samples + fold margin in sigma, in steps):'
     )
     print(f'  node     {percentiles(unc)}')
     r50 = np.median(unc) / np.median(node_lat)
     r99 = np.percentile(unc, 99) / np.percentile(node_lat, 99)
     print(
-        f'  ratio p50 {r50:.2f}, p99 {r99:.2f} to the node without it (a target waits for at most one Monte '
-        'Carlo step)'
+        f'  ratio p50 {r50:.2f}, p99 {r99:.2f} to the node without it '
+        '(a target waits for at most one Monte Carlo step)'
     )
     gyro = target_latency_gyrostat(args.messages // 2)
     g99 = np.percentile(gyro, 99) * 1e3
     print(
-        '  gyrostat mode (rotor momentum (0.004, 0.012, -0.006) N·m·s, certified homotopy, warm from the '
-        'last solve):'
+        '  gyrostat mode (rotor momentum (0.004, 0.012, -0.006) N·m·s, certified homotopy, '
+        'warm from the last solve):'
     )
     print(f'  node     {percentiles(gyro)}')
     print(

@@ -70,9 +70,11 @@ def main() -> int:
         base = base or wall
         label = "with the inputs' uncertainty" if unc else 'constant torque'
         print(
-            f'  {label:<30} {wall:7.2f} s   ratio {wall / base:.2f}   (imports {parts["imports"]:.2f} s, '
-            f'node + discovery {parts["node"]:.2f} s, first target {parts["first_target"]:.2f} s; numba loaded: '
-            f'{"yes" if parts["numba"] else "no"}; target {"received" if parts["ok"] else "NOT received"})'
+            f'  {label:<30} {wall:7.2f} s   ratio {wall / base:.2f}   '
+            f'(imports {parts["imports"]:.2f} s, node + discovery {parts["node"]:.2f} s, '
+            f'first target {parts["first_target"]:.2f} s; '
+            f'numba loaded: {"yes" if parts["numba"] else "no"}; '
+            f'target {"received" if parts["ok"] else "NOT received"})'
         )
     print(f"  floor: python -c 'import rclpy'  {floor:7.2f} s   ratio {floor / base:.2f}")
     return 0

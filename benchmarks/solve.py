@@ -29,13 +29,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sat_equilibria_ros.core.solve import solve  # noqa: E402
-from sat_equilibria_ros.core.solve.sextic import (
+from sat_equilibria_ros.core.solve.sextic import (  # noqa: E402
     sextic_coefficients,
     SexticDegenerate,
     solve_sextic,
 )
-
-from test.oracles.multistart import multistart_equilibria  # noqa: E402
 
 
 def _best_wall(
@@ -53,6 +51,8 @@ def _best_wall(
 
 def _csv_and_startup(rng, n_rows: int) -> None:
     """
+    Time ``solve --abc-csv`` and the start-up of ``solve --abc 0.1 0 0`` beside baselines.
+
     ``solve --abc-csv`` (solve_batch, compiled) beside the previous implementation (the scalar
     solve() per row: ``SAT_EQUILIBRIA_NUMBA=0``), the same bytes checked; the batched 6x6
     eigenvalue floor of the same size; start-up of ``solve --abc 0.1 0 0`` beside the
@@ -84,13 +84,15 @@ def _csv_and_startup(rng, n_rows: int) -> None:
     new, old = walls['new'], walls['old']
     print(
         f"Batch: {lines:,} rows through 'solve --abc-csv --jsonl', wall incl. start-up "
-        f'(output {len(outs["new"]) / 1e6:.0f} MB, {"byte-identical" if same else "DIFFERENT"} to the previous)'
+        f'(output {len(outs["new"]) / 1e6:.0f} MB, '
+        f'{"byte-identical" if same else "DIFFERENT"} to the previous)'
     )
     print(f'  solve_batch (compiled kernel)             {new:8.2f} s   ratio 1.00')
     print(f'  previous: solve() per row                 {old:8.2f} s   ratio {old / new:.2f}')
     print(f'  floor: batched 6x6 eigvals, same size     {floor:8.2f} s   ratio {floor / new:.2f}')
     print(
-        f'  target: 20,000 rows <= 2 s -> {"met" if new <= 2.0 * n_rows / 20000 and same else "NOT met"}'
+        '  target: 20,000 rows <= 2 s -> '
+        f'{"met" if new <= 2.0 * n_rows / 20000 and same else "NOT met"}'
     )
     bare = _best_wall([py, '-c', 'pass'])
     npy = _best_wall([py, '-c', 'import numpy'])
@@ -137,6 +139,10 @@ def _gyrostat_latency(core_median_us: float) -> None:
 
 
 def main() -> int:
+    # (imported here, before anything is timed: flake8-import-order sorts test.* with the standard
+    # library, ruff as first-party, and it must follow the sys.path set-up)
+    from test.oracles.multistart import multistart_equilibria
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--points', type=int, default=5000)
     ap.add_argument('--csv-rows', type=int, default=20000)

@@ -22,41 +22,38 @@ One core: BLAS threads are pinned to 1 (the kernels are numpy; the workers are p
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
-os.environ.setdefault('OMP_NUM_THREADS', '1')
-
 import argparse
 import contextlib
+import os
 from pathlib import Path
 import sys
 import time
 
-import numpy as np
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+os.environ.setdefault('OMP_NUM_THREADS', '1')
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from sat_equilibria_ros.core import kernels
-from sat_equilibria_ros.core.model import Spacecraft
-from sat_equilibria_ros.core.solve import solve, solve_dimensional
-from sat_equilibria_ros.core.solve.batch import solve_batch
-from sat_equilibria_ros.core.stability import assess_batch
-from sat_equilibria_ros.core.uncertainty.model import UncertaintyModel
-from sat_equilibria_ros.core.uncertainty.run import chunk_rng, make_job, monte_carlo
-from sat_equilibria_ros.scale.cluster import Where
-from sat_equilibria_ros.scale.montecarlo import run_monte_carlo
-from timing import best_of
+from sat_equilibria_ros.core import kernels  # noqa: E402
+from sat_equilibria_ros.core.model import Spacecraft  # noqa: E402
+from sat_equilibria_ros.core.solve import solve, solve_dimensional  # noqa: E402
+from sat_equilibria_ros.core.solve.batch import solve_batch  # noqa: E402
+from sat_equilibria_ros.core.stability import assess_batch  # noqa: E402
+from sat_equilibria_ros.core.uncertainty.model import UncertaintyModel  # noqa: E402
+from sat_equilibria_ros.core.uncertainty.run import chunk_rng, make_job, monte_carlo  # noqa: E402
+from sat_equilibria_ros.scale.cluster import Where  # noqa: E402
+from sat_equilibria_ros.scale.montecarlo import run_monte_carlo  # noqa: E402
+from timing import best_of  # noqa: E402
 
 W0 = 1.1e-3
 
 
 @contextlib.contextmanager
 def numpy_only():
-    """
-    Run the previous implementation: every kernel on its numpy path (SAT_EQUILIBRIA_NUMBA=0).
-    """
+    """Run the previous implementation: every kernel on its numpy path (SAT_EQUILIBRIA_NUMBA=0)."""
     os.environ['SAT_EQUILIBRIA_NUMBA'] = '0'
     try:
         yield
@@ -66,7 +63,9 @@ def numpy_only():
 
 def _draws(job) -> None:
     """
-    Return the floor of sampling: the model's standard-normal draws of every chunk, nothing else.
+    Run the floor of sampling alone.
+
+    The model's standard-normal draws of every chunk, nothing else.
     """
     for index, size in job.chunks():
         rng = chunk_rng(job.seed, index)
@@ -118,15 +117,17 @@ def main() -> int:
     n_loop = 5000
     loop = n_loop / best_of(lambda: [solve(*p) for p in P[:n_loop]], 1)
     print(
-        f'All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 (one core; compiled kernels loaded '
-        f'in {warm_s:.2f} s at start: numba import + cache)'
+        f'All equilibria for {args.points:,} random points in [-2.2, 2.2]^3 '
+        f'(one core; compiled kernels loaded in {warm_s:.2f} s at start: numba import + cache)'
     )
     print(f'  solve_batch (compiled: solve() bit for bit) {batch:12,.0f} points/s   ratio 1.00')
     print(
-        f'  previous: solve_batch, numpy              {batch_np:12,.0f} points/s   ratio {batch_np / batch:.4f}'
+        f'  previous: solve_batch, numpy              {batch_np:12,.0f} points/s   '
+        f'ratio {batch_np / batch:.4f}'
     )
     print(
-        f'  baseline: solve() in a loop               {loop:12,.0f} points/s   ratio {loop / batch:.4f}'
+        f'  baseline: solve() in a loop               {loop:12,.0f} points/s   '
+        f'ratio {loop / batch:.4f}'
     )
     print(f'  {verdict(batch, 300_000)}')
 
@@ -154,16 +155,18 @@ def main() -> int:
 
     scalar_rate = len(ok) / best_of(scalar, 1)
     print(
-        "Monte Carlo of the microsatellite's inputs (torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, "
-        'damping 10 %)'
+        "Monte Carlo of the microsatellite's inputs "
+        '(torque σ 1 µN·m per axis, moments 0.2 %, axes 0.17°, damping 10 %)'
     )
     threads = args.samples / best_of(lambda: run_monte_carlo(regions), 2)
     print(f'  sampling + classification, one core      {r_rate:12,.0f} samples/s   ratio 1.00')
     print(
-        f'  previous: the numpy path, one core       {r_rate_np:12,.0f} samples/s   ratio {r_rate_np / r_rate:.2f}'
+        f'  previous: the numpy path, one core       {r_rate_np:12,.0f} samples/s   '
+        f'ratio {r_rate_np / r_rate:.2f}'
     )
     print(
-        f'  floor: the random draws alone            {draws:12,.0f} samples/s   ratio {draws / r_rate:.2f}'
+        f'  floor: the random draws alone            {draws:12,.0f} samples/s   '
+        f'ratio {draws / r_rate:.2f}'
     )
     print(
         f'  as run (Dask threads)                    {threads:12,.0f} samples/s   ratio 1.00   '
@@ -178,7 +181,8 @@ def main() -> int:
         f'{verdict(f_rate, 300_000)}'
     )
     print(
-        f'  previous: the numpy path                 {f_rate_np:12,.0f} samples/s   ratio {f_rate_np / f_rate:.2f}   '
+        f'  previous: the numpy path                 {f_rate_np:12,.0f} samples/s   '
+        f'ratio {f_rate_np / f_rate:.2f}   '
         f'(the same summary: {"yes" if same else "NO"})'
     )
     print(
@@ -210,8 +214,8 @@ def main() -> int:
         rates[f'LocalCluster, {k} worker{"s" if k > 1 else ""}'] = out['run']['samples_per_s']
     base = rates['this process (Dask threads)']
     print(
-        f"Monte Carlo on Dask, {dask_n:,} samples with the target's continuation (wall time incl. scheduling, "
-        'cluster start-up excluded; the same summary each way)'
+        f"Monte Carlo on Dask, {dask_n:,} samples with the target's continuation "
+        '(wall time incl. scheduling, cluster start-up excluded; the same summary each way)'
     )
     for name, rate in rates.items():
         print(f'  {name:<36} {rate:12,.0f} samples/s   ratio {rate / base:.2f}')
