@@ -28,7 +28,9 @@ setup(
     zip_safe=True,
     maintainer='sat_equilibria_ros developers',
     maintainer_email='dev@sat-equilibria.invalid',
-    description='Attitude equilibria under gravity-gradient and constant torque; ROS 2 advisory node.',
+    description=(
+        'Attitude equilibria under gravity-gradient and constant torque; ROS 2 advisory node.'
+    ),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

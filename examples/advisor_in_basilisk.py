@@ -34,9 +34,7 @@ ALTITUDE = 500e3
 
 
 def run(orbits: float = 1.0, domain_id: int | None = None) -> tuple[AdvisorBridge, float]:
-    """
-    Fly ``orbits`` orbits; returns the bridge and the final angle (deg) to the advised target.
-    """
+    """Fly ``orbits`` orbits; return the bridge and the final angle (deg) to the advised target."""
     scSim = SimulationBaseClass.SimBaseClass()
     scSim.CreateNewProcess('dyn').addTask(scSim.CreateNewTask('task', macros.sec2nano(1.0)))
     sc = spacecraft.Spacecraft()
@@ -132,6 +130,6 @@ def run(orbits: float = 1.0, domain_id: int | None = None) -> tuple[AdvisorBridg
 if __name__ == '__main__':
     bridge, angle = run()
     print(
-        f"the advisor's target heard {bridge.targets_heard} times; after one orbit the spacecraft is "
-        f'{angle:.3f}° from it'
+        f"the advisor's target heard {bridge.targets_heard} times; "
+        f'after one orbit the spacecraft is {angle:.3f}° from it'
     )

@@ -67,13 +67,13 @@ def _advisor(context, *args, **kwargs):
     if log_dir:
         bag = f'{namespace.replace("/", "_")}_advisor' if namespace else 'advisor'
         parameters.append({'mcap.enabled': True, 'mcap.path': os.path.join(log_dir, bag)})
-    common = dict(
-        package=PACKAGE,
-        name=NODE_NAME,
-        namespace=namespace,
-        parameters=parameters,
-        output='screen',
-    )
+    common = {
+        'package': PACKAGE,
+        'name': NODE_NAME,
+        'namespace': namespace,
+        'parameters': parameters,
+        'output': 'screen',
+    }
     if not _true(context, 'lifecycle'):
         return [Node(executable=PLAIN_EXECUTABLE, **common)]
     node = LifecycleNode(executable=LIFECYCLE_EXECUTABLE, **common)

@@ -11,10 +11,12 @@ The equilibrium advisor and the ``basilisk_plant`` node together, in one namespa
 
 Arguments (ros2 launch ... --show-args):
   namespace          the spacecraft's namespace, e.g. sat1 (both nodes)
-  params_file        the advisor's parameter file (default the installed config/microsat_500km.yaml)
+  params_file        the advisor's parameter file (default the installed
+                     config/microsat_500km.yaml)
   plant_params_file  the plant's (default the installed config/basilisk_plant.yaml)
   log_dir            record the advisor to <log_dir>/<namespace>_advisor (as advisor.launch.py)
-  real_time_factor   simulated seconds per wall second of the plant (0: as fast as the graph allows)
+  real_time_factor   simulated seconds per wall second of the plant (0: as fast as the graph
+                     allows)
 
 The advisor is advisor.launch.py's, with use_sim_time:=true.  This file imports only launch
 and launch_ros.
