@@ -53,7 +53,8 @@ _INV_SQRT2 = 1.0 / math.sqrt(2.0)
 _INV_SQRT6 = 1.0 / math.sqrt(6.0)
 #: points per chunk (the (N, 6, 3) work arrays of a chunk stay within a few tens of MB)
 CHUNK = 65_536
-#: sign quadruple of each root, in the scalar solver's order: (x, y, z), (−x, −y, z), (−x, y, −z), (x, −y, −z)
+#: sign quadruple of each root, in the scalar solver's order: (x, y, z), (−x, −y, z),
+#: (−x, y, −z), (x, −y, −z)
 _SIGNS = np.array([[1, 1, 1], [-1, -1, 1], [-1, 1, -1], [1, -1, -1]], dtype=float)
 
 
@@ -80,7 +81,7 @@ class EquilibriumBatch:
 
     @property
     def count(self) -> np.ndarray:
-        """Number of equilibria of each point, (N,): 0, 8, 16, 24 (4·k at folds)."""
+        """Count of equilibria of each point, (N,): 0, 8, 16, 24 (4·k at folds)."""
         return 4 * self.n_roots
 
     def __len__(self) -> int:
@@ -189,9 +190,10 @@ def _solve_compiled(
     residual: np.ndarray,
 ) -> None:
     """
-    The compiled scalar solver per point (``kernels._solve_nb``: ``solve()`` bit for bit)
-    into the given rows; the points it hands back (the companion-eigenvalue path of tiny ρ)
-    are solved here by the scalar solver itself.
+    Run the compiled scalar solver per point into the given rows.
+
+    The solver is ``kernels._solve_nb`` (``solve()`` bit for bit); the points it hands back
+    (the companion-eigenvalue path of tiny ρ) are solved here by the scalar solver itself.
     """
     fallback = np.empty(a.size, dtype=np.uint8)
     kernel(a, b, c, n_roots, theta, degenerate, y, z, residual, fallback)

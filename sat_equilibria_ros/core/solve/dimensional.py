@@ -54,7 +54,7 @@ class DimensionalSolution:
 
     @property
     def count(self) -> int:
-        """Number of isolated equilibria (0 for a continuum, whose members are representatives)."""
+        """Count of isolated equilibria (0 for a continuum, whose members are representatives)."""
         return self.equilibria.count if self.status is Status.ISOLATED else 0
 
 

@@ -79,7 +79,9 @@ class EquilibriumSet:
 
     def rotated(self, body_from_principal: np.ndarray) -> EquilibriumSet:
         """
-        Return the same equilibria with DCMs re-expressed in body axes (v_body = P · v_principal).
+        Return the same equilibria with DCMs re-expressed in body axes.
+
+        P = ``body_from_principal``: v_body = P · v_principal.
         """
         return EquilibriumSet(
             self.a,
@@ -133,6 +135,6 @@ class EquilibriumSolution(Protocol):
     def count(self) -> int: ...
 
 
-#: what ``stability.assess`` and ``assess_batch`` take: a solution (inertia, ω0, body-frame DCMs and
-#: torque from it), an ``EquilibriumSet`` or DCMs (with the inertia in their frame and ω0)
+#: what ``stability.assess`` and ``assess_batch`` take: a solution (inertia, ω0, body-frame DCMs
+#: and torque from it), an ``EquilibriumSet`` or DCMs (with the inertia in their frame and ω0)
 StabilitySource: TypeAlias = 'EquilibriumSolution | EquilibriumSet | ArrayLike'

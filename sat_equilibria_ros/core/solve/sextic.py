@@ -241,7 +241,7 @@ def _real_roots(p: np.ndarray) -> np.ndarray:
 
 def solve_sextic(a: float, b: float, c: float) -> np.ndarray:
     """
-    All real equilibria by the seed's sextic method, shape ``(n, 3, 3)``.
+    Return all real equilibria by the seed's sextic method, shape ``(n, 3, 3)``.
 
     Each entry is the DCM ``[[a11, a12, a13], [a21, a22, a23],
     [a31, a32, a33]]`` whose rows are the orbital axes X, Y, Z expressed in
@@ -251,11 +251,9 @@ def solve_sextic(a: float, b: float, c: float) -> np.ndarray:
     ``a33^2``, then ``(y, z), (-y, z), (y, -z), (-y, -z)`` with ``a22 > 0``
     in the first.
 
-    Raises:
-        SexticDegenerate: where the method is singular (e.g. ``b = 0``,
-            ``|a| = |b|``, ``a = c = 0``, folds / multiple roots of ``P``,
-            ``a33 = 0`` or ``a22 = 0`` on a solution).
-        ValueError: for non-finite parameters.
+    Raises ``SexticDegenerate`` where the method is singular (e.g. ``b = 0``,
+    ``|a| = |b|``, ``a = c = 0``, folds / multiple roots of ``P``, ``a33 = 0`` or
+    ``a22 = 0`` on a solution), ``ValueError`` for non-finite parameters.
     """
     a, b, c = float(a), float(b), float(c)
     if not (np.isfinite(a) and np.isfinite(b) and np.isfinite(c)):

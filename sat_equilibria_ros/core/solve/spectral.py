@@ -64,7 +64,11 @@ RHO2_ROUNDING = 1e-13
 
 
 def point_has_root(F0: float) -> bool:
-    """On the bound (ρ = 0): is 70/27 + 2abc zero to the fold tolerance (absolute scale)?"""
+    """
+    Check whether a point on the bound (ρ = 0) is an equilibrium.
+
+    True when F0 = 70/27 + 2abc is zero to the fold tolerance (absolute scale).
+    """
     return abs(F0) <= FOLD_TOL * max(1.0, abs(F0))
 
 
@@ -80,8 +84,9 @@ _TWO_PI = 2.0 * math.pi
 @dataclass(frozen=True)
 class TrigPolynomial:
     """
-    f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (``G = F1 Z``) and its circle radius ρ
-    (ρ = −1: a² + b² + c² > 13/3, no circle at all).
+    The trigonometric polynomial f(θ) = F0 + F3 sin 3θ − Gr cos θ + Gi sin θ (``G = F1 Z``).
+
+    With its circle radius ρ (ρ = −1: a² + b² + c² > 13/3, no circle at all).
     """
 
     rho: float
@@ -315,8 +320,10 @@ def _null_vector(
     m11: float, m22: float, m33: float, a: float, b: float, c: float
 ) -> tuple[float, float, float]:
     """
-    Unit null vector of the rank-2 symmetric [[m11, c, b], [c, m22, a], [b, a, m33]]
-    with positive-definite adjugate: the adjugate column with the largest diagonal entry.
+    Return the unit null vector of the rank-2 symmetric [[m11, c, b], [c, m22, a], [b, a, m33]].
+
+    The matrix has a positive-definite adjugate; the vector is the adjugate column with the
+    largest diagonal entry.
     """
     A11, A22, A33 = m22 * m33 - a * a, m11 * m33 - b * b, m11 * m22 - c * c
     if A11 >= A22 and A11 >= A33:
