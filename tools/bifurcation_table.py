@@ -28,14 +28,14 @@ import sys
 import time
 
 import numpy as np
-import sympy as sp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sat_equilibria_ros.core.maps import count_regions, draw_map, label_regions, region_map  # noqa: E402
+from sat_equilibria_ros.core import maps  # noqa: E402
 from sat_equilibria_ros.core.regions import classify_batch  # noqa: E402
 from sat_equilibria_ros.core.solve import solve  # noqa: E402
+import sympy as sp  # noqa: E402
 
 S193, S73, S22 = math.sqrt(193), math.sqrt(73), math.sqrt(22)
 
@@ -95,14 +95,14 @@ def region_table(resolution: int, check_double: bool) -> list[dict]:
     rows = []
     for k, a in enumerate(values):
         t0 = time.time()
-        exact = count_regions(a, resolution=resolution)
-        exact2 = count_regions(a, resolution=2 * resolution - 1) if check_double else exact
+        exact = maps.count_regions(a, resolution=resolution)
+        exact2 = maps.count_regions(a, resolution=2 * resolution - 1) if check_double else exact
         nxt = values[k + 1] if k + 1 < len(values) else None
         mid = (
             0.5 * (a + nxt) if nxt is not None else 0.25
         )  # a > 0 mirrors a < 0; 0.25 for the record
-        after = count_regions(mid, resolution=resolution)
-        after2 = count_regions(mid, resolution=2 * resolution - 1) if check_double else after
+        after = maps.count_regions(mid, resolution=resolution)
+        after2 = maps.count_regions(mid, resolution=2 * resolution - 1) if check_double else after
         rows.append(
             {
                 'a': a,
@@ -114,7 +114,8 @@ def region_table(resolution: int, check_double: bool) -> list[dict]:
             }
         )
         print(
-            f'  a = {a:+.5f}: exact {exact} (2N {exact2}); on ({a:.4f}, next) at {mid:+.4f}: {after} '
+            f'  a = {a:+.5f}: exact {exact} (2N {exact2}); '
+            f'on ({a:.4f}, next) at {mid:+.4f}: {after} '
             f'(2N {after2})  [{time.time() - t0:.1f} s]',
             flush=True,
         )
@@ -133,8 +134,8 @@ def birth_points(
     a: float, da: float, cnt: int, resolution: int = 801
 ) -> list[tuple[float, float]]:
     """Centres of the small components of class ``cnt`` just past a (a + da)."""
-    b, c, counts = region_map(a + da, 2.2, resolution)
-    regs = [r for r in label_regions(counts, 4) if r['count'] == cnt]
+    b, c, counts = maps.region_map(a + da, 2.2, resolution)
+    regs = [r for r in maps.label_regions(counts, 4) if r['count'] == cnt]
     return [(float(b[r['index'][0]]), float(c[r['index'][1]])) for r in regs]
 
 
@@ -146,7 +147,7 @@ def draw_figures(out_dir: Path, resolution: int) -> list[tuple[int, str, float, 
     made = []
     for n, label, a in FIGURES:
         png = out_dir / f'fig{n}_a{a:+.4f}.png'
-        res = draw_map(
+        res = maps.draw_map(
             a,
             str(png),
             extent=2.2,
@@ -555,7 +556,8 @@ six); the two rows for 0 are, by the same reading, just before 0 (the interval f
   is rounding). A path from UL to LR crosses b = c, so through a 16-point of it, i.e. through
   the diamond; UL and the diamond are separated by an 8-sector of about 85° on every circle of
   radius 1e-8 … 1e-1 around (1, 1) and are separate in every grid (the grids' one merge per
-  star is UL–LR, across b = c next to (1, 1): labels checked at 1201² and 2401²); hence UL ≠ LR. The circles
+  star is UL–LR, across b = c next to (1, 1): labels checked at 1201² and 2401²); hence UL ≠ \
+LR. The circles
   also show the 24-wedge between UL and LR down to r = 1e-6 (angular width ≈ 92°·r, a
   tangential contact). Total: the diamond + 4 + 4 = 9, as the seed says. The seed's "two
   isolated points with 8 equilibria at b = c = ±1" are these tangency points (the solver finds
@@ -616,7 +618,8 @@ def write_doc(path: Path, rows, specials, figs, disc, numeric, resolution, birth
         'from a to the next listed value (at its midpoint, given), where the picture is generic.\n'
     )
     L.append(
-        '| a | ≈ | seed 24 / 16 / 8 / 0 | at a: 24 / 16 / 8 / 0 | just past a (at) : 24 / 16 / 8 / 0 |'
+        '| a | ≈ | seed 24 / 16 / 8 / 0 | at a: 24 / 16 / 8 / 0 | '
+        'just past a (at) : 24 / 16 / 8 / 0 |'
     )
     L.append('|---|---|---|---|---|')
 
@@ -658,7 +661,8 @@ def write_doc(path: Path, rows, specials, figs, disc, numeric, resolution, birth
     )
     for n, label, _a, res, name in figs:
         L.append(
-            f'- Fig. {n}, a = {label}: `docs/maps/{name}` ({" / ".join(str(res[k]) for k in (24, 16, 8, 0))})'
+            f'- Fig. {n}, a = {label}: `docs/maps/{name}` '
+            f'({" / ".join(str(res[k]) for k in (24, 16, 8, 0))})'
         )
     L.append('- zooms on the star near b = c ≈ 1.07: `docs/maps/zoom_star_*.png`\n')
     L.append('## The discriminant factors P1 (3.3) and P2 (3.4)\n')
@@ -668,7 +672,9 @@ def write_doc(path: Path, rows, specials, figs, disc, numeric, resolution, birth
         'with sympy, on lines (b, c) = const with a free:\n'
     )
     L.append(
-        '| line (b, c) | Disc factors (degree in a, multiplicity) | printed: P1 ∝ squared factor, P2 ∝ simple factor, Disc/((a²−b²)⁶P1²P2) const | corrected: same |'
+        '| line (b, c) | Disc factors (degree in a, multiplicity) | '
+        'printed: P1 ∝ squared factor, P2 ∝ simple factor, Disc/((a²−b²)⁶P1²P2) const | '
+        'corrected: same |'
     )
     L.append('|---|---|---|---|')
     for rec in disc['lines']:
@@ -681,7 +687,8 @@ def write_doc(path: Path, rows, specials, figs, disc, numeric, resolution, birth
             for k in ('P1 ∝ squared factor', 'P2 ∝ simple factor', 'Disc/((a²−b²)⁶P1²P2) constant')
         ]
         L.append(
-            f'| ({rec["b"]}, {rec["c"]}) | {rec["factors"]} | {", ".join(map(str, pr))} | {", ".join(map(str, co))} |'
+            f'| ({rec["b"]}, {rec["c"]}) | {rec["factors"]} | '
+            f'{", ".join(map(str, pr))} | {", ".join(map(str, co))} |'
         )
     L.append('')
     L.append(

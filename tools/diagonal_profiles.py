@@ -2,8 +2,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Exact equilibrium counts on the diagonals b = ±c at fixed a (seed 000 §4), used to settle
-the region counts of docs/bifurcation_table.md that the grids cannot decide.
+Exact equilibrium counts on the diagonals b = ±c at fixed a (seed 000 §4).
+
+They settle the region counts of docs/bifurcation_table.md that the grids cannot decide.
 
 On b = ±c = t the trigonometric polynomial of solve/spectral.py has Z = e^{-iπ/6}(a² − t²),
 so with φ = θ − π/6 it is even in φ:
@@ -70,8 +71,10 @@ def count_at(a, t, sign: int = 1) -> int:
 
 def profile(a, sign: int = 1):
     """
-    [(t_lo, t_hi, count), …] for t ≥ 0 on b = sign·c = t up to the existence bound, and the
-    breakpoints with the polynomial (axis/pair/birth) that vanishes there.
+    Return the count profile on b = sign·c = t for t ≥ 0 up to the existence bound.
+
+    The intervals [(t_lo, t_hi, count), …], and the breakpoints with the polynomial
+    (axis/pair/birth) that vanishes there.
     """
     a = sp.nsimplify(a) if not isinstance(a, sp.Basic) else a
     eps, rho2, F0 = _parts(a, S, sign)

@@ -26,8 +26,6 @@ from pathlib import Path
 import sys
 
 import numpy as np
-from scipy.optimize import minimize
-import sympy as sp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -35,6 +33,8 @@ sys.path.insert(0, str(ROOT))
 from sat_equilibria_ros.core.regions import classify_batch  # noqa: E402
 from sat_equilibria_ros.core.solve import solve  # noqa: E402
 from sat_equilibria_ros.core.solve.spectral import TrigPolynomial  # noqa: E402
+from scipy.optimize import minimize  # noqa: E402
+import sympy as sp  # noqa: E402
 
 
 def symbolic_checks() -> dict:
@@ -129,14 +129,16 @@ def main() -> int:
         'a² + b² + c² ≤ 5, a² + b² ≤ 4, a² + c² ≤ 4, b² + c² ≤ 4.\n',
         '| bound | seed (4.1) | tightest | attained at | numeric max over the existence set |',
         '|---|---|---|---|---|',
-        f'| a² + b² + c² | 5 | **13/3 ≈ 4.3333** | the curve a²+b²+c² = 13/3, abc = −35/27, e.g. (√7/3, √7/3, −5/3) | '
+        '| a² + b² + c² | 5 | **13/3 ≈ 4.3333** | the curve a²+b²+c² = 13/3, abc = −35/27, '
+        'e.g. (√7/3, √7/3, −5/3) | '
         f'{samp["max a²+b²+c²"]:.4f} (sampled) |',
     ]
     for name in ('a²+b²', 'a²+c²', 'b²+c²'):
         v, x = opt[name]
         L.append(
-            f'| {name} | 4 | **4** (seed right and tight) | e.g. (±2, 0, 0) for a²+b², a²+c²; every attitude with '
-            f'the third body axis in the orbit plane and at 45° to Y and Z | sampled {samp["max " + name]:.4f}, '
+            f'| {name} | 4 | **4** (seed right and tight) | e.g. (±2, 0, 0) for a²+b², a²+c²; '
+            'every attitude with the third body axis in the orbit plane and at 45° to Y and Z | '
+            f'sampled {samp["max " + name]:.4f}, '
             f'SLSQP {v:.10f} at ({x[0]:+.4f}, {x[1]:+.4f}, {x[2]:+.4f}) |'
         )
     L += [
@@ -145,14 +147,16 @@ def main() -> int:
         'Let y, z be the orbital Y, Z axes in principal body axes and S = y yᵀ − 3 z zᵀ. '
         'Equations (2.1) say its off-diagonals are S23 = a, S13 = b, S12 = c; y ⊥ z unit gives '
         'S² = y yᵀ + 9 z zᵀ, tr S = −2 and ‖S‖_F² = tr S² = 10 (see `solve/spectral.py`).\n',
-        '**(i) Sphere.** 2(a² + b² + c²) = ‖S‖_F² − Σ dᵢ² = 10 − Σ dᵢ², and Σ dᵢ² ≥ (Σ dᵢ)²/3 = 4/3, '
+        '**(i) Sphere.** 2(a² + b² + c²) = ‖S‖_F² − Σ dᵢ² = 10 − Σ dᵢ², '
+        'and Σ dᵢ² ≥ (Σ dᵢ)²/3 = 4/3, '
         'so a² + b² + c² ≤ 13/3 — the same as ρ² = 26/3 − 2(a² + b² + c²) ≥ 0 of spectral.py '
         '(ρ is the radius of the circle of admissible diagonals). Equality forces '
         'd = −2/3 (1, 1, 1); the remaining condition det S = 0 is then f ≡ F0 = 70/27 + 2abc = 0. '
         'So the bound is attained exactly on the curve {a²+b²+c² = 13/3, abc = −35/27} '
         '(non-empty: (√7/3, √7/3, −5/3) has abc = −7·5/27 = −35/27), where all equilibria merge '
         f'into one degenerate quadruple: the solver gives {s.count} equilibria there, '
-        f'{int(s.degenerate.sum())} flagged degenerate, residual {s.residual.max():.0e}. Beyond 13/3 '
+        f'{int(s.degenerate.sum())} flagged degenerate, residual {s.residual.max():.0e}. '
+        'Beyond 13/3 '
         f'nothing exists ({samp["points just beyond 13/3 with equilibria"]} of '
         f'{samp["points"] // 4} random points just outside the sphere have an equilibrium). The '
         "seed's 5 is valid but loose.\n",
@@ -160,11 +164,13 @@ def main() -> int:
         'q = z3² (p, q ≥ 0, p + q = 1 − x3² ≤ 1) put s = p − 3q: h = 12q + s − s² and '
         'p + q = s + 4q ≤ 1, so h ≤ 3(1 − s) + s − s² = 4 − (s + 1)² ≤ 4, with equality iff '
         's = −1, q = 1/2, p = 1/2, x3 = 0 (symbolic check below). Every attitude is an '
-        'equilibrium for its own (a, b, c) (2.1), so the bound is attained; e.g. y = (0, 1, 1)/√2, '
+        'equilibrium for its own (a, b, c) (2.1), so the bound is attained; '
+        'e.g. y = (0, 1, 1)/√2, '
         'z = (0, −1, 1)/√2 gives (a, b, c) = (2, 0, 0), where the solver finds '
         f'{s2.count} equilibria ({int(s2.degenerate.sum())} degenerate). The same argument with '
         'the rows of S for axes 1 and 2 gives b² + c² ≤ 4 and a² + c² ≤ 4 (attained e.g. '
-        "at (0, ±2, 0) and (0, 0, ±2) for b² + c², at (±2, 0, 0) and (0, 0, ±2) for a² + c²). So the seed's pairwise bounds are right and "
+        'at (0, ±2, 0) and (0, 0, ±2) for b² + c², at (±2, 0, 0) and (0, 0, ±2) for a² + c²). '
+        "So the seed's pairwise bounds are right and "
         'tight; in particular |a|, |b|, |c| ≤ 2 and on the diagonal |b| = |c|: |b| ≤ √2, as the '
         'seed says for (4.2). The pairwise bounds do not imply the sphere: (√2, √2, √2) meets '
         'all three and has a²+b²+c² = 6 > 13/3.\n',
