@@ -58,8 +58,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .attitude import skew
-# (_charpoly: the reference, imported from here by the tests)
-from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: F401
+from .charpoly import _charpoly, _charpoly_fast, _pair_representatives  # noqa: F401 (reference)
 from .environment import TidalEnvironment
 from .stability_error import entry_error, equilibrium_offset
 from .verdicts import decide, ENTRY_ROUNDING, EPS, mirror_partners

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-How wrong can a computed state matrix be?  The element-wise error bound that
-``verdicts.eigen_bounds`` needs, for the linearization of ``stability.py`` and
-``gyrostat/stability.py`` in units of ω0 (issue 17):
+The element-wise error bound on a computed state matrix that ``verdicts.eigen_bounds`` needs.
+
+How wrong can a computed state matrix be?  The bound is for the linearization of
+``stability.py`` and ``gyrostat/stability.py`` in units of ω0 (issue 17):
 
     A/ω0 = [[ −[y]×,                                       I                          ],
             [ J⁻¹(3 Σ h_i([v_i]×J − [Jv_i]×)[v_i]× + D̂[y]×),  J⁻¹(([Jy]× − [y]×J) + [k̂]× − D̂) ]]
@@ -100,8 +101,10 @@ def stiffness(
     dcm: ArrayLike,
 ) -> np.ndarray:
     """
-    K = ∂r/∂φ (n, 3, 3), N·m/rad, of the torque balance r (``equilibrium_residual``) at the
-    attitudes ``dcm`` (n, 3, 3) under R = R0 exp([φ]×) (``equilibrium_offset``'s formula).
+    Return K = ∂r/∂φ (n, 3, 3), N·m/rad, of the torque balance r (``equilibrium_residual``).
+
+    At the attitudes ``dcm`` (n, 3, 3) under R = R0 exp([φ]×) (``equilibrium_offset``'s
+    formula).
     """
     R = np.asarray(dcm, dtype=float).reshape(-1, 3, 3)
     J = np.asarray(inertia, dtype=float)
@@ -145,8 +148,9 @@ def entry_error(
     eps: float = EPS,
 ) -> np.ndarray:
     """
-    Element-wise bound (n, 6, 6) on the error of A/ω0 (module docstring) for the
-    equilibria whose offsets δφ are ``offset`` (n,); ``eps`` the unit roundoff of the
+    Return the element-wise bound (n, 6, 6) on the error of A/ω0 (module docstring).
+
+    For the equilibria whose offsets δφ are ``offset`` (n,); ``eps`` the unit roundoff of the
     arithmetic the entries were formed in (0: offsets only).
     """
     nJ = _norm(inertia)

@@ -110,7 +110,8 @@ def max_real_part_interval_mp(
     scale: float,
 ) -> tuple[float, float] | None:
     """
-    (lo, hi) of the largest Re λ/ω0 at the equilibrium near ``dcm`` (module docstring), or
+    Return (lo, hi) of the largest Re λ/ω0 at the equilibrium near ``dcm`` (module docstring).
+
     None when the polish does not converge.  ``stiffness_smin``: σ_min of the torque
     balance's Jacobian (N·m/rad, from double precision; it only scales the offset bound);
     ``scale``: the largest entry of A/ω0 (sets the working precision).

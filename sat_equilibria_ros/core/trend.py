@@ -121,10 +121,11 @@ def fit_trend(
     t_s: FloatArray, x: FloatArray, weights: FloatArray | None = None, t_ref_s: float | None = None
 ) -> TrendEstimate:
     """
-    Weighted least-squares line through samples ``x`` (n, dim) at times ``t_s`` (n,) (module
-    docstring), referred to ``t_ref_s`` (default the newest sample).  ``InputError`` unless
-    every value is finite, the times are non-decreasing, n ≥ 3, the times span > 0 s and the
-    weights are positive.
+    Fit a weighted least-squares line through samples ``x`` (n, dim) at times ``t_s`` (n,).
+
+    The line is the module docstring's, referred to ``t_ref_s`` (default the newest sample).
+    ``InputError`` unless every value is finite, the times are non-decreasing, n ≥ 3, the
+    times span > 0 s and the weights are positive.
     """
     t = np.asarray(t_s, dtype=float).reshape(-1)
     X = np.asarray(x, dtype=float)
@@ -206,7 +207,7 @@ class LinearTrend:
 
     @property
     def n_samples(self) -> int:
-        """Samples in the window (suspects held back not counted)."""
+        """Count of samples in the window (suspects held back not counted)."""
         return len(self._samples)
 
     def reset(self) -> None:
@@ -311,8 +312,10 @@ class LinearTrend:
 
     def _deviation(self, t: float, v: FloatArray, weight: float) -> tuple[float, FloatArray]:
         """
-        Largest |residual| / predictive σ over the components, and the residual's direction
-        (0 and a zero vector while too few samples are fitted to test).
+        Measure how far a sample deviates from the current fit.
+
+        Returns the largest |residual| / predictive σ over the components, and the residual's
+        direction (0 and a zero vector while too few samples are fitted to test).
         """
         if len(self._samples) < DETECT_MIN_SAMPLES:
             return 0.0, np.zeros(self.dim)

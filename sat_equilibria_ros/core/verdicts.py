@@ -87,11 +87,13 @@ def eigen_bounds(
     A: np.ndarray, entry_error: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    Eigenvalues of a stack (n, m, m) sorted by decreasing real part, and for each a
-    first-order bound on its error (module docstring): b_i = κ_i (‖D⁻¹ F D‖_F + p ε ‖B‖_F),
-    F the caller's element-wise bound on the error of A's entries (None: exact entries).
-    A matrix whose eigenvectors cannot be inverted (defective to working precision) gets
-    infinite bounds.  Returns (eigenvalues (n, m) complex, bounds (n, m) ≥ 0).
+    Return the eigenvalues of a stack (n, m, m) by decreasing real part, with error bounds.
+
+    For each eigenvalue a first-order bound on its error (module docstring):
+    b_i = κ_i (‖D⁻¹ F D‖_F + p ε ‖B‖_F), F the caller's element-wise bound on the error of A's
+    entries (None: exact entries).  A matrix whose eigenvectors cannot be inverted (defective
+    to working precision) gets infinite bounds.  Returns (eigenvalues (n, m) complex,
+    bounds (n, m) ≥ 0).
     """
     A = np.asarray(A, dtype=float)
     B, d = balance(A)
@@ -150,10 +152,12 @@ def join_mirrors(
     lo: np.ndarray, hi: np.ndarray, partner: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    Intervals of mirror partners (the same true state matrix: the half-turn about the
-    orbit normal, ``stability._pair_representatives``) made one: the true value lies in
-    both, so in their intersection; where they do not meet (a bound was too small) the
-    union is taken.  ``partner[i]`` = i's partner or i.  Both members then get one verdict.
+    Merge the intervals of mirror partners into one.
+
+    Mirror partners have the same true state matrix (the half-turn about the orbit normal,
+    ``stability._pair_representatives``): the true value lies in both intervals, so in their
+    intersection; where they do not meet (a bound was too small) the union is taken.
+    ``partner[i]`` = i's partner or i.  Both members then get one verdict.
     """
     lo2, hi2 = lo[partner], hi[partner]
     ilo, ihi = np.maximum(lo, lo2), np.minimum(hi, hi2)
@@ -163,6 +167,8 @@ def join_mirrors(
 
 def mirror_partners(dcm: np.ndarray, atol: float = 1e-7) -> np.ndarray:
     """
+    Find each equilibrium's mirror partner.
+
     partner[i] = j ≠ i with (y_j, z_j) ≈ (y_i, −z_i) (rows 1 and 2 of the DCMs, to
     ``atol``), else i.  O(n²) on the few equilibria of one solve.
     """

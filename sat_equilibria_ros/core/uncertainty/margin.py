@@ -18,10 +18,11 @@ the smaller is reported:
 * a sampled search: 512 directions u of the unit sphere in whitened coordinates,
   p = p0 + t·L u (L Lᵀ = Σ_p), t in sigma on a grid of 24 steps to ``reach`` (the projected
   distance when there is one: only a boundary nearer than that matters), the first change of
-  the count bisected — an upper bound that also catches boundaries where equilibria are born (and the
-  zero-torque case, where every gradient of a critical value vanishes) — then polished: from
-  the boundary points of the best directions, the same minimum-norm iteration started there
-  (``project_to_fold(start=…)``) on the critical point whose value vanishes there.
+  the count bisected — an upper bound that also catches boundaries where equilibria are born
+  (and the zero-torque case, where every gradient of a critical value vanishes) — then
+  polished: from the boundary points of the best directions, the same minimum-norm iteration
+  started there (``project_to_fold(start=…)``) on the critical point whose value vanishes
+  there.
 
 Σ = 0 (no torque uncertainty) gives ∞.  The inertia uncertainty moves (a, b, c) too; it is
 not part of this number (it is in the Monte Carlo).
@@ -111,10 +112,11 @@ def _sampled(
     apart_deg: float = 25.0,
 ) -> tuple[float, list[np.ndarray]]:
     """
-    Smallest t (sigma) along whitened directions at which the count changes (bisected),
-    and boundary points to polish from: the best direction's, then those of up to ``seeds``
-    directions within ``within`` × the best and ``apart_deg`` from each other (other sheets of
-    the boundary, e.g. the mirror image, may be nearer than the sampling can tell).
+    Find the smallest t (sigma) along whitened directions at which the count changes (bisected).
+
+    Also returns boundary points to polish from: the best direction's, then those of up to
+    ``seeds`` directions within ``within`` × the best and ``apart_deg`` from each other (other
+    sheets of the boundary, e.g. the mirror image, may be nearer than the sampling can tell).
     """
     if not reach > 0.0:
         return math.inf, []

@@ -128,7 +128,8 @@ class UncertaintyModel:
             )
             if np.any(rel) or self.misalignment_sigma_rad:
                 raise InputError(
-                    'give either the inertia covariance or moment sigmas and misalignment, not both'
+                    'give either the inertia covariance or moment sigmas and misalignment, '
+                    'not both'
                 )
         if not (np.isfinite(self.mean_motion) and self.mean_motion > 0.0):
             raise InputError(f'mean motion must be > 0 rad/s, got {self.mean_motion!r}')
@@ -164,7 +165,8 @@ class UncertaintyModel:
         torque = self.torque_nm + _right(
             zT, _covariance_root(self.torque_cov_nm2, 'torque covariance').T
         )
-        inertia = None  # built on first use from the moments and axes (a regions-only run never needs it)
+        # built on first use from the moments and axes (a regions-only run never needs it)
+        inertia = None
         if self.inertia_cov is None:
             moments = sc.principal_moments * (1.0 + self.moment_rel_sigma * zI)
             if self.misalignment_sigma_rad:
@@ -246,8 +248,9 @@ class Samples:
 
     def abc(self) -> np.ndarray:
         """
-        (n, 3) dimensionless torque of seed 000 §2 in each sample's principal axes (NaN for
-        samples that are not ``ok``): T_principal / (ω0² (C − B, A − C, B − A)).
+        Return the (n, 3) dimensionless torque of seed 000 §2 in each sample's principal axes.
+
+        NaN for samples that are not ``ok``; T_principal / (ω0² (C − B, A − C, B − A)).
         """
         Tp = np.einsum('nji,nj->ni', self.frame, self.torque)
         A, B, C = self.moments[:, 0], self.moments[:, 1], self.moments[:, 2]
