@@ -33,9 +33,11 @@ def is_bag_directory(path: Path) -> bool:
 
 def listed_files(directory: Path) -> list[str]:
     """
-    ``relative_file_paths`` of ``DIR/metadata.yaml`` ([] without one), read as untrusted
-    (``untrusted.load_yaml``: bounded, no aliases) and type-checked; ``LogError`` for a
-    metadata file that is not a regular file or not rosbag2's metadata.
+    Return the ``relative_file_paths`` of ``DIR/metadata.yaml`` ([] without one).
+
+    The file is read as untrusted (``untrusted.load_yaml``: bounded, no aliases) and
+    type-checked; ``LogError`` for a metadata file that is not a regular file or not
+    rosbag2's metadata.
     """
     meta = directory / METADATA_FILE
     if not regular_file(meta, missing_ok=True):
@@ -101,10 +103,11 @@ def log_files(paths: list[Path]) -> list[Path]:
 
 def write_metadata(directory: Path) -> Path:
     """
-    Rewrite ``DIR/metadata.yaml`` from the complete files of the directory (counts, spans,
-    topics with their type hashes and the ``offered_qos_profiles`` of their channel in the
-    last file that has one — the recorder writes the offers known when it wrote that channel,
-    and its own metadata.yaml says the same).
+    Rewrite ``DIR/metadata.yaml`` from the complete files of the directory.
+
+    It holds counts, spans, topics with their type hashes and the ``offered_qos_profiles`` of
+    their channel in the last file that has one (the recorder writes the offers known when it
+    wrote that channel, and its own metadata.yaml says the same).
     """
     files: list[FileSummary] = []
     topics: dict[str, TopicSummary] = {}
@@ -148,8 +151,9 @@ def _span(path: Path) -> tuple[int, int]:
 
 def recover_directory(directory: Path) -> dict[str, int]:
     """
-    Finish every incomplete file of a bag directory in place (the damaged original kept as
-    ``<name>.mcap.damaged``) and rewrite ``metadata.yaml``.  Returns {file name: messages
+    Finish every incomplete file of a bag directory in place and rewrite ``metadata.yaml``.
+
+    The damaged original is kept as ``<name>.mcap.damaged``.  Returns {file name: messages
     recovered} for the files that needed it.
     """
     repaired: dict[str, int] = {}

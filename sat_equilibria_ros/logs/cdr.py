@@ -70,7 +70,9 @@ def _fields(cls: type) -> list[tuple[str, Any]]:
     cached = _FIELDS.get(cls)
     if cached is None:
         names = [s for s in cls.__slots__ if s != '_check_fields']  # type: ignore[attr-defined]
-        cached = _FIELDS[cls] = list(zip(names, cls.SLOT_TYPES, strict=True))  # type: ignore[attr-defined]
+        cached = _FIELDS[cls] = list(
+            zip(names, cls.SLOT_TYPES, strict=True)  # type: ignore[attr-defined]
+        )
     return cached
 
 
@@ -175,7 +177,9 @@ _NEEDS_WALK: dict[type, bool] = {}
 
 def needs_walk(cls: type) -> bool:
     """
-    Whether ``cls`` contains, at any depth, a sequence of 8- or 16-byte primitives or a
+    Check whether ``cls`` needs the walk that cuts its CDR to the exact length.
+
+    It does if it contains, at any depth, a sequence of 8- or 16-byte primitives or a
     structure without members (std_msgs/Empty: estimated 4 bytes, serialized 1).
     """
     hit = _NEEDS_WALK.get(cls)
@@ -204,7 +208,9 @@ def cdr_size(msg: Any) -> int:
 
 def serialize(msg: Any) -> bytes:
     """
-    ``rclpy.serialization.serialize_message(msg)``, for the types that need it cut to the
+    Serialize ``msg`` as rclpy does, cut to its exact CDR length where the type needs it.
+
+    It is ``rclpy.serialization.serialize_message(msg)``, for the types that need it cut to the
     message's exact CDR length with the alignment padding zeroed (module docstring).  A type
     with a member not sized here (wide strings) is returned as rclpy gives it.
     """
@@ -222,5 +228,5 @@ def serialize(msg: Any) -> bytes:
         return raw
     out = bytearray(raw[:n])
     for a, b in walk.pads:
-        out[_HEADER + a : _HEADER + b] = bytes(b - a)
+        out[_HEADER + a:_HEADER + b] = bytes(b - a)
     return bytes(out)

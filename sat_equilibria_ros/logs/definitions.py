@@ -36,7 +36,11 @@ METADATA_VERSION = 9  # rosbag2 Jazzy (QoS enums as strings; rosbag2 PR #1476)
 
 
 def _version() -> str:
-    """The installed distribution's version (importlib.metadata: no import of the package root)."""
+    """
+    Return the installed distribution's version.
+
+    From importlib.metadata: no import of the package root.
+    """
     from importlib.metadata import PackageNotFoundError, version
 
     try:
@@ -130,13 +134,13 @@ def _dependencies(text: str, package: str) -> list[str]:
 
 
 def message_definition(type_name: str) -> str:
-    """
-    Complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``), nested types included.
+    r"""
+    Return the complete ``ros2msg`` definition of ``type_name`` (``pkg/msg/Type``).
 
-    The type's own ``.msg`` text first; then, depth first, every nested type once, each
-    preceded by ``"\\n" + "=" * 80 + "\\n" + "MSG: pkg/Type\\n"`` (the name as the field
-    spells it, package-local names qualified with the package) — the output of rosbag2's
-    ``LocalMessageDefinitionSource::get_full_text``.
+    Nested types included: the type's own ``.msg`` text first; then, depth first, every
+    nested type once, each preceded by ``"\n" + "=" * 80 + "\n" + "MSG: pkg/Type\n"`` (the
+    name as the field spells it, package-local names qualified with the package) — the output
+    of rosbag2's ``LocalMessageDefinitionSource::get_full_text``.
     """
     seen: set[str] = set()
 
@@ -156,7 +160,9 @@ def message_definition(type_name: str) -> str:
 
 def type_description_hash(type_name: str) -> str:
     """
-    ``RIHS01_<sha256>`` of the type as installed (from ``share/<pkg>/msg/<Type>.json``), or ``""``.
+    Return the ``RIHS01_<sha256>`` hash of the type as installed, or ``""``.
+
+    The hash is read from ``share/<pkg>/msg/<Type>.json``.
     """
     try:
         package, namespace, name = _split_type(type_name)
@@ -197,7 +203,7 @@ def _time(duration: Any) -> dict[str, int]:
 
 def qos_profile_dicts(profiles: Any) -> list[dict[str, Any]]:
     """
-    QoS profiles (one ``rclpy.qos.QoSProfile`` or several) as rosbag2 Jazzy's YAML mappings.
+    Return QoS profiles (one ``rclpy.qos.QoSProfile`` or several) as rosbag2 Jazzy's YAML mappings.
 
     Keys and order of ``YAML::convert<rosbag2_storage::Rosbag2QoS>::encode``
     (``rosbag2_storage/src/rosbag2_storage/qos.cpp``): policies by their
@@ -258,7 +264,9 @@ def qos_profiles_yaml(profiles: Any) -> str:
 
 def qos_profiles_yaml_from_dicts(dicts: list[dict[str, Any]]) -> str:
     """
-    ``qos_profiles_yaml`` of profiles already in rosbag2's mapping form (``qos_profile_dicts``).
+    Return ``qos_profiles_yaml`` for profiles already in rosbag2's mapping form.
+
+    That is the form ``qos_profile_dicts`` gives.
     """
     return _dump_yaml(dicts).rstrip('\n') if dicts else ''
 
@@ -287,9 +295,11 @@ class FileSummary:
 
 def bag_metadata(files: Iterable[FileSummary], topics: Iterable[TopicSummary]) -> dict[str, Any]:
     """
-    The bag metadata (version 9), fields and order of
-    ``YAML::convert<rosbag2_storage::BagMetadata>::encode``; chunk compression is MCAP-internal,
-    so ``compression_format``/``compression_mode`` are empty as rosbag2 writes them for MCAP.
+    Return the bag metadata (version 9) as rosbag2 writes it.
+
+    Fields and order of ``YAML::convert<rosbag2_storage::BagMetadata>::encode``; chunk
+    compression is MCAP-internal, so ``compression_format``/``compression_mode`` are empty as
+    rosbag2 writes them for MCAP.
     """
     files = list(files)
     used = [f for f in files if f.message_count]
@@ -337,9 +347,10 @@ def rosbag2_serialized_metadata(
     file_name: str, topics: Iterable[TopicSummary], message_count: int, start_ns: int, end_ns: int
 ) -> str:
     """
-    The ``serialized_metadata`` value of one file's ``"rosbag2"`` MCAP metadata record (as
-    ``MCAPStorage::update_metadata`` writes it: that file as a bag of its own, so every file
-    of a split bag also opens alone).
+    Return the ``serialized_metadata`` value of one file's ``"rosbag2"`` MCAP metadata record.
+
+    As ``MCAPStorage::update_metadata`` writes it: that file as a bag of its own, so every
+    file of a split bag also opens alone.
     """
     return _dump_yaml(
         bag_metadata([FileSummary(file_name, start_ns, end_ns, message_count)], topics)

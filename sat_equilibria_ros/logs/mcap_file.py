@@ -164,7 +164,8 @@ class McapFile:
         )
         size = 40 + len(topic) + sum(len(k) + len(v) + 8 for k, v in metadata.items())
         self._pending += size
-        # repeated in the summary; the rosbag2 record restates name, type, QoS, hash; statistics count
+        # repeated in the summary; the rosbag2 record restates name, type, QoS, hash;
+        # statistics count
         self._finish_estimate += size + 2 * size + len(type_name) + 300
         return channel_id
 

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Reading a sequence of logs message by message, noting what is skipped (format only: this
-module knows nothing of the advisor; ``review.reading`` picks the advisor's topics).
+Reading a sequence of logs message by message, noting what is skipped.
+
+Format only: this module knows nothing of the advisor; ``review.reading`` picks the advisor's
+topics.
 """
 
 from __future__ import annotations
@@ -31,13 +33,13 @@ class ReadProblems:
         out = [f'{f} (run `sat-equilibria recover` for a finished copy)' for f in self.incomplete]
         if self.undecodable:
             out.append(
-                f'{len(self.undecodable)} message(s) could not be decoded and were skipped; first: '
-                f'{self.undecodable[0]}'
+                f'{len(self.undecodable)} message(s) could not be decoded and were skipped; '
+                f'first: {self.undecodable[0]}'
             )
         if self.foreign:
             out.append(
-                f'{len(self.foreign)} message(s) on advisor topic names with another type, ignored; first: '
-                f'{self.foreign[0]}'
+                f'{len(self.foreign)} message(s) on advisor topic names with another type, '
+                f'ignored; first: {self.foreign[0]}'
             )
         return out
 

@@ -117,7 +117,8 @@ class McapRecorder:
     be created) is raised as ``RecorderError``.
     """
 
-    #: errno values after which :meth:`resume` may succeed later (space or the device may come back).
+    #: errno values after which :meth:`resume` may succeed later (space or the device may come
+    #: back).
     RETRYABLE = frozenset(
         {errno.ENOSPC, errno.EDQUOT, errno.EIO, errno.EAGAIN, errno.EINTR, errno.EFBIG}
     )
@@ -179,11 +180,11 @@ class McapRecorder:
     @staticmethod
     def _new_directory(requested: Path, skip: list[Path]) -> Path:
         """
-        ``requested``, created.
+        Create the directory ``requested`` and return it.
 
-        Or ``requested_<UTC stamp>[_n]`` when it exists and is not empty (an existing bag is never
-        overwritten), or is in ``skip`` (another recorder claimed it first: ``__init__`` creates
-        the first file exclusively).
+        Or ``requested_<UTC stamp>[_n]`` when ``requested`` exists and is not empty (an
+        existing bag is never overwritten), or is in ``skip`` (another recorder claimed it
+        first: ``__init__`` creates the first file exclusively).
         """
         candidates = [requested]
         stamp = time.strftime('%Y%m%dT%H%M%S', time.gmtime())
@@ -209,7 +210,9 @@ class McapRecorder:
     @property
     def files(self) -> list[Path]:
         """
-        Every file this recorder has created, in order (the last one is being written until close).
+        Every file this recorder has created, in order.
+
+        The last one is being written until close.
         """
         with self._lock:
             return list(self._files)
@@ -228,7 +231,9 @@ class McapRecorder:
 
     def _open_next_file(self, claim: bool = False) -> None:
         """
-        Return the next file; ``claim``: the directory's first, created exclusively (no skipping).
+        Open the next file.
+
+        ``claim``: the directory's first, created exclusively (no skipping).
         """
         index = len(self._files)
         while (
@@ -294,7 +299,8 @@ class McapRecorder:
                     0,
                 ),
             )
-            # the QoS of the topic's latest channel, as bagdir.write_metadata reads it from the files
+            # the QoS of the topic's latest channel, as bagdir.write_metadata reads it from the
+            # files
             topics[entry.topic].offered_qos_profiles = qos
         for _, counts in summaries:
             for name, n in counts.items():
@@ -310,8 +316,10 @@ class McapRecorder:
 
     def _fail(self, err: OSError) -> RecorderError:
         """
-        Suspend: keep the file as it is on disk (readable up to its last flush; it stays in
-        metadata.yaml with the counts of its last listing).
+        Suspend the recording, keeping the file as it is on disk.
+
+        The file is readable up to its last flush; it stays in metadata.yaml with the counts of
+        its last listing.  Returns the error to raise.
         """
         self.error = err
         if self._file is not None:
@@ -391,8 +399,9 @@ class McapRecorder:
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
         """
-        A metadata record in this file and in every file rotation opens (e.g. the
-        recording node's parameters, so a replay can re-solve with them).
+        Add a metadata record to this file and to every file a rotation opens.
+
+        For example the recording node's parameters, so a replay can re-solve with them.
         """
         with self._lock:
             self._check_open()
@@ -406,16 +415,19 @@ class McapRecorder:
 
     def set_metadata_for_rotation(self, name: str, data: dict[str, str]) -> None:
         """
-        Replace what ``add_metadata`` gave for the files opened by later rotations (the
-        current file keeps its record; changes in it are recorded as messages).
+        Replace what ``add_metadata`` gave, for the files opened by later rotations.
+
+        The current file keeps its record; changes in it are recorded as messages.
         """
         with self._lock:
             self._metadata[name] = dict(data)
 
     def add_topic(self, topic: str, msg_class: type, qos: Any) -> None:
         """
-        Register ``topic`` carrying ``msg_class`` offered with ``qos`` (a QoSProfile, a list of
-        them, or the ``offered_qos_profiles`` YAML text as another bag recorded it).
+        Register ``topic`` carrying ``msg_class``, offered with ``qos``.
+
+        ``qos`` is a QoSProfile, a list of them, or the ``offered_qos_profiles`` YAML text as
+        another bag recorded it.
 
         ``qos`` None: the offers are not known yet (a subscription's publishers, as rosbag2
         records them: every publisher's profile) — :meth:`set_offered_qos` gives them as they
@@ -460,9 +472,11 @@ class McapRecorder:
 
     def set_offered_qos(self, topic: str, qos: Any) -> None:
         """
-        The profiles offered on ``topic`` (a QoSProfile, a list of them, or their YAML text)
-        as known now: carried by its channels written from now on (a topic registered with
-        ``qos`` None: its channel in the current file too, unless already written there).
+        Set the profiles offered on ``topic``, as known now.
+
+        ``qos`` is a QoSProfile, a list of them, or their YAML text.  The profiles are carried
+        by the topic's channels written from now on (for a topic registered with ``qos`` None:
+        its channel in the current file too, unless already written there).
         """
         with self._lock:
             entry = self._topics.get(topic)
@@ -517,7 +531,11 @@ class McapRecorder:
                 raise self._fail(err) from err
 
     def flush_if_due(self, now: float | None = None) -> bool:
-        """Flush if ``flush_period_s`` has passed (monotonic clock) since the last flush; True if it did."""
+        """
+        Flush if ``flush_period_s`` has passed (monotonic clock) since the last flush.
+
+        Return True if it did.
+        """
         with self._lock:
             if self._closed or not self._dirty or self.error is not None:
                 return False

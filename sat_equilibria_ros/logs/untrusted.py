@@ -50,7 +50,7 @@ def _one_line(text: object) -> str:
 
 def regular_file(path: str | Path, *, missing_ok: bool = False) -> bool:
     """
-    True if ``path`` (symbolic links followed) is a regular file.
+    Return True if ``path`` (symbolic links followed) is a regular file.
 
     False if it does not exist and ``missing_ok``; ``LogError`` otherwise (a FIFO, device, socket,
     directory, a link loop, no permission). Nothing is opened.
@@ -103,7 +103,9 @@ def open_regular(path: str | Path) -> BinaryIO:
 
 def read_regular(path: str | Path, max_bytes: int) -> bytes:
     """
-    Return the bytes of a regular file of at most ``max_bytes``; ``LogError`` for anything else.
+    Return the bytes of a regular file of at most ``max_bytes``.
+
+    ``LogError`` for anything else.
     """
     with open_regular(path) as f:
         data = f.read(max_bytes + 1)
@@ -116,10 +118,12 @@ def load_yaml(
     data: bytes | str, what: str, max_bytes: int = MAX_YAML_BYTES, max_depth: int = MAX_YAML_DEPTH
 ) -> Any:
     """
-    The safe-loaded YAML document ``data`` (``what`` names it in errors), refused with a
-    one-line ``LogError`` when over ``max_bytes``, not UTF-8, not YAML, nested deeper than
-    ``max_depth`` or using an alias (``*name``).  The events are checked before any node is
-    composed, so neither an alias bomb nor a 100 000-deep nesting costs more than the text.
+    Return the safe-loaded YAML document ``data`` (``what`` names it in errors).
+
+    It is refused with a one-line ``LogError`` when over ``max_bytes``, not UTF-8, not YAML,
+    nested deeper than ``max_depth`` or using an alias (``*name``).  The events are checked
+    before any node is composed, so neither an alias bomb nor a 100 000-deep nesting costs more
+    than the text.
     """
     if len(data) > max_bytes:
         raise LogError(f'{what}: larger than {max_bytes} bytes: refused')
