@@ -144,7 +144,7 @@ ALL_IN_ONE_REGION = [*UNC, '--torque-sigma', '1e-8', '1e-8', '1e-8', '--samples'
 
 def test_every_sample_in_one_region_gives_a_summary_and_a_picture(tmp_path):
     """
-    P = 1: the Wilson upper bound rounded below p.
+    With p = 1, the Wilson upper bound rounded below p.
 
     Matplotlib then refused the negative error bar.
     """

@@ -59,6 +59,8 @@ def test_small_and_large_torques():
 
 def special_points() -> np.ndarray:
     """
+    Return the special points (a, b, c) listed below.
+
     Zero torque, the axes (with the bifurcation values 1/2, 3/2, 2 of seed 000 on them),
     the principal planes, |a| = |b| = |c|, the bound sphere a² + b² + c² = 13/3, the
     Cardano breakdown near it (tiny ρ), and points on fold surfaces.

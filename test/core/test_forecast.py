@@ -194,7 +194,7 @@ def test_target_loss_at_a_fold_and_by_stability():
         assert j is not None
         verdicts.append(
             assess_batch(
-                eq[j : j + 1], DAMPING, inertia=sc.inertia, mean_motion=W0, torque=est_a.at(tt)
+                eq[j:j + 1], DAMPING, inertia=sc.inertia, mean_motion=W0, torque=est_a.at(tt)
             ).verdicts[0]
         )
     assert (
@@ -215,11 +215,12 @@ def _noisy_trend(rng: np.random.Generator, sc: Spacecraft, t: np.ndarray, sigma_
 
 def test_interval_machinery_covers_the_truth_in_95_percent_of_1000_seeded_trends():
     """
-    1,000 seeded noisy trends of the ramp a = 0.1 + 1e-4 t (truth: a = 1/2 at 4000 s after
-    the last sample); the crossing of each estimated path with the fold's tangent plane a = 1/2
-    (the cheap crossing function) and its Fieller interval (``interval.fieller``, the
-    quantile of the trend's n − 2 degrees of freedom) — the full forecasts' agreement with this
-    machinery is the next test.
+    1,000 seeded noisy trends of the ramp a = 0.1 + 1e-4 t (truth: a = 1/2 at 4000 s).
+
+    The 4000 s count from the last sample. Tested: the crossing of each estimated path with the
+    fold's tangent plane a = 1/2 (the cheap crossing function) and its Fieller interval
+    (``interval.fieller``, the quantile of the trend's n − 2 degrees of freedom) — the full
+    forecasts' agreement with this machinery is the next test.
     """
     t = np.linspace(-1000.0, 0.0, 50)
     s = SC.torque_scale(W0)
@@ -239,9 +240,10 @@ def test_interval_machinery_covers_the_truth_in_95_percent_of_1000_seeded_trends
 
 def test_1000_full_forecasts_cover_the_truth_in_95_percent_and_agree_with_the_machinery():
     """
-    The same ramp, 1,000 seeded runs of the whole region forecast (grid, bisection on
-    classify_batch, the fold's closed-form normal, Fieller): its 95 % interval covers the truth
-    (4000 s) in 95 ± 3 % of them (~12 ms a forecast).
+    The same ramp, 1,000 seeded runs of the whole region forecast.
+
+    The forecast: grid, bisection on classify_batch, the fold's closed-form normal, Fieller. Its
+    95 % interval covers the truth (4000 s) in 95 ± 3 % of them (~12 ms a forecast).
     """
     t = np.linspace(-1000.0, 0.0, 50)
     covered = 0

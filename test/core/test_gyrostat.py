@@ -46,8 +46,8 @@ from sat_equilibria_ros.core.solve import solve_dimensional
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from test.helpers import same_dcm_sets
-from test.oracles.msolve_oracle import msolve_gyrostat
+from ..helpers import same_dcm_sets
+from ..oracles.msolve_oracle import msolve_gyrostat
 
 W0 = 1.1e-3
 ENVS = ['circular'] + list(POINTS)
@@ -150,7 +150,7 @@ def test_family_2_11_printed_signs_fail():
     assert np.abs(reduced_residual(A, f.alpha, f.gamma, printed, h)).max() > 0.1
 
 
-# ----------------------------------------------------------------------------- sufficient conditions
+# -------------------------------------------------------------------------- sufficient conditions
 
 
 def test_sufficient_conditions_agree_with_the_hessian_and_the_printed_g():
@@ -241,7 +241,7 @@ def test_com_offset_collinear_2_13_and_triangular():
             assert off[2] == pytest.approx(z1, rel=1e-9)
 
 
-# ----------------------------------------------------------------------------- direct problem: oracles
+# ------------------------------------------------------------------------- direct problem: oracles
 
 ORACLE_CASES = [  # principal moments, h, k / ω0 (kg m²), T / ω0² (kg m²)
     ((10, 12, 3), 1, (0, 0, 0), (0, 0, 0)),
@@ -430,7 +430,7 @@ def test_large_rotor_momentum_still_matches_msolve():
         assert np.abs(ours - r).max(axis=1).min() < 1e-9
 
 
-# ----------------------------------------------------------------------------- large rotor momentum
+# ---------------------------------------------------------------------------- large rotor momentum
 #
 # |k|/(ω0 Ī) = 50 … 1000 (momentum wheels; at a libration point ω0 ~ 2.7e-6 or 2e-7 rad/s):
 # 16 of the 24 complex solutions grow like |k| (8 with y ~ |κ| u, u·u = 0, z = O(1); 8 with
@@ -540,7 +540,7 @@ def test_alpha_certificate_rejects_bad_points():
     assert C._alpha(xs, Pz, Plz)[0][0] > C.ALPHA0
 
 
-# ----------------------------------------------------------------------------- very large rotor momentum
+# ----------------------------------------------------------------------- very large rotor momentum
 #
 # |κ| = 1e5 … 1e7: the homotopy's 16 large complex paths are beyond double precision, so the
 # real equilibria are found from their large-|κ| limits and proved complete directly
@@ -616,8 +616,9 @@ def test_real_certificate_with_torque_and_its_limits():
 @pytest.mark.parametrize('name', ['circular', 'L1', 'L4'])
 def test_batched_linearization_equals_the_per_equilibrium_one(name):
     """
-    ``gyrostat_linearize_batch`` (what ``assess_gyrostat`` uses) equals ``gyrostat_linearize``
-    at every equilibrium, with and without a damper (scalar and matrix).
+    ``gyrostat_linearize_batch`` (what ``assess_gyrostat`` uses) equals ``gyrostat_linearize``.
+
+    They agree at every equilibrium, with and without a damper (scalar and matrix).
     """
     from sat_equilibria_ros.core.gyrostat.stability import gyrostat_linearize_batch
 

@@ -1,7 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Issue 13: the sweep API and the gyrostat region maps, against the scalar solver point by point.
+Issue 13: the sweep API and the gyrostat region maps.
+
+Both are checked against the scalar solver point by point.
 """
 
 from __future__ import annotations
@@ -70,8 +72,8 @@ def test_map_counts_along_a_line_equal_the_scalar_solver(where, tmp_path):
         k = np.array([u, 0.0, gmap.v[row]])
         assert gmap.count[row, c] == solve_gyrostat(SC, k, env).count
     # every fold sits on a grid edge (one coordinate on the grid, the other strictly between two
-    # neighbouring grid values), located to 2^-8 of the step or better (a second fold on one edge is
-    # bisected on what is left of it), with the merging pair close
+    # neighbouring grid values), located to 2^-8 of the step or better (a second fold on one edge
+    # is bisected on what is left of it), with the merging pair close
     assert len(gmap.folds) and (gmap.fold_counts[:, 0] != gmap.fold_counts[:, 1]).all()
     assert gmap.fold_gap.max() < 0.2 and (gmap.fold_bracket <= 2.0**-8 + 1e-12).all()
     for (fu, fv), (c0, c1) in zip(gmap.folds, gmap.fold_counts, strict=True):

@@ -94,7 +94,8 @@ def test_endpoints_are_mirror_pairs_and_certified():
     assert (sep > 2 * (beta[:, None] + beta[None, :])).all()
 
 
-CASES = [  # (environment, |κ|, torque scale): circular, Earth–Moon L1 and L4, with and without torque
+# (environment, |κ|, torque scale): circular, Earth–Moon L1 and L4, with and without torque
+CASES = [
     ('circular', 0.1, 0.0),
     ('circular', 1.0, 0.0),
     ('circular', 3.0, 0.05),
@@ -119,8 +120,9 @@ def _env(name):
 @pytest.mark.parametrize('envname,K,torque', CASES)
 def test_same_answers_and_certificates_as_the_previous_solver(envname, K, torque):
     """
-    Counts, the real equilibria (to 1e-9), degenerate flags and both certificates equal
-    those of the previous implementation (general arc, RK4) at the same point.
+    Counts, the real equilibria (to 1e-9), degenerate flags and both certificates are unchanged.
+
+    They equal those of the previous implementation (general arc, RK4) at the same point.
     """
     rng = np.random.default_rng(int(K * 1000) + len(envname))
     env = _env(envname)
@@ -194,9 +196,10 @@ def test_an_uncertified_neighbour_is_never_a_warm_start():
 
 def test_random_points_certified_and_equal_to_the_previous_solver():
     """
-    40 random spacecraft, environments (h of a circular orbit, L1, L2, L4), rotor momenta
-    (|κ| 0.05–100, log-uniform) and torques: every point certified, with the previous
-    solver's count and real equilibria.
+    40 random points: every one certified, with the previous solver's count and real equilibria.
+
+    The points: random spacecraft, environments (h of a circular orbit, L1, L2, L4), rotor
+    momenta (|κ| 0.05–100, log-uniform) and torques.
     """
     rng = np.random.default_rng(2026)
     for _ in range(40):
@@ -296,7 +299,9 @@ def test_near_a_fold_certified_with_the_previous_solvers_answer(A, h, kap, tau):
 
 def test_every_path_reaches_a_nearly_singular_endpoint():
     """
-    The last case above, one γ run: all 12 tracked paths end at t = 1 (10 without the endgame).
+    The last case above, one γ run: all 12 tracked paths end at t = 1.
+
+    Without the endgame, 10 of them do.
     """
     A, h, kap, tau = (np.array(v) if isinstance(v, list) else v for v in NEAR_FOLDS[-1])
     res = T.track(

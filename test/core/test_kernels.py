@@ -29,10 +29,12 @@ needs_numba = pytest.mark.skipif(
 
 def numpy_count(P: np.ndarray) -> np.ndarray:
     """
-    Return the reference: regions._count_fast in its own chunks (numpy fast path + exact path).
+    Return the reference counts: regions._count_fast in its own chunks.
+
+    That is the numpy fast path + the exact path.
     """
     return np.concatenate(
-        [regions._count_fast(*P[i : i + 16384].T) for i in range(0, len(P), 16384)]
+        [regions._count_fast(*P[i:i + 16384].T) for i in range(0, len(P), 16384)]
     )
 
 
@@ -88,7 +90,9 @@ def special_points() -> np.ndarray:
 
 def fold_points(n: int = 120, seed: int = 5) -> np.ndarray:
     """
-    Points on fold surfaces (regions.project_to_fold from random starts) and at distances
+    Return points on fold surfaces and points near them.
+
+    On the folds: regions.project_to_fold from random starts; near them: at distances
     1e-15..1e-5 from them along the fold's normal and along random directions.
     """
     rng = np.random.default_rng(seed)
@@ -105,7 +109,7 @@ def fold_points(n: int = 120, seed: int = 5) -> np.ndarray:
         if found is None:
             continue
         q = np.array(found[0])
-        t = [t for t in TrigPolynomial.from_abc(*q).critical_points()]
+        t = list(TrigPolynomial.from_abc(*q).critical_points())
         g = min((abs(regions.f_gradient(*q, x)[0]), x) for x in t)[1]
         normals.append(np.array(regions.f_gradient(*q, g)[1]))
         folds.append(q)
@@ -184,13 +188,16 @@ def test_classify_batch_uses_the_compiled_kernel_and_the_switch_turns_it_off(mon
 )
 def test_only_big_batches_load_numba_themselves(points, loads):
     """
-    A node's small batches (the boundary search's 4608 points, a Monte Carlo of 1000) never
-    pay numba's import; a batch tool's chunk does (unless something loaded it before).
+    A node's small batches never pay numba's import; a batch tool's chunk does.
+
+    The small batches: the boundary search's 4608 points, a Monte Carlo of 1000. The chunk pays
+    it unless something loaded numba before.
     """
     code = (
         'import sys, numpy as np; from sat_equilibria_ros.core.regions import classify_batch; '
         'from sat_equilibria_ros.core.solve.batch import solve_batch; '
-        f'classify_batch(np.zeros({points}), 0.1, 0.2); solve_batch(np.zeros({points}), 0.1, 0.2); '
+        f'classify_batch(np.zeros({points}), 0.1, 0.2); '
+        f'solve_batch(np.zeros({points}), 0.1, 0.2); '
         "print('numba' in sys.modules)"
     )
     out = subprocess.run(

@@ -49,7 +49,8 @@ def test_earth_moon_published_positions():
 
 def test_sun_earth_published_positions():
     pts = libration_points(MU_SUN_EARTH)
-    # Sun–Earth L1/L2 at ≈ 1.5e6 km from the Earth: γ1 = 0.0100109, γ2 = 0.0100782 (Richardson 1980)
+    # Sun–Earth L1/L2 at ≈ 1.5e6 km from the Earth: γ1 = 0.0100109, γ2 = 0.0100782
+    # (Richardson 1980)
     assert 1.0 - MU_SUN_EARTH - pts['L1'][0] == pytest.approx(0.0100109, rel=2e-5)
     assert pts['L2'][0] - (1.0 - MU_SUN_EARTH) == pytest.approx(0.0100782, rel=2e-5)
 
@@ -204,7 +205,7 @@ def test_triangular_limits():
     assert theta_triangular(1e-12, 1.0) == pytest.approx(-math.pi / 6)
 
 
-# ----------------------------------------------------------------------------- one model for all environments
+# ------------------------------------------------------------------ one model for all environments
 
 
 def test_circular_environment_is_the_core_model():

@@ -61,8 +61,10 @@ def _follow(p0: np.ndarray, d: np.ndarray, dcm0: np.ndarray, upto: float, steps:
 @pytest.mark.parametrize('seed', range(6))
 def test_the_fold_found_is_where_this_equilibrium_merges(seed):
     """
-    Followed by continuation, the equilibrium survives to 0.97 of the way to the fold
-    point found for it and is gone at 1.03 (other pairs may vanish earlier on the way).
+    Followed by continuation, the equilibrium survives to 0.97 of the way to its fold point.
+
+    The fold point is the one found for it; at 1.03 the equilibrium is gone (other pairs may
+    vanish earlier on the way).
     """
     rng = np.random.default_rng(seed)
     p0 = rng.uniform(-0.8, 0.8, 3)

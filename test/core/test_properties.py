@@ -57,7 +57,9 @@ def test_sign_flips_of_the_y_and_z_rows_map_equilibria_to_equilibria(abc):
 @given(torques())
 def test_body_axis_reflections_are_a_symmetry(abc):
     """
-    Conjugating by diag(−1, −1, 1) (a rotation by π about body z) maps (a, b, c) → (−a, −b, c).
+    Conjugating by diag(−1, −1, 1) maps (a, b, c) → (−a, −b, c).
+
+    diag(−1, −1, 1) is a rotation by π about body z.
     """
     a, b, c = abc
     F = np.diag([-1.0, -1.0, 1.0])

@@ -58,7 +58,7 @@ def real_solutions(p: tuple[float, float, float]) -> np.ndarray:
 
 
 def assert_same_set(R: np.ndarray, ref: np.ndarray) -> None:
-    """DCMs ``R`` (n,3,3) carry exactly the real solutions ``ref`` (m,6)."""
+    """Check that the DCMs ``R`` (n,3,3) carry exactly the real solutions ``ref`` (m,6)."""
     W = np.concatenate([R[:, 1], R[:, 2]], 1)
     assert len(W) == len(ref)
     for s in ref:

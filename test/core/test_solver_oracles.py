@@ -32,7 +32,9 @@ def _rational(rng: random.Random, lo: float, hi: float) -> F:
 
 def _generic(n: int, seed: int) -> list[tuple[F, F, F]]:
     rng = random.Random(seed)
-    return [tuple(_rational(rng, -1.4, 1.4) for _ in range(3)) for _ in range(n)]  # type: ignore[misc]
+    return [
+        tuple(_rational(rng, -1.4, 1.4) for _ in range(3)) for _ in range(n)  # type: ignore[misc]
+    ]
 
 
 GENERIC = _generic(30, 1000)

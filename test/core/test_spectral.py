@@ -59,7 +59,9 @@ def test_spectrum_of_equilibria_is_1_minus3_0():
 
 def test_zero_torque_gives_the_24_classical_equilibria():
     """
-    A = b = c = 0: the 24 proper signed permutation matrices (principal axes along orbital axes).
+    Zero torque (a = b = c = 0): the 24 proper signed permutation matrices.
+
+    They put the principal axes along the orbital axes.
     """
     eq = solve(0.0, 0.0, 0.0)
     assert eq.count == 24

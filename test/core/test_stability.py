@@ -37,7 +37,9 @@ def torque_of(a: float, b: float, c: float, moments=MOMENTS, w0: float = W0) -> 
 
 def classical_stable(dcm: np.ndarray) -> np.ndarray:
     """
-    Beletsky–Likins (Lagrange) attitudes of MOMENTS: B-axis (largest) on Y, C-axis (smallest) on Z.
+    Return a mask of the Beletsky–Likins (Lagrange) attitudes of MOMENTS.
+
+    Those have the B-axis (largest) on Y and the C-axis (smallest) on Z.
     """
     return (np.abs(np.abs(dcm[:, 1, 1]) - 1) < 1e-12) & (np.abs(np.abs(dcm[:, 2, 2]) - 1) < 1e-12)
 
@@ -68,7 +70,9 @@ def test_rhs_vanishes_at_the_solver_equilibria():
 
 def jacobi(R, omega, J, w0):
     """
-    Jacobi integral ½ ω_relᵀ J ω_rel + (3/2) ω0² zᵀJz − ½ ω0² yᵀJy (conserved for T = 0, D = 0).
+    Return the Jacobi integral ½ ω_relᵀ J ω_rel + (3/2) ω0² zᵀJz − ½ ω0² yᵀJy.
+
+    It is conserved for T = 0, D = 0.
     """
     y, z = R[1], R[2]
     wr = omega - w0 * y
@@ -77,7 +81,9 @@ def jacobi(R, omega, J, w0):
 
 def test_energy_balance_of_the_rhs():
     """
-    dH/dt = T·ω_rel − ω_relᵀ D ω_rel: checks the signs of gyroscopic, gravity, damping, kinematics.
+    dH/dt = T·ω_rel − ω_relᵀ D ω_rel.
+
+    This checks the signs of gyroscopic, gravity, damping, kinematics.
     """
     rng = np.random.default_rng(2)
     for _ in range(5):
@@ -293,7 +299,9 @@ DAMPING_CEILING = 10.0 * max(MOMENTS) * W0
 
 def critical_damping(sol, idx, hi=DAMPING_CEILING) -> float:
     """
-    Smallest scalar D (N·m·s) making all equilibria ``idx`` asymptotically stable (bisection).
+    Return the smallest scalar D (N·m·s) making all equilibria ``idx`` asymptotically stable.
+
+    It is found by bisection.
     """
 
     def ok(d):
@@ -338,7 +346,7 @@ def test_damping_stabilizes_continuations_and_the_threshold_grows_with_torque():
     assert thresholds[1] / thresholds[0] == pytest.approx(3.0, rel=0.2)
 
 
-# ----------------------------------------------------------------------------- nonlinear simulation
+# ---------------------------------------------------------------------------- nonlinear simulation
 
 SIM_TORQUES = (
     GENERIC_TORQUES
@@ -389,7 +397,7 @@ def test_nonlinear_simulation_agrees_with_the_verdicts(abc):
     assert np.allclose(run.error[:, 0], 1e-4, rtol=1e-6)
     tt = run.t * W0
     for k, i in enumerate(sel):
-        err = run.error[3 * k : 3 * k + 3]
+        err = run.error[3 * k:3 * k + 3]
         window = tt <= tau[i] + 1e-12
         if verdict[i] is Verdict.ASYMPTOTICALLY_STABLE:
             late = window & (tt >= 0.8 * tau[i])

@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-stability_many.assess_many: one row per spacecraft (its own inertia, orbital rate, damping
-and equilibrium) equals assess_batch row by row, and its largest Re λ matches the eigenvalues
-of a finite-difference Jacobian of the full nonlinear equations (dynamics.rhs).
+stability_many.assess_many: one row per spacecraft equals assess_batch row by row.
+
+Each row has its own inertia, orbital rate, damping and equilibrium; its largest Re λ matches
+the eigenvalues of a finite-difference Jacobian of the full nonlinear equations (dynamics.rhs).
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ def test_rows_equal_assess_batch():
         assert abs(many.max_real_part_normalized[i] - ref.max_real_part_normalized[0]) <= 1e-9
     # the set exercises every decided verdict; on these ordinary problems (entries O(1)) the
     # error bound is far inside the band: nothing is undecided
-    assert {v for v in verdicts} == set(VERDICTS[:3])
+    assert set(verdicts) == set(VERDICTS[:3])
     assert many.asymptotically_stable.sum() == sum(v is VERDICTS[0] for v in verdicts)
 
 

@@ -1,11 +1,13 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-core/uncertainty: probabilities against closed forms (a torque along a principal axis with
-Gaussian sigma on that axis only: the counts change at |a| = 1/2, 3/2, 2 on the axes, seed 000
-§3), the per-sample results against the scalar solver, zero sigma against the deterministic
-advice, the unusable samples counted, the Wilson interval against scipy, the fold margin in
-sigma against its closed form and against random rays.
+core/uncertainty against closed forms, the scalar solver, scipy and random rays.
+
+The probabilities against closed forms (a torque along a principal axis with Gaussian sigma on
+that axis only: the counts change at |a| = 1/2, 3/2, 2 on the axes, seed 000 §3), the
+per-sample results against the scalar solver, zero sigma against the deterministic advice, the
+unusable samples counted, the Wilson interval against scipy, the fold margin in sigma against
+its closed form and against random rays.
 """
 
 from __future__ import annotations
@@ -113,14 +115,14 @@ def test_fold_margin_in_sigma_is_not_beaten_by_random_rays():
 
 def full_model(**kw) -> UncertaintyModel:
     J = Spacecraft.from_tensor(10.2, 11.5, 1.8, 0.05, -0.03, 0.02).inertia
-    args = dict(
-        torque_cov_nm2=np.diag([3e-6, 1e-6, 1e-6]) ** 2,
-        moment_rel_sigma=[0.01, 0.01, 0.02],
-        misalignment_sigma_rad=0.01,
-        mean_motion_sigma=2e-5,
-        damping=5e-3,
-        damping_sigma=1e-3,
-    )
+    args = {
+        'torque_cov_nm2': np.diag([3e-6, 1e-6, 1e-6]) ** 2,
+        'moment_rel_sigma': [0.01, 0.01, 0.02],
+        'misalignment_sigma_rad': 0.01,
+        'mean_motion_sigma': 2e-5,
+        'damping': 5e-3,
+        'damping_sigma': 1e-3,
+    }
     args.update(kw)
     return UncertaintyModel(J, [-3.6e-6, 2e-7, 1e-8], W0, **args)
 
@@ -153,7 +155,7 @@ def test_every_sample_agrees_with_the_scalar_solver():
         if mutual:
             assert abs(angles[j] - ev.angle_rad[i]) < 1e-9
             stable = assess_batch(
-                sol.equilibria.dcm[j : j + 1],
+                sol.equilibria.dcm[j:j + 1],
                 samples.damping[i],
                 inertia=sc.inertia,
                 mean_motion=samples.mean_motion[i],
@@ -255,11 +257,11 @@ def test_the_inertia_covariance_form():
 def test_model_validation():
     J = np.diag(MOMENTS)
     for bad in (
-        dict(torque_cov_nm2=-np.eye(3)),
-        dict(torque_cov_nm2=np.array([[1, 2, 0], [0, 1, 0], [0, 0, 1.0]])),
-        dict(moment_rel_sigma=-0.1),
-        dict(damping=-1.0),
-        dict(mean_motion_sigma=math.nan),
+        {'torque_cov_nm2': -np.eye(3)},
+        {'torque_cov_nm2': np.array([[1, 2, 0], [0, 1, 0], [0, 0, 1.0]])},
+        {'moment_rel_sigma': -0.1},
+        {'damping': -1.0},
+        {'mean_motion_sigma': math.nan},
     ):
         with pytest.raises(InputError):
             UncertaintyModel(J, [0, 0, 0], W0, **bad)
@@ -340,7 +342,10 @@ def test_fold_margin_at_zero_torque_is_the_minimum_over_directions():
             break
     nm = min(
         minimize(
-            radius, v, method='Nelder-Mead', options=dict(xatol=1e-10, fatol=1e-12, maxiter=3000)
+            radius,
+            v,
+            method='Nelder-Mead',
+            options={'xatol': 1e-10, 'fatol': 1e-12, 'maxiter': 3000},
         ).fun
         for v in seeds
     )

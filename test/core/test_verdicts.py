@@ -43,7 +43,9 @@ DAMPING = 5e-3
 
 def _agrees(verdict: Verdict, truth: float, tol: float = DEFAULT_TOL) -> bool:
     """
-    Check that a decided verdict agrees with the oracle's largest Re λ/ω0 (undecided: nothing).
+    Check that a decided verdict agrees with the oracle's largest Re λ/ω0.
+
+    An undecided verdict checks nothing (it agrees with any value).
     """
     if verdict is Verdict.ASYMPTOTICALLY_STABLE:
         return truth < -tol
@@ -137,8 +139,10 @@ def test_sweep_of_rotor_momenta_no_decided_verdict_disagrees(magnitude):
 
 def test_engine_never_targets_an_undecided_equilibrium_and_warns(monkeypatch):
     """
-    When higher precision cannot help (here: its polish reports failure), the verdict stays
-    undecided: counted apart, never the target, WARN with the reason.
+    When higher precision cannot help, the verdict stays undecided.
+
+    Here the higher precision's polish reports failure. The undecided equilibrium is counted
+    apart, never the target, WARN with the reason.
     """
     monkeypatch.setattr(stability_mp, 'max_real_part_interval_mp', lambda *a, **k: None)
     engine = AdvisorEngine(EngineConfig(mean_motion=ENV.mean_motion, damping=DAMPING))
@@ -163,8 +167,10 @@ def test_balance_is_an_exact_similarity():
 
 def test_bounds_cover_the_true_eigenvalues_of_a_perturbed_matrix():
     """
-    The first-order bound covers the eigenvalues' true movement under a perturbation of the
-    size claimed (a random E with |E| ≤ F element-wise), on well- and ill-conditioned matrices.
+    The first-order bound covers the eigenvalues' true movement under a perturbation.
+
+    The perturbation has the size claimed (a random E with |E| ≤ F element-wise); the matrices
+    are well- and ill-conditioned ones.
     """
     rng = np.random.default_rng(5)
     for scale in (1.0, 1e4, 1e8):
@@ -211,8 +217,10 @@ def test_mirror_intervals_are_intersected_or_joined():
 @pytest.mark.parametrize('point', [None, 'L1', 'L4'])
 def test_stiffness_is_the_jacobian_of_the_torque_balance(point):
     """
-    The analytic K of stability_error against central differences of
-    environment.equilibrium_residual, on random attitudes, a full tensor and a rotor.
+    The analytic K of stability_error against central differences.
+
+    The differences are those of environment.equilibrium_residual, on random attitudes, a full
+    tensor and a rotor.
     """
     from sat_equilibria_ros.core.stability_error import stiffness
     from scipy.spatial.transform import Rotation
