@@ -13,9 +13,9 @@ each bad row reported by line); 3 a solver failure (never reported as "no equili
 
 
 The subcommands live one group per module (``solve``, ``maps``, ``gyrostat_map``, ``libration``,
-``logs``, ``demo``, ``uncertainty``, ``atlas``, ``forecast``), each with ``add_arguments`` and ``run``; ``main``
-dispatches through ``COMMANDS``.  Nothing here imports rclpy or dask at module level:
-``solve`` never loads ROS.
+``logs``, ``demo``, ``uncertainty``, ``atlas``, ``forecast``), each with ``add_arguments`` and
+``run``; ``main`` dispatches through ``COMMANDS``.  Nothing here imports rclpy or dask at module
+level: ``solve`` never loads ROS.
 """
 
 from __future__ import annotations
@@ -69,8 +69,8 @@ class Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog='sat-equilibria',
-        description='Attitude equilibria of a satellite on a circular orbit under gravity-gradient '
-        'and constant torque (seed 000).',
+        description='Attitude equilibria of a satellite on a circular orbit under gravity-gradient'
+        ' and constant torque (seed 000).',
     )
     sub = parser.add_subparsers(dest='command', required=True)
     for module in dict.fromkeys(COMMANDS.values()):  # each module once, in order
@@ -84,7 +84,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not sys.warnoptions:
         # Python's own warnings (numpy's RuntimeWarning of an overflow in an intermediate that the
         # code then handles, matplotlib's UserWarning) are no message for a user of this command:
-        # what matters is said by the command itself, on one line.  -W or PYTHONWARNINGS shows them.
+        # what matters is said by the command itself, on one line.  -W or PYTHONWARNINGS shows
+        # them.
         warnings.simplefilter('ignore')
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -107,8 +108,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ):  # beyond the estimates that refuse a run up front (check_run_size, ...): still one line
         parser.exit(
             2,
-            'sat-equilibria: error: out of memory: ask for a smaller run (fewer samples or points, '
-            'a smaller --chunk)\n',
+            'sat-equilibria: error: out of memory: ask for a smaller run (fewer samples or points,'
+            ' a smaller --chunk)\n',
         )
 
 

@@ -25,17 +25,20 @@ from ..errors import UsageError
 
 #: = scale.atlas.DEFAULT_EXTENT (not imported: that module loads dask)
 DEFAULT_EXTENT = math.sqrt(13.0 / 3.0)
-#: the largest |a|, |b|, |c| of a cube: far beyond every equilibrium, far below overflow of a² + b² + c²
+#: the largest |a|, |b|, |c| of a cube: far beyond every equilibrium, far below overflow of
+#: a² + b² + c²
 MAX_ABC_REACH = 1e100
 
 
 def add_arguments(sub) -> None:
     p = sub.add_parser(
         'atlas',
-        help='number of equilibria on a 3-D grid of (a, b, c) or body torques, stored as Zarr (Dask)',
-        description='Classify every voxel centre of the (a, b, c) cube [-L, L]^3, or of the body-torque cube '
-        '[-T, T]^3 (N·m) of a spacecraft on a circular orbit, and store the counts as a chunked '
-        'Zarr array of int8 at --out. A JSON summary (volume fraction of each count) goes to stdout.',
+        help='number of equilibria on a 3-D grid of (a, b, c) or body torques, stored as Zarr'
+        ' (Dask)',
+        description='Classify every voxel centre of the (a, b, c) cube [-L, L]^3, or of the'
+        ' body-torque cube [-T, T]^3 (N·m) of a spacecraft on a circular orbit, and store the'
+        ' counts as a chunked Zarr array of int8 at --out. A JSON summary (volume fraction of each'
+        ' count) goes to stdout.',
     )
     p.add_argument(
         '--resolution', type=int, required=True, metavar='R', help='voxels per side (R³ in all)'
@@ -85,7 +88,8 @@ def add_arguments(sub) -> None:
     p.add_argument(
         '--overwrite',
         action='store_true',
-        help='replace an earlier atlas at --out (never anything else: another Zarr store, other files)',
+        help='replace an earlier atlas at --out (never anything else: another Zarr store, other'
+        ' files)',
     )
     p.add_argument(
         '--chunk',
@@ -101,7 +105,8 @@ def add_arguments(sub) -> None:
     where.add_argument(
         '--scheduler',
         metavar='ADDRESS',
-        help='an existing Dask scheduler (tcp://host:8786); --out on a file system every worker shares',
+        help='an existing Dask scheduler (tcp://host:8786); --out on a file system every worker'
+        ' shares',
     )
     p.add_argument('--progress', action='store_true', help='a progress line on stderr')
 
@@ -118,7 +123,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     if torque:
         if args.extent is not None:
             raise UsageError(
-                '--extent is the half-width of the (a, b, c) cube; a torque cube takes --torque-extent'
+                '--extent is the half-width of the (a, b, c) cube; a torque cube takes'
+                ' --torque-extent'
             )
         if args.torque_extent is None:
             raise UsageError(
@@ -131,7 +137,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     else:
         if args.torque_extent is not None or orbit:
             raise UsageError(
-                '--torque-extent, --altitude and --mean-motion go with --inertia or --inertia-tensor'
+                '--torque-extent, --altitude and --mean-motion go with --inertia or'
+                ' --inertia-tensor'
             )
         if args.extent is not None and not args.extent > 0:
             raise UsageError(f'--extent must be positive, got {args.extent:g}')
@@ -183,8 +190,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         reach := max(cube.abc_reach())
     ) > MAX_ABC_REACH:  # their squares would overflow in the classification
         raise UsageError(
-            f'the cube reaches |a|, |b| or |c| = {reach:.3g}, beyond {MAX_ABC_REACH:g}: no equilibrium '
-            f'exists beyond a² + b² + c² = 13/3, so a smaller cube holds every one'
+            f'the cube reaches |a|, |b| or |c| = {reach:.3g}, beyond {MAX_ABC_REACH:g}: no'
+            f' equilibrium exists beyond a² + b² + c² = 13/3, so a smaller cube holds every one'
         )
     bar = _ProgressLine(sys.stderr) if args.progress else None
     try:
@@ -200,7 +207,9 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
 
 class _ProgressLine:
     """
-    ``atlas: 37/512 blocks (7%), 12 s`` rewritten in place on a stream (at most 5 times a second).
+    A progress line, ``atlas: 37/512 blocks (7%), 12 s``, rewritten in place on a stream.
+
+    It is rewritten at most 5 times a second.
     """
 
     def __init__(self, stream: TextIO) -> None:

@@ -28,7 +28,8 @@ def finite(text: str) -> float:
     return value
 
 
-#: picture formats that matplotlib's Agg writes without LaTeX or other tools (``savefig`` by suffix)
+#: picture formats that matplotlib's Agg writes without LaTeX or other tools (``savefig`` by
+#: suffix)
 PICTURE_SUFFIXES = (
     '.png',
     '.pdf',
@@ -42,12 +43,17 @@ PICTURE_SUFFIXES = (
     '.tiff',
     '.webp',
 )
-#: the largest --seed: numpy's SeedSequence takes any non-negative integer; 128 bits are its entropy
+#: the largest --seed: numpy's SeedSequence takes any non-negative integer; 128 bits are its
+#: entropy
 SEED_MAX = 2**128 - 1
 
 
 def count(text: str) -> int:
-    """A whole number, also written like a float (``1e6``, ``2.5e3``) as people write sample counts."""
+    """
+    Parse a whole number, also one written like a float.
+
+    People write sample counts so: ``1e6``, ``2.5e3``.
+    """
     text = text.strip()
     try:
         if re.fullmatch(r'[+-]?\d+(_\d+)*', text):
@@ -109,7 +115,9 @@ def check_picture(path: Path, option: str = '--out') -> None:
 
 def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
     """
-    Return the spacecraft of ``--inertia`` (principal moments) or ``--inertia-tensor`` (entries).
+    Return the spacecraft of ``--inertia`` or ``--inertia-tensor``.
+
+    ``--inertia`` gives the principal moments, ``--inertia-tensor`` the tensor's entries.
     """
     try:
         return (
@@ -123,8 +131,10 @@ def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
 
 def gyrostat_environment(args: argparse.Namespace):
     """
-    The TidalEnvironment of ``--libration-point Lk [--mass-ratio MU] [--mean-motion W0]``
-    (default the Earth–Moon primaries) or of a circular orbit (``--mean-motion``/``--altitude``).
+    Return the TidalEnvironment the arguments give.
+
+    That of ``--libration-point Lk [--mass-ratio MU] [--mean-motion W0]`` (default the
+    Earth–Moon primaries) or of a circular orbit (``--mean-motion``/``--altitude``).
     """
     from ..core.environment import CircularOrbit, environment
     from ..core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON

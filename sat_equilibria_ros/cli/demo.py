@@ -19,8 +19,8 @@ def add_arguments(sub) -> None:
     d = sub.add_parser(
         'demo',
         help='the ground-simulation graph: advisor, disturbance source, simulated spacecraft',
-        description='Runs the advisor node, a drifting disturbance torque and a simulated spacecraft '
-        'on simulated time, logs to MCAP, writes the review report, prints a summary.',
+        description='Runs the advisor node, a drifting disturbance torque and a simulated'
+        ' spacecraft on simulated time, logs to MCAP, writes the review report, prints a summary.',
     )
     d.add_argument(
         '--config', type=Path, help='parameter file (default config/microsat_500km.yaml)'

@@ -75,7 +75,8 @@ def add_arguments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
         nargs=4,
         type=finite,
         metavar=('QX', 'QY', 'QZ', 'QW'),
-        help='current attitude, Hamilton x y z w (picks the nearest stable target; default identity)',
+        help='current attitude, Hamilton x y z w (picks the nearest stable target; default'
+        ' identity)',
     )
     src = f.add_mutually_exclusive_group(required=True)
     src.add_argument(
@@ -154,7 +155,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     out.write('\n')
     if not result.complete:
         warn(
-            'the time budget ran out: a time is the early end of its bracket, or was not searched for (null)'
+            'the time budget ran out: a time is the early end of its bracket, or was not searched'
+            ' for (null)'
         )
     return 1 if undecodable else 0
 
@@ -199,7 +201,8 @@ def read_torque_csv(path: str) -> tuple[np.ndarray, np.ndarray]:
             header = [f.strip().lower() for f in fields]
             if sorted(header) != sorted(_COLUMNS):
                 raise UsageError(
-                    f'--torque-csv line {line_no}: the header must be t,tx,ty,tz (got {",".join(fields)})'
+                    f'--torque-csv line {line_no}: the header must be t,tx,ty,tz'
+                    f' (got {",".join(fields)})'
                 )
             continue
         if len(fields) != 4:
@@ -232,9 +235,11 @@ def read_torque_csv(path: str) -> tuple[np.ndarray, np.ndarray]:
 
 def read_torque_bag(path: Path) -> tuple[np.ndarray, np.ndarray, bool]:
     """
-    (t, torques, some messages undecodable) of a recorded run's ``disturbance_torque``
-    messages by header stamp, taken as the node takes them: finite, in the recorded
-    ``body_frame_id``, stamps not going back (the others are skipped with a warning).
+    Read the ``disturbance_torque`` messages of a recorded run, by header stamp.
+
+    Returns (t, torques, some messages undecodable).  The messages are taken as the node takes
+    them: finite, in the recorded ``body_frame_id``, stamps not going back (the others are
+    skipped with a warning).
     """
     from ..logs.bagdir import log_files
     from ..review.reading import advisor_kind, read_logs, ReadProblems, recorded_parameters

@@ -52,6 +52,8 @@ def add_arguments(sub) -> None:
 
 def normalized_namespace(namespace: str) -> str:
     """
+    Return the normalized form of a ROS namespace.
+
     '' for the root; '/sat1' for 'sat1', '/sat1' or '/sat1/'; UsageError if not a ROS namespace.
     """
     ns = '/' + namespace.strip().strip('/') if namespace.strip().strip('/') else ''
@@ -93,7 +95,8 @@ def layout(
     return {
         'configById': {
             '3D!advice': {
-                'foxglovePanelTitle': 'Equilibria in the orbital frame (target large, at the origin)',
+                'foxglovePanelTitle': 'Equilibria in the orbital frame'
+                ' (target large, at the origin)',
                 'followTf': orbital_frame,
                 'followMode': 'follow-none',
                 'cameraState': {
@@ -133,7 +136,8 @@ def layout(
             ),
             'Plot!angle': plot('Attitude to the target, deg', ('target_angle_deg',)),
             'DiagnosticStatusPanel!advisor': {
-                'topicToRender': '/diagnostics',  # (absolute: the advisor publishes /diagnostics in any namespace)
+                # (absolute: the advisor publishes /diagnostics in any namespace)
+                'topicToRender': '/diagnostics',
                 'selectedHardwareId': hardware_id or node,
                 'selectedName': f'{node}: classification',
                 'collapsedSections': [],
@@ -170,9 +174,7 @@ def layout(
 def layout_json(
     namespace: str = '/', hardware_id: str = '', orbital_frame: str = ORBITAL_FRAME
 ) -> str:
-    """
-    Return the layout as config/foxglove_layout.json holds it (2-space indent, final newline).
-    """
+    """Return the layout as config/foxglove_layout.json holds it (2-space indent, end newline)."""
     return (
         json.dumps(layout(namespace, hardware_id, orbital_frame), indent=2, ensure_ascii=False)
         + '\n'

@@ -142,7 +142,8 @@ class _Progress:
             return
         self.last = now
         self.stream.write(
-            f'\rgyrostat-map: {done}/{total} points ({100 * done // total}%), {now - self.t0:.0f} s'
+            f'\rgyrostat-map: {done}/{total} points ({100 * done // total}%),'
+            f' {now - self.t0:.0f} s'
         )
         if done == total:
             self.stream.write('\n')
@@ -168,7 +169,8 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         # would try every point of the plane on the slow general arc and certify none of them
         moments = ', '.join(f'{m:g}' for m in sc.principal_moments)
         raise SolverError(
-            f'principal moments {" and ".join(str(i + 1) for i in equal)} are equal ({moments} kg·m²): '
+            f'principal moments {" and ".join(str(i + 1) for i in equal)} are equal'
+            f' ({moments} kg·m²): '
             'two principal moments are equal: continua are not resolved, completeness NOT proved '
             '(no map drawn)'
         )

@@ -87,10 +87,12 @@ def _recover(args: argparse.Namespace, out: TextIO) -> int:
         repaired = recover_directory(args.log)
         for name, n in repaired.items():
             out.write(
-                f'{args.log / name}: recovered {n} messages (the damaged file is kept as {name}.damaged)\n'
+                f'{args.log / name}: recovered {n} messages'
+                f' (the damaged file is kept as {name}.damaged)\n'
             )
         out.write(
-            f'{args.log}: {"repaired" if repaired else "every file complete"}; metadata.yaml rewritten\n'
+            f'{args.log}: {"repaired" if repaired else "every file complete"};'
+            ' metadata.yaml rewritten\n'
         )
         return 0
     if not args.log.is_file():
@@ -147,7 +149,7 @@ def _log_verdict(problems, inputs: int, paths: list[Path]) -> int:
         warn(text)
     if inputs == 0:
         warn(
-            f'nothing to do: no advisor inputs (disturbance_torque, inertia, attitude, rotor_momentum) in '
-            f'{", ".join(map(str, paths))}'
+            'nothing to do: no advisor inputs (disturbance_torque, inertia, attitude,'
+            f' rotor_momentum) in {", ".join(map(str, paths))}'
         )
     return 1 if problems.undecodable else 0

@@ -27,9 +27,7 @@ def emit(
     verdicts: list[str] | None = None,
     empty: str = 'no equilibria',
 ) -> None:
-    """
-    Return the record as JSON, or the header and the table (``empty``: what an empty table says).
-    """
+    """Write the record as JSON, or the header and the table (``empty``: an empty table's text)."""
     if as_json:
         json.dump(record, out)
         out.write('\n')
@@ -42,7 +40,9 @@ def equilibrium_record(
     eq: EquilibriumSet, quaternions: np.ndarray | None = None, angles: np.ndarray | None = None
 ) -> dict:
     """
-    Return the JSON object of one solve: a, b, c, count and the equilibria with their attitudes.
+    Return the JSON object of one solve.
+
+    It holds a, b, c, the count and the equilibria with their attitudes.
     """
     q = eq.quaternions_xyzw if quaternions is None else quaternions
     pyr = eq.pitch_yaw_roll if angles is None else angles
@@ -92,7 +92,8 @@ def dimensional_record(sol: DimensionalSolution) -> dict:
 def dimensional_header(sol: DimensionalSolution) -> str:
     A, B, C = sol.spacecraft.principal_moments
     lines = [
-        f'principal moments A, B, C = {A:.6g}, {B:.6g}, {C:.6g} kg·m²;  ω0 = {sol.mean_motion:.6g} rad/s'
+        f'principal moments A, B, C = {A:.6g}, {B:.6g}, {C:.6g} kg·m²;'
+        f'  ω0 = {sol.mean_motion:.6g} rad/s'
     ]
     if sol.abc is not None:
         lines.append('a = {:.6g}, b = {:.6g}, c = {:.6g}'.format(*sol.abc))
@@ -101,12 +102,17 @@ def dimensional_header(sol: DimensionalSolution) -> str:
 
 
 def format_table(eq: EquilibriumSet, verdicts: list[str] | None = None) -> str:
-    """A readable table: quaternion, pitch/yaw/roll in degrees, residual, flags (degenerate, verdict)."""
+    """
+    Format the equilibria as a readable table.
+
+    Columns: quaternion, pitch/yaw/roll in degrees, residual, flags (degenerate, verdict).
+    """
     if eq.count == 0:
         return 'no equilibria'
     q, deg = eq.quaternions_xyzw, np.degrees(eq.pitch_yaw_roll)
     rows = [
-        f'{"#":>3}  {"qx":>9} {"qy":>9} {"qz":>9} {"qw":>9}   {"pitch":>8} {"yaw":>8} {"roll":>8}   '
+        f'{"#":>3}  {"qx":>9} {"qy":>9} {"qz":>9} {"qw":>9}   '
+        f'{"pitch":>8} {"yaw":>8} {"roll":>8}   '
         f'{"residual":>9}  flag'
     ]
     for i in range(eq.count):
@@ -129,8 +135,9 @@ def add_stability(
     record: dict, sol: DimensionalSolution, damping: float, attitude: np.ndarray | None
 ) -> tuple[list[str], str]:
     """
-    Stability of each isolated equilibrium and the target a node would advise (the engine's
-    ``first_target``), into ``record``.
+    Add to ``record`` the stability of each isolated equilibrium and the target.
+
+    The target is the one a node would advise (the engine's ``first_target``).
     """
     from ..advisor.engine import AdvisorEngine, EngineConfig
     from ..core.margins import equilibrium_margin
@@ -153,7 +160,8 @@ def add_stability(
         line = f'damping {damping:g} N·m·s: no asymptotically stable equilibrium — no target'
     else:
         line = (
-            f'damping {damping:g} N·m·s: {record["stable_count"]} asymptotically stable; target #{index}, '
+            f'damping {damping:g} N·m·s: {record["stable_count"]} asymptotically stable;'
+            f' target #{index}, '
             f'{math.degrees(angle):.3f}° from the {record["target_reference"]}'
         )
     return [v.value for v in batch.verdicts], line

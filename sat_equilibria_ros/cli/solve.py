@@ -34,7 +34,8 @@ def add_arguments(sub) -> None:
     s = sub.add_parser(
         'solve',
         help='all equilibria for one torque, or a CSV sweep',
-        description='All equilibria. Give --abc, or --abc-csv, or an inertia, a torque and an orbit.',
+        description='All equilibria. Give --abc, or --abc-csv, or an inertia, a torque and an'
+        ' orbit.',
     )
     src = s.add_mutually_exclusive_group(required=True)
     src.add_argument(
@@ -112,7 +113,8 @@ def add_arguments(sub) -> None:
         nargs=4,
         type=finite,
         metavar=('QX', 'QY', 'QZ', 'QW'),
-        help='current attitude, Hamilton x y z w, body → orbital (default: identity); with --damping',
+        help='current attitude, Hamilton x y z w, body → orbital (default: identity); with'
+        ' --damping',
     )
     out = s.add_mutually_exclusive_group()
     out.add_argument('--json', action='store_true', help='one JSON object')

@@ -29,7 +29,8 @@ def add_arguments(sub) -> None:
     u = sub.add_parser(
         'uncertainty',
         help='Monte Carlo: P(region), P(target stays stable), fold margin in sigma',
-        description='Samples the uncertain torque, inertia, orbital rate and damping (Gaussian, body axes), '
+        description='Samples the uncertain torque, inertia, orbital rate and damping (Gaussian,'
+        ' body axes), '
         'solves every sample and prints a JSON summary: P(count = k), P(the nominal target '
         'continues and stays asymptotically stable), its angle quantiles, each with a 95%% Wilson '
         'interval, and the Mahalanobis distance from the nominal torque to the nearest fold.',
@@ -90,8 +91,8 @@ def add_arguments(sub) -> None:
         '--inertia-cov',
         type=Path,
         metavar='FILE',
-        help='6×6 covariance of (ixx, iyy, izz, ixy, ixz, iyz), kg²·m⁴: JSON list of rows or 36 numbers '
-        '(instead of --moment-sigma/--misalignment-deg)',
+        help='6×6 covariance of (ixx, iyy, izz, ixy, ixz, iyz), kg²·m⁴: JSON list of rows or 36'
+        ' numbers (instead of --moment-sigma/--misalignment-deg)',
     )
     rate = u.add_mutually_exclusive_group(required=True)
     rate.add_argument('--mean-motion', type=finite, metavar='W0', help='orbital rate ω0, rad/s')
@@ -114,16 +115,16 @@ def add_arguments(sub) -> None:
         nargs=4,
         type=finite,
         metavar=('QX', 'QY', 'QZ', 'QW'),
-        help='current attitude (Hamilton x y z w, body → orbital): the nominal target is the stable '
-        'equilibrium nearest it (default: nearest the identity)',
+        help='current attitude (Hamilton x y z w, body → orbital): the nominal target is the'
+        ' stable equilibrium nearest it (default: nearest the identity)',
     )
     u.add_argument(
         '--samples',
         type=count,
         default=100_000,
         metavar='N',
-        help='number of samples (default 100000; 1e6 is fine); a run that would need more than half '
-        "of this machine's memory is refused",
+        help='number of samples (default 100000; 1e6 is fine); a run that would need more than'
+        " half of this machine's memory is refused",
     )
     u.add_argument(
         '--seed',
@@ -154,8 +155,8 @@ def add_arguments(sub) -> None:
         '--out',
         type=Path,
         metavar='DIR',
-        help='write the samples (Parquet, DIR/samples/), summary.json and uncertainty.png: DIR new or '
-        "empty, or (with --overwrite) an earlier run's, never a directory of other things",
+        help='write the samples (Parquet, DIR/samples/), summary.json and uncertainty.png: DIR new'
+        " or empty, or (with --overwrite) an earlier run's, never a directory of other things",
     )
     u.add_argument(
         '--overwrite', action='store_true', help="replace an earlier run's files in --out DIR"
