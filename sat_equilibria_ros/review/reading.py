@@ -36,9 +36,10 @@ def advisor_kind(
     m: BagMessage, names: Iterable[str], problems: ReadProblems | None = None
 ) -> str | None:
     """
-    The advisor topic a recorded message is on (its topic's last name, if one of ``names``,
-    with the advisor's type on it); a message on such a name with another type is noted in
-    ``problems`` and is not the advisor's.
+    Return the advisor topic a recorded message is on.
+
+    That is its topic's last name, if one of ``names``, with the advisor's type on it; a message
+    on such a name with another type is noted in ``problems`` and is not the advisor's.
     """
     leaf = leaf_kind(m.topic, names)
     if leaf is None or m.msg is None:
@@ -51,9 +52,7 @@ def advisor_kind(
 
 
 def leaf_kind(topic: str, names: Iterable[str]) -> str | None:
-    """
-    Return the last name of ``topic`` if it is one of ``names`` (namespaces and remaps aside).
-    """
+    """Return the last name of ``topic`` if it is one of ``names`` (namespaces, remaps aside)."""
     leaf = topic.rsplit('/', 1)[-1]
     return leaf if leaf in names else None
 

@@ -109,7 +109,8 @@ class ReplayReport:
         lines = [
             f'inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} '
             f'({self.solve_failures} failed), '
-            f'recorded outputs {self.recorded_outputs}, compared {self.compared}, unmatched {self.unmatched}',
+            f'recorded outputs {self.recorded_outputs}, compared {self.compared},'
+            f' unmatched {self.unmatched}',
             f'changed equilibrium counts: {len(self.changed_counts)}',
             *[
                 f'  stamp {s / 1e9:.3f} s: {old} → {new}'
@@ -126,7 +127,8 @@ class ReplayReport:
                 for s, a in self.changed_targets[:20]
             ],
             f'classifications compared {self.classifications}; rejections recorded '
-            f'{"—" if self.recorded_rejected is None else self.recorded_rejected}, replayed {self.rejected}',
+            f'{"—" if self.recorded_rejected is None else self.recorded_rejected},'
+            f' replayed {self.rejected}',
             f'differences: {len(self.differences)}',
         ]
         if self.differences:
@@ -144,9 +146,11 @@ def replay_offline(
     files: list[Path], out: Path | None = None, overrides: dict[str, object] | None = None
 ) -> ReplayReport:
     """
-    Replay ``files`` (MCAP files and/or bag directories, in order) through the decision loop
-    (module docstring); ``out``: a bag directory for the inputs and the replayed outputs;
-    ``overrides``: parameters that replace the recorded ones (and any recorded change of them).
+    Replay ``files`` (MCAP files and/or bag directories, in order) through the decision loop.
+
+    The loop is the module docstring's; ``out``: a bag directory for the inputs and the
+    replayed outputs; ``overrides``: parameters that replace the recorded ones (and any recorded
+    change of them).
     """
     files = log_files([Path(f) for f in files])
     run = _Replay(files, out, dict(overrides or {}))
@@ -342,9 +346,7 @@ class _Replay:
                     self.emit(self.names[leaf], msg, log_ns)
 
     def _health(self, m: BagMessage) -> None:
-        """
-        Compare a recorded health status: its rejection counts against the replay's then.
-        """
+        """Compare a recorded health status: its rejection counts against the replay's then."""
         for status in m.msg.status:
             if not (self._is_ours(status.name) and status.name.endswith(': health')):
                 continue
@@ -406,7 +408,8 @@ class _Replay:
                 self._differ(
                     log_ns,
                     f'decision #{new.seq}: recorded {"NO TARGET" if old is None else "a target"}, '
-                    f'replayed {"NO TARGET" if new_t is None else "a target"} ({new.message[:120]})',
+                    f'replayed {"NO TARGET" if new_t is None else "a target"}'
+                    f' ({new.message[:120]})',
                 )
             elif (
                 old is not None
@@ -445,12 +448,14 @@ class _Replay:
         if len(self.recorded_classes) != len(self.new_classes):
             self._differ(
                 self.recorded_classes[-1][0] if self.recorded_classes else 0,
-                f'{len(self.recorded_classes)} classifications recorded, {len(self.new_classes)} replayed',
+                f'{len(self.recorded_classes)} classifications recorded,'
+                f' {len(self.new_classes)} replayed',
             )
         if report.unmatched:
             self._differ(
                 self.recorded_targets[-1][0] if self.recorded_targets else 0,
-                f'{len(self.recorded_targets)} decisions recorded, {len(self.new_decisions)} replayed',
+                f'{len(self.recorded_targets)} decisions recorded,'
+                f' {len(self.new_decisions)} replayed',
             )
         report.differences.sort(key=lambda d: d[0])
         return report

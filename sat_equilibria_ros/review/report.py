@@ -97,8 +97,9 @@ def timeline(files: list[Path]) -> Timeline:
                 count is None or stable is None or stable > count
             ):  # not the advisor's: skipped, said
                 problems.undecodable.append(
-                    f'{m.topic} at log time {m.log_time_ns}: unusable classification (equilibria_count '
-                    f'{_clip(v["equilibria_count"])}, stable_count {_clip(v["stable_count"])}: not counts '
+                    f'{m.topic} at log time {m.log_time_ns}: unusable classification'
+                    f' (equilibria_count {_clip(v["equilibria_count"])},'
+                    f' stable_count {_clip(v["stable_count"])}: not counts '
                     f'0–{MAX_COUNT})'
                 )
                 continue
@@ -153,7 +154,9 @@ MAX_COUNT = 24
 
 def _count(text: str) -> int | None:
     """
-    Return a recorded count (0–``MAX_COUNT``), None for anything else (a long text is not parsed).
+    Return a recorded count (0–``MAX_COUNT``), None for anything else.
+
+    A long text is not parsed.
     """
     try:
         value = int(text) if len(text) <= 10 else -1
@@ -167,7 +170,11 @@ def _clip(text: str) -> str:
 
 
 def _finite_or_nan(text: str) -> float:
-    """A classification's a, b, c: NaN for empty, unparsable or non-finite (a log may hold ±inf)."""
+    """
+    Parse a classification's a, b or c.
+
+    NaN for empty, unparsable or non-finite text (a log may hold ±inf).
+    """
     try:
         value = float(text)
     except ValueError:
@@ -184,7 +191,8 @@ def summary_text(tl: Timeline) -> str:
     ]
     if tl.count:
         lines.append(
-            f'equilibria {min(tl.count)}–{max(tl.count)}, stable {min(tl.stable)}–{max(tl.stable)}, '
+            f'equilibria {min(tl.count)}–{max(tl.count)},'
+            f' stable {min(tl.stable)}–{max(tl.stable)}, '
             f'final region {tl.region[-1]}'
         )
     rejected = [e for e in tl.events if e[1] == 'rejected']
