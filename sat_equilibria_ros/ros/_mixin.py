@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-What the node's mixins (``inputs``, ``publishing``, ``parameter_wiring``) use of the node they
-are mixed into — rclpy's Node and ``AdvisorWiring``'s state and helpers — declared for the type
-checker only: at run time ``NodeMixin`` is ``object`` and the mixins' MRO is unchanged.
+What the node's mixins use of the node they are mixed into, declared for the type checker only.
+
+The mixins are ``inputs``, ``publishing`` and ``parameter_wiring``; what they use is rclpy's
+Node and ``AdvisorWiring``'s state and helpers.  At run time ``NodeMixin`` is ``object`` and
+the mixins' MRO is unchanged.
 """
 
 from __future__ import annotations
@@ -26,7 +28,9 @@ if TYPE_CHECKING:
 
     class NodeMixin(Node):
         """
-        The node as the mixins see it (``AdvisorWiring`` sets these up in ``_declare``/``_build``).
+        The node as the mixins see it.
+
+        ``AdvisorWiring`` sets these up in ``_declare``/``_build``.
         """
 
         loop: AdvisorLoop | None
@@ -64,7 +68,8 @@ if TYPE_CHECKING:
         def _push_offers(self, name: str) -> None: ...
         def _param(self, name: str) -> Any: ...
         def _make_rate_timer(self) -> Timer: ...
-        # (LifecycleNode's; AdvisorWiring calls it for a LifecyclePublisher only, which only a LifecycleNode makes)
+        # (LifecycleNode's; AdvisorWiring calls it for a LifecyclePublisher only, which only a
+        # LifecycleNode makes)
         def destroy_lifecycle_publisher(self, publisher: LifecyclePublisher) -> None: ...
 else:
     NodeMixin = object

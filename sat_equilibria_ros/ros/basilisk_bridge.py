@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``AdvisorBridge``: a Basilisk Python module that connects a user's own Basilisk scenario to
-the equilibrium advisor over ROS 2 — no ZMQ bridge, no second simulator (imports Basilisk).
+``AdvisorBridge``: connect a user's own Basilisk scenario to the equilibrium advisor over ROS 2.
+
+A Basilisk Python module — no ZMQ bridge, no second simulator (imports Basilisk).
 
 Inputs (Basilisk messages): ``scStateInMsg`` (SCStatesMsg of the spacecraft) and, optional,
 ``cmdTorqueInMsg`` (CmdTorqueBodyMsg: the disturbance estimate, body axes, N·m; without it
@@ -48,7 +49,9 @@ from ..sim.frames import (
 
 class AdvisorBridge(sysModel.SysModel):
     """
-    Add to a task (``scSim.AddModelToTask(task, bridge)``) after the spacecraft's state is written.
+    A Basilisk module to add to a task after the spacecraft's state is written.
+
+    Add it with ``scSim.AddModelToTask(task, bridge)``.
     """
 
     def __init__(

@@ -331,7 +331,8 @@ class BasiliskPlant(Node):
                 else self.get_logger().debug
             )
             log(
-                f't = {self.t / self.period_s:.2f} orbits: slew #{self.slews} to the target ({away:.3f}° away)'
+                f't = {self.t / self.period_s:.2f} orbits: slew #{self.slews} to the target '
+                f'({away:.3f}° away)'
             )
 
     def _on_classification(self, msg: DiagnosticStatus) -> None:
@@ -349,13 +350,19 @@ class BasiliskPlant(Node):
 
     @property
     def switched_off_s(self) -> float | None:
-        """Simulated time the controller last went off (None while it is on, or before a slew)."""
+        """
+        When the controller last went off, in simulated time.
+
+        None while it is on, or before a slew.
+        """
         return None if self.control_on else self.scenario.gate.switched_off_s
 
     @property
     def hold_s(self) -> float:
         """
-        How long the spacecraft has been passive since its last slew ended (s of simulated time).
+        How long the spacecraft has been passive since its last slew ended.
+
+        Measured in s of simulated time.
         """
         off = self.switched_off_s
         return 0.0 if off is None else self.t - off
@@ -368,7 +375,7 @@ class BasiliskPlant(Node):
 
     @property
     def real_time_factor(self) -> float:
-        """Simulated seconds per wall second spent in Basilisk."""
+        """Ratio of simulated seconds to the wall seconds spent in Basilisk."""
         return self.t / self.sim_wall_s if self.sim_wall_s > 0 else _INF
 
 

@@ -285,8 +285,9 @@ def run_demo(
 
 def advisor_parameters(params: dict) -> dict:
     """
-    The advisor's ``ros__parameters`` of a parameter file, keyed ``/**`` (any namespace) or
-    by the node's name.
+    Return the advisor's ``ros__parameters`` of a parameter file.
+
+    They are keyed ``/**`` (any namespace) or by the node's name.
     """
     for key in ('/**', '/**/equilibrium_advisor', 'equilibrium_advisor', '/equilibrium_advisor'):
         if isinstance(params.get(key), dict) and 'ros__parameters' in params[key]:
@@ -298,8 +299,10 @@ def advisor_parameters(params: dict) -> dict:
 
 def default_config() -> Path:
     """
-    config/microsat_500km.yaml of the source tree, else of the installed share directory
-    (found through the ament index, as in a colcon workspace, or under this Python prefix).
+    Return config/microsat_500km.yaml of the source tree, else of the installed share directory.
+
+    The share directory is found through the ament index, as in a colcon workspace, or under
+    this Python prefix.
     """
     import sys
 
@@ -337,7 +340,8 @@ def main(
         s = run_demo_basilisk(config, out_dir, orbits=orbits)
     else:
         print(
-            f'demo: {config} — advisor, disturbance source and simulated spacecraft on simulated time'
+            f'demo: {config} — advisor, disturbance source and simulated spacecraft '
+            'on simulated time'
         )
         s = run_demo(config, out_dir, orbits=orbits)
     print('what changed when:')
@@ -358,8 +362,8 @@ def main(
         )
         came = '' if s.crossing_at is None else f'; it happened at {s.crossing_at:.2f} orbits'
         print(
-            f'lead time: at {s.forecast_made_at:.2f} orbits the forecast put the next region change at '
-            f'{s.forecast_crossing:.2f} orbits{band}{came}'
+            f'lead time: at {s.forecast_made_at:.2f} orbits the forecast put the next region '
+            f'change at {s.forecast_crossing:.2f} orbits{band}{came}'
         )
     angle = 'n/a' if s.final_angle_deg is None else f'{s.final_angle_deg:.3f}°'
     line = (
@@ -373,11 +377,13 @@ def main(
         'no passive hold'
         if s.hold_max_deg is None
         else (
-            f'passive hold with control off {s.hold_orbits:.2f} orbits, at most {s.hold_max_deg:.4f}° from the target'
+            f'passive hold with control off {s.hold_orbits:.2f} orbits, '
+            f'at most {s.hold_max_deg:.4f}° from the target'
         )
     )
     print(
-        f'{line}; flown in Basilisk {s.basilisk_version} ({s.slews} slews; {hold}); wall time {s.wall_s:.1f} s, '
+        f'{line}; flown in Basilisk {s.basilisk_version} ({s.slews} slews; {hold}); '
+        f'wall time {s.wall_s:.1f} s, '
         f'Basilisk {s.real_time_factor:.0f}× real time'
     )
     return 0 if s.settled and s.held else 1

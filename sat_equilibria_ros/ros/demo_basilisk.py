@@ -28,7 +28,8 @@ from .demo_summary import close_graph, DemoSummary, finish, note_changes
 from .node import EquilibriumAdvisor
 from ..core.attitude import rotation_angle
 
-#: the Done-when of issue 19: after control is off the spacecraft stays this close to the target ...
+#: the Done-when of issue 19: after control is off the spacecraft stays this close to the
+#: target ...
 HOLD_LIMIT_DEG = 0.05
 #: ... for at least this many orbits
 HOLD_MIN_ORBITS = 3.0

@@ -64,8 +64,9 @@ FORECAST_AT_ORBITS = 1.5
 
 def note_forecast(summary: DemoSummary, v: dict, orbit_no: float, period_s: float) -> None:
     """
-    The first forecast of a region change made at or after ``FORECAST_AT_ORBITS``, and the
-    first region change itself (both in orbits).
+    Note the first forecast of a region change and the first region change itself.
+
+    The forecast counts if made at or after ``FORECAST_AT_ORBITS``; both are noted in orbits.
     """
     if summary.crossing_at is None and any(': equilibria ' in e for e in summary.events):
         summary.crossing_at = orbit_no

@@ -31,7 +31,8 @@ from .qos import fresh, INPUT_QOS, overridable
 from ..advisor.events import Continue, Input, newest
 from ..advisor.events import Inputs as InputBatch
 
-#: Inputs queued per topic between two executor turns, at most (beyond: the oldest dropped, counted lost).
+#: Inputs queued per topic between two executor turns, at most (beyond: the oldest dropped,
+#: counted lost).
 INBOX_MAX = 10_000
 
 
@@ -61,7 +62,8 @@ class Inputs(NodeMixin):
         def on_matched(info, _name=name) -> None:
             self._update_offers(_name)
 
-        # (rclpy hands a two-argument callback the MessageInfo too; its annotation has only the one-argument form)
+        # (rclpy hands a two-argument callback the MessageInfo too; its annotation has only the
+        # one-argument form)
         sub = self.create_subscription(
             msg_type,
             kind,
@@ -107,8 +109,9 @@ class Inputs(NodeMixin):
 
     def _update_offers(self, topic: str | None = None) -> None:
         """
-        Note the QoS of every publisher of ``topic`` (None: of every input) not seen before,
-        and give the recorder the list (rosbag2's ``offered_qos_profiles``); never raises.
+        Note the QoS of every publisher of ``topic`` (None: of every input) not seen before.
+
+        Then give the recorder the list (rosbag2's ``offered_qos_profiles``).  Never raises.
         """
         for name in [topic] if topic is not None else list(self._input_subscriptions):
             try:

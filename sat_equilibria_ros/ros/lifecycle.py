@@ -1,9 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The managed (lifecycle) advisor ``equilibrium_advisor_lifecycle``, for flight-like use as
-robot_localization and nav2 do it: the same topics and behaviour as ``ros/node.py``, driven
-through lifecycle_msgs/srv/ChangeState (``<node>/change_state``).
+The managed (lifecycle) advisor ``equilibrium_advisor_lifecycle``, for flight-like use.
+
+Managed the way robot_localization and nav2 do it: the same topics and behaviour as
+``ros/node.py``, driven through lifecycle_msgs/srv/ChangeState (``<node>/change_state``).
 
 * unconfigured — the parameters are declared (set them now: a file, ``-p``, a client);
 * configure — validate the parameters (FAILURE with the reason if they are not usable), open
@@ -50,8 +51,10 @@ class LifecycleAdvisor(AdvisorWiring, LifecycleNode):
 
     def _say_state(self, state: str) -> None:
         """
-        /diagnostics at once with ``state`` (the transition's outcome; rclpy still reports
-        the transition state while its callback runs).
+        Publish /diagnostics at once with ``state``.
+
+        ``state`` is the transition's outcome (rclpy still reports the transition state while
+        its callback runs).
         """
         self._state_now = state
         try:

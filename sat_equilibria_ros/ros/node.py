@@ -159,14 +159,19 @@ def usage(prog: str) -> str:
     from ..advisor.parameters import PARAMETERS
 
     lines = [
-        f'usage: {prog} [--help] [--ros-args [-r __ns:=/NAMESPACE] [--params-file FILE] [-p NAME:=VALUE] ...]',
+        f'usage: {prog} [--help] [--ros-args [-r __ns:=/NAMESPACE] [--params-file FILE] '
+        '[-p NAME:=VALUE] ...]',
         '',
-        f'The equilibrium advisor ({"managed: configure, then activate" if "lifecycle" in prog else "plain"}'
+        'The equilibrium advisor ('
+        f'{"managed: configure, then activate" if "lifecycle" in prog else "plain"}'
         '): subscribes to disturbance_torque, inertia, attitude (and rotor_momentum), publishes',
-        'target_attitude, equilibria, classification, equilibria_markers, advice_values and /diagnostics.',
-        'Parameter files are keyed /** (config/microsat_500km.yaml); an integer is accepted for a double.',
+        'target_attitude, equilibria, classification, equilibria_markers, advice_values '
+        'and /diagnostics.',
+        'Parameter files are keyed /** (config/microsat_500km.yaml); an integer is accepted '
+        'for a double.',
         'A parameter or QoS override that is refused: one line on stderr, exit status 1.',
-        'An empty mcap.path records under the ROS home: $ROS_HOME (default ~/.ros)/sat_equilibria_ros/advisor',
+        'An empty mcap.path records under the ROS home: '
+        '$ROS_HOME (default ~/.ros)/sat_equilibria_ros/advisor',
         '(<namespace>_advisor under a namespace).',
         '',
         'parameters (name  type  default  [range]  description):',
@@ -195,9 +200,10 @@ def usage(prog: str) -> str:
 
 def _refusal(err: BaseException) -> str:
     """
-    One line for a refused parameter or QoS override (rclpy's texts, with the parameter's
-    name first: ``Invalid parameter value (V) for parameter. Reason: R: NAME`` becomes
-    ``parameter NAME = V refused: R``).
+    Return one line for a refused parameter or QoS override.
+
+    It is rclpy's text with the parameter's name first: ``Invalid parameter value (V) for
+    parameter. Reason: R: NAME`` becomes ``parameter NAME = V refused: R``.
     """
     text = ' '.join(str(err).split())
     m = re.fullmatch(
@@ -277,7 +283,9 @@ def run(node_factory, argv: list[str] | None = None, prog: str = '') -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """
-    Console script ``equilibrium_advisor`` (``ros2 run sat_equilibria_ros equilibrium_advisor``).
+    Run the console script ``equilibrium_advisor``.
+
+    It is what ``ros2 run sat_equilibria_ros equilibrium_advisor`` starts.
     """
     return run(EquilibriumAdvisor, argv)
 

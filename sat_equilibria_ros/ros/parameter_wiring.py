@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-The advisor's parameters and its log, as the plain and the managed node share them (a mixin
-of ``wiring.AdvisorWiring``): ROS descriptors from ``advisor.parameters.PARAMETERS``,
+The advisor's parameters and its log, as the plain and the managed node share them.
+
+A mixin of ``wiring.AdvisorWiring``: ROS descriptors from ``advisor.parameters.PARAMETERS``,
 validation before a set and application after it, accepted changes recorded as
 ParameterEvents, and the MCAP recorder opened (or its failure reported and retried).
 """
@@ -34,12 +35,13 @@ from ..advisor.parameters import (
 )
 from ..errors import RecorderError
 
-#: Under the ROS home: where an empty ``mcap.path`` records (``<ROS home>/sat_equilibria_ros/advisor``).
+#: Under the ROS home: where an empty ``mcap.path`` records
+#: (``<ROS home>/sat_equilibria_ros/advisor``).
 LOG_SUBDIRECTORY = 'sat_equilibria_ros'
 
 
 def ros_home() -> Path:
-    """``$ROS_HOME``, default ``~/.ros`` (as rcl and ros2cli resolve it)."""
+    """Return ``$ROS_HOME``, default ``~/.ros`` (as rcl and ros2cli resolve it)."""
     return Path(os.environ.get('ROS_HOME') or '~/.ros').expanduser()
 
 
@@ -55,7 +57,11 @@ def default_log_path(namespace: str) -> Path:
 
 
 def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
-    """The ROS descriptor of one entry of ``advisor.parameters.PARAMETERS`` (type, range, text)."""
+    """
+    Return the ROS descriptor of one entry of ``advisor.parameters.PARAMETERS``.
+
+    It carries the type, range and text.
+    """
     kind = {
         bool: ParameterType.PARAMETER_BOOL,
         float: ParameterType.PARAMETER_DOUBLE,
@@ -86,9 +92,10 @@ class ParameterWiring(NodeMixin):
 
     def _coerce_integer_overrides(self) -> None:
         """
-        An integer given for a double parameter (``damping: 0`` in a YAML file, ``-p
-        damping:=0``) is taken as that double, before it is declared (rclpy would refuse the
-        type).
+        Take an integer given for a double parameter as that double, before it is declared.
+
+        For example ``damping: 0`` in a YAML file, ``-p damping:=0``; rclpy would refuse the
+        type.
         """
         overrides = getattr(self, '_parameter_overrides', None)
         if not isinstance(overrides, dict):
@@ -162,8 +169,9 @@ class ParameterWiring(NodeMixin):
 
     def _record_parameter_change(self, params) -> None:
         """
-        Accepted changes go into the log (ParameterEvent on /parameter_events), so that a
-        replay re-solves every input with the parameters in force at that moment.
+        Record accepted changes in the log (ParameterEvent on /parameter_events).
+
+        That way a replay re-solves every input with the parameters in force at that moment.
         """
         ours = [p for p in params if p.name in PARAMETERS]
         if self.recorder is None or not ours:
@@ -181,8 +189,10 @@ class ParameterWiring(NodeMixin):
     # ----------------------------------------------------------------- recording
     def _open_recorder(self):
         """
-        The MCAP recorder, or None (disabled, or it cannot start: then ``recording_error``
-        says why, /diagnostics carries it as an ERROR, and the node advises all the same).
+        Open the MCAP recorder and return it, or None.
+
+        None when disabled, or when it cannot start: then ``recording_error`` says why,
+        /diagnostics carries it as an ERROR, and the node advises all the same.
         """
         if not self._param('mcap.enabled'):
             return None

@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-Republish a log's recorded inputs on their topics at the recorded timing (a stand-in for
-``ros2 bag play``), so a running advisor can be driven from a log: ``replay --publish``.
+Republish a log's recorded inputs on their topics at the recorded timing.
+
+A stand-in for ``ros2 bag play``, so a running advisor can be driven from a log:
+``replay --publish``.
 """
 
 from __future__ import annotations

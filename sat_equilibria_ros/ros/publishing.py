@@ -64,7 +64,9 @@ class Publishing(NodeMixin):
     # ----------------------------------------------------------------- set-up (node lifetime)
     def _init_diagnostics(self) -> None:
         """
-        Return the /diagnostics publisher and its timer, for the node's whole life (``_declare``).
+        Create the /diagnostics publisher and its timer, for the node's whole life.
+
+        ``_declare`` calls it.
         """
         self.pub_diagnostics = self.create_publisher(
             DiagnosticArray,
@@ -86,7 +88,7 @@ class Publishing(NodeMixin):
 
     @property
     def lifecycle_state(self) -> str:
-        """The lifecycle state's label ("" for the plain node)."""
+        """Label of the lifecycle state ("" for the plain node)."""
         return ''
 
     # ----------------------------------------------------------------- outputs
@@ -190,7 +192,10 @@ class Publishing(NodeMixin):
         waited = (self._steady.now().nanoseconds - self._started_steady_ns) / 1e9
         if waited < NO_CLOCK_WARN_S:
             return ''
-        text = f'use_sim_time is true but no /clock has arrived in {waited:.0f} s: simulated time is frozen at 0'
+        text = (
+            f'use_sim_time is true but no /clock has arrived in {waited:.0f} s: '
+            'simulated time is frozen at 0'
+        )
         if not self._no_clock_warned:
             self._no_clock_warned = True
             self.get_logger().warn(text)
@@ -208,8 +213,9 @@ class Publishing(NodeMixin):
 
     def _publish_health(self, event: bool = False) -> None:
         """
-        Every status this node has sent so far, current (``event``: sent at once for a
-        rejection or a solver failure, between two periods).
+        Publish, up to date, every status this node has sent so far.
+
+        ``event``: sent at once for a rejection or a solver failure, between two periods.
         """
         try:
             self._publish_diagnostics(self._current_statuses())
@@ -281,7 +287,9 @@ class Publishing(NodeMixin):
             return self._status(OK, 'lifecycle', 'active: advising', values)
         what = {
             'unconfigured': 'unconfigured: not advising (configure, then activate)',
-            'inactive': 'inactive: inputs taken and logged, nothing solved or published (activate)',
+            'inactive': (
+                'inactive: inputs taken and logged, nothing solved or published (activate)'
+            ),
             'finalized': 'finalized: not advising (shut down)',
         }.get(state, f'{state}: in transition')
         return self._status(WARN, 'lifecycle', what, values)

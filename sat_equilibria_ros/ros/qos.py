@@ -40,7 +40,8 @@ LATCHED_QOS = QoSProfile(
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
     history=HistoryPolicy.KEEP_LAST,
 )
-#: What a typical estimator offers (reliable, volatile): the harness, the demo and the player use it.
+#: What a typical estimator offers (reliable, volatile): the harness, the demo and the player
+#: use it.
 PUBLISHER_QOS = QoSProfile(
     depth=INPUT_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE,
@@ -57,8 +58,10 @@ DIAGNOSTICS_QOS = QoSProfile(
 
 def overridable() -> QoSOverridingOptions:
     """
-    Every publisher and subscription of the advisor takes ``qos_overrides./<topic>.<entity>.<policy>``
-    parameters (read-only, set at start: a parameter file or ``-p``) for these policies.
+    Return the QoS overriding options of every publisher and subscription of the advisor.
+
+    Each takes ``qos_overrides./<topic>.<entity>.<policy>`` parameters (read-only, set at
+    start: a parameter file or ``-p``) for these policies.
     """
     return QoSOverridingOptions(
         policy_kinds=(

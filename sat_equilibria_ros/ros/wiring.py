@@ -68,8 +68,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def _build(self, active: bool = True) -> None:
         """
-        Loop, recorder, publishers, subscriptions and timers (raises ``InputError`` for
-        parameters that are not usable).
+        Build the loop, recorder, publishers, subscriptions and timers.
+
+        Raises ``InputError`` for parameters that are not usable.
         """
         self.loop = AdvisorLoop(self._params(), active=active, node_name=self.full_name)
         self.lost: Counter[str] = Counter()  # inputs that never reached the node, per topic
@@ -112,8 +113,10 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def _make_rate_timer(self):
         """
-        One-shot: armed only while a solve is deferred by max_rate_hz (idle otherwise), on
-        the steady clock — a paused /clock must not hold a deferred solve.
+        Make the one-shot timer of a solve deferred by max_rate_hz, on the steady clock.
+
+        It is armed only while a solve is deferred (idle otherwise); on the steady clock
+        because a paused /clock must not hold a deferred solve.
         """
         timer = self.create_timer(
             1.0 / self._param('max_rate_hz'),
@@ -200,6 +203,8 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
     @property
     def idle(self) -> bool:
         """
+        Whether nothing is pending.
+
         No input waits in the inbox, no solve is deferred, no follow-up of the latest
         decision is still to come.
         """
@@ -207,7 +212,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     @property
     def full_name(self) -> str:
-        """The node's fully qualified name: names its /diagnostics statuses."""
+        """Fully qualified name of the node: it names its /diagnostics statuses."""
         return self.get_fully_qualified_name()
 
     @property
@@ -249,8 +254,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
 
     def _warn_unmatched_qos_overrides(self) -> None:
         """
-        A ``qos_overrides.…`` given for a topic this node does not have is said once (rclpy
-        ignores it silently; topic names are resolved).
+        Warn once of a ``qos_overrides.…`` given for a topic this node does not have.
+
+        rclpy ignores it silently; topic names are resolved.
         """
         for name in getattr(self, '_parameter_overrides', {}):
             if name.startswith('qos_overrides.') and not self.has_parameter(name):
@@ -295,9 +301,7 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
         self._run(Tick(self._now_ns()))
 
     def _on_clock_jump(self, jump) -> None:
-        """
-        Re-base the loop on a ROS clock that went back or changed kind (ages, rate limit).
-        """
+        """Re-base the loop on a ROS clock that went back or changed kind (ages, rate limit)."""
         if self.loop is None:
             return
         now = self._now_ns()
