@@ -100,7 +100,8 @@ class AtlasCube:
             or not 2 <= R <= MAX_RESOLUTION
         ):
             raise InputError(
-                f'resolution must be an integer in [2, {MAX_RESOLUTION}] voxels per side, got {R!r}'
+                f'resolution must be an integer in [2, {MAX_RESOLUTION}] voxels per side,'
+                f' got {R!r}'
             )
         units = 'N·m' if self.spacecraft is not None else '(dimensionless)'
         if not (math.isfinite(self.extent) and 0.0 < self.extent <= 1e300):
@@ -110,7 +111,8 @@ class AtlasCube:
         if self.spacecraft is None:
             if self.mean_motion is not None:
                 raise InputError(
-                    'a mean motion goes with a spacecraft (torque cube), not with the (a, b, c) cube'
+                    'a mean motion goes with a spacecraft (torque cube), not with the (a, b, c)'
+                    ' cube'
                 )
             return
         if self.mean_motion is None:
@@ -218,10 +220,13 @@ def atlas_attributes(cube: AtlasCube, chunk: int) -> dict[str, Any]:
         'package_version': __version__,
         'kind': cube.kind,
         'description': (
-            'number of equilibria of a rigid satellite on a circular orbit under gravity gradient and a '
-            'constant torque (seed 000), at each voxel centre of the cube'
+            'number of equilibria of a rigid satellite on a circular orbit under gravity gradient'
+            ' and a constant torque (seed 000), at each voxel centre of the cube'
         ),
-        'values': 'count of equilibria: 0, 8, 16, 24 (4, 12, 20 only within tolerance of a fold); -1 = not written',
+        'values': (
+            'count of equilibria: 0, 8, 16, 24 (4, 12, 20 only within tolerance of a fold);'
+            ' -1 = not written'
+        ),
         'fill_value': FILL,
         'axes': list(cube.axes),
         'units': [cube.units] * 3,
@@ -233,7 +238,10 @@ def atlas_attributes(cube: AtlasCube, chunk: int) -> dict[str, Any]:
         'extent': E,
         'resolution': R,
         'spacing': 2.0 * E / R,
-        'voxel_centre': 'x[i] = (2*i + 1 - resolution) * extent / resolution, i = 0 .. resolution-1, every axis',
+        'voxel_centre': (
+            'x[i] = (2*i + 1 - resolution) * extent / resolution, i = 0 .. resolution-1,'
+            ' every axis'
+        ),
         'index_order': 'array[i, j, k] is the voxel at (axes[0][i], axes[1][j], axes[2][k])',
         'chunk': int(chunk),
         'complete': False,
@@ -247,7 +255,9 @@ def atlas_attributes(cube: AtlasCube, chunk: int) -> dict[str, Any]:
                 'body_from_principal': sc.body_from_principal.tolist(),
                 'mean_motion_rad_s': float(w0),
                 'torque_scale_nm': s.tolist(),
-                'abc_of_torque': '(a, b, c) = (body_from_principal^T T) / torque_scale_nm, elementwise',
+                'abc_of_torque': (
+                    '(a, b, c) = (body_from_principal^T T) / torque_scale_nm, elementwise'
+                ),
             }
         )
     return attrs
@@ -291,9 +301,11 @@ def check_atlas_size(
     resolution: int, chunk: int, where: Where | None = None, budget: int | None = None
 ) -> None:
     """
-    ``InputError`` unless an atlas of ``resolution``³ voxels in blocks of edge ``chunk``
-    fits the memory budget (``cluster.check_run_memory``; module docstring) and the graph's
-    block limit.  Nothing is allocated.
+    Raise ``InputError`` unless an atlas of ``resolution``³ voxels fits the budgets.
+
+    The atlas is in blocks of edge ``chunk``; the budgets are the memory budget
+    (``cluster.check_run_memory``; module docstring) and the graph's block limit.  Nothing is
+    allocated.
     """
     R, edge = int(resolution), min(int(chunk), int(resolution))
     nblocks = -(-R // edge)
@@ -314,9 +326,10 @@ def check_atlas_size(
 
 def is_atlas(path: Path) -> bool:
     """
-    True if ``path`` is a Zarr v3 array written by ``build_atlas`` (its ``format``
-    attribute in ``zarr.json``) holding nothing but that and its chunks (``c/``); no symbolic
-    link followed.
+    Check whether ``path`` is an atlas store: a Zarr v3 array written by ``build_atlas``.
+
+    It is told by its ``format`` attribute in ``zarr.json``, and must hold nothing but that and
+    its chunks (``c/``); no symbolic link is followed.
     """
     meta = path / 'zarr.json'
     if path.is_symlink() or meta.is_symlink() or not meta.is_file():
@@ -362,8 +375,8 @@ def check_output(path: Path, overwrite: bool = False) -> None:
         )
     if not is_atlas(path):
         raise InputError(
-            f'refusing to overwrite {path}: it is not a Zarr store of an atlas (an array written by '
-            f'sat-equilibria atlas, with nothing else in it)'
+            f'refusing to overwrite {path}: it is not a Zarr store of an atlas'
+            ' (an array written by sat-equilibria atlas, with nothing else in it)'
         )
 
 
@@ -377,9 +390,11 @@ def build_atlas(
     progress: Callable[[int, int], None] | None = None,
 ) -> AtlasSummary:
     """
-    Classify every voxel of ``cube`` and store the counts at ``out`` (a Zarr v3 array of
-    int8, chunks of edge ``chunk``), computed ``where`` asked (``scale.cluster.Where``, default
-    this process; for a scheduler the path must be on a file system that every worker shares).
+    Classify every voxel of ``cube`` and store the counts at ``out``.
+
+    ``out`` is a Zarr v3 array of int8, chunks of edge ``chunk``; the counts are computed
+    ``where`` asked (``scale.cluster.Where``, default this process; for a scheduler the path
+    must be on a file system that every worker shares).
 
     The volume fraction of each count comes from the same graph.  ``progress(done, total)``
     after each finished block.  Raises ``InputError`` for a bad chunk or output path.
@@ -432,7 +447,8 @@ def build_atlas(
             dtype=np.int64,
             meta=np.empty((0, 0, 0, 0), dtype=np.int64),
         )
-        # zarr chunks = dask blocks: no lock; a zarr Array is a store target (dask types it as numpy ArrayLike)
+        # zarr chunks = dask blocks: no lock; a zarr Array is a store target (dask types it as
+        # numpy ArrayLike)
         stored = da.store(counts, target, lock=False, compute=False)  # type: ignore[arg-type]
         total = nblocks**3
         if client is None:

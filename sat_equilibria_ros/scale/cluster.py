@@ -26,7 +26,8 @@ from ..errors import InputError
 SCHEMES = ('tcp', 'tls', 'ws', 'wss', 'ucx')
 #: resident memory of this process before any work (Python, numpy, dask), bytes (measured ≈ 110 MB)
 CLIENT_BASE_BYTES = 200 * 2**20
-#: resident memory of one idle LocalCluster worker process (nanny and worker), bytes (measured ≈ 150 MB)
+#: resident memory of one idle LocalCluster worker process (nanny and worker), bytes (measured
+#: ≈ 150 MB)
 WORKER_BASE_BYTES = 200 * 2**20
 
 
@@ -56,8 +57,9 @@ IN_PROCESS = Where()
 
 def threads() -> int:
     """
-    Threads of Dask's threaded scheduler in this process (its ``CPU_COUNT``: the CPUs this
-    process may run on), without importing dask.
+    Return the threads of Dask's threaded scheduler in this process, without importing dask.
+
+    That is its ``CPU_COUNT``: the CPUs this process may run on.
     """
     try:
         return max(1, len(os.sched_getaffinity(0)))
@@ -66,7 +68,11 @@ def threads() -> int:
 
 
 def memory_bytes() -> int:
-    """The memory this process may use: physical memory, or less if a cgroup (v2 or v1) limits it."""
+    """
+    Return the memory this process may use, in bytes.
+
+    That is the physical memory, or less if a cgroup (v2 or v1) limits it.
+    """
     try:
         total = os.sysconf('SC_PHYS_PAGES') * os.sysconf('SC_PAGE_SIZE')
     except (AttributeError, OSError, ValueError):
@@ -102,8 +108,9 @@ def size_text(n: float) -> str:
 
 def check_memory(needed: float, what: str, budget: int | None = None) -> None:
     """
-    ``InputError`` naming ``what``, the estimate and the limit if ``needed`` bytes exceed the
-    budget (``memory_budget`` unless given).
+    Raise ``InputError`` if ``needed`` bytes exceed the budget (``memory_budget`` unless given).
+
+    The error names ``what``, the estimate and the limit.
     """
     limit = memory_budget() if budget is None else budget
     if needed > limit:
@@ -157,9 +164,11 @@ def check_run_memory(
 
 def check_scheduler_address(address: str) -> str:
     """
-    The address of a ``distributed`` scheduler, ``[scheme://]host:port`` (scheme ``tcp``
-    when omitted, as ``distributed`` reads it; an IPv6 host in brackets), checked before any
-    connection is tried; ``InputError`` says what is wrong with it.
+    Check the address of a ``distributed`` scheduler before any connection is tried.
+
+    The address is ``[scheme://]host:port`` (scheme ``tcp`` when omitted, as ``distributed``
+    reads it; an IPv6 host in brackets); it is returned as given, and ``InputError`` says what is
+    wrong with a bad one.
     """
     text = address.strip()
     scheme, sep, rest = text.partition('://')
@@ -191,7 +200,9 @@ def check_scheduler_address(address: str) -> str:
 @contextlib.contextmanager
 def dask_client(where: Where) -> Iterator[Any]:
     """
-    Return a ``distributed.Client`` for ``where`` (closed afterwards), or None for this process.
+    Yield a ``distributed.Client`` for ``where``, or None for this process.
+
+    The client is closed afterwards.
     """
     if where.scheduler:
         from distributed import Client
@@ -228,11 +239,13 @@ def dask_client(where: Where) -> Iterator[Any]:
 
 def _glibc_malloc_defaults() -> Any:
     """
-    Worker processes of a LocalCluster started in this context keep glibc's own malloc
-    thresholds.  distributed's nannies set MALLOC_TRIM_THRESHOLD_=65536, which also pins the
-    mmap threshold at 128 KiB: every temporary array of a batch kernel is then a fresh mmap
-    (page faults), ≈ 30 % slower per chunk than in this process (measured on a 50³ atlas
-    block).  Workers started by hand for a scheduler need the same in their Dask config.
+    Return a context whose LocalCluster workers keep glibc's own malloc thresholds.
+
+    The worker processes of a LocalCluster started in this context keep them.  distributed's
+    nannies set MALLOC_TRIM_THRESHOLD_=65536, which also pins the mmap threshold at 128 KiB:
+    every temporary array of a batch kernel is then a fresh mmap (page faults), ≈ 30 % slower
+    per chunk than in this process (measured on a 50³ atlas block).  Workers started by hand for
+    a scheduler need the same in their Dask config.
     """
     import dask
     import distributed  # noqa: F401  (registers the distributed.* configuration)

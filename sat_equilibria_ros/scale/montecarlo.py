@@ -69,9 +69,10 @@ def check_run_size(
     samples: int, chunk: int, where: Where = IN_PROCESS, budget: int | None = None
 ) -> None:
     """
-    ``InputError`` unless a run of ``samples`` in chunks of ``chunk`` fits the memory budget
-    (``cluster.check_run_memory``: every chunk's task and tally in this process, the chunks in
-    evaluation where they run).  Refused before anything is allocated.
+    Raise ``InputError`` unless a run of ``samples`` in chunks of ``chunk`` fits the memory budget.
+
+    The budget is ``cluster.check_run_memory``'s: every chunk's task and tally in this process,
+    the chunks in evaluation where they run.  Refused before anything is allocated.
     """
     if samples < 1 or chunk < 1:
         raise InputError('samples and chunk must be ≥ 1')
@@ -116,10 +117,11 @@ def _is_part(path: Path) -> bool:
 
 def check_output_dir(out_dir: Path, overwrite: bool = False) -> list[Path]:
     """
-    The files of an earlier run in ``out_dir`` that a run there replaces (``[]`` when it
-    is absent or empty).  ``InputError`` if it is not a directory, if it holds anything an
-    uncertainty run does not write (never touched, even with ``overwrite``), or if it holds an
-    earlier run and ``overwrite`` is not given.  Follows no symbolic link inside it.
+    Return the files of an earlier run in ``out_dir`` that a run there replaces.
+
+    ``[]`` when it is absent or empty.  ``InputError`` if it is not a directory, if it holds
+    anything an uncertainty run does not write (never touched, even with ``overwrite``), or if
+    it holds an earlier run and ``overwrite`` is not given.  Follows no symbolic link inside it.
     """
     out_dir = Path(out_dir)
     if not out_dir.exists():
