@@ -26,7 +26,9 @@ class BasiliskUnavailable(SatEquilibriaError, RuntimeError):
 
 def require_basilisk() -> str:
     """
-    Return the installed Basilisk's version, or ``BasiliskUnavailable`` with a one-line reason.
+    Return the installed Basilisk's version.
+
+    Without one, ``BasiliskUnavailable`` with a one-line reason.
     """
     try:
         from Basilisk.simulation import spacecraft  # noqa: F401

@@ -180,8 +180,9 @@ class BasiliskScenario:
         self.gate.guidInMsg.subscribeTo(self.tracking.attGuidOutMsg)
         self.gate.torqueInMsg.subscribeTo(self.feedback.cmdTorqueOutMsg)
 
-        # three ExtForceTorque effectors; a constant disturbance and a zero damper need no Python module
-        # (each Python module costs ~50 µs a step), nor does a passive spacecraft a controller
+        # three ExtForceTorque effectors; a constant disturbance and a zero damper need no Python
+        # module (each Python module costs ~50 µs a step), nor does a passive spacecraft a
+        # controller
         self.effectors = {}
         sources = [
             ('disturbance', self.disturbance if callable(c.torque) else None),
@@ -226,8 +227,9 @@ class BasiliskScenario:
 
     def slew_to(self, R_target: np.ndarray) -> None:
         """
-        Track the attitude R* = C_{O←B*} (rows = orbital axes in body axes) until the gate
-        switches the controller off.
+        Track the attitude R* = C_{O←B*} until the gate switches the controller off.
+
+        The rows of R* are the orbital axes in body axes.
         """
         self.tracking.sigma_R0R = dcm_to_mrp(hill_from_target(R_target)).tolist()
         self.target = np.asarray(R_target, dtype=float).copy()
@@ -240,10 +242,12 @@ class BasiliskScenario:
 
     def _feed_forward(self) -> None:
         """
-        ``mrpFeedback.knownTorquePntB_B`` = the environment's torque at the target,
-        3 ω0² z* × (J z*) + T(t) (N·m, body axes; z* = R*[2]): it balances the gyroscopic term
-        the controller adds for the rotating reference, so the slew ends on the target (without
-        it the error stalls where K σ meets that term, ~0.04° for the demo's spacecraft).
+        Set ``mrpFeedback.knownTorquePntB_B`` to the environment's torque at the target.
+
+        The torque is 3 ω0² z* × (J z*) + T(t) (N·m, body axes; z* = R*[2]): it balances the
+        gyroscopic term the controller adds for the rotating reference, so the slew ends on the
+        target (without it the error stalls where K σ meets that term, ~0.04° for the demo's
+        spacecraft).
         """
         assert self.target is not None
         J = np.asarray(self.config.inertia, dtype=float)
@@ -256,7 +260,7 @@ class BasiliskScenario:
     def control_on(self) -> bool:
         return self.gate.active
 
-    # ------------------------------------------------------------------ state, this package's conventions
+    # ---------------------------------------------------------- state, this package's conventions
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """(R = C_{O←B}, ω_rel in body axes, rad/s) now."""
         s = self.spacecraft.scStateOutMsg.read()

@@ -78,10 +78,12 @@ def circular_orbit_state(
     argument_of_latitude_rad: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(r_N, v_N) on a circular orbit of radius ``radius_m`` (m) about a body of μ (m³/s²)."""
-    u, i, O = argument_of_latitude_rad, inclination_rad, raan_rad
+    u, i, raan = argument_of_latitude_rad, inclination_rad, raan_rad
     p = np.array([np.cos(u), np.sin(u), 0.0])  # in the orbit plane's perifocal-like frame
     t = np.array([-np.sin(u), np.cos(u), 0.0])
-    Rz_O = np.array([[np.cos(O), -np.sin(O), 0.0], [np.sin(O), np.cos(O), 0.0], [0.0, 0.0, 1.0]])
+    Rz_O = np.array(
+        [[np.cos(raan), -np.sin(raan), 0.0], [np.sin(raan), np.cos(raan), 0.0], [0.0, 0.0, 1.0]]
+    )
     Rx_i = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(i), -np.sin(i)], [0.0, np.sin(i), np.cos(i)]])
     M = Rz_O @ Rx_i
     speed = float(np.sqrt(mu / radius_m))
