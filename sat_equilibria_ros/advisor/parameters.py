@@ -44,7 +44,7 @@ class ParameterSpec:
     name: str
     default: Value
     description: str
-    range: tuple[float, float] | None = None
+    bounds: tuple[float, float] | None = None
     read_only: bool = False
 
 
@@ -286,12 +286,12 @@ def check_parameters(p: dict[str, Any]) -> None:
         if not isinstance(value, want) or (want is int and isinstance(value, bool)):
             raise InputError(f'{name} must be a {want.__name__}, got {value!r}')
         if (
-            spec.range is not None
+            spec.bounds is not None
             and isinstance(value, (int, float))
-            and not spec.range[0] <= value <= spec.range[1]
+            and not spec.bounds[0] <= value <= spec.bounds[1]
         ):
             raise InputError(
-                f'{name} = {value!r} is outside [{spec.range[0]:g}, {spec.range[1]:g}]'
+                f'{name} = {value!r} is outside [{spec.bounds[0]:g}, {spec.bounds[1]:g}]'
             )
     for name in ('orbital_frame_id', 'body_frame_id'):
         if not str(p[name]).strip():

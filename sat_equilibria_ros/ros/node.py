@@ -187,7 +187,7 @@ def usage(prog: str) -> str:
             if isinstance(spec.default, float)
             else str(spec.default)
         )
-        rng = f'  [{spec.range[0]:g}, {spec.range[1]:g}]' if spec.range is not None else ''
+        rng = f'  [{spec.bounds[0]:g}, {spec.bounds[1]:g}]' if spec.bounds is not None else ''
         ro = ' (read-only: set at start)' if spec.read_only else ''
         lines.append(f'  {name}  {kind}  {default}{rng}  {spec.description}{ro}')
     lines += [

@@ -69,13 +69,13 @@ def descriptor(spec: ParameterSpec) -> ParameterDescriptor:
         str: ParameterType.PARAMETER_STRING,
     }[type(spec.default)]
     d = ParameterDescriptor(type=kind, description=spec.description, read_only=spec.read_only)
-    if spec.range is not None and kind == ParameterType.PARAMETER_INTEGER:
+    if spec.bounds is not None and kind == ParameterType.PARAMETER_INTEGER:
         d.integer_range = [
-            IntegerRange(from_value=int(spec.range[0]), to_value=int(spec.range[1]), step=1)
+            IntegerRange(from_value=int(spec.bounds[0]), to_value=int(spec.bounds[1]), step=1)
         ]
-    elif spec.range is not None:
+    elif spec.bounds is not None:
         d.floating_point_range = [
-            FloatingPointRange(from_value=spec.range[0], to_value=spec.range[1], step=0.0)
+            FloatingPointRange(from_value=spec.bounds[0], to_value=spec.bounds[1], step=0.0)
         ]
     return d
 

@@ -145,8 +145,8 @@ def test_help_lists_every_parameter_without_starting_ros(tmp_path, cmd):
         assert {bool: 'bool', float: 'double', int: 'integer', str: 'string'}[
             type(spec.default)
         ] in listed[name]
-        if spec.range is not None:
-            assert f'[{spec.range[0]:g}, {spec.range[1]:g}]' in listed[name]
+        if spec.bounds is not None:
+            assert f'[{spec.bounds[0]:g}, {spec.bounds[1]:g}]' in listed[name]
     assert 'damping' in listed and PARAMETERS['damping'].description in listed['damping']
     assert not (tmp_path / 'ros_home').exists()  # (no ROS start: nothing written)
 
