@@ -19,7 +19,7 @@ import sys
 import time
 from typing import cast, TextIO
 
-from .common import check_writable, finite, spacecraft_of
+from .common import add_inertia_arguments, check_writable, finite, spacecraft_of
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import UsageError
 
@@ -51,20 +51,7 @@ def add_arguments(sub) -> None:
         help='half-width of the (a, b, c) cube (default √(13/3) ≈ 2.082: every equilibrium)',
     )
     src = p.add_mutually_exclusive_group()
-    src.add_argument(
-        '--inertia',
-        nargs=3,
-        type=finite,
-        metavar=('I1', 'I2', 'I3'),
-        help='torque cube: principal moments about body x, y, z, kg·m²',
-    )
-    src.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-        help='torque cube: inertia tensor entries in body axes, kg·m²',
-    )
+    add_inertia_arguments(src, prefix='torque cube: ')
     p.add_argument(
         '--torque-extent',
         type=finite,

@@ -48,6 +48,29 @@ PICTURE_SUFFIXES = (
 SEED_MAX = 2**128 - 1
 
 
+def add_inertia_arguments(group, prefix: str = '', tensor: str = 'inertia tensor entries') -> None:
+    """
+    Add ``--inertia`` (principal moments) and ``--inertia-tensor`` (six entries) to ``group``.
+
+    Both in kg·m², body axes (the tensor as geometry_msgs/Inertia orders it); ``prefix`` starts
+    both helps (e.g. 'torque cube: '), ``tensor`` names the tensor's entries in its help.
+    """
+    group.add_argument(
+        '--inertia',
+        nargs=3,
+        type=finite,
+        metavar=('I1', 'I2', 'I3'),
+        help=f'{prefix}principal moments about body x, y, z, kg·m²',
+    )
+    group.add_argument(
+        '--inertia-tensor',
+        nargs=6,
+        type=finite,
+        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
+        help=f'{prefix}{tensor} in body axes, kg·m² (geometry_msgs/Inertia convention)',
+    )
+
+
 def count(text: str) -> int:
     """
     Parse a whole number, also one written like a float.

@@ -25,7 +25,7 @@ from typing import TextIO
 
 import numpy as np
 
-from .common import finite, spacecraft_of, warn
+from .common import add_inertia_arguments, finite, spacecraft_of, warn
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import LogError, UsageError
 
@@ -44,20 +44,7 @@ def add_arguments(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> N
         'from the last sample, null = none within the horizon).',
     )
     body = f.add_mutually_exclusive_group(required=True)
-    body.add_argument(
-        '--inertia',
-        nargs=3,
-        type=finite,
-        metavar=('I1', 'I2', 'I3'),
-        help='principal moments about body x, y, z, kg·m²',
-    )
-    body.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-        help='inertia tensor entries in body axes, kg·m²',
-    )
+    add_inertia_arguments(body)
     rate = f.add_mutually_exclusive_group(required=True)
     rate.add_argument('--mean-motion', type=finite, metavar='W0', help='orbital rate ω0, rad/s')
     rate.add_argument('--altitude', type=finite, metavar='H', help='circular orbit altitude, m')

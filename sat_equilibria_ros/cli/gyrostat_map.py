@@ -17,7 +17,13 @@ import sys
 import time
 from typing import TextIO
 
-from .common import check_picture, finite, gyrostat_environment, spacecraft_of
+from .common import (
+    add_inertia_arguments,
+    check_picture,
+    finite,
+    gyrostat_environment,
+    spacecraft_of,
+)
 from ..core.environment import MU_EARTH
 from ..errors import SolverError, UsageError
 
@@ -31,19 +37,7 @@ def add_arguments(sub) -> None:
         'and a JSON summary on stdout.',
     )
     src = g.add_mutually_exclusive_group(required=True)
-    src.add_argument(
-        '--inertia',
-        nargs=3,
-        type=finite,
-        metavar=('I1', 'I2', 'I3'),
-        help='principal moments about body x, y, z, kg·m²',
-    )
-    src.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-    )
+    add_inertia_arguments(src)
     rate = g.add_mutually_exclusive_group()
     rate.add_argument(
         '--mean-motion',

@@ -10,7 +10,7 @@ from typing import TextIO
 
 import numpy as np
 
-from .common import finite, spacecraft_of
+from .common import add_inertia_arguments, finite, spacecraft_of
 from ..errors import UsageError
 
 
@@ -24,13 +24,7 @@ def add_arguments(sub) -> None:
         'required gyrostatic momentum k (N·m·s, body axes), both signs of λ0.',
     )
     src2 = lib.add_mutually_exclusive_group(required=True)
-    src2.add_argument('--inertia', nargs=3, type=finite, metavar=('I1', 'I2', 'I3'))
-    src2.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-    )
+    add_inertia_arguments(src2)
     lib.add_argument(
         '--direction',
         nargs=3,

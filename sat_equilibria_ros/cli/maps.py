@@ -8,7 +8,7 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
-from .common import check_picture, finite, spacecraft_of
+from .common import add_inertia_arguments, check_picture, finite, spacecraft_of
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import UsageError
 
@@ -30,13 +30,7 @@ def add_arguments(sub) -> None:
         'torque-map', help='regions over two body torque components (N·m) of a spacecraft'
     )
     src3 = tm.add_mutually_exclusive_group(required=True)
-    src3.add_argument('--inertia', nargs=3, type=finite, metavar=('I1', 'I2', 'I3'))
-    src3.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-    )
+    add_inertia_arguments(src3)
     rate3 = tm.add_mutually_exclusive_group(required=True)
     rate3.add_argument('--mean-motion', type=finite, metavar='W0')
     rate3.add_argument('--altitude', type=finite, metavar='H')

@@ -16,7 +16,7 @@ from typing import cast, TextIO
 
 import numpy as np
 
-from .common import finite, gyrostat_environment, spacecraft_of
+from .common import add_inertia_arguments, finite, gyrostat_environment, spacecraft_of
 from .records import (
     add_stability,
     dimensional_header,
@@ -50,20 +50,7 @@ def add_arguments(sub) -> None:
         metavar='FILE',
         help="CSV with columns a,b,c ('-' = stdin); one result per row",
     )
-    src.add_argument(
-        '--inertia',
-        nargs=3,
-        type=finite,
-        metavar=('I1', 'I2', 'I3'),
-        help='principal moments about body x, y, z, kg·m²',
-    )
-    src.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-        help='inertia tensor entries in body axes, kg·m² (geometry_msgs/Inertia convention)',
-    )
+    add_inertia_arguments(src)
     s.add_argument(
         '--torque', nargs=3, type=finite, metavar=('TX', 'TY', 'TZ'), help='body-frame torque, N·m'
     )

@@ -20,7 +20,7 @@ from typing import TextIO
 
 import numpy as np
 
-from .common import check_writable, count, finite, seed, spacecraft_of
+from .common import add_inertia_arguments, check_writable, count, finite, seed, spacecraft_of
 from ..core.environment import CircularOrbit, MU_EARTH
 from ..errors import InputError, UsageError
 
@@ -36,20 +36,7 @@ def add_arguments(sub) -> None:
         'interval, and the Mahalanobis distance from the nominal torque to the nearest fold.',
     )
     src = u.add_mutually_exclusive_group(required=True)
-    src.add_argument(
-        '--inertia',
-        nargs=3,
-        type=finite,
-        metavar=('I1', 'I2', 'I3'),
-        help='principal moments about body x, y, z, kg·m²',
-    )
-    src.add_argument(
-        '--inertia-tensor',
-        nargs=6,
-        type=finite,
-        metavar=('IXX', 'IYY', 'IZZ', 'IXY', 'IXZ', 'IYZ'),
-        help='nominal inertia tensor entries in body axes, kg·m²',
-    )
+    add_inertia_arguments(src, tensor='nominal inertia tensor entries')
     u.add_argument(
         '--torque',
         nargs=3,
