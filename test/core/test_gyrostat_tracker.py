@@ -31,7 +31,10 @@ from sat_equilibria_ros.core.model import Spacecraft
 
 def _params(A, h, kap, tau, m):
     d = A[[2, 0, 1]] - A[[1, 2, 0]]
-    rep = lambda v: np.repeat(np.asarray(v, complex)[None], m, axis=0)  # noqa: E731
+
+    def rep(v):
+        return np.repeat(np.asarray(v, complex)[None], m, axis=0)
+
     return _Params(rep(d), rep(3 * h * d), rep(kap), rep(tau))
 
 

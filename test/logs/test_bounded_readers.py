@@ -87,7 +87,11 @@ def assert_refused(
 
 
 def _torque_records() -> tuple[bytes, bytes]:
-    """(schema + channel + one message, one more message record) on /disturbance_torque."""
+    """
+    Return the MCAP records of a /disturbance_torque message and of one more message.
+
+    As a pair: (schema + channel + one message, one more message record).
+    """
     from geometry_msgs.msg import Vector3Stamped
 
     m = Vector3Stamped()
@@ -275,8 +279,9 @@ def test_the_recorders_most_repetitive_advisor_messages_stay_far_under_the_limit
 
 def test_an_honest_small_recording_of_large_constant_messages_reads_under_the_floor(tmp_path):
     """
-    Constant 10 kB strings compress ~800× a chunk and ~300× over a small file (over
-    MAX_FILE_RATIO): the floor lets such a file, 5 MB expanded, read.
+    Constant 10 kB strings compress ~800× a chunk and ~300× over a small file.
+
+    That is over MAX_FILE_RATIO: the floor lets such a file, 5 MB expanded, read.
     """
     from std_msgs.msg import String
 
@@ -307,9 +312,10 @@ def bag_dir(tmp_path) -> Path:
 @pytest.fixture()
 def unblock_fifos():
     """
-    Opens for writing, and closes at once, any FIFO given to it that a reader is blocked on,
-    so that a reader which opens a FIFO (the bug) reads an empty file instead of hanging the
-    test run; the returned function registers a FIFO.
+    Open for writing, and close at once, any FIFO given to it that a reader is blocked on.
+
+    A reader which opens a FIFO (the bug) then reads an empty file instead of hanging the test
+    run. The returned function registers a FIFO.
     """
     import errno
     import threading
@@ -344,8 +350,8 @@ def _mkfifo(path: Path, unblock) -> Path:
 def _alias_bomb() -> str:
     """Nine levels of nine aliases: 9⁹ ≈ 387 million strings from 1 kB of YAML."""
     lines = [
-        'l0: &l0 ["bag_0.mcap", "bag_0.mcap", "bag_0.mcap", "bag_0.mcap", "bag_0.mcap", "bag_0.mcap", '
-        '"bag_0.mcap", "bag_0.mcap", "bag_0.mcap"]'
+        'l0: &l0 ["bag_0.mcap", "bag_0.mcap", "bag_0.mcap", "bag_0.mcap", "bag_0.mcap", '
+        '"bag_0.mcap", "bag_0.mcap", "bag_0.mcap", "bag_0.mcap"]'
     ]
     for k in range(1, 9):
         lines.append(f'l{k}: &l{k} [' + ', '.join([f'*l{k - 1}'] * 9) + ']')
@@ -444,7 +450,9 @@ def test_fifos_devices_and_directories_are_refused_as_logs_and_as_metadata(
 )
 def test_malformed_metadata_is_a_one_line_error(bag_dir, tmp_path, name, text, needle):
     """
-    (issue 17.3: non-UTF-8 metadata, relative_file_paths: 5 or 100k-deep nesting gave tracebacks).
+    Issue 17.3: some of these cases gave tracebacks.
+
+    They were non-UTF-8 metadata, relative_file_paths: 5 and 100k-deep nesting.
     """
     (bag_dir / 'metadata.yaml').write_bytes(text)
     with pytest.raises(LogError, match=needle):
@@ -488,7 +496,9 @@ def test_a_classification_with_a_309_digit_count_is_skipped_with_a_warning_and_t
     tmp_path,
 ):
     """
-    (issue 17: one classification with a 309-digit equilibria_count made report produce nothing).
+    Issue 17: a 309-digit equilibria_count made report produce nothing.
+
+    One classification with such a count was enough.
     """
     from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
     from geometry_msgs.msg import Vector3Stamped

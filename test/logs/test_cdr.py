@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-logs/cdr.py: the bytes the recorder writes are the message's exact CDR, byte for byte what
-rosbags' independent serializer writes, and decode back to the message with rclpy.
+logs/cdr.py: the bytes the recorder writes are the message's exact CDR.
+
+They are byte for byte what rosbags' independent serializer writes, and decode back to the
+message with rclpy.
 
 The fault it fixes: with rmw_fastrtps_cpp, ``serialize_message`` of an
 rcl_interfaces/msg/ParameterValue is 8 bytes longer than the message, the extra bytes stray

@@ -33,7 +33,8 @@ from ..ros_harness import Harness
 @pytest.fixture(scope='module')
 def demo(tmp_path_factory):
     out = tmp_path_factory.mktemp('demo')
-    # 4 orbits make ~0.9 MB: rotating at 0.3 MB gives the multi-file bag a full demo run gives at 1 MB
+    # 4 orbits make ~0.9 MB: rotating at 0.3 MB gives the multi-file bag a full demo run gives
+    # at 1 MB
     summary = run_demo(default_config(), out, orbits=4.0, log=lambda *_: None, max_file_mb=0.3)
     return summary
 
@@ -84,7 +85,8 @@ def test_demo_log_is_one_rotated_bag_that_rosbags_reads_whole(demo):
     assert [f['message_count'] for f in info['files']] == per_file
     # rosbag2's own reader logic, independently implemented: the directory is one bag
     with Reader(demo.bag_dir) as bag:
-        # metadata.yaml counts; topics subscribed but silent (rotor momentum here) are listed with 0
+        # metadata.yaml counts; topics subscribed but silent (rotor momentum here) are listed
+        # with 0
         assert {c.topic: c.msgcount for c in bag.connections if c.msgcount} == ours
         assert bag.message_count == sum(ours.values())
     with AnyReader([demo.bag_dir]) as reader:
@@ -183,8 +185,9 @@ def _spawn_node(
 
 def _feed(domain: int, n: int, enough=None) -> int:
     """
-    Publish an inertia and n torques to the node process, each torque once the previous one
-    is answered, and return how many targets the node published: exactly n (or, with
+    Publish an inertia and n torques to the node process; return how many targets it published.
+
+    Each torque is sent once the previous one is answered; the count is exactly n (or, with
     ``enough``, as many as torques were sent until ``enough(answers)`` held).
 
     The node's inputs are best effort: what is sent before its side of discovery has completed
@@ -262,8 +265,10 @@ def _feed(domain: int, n: int, enough=None) -> int:
 
 def _wait_until_on_disk(directory: Path, topic: str, count: int, timeout: float = 60.0) -> None:
     """
-    Until the files the node is writing in ``directory`` hold ``count`` messages of ``topic``
-    (flushed: a reader of the files finds them).
+    Wait until the node's files in ``directory`` hold ``count`` messages of ``topic``.
+
+    The files are the ones the node is writing; the messages are flushed: a reader of the files
+    finds them.
     """
     deadline = time.monotonic() + timeout
     seen = None
@@ -296,7 +301,8 @@ def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
     (path,) = sorted((tmp_path / 'node').glob('*.mcap'))
     assert scan(path).complete, scan(path).reason
     targets = [m.msg for m in read_messages(path) if m.topic == '/target_attitude']
-    # every answer, then NO TARGET at exit: a controller holding the target must not keep steering to it
+    # every answer, then NO TARGET at exit: a controller holding the target must not keep
+    # steering to it
     assert len(targets) == answered + 1 and answered >= 5
     assert not any(is_no_target(t) for t in targets[:-1]) and is_no_target(targets[-1])
     last = [m.msg for m in read_messages(path) if m.topic == '/classification'][-1]
@@ -451,7 +457,8 @@ def test_replay_follows_parameter_changes_made_while_recording(tmp_path):
     assert (
         report.changed_targets == [] and report.changed_counts == [] and report.differences == []
     )
-    # the recorded change reads with rosbags too (rclpy's ParameterValue bytes, cut to size: logs/cdr.py)
+    # the recorded change reads with rosbags too (rclpy's ParameterValue bytes, cut to size:
+    # logs/cdr.py)
     with AnyReader([tmp_path / 'p']) as reader:
         events = [
             reader.deserialize(raw, c.msgtype)

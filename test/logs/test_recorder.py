@@ -149,9 +149,7 @@ def assert_same(ref, other, where: str = 'msg') -> None:
 
 
 def record(prefix: Path, n: int, **kwargs) -> tuple[McapRecorder, dict[tuple[str, int], object]]:
-    """
-    Record n messages per topic, interleaved; returns the (closed) recorder and what was sent.
-    """
+    """Record n messages per topic, interleaved; return the (closed) recorder and what was sent."""
     sent = {}
     with McapRecorder(prefix, **kwargs) as rec:
         for topic, (cls, qos) in TOPICS.items():
@@ -256,7 +254,7 @@ def test_mcap_ros2_decodes_with_the_embedded_schemas(recorded):
         got[(m.channel.topic, m.sequence_count)] = m
     assert got.keys() == sent.keys()
     for key, m in got.items():
-        assert m.schema.name.split('/')[-1] == type(sent[key]).__name__
+        assert type(sent[key]).__name__ == m.schema.name.split('/')[-1]
         assert_same(sent[key], m.ros_msg, f'{key}')
 
 
@@ -269,7 +267,7 @@ def test_own_reader_matches(recorded):
         assert m.publish_time_ns == 1_000_000_000 * (key[1] - 1)
     assert [t.message_count for t in bag.list_topics(path)] == [12] * 6
     assert (
-        list(m.topic for m in bag.read_messages(path, topics=['/status'], deserialize=False))
+        [m.topic for m in bag.read_messages(path, topics=['/status'], deserialize=False)]
         == ['/status'] * 12
     )
 
@@ -382,7 +380,8 @@ sys.path.insert(0, sys.argv[2])
 from test.logs.test_recorder import TOPICS, sample
 from sat_equilibria_ros.logs.recorder import McapRecorder
 
-rec = McapRecorder(sys.argv[1], flush_period_s=1.0)  # (batch B below must be written within it: a loaded machine)
+# flush_period_s: batch B below must be written within it (a loaded machine)
+rec = McapRecorder(sys.argv[1], flush_period_s=1.0)
 for topic, (cls, qos) in TOPICS.items():
     rec.add_topic(topic, cls, qos)
 for i in range(10):                      # batch A, then an explicit flush
@@ -391,7 +390,8 @@ for i in range(10):                      # batch A, then an explicit flush
 rec.flush()
 time.sleep(1.1)                          # past flush_period_s: the next write flushes by itself
 rec.write("/torque", sample("/torque", 0), 200)
-for i in range(5):                       # batch B: within flush_period_s of that flush, not flushed
+# batch B: within flush_period_s of that flush, not flushed
+for i in range(5):
     rec.write("/torque", sample("/torque", i + 1), 300 + i)
 print(rec.files[0], flush=True)
 os.kill(os.getpid(), signal.SIGKILL)

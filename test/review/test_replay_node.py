@@ -33,8 +33,12 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
         }
     )
     try:
-        now = lambda: h.node.get_clock().now().nanoseconds / 1e9  # noqa: E731 (stamps on the node's clock)
-        rejections = lambda: sum(h.node.rejected.values())  # noqa: E731
+        def now():  # stamps on the node's clock
+            return h.node.get_clock().now().nanoseconds / 1e9
+
+        def rejections():
+            return sum(h.node.rejected.values())
+
         h.send_inertia(J, now())
         h.send_torque(T, now())
         assert h.spin_until(lambda: h.received['target_attitude'], timeout=20)
@@ -43,7 +47,8 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
             h.send_torque(T * (1.0 + 0.05 * k), now())
             h.spin_for(0.02)
         # rejected inputs: non-finite, wrong frame, far in the future
-        # (each taken in a turn of its own: inputs that arrive in one turn are conflated to the newest)
+        # (each taken in a turn of its own: inputs that arrive in one turn are conflated to the
+        # newest)
         for k, (value, frame, ahead) in enumerate(
             (([np.nan, 0.0, 0.0], 'base_link', 0.0), (T, 'map', 0.0), (T, 'base_link', 1e5))
         ):
@@ -107,9 +112,11 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
 
 def test_a_turn_that_sheds_replays_the_same(tmp_path):
     """
-    A node behind its inputs (300 torques taken in one turn, the oldest 150 NaN) sheds the
-    oldest beyond ``events.TURN_MAX`` — logged, neither gated nor decided on —; the replay
-    sheds the inputs logged at that time the same way: the same decisions and rejections.
+    A node behind its inputs sheds the oldest, and the replay sheds the same way.
+
+    The node (300 torques taken in one turn, the oldest 150 NaN) sheds the oldest beyond
+    ``events.TURN_MAX`` — logged, neither gated nor decided on —; the replay sheds the inputs
+    logged at that time the same way: the same decisions and rejections.
     """
     from geometry_msgs.msg import Vector3Stamped
     from rclpy.executors import SingleThreadedExecutor
@@ -137,7 +144,9 @@ def test_a_turn_that_sheds_replays_the_same(tmp_path):
     other = SingleThreadedExecutor(context=h.context)
     other.add_node(watcher)
     try:
-        now = lambda: h.node.get_clock().now().nanoseconds / 1e9  # noqa: E731
+        def now():
+            return h.node.get_clock().now().nanoseconds / 1e9
+
         h.send_inertia(J, now())
         h.send_torque(T, now())
         assert h.spin_until(lambda: h.received['target_attitude'] and h.node.idle, timeout=20)

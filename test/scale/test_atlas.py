@@ -40,7 +40,8 @@ def _rotation(rx: float, ry: float, rz: float) -> np.ndarray:
     return Z @ Y @ X
 
 
-#: principal moments 5, 8, 11 kg·m² about axes turned away from the body axes: P is not a permutation
+#: principal moments 5, 8, 11 kg·m² about axes turned away from the body axes: P is not a
+#: permutation
 SPACECRAFT = Spacecraft(
     _rotation(0.3, -0.5, 0.8) @ np.diag([5.0, 8.0, 11.0]) @ _rotation(0.3, -0.5, 0.8).T
 )
@@ -150,7 +151,8 @@ def test_attributes_say_how_to_read_the_atlas_back(tmp_path):
     assert attrs['package_version'] == sat_equilibria_ros.__version__
     assert z.metadata.dimension_names == ('Tx', 'Ty', 'Tz')
     np.testing.assert_array_equal(attrs['inertia_kg_m2'], SPACECRAFT.inertia)
-    # from the attributes alone: the spacecraft, the orbit and the voxel centres reproduce stored counts
+    # from the attributes alone: the spacecraft, the orbit and the voxel centres reproduce
+    # stored counts
     sc = Spacecraft(np.array(attrs['inertia_kg_m2']))
     w0 = attrs['mean_motion_rad_s']
     n = attrs['resolution']
@@ -298,7 +300,8 @@ def test_the_cli_loads_dask_only_for_the_atlas_command():
     code = (
         'import sys\nfrom sat_equilibria_ros.cli import build_parser, main\nbuild_parser()\n'
         "main(['solve', '--abc', '0.1', '0.2', '0.3', '--json'])\n"
-        "print(sorted({m.split('.')[0] for m in sys.modules} & {'dask', 'distributed', 'zarr'}), file=sys.stderr)"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & {'dask', 'distributed', 'zarr'}), "
+        'file=sys.stderr)'
     )
     p = subprocess.run(
         [sys.executable, '-c', code], capture_output=True, text=True, timeout=120, cwd=ROOT

@@ -1,8 +1,9 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-scale/cluster.run_chunks: results in chunk order, keyword arguments passed, progress after
-every chunk — in this process and on a real LocalCluster of two worker processes.
+scale/cluster.run_chunks, in this process and on a real LocalCluster of two worker processes.
+
+Checked: results in chunk order, keyword arguments passed, progress after every chunk.
 """
 
 from __future__ import annotations

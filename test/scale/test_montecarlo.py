@@ -185,7 +185,7 @@ def test_the_command_prints_the_summary_and_writes_the_files(tmp_path):
         '--seed',
         '5',
     )
-    assert without_run(json.loads(again.stdout)) == {k: v for k, v in without_run(s).items()}
+    assert without_run(json.loads(again.stdout)) == without_run(s)
 
 
 @pytest.mark.parametrize(

@@ -99,8 +99,9 @@ def _fly(
     omega_rel=(0.0, 0.0, 0.0),
 ) -> tuple[np.ndarray, np.ndarray]:
     """
-    (R(t) every ``record_s`` from 0, R at the end) of a passive spacecraft released at rest
-    in the orbital frame at R0.
+    Fly a passive spacecraft released at rest in the orbital frame at R0.
+
+    Return (R(t) every ``record_s`` from 0, R at the end).
     """
     cfg = PlantConfig(
         inertia=case.inertia,
@@ -124,8 +125,10 @@ def _offset(R):
 
 def _unstable_start(case: Case, R, damping: float, angle_rad: float):
     """
-    (R0, ω_rel0) displaced along the real part of the linearization's most unstable mode
-    (``core.stability.linearize``: δφ body axes, δω absolute; ω_rel = δω − ω0 [y0]× δφ).
+    Return (R0, ω_rel0) displaced along the real part of the linearization's most unstable mode.
+
+    The mode is ``core.stability.linearize``'s: δφ body axes, δω absolute;
+    ω_rel = δω − ω0 [y0]× δφ.
     """
     w0 = CircularOrbit.from_altitude(case.altitude_m).mean_motion
     lam, vec = np.linalg.eig(linearize(case.inertia, case.torque, w0, R, damping))
