@@ -253,7 +253,8 @@ def test_the_node_runs_from_the_install_space_under_a_namespace_with_the_install
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=30)
     assert proc.returncode == 0, out[-2000:]
-    # the file's damping applied (a target exists) and so did its mcap settings, under the namespace
+    # the file's damping applied (a target exists) and so did its mcap settings, under the
+    # namespace
     files = sorted(bag.glob('*.mcap'))
     assert files and (bag / 'metadata.yaml').is_file() and all(scan(f).complete for f in files)
 
@@ -384,8 +385,12 @@ def _stub_modules() -> dict[str, object]:
         for c in classes:
             setattr(m, c, type(c, (_Recorded,), {}))
         mods[mod] = m
-    mods['launch.substitutions'].LaunchConfiguration = _LaunchConfiguration  # type: ignore[attr-defined]
-    mods['launch.events'].matches_action = lambda action: ('matches', action)  # type: ignore[attr-defined]
+    mods['launch.substitutions'].LaunchConfiguration = (  # type: ignore[attr-defined]
+        _LaunchConfiguration
+    )
+    mods['launch.events'].matches_action = (  # type: ignore[attr-defined]
+        lambda action: ('matches', action)
+    )
     return mods
 
 
@@ -396,8 +401,9 @@ def test_the_launch_logic_with_stand_ins_for_launch_ros(
     workspace, monkeypatch, lifecycle, autostart
 ):
     """
-    What the launch file builds for each choice, with recording stand-ins for the launch
-    classes (the real ones are not installable; their Jazzy signatures were read from source).
+    What the launch file builds for each choice, with recording stand-ins for the launch classes.
+
+    The real ones are not installable; their Jazzy signatures were read from source.
     """
     from lifecycle_msgs.msg import Transition
 

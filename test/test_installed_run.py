@@ -1,9 +1,11 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-In scripts/colcon-test's run (``SAT_EQUILIBRIA_INSTALLED_RUN=1``) the suite must test the
-install space that ``colcon build`` made, not a source tree: the package sources are removed
-from that workspace's copy, and this checks that what is imported comes from ``install/``.
+In scripts/colcon-test's run the suite must test the install space that ``colcon build`` made.
+
+That run (``SAT_EQUILIBRIA_INSTALLED_RUN=1``) must not test a source tree: the package sources
+are removed from that workspace's copy, and this checks that what is imported comes from
+``install/``.
 """
 
 from __future__ import annotations

@@ -35,7 +35,8 @@ ALLOWED = {
 }
 #: the top-level conversions package: messages ⇄ plain values (core types, the loop's decisions)
 MSG_ADAPTERS_ALLOWED = {'core', 'advisor'}
-#: what ros/ may use of the advisor: the loop, its events and the parameter table — no decision logic
+#: what ros/ may use of the advisor: the loop, its events and the parameter table — no decision
+#: logic
 ROS_ADVISOR_MODULES = {
     'sat_equilibria_ros.advisor.loop',
     'sat_equilibria_ros.advisor.events',
@@ -162,8 +163,10 @@ print(json.dumps({"imported": names, "modules": sorted(sys.modules)}))
 
 def test_the_solve_command_loads_no_ros():
     code = (
-        "import sys\nfrom sat_equilibria_ros.cli import main\nmain(['solve', '--abc', '0.1', '0.2', '0.3', "
-        "'--json'])\nprint(sorted(m for m in sys.modules if m.startswith(('rclpy', 'mcap'))), file=sys.stderr)"
+        'import sys\nfrom sat_equilibria_ros.cli import main\n'
+        "main(['solve', '--abc', '0.1', '0.2', '0.3', '--json'])\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('rclpy', 'mcap'))), "
+        'file=sys.stderr)'
     )
     p = subprocess.run(
         [sys.executable, '-c', code],
@@ -178,7 +181,9 @@ def test_the_solve_command_loads_no_ros():
 
 def _logical_lines(text: str) -> int:
     """Count the logical lines of a module (statements: the formatter's line breaks aside)."""
-    return sum(t.type == tokenize.NEWLINE for t in tokenize.generate_tokens(io.StringIO(text).readline))
+    return sum(
+        t.type == tokenize.NEWLINE for t in tokenize.generate_tokens(io.StringIO(text).readline)
+    )
 
 
 def test_no_module_of_the_core_is_over_400_lines():
@@ -209,7 +214,8 @@ def test_mypy_checks_every_layer_and_core_and_advisor_strictly():
         pytest.skip('no pyproject.toml beside the tests (an install space)')
     mypy = tomllib.loads((root / 'pyproject.toml').read_text(encoding='utf-8'))['tool']['mypy']
     files = [Path(f).as_posix().rstrip('/') for f in mypy['files']]
-    import sat_equilibria_ros  # (the package under test: in scripts/colcon-test's run the installed one)
+    # (the package under test: in scripts/colcon-test's run the installed one)
+    import sat_equilibria_ros
 
     package = Path(sat_equilibria_ros.__file__).parent
     layers = {p.name for p in package.iterdir() if (p / '__init__.py').is_file()}

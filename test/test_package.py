@@ -1,8 +1,10 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-package.xml declares every dependency the code, the launch file and the tests import, by
-rosdep key, and nothing they do not (read from the sources with ast, not by hand).
+package.xml declares every dependency the code, the launch file and the tests import.
+
+Each is declared by its rosdep key, and nothing they do not import is declared (the imports
+are read from the sources with ast, not by hand).
 """
 
 from __future__ import annotations
