@@ -53,7 +53,11 @@ class Monitor:
         return got[-1][1] if got else None
 
     def assert_never_stale(self, until: float) -> None:
-        """diagnostic_aggregator's check: from its first arrival on, no status goes unseen for STALE_S."""
+        """
+        Apply diagnostic_aggregator's check: no status goes unseen for STALE_S.
+
+        A status is checked from its first arrival on.
+        """
         assert self.seen
         for name, arrivals in self.seen.items():
             times = [t for t, _ in arrivals] + [until]

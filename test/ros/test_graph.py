@@ -77,7 +77,8 @@ def test_the_shipped_file_applies_under_a_namespace_and_the_advisor_advises(tmp_
 def test_a_file_keyed_by_the_full_name_applies_too(tmp_path):
     f = tmp_path / 'p.yaml'
     f.write_text(
-        '/sat2/equilibrium_advisor:\n  ros__parameters:\n    damping: 0.004\n    hysteresis_deg: 3.5\n'
+        '/sat2/equilibrium_advisor:\n  ros__parameters:\n    damping: 0.004\n'
+        '    hysteresis_deg: 3.5\n'
     )
     h = Harness({}, namespace='/sat2', cli_args=['--ros-args', '--params-file', str(f)])
     try:
@@ -196,12 +197,14 @@ def test_qos_is_set_by_qos_overrides_parameters():
         sub = h.node._input_subscriptions['/disturbance_torque']
         assert sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
         assert h.node.pub_target.qos_profile.depth == 5
-        # discovery carries reliability (not depth): the graph sees the overridden subscription as reliable
+        # discovery carries reliability (not depth): the graph sees the overridden subscription as
+        # reliable
         infos = h.probe.get_subscriptions_info_by_topic('/disturbance_torque')
         assert [
             i.qos_profile.reliability for i in infos if i.node_name == 'equilibrium_advisor'
         ] == [ReliabilityPolicy.RELIABLE]
-        # a reliable subscription now refuses a best-effort estimator (incompatible QoS) and takes a reliable one
+        # a reliable subscription now refuses a best-effort estimator (incompatible QoS) and takes
+        # a reliable one
         refused: list = []
         best_effort = h.probe.create_publisher(
             Vector3Stamped,

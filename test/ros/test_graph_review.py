@@ -178,7 +178,7 @@ def test_deactivate_and_shutdown_withdraw_and_inactive_records_nothing_unpublish
         h.close()
     files = sorted((tmp_path / 'a').glob('*.mcap'))
     assert files and all(scan(f).complete for f in files)
-    first = [x for x in read_messages(files[0])]
+    first = list(read_messages(files[0]))
     # the first configurations were never active: nothing of the advice was published, so none
     # is recorded (their /diagnostics were published — a monitor sees every lifecycle state —
     # and are recorded as published)
@@ -244,7 +244,10 @@ def test_an_override_for_a_topic_the_node_does_not_have_is_said(tmp_path):
         text=True,
         cwd=tmp_path,
     )
-    said = 'qos_overrides./disturbance_torque.subscription.reliability matches no publisher or subscription'
+    said = (
+        'qos_overrides./disturbance_torque.subscription.reliability matches no publisher or '
+        'subscription'
+    )
     try:
         lines = _lines_of(proc.stdout)
         assert lines.wait_for('started ', timeout=120), lines.text()[-800:]

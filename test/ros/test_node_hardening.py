@@ -230,7 +230,8 @@ def test_stale_torque_withdraws_the_target_and_a_fresh_one_restores_it():
         h.send_torque(T, 2.0)
         assert h.spin_until(lambda: h.received['target_attitude'])
         assert not is_no_target(h.received['target_attitude'][-1])
-        # inertia and torque stop: after the timeout the target is withdrawn, the classification STALE
+        # inertia and torque stop: after the timeout the target is withdrawn, the classification
+        # STALE
         assert h.spin_until(lambda: is_no_target(h.received['target_attitude'][-1]))
         assert h.spin_until(
             lambda: h.received['classification'][-1].level == DiagnosticStatus.STALE
@@ -308,7 +309,7 @@ def test_lost_inputs_are_counted_and_a_burst_at_the_maximum_rate_loses_nothing_l
     assert logged == n + 1 + INPUT_DEPTH  # every input that reached the node is in the log
 
 
-# --------------------------------------------------------------------------- 9.5 recording failures
+# -------------------------------------------------------------------------- 9.5 recording failures
 
 
 @pytest.mark.parametrize(
@@ -529,7 +530,9 @@ def _dcm(q) -> np.ndarray:
 
 def _expected_stable_dcms(inputs: dict) -> np.ndarray:
     """
-    Independent: the asymptotically stable equilibria of the inputs the test knows are in force.
+    Return the asymptotically stable equilibria of the inputs the test knows are in force.
+
+    They are computed independently of the node.
     """
     if inputs['rotor'] is not None and np.any(inputs['rotor']):
         from sat_equilibria_ros.core.gyrostat import assess_gyrostat, solve_gyrostat

@@ -37,7 +37,8 @@ pt = node.create_publisher(Vector3Stamped, "disturbance_torque", PUBLISHER_QOS)
 pa = node.create_publisher(QuaternionStamped, "attitude", PUBLISHER_QOS)
 pi = node.create_publisher(InertiaStamped, "inertia", PUBLISHER_QOS)
 deadline = time.monotonic() + 30
-while (pt.get_subscription_count() == 0 or pa.get_subscription_count() == 0 or pi.get_subscription_count() == 0):
+while (pt.get_subscription_count() == 0 or pa.get_subscription_count() == 0
+       or pi.get_subscription_count() == 0):
     assert time.monotonic() < deadline, "no advisor"
     time.sleep(0.01)
 print("ready", flush=True)
@@ -46,12 +47,14 @@ start = time.monotonic(); k = 0
 while time.monotonic() - start < seconds:
     now = clock.now().nanoseconds
     if k % 500 == 0:
-        m = InertiaStamped(inertia=inertia_to_msg(J)); m.header.stamp, m.header.frame_id = ns_to_stamp(now), "base_link"
+        m = InertiaStamped(inertia=inertia_to_msg(J))
+        m.header.stamp, m.header.frame_id = ns_to_stamp(now), "base_link"
         pi.publish(m)
     m = Vector3Stamped(vector=vector_to_msg(T * (1 + 1e-4 * (k % 1000))))
     m.header.stamp, m.header.frame_id = ns_to_stamp(now), "base_link"
     pt.publish(m)
-    q = QuaternionStamped(quaternion=quaternion_to_msg([0.0, 0.0, np.sin(1e-4 * k), np.cos(1e-4 * k)]))
+    q = QuaternionStamped(
+        quaternion=quaternion_to_msg([0.0, 0.0, np.sin(1e-4 * k), np.cos(1e-4 * k)]))
     q.header.stamp, q.header.frame_id = ns_to_stamp(now), "orbital"
     pa.publish(q)
     k += 1

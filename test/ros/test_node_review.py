@@ -140,8 +140,10 @@ class _lines_of:
 
 def _advice_from(ctx, node, domain: int) -> list:
     """
-    An inertia and a torque to the node process (repeated until it answers: best effort),
-    and the targets it published within a generous deadline.
+    Send an inertia and a torque to the node process; return the targets it published.
+
+    The inputs are repeated until it answers (best effort); the targets are those it published
+    within a generous deadline.
     """
     from geometry_msgs.msg import InertiaStamped, QuaternionStamped
     from msg_adapters import inertia_to_msg
@@ -348,7 +350,9 @@ def test_a_steady_input_keeps_refreshing_the_target_stamp(h):
 def test_a_publisher_that_comes_and_goes_causes_no_false_losses(h):
     # (taken: decided on, or superseded by a newer one that arrived in the same turn)
     def taken() -> int:
-        return h.node.received['/disturbance_torque'] + h.node.loop.superseded['/disturbance_torque']
+        return (
+            h.node.received['/disturbance_torque'] + h.node.loop.superseded['/disturbance_torque']
+        )
 
     start(h)
     n0 = taken()

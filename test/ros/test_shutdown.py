@@ -111,7 +111,8 @@ def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
         reader = threading.Thread(target=read_stderr, daemon=True)
         reader.start()
         try:
-            # the node's start line (its signal handling is in place), then a random moment of traffic
+            # the node's start line (its signal handling is in place), then a random moment of
+            # traffic
             assert started.wait(timeout=120), (
                 f'cycle {cycle}: no start line: {"".join(lines)[-500:]}'
             )
@@ -147,7 +148,8 @@ def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
         meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
         if meta['message_count'] != sum(scan(f).message_count for f in files) or exit_s > 5:
             problems.append(
-                f'cycle {cycle}: metadata.yaml counts {meta["message_count"]}, exit took {exit_s:.1f} s'
+                f'cycle {cycle}: metadata.yaml counts {meta["message_count"]}, '
+                f'exit took {exit_s:.1f} s'
             )
     assert not problems, '\n'.join(problems)
 
@@ -180,10 +182,11 @@ sys.exit(main(sys.argv[2:]))
 
 def test_sigint_during_a_write_never_interrupts_it(tmp_path):
     """
-    Rclpy's default handling raised KeyboardInterrupt wherever the main thread was, here
-    inside the write (and, in the reported hang, between a lock's acquire and the ``with``
-    block: the lock stayed held and closing the log waited forever).  Now SIGINT only sets a
-    flag: the write in progress completes, its message is recorded, the log is finished.
+    SIGINT only sets a flag: the write in progress completes and its message is recorded.
+
+    The log is finished. Before, rclpy's default handling raised KeyboardInterrupt wherever the
+    main thread was, here inside the write (and, in the reported hang, between a lock's acquire
+    and the ``with`` block: the lock stayed held and closing the log waited forever).
     """
     domain = random.randint(1, 200)
     mark = tmp_path / 'mark'
