@@ -12,4 +12,4 @@ from .lint_paths import lint_paths
 @pytest.mark.linter
 def test_flake8():
     rc, errors = main_with_errors(argv=lint_paths())
-    assert rc == 0, 'Found %d code style errors / warnings:\n' % len(errors) + '\n'.join(errors)
+    assert rc == 0, f'Found {len(errors)} code style errors / warnings:\n' + '\n'.join(errors)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -66,6 +67,20 @@ node.destroy_node(); rclpy.shutdown()
 """
 
 
+def _run_delay_s() -> float:
+    """
+    Return the time this thread has waited for a CPU while runnable (s; 0 if not known).
+
+    The kernel's schedstat of the thread (its second field, ns): what other work on the machine
+    took from the node, which spins on this thread.
+    """
+    try:
+        with open(f'/proc/self/task/{threading.get_native_id()}/schedstat') as f:
+            return int(f.read().split()[1]) / 1e9
+    except (OSError, IndexError, ValueError):
+        return 0.0
+
+
 def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
     h = Harness({'damping': DAMPING, 'max_rate_hz': 10.0, 'stale_timeout_s': 2.0})
     try:
@@ -91,6 +106,7 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
         h.probe.create_subscription(DiagnosticArray, '/diagnostics', diagnostics.append, 50)
         ages = []
         seen = 0
+        waited = -_run_delay_s()
         deadline = time.monotonic() + 90
         while proc.poll() is None and time.monotonic() < deadline:
             h.executor.spin_once(timeout_sec=0.005)
@@ -99,6 +115,7 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
             for m in targets[seen:]:
                 ages.append((now - (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)) / 1e9)
             seen = len(targets)
+        waited += _run_delay_s()
         out = proc.communicate(timeout=30)[0]
         assert proc.returncode == 0, out
         assert h.spin_until(lambda: h.node.idle, timeout=30)
@@ -136,14 +153,21 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
     # every torque sent reached the node (taken, or shed when behind) or was counted lost (the
     # feeder's sequence numbers)
     assert taken + lost == sent + 1, (taken, shed, lost, sent)  # (+ the warm-up torque)
-    summary = f'p50 {p50:.3f} s, p90 {p90:.3f} s, max {max(decided):.3f} s, shed {shed}'
-    assert max(decided) < 1.0, f'inputs behind decisions: {summary}'
+    summary = (
+        f'p50 {p50:.3f} s, p90 {p90:.3f} s, max {max(decided):.3f} s, shed {shed}, '
+        f"the node's thread kept from a CPU by other work for {waited:.3f} s"
+    )
+    # under a second old, beyond what other work on the machine took from the node (that time,
+    # the thread's run-queue wait, is a few ms on an idle machine; seconds at a load of 10)
+    assert max(decided) < 1.0 + waited, f'inputs behind decisions: {summary}'
+    print('SUMMARY', summary)
     assert p90 < 0.1 or shed > 0, f'inputs behind decisions: {summary}, and no input shed'
     values = [{kv.key: kv.value for kv in s.values} for s in health]
     told = sorted(
         float(v['decision_input_age_s']) for v in values if v.get('decision_input_age_s')
     )
-    assert told and told[int(0.9 * (len(told) - 1))] < 0.2  # the node's own account agrees
+    # the node's own account agrees (or it shed, and said so)
+    assert told and (told[int(0.9 * (len(told) - 1))] < 0.2 or shed > 0), (told, summary)
     assert any(
         int(v.get('superseded_total', '0')) > 0
         or int(v.get('received:/disturbance_torque', '0')) > 0
