@@ -160,7 +160,6 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
     # under a second old, beyond what other work on the machine took from the node (that time,
     # the thread's run-queue wait, is a few ms on an idle machine; seconds at a load of 10)
     assert max(decided) < 1.0 + waited, f'inputs behind decisions: {summary}'
-    print('SUMMARY', summary)
     assert p90 < 0.1 or shed > 0, f'inputs behind decisions: {summary}, and no input shed'
     values = [{kv.key: kv.value for kv in s.values} for s in health]
     told = sorted(
