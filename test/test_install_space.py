@@ -43,7 +43,7 @@ EXECUTABLES = ('equilibrium_advisor', 'equilibrium_advisor_lifecycle', 'sat-equi
 
 def _copy_sources(dest: Path) -> None:
     """
-    Return the files of a clean clone.
+    Copy the files of a clean clone to ``dest``.
 
     git's tracked (and unignored new) files, or, outside a git checkout (inside ``colcon test``'s
     copy), the tree without build products.

@@ -188,10 +188,12 @@ def _logical_lines(text: str) -> int:
 
 def test_no_module_of_the_core_is_over_400_lines():
     """
-    Keep the core's modules small: about 400 lines as formatted before ruff format.
+    Keep the core's modules small: at most 310 logical lines (the style's ~400 lines).
 
-    Counted in logical lines, which line breaks do not change: 420 lines then were at most 306
-    logical lines (core/kernels/_solve_nb.py).
+    Logical lines (statements), which a formatter's line breaks do not change; before ruff format
+    the bound was 420 physical lines. The largest core module today has 306 logical lines
+    (core/kernels/_solve_nb.py, 365 lines before ruff format); stability.py, 419 lines then,
+    has 249: the new bound is the old one for the dense modules and looser for the airy ones.
     """
     long = {
         str(p.relative_to(PACKAGE)): n

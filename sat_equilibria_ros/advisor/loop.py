@@ -621,6 +621,8 @@ class AdvisorLoop:
         Ages and the rate limit re-based on the new clock (nothing waits for time to return); a
         deferred solve is decided at once.
         """
+        if self._shed_at_ns is not None:  # (health's "inputs shed … s ago" on the new clock)
+            self._shed_at_ns = min(self._shed_at_ns, now_ns)
         self.state.clock_jumped_back(now_ns)
         self.lead.reset()
         self._last_solve_ns = None

@@ -8,7 +8,8 @@ The recorded events are fed to a fresh ``AdvisorLoop`` with the parameters recor
 * inputs at their recorded (receive) times; the node logs the inputs it takes in one
   executor turn at that turn's time, newest last, and hands only the newest of each topic
   to the loop — so consecutive messages of one topic logged at one time are conflated the
-  same way here (the older ones superseded);
+  same way here (the older ones superseded); inputs the node shed when it fell behind are not
+  in the log (the report gives their count from its recorded health);
 * the recorded parameter changes (``/parameter_events`` of this node) at theirs;
 * the node's timer-driven events, reconstructed from its recorded outputs: where the log
   holds a decision (a ``target_attitude``) that the replay has not made yet, the rate timer
@@ -52,7 +53,6 @@ from ..advisor.events import (
     Decision,
     Inputs,
     Lifecycle,
-    newest,
     Output,
     ParametersChanged,
     Shutdown,
@@ -102,6 +102,7 @@ class ReplayReport:
         default_factory=list
     )  # (log time ns, what differs), in order
     recorded_rejected: int | None = None  # the last recorded health status's rejected_total
+    recorded_shed: int = 0  # the last recorded shed_total (inputs the node shed: not in the log)
     out_files: list[Path] = field(default_factory=list)
     problems: ReadProblems = field(default_factory=ReadProblems)
 
@@ -131,6 +132,11 @@ class ReplayReport:
             f' replayed {self.rejected}',
             f'differences: {len(self.differences)}',
         ]
+        if self.recorded_shed:
+            lines.insert(
+                1,
+                f'inputs shed by the node (it fell behind; not in the log): {self.recorded_shed}',
+            )
         if self.differences:
             t, what = self.differences[0]
             lines.append(f'first divergence at log time {t / 1e9:.6f} s: {what}')
@@ -295,17 +301,9 @@ class _Replay:
         if g is None:
             return
         self.report.inputs += len(g.messages)
-        kept, shed = newest(
-            g.messages
-        )  # (shed as the node did: a turn's inputs beyond events.TURN_MAX)
-        self._feed(
-            Inputs(
-                tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in kept),
-                shed=shed,
-                topic=g.topic,
-            ),
-            g.log_ns,
-        )
+        # (the node logs only the inputs it took: those it shed when behind are not in the log)
+        batch = tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in g.messages)
+        self._feed(Inputs(batch), g.log_ns)
 
     def _parameter_event(self, m: BagMessage) -> None:
         if self.node_name and m.msg.node != self.node_name:
@@ -354,6 +352,8 @@ class _Replay:
             if 'rejected_total' not in values:
                 continue
             self.report.recorded_rejected = int(values['rejected_total'])
+            shed = values.get('shed_total', '0')
+            self.report.recorded_shed = int(shed) if shed.isdigit() and len(shed) < 19 else 0
             mine = sum(self.loop.rejected.values())
             if self.report.recorded_rejected != mine:
                 self._differ(

@@ -86,7 +86,7 @@ LEVEL_NAMES = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
 
 
 def note_changes(summary: DemoSummary, last: dict, v: dict, orbit_no: float) -> None:
-    """Return what a classification (its key/values, level, message) changed since the last one."""
+    """Note in ``summary`` what a classification (key/values, level) changed since ``last``."""
     where = f't = {orbit_no:5.2f} orbits'
     level = v['level']
     if v.get('equilibria_count'):

@@ -386,3 +386,12 @@ def test_a_turn_behind_its_inputs_sheds_the_oldest_and_health_says_so_for_a_whil
     assert values['shed:/disturbance_torque'] == '40'
     level, message, values = lp.health(int(2.1 * S) + SHED_WARN_NS + 1)
     assert 'shed' not in message and values['shed_total'] == '40'
+    # a clock that jumps back: the WARN counts from the jump, not from a time not yet come
+    lp2 = loop()
+    started(lp2)
+    lp2.handle(Inputs(tuple(kept), shed=shed, topic='/disturbance_torque'))
+    lp2.handle(ClockJump(int(0.5 * S)))
+    level, message, _ = lp2.health(int(0.5 * S) + SHED_WARN_NS // 2)
+    assert 'inputs shed 5.0 s ago' in message
+    level, message, _ = lp2.health(int(0.5 * S) + SHED_WARN_NS + 1)
+    assert 'shed' not in message

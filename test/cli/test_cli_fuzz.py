@@ -498,7 +498,7 @@ ALL = _cases()
 
 
 def _files(here: Path, rng: random.Random) -> None:
-    """Return the files the cases name, in the case's own directory: hostile ones among them."""
+    """Write the files the cases name into the case's own directory: hostile ones among them."""
     (here / 'file.txt').write_text('not a directory\n')
     (here / 'foreign').mkdir()
     (here / 'foreign' / 'notes.txt').write_text('keep me')

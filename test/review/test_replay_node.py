@@ -112,11 +112,12 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
 
 def test_a_turn_that_sheds_replays_the_same(tmp_path):
     """
-    A node behind its inputs sheds the oldest, and the replay sheds the same way.
+    A node behind its inputs sheds the oldest; its log holds what it took, and replays the same.
 
     The node (300 torques taken in one turn, the oldest 150 NaN) sheds the oldest beyond
-    ``events.TURN_MAX`` — logged, neither gated nor decided on —; the replay sheds the inputs
-    logged at that time the same way: the same decisions and rejections.
+    ``events.TURN_MAX`` — counted; neither logged, gated nor decided on —, decides on the
+    newest; the replay of its log makes the same decisions and counts the same rejections, and
+    its report gives the number shed from the recorded health.
     """
     from geometry_msgs.msg import Vector3Stamped
     from rclpy.executors import SingleThreadedExecutor
@@ -192,14 +193,19 @@ def test_a_turn_that_sheds_replays_the_same(tmp_path):
             )
         )
         decisions = h.node.loop.decisions
+        in_force = h.node.loop.state.torque.value.copy()
     finally:
         other.remove_node(watcher)
         watcher.destroy_node()
         h.close()
-    assert shed >= 300 - TURN_MAX - 1 and rejected == max(
-        0, 150 - shed
-    )  # (all in one turn, or nearly)
+    assert 0 < shed <= 300 - TURN_MAX  # (one turn took more than TURN_MAX of them)
+    np.testing.assert_array_equal(in_force, T * (1 + 1e-4 * 299))  # the newest
+    if shed == 300 - TURN_MAX:  # (all 300 in one turn: every NaN among the shed)
+        assert rejected == 0
     report = replay_offline([tmp_path / 'run'])
     text = report.text()
     assert report.recorded_outputs == decisions and report.differences == [], text
     assert report.rejected == rejected == report.recorded_rejected, text
+    # the log holds the inputs taken: the inertia, the torques before, the 300 but the shed
+    assert report.inputs == 1 + received + 300 - shed, text
+    assert report.recorded_shed == shed and f'not in the log): {shed}' in text, text

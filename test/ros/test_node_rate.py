@@ -81,7 +81,7 @@ def _run_delay_s() -> float:
         return 0.0
 
 
-def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
+def test_at_2_x_1_khz_decisions_use_inputs_younger_than_0_1_s_or_the_node_says_it_is_behind():
     h = Harness({'damping': DAMPING, 'max_rate_hz': 10.0, 'stale_timeout_s': 2.0})
     try:
         # warm: the first decision and its follow-ups load what they use (margins, the fold search)
@@ -161,6 +161,8 @@ def test_at_2_x_1_khz_every_decision_uses_inputs_younger_than_0_1_s():
     # the thread's run-queue wait, is a few ms on an idle machine; seconds at a load of 10)
     assert max(decided) < 1.0 + waited, f'inputs behind decisions: {summary}'
     assert p90 < 0.1 or shed > 0, f'inputs behind decisions: {summary}, and no input shed'
+    if waited < 0.5:  # (the node had the CPU when it wanted it: it keeps up, shedding rarely)
+        assert shed < 0.1 * sent, f'the node sheds without being kept from a CPU: {summary}'
     values = [{kv.key: kv.value for kv in s.values} for s in health]
     told = sorted(
         float(v['decision_input_age_s']) for v in values if v.get('decision_input_age_s')

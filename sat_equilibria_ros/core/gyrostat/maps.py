@@ -280,7 +280,7 @@ def gyrostat_map(
 
 def draw_gyrostat_map(gmap: GyrostatMap, out_png: str, title: str | None = None) -> None:
     """
-    Return the map as a PNG.
+    Draw the map into the PNG file ``out_png``.
 
     Counts coloured, points not certified complete marked ×, folds as black dots (matplotlib, Agg).
     """
