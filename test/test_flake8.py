@@ -1,15 +1,35 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The ROS 2 package template's flake8 test: ament_flake8 with its own configuration."""
+"""
+The ROS 2 package template's flake8 test: ament_flake8 with its own configuration.
 
-from ament_flake8.main import main_with_errors
+Run in a child interpreter: flake8 checks files in a multiprocessing pool, forked; forked from
+this process — which earlier tests left with rclpy's and DDS's threads — its workers can
+deadlock on a lock some thread held at the fork (seen: the suite hung there).
+"""
+
+import subprocess
+import sys
+
 import pytest
 
 from .lint_paths import lint_paths
+
+CHILD = (
+    'import sys\n'
+    'from ament_flake8.main import main_with_errors\n'
+    'rc, errors = main_with_errors(argv=sys.argv[1:])\n'
+    "print(f'{len(errors)} findings', *errors, sep='\\n')\n"
+    'sys.exit(rc)\n'
+)
 
 
 @pytest.mark.flake8
 @pytest.mark.linter
 def test_flake8():
-    rc, errors = main_with_errors(argv=lint_paths())
-    assert rc == 0, f'Found {len(errors)} code style errors / warnings:\n' + '\n'.join(errors)
+    run = subprocess.run(
+        [sys.executable, '-c', CHILD, *lint_paths()], capture_output=True, text=True, timeout=600
+    )
+    found = run.stdout.strip().splitlines()
+    assert run.returncode == 0, 'Found code style errors / warnings:\n' + '\n'.join(found[-200:])
+    assert '0 findings' in found, run.stdout[-2000:] + run.stderr[-2000:]
