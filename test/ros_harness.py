@@ -52,7 +52,9 @@ class Harness:
         wait: bool = True,
     ) -> None:
         self.context = rclpy.context.Context()
-        self.domain_id = random.randint(1, 200) if domain_id is None else domain_id
+        # (the system's entropy: not the random module, which a test may have seeded, so that
+        # two runs on one machine do not draw the same domains in the same order)
+        self.domain_id = random.SystemRandom().randint(1, 200) if domain_id is None else domain_id
         rclpy.init(context=self.context, domain_id=self.domain_id)
         self.executor = SingleThreadedExecutor(context=self.context)
         params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]

@@ -11,13 +11,14 @@ deadlock on a lock some thread held at the fork (seen: the suite hung there).
 import subprocess
 import sys
 
+from ament_flake8 import main as ament_flake8_main
 import pytest
 
 from .lint_paths import lint_paths
 
 CHILD = (
     'import sys\n'
-    'from ament_flake8.main import main_with_errors\n'
+    f'from {ament_flake8_main.__name__} import main_with_errors\n'
     'rc, errors = main_with_errors(argv=sys.argv[1:])\n'
     "print(f'{len(errors)} findings', *errors, sep='\\n')\n"
     'sys.exit(rc)\n'

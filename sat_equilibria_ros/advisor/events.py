@@ -50,13 +50,14 @@ class Input:
 
 
 #: Inputs of one topic that one executor turn offers to the loop, at most: the newest; the older
-#: ones of the turn are *shed* (``Inputs.shed``: counted; neither logged, gated nor decided on —
-#: so the log holds what the loop took, and a replay of it needs no rule of its own).  Only a
-#: node that fell behind its inputs sheds — 0.1 s of input at 1 kHz, while a turn comes every
-#: few ms when it keeps up —; without it an overloaded node (its CPU taken by other work) spends
-#: each turn on the backlog and decides on ever older inputs.  The price: should the newest
-#: ``TURN_MAX`` all be rejected, the state in force stays the previous turn's, not an older
-#: valid input among the shed ones (health WARNs that inputs were shed).
+#: ones of the turn are *shed* (``Inputs.shed``: logged and counted, neither gated nor decided
+#: on).  Only a node that fell behind its inputs sheds — 0.1 s of input at 1 kHz, while a turn
+#: comes every few ms when it keeps up —; without it an overloaded node (its CPU taken by other
+#: work) spends each turn on the backlog and decides on ever older inputs.  The replay sheds the
+#: inputs logged at one time the same way (``newest``); turns at one clock reading (a paused
+#: /clock) it cannot tell apart, and then says so (the shed counts differ).  The price: should
+#: the newest ``TURN_MAX`` all be rejected, the state in force stays the previous turn's, not an
+#: older valid input among the shed ones (health WARNs that inputs were shed).
 TURN_MAX = 100
 
 

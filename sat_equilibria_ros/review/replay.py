@@ -8,8 +8,8 @@ The recorded events are fed to a fresh ``AdvisorLoop`` with the parameters recor
 * inputs at their recorded (receive) times; the node logs the inputs it takes in one
   executor turn at that turn's time, newest last, and hands only the newest of each topic
   to the loop — so consecutive messages of one topic logged at one time are conflated the
-  same way here (the older ones superseded); inputs the node shed when it fell behind are not
-  in the log (the report gives their count from its recorded health);
+  same way here (the older ones superseded), and those beyond ``events.TURN_MAX`` shed as the
+  node shed them when it fell behind (the shed counts compared at each recorded health status);
 * the recorded parameter changes (``/parameter_events`` of this node) at theirs;
 * the node's timer-driven events, reconstructed from its recorded outputs: where the log
   holds a decision (a ``target_attitude``) that the replay has not made yet, the rate timer
@@ -53,6 +53,7 @@ from ..advisor.events import (
     Decision,
     Inputs,
     Lifecycle,
+    newest,
     Output,
     ParametersChanged,
     Shutdown,
@@ -102,7 +103,7 @@ class ReplayReport:
         default_factory=list
     )  # (log time ns, what differs), in order
     recorded_rejected: int | None = None  # the last recorded health status's rejected_total
-    recorded_shed: int = 0  # the last recorded shed_total (inputs the node shed: not in the log)
+    recorded_shed: int = 0  # the last recorded health status's shed_total
     out_files: list[Path] = field(default_factory=list)
     problems: ReadProblems = field(default_factory=ReadProblems)
 
@@ -135,7 +136,7 @@ class ReplayReport:
         if self.recorded_shed:
             lines.insert(
                 1,
-                f'inputs shed by the node (it fell behind; not in the log): {self.recorded_shed}',
+                f'inputs shed by the node (it fell behind): {self.recorded_shed}',
             )
         if self.differences:
             t, what = self.differences[0]
@@ -301,9 +302,12 @@ class _Replay:
         if g is None:
             return
         self.report.inputs += len(g.messages)
-        # (the node logs only the inputs it took: those it shed when behind are not in the log)
-        batch = tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in g.messages)
-        self._feed(Inputs(batch), g.log_ns)
+        # (shed as the node did: a turn's inputs beyond events.TURN_MAX; the node logs a turn's
+        # inputs at its time, so a group is a turn — but for turns at one clock reading, which
+        # the recorded health's shed count then shows as a difference)
+        kept, shed = newest(g.messages)
+        batch = tuple(input_event(g.kind, m, g.log_ns, g.topic) for m in kept)
+        self._feed(Inputs(batch, shed=shed, topic=g.topic), g.log_ns)
 
     def _parameter_event(self, m: BagMessage) -> None:
         if self.node_name and m.msg.node != self.node_name:
@@ -354,6 +358,12 @@ class _Replay:
             self.report.recorded_rejected = int(values['rejected_total'])
             shed = values.get('shed_total', '0')
             self.report.recorded_shed = int(shed) if shed.isdigit() and len(shed) < 19 else 0
+            mine_shed = sum(self.loop.shed.values())
+            if self.report.recorded_shed != mine_shed:
+                self._differ(
+                    m.log_time_ns,
+                    f'inputs shed: recorded {self.report.recorded_shed}, replayed {mine_shed}',
+                )
             mine = sum(self.loop.rejected.values())
             if self.report.recorded_rejected != mine:
                 self._differ(

@@ -7,9 +7,9 @@ Raw subscriptions whose messages wait in an inbox until the next executor turn; 
 at that turn's time and the newest of each topic goes to the loop (the older ones superseded:
 counted, logged, not decided on — the replay conflates the same way); losses between publisher and
 node counted from the publication sequence numbers and the RMW's message-lost events.  A node
-behind its inputs takes at most the newest ``events.TURN_MAX`` of a topic in one turn: the older
-ones are *shed* — counted (``shed:<topic>`` on /diagnostics), neither logged, gated nor decided on,
-so that the log holds exactly the inputs the loop took and a replay needs no rule of its own.
+behind its inputs offers the loop at most the newest ``events.TURN_MAX`` of a topic in one turn:
+the older ones are *shed* — logged and counted (``shed:<topic>`` on /diagnostics), neither gated
+nor decided on; the replay sheds the inputs logged at one time the same way.
 
 The log records an input topic as rosbag2 does: ``offered_qos_profiles`` = the profiles its
 publishers offer (``get_publishers_info_by_topic``; every publisher seen, also one that has
@@ -160,12 +160,12 @@ class Inputs(NodeMixin):
         """
         Once per executor turn.
 
-        The inputs queued since the last turn — the newest ``events.TURN_MAX`` of a topic, the
-        older ones shed (counted only) — are logged (at this turn's time, in order) and go to the
-        loop as one batch per topic (``Inputs``): each through the gate, one decision on the state
-        they leave — the older ones *superseded* (gated, counted, logged; a replay groups a
-        topic's messages logged at one time the same way); then one step of the latest decision's
-        follow-up.
+        The inputs queued since the last turn are logged (at this turn's time, in order) and go
+        to the loop as one batch per topic (``Inputs``; at most the newest ``events.TURN_MAX``,
+        the older ones shed: logged and counted only): each through the gate, one decision on the
+        state they leave — the older ones *superseded* (gated, counted, logged; a replay groups a
+        topic's messages logged at one time the same way); then one step of the latest
+        decision's follow-up.
         """
         try:
             inbox = self._inbox
@@ -175,9 +175,9 @@ class Inputs(NodeMixin):
                 if not self._offers.get(topic):  # (a message before its publisher's matched event)
                     self._update_offers(topic)
                 batch = []
-                kept, shed = newest(queued)  # (a node behind its inputs: the newest TURN_MAX)
-                for data in kept:
+                for data in queued:
                     self._record(topic, data, now)
+                kept, shed = newest(queued)  # (a node behind its inputs: the newest TURN_MAX)
                 for data in kept:
                     try:
                         msg = deserialize_message(data, INPUT_TYPES[kind])

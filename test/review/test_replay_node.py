@@ -112,12 +112,12 @@ def test_a_recorded_run_replays_decision_by_decision(tmp_path):
 
 def test_a_turn_that_sheds_replays_the_same(tmp_path):
     """
-    A node behind its inputs sheds the oldest; its log holds what it took, and replays the same.
+    A node behind its inputs sheds the oldest, and the replay of its log sheds the same way.
 
     The node (300 torques taken in one turn, the oldest 150 NaN) sheds the oldest beyond
-    ``events.TURN_MAX`` — counted; neither logged, gated nor decided on —, decides on the
-    newest; the replay of its log makes the same decisions and counts the same rejections, and
-    its report gives the number shed from the recorded health.
+    ``events.TURN_MAX`` — logged and counted, neither gated nor decided on —, decides on the
+    newest; the replay of its log sheds the inputs logged at that time the same way: the same
+    decisions, rejections and shed counts.
     """
     from geometry_msgs.msg import Vector3Stamped
     from rclpy.executors import SingleThreadedExecutor
@@ -206,6 +206,6 @@ def test_a_turn_that_sheds_replays_the_same(tmp_path):
     text = report.text()
     assert report.recorded_outputs == decisions and report.differences == [], text
     assert report.rejected == rejected == report.recorded_rejected, text
-    # the log holds the inputs taken: the inertia, the torques before, the 300 but the shed
-    assert report.inputs == 1 + received + 300 - shed, text
-    assert report.recorded_shed == shed and f'not in the log): {shed}' in text, text
+    # every input that reached the node is in the log: the inertia, the torques before, the 300
+    assert report.inputs == 1 + received + 300, text
+    assert report.recorded_shed == shed and f'(it fell behind): {shed}' in text, text
