@@ -180,7 +180,10 @@ def test_an_input_during_the_monte_carlo_is_answered_before_it_ends():
         h.send_torque(T * 1.001, 3.0)
         assert h.spin_until(lambda: len(h.received['target_attitude']) > n)
         assert h.received['target_attitude'][-1].header.stamp.sec == 3
-        assert h.node._confidence_job is not None  # still running: the target did not wait for it
+        # the target did not wait for the confidence: none published yet when it came
         assert not any(values(s).get('p_region') for s in h.received['classification'])
+        # (the new decision's follow-up reaches its Monte Carlo after its margins and forecast:
+        # waited for, not sampled at the moment the target came)
+        assert h.spin_until(lambda: h.node._confidence_job is not None)
     finally:
         h.close()
