@@ -6,10 +6,24 @@ Test-wide settings: ROS 2 discovery stays on this machine, in a domain of this r
 A test that does not choose a domain (the embedded demo, a command that starts a node) gets
 this run's, drawn from the system's entropy: two runs on one machine (two CI jobs) do not hear
 each other's /clock and inputs, as they would on the default domain 0.
+
+Before each test the garbage left by the earlier ones is collected and what survives is frozen
+(``gc.freeze``): the suite runs in one process, which holds hundreds of thousands of objects
+after a few hundred tests, and a full collection over them stopped every thread for 0.2-0.5 s
+(measured) — inside a node under test at 2 kHz of input, or a test's deadline.  Each test's
+collections then scan only what it made itself, as a node's own process does (the node's
+executable freezes its start-up's objects, ``ros.node.run``).
 """
 
+import gc
 import os
 import random
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 200)))
+
+
+def pytest_runtest_setup(item: object) -> None:
+    """Collect the earlier tests' garbage; freeze what lives on (module docstring)."""
+    gc.collect()
+    gc.freeze()

@@ -46,6 +46,7 @@ callback lets an exception escape.
 
 from __future__ import annotations
 
+import gc
 import re
 import signal
 import sys
@@ -265,6 +266,10 @@ def run(node_factory, argv: list[str] | None = None, prog: str = '') -> int:
             )  # a refused parameter or QoS override
             return 1
         node.get_logger().info(start_line(node, args))
+        # the start-up's objects (modules, rclpy, numpy, scipy: ~60k) are never garbage: frozen,
+        # the collector's full passes of a long run never scan them again (one such pass took
+        # 40-50 ms, inside an executor turn, while kHz inputs waited)
+        gc.freeze()
         spin_guarded(node, stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -12,6 +12,7 @@ second old; its health says what happened (the age it reports, superseded inputs
 
 from __future__ import annotations
 
+import gc
 import os
 import subprocess
 import sys
@@ -81,6 +82,36 @@ def _run_delay_s() -> float:
         return 0.0
 
 
+class _Collections:
+    """
+    The garbage collector's pauses in this process while counted (s each), by ``gc.callbacks``.
+
+    The node runs in this test's process, beside what the suite has built so far (hundreds of
+    thousands of objects after a few hundred tests: one full collection over them stalled every
+    thread for 0.2-0.5 s, measured).  That heap is frozen (as test/conftest.py does before each
+    test, and the node's executable for its start-up's objects, ``ros.node.run``), and the pauses
+    left are counted as time the node was kept from working.
+    """
+
+    def __init__(self) -> None:
+        self.pauses: list[float] = []
+        self._t = 0.0
+
+    def __call__(self, phase: str, info: dict) -> None:
+        if phase == 'start':
+            self._t = time.perf_counter()
+        else:
+            self.pauses.append(time.perf_counter() - self._t)
+
+    def __enter__(self) -> _Collections:
+        gc.freeze()
+        gc.callbacks.append(self)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        gc.callbacks.remove(self)  # (left frozen: the next test's set-up collects and freezes)
+
+
 def test_at_2_x_1_khz_decisions_use_inputs_younger_than_0_1_s_or_the_node_says_it_is_behind():
     h = Harness({'damping': DAMPING, 'max_rate_hz': 10.0, 'stale_timeout_s': 2.0})
     try:
@@ -108,14 +139,20 @@ def test_at_2_x_1_khz_decisions_use_inputs_younger_than_0_1_s_or_the_node_says_i
         seen = 0
         waited = -_run_delay_s()
         deadline = time.monotonic() + 90
-        while proc.poll() is None and time.monotonic() < deadline:
-            h.executor.spin_once(timeout_sec=0.005)
-            targets = h.received['target_attitude']
-            now = h.node.get_clock().now().nanoseconds
-            for m in targets[seen:]:
-                ages.append((now - (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)) / 1e9)
-            seen = len(targets)
+        with _Collections() as collections:
+            while proc.poll() is None and time.monotonic() < deadline:
+                h.executor.spin_once(timeout_sec=0.005)
+                targets = h.received['target_attitude']
+                now = h.node.get_clock().now().nanoseconds
+                for m in targets[seen:]:
+                    ages.append(
+                        (now - (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec)) / 1e9
+                    )
+                seen = len(targets)
         waited += _run_delay_s()
+        # kept from working: the thread's wait for a CPU, and the collector's pauses
+        collected = sum(collections.pauses)
+        waited += collected
         out = proc.communicate(timeout=30)[0]
         assert proc.returncode == 0, out
         assert h.spin_until(lambda: h.node.idle, timeout=30)
@@ -155,13 +192,15 @@ def test_at_2_x_1_khz_decisions_use_inputs_younger_than_0_1_s_or_the_node_says_i
     assert taken + lost == sent + 1, (taken, shed, lost, sent)  # (+ the warm-up torque)
     summary = (
         f'p50 {p50:.3f} s, p90 {p90:.3f} s, max {max(decided):.3f} s, shed {shed}, '
-        f"the node's thread kept from a CPU by other work for {waited:.3f} s"
+        f"the node's thread kept from working for {waited:.3f} s (of which garbage "
+        f'collection {collected:.3f} s in {len(collections.pauses)} passes)'
     )
     # under a second old, beyond what other work on the machine took from the node (that time,
-    # the thread's run-queue wait, is a few ms on an idle machine; seconds at a load of 10)
+    # the thread's run-queue wait, is a few ms on an idle machine; seconds at a load of 10) and
+    # the collector's pauses (the suite's heap frozen: milliseconds)
     assert max(decided) < 1.0 + waited, f'inputs behind decisions: {summary}'
     assert p90 < 0.1 or shed > 0, f'inputs behind decisions: {summary}, and no input shed'
-    if waited < 0.5:  # (the node had the CPU when it wanted it: it keeps up, shedding rarely)
+    if waited < 0.5:  # (the node could work when it wanted to: it keeps up, shedding rarely)
         assert shed < 0.1 * sent, f'the node sheds without being kept from a CPU: {summary}'
     values = [{kv.key: kv.value for kv in s.values} for s in health]
     told = sorted(
