@@ -49,51 +49,68 @@ def _best_wall(
     return best
 
 
+#: the previous ``solve --abc-csv --jsonl`` (before issue 22): the scalar solver per row, each
+#: record through json.dumps
+PREVIOUS_JSONL = r"""
+import csv, json, sys
+from sat_equilibria_ros.cli.records import equilibrium_record
+from sat_equilibria_ros.core.solve import solve
+with open(sys.argv[1]) as f:
+    rows = list(csv.DictReader(f))
+w = sys.stdout.write
+for r in rows:
+    w(json.dumps(equilibrium_record(solve(float(r['a']), float(r['b']), float(r['c'])))) + '\n')
+"""
+
+
 def _csv_and_startup(rng, n_rows: int) -> None:
     """
-    Time ``solve --abc-csv`` and the start-up of ``solve --abc 0.1 0 0`` beside baselines.
+    Time ``solve --abc-csv`` (JSON lines and the table) and the start-up of ``solve --abc``.
 
-    ``solve --abc-csv`` (solve_batch, compiled) beside the previous implementation (the scalar
-    solve() per row: ``SAT_EQUILIBRIA_NUMBA=0``), the same bytes checked; the batched 6x6
+    Beside baselines in the same run: the previous implementation (``PREVIOUS_JSONL``: the
+    scalar solve() per row, json.dumps per record), the same bytes checked; the batched 6x6
     eigenvalue floor of the same size; start-up of ``solve --abc 0.1 0 0`` beside the
-    interpreter alone and the interpreter with numpy (each best of 3).
+    interpreter alone and the interpreter with numpy (each best of 3).  For 20,000 rows the
+    command never loads the compiled kernel (``cli.csv_rows.SCALAR_BUDGET_S``).
     """
-    import os
-
     py = sys.executable
     with tempfile.TemporaryDirectory() as tmp:
         csv = Path(tmp) / 'sweep.csv'
         grid = rng.uniform(-1.5, 1.5, (n_rows, 3))
         csv.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in grid.tolist()))
-        cmd = [py, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(csv), '--jsonl']
+        cmd = [py, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(csv)]
+        runs = {
+            'jsonl': (cmd + ['--jsonl'], 3),
+            'table': (cmd, 3),
+            'previous': ([py, '-c', PREVIOUS_JSONL, str(csv)], 1),
+        }
         outs, walls = {}, {}
-        for label, flag in (('new', '1'), ('old', '0')):
-            path = Path(tmp) / f'{label}.jsonl'
-            walls[label] = _best_wall(
-                cmd, 1 if label == 'old' else 2, {**os.environ, 'SAT_EQUILIBRIA_NUMBA': flag}, path
-            )
+        for label, (argv, repeats) in runs.items():
+            path = Path(tmp) / f'{label}.out'
+            walls[label] = _best_wall(argv, repeats, None, path)
             outs[label] = path.read_bytes()
-        lines = outs['new'].count(b'\n')
-    same = outs['new'] == outs['old']
+        lines = outs['jsonl'].count(b'\n')
+    same = outs['jsonl'] == outs['previous']
     comp = np.zeros((n_rows, 6, 6), dtype=complex)
     comp[:, 0, :] = rng.normal(size=(n_rows, 6))
     comp[:, np.arange(1, 6), np.arange(0, 5)] = 1.0
     t = time.perf_counter()
     np.linalg.eigvals(comp)
     floor = time.perf_counter() - t
-    new, old = walls['new'], walls['old']
+    new, table, old = walls['jsonl'], walls['table'], walls['previous']
+    limit = 2.0 * n_rows / 20000
     print(
-        f"Batch: {lines:,} rows through 'solve --abc-csv --jsonl', wall incl. start-up "
-        f'(output {len(outs["new"]) / 1e6:.0f} MB, '
+        f"Batch: {lines:,} rows through 'solve --abc-csv', wall incl. start-up "
+        f'(JSON lines {len(outs["jsonl"]) / 1e6:.0f} MB, '
         f'{"byte-identical" if same else "DIFFERENT"} to the previous)'
     )
-    print(f'  solve_batch (compiled kernel)             {new:8.2f} s   ratio 1.00')
-    print(f'  previous: solve() per row                 {old:8.2f} s   ratio {old / new:.2f}')
+    print(f'  --jsonl                                   {new:8.2f} s   ratio 1.00')
+    print(f'  the table (the default)                   {table:8.2f} s   ratio {table / new:.2f}')
+    print(f'  previous: solve() + json.dumps per row    {old:8.2f} s   ratio {old / new:.2f}')
     print(f'  floor: batched 6x6 eigvals, same size     {floor:8.2f} s   ratio {floor / new:.2f}')
-    print(
-        '  target: 20,000 rows <= 2 s -> '
-        f'{"met" if new <= 2.0 * n_rows / 20000 and same else "NOT met"}'
-    )
+    for what, wall in (('--jsonl', new), ('the table', table)):
+        verdict = 'met' if wall <= limit and same else 'NOT met'
+        print(f'  target: {n_rows:,} rows <= {limit:g} s, {what} -> {verdict}')
     bare = _best_wall([py, '-c', 'pass'])
     npy = _best_wall([py, '-c', 'import numpy'])
     one = _best_wall([str(Path(py).parent / 'sat-equilibria'), 'solve', '--abc', '0.1', '0', '0'])

@@ -3,8 +3,9 @@
 """
 ``solve --abc-csv``.
 
-Every good row answered in order, each bad row reported by line; the rows solved a chunk at a time
-by ``solve_batch`` (its compiled kernel: the scalar solver's numbers).
+Every good row answered in order, each bad row reported by line; the rows solved a chunk at a time,
+by the scalar solver and, once a long input has made loading it worth while, by ``solve_batch``
+on its compiled kernel (the scalar solver's numbers bit for bit: the same output bytes).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import json
 import math
 import re
 import sys
+import time
 from typing import BinaryIO, TextIO
 
 import numpy as np
@@ -126,14 +128,15 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
             out.write(f'{"line":>6} {"a":>12} {"b":>12} {"c":>12} {"count":>6}\n')
         chunk: list[tuple[float, float, float]] = []
         lines: list[int] = []
+        solve_chunk = _ChunkSolver()
         for line, abc in rows.read(stream, sys.stderr):
             lines_seen[0] += 1
             chunk.append(abc)
             lines.append(line)
             if len(chunk) == CSV_CHUNK:
-                _write_chunk(_solve_chunk(chunk), lines, out, jsonl)
+                _write_chunk(solve_chunk(chunk), lines, out, jsonl)
                 chunk, lines = [], []
-        _write_chunk(_solve_chunk(chunk), lines, out, jsonl)
+        _write_chunk(solve_chunk(chunk), lines, out, jsonl)
     if not lines_seen[0] and not rows.bad:
         sys.stderr.write(
             'sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n'
@@ -148,29 +151,64 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     return 0
 
 
-def _solve_chunk(rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
-    """
-    ``solve(*row)`` for every row, by ``solve_batch``.
+#: the scalar solver answers the rows until it has spent this long (s), about what loading the
+#: compiled kernel costs (numba's import and its cache: 2-3 s measured here); then the kernel is
+#: loaded and answers the rest (a ski rental: never more than about twice the better of the two
+#: choices made knowing the row count; the bytes are the same either way, the kernel being the
+#: scalar solver bit for bit)
+SCALAR_BUDGET_S = 2.5
 
-    With the compiled kernel the same numbers bit for bit (so the same output bytes); without numba
-    (``kernels.load`` None), or for a chunk too small for it, the scalar solver itself (the numpy
-    batch path equals it only to rounding, and the output prints every digit).
-    """
-    if not rows:
-        return []
-    if len(rows) < kernels.MIN_POINTS or kernels.load('solve') is None:
-        return [solve(*abc) for abc in rows]
-    a, b, c = np.array(rows, dtype=float).T
-    batch = solve_batch(a, b, c)
-    dcm = batch.dcm()
-    degenerate, residual = batch.degenerate, np.repeat(batch.residual, 4, axis=1)
-    counts = batch.count.tolist()
-    return [
-        EquilibriumSet(
-            abc[0], abc[1], abc[2], dcm[i, :k], degenerate[i, :k], residual[i, :k], quadruples=True
-        )
-        for i, (abc, k) in enumerate(zip(rows, counts))
-    ]
+
+@dataclass
+class _ChunkSolver:
+    """``solve(*row)`` for every row of a chunk (``__call__``), by the cheaper path so far."""
+
+    scalar_s: float = 0.0  # the time the scalar solver has taken so far
+
+    def __call__(self, rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
+        """
+        Solve ``rows``: the scalar solver, or ``solve_batch`` on the compiled kernel.
+
+        The kernel once it is loaded (by this run after ``SCALAR_BUDGET_S`` of scalar solving,
+        or by anything before); never the numpy batch path, which equals the scalar solver only
+        to rounding (the output prints every digit).
+        """
+        if not rows:
+            return []
+        kernel = kernels.for_batch('solve', len(rows))
+        if kernel is None and self.scalar_s >= SCALAR_BUDGET_S and len(rows) >= kernels.MIN_POINTS:
+            kernel = kernels.load('solve')
+        if kernel is None or len(rows) < kernels.MIN_POINTS:
+            t = time.perf_counter()
+            out = [solve(*abc) for abc in rows]
+            self.scalar_s += time.perf_counter() - t
+            return out
+        a, b, c = np.array(rows, dtype=float).T
+        batch = solve_batch(a, b, c)
+        dcm = batch.dcm()
+        degenerate, residual = batch.degenerate, np.repeat(batch.residual, 4, axis=1)
+        counts = batch.count.tolist()
+        return [
+            EquilibriumSet(
+                abc[0],
+                abc[1],
+                abc[2],
+                dcm[i, :k],
+                degenerate[i, :k],
+                residual[i, :k],
+                quadruples=True,
+            )
+            for i, (abc, k) in enumerate(zip(rows, counts))
+        ]
+
+
+#: one equilibrium of ``records.equilibrium_record`` as ``json.dumps`` writes it (its keys in
+#: order, ", " and ": " separators), 17 numbers then true/false
+_EQUILIBRIUM = (
+    '{"dcm": [[%s, %s, %s], [%s, %s, %s], [%s, %s, %s]], "quaternion_xyzw": [%s, %s, %s, %s], '
+    '"pitch_yaw_roll_deg": [%s, %s, %s], "residual": %s, "degenerate": %s}'
+)
+_ROW = '{"a": %s, "b": %s, "c": %s, "count": %d, "frame": %s, "equilibria": [%s]}'
 
 
 def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jsonl: bool) -> None:
@@ -186,10 +224,40 @@ def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jso
         return
     dcm = np.concatenate([e.dcm for e in chunk])
     q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
-    start = 0
-    parts = []
-    for e in chunk:
+    out.write(''.join(json_lines(chunk, dcm, q, pyr)))
+
+
+def json_lines(
+    chunk: list[EquilibriumSet], dcm: np.ndarray, q: np.ndarray, pyr: np.ndarray
+) -> list[str]:
+    """
+    Return ``json.dumps(equilibrium_record(e, q_e, pyr_e))`` and a newline per ``e`` of ``chunk``.
+
+    The same text, made a chunk at a time: the numbers formatted by ``float.__repr__`` (what
+    ``json.dumps`` writes for a finite float) in one pass over an (n, 17) table of every
+    equilibrium's DCM, quaternion, angles in degrees and residual; ``dcm``, ``q``, ``pyr``: the
+    chunk's equilibria in order (n, 3, 3), (n, 4), (n, 3) rad.  A chunk with a number that is not
+    finite goes through ``json.dumps`` itself (its NaN/Infinity spelling).
+    """
+    n = dcm.shape[0]
+    residual = np.concatenate([np.asarray(e.residual, dtype=float) for e in chunk])
+    table = np.concatenate([dcm.reshape(n, 9), q, np.degrees(pyr), residual.reshape(n, 1)], axis=1)
+    abc = [(e.a, e.b, e.c) for e in chunk]
+    if not (np.isfinite(table).all() and all(math.isfinite(v) for r in abc for v in r)):
+        out, start = [], 0
+        for e in chunk:
+            stop = start + e.count
+            out.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])) + '\n')
+            start = stop
+        return out
+    texts = list(map(float.__repr__, table.ravel().tolist()))
+    flags = ['true' if d else 'false' for e in chunk for d in np.asarray(e.degenerate).tolist()]
+    equilibria = [_EQUILIBRIUM % (*texts[17 * i:17 * i + 17], flags[i]) for i in range(n)]
+    out, start = [], 0
+    for e, (a, b, c) in zip(chunk, abc):
         stop = start + e.count
-        parts.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])))
+        head = (float.__repr__(float(a)), float.__repr__(float(b)), float.__repr__(float(c)))
+        body = ', '.join(equilibria[start:stop])
+        out.append(_ROW % (*head, e.count, json.dumps(e.frame), body) + '\n')
         start = stop
-    out.write('\n'.join(parts) + '\n')
+    return out

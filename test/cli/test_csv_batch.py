@@ -5,19 +5,23 @@
 
 The output is byte for byte that of the scalar solver row by row, JSON lines and table alike, on
 random rows and edge rows (zero torque, the axes and their fold values, the bound 13/3 and just
-inside/outside it, tiny and huge torques, signed zeros); the compiled solver equals ``solve()`` bit
-for bit.
+inside/outside it, tiny and huge torques, signed zeros), whether the kernel was loaded before or
+only after the scalar budget (``csv_rows.SCALAR_BUDGET_S``: a short input never loads it); the
+compiled solver equals ``solve()`` bit for bit.
 """
 
 from __future__ import annotations
 
 import io
+import json
 import math
 
 import numpy as np
 import pytest
 from sat_equilibria_ros.cli import csv_rows
+from sat_equilibria_ros.cli.records import equilibrium_record
 from sat_equilibria_ros.core import kernels
+from sat_equilibria_ros.core.attitude import pitch_yaw_roll, quaternions_xyzw
 from sat_equilibria_ros.core.solve import solve
 from sat_equilibria_ros.core.solve.batch import solve_batch
 
@@ -66,30 +70,77 @@ def rows_csv(rows) -> bytes:
     return ('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows)).encode()
 
 
-def run(rows, jsonl: bool, monkeypatch, scalar: bool) -> str:
+def run(rows, jsonl: bool, scalar: bool) -> str:
     out = io.StringIO()
-    if scalar:  # the previous implementation: solve() per row
-        monkeypatch.setattr(csv_rows, '_solve_chunk', lambda chunk: [solve(*abc) for abc in chunk])
-    monkeypatch.setattr('sys.stdin', io.TextIOWrapper(io.BytesIO(rows_csv(rows))))
-    assert csv_rows.solve_csv('-', out, jsonl) == 0
-    monkeypatch.undo()
+    with pytest.MonkeyPatch.context() as mp:
+        if scalar:  # the previous implementation: solve() per row
+            mp.setattr(
+                csv_rows._ChunkSolver, '__call__', lambda self, chunk: [solve(*r) for r in chunk]
+            )
+        mp.setattr('sys.stdin', io.TextIOWrapper(io.BytesIO(rows_csv(rows))))
+        assert csv_rows.solve_csv('-', out, jsonl) == 0
     return out.getvalue()
+
+
+def random_rows(seed: int, n: int) -> list[tuple[float, float, float]]:
+    rng = np.random.default_rng(seed)
+    return (
+        edge_rows()
+        + [tuple(p) for p in rng.uniform(-1.5, 1.5, (n, 3)).tolist()]
+        + [tuple(p) for p in rng.normal(scale=1e-4, size=(30, 3)).tolist()]
+    )
+
+
+class _BatchCalls:
+    """Count the calls of ``solve_batch`` from ``csv_rows`` (the compiled path's runs)."""
+
+    def __init__(self, monkeypatch) -> None:
+        self.sizes: list[int] = []
+        monkeypatch.setattr(csv_rows, 'solve_batch', self)
+
+    def __call__(self, a, b, c):
+        self.sizes.append(len(a))
+        return solve_batch(a, b, c)
 
 
 @needs_numba
 @pytest.mark.parametrize('jsonl', [True, False])
 def test_abc_csv_output_is_the_scalar_solvers_byte_for_byte(jsonl, monkeypatch):
-    rng = np.random.default_rng(22)
-    rows = (
-        edge_rows()
-        + [tuple(p) for p in rng.uniform(-1.5, 1.5, (500, 3)).tolist()]
-        + [tuple(p) for p in rng.normal(scale=1e-4, size=(30, 3)).tolist()]
-    )
-    assert len(rows) >= kernels.MIN_POINTS  # the compiled path runs
-    new = run(rows, jsonl, monkeypatch, scalar=False)
-    old = run(rows, jsonl, monkeypatch, scalar=True)
+    rows = random_rows(22, 500)
+    assert len(rows) >= kernels.MIN_POINTS  # the compiled path runs (the kernel loaded above)
+    calls = _BatchCalls(monkeypatch)
+    new = run(rows, jsonl, scalar=False)
+    assert calls.sizes == [len(rows)]
+    old = run(rows, jsonl, scalar=True)
     assert new == old
     assert new.count('\n') == len(rows) + (0 if jsonl else 1)
+
+
+@needs_numba
+@pytest.mark.parametrize('jsonl', [True, False])
+def test_a_long_input_loads_the_kernel_after_the_scalar_budget_with_the_same_bytes(
+    jsonl, monkeypatch
+):
+    rows = random_rows(23, 1700)  # 1800 rows: three chunks of 600
+    monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
+    monkeypatch.setattr(csv_rows, 'SCALAR_BUDGET_S', 1e-9)  # spent by the first chunk
+    monkeypatch.setattr(kernels, '_state', {})  # nothing loaded yet in this run
+    calls = _BatchCalls(monkeypatch)
+    new = run(rows, jsonl, scalar=False)
+    assert calls.sizes == [600, 600]  # the first chunk scalar, then the kernel
+    assert kernels._state.get('solve') is not None
+    assert new == run(rows, jsonl, scalar=True)
+
+
+def test_a_short_input_never_loads_the_kernel(monkeypatch):
+    rows = random_rows(24, 600)  # one chunk: scalar time far below the budget
+    monkeypatch.setattr(kernels, '_state', {})
+    loads: list[str] = []
+    monkeypatch.setattr(kernels, 'load', lambda name='regions': loads.append(name))
+    calls = _BatchCalls(monkeypatch)
+    out = run(rows, False, scalar=False)
+    assert loads == [] and calls.sizes == []
+    assert out.count('\n') == len(rows) + 1
 
 
 @needs_numba
@@ -124,3 +175,27 @@ def test_compiled_and_numpy_solve_batch_agree(monkeypatch):
     np.testing.assert_array_equal(fast.count, ref.count)
     np.testing.assert_array_equal(fast.root_degenerate, ref.root_degenerate)
     np.testing.assert_allclose(fast.dcm(), ref.dcm(), rtol=0, atol=1e-12)
+
+
+def test_json_lines_are_json_dumps_of_the_records_character_for_character():
+    # the reference: json.dumps of records.equilibrium_record, row by row (the previous writer);
+    # rows with no equilibrium, degenerate ones, signed zeros and huge and tiny numbers included
+    rows = random_rows(25, 300) + [(1e300, -0.0, 5e-324), (-2.5, 0.0, 0.0)]
+    chunk = [solve(*r) for r in rows]
+    dcm = np.concatenate([e.dcm for e in chunk])
+    q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
+    got = csv_rows.json_lines(chunk, dcm, q, pyr)
+    want, start = [], 0
+    for e in chunk:
+        stop = start + e.count
+        want.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])) + '\n')
+        start = stop
+    assert any(e.count == 0 for e in chunk) and any(e.degenerate.any() for e in chunk)
+    assert got == want
+    # a number that is not finite: json.dumps' own spelling
+    bad = [solve(0.1, 0.0, 0.0)]
+    bad[0].residual[0] = np.nan
+    d = bad[0].dcm
+    q, pyr = quaternions_xyzw(d), pitch_yaw_roll(d)
+    (line,) = csv_rows.json_lines(bad, d, q, pyr)
+    assert line == json.dumps(equilibrium_record(bad[0], q, pyr)) + '\n' and 'NaN' in line
