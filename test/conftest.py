@@ -17,10 +17,11 @@ executable freezes its start-up's objects, ``ros.node.run``).
 
 import gc
 import os
-import random
+
+from .domains import fresh_domain
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-os.environ.setdefault('ROS_DOMAIN_ID', str(random.SystemRandom().randint(1, 200)))
+os.environ.setdefault('ROS_DOMAIN_ID', str(fresh_domain()))
 
 
 def pytest_runtest_setup(item: object) -> None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from collections import defaultdict
 import os
-import random
 import time
 
 from builtin_interfaces.msg import Time
@@ -29,6 +28,8 @@ from sat_equilibria_ros.ros.node import (
     LATCHED_QOS,
     PUBLISHER_QOS,
 )
+
+from .domains import fresh_domain
 
 # discovery stays on this machine
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
@@ -52,9 +53,7 @@ class Harness:
         wait: bool = True,
     ) -> None:
         self.context = rclpy.context.Context()
-        # (the system's entropy: not the random module, which a test may have seeded, so that
-        # two runs on one machine do not draw the same domains in the same order)
-        self.domain_id = random.SystemRandom().randint(1, 200) if domain_id is None else domain_id
+        self.domain_id = fresh_domain() if domain_id is None else domain_id
         rclpy.init(context=self.context, domain_id=self.domain_id)
         self.executor = SingleThreadedExecutor(context=self.context)
         params = [Parameter(k, value=v) for k, v in (overrides or {}).items()]

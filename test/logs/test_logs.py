@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-import random
 import signal
 import subprocess
 import sys
@@ -26,6 +25,7 @@ from sat_equilibria_ros.review.replay import replay_offline
 from sat_equilibria_ros.ros.demo import default_config, run_demo
 import yaml
 
+from ..domains import fresh_domain
 from ..ros.test_node import DAMPING, J, T
 from ..ros_harness import Harness
 
@@ -289,7 +289,7 @@ def _wait_until_on_disk(directory: Path, topic: str, count: int, timeout: float 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
 def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
-    domain = random.randint(1, 200)
+    domain = fresh_domain()
     proc, prefix = _spawn_node(tmp_path, domain, flush=1.0)
     try:
         answered = _feed(domain, 5)
@@ -310,7 +310,7 @@ def test_node_process_finishes_its_log_on_sigint_and_sigterm(tmp_path, sig):
 
 
 def test_after_kill_9_everything_up_to_the_last_flush_is_recoverable(tmp_path):
-    domain = random.randint(1, 200)
+    domain = fresh_domain()
     proc, prefix = _spawn_node(tmp_path, domain, flush=0.2)
     try:
         answered = _feed(domain, 6)
@@ -346,7 +346,7 @@ def test_after_kill_9_recover_makes_the_bag_directory_whole_again(tmp_path):
     """
     from rosbags.rosbag2 import Reader
 
-    domain = random.randint(1, 200)
+    domain = fresh_domain()
     # a file every few solves (0.08 MB: a file's fixed part — schemas, channels, the parameters
     # record — is ~42 kB now; at 0.01 MB every message had a file of its own: ~300 files, two
     # fsyncs each, 12 solves took minutes on a loaded machine); how many solves fill a file

@@ -10,7 +10,6 @@ by side, a best-effort estimator, QoS overrides, the classification on /diagnost
 
 from __future__ import annotations
 
-import random
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -39,6 +38,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from .test_node import DAMPING, J, T, values, W0
 from .test_node_hardening import expected_stable
+from ..domains import fresh_domain
 from ..ros_harness import Harness, stamp
 
 SHIPPED_DAMPING = 5.0e-3  # config/microsat_500km.yaml
@@ -90,7 +90,7 @@ def test_a_file_keyed_by_the_full_name_applies_too(tmp_path):
 
 def test_two_advisors_in_two_namespaces_side_by_side():
     ctx = rclpy.context.Context()
-    rclpy.init(context=ctx, domain_id=random.randint(1, 200))
+    rclpy.init(context=ctx, domain_id=fresh_domain())
     executor = SingleThreadedExecutor(context=ctx)
     params = [Parameter('damping', value=DAMPING), Parameter('max_rate_hz', value=1000.0)]
     advisors = {

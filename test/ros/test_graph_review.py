@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 import os
-import random
 import subprocess
 import sys
 
@@ -33,6 +32,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from .test_graph import _Manager
 from .test_node import DAMPING, J, T, values
 from .test_node_review import _lines_of
+from ..domains import fresh_domain
 from ..ros_harness import Harness, stamp
 
 
@@ -43,7 +43,7 @@ def test_a_latched_inertia_published_before_the_node_arrives_with_the_overrides(
     A best-effort reader gets no history; with the documented overrides it does.
     """
     context = rclpy.context.Context()
-    domain = random.randint(1, 200)
+    domain = fresh_domain()
     rclpy.init(context=context, domain_id=domain)
     early = rclpy.create_node('mass_properties', context=context)
     pub = early.create_publisher(
@@ -190,7 +190,7 @@ def test_deactivate_and_shutdown_withdraw_and_inactive_records_nothing_unpublish
 def _node(*ros_args: str, tmp_path) -> subprocess.CompletedProcess:
     env = {
         **os.environ,
-        'ROS_DOMAIN_ID': str(random.randint(1, 200)),
+        'ROS_DOMAIN_ID': str(fresh_domain()),
         'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST',
     }
     return subprocess.run(
@@ -224,7 +224,7 @@ def test_an_override_for_a_topic_the_node_does_not_have_is_said(tmp_path):
 
     env = {
         **os.environ,
-        'ROS_DOMAIN_ID': str(random.randint(1, 200)),
+        'ROS_DOMAIN_ID': str(fresh_domain()),
         'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST',
     }
     proc = subprocess.Popen(

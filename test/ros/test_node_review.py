@@ -13,7 +13,6 @@ false losses from a second publisher.
 from __future__ import annotations
 
 import os
-import random
 import subprocess
 import sys
 import time
@@ -30,6 +29,7 @@ from sat_equilibria_ros.ros.qos import PUBLISHER_QOS
 
 from .test_node import DAMPING, J, T, W0
 from .test_node_hardening import _set_clock, _sim_harness, diagnostics_with, expected_stable, start
+from ..domains import fresh_domain
 from ..ros_harness import Harness, stamp
 
 
@@ -55,7 +55,7 @@ def test_a_negative_clock_message_does_not_kill_the_node_process():
     import rclpy
     from rclpy.node import Node
 
-    domain = random.randint(1, 200)
+    domain = fresh_domain()
     env = {
         **os.environ,
         'ROS_DOMAIN_ID': str(domain),

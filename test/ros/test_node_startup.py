@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 from pathlib import Path
 import queue
-import random
 import signal
 import subprocess
 import sys
@@ -22,6 +21,8 @@ import time
 
 import pytest
 from sat_equilibria_ros.advisor.parameters import PARAMETERS
+
+from ..domains import fresh_domain
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / 'config' / 'microsat_500km.yaml'
@@ -32,7 +33,7 @@ LIFECYCLE = [sys.executable, '-m', 'sat_equilibria_ros.ros.lifecycle']
 def _env(tmp_path: Path) -> dict[str, str]:
     env = dict(os.environ)
     env.update(
-        ROS_DOMAIN_ID=str(random.randint(1, 200)),
+        ROS_DOMAIN_ID=str(fresh_domain()),
         ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
         ROS_HOME=str(tmp_path / 'ros_home'),
         ROS_LOG_DIR=str(tmp_path / 'ros_log'),

@@ -30,6 +30,7 @@ from sat_equilibria_ros.ros.qos import PUBLISHER_QOS
 import yaml
 
 from .test_node import DAMPING, J, T
+from ..domains import fresh_domain
 
 CYCLES = 10
 
@@ -65,7 +66,7 @@ def test_start_and_stop_cycles_under_traffic_always_finish_the_log(tmp_path):
     rng = random.Random(11)
     problems = []
     for cycle in range(CYCLES):
-        domain = rng.randint(1, 200)
+        domain = fresh_domain()
         bag = tmp_path / f'run{cycle}'
         env = {
             **os.environ,
@@ -188,7 +189,7 @@ def test_sigint_during_a_write_never_interrupts_it(tmp_path):
     main thread was, here inside the write (and, in the reported hang, between a lock's acquire
     and the ``with`` block: the lock stayed held and closing the log waited forever).
     """
-    domain = random.randint(1, 200)
+    domain = fresh_domain()
     mark = tmp_path / 'mark'
     script = tmp_path / 'slow_writer.py'
     script.write_text(_SLOW_WRITER)

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import importlib.util
 from pathlib import Path
-import random
+
+from ..domains import fresh_domain
 
 EXAMPLE = Path(__file__).resolve().parents[2] / 'examples' / 'advisor_in_basilisk.py'
 
@@ -21,6 +22,6 @@ def test_the_example_scenario_flies_to_the_advised_target():
     assert spec is not None and spec.loader is not None
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
-    bridge, angle = example.run(orbits=0.4, domain_id=random.randint(100, 200))
+    bridge, angle = example.run(orbits=0.4, domain_id=fresh_domain())
     assert bridge.targets_heard > 5 and bridge.target_dcm is not None
     assert angle < 0.1  # from ~27° at the start

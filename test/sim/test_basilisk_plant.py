@@ -12,7 +12,6 @@ bag directory must replay and report.
 from __future__ import annotations
 
 import math
-import random
 import subprocess
 import sys
 import time
@@ -47,6 +46,8 @@ from sat_equilibria_ros.ros.qos import LATCHED_QOS, PUBLISHER_QOS
 from scipy.spatial.transform import Rotation
 import yaml
 
+from ..domains import fresh_domain
+
 
 @pytest.fixture(scope='module')
 def closed_loop(tmp_path_factory):
@@ -61,7 +62,7 @@ def closed_loop(tmp_path_factory):
         out,
         orbits=4.6,
         plant_config=plant_file,
-        domain_id=random.randint(100, 200),
+        domain_id=fresh_domain(),
     )
     summary.test_wall_s = time.perf_counter() - t0
     return summary
@@ -92,7 +93,7 @@ def test_the_closed_loop_log_is_a_bag_directory_that_replay_and_report_take(clos
 @pytest.fixture
 def plant():
     ctx = rclpy.context.Context()
-    rclpy.init(context=ctx, domain_id=random.randint(100, 200))
+    rclpy.init(context=ctx, domain_id=fresh_domain())
     executor = SingleThreadedExecutor(context=ctx)
     overrides = [
         Parameter('torque_bias_nm', value=[1e-7, 0.0, 0.0]),
@@ -199,7 +200,7 @@ def test_without_basilisk_the_plant_says_so_in_one_line():
         capture_output=True,
         text=True,
         timeout=120,
-        env={**__import__('os').environ, 'ROS_DOMAIN_ID': str(random.randint(100, 200))},
+        env={**__import__('os').environ, 'ROS_DOMAIN_ID': str(fresh_domain())},
     )
     lines = [line for line in p.stdout.splitlines() if line.strip()]
     assert (
