@@ -1,12 +1,15 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-ROS 2 domain ids for tests: one run's tests never share a domain with another's running beside.
+ROS 2 domain ids for tests: two tests running at once never share a domain.
 
-Drawn from the system's entropy (not the random module, which a test may have seeded: two runs on
-one machine do not draw the same domains in the same order), each pytest-xdist worker from its
-own slice of 1-200 (the suite runs on ``-n 2`` workers: two tests running at once never meet in
-one domain; test_install_space keeps 201-230 for itself).
+The ids are those ROS 2 documents as safe on Linux (1-101 and 215-232: their ports stay out of
+the ephemeral range 32768-60999).  Each pytest-xdist worker takes every ``count``-th of them
+(``worker_pool``): the first is its default domain (``ROS_DOMAIN_ID``, set by test/conftest.py:
+the embedded demo, commands that start a node), the others are drawn by ``fresh_domain`` for a
+test's own node or graph — from the system's entropy (not the random module, which a test may
+have seeded: two runs on one machine do not draw the same domains in the same order).  A
+replacement worker (gw2 after gw0 crashed) takes the slice of the one it replaces.
 """
 
 from __future__ import annotations
@@ -14,21 +17,23 @@ from __future__ import annotations
 import os
 import random
 
-#: the domain ids the suite draws from (ROS 2 on Linux: 0-232 map to distinct ports)
-FIRST, LAST = 1, 200
+#: the domain ids the suite uses
+SAFE_DOMAINS = tuple(range(1, 102)) + tuple(range(215, 233))
 
 
-def worker_slice() -> tuple[int, int]:
-    """Return the first and last domain id of this pytest-xdist worker (all of them without)."""
+def worker_pool() -> tuple[int, ...]:
+    """Return this pytest-xdist worker's domain ids (all of them outside xdist), default first."""
     worker = os.environ.get('PYTEST_XDIST_WORKER', '')
-    count = int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1') or 1)
+    count = max(int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1') or 1), 1)
     index = int(worker[2:]) if worker.startswith('gw') and worker[2:].isdigit() else 0
-    width = (LAST - FIRST + 1) // max(count, 1)
-    lo = FIRST + (index % max(count, 1)) * width
-    return lo, lo + width - 1
+    return SAFE_DOMAINS[index % count::count]
+
+
+def default_domain() -> int:
+    """Return this worker's default domain id (never drawn by ``fresh_domain``)."""
+    return worker_pool()[0]
 
 
 def fresh_domain() -> int:
-    """Return a domain id for one test or node, in this worker's slice (module docstring)."""
-    lo, hi = worker_slice()
-    return random.SystemRandom().randint(lo, hi)
+    """Return a domain id for one test's node or graph, in this worker's pool (not its default)."""
+    return random.SystemRandom().choice(worker_pool()[1:])

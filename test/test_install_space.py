@@ -188,8 +188,6 @@ def test_the_tool_runs_from_the_install_space_not_the_source_tree(workspace, tmp
 def test_the_node_runs_from_the_install_space_under_a_namespace_with_the_installed_file(
     workspace, tmp_path
 ):
-    import random
-
     from geometry_msgs.msg import InertiaStamped, QuaternionStamped, Vector3Stamped
     from msg_adapters import inertia_to_msg, is_no_target, vector_to_msg
     import numpy as np
@@ -198,10 +196,11 @@ def test_the_node_runs_from_the_install_space_under_a_namespace_with_the_install
     from sat_equilibria_ros.logs.bag import scan
     from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS
 
+    from .domains import fresh_domain
     from .ros_harness import stamp
 
     env = sourced_env(workspace)
-    domain = random.randint(201, 230)
+    domain = fresh_domain()
     env['ROS_DOMAIN_ID'] = str(domain)
     node_exe = executable_path(env, 'equilibrium_advisor')
     config = workspace / 'install' / PACKAGE / 'share' / PACKAGE / 'config' / 'microsat_500km.yaml'

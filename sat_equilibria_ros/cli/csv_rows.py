@@ -153,8 +153,9 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
 
 #: the scalar solver answers the rows until it has spent this long (s), about what loading the
 #: compiled kernel costs (numba's import and its cache: 2-3 s measured here); then the kernel is
-#: loaded and answers the rest (a ski rental: never more than about twice the better of the two
-#: choices made knowing the row count; the bytes are the same either way, the kernel being the
+#: loaded and answers the rest (a ski rental: with the kernel in numba's cache, never more than
+#: about twice the better of the two choices made knowing the row count; a first compile after
+#: an install costs 5-10 s more, once; the bytes are the same either way, the kernel being the
 #: scalar solver bit for bit)
 SCALAR_BUDGET_S = 2.5
 
@@ -236,8 +237,9 @@ def json_lines(
     The same text, made a chunk at a time: the numbers formatted by ``float.__repr__`` (what
     ``json.dumps`` writes for a finite float) in one pass over an (n, 17) table of every
     equilibrium's DCM, quaternion, angles in degrees and residual; ``dcm``, ``q``, ``pyr``: the
-    chunk's equilibria in order (n, 3, 3), (n, 4), (n, 3) rad.  A chunk with a number that is not
-    finite goes through ``json.dumps`` itself (its NaN/Infinity spelling).
+    chunk's equilibria in order (n, 3, 3), (n, 4), (n, 3) rad; each set's a, b, c are floats (as
+    ``solve`` and the CSV reader make them).  A chunk with a number that is not finite goes
+    through ``json.dumps`` itself (its NaN/Infinity spelling).
     """
     n = dcm.shape[0]
     residual = np.concatenate([np.asarray(e.residual, dtype=float) for e in chunk])

@@ -269,6 +269,7 @@ def run(node_factory, argv: list[str] | None = None, prog: str = '') -> int:
         # the start-up's objects (modules, rclpy, numpy, scipy: ~60k) are never garbage: frozen,
         # the collector's full passes of a long run never scan them again (one such pass took
         # 40-50 ms, inside an executor turn, while kHz inputs waited)
+        gc.collect()  # (the start-up's garbage freed first, not frozen with it)
         gc.freeze()
         spin_guarded(node, stop=stop)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -121,7 +121,7 @@ def test_abc_csv_output_is_the_scalar_solvers_byte_for_byte(jsonl, monkeypatch):
 def test_a_long_input_loads_the_kernel_after_the_scalar_budget_with_the_same_bytes(
     jsonl, monkeypatch
 ):
-    rows = random_rows(23, 1700)  # 1800 rows: three chunks of 600
+    rows = random_rows(23, 1700)  # 1,870 rows: three chunks of 600, then 70 (scalar: < MIN_POINTS)
     monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
     monkeypatch.setattr(csv_rows, 'SCALAR_BUDGET_S', 1e-9)  # spent by the first chunk
     monkeypatch.setattr(kernels, '_state', {})  # nothing loaded yet in this run
@@ -133,7 +133,8 @@ def test_a_long_input_loads_the_kernel_after_the_scalar_budget_with_the_same_byt
 
 
 def test_a_short_input_never_loads_the_kernel(monkeypatch):
-    rows = random_rows(24, 600)  # one chunk: scalar time far below the budget
+    rows = random_rows(24, 1700)  # three chunks of 600: ~0.1 s of scalar time, below the budget
+    monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
     monkeypatch.setattr(kernels, '_state', {})
     loads: list[str] = []
     monkeypatch.setattr(kernels, 'load', lambda name='regions': loads.append(name))

@@ -561,9 +561,9 @@ def test_very_large_rotor_momentum_real_set_certified_and_matches_msolve(envspec
         kap,
         (0, 0, 0),
     )
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # (CPU time: a busy machine does not move it, as it moves a clock)
     sol = solve_gyrostat(Spacecraft.from_principal(*map(float, LARGE_K_MOMENTS)), k, env)
-    assert time.perf_counter() - t0 < 0.5
+    assert time.process_time() - t0 < 0.5  # the asymptotic method (~10 ms), not the homotopy
     rep = sol.report
     assert rep.real_complete and rep.method == 'asymptotic' and not rep.certified
     assert sol.count == len(ref) == rep.real_certified == rep.alpha_certified == 8

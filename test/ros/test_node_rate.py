@@ -84,13 +84,14 @@ def _run_delay_s() -> float:
 
 class _Collections:
     """
-    The garbage collector's pauses in this process while counted (s each), by ``gc.callbacks``.
+    The garbage collector's full (generation 2) passes in this process while counted (s each).
 
     The node runs in this test's process, beside what the suite has built so far (hundreds of
-    thousands of objects after a few hundred tests: one full collection over them stalled every
-    thread for 0.2-0.5 s, measured).  That heap is frozen (as test/conftest.py does before each
-    test, and the node's executable for its start-up's objects, ``ros.node.run``), and the pauses
-    left are counted as time the node was kept from working.
+    thousands of objects after a few hundred tests: one full pass over them stalled every thread
+    for 0.2-0.5 s, measured).  test/conftest.py froze that heap before this test, as the node's
+    executable freezes its start-up's objects (``ros.node.run``); a full pass still stops every
+    thread, and counts as time the node was kept from working.  The young generations' passes
+    are the node's own allocations' cost: not counted.
     """
 
     def __init__(self) -> None:
@@ -98,18 +99,19 @@ class _Collections:
         self._t = 0.0
 
     def __call__(self, phase: str, info: dict) -> None:
+        if info.get('generation') != 2:
+            return
         if phase == 'start':
             self._t = time.perf_counter()
         else:
             self.pauses.append(time.perf_counter() - self._t)
 
     def __enter__(self) -> _Collections:
-        gc.freeze()
         gc.callbacks.append(self)
         return self
 
     def __exit__(self, *exc: object) -> None:
-        gc.callbacks.remove(self)  # (left frozen: the next test's set-up collects and freezes)
+        gc.callbacks.remove(self)
 
 
 def test_at_2_x_1_khz_decisions_use_inputs_younger_than_0_1_s_or_the_node_says_it_is_behind():
@@ -192,8 +194,8 @@ def test_at_2_x_1_khz_decisions_use_inputs_younger_than_0_1_s_or_the_node_says_i
     assert taken + lost == sent + 1, (taken, shed, lost, sent)  # (+ the warm-up torque)
     summary = (
         f'p50 {p50:.3f} s, p90 {p90:.3f} s, max {max(decided):.3f} s, shed {shed}, '
-        f"the node's thread kept from working for {waited:.3f} s (of which garbage "
-        f'collection {collected:.3f} s in {len(collections.pauses)} passes)'
+        f"the node's thread kept from working for {waited:.3f} s (of which full garbage "
+        f'collections {collected:.3f} s in {len(collections.pauses)} passes)'
     )
     # under a second old, beyond what other work on the machine took from the node (that time,
     # the thread's run-queue wait, is a few ms on an idle machine; seconds at a load of 10) and
