@@ -6,7 +6,8 @@ Region atlas throughput beside the raw kernel measured in the same run.
 The atlas (scale/atlas.py: Dask blocks → classify_batch → Zarr, fractions in the same graph)
 beside the raw kernel: classify_batch on the same voxel centres in the same blocks, one after
 the other in one thread, no Dask, nothing stored.  In-process (Dask threads) and on a
-distributed.LocalCluster of 1 and 2 single-threaded worker processes (set-up not counted).
+distributed.LocalCluster of 1 and 2 single-threaded worker processes (set-up not counted); then
+the 10^9-point atlas as the command runs it, timed whole, sampled against the scalar solver.
 
     .venv/bin/python benchmarks/atlas.py [--resolution R] [--chunk N]
 """
@@ -58,6 +59,12 @@ def main() -> int:
     ap.add_argument(
         '--chunk', type=int, default=50, help='block edge (default 50: 64 equal blocks at R = 200)'
     )
+    ap.add_argument(
+        '--billion',
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help='also run the 10^9-point atlas command and time it (about a minute here)',
+    )
     args = ap.parse_args()
     cube = AtlasCube(args.resolution)
     kernels.warm()
@@ -96,14 +103,56 @@ def main() -> int:
             f'(set-up + tear-down {startup:.1f} s not counted; '
             f'fractions {"equal" if same else "DIFFER"})'
         )
-    best = max(pps for _, pps, _, _ in rows)
-    proj = 1e9 / best
-    print(
-        f'  a 10^9-point atlas at the best rate here: {proj:.0f} s projected '
-        f'(the numpy kernel on the same workers: {proj * raw / raw_np:.0f} s); '
-        f'target <= 180 s -> {"met" if proj <= 180 else "NOT met"}'
-    )
+    if args.billion:
+        _billion()
     return 0
+
+
+def _billion(samples: int = 20_000) -> None:
+    """
+    Run ``sat-equilibria atlas --resolution 1000`` (10⁹ voxels) as a user does, and time it.
+
+    Wall time incl. start-up, the command's defaults (chunk, this process's Dask threads); then
+    ``samples`` voxels drawn at random from the stored array checked against the scalar solver's
+    count at their centres (an independent method: the spectral solve of seed 000 (2.1)+(2.2)).
+    """
+    import json
+    import subprocess
+
+    from sat_equilibria_ros.core.solve import solve
+    import zarr
+
+    exe = Path(sys.executable).parent / 'sat-equilibria'
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / 'billion.zarr'
+        t = time.perf_counter()
+        done = subprocess.run(
+            [str(exe), 'atlas', '--resolution', '1000', '--out', str(out)],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        wall = time.perf_counter() - t
+        summary = json.loads(done.stdout)
+        arr = zarr.open_array(str(out), mode='r')
+        rng = np.random.default_rng(10)
+        idx = rng.integers(0, 1000, (samples, 3))
+        stored = arr.vindex[idx[:, 0], idx[:, 1], idx[:, 2]]
+        cube = AtlasCube(1000)
+        x = cube.centres()
+        agree = sum(
+            int(solve(x[i], x[j], x[k]).count) == int(n)
+            for (i, j, k), n in zip(idx.tolist(), stored.tolist())
+        )
+    print(
+        "A 10^9-point atlas as the command runs it: 'sat-equilibria atlas --resolution 1000' "
+        f'(chunk {summary["chunk"]}, {summary["where"]})'
+    )
+    print(
+        f'  wall incl. start-up {wall:6.1f} s   ({summary["points_per_s"]:,.0f} points/s '
+        f'in the graph); {agree:,}/{samples:,} random voxels agree with the scalar solver'
+    )
+    print(f'  target <= 180 s -> {"met" if wall <= 180 and agree == samples else "NOT met"}')
 
 
 if __name__ == '__main__':
