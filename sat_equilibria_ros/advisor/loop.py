@@ -24,6 +24,9 @@ one by one.  It owns every rule that decides (``events`` for the types):
   clock jumps (ages and the rate limit re-based), the lifecycle and shutdown (NO TARGET);
 * the counts and the health the node reports (received, rejected, superseded, solve
   failures, the age of the inputs behind the latest decision).
+
+The control events' rules live in ``control`` and the health status in ``health``; this module
+keeps the inputs, the decisions and their follow-ups.
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from . import control
 from .engine import Advice, AdvisorEngine, BOUNDARY_SEARCH, ConfidenceJob, Level
 from .events import (
     ClassificationUpdate,
@@ -51,8 +55,8 @@ from .events import (
     Shutdown,
     SolverFailure,
     Tick,
-    TURN_MAX,
 )
+from .health import health_status, SHED_WARN_NS
 from .lead_time import ForecastConfig, LeadTime, with_forecast
 from .parameters import check_parameters, defaults, engine_config, NODE_NAME
 from .state import AdvisorState
@@ -65,9 +69,6 @@ from ..errors import InputError
 REJECTION_REPORT_PERIOD_NS = 100_000_000
 #: Longest rejection reason kept (characters).
 REASON_MAX = 300
-#: Health WARNs for this long (ns of the loop's clock) after inputs were shed
-#: (``events.TURN_MAX``).
-SHED_WARN_NS = 10_000_000_000
 #: The markers are rebuilt when an equilibrium turned by more than this (rad) — at most every
 #: MARKER_PERIOD_NS —, or at once when the verdicts or the target changed.
 MARKER_STILL_RAD = 1e-3
@@ -557,118 +558,18 @@ class AdvisorLoop:
         return True
 
     # ---------------------------------------------------------------- parameters, clock, lifecycle
+    # (advisor/control.py: the rules; here the entry points)
     def _parameters(self, ev: ParametersChanged) -> list[Output]:
-        """
-        Apply accepted values.
-
-        The engine's configuration, the frames (inputs given in a frame that was renamed are
-        dropped), then re-decide at once what is in force.
-        """
-        ours = {k: v for k, v in ev.values.items() if k in self.params}
-        if not ours:
-            return []
-        trial = {**self.params, **ours}
-        self.check(trial)
-        self.params = trial
-        self.engine.reconfigure(engine_config(trial))
-        fc = self.engine.config.forecast or ForecastConfig(enabled=False)
-        if fc.window_s != self.lead.config.window_s:
-            self.lead = LeadTime(fc)
-        else:
-            self.lead.config = fc
-        self._last_margin_ns = None
-        st = self.state
-        if str(trial['body_frame_id']) != st.body_frame_id:
-            st.body_frame_id = str(trial['body_frame_id'])
-            st.drop_body_frame_inputs(
-                f'body_frame_id changed to {st.body_frame_id!r}: given in the old frame'
-            )
-            self.lead.reset()
-        if str(trial['orbital_frame_id']) != st.orbital_frame_id:
-            st.orbital_frame_id = str(trial['orbital_frame_id'])
-            st.drop_attitude(
-                f'orbital_frame_id changed to {st.orbital_frame_id!r}: given in the old frame'
-            )
-        st.future_tolerance_ns = int(float(trial['future_stamp_tolerance_s']) * 1e9)
-        dropped = st.take_dropped()
-        out: list[Output] = []
-        for name, reason in dropped:
-            out += self._reject(
-                self._topics.get(name, name),
-                f'dropped from the inputs in force: {reason}',
-                ev.now_ns,
-            )
-        if st.ready:
-            self._pending = True
-            out += self._maybe_decide(ev.now_ns, force=True)
-        elif dropped and self.target_valid and self.active:
-            names = ', '.join(n for n, _ in dropped)
-            out.append(
-                self._withdraw(
-                    st.newest_stamp_ns,
-                    Level.ERROR,
-                    f'inputs dropped ({names}): no target',
-                    {'status': 'inputs_dropped', 'events': 'target_withdrawn'},
-                    'inputs_dropped',
-                )
-            )
-        return out
+        return control.parameters_changed(self, ev)
 
     def _clock_jump(self, now_ns: int) -> list[Output]:
-        """
-        Re-base on a clock that went back or changed kind.
-
-        Ages and the rate limit re-based on the new clock (nothing waits for time to return); a
-        deferred solve is decided at once.
-        """
-        if self._shed_at_ns is not None:  # (health's "inputs shed … s ago" on the new clock)
-            self._shed_at_ns = min(self._shed_at_ns, now_ns)
-        self.state.clock_jumped_back(now_ns)
-        self.lead.reset()
-        self._last_solve_ns = None
-        self._last_margin_ns = None
-        self._deferred_at_ns = None
-        self._last_rejection_report = {}
-        return self._maybe_decide(now_ns, force=True) if self._pending else []
+        return control.clock_jumped(self, now_ns)
 
     def _lifecycle(self, ev: Lifecycle) -> list[Output]:
-        if ev.transition == 'activate':
-            self.active = True
-            if self.state.ready:
-                self._pending = True
-                return self._maybe_decide(ev.now_ns, force=True)
-            return []
-        if ev.transition == 'deactivate':
-            out: list[Output] = []
-            if self.state.ready and self.active:  # withdraw while the publishers still publish
-                out.append(
-                    self._withdraw(
-                        self.state.newest_stamp_ns,
-                        Level.WARN,
-                        'advisor inactive (lifecycle): no target',
-                        {'status': 'inactive', 'events': 'target_withdrawn'},
-                        'inactive',
-                    )
-                )
-            self.active = False
-            self._follow = None
-            return out
-        raise ValueError(f'unknown lifecycle transition {ev.transition!r}')
+        return control.lifecycle(self, ev)
 
     def _shutdown(self, ev: Shutdown) -> list[Output]:
-        if not self.active or not self.state.ready:
-            return []
-        out: list[Output] = [
-            self._withdraw(
-                self.state.newest_stamp_ns,
-                Level.WARN,
-                ev.reason,
-                {'status': 'shutdown', 'events': 'target_withdrawn'},
-                'shutdown',
-            )
-        ]
-        self.active = False
-        return out
+        return control.shutdown(self, ev)
 
     # ------------------------------------------------------------------ health
     def health(
@@ -677,63 +578,16 @@ class AdvisorLoop:
         """
         (level 0 OK / 1 WARN, message, key/values) of the node's ``health`` status.
 
-        Input ages, received / rejected / superseded / lost / shed counts, solve failures, clock
-        jumps, and the age of the inputs behind the latest decision (WARN when it exceeds three
-        rate periods, and for ``SHED_WARN_NS`` after inputs were shed).
+        ``advisor.health.health_status``: input ages, the counts, the age of the inputs behind
+        the latest decision.
         """
-        st = self.state
-        lost = lost or {}
-        stale = st.stale(now_ns, int(float(self.params['stale_timeout_s']) * 1e9))
-        values = {
-            f'{name}_age_s': 'never'
-            if slot.received_ns is None
-            else f'{(now_ns - slot.received_ns) / 1e9:.3f}'
-            for name, slot in st.slots.items()
-        }
-        values.update({f'rejected:{t}': str(n) for t, n in sorted(self.rejected.items())})
-        values['rejected_total'] = str(sum(self.rejected.values()))
-        values['last_rejection'] = self.last_rejection
-        values.update({f'received:{t}': str(n) for t, n in sorted(self.received.items())})
-        values.update({f'superseded:{t}': str(n) for t, n in sorted(self.superseded.items())})
-        values['superseded_total'] = str(sum(self.superseded.values()))
-        values.update({f'lost:{t}': str(n) for t, n in sorted(lost.items())})
-        values['lost_total'] = str(sum(lost.values()))
-        values.update({f'shed:{t}': str(n) for t, n in sorted(self.shed.items())})
-        values['shed_total'] = str(sum(self.shed.values()))
-        values['solve_failures'] = str(self.solve_failures)
-        values['clock_jumps_back'] = str(st.time_jumps)
-        values['target_valid'] = str(self.target_valid).lower()
-        values['active'] = str(self.active).lower()
-        values['decisions'] = str(self.decisions)
-        age = self.decision_age_ns
-        values['decision_input_age_s'] = '' if age is None else f'{age / 1e9:.3f}'
-        if self.last_advice is not None:
-            values['solve_time_us'] = f'{self.last_advice.solve_time_us:.1f}'
-        problems = []
-        if stale:
-            problems.append(f'stale or missing: {", ".join(stale)}')
-        if sum(lost.values()):
-            problems.append(f'{sum(lost.values())} inputs lost before reaching the node')
-        shed_ago = None if self._shed_at_ns is None else now_ns - self._shed_at_ns
-        if shed_ago is not None and shed_ago < SHED_WARN_NS:
-            problems.append(
-                f'inputs shed {max(0, shed_ago) / 1e9:.1f} s ago (the node fell behind its inputs'
-                f' and took the newest {TURN_MAX} of a topic per turn;'
-                f' {sum(self.shed.values())} in all)'
-            )
-        limit = max(0.2e9, 3.0 * self.period_ns)
-        if age is not None and age > limit:
-            problems.append(
-                f'the latest decision used inputs {age / 1e9:.3f} s old'
-                f' (more than {limit / 1e9:.3g} s: the node falls behind its inputs)'
-            )
-        if clock_problem:
-            problems.append(clock_problem)
-        return (
-            (1 if problems else 0),
-            ('; '.join(problems) if problems else 'inputs fresh'),
-            values,
-        )
+        return health_status(self, now_ns, lost, clock_problem)
 
 
-__all__ = ['MARKER_STILL_RAD', 'REASON_MAX', 'REJECTION_REPORT_PERIOD_NS', 'AdvisorLoop']
+__all__ = [
+    'MARKER_STILL_RAD',
+    'REASON_MAX',
+    'REJECTION_REPORT_PERIOD_NS',
+    'SHED_WARN_NS',
+    'AdvisorLoop',
+]
