@@ -130,6 +130,17 @@ def test_ros_takes_only_the_loop_from_the_advisor():
     assert sum(isinstance(n, ast.stmt) for n in ast.walk(wiring)) < 220
 
 
+def _fresh_python(code: str) -> subprocess.CompletedProcess:
+    """Run ``code`` in a fresh interpreter beside the package (stdout and stderr as text)."""
+    return subprocess.run(
+        [sys.executable, '-c', code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=PACKAGE.parent,
+    )
+
+
 def test_core_and_advisor_load_no_ros_and_no_mcap_in_a_fresh_interpreter():
     code = """
 import importlib, json, pkgutil, sys
@@ -141,13 +152,7 @@ for pkg in (sat_equilibria_ros.core, sat_equilibria_ros.advisor):
         names.append(m.name)
 print(json.dumps({"imported": names, "modules": sorted(sys.modules)}))
 """
-    p = subprocess.run(
-        [sys.executable, '-c', code],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=PACKAGE.parent,
-    )
+    p = _fresh_python(code)
     assert p.returncode == 0, p.stderr
     result = json.loads(p.stdout)
     assert len(result['imported']) > 20  # every module of both layers was imported
@@ -173,13 +178,7 @@ def test_importing_the_core_loads_no_scale_out_plotting_storage_ros_or_compiler(
         'assert solve(0.1, 0.0, 0.0).count == 24\n'
         'print(sorted({m.split(".")[0] for m in sys.modules}))'
     )
-    p = subprocess.run(
-        [sys.executable, '-c', code],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=PACKAGE.parent,
-    )
+    p = _fresh_python(code)
     assert p.returncode == 0, p.stderr
     loaded = set(ast.literal_eval(p.stdout.strip()))
     assert 'numpy' in loaded  # (the check sees what the solve imported)
@@ -193,13 +192,7 @@ def test_the_solve_command_loads_no_ros():
         "print(sorted(m for m in sys.modules if m.startswith(('rclpy', 'mcap'))), "
         'file=sys.stderr)'
     )
-    p = subprocess.run(
-        [sys.executable, '-c', code],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        cwd=PACKAGE.parent,
-    )
+    p = _fresh_python(code)
     assert p.returncode == 0 and json.loads(p.stdout)['count'] == 24
     assert p.stderr.strip() == '[]'
 
