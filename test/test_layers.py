@@ -166,25 +166,6 @@ print(json.dumps({"imported": names, "modules": sorted(sys.modules)}))
     assert loaded == []
 
 
-def test_importing_the_core_loads_no_scale_out_plotting_storage_ros_or_compiler():
-    # issue 22: the core and a solve, a stability verdict and a classification with it load
-    # none of these (each loads where it is used: scale/, review/, ros/, logs/, kernels.load)
-    heavy = ('dask', 'distributed', 'matplotlib', 'pyarrow', 'zarr', 'rclpy', 'numba', 'mcap')
-    code = (
-        'import sys\nimport sat_equilibria_ros.core\n'
-        'from sat_equilibria_ros.core.solve import solve, solve_dimensional\n'
-        'from sat_equilibria_ros.core.stability import assess_batch\n'
-        'from sat_equilibria_ros.core.regions import classify_batch\n'
-        'assert solve(0.1, 0.0, 0.0).count == 24\n'
-        'print(sorted({m.split(".")[0] for m in sys.modules}))'
-    )
-    p = _fresh_python(code)
-    assert p.returncode == 0, p.stderr
-    loaded = set(ast.literal_eval(p.stdout.strip()))
-    assert 'numpy' in loaded  # (the check sees what the solve imported)
-    assert loaded.isdisjoint(heavy), sorted(loaded & set(heavy))
-
-
 def test_the_solve_command_loads_no_ros():
     code = (
         'import sys\nfrom sat_equilibria_ros.cli import main\n'

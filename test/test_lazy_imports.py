@@ -42,6 +42,9 @@ def loaded_after(code: str) -> list[str]:
         'import sat_equilibria_ros',
         'from sat_equilibria_ros.core.solve import solve; solve(0.1, 0, 0)',
         'from sat_equilibria_ros.core.uncertainty import run',
+        'from sat_equilibria_ros.core.stability import assess_batch; '
+        'from sat_equilibria_ros.core.regions import classify_batch; '
+        'from sat_equilibria_ros.core.forecast import forecast',
     ],
 )
 def test_core_loads_no_heavy_stack(code):
