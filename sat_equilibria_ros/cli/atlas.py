@@ -19,8 +19,8 @@ import sys
 import time
 from typing import cast, TextIO
 
-from .common import add_inertia_arguments, check_writable, finite, spacecraft_of
-from ..core.environment import CircularOrbit, MU_EARTH
+from .common import add_inertia_arguments, check_writable, finite, orbit_of, spacecraft_of
+from ..core.environment import MU_EARTH
 from ..errors import UsageError
 
 #: = scale.atlas.DEFAULT_EXTENT (not imported: that module loads dask)
@@ -156,11 +156,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
     check_output(args.out.expanduser().absolute(), args.overwrite)
     try:
         if torque:
-            w0 = (
-                CircularOrbit(args.mean_motion)
-                if args.mean_motion is not None
-                else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
-            ).mean_motion
+            w0 = orbit_of(args).mean_motion
             cube = AtlasCube(
                 args.resolution,
                 cast(float, args.torque_extent),  # (checked above: not None)

@@ -152,6 +152,22 @@ def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
         raise UsageError(str(err)) from None
 
 
+def orbit_of(args: argparse.Namespace):
+    """
+    Return the circular orbit of ``--mean-motion W0`` (rad/s) or ``--altitude H`` (m, ``--mu``).
+
+    ``UsageError`` for a rate or an altitude that gives no orbit.
+    """
+    from ..core.environment import CircularOrbit
+
+    try:
+        if args.mean_motion is not None:
+            return CircularOrbit(args.mean_motion)
+        return CircularOrbit.from_altitude(args.altitude, mu=args.mu)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+
+
 def gyrostat_environment(args: argparse.Namespace):
     """
     Return the TidalEnvironment the arguments give.
@@ -159,7 +175,7 @@ def gyrostat_environment(args: argparse.Namespace):
     That of ``--libration-point Lk [--mass-ratio MU] [--mean-motion W0]`` (default the
     Earth–Moon primaries) or of a circular orbit (``--mean-motion``/``--altitude``).
     """
-    from ..core.environment import CircularOrbit, environment
+    from ..core.environment import environment
     from ..core.libration import MEAN_MOTION_EARTH_MOON, MU_EARTH_MOON
 
     try:
@@ -177,12 +193,7 @@ def gyrostat_environment(args: argparse.Namespace):
             raise UsageError('--mass-ratio goes with --libration-point')
         if args.mean_motion is None and args.altitude is None:
             raise UsageError('a circular orbit needs --mean-motion W0 or --altitude H')
-        orbit = (
-            CircularOrbit(args.mean_motion)
-            if args.mean_motion is not None
-            else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
-        )
-        return environment('circular', mean_motion=orbit.mean_motion)
+        return environment('circular', mean_motion=orbit_of(args).mean_motion)
     except ValueError as err:
         raise UsageError(str(err)) from None
 
@@ -193,6 +204,7 @@ def warn(text: str) -> None:
 
 __all__ = [
     'NEGATIVE_NUMBER',
+    'orbit_of',
     'PICTURE_SUFFIXES',
     'SEED_MAX',
     'UsageError',

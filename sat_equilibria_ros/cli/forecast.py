@@ -25,8 +25,8 @@ from typing import TextIO
 
 import numpy as np
 
-from .common import add_inertia_arguments, finite, spacecraft_of, warn
-from ..core.environment import CircularOrbit, MU_EARTH
+from .common import add_inertia_arguments, finite, orbit_of, spacecraft_of, warn
+from ..core.environment import MU_EARTH
 from ..errors import LogError, UsageError
 
 #: the most rows (or bag messages) taken, and the largest CSV file read
@@ -110,14 +110,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         if value is not None and not value > 0.0:
             raise UsageError(f'--{name} must be a positive number of seconds')
     sc = spacecraft_of(args)
-    try:
-        orbit = (
-            CircularOrbit(args.mean_motion)
-            if args.mean_motion is not None
-            else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
-        )
-    except ValueError as err:
-        raise UsageError(str(err)) from None
+    orbit = orbit_of(args)
     if sc.equal_moments():
         raise UsageError('two principal moments are equal: no isolated equilibria to forecast')
     undecodable = False

@@ -8,8 +8,8 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
-from .common import add_inertia_arguments, check_picture, finite, spacecraft_of
-from ..core.environment import CircularOrbit, MU_EARTH
+from .common import add_inertia_arguments, check_picture, finite, orbit_of, spacecraft_of
+from ..core.environment import MU_EARTH
 from ..errors import UsageError
 
 
@@ -74,11 +74,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         if not 0 < args.extent_nm <= 1e12:
             raise UsageError('--extent-nm must be in (0, 1e12] N·m')
         try:
-            w0 = (
-                CircularOrbit(args.mean_motion)
-                if args.mean_motion is not None
-                else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
-            ).mean_motion
+            w0 = orbit_of(args).mean_motion
             i, j = ('xyz'.index(a) for a in args.axes)
             axes = (i, j)
             regions = draw_torque_map(

@@ -16,7 +16,7 @@ from typing import cast, TextIO
 
 import numpy as np
 
-from .common import add_inertia_arguments, finite, gyrostat_environment, spacecraft_of
+from .common import add_inertia_arguments, finite, gyrostat_environment, orbit_of, spacecraft_of
 from .records import (
     add_stability,
     dimensional_header,
@@ -25,7 +25,7 @@ from .records import (
     equilibrium_record,
 )
 from ..core.attitude import dcm_from_quaternion_xyzw
-from ..core.environment import CircularOrbit, MU_EARTH
+from ..core.environment import MU_EARTH
 from ..core.solve import solve, solve_dimensional, Status
 from ..errors import UsageError
 
@@ -161,14 +161,7 @@ def run(args: argparse.Namespace, out: TextIO) -> int:
         )
         return 0
     sc = spacecraft_of(args)
-    try:
-        orbit = (
-            CircularOrbit(args.mean_motion)
-            if args.mean_motion is not None
-            else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
-        )
-    except ValueError as err:
-        raise UsageError(str(err)) from None
+    orbit = orbit_of(args)
     sol = solve_dimensional(sc, cast(list[float], args.torque), orbit)  # (checked above: given)
     record = dimensional_record(sol)
     header = dimensional_header(sol)

@@ -20,8 +20,16 @@ from typing import TextIO
 
 import numpy as np
 
-from .common import add_inertia_arguments, check_writable, count, finite, seed, spacecraft_of
-from ..core.environment import CircularOrbit, MU_EARTH
+from .common import (
+    add_inertia_arguments,
+    check_writable,
+    count,
+    finite,
+    orbit_of,
+    seed,
+    spacecraft_of,
+)
+from ..core.environment import MU_EARTH
 from ..errors import InputError, UsageError
 
 
@@ -189,14 +197,7 @@ def model_of(args: argparse.Namespace):
     from ..core.uncertainty.model import UncertaintyModel
 
     sc = spacecraft_of(args)
-    try:
-        w0 = (
-            CircularOrbit(args.mean_motion)
-            if args.mean_motion is not None
-            else CircularOrbit.from_altitude(args.altitude, mu=args.mu)
-        ).mean_motion
-    except ValueError as err:
-        raise UsageError(str(err)) from None
+    w0 = orbit_of(args).mean_motion
     cov = np.zeros((3, 3))
     if args.torque_sigma is not None:
         if min(args.torque_sigma) < 0:
