@@ -13,11 +13,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 import csv
 from dataclasses import dataclass
-import io
-import itertools
 import json
 import math
-import os
 import re
 import sys
 import time
@@ -129,8 +126,17 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     with stream:
         if not jsonl:
             out.write(f'{"line":>6} {"a":>12} {"b":>12} {"c":>12} {"count":>6}\n')
-        for text in _answers(_chunks(rows.read(stream, sys.stderr), lines_seen), jsonl):
-            out.write(text)
+        chunk: list[tuple[float, float, float]] = []
+        lines: list[int] = []
+        solve_chunk = _ChunkSolver()
+        for line, abc in rows.read(stream, sys.stderr):
+            lines_seen[0] += 1
+            chunk.append(abc)
+            lines.append(line)
+            if len(chunk) == CSV_CHUNK:
+                _write_chunk(solve_chunk(chunk), lines, out, jsonl)
+                chunk, lines = [], []
+        _write_chunk(solve_chunk(chunk), lines, out, jsonl)
     if not lines_seen[0] and not rows.bad:
         sys.stderr.write(
             'sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n'
@@ -143,100 +149,6 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
         )
         return 2
     return 0
-
-
-def _chunks(
-    rows: Iterator[tuple[int, tuple[float, float, float]]], seen: list[int]
-) -> Iterator[tuple[list[tuple[float, float, float]], list[int]]]:
-    """Yield the good rows in chunks of ``CSV_CHUNK``: (a, b, c), line numbers (seen counts)."""
-    chunk: list[tuple[float, float, float]] = []
-    lines: list[int] = []
-    for line, abc in rows:
-        seen[0] += 1
-        chunk.append(abc)
-        lines.append(line)
-        if len(chunk) == CSV_CHUNK:
-            yield chunk, lines
-            chunk, lines = [], []
-    if chunk:
-        yield chunk, lines
-
-
-#: JSON lines of more than one chunk are made by this many processes at once, each a chunk at a
-#: time, written in order (None: one per CPU this process may use, at most 4).  Their cost is
-#: CPython's float repr (json.dumps' text: ~1.9 s of 20,000 rows' 3 s on one core here), which
-#: one process runs on one core at a time.
-JSONL_WORKERS: int | None = None
-
-_solver = None  # (this process's _ChunkSolver: each worker has its own)
-
-
-def _chunk_text(rows: list[tuple[float, float, float]], lines: list[int], jsonl: bool) -> str:
-    """Return the output text of one chunk (solved by this process's ``_ChunkSolver``)."""
-    global _solver
-    if _solver is None:
-        _solver = _ChunkSolver()
-    buf = io.StringIO()
-    _write_chunk(_solver(rows), lines, buf, jsonl)
-    return buf.getvalue()
-
-
-def _worker_start() -> None:
-    """In a worker: Ctrl-C is this command's to handle (it stops the pool), not the worker's."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _workers() -> int:
-    if JSONL_WORKERS is not None:
-        return max(1, int(JSONL_WORKERS))
-    try:
-        n = len(os.sched_getaffinity(0))
-    except AttributeError:  # (not Linux)
-        n = os.cpu_count() or 1
-    return max(1, min(n, 4))
-
-
-def _answers(
-    chunks: Iterator[tuple[list[tuple[float, float, float]], list[int]]], jsonl: bool
-) -> Iterator[str]:
-    """
-    Yield the output text of each chunk, in order.
-
-    In this process (a fresh solver: the scalar solver's budget counts from this run), except JSON
-    lines of more than one chunk with more than one worker: then a pool of forked processes makes
-    them, at most two chunks per worker ahead of the writing (the memory bounded), while this
-    process reads and checks the rows.
-    """
-    global _solver
-    _solver = _ChunkSolver()
-    n = _workers() if jsonl else 1
-    first = next(chunks, None)
-    second = next(chunks, None) if first is not None and n > 1 else None
-    if first is None or second is None:  # (at most one chunk, or this process alone)
-        if first is not None:
-            yield _chunk_text(*first, jsonl)
-        for rows, lines in chunks:
-            yield _chunk_text(rows, lines, jsonl)
-        return
-    from collections import deque
-    from concurrent.futures import ProcessPoolExecutor
-    import multiprocessing
-
-    pool = ProcessPoolExecutor(
-        n, mp_context=multiprocessing.get_context('fork'), initializer=_worker_start
-    )
-    try:
-        ahead: deque = deque()
-        for rows, lines in itertools.chain([first, second], chunks):
-            ahead.append(pool.submit(_chunk_text, rows, lines, jsonl))
-            if len(ahead) >= 2 * n:
-                yield ahead.popleft().result()
-        while ahead:
-            yield ahead.popleft().result()
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
 
 
 #: the scalar solver answers the rows until it has spent this long (s), about what loading the

@@ -123,7 +123,6 @@ def test_a_long_input_loads_the_kernel_after_the_scalar_budget_with_the_same_byt
 ):
     rows = random_rows(23, 1700)  # 1,870 rows: three chunks of 600, then 70 (scalar: < MIN_POINTS)
     monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
-    monkeypatch.setattr(csv_rows, 'JSONL_WORKERS', 1)  # (this process: its calls are counted)
     monkeypatch.setattr(csv_rows, 'SCALAR_BUDGET_S', 1e-9)  # spent by the first chunk
     monkeypatch.setattr(kernels, '_state', {})  # nothing loaded yet in this run
     calls = _BatchCalls(monkeypatch)
@@ -201,44 +200,3 @@ def test_json_lines_are_json_dumps_of_the_records_character_for_character():
     q, pyr = quaternions_xyzw(d), pitch_yaw_roll(d)
     (line,) = csv_rows.json_lines(bad, d, q, pyr)
     assert line == json.dumps(equilibrium_record(bad[0], q, pyr)) + '\n' and 'NaN' in line
-
-
-@pytest.mark.parametrize('workers', [2, 3])
-def test_json_lines_made_by_worker_processes_are_the_same_bytes_in_order(workers, monkeypatch):
-    rows = random_rows(26, 2500)  # ~2,670 rows: five chunks of 600 and a tail
-    monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
-    monkeypatch.setattr(csv_rows, 'JSONL_WORKERS', 1)
-    one = run(rows, True, scalar=True)
-    monkeypatch.setattr(csv_rows, 'JSONL_WORKERS', workers)
-    started: list[int] = []
-    import concurrent.futures  # (csv_rows imports the pool where it starts one)
-
-    pool_class = concurrent.futures.ProcessPoolExecutor
-
-    def counting(n, **kw):
-        started.append(n)
-        return pool_class(n, **kw)
-
-    monkeypatch.setattr(concurrent.futures, 'ProcessPoolExecutor', counting)
-    many = run(rows, True, scalar=False)
-    assert started == [workers]
-    assert many == one and many.count('\n') == len(rows)
-
-
-def test_a_worker_s_solver_failure_reaches_the_command(monkeypatch):
-    from sat_equilibria_ros.errors import SolverError
-
-    rows = random_rows(27, 1500)
-    rows[1300] = (0.125, 0.25, 0.5)  # (in the third chunk: a worker's)
-    monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
-    monkeypatch.setattr(csv_rows, 'JSONL_WORKERS', 2)
-
-    def failing(self, chunk):
-        if (0.125, 0.25, 0.5) in chunk:
-            raise SolverError('the solver failed on purpose')
-        return [solve(*r) for r in chunk]
-
-    monkeypatch.setattr(csv_rows._ChunkSolver, '__call__', failing)
-    monkeypatch.setattr('sys.stdin', io.TextIOWrapper(io.BytesIO(rows_csv(rows))))
-    with pytest.raises(SolverError, match='on purpose'):
-        csv_rows.solve_csv('-', io.StringIO(), True)
