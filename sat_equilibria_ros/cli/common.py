@@ -10,9 +10,13 @@ import os
 from pathlib import Path
 import re
 import sys
+from typing import TYPE_CHECKING
 
 from ..core.model import Spacecraft
 from ..errors import InvalidInertia, UsageError
+
+if TYPE_CHECKING:
+    from ..core.environment import CircularOrbit
 
 #: argparse only takes "-1" and "-.5" for negative numbers; torques are written "-5e-7".
 NEGATIVE_NUMBER = re.compile(r'^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$')
@@ -152,7 +156,7 @@ def spacecraft_of(args: argparse.Namespace) -> Spacecraft:
         raise UsageError(str(err)) from None
 
 
-def orbit_of(args: argparse.Namespace):
+def orbit_of(args: argparse.Namespace) -> CircularOrbit:
     """
     Return the circular orbit of ``--mean-motion W0`` (rad/s) or ``--altitude H`` (m, ``--mu``).
 
@@ -204,7 +208,6 @@ def warn(text: str) -> None:
 
 __all__ = [
     'NEGATIVE_NUMBER',
-    'orbit_of',
     'PICTURE_SUFFIXES',
     'SEED_MAX',
     'UsageError',
@@ -214,6 +217,7 @@ __all__ = [
     'finite',
     'gyrostat_environment',
     'math',
+    'orbit_of',
     'seed',
     'spacecraft_of',
     'warn',
