@@ -37,7 +37,7 @@ from ..core.trend import TorqueTrend
 from ..errors import InputError
 
 if TYPE_CHECKING:
-    from .engine import Advice
+    from .advice import Advice
 
 #: the classification's forecast keys, empty (no forecast)
 EMPTY_FORECAST_VALUES: dict[str, str] = dict.fromkeys(
@@ -208,7 +208,7 @@ def with_forecast(advice: Advice, fc: Forecast, warn_s: float) -> Advice:
     """
     level, message = advice.level, advice.message
     t = fc.time_to_target_loss_s
-    from .engine import Level
+    from .advice import Level
 
     if t is None and not fc.complete and advice.target_index is not None:
         # cut by forecast.budget_ms before it could rule out a loss: say so (never a silent OK)
