@@ -35,8 +35,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 
-from .basilisk_plant import CLOCK_QOS
-from .qos import LATCHED_QOS, PUBLISHER_QOS
+from .qos import CLOCK_QOS, LATCHED_QOS, PUBLISHER_QOS
 from ..core.attitude import dcm_from_quaternion_xyzw, quaternions_xyzw
 from ..sim.frames import (
     attitude_from_bn,

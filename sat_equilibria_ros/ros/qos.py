@@ -55,6 +55,9 @@ DIAGNOSTICS_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
 )
 
+#: /clock of a simulation (the demo, the Basilisk plant): reliable, volatile, the last 10
+CLOCK_QOS = QoSProfile(depth=10)
+
 
 def overridable() -> QoSOverridingOptions:
     """
