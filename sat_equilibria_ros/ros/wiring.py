@@ -34,6 +34,7 @@ from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
 from .inputs import Inputs
+from .loop_views import LoopViews
 from .parameter_wiring import descriptor, ParameterWiring
 from .publishing import Publishing
 from .qos import fresh, LATCHED_QOS, overridable
@@ -46,7 +47,7 @@ from ..logs.cdr import serialize
 __all__ = ['AdvisorWiring', 'descriptor']
 
 
-class AdvisorWiring(Inputs, Publishing, ParameterWiring):
+class AdvisorWiring(Inputs, Publishing, ParameterWiring, LoopViews):
     """The advisor's callbacks and outputs; mixed into a Node or a LifecycleNode."""
 
     # -------------------------------------------------------------- set-up and tear-down
@@ -157,67 +158,6 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring):
             self.destroy_lifecycle_publisher(entity)
         else:
             self.destroy_publisher(entity)
-
-    # -------------------------------------------------------------- what the loop knows
-    @property
-    def state(self):
-        return None if self.loop is None else self.loop.state
-
-    @property
-    def engine(self):
-        return None if self.loop is None else self.loop.engine
-
-    @property
-    def active(self) -> bool:
-        return self.loop is not None and self.loop.active
-
-    @property
-    def rejected(self) -> Counter[str]:
-        return Counter() if self.loop is None else self.loop.rejected
-
-    @property
-    def received(self) -> Counter[str]:
-        return Counter() if self.loop is None else self.loop.received
-
-    @property
-    def solve_failures(self) -> int:
-        return 0 if self.loop is None else self.loop.solve_failures
-
-    @property
-    def last_rejection(self) -> str:
-        return '' if self.loop is None else self.loop.last_rejection
-
-    @property
-    def last_advice(self):
-        return None if self.loop is None else self.loop.last_advice
-
-    @property
-    def target_valid(self) -> bool:
-        return self.loop is not None and self.loop.target_valid
-
-    @property
-    def _confidence_job(self):
-        f = None if self.loop is None else self.loop._follow
-        return None if f is None else f.job
-
-    @property
-    def idle(self) -> bool:
-        """
-        Whether nothing is pending.
-
-        No input waits in the inbox, no solve is deferred, no follow-up of the latest
-        decision is still to come.
-        """
-        return self.loop is None or (not getattr(self, '_inbox', None) and self.loop.idle)
-
-    @property
-    def full_name(self) -> str:
-        """Fully qualified name of the node: it names its /diagnostics statuses."""
-        return self.get_fully_qualified_name()
-
-    @property
-    def hardware_id(self) -> str:
-        return str(self._param('diagnostics.hardware_id')) or self.full_name
 
     def close(self) -> None:
         """Finish the MCAP log; idempotent."""
