@@ -183,14 +183,14 @@ class AdvisorLoop:
             return self._tick(event.now_ns)
         if isinstance(event, Continue):
             return self._continue(event)
-        if isinstance(event, ParametersChanged):
-            return self._parameters(event)
+        if isinstance(event, ParametersChanged):  # (the control events: advisor/control.py)
+            return control.parameters_changed(self, event)
         if isinstance(event, ClockJump):
-            return self._clock_jump(event.now_ns)
+            return control.clock_jumped(self, event.now_ns)
         if isinstance(event, Lifecycle):
-            return self._lifecycle(event)
+            return control.lifecycle(self, event)
         if isinstance(event, Shutdown):
-            return self._shutdown(event)
+            return control.shutdown(self, event)
         raise TypeError(f'not an advisor event: {event!r}')
 
     @staticmethod
@@ -556,20 +556,6 @@ class AdvisorLoop:
         self._markers_shown = (key, np.array(advice.dcm, copy=True))
         self._markers_ns = now_ns
         return True
-
-    # ---------------------------------------------------------------- parameters, clock, lifecycle
-    # (advisor/control.py: the rules; here the entry points)
-    def _parameters(self, ev: ParametersChanged) -> list[Output]:
-        return control.parameters_changed(self, ev)
-
-    def _clock_jump(self, now_ns: int) -> list[Output]:
-        return control.clock_jumped(self, now_ns)
-
-    def _lifecycle(self, ev: Lifecycle) -> list[Output]:
-        return control.lifecycle(self, ev)
-
-    def _shutdown(self, ev: Shutdown) -> list[Output]:
-        return control.shutdown(self, ev)
 
     # ------------------------------------------------------------------ health
     def health(
