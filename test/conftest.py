@@ -4,8 +4,9 @@
 Test-wide settings: ROS 2 discovery stays on this machine, in a domain of this run's own.
 
 A test that does not choose a domain (the embedded demo, a command that starts a node) gets
-this run's, drawn from the system's entropy: two runs on one machine (two CI jobs) do not hear
-each other's /clock and inputs, as they would on the default domain 0.
+this run's: a pytest-xdist worker's own default (test/domains.py), or in one process a domain
+drawn from the system's entropy — two runs on one machine (two CI jobs) do not hear each other's
+/clock and inputs, as they would on the default domain 0.
 
 Before each test the garbage left by the earlier ones is collected and what survives is frozen
 (``gc.freeze``): the suite runs in one process per worker, which holds hundreds of thousands of

@@ -9,7 +9,8 @@ the ephemeral range 32768-60999).  Each pytest-xdist worker takes every ``count`
 the embedded demo, commands that start a node), the others are drawn by ``fresh_domain`` for a
 test's own node or graph — from the system's entropy (not the random module, which a test may
 have seeded: two runs on one machine do not draw the same domains in the same order).  A
-replacement worker (gw2 after gw0 crashed) takes the slice of the one it replaces.
+replacement worker (gw2, after a worker crashed) takes the slice of gw(2 mod count), which may be
+a live worker's: after a crash two tests may share a domain.
 """
 
 from __future__ import annotations
