@@ -58,15 +58,15 @@ def enabled() -> bool:
     )
 
 
-_MODULES = {'regions': '_regions_nb', 'solve': '_solve_nb'}
+_MODULES = {'regions': '_regions_nb', 'solve': '_solve_nb', 'hurwitz': '_hurwitz_nb'}
 
 
 def load(name: str = 'regions') -> ModuleType | None:
     """
     Return the compiled kernels module ``name``, or None (numpy / the scalar solver only).
 
-    ``regions``: the classification count; ``solve``: the scalar solver per point.  See
-    above.
+    ``regions``: the classification count; ``solve``: the scalar solver per point;
+    ``hurwitz``: the certified Routh–Hurwitz verdicts (``hurwitz.codes``).  See above.
     """
     if not enabled():
         return None

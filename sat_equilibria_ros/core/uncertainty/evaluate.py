@@ -151,7 +151,11 @@ def evaluate(samples: Samples, nom: Nominal | None, regions_only: bool = False) 
     angle[idx] = 2.0 * np.arcsin(np.minimum(chord, 1.0))
     if idx.size:
         s = assess_many(
-            samples.inertia[idx], samples.mean_motion[idx], E[cont], samples.damping[idx]
+            samples.inertia[idx],
+            samples.mean_motion[idx],
+            E[cont],
+            samples.damping[idx],
+            real_part=False,  # the verdicts only: the certified Hurwitz test (stability_many)
         )
         stable[idx] = s.asymptotically_stable
     return Evaluated(samples.status, abc, count, continues, stable, angle)
