@@ -9,7 +9,8 @@ Batch kernels and the Monte Carlo (issue 12), each beside a baseline measured in
   ``sat-equilibria uncertainty --regions-only`` runs it (Dask threads in this process)
   (issue 22: target ≥ 3,000,000/s as run), beside the floor of the random draws alone;
 * sampling + solve + stability of the target's continuation (issue 22: target ≥ 300,000
-  samples/s), beside the scalar path per sample (``solve_dimensional`` + ``assess_batch``);
+  samples/s as run), beside the scalar path per sample (``solve_dimensional`` + ``assess_batch``)
+  and the previous verdicts (the eigenvalue bounds instead of the certified Hurwitz test);
 * each beside the previous implementation in the same run: the numpy path of every kernel
   (``SAT_EQUILIBRIA_NUMBA=0``), with the same summary checked;
 * the Monte Carlo on Dask: samples/s in this process and on a LocalCluster of 1 and 2
@@ -73,8 +74,31 @@ def _draws(job) -> None:
             rng.standard_normal((size, k))
 
 
+@contextlib.contextmanager
+def eigenvalue_verdicts():
+    """
+    Run the previous stability verdicts.
+
+    The continuation's verdict by the eigenvalue bounds (``assess_many`` with its real parts), as
+    before the certified Hurwitz test.
+    """
+    from sat_equilibria_ros.core.uncertainty import evaluate as ev
+
+    original = ev.assess_many
+    ev.assess_many = lambda *a, **kw: original(*a, **{**kw, 'real_part': True})
+    try:
+        yield
+    finally:
+        ev.assess_many = original
+
+
 def _summary(result) -> dict:
     return {k: v for k, v in result[1].items() if k != 'run'}
+
+
+def _eig_summary(job) -> dict:
+    with eigenvalue_verdicts():
+        return _summary(monte_carlo(job))
 
 
 def _summary_np(job) -> dict:
@@ -140,6 +164,9 @@ def main() -> int:
     r_rate = args.samples / best_of(lambda: monte_carlo(regions)[0])
     f_rate = full_n / best_of(lambda: monte_carlo(full)[0])
     draws = args.samples / best_of(lambda: _draws(regions), 2)
+    with eigenvalue_verdicts():
+        f_rate_eig = full_n / best_of(lambda: monte_carlo(full)[0], 1)
+    same_eig = _summary(monte_carlo(full)) == _eig_summary(full)
     with numpy_only():
         r_rate_np = args.samples / best_of(lambda: monte_carlo(regions)[0], 2)
         f_rate_np = full_n / best_of(lambda: monte_carlo(full)[0], 1)
@@ -178,12 +205,17 @@ def main() -> int:
     )
     print(
         f'  sampling + solve + stability, one core   {f_rate:12,.0f} samples/s   ratio 1.00   '
-        f'{verdict(f_rate, 300_000)}'
+        '(the target is as run: the Dask lines below)'
     )
     print(
         f'  previous: the numpy path                 {f_rate_np:12,.0f} samples/s   '
         f'ratio {f_rate_np / f_rate:.2f}   '
         f'(the same summary: {"yes" if same else "NO"})'
+    )
+    print(
+        f'  previous: the eigenvalue-bound verdicts  {f_rate_eig:12,.0f} samples/s   '
+        f'ratio {f_rate_eig / f_rate:.2f}   '
+        f'(the same summary: {"yes" if same_eig else "NO"})'
     )
     print(
         f'  baseline: scalar solve + assess          {scalar_rate:12,.0f} samples/s   '
@@ -219,6 +251,7 @@ def main() -> int:
     )
     for name, rate in rates.items():
         print(f'  {name:<36} {rate:12,.0f} samples/s   ratio {rate / base:.2f}')
+    print(f'  as run (this process, Dask threads): {verdict(base, 300_000)}')
     return 0
 
 
