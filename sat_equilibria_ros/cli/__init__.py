@@ -101,6 +101,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(2, f'sat-equilibria: error: a value is out of range ({err})\n')
     except BrokenPipeError:  # (an OSError) the reader of stdout went away: nothing left to say
         return 0
+    except KeyboardInterrupt:  # Ctrl-C: one line and the shell's status for SIGINT, no traceback
+        parser.exit(130, 'sat-equilibria: interrupted\n')
     except OSError as err:  # an output path that cannot be written, a file that cannot be read
         parser.exit(2, f'sat-equilibria: error: {err.strerror or err}: {err.filename or ""}\n')
     except (

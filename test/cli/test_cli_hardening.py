@@ -326,3 +326,19 @@ def test_demo_orbits_are_checked_before_ros_starts(orbits, tmp_path):
     p = run_cli('demo', '--orbits', orbits, '--out', str(tmp_path / 'd'), timeout=60)
     assert_one_line_error(p, 2, '--orbits')
     assert not (tmp_path / 'd').exists()
+
+
+def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
+    """KeyboardInterrupt inside any command: 'interrupted', status 130 (128 + SIGINT)."""
+    from sat_equilibria_ros import cli
+
+    def interrupted(args, out):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli.COMMANDS['solve'], 'run', interrupted)
+    with pytest.raises(SystemExit) as exit_info:
+        cli.main(['solve', '--abc', '0.1', '0', '0'])
+    assert exit_info.value.code == 130
+    captured = capsys.readouterr()
+    assert captured.err == 'sat-equilibria: interrupted\n'
+    assert captured.out == ''
