@@ -10,6 +10,8 @@ the eigenvalues of a finite-difference Jacobian of the full nonlinear equations 
 from __future__ import annotations
 
 import numpy as np
+import pytest
+from sat_equilibria_ros.core import kernels
 from sat_equilibria_ros.core.model import Spacecraft
 from sat_equilibria_ros.core.solve import solve_dimensional
 from sat_equilibria_ros.core.stability import assess_batch
@@ -68,3 +70,28 @@ def test_matrix_damping_scalar_orbit_and_empty():
     b = assess_many(J, np.full(len(R), 1e-3), R, np.abs(J).max(axis=(1, 2)) * 0.7e-3)
     assert np.allclose(a.max_real_part_normalized, b.max_real_part_normalized, rtol=0, atol=1e-12)
     assert len(assess_many(np.empty((0, 3, 3)), 1e-3, np.empty((0, 3, 3))).code) == 0
+
+
+@pytest.mark.parametrize('numba', ['1', '0'])
+def test_verdicts_only_equal_assess_batch_and_broadcast(numba, monkeypatch):
+    """real_part=False (the certified Hurwitz test, then the eigenvalue bounds): same verdicts."""
+    monkeypatch.setenv('SAT_EQUILIBRIA_NUMBA', numba)
+    rows = problems(1, 40)
+    J, w0, D, R, _ = (np.array(v) for v in zip(*rows))
+    if numba == '1':
+        kernels.load('hurwitz')  # loaded: the compiled kernel takes any batch of 512 or more
+    many = assess_many(J, w0, R, D, real_part=False)
+    assert len(R) >= kernels.MIN_POINTS  # the compiled path is the one exercised with numba
+    verdicts = many.verdicts()
+    for i, (Ji, wi, Di, Ri, _) in enumerate(rows):
+        ref = assess_batch(Ri[None], Di, inertia=Ji, mean_motion=wi)
+        assert verdicts[i] is ref.verdicts[0]
+    assert set(verdicts) == set(VERDICTS[:3])
+    # broadcast inertia, scalar orbit, matrix damping, one row, no rows
+    Dm = D[:, None, None] * np.eye(3)
+    same = assess_many(J, w0, R, Dm, real_part=False)
+    assert np.array_equal(same.code, many.code)
+    one = assess_many(J[0], float(w0[0]), R[:1], D[:1], real_part=False)
+    assert one.code.tolist() == many.code[:1].tolist()
+    empty = assess_many(np.empty((0, 3, 3)), 1e-3, np.empty((0, 3, 3)), real_part=False)
+    assert len(empty.code) == 0
