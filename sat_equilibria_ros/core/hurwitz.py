@@ -43,6 +43,16 @@ the two absolute runs into the bound (rounded up).  The inputs are the state mat
 element-wise error bound F (``stability_many``: the rounding of the entries as they are formed).
 A non-finite number anywhere makes the row undecided (NaN compares false both ways).
 
+**Underflow and overflow** would break that bound (an underflowed product later multiplied by
+large numbers carries a large error).  So each stage's inputs are first brought into a range
+where no product can underflow or overflow, by widening intervals only (always sound): an
+input with |x| below LO becomes 0 ± (r + |x|), every radius is at least LO, and a row with an
+|x| + r above HI is undecided.  The entries (products of at most 6 of them, sums of such, in
+``charpoly``) use LO, HI = 2^−150, 2^150; the determinants' coefficients (products of at most
+5) 2^−200, 2^200; the shift needs none (|σ| ≤ 1 only shrinks).  Underflow is then only possible
+in a last product before sums, off by at most a few 2^−1074, which ``TINY`` covers.  Physical
+A/ω0 entries are O(10^±6): nothing is lost there.
+
 The functions below work on a row (floats: ``kernels._hurwitz_nb`` compiles them) and on
 columns (``E[i, j]`` an array of rows: the numpy path here) with the same code.
 """
@@ -65,8 +75,49 @@ Poly = tuple[V, ...]
 GAMMA = 64.0 * EPS / (1.0 - 64.0 * EPS)
 #: the rounding of a bound's own computation, upward (a few operations, each ≤ ε/2)
 INFLATE = 1.0 + 4.0 * EPS
-#: underflow: every rounded operation is also off by at most the smallest subnormal
+#: underflow: a rounded operation that underflows is off by at most 2^−1074 (inputs in range:
+#: module docstring); every radius carries 2^−1000 of slack for it
 TINY = 2.0**-1000
+#: the range of the entries (module docstring)
+ENTRY_LO, ENTRY_HI = 2.0**-150, 2.0**150
+#: the range of the Hurwitz determinants' coefficients (module docstring)
+COEF_LO, COEF_HI = 2.0**-200, 2.0**200
+
+
+def entry(e: V, f: V) -> tuple[V, V, V, V]:
+    """
+    One input e ± f brought into the entries' range: (e', |e'|, |e'| + f', in range).
+
+    |e| < ``ENTRY_LO`` becomes 0 ± (f + |e|); every f' ≥ ``ENTRY_LO`` (rounded up); "in range":
+    |e'| + f' ≤ ``ENTRY_HI`` (False for NaN).
+    """
+    keep = 1.0 * (abs(e) >= ENTRY_LO)
+    e2 = e * keep
+    f2 = np.maximum((f + abs(e) * (1.0 - keep)) * INFLATE, ENTRY_LO)
+    a = abs(e2)
+    h = a + f2
+    return e2, a, h, h <= ENTRY_HI
+
+
+def _coef(q: V, r: V) -> tuple[V, V, V]:
+    """``entry`` for one coefficient of the determinants' input: (q', r', in range)."""
+    keep = 1.0 * (abs(q) >= COEF_LO)
+    q2 = q * keep
+    r2 = np.maximum((r + abs(q) * (1.0 - keep)) * INFLATE, COEF_LO)
+    return q2, r2, abs(q2) + r2 <= COEF_HI
+
+
+def _coefs(q: Poly, r: Poly) -> tuple[Poly, Poly, V]:
+    """``_coef`` of 7 coefficients: (q', r', all in range)."""
+    a0, r0, k0 = _coef(q[0], r[0])
+    a1, r1, k1 = _coef(q[1], r[1])
+    a2, r2, k2 = _coef(q[2], r[2])
+    a3, r3, k3 = _coef(q[3], r[3])
+    a4, r4, k4 = _coef(q[4], r[4])
+    a5, r5, k5 = _coef(q[5], r[5])
+    a6, r6, k6 = _coef(q[6], r[6])
+    ok = k0 & k1 & k2 & k3 & k4 & k5 & k6
+    return (a0, a1, a2, a3, a4, a5, a6), (r0, r1, r2, r3, r4, r5, r6), ok
 
 
 def _qq(p0: V, p1: V, p2: V, q0: V, q1: V, q2: V) -> Poly:
@@ -245,34 +296,51 @@ def _abs_plus(x: Poly, r: Poly) -> Poly:
 _ZERO7 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
+def intervals(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[Poly, Poly, Poly, Poly, V]:
+    """
+    Return (q, r_q, Δ, r_Δ, in range) for q(μ) = p(μ + σ).
+
+    Its coefficients (descending) and Hurwitz determinants Δ1..Δ5, each with its radius.
+    p, p_lo, p_hi: the three runs of ``charpoly`` (signed, |A|, |A| + F).
+    """
+    r = _radii(p_lo, p_hi)
+    q = shifted(p, sigma)
+    rq = _radii(shifted(_abs_plus(p, _ZERO7), abs(sigma)), shifted(_abs_plus(p, r), abs(sigma)))
+    q, rq, ok = _coefs(q, rq)
+    d = hurwitz(q, -1.0)
+    d_lo = hurwitz(_abs_plus(q, _ZERO7), 1.0)
+    d_hi = hurwitz(_abs_plus(q, rq), 1.0)
+    rd = (
+        _radius(d_lo[0], d_hi[0]),
+        _radius(d_lo[1], d_hi[1]),
+        _radius(d_lo[2], d_hi[2]),
+        _radius(d_lo[3], d_hi[3]),
+        _radius(d_lo[4], d_hi[4]),
+    )
+    return q, rq, d, rd, ok
+
+
 def _side(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[V, V]:
     """
     (certainly Hurwitz, certainly a root in Re μ > 0) for q(μ) = p(μ + σ).
 
     p, p_lo, p_hi: the three runs of ``charpoly`` (signed, |A|, |A| + F).
     """
-    r = _radii(p_lo, p_hi)
-    q = shifted(p, sigma)
-    rq = _radii(shifted(_abs_plus(p, _ZERO7), abs(sigma)), shifted(_abs_plus(p, r), abs(sigma)))
-    d = hurwitz(q, -1.0)
-    d_lo = hurwitz(_abs_plus(q, _ZERO7), 1.0)
-    d_hi = hurwitz(_abs_plus(q, rq), 1.0)
+    q, rq, d, rd, ok = intervals(p, p_lo, p_hi, sigma)
     inside = (q[0] - rq[0] > 0.0) & (q[6] - rq[6] > 0.0)
     outside = (q[0] + rq[0] < 0.0) | (q[6] + rq[6] < 0.0)
     for k in range(1, 6):
-        inside = inside & (q[k] - rq[k] > 0.0)
-        outside = outside | (q[k] + rq[k] < 0.0)
-        rd = _radius(d_lo[k - 1], d_hi[k - 1])
-        inside = inside & (d[k - 1] - rd > 0.0)
-        outside = outside | (d[k - 1] + rd < 0.0)
-    return inside, outside
+        inside = inside & (q[k] - rq[k] > 0.0) & (d[k - 1] - rd[k - 1] > 0.0)
+        outside = outside | (q[k] + rq[k] < 0.0) | (d[k - 1] + rd[k - 1] < 0.0)
+    return inside & ok, outside & ok
 
 
 def codes(E: Any, E_abs: Any, E_hi: Any, tol: float) -> V:
     """
     Verdict codes (``verdicts``: 0 stable, 1 marginal, 2 unstable, 3 undecided).
 
-    From the entries E = A, E_abs = |A|, E_hi = |A| + F (module docstring).
+    From the entries E = A', E_abs = |A'|, E_hi = |A'| + F' brought into range (``entry``; the
+    caller makes a row with an entry out of range undecided), 0 ≤ tol ≤ 1.
     """
     p = charpoly(E, -1.0)
     p_lo = charpoly(E_abs, 1.0)
@@ -286,34 +354,50 @@ def codes(E: Any, E_abs: Any, E_hi: Any, tol: float) -> V:
     return one * (marginal + 2 * unstable) + (1 - one) * 3
 
 
+def check_tol(tol: float) -> float:
+    """Return tol as a float; ValueError unless 0 ≤ tol ≤ 1 (the shift must not grow terms)."""
+    t = float(tol)
+    if not 0.0 <= t <= 1.0:
+        raise ValueError(f'tol {tol!r}: the certified verdicts need 0 <= tol <= 1 (units of w0)')
+    return t
+
+
 def certified_codes(A: ArrayLike, F: ArrayLike | None = None, tol: float = 1e-9) -> np.ndarray:
     """
     Verdict codes (n,) int8 of a stack of state matrices A/ω0 (n, 6, 6), the numpy path.
 
     F (n, 6, 6) or None: an element-wise bound on the error of A's entries.  A row whose upper
     right block is not exactly the identity, or whose F there is not 0, is undecided (the
-    determinant identity needs it).
+    determinant identity needs it); so is one with an entry out of range (module docstring).
     """
+    t = check_tol(tol)
     A = np.asarray(A, dtype=float)
-    n = A.shape[0]
-    if n == 0:
+    if A.shape[0] == 0:
         return np.empty(0, dtype=np.int8)
     Fm = np.zeros_like(A) if F is None else np.broadcast_to(np.asarray(F, dtype=float), A.shape)
-    Et = np.ascontiguousarray(A.transpose(1, 2, 0))
-    Ea = np.abs(Et)
-    Eh = Ea + Fm.transpose(1, 2, 0)
+    return column_codes(A.transpose(1, 2, 0), Fm.transpose(1, 2, 0), t)
+
+
+def column_codes(E: np.ndarray, F: np.ndarray, tol: float) -> np.ndarray:
+    """``certified_codes`` of columns E, F (6, 6, n); tol checked (``check_tol``)."""
     with np.errstate(all='ignore'):
-        out = np.asarray(codes(Et, Ea, Eh, float(tol))).astype(np.int8)
-    out[~identity_block(A, Fm)] = CODE_UNDECIDED
+        E2, Ea, Eh, ok = entry(E, F)
+        out = np.asarray(codes(E2, Ea, Eh, tol)).astype(np.int8)
+    ident = (E[:3, 3:] == np.eye(3)[:, :, None]).all(axis=(0, 1)) & (F[:3, 3:] == 0).all(
+        axis=(0, 1)
+    )
+    out[~(ok.all(axis=(0, 1)) & ident)] = CODE_UNDECIDED
     return out
 
 
-def identity_block(A: np.ndarray, F: np.ndarray) -> np.ndarray:
-    """Rows (n,) whose upper right 3×3 block is exactly I with F = 0 there."""
-    ok: np.ndarray = (A[:, :3, 3:] == np.eye(3)).all(axis=(1, 2)) & (F[:, :3, 3:] == 0).all(
-        axis=(1, 2)
-    )
-    return ok
-
-
-__all__ = ['certified_codes', 'charpoly', 'codes', 'hurwitz', 'identity_block', 'shifted']
+__all__ = [
+    'certified_codes',
+    'charpoly',
+    'check_tol',
+    'codes',
+    'column_codes',
+    'entry',
+    'hurwitz',
+    'intervals',
+    'shifted',
+]

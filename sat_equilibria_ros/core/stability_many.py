@@ -20,7 +20,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .attitude import skew
-from .hurwitz import certified_codes
+from .hurwitz import check_tol, column_codes
+from .linearization_rows import state_columns
 from .stability import DEFAULT_TOL, Verdict, VERDICT_OF_CODE
 from .verdicts import (
     CODE_UNDECIDED,
@@ -69,55 +70,14 @@ def _rows(v: ArrayLike, n: int, shape: tuple[int, ...]) -> np.ndarray:
     return np.ascontiguousarray(out)
 
 
-def state_matrices(
-    inertia: ArrayLike,
-    mean_motion: ArrayLike,
-    dcm: ArrayLike,
-    damping: ArrayLike | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """
-    (A/ω0 (n, 6, 6), its entries' error bound F (n, 6, 6), finite (n,)) of ``assess_many``.
-
-    F bounds the rounding of the entries as they are formed (``stability_error``'s bound without
-    the offset term: the equilibria here come polished from the batch solver, residual a few ε),
-    with Frobenius norms (each ≥ the spectral norm, so the bound holds; no SVD).  Rows whose A is
-    not finite have F = ∞.
-    """
-    R = np.asarray(dcm, dtype=float)
-    n = R.shape[0]
-    J = _rows(inertia, n, (3, 3))
-    J = 0.5 * (J + np.transpose(J, (0, 2, 1)))
-    Jinv = np.linalg.inv(J)
-    w0 = _rows(mean_motion, n, ())
-    y, z = R[:, 1, :], R[:, 2, :]
-    Jy, Jz = np.einsum('nij,nj->ni', J, y), np.einsum('nij,nj->ni', J, z)
-    Sy, Sz, SJy, SJz = skew(np.stack((y, z, Jy, Jz)))
-    A = np.empty((n, 6, 6))
-    A[:, :3, :3] = -Sy
-    A[:, :3, 3:] = np.eye(3)
-    A_wp = Jinv @ (3.0 * ((Sz @ J - SJz) @ Sz))
-    A_ww = Jinv @ (SJy - Sy @ J)
-    nD: np.ndarray | float = 0.0
-    with np.errstate(all='ignore'):
-        nJ = np.sqrt(np.einsum('nij,nij->n', J, J))
-        nJi = np.sqrt(np.einsum('nij,nij->n', Jinv, Jinv))
-        if damping is not None:
-            D = np.asarray(damping, dtype=float)
-            D = D[:, None, None] * np.eye(3) if D.ndim == 1 else _rows(D, n, (3, 3))
-            JiD = Jinv @ (D / w0[:, None, None])  # D/ω0: the damping in orbital-rate units
-            A_wp = A_wp + JiD @ Sy
-            A_ww = A_ww - JiD
-            nD = np.sqrt(np.einsum('nij,nij->n', JiD, JiD)) * nJ
-        A[:, 3:, :3] = A_wp
-        A[:, 3:, 3:] = A_ww
-        gamma = ENTRY_ROUNDING * EPS * (1.0 + nJ * nJi) * nJi
-        F = np.zeros((n, 6, 6))
-        F[:, 3:, :3] = (gamma * (12.0 * nJ + nD))[:, None, None]
-        F[:, 3:, 3:] = (gamma * (2.0 * nJ + nD))[:, None, None]
-        F[:, :3, :3] = ENTRY_ROUNDING * EPS
-    finite = np.asarray(np.isfinite(A).all(axis=(1, 2)) & np.isfinite(F).all(axis=(1, 2)))
-    F[~finite] = np.inf
-    return A, F, finite
+def _damping_rows(damping: ArrayLike | None, n: int) -> np.ndarray | None:
+    """None, or the damping as (n, 3, 3) N·m·s: a number or (n,) is D·I, (3, 3) or (n, 3, 3)."""
+    if damping is None:
+        return None
+    D = np.asarray(damping, dtype=float)
+    if D.ndim <= 1:
+        return np.ascontiguousarray(np.broadcast_to(D, (n,))[:, None, None] * np.eye(3))
+    return _rows(D, n, (3, 3))
 
 
 def assess_many(
@@ -131,44 +91,104 @@ def assess_many(
     """
     Stability of the equilibrium ``dcm[i]`` of spacecraft i, for all i at once.
 
-    ``inertia`` (N, 3, 3) kg·m² and ``dcm`` (N, 3, 3) (rows orbital X, Y, Z) in the same body
-    axes; ``mean_motion`` (N,) rad/s; ``damping`` None, (N,) N·m·s (D·I) or (N, 3, 3) N·m·s in
-    body axes.  The inputs are taken as valid (``uncertainty`` checks them per sample).
+    ``inertia`` (N, 3, 3) or (3, 3) kg·m² and ``dcm`` (N, 3, 3) (rows orbital X, Y, Z) in the same
+    body axes; ``mean_motion`` (N,) or a number, rad/s; ``damping`` None, a number or (N,) N·m·s
+    (D·I), or (3, 3) or (N, 3, 3) N·m·s in body axes.  The inputs are taken as valid
+    (``uncertainty`` checks them per sample).
 
     ``real_part=False``: the verdicts only (``max_real_part_normalized`` NaN where not computed),
     decided by the certified Routh–Hurwitz test (``hurwitz``: no eigenvectors; compiled where
-    ``kernels`` are loaded), and by the eigenvalue bounds for the rows it leaves undecided — the
-    same rule, two independent proofs, so a verdict is never weaker than the eigenvalue path's.
+    ``kernels`` are loaded, the same codes), and by the eigenvalue bounds for the rows it leaves
+    undecided — the same rule, two independent proofs, so a verdict is never weaker than the
+    eigenvalue path's.
     """
     R = np.asarray(dcm, dtype=float)
     n = R.shape[0]
     if n == 0:
         return ManyStability(np.empty(0), np.empty(0, dtype=np.int8))
+    J = _rows(inertia, n, (3, 3))
+    w0 = _rows(mean_motion, n, ())
+    D = _damping_rows(damping, n)
+    if real_part:
+        return _eigenvalue_verdicts(J, w0, R, D, tol)
+    code = hurwitz_codes(J, w0, R, D, tol)
     mr = np.full(n, np.nan)
-    if not real_part:
-        code = _compiled_codes(inertia, mean_motion, R, damping, tol)
-        if code is None:
-            A, F, finite = state_matrices(inertia, mean_motion, R, damping)
-            code = np.full(n, CODE_UNSTABLE, dtype=np.int8)
-            code[finite] = certified_codes(A[finite], F[finite], tol)
-        rows = np.flatnonzero(code == CODE_UNDECIDED)
-        if rows.size:  # the eigenvalue bounds for what the Hurwitz test left undecided
-            sub = assess_many(
-                _take(inertia, rows, n, (3, 3)),
-                _take(mean_motion, rows, n, ()),
-                R[rows],
-                None if damping is None else _take(damping, rows, n, np.shape(damping)[1:]),
-                tol,
-            )
-            code[rows], mr[rows] = sub.code, sub.max_real_part_normalized
-        return ManyStability(mr, code)
-    A, F, finite = state_matrices(inertia, mean_motion, R, damping)
+    rows = np.flatnonzero(code == CODE_UNDECIDED)
+    if rows.size:  # the eigenvalue bounds for what the Hurwitz test left undecided
+        sub = _eigenvalue_verdicts(J[rows], w0[rows], R[rows], None if D is None else D[rows], tol)
+        code[rows], mr[rows] = sub.code, sub.max_real_part_normalized
+    return ManyStability(mr, code)
+
+
+def hurwitz_codes(
+    J: np.ndarray, w0: np.ndarray, R: np.ndarray, D: np.ndarray | None, tol: float
+) -> np.ndarray:
+    """
+    Return the Hurwitz codes (n,) int8 of ``assess_many``'s rows.
+
+    J (n, 3, 3), w0 (n,), R (n, 3, 3), D (n, 3, 3) or None.
+
+    The state matrices by ``linearization_rows`` and the verdicts by ``hurwitz``: in numpy, or
+    by the compiled kernel (the same code) when ``kernels`` has it loaded for this many rows.
+    """
+    from . import kernels
+
+    t = check_tol(tol)
+    n = len(R)
+    Js = np.ascontiguousarray(0.5 * (J + np.transpose(J, (0, 2, 1))))
+    Jinv = np.ascontiguousarray(np.linalg.inv(Js))
+    Dz = np.zeros((n, 3, 3)) if D is None else np.ascontiguousarray(D)
+    Rc = np.ascontiguousarray(R)
+    w = np.ascontiguousarray(w0)
+    kern = kernels.for_batch('hurwitz', n)
+    if kern is None:
+        E, F = state_columns(Js, Jinv, w, Rc, Dz)
+        return column_codes(E, F, t)
+    out = np.empty(n, dtype=np.int8)
+    kern.assess_rows(Js, Jinv, w, Rc, Dz, t, out)
+    return out
+
+
+def _eigenvalue_verdicts(
+    J: np.ndarray, w0: np.ndarray, R: np.ndarray, D: np.ndarray | None, tol: float
+) -> ManyStability:
+    """Return the eigenvalue-bound verdicts (``verdicts.eigen_bounds``) of these rows."""
+    n = R.shape[0]
+    J = 0.5 * (J + np.transpose(J, (0, 2, 1)))
+    Jinv = np.linalg.inv(J)
+    y, z = R[:, 1, :], R[:, 2, :]
+    Jy, Jz = np.einsum('nij,nj->ni', J, y), np.einsum('nij,nj->ni', J, z)
+    Sy, Sz, SJy, SJz = skew(np.stack((y, z, Jy, Jz)))
+    A = np.empty((n, 6, 6))
+    A[:, :3, :3] = -Sy
+    A[:, :3, 3:] = np.eye(3)
+    A_wp = Jinv @ (3.0 * ((Sz @ J - SJz) @ Sz))
+    A_ww = Jinv @ (SJy - Sy @ J)
+    if D is not None:
+        JiD = Jinv @ (D / w0[:, None, None])  # D/ω0: the damping in orbital-rate units
+        A_wp = A_wp + JiD @ Sy
+        A_ww = A_ww - JiD
+    A[:, 3:, :3] = A_wp
+    A[:, 3:, 3:] = A_ww
+    finite = np.isfinite(A).all(axis=(1, 2))
+    mr = np.full(n, np.nan)
     code = np.full(
         n, CODE_UNSTABLE, dtype=np.int8
     )  # an overflowing linearization is never called stable
     if finite.any():
+        # the entries' rounding per row (stability_error's bound without the offset term: the
+        # equilibria here come polished from the batch solver, residual a few ε)
+        Jf, Jif = J[finite], Jinv[finite]
+        nJ = np.linalg.norm(Jf, 2, axis=(1, 2))
+        nJi = np.linalg.norm(Jif, 2, axis=(1, 2))
+        nD = 0.0 if D is None else np.linalg.norm(JiD[finite], 2, axis=(1, 2)) * nJ
+        gamma = ENTRY_ROUNDING * EPS * (1.0 + nJ * nJi) * nJi
+        F = np.zeros((int(finite.sum()), 6, 6))
+        F[:, 3:, :3] = (gamma * (12.0 * nJ + nD))[:, None, None]
+        F[:, 3:, 3:] = (gamma * (2.0 * nJ + nD))[:, None, None]
+        F[:, :3, :3] = ENTRY_ROUNDING * EPS
         try:
-            ev, b = eigen_bounds(A[finite], F[finite])
+            ev, b = eigen_bounds(A[finite], F)
         except np.linalg.LinAlgError as err:
             raise SolverError(
                 f'eigenvalues of the linearization did not converge: {err}'
@@ -177,48 +197,3 @@ def assess_many(
         mr[finite] = ev[:, 0].real
         code[finite] = verdict_codes(lo, hi, tol)
     return ManyStability(mr, code)
-
-
-def _take(v: ArrayLike, rows: np.ndarray, n: int, shape: tuple[int, ...]) -> np.ndarray:
-    """Rows ``rows`` of v broadcast to (n, *shape)."""
-    out: np.ndarray = _rows(v, n, shape)[rows]
-    return out
-
-
-def _compiled_codes(
-    inertia: ArrayLike,
-    mean_motion: ArrayLike,
-    R: np.ndarray,
-    damping: ArrayLike | None,
-    tol: float,
-) -> np.ndarray | None:
-    """
-    Return the codes of ``hurwitz`` by the compiled kernel (``state_matrices`` fused in).
-
-    None: the kernel is not loaded for this many rows (``kernels.for_batch``): numpy runs.
-    """
-    from . import kernels
-
-    n = R.shape[0]
-    kern = kernels.for_batch('hurwitz', n)
-    if kern is None:
-        return None
-    J = _rows(inertia, n, (3, 3))
-    J = 0.5 * (J + np.transpose(J, (0, 2, 1)))
-    Jinv = np.linalg.inv(J)
-    if damping is None:
-        D = np.zeros((n, 3, 3))
-    else:
-        d = np.asarray(damping, dtype=float)
-        D = d[:, None, None] * np.eye(3) if d.ndim == 1 else _rows(d, n, (3, 3))
-    out = np.empty(n, dtype=np.int8)
-    kern.assess_rows(
-        np.ascontiguousarray(J),
-        np.ascontiguousarray(Jinv),
-        _rows(mean_motion, n, ()),
-        np.ascontiguousarray(R),
-        np.ascontiguousarray(D),
-        float(tol),
-        out,
-    )
-    return out

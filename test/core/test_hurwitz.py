@@ -4,21 +4,29 @@
 The certified Routh–Hurwitz verdicts (core/hurwitz.py) against independent oracles.
 
 numpy.poly and numpy.linalg.det for the algebra; mpmath at 60 digits for the error bound (the
-exact coefficients and determinants of the very double matrices must lie inside the radii);
-the eigenvalue bounds (``verdicts``, the other proof) for the verdicts — on random attitudes
-(unstable), damped and undamped axis-aligned equilibria (stable, marginal), and knife edges
-where rounding decides (undecided); the compiled kernel point for point against numpy.
+exact coefficients and determinants of every matrix within the entries' bound F must lie inside
+the radii); the eigenvalue bounds (``verdicts``, the other proof) for the verdicts — on random
+attitudes (unstable), damped and undamped axis-aligned equilibria (stable, marginal), and knife
+edges where rounding decides (undecided); under- and overflowing scales (undecided, never wrong);
+the compiled kernels against numpy bit for bit (state matrices, bounds, codes), and a stale
+numba cache after an edit of the sources.
 """
 
 from __future__ import annotations
 
 import itertools
+import os
+from pathlib import Path
+import shutil
+import subprocess
+import sys
 
 import mpmath
 import numpy as np
 import pytest
 from sat_equilibria_ros.core import hurwitz as hz
 from sat_equilibria_ros.core import kernels
+from sat_equilibria_ros.core import linearization_rows as lr
 from sat_equilibria_ros.core import stability_many as sm
 from sat_equilibria_ros.core.verdicts import (
     CODE_MARGINAL,
@@ -29,6 +37,7 @@ from sat_equilibria_ros.core.verdicts import (
 from scipy.spatial.transform import Rotation
 
 TOL = 1e-9
+PACKAGE = Path(sm.__file__).resolve().parents[1]
 
 
 def structured(n: int, seed: int) -> np.ndarray:
@@ -40,6 +49,17 @@ def structured(n: int, seed: int) -> np.ndarray:
 
 def columns(values: tuple) -> np.ndarray:
     return np.array(np.broadcast_arrays(*values))
+
+
+def state(J, w0, R, D) -> tuple[np.ndarray, np.ndarray]:
+    """(A/ω0, F) (n, 6, 6) as ``stability_many.hurwitz_codes`` forms them (numpy path)."""
+    n = len(R)
+    J = sm._rows(J, n, (3, 3))
+    J = 0.5 * (J + J.transpose(0, 2, 1))
+    Dm = sm._damping_rows(D, n)
+    Dm = np.zeros((n, 3, 3)) if Dm is None else Dm
+    E, F = lr.state_columns(J, np.linalg.inv(J), sm._rows(w0, n, ()), R, Dm)
+    return E.transpose(2, 0, 1), F.transpose(2, 0, 1)
 
 
 def test_charpoly_and_shift_equal_numpy_poly():
@@ -68,14 +88,12 @@ def test_hurwitz_determinants_equal_the_hurwitz_matrix_minors():
 
 
 def _exact(A: np.ndarray, sigma: float) -> list:
-    """Coefficients and Δ1..Δ5 of p(μ + σ) for the double matrix A, at 60 digits."""
+    """Coefficients (descending) and Δ1..Δ5 of det(μI − (A − σI)), at 60 digits."""
     with mpmath.workdps(60):
-        M = mpmath.matrix(A.tolist())
-        # coefficients of det(μ I − (A − σ I)) via the Faddeev–LeVerrier recursion (exact enough)
-        B = M - mpmath.mpf(sigma) * mpmath.eye(6)
+        B = mpmath.matrix(A.tolist()) - mpmath.mpf(sigma) * mpmath.eye(6)
         c = [mpmath.mpf(1)]
         Mk = mpmath.zeros(6, 6)
-        for k in range(1, 7):
+        for k in range(1, 7):  # Faddeev–LeVerrier, exact enough at 60 digits
             Mk = B * Mk + c[-1] * mpmath.eye(6)
             c.append(-sum((B * Mk)[i, i] for i in range(6)) / k)
         dets = []
@@ -90,36 +108,34 @@ def _exact(A: np.ndarray, sigma: float) -> list:
 
 
 @pytest.mark.parametrize('sigma', [-TOL, TOL, -0.2])
-def test_exact_values_lie_inside_the_radii(sigma):
-    """The bound holds: the exact (60-digit) values of the double matrix's q and Δk."""
-    A = structured(40, 3)
-    A[:, 3:] *= np.random.default_rng(4).uniform(0.1, 30, (40, 1, 1))  # varied scales
-    E = A.transpose(1, 2, 0)
-    Ea = np.abs(E)
-    p = hz.charpoly(E, -1.0)
-    r = hz._radii(hz.charpoly(Ea, 1.0), hz.charpoly(Ea, 1.0))
-    q = hz.shifted(p, sigma)
-    rq = hz._radii(
-        hz.shifted(hz._abs_plus(p, hz._ZERO7), abs(sigma)),
-        hz.shifted(hz._abs_plus(p, r), abs(sigma)),
-    )
-    d = hz.hurwitz(q, -1.0)
-    d_lo = hz.hurwitz(hz._abs_plus(q, hz._ZERO7), 1.0)
-    d_hi = hz.hurwitz(hz._abs_plus(q, rq), 1.0)
-    rd = [hz._radius(lo, hi) for lo, hi in zip(d_lo, d_hi)]
-    qc, rqc = columns(q), columns(rq)
-    dc, rdc = columns(d), columns(tuple(rd))
-    worst = 0.0
+def test_exact_values_of_every_matrix_within_f_lie_inside_the_radii(sigma):
+    """The bound holds for A + δ, |δ| ≤ F (corners and inside), computed by ``intervals``."""
+    rng = np.random.default_rng(4)
+    A = structured(12, 3)
+    A[:, 3:] *= rng.uniform(0.1, 30, (12, 1, 1))  # varied scales
+    F = np.zeros_like(A)
+    F[:, 3:] = np.abs(A[:, 3:]) * rng.choice([0.0, 1e-12, 1e-8], (12, 1, 1))
+    F[:, :3, :3] = 1e-10
+    E, Fc = A.transpose(1, 2, 0), F.transpose(1, 2, 0)
+    E2, Ea, Eh, ok = hz.entry(E, Fc)
+    assert ok.all()
+    p = hz.charpoly(E2, -1.0)
+    q, rq, d, rd, in_range = hz.intervals(p, hz.charpoly(Ea, 1.0), hz.charpoly(Eh, 1.0), sigma)
+    assert np.all(in_range)
+    mids = np.concatenate((columns(q), columns(d)))
+    radii = np.concatenate((columns(rq), columns(rd)))
+    loosest = 0.0
     for i in range(len(A)):
-        exact = _exact(A[i], sigma)
-        for k in range(7):
-            err = abs(exact[k] - mpmath.mpf(float(qc[k, i])))
-            assert err <= rqc[k, i], (i, k, float(err), rqc[k, i])
-        for k in range(5):
-            err = abs(exact[7 + k] - mpmath.mpf(float(dc[k, i])))
-            assert err <= rdc[k, i], (i, k, float(err), rdc[k, i])
-            worst = max(worst, float(err / rdc[k, i]))
-    assert worst > 1e-6  # the radii are bounds, not vastly loose ones
+        for trial in range(3):
+            sign = rng.choice([-1.0, 1.0], (6, 6)) if trial < 2 else rng.uniform(-1, 1, (6, 6))
+            perturbed = A[i] + sign * F[i]
+            exact = _exact(perturbed, sigma)
+            for k in range(12):
+                err = abs(exact[k] - mpmath.mpf(float(mids[k, i])))
+                assert err <= radii[k, i], (i, trial, k, float(err), radii[k, i])
+                if F[i, 3:].max() == 0:
+                    loosest = max(loosest, float(err / radii[k, i]))
+    assert loosest > 1e-6  # the rounding radii are bounds, not vastly loose ones
 
 
 def _axis_aligned() -> np.ndarray:
@@ -157,14 +173,15 @@ CASES = {
     'weakly damped equilibria (max Re λ ≈ −1e-6)': lambda: _cases(1e-8),
     'random attitudes and inertias': _random_attitudes,
 }
+#: the share of rows the Hurwitz test decides alone, at least (measured: 0.57, 1, 0.97, 1)
+DECIDES = dict(zip(CASES, (0.5, 1.0, 0.95, 1.0)))
 
 
 @pytest.mark.parametrize('name', list(CASES))
 def test_verdicts_never_contradict_the_eigenvalue_bounds(name):
     J, w0, R, D = CASES[name]()
     eig = sm.assess_many(J, w0, R, D).code
-    A, F, finite = sm.state_matrices(J, w0, R, D)
-    assert finite.all()
+    A, F = state(J, w0, R, D)
     alone = hz.certified_codes(A, F, TOL)
     both = sm.assess_many(J, w0, R, D, real_part=False).code
     decided = (alone != CODE_UNDECIDED) & (eig != CODE_UNDECIDED)
@@ -172,21 +189,19 @@ def test_verdicts_never_contradict_the_eigenvalue_bounds(name):
     # the combination (Hurwitz, then the eigenvalue bounds) is never weaker than either
     assert ((both == eig) | (eig == CODE_UNDECIDED)).all()
     assert ((both == alone) | (alone == CODE_UNDECIDED)).all()
-    assert decided.mean() > 0.5  # both methods decide most rows of every set
+    assert (alone != CODE_UNDECIDED).mean() >= DECIDES[name]
+    assert (both != CODE_UNDECIDED).all()
 
 
 def test_every_verdict_occurs_and_is_right_on_axis_aligned_equilibria():
     """Diagonal J at rest in the orbital frame: the Lagrange ordering's stability is known."""
-    J = np.diag([4.0, 5.0, 3.0])  # B > A > C about orbital X, Y, Z: the stable (Lagrange) one
+    J = np.diag([4.0, 5.0, 3.0])[None]  # B > A > C about orbital X, Y, Z: the stable one
     R = np.eye(3)[None]
     w0 = np.array([1e-3])
-    codes = hz.certified_codes(*sm.state_matrices(J[None], w0, R, None)[:2], TOL)
-    assert codes.tolist() == [CODE_MARGINAL]  # undamped: purely imaginary eigenvalues
-    codes = hz.certified_codes(*sm.state_matrices(J[None], w0, R, np.array([1e-3]))[:2], TOL)
-    assert codes.tolist() == [CODE_STABLE]
-    J2 = np.diag([5.0, 4.0, 3.0])  # the pitch axis not the largest: unstable
-    codes = hz.certified_codes(*sm.state_matrices(J2[None], w0, R, np.array([1e-3]))[:2], TOL)
-    assert codes.tolist() == [CODE_UNSTABLE]
+    assert hz.certified_codes(*state(J, w0, R, None), TOL).tolist() == [CODE_MARGINAL]
+    assert hz.certified_codes(*state(J, w0, R, 1e-3), TOL).tolist() == [CODE_STABLE]
+    J2 = np.diag([5.0, 4.0, 3.0])[None]  # the pitch axis not the largest: unstable
+    assert hz.certified_codes(*state(J2, w0, R, 1e-3), TOL).tolist() == [CODE_UNSTABLE]
 
 
 def _diagonal_roots(r1: float, r2: float) -> np.ndarray:
@@ -228,32 +243,142 @@ def test_non_finite_or_unstructured_rows_are_never_decided():
     assert hz.certified_codes(A, None, TOL).tolist() == [CODE_STABLE] + [CODE_UNDECIDED] * 3
 
 
+def test_scales_that_would_underflow_or_overflow_are_undecided_never_wrong():
+    """Entries 2^±500 (a product would underflow, then be multiplied by large numbers)."""
+    # the review's counterexample: exact max Re λ = −3.97e-163, far below −tol = −1.06e-168
+    A = np.zeros((1, 6, 6))
+    A[0, :3, 3:] = np.eye(3)
+    A[0, 0, 0], A[0, 1, 1], A[0, 2, 2] = (
+        -3.968187663707209e-163,
+        -2.1136917256862282e30,
+        (-1.6243613269542543e30),
+    )
+    A[0, 3, 3], A[0, 4, 4], A[0, 5, 5] = (
+        -4.044216152042182e-163,
+        -2.3946773553055267e30,
+        (-1.277980918625868e30),
+    )
+    A[0, 4, 1], A[0, 5, 2] = -7.3113918505531275e59, -2.1692266778785323e60
+    code = hz.certified_codes(A, None, 1.0598939654755962e-168)
+    assert code.tolist() in ([CODE_STABLE], [CODE_UNDECIDED])
+    # entries beyond 2^150 or a tiny nonzero one next to huge ones: undecided
+    B = _diagonal_roots(-0.5, -1.0)
+    B[0, 4, 4] = -(2.0**160)
+    assert hz.certified_codes(B, None, TOL).tolist() == [CODE_UNDECIDED]
+    C = _diagonal_roots(-0.5, -1.0) * 2.0**-500
+    C[0, :3, 3:] = np.eye(3)
+    assert hz.certified_codes(C, None, TOL).tolist() != [CODE_STABLE]  # eigenvalues ~ 0 ± tiny
+    with pytest.raises(ValueError, match='tol'):
+        hz.certified_codes(B, None, 2.0)
+
+
 mod = kernels.load('hurwitz')
 needs_numba = pytest.mark.skipif(mod is None, reason='numba not installed (numpy runs alone)')
 
 
 @needs_numba
 @pytest.mark.parametrize('name', list(CASES))
-def test_compiled_equals_numpy_point_for_point(name, monkeypatch):
-    J, w0, R, D = CASES[name]()
-    A, F, _ = sm.state_matrices(J, w0, R, D)
-    ref = hz.certified_codes(A, F, TOL)
+def test_compiled_equals_numpy_bit_for_bit(name):
+    """The state matrices, their bounds and the codes; and with a shifted band, near its edge."""
     assert mod is not None
-    out = np.empty(len(A), dtype=np.int8)
-    mod.codes_rows(A, F, TOL, out)
-    assert np.array_equal(out, ref)
-    # the fused kernel (state matrices built per row) and assess_many through it
-    fused = sm._compiled_codes(J, w0, R, D, TOL) if len(R) >= kernels.MIN_POINTS else None
-    if fused is not None:
-        assert np.array_equal(fused, ref)
-    on = sm.assess_many(J, w0, R, D, real_part=False).code
+    J, w0, R, D = CASES[name]()
+    n = len(R)
+    Js = sm._rows(J, n, (3, 3))
+    Js = np.ascontiguousarray(0.5 * (Js + Js.transpose(0, 2, 1)))
+    Ji = np.linalg.inv(Js)
+    Dm = sm._damping_rows(D, n)
+    Dm = np.zeros((n, 3, 3)) if Dm is None else Dm
+    w = sm._rows(w0, n, ())
+    E, F = lr.state_columns(Js, Ji, w, R, Dm)
+    A2, F2 = mod.state_rows(Js, Ji, w, R, Dm)
+    assert np.array_equal(E.transpose(2, 0, 1), A2)
+    assert np.array_equal(F.transpose(2, 0, 1), F2)
+    for tol in (TOL, 1e-3, 0.05):  # wider bands: rows near an edge of the band
+        ref = hz.column_codes(E, F, tol)
+        out = np.empty(n, dtype=np.int8)
+        mod.codes_rows(np.ascontiguousarray(A2), np.ascontiguousarray(F2), tol, out)
+        assert np.array_equal(out, ref)
+        mod.assess_rows(Js, Ji, w, np.ascontiguousarray(R), Dm, tol, out)
+        assert np.array_equal(out, ref)
+
+
+@needs_numba
+def test_compiled_equals_numpy_where_rounding_decides(monkeypatch):
+    """Damping swept across a stability boundary: the rows where the verdict flips, both paths."""
+    assert mod is not None
+    J = np.diag([4.0, 5.0, 3.0])
+    Q = Rotation.from_rotvec([0.3, -0.2, 0.5]).as_matrix()
+    n = 4096
+    Js = np.broadcast_to(Q @ J @ Q.T, (n, 3, 3)).copy()
+    R = np.broadcast_to(Q.T, (n, 3, 3)).copy()  # body axes rotated: an equilibrium of Q J Qᵀ
+    d = np.linspace(-2e-9, 2e-9, n) * 4e-3  # through max Re λ = −tol ... 0
+    on = sm.hurwitz_codes(Js, np.full(n, 1e-3), R, d[:, None, None] * np.eye(3), TOL)
     monkeypatch.setenv('SAT_EQUILIBRIA_NUMBA', '0')
-    off = sm.assess_many(J, w0, R, D, real_part=False).code
+    off = sm.hurwitz_codes(Js, np.full(n, 1e-3), R, d[:, None, None] * np.eye(3), TOL)
     assert np.array_equal(on, off)
+    assert len(set(off.tolist())) >= 2  # the sweep crosses a change of verdict
 
 
-def test_the_switch_is_read_per_call(monkeypatch):
+def test_the_switch_turns_the_kernel_off(monkeypatch):
     monkeypatch.setenv('SAT_EQUILIBRIA_NUMBA', '0')
-    assert not kernels.enabled()
-    J, w0, R, D = _random_attitudes(600)
-    assert sm._compiled_codes(J, w0, R, D, TOL) is None
+    assert kernels.for_batch('hurwitz', 100_000) is None
+
+
+@pytest.mark.parametrize('damping', [None, 1e-3, 'rows', 'matrix', 'matrices'])
+def test_undecided_rows_go_to_the_eigenvalue_bounds_with_their_own_inputs(damping):
+    """A spherical spacecraft (zero stiffness: undecided by Hurwitz) beside a Lagrange one."""
+    Js = np.stack([np.eye(3) * 4.0, np.diag([4.0, 5.0, 3.0])])
+    R = np.stack([np.eye(3)] * 2)
+    D = {
+        'rows': np.array([1e-3, 1e-3]),
+        'matrix': 1e-3 * np.eye(3),
+        'matrices': np.stack([1e-3 * np.eye(3)] * 2),
+    }.get(damping, damping)
+    A, F = state(Js, 1e-3, R, D)
+    assert hz.certified_codes(A, F, TOL)[0] == CODE_UNDECIDED
+    fast = sm.assess_many(Js, 1e-3, R, D, real_part=False)
+    ref = sm.assess_many(Js, 1e-3, R, D)
+    assert np.array_equal(fast.code, ref.code)
+    assert fast.max_real_part_normalized[0] == ref.max_real_part_normalized[0]
+    assert np.isnan(fast.max_real_part_normalized[1])
+
+
+@needs_numba
+def test_an_edited_source_never_runs_from_a_stale_numba_cache(tmp_path):
+    """Edit hurwitz.py after a compile: the compiled kernel follows the edit (the fingerprint)."""
+    copy = tmp_path / 'sat_equilibria_ros'
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns('__pycache__', '*.nb[ic]'))
+    env = {
+        **os.environ,
+        'NUMBA_CACHE_DIR': str(tmp_path / 'cache'),
+        'PYTHONDONTWRITEBYTECODE': '1',
+    }
+    where = str(tmp_path)
+    probe = (
+        f'import sys; sys.path.insert(0, {where!r})\n'
+        'sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]\n'
+        'import numpy as np; from sat_equilibria_ros.core import kernels, hurwitz as hz\n'
+        'm = kernels.load("hurwitz")\n'
+        'A = np.zeros((2, 6, 6)); A[:, :3, 3:] = np.eye(3); A[:, 3:, 3:] = -np.eye(3)\n'
+        'A[:, 3:, :3] = -np.eye(3); out = np.empty(2, dtype=np.int8)\n'
+        'm.codes_rows(A, np.zeros_like(A), 1e-9, out)\n'
+        f'print(hz.__file__.startswith({where!r}), out.tolist(), hz.certified_codes(A).tolist())\n'
+    )
+
+    def run() -> str:
+        done = subprocess.run(
+            [sys.executable, '-c', probe], env=env, capture_output=True, text=True, timeout=600
+        )
+        assert done.returncode == 0, done.stderr
+        return done.stdout.strip()
+
+    assert run() == 'True [0, 0] [0, 0]'
+    source = copy / 'core' / 'hurwitz.py'
+    text = source.read_text()
+    edited = text.replace(
+        '    return one * (marginal + 2 * unstable) + (1 - one) * 3\n',
+        '    return 3 + 0 * one\n',
+    )
+    assert edited != text
+    source.write_text(edited)
+    assert run() == 'True [3, 3] [3, 3]'

@@ -27,10 +27,14 @@ cannot be loaded and numpy runs.  The cache keys on the sources' content and the
 
 from __future__ import annotations
 
+import hashlib
 import importlib
+import inspect
 import os
+from pathlib import Path
 import threading
 from types import ModuleType
+from typing import Any
 
 _lock = threading.Lock()
 _state: dict[str, ModuleType | None] = {}
@@ -75,11 +79,57 @@ def load(name: str = 'regions') -> ModuleType | None:
     with _lock:
         if name not in _state:
             try:
-                mod: ModuleType | None = importlib.import_module(f'.{_MODULES[name]}', __name__)
+                mod: ModuleType | None = _fresh(
+                    importlib.import_module(f'.{_MODULES[name]}', __name__)
+                )
             except Exception:  # numba absent or unable to compile here: numpy stays correct
                 mod = None
             _state[name] = mod
     return _state[name]
+
+
+def source_fingerprint(*modules: ModuleType) -> str:
+    """Return a hash of the modules' sources (a kernel module and what it compiles or reads)."""
+    digest = hashlib.sha256()
+    for mod in modules:
+        digest.update(inspect.getsource(mod).encode())
+    return digest.hexdigest()
+
+
+def _fresh(mod: ModuleType) -> ModuleType:
+    """
+    Return the kernel module, its numba cache emptied first if it may be stale.
+
+    numba's cache checks only the time stamp of the file a function is written in, but a kernel
+    compiles code or constants of other core modules too (its ``DEPENDS``).  A hash of all
+    their sources is kept beside the cache; when it differs (an edit, an upgrade), every
+    dispatcher of the module (and of its ``_JIT`` table) forgets its cache before anything is
+    loaded from it, and compiles afresh.
+    """
+    from numba.core.registry import CPUDispatcher
+
+    deps = [importlib.import_module(f'..{d}', __name__) for d in getattr(mod, 'DEPENDS', ())]
+    table = list(getattr(mod, '_JIT', {}).values()) + list(vars(mod).values())
+    dispatchers = list({id(d): d for d in table if isinstance(d, CPUDispatcher)}.values())
+    caches: list[Any] = [getattr(d, '_cache', None) for d in dispatchers]
+    caches = [c for c in caches if hasattr(c, 'cache_path')]  # not numba's NullCache
+    if not caches:
+        return mod
+    stamp = Path(caches[0].cache_path) / f'{mod.__name__.rsplit(".", 1)[-1]}.sources.sha256'
+    want = source_fingerprint(mod, *deps)
+    try:
+        if stamp.read_text() == want:
+            return mod
+    except OSError:
+        pass
+    for cache in caches:
+        cache.flush()
+    try:
+        stamp.parent.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(want)
+    except OSError:  # not writable: numba cannot cache here either; every process compiles
+        pass
+    return mod
 
 
 def for_batch(name: str, points: int) -> ModuleType | None:

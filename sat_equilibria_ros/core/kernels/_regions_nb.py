@@ -22,6 +22,9 @@ import numpy as np
 from ..regions import _CLEAR_CIRCLE, _CLEAR_VALUE
 from ..solve.spectral import K1, K3
 
+#: the core modules whose code or constants are compiled here (``kernels._fresh``)
+DEPENDS = ('regions', 'solve.spectral')
+
 _SQ3H = math.sqrt(3.0) / 2.0
 _OFF_LO, _OFF_HI = _CLEAR_CIRCLE
 

@@ -36,6 +36,9 @@ from ..solve.spectral import (
     RHO2_ZERO,
 )
 
+#: the core modules whose code or constants are compiled here (``kernels._fresh``)
+DEPENDS = ('solve.spectral',)
+
 _DBL_MIN = 2.2250738585072014e-308
 _jit = nb.njit(cache=True, nogil=True, error_model='numpy')
 _inline = nb.njit(cache=True, nogil=True, error_model='numpy', inline='always')
