@@ -165,7 +165,7 @@ def main() -> int:
     f_rate = full_n / best_of(lambda: monte_carlo(full)[0])
     draws = args.samples / best_of(lambda: _draws(regions), 2)
     with eigenvalue_verdicts():
-        f_rate_eig = full_n / best_of(lambda: monte_carlo(full)[0], 1)
+        f_rate_eig = full_n / best_of(lambda: monte_carlo(full)[0])  # best of 3, as f_rate
     same_eig = _summary(monte_carlo(full)) == _eig_summary(full)
     with numpy_only():
         r_rate_np = args.samples / best_of(lambda: monte_carlo(regions)[0], 2)
