@@ -47,10 +47,13 @@ A non-finite number anywhere makes the row undecided (NaN compares false both wa
 large numbers carries a large error).  So each stage's inputs are first brought into a range
 where no product can underflow or overflow, by widening intervals only (always sound): an
 input with |x| below LO becomes 0 ± (r + |x|), every radius is at least LO, and a row with an
-|x| + r above HI is undecided.  The entries (products of at most 6 of them, sums of such, in
-``charpoly``) use LO, HI = 2^−150, 2^150; the determinants' coefficients (products of at most
-5) 2^−200, 2^200; the shift needs none (|σ| ≤ 1 only shrinks).  Underflow is then only possible
-in a last product before sums, off by at most a few 2^−1074, which ``TINY`` covers.  Physical
+|x| + r above HI is undecided.  The entries use LO, HI = 2^−150, 2^150: a nonzero entry is then a
+multiple of 2^−202, so B and C (sums of entries and of their products) are 0 or ≥ 2^−352 and the
+cofactors' products 0 or ≥ 2^−704 — normal numbers, whatever cancels; only the last product of
+``charpoly`` (a cofactor times an entry of B or C), followed by sums alone, can underflow, off
+by at most a few 2^−1074, which ``TINY`` covers.  Products of at most 6 entries stay below
+2^921.  The determinants' coefficients use 2^−200, 2^200 (monomials of degree ≤ 5, constants
+≤ 3: between 2^−1000 and 2^1004); the shift needs none (|σ| ≤ 1 only shrinks).  Physical
 A/ω0 entries are O(10^±6): nothing is lost there.
 
 The functions below work on a row (floats: ``kernels._hurwitz_nb`` compiles them) and on
@@ -88,12 +91,12 @@ def entry(e: V, f: V) -> tuple[V, V, V, V]:
     """
     One input e ± f brought into the entries' range: (e', |e'|, |e'| + f', in range).
 
-    |e| < ``ENTRY_LO`` becomes 0 ± (f + |e|); every f' ≥ ``ENTRY_LO`` (rounded up); "in range":
+    |e| < ``ENTRY_LO`` becomes 0 ± (|f| + |e|); every f' ≥ ``ENTRY_LO`` (rounded up); "in range":
     |e'| + f' ≤ ``ENTRY_HI`` (False for NaN).
     """
     keep = 1.0 * (abs(e) >= ENTRY_LO)
     e2 = e * keep
-    f2 = np.maximum((f + abs(e) * (1.0 - keep)) * INFLATE, ENTRY_LO)
+    f2 = np.maximum((abs(f) + abs(e) * (1.0 - keep)) * INFLATE, ENTRY_LO)
     a = abs(e2)
     h = a + f2
     return e2, a, h, h <= ENTRY_HI
@@ -103,7 +106,7 @@ def _coef(q: V, r: V) -> tuple[V, V, V]:
     """``entry`` for one coefficient of the determinants' input: (q', r', in range)."""
     keep = 1.0 * (abs(q) >= COEF_LO)
     q2 = q * keep
-    r2 = np.maximum((r + abs(q) * (1.0 - keep)) * INFLATE, COEF_LO)
+    r2 = np.maximum((abs(r) + abs(q) * (1.0 - keep)) * INFLATE, COEF_LO)
     return q2, r2, abs(q2) + r2 <= COEF_HI
 
 

@@ -14,6 +14,7 @@ numba cache after an edit of the sources.
 
 from __future__ import annotations
 
+from fractions import Fraction
 import itertools
 import os
 from pathlib import Path
@@ -114,8 +115,9 @@ def test_exact_values_of_every_matrix_within_f_lie_inside_the_radii(sigma):
     A = structured(12, 3)
     A[:, 3:] *= rng.uniform(0.1, 30, (12, 1, 1))  # varied scales
     F = np.zeros_like(A)
-    F[:, 3:] = np.abs(A[:, 3:]) * rng.choice([0.0, 1e-12, 1e-8], (12, 1, 1))
-    F[:, :3, :3] = 1e-10
+    scale = rng.permutation(np.repeat([0.0, 1e-12, 1e-8], 4))[:, None, None]
+    F[:, 3:] = np.abs(A[:, 3:]) * scale
+    F[:, :3, :3] = np.where(scale > 0, 1e-10, 0.0)  # F = 0 rows: the rounding radius alone
     E, Fc = A.transpose(1, 2, 0), F.transpose(1, 2, 0)
     E2, Ea, Eh, ok = hz.entry(E, Fc)
     assert ok.all()
@@ -133,9 +135,49 @@ def test_exact_values_of_every_matrix_within_f_lie_inside_the_radii(sigma):
             for k in range(12):
                 err = abs(exact[k] - mpmath.mpf(float(mids[k, i])))
                 assert err <= radii[k, i], (i, trial, k, float(err), radii[k, i])
-                if F[i, 3:].max() == 0:
+                if F[i].max() == 0:
                     loosest = max(loosest, float(err / radii[k, i]))
     assert loosest > 1e-6  # the rounding radii are bounds, not vastly loose ones
+
+
+@pytest.mark.parametrize('kind', ['entry', 'coefficient'])
+def test_bringing_an_input_into_range_only_widens_its_interval(kind):
+    """
+    Exactly (rationals): every value within x ± |r| stays within the new x' ± r'.
+
+    For ``entry`` the radius is what its upper absolute run sees, h − |x'| (h = |x'| + f', up
+    to the one rounding of that sum, ≤ 2^−53 h, which the bound's γ term covers); inputs at every
+    scale, tiny, subnormal, at the thresholds, negative bounds.
+    """
+    rng = np.random.default_rng(9)
+    x = np.concatenate(
+        [
+            rng.choice([-1.0, 1.0], 400) * 2.0 ** rng.uniform(-1074, 200, 400),
+            [0.0, -0.0, 5e-324, 2.0**-150, 2.0**-151, 2.0**-200, 2.0**-201, 3e-46, 1e-60],
+        ]
+    )
+    r = rng.choice([0.0, 1.0], len(x)) * np.abs(x) * 2.0 ** rng.uniform(-60, 0, len(x))
+    r = np.where(rng.random(len(x)) < 0.1, -r, r)  # a negative bound counts by its size
+    # just below the threshold, with bounds of the same size: the widening and its rounding count
+    low = hz.ENTRY_LO if kind == 'entry' else hz.COEF_LO
+    near = low * rng.uniform(0.01, 0.999, 300) * rng.choice([-1.0, 1.0], 300)
+    x = np.concatenate([x, near])
+    r = np.concatenate([r, low * rng.uniform(0.5, 4.0, 300)])
+    if kind == 'entry':
+        x2, a, h, ok = hz.entry(x, r)
+        radius = [Fraction(hi) - Fraction(ai) + Fraction(hi) / 2**53 for hi, ai in zip(h, a)]
+    else:
+        x2, r2, ok = hz._coef(x, r)
+        radius = [Fraction(ri) for ri in r2]
+    for i in range(len(x)):
+        reach = abs(Fraction(x[i]) - Fraction(x2[i])) + abs(Fraction(r[i]))
+        assert reach <= radius[i], (i, x[i], r[i], x2[i])
+        assert x2[i] == 0.0 or abs(x2[i]) >= low
+        if kind == 'coefficient':
+            assert radius[i] >= Fraction(low)
+    high = hz.ENTRY_HI if kind == 'entry' else hz.COEF_HI
+    size = np.abs(x) + np.abs(r)
+    assert ok[size < 0.5 * high].all() and not ok[size > 2.0 * high].any()
 
 
 def _axis_aligned() -> np.ndarray:
@@ -343,9 +385,52 @@ def test_undecided_rows_go_to_the_eigenvalue_bounds_with_their_own_inputs(dampin
     assert np.isnan(fast.max_real_part_normalized[1])
 
 
+_PROBE = """
+import sys
+sys.path.insert(0, {where!r})
+sys.meta_path[:] = [f for f in sys.meta_path if 'editable' not in repr(f).lower()]
+import numpy as np
+from sat_equilibria_ros.core import hurwitz as hz, kernels, linearization_rows as lr
+assert hz.__file__.startswith({where!r})
+if sys.argv[1:] == ['wait']:  # imported: wait for the edit
+    print('imported', flush=True)
+    sys.stdin.readline()
+m = kernels.load('hurwitz')
+J = np.array([np.diag([4.0, 5.0, 3.0])] * 2)  # the Lagrange attitude: stable with damping
+Ji, w, R = np.linalg.inv(J), np.full(2, 1e-3), np.array([np.eye(3)] * 2)
+D = 1e-3 * R
+out = np.empty(2, dtype=np.int8)
+m.assess_rows(J, Ji, w, R, D, 1e-9, out)
+E, F = lr.state_columns(J, Ji, w, R, D)
+print(out.tolist(), hz.column_codes(E, F, 1e-9).tolist())
+"""
+#: an edit of each source the kernel compiles from, and the codes it gives (both paths)
+_EDITS = {
+    'hurwitz.py': (
+        '    return one * (marginal + 2 * unstable) + (1 - one) * 3\n',
+        '    return 3 + 0 * one\n',
+        '[3, 3] [3, 3]',
+    ),
+    'linearization_rows.py': (
+        '            T2[j, k] = 3.0 * T2[j, k]\n',
+        '            T2[j, k] = -3.0 * T2[j, k]\n',  # the gravity gradient reversed: unstable
+        '[2, 2] [2, 2]',
+    ),
+}
+
+
 @needs_numba
-def test_an_edited_source_never_runs_from_a_stale_numba_cache(tmp_path):
-    """Edit hurwitz.py after a compile: the compiled kernel follows the edit (the fingerprint)."""
+@pytest.mark.parametrize(
+    'source, session',
+    [('hurwitz.py', False), ('linearization_rows.py', False), ('hurwitz.py', True)],
+)
+def test_an_edited_source_never_runs_from_a_stale_numba_cache(source, session, tmp_path):
+    """
+    Edit a source after a compile: the compiled kernel follows the edit in a new process.
+
+    ``session``: a process that imported before the edit compiles after it (with the code it
+    has loaded, consistently) — and a new process after that still gets the edited code.
+    """
     copy = tmp_path / 'sat_equilibria_ros'
     shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns('__pycache__', '*.nb[ic]'))
     env = {
@@ -353,32 +438,58 @@ def test_an_edited_source_never_runs_from_a_stale_numba_cache(tmp_path):
         'NUMBA_CACHE_DIR': str(tmp_path / 'cache'),
         'PYTHONDONTWRITEBYTECODE': '1',
     }
-    where = str(tmp_path)
-    probe = (
-        f'import sys; sys.path.insert(0, {where!r})\n'
-        'sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in repr(f).lower()]\n'
-        'import numpy as np; from sat_equilibria_ros.core import kernels, hurwitz as hz\n'
-        'm = kernels.load("hurwitz")\n'
-        'A = np.zeros((2, 6, 6)); A[:, :3, 3:] = np.eye(3); A[:, 3:, 3:] = -np.eye(3)\n'
-        'A[:, 3:, :3] = -np.eye(3); out = np.empty(2, dtype=np.int8)\n'
-        'm.codes_rows(A, np.zeros_like(A), 1e-9, out)\n'
-        f'print(hz.__file__.startswith({where!r}), out.tolist(), hz.certified_codes(A).tolist())\n'
-    )
+    probe = tmp_path / 'probe.py'
+    probe.write_text(_PROBE.format(where=str(tmp_path)))
 
     def run() -> str:
         done = subprocess.run(
-            [sys.executable, '-c', probe], env=env, capture_output=True, text=True, timeout=600
+            [sys.executable, str(probe)], env=env, capture_output=True, text=True, timeout=600
         )
         assert done.returncode == 0, done.stderr
         return done.stdout.strip()
 
-    assert run() == 'True [0, 0] [0, 0]'
-    source = copy / 'core' / 'hurwitz.py'
-    text = source.read_text()
-    edited = text.replace(
-        '    return one * (marginal + 2 * unstable) + (1 - one) * 3\n',
-        '    return 3 + 0 * one\n',
+    old, new, edited_codes = _EDITS[source]
+    assert run() == '[0, 0] [0, 0]'  # compiled and cached
+    path = copy / 'core' / source
+    text = path.read_text()
+    assert old in text
+
+    def edit() -> None:
+        path.write_text(text.replace(old, new))
+
+    if not session:
+        edit()
+        assert run() == edited_codes
+        return
+    proc = subprocess.Popen(
+        [sys.executable, str(probe), 'wait'],
+        env=env,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
-    assert edited != text
-    source.write_text(edited)
-    assert run() == 'True [3, 3] [3, 3]'
+    try:
+        assert proc.stdout is not None and proc.stdout.readline().strip() == 'imported'
+        edit()
+        out, err = proc.communicate('go\n', timeout=600)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    assert out.strip() == '[0, 0] [0, 0]'  # the old code it imported, on both paths
+    assert run() == edited_codes  # a new process: the edited code, not the session's cache
+
+
+def test_a_negative_bound_counts_by_its_size_and_tol_is_checked_on_both_paths():
+    A = _diagonal_roots(-0.5, -1.0)
+    for size, code in ((-1e300, CODE_UNDECIDED), (-1e-300, CODE_STABLE)):
+        F = np.full_like(A, size)
+        F[:, :3, 3:] = 0.0  # the identity block is exact
+        assert hz.certified_codes(A, F, TOL).tolist() == [code]
+    J, w0, R, D = _cases(1e-4, m=1)
+    for real_part in (True, False):
+        for tol in (-1e-9, 1.5, float('nan'), float('inf')):
+            with pytest.raises(ValueError, match='tol'):
+                sm.assess_many(J, w0, R, D, tol=tol, real_part=real_part)
+        with pytest.raises(ValueError, match='tol'):  # before the empty shortcut, too
+            sm.assess_many(J[:0], w0[:0], R[:0], tol=-1.0, real_part=real_part)

@@ -29,12 +29,12 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import inspect
+import marshal
 import os
-from pathlib import Path
 import threading
 from types import ModuleType
-from typing import Any
+
+import numpy as np
 
 _lock = threading.Lock()
 _state: dict[str, ModuleType | None] = {}
@@ -82,53 +82,59 @@ def load(name: str = 'regions') -> ModuleType | None:
                 mod: ModuleType | None = _fresh(
                     importlib.import_module(f'.{_MODULES[name]}', __name__)
                 )
+                if mod is not None:
+                    mod.warm()  # compiles or loads now: a failure here means numpy, not a crash
             except Exception:  # numba absent or unable to compile here: numpy stays correct
                 mod = None
             _state[name] = mod
     return _state[name]
 
 
-def source_fingerprint(*modules: ModuleType) -> str:
-    """Return a hash of the modules' sources (a kernel module and what it compiles or reads)."""
+def code_fingerprint(*modules: ModuleType) -> str:
+    """
+    Return a hash of the code these modules run in this process (not of the files on disk).
+
+    Every function's and jitted function's code object (marshal: byte code, constants, nested
+    code) and every module-level number, string, tuple or array, by name.
+    """
     digest = hashlib.sha256()
     for mod in modules:
-        digest.update(inspect.getsource(mod).encode())
+        for name, value in sorted(vars(mod).items()):
+            code = getattr(getattr(value, 'py_func', value), '__code__', None)
+            if code is not None and getattr(value, '__module__', None) == mod.__name__:
+                digest.update(name.encode() + marshal.dumps(code))
+            elif isinstance(value, (bool, int, float, complex, str, bytes, tuple)):
+                digest.update(f'{name}={value!r}'.encode())
+            elif isinstance(value, np.ndarray):
+                digest.update(name.encode() + value.tobytes() + str(value.dtype).encode())
     return digest.hexdigest()
 
 
-def _fresh(mod: ModuleType) -> ModuleType:
+def _fresh(mod: ModuleType) -> ModuleType | None:
     """
-    Return the kernel module, its numba cache emptied first if it may be stale.
+    Return the kernel module with its numba caches keyed on the code actually compiled.
 
-    numba's cache checks only the time stamp of the file a function is written in, but a kernel
-    compiles code or constants of other core modules too (its ``DEPENDS``).  A hash of all
-    their sources is kept beside the cache; when it differs (an edit, an upgrade), every
-    dispatcher of the module (and of its ``_JIT`` table) forgets its cache before anything is
-    loaded from it, and compiles afresh.
+    numba's cache checks only the file a function is written in, but a kernel compiles code
+    and constants of other core modules too (its ``DEPENDS``).  A hash of all of it as loaded
+    in this process (``code_fingerprint``) joins the source stamp of every dispatcher's cache
+    index: an index written by other code (an edit, an upgrade, a process that imported the old
+    sources) is stale to numba and is recompiled and overwritten, never loaded.  None (numpy
+    runs) if this numba's cache does not have the expected shape.
     """
     from numba.core.registry import CPUDispatcher
 
     deps = [importlib.import_module(f'..{d}', __name__) for d in getattr(mod, 'DEPENDS', ())]
     table = list(getattr(mod, '_JIT', {}).values()) + list(vars(mod).values())
     dispatchers = list({id(d): d for d in table if isinstance(d, CPUDispatcher)}.values())
-    caches: list[Any] = [getattr(d, '_cache', None) for d in dispatchers]
-    caches = [c for c in caches if hasattr(c, 'cache_path')]  # not numba's NullCache
-    if not caches:
-        return mod
-    stamp = Path(caches[0].cache_path) / f'{mod.__name__.rsplit(".", 1)[-1]}.sources.sha256'
-    want = source_fingerprint(mod, *deps)
-    try:
-        if stamp.read_text() == want:
-            return mod
-    except OSError:
-        pass
-    for cache in caches:
-        cache.flush()
-    try:
-        stamp.parent.mkdir(parents=True, exist_ok=True)
-        stamp.write_text(want)
-    except OSError:  # not writable: numba cannot cache here either; every process compiles
-        pass
+    want = code_fingerprint(mod, *deps)
+    for d in dispatchers:
+        cache = getattr(d, '_cache', None)
+        if cache is None or type(cache).__name__ == 'NullCache':
+            continue
+        index = getattr(cache, '_cache_file', None)
+        if index is None or not hasattr(index, '_source_stamp'):
+            return None
+        index._source_stamp = (index._source_stamp, want)
     return mod
 
 

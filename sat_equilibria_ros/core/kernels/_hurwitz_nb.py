@@ -10,9 +10,9 @@ IEEE arithmetic as written; numba contracts nothing into FMAs without it), numpy
 (a division by zero gives inf/NaN, as in numpy, and the row is then undecided): the compiled
 codes equal numpy's bit for bit (the tests compare A, F and the codes).
 
-numba's cache checks only the time stamp of the file a function is written in, but the code
-compiled here comes from ``hurwitz.py``, ``linearization_rows.py`` and ``verdicts.py`` too
-(``DEPENDS``): ``kernels.load`` empties the cache when any of them changed.
+numba's cache checks only the file a function is written in, but the code compiled here comes
+from ``hurwitz.py``, ``linearization_rows.py`` and ``verdicts.py`` too (``DEPENDS``):
+``kernels.load`` keys every cache index on a hash of that code as loaded (``kernels._fresh``).
 """
 
 from __future__ import annotations

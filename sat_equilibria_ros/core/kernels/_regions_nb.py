@@ -22,7 +22,8 @@ import numpy as np
 from ..regions import _CLEAR_CIRCLE, _CLEAR_VALUE
 from ..solve.spectral import K1, K3
 
-#: the core modules whose code or constants are compiled here (``kernels._fresh``)
+#: the core modules whose code or constants are compiled here (``kernels._fresh`` keys the
+#: cache on them)
 DEPENDS = ('regions', 'solve.spectral')
 
 _SQ3H = math.sqrt(3.0) / 2.0

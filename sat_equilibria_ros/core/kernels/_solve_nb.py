@@ -36,7 +36,8 @@ from ..solve.spectral import (
     RHO2_ZERO,
 )
 
-#: the core modules whose code or constants are compiled here (``kernels._fresh``)
+#: the core modules whose code or constants are compiled here (``kernels._fresh`` keys the
+#: cache on them)
 DEPENDS = ('solve.spectral',)
 
 _DBL_MIN = 2.2250738585072014e-308
