@@ -266,7 +266,7 @@ def hurwitz(a: Poly, s: float) -> Poly:
 
 
 def _radius(lo: V, hi: V) -> V:
-    """Return the bound (module docstring) from the absolute runs lo = P̃(|x|), hi = P̃(|x| + r)."""
+    """Return the bound (module docstring) from the absolute runs lo = P̃(|x|), hi = P̃(|x|+r)."""
     return ((hi - lo) + 4.0 * GAMMA * hi) * INFLATE + TINY
 
 
@@ -340,7 +340,7 @@ def _side(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[V, V]:
 
 def codes(E: Any, E_abs: Any, E_hi: Any, tol: float) -> V:
     """
-    Verdict codes (``verdicts``: 0 stable, 1 marginal, 2 unstable, 3 undecided).
+    Return the verdict (``verdicts``' numbers: 0 stable, 1 marginal, 2 unstable, 3 undecided).
 
     From the entries E = A', E_abs = |A'|, E_hi = |A'| + F' brought into range (``entry``; the
     caller makes a row with an entry out of range undecided), 0 ≤ tol ≤ 1.

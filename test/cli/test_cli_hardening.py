@@ -329,7 +329,7 @@ def test_demo_orbits_are_checked_before_ros_starts(orbits, tmp_path):
 
 
 def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
-    """KeyboardInterrupt inside any command: 'interrupted', status 130 (128 + SIGINT)."""
+    """A Ctrl-C (KeyboardInterrupt) in any command: 'interrupted', status 130 (128 + SIGINT)."""
     from sat_equilibria_ros import cli
 
     def interrupted(args, out):
