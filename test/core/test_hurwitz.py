@@ -15,7 +15,6 @@ numba cache after an edit of the sources.
 from __future__ import annotations
 
 from fractions import Fraction
-import itertools
 import os
 from pathlib import Path
 import shutil
@@ -36,6 +35,8 @@ from sat_equilibria_ros.core.verdicts import (
     CODE_UNSTABLE,
 )
 from scipy.spatial.transform import Rotation
+
+from .test_oracles import proper_signed_permutations
 
 TOL = 1e-9
 PACKAGE = Path(sm.__file__).resolve().parents[1]
@@ -180,23 +181,11 @@ def test_bringing_an_input_into_range_only_widens_its_interval(kind):
     assert ok[size < 0.5 * high].all() and not ok[size > 2.0 * high].any()
 
 
-def _axis_aligned() -> np.ndarray:
-    out = []
-    for perm in itertools.permutations(range(3)):
-        for sg in itertools.product((1, -1), repeat=3):
-            M = np.zeros((3, 3))
-            for i, k in enumerate(perm):
-                M[i, k] = sg[i]
-            if np.linalg.det(M) > 0:
-                out.append(M)
-    return np.array(out)
-
-
 def _cases(damping: float | None, m: int = 150) -> tuple:
     """Diagonal inertias × the 24 axis-aligned attitudes: all equilibria (no torque)."""
     rng = np.random.default_rng(7)
     J = np.repeat(np.array([np.diag(rng.uniform(1, 20, 3)) for _ in range(m)]), 24, axis=0)
-    R = np.tile(_axis_aligned(), (m, 1, 1))
+    R = np.tile(proper_signed_permutations(), (m, 1, 1))
     n = len(R)
     return J, np.full(n, 1e-3), R, None if damping is None else np.full(n, damping)
 
