@@ -411,7 +411,8 @@ _EDITS = {
 @needs_numba
 @pytest.mark.parametrize(
     'source, session',
-    [('hurwitz.py', False), ('linearization_rows.py', False), ('hurwitz.py', True)],
+    # (an edit of hurwitz.py then a new process is the second half of the session case)
+    [('linearization_rows.py', False), ('hurwitz.py', True)],
 )
 def test_an_edited_source_never_runs_from_a_stale_numba_cache(source, session, tmp_path):
     """
