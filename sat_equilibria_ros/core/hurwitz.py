@@ -299,6 +299,16 @@ def _abs_plus(x: Poly, r: Poly) -> Poly:
 _ZERO7 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
+def _bounds(p: Poly, p_lo: Poly, p_hi: Poly) -> tuple[Poly, Poly]:
+    """
+    Return (|p|, |p| + r_p): the inputs of the shift's absolute runs, r_p p's radii.
+
+    p, p_lo, p_hi: the three runs of ``charpoly`` (signed, |A|, |A| + F).  The same for both
+    shifts: ``codes`` computes them once.
+    """
+    return _abs_plus(p, _ZERO7), _abs_plus(p, _radii(p_lo, p_hi))
+
+
 def intervals(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[Poly, Poly, Poly, Poly, V]:
     """
     Return (q, r_q, Δ, r_Δ, in range) for q(μ) = p(μ + σ).
@@ -306,9 +316,14 @@ def intervals(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[Poly, Poly
     Its coefficients (descending) and Hurwitz determinants Δ1..Δ5, each with its radius.
     p, p_lo, p_hi: the three runs of ``charpoly`` (signed, |A|, |A| + F).
     """
-    r = _radii(p_lo, p_hi)
+    m, h = _bounds(p, p_lo, p_hi)
+    return _intervals(p, m, h, sigma)
+
+
+def _intervals(p: Poly, m: Poly, h: Poly, sigma: float) -> tuple[Poly, Poly, Poly, Poly, V]:
+    """``intervals`` from p and its absolute bounds (m, h) = ``_bounds``."""
     q = shifted(p, sigma)
-    rq = _radii(shifted(_abs_plus(p, _ZERO7), abs(sigma)), shifted(_abs_plus(p, r), abs(sigma)))
+    rq = _radii(shifted(m, abs(sigma)), shifted(h, abs(sigma)))
     q, rq, ok = _coefs(q, rq)
     d = hurwitz(q, -1.0)
     d_lo = hurwitz(_abs_plus(q, _ZERO7), 1.0)
@@ -323,13 +338,13 @@ def intervals(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[Poly, Poly
     return q, rq, d, rd, ok
 
 
-def _side(p: Poly, p_lo: Poly, p_hi: Poly, sigma: float) -> tuple[V, V]:
+def _side(p: Poly, m: Poly, h: Poly, sigma: float) -> tuple[V, V]:
     """
     (certainly Hurwitz, certainly a root in Re μ > 0) for q(μ) = p(μ + σ).
 
-    p, p_lo, p_hi: the three runs of ``charpoly`` (signed, |A|, |A| + F).
+    p the polynomial, (m, h) its absolute bounds (``_bounds``).
     """
-    q, rq, d, rd, ok = intervals(p, p_lo, p_hi, sigma)
+    q, rq, d, rd, ok = _intervals(p, m, h, sigma)
     inside = (q[0] - rq[0] > 0.0) & (q[6] - rq[6] > 0.0)
     outside = (q[0] + rq[0] < 0.0) | (q[6] + rq[6] < 0.0)
     for k in range(1, 6):
@@ -346,10 +361,9 @@ def codes(E: Any, E_abs: Any, E_hi: Any, tol: float) -> V:
     caller makes a row with an entry out of range undecided), 0 ≤ tol ≤ 1.
     """
     p = charpoly(E, -1.0)
-    p_lo = charpoly(E_abs, 1.0)
-    p_hi = charpoly(E_hi, 1.0)
-    below_in, below_out = _side(p, p_lo, p_hi, -tol)  # max Re λ < −tol | > −tol
-    above_in, above_out = _side(p, p_lo, p_hi, tol)  # max Re λ < tol | > tol
+    m, h = _bounds(p, charpoly(E_abs, 1.0), charpoly(E_hi, 1.0))
+    below_in, below_out = _side(p, m, h, -tol)  # max Re λ < −tol | > −tol
+    above_in, above_out = _side(p, m, h, tol)  # max Re λ < tol | > tol
     stable = 1 * below_in
     marginal = 1 * (below_out & above_in)
     unstable = 1 * above_out

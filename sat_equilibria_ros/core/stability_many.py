@@ -150,17 +150,11 @@ def hurwitz_codes(
     return out
 
 
+@np.errstate(all='ignore')  # an overflowing row is called unstable below, not warned
 def _eigenvalue_verdicts(
     J: np.ndarray, w0: np.ndarray, R: np.ndarray, D: np.ndarray | None, tol: float
 ) -> ManyStability:
     """Return the eigenvalue-bound verdicts (``verdicts.eigen_bounds``) of these rows."""
-    with np.errstate(all='ignore'):  # an overflowing row is called unstable below, not warned
-        return _eigenvalue_rows(J, w0, R, D, tol)
-
-
-def _eigenvalue_rows(
-    J: np.ndarray, w0: np.ndarray, R: np.ndarray, D: np.ndarray | None, tol: float
-) -> ManyStability:
     n = R.shape[0]
     J = 0.5 * (J + np.transpose(J, (0, 2, 1)))
     Jinv = np.linalg.inv(J)

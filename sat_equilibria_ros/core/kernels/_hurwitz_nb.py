@@ -48,7 +48,7 @@ def _compiled(module: types.ModuleType, name: str) -> Any:
 # callees first
 for _name in ('_qq', '_minor', '_q4q2', 'charpoly', 'shifted', 'hurwitz', '_radius', '_radii'):
     _compiled(_h, _name)
-for _name in ('_abs_plus', '_coef', '_coefs', 'intervals', '_side', 'entry'):
+for _name in ('_abs_plus', '_bounds', '_coef', '_coefs', '_intervals', '_side', 'entry'):
     _compiled(_h, _name)
 _codes = _compiled(_h, 'codes')
 _entry = _JIT['entry']
