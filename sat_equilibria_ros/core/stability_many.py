@@ -135,19 +135,32 @@ def hurwitz_codes(
     from . import kernels
 
     t = check_tol(tol)
-    n = len(R)
-    Js = np.ascontiguousarray(0.5 * (J + np.transpose(J, (0, 2, 1))))
-    Jinv = np.ascontiguousarray(np.linalg.inv(Js))
-    Dz = np.zeros((n, 3, 3)) if D is None else np.ascontiguousarray(D)
-    Rc = np.ascontiguousarray(R)
-    w = np.ascontiguousarray(w0)
-    kern = kernels.for_batch('hurwitz', n)
+    Js, Jinv, w, Rc, Dz = hurwitz_inputs(J, w0, R, D)
+    kern = kernels.for_batch('hurwitz', len(Rc))
     if kern is None:
         E, F = state_columns(Js, Jinv, w, Rc, Dz)
         return column_codes(E, F, t)
-    out = np.empty(n, dtype=np.int8)
+    out = np.empty(len(Rc), dtype=np.int8)
     kern.assess_rows(Js, Jinv, w, Rc, Dz, t, out)
     return out
+
+
+def hurwitz_inputs(
+    inertia: ArrayLike, mean_motion: ArrayLike, dcm: ArrayLike, damping: ArrayLike | None
+) -> tuple[np.ndarray, ...]:
+    """
+    Return (J, J⁻¹, ω0, R, D) as ``linearization_rows`` takes them, each C-contiguous.
+
+    J symmetrized (n, 3, 3), J⁻¹ numpy's inverse of it, ω0 (n,), R (n, 3, 3), D (n, 3, 3)
+    (zeros: none), from ``assess_many``'s shapes.
+    """
+    R = np.ascontiguousarray(dcm, dtype=float)
+    n = len(R)
+    J = _rows(inertia, n, (3, 3))
+    Js = np.ascontiguousarray(0.5 * (J + np.transpose(J, (0, 2, 1))))
+    D = _damping_rows(damping, n)
+    Dz = np.zeros((n, 3, 3)) if D is None else D
+    return Js, np.ascontiguousarray(np.linalg.inv(Js)), _rows(mean_motion, n, ()), R, Dz
 
 
 @np.errstate(all='ignore')  # an overflowing row is called unstable below, not warned

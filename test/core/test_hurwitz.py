@@ -55,12 +55,7 @@ def columns(values: tuple) -> np.ndarray:
 
 def state(J, w0, R, D) -> tuple[np.ndarray, np.ndarray]:
     """(A/ω0, F) (n, 6, 6) as ``stability_many.hurwitz_codes`` forms them (numpy path)."""
-    n = len(R)
-    J = sm._rows(J, n, (3, 3))
-    J = 0.5 * (J + J.transpose(0, 2, 1))
-    Dm = sm._damping_rows(D, n)
-    Dm = np.zeros((n, 3, 3)) if Dm is None else Dm
-    E, F = lr.state_columns(J, np.linalg.inv(J), sm._rows(w0, n, ()), R, Dm)
+    E, F = lr.state_columns(*sm.hurwitz_inputs(J, w0, R, D))
     return E.transpose(2, 0, 1), F.transpose(2, 0, 1)
 
 
@@ -312,14 +307,8 @@ needs_numba = pytest.mark.skipif(mod is None, reason='numba not installed (numpy
 def test_compiled_equals_numpy_bit_for_bit(name):
     """The state matrices, their bounds and the codes; and with a shifted band, near its edge."""
     assert mod is not None
-    J, w0, R, D = CASES[name]()
+    Js, Ji, w, R, Dm = sm.hurwitz_inputs(*CASES[name]())
     n = len(R)
-    Js = sm._rows(J, n, (3, 3))
-    Js = np.ascontiguousarray(0.5 * (Js + Js.transpose(0, 2, 1)))
-    Ji = np.linalg.inv(Js)
-    Dm = sm._damping_rows(D, n)
-    Dm = np.zeros((n, 3, 3)) if Dm is None else Dm
-    w = sm._rows(w0, n, ())
     E, F = lr.state_columns(Js, Ji, w, R, Dm)
     A2, F2 = mod.state_rows(Js, Ji, w, R, Dm)
     assert np.array_equal(E.transpose(2, 0, 1), A2)
@@ -329,7 +318,7 @@ def test_compiled_equals_numpy_bit_for_bit(name):
         out = np.empty(n, dtype=np.int8)
         mod.codes_rows(np.ascontiguousarray(A2), np.ascontiguousarray(F2), tol, out)
         assert np.array_equal(out, ref)
-        mod.assess_rows(Js, Ji, w, np.ascontiguousarray(R), Dm, tol, out)
+        mod.assess_rows(Js, Ji, w, R, Dm, tol, out)
         assert np.array_equal(out, ref)
 
 
