@@ -16,6 +16,7 @@ companion-matrix eigenvalue solve of a degree-6 polynomial (np.roots).
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 import statistics
 import subprocess
@@ -68,7 +69,8 @@ def _csv_and_startup(rng, n_rows: int) -> None:
     Time ``solve --abc-csv`` (JSON lines and the table) and the start-up of ``solve --abc``.
 
     Beside baselines in the same run: the previous implementation (``PREVIOUS_JSONL``: the
-    scalar solve() per row, json.dumps per record), the same bytes checked; the batched 6x6
+    scalar solve() per row, json.dumps per record) and JSON lines in one process (no
+    ``cli.csv_worker`` helper), the same bytes checked; the batched 6x6
     eigenvalue floor of the same size; start-up of ``solve --abc 0.1 0 0`` beside the
     interpreter alone and the interpreter with numpy (each best of 3).  For 20,000 rows the
     command never loads the compiled kernel (``cli.csv_rows.SCALAR_BUDGET_S``).
@@ -79,18 +81,20 @@ def _csv_and_startup(rng, n_rows: int) -> None:
         grid = rng.uniform(-1.5, 1.5, (n_rows, 3))
         csv.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in grid.tolist()))
         cmd = [py, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(csv)]
+        one = dict(os.environ, SAT_EQUILIBRIA_CSV_WORKER='0')
         runs = {
-            'jsonl': (cmd + ['--jsonl'], 3),
-            'table': (cmd, 3),
-            'previous': ([py, '-c', PREVIOUS_JSONL, str(csv)], 1),
+            'jsonl': (cmd + ['--jsonl'], 3, None),
+            'one': (cmd + ['--jsonl'], 3, one),
+            'table': (cmd, 3, None),
+            'previous': ([py, '-c', PREVIOUS_JSONL, str(csv)], 1, None),
         }
         outs, walls = {}, {}
-        for label, (argv, repeats) in runs.items():
+        for label, (argv, repeats, env) in runs.items():
             path = Path(tmp) / f'{label}.out'
-            walls[label] = _best_wall(argv, repeats, None, path)
+            walls[label] = _best_wall(argv, repeats, env, path)
             outs[label] = path.read_bytes()
         lines = outs['jsonl'].count(b'\n')
-    same = outs['jsonl'] == outs['previous']
+    same = outs['jsonl'] == outs['previous'] == outs['one']
     comp = np.zeros((n_rows, 6, 6), dtype=complex)
     comp[:, 0, :] = rng.normal(size=(n_rows, 6))
     comp[:, np.arange(1, 6), np.arange(0, 5)] = 1.0
@@ -105,6 +109,10 @@ def _csv_and_startup(rng, n_rows: int) -> None:
         f'{"byte-identical" if same else "DIFFERENT"} to the previous)'
     )
     print(f'  --jsonl                                   {new:8.2f} s   ratio 1.00')
+    print(
+        f"  --jsonl in one process (no helper)        {walls['one']:8.2f} s   "
+        f"ratio {walls['one'] / new:.2f}"
+    )
     print(f'  the table (the default)                   {table:8.2f} s   ratio {table / new:.2f}')
     print(f'  previous: solve() + json.dumps per row    {old:8.2f} s   ratio {old / new:.2f}')
     print(f'  floor: batched 6x6 eigvals, same size     {floor:8.2f} s   ratio {floor / new:.2f}')

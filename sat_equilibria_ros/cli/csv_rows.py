@@ -13,15 +13,19 @@ from __future__ import annotations
 from collections.abc import Iterator
 import csv
 from dataclasses import dataclass
+import functools
 import json
 import math
+import os
 import re
+import stat
 import sys
 import time
 from typing import BinaryIO, TextIO
 
 import numpy as np
 
+from . import csv_worker
 from .records import equilibrium_record
 from ..core import kernels
 from ..core.attitude import pitch_yaw_roll, quaternions_xyzw
@@ -29,8 +33,9 @@ from ..core.solve import EquilibriumSet, solve
 from ..core.solve.batch import solve_batch
 from ..errors import UsageError
 
-#: Rows of --abc-csv solved together before their attitudes are converted in one call.
-CSV_CHUNK = 2048
+#: Rows of --abc-csv solved together before their attitudes are converted in one call (small
+#: enough for the two processes of ``csv_worker`` to finish close together).
+CSV_CHUNK = 1024
 #: A CSV number: decimal or exponent notation, as a person writes it (not Python's "1_0").
 _NUMBER = re.compile(
     r'^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$|^\s*[-+]?(inf|infinity|nan)\s*$', re.I
@@ -115,6 +120,7 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     """
     One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK).
 
+    JSON lines of a long input are shared with a helper process (``csv_worker``: the same bytes).
     Exit code 2 at the end if any row was bad.
     """
     try:
@@ -123,20 +129,35 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
         raise UsageError(f'cannot read --abc-csv {path}: {err.strerror}') from None
     rows = _CsvRows()
     lines_seen = [0]
+    solve_chunk = _ChunkSolver()
+    ordered = csv_worker.OrderedJsonl(
+        out, lambda chunk: chunk_text(solve_chunk(chunk)), jsonl and csv_worker.wanted()
+    )
     with stream:
         if not jsonl:
             out.write(f'{"line":>6} {"a":>12} {"b":>12} {"c":>12} {"count":>6}\n')
         chunk: list[tuple[float, float, float]] = []
         lines: list[int] = []
-        solve_chunk = _ChunkSolver()
-        for line, abc in rows.read(stream, sys.stderr):
-            lines_seen[0] += 1
-            chunk.append(abc)
-            lines.append(line)
-            if len(chunk) == CSV_CHUNK:
-                _write_chunk(solve_chunk(chunk), lines, out, jsonl)
-                chunk, lines = [], []
-        _write_chunk(solve_chunk(chunk), lines, out, jsonl)
+        try:
+            if jsonl and _size(stream) >= 64 * CSV_CHUNK:  # a long file (20-60 bytes a row):
+                ordered.start()  # the helper starts now, not after the first chunk
+            for line, abc in rows.read(stream, sys.stderr):
+                lines_seen[0] += 1
+                chunk.append(abc)
+                lines.append(line)
+                if len(chunk) == CSV_CHUNK:
+                    if jsonl:
+                        ordered.add(chunk, more=True)
+                    else:
+                        _write_table(solve_chunk(chunk), lines, out)
+                    chunk, lines = [], []
+            if jsonl:
+                ordered.add(chunk, more=False)
+            else:
+                _write_table(solve_chunk(chunk), lines, out)
+            ordered.finish()
+        finally:
+            ordered.close()
     if not lines_seen[0] and not rows.bad:
         sys.stderr.write(
             'sat-equilibria: warning: --abc-csv: a header and no data rows: nothing to do\n'
@@ -209,57 +230,90 @@ _EQUILIBRIUM = (
     '{"dcm": [[%s, %s, %s], [%s, %s, %s], [%s, %s, %s]], "quaternion_xyzw": [%s, %s, %s, %s], '
     '"pitch_yaw_roll_deg": [%s, %s, %s], "residual": %s, "degenerate": %s}'
 )
-_ROW = '{"a": %s, "b": %s, "c": %s, "count": %d, "frame": %s, "equilibria": [%s]}'
+#: a set's record up to its equilibria: a, b, c, count, frame
+_ROW_HEAD = '{"a": %s, "b": %s, "c": %s, "count": %s, "frame": %s, "equilibria": ['
 
 
-def _write_chunk(chunk: list[EquilibriumSet], lines: list[int], out: TextIO, jsonl: bool) -> None:
-    if not chunk:
-        return
-    if not jsonl:
-        out.write(
-            ''.join(
-                f'{ln:>6} {e.a:12.6g} {e.b:12.6g} {e.c:12.6g} {e.count:>6}\n'
-                for ln, e in zip(lines, chunk)
-            )
+@functools.cache
+def _row_format(count: int) -> str:
+    """Return the %-format of the JSON line of a set of ``count`` equilibria (5 + 18k fields)."""
+    return _ROW_HEAD + ', '.join([_EQUILIBRIUM] * count) + ']}\n'
+
+
+def _size(stream: BinaryIO) -> int:
+    """Return the size of ``stream`` in bytes if it is a regular file, else 0 (a pipe, a tty)."""
+    try:
+        info = os.fstat(stream.fileno())
+    except (OSError, ValueError, AttributeError):
+        return 0
+    return info.st_size if stat.S_ISREG(info.st_mode) else 0
+
+
+def _write_table(chunk: list[EquilibriumSet], lines: list[int], out: TextIO) -> None:
+    out.write(
+        ''.join(
+            f'{ln:>6} {e.a:12.6g} {e.b:12.6g} {e.c:12.6g} {e.count:>6}\n'
+            for ln, e in zip(lines, chunk)
         )
-        return
+    )
+
+
+def chunk_text(chunk: list[EquilibriumSet]) -> str:
+    """Return the JSON lines of ``chunk``'s sets, in order (``json_text`` on their attitudes)."""
+    if not chunk:
+        return ''
     dcm = np.concatenate([e.dcm for e in chunk])
-    q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
-    out.write(''.join(json_lines(chunk, dcm, q, pyr)))
+    return json_text(chunk, dcm, quaternions_xyzw(dcm), pitch_yaw_roll(dcm))
 
 
-def json_lines(
-    chunk: list[EquilibriumSet], dcm: np.ndarray, q: np.ndarray, pyr: np.ndarray
-) -> list[str]:
+def finite_reprs(values: np.ndarray) -> np.ndarray:
     """
-    Return ``json.dumps(equilibrium_record(e, q_e, pyr_e))`` and a newline per ``e`` of ``chunk``.
+    Return ``float.__repr__`` of every (finite) value of ``values``, in C order (an object array).
+
+    Each magnitude is formatted once and its negative is ``'-'`` and that text (how ``repr``
+    spells a sign, signed zero included): an equilibrium set repeats its numbers up to sign (a
+    quadruple's DCMs are sign changes of one another; about a third of a chunk's magnitudes are
+    distinct), and the shortest round-trip repr is most of the cost of the JSON lines.
+    """
+    flat = values.ravel()
+    magnitudes, inverse = np.unique(np.abs(flat), return_inverse=True)
+    texts = list(map(float.__repr__, magnitudes.tolist()))
+    signed = np.array(texts + ['-' + t for t in texts], dtype=object)
+    return signed[inverse.ravel() + magnitudes.size * np.signbit(flat)]
+
+
+def json_text(chunk: list[EquilibriumSet], dcm: np.ndarray, q: np.ndarray, pyr: np.ndarray) -> str:
+    """
+    Return ``json.dumps(equilibrium_record(e, q_e, pyr_e))`` + newline for each ``e`` of ``chunk``.
 
     The same text, made a chunk at a time: the numbers formatted by ``float.__repr__`` (what
-    ``json.dumps`` writes for a finite float) in one pass over an (n, 17) table of every
-    equilibrium's DCM, quaternion, angles in degrees and residual; ``dcm``, ``q``, ``pyr``: the
-    chunk's equilibria in order (n, 3, 3), (n, 4), (n, 3) rad; each set's a, b, c are floats (as
-    ``solve`` and the CSV reader make them).  A chunk with a number that is not finite goes
-    through ``json.dumps`` itself (its NaN/Infinity spelling).
+    ``json.dumps`` writes for a finite float; ``finite_reprs``) over an (n, 17) table of every
+    equilibrium's DCM, quaternion, angles in degrees and residual, and the whole chunk one
+    %-format (``_row_format`` of each set's count, its fields placed by index); ``dcm``, ``q``,
+    ``pyr``: the chunk's equilibria in order (n, 3, 3), (n, 4), (n, 3) rad; each set's a, b, c
+    are floats (as ``solve`` and the CSV reader make them).  A chunk with a number that is not
+    finite goes through ``json.dumps`` itself (its NaN/Infinity spelling).
     """
-    n = dcm.shape[0]
+    n, sets = dcm.shape[0], len(chunk)
     residual = np.concatenate([np.asarray(e.residual, dtype=float) for e in chunk])
     table = np.concatenate([dcm.reshape(n, 9), q, np.degrees(pyr), residual.reshape(n, 1)], axis=1)
-    abc = [(e.a, e.b, e.c) for e in chunk]
-    if not (np.isfinite(table).all() and all(math.isfinite(v) for r in abc for v in r)):
+    abc = np.array([(e.a, e.b, e.c) for e in chunk], dtype=float).reshape(sets, 3)
+    if not (np.isfinite(table).all() and np.isfinite(abc).all()):
         out, start = [], 0
         for e in chunk:
             stop = start + e.count
             out.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])) + '\n')
             start = stop
-        return out
-    texts = list(map(float.__repr__, table.ravel().tolist()))
-    flags = ['true' if d else 'false' for e in chunk for d in np.asarray(e.degenerate).tolist()]
-    equilibria = [_EQUILIBRIUM % (*texts[17 * i:17 * i + 17], flags[i]) for i in range(n)]
-    out, start = [], 0
-    for e, (a, b, c) in zip(chunk, abc):
-        stop = start + e.count
-        head = (float.__repr__(float(a)), float.__repr__(float(b)), float.__repr__(float(c)))
-        body = ', '.join(equilibria[start:stop])
-        out.append(_ROW % (*head, e.count, json.dumps(e.frame), body) + '\n')
-        start = stop
-    return out
+        return ''.join(out)
+    counts = np.array([e.count for e in chunk], dtype=np.int64)
+    index = np.arange(sets)
+    head = 5 * index + 18 * (np.cumsum(counts) - counts)  # where each set's 5 fields go
+    fields = np.empty(5 * sets + 18 * n, dtype=object)
+    fields[head[:, None] + np.arange(3)] = finite_reprs(abc).reshape(sets, 3)
+    fields[head + 3] = [str(k) for k in counts.tolist()]
+    fields[head + 4] = [json.dumps(e.frame) for e in chunk]
+    at = 5 * (np.repeat(index, counts) + 1) + 18 * np.arange(n)  # each equilibrium's 18 fields
+    fields[at[:, None] + np.arange(17)] = finite_reprs(table).reshape(n, 17)
+    degenerate = np.concatenate([np.asarray(e.degenerate, dtype=bool) for e in chunk])
+    fields[at + 17] = np.where(degenerate, 'true', 'false').astype(object)
+    return ''.join(map(_row_format, counts.tolist())) % tuple(fields.tolist())

@@ -73,6 +73,7 @@ def rows_csv(rows) -> bytes:
 def run(rows, jsonl: bool, scalar: bool) -> str:
     out = io.StringIO()
     with pytest.MonkeyPatch.context() as mp:
+        mp.setenv('SAT_EQUILIBRIA_CSV_WORKER', '0')  # this process's path (csv_worker: its tests)
         if scalar:  # the previous implementation: solve() per row
             mp.setattr(
                 csv_rows._ChunkSolver, '__call__', lambda self, chunk: [solve(*r) for r in chunk]
@@ -185,18 +186,18 @@ def test_json_lines_are_json_dumps_of_the_records_character_for_character():
     chunk = [solve(*r) for r in rows]
     dcm = np.concatenate([e.dcm for e in chunk])
     q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
-    got = csv_rows.json_lines(chunk, dcm, q, pyr)
+    got = csv_rows.json_text(chunk, dcm, q, pyr)
     want, start = [], 0
     for e in chunk:
         stop = start + e.count
         want.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])) + '\n')
         start = stop
     assert any(e.count == 0 for e in chunk) and any(e.degenerate.any() for e in chunk)
-    assert got == want
+    assert got == ''.join(want)
     # a number that is not finite: json.dumps' own spelling
     bad = [solve(0.1, 0.0, 0.0)]
     bad[0].residual[0] = np.nan
     d = bad[0].dcm
     q, pyr = quaternions_xyzw(d), pitch_yaw_roll(d)
-    (line,) = csv_rows.json_lines(bad, d, q, pyr)
+    line = csv_rows.json_text(bad, d, q, pyr)
     assert line == json.dumps(equilibrium_record(bad[0], q, pyr)) + '\n' and 'NaN' in line

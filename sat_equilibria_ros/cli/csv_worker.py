@@ -1,0 +1,325 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+``solve --abc-csv --jsonl`` on two cores: a second process answers some of the chunks.
+
+The JSON lines of a chunk cost about three times its solve (the shortest round-trip repr of every
+number), so a long input is shared with one helper process, ``python -m
+sat_equilibria_ros.cli.csv_worker``, running the very code of this process (the same package
+directory, checked by its first message).  The output is the same bytes in the same order: the
+chunks are written in input order whoever answered them.
+
+What the helper can never do:
+
+* write to the terminal or the output: its stdout is a pipe to this process, its stderr is
+  discarded, and it runs in a session of its own (a Ctrl-C or a hang-up reaches this process
+  only, which then says ``interrupted`` once);
+* outlive this process: it exits at the end of its input, that is when this process closes the
+  pipe or dies (killed included), and this process kills it on any way out;
+* lose or change a chunk: whatever goes wrong with it (it fails to start, dies, hangs past
+  ``REPLY_DEADLINE_S``, answers garbage or from another package), its chunk is answered here and
+  the rest of the input too; the output does not change.
+
+The protocol, both ways length-prefixed (8-byte little-endian unsigned): the helper says its
+package directory (UTF-8), then answers each request of n rows (n, then 3n little-endian float64
+a, b, c) with that chunk's JSON lines (UTF-8).  Only one chunk is ever at the helper; this process
+holds at most ``HOLD_MAX`` of its own answered chunks behind it.
+
+``SAT_EQUILIBRIA_CSV_WORKER=0`` turns the helper off (one process); it is also off on one CPU.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+import os
+from pathlib import Path
+import queue
+import struct
+import subprocess
+import sys
+import threading
+from typing import IO, TextIO
+
+import numpy as np
+
+#: the most rows one request may carry (a chunk is ``csv_rows.CSV_CHUNK``)
+MAX_ROWS = 1 << 20
+#: the longest wait for one reply (s); past it the helper is killed and its chunk answered here
+REPLY_DEADLINE_S = 60.0
+#: this process's own answered chunks held behind those at the helper, at most
+HOLD_MAX = 4
+#: chunks at the helper at once, at most (two: it answers one while the other is on its way)
+DEPTH = 2
+#: a bound on one row's JSON line (24 equilibria of about 600 bytes each, and the row's own keys)
+REPLY_BYTES_PER_ROW = 1 << 16
+_LENGTH = struct.Struct('<Q')
+#: the package directory this process imported (what the helper must have imported too)
+PACKAGE = str(Path(__file__).resolve().parents[1])
+
+
+def worker_argv() -> list[str]:
+    """Return the helper's command line (this interpreter, the helper module)."""
+    return [sys.executable, '-m', 'sat_equilibria_ros.cli.csv_worker']
+
+
+def wanted() -> bool:
+    """Whether to use a helper: not turned off, and at least two CPUs to run on."""
+    if os.environ.get('SAT_EQUILIBRIA_CSV_WORKER', '1').strip() == '0':
+        return False
+    try:
+        cpus = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cpus = os.cpu_count() or 1
+    return cpus >= 2
+
+
+class _Gone(Exception):
+    """The helper cannot be used any more (dead, hung, or not this code)."""
+
+
+@dataclass
+class Helper:
+    """
+    The client's side of one helper process.
+
+    A thread reads its replies as they come (so that it never waits on a full pipe), each checked
+    against the size its request allows; the client takes them in order.
+    """
+
+    proc: subprocess.Popen[bytes]
+    limits: deque[int] = field(default_factory=deque)  # each awaited reply's largest size
+    frames: queue.Queue[bytes | None] = field(default_factory=queue.Queue)  # None: it is gone
+    outstanding: int = 0  # chunks sent and not yet taken back
+    hello: bool = False  # its first message (the package directory) read and checked
+    reader: threading.Thread | None = None
+
+    @classmethod
+    def start(cls) -> Helper | None:
+        """Start a helper, or ``None`` if it cannot be started."""
+        env = dict(os.environ)
+        root = str(Path(PACKAGE).parent)
+        env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH')) if p)
+        try:
+            proc = subprocess.Popen(
+                worker_argv(),
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL,
+                bufsize=0,
+                env=env,
+                start_new_session=True,
+            )
+        except OSError:
+            return None
+        helper = cls(proc)
+        helper.limits.append(4 * len(PACKAGE) + 64)
+        helper.reader = threading.Thread(target=helper._read_frames, daemon=True)
+        helper.reader.start()
+        return helper
+
+    def _read_frames(self) -> None:
+        stream = self.proc.stdout
+        assert stream is not None
+        try:
+            while True:
+                head = _read_exact(stream, _LENGTH.size)
+                (n,) = _LENGTH.unpack(head) if head is not None else (-1,)
+                if n < 0 or not self.limits or n > self.limits.popleft():
+                    return  # its output ended, or a reply larger than it can be (not this code)
+                data = _read_exact(stream, n)
+                if data is None:
+                    return
+                self.frames.put(data)
+        except (OSError, ValueError):
+            return
+        finally:
+            self.frames.put(None)
+
+    def _take(self, timeout: float | None) -> bytes | None:
+        """Take the next frame (``None`` if there is none yet and ``timeout`` is 0)."""
+        try:
+            frame = self.frames.get(timeout=timeout) if timeout else self.frames.get_nowait()
+        except queue.Empty:
+            if timeout:
+                raise _Gone('no reply in time') from None
+            return None
+        if frame is None:
+            self.frames.put(None)  # gone for good: every later take says so too
+            raise _Gone('the helper closed its output')
+        return frame
+
+    def idle(self) -> bool:
+        """Whether the helper can take a chunk now: it said hello (it runs this code), has room."""
+        if not self.hello:
+            said = self._take(0.0)
+            if said is None:
+                return False
+            if said.decode('utf-8', 'replace') != PACKAGE:
+                raise _Gone('the helper imported another copy of the package')
+            self.hello = True
+        return self.outstanding < DEPTH
+
+    def send(self, rows: list[tuple[float, float, float]]) -> None:
+        """Give the helper one chunk."""
+        assert self.proc.stdin is not None
+        data = np.asarray(rows, dtype='<f8').reshape(len(rows), 3).tobytes()
+        self.limits.append(REPLY_BYTES_PER_ROW * len(rows))
+        self.outstanding += 1
+        try:
+            self.proc.stdin.write(_LENGTH.pack(len(rows)) + data)
+        except OSError as err:  # BrokenPipeError: it died
+            raise _Gone(str(err)) from None
+
+    def reply(self, wait: bool) -> str | None:
+        """
+        Return the JSON lines of the oldest chunk at the helper.
+
+        ``None`` if it is not answered yet and not ``wait``; waiting, at most ``REPLY_DEADLINE_S``.
+        """
+        frame = self._take(REPLY_DEADLINE_S if wait else 0.0)
+        if frame is None:
+            return None
+        self.outstanding -= 1
+        try:
+            return frame.decode('utf-8')
+        except UnicodeDecodeError:
+            raise _Gone('a reply that is not UTF-8') from None
+
+    def close(self) -> None:
+        """End the helper: close its input, kill it, reap it and its reader."""
+        try:
+            if self.proc.stdin is not None:
+                self.proc.stdin.close()
+        except OSError:
+            pass
+        self.proc.kill()
+        self.proc.wait()
+        if self.reader is not None:
+            self.reader.join(timeout=REPLY_DEADLINE_S)
+        if self.proc.stdout is not None:
+            self.proc.stdout.close()
+
+
+@dataclass
+class OrderedJsonl:
+    """
+    The JSON lines of a run's chunks, written in input order, some answered by a helper.
+
+    ``local(rows)`` answers a chunk in this process.  ``add`` each chunk in order, then
+    ``finish``; ``close`` in any case (it ends the helper).
+    """
+
+    out: TextIO
+    local: Callable[[list[tuple[float, float, float]]], str]
+    use_helper: bool = True
+    helper: Helper | None = None
+    #: the chunks not written yet, in order: a text answered here, or rows at the helper
+    todo: deque[str | list[tuple[float, float, float]]] = field(default_factory=deque)
+    chunks: int = 0
+
+    def add(self, rows: list[tuple[float, float, float]], more: bool) -> None:
+        """
+        Answer ``rows`` (one chunk, the next in input order) here or at the helper.
+
+        ``more``: whether more chunks may follow (the first chunk of a run starts the helper only
+        then: a short input stays in one process).
+        """
+        if not rows:
+            return
+        self.chunks += 1
+        if self.chunks == 1 and more:
+            self.start()  # up while this process answers the first chunk
+        elif self.helper is not None:
+            try:
+                if self.helper.idle():
+                    self.helper.send(rows)
+                    self.todo.append(rows)
+                    self._write(wait=False)
+                    return
+            except (_Gone, OSError, ValueError):
+                self._drop()
+        self.todo.append(self.local(rows))
+        held = sum(isinstance(item, str) for item in self.todo)
+        self._write(wait=held > HOLD_MAX)
+
+    def start(self) -> None:
+        """Start the helper now (if it is to be used and not started yet): a long input ahead."""
+        if self.use_helper and self.helper is None and self.chunks <= 1:
+            self.helper = Helper.start()
+
+    def finish(self) -> None:
+        """Write the chunks still out (those at the helper, those held behind them)."""
+        self._write(wait=True)
+
+    def close(self) -> None:
+        """End the helper, if there is one (after ``finish``, or on an error: nothing written)."""
+        self._drop()
+
+    def _write(self, wait: bool) -> None:
+        """Write the queue's answered front; ``wait``: all of it, waiting for the helper."""
+        while self.todo:
+            item = self.todo[0]
+            if isinstance(item, list):
+                text = None
+                if self.helper is not None:
+                    try:
+                        text = self.helper.reply(wait)
+                    except (_Gone, OSError, ValueError):
+                        self._drop()
+                if text is None and self.helper is not None:
+                    return  # not answered yet (and not waiting)
+                item = self.local(item) if text is None else text
+            self.out.write(item)
+            self.todo.popleft()
+
+    def _drop(self) -> None:
+        """Stop using the helper: from now on every chunk is answered here."""
+        if self.helper is not None:
+            self.helper.close()
+            self.helper = None
+
+
+def _read_exact(stream: IO[bytes], n: int) -> bytes | None:
+    """``n`` bytes of ``stream`` (a pipe may give them in parts), or ``None`` at its end first."""
+    parts, got = [], 0
+    while got < n:
+        part = stream.read(min(n - got, 1 << 20))
+        if not part:
+            return None
+        parts.append(part)
+        got += len(part)
+    return b''.join(parts)
+
+
+def main() -> int:
+    """Run the helper: hello, then a chunk's JSON lines for each request, until its input ends."""
+    from .csv_rows import _ChunkSolver, chunk_text
+
+    inp, out = sys.stdin.buffer, sys.stdout.buffer
+
+    def frame(payload: bytes) -> None:
+        out.write(_LENGTH.pack(len(payload)) + payload)
+        out.flush()
+
+    solve_chunk = _ChunkSolver()
+    try:
+        chunk_text(solve_chunk([(0.1, 0.02, 0.03)]))  # imports and first calls before the hello
+        frame(PACKAGE.encode('utf-8'))
+        while True:
+            head = _read_exact(inp, _LENGTH.size)
+            if head is None:
+                return 0
+            (n,) = _LENGTH.unpack(head)
+            data = _read_exact(inp, 24 * n) if 0 < n <= MAX_ROWS else None
+            if data is None:
+                return 1
+            values = np.frombuffer(data, dtype='<f8').reshape(n, 3).tolist()
+            frame(chunk_text(solve_chunk([(a, b, c) for a, b, c in values])).encode('utf-8'))
+    except (BrokenPipeError, KeyboardInterrupt):
+        return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
