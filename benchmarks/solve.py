@@ -121,12 +121,20 @@ def _csv_and_startup(rng, n_rows: int) -> None:
         print(f'  target: {n_rows:,} rows <= {limit:g} s, {what} -> {verdict}')
     bare = _best_wall([py, '-c', 'pass'])
     npy = _best_wall([py, '-c', 'import numpy'])
+    rot = _best_wall([py, '-c', 'import numpy, scipy.spatial.transform'])
     one = _best_wall([str(Path(py).parent / 'sat-equilibria'), 'solve', '--abc', '0.1', '0', '0'])
     print("Start-up: 'sat-equilibria solve --abc 0.1 0 0', wall (best of 3)")
     print(f'  sat-equilibria solve --abc 0.1 0 0        {one:8.3f} s   ratio 1.00')
+    print(
+        f"  floor: python -c 'import numpy, scipy.spatial.transform' (the rotations it prints) "
+        f'{rot:8.3f} s   ratio {rot / one:.2f}'
+    )
     print(f"  floor: python -c 'import numpy'           {npy:8.3f} s   ratio {npy / one:.2f}")
     print(f'  floor: python -c pass                     {bare:8.3f} s   ratio {bare / one:.2f}')
-    print(f'  target <= 0.35 s -> {"met" if one <= 0.35 else "NOT met"}')
+    verdict = 'met' if one <= 0.35 else 'NOT met'
+    if one > 0.35 and rot > 0.35:
+        verdict += ' (below the floor of importing scipy.spatial.transform: needs a decision)'
+    print(f'  target <= 0.35 s -> {verdict}')
 
 
 def per_call_us(fn, args_list) -> list[float]:
