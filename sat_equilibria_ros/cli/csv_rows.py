@@ -36,6 +36,9 @@ from ..errors import UsageError
 #: Rows of --abc-csv solved together before their attitudes are converted in one call (small
 #: enough for the two processes of ``csv_worker`` to finish close together).
 CSV_CHUNK = 1024
+#: an --abc-csv --jsonl file at least this long (bytes; 20-60 a row: a few chunks) starts the
+#: helper process of ``csv_worker``
+HELPER_BYTES = 128 * CSV_CHUNK
 #: A CSV number: decimal or exponent notation, as a person writes it (not Python's "1_0").
 _NUMBER = re.compile(
     r'^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$|^\s*[-+]?(inf|infinity|nan)\s*$', re.I
@@ -120,7 +123,9 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     """
     One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK).
 
-    JSON lines of a long input are shared with a helper process (``csv_worker``: the same bytes).
+    JSON lines of a long input file are shared with a helper process (``csv_worker``: the same
+    bytes); a stream (``-``, a pipe) is answered in this process, each chunk written as soon as
+    its rows are read.
     Exit code 2 at the end if any row was bad.
     """
     try:
@@ -139,20 +144,20 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
         chunk: list[tuple[float, float, float]] = []
         lines: list[int] = []
         try:
-            if jsonl and _size(stream) >= 64 * CSV_CHUNK:  # a long file (20-60 bytes a row):
-                ordered.start()  # the helper starts now, not after the first chunk
+            if jsonl and _size(stream) >= HELPER_BYTES:
+                ordered.start()
             for line, abc in rows.read(stream, sys.stderr):
                 lines_seen[0] += 1
                 chunk.append(abc)
                 lines.append(line)
                 if len(chunk) == CSV_CHUNK:
                     if jsonl:
-                        ordered.add(chunk, more=True)
+                        ordered.add(chunk)
                     else:
                         _write_table(solve_chunk(chunk), lines, out)
                     chunk, lines = [], []
             if jsonl:
-                ordered.add(chunk, more=False)
+                ordered.add(chunk)
             else:
                 _write_table(solve_chunk(chunk), lines, out)
             ordered.finish()

@@ -1,31 +1,34 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``solve --abc-csv --jsonl`` on two cores: a second process answers some of the chunks.
+``solve --abc-csv FILE --jsonl`` on two cores: a second process answers some of the chunks.
 
 The JSON lines of a chunk cost about three times its solve (the shortest round-trip repr of every
-number), so a long input is shared with one helper process, ``python -m
-sat_equilibria_ros.cli.csv_worker``, running the very code of this process (the same package
-directory, checked by its first message).  The output is the same bytes in the same order: the
-chunks are written in input order whoever answered them.
+number), so a long input file is shared with one helper process running the very code of this
+one: this interpreter with its flags, this process's ``sys.path`` (nothing from the current
+directory), and the same package, numpy and scipy (files and versions, checked by its first
+message).  The output is the same bytes in the same order: the chunks are written in input order
+whoever answered them.
 
 What the helper can never do:
 
 * write to the terminal or the output: its stdout is a pipe to this process, its stderr is
   discarded, and it runs in a session of its own (a Ctrl-C or a hang-up reaches this process
   only, which then says ``interrupted`` once);
-* outlive this process: it exits at the end of its input, that is when this process closes the
-  pipe or dies (killed included), and this process kills it on any way out;
-* lose or change a chunk: whatever goes wrong with it (it fails to start, dies, hangs past
-  ``REPLY_DEADLINE_S``, answers garbage or from another package), its chunk is answered here and
-  the rest of the input too; the output does not change.
+* outlive this process: it exits at the end of its input (this process closes the pipe, or
+  dies), and a watchdog thread ends it when its parent is gone, whatever it is doing; this
+  process kills it on any way out;
+* lose or change a chunk: whatever goes wrong with it (it fails to start, dies, stops reading or
+  answering for ``REPLY_DEADLINE_S``, answers with the wrong rows' lines or garbage, runs other
+  code), its chunks are answered here and the rest of the input too; the output does not change.
 
-The protocol, both ways length-prefixed (8-byte little-endian unsigned): the helper says its
-package directory (UTF-8), then answers each request of n rows (n, then 3n little-endian float64
-a, b, c) with that chunk's JSON lines (UTF-8).  Only one chunk is ever at the helper; this process
-holds at most ``HOLD_MAX`` of its own answered chunks behind it.
+The protocol, both ways length-prefixed (8-byte little-endian unsigned): the helper says who it
+is (``identity``, JSON), then answers each request of n rows (n, then 3n little-endian float64
+a, b, c) with that chunk's JSON lines (UTF-8), in order.  At most ``DEPTH`` chunks are at the
+helper at once; this process holds at most ``HOLD_MAX`` of its own answered chunks behind them.
 
-``SAT_EQUILIBRIA_CSV_WORKER=0`` turns the helper off (one process); it is also off on one CPU.
+``SAT_EQUILIBRIA_CSV_WORKER=0`` turns the helper off (one process); it is also off with fewer
+than two CPUs to run on (affinity or a cgroup's quota).
 """
 
 from __future__ import annotations
@@ -33,23 +36,27 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
+import json
 import os
 from pathlib import Path
 import queue
+import select
 import struct
 import subprocess
 import sys
 import threading
+import time
 from typing import IO, TextIO
 
 import numpy as np
 
 #: the most rows one request may carry (a chunk is ``csv_rows.CSV_CHUNK``)
 MAX_ROWS = 1 << 20
-#: the longest wait for one reply (s); past it the helper is killed and its chunk answered here
+#: the longest wait for the helper to take a request or give a reply (s); past it, it is killed
+#: and its chunks answered here
 REPLY_DEADLINE_S = 60.0
 #: this process's own answered chunks held behind those at the helper, at most
-HOLD_MAX = 4
+HOLD_MAX = 8
 #: chunks at the helper at once, at most (two: it answers one while the other is on its way)
 DEPTH = 2
 #: a bound on one row's JSON line (24 equilibria of about 600 bytes each, and the row's own keys)
@@ -57,26 +64,75 @@ REPLY_BYTES_PER_ROW = 1 << 16
 _LENGTH = struct.Struct('<Q')
 #: the package directory this process imported (what the helper must have imported too)
 PACKAGE = str(Path(__file__).resolve().parents[1])
+#: the helper's program: this process's sys.path (argv[1]), then ``main(parent pid)``
+_BOOT = (
+    'import sys; sys.path[:] = __import__("json").loads(sys.argv[1]); '
+    'from sat_equilibria_ros.cli.csv_worker import main; sys.exit(main(int(sys.argv[2])))'
+)
 
 
 def worker_argv() -> list[str]:
-    """Return the helper's command line (this interpreter, the helper module)."""
-    return [sys.executable, '-m', 'sat_equilibria_ros.cli.csv_worker']
+    """Return the helper's command line: this interpreter and its flags, ``-P``, ``_BOOT``."""
+    flags: list[str] = getattr(subprocess, '_args_from_interpreter_flags', list)()
+    path = json.dumps([p for p in sys.path if isinstance(p, str)])
+    return [sys.executable, *flags, '-P', '-c', _BOOT, path, str(os.getpid())]
+
+
+def identity() -> str:
+    """Return who runs this code: the package, interpreter, numpy and scipy (files, versions)."""
+    import scipy
+
+    return json.dumps(
+        [
+            PACKAGE,
+            sys.executable,
+            sys.version,
+            np.__file__,
+            np.__version__,
+            scipy.__file__,
+            scipy.__version__,
+        ]
+    )
+
+
+def _cpus() -> float:
+    """Return the CPUs this process may use: its affinity, and a cgroup's CPU quota if any."""
+    try:
+        cpus: float = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cpus = os.cpu_count() or 1
+    for path, parse in (
+        ('/sys/fs/cgroup/cpu.max', lambda t: t.split()),  # cgroup v2: "quota period" or "max ..."
+        ('/sys/fs/cgroup/cpu/cpu.cfs_quota_us', None),  # cgroup v1: quota, then period beside it
+    ):
+        try:
+            if parse is not None:
+                quota, period = parse(Path(path).read_text())
+            else:
+                quota = Path(path).read_text().strip()
+                period = Path(path).with_name('cpu.cfs_period_us').read_text().strip()
+            if quota not in ('max', '-1') and float(period) > 0:
+                cpus = min(cpus, float(quota) / float(period))
+        except (OSError, ValueError):
+            continue
+    return cpus
 
 
 def wanted() -> bool:
     """Whether to use a helper: not turned off, and at least two CPUs to run on."""
     if os.environ.get('SAT_EQUILIBRIA_CSV_WORKER', '1').strip() == '0':
         return False
-    try:
-        cpus = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        cpus = os.cpu_count() or 1
-    return cpus >= 2
+    return _cpus() >= 2
 
 
 class _Gone(Exception):
-    """The helper cannot be used any more (dead, hung, or not this code)."""
+    """The helper cannot be used any more (dead, hung, lying, or not this code)."""
+
+
+def _head(row: tuple[float, float, float]) -> str:
+    """Return how the JSON line of the row (a, b, c) begins."""
+    a, b, c = map(float.__repr__, row)
+    return f'{{"a": {a}, "b": {b}, "c": {c}, '
 
 
 @dataclass
@@ -91,16 +147,13 @@ class Helper:
     proc: subprocess.Popen[bytes]
     limits: deque[int] = field(default_factory=deque)  # each awaited reply's largest size
     frames: queue.Queue[bytes | None] = field(default_factory=queue.Queue)  # None: it is gone
-    outstanding: int = 0  # chunks sent and not yet taken back
-    hello: bool = False  # its first message (the package directory) read and checked
+    sent: deque[list[tuple[float, float, float]]] = field(default_factory=deque)  # in order
+    hello: bool = False  # its first message (who it is) read and checked
     reader: threading.Thread | None = None
 
     @classmethod
     def start(cls) -> Helper | None:
         """Start a helper, or ``None`` if it cannot be started."""
-        env = dict(os.environ)
-        root = str(Path(PACKAGE).parent)
-        env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH')) if p)
         try:
             proc = subprocess.Popen(
                 worker_argv(),
@@ -108,13 +161,14 @@ class Helper:
                 stdout=subprocess.PIPE,
                 stderr=subprocess.DEVNULL,
                 bufsize=0,
-                env=env,
                 start_new_session=True,
             )
         except OSError:
             return None
+        assert proc.stdin is not None
+        os.set_blocking(proc.stdin.fileno(), False)  # a request is written by ``send``'s deadline
         helper = cls(proc)
-        helper.limits.append(4 * len(PACKAGE) + 64)
+        helper.limits.append(1 << 16)  # the hello
         helper.reader = threading.Thread(target=helper._read_frames, daemon=True)
         helper.reader.start()
         return helper
@@ -127,7 +181,7 @@ class Helper:
                 head = _read_exact(stream, _LENGTH.size)
                 (n,) = _LENGTH.unpack(head) if head is not None else (-1,)
                 if n < 0 or not self.limits or n > self.limits.popleft():
-                    return  # its output ended, or a reply larger than it can be (not this code)
+                    return  # its output ended, or a reply larger than it can be
                 data = _read_exact(stream, n)
                 if data is None:
                     return
@@ -137,7 +191,7 @@ class Helper:
         finally:
             self.frames.put(None)
 
-    def _take(self, timeout: float | None) -> bytes | None:
+    def _take(self, timeout: float) -> bytes | None:
         """Take the next frame (``None`` if there is none yet and ``timeout`` is 0)."""
         try:
             frame = self.frames.get(timeout=timeout) if timeout else self.frames.get_nowait()
@@ -156,36 +210,56 @@ class Helper:
             said = self._take(0.0)
             if said is None:
                 return False
-            if said.decode('utf-8', 'replace') != PACKAGE:
-                raise _Gone('the helper imported another copy of the package')
+            if said.decode('utf-8', 'replace') != identity():
+                raise _Gone('the helper runs other code (another package, numpy or scipy)')
             self.hello = True
-        return self.outstanding < DEPTH
+        return len(self.sent) < DEPTH
 
     def send(self, rows: list[tuple[float, float, float]]) -> None:
-        """Give the helper one chunk."""
+        """Give the helper one chunk (waiting at most ``REPLY_DEADLINE_S`` for it to take it)."""
         assert self.proc.stdin is not None
         data = np.asarray(rows, dtype='<f8').reshape(len(rows), 3).tobytes()
+        payload = memoryview(_LENGTH.pack(len(rows)) + data)
         self.limits.append(REPLY_BYTES_PER_ROW * len(rows))
-        self.outstanding += 1
-        try:
-            self.proc.stdin.write(_LENGTH.pack(len(rows)) + data)
-        except OSError as err:  # BrokenPipeError: it died
-            raise _Gone(str(err)) from None
+        self.sent.append(rows)
+        fd, done = self.proc.stdin.fileno(), 0
+        deadline = time.monotonic() + REPLY_DEADLINE_S
+        while done < len(payload):
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([], [fd], [], left)[1]:
+                raise _Gone('the helper does not take its requests')
+            try:
+                done += os.write(fd, payload[done:])
+            except BlockingIOError:
+                continue
+            except OSError as err:  # BrokenPipeError: it died
+                raise _Gone(str(err)) from None
 
     def reply(self, wait: bool) -> str | None:
         """
         Return the JSON lines of the oldest chunk at the helper.
 
         ``None`` if it is not answered yet and not ``wait``; waiting, at most ``REPLY_DEADLINE_S``.
+        The reply must be that chunk's: a line for each row, the first and last with its rows'
+        a, b, c.
         """
         frame = self._take(REPLY_DEADLINE_S if wait else 0.0)
         if frame is None:
             return None
-        self.outstanding -= 1
+        rows = self.sent.popleft()
         try:
-            return frame.decode('utf-8')
+            text = frame.decode('utf-8')
         except UnicodeDecodeError:
             raise _Gone('a reply that is not UTF-8') from None
+        last = text.rfind('\n', 0, len(text) - 1) + 1
+        if not (
+            text.endswith('\n')
+            and text.count('\n') == len(rows)
+            and text.startswith(_head(rows[0]))
+            and text.startswith(_head(rows[-1]), last)
+        ):
+            raise _Gone('a reply that is not the lines of its rows')
+        return text
 
     def close(self) -> None:
         """End the helper: close its input, kill it, reap it and its reader."""
@@ -207,8 +281,9 @@ class OrderedJsonl:
     """
     The JSON lines of a run's chunks, written in input order, some answered by a helper.
 
-    ``local(rows)`` answers a chunk in this process.  ``add`` each chunk in order, then
-    ``finish``; ``close`` in any case (it ends the helper).
+    ``local(rows)`` answers a chunk in this process.  ``start`` the helper (a long input), ``add``
+    each chunk in order, then ``finish``; ``close`` in any case (it ends the helper).  An error
+    of the output (``out.write``) is raised, never taken for the helper's.
     """
 
     out: TextIO
@@ -217,37 +292,31 @@ class OrderedJsonl:
     helper: Helper | None = None
     #: the chunks not written yet, in order: a text answered here, or rows at the helper
     todo: deque[str | list[tuple[float, float, float]]] = field(default_factory=deque)
-    chunks: int = 0
 
-    def add(self, rows: list[tuple[float, float, float]], more: bool) -> None:
-        """
-        Answer ``rows`` (one chunk, the next in input order) here or at the helper.
+    def start(self) -> None:
+        """Start the helper (if it is to be used and not started yet)."""
+        if self.use_helper and self.helper is None:
+            self.helper = Helper.start()
 
-        ``more``: whether more chunks may follow (the first chunk of a run starts the helper only
-        then: a short input stays in one process).
-        """
+    def add(self, rows: list[tuple[float, float, float]]) -> None:
+        """Answer ``rows`` (one chunk, the next in input order) here or at the helper."""
         if not rows:
             return
-        self.chunks += 1
-        if self.chunks == 1 and more:
-            self.start()  # up while this process answers the first chunk
-        elif self.helper is not None:
+        sent = False
+        if self.helper is not None:
             try:
                 if self.helper.idle():
                     self.helper.send(rows)
-                    self.todo.append(rows)
-                    self._write(wait=False)
-                    return
+                    sent = True
             except (_Gone, OSError, ValueError):
                 self._drop()
+        if sent:
+            self.todo.append(rows)
+            self._write(wait=False)
+            return
         self.todo.append(self.local(rows))
         held = sum(isinstance(item, str) for item in self.todo)
-        self._write(wait=held > HOLD_MAX)
-
-    def start(self) -> None:
-        """Start the helper now (if it is to be used and not started yet): a long input ahead."""
-        if self.use_helper and self.helper is None and self.chunks <= 1:
-            self.helper = Helper.start()
+        self._write(wait=held >= HOLD_MAX)
 
     def finish(self) -> None:
         """Write the chunks still out (those at the helper, those held behind them)."""
@@ -258,7 +327,7 @@ class OrderedJsonl:
         self._drop()
 
     def _write(self, wait: bool) -> None:
-        """Write the queue's answered front; ``wait``: all of it, waiting for the helper."""
+        """Write the answered front of ``todo``; ``wait``: all of it, waiting for the helper."""
         while self.todo:
             item = self.todo[0]
             if isinstance(item, list):
@@ -293,8 +362,16 @@ def _read_exact(stream: IO[bytes], n: int) -> bytes | None:
     return b''.join(parts)
 
 
-def main() -> int:
+def _watch(parent: int) -> None:
+    """End this process as soon as its parent (pid ``parent``) is gone."""
+    while os.getppid() == parent:
+        time.sleep(0.2)
+    os._exit(0)
+
+
+def main(parent: int) -> int:
     """Run the helper: hello, then a chunk's JSON lines for each request, until its input ends."""
+    threading.Thread(target=_watch, args=(parent,), daemon=True).start()
     from .csv_rows import _ChunkSolver, chunk_text
 
     inp, out = sys.stdin.buffer, sys.stdout.buffer
@@ -306,7 +383,7 @@ def main() -> int:
     solve_chunk = _ChunkSolver()
     try:
         chunk_text(solve_chunk([(0.1, 0.02, 0.03)]))  # imports and first calls before the hello
-        frame(PACKAGE.encode('utf-8'))
+        frame(identity().encode('utf-8'))
         while True:
             head = _read_exact(inp, _LENGTH.size)
             if head is None:
@@ -319,7 +396,3 @@ def main() -> int:
             frame(chunk_text(solve_chunk([(a, b, c) for a, b, c in values])).encode('utf-8'))
     except (BrokenPipeError, KeyboardInterrupt):
         return 0
-
-
-if __name__ == '__main__':
-    sys.exit(main())

@@ -1,17 +1,20 @@
 # Copyright 2026 sat_equilibria_ros developers
 # SPDX-License-Identifier: Apache-2.0
 """
-``solve --abc-csv --jsonl`` on two processes (``cli.csv_worker``).
+``solve --abc-csv FILE --jsonl`` on two processes (``cli.csv_worker``).
 
 The output is the one-process output byte for byte, whoever answered which chunk: with the real
-helper (which is seen to answer chunks), and with helpers that die, hang, answer garbage or
-another package's hello, or never say hello (each is seen to be given a chunk where it could
-take one, and is gone afterwards).  The helper never outlives the command: a SIGKILL or a Ctrl-C
-of the command ends it too, and a Ctrl-C prints one line.
+helper (which is seen to answer chunks, also from a directory holding a stranger ``json.py`` and
+package), and with helpers that die, hang, stop reading, answer other lines or garbage, say they
+run other code, or never say hello (each is seen to be given a chunk where it could take one,
+and is gone afterwards).  An error of the output is raised, not taken for the helper's.  The
+helper never outlives the command: a SIGKILL or a Ctrl-C of the command ends it, and so does its
+watchdog when its parent is gone while its pipes stay open; a Ctrl-C prints one line.
 """
 
 from __future__ import annotations
 
+import fcntl
 import io
 import os
 from pathlib import Path
@@ -72,8 +75,8 @@ class _Spy:
         monkeypatch.setattr(csv_worker.Helper, 'reply', spy_reply)
 
 
-def _run(chunks, wait_for_hello: bool) -> tuple[str, csv_worker.OrderedJsonl]:
-    out = io.StringIO()
+def _run(chunks, wait_for_hello: bool = True, out=None) -> tuple[str, csv_worker.OrderedJsonl]:
+    out = io.StringIO() if out is None else out
     ordered = csv_worker.OrderedJsonl(out, _local, use_helper=True)
     try:
         ordered.start()
@@ -81,8 +84,8 @@ def _run(chunks, wait_for_hello: bool) -> tuple[str, csv_worker.OrderedJsonl]:
         if wait_for_hello:
             helper = ordered.helper
             _wait(lambda: helper.hello or helper.idle(), "helper's hello")
-        for i, rows in enumerate(chunks):
-            ordered.add(rows, more=i + 1 < len(chunks))
+        for rows in chunks:
+            ordered.add(rows)
         ordered.finish()
     finally:
         ordered.close()
@@ -100,50 +103,71 @@ def test_the_real_helper_answers_chunks_and_the_bytes_are_one_processes(
 ):
     chunks, reference = chunks_and_reference
     spy = _Spy(monkeypatch)
-    text, ordered = _run(chunks, wait_for_hello=True)
+    text, ordered = _run(chunks)
     assert spy.replies >= 1 and spy.sent == spy.replies  # it answered, and every one came back
     assert text == reference
     assert ordered.helper is None
 
 
-#: a stand-in helper: says hello (the real package's, or another's), then misbehaves
+def test_the_helper_runs_this_code_whatever_the_current_directory_holds(
+    chunks_and_reference, monkeypatch, tmp_path
+):
+    # a json.py and a package of the same name where the command is run: neither is the helper's
+    marker = tmp_path / 'ran'
+    (tmp_path / 'json.py').write_text(f'open({str(marker)!r}, "w").close()\n')
+    (tmp_path / 'sat_equilibria_ros').mkdir()
+    (tmp_path / 'sat_equilibria_ros' / '__init__.py').write_text('raise ImportError("stranger")\n')
+    monkeypatch.chdir(tmp_path)
+    chunks, reference = chunks_and_reference
+    spy = _Spy(monkeypatch)
+    text, _ = _run(chunks[:4])
+    assert (
+        spy.replies >= 1
+        and text == reference[: len(text)]
+        and text == ''.join(_local(rows) for rows in chunks[:4])
+    )
+    assert not marker.exists()
+
+
+#: a stand-in helper: says hello (as this code, or as another), then misbehaves
 _FAKE = r"""
 import struct, sys, time
-mode, package = sys.argv[1], sys.argv[2]
+mode, hello = sys.argv[1], sys.argv[2]
 out, inp = sys.stdout.buffer, sys.stdin.buffer
 def frame(data):
     out.write(struct.pack('<Q', len(data)) + data)
     out.flush()
 if mode == 'silent':
     time.sleep(3600)
-frame((package if mode != 'stranger' else '/elsewhere/sat_equilibria_ros').encode())
+frame((hello if mode != 'stranger' else hello.replace('numpy', 'numpi')).encode())
+if mode == 'deaf':
+    time.sleep(3600)
 (n,) = struct.unpack('<Q', inp.read(8))
 inp.read(24 * n)
 if mode == 'die':
     sys.exit(1)
-if mode == 'hang':
-    time.sleep(3600)
 if mode == 'huge':
     out.write(struct.pack('<Q', 1 << 40))
     out.flush()
-    time.sleep(3600)
 if mode == 'not-utf8':
     frame(b'\xff\xfe{"a"')
-    time.sleep(3600)
+if mode == 'liar':
+    frame(b'{"garbage": true}\n')
 time.sleep(3600)
 """
+_MODES = ['die', 'hang', 'deaf', 'huge', 'not-utf8', 'liar', 'stranger', 'silent']
 
 
-@pytest.mark.parametrize('mode', ['die', 'hang', 'huge', 'not-utf8', 'stranger', 'silent'])
+@pytest.mark.parametrize('mode', _MODES)
 def test_a_helper_that_fails_changes_nothing_and_is_gone(chunks_and_reference, mode, monkeypatch):
-    chunks, reference = chunks_and_reference
-    chunks = chunks[:4]
-    reference_4 = ''.join(_local(rows) for rows in chunks)
-    assert reference.startswith(reference_4)
+    chunks = chunks_and_reference[0][:4]
+    reference = ''.join(_local(rows) for rows in chunks)
     monkeypatch.setattr(
-        csv_worker, 'worker_argv', lambda: [sys.executable, '-c', _FAKE, mode, csv_worker.PACKAGE]
+        csv_worker,
+        'worker_argv',
+        lambda: [sys.executable, '-c', _FAKE, mode, csv_worker.identity()],
     )
-    monkeypatch.setattr(csv_worker, 'REPLY_DEADLINE_S', 2.0)  # the hung one: given up on at 2 s
+    monkeypatch.setattr(csv_worker, 'REPLY_DEADLINE_S', 2.0)  # a hung one: given up on at 2 s
     spy = _Spy(monkeypatch)
     procs: list[subprocess.Popen] = []
     start = csv_worker.Helper.start
@@ -151,6 +175,8 @@ def test_a_helper_that_fails_changes_nothing_and_is_gone(chunks_and_reference, m
     def keep(cls):
         helper = start()
         procs.append(helper.proc)
+        # the smallest pipe (a page): a helper that does not read blocks the first request
+        fcntl.fcntl(helper.proc.stdin.fileno(), fcntl.F_SETPIPE_SZ, 4096)
         return helper
 
     monkeypatch.setattr(csv_worker.Helper, 'start', classmethod(keep))
@@ -160,36 +186,64 @@ def test_a_helper_that_fails_changes_nothing_and_is_gone(chunks_and_reference, m
         ordered.start()
         if mode == 'stranger':  # its hello is there and is refused: the helper is dropped
             _wait(lambda: not ordered.helper.frames.empty(), "stranger's hello")
-        for i, rows in enumerate(chunks):
-            ordered.add(rows, more=i + 1 < len(chunks))
+        for rows in chunks:
+            ordered.add(rows)
         ordered.finish()
         ordered.close()
         text = out.getvalue()
         assert spy.sent == 0
     else:
-        text, ordered = _run(chunks, wait_for_hello=True)
-        assert spy.sent >= 1 and spy.replies == 0  # it took a chunk and never answered it
-    assert text == reference_4
+        text, ordered = _run(chunks)
+        assert spy.sent >= 1 and spy.replies == 0  # it took a chunk and never answered it well
+    assert text == reference
     assert ordered.helper is None
     assert len(procs) == 1 and procs[0].poll() is not None  # killed and reaped
 
 
-def test_short_input_stays_in_one_process(monkeypatch):
+class _FailingOut(io.StringIO):
+    """An output whose second write fails (a full disk, a non-blocking stdout)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.writes = 0
+
+    def write(self, text: str) -> int:
+        self.writes += 1
+        if self.writes == 2:
+            raise BlockingIOError(11, 'Resource temporarily unavailable')
+        return super().write(text)
+
+
+def test_an_error_of_the_output_is_raised_not_taken_for_the_helpers(chunks_and_reference):
+    chunks, _ = chunks_and_reference
+    out = _FailingOut()
+    with pytest.raises(BlockingIOError):
+        _run(chunks, out=out)
+    assert out.getvalue() == _local(chunks[0])  # the first chunk, once, and nothing after it
+
+
+def test_a_stream_or_a_short_file_stays_in_one_process(monkeypatch, tmp_path):
     starts: list[int] = []
     monkeypatch.setattr(csv_worker.Helper, 'start', classmethod(lambda cls: starts.append(1)))
+    rows = _rows(4, 3 * csv_rows.CSV_CHUNK)
+    text = 'a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows)
+    assert len(text) >= csv_rows.HELPER_BYTES
+    monkeypatch.setattr('sys.stdin', io.TextIOWrapper(io.BytesIO(text.encode())))
     out = io.StringIO()
-    ordered = csv_worker.OrderedJsonl(out, _local, use_helper=True)
-    rows = _rows(4, 50)
-    ordered.add(rows, more=False)  # one chunk: the whole input
-    ordered.finish()
-    ordered.close()
-    assert starts == [] and out.getvalue() == _local(rows)
+    assert csv_rows.solve_csv('-', out, jsonl=True) == 0
+    short = tmp_path / 'short.csv'
+    short.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows[:100]))
+    assert csv_rows.solve_csv(str(short), io.StringIO(), jsonl=True) == 0
+    assert starts == [] and out.getvalue().count('\n') == len(rows)
+
+
+def _csv(path: Path, rows) -> Path:
+    path.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows))
+    return path
 
 
 def test_the_command_gives_the_same_bytes_with_and_without_the_helper(tmp_path):
-    rows = _rows(5, 5000)  # five chunks of 1,024 and a rest
-    path = tmp_path / 'rows.csv'
-    path.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows))
+    path = _csv(tmp_path / 'rows.csv', _rows(5, 5000))  # five chunks of 1,024 and a rest
     two = run_cli('solve', '--abc-csv', str(path), '--jsonl', timeout=300)
     one = run_cli(
         'solve',
@@ -201,20 +255,20 @@ def test_the_command_gives_the_same_bytes_with_and_without_the_helper(tmp_path):
     )
     assert two.returncode == 0 and one.returncode == 0, (two.stderr, one.stderr)
     assert two.stderr == '' and one.stderr == ''
-    assert two.stdout == one.stdout and two.stdout.count('\n') == len(rows)
+    assert two.stdout == one.stdout and two.stdout.count('\n') == 5004
+
+
+def _children(pid: int) -> list[int]:
+    found: list[int] = []
+    for task in Path(f'/proc/{pid}/task').iterdir():
+        found.extend(int(c) for c in (task / 'children').read_text().split())
+    return found
 
 
 def _helper_of(pid: int) -> int:
     """Return the pid of the helper that the command ``pid`` started (waits for it)."""
     children: list[int] = []
-
-    def found() -> bool:
-        for task in Path(f'/proc/{pid}/task').iterdir():
-            text = (task / 'children').read_text().split()
-            children.extend(int(c) for c in text)
-        return bool(children)
-
-    _wait(found, 'helper process')
+    _wait(lambda: bool(children.extend(_children(pid)) or children), 'helper process')
     (child,) = set(children)
     return child
 
@@ -227,31 +281,28 @@ def _gone(pid: int) -> bool:
     return state == 'Z'  # a zombie has exited (its parent, gone, no longer reaps it here)
 
 
-def _command_with_open_input() -> subprocess.Popen:
-    """``solve --abc-csv - --jsonl`` with two chunks given and its input left open (it waits)."""
-    env = dict(
-        os.environ,
-        PYTHONPATH=os.pathsep.join(p for p in (str(ROOT), os.environ.get('PYTHONPATH', '')) if p),
-    )
+def _long_command(tmp_path: Path) -> subprocess.Popen:
+    """``solve --abc-csv FILE --jsonl`` of a file long enough to be running when it is stopped."""
+    path = _csv(tmp_path / 'long.csv', _rows(6, 100 * csv_rows.CSV_CHUNK))
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join(p for p in (str(ROOT), env.get('PYTHONPATH', '')) if p)
     env.pop('SAT_EQUILIBRIA_CSV_WORKER', None)
-    proc = subprocess.Popen(
-        [sys.executable, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', '-', '--jsonl'],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
+    return subprocess.Popen(
+        [sys.executable, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(path), '--jsonl'],
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         env=env,
         start_new_session=True,  # its own process group, as a shell's foreground job
     )
-    rows = _rows(6, 2 * csv_rows.CSV_CHUNK)
-    assert proc.stdin is not None
-    proc.stdin.write(('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows)).encode())
-    proc.stdin.flush()
-    return proc
 
 
-@pytest.mark.skipif(not csv_worker.wanted(), reason='one CPU: no helper')
-def test_the_helper_ends_when_the_command_is_killed():
-    proc = _command_with_open_input()
+needs_two_cpus = pytest.mark.skipif(not csv_worker.wanted(), reason='one CPU: no helper')
+
+
+@needs_two_cpus
+def test_the_helper_ends_when_the_command_is_killed(tmp_path):
+    proc = _long_command(tmp_path)
     try:
         helper = _helper_of(proc.pid)
         proc.kill()
@@ -262,9 +313,9 @@ def test_the_helper_ends_when_the_command_is_killed():
         proc.communicate()
 
 
-@pytest.mark.skipif(not csv_worker.wanted(), reason='one CPU: no helper')
-def test_ctrl_c_ends_both_with_one_line():
-    proc = _command_with_open_input()
+@needs_two_cpus
+def test_ctrl_c_ends_both_with_one_line(tmp_path):
+    proc = _long_command(tmp_path)
     try:
         helper = _helper_of(proc.pid)
         os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does to its foreground job
@@ -275,3 +326,45 @@ def test_ctrl_c_ends_both_with_one_line():
     finally:
         proc.kill()
         proc.communicate()
+
+
+#: a parent that starts a real helper, waits for its hello, leaves its pipes open in a child
+#: that lives on, and dies without a word (as on SIGKILL): only the watchdog can end the helper
+_ORPHANING_PARENT = r"""
+import os, sys, time
+from sat_equilibria_ros.cli import csv_worker
+helper = csv_worker.Helper.start()
+end = time.monotonic() + 60
+while not helper.idle():
+    assert time.monotonic() < end
+    time.sleep(0.01)
+keeper = os.fork()
+if keeper == 0:  # holds the helper's pipes; not this command's output (its reader waits for EOF)
+    null = os.open(os.devnull, os.O_RDWR)
+    os.dup2(null, 1)
+    os.dup2(null, 2)
+    time.sleep(3600)
+    os._exit(0)
+print(helper.proc.pid, keeper, flush=True)
+os._exit(0)
+"""
+
+
+def test_the_watchdog_ends_a_helper_whose_parent_died_with_its_pipes_open():
+    env = dict(os.environ)
+    env['PYTHONPATH'] = os.pathsep.join(p for p in (str(ROOT), env.get('PYTHONPATH', '')) if p)
+    done = subprocess.run(
+        [sys.executable, '-c', _ORPHANING_PARENT],
+        capture_output=True,
+        text=True,
+        timeout=DEADLINE_S,
+        env=env,
+    )
+    assert done.returncode == 0, done.stderr
+    helper, keeper = map(int, done.stdout.split())
+    try:
+        _wait(lambda: _gone(helper), 'end of the orphaned helper')
+    finally:
+        os.kill(keeper, signal.SIGKILL)
+        if _gone(helper) is False:
+            os.kill(helper, signal.SIGKILL)
