@@ -124,8 +124,8 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
     One result per good row, in order, written as the rows are read (chunks of CSV_CHUNK).
 
     JSON lines of a long input file are shared with a helper process (``csv_worker``: the same
-    bytes); a stream (``-``, a pipe) is answered in this process, each chunk written as soon as
-    its rows are read.
+    bytes); a stream (a pipe, a terminal: ``-`` not redirected from a file) is answered in this
+    process, each chunk written as soon as its rows are read.
     Exit code 2 at the end if any row was bad.
     """
     try:

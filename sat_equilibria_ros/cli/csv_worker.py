@@ -5,10 +5,10 @@
 
 The JSON lines of a chunk cost about three times its solve (the shortest round-trip repr of every
 number), so a long input file is shared with one helper process running the very code of this
-one: this interpreter with its flags, this process's ``sys.path`` (nothing from the current
-directory), and the same package, numpy and scipy (files and versions, checked by its first
-message).  The output is the same bytes in the same order: the chunks are written in input order
-whoever answered them.
+one: this interpreter with its flags, this process's ``sys.path`` (``-P``: not the current
+directory, unless this process's own path has it), and the same package, numpy and scipy (files
+and versions, checked by its first message).  The output is the same bytes in the same order:
+the chunks are written in input order whoever answered them.
 
 What the helper can never do:
 
@@ -22,10 +22,11 @@ What the helper can never do:
   answering for ``REPLY_DEADLINE_S``, answers with the wrong rows' lines or garbage, runs other
   code), its chunks are answered here and the rest of the input too; the output does not change.
 
-The protocol, both ways length-prefixed (8-byte little-endian unsigned): the helper says who it
-is (``identity``, JSON), then answers each request of n rows (n, then 3n little-endian float64
-a, b, c) with that chunk's JSON lines (UTF-8), in order.  At most ``DEPTH`` chunks are at the
-helper at once; this process holds at most ``HOLD_MAX`` of its own answered chunks behind them.
+The protocol, both ways length-prefixed (8-byte little-endian unsigned): this process gives its
+``sys.path`` (JSON), the helper says who it is (``identity``, JSON), then answers each request
+of n rows (n, then 3n little-endian float64 a, b, c) with that chunk's JSON lines (UTF-8), in
+order.  At most ``DEPTH`` chunks are at the helper at once; this process holds at most
+``HOLD_MAX`` of its own answered chunks behind them.
 
 ``SAT_EQUILIBRIA_CSV_WORKER=0`` turns the helper off (one process); it is also off with fewer
 than two CPUs to run on (affinity or a cgroup's quota).
@@ -64,18 +65,24 @@ REPLY_BYTES_PER_ROW = 1 << 16
 _LENGTH = struct.Struct('<Q')
 #: the package directory this process imported (what the helper must have imported too)
 PACKAGE = str(Path(__file__).resolve().parents[1])
-#: the helper's program: this process's sys.path (argv[1]), then ``main(parent pid)``
+#: the helper's program: this process's sys.path (JSON, the first frame on its stdin), then
+#: ``main(parent pid)``
 _BOOT = (
-    'import sys; sys.path[:] = __import__("json").loads(sys.argv[1]); '
-    'from sat_equilibria_ros.cli.csv_worker import main; sys.exit(main(int(sys.argv[2])))'
+    'import json, struct, sys; i = sys.stdin.buffer; '
+    '(n,) = struct.unpack("<Q", i.read(8)); sys.path[:] = json.loads(i.read(n)); '
+    'from sat_equilibria_ros.cli.csv_worker import main; sys.exit(main(int(sys.argv[1])))'
 )
 
 
 def worker_argv() -> list[str]:
     """Return the helper's command line: this interpreter and its flags, ``-P``, ``_BOOT``."""
     flags: list[str] = getattr(subprocess, '_args_from_interpreter_flags', list)()
-    path = json.dumps([p for p in sys.path if isinstance(p, str)])
-    return [sys.executable, *flags, '-P', '-c', _BOOT, path, str(os.getpid())]
+    return [sys.executable, *flags, '-P', '-c', _BOOT, str(os.getpid())]
+
+
+def _sys_path() -> bytes:
+    """Return this process's ``sys.path`` as the helper's first frame (JSON)."""
+    return json.dumps([p for p in sys.path if isinstance(p, str)]).encode('ascii')
 
 
 def identity() -> str:
@@ -95,26 +102,51 @@ def identity() -> str:
     )
 
 
+def _quota(directory: Path, v2: bool) -> float | None:
+    """Return the CPU quota of one cgroup directory (CPUs), or ``None`` if it sets none."""
+    try:
+        if v2:  # cpu.max: "quota period" or "max period"
+            quota, period = (directory / 'cpu.max').read_text().split()
+        else:
+            quota = (directory / 'cpu.cfs_quota_us').read_text().strip()
+            period = (directory / 'cpu.cfs_period_us').read_text().strip()
+        if quota in ('max', '-1') or float(period) <= 0:
+            return None
+        return float(quota) / float(period)
+    except (OSError, ValueError):
+        return None
+
+
 def _cpus() -> float:
-    """Return the CPUs this process may use: its affinity, and a cgroup's CPU quota if any."""
+    """
+    Return the CPUs this process may use: its affinity, and its cgroup's CPU quota if any.
+
+    The quota is the smallest of this process's cgroup and its ancestors' (``/proc/self/cgroup``;
+    cgroup v2, and v1's ``cpu`` controller wherever it is mounted under /sys/fs/cgroup).
+    """
     try:
         cpus: float = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):
         cpus = os.cpu_count() or 1
-    for path, parse in (
-        ('/sys/fs/cgroup/cpu.max', lambda t: t.split()),  # cgroup v2: "quota period" or "max ..."
-        ('/sys/fs/cgroup/cpu/cpu.cfs_quota_us', None),  # cgroup v1: quota, then period beside it
-    ):
-        try:
-            if parse is not None:
-                quota, period = parse(Path(path).read_text())
-            else:
-                quota = Path(path).read_text().strip()
-                period = Path(path).with_name('cpu.cfs_period_us').read_text().strip()
-            if quota not in ('max', '-1') and float(period) > 0:
-                cpus = min(cpus, float(quota) / float(period))
-        except (OSError, ValueError):
+    try:
+        lines = Path('/proc/self/cgroup').read_text().splitlines()
+    except OSError:
+        return cpus
+    root = Path('/sys/fs/cgroup')
+    for line in lines:
+        _, controllers, where = line.split(':', 2) if line.count(':') >= 2 else ('', '', '')
+        if controllers == '':
+            v2, mounts = True, [root]
+        elif 'cpu' in controllers.split(','):
+            v2, mounts = False, [root / controllers, root / 'cpu', root / 'cpu,cpuacct']
+        else:
             continue
+        parts = [p for p in where.split('/') if p]
+        for mount in mounts:
+            for depth in range(len(parts), -1, -1):
+                quota = _quota(mount.joinpath(*parts[:depth]), v2)
+                if quota is not None:
+                    cpus = min(cpus, quota)
     return cpus
 
 
@@ -154,6 +186,8 @@ class Helper:
     @classmethod
     def start(cls) -> Helper | None:
         """Start a helper, or ``None`` if it cannot be started."""
+        if not sys.executable:  # an embedded interpreter: no program to start
+            return None
         try:
             proc = subprocess.Popen(
                 worker_argv(),
@@ -163,15 +197,39 @@ class Helper:
                 bufsize=0,
                 start_new_session=True,
             )
-        except OSError:
+        except (OSError, ValueError):
             return None
         assert proc.stdin is not None
-        os.set_blocking(proc.stdin.fileno(), False)  # a request is written by ``send``'s deadline
+        os.set_blocking(proc.stdin.fileno(), False)  # every write has a deadline (``_push``)
         helper = cls(proc)
         helper.limits.append(1 << 16)  # the hello
         helper.reader = threading.Thread(target=helper._read_frames, daemon=True)
         helper.reader.start()
+        try:
+            path = _sys_path()
+            helper._push(_LENGTH.pack(len(path)) + path)
+        except _Gone:
+            helper.close()
+            return None
         return helper
+
+    def _push(self, payload: bytes) -> None:
+        """Write ``payload`` to the helper's input, waiting at most ``REPLY_DEADLINE_S``."""
+        assert self.proc.stdin is not None
+        fd, view, done = self.proc.stdin.fileno(), memoryview(payload), 0
+        poll = select.poll()
+        poll.register(fd, select.POLLOUT)
+        deadline = time.monotonic() + REPLY_DEADLINE_S
+        while done < len(view):
+            left = deadline - time.monotonic()
+            if left <= 0 or not poll.poll(left * 1000.0):
+                raise _Gone('the helper does not take its input')
+            try:
+                done += os.write(fd, view[done:])
+            except BlockingIOError:
+                continue
+            except OSError as err:  # BrokenPipeError: it died
+                raise _Gone(str(err)) from None
 
     def _read_frames(self) -> None:
         stream = self.proc.stdout
@@ -217,23 +275,10 @@ class Helper:
 
     def send(self, rows: list[tuple[float, float, float]]) -> None:
         """Give the helper one chunk (waiting at most ``REPLY_DEADLINE_S`` for it to take it)."""
-        assert self.proc.stdin is not None
         data = np.asarray(rows, dtype='<f8').reshape(len(rows), 3).tobytes()
-        payload = memoryview(_LENGTH.pack(len(rows)) + data)
         self.limits.append(REPLY_BYTES_PER_ROW * len(rows))
         self.sent.append(rows)
-        fd, done = self.proc.stdin.fileno(), 0
-        deadline = time.monotonic() + REPLY_DEADLINE_S
-        while done < len(payload):
-            left = deadline - time.monotonic()
-            if left <= 0 or not select.select([], [fd], [], left)[1]:
-                raise _Gone('the helper does not take its requests')
-            try:
-                done += os.write(fd, payload[done:])
-            except BlockingIOError:
-                continue
-            except OSError as err:  # BrokenPipeError: it died
-                raise _Gone(str(err)) from None
+        self._push(_LENGTH.pack(len(rows)) + data)
 
     def reply(self, wait: bool) -> str | None:
         """

@@ -21,6 +21,7 @@ from pathlib import Path
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -137,13 +138,15 @@ out, inp = sys.stdout.buffer, sys.stdin.buffer
 def frame(data):
     out.write(struct.pack('<Q', len(data)) + data)
     out.flush()
+(n,) = struct.unpack('<Q', inp.read(8))
+inp.read(n)  # the parent's sys.path
 if mode == 'silent':
     time.sleep(3600)
 frame((hello if mode != 'stranger' else hello.replace('numpy', 'numpi')).encode())
 if mode == 'deaf':
     time.sleep(3600)
 (n,) = struct.unpack('<Q', inp.read(8))
-inp.read(24 * n)
+rows = struct.unpack(f'<{3 * n}d', inp.read(24 * n))
 if mode == 'die':
     sys.exit(1)
 if mode == 'huge':
@@ -151,11 +154,27 @@ if mode == 'huge':
     out.flush()
 if mode == 'not-utf8':
     frame(b'\xff\xfe{"a"')
-if mode == 'liar':
+if mode == 'garbage':
     frame(b'{"garbage": true}\n')
+first = '{"a": %r, "b": %r, "c": %r, "count": 0}\n' % rows[:3]
+if mode == 'other-rows':  # a line for each row, none of them its rows'
+    frame(('{"a": 9.0, "b": 9.0, "c": 9.0, "count": 0}\n' * n).encode())
+if mode == 'other-last':  # a line for each row, its first row's first, then that line again
+    frame((first * n).encode())
 time.sleep(3600)
 """
-_MODES = ['die', 'hang', 'deaf', 'huge', 'not-utf8', 'liar', 'stranger', 'silent']
+_MODES = [
+    'die',
+    'hang',
+    'deaf',
+    'huge',
+    'not-utf8',
+    'garbage',
+    'other-rows',
+    'other-last',
+    'stranger',
+    'silent',
+]
 
 
 @pytest.mark.parametrize('mode', _MODES)
@@ -222,17 +241,50 @@ def test_an_error_of_the_output_is_raised_not_taken_for_the_helpers(chunks_and_r
     assert out.getvalue() == _local(chunks[0])  # the first chunk, once, and nothing after it
 
 
+def test_a_long_file_is_shared_with_the_helper_through_the_command(monkeypatch, tmp_path):
+    path = _csv(tmp_path / 'long.csv', _rows(7, 6 * csv_rows.CSV_CHUNK))
+    assert path.stat().st_size >= csv_rows.HELPER_BYTES
+    monkeypatch.setattr(csv_worker, 'wanted', lambda: True)
+    start = csv_worker.OrderedJsonl.start
+
+    def start_and_wait(ordered):  # the helper up before the first chunk: it is sure to take one
+        start(ordered)
+        helper = ordered.helper
+        _wait(lambda: helper.hello or helper.idle(), "helper's hello")
+
+    monkeypatch.setattr(csv_worker.OrderedJsonl, 'start', start_and_wait)
+    spy = _Spy(monkeypatch)
+    out = io.StringIO()
+    assert csv_rows.solve_csv(str(path), out, jsonl=True) == 0
+    assert spy.replies >= 1 and spy.sent == spy.replies
+    monkeypatch.setattr(csv_worker.OrderedJsonl, 'start', start)
+    monkeypatch.setattr(csv_worker, 'wanted', lambda: False)
+    one = io.StringIO()
+    assert csv_rows.solve_csv(str(path), one, jsonl=True) == 0
+    assert out.getvalue() == one.getvalue()
+
+
 def test_a_stream_or_a_short_file_stays_in_one_process(monkeypatch, tmp_path):
+    monkeypatch.setattr(csv_worker, 'wanted', lambda: True)  # two CPUs or not
     starts: list[int] = []
     monkeypatch.setattr(csv_worker.Helper, 'start', classmethod(lambda cls: starts.append(1)))
     rows = _rows(4, 3 * csv_rows.CSV_CHUNK)
     text = 'a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows)
     assert len(text) >= csv_rows.HELPER_BYTES
-    monkeypatch.setattr('sys.stdin', io.TextIOWrapper(io.BytesIO(text.encode())))
-    out = io.StringIO()
-    assert csv_rows.solve_csv('-', out, jsonl=True) == 0
-    short = tmp_path / 'short.csv'
-    short.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in rows[:100]))
+    read, write = os.pipe()  # a real pipe as stdin, written by a thread as the command reads
+
+    def feed() -> None:
+        with os.fdopen(write, 'wb') as pipe:
+            pipe.write(text.encode())
+
+    writer = threading.Thread(target=feed)
+    writer.start()
+    with os.fdopen(read, 'rb') as stdin:
+        monkeypatch.setattr('sys.stdin', io.TextIOWrapper(stdin))
+        out = io.StringIO()
+        assert csv_rows.solve_csv('-', out, jsonl=True) == 0
+    writer.join()
+    short = _csv(tmp_path / 'short.csv', rows[:100])
     assert csv_rows.solve_csv(str(short), io.StringIO(), jsonl=True) == 0
     assert starts == [] and out.getvalue().count('\n') == len(rows)
 
