@@ -67,6 +67,56 @@ def threads() -> int:
         return os.cpu_count() or 1
 
 
+def _quota(directory: Path, v2: bool) -> float | None:
+    """Return the CPU quota of one cgroup directory (CPUs), or ``None`` if it sets none."""
+    try:
+        if v2:  # cpu.max: "quota period" or "max period"
+            quota, period = (directory / 'cpu.max').read_text().split()
+        else:
+            quota = (directory / 'cpu.cfs_quota_us').read_text().strip()
+            period = (directory / 'cpu.cfs_period_us').read_text().strip()
+        if quota in ('max', '-1') or float(period) <= 0:
+            return None
+        return float(quota) / float(period)
+    except (OSError, ValueError):
+        return None
+
+
+def cpus(
+    cgroup: Path = Path('/proc/self/cgroup'), root: Path = Path('/sys/fs/cgroup')
+) -> float:
+    """
+    Return the CPUs this process may use: its affinity, and its cgroup's CPU quota if any.
+
+    The quota is the smallest of this process's cgroup and its ancestors' (``cgroup``: the
+    process's cgroup file; cgroup v2, and v1's ``cpu`` controller wherever it is mounted under
+    ``root``).
+    """
+    try:
+        cpus: float = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cpus = os.cpu_count() or 1
+    try:
+        lines = cgroup.read_text().splitlines()
+    except OSError:
+        return cpus
+    for line in lines:
+        _, controllers, where = line.split(':', 2) if line.count(':') >= 2 else ('', '', '')
+        if controllers == '':
+            v2, mounts = True, [root]
+        elif 'cpu' in controllers.split(','):
+            v2, mounts = False, [root / controllers, root / 'cpu', root / 'cpu,cpuacct']
+        else:
+            continue
+        parts = [p for p in where.split('/') if p]
+        for mount in mounts:
+            for depth in range(len(parts), -1, -1):
+                quota = _quota(mount.joinpath(*parts[:depth]), v2)
+                if quota is not None:
+                    cpus = min(cpus, quota)
+    return cpus
+
+
 def memory_bytes() -> int:
     """
     Return the memory this process may use, in bytes.
