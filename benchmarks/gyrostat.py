@@ -35,6 +35,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from sat_equilibria_ros.core import kernels  # noqa: E402
 from sat_equilibria_ros.core.environment import TidalEnvironment  # noqa: E402
 from sat_equilibria_ros.core.gyrostat import reduced as R  # noqa: E402
 from sat_equilibria_ros.core.gyrostat import solve_gyrostat  # noqa: E402
@@ -84,13 +85,19 @@ def core_solve_us(rng, n: int = 300) -> float:
 def per_point(env: TidalEnvironment, K: float, n: int, n_msolve: int, rng) -> dict:
     unit = env.q * env.mean_motion * float(SC.principal_moments.mean())
     A = SC.principal_moments / SC.principal_moments.mean()
-    new, old, ms, same = [], [], [], 0
+    new, plain, old, ms, same = [], [], [], [], 0
+    numba_setting = os.environ.get('SAT_EQUILIBRIA_NUMBA', '1')
     for i in range(n):
         kap = rng.normal(size=3)
         kap *= K / np.linalg.norm(kap)
         k = kap * unit
         s = solve_gyrostat(SC, k, env)
         new.append(best_ms(lambda k=k: solve_gyrostat(SC, k, env)))
+        os.environ['SAT_EQUILIBRIA_NUMBA'] = '0'  # the numpy tracker, the same point
+        try:
+            plain.append(best_ms(lambda k=k: solve_gyrostat(SC, k, env)))
+        finally:
+            os.environ['SAT_EQUILIBRIA_NUMBA'] = numba_setting
         ref = R._solve_reduced(A, env.h_eff, kap, np.zeros(3), reference=True)
         old.append(
             best_ms(
@@ -106,6 +113,7 @@ def per_point(env: TidalEnvironment, K: float, n: int, n_msolve: int, rng) -> di
             ms.append(_msolve_ms(A, env.h_eff, kap))
     return {
         'new': statistics.median(new),
+        'plain': statistics.median(plain),
         'p90': float(np.percentile(new, 90)),
         'old': statistics.median(old),
         'msolve': statistics.median(ms) if ms else float('nan'),
@@ -127,6 +135,9 @@ def main() -> int:
         ('Earth-Moon L1', TidalEnvironment.libration('L1', MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)),
         ('Earth-Moon L4', TidalEnvironment.libration('L4', MU_EARTH_MOON, MEAN_MOTION_EARTH_MOON)),
     ]
+    t = time.perf_counter()
+    compiled = kernels.load('track') is not None  # the compiled tracker (numba's cache)
+    t_load = time.perf_counter() - t
     solve_gyrostat(SC, [0.0, 0.01, 0.0], envs[0][1])  # warm-up
     gauge = core_solve_us(np.random.default_rng(0))
     print(
@@ -136,22 +147,27 @@ def main() -> int:
     )
     print(
         'Gyrostat direct problem per point (10/12/3 kg·m², zero torque), median of '
-        f'{args.points} random κ directions, ms'
+        f'{args.points} random κ directions, ms; this package with the compiled tracker '
+        f'({"loaded in " + format(t_load, ".2f") + " s at start" if compiled else "NOT loaded"})'
+        ', "numpy" with its numpy twin'
     )
     print(
-        '  where            |κ|    this pkg   p90   previous  ratio   msolve  ratio   '
+        '  where            |κ|    this pkg   p90    numpy   previous  ratio   msolve  ratio   '
         'same answers  target'
     )
-    moderate, large = [], []
+    moderate, large, moderate_plain = [], [], []
     for name, env in envs:
         for K in (0.1, 1.0, 10.0, 1e3, 5e3, 2e4) if name == 'circular orbit' else (1.0, 10.0):
             n = args.points if K < 1e4 else max(3, args.points // 3)
             r = per_point(env, K, n, args.msolve_points if K <= 10 else 0, rng)
             target = 5.0 if K <= 10 else 50.0
             (moderate if K <= 10 else large).append(r['new'])
+            if K <= 10:
+                moderate_plain.append(r['plain'])
             met = 'met' if r['new'] <= target else 'NOT met'
             print(
-                f'  {name:<15} {K:7.0e} {r["new"]:9.2f} {r["p90"]:6.2f} {r["old"]:9.2f} '
+                f'  {name:<15} {K:7.0e} {r["new"]:9.2f} {r["p90"]:6.2f} {r["plain"]:7.2f} '
+                f'{r["old"]:9.2f} '
                 f'{r["old"] / r["new"]:6.1f}'
                 f'  {r["msolve"]:8.1f} {r["msolve"] / r["new"]:6.0f}   '
                 f'{r["same"]:>3}/{r["n"]:<3}'
@@ -160,6 +176,12 @@ def main() -> int:
     print(
         f'  median over the moderate rows {statistics.median(moderate):.2f} ms (target 5), '
         f'over the large rows {statistics.median(large):.2f} ms (target 50)'
+    )
+    ratio = statistics.median(moderate) * 1e3 / gauge
+    plain = statistics.median(moderate_plain) * 1e3 / gauge
+    print(
+        f'  median over the moderate rows / the core solve: {ratio:.1f}x (the numpy tracker '
+        f'{plain:.1f}x); target <= 15x -> {"met" if ratio <= 15 and compiled else "NOT met"}'
     )
 
     env = envs[0][1]

@@ -62,6 +62,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .system import _d, _J, _K
+from .. import kernels
 
 #: γ values of the arc, tried in turn (phases near ±1 rad gave the fewest steps on random
 #: rotor momenta: the arc stays clear of the real folds without a long complex detour).
@@ -251,6 +252,22 @@ def track(
         raise ValueError(
             f'Taylor order {order}: at least 2 (the step control uses the last two coefficients)'
         )
+    kernel = kernels.loaded('track')  # the compiled twin, once something loaded it
+    if kernel is not None:
+        W, JI, reached, diverged, T, steps = kernel.track(
+            *(np.ascontiguousarray(x, complex) for x in (fam.G, fam.L0, fam.L1, fam.c0, fam.c1)),
+            complex(fam.gamma),
+            np.ascontiguousarray(w0, complex),
+            float(h_min),
+            float(pred_tol),
+            float(radius_frac),
+            float(delta_max),
+            int(max_iter),
+            float(tol),
+            int(order),
+            float(big),
+        )
+        return TrackResult(W, JI, reached, diverged, T, int(steps))
     m = w0.shape[0]
     W, JI = w0.astype(complex).copy(), np.full((m, 6, 6), np.nan, complex)
     T = np.zeros(m)

@@ -62,7 +62,12 @@ def enabled() -> bool:
     )
 
 
-_MODULES = {'regions': '_regions_nb', 'solve': '_solve_nb', 'hurwitz': '_hurwitz_nb'}
+_MODULES = {
+    'regions': '_regions_nb',
+    'solve': '_solve_nb',
+    'hurwitz': '_hurwitz_nb',
+    'track': '_track_nb',
+}
 
 
 def load(name: str = 'regions') -> ModuleType | None:
@@ -70,7 +75,8 @@ def load(name: str = 'regions') -> ModuleType | None:
     Return the compiled kernels module ``name``, or None (numpy / the scalar solver only).
 
     ``regions``: the classification count; ``solve``: the scalar solver per point;
-    ``hurwitz``: the certified Routh–Hurwitz verdicts (``hurwitz.codes``).  See above.
+    ``hurwitz``: the certified Routh–Hurwitz verdicts (``hurwitz.codes``); ``track``: the
+    gyrostat's lockstep path tracker (``gyrostat.tracker.track``).  See above.
     """
     if not enabled():
         return None
@@ -136,6 +142,11 @@ def _fresh(mod: ModuleType) -> ModuleType | None:
             return None
         index._source_stamp = (index._source_stamp, want)
     return mod
+
+
+def loaded(name: str) -> ModuleType | None:
+    """Return the kernels module ``name`` if this process has loaded it already, else None."""
+    return _state.get(name) if enabled() else None
 
 
 def for_batch(name: str, points: int) -> ModuleType | None:

@@ -1,0 +1,174 @@
+# Copyright 2026 sat_equilibria_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Issue 22: the compiled lockstep tracker (``core/kernels/_track_nb.py``) against its numpy twin.
+
+Point for point on random families (rotor momenta and torques over four decades, warm segments
+between two targets), at targets within ~1e-9 of a fold (the endgame), at a principal-axis
+rotor momentum (a path constant in s) and at a singular start: the same paths reached, diverged
+and failed, the same step counts, the endpoints equal to far below the corrector's tolerance.
+Then the tracker module's own independent checks — the previous solver's answers and
+certificates, mirror pairs, an exact fold said incomplete — run again with the compiled
+tracker.  The kernel is loaded for this module only (``_state`` restored after it), so the other
+tests keep testing the numpy path.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from sat_equilibria_ros.core import kernels
+from sat_equilibria_ros.core.gyrostat import reduced as R
+from sat_equilibria_ros.core.gyrostat import solve_gyrostat
+from sat_equilibria_ros.core.gyrostat import tracker as T
+
+from . import test_gyrostat_tracker as numpy_tests
+
+
+@pytest.fixture(scope='module', autouse=True)
+def compiled():
+    if not kernels.enabled():
+        pytest.skip('SAT_EQUILIBRIA_NUMBA=0')
+    before = kernels._state.get('track', 'absent')
+    mod = kernels.load('track')
+    if mod is None:
+        pytest.skip('numba not installed or unable to compile here')
+    yield mod
+    if before == 'absent':
+        kernels._state.pop('track', None)
+    else:
+        kernels._state['track'] = before
+
+
+def _both(fam, w0, monkeypatch):
+    assert kernels.loaded('track') is not None
+    fast = T.track(fam, w0)
+    with monkeypatch.context() as mp:
+        mp.setenv('SAT_EQUILIBRIA_NUMBA', '0')
+        assert kernels.loaded('track') is None
+        ref = T.track(fam, w0)
+    return fast, ref
+
+
+def _same(fast, ref, tol: float = 1e-9) -> None:
+    assert np.array_equal(fast.reached, ref.reached)
+    assert np.array_equal(fast.diverged, ref.diverged)
+    assert fast.steps == ref.steps
+    assert np.array_equal(fast.t == 1.0, ref.t == 1.0)
+    r = ref.reached
+    if r.any():
+        size = 1.0 + np.abs(ref.w[r]).max()
+        assert np.abs(fast.w[r] - ref.w[r]).max() <= tol * size
+        assert np.allclose(fast.Jinv[r], ref.Jinv[r], rtol=1e-6, atol=1e-8 * size)
+
+
+def _family(rng, warm: bool):
+    A = rng.uniform(0.2, 2.0, 3)
+    A /= A.mean()
+    h = float(rng.choice([1.0, 5.147, 3.19, 0.956]))
+    kap = rng.normal(size=3)
+    kap *= 10 ** rng.uniform(-1.3, 1.7) / np.linalg.norm(kap)
+    tau = rng.normal(size=3) * float(rng.choice([0.0, 0.01, 0.2]))
+    g = T.GAMMAS[int(rng.integers(len(T.GAMMAS)))]
+    G = T.hessian_matrix(A, h)
+    if not warm:
+        return T.LinearFamily.segment(G, np.zeros(3), np.zeros(3), kap, tau, g), None, (A, h)
+    return None, (G, kap, tau, g), (A, h)
+
+
+def test_random_families_track_alike(monkeypatch):
+    rng = np.random.default_rng(22)
+    for _ in range(60):
+        fam, _, _ = _family(rng, warm=False)
+        _same(*_both(fam, T.permutation_start()[::2], monkeypatch))
+
+
+def test_warm_segments_track_alike(monkeypatch):
+    # from a target's own certified solutions to a neighbour (a sweep's step)
+    rng = np.random.default_rng(23)
+    for _ in range(15):
+        _, (G, kap, tau, g), (A, h) = _family(rng, warm=True)
+        first = R._solve_reduced(A, h, kap, tau)
+        if not first.report.certified or first.report.warm_start is None:
+            continue
+        ws = first.report.warm_start
+        k1 = kap * (1.0 + 0.02 * rng.normal(size=3))
+        fam = T.LinearFamily.segment(G, ws.kappa, ws.tau, k1, tau, g)
+        _same(*_both(fam, ws.half, monkeypatch))
+
+
+@pytest.mark.parametrize('case', range(len(numpy_tests.NEAR_FOLDS)))
+def test_near_folds_track_alike_endgame_included(case, monkeypatch):
+    A, h, kap, tau = (
+        np.array(v) if isinstance(v, list) else v for v in numpy_tests.NEAR_FOLDS[case]
+    )
+    fam = T.LinearFamily.segment(
+        T.hessian_matrix(A, h), np.zeros(3), np.zeros(3), kap, tau, T.GAMMAS[0]
+    )
+    # near a fold the endpoints are nearly singular: equal to the corrector's floor there
+    _same(*_both(fam, T.permutation_start()[::2], monkeypatch), tol=1e-6)
+
+
+def test_special_families_track_alike(monkeypatch):
+    A = np.array([10.0, 12.0, 3.0]) / (25.0 / 3.0)
+    G = T.hessian_matrix(A, 1.0)
+    w0 = T.permutation_start()[::2]
+    # κ along a principal axis: the paths with y ∥ κ are solutions for every s (w_k = 0)
+    fam = T.LinearFamily.segment(
+        G, np.zeros(3), np.zeros(3), [0.0, 0.7, 0.0], np.zeros(3), T.GAMMAS[1]
+    )
+    _same(*_both(fam, w0, monkeypatch))
+    # a start with one singular point (an equal-moment pair: the permutation frames singular)
+    Gs = T.hessian_matrix(np.array([1.0, 1.0, 1.0]), 1.0)
+    fam = T.LinearFamily.segment(
+        Gs, np.zeros(3), np.zeros(3), [0.3, 0.1, 0.2], np.zeros(3), T.GAMMAS[0]
+    )
+    fast, ref = _both(fam, w0, monkeypatch)
+    _same(fast, ref)
+    assert not ref.reached.all()  # every path fails at the singular start, on both paths
+    # a huge rotor momentum: large solutions, rounding floors of |κ|², some paths to infinity
+    fam = T.LinearFamily.segment(
+        G, np.zeros(3), np.zeros(3), [3e3, -2e3, 1e3], np.zeros(3), T.GAMMAS[0]
+    )
+    _same(*_both(fam, w0, monkeypatch), tol=1e-7)
+
+
+def test_the_compiled_solver_gives_the_numpy_solvers_answers(monkeypatch):
+    from sat_equilibria_ros.core.environment import TidalEnvironment
+    from sat_equilibria_ros.core.model import Spacecraft
+
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.circular(1.1e-3)
+    rng = np.random.default_rng(24)
+    for _ in range(12):
+        k = rng.normal(size=3) * 1.1e-3 * 8.0 * 10 ** rng.uniform(-1, 1)
+        fast = solve_gyrostat(sc, k, env)
+        with monkeypatch.context() as mp:
+            mp.setenv('SAT_EQUILIBRIA_NUMBA', '0')
+            ref = solve_gyrostat(sc, k, env)
+        assert fast.status is ref.status and fast.count == ref.count
+        assert fast.report.certified == ref.report.certified
+        assert fast.report.real_complete == ref.report.real_complete
+        assert np.allclose(fast.equilibria.dcm, ref.equilibria.dcm, atol=1e-9)
+
+
+# the tracker module's own checks, with the compiled tracker (the previous solver, an independent
+# second method, and the α-certificates decide them)
+test_endpoints_mirror_pairs_certified = numpy_tests.test_endpoints_are_mirror_pairs_and_certified
+test_random_points_as_the_previous_solver = (
+    numpy_tests.test_random_points_certified_and_equal_to_the_previous_solver
+)
+test_an_exact_fold_is_incomplete = numpy_tests.test_an_exact_fold_is_incomplete_not_a_wrong_count
+test_every_path_reaches_a_nearly_singular_endpoint = (
+    numpy_tests.test_every_path_reaches_a_nearly_singular_endpoint
+)
+
+
+@pytest.mark.parametrize('A,h,kap,tau', numpy_tests.NEAR_FOLDS)
+def test_near_a_fold_as_the_previous_solver(A, h, kap, tau):
+    numpy_tests.test_near_a_fold_certified_with_the_previous_solvers_answer(A, h, kap, tau)
+
+
+@pytest.mark.parametrize('envname,K,torque', numpy_tests.CASES)
+def test_same_answers_as_the_previous_solver(envname, K, torque):
+    numpy_tests.test_same_answers_and_certificates_as_the_previous_solver(envname, K, torque)
