@@ -211,8 +211,30 @@ def test_only_big_batches_load_numba_themselves(points, loads):
 
 
 @needs_numba
-def test_warm_in_background_loads_every_kernel():
+def test_warm_in_background_loads_every_kernel(monkeypatch):
+    # a state of its own: the kernels it loads (the gyrostat's tracker among them) are not left
+    # loaded for the tests after it, which test the numpy paths
+    monkeypatch.setattr(kernels, '_state', dict(kernels._state))
     thread = kernels.warm_in_background()
     thread.join(timeout=120)
     assert not thread.is_alive()
     assert kernels.load('regions') is not None and kernels.load('solve') is not None
+    assert kernels.loaded('track') is not None and kernels.loaded('hurwitz') is not None
+
+
+def test_the_cache_key_follows_a_kernels_compile_options():
+    # an edit of a decorator's options only (fastmath, say) must not load the old binary
+    numba = pytest.importorskip('numba')
+    import types
+
+    def kernel(x):
+        return x + 1.0
+
+    keys = []
+    for options in ({}, {'fastmath': True}):
+        mod = types.ModuleType('fake_kernels')
+        fn = types.FunctionType(kernel.__code__, {}, 'kernel')
+        fn.__module__ = 'fake_kernels'
+        mod.kernel = numba.njit(**options)(fn)
+        keys.append(kernels.code_fingerprint(mod))
+    assert keys[0] != keys[1]

@@ -254,10 +254,10 @@ def track(
         )
     kernel = kernels.loaded('track')  # the compiled twin, once something loaded it
     if kernel is not None:
-        W, JI, reached, diverged, T, steps = kernel.track(
-            *(np.ascontiguousarray(x, complex) for x in (fam.G, fam.L0, fam.L1, fam.c0, fam.c1)),
+        W, JI, reached, diverged, T, steps = kernel.track(  # (writable copies: one signature)
+            *(np.array(x, complex, order='C') for x in (fam.G, fam.L0, fam.L1, fam.c0, fam.c1)),
             complex(fam.gamma),
-            np.ascontiguousarray(w0, complex),
+            np.array(w0, complex, order='C'),
             float(h_min),
             float(pred_tol),
             float(radius_frac),

@@ -101,7 +101,8 @@ def code_fingerprint(*modules: ModuleType) -> str:
     Return a hash of the code these modules run in this process (not of the files on disk).
 
     Every function's and jitted function's code object (marshal: byte code, constants, nested
-    code) and every module-level number, string, tuple or array, by name.
+    code), a jitted function's compile options, and every module-level number, string, tuple or
+    array, by name.
     """
     digest = hashlib.sha256()
     for mod in modules:
@@ -109,6 +110,9 @@ def code_fingerprint(*modules: ModuleType) -> str:
             code = getattr(getattr(value, 'py_func', value), '__code__', None)
             if code is not None and getattr(value, '__module__', None) == mod.__name__:
                 digest.update(name.encode() + marshal.dumps(code))
+                options = getattr(value, 'targetoptions', None)  # a jitted one's (fastmath, ...)
+                if options is not None:
+                    digest.update(repr(sorted(options.items())).encode())
             elif isinstance(value, (bool, int, float, complex, str, bytes, tuple)):
                 digest.update(f'{name}={value!r}'.encode())
             elif isinstance(value, np.ndarray):

@@ -67,7 +67,7 @@ def track(
     """``tracker.track`` of the family (G, L0, L1, c0, c1, γ) from w0 (m, 6): see the module."""
     m = w0.shape[0]
     W = w0.copy()
-    JI = np.full((m, 6, 6), complex(math.nan, math.nan))
+    JI = np.full((m, 6, 6), complex(math.nan, 0.0))  # as numpy's np.full(..., np.nan, complex)
     T = np.zeros(m)
     reached = np.zeros(m, np.bool_)
     diverged = np.zeros(m, np.bool_)
