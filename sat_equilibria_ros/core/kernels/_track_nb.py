@@ -27,7 +27,6 @@ from ._track_steps_nb import (
     _endgame,
     _inv,
     _mh,
-    _mh_abs,
     _mm,
     _mv,
     _npmax,
@@ -197,7 +196,7 @@ def track(
                     for p in range(nl):
                         for i in range(6):
                             aw[i] = abs(wp[p, i])
-                        _mh_abs(aw, absGh, Mabs)
+                        _mh(aw, absGh, Mabs)
                         for i in range(6):
                             acc = abs(cn[i])
                             for j in range(6):

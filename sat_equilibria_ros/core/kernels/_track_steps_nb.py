@@ -43,17 +43,11 @@ def _sparse(Gh: Any) -> Any:
 
 @nb.njit(**_OPTIONS)
 def _mh(u: Any, Gh: Any, out: Any) -> None:
-    """Write ½ H u as a matrix to out: Σ_n u[n] Gh[n, 6 i + j] (Gh: ``_sparse``'s triple)."""
-    rows, cols, vals = Gh
-    flat = out.reshape(36)
-    flat[:] = 0.0
-    for e in range(rows.shape[0]):
-        flat[cols[e]] += u[rows[e]] * vals[e]
+    """
+    Write ½ H u as a matrix to out: Σ_n u[n] Gh[n, 6 i + j] (Gh: ``_sparse``'s triple).
 
-
-@nb.njit(**_OPTIONS)
-def _mh_abs(u: Any, Gh: Any, out: Any) -> None:
-    """``_mh`` of real |u| and |½ H| (the rounding floor's sizes)."""
+    Complex u and ½ H, or (the rounding floor's sizes) real |u| and |½ H|.
+    """
     rows, cols, vals = Gh
     flat = out.reshape(36)
     flat[:] = 0.0
@@ -245,12 +239,7 @@ def _endgame(
                 for j in range(6):
                     A[i, j] = Ln[i, j] + 2.0 * Mw[i, j]
             _inv(A, Ai, W6)
-            for i in range(6):
-                acc = cn[i]
-                for j in range(6):
-                    acc += (Ln[i, j] + Mw[i, j]) * wf[j]
-                t6[i] = acc
-            _mv(Ai, t6, d)
+            _residual_step(Ai, cn, Ln, Mw, wf, d, t6)  # Newton: J⁻¹ F at wf
             nd = _amax(d) / scale[p]
             move = alive and not done and (nd <= 0.8 * lastf + 1e-13 + ff)
             alive = done or move
