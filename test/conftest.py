@@ -36,6 +36,20 @@ else:
 _module: list[object] = [None]
 
 
+def pytest_configure(config: object) -> None:
+    """
+    Keep the numpy gyrostat tracker in every test that does not ask for the compiled one.
+
+    A sweep loads the compiled tracker once it has spent ``sweep.TRACKER_BUDGET_S`` on numpy (a
+    ski rental); in a test worker that would switch every later test of the worker, the numpy
+    tracker's own among them, to the compiled one.  Its tests load it themselves
+    (test/core/test_gyrostat_tracker_compiled.py, which also tests the ski rental).
+    """
+    from sat_equilibria_ros.core.gyrostat import sweep
+
+    sweep.TRACKER_BUDGET_S = float('inf')
+
+
 def pytest_runtest_setup(item: object) -> None:
     """
     Collect the earlier tests' garbage; freeze what lives on (module docstring).

@@ -196,3 +196,37 @@ def test_near_a_fold_as_the_previous_solver(A, h, kap, tau):
 @pytest.mark.parametrize('envname,K,torque', numpy_tests.CASES)
 def test_same_answers_as_the_previous_solver(envname, K, torque):
     numpy_tests.test_same_answers_and_certificates_as_the_previous_solver(envname, K, torque)
+
+
+def test_a_long_sweep_loads_the_compiled_tracker_with_the_same_answers(monkeypatch):
+    # the ski rental of sweep.py: after TRACKER_BUDGET_S of numpy tracking it loads the kernel
+    from sat_equilibria_ros.core.environment import TidalEnvironment
+    from sat_equilibria_ros.core.gyrostat import sweep
+    from sat_equilibria_ros.core.model import Spacecraft
+
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.circular(1.1e-3)
+    unit = 1.1e-3 * 25.0 / 3.0
+    K = np.zeros((40, 3))
+    K[:, 0] = np.linspace(-6.0, 6.0, 40) * unit
+    K[:, 1] = 0.3 * unit
+    with monkeypatch.context() as mp:
+        mp.setenv('SAT_EQUILIBRIA_NUMBA', '0')
+        ref = sweep.solve_gyrostat_many(sc, K, env)
+    loads: list[str] = []
+    load = kernels.load
+
+    def counted(name='regions'):
+        loads.append(name)
+        return load(name)
+
+    monkeypatch.setattr(
+        kernels, '_state', {k: v for k, v in kernels._state.items() if k != 'track'}
+    )
+    monkeypatch.setattr(kernels, 'load', counted)
+    monkeypatch.setattr(sweep, 'TRACKER_BUDGET_S', 1e-9)  # spent by the first point
+    got = sweep.solve_gyrostat_many(sc, K, env)
+    assert loads == ['track'] and kernels.loaded('track') is not None
+    assert np.array_equal(got.count, ref.count)
+    assert np.array_equal(got.certified, ref.certified) and got.certified.all()
+    assert np.array_equal(got.complete, ref.complete)

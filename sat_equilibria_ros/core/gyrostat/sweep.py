@@ -22,13 +22,21 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+import time
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .direct import GyrostatSolution, solve_gyrostat
+from .. import kernels
 from ..environment import as_environment, EnvironmentLike, TidalEnvironment
 from ..model import Spacecraft
+
+#: seconds of a sweep solved with the numpy tracker after which it loads the compiled one
+#: (``kernels.load('track')``: ~0.5 s from numba's cache, a first compile after an install
+#: ~13 s, once; a ski rental: a short sweep never pays for it, a long one tracks ~3x faster
+#: after it, with the same answers and certificates); the node never sweeps
+TRACKER_BUDGET_S = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,8 +102,14 @@ def solve_gyrostat_many(
     steps = np.zeros(n, int)
     kept: list[GyrostatSolution] = []
     prev: GyrostatSolution | None = None
+    spent = 0.0  # seconds solved on the numpy tracker (``TRACKER_BUDGET_S``)
     for i in range(n):
+        start = time.perf_counter()
         sol = solve_gyrostat(spacecraft, K[i], env, T[i], warm_from=prev if warm else None)
+        if spent < TRACKER_BUDGET_S and kernels.loaded('track') is None:
+            spent += time.perf_counter() - start
+            if spent >= TRACKER_BUDGET_S:
+                kernels.load('track')  # None (numpy goes on) without numba or with it off
         count[i], certified[i], complete[i] = (
             sol.count,
             sol.report.certified,
