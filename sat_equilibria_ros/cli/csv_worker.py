@@ -216,10 +216,15 @@ class Helper:
             raise _Gone('the helper closed its output')
         return frame
 
-    def idle(self) -> bool:
-        """Whether the helper can take a chunk now: it said hello (it runs this code), has room."""
+    def idle(self, wait: float = 0.0) -> bool:
+        """
+        Whether the helper can take a chunk now: it said hello (it runs this code), has room.
+
+        ``wait``: seconds to wait for the hello if it has not come yet (0: not at all); past them,
+        the helper is gone.
+        """
         if not self.hello:
-            said = self._take(0.0)
+            said = self._take(wait)
             if said is None:
                 return False
             if said.decode('utf-8', 'replace') != identity():

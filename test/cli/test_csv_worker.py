@@ -18,11 +18,11 @@ import fcntl
 import io
 import os
 from pathlib import Path
+import select
 import signal
 import subprocess
 import sys
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -48,11 +48,17 @@ def _local(rows) -> str:
     return csv_rows.chunk_text(csv_rows._ChunkSolver()(rows))
 
 
-def _wait(predicate, what: str, deadline_s: float = DEADLINE_S) -> None:
-    end = time.monotonic() + deadline_s
-    while not predicate():
-        assert time.monotonic() < end, f'no {what} within {deadline_s} s'
-        time.sleep(0.01)
+def _exits(pid: int, what: str) -> None:
+    """Wait for process ``pid`` (not necessarily a child) to end: its pidfd becomes readable."""
+    try:
+        fd = os.pidfd_open(pid)
+    except ProcessLookupError:
+        return  # gone (and reaped) already
+    try:
+        ready, _, _ = select.select([fd], [], [], DEADLINE_S)
+        assert ready, f'no {what} within {DEADLINE_S} s'
+    finally:
+        os.close(fd)
 
 
 class _Spy:
@@ -83,8 +89,7 @@ def _run(chunks, wait_for_hello: bool = True, out=None) -> tuple[str, csv_worker
         ordered.start()
         assert ordered.helper is not None
         if wait_for_hello:
-            helper = ordered.helper
-            _wait(lambda: helper.hello or helper.idle(), "helper's hello")
+            assert ordered.helper.idle(wait=DEADLINE_S)  # its hello
         for rows in chunks:
             ordered.add(rows)
         ordered.finish()
@@ -132,7 +137,7 @@ def test_the_helper_runs_this_code_whatever_the_current_directory_holds(
 
 #: a stand-in helper: says hello (as this code, or as another), then misbehaves
 _FAKE = r"""
-import struct, sys, time
+import signal, struct, sys
 mode, hello = sys.argv[1], sys.argv[2]
 out, inp = sys.stdout.buffer, sys.stdin.buffer
 def frame(data):
@@ -141,10 +146,10 @@ def frame(data):
 (n,) = struct.unpack('<Q', inp.read(8))
 inp.read(n)  # the parent's sys.path
 if mode == 'silent':
-    time.sleep(3600)
+    signal.pause()  # never a word: killed by the client
 frame((hello if mode != 'stranger' else hello.replace('numpy', 'numpi')).encode())
 if mode == 'deaf':
-    time.sleep(3600)
+    signal.pause()  # never reads again: the client's requests fill the pipe
 (n,) = struct.unpack('<Q', inp.read(8))
 rows = struct.unpack(f'<{3 * n}d', inp.read(24 * n))
 if mode == 'die':
@@ -161,7 +166,7 @@ if mode == 'other-rows':  # a line for each row, none of them its rows'
     frame(('{"a": 9.0, "b": 9.0, "c": 9.0, "count": 0}\n' * n).encode())
 if mode == 'other-last':  # a line for each row, its first row's first, then that line again
     frame((first * n).encode())
-time.sleep(3600)
+inp.read()  # hangs on: until the client closes its input (or kills it)
 """
 _MODES = [
     'die',
@@ -203,8 +208,9 @@ def test_a_helper_that_fails_changes_nothing_and_is_gone(chunks_and_reference, m
         out = io.StringIO()
         ordered = csv_worker.OrderedJsonl(out, _local, use_helper=True)
         ordered.start()
-        if mode == 'stranger':  # its hello is there and is refused: the helper is dropped
-            _wait(lambda: not ordered.helper.frames.empty(), "stranger's hello")
+        if mode == 'stranger':  # its hello comes and is refused
+            with pytest.raises(csv_worker._Gone, match='other code'):
+                ordered.helper.idle(wait=DEADLINE_S)
         for rows in chunks:
             ordered.add(rows)
         ordered.finish()
@@ -249,8 +255,7 @@ def test_a_long_file_is_shared_with_the_helper_through_the_command(monkeypatch, 
 
     def start_and_wait(ordered):  # the helper up before the first chunk: it is sure to take one
         start(ordered)
-        helper = ordered.helper
-        _wait(lambda: helper.hello or helper.idle(), "helper's hello")
+        assert ordered.helper.idle(wait=DEADLINE_S)
 
     monkeypatch.setattr(csv_worker.OrderedJsonl, 'start', start_and_wait)
     spy = _Spy(monkeypatch)
@@ -310,27 +315,22 @@ def test_the_command_gives_the_same_bytes_with_and_without_the_helper(tmp_path):
     assert two.stdout == one.stdout and two.stdout.count('\n') == 5004
 
 
-def _children(pid: int) -> list[int]:
-    found: list[int] = []
-    for task in Path(f'/proc/{pid}/task').iterdir():
-        found.extend(int(c) for c in (task / 'children').read_text().split())
-    return found
+def _helper_of(proc: subprocess.Popen) -> int:
+    """
+    Return the pid of the helper that the command ``proc`` started.
 
-
-def _helper_of(pid: int) -> int:
-    """Return the pid of the helper that the command ``pid`` started (waits for it)."""
-    children: list[int] = []
-    _wait(lambda: bool(children.extend(_children(pid)) or children), 'helper process')
-    (child,) = set(children)
+    A long file's helper is started before the first chunk is answered, so once the command's
+    first output has come (waited for, with the deadline) the helper is its one child.
+    """
+    ready, _, _ = select.select([proc.stdout], [], [], DEADLINE_S)
+    assert ready and proc.stdout.read(1), f'no output within {DEADLINE_S} s'
+    children = {
+        int(c)
+        for task in Path(f'/proc/{proc.pid}/task').iterdir()
+        for c in (task / 'children').read_text().split()
+    }
+    (child,) = children
     return child
-
-
-def _gone(pid: int) -> bool:
-    try:
-        state = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()[0]
-    except FileNotFoundError:
-        return True
-    return state == 'Z'  # a zombie has exited (its parent, gone, no longer reaps it here)
 
 
 def _long_command(tmp_path: Path) -> subprocess.Popen:
@@ -342,7 +342,7 @@ def _long_command(tmp_path: Path) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(path), '--jsonl'],
         stdin=subprocess.DEVNULL,
-        stdout=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         env=env,
         start_new_session=True,  # its own process group, as a shell's foreground job
@@ -356,10 +356,10 @@ needs_two_cpus = pytest.mark.skipif(not csv_worker.wanted(), reason='one CPU: no
 def test_the_helper_ends_when_the_command_is_killed(tmp_path):
     proc = _long_command(tmp_path)
     try:
-        helper = _helper_of(proc.pid)
+        helper = _helper_of(proc)
         proc.kill()
         proc.wait(timeout=DEADLINE_S)
-        _wait(lambda: _gone(helper), 'end of the helper after its command was killed')
+        _exits(helper, 'end of the helper after its command was killed')
     finally:
         proc.kill()
         proc.communicate()
@@ -369,12 +369,12 @@ def test_the_helper_ends_when_the_command_is_killed(tmp_path):
 def test_ctrl_c_ends_both_with_one_line(tmp_path):
     proc = _long_command(tmp_path)
     try:
-        helper = _helper_of(proc.pid)
+        helper = _helper_of(proc)
         os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does to its foreground job
         _, err = proc.communicate(timeout=DEADLINE_S)
         assert proc.returncode == 130
         assert err.decode() == 'sat-equilibria: interrupted\n'
-        _wait(lambda: _gone(helper), 'end of the helper after Ctrl-C')
+        _exits(helper, 'end of the helper after Ctrl-C')
     finally:
         proc.kill()
         proc.communicate()
@@ -383,20 +383,16 @@ def test_ctrl_c_ends_both_with_one_line(tmp_path):
 #: a parent that starts a real helper, waits for its hello, leaves its pipes open in a child
 #: that lives on, and dies without a word (as on SIGKILL): only the watchdog can end the helper
 _ORPHANING_PARENT = r"""
-import os, sys, time
+import os, signal
 from sat_equilibria_ros.cli import csv_worker
 helper = csv_worker.Helper.start()
-end = time.monotonic() + 60
-while not helper.idle():
-    assert time.monotonic() < end
-    time.sleep(0.01)
+assert helper.idle(wait=60)  # its hello
 keeper = os.fork()
 if keeper == 0:  # holds the helper's pipes; not this command's output (its reader waits for EOF)
     null = os.open(os.devnull, os.O_RDWR)
     os.dup2(null, 1)
     os.dup2(null, 2)
-    time.sleep(3600)
-    os._exit(0)
+    signal.pause()  # until the test kills it
 print(helper.proc.pid, keeper, flush=True)
 os._exit(0)
 """
@@ -415,8 +411,10 @@ def test_the_watchdog_ends_a_helper_whose_parent_died_with_its_pipes_open():
     assert done.returncode == 0, done.stderr
     helper, keeper = map(int, done.stdout.split())
     try:
-        _wait(lambda: _gone(helper), 'end of the orphaned helper')
+        _exits(helper, 'end of the orphaned helper')
     finally:
-        os.kill(keeper, signal.SIGKILL)
-        if _gone(helper) is False:
-            os.kill(helper, signal.SIGKILL)
+        for pid in (keeper, helper):
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
