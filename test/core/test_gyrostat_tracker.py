@@ -197,6 +197,22 @@ def test_an_uncertified_neighbour_is_never_a_warm_start():
     assert sol.report.certified
 
 
+def random_target(rng, top: float = 2.0):
+    """
+    Return a random target (Â, h, κ, τ).
+
+    Moments of mean 1; h of a circular orbit, L1, L2 or L4; |κ| log-uniform in 10^-1.3..10^top;
+    no, a small or a large torque.
+    """
+    A = rng.uniform(0.2, 2.0, 3)
+    A /= A.mean()
+    h = float(rng.choice([1.0, 5.147, 3.19, 0.956]))
+    kap = rng.normal(size=3)
+    kap *= 10 ** rng.uniform(-1.3, top) / np.linalg.norm(kap)
+    tau = rng.normal(size=3) * float(rng.choice([0.0, 0.01, 0.2]))
+    return A, h, kap, tau
+
+
 def test_random_points_certified_and_equal_to_the_previous_solver():
     """
     40 random points: every one certified, with the previous solver's count and real equilibria.
@@ -206,12 +222,7 @@ def test_random_points_certified_and_equal_to_the_previous_solver():
     """
     rng = np.random.default_rng(2026)
     for _ in range(40):
-        A = rng.uniform(0.2, 2.0, 3)
-        A /= A.mean()
-        h = float(rng.choice([1.0, 5.147, 3.19, 0.956]))
-        kap = rng.normal(size=3)
-        kap *= 10 ** rng.uniform(-1.3, 2.0) / np.linalg.norm(kap)
-        tau = rng.normal(size=3) * float(rng.choice([0.0, 0.01, 0.2]))
+        A, h, kap, tau = random_target(rng)
         new = R._solve_reduced(A, h, kap, tau)
         old = R._solve_reduced(A, h, kap, tau, reference=True)
         assert new.report.certified, (A, h, kap, tau)

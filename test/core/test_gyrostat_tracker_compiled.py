@@ -75,25 +75,18 @@ def _same(fast, ref, tol: float = 1e-9) -> bool:
     )
 
 
-def _family(rng, warm: bool):
-    A = rng.uniform(0.2, 2.0, 3)
-    A /= A.mean()
-    h = float(rng.choice([1.0, 5.147, 3.19, 0.956]))
-    kap = rng.normal(size=3)
-    kap *= 10 ** rng.uniform(-1.3, 1.7) / np.linalg.norm(kap)
-    tau = rng.normal(size=3) * float(rng.choice([0.0, 0.01, 0.2]))
-    g = T.GAMMAS[int(rng.integers(len(T.GAMMAS)))]
-    G = T.hessian_matrix(A, h)
-    if not warm:
-        return T.LinearFamily.segment(G, np.zeros(3), np.zeros(3), kap, tau, g), None, (A, h)
-    return None, (G, kap, tau, g), (A, h)
+def _family(rng):
+    """Return a random target (``random_target``, |κ| up to 10^1.7) and a γ of the arc."""
+    A, h, kap, tau = numpy_tests.random_target(rng, top=1.7)
+    return A, h, kap, tau, T.GAMMAS[int(rng.integers(len(T.GAMMAS)))]
 
 
 def test_random_families_track_alike(monkeypatch):
     rng = np.random.default_rng(22)
     alike = 0
     for _ in range(60):
-        fam, _, _ = _family(rng, warm=False)
+        A, h, kap, tau, g = _family(rng)
+        fam = T.LinearFamily.segment(T.hessian_matrix(A, h), np.zeros(3), np.zeros(3), kap, tau, g)
         alike += _same(*_both(fam, T.permutation_start()[::2], monkeypatch))
     assert alike >= 54  # step for step in nearly all (see _same); 60 of 60 when written
 
@@ -102,13 +95,13 @@ def test_warm_segments_track_alike(monkeypatch):
     # from a target's own certified solutions to a neighbour (a sweep's step)
     rng = np.random.default_rng(23)
     for _ in range(15):
-        _, (G, kap, tau, g), (A, h) = _family(rng, warm=True)
+        A, h, kap, tau, g = _family(rng)
         first = R._solve_reduced(A, h, kap, tau)
         if not first.report.certified or first.report.warm_start is None:
             continue
         ws = first.report.warm_start
         k1 = kap * (1.0 + 0.02 * rng.normal(size=3))
-        fam = T.LinearFamily.segment(G, ws.kappa, ws.tau, k1, tau, g)
+        fam = T.LinearFamily.segment(T.hessian_matrix(A, h), ws.kappa, ws.tau, k1, tau, g)
         fast, ref = _both(fam, ws.half, monkeypatch)
         _same(fast, ref)
         assert fast.reached.sum() == ref.reached.sum() == len(ws.half)
