@@ -92,10 +92,7 @@ def cpus(
     process's cgroup file; cgroup v2, and v1's ``cpu`` controller wherever it is mounted under
     ``root``).
     """
-    try:
-        cpus: float = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        cpus = os.cpu_count() or 1
+    cpus: float = threads()  # the affinity
     try:
         lines = cgroup.read_text().splitlines()
     except OSError:
