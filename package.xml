@@ -39,6 +39,8 @@
        have no rosdep keys: PyPI only, pinned in requirements.txt -->
   <!-- the Basilisk plant (sim/, ros/basilisk_plant.py): bsk, and the compiled batch kernels
        (core/kernels, optional): numba — no rosdep keys: PyPI only, pinned in requirements.txt -->
+  <!-- the fast float spelling of the JSON lines of solve's CSV input (cli/csv_rows, optional:
+       the same bytes without it): orjson, pinned in requirements.txt -->
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -69,8 +69,9 @@ def _csv_and_startup(rng, n_rows: int) -> None:
     Time ``solve --abc-csv`` (JSON lines and the table) and the start-up of ``solve --abc``.
 
     Beside baselines in the same run: the previous implementation (``PREVIOUS_JSONL``: the
-    scalar solve() per row, json.dumps per record) and JSON lines in one process (no
-    ``cli.csv_worker`` helper), the same bytes checked; the batched 6x6
+    scalar solve() per row, json.dumps per record), JSON lines in one process (no
+    ``cli.csv_worker`` helper) and with every number spelled by ``float.__repr__`` (no orjson),
+    the same bytes checked; the batched 6x6
     eigenvalue floor of the same size; start-up of ``solve --abc 0.1 0 0`` beside the
     interpreter alone and the interpreter with numpy (each best of 3).  For 20,000 rows the
     command never loads the compiled kernel (``cli.csv_rows.SCALAR_BUDGET_S``).
@@ -82,9 +83,11 @@ def _csv_and_startup(rng, n_rows: int) -> None:
         csv.write_text('a,b,c\n' + ''.join(f'{a!r},{b!r},{c!r}\n' for a, b, c in grid.tolist()))
         cmd = [py, '-m', 'sat_equilibria_ros', 'solve', '--abc-csv', str(csv)]
         one = dict(os.environ, SAT_EQUILIBRIA_CSV_WORKER='0')
+        reprs = dict(os.environ, SAT_EQUILIBRIA_ORJSON='0')
         runs = {
             'jsonl': (cmd + ['--jsonl'], 3, None),
             'one': (cmd + ['--jsonl'], 3, one),
+            'repr': (cmd + ['--jsonl'], 3, reprs),
             'table': (cmd, 3, None),
             'previous': ([py, '-c', PREVIOUS_JSONL, str(csv)], 1, None),
         }
@@ -94,7 +97,7 @@ def _csv_and_startup(rng, n_rows: int) -> None:
             walls[label] = _best_wall(argv, repeats, env, path)
             outs[label] = path.read_bytes()
         lines = outs['jsonl'].count(b'\n')
-    same = outs['jsonl'] == outs['previous'] == outs['one']
+    same = outs['jsonl'] == outs['previous'] == outs['one'] == outs['repr']
     comp = np.zeros((n_rows, 6, 6), dtype=complex)
     comp[:, 0, :] = rng.normal(size=(n_rows, 6))
     comp[:, np.arange(1, 6), np.arange(0, 5)] = 1.0
@@ -112,6 +115,10 @@ def _csv_and_startup(rng, n_rows: int) -> None:
     print(
         f"  --jsonl in one process (no helper)        {walls['one']:8.2f} s   "
         f"ratio {walls['one'] / new:.2f}"
+    )
+    print(
+        f"  --jsonl, numbers by float.__repr__        {walls['repr']:8.2f} s   "
+        f"ratio {walls['repr'] / new:.2f}   (no orjson: SAT_EQUILIBRIA_ORJSON=0)"
     )
     print(f'  the table (the default)                   {table:8.2f} s   ratio {table / new:.2f}')
     print(f'  previous: solve() + json.dumps per row    {old:8.2f} s   ratio {old / new:.2f}')

@@ -13,8 +13,6 @@ from __future__ import annotations
 from collections.abc import Iterator
 import csv
 from dataclasses import dataclass
-import functools
-import json
 import math
 import os
 import re
@@ -26,9 +24,8 @@ from typing import BinaryIO, TextIO
 import numpy as np
 
 from . import csv_worker
-from .records import equilibrium_record
+from .jsonl_text import chunk_text
 from ..core import kernels
-from ..core.attitude import pitch_yaw_roll, quaternions_xyzw
 from ..core.solve import EquilibriumSet, solve
 from ..core.solve.batch import solve_batch
 from ..errors import UsageError
@@ -229,22 +226,6 @@ class _ChunkSolver:
         ]
 
 
-#: one equilibrium of ``records.equilibrium_record`` as ``json.dumps`` writes it (its keys in
-#: order, ", " and ": " separators), 17 numbers then true/false
-_EQUILIBRIUM = (
-    '{"dcm": [[%s, %s, %s], [%s, %s, %s], [%s, %s, %s]], "quaternion_xyzw": [%s, %s, %s, %s], '
-    '"pitch_yaw_roll_deg": [%s, %s, %s], "residual": %s, "degenerate": %s}'
-)
-#: a set's record up to its equilibria: a, b, c, count, frame
-_ROW_HEAD = '{"a": %s, "b": %s, "c": %s, "count": %s, "frame": %s, "equilibria": ['
-
-
-@functools.cache
-def _row_format(count: int) -> str:
-    """Return the %-format of the JSON line of a set of ``count`` equilibria (5 + 18k fields)."""
-    return _ROW_HEAD + ', '.join([_EQUILIBRIUM] * count) + ']}\n'
-
-
 def _size(stream: BinaryIO) -> int:
     """Return the size of ``stream`` in bytes if it is a regular file, else 0 (a pipe, a tty)."""
     try:
@@ -261,64 +242,3 @@ def _write_table(chunk: list[EquilibriumSet], lines: list[int], out: TextIO) -> 
             for ln, e in zip(lines, chunk)
         )
     )
-
-
-def chunk_text(chunk: list[EquilibriumSet]) -> str:
-    """Return the JSON lines of ``chunk``'s sets, in order (``json_text`` on their attitudes)."""
-    if not chunk:
-        return ''
-    dcm = np.concatenate([e.dcm for e in chunk])
-    return json_text(chunk, dcm, quaternions_xyzw(dcm), pitch_yaw_roll(dcm))
-
-
-def finite_reprs(values: np.ndarray) -> np.ndarray:
-    """
-    Return ``float.__repr__`` of every (finite) value of ``values``, in C order (an object array).
-
-    Each magnitude is formatted once and its negative is ``'-'`` and that text (how ``repr``
-    spells a sign, signed zero included): an equilibrium set repeats its numbers up to sign (a
-    quadruple's DCMs are sign changes of one another; about a third of a chunk's magnitudes are
-    distinct), and the shortest round-trip repr is most of the cost of the JSON lines.
-    """
-    flat = values.ravel()
-    magnitudes, inverse = np.unique(np.abs(flat), return_inverse=True)
-    texts = list(map(float.__repr__, magnitudes.tolist()))
-    signed = np.array(texts + ['-' + t for t in texts], dtype=object)
-    return signed[inverse.ravel() + magnitudes.size * np.signbit(flat)]
-
-
-def json_text(chunk: list[EquilibriumSet], dcm: np.ndarray, q: np.ndarray, pyr: np.ndarray) -> str:
-    """
-    Return ``json.dumps(equilibrium_record(e, q_e, pyr_e))`` + newline for each ``e`` of ``chunk``.
-
-    The same text, made a chunk at a time: the numbers formatted by ``float.__repr__`` (what
-    ``json.dumps`` writes for a finite float; ``finite_reprs``) over an (n, 17) table of every
-    equilibrium's DCM, quaternion, angles in degrees and residual, and the whole chunk one
-    %-format (``_row_format`` of each set's count, its fields placed by index); ``dcm``, ``q``,
-    ``pyr``: the chunk's equilibria in order (n, 3, 3), (n, 4), (n, 3) rad; each set's a, b, c
-    are floats (as ``solve`` and the CSV reader make them).  A chunk with a number that is not
-    finite goes through ``json.dumps`` itself (its NaN/Infinity spelling).
-    """
-    n, sets = dcm.shape[0], len(chunk)
-    residual = np.concatenate([np.asarray(e.residual, dtype=float) for e in chunk])
-    table = np.concatenate([dcm.reshape(n, 9), q, np.degrees(pyr), residual.reshape(n, 1)], axis=1)
-    abc = np.array([(e.a, e.b, e.c) for e in chunk], dtype=float).reshape(sets, 3)
-    if not (np.isfinite(table).all() and np.isfinite(abc).all()):
-        out, start = [], 0
-        for e in chunk:
-            stop = start + e.count
-            out.append(json.dumps(equilibrium_record(e, q[start:stop], pyr[start:stop])) + '\n')
-            start = stop
-        return ''.join(out)
-    counts = np.array([e.count for e in chunk], dtype=np.int64)
-    index = np.arange(sets)
-    head = 5 * index + 18 * (np.cumsum(counts) - counts)  # where each set's 5 fields go
-    fields = np.empty(5 * sets + 18 * n, dtype=object)
-    fields[head[:, None] + np.arange(3)] = finite_reprs(abc).reshape(sets, 3)
-    fields[head + 3] = [str(k) for k in counts.tolist()]
-    fields[head + 4] = [json.dumps(e.frame) for e in chunk]
-    at = 5 * (np.repeat(index, counts) + 1) + 18 * np.arange(n)  # each equilibrium's 18 fields
-    fields[at[:, None] + np.arange(17)] = finite_reprs(table).reshape(n, 17)
-    degenerate = np.concatenate([np.asarray(e.degenerate, dtype=bool) for e in chunk])
-    fields[at + 17] = np.where(degenerate, 'true', 'false').astype(object)
-    return ''.join(map(_row_format, counts.tolist())) % tuple(fields.tolist())

@@ -3,12 +3,12 @@
 """
 ``solve --abc-csv FILE --jsonl`` on two cores: a second process answers some of the chunks.
 
-The JSON lines of a chunk cost about three times its solve (the shortest round-trip repr of every
-number), so a long input file is shared with one helper process running the very code of this
-one: this interpreter with its flags, this process's ``sys.path`` (``-P``: not the current
-directory, unless this process's own path has it), and the same package, numpy and scipy (files
-and versions, checked by its first message).  The output is the same bytes in the same order:
-the chunks are written in input order whoever answered them.
+The JSON lines of a chunk cost about as much as its solve (the shortest round-trip spelling of
+every number, ``jsonl_text``; three times without orjson), so a long input file is shared with one
+helper process running the very code of this one: this interpreter with its flags, this process's
+``sys.path`` (``-P``: not the current directory, unless this process's own path has it), and the
+same package, numpy and scipy (files and versions, checked by its first message). The output is the
+same bytes in the same order: the chunks are written in input order whoever answered them.
 
 What the helper can never do:
 
@@ -376,7 +376,8 @@ def _watch(parent: int) -> None:
 def main(parent: int) -> int:
     """Run the helper: hello, then a chunk's JSON lines for each request, until its input ends."""
     threading.Thread(target=_watch, args=(parent,), daemon=True).start()
-    from .csv_rows import _ChunkSolver, chunk_text
+    from .csv_rows import _ChunkSolver
+    from .jsonl_text import chunk_text
 
     inp, out = sys.stdin.buffer, sys.stdout.buffer
 

@@ -12,13 +12,14 @@ compiled solver equals ``solve()`` bit for bit.
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import math
 
 import numpy as np
 import pytest
-from sat_equilibria_ros.cli import csv_rows
+from sat_equilibria_ros.cli import csv_rows, jsonl_text
 from sat_equilibria_ros.cli.records import equilibrium_record
 from sat_equilibria_ros.core import kernels
 from sat_equilibria_ros.core.attitude import pitch_yaw_roll, quaternions_xyzw
@@ -179,14 +180,19 @@ def test_compiled_and_numpy_solve_batch_agree(monkeypatch):
     np.testing.assert_allclose(fast.dcm(), ref.dcm(), rtol=0, atol=1e-12)
 
 
-def test_json_lines_are_json_dumps_of_the_records_character_for_character():
+@pytest.mark.parametrize('spelling', ['orjson', 'repr'])
+def test_json_lines_are_json_dumps_of_the_records_character_for_character(spelling, monkeypatch):
+    if spelling == 'repr':
+        monkeypatch.setattr(jsonl_text, '_orjson', lambda: None)
+    elif jsonl_text._orjson() is None:
+        pytest.skip('orjson not installed')
     # the reference: json.dumps of records.equilibrium_record, row by row (the previous writer);
     # rows with no equilibrium, degenerate ones, signed zeros and huge and tiny numbers included
     rows = random_rows(25, 300) + [(1e300, -0.0, 5e-324), (-2.5, 0.0, 0.0)]
     chunk = [solve(*r) for r in rows]
     dcm = np.concatenate([e.dcm for e in chunk])
     q, pyr = quaternions_xyzw(dcm), pitch_yaw_roll(dcm)
-    got = csv_rows.json_text(chunk, dcm, q, pyr)
+    got = jsonl_text.json_text(chunk, dcm, q, pyr)
     want, start = [], 0
     for e in chunk:
         stop = start + e.count
@@ -199,5 +205,104 @@ def test_json_lines_are_json_dumps_of_the_records_character_for_character():
     bad[0].residual[0] = np.nan
     d = bad[0].dcm
     q, pyr = quaternions_xyzw(d), pitch_yaw_roll(d)
-    line = csv_rows.json_text(bad, d, q, pyr)
+    line = jsonl_text.json_text(bad, d, q, pyr)
     assert line == json.dumps(equilibrium_record(bad[0], q, pyr)) + '\n' and 'NaN' in line
+
+
+@functools.cache
+def _every_kind_of_float() -> np.ndarray:
+    """Finite doubles of every kind for the spelling tests (about 1.2 million; read only)."""
+    rng = np.random.default_rng(31)
+    tiny = np.nextafter(0.0, 1.0)
+    ends = []
+    for x in (jsonl_text.POSITIONAL_LOW, jsonl_text.POSITIONAL_HIGH):
+        up = down = x
+        for _ in range(40):
+            up, down = np.nextafter(up, np.inf), np.nextafter(down, 0.0)
+            ends += [up, down]
+        ends.append(x)
+    powers = [2.0**k for k in range(-1074, 1024)] + [10.0**k for k in range(-323, 309)]
+    near = [np.nextafter(p, d) for p in powers for d in (0.0, np.inf)]
+    whole = np.concatenate(
+        [np.arange(-5000.0, 5000.0), 2.0**53 + np.arange(-3000.0, 3000.0, 2.0), [2.0**63, 1e15]]
+    )
+    halves = np.arange(-2000, 2000) + 0.5
+    short = rng.integers(-(10**6), 10**6, 100_000) / 10.0 ** rng.integers(0, 12, 100_000)
+    digits17 = rng.integers(10**16, 10**17, 100_000) * 10.0 ** rng.integers(-22, 0, 100_000)
+    log_uniform = 10.0 ** rng.uniform(-330.0, 308.0, 600_000)
+    unit = rng.uniform(-1.0, 1.0, 400_000)
+    values = np.concatenate(
+        [
+            [0.0, -0.0, tiny, np.finfo(float).max, np.finfo(float).tiny, 1.0, 0.1],
+            ends,
+            powers,
+            near,
+            whole,
+            halves,
+            short,
+            digits17,
+            log_uniform,
+            unit,
+        ]
+    )
+    values = values[np.isfinite(values)]
+    values = values * np.where(rng.random(values.size) < 0.5, -1.0, 1.0)
+    values.flags.writeable = False
+    return values
+
+
+def test_finite_reprs_spell_every_kind_of_float_as_repr_does():
+    # the reference is float.__repr__ itself (what json.dumps writes), value by value; the orjson
+    # path is checked over its own domain (0 and [1e-4, 1e16): positional notation) and beyond
+    # (the repr path, repr_texts, is the previous writer: the JSON lines test above runs it too)
+    if jsonl_text._orjson() is None:
+        pytest.skip('orjson not installed')
+    values = _every_kind_of_float()
+    magnitude = np.abs(values)
+    inside = (magnitude == 0) | (
+        (magnitude >= jsonl_text.POSITIONAL_LOW) & (magnitude < jsonl_text.POSITIONAL_HIGH)
+    )
+    assert inside.sum() > 600_000 and (~inside).sum() > 300_000
+    want = list(map(float.__repr__, values.tolist()))
+    got = jsonl_text.finite_reprs(values).tolist()
+    assert got == want
+    table = values[: 17 * 10_000].reshape(10_000, 17)  # a 2-d table, as json_text gives it
+    assert jsonl_text.finite_reprs(table).tolist() == want[: 17 * 10_000]
+    assert jsonl_text.finite_reprs(np.empty((0, 17))).tolist() == []
+
+
+@pytest.mark.parametrize('spelling', ['orjson', 'repr'])
+def test_inner_texts_are_json_dumps_of_each_row_inside_its_brackets(spelling, monkeypatch):
+    if spelling == 'repr':
+        monkeypatch.setattr(jsonl_text, '_orjson', lambda: None)
+    elif jsonl_text._orjson() is None:
+        pytest.skip('orjson not installed')
+    values = _every_kind_of_float()
+    magnitude = np.abs(values)
+    inside = values[
+        (magnitude == 0)
+        | ((magnitude >= jsonl_text.POSITIONAL_LOW) & (magnitude < jsonl_text.POSITIONAL_HIGH))
+    ]
+    for shape in ((3, 3), (4,), (3,), (2, 2, 2)):
+        size, k = int(np.prod(shape)), len(shape)
+        for pool in (inside, values):  # rows with no exponent at all, and rows of every kind
+            rows = pool[: size * 20_000].reshape(-1, *shape)
+            want = [json.dumps(r.tolist())[k:-k] for r in rows]
+            assert jsonl_text.inner_texts(rows) == want
+        assert jsonl_text.inner_texts(np.empty((0, *shape))) == []
+
+
+def test_sat_equilibria_orjson_0_turns_orjson_off(monkeypatch):
+    jsonl_text._orjson.cache_clear()
+    try:
+        monkeypatch.setenv('SAT_EQUILIBRIA_ORJSON', '0')
+        assert jsonl_text._orjson() is None
+        jsonl_text._orjson.cache_clear()
+        monkeypatch.setenv('SAT_EQUILIBRIA_ORJSON', '1')
+        try:
+            import orjson
+        except ImportError:
+            orjson = None
+        assert jsonl_text._orjson() is orjson
+    finally:
+        jsonl_text._orjson.cache_clear()

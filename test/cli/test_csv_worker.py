@@ -26,7 +26,7 @@ import threading
 
 import numpy as np
 import pytest
-from sat_equilibria_ros.cli import csv_rows, csv_worker
+from sat_equilibria_ros.cli import csv_rows, csv_worker, jsonl_text
 
 from .process import ROOT, run_cli
 
@@ -45,7 +45,7 @@ def _chunks(rows, size: int):
 
 
 def _local(rows) -> str:
-    return csv_rows.chunk_text(csv_rows._ChunkSolver()(rows))
+    return jsonl_text.chunk_text(csv_rows._ChunkSolver()(rows))
 
 
 def _exits(pid: int, what: str) -> None:
