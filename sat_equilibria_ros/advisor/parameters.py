@@ -28,6 +28,9 @@ NODE_NAME = 'equilibrium_advisor'
 PARAMETERS_METADATA = 'sat_equilibria_ros/parameters'
 #: Recorded topic of the node's accepted parameter changes (rcl_interfaces/ParameterEvent).
 PARAMETER_EVENTS_TOPIC = '/parameter_events'
+#: the node's recorded-only topic (relative: under its namespace) of the clock readings its loop
+#: re-based on after the ROS clock jumped back (rosgraph_msgs/Clock; ``review/replay.py``)
+CLOCK_JUMPS_TOPIC = 'clock_jumps'
 #: Key in ``PARAMETERS_METADATA`` (JSON true): the decisions' MCAP publish time is the loop's
 #: clock reading when it decided (``advisor.events.event_time_ns``), which the replay then uses.
 DECIDED_AT_PUBLISH = '__decided_at_publish_time'
@@ -359,6 +362,7 @@ def engine_config(params: dict[str, Any]) -> EngineConfig:
 
 
 __all__ = [
+    'CLOCK_JUMPS_TOPIC',
     'DECIDED_AT_PUBLISH',
     'NODE_NAME',
     'PARAMETERS',

@@ -30,6 +30,8 @@ ADVISOR_TYPES = {
     'classification': 'diagnostic_msgs/msg/DiagnosticStatus',
 }
 PARAMETER_EVENT_TYPE = 'rcl_interfaces/msg/ParameterEvent'
+#: the type of the node's record of a clock jump (``advisor.parameters.CLOCK_JUMPS_TOPIC``)
+CLOCK_TYPE = 'rosgraph_msgs/msg/Clock'
 
 
 def advisor_kind(

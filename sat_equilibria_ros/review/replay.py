@@ -29,9 +29,8 @@ no differences; ``overrides`` (e.g. ``{"damping": 0.02}``) show what a change wo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import json
-import math
 from pathlib import Path
 from typing import Any
 
@@ -41,14 +40,15 @@ import numpy as np
 
 from .reading import (
     advisor_kind,
+    CLOCK_TYPE,
     INPUTS,
     leaf_kind,
     OUTPUTS,
     PARAMETER_EVENT_TYPE,
     read_logs,
-    ReadProblems,
     recorded_parameters,
 )
+from .replay_report import compare, COMPARED_KEYS, ReplayReport
 from ..advisor.events import (
     ClassificationUpdate,
     ClockJump,
@@ -65,97 +65,17 @@ from ..advisor.events import (
 )
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import (
+    CLOCK_JUMPS_TOPIC,
     DECIDED_AT_PUBLISH,
     NODE_NAME,
     PARAMETER_EVENTS_TOPIC,
     PARAMETERS_METADATA,
 )
-from ..core.attitude import dcm_from_quaternion_xyzw, rotation_angle
+from ..core.attitude import dcm_from_quaternion_xyzw
 from ..errors import InputError, LogError
 from ..logs.bag import BagMessage
 from ..logs.bagdir import log_files
 from ..logs.definitions import qos_profiles_yaml_from_dicts
-
-#: Targets closer than this are "the same" in the comparison.
-SAME_TARGET_RAD = 1e-9
-#: The classification's keys compared (timing and Monte Carlo sample counts are not decisions).
-COMPARED_KEYS = (
-    'equilibria_count',
-    'stable_count',
-    'undecided_count',
-    'region',
-    'target_index',
-    'status',
-    'stamp_ns',
-    'dropped_inputs',
-    'stale_inputs',
-)
-
-
-@dataclass
-class ReplayReport:
-    inputs: int = 0
-    rejected: int = 0
-    solves: int = 0
-    solve_failures: int = 0
-    recorded_outputs: int = 0  # recorded decisions (every target_attitude: targets and NO TARGETs)
-    compared: int = 0
-    changed_counts: list[tuple[int, int, int]] = field(
-        default_factory=list
-    )  # stamp, recorded, new
-    changed_targets: list[tuple[int, float]] = field(
-        default_factory=list
-    )  # stamp, angle rad (inf: presence)
-    unmatched: int = 0
-    classifications: int = 0  # recorded classifications compared
-    differences: list[tuple[int, str]] = field(
-        default_factory=list
-    )  # (log time ns, what differs), in order
-    recorded_rejected: int | None = None  # the last recorded health status's rejected_total
-    recorded_shed: int = 0  # the last recorded health status's shed_total
-    out_files: list[Path] = field(default_factory=list)
-    problems: ReadProblems = field(default_factory=ReadProblems)
-
-    def text(self) -> str:
-        lines = [
-            f'inputs {self.inputs} ({self.rejected} rejected), offline solves {self.solves} '
-            f'({self.solve_failures} failed), '
-            f'recorded outputs {self.recorded_outputs}, compared {self.compared},'
-            f' unmatched {self.unmatched}',
-            f'changed equilibrium counts: {len(self.changed_counts)}',
-            *[
-                f'  stamp {s / 1e9:.3f} s: {old} → {new}'
-                for s, old, new in self.changed_counts[:20]
-            ],
-            f'changed targets: {len(self.changed_targets)}',
-            *[
-                f'  stamp {s / 1e9:.3f} s: '
-                + (
-                    'target appeared/disappeared'
-                    if math.isinf(a)
-                    else f'moved {math.degrees(a):.6f}°'
-                )
-                for s, a in self.changed_targets[:20]
-            ],
-            f'classifications compared {self.classifications}; rejections recorded '
-            f'{"—" if self.recorded_rejected is None else self.recorded_rejected},'
-            f' replayed {self.rejected}',
-            f'differences: {len(self.differences)}',
-        ]
-        if self.recorded_shed:
-            lines.insert(
-                1,
-                f'inputs shed by the node (it fell behind): {self.recorded_shed}',
-            )
-        if self.differences:
-            t, what = self.differences[0]
-            lines.append(f'first divergence at log time {t / 1e9:.6f} s: {what}')
-        if self.out_files:
-            lines.append(
-                f'outputs written to the bag {self.out_files[0].parent} '
-                f'({", ".join(f.name for f in self.out_files)})'
-            )
-        return '\n'.join(lines)
 
 
 def replay_offline(
@@ -229,6 +149,7 @@ class _Replay:
             meta[DECIDED_AT_PUBLISH] = json.dumps(True)  # (as the node's: see _take_output)
             self.recorder.add_metadata(PARAMETERS_METADATA, meta)
         self.names, self.recorded_qos = _topic_names(files)
+        self.jumps_topic = self.names[CLOCK_JUMPS_TOPIC]
         self.registered: set[str] = set()
         self.last_log_ns: int | None = None
         # a recorded decision the replay has not made: its classification (next) says how
@@ -237,9 +158,17 @@ class _Replay:
     # ------------------------------------------------------------------ feeding the loop
     def take(self, m: BagMessage) -> None:
         problems = self.report.problems
+        jump = _clock_jump_reading(m)
+        if jump is not None:  # the node's record of a jump: the reading its loop re-based on
+            self._flush()
+            self._clock_jump(jump, m.log_time_ns)
+            self.last_log_ns = m.log_time_ns
+            return
         if self.last_log_ns is not None and m.log_time_ns < self.last_log_ns:
-            self._flush()  # the node's clock went back (a /clock reset): as the node did
-            self._feed(ClockJump(m.log_time_ns), m.log_time_ns)
+            # the clock went back (a /clock reset) and the log has no record of the reading the
+            # node re-based on (a log from before it recorded them): this message's log time
+            self._flush()
+            self._clock_jump(m.log_time_ns, m.log_time_ns)
         self.last_log_ns = m.log_time_ns
         kind_in = advisor_kind(m, INPUTS, problems)
         if kind_in is not None:
@@ -408,6 +337,16 @@ class _Replay:
         return not self.node_name or status_name.startswith(f'{self.node_name}: ')
 
     # ------------------------------------------------------------------ output and comparison
+    def _clock_jump(self, reading_ns: int, log_ns: int) -> None:
+        """Re-base the loop on ``reading_ns`` as the node did, and record it (``--out``)."""
+        if self.recorder is not None:
+            from rosgraph_msgs.msg import Clock
+
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = divmod(max(reading_ns, 0), 1_000_000_000)
+            self.emit(self.jumps_topic, msg, log_ns, reading_ns)
+        self._feed(ClockJump(reading_ns), log_ns)
+
     def emit(self, topic: str, msg, log_ns: int, publish_ns: int | None = None) -> None:
         if self.recorder is None:
             return
@@ -432,77 +371,25 @@ class _Replay:
         if self.recorder is not None:
             self.recorder.close()
             report.out_files = self.recorder.files
-        report.recorded_outputs = len(self.recorded_targets)
-        report.compared = min(len(self.recorded_targets), len(self.new_decisions))
-        report.unmatched = abs(len(self.recorded_targets) - len(self.new_decisions))
-        for (log_ns, stamp, old), new in zip(self.recorded_targets, self.new_decisions):
-            new_t = (
-                new.advice.dcm[new.advice.target_index]
-                if new.has_target and new.advice is not None
-                else None
-            )
-            if new.stamp_ns != stamp:
-                self._differ(
-                    log_ns,
-                    f'decision #{new.seq}: stamp recorded {stamp / 1e9:.9f} s, replayed '
-                    f'{new.stamp_ns / 1e9:.9f} s',
-                )
-            if (old is None) != (new_t is None):
-                report.changed_targets.append((stamp, math.inf))
-                self._differ(
-                    log_ns,
-                    f'decision #{new.seq}: recorded {"NO TARGET" if old is None else "a target"}, '
-                    f'replayed {"NO TARGET" if new_t is None else "a target"}'
-                    f' ({new.message[:120]})',
-                )
-            elif (
-                old is not None
-                and new_t is not None
-                and float(rotation_angle(old, new_t)) > SAME_TARGET_RAD
-            ):
-                angle = float(rotation_angle(old, new_t))
-                report.changed_targets.append((stamp, angle))
-                self._differ(
-                    log_ns, f'decision #{new.seq}: target moved {math.degrees(angle):.6f}°'
-                )
-        for (log_ns, old_v, old_level), (new_v, new_level) in zip(
-            self.recorded_classes, self.new_classes
-        ):
-            report.classifications += 1
-            old_count, new_count = (
-                old_v.get('equilibria_count', ''),
-                new_v.get('equilibria_count', ''),
-            )
-            if old_count != new_count and old_count.isdigit() and new_count.isdigit():
-                report.changed_counts.append(
-                    (int(old_v.get('stamp_ns', '0') or 0), int(old_count), int(new_count))
-                )
-            diff = [k for k in COMPARED_KEYS if old_v.get(k, '') != new_v.get(k, '')]
-            if old_level != new_level:
-                diff.insert(0, 'level')
-            if diff:
-                self._differ(
-                    log_ns,
-                    'classification differs in '
-                    + ', '.join(
-                        f'{k} ({old_v.get(k, old_level)!s:.40} → {new_v.get(k, new_level)!s:.40})'
-                        for k in diff
-                    ),
-                )
-        if len(self.recorded_classes) != len(self.new_classes):
-            self._differ(
-                self.recorded_classes[-1][0] if self.recorded_classes else 0,
-                f'{len(self.recorded_classes)} classifications recorded,'
-                f' {len(self.new_classes)} replayed',
-            )
-        if report.unmatched:
-            self._differ(
-                self.recorded_targets[-1][0] if self.recorded_targets else 0,
-                f'{len(self.recorded_targets)} decisions recorded,'
-                f' {len(self.new_decisions)} replayed',
-            )
-        report.differences.sort(key=lambda d: d[0])
+        compare(
+            report,
+            self.recorded_targets,
+            self.new_decisions,
+            self.recorded_classes,
+            self.new_classes,
+        )
         return report
+
+
+def _clock_jump_reading(m: BagMessage) -> int | None:
+    """Return the reading (ns) of the node's record of a clock jump; None if ``m`` is not one."""
+    if (
+        leaf_kind(m.topic, (CLOCK_JUMPS_TOPIC,)) is None
+        or m.type_name != CLOCK_TYPE
+        or m.msg is None
+    ):
+        return None
+    return int(m.msg.clock.sec) * 1_000_000_000 + int(m.msg.clock.nanosec)
 
 
 def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:
@@ -515,7 +402,7 @@ def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:
 
     names: dict[str, str] = {}
     qos: dict[str, str] = {}
-    leaves = INPUTS + OUTPUTS + ('equilibria_markers', 'advice_values')
+    leaves = INPUTS + OUTPUTS + ('equilibria_markers', 'advice_values', CLOCK_JUMPS_TOPIC)
     for f in files:
         for info in list_topics(f):
             qos.setdefault(info.topic, info.metadata.get('offered_qos_profiles', ''))

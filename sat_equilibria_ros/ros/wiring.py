@@ -30,6 +30,7 @@ from rclpy.clock import Clock, ClockType, JumpHandle, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 from rclpy.subscription import Subscription
+from rosgraph_msgs.msg import Clock as ClockMessage
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
@@ -37,10 +38,10 @@ from .inputs import Inputs
 from .loop_views import LoopViews
 from .parameter_wiring import descriptor, ParameterWiring
 from .publishing import Publishing
-from .qos import fresh, LATCHED_QOS, overridable
+from .qos import DIAGNOSTICS_QOS, fresh, LATCHED_QOS, overridable
 from ..advisor.events import ClockJump, event_time_ns, Shutdown, Tick
 from ..advisor.loop import AdvisorLoop
-from ..advisor.parameters import PARAMETERS
+from ..advisor.parameters import CLOCK_JUMPS_TOPIC, PARAMETERS
 from ..errors import RecorderError
 from ..logs.cdr import serialize
 
@@ -95,6 +96,9 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring, LoopViews):
         self._register_topic(
             self.pub_diagnostics.topic_name, DiagnosticArray, self.pub_diagnostics.qos_profile
         )
+        # recorded only (nothing is published on it): the clock reading of each jump back
+        self._clock_jumps_topic = self.resolve_topic_name(CLOCK_JUMPS_TOPIC)
+        self._register_topic(self._clock_jumps_topic, ClockMessage, DIAGNOSTICS_QOS)
         self._input_subscriptions: dict[str, Subscription] = {}
         self._offers: dict[
             str, dict[bytes, QoSProfile]
@@ -244,13 +248,22 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring, LoopViews):
         self._run(Tick(self._now_ns()))
 
     def _on_clock_jump(self, jump) -> None:
-        """Re-base the loop on a ROS clock that went back or changed kind (ages, rate limit)."""
+        """
+        Re-base the loop on a ROS clock that went back or changed kind (ages, rate limit).
+
+        The reading it re-bases on is recorded first (``CLOCK_JUMPS_TOPIC``, a
+        rosgraph_msgs/Clock at that log time): the replay re-bases on the same reading, not on
+        the log time of the next message.
+        """
         if self.loop is None:
             return
         now = self._now_ns()
         self.get_logger().warn(
             f'the ROS clock jumped back to {now / 1e9:.3f} s: arrival times re-based'
         )
+        reading = ClockMessage()
+        reading.clock.sec, reading.clock.nanosec = divmod(max(now, 0), 1_000_000_000)
+        self._record(self._clock_jumps_topic, reading, log_time_ns=now, publish_time_ns=now)
         self._run(ClockJump(now))
 
     def withdraw_before_exit(self, reason: str = 'advisor shutting down: no target') -> None:

@@ -14,7 +14,9 @@ so each case is deterministic, not left to a machine's load:
   shutdown's, not a solve;
 * a paused clock: the node's first look at a reading defers, the second decides (the first is
   not in the log);
-* a log without the node's mark gives the log time (another recorder's publish times).
+* a log without the node's mark gives the log time (another recorder's publish times);
+* a clock jump back: the replay re-bases on the reading the node recorded (``clock_jumps``),
+  not on the next message's log time (which would reject an input the node took).
 """
 
 from __future__ import annotations
@@ -28,8 +30,10 @@ from msg_adapters import inertia_to_msg, input_event, vector_to_msg
 from msg_adapters.decisions import decision_messages
 import numpy as np
 import pytest
+from rosgraph_msgs.msg import Clock
 from sat_equilibria_ros.advisor.events import (
     ClassificationUpdate,
+    ClockJump,
     Continue,
     Decision,
     Inputs,
@@ -40,7 +44,7 @@ from sat_equilibria_ros.advisor.loop import AdvisorLoop
 from sat_equilibria_ros.advisor.parameters import DECIDED_AT_PUBLISH, defaults, PARAMETERS_METADATA
 from sat_equilibria_ros.logs.recorder import McapRecorder
 from sat_equilibria_ros.review.replay import replay_offline
-from sat_equilibria_ros.ros.qos import LATCHED_QOS, PUBLISHER_QOS
+from sat_equilibria_ros.ros.qos import DIAGNOSTICS_QOS, LATCHED_QOS, PUBLISHER_QOS
 from std_msgs.msg import Float64MultiArray
 from visualization_msgs.msg import MarkerArray
 
@@ -73,6 +77,7 @@ class _Node:
         self.rec.add_topic('/inertia', InertiaStamped, PUBLISHER_QOS)
         for leaf, cls in OUTPUTS.items():
             self.rec.add_topic('/' + leaf, cls, LATCHED_QOS)
+        self.rec.add_topic('/clock_jumps', Clock, DIAGNOSTICS_QOS)
         self.decisions: list[tuple[str, str | None]] = []
 
     def run(self, event, now_ns: int, solve_ns: int = 1_000_000) -> list:
@@ -87,17 +92,27 @@ class _Node:
                     t += 1000 if solve_ns else 0  # (a paused clock: all at one reading)
         return outputs
 
-    def send(self, kind: str, value, now_ns: int) -> None:
+    def send(self, kind: str, value, now_ns: int, stamp_ns: int | None = None) -> None:
         msg = (
             InertiaStamped(inertia=inertia_to_msg(value))
             if kind == 'inertia'
             else Vector3Stamped(vector=vector_to_msg(value))
         )
-        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(now_ns, S)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(
+            now_ns if stamp_ns is None else stamp_ns, S
+        )
         msg.header.frame_id = 'base_link'
         self.rec.write('/' + kind, msg, now_ns)
         batch = (input_event(kind, msg, now_ns, '/' + kind),)
         self.run(Inputs(batch, topic='/' + kind), now_ns)
+
+    def jump(self, now_ns: int, recorded: bool = True) -> None:
+        """Jump the ROS clock back to ``now_ns``: recorded (as the node does), then re-based."""
+        if recorded:
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = divmod(now_ns, S)
+            self.rec.write('/clock_jumps', msg, now_ns, now_ns)
+        self.run(ClockJump(now_ns), now_ns)
 
     def follow(self, t: int) -> int:
         while self.loop.wants_continue:
@@ -160,3 +175,18 @@ def test_a_paused_clock_decision_replays(tmp_path):
     node.follow(int(10.9 * S))
     report, text = node.replay(tmp_path / 'run')
     assert report.differences == [] and report.unmatched == 0, text
+
+
+@pytest.mark.parametrize('recorded', [True, False])
+def test_a_clock_jump_back_replays_at_the_nodes_reading(tmp_path, recorded):
+    node = _Node(tmp_path / 'run', {})
+    node.start()  # the torque stamped 10 s
+    node.jump(5 * S, recorded)  # a sim restart: the node re-bases on 5 s (stamps to <= 5 s)
+    node.send('disturbance_torque', T * 1.01, 7 * S, 6 * S)  # stamped 6 s: after 5 s
+    assert len(node.decisions) == 2 and node.loop.state.time_jumps == 1
+    node.follow(7 * S + 1000)
+    report, text = node.replay(tmp_path / 'run')
+    if recorded:
+        assert report.differences == [] and report.unmatched == 0 and report.rejected == 0, text
+    else:  # re-based on the next message's log time (7 s): its stamp (6 s) is before it
+        assert report.rejected == 1, text

@@ -35,6 +35,7 @@ from sat_equilibria_ros.core.solve import solve_dimensional, Status
 from sat_equilibria_ros.core.stability import assess_batch
 from sat_equilibria_ros.errors import SolverError
 from sat_equilibria_ros.logs.bag import read_messages
+from sat_equilibria_ros.review.replay import replay_offline
 from sat_equilibria_ros.ros.node import LATCHED_QOS, PUBLISHER_QOS
 
 from .test_node import DAMPING, J, q_of, T, values, W0
@@ -189,8 +190,8 @@ def _set_clock(h: Harness, clock, sec: float) -> None:
     assert h.spin_until(lambda: h.node.get_clock().now().nanoseconds == want)
 
 
-def test_a_far_future_stamp_is_rejected_and_a_clock_reset_does_not_lock_a_topic():
-    h, clock = _sim_harness()
+def test_a_far_future_stamp_is_rejected_and_a_clock_reset_does_not_lock_a_topic(tmp_path):
+    h, clock = _sim_harness(**{'mcap.enabled': True, 'mcap.path': str(tmp_path / 'bag')})
     try:
         _set_clock(h, clock, 100.0)
         start(h, 99.0, 100.0)
@@ -210,6 +211,14 @@ def test_a_far_future_stamp_is_rejected_and_a_clock_reset_does_not_lock_a_topic(
         assert h.node.state.time_jumps >= 1 and h.node.rejected.get('/disturbance_torque') == 1
     finally:
         h.close()
+    # the jump's reading is in the log, and the replay re-bases on it as the node did
+    files = sorted((tmp_path / 'bag').glob('*.mcap'))
+    jumps = [m for f in files for m in read_messages(f) if m.topic == '/clock_jumps']
+    assert jumps and jumps[0].type_name == 'rosgraph_msgs/msg/Clock'
+    assert (jumps[0].msg.clock.sec, jumps[0].msg.clock.nanosec) == (5, 0)
+    assert jumps[0].log_time_ns == jumps[0].publish_time_ns == 5 * 10**9
+    report = replay_offline(files)
+    assert report.differences == [] and report.rejected == 1, report.text()
 
 
 def test_use_sim_time_without_clock_keeps_diagnostics_coming_and_says_why():
