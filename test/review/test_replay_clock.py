@@ -42,6 +42,7 @@ from sat_equilibria_ros.advisor.events import (
 )
 from sat_equilibria_ros.advisor.loop import AdvisorLoop
 from sat_equilibria_ros.advisor.parameters import DECIDED_AT_PUBLISH, defaults, PARAMETERS_METADATA
+from sat_equilibria_ros.logs.bag import read_messages
 from sat_equilibria_ros.logs.recorder import McapRecorder
 from sat_equilibria_ros.review.replay import replay_offline
 from sat_equilibria_ros.ros.qos import DIAGNOSTICS_QOS, LATCHED_QOS, PUBLISHER_QOS
@@ -188,5 +189,11 @@ def test_a_clock_jump_back_replays_at_the_nodes_reading(tmp_path, recorded):
     report, text = node.replay(tmp_path / 'run')
     if recorded:
         assert report.differences == [] and report.unmatched == 0 and report.rejected == 0, text
+        # replay --out writes the jump too: the replayed log replays the same
+        out = replay_offline([tmp_path / 'run'], tmp_path / 'out')
+        jumps = [m for f in out.out_files for m in read_messages(f) if m.topic == '/clock_jumps']
+        assert [(m.msg.clock.sec, m.log_time_ns) for m in jumps] == [(5, 5 * S)]
+        again = replay_offline(out.out_files)
+        assert again.differences == [] and again.rejected == 0, again.text()
     else:  # re-based on the next message's log time (7 s): its stamp (6 s) is before it
         assert report.rejected == 1, text
