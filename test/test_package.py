@@ -54,6 +54,7 @@ PIP_ONLY = {
     'zarr': 'zarr',
     'Basilisk': 'bsk',
     'numba': 'numba',
+    'orjson': 'orjson',
 }
 ROS_PACKAGES = {
     'rclpy',
