@@ -177,10 +177,12 @@ def solve_csv(path: str, out: TextIO, jsonl: bool) -> int:
 #: the scalar solver answers the rows until it has spent this long (s), about what loading the
 #: compiled kernel costs (numba's import and its cache: 2-3 s measured here); then the kernel is
 #: loaded and answers the rest (a ski rental: with the kernel in numba's cache, never more than
-#: about twice the better of the two choices made knowing the row count; a first compile after
-#: an install costs 5-10 s more, once; the bytes are the same either way, the kernel being the
-#: scalar solver bit for bit)
+#: about twice the better of the two choices made knowing the row count; the bytes are the same
+#: either way, the kernel being the scalar solver bit for bit)
 SCALAR_BUDGET_S = 2.5
+#: the same when numba's cache holds none of the kernel (``kernels.cold``: a fresh install, an
+#: edit), where loading it is a compile (~6 s measured here, numba's import included)
+SCALAR_COMPILE_S = 8.0
 
 
 @dataclass
@@ -188,20 +190,26 @@ class _ChunkSolver:
     """``solve(*row)`` for every row of a chunk (``__call__``), by the cheaper path so far."""
 
     scalar_s: float = 0.0  # the time the scalar solver has taken so far
+    cold: bool = False  # loading the kernel was found to be a compile (SCALAR_COMPILE_S)
 
     def __call__(self, rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
         """
         Solve ``rows``: the scalar solver, or ``solve_batch`` on the compiled kernel.
 
         The kernel once it is loaded (by this run after ``SCALAR_BUDGET_S`` of scalar solving,
-        or by anything before); never the numpy batch path, which equals the scalar solver only
-        to rounding (the output prints every digit).
+        ``SCALAR_COMPILE_S`` if that would compile it, or by anything before); never the numpy
+        batch path, which equals the scalar solver only to rounding (the output prints every
+        digit).
         """
         if not rows:
             return []
         kernel = kernels.for_batch('solve', len(rows))
-        if kernel is None and self.scalar_s >= SCALAR_BUDGET_S and len(rows) >= kernels.MIN_POINTS:
-            kernel = kernels.load('solve')
+        budget = SCALAR_COMPILE_S if self.cold else SCALAR_BUDGET_S
+        if kernel is None and self.scalar_s >= budget and len(rows) >= kernels.MIN_POINTS:
+            if not self.cold and budget < SCALAR_COMPILE_S and kernels.cold('solve'):
+                self.cold = True  # rent on until the compile would pay
+            if not self.cold or self.scalar_s >= SCALAR_COMPILE_S:
+                kernel = kernels.load('solve')
         if kernel is None or len(rows) < kernels.MIN_POINTS:
             t = time.perf_counter()
             out = [solve(*abc) for abc in rows]

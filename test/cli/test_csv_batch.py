@@ -127,11 +127,35 @@ def test_a_long_input_loads_the_kernel_after_the_scalar_budget_with_the_same_byt
     monkeypatch.setattr(csv_rows, 'CSV_CHUNK', 600)
     monkeypatch.setattr(csv_rows, 'SCALAR_BUDGET_S', 1e-9)  # spent by the first chunk
     monkeypatch.setattr(kernels, '_state', {})  # nothing loaded yet in this run
+    monkeypatch.setattr(kernels, 'cold', lambda name: False)  # in numba's cache (next test)
     calls = _BatchCalls(monkeypatch)
     new = run(rows, jsonl, scalar=False)
     assert calls.sizes == [600, 600]  # the first chunk scalar, then the kernel
     assert kernels._state.get('solve') is not None
     assert new == run(rows, jsonl, scalar=True)
+
+
+@pytest.mark.parametrize('cold', [True, False])
+def test_with_numbas_cache_cold_the_kernel_waits_for_the_compile_budget(cold, monkeypatch):
+    # a compile costs more than reading the cache: the scalar solver rents on until it has
+    # spent SCALAR_COMPILE_S (a clock of its own: 1 s a chunk), then the kernel is loaded
+    from types import SimpleNamespace
+
+    ticks = iter(range(10**6))
+    monkeypatch.setattr(csv_rows, 'time', SimpleNamespace(perf_counter=lambda: float(next(ticks))))
+    monkeypatch.setattr(csv_rows, 'SCALAR_BUDGET_S', 1.0)
+    monkeypatch.setattr(csv_rows, 'SCALAR_COMPILE_S', 3.0)
+    monkeypatch.setattr(kernels, '_state', {})
+    monkeypatch.setattr(kernels, 'cold', lambda name: cold)
+    loads: list[str] = []
+    monkeypatch.setattr(kernels, 'load', lambda name='regions': loads.append(name))
+    solver = csv_rows._ChunkSolver()
+    seen = []
+    for rows in [random_rows(26 + k, kernels.MIN_POINTS)[: kernels.MIN_POINTS] for k in range(5)]:
+        solver(rows)
+        seen.append(len(loads))
+    # (load returns None here: the scalar solver goes on, and asks again at each chunk)
+    assert seen == ([0, 0, 0, 1, 2] if cold else [0, 1, 2, 3, 4]), seen
 
 
 def test_a_short_input_never_loads_the_kernel(monkeypatch):

@@ -223,12 +223,54 @@ def test_a_long_sweep_loads_the_compiled_tracker_with_the_same_answers(monkeypat
         kernels, '_state', {k: v for k, v in kernels._state.items() if k != 'track'}
     )
     monkeypatch.setattr(kernels, 'load', counted)
+    monkeypatch.setattr(kernels, 'cold', lambda name: False)  # (numba's cache: the next test)
     monkeypatch.setattr(sweep, 'TRACKER_BUDGET_S', 1e-9)  # spent by the first point
     got = sweep.solve_gyrostat_many(sc, K, env)
     assert loads == ['track'] and kernels.loaded('track') is not None
     assert np.array_equal(got.count, ref.count)
     assert np.array_equal(got.certified, ref.certified) and got.certified.all()
     assert np.array_equal(got.complete, ref.complete)
+
+
+def test_a_cold_cache_keeps_a_sweep_on_numpy_until_the_compile_would_pay(monkeypatch):
+    # with numba's cache empty (kernels.cold), loading is a compile: the sweep rents on until
+    # it has spent TRACKER_COMPILE_S on numpy, then loads; a warm cache loads at the budget.  A
+    # clock of its own (1 s a point) makes the points at which it loads exact
+    from types import SimpleNamespace
+
+    from sat_equilibria_ros.core.environment import TidalEnvironment
+    from sat_equilibria_ros.core.gyrostat import sweep
+    from sat_equilibria_ros.core.model import Spacecraft
+
+    sc = Spacecraft.from_principal(10.0, 12.0, 3.0)
+    env = TidalEnvironment.circular(1.1e-3)
+    K = np.zeros((6, 3))
+    K[:, 0] = np.linspace(-1.0, 1.0, 6) * 1.1e-3 * 25.0 / 3.0
+    loads: list[str] = []
+    ticks = iter(range(10**6))
+    monkeypatch.setattr(sweep, 'time', SimpleNamespace(perf_counter=lambda: float(next(ticks))))
+    monkeypatch.setattr(
+        kernels, '_state', {k: v for k, v in kernels._state.items() if k != 'track'}
+    )
+    monkeypatch.setattr(kernels, 'load', lambda name='regions': loads.append(name))
+    monkeypatch.setattr(sweep, 'TRACKER_BUDGET_S', 1.0)
+    monkeypatch.setattr(sweep, 'TRACKER_COMPILE_S', 3.0)
+    for cold, want in (
+        (True, [0, 0, 1, 1, 1, 1]),  # cold: loaded once 3 s of numpy have gone by
+        (False, [1, 1, 1, 1, 1, 1]),  # warm: loaded at the budget, after the first point
+        (None, [1, 1, 1, 1, 1, 1]),  # no kernels: load says so (None), numpy goes on
+    ):
+        loads.clear()
+        seen: list[int] = []
+        monkeypatch.setattr(kernels, 'cold', lambda name, cold=cold: cold)
+        got = sweep.solve_gyrostat_many(sc, K, env, progress=lambda i, n: seen.append(len(loads)))
+        assert seen == want and set(loads) == {'track'}, (cold, seen)
+        assert got.certified.all()
+    monkeypatch.setattr(sweep, 'TRACKER_COMPILE_S', float('inf'))  # never pays: numpy throughout
+    loads.clear()
+    monkeypatch.setattr(kernels, 'cold', lambda name: True)
+    sweep.solve_gyrostat_many(sc, K, env)
+    assert loads == []
 
 
 def test_the_max_modulus_shortcut_is_the_exact_max():

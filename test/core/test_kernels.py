@@ -10,6 +10,7 @@ path decides (so both paths give that path's count).
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import subprocess
@@ -238,3 +239,75 @@ def test_the_cache_key_follows_a_kernels_compile_options():
         mod.kernel = numba.njit(**options)(fn)
         keys.append(kernels.code_fingerprint(mod))
     assert keys[0] != keys[1]
+
+
+_KEYS = r"""
+import importlib, json, sys
+for name in sys.argv[1:]:
+    importlib.import_module(name)  # another import history first
+from sat_equilibria_ros.core import kernels
+keys = {}
+for n, leaf in kernels._MODULES.items():
+    mod = importlib.import_module(f'sat_equilibria_ros.core.kernels.{leaf}')
+    deps = [importlib.import_module(f'..{d}', kernels.__name__) for d in mod.DEPENDS]
+    keys[n] = kernels.code_fingerprint(mod, *deps)
+print(json.dumps(keys))
+"""
+
+
+@needs_numba
+def test_the_cache_key_is_the_same_in_every_process():
+    # a key that followed the string hash (a set's repr: fastmath={'nsz', ...}) or the import
+    # history would make most processes miss numba's cache and compile again
+    runs = []
+    for seed, first in (('1', []), ('2', ['scipy.spatial.transform', 'json']), ('3', ['numba'])):
+        out = subprocess.run(
+            [sys.executable, '-c', _KEYS, *first],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={**os.environ, 'PYTHONHASHSEED': seed},
+        )
+        runs.append(json.loads(out.stdout))
+    assert runs[0] == runs[1] == runs[2] and set(runs[0]) == set(kernels._MODULES)
+
+
+_COLD = r"""
+import json
+from sat_equilibria_ros.core import kernels
+before = kernels.cold('regions')
+mod = kernels.load('regions')
+stats = [d.stats for d in kernels._dispatchers(mod)]
+hits = sum(n for s in stats for n in s.cache_hits.values())
+misses = sum(n for s in stats for n in s.cache_misses.values())
+print(json.dumps([before, kernels.cold('regions'), hits, misses]))
+"""
+
+
+@needs_numba
+def test_cold_says_whether_loading_would_compile(tmp_path):
+    # a fresh cache: cold, a compile (misses); the next process (another string hash): not cold,
+    # loaded from the cache (hits, no miss); the kernels switched off: None
+    env = {**os.environ, 'NUMBA_CACHE_DIR': str(tmp_path), 'SAT_EQUILIBRIA_NUMBA': '1'}
+    runs = []
+    for seed in ('1', '2'):
+        out = subprocess.run(
+            [sys.executable, '-c', _COLD],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={**env, 'PYTHONHASHSEED': seed},
+        )
+        runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    (cold1, after1, hits1, misses1), (cold2, after2, hits2, misses2) = runs
+    assert cold1 is True and after1 is False and misses1 > 0
+    assert cold2 is False and after2 is False and hits2 > 0 and misses2 == 0
+    code = 'from sat_equilibria_ros.core import kernels; print(kernels.cold("regions"))'
+    off = subprocess.run(
+        [sys.executable, '-c', code],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**env, 'SAT_EQUILIBRIA_NUMBA': '0'},
+    )
+    assert off.stdout.strip() == 'None'

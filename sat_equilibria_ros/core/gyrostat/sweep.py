@@ -33,11 +33,14 @@ from ..environment import as_environment, EnvironmentLike, TidalEnvironment
 from ..model import Spacecraft
 
 #: seconds of a sweep solved with the numpy tracker after which it loads the compiled one
-#: (``kernels.load('track')``: ~0.5 s from numba's cache, a first compile after an install
-#: ~26 s with the endpoint kernels, once; a ski rental on the cached cost: a short sweep never
-#: pays for it, a long one solves ~3x faster after it, with the same answers and certificates;
-#: the first long sweep after an install waits for the compile); the node never sweeps
+#: (``kernels.load('track')``: ~0.5 s from numba's cache), a ski rental: a short sweep never
+#: pays for the load, a long one solves ~3x faster after it, with the same answers and
+#: certificates; the node never sweeps
 TRACKER_BUDGET_S = 1.0
+#: the same when numba's cache holds none of the tracker (``kernels.cold``: a fresh install, an
+#: edit), where loading it is a compile (~26 s measured here): the sweep goes on with numpy
+#: until it has spent this long, so that no sweep waits for a compile longer than it ran
+TRACKER_COMPILE_S = 30.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,12 +107,15 @@ def solve_gyrostat_many(
     kept: list[GyrostatSolution] = []
     prev: GyrostatSolution | None = None
     spent = 0.0  # seconds solved on the numpy tracker (``TRACKER_BUDGET_S``)
+    budget = TRACKER_BUDGET_S
     for i in range(n):
         start = time.perf_counter()
         sol = solve_gyrostat(spacecraft, K[i], env, T[i], warm_from=prev if warm else None)
-        if spent < TRACKER_BUDGET_S and kernels.loaded('track') is None:
+        if spent < budget and kernels.loaded('track') is None:
             spent += time.perf_counter() - start
-            if spent >= TRACKER_BUDGET_S:
+            if spent >= budget and budget < TRACKER_COMPILE_S and kernels.cold('track'):
+                budget = TRACKER_COMPILE_S  # loading is a compile: rent on until it would pay
+            if spent >= budget:
                 kernels.load('track')  # None (numpy goes on) without numba or with it off
         count[i], certified[i], complete[i] = (
             sol.count,

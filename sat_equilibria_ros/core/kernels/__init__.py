@@ -17,7 +17,9 @@ it at start so that no compile lands on a first solve).
 ``warm_in_background()`` does the same in a daemon thread (a long-running process, the
 node: call it at start; until it is done a batch call waits for it on the lock, never
 compiles twice).  Cost: importing numba ~0.5 s, loading the cached kernels ~0.2 s (both ~2x on
-a busy machine); a compile (~5-10 s) only on the first run after an install or an edit.
+a busy machine); a compile (~2-30 s a module) only on the first run after an install or an
+edit.  ``cold(name)`` says beforehand whether a load would compile (the ski rentals of the
+sweeps and of ``solve --abc-csv`` wait longer for it).
 
 The cache (numba's own locator order): ``NUMBA_CACHE_DIR`` if set; else ``__pycache__`` beside
 this package if writable; else, where that is read-only (a colcon install space, a system
@@ -29,15 +31,16 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import marshal
 import os
 import threading
-from types import ModuleType
+from types import CodeType, ModuleType
+from typing import Any
 
 import numpy as np
 
 _lock = threading.Lock()
-_state: dict[str, ModuleType | None] = {}
+_state: dict[str, ModuleType | None] = {}  # loaded (and warmed), or None: numpy
+_prepared: dict[str, ModuleType | None] = {}  # imported with fresh cache keys (``_prepare``)
 
 #: below this many points a batch call runs numpy (the compiled kernel's gain is per point)
 MIN_POINTS = 512
@@ -86,40 +89,130 @@ def load(name: str = 'regions') -> ModuleType | None:
         return _state[name]
     with _lock:
         if name not in _state:
+            mod = _prepare(name)
             try:
-                mod: ModuleType | None = _fresh(
-                    importlib.import_module(f'.{_MODULES[name]}', __name__)
-                )
                 if mod is not None:
                     mod.warm()  # compiles or loads now: a failure here means numpy, not a crash
-            except Exception:  # numba absent or unable to compile here: numpy stays correct
+            except Exception:  # unable to compile here: numpy stays correct
                 mod = None
             _state[name] = mod
     return _state[name]
+
+
+def cold(name: str) -> bool | None:
+    """
+    Return whether loading the kernels module ``name`` now would compile all of it.
+
+    True when numba's cache holds none of its functions for the code this process runs (a
+    fresh install, an edit: ``load`` then takes a compile, ~26 s for ``track`` here, not the
+    ~0.5 s of reading the cache); False when it holds some of them, or the module is loaded
+    already.  None when the kernels cannot be used (``SAT_EQUILIBRIA_NUMBA=0``, numba absent
+    or failing).  The check imports numba and the module (what ``load`` starts with) and reads
+    the cache's indexes, no code; if this numba's cache cannot be read that way, False (the
+    cache is taken to be there, as ``load`` assumed before).
+    """
+    if not enabled():
+        return None
+    if name in _state:
+        return False if _state[name] is not None else None
+    with _lock:
+        mod = _prepare(name)
+    if mod is None:
+        return None
+    try:
+        return not any(_has_cached_code(d) for d in _dispatchers(mod))
+    except Exception:
+        return False
+
+
+def _prepare(name: str) -> ModuleType | None:
+    """
+    Import the kernels module ``name`` with fresh cache keys (``_fresh``), once per process.
+
+    None if numba is absent or the module cannot be imported.  The caller holds ``_lock``.
+    """
+    if name not in _prepared:
+        try:
+            _prepared[name] = _fresh(importlib.import_module(f'.{_MODULES[name]}', __name__))
+        except Exception:  # numba absent, or its cache not of the expected shape
+            _prepared[name] = None
+    return _prepared[name]
+
+
+def _dispatchers(mod: ModuleType) -> list[Any]:
+    """Return the numba dispatchers of a kernels module (its jitted functions, each once)."""
+    from numba.core.registry import CPUDispatcher
+
+    table = list(getattr(mod, '_JIT', {}).values()) + list(vars(mod).values())
+    return list({id(d): d for d in table if isinstance(d, CPUDispatcher)}.values())
+
+
+def _has_cached_code(dispatcher: Any) -> bool:
+    """Whether numba's cache index of ``dispatcher`` lists compiled code for this code."""
+    cache = getattr(dispatcher, '_cache', None)
+    if cache is None or type(cache).__name__ == 'NullCache':
+        return False
+    return bool(cache._cache_file._load_index())
 
 
 def code_fingerprint(*modules: ModuleType) -> str:
     """
     Return a hash of the code these modules run in this process (not of the files on disk).
 
-    Every function's and jitted function's code object (marshal: byte code, constants, nested
-    code), a jitted function's compile options, and every module-level number, string, tuple or
-    array, by name.
+    Every function's and jitted function's code object (``_code_text``: byte code, names,
+    constants, nested code), a jitted function's compile options, and every module-level
+    number, string, tuple or array, by name.  The same in every process that runs the same
+    code (``_canonical``: no text that follows the string hash or an object's reference count).
     """
     digest = hashlib.sha256()
     for mod in modules:
         for name, value in sorted(vars(mod).items()):
             code = getattr(getattr(value, 'py_func', value), '__code__', None)
             if code is not None and getattr(value, '__module__', None) == mod.__name__:
-                digest.update(name.encode() + marshal.dumps(code))
+                digest.update(f'{name}:{_code_text(code)}'.encode())
                 options = getattr(value, 'targetoptions', None)  # a jitted one's (fastmath, ...)
                 if options is not None:
-                    digest.update(repr(sorted(options.items())).encode())
+                    digest.update(_canonical(options).encode())
             elif isinstance(value, (bool, int, float, complex, str, bytes, tuple)):
-                digest.update(f'{name}={value!r}'.encode())
+                digest.update(f'{name}={_canonical(value)}'.encode())
             elif isinstance(value, np.ndarray):
                 digest.update(name.encode() + value.tobytes() + str(value.dtype).encode())
     return digest.hexdigest()
+
+
+def _code_text(code: CodeType) -> str:
+    """
+    Return what a code object computes, as text: byte code, names, counts, constants (nested).
+
+    Not ``marshal.dumps``, whose bytes can follow the objects' reference counts (its
+    back-references), nor line numbers (numba's own stamp covers the kernel's file).
+    """
+    parts = [
+        code.co_code.hex(),
+        repr((code.co_names, code.co_varnames, code.co_freevars, code.co_cellvars)),
+        repr((code.co_argcount, code.co_posonlyargcount, code.co_kwonlyargcount, code.co_flags)),
+    ]
+    for const in code.co_consts:
+        parts.append(_code_text(const) if isinstance(const, CodeType) else _canonical(const))
+    return '(' + '; '.join(parts) + ')'
+
+
+def _canonical(value: Any) -> str:
+    """
+    Return a text of ``value`` that is the same in every process.
+
+    Sets and dicts in sorted order: their ``repr`` follows the string hash, which differs from
+    process to process (``fastmath={'nsz', 'arcp', ...}``), and would give a kernel a new cache
+    key, hence a compile, in most processes.
+    """
+    if isinstance(value, dict):
+        items = sorted((_canonical(k), _canonical(v)) for k, v in value.items())
+        return '{' + ', '.join(f'{k}: {v}' for k, v in items) + '}'
+    if isinstance(value, (set, frozenset)):
+        return type(value).__name__ + '(' + ', '.join(sorted(map(_canonical, value))) + ')'
+    if isinstance(value, (list, tuple)):
+        return type(value).__name__ + '(' + ', '.join(map(_canonical, value)) + ')'
+    return repr(value)
 
 
 def _fresh(mod: ModuleType) -> ModuleType | None:
@@ -133,13 +226,9 @@ def _fresh(mod: ModuleType) -> ModuleType | None:
     sources) is stale to numba and is recompiled and overwritten, never loaded.  None (numpy
     runs) if this numba's cache does not have the expected shape.
     """
-    from numba.core.registry import CPUDispatcher
-
     deps = [importlib.import_module(f'..{d}', __name__) for d in getattr(mod, 'DEPENDS', ())]
-    table = list(getattr(mod, '_JIT', {}).values()) + list(vars(mod).values())
-    dispatchers = list({id(d): d for d in table if isinstance(d, CPUDispatcher)}.values())
     want = code_fingerprint(mod, *deps)
-    for d in dispatchers:
+    for d in _dispatchers(mod):
         cache = getattr(d, '_cache', None)
         if cache is None or type(cache).__name__ == 'NullCache':
             continue
