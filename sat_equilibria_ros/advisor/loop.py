@@ -25,23 +25,21 @@ one by one.  It owns every rule that decides (``events`` for the types):
 * the counts and the health the node reports (received, rejected, superseded, solve
   failures, the age of the inputs behind the latest decision).
 
-The control events' rules live in ``control`` and the health status in ``health``; this module
-keeps the inputs, the decisions and their follow-ups.
+The control events' rules live in ``control``, the follow-ups' stages in ``follow_up`` and the
+health status in ``health``; this module keeps the inputs and the decisions.
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, replace
 import math
 from typing import Any
 
 import numpy as np
 
-from . import control
-from .engine import Advice, AdvisorEngine, BOUNDARY_SEARCH, ConfidenceJob, Level
+from . import control, follow_up
+from .engine import Advice, AdvisorEngine, BOUNDARY_SEARCH, Level
 from .events import (
-    ClassificationUpdate,
     ClockJump,
     Continue,
     Decision,
@@ -56,11 +54,11 @@ from .events import (
     SolverFailure,
     Tick,
 )
+from .follow_up import FollowUp, MARKER_STILL_RAD
 from .health import health_status, SHED_WARN_NS
-from .lead_time import ForecastConfig, LeadTime, with_forecast
+from .lead_time import ForecastConfig, LeadTime
 from .parameters import check_parameters, defaults, engine_config, NODE_NAME
 from .state import AdvisorState
-from ..core.attitude import rotation_angle
 from ..core.regions import classify_batch
 from ..errors import InputError
 
@@ -69,19 +67,6 @@ from ..errors import InputError
 REJECTION_REPORT_PERIOD_NS = 100_000_000
 #: Longest rejection reason kept (characters).
 REASON_MAX = 300
-#: The markers are rebuilt when an equilibrium turned by more than this (rad) — at most every
-#: MARKER_PERIOD_NS —, or at once when the verdicts or the target changed.
-MARKER_STILL_RAD = 1e-3
-MARKER_PERIOD_NS = 1_000_000_000
-
-
-@dataclass
-class _FollowUp:
-    seq: int
-    stamp_ns: int
-    advice: Advice
-    stage: str = 'complete'  # then "confidence"
-    job: ConfidenceJob | None = None
 
 
 class AdvisorLoop:
@@ -133,7 +118,7 @@ class AdvisorLoop:
         self._last_solve_ns: int | None = None
         self._last_margin_ns: int | None = None
         self._stale_reported = False
-        self._follow: _FollowUp | None = None
+        self._follow: FollowUp | None = None
         self._markers_shown: tuple[Any, np.ndarray] | None = None
         self._markers_ns: int | None = None
         self._last_rejection_report: dict[str, int] = {}
@@ -182,7 +167,7 @@ class AdvisorLoop:
         if isinstance(event, Tick):
             return self._tick(event.now_ns)
         if isinstance(event, Continue):
-            return self._continue(event)
+            return follow_up.advance(self, event)
         if isinstance(event, ParametersChanged):  # (the control events: advisor/control.py)
             return control.parameters_changed(self, event)
         if isinstance(event, ClockJump):
@@ -378,7 +363,7 @@ class AdvisorLoop:
         d = advice.boundary_distance
         self._latched_abc = None if abc is None or math.isnan(d) else np.array(abc)
         self._latched_reach = 0.25 * min(d, BOUNDARY_SEARCH) if not math.isnan(d) else 0.0
-        self._follow = _FollowUp(self.decisions, stamp_ns, advice)
+        self._follow = FollowUp(self.decisions, stamp_ns, advice)
         values = {
             **advice.values(),
             'stamp_ns': str(int(stamp_ns)),
@@ -462,100 +447,6 @@ class AdvisorLoop:
             }
         )
         return [self._withdraw(self.state.newest_stamp_ns, Level.STALE, message, values, 'stale')]
-
-    def _continue(self, ev: Continue) -> list[Output]:
-        f = self._follow
-        if f is None:
-            return []
-        if f.stage == 'complete':
-            return self._complete(f, ev.now_ns)
-        if f.stage == 'forecast':
-            return self._forecast(f)
-        assert f.job is not None
-        steps = math.inf if ev.steps is None else ev.steps
-        n = 0
-        while n < steps:
-            n += 1
-            advice = f.job.step()
-            if advice is not None:
-                self._follow = None
-                self.last_advice = advice
-                return [self._update(f, advice, markers=False)]
-        return []
-
-    def _forecast(self, f: _FollowUp) -> list[Output]:
-        """Return the lead time of the decision's target (``lead_time``), then the confidence."""
-        fc = self.lead.forecast_for(f.advice)
-        advice = f.advice if fc is None else with_forecast(f.advice, fc, self.lead.config.warn_s)
-        self.last_advice = advice
-        self._next_stage(f, advice)
-        if fc is None:
-            return self._continue(Continue(0, steps=1)) if self._follow is not None else []
-        label = (
-            fc.label()
-        )  # the target's marker says the lead time: redrawn when that text changes
-        redraw = self._markers_changed(advice) or label != self._label_shown
-        self._label_shown = label
-        return [self._update(f, advice, markers=redraw)]
-
-    def _next_stage(self, f: _FollowUp, advice: Advice) -> None:
-        """After margins: the forecast; after the forecast: the confidence (if asked for)."""
-        if f.stage == 'complete' and self.lead.config.enabled:
-            self._follow = replace(f, advice=advice, stage='forecast')
-            return
-        job = self.engine.confidence_job(advice, self._reuse_confidence)
-        if isinstance(job, ConfidenceJob):
-            self._follow = replace(f, advice=advice, stage='confidence', job=job)
-        else:
-            self._follow = None
-            self.last_advice = job
-
-    def _complete(self, f: _FollowUp, now_ns: int) -> list[Output]:
-        age = None if self._last_margin_ns is None else now_ns - self._last_margin_ns
-        reuse = age is not None and 0 <= age < float(self.params['margin_period_s']) * 1e9
-        try:
-            advice = self.engine.complete(f.advice, reuse_margin=reuse, confidence=False)
-        except Exception:
-            advice = self.engine.complete(f.advice, margin=False)
-        if advice.margin is not None and not reuse:
-            self._last_margin_ns = now_ns
-        self.last_advice = advice
-        self._reuse_confidence = reuse
-        self._next_stage(f, advice)
-        if (
-            self._follow is None and self.last_advice is not advice
-        ):  # the confidence memo applied at once
-            advice = self.last_advice
-        return [self._update(f, advice, markers=self._markers_changed(advice, now_ns))]
-
-    def _update(self, f: _FollowUp, advice: Advice, markers: bool) -> ClassificationUpdate:
-        values = {**advice.values(), 'stamp_ns': str(int(f.stamp_ns)), 'decision': str(f.seq)}
-        return ClassificationUpdate(
-            f.seq, f.stamp_ns, advice, advice.level, advice.message, values, markers
-        )
-
-    def _markers_changed(self, advice: Advice, now_ns: int | None = None) -> bool:
-        """
-        Whether the 3D picture of ``advice`` is to be drawn again.
-
-        Other verdicts or target at once; equilibria that turned by more than ``MARKER_STILL_RAD``
-        at most every ``MARKER_PERIOD_NS`` of the clock (a picture for people: ~100 markers each
-        time).
-        """
-        key = (tuple(advice.stability.verdicts), advice.target_index)
-        last = self._markers_shown
-        if last is not None and last[0] == key and len(last[1]) == len(advice.dcm):
-            if (
-                len(advice.dcm) == 0
-                or float(np.max(rotation_angle(last[1], advice.dcm))) < MARKER_STILL_RAD
-            ):
-                return False
-            shown = self._markers_ns
-            if now_ns is not None and shown is not None and 0 <= now_ns - shown < MARKER_PERIOD_NS:
-                return False
-        self._markers_shown = (key, np.array(advice.dcm, copy=True))
-        self._markers_ns = now_ns
-        return True
 
     # ------------------------------------------------------------------ health
     def health(
