@@ -12,7 +12,6 @@ Units: inertia kg·m² and torque N·m in body axes, mean motion rad/s, damping 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Generator
 from dataclasses import dataclass, replace
 import math
 import time
@@ -20,15 +19,17 @@ import time
 import numpy as np
 
 from .advice import Advice, BOUNDARY_SEARCH, EngineConfig, Level
-from .confidence import applicable, Confidence, confidence_steps, ConfidenceConfig
+from .confidence import applicable, Confidence, confidence_steps
+from .confidence_job import ConfidenceJob, same_target, with_confidence
 from .tracking import nearest_stable, TargetTracker
+from .verdict import verdict
 from ..core.attitude import rotation_angle
 from ..core.environment import TidalEnvironment
 from ..core.margins import equilibrium_margin, Margin
 from ..core.model import Spacecraft
 from ..core.regions import boundary_distance, region_label
 from ..core.solve import DimensionalSolution, EquilibriumSolution, solve_dimensional, Status
-from ..core.stability import assess_batch, DEFAULT_TOL, StabilityBatch
+from ..core.stability import assess_batch, StabilityBatch
 from ..errors import SolverError
 
 
@@ -186,12 +187,13 @@ class AdvisorEngine:
             if sol.status is not Status.ISOLATED
             else region_label(sol.count, degenerate)
         )
-        level, message = self._verdict(
+        level, message = verdict(
             sol,
             int(stable.sum()),
             index,
             distance,
             degenerate,
+            self.config,
             undecided=int(stab.undecided_mask.sum()),
         )
         return Advice(
@@ -308,7 +310,7 @@ class AdvisorEngine:
             distance = 0.0 if isinstance(sol, DimensionalSolution) else math.nan
             margin = margin and isinstance(sol, DimensionalSolution)
         degenerate = bool(sol.equilibria.degenerate.any())
-        level, message = self._verdict(
+        level, message = verdict(
             sol,
             advice.stable_count,
             advice.target_index,
@@ -380,7 +382,7 @@ class AdvisorEngine:
             and memo is not None
             and memo.config is cfg
             and memo.inertia == inertia
-            and _same_target(memo.target_dcm, target)
+            and same_target(memo.target_dcm, target)
             and math.dist(sol.torque_body, memo.torque) <= tol
         ):
             return with_confidence(advice, memo.confidence, conf)
@@ -429,107 +431,6 @@ class AdvisorEngine:
         )
         self._boundary = _Boundary(p, d, cfg) if not math.isnan(d) else None
         return d
-
-    def _verdict(
-        self,
-        sol: EquilibriumSolution,
-        n_stable: int,
-        index: int | None,
-        distance: float,
-        degenerate: bool,
-        cfg: EngineConfig | None = None,
-        undecided: int = 0,
-    ) -> tuple[Level, str]:
-        cfg = cfg or self.config
-        level, message = self._verdict_base(sol, n_stable, index, distance, degenerate, cfg)
-        if undecided and level is not Level.ERROR:
-            # counted apart, never a target: the error bound straddles an edge of the band
-            message += (
-                f'; {undecided} undecided (rounding could decide their stability: the error bound '
-                f'straddles the ±{DEFAULT_TOL:g} ω0 band; never a target)'
-            )
-            level = Level.WARN
-        return level, message
-
-    def _verdict_base(
-        self,
-        sol: EquilibriumSolution,
-        n_stable: int,
-        index: int | None,
-        distance: float,
-        degenerate: bool,
-        cfg: EngineConfig,
-    ) -> tuple[Level, str]:
-        if sol.status is Status.INCOMPLETE:
-            return Level.ERROR, f'solver failed: {sol.message}; no target'
-        if sol.status is not Status.ISOLATED:
-            return Level.ERROR, f'{sol.status.value}: {sol.message}'
-        if sol.count == 0:
-            return Level.ERROR, f'no equilibrium exists: {sol.message}; no new target'
-        base = f'{sol.count} equilibria, {n_stable} asymptotically stable'
-        if n_stable == 0:
-            return Level.WARN, base + '; no stable equilibrium with this damping: no target'
-        if degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
-            return (
-                Level.WARN,
-                base + f'; near a region boundary (distance {distance:.3g} in a, b, c)',
-            )
-        return Level.OK, base + f'; target #{index}'
-
-
-class ConfidenceJob:
-    """
-    The confidence of one advice, computed a step at a time.
-
-    ``step``: None while it runs, then the advice with it.  A step that fails ends the job with
-    the advice unchanged: the confidence is advisory, the classification is never lost for it.
-    """
-
-    def __init__(
-        self,
-        advice: Advice,
-        conf: ConfidenceConfig,
-        steps: Generator[None, None, Confidence],
-        remember: Callable[[Confidence], None],
-    ) -> None:
-        self.advice, self.conf, self._steps, self._remember = advice, conf, steps, remember
-
-    def step(self) -> Advice | None:
-        try:
-            next(self._steps)
-            return None
-        except StopIteration as done:
-            self._remember(done.value)
-            return with_confidence(self.advice, done.value, self.conf)
-        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
-            return self.advice
-
-
-def with_confidence(advice: Advice, confidence: Confidence, conf: ConfidenceConfig) -> Advice:
-    """
-    Return the advice carrying ``confidence``.
-
-    WARN (if it was OK) when p_target_stable is below ``conf.warn_below``.
-    """
-    level, message = advice.level, advice.message
-    if (
-        confidence.p_target_stable is not None
-        and confidence.p_target_stable[0] < conf.warn_below
-        and level is Level.OK
-    ):
-        p, lo, hi = confidence.p_target_stable
-        level = Level.WARN
-        message += (
-            f'; P(target stays asymptotically stable) = {p:.3f} [{lo:.3f}, {hi:.3f}] < '
-            f'{conf.warn_below:g} under the input uncertainty'
-        )
-    return replace(advice, level=level, message=message, confidence=confidence)
-
-
-def _same_target(a: np.ndarray | None, b: np.ndarray | None) -> bool:
-    if a is None or b is None:
-        return a is None and b is None
-    return float(rotation_angle(a, b)) < 1e-2
 
 
 def _finite_or(value: float, default: float) -> float:
