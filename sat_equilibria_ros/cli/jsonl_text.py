@@ -45,14 +45,53 @@ def repr_texts(values: np.ndarray) -> np.ndarray:
     return signed[inverse.ravel() + magnitudes.size * np.signbit(flat)]
 
 
+#: values ``orjson`` must spell as ``float.__repr__`` does before it is used (``_orjson``): the
+#: ends of its range, a tie of two shortest spellings, whole numbers, a signed zero, and more
+_SELF_CHECK = (
+    0.0,
+    -0.0,
+    1e-4,
+    -1e-4,
+    1.0000000000000002e-4,
+    9999999999999998.0,
+    1e15,
+    1234567890123456.8,
+    2.0**50 + 0.25,
+    2.0**50 + 0.75,
+    0.1,
+    0.30000000000000004,
+    1.0,
+    -2.5,
+    123.456,
+    5e-4,
+    0.007,
+    1 / 3,
+    2 / 3,
+    4503599627370495.5,
+    1.7976931348623157e15,
+)
+
+
 @functools.cache
 def _orjson() -> Any:
-    """Return ``orjson``, or ``None`` (not installed, or ``SAT_EQUILIBRIA_ORJSON=0``)."""
+    """
+    Return ``orjson``, or ``None``: then ``float.__repr__`` spells every number.
+
+    ``None`` when it is not installed, with ``SAT_EQUILIBRIA_ORJSON=0``, or when it does not
+    spell ``_SELF_CHECK`` exactly as ``float.__repr__`` does (another build or version than
+    the one tested: the claim of ``finite_reprs`` is checked here, not assumed).
+    """
     if os.environ.get('SAT_EQUILIBRIA_ORJSON', '1').strip().lower() in ('0', 'false', 'no', 'off'):
         return None
     try:
         import orjson
-    except ImportError:
+
+        spelled = orjson.dumps(np.array(_SELF_CHECK), option=orjson.OPT_SERIALIZE_NUMPY).decode(
+            'ascii'
+        )
+    except Exception:  # not installed, or failing
+        return None
+    if spelled != '[' + ','.join(map(float.__repr__, _SELF_CHECK)) + ']':
         return None
     return orjson
 
@@ -87,6 +126,7 @@ def finite_reprs(values: np.ndarray) -> np.ndarray:
     ``orjson`` is not there (or ``SAT_EQUILIBRIA_ORJSON=0``).  The values must be finite
     (``orjson`` writes ``null`` for the others).
     """
+    values = np.asarray(values, dtype=np.float64)  # (a float32 would be compared in float32)
     orjson = _orjson()
     if orjson is None or values.size == 0:
         return repr_texts(values)
@@ -111,6 +151,9 @@ def inner_texts(values: np.ndarray) -> list[str]:
     (a row holding a number ``repr`` writes with an exponent is spelled from ``repr_texts``);
     without it, every row from ``repr_texts``.
     """
+    values = np.asarray(values, dtype=np.float64)  # (a float32 would be compared in float32)
+    if values.ndim < 2:
+        raise ValueError(f'inner_texts takes rows of arrays (n, ...), got shape {values.shape}')
     n, k = values.shape[0], values.ndim - 1
     if n == 0:
         return []

@@ -149,7 +149,13 @@ class _Replay:
             meta[DECIDED_AT_PUBLISH] = json.dumps(True)  # (as the node's: see _take_output)
             self.recorder.add_metadata(PARAMETERS_METADATA, meta)
         self.names, self.recorded_qos = _topic_names(files)
-        self.jumps_topic = self.names[CLOCK_JUMPS_TOPIC]
+        # the node's own record of its clock jumps: clock_jumps under the node's namespace (a
+        # log of several nodes holds theirs too); without the node's name, as the names guess
+        self.jumps_topic = (
+            f'{self.node_name.rsplit("/", 1)[0]}/{CLOCK_JUMPS_TOPIC}'
+            if self.node_name.startswith('/')
+            else self.names[CLOCK_JUMPS_TOPIC]
+        )
         self.registered: set[str] = set()
         self.last_log_ns: int | None = None
         # a recorded decision the replay has not made: its classification (next) says how
@@ -158,8 +164,15 @@ class _Replay:
     # ------------------------------------------------------------------ feeding the loop
     def take(self, m: BagMessage) -> None:
         problems = self.report.problems
-        jump = _clock_jump_reading(m)
-        if jump is not None:  # the node's record of a jump: the reading its loop re-based on
+        if m.topic == self.jumps_topic and m.type_name == CLOCK_TYPE and m.msg is not None:
+            # the node's record of a jump: the reading its loop re-based on
+            jump = _clock_jump_reading(m)
+            if jump is None:
+                problems.undecodable.append(
+                    f'{m.topic} at log time {m.log_time_ns}: not a clock reading '
+                    f'({m.msg.clock.sec} s, {m.msg.clock.nanosec} ns): ignored'
+                )
+                return
             self._flush()
             self._clock_jump(jump, m.log_time_ns)
             self.last_log_ns = m.log_time_ns
@@ -338,12 +351,17 @@ class _Replay:
 
     # ------------------------------------------------------------------ output and comparison
     def _clock_jump(self, reading_ns: int, log_ns: int) -> None:
-        """Re-base the loop on ``reading_ns`` as the node did, and record it (``--out``)."""
+        """
+        Re-base the loop on ``reading_ns`` (>= 0) as the node did; recorded first (``--out``).
+
+        As the node: the record, then the decisions the jump makes (the order a replay of the
+        replayed log reads them in).
+        """
         if self.recorder is not None:
             from rosgraph_msgs.msg import Clock
 
             msg = Clock()
-            msg.clock.sec, msg.clock.nanosec = divmod(max(reading_ns, 0), 1_000_000_000)
+            msg.clock.sec, msg.clock.nanosec = divmod(reading_ns, 1_000_000_000)
             self.emit(self.jumps_topic, msg, log_ns, reading_ns)
         self._feed(ClockJump(reading_ns), log_ns)
 
@@ -382,14 +400,11 @@ class _Replay:
 
 
 def _clock_jump_reading(m: BagMessage) -> int | None:
-    """Return the reading (ns) of the node's record of a clock jump; None if ``m`` is not one."""
-    if (
-        leaf_kind(m.topic, (CLOCK_JUMPS_TOPIC,)) is None
-        or m.type_name != CLOCK_TYPE
-        or m.msg is None
-    ):
+    """Return the reading (ns) of a record of a clock jump; None if it is not a time (< 0, …)."""
+    sec, nanosec = int(m.msg.clock.sec), int(m.msg.clock.nanosec)
+    if sec < 0 or not 0 <= nanosec < 1_000_000_000:
         return None
-    return int(m.msg.clock.sec) * 1_000_000_000 + int(m.msg.clock.nanosec)
+    return sec * 1_000_000_000 + nanosec
 
 
 def _topic_names(files: list[Path]) -> tuple[dict[str, str], dict[str, str]]:

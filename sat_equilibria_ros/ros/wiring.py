@@ -261,9 +261,10 @@ class AdvisorWiring(Inputs, Publishing, ParameterWiring, LoopViews):
         self.get_logger().warn(
             f'the ROS clock jumped back to {now / 1e9:.3f} s: arrival times re-based'
         )
-        reading = ClockMessage()
-        reading.clock.sec, reading.clock.nanosec = divmod(max(now, 0), 1_000_000_000)
-        self._record(self._clock_jumps_topic, reading, log_time_ns=now, publish_time_ns=now)
+        if now >= 0:  # (ROS time is: a reading before 1970 could not be recorded)
+            reading = ClockMessage()
+            reading.clock.sec, reading.clock.nanosec = divmod(now, 1_000_000_000)
+            self._record(self._clock_jumps_topic, reading, log_time_ns=now, publish_time_ns=now)
         self._run(ClockJump(now))
 
     def withdraw_before_exit(self, reason: str = 'advisor shutting down: no target') -> None:

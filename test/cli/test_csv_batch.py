@@ -330,3 +330,39 @@ def test_sat_equilibria_orjson_0_turns_orjson_off(monkeypatch):
         assert jsonl_text._orjson() is orjson
     finally:
         jsonl_text._orjson.cache_clear()
+
+
+def test_an_orjson_that_spells_otherwise_is_not_used(monkeypatch):
+    # the claim of finite_reprs is checked at first use: an orjson (another build or version)
+    # that does not spell the self-check values as float.__repr__ does is not used
+    import sys
+    import types
+
+    real = jsonl_text._orjson()
+    if real is None:
+        pytest.skip('orjson not installed')
+    fake = types.ModuleType('orjson')
+    fake.OPT_SERIALIZE_NUMPY = real.OPT_SERIALIZE_NUMPY
+
+    def dumps(values, option=0):  # as a writer that gives 17 digits, not the shortest
+        return ('[' + ','.join(f'{v:.17g}' for v in np.asarray(values).tolist()) + ']').encode()
+
+    fake.dumps = dumps
+    monkeypatch.setitem(sys.modules, 'orjson', fake)
+    jsonl_text._orjson.cache_clear()
+    try:
+        assert jsonl_text._orjson() is None
+        assert jsonl_text.finite_reprs(np.array([0.1, 1 / 3])).tolist() == ['0.1', repr(1 / 3)]
+    finally:
+        jsonl_text._orjson.cache_clear()
+
+
+def test_float32_values_are_spelled_as_the_doubles_they_are():
+    # json.dumps writes a float32 element as the double it converts to
+    values = np.float32([1e-4, -1e-4, 0.1, 3.0e-5, 1.5, 0.0])
+    want = [repr(float(v)) for v in values.tolist()]
+    assert jsonl_text.finite_reprs(values).tolist() == want
+    rows = np.float32(np.random.default_rng(3).normal(size=(50, 3, 3)) * 1e-4)
+    assert jsonl_text.inner_texts(rows) == [json.dumps(r.tolist())[2:-2] for r in rows]
+    with pytest.raises(ValueError):
+        jsonl_text.inner_texts(np.zeros(3))

@@ -311,3 +311,32 @@ def test_cold_says_whether_loading_would_compile(tmp_path):
         env={**env, 'SAT_EQUILIBRIA_NUMBA': '0'},
     )
     assert off.stdout.strip() == 'None'
+
+
+def test_the_cache_key_follows_defaults_closures_and_numpy_scalars():
+    # what numba compiles from besides the byte code: default arguments, closure cells (values
+    # and functions), numpy scalar globals (their type too); the module's dunders do not count
+    import types
+
+    def make(k: float, cell: float, scalar, doc: str) -> types.ModuleType:
+        def outer():
+            c = cell
+
+            def f(x, y=k):
+                return x + y + c
+
+            return f
+
+        mod = types.ModuleType('fake_kernels', doc)
+        fn = outer()
+        fn.__module__ = 'fake_kernels'
+        mod.f, mod.N = fn, scalar
+        mod.__cached__ = f'/somewhere/{doc}.pyc'
+        return mod
+
+    base = kernels.code_fingerprint(make(3.0, 1.0, np.int64(1), 'a'))
+    assert kernels.code_fingerprint(make(4.0, 1.0, np.int64(1), 'a')) != base  # a default
+    assert kernels.code_fingerprint(make(3.0, 2.0, np.int64(1), 'a')) != base  # a closure cell
+    assert kernels.code_fingerprint(make(3.0, 1.0, np.int64(2), 'a')) != base  # a scalar
+    assert kernels.code_fingerprint(make(3.0, 1.0, np.float32(1), 'a')) != base  # its type
+    assert kernels.code_fingerprint(make(3.0, 1.0, np.int64(1), 'b')) == base  # dunders only

@@ -197,3 +197,32 @@ def test_a_clock_jump_back_replays_at_the_nodes_reading(tmp_path, recorded):
         assert again.differences == [] and again.rejected == 0, again.text()
     else:  # re-based on the next message's log time (7 s): its stamp (6 s) is before it
         assert report.rejected == 1, text
+
+
+@pytest.mark.parametrize('out', [False, True])
+def test_another_nodes_clock_jumps_and_a_malformed_record_are_not_the_nodes(tmp_path, out):
+    # a log of several nodes: another advisor's clock_jumps is not this node's; a record that
+    # is not a clock reading (sec < 0, nanosec >= 1e9) is reported and ignored, with or without
+    # replay --out (which must not change the verdict)
+    node = _Node(tmp_path / 'run', {})
+    node.start()
+    node.rec.add_topic('/other_robot/clock_jumps', Clock, DIAGNOSTICS_QOS)
+    t = int(10.5 * S)
+    node.rec.write('/other_robot/clock_jumps', Clock(clock=_time(1, 0)), t, t)
+    node.rec.write('/clock_jumps', Clock(clock=_time(-3, 0)), t + 1, t + 1)
+    node.rec.write('/clock_jumps', Clock(clock=_time(11, 2_000_000_000)), t + 2, t + 2)
+    node.send('disturbance_torque', T * 1.01, 11 * S)
+    node.follow(11 * S + 1000)
+    node.rec.close()
+    report = replay_offline([tmp_path / 'run'], tmp_path / 'out' if out else None)
+    text = report.text()
+    assert report.differences == [] and report.unmatched == 0 and report.rejected == 0, text
+    assert report.recorded_outputs == len(node.decisions) == 2, text
+    bad = [p for p in report.problems.undecodable if 'not a clock reading' in p]
+    assert len(bad) == 2 and len(report.problems.undecodable) == 2, report.problems.undecodable
+
+
+def _time(sec: int, nanosec: int):
+    from builtin_interfaces.msg import Time
+
+    return Time(sec=sec, nanosec=nanosec)

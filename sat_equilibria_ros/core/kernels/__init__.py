@@ -160,24 +160,49 @@ def code_fingerprint(*modules: ModuleType) -> str:
     Return a hash of the code these modules run in this process (not of the files on disk).
 
     Every function's and jitted function's code object (``_code_text``: byte code, names,
-    constants, nested code), a jitted function's compile options, and every module-level
-    number, string, tuple or array, by name.  The same in every process that runs the same
-    code (``_canonical``: no text that follows the string hash or an object's reference count).
+    constants, nested code), its default arguments and closure cells, a jitted function's
+    compile options, explicit signatures and ``locals`` types, and every module-level number
+    (numpy scalars included), string, tuple or array, by name (not the module's own dunders:
+    ``__cached__`` follows ``PYTHONPYCACHEPREFIX`` and ``-O``).  The same in every process that
+    runs the same code (``_canonical``: no text that follows the string hash or an object's
+    reference count).
     """
     digest = hashlib.sha256()
     for mod in modules:
         for name, value in sorted(vars(mod).items()):
-            code = getattr(getattr(value, 'py_func', value), '__code__', None)
+            if name.startswith('__') and name.endswith('__'):
+                continue
+            fn = getattr(value, 'py_func', value)
+            code = getattr(fn, '__code__', None)
             if code is not None and getattr(value, '__module__', None) == mod.__name__:
                 digest.update(f'{name}:{_code_text(code)}'.encode())
+                digest.update(_function_text(fn).encode())
                 options = getattr(value, 'targetoptions', None)  # a jitted one's (fastmath, ...)
                 if options is not None:
                     digest.update(_canonical(options).encode())
-            elif isinstance(value, (bool, int, float, complex, str, bytes, tuple)):
+                    digest.update(_canonical(getattr(value, 'locals', {})).encode())
+                    if not getattr(value, '_can_compile', True):  # explicit signatures only
+                        digest.update(_canonical([str(s) for s in value.signatures]).encode())
+            elif isinstance(value, (bool, int, float, complex, str, bytes, tuple, np.generic)):
                 digest.update(f'{name}={_canonical(value)}'.encode())
             elif isinstance(value, np.ndarray):
                 digest.update(name.encode() + value.tobytes() + str(value.dtype).encode())
     return digest.hexdigest()
+
+
+def _function_text(fn: Any) -> str:
+    """Return a function's default arguments and closure cells' contents, as text."""
+    cells = []
+    for cell in getattr(fn, '__closure__', None) or ():
+        try:
+            contents = cell.cell_contents
+        except ValueError:  # an empty cell
+            contents = '<empty>'
+        code = getattr(getattr(contents, 'py_func', contents), '__code__', None)
+        cells.append(_code_text(code) if code is not None else _canonical(contents))
+    return _canonical(
+        (getattr(fn, '__defaults__', None), getattr(fn, '__kwdefaults__', None), tuple(cells))
+    )
 
 
 def _code_text(code: CodeType) -> str:
@@ -203,7 +228,8 @@ def _canonical(value: Any) -> str:
 
     Sets and dicts in sorted order: their ``repr`` follows the string hash, which differs from
     process to process (``fastmath={'nsz', 'arcp', ...}``), and would give a kernel a new cache
-    key, hence a compile, in most processes.
+    key, hence a compile, in most processes.  A numpy scalar with its type (``np.int64(1)`` is
+    not ``np.float32(1)`` to numba).
     """
     if isinstance(value, dict):
         items = sorted((_canonical(k), _canonical(v)) for k, v in value.items())
@@ -212,6 +238,8 @@ def _canonical(value: Any) -> str:
         return type(value).__name__ + '(' + ', '.join(sorted(map(_canonical, value))) + ')'
     if isinstance(value, (list, tuple)):
         return type(value).__name__ + '(' + ', '.join(map(_canonical, value)) + ')'
+    if isinstance(value, np.generic):
+        return f'{type(value).__name__}({value!r})'
     return repr(value)
 
 
