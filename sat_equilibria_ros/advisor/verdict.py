@@ -25,25 +25,6 @@ def verdict(
     near a region boundary (``cfg.near_boundary`` in a, b, c) or with equilibria whose
     stability rounding could decide (``undecided``, never a target); OK otherwise.
     """
-    level, message = _verdict_base(sol, n_stable, index, distance, degenerate, cfg)
-    if undecided and level is not Level.ERROR:
-        # counted apart, never a target: the error bound straddles an edge of the band
-        message += (
-            f'; {undecided} undecided (rounding could decide their stability: the error bound '
-            f'straddles the ±{DEFAULT_TOL:g} ω0 band; never a target)'
-        )
-        level = Level.WARN
-    return level, message
-
-
-def _verdict_base(
-    sol: EquilibriumSolution,
-    n_stable: int,
-    index: int | None,
-    distance: float,
-    degenerate: bool,
-    cfg: EngineConfig,
-) -> tuple[Level, str]:
     if sol.status is Status.INCOMPLETE:
         return Level.ERROR, f'solver failed: {sol.message}; no target'
     if sol.status is not Status.ISOLATED:
@@ -52,13 +33,20 @@ def _verdict_base(
         return Level.ERROR, f'no equilibrium exists: {sol.message}; no new target'
     base = f'{sol.count} equilibria, {n_stable} asymptotically stable'
     if n_stable == 0:
-        return Level.WARN, base + '; no stable equilibrium with this damping: no target'
-    if degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
-        return (
-            Level.WARN,
-            base + f'; near a region boundary (distance {distance:.3g} in a, b, c)',
+        level, message = Level.WARN, base + '; no stable equilibrium with this damping: no target'
+    elif degenerate or distance < cfg.near_boundary:  # (nan: not yet known)
+        level = Level.WARN
+        message = base + f'; near a region boundary (distance {distance:.3g} in a, b, c)'
+    else:
+        level, message = Level.OK, base + f'; target #{index}'
+    if undecided:
+        # counted apart, never a target: the error bound straddles an edge of the band
+        message += (
+            f'; {undecided} undecided (rounding could decide their stability: the error bound '
+            f'straddles the ±{DEFAULT_TOL:g} ω0 band; never a target)'
         )
-    return Level.OK, base + f'; target #{index}'
+        level = Level.WARN
+    return level, message
 
 
 __all__ = ['verdict']

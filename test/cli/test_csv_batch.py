@@ -93,6 +93,16 @@ def random_rows(seed: int, n: int) -> list[tuple[float, float, float]]:
     )
 
 
+@pytest.fixture(params=['orjson', 'repr'])
+def spelling(request, monkeypatch) -> str:
+    """Spell the JSON lines' numbers by orjson, then by float.__repr__ alone."""
+    if request.param == 'repr':
+        monkeypatch.setattr(jsonl_text, '_orjson', lambda: None)
+    elif jsonl_text._orjson() is None:
+        pytest.skip('orjson not installed')
+    return request.param
+
+
 class _BatchCalls:
     """Count the calls of ``solve_batch`` from ``csv_rows`` (the compiled path's runs)."""
 
@@ -204,12 +214,7 @@ def test_compiled_and_numpy_solve_batch_agree(monkeypatch):
     np.testing.assert_allclose(fast.dcm(), ref.dcm(), rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize('spelling', ['orjson', 'repr'])
-def test_json_lines_are_json_dumps_of_the_records_character_for_character(spelling, monkeypatch):
-    if spelling == 'repr':
-        monkeypatch.setattr(jsonl_text, '_orjson', lambda: None)
-    elif jsonl_text._orjson() is None:
-        pytest.skip('orjson not installed')
+def test_json_lines_are_json_dumps_of_the_records_character_for_character(spelling):
     # the reference: json.dumps of records.equilibrium_record, row by row (the previous writer);
     # rows with no equilibrium, degenerate ones, signed zeros and huge and tiny numbers included
     rows = random_rows(25, 300) + [(1e300, -0.0, 5e-324), (-2.5, 0.0, 0.0)]
@@ -295,12 +300,7 @@ def test_finite_reprs_spell_every_kind_of_float_as_repr_does():
     assert jsonl_text.finite_reprs(np.empty((0, 17))).tolist() == []
 
 
-@pytest.mark.parametrize('spelling', ['orjson', 'repr'])
-def test_inner_texts_are_json_dumps_of_each_row_inside_its_brackets(spelling, monkeypatch):
-    if spelling == 'repr':
-        monkeypatch.setattr(jsonl_text, '_orjson', lambda: None)
-    elif jsonl_text._orjson() is None:
-        pytest.skip('orjson not installed')
+def test_inner_texts_are_json_dumps_of_each_row_inside_its_brackets(spelling):
     values = _every_kind_of_float()
     magnitude = np.abs(values)
     inside = values[
