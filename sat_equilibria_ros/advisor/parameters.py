@@ -31,6 +31,9 @@ PARAMETER_EVENTS_TOPIC = '/parameter_events'
 #: the node's recorded-only topic (relative: under its namespace) of the clock readings its loop
 #: re-based on after the ROS clock jumped back (rosgraph_msgs/Clock; ``review/replay.py``)
 CLOCK_JUMPS_TOPIC = 'clock_jumps'
+#: the parameters metadata's key of the name that topic resolved to in the node (remaps, its
+#: namespace): in a log that has it, the clock jumps are that topic's records and nothing else
+CLOCK_JUMPS_METADATA = '__clock_jumps_topic'
 #: Key in ``PARAMETERS_METADATA`` (JSON true): the decisions' MCAP publish time is the loop's
 #: clock reading when it decided (``advisor.events.event_time_ns``), which the replay then uses.
 DECIDED_AT_PUBLISH = '__decided_at_publish_time'
@@ -362,6 +365,7 @@ def engine_config(params: dict[str, Any]) -> EngineConfig:
 
 
 __all__ = [
+    'CLOCK_JUMPS_METADATA',
     'CLOCK_JUMPS_TOPIC',
     'DECIDED_AT_PUBLISH',
     'NODE_NAME',

@@ -110,6 +110,16 @@ def _orjson_text(orjson: Any, values: np.ndarray) -> str:
     ).decode('ascii')
 
 
+def _doubles(values: np.ndarray) -> np.ndarray:
+    """Return float ``values`` as doubles (a float32 would be compared in float32); floats only."""
+    values = np.asarray(values)
+    if not np.issubdtype(values.dtype, np.floating):
+        raise TypeError(
+            f'floats are spelled here, not {values.dtype} (json.dumps spells 1, not 1.0)'
+        )
+    return values.astype(np.float64, copy=False)
+
+
 def finite_reprs(values: np.ndarray) -> np.ndarray:
     """
     Return ``float.__repr__`` of every finite value of ``values``, in C order (an object array).
@@ -126,7 +136,7 @@ def finite_reprs(values: np.ndarray) -> np.ndarray:
     ``orjson`` is not there (or ``SAT_EQUILIBRIA_ORJSON=0``).  The values must be finite
     (``orjson`` writes ``null`` for the others).
     """
-    values = np.asarray(values, dtype=np.float64)  # (a float32 would be compared in float32)
+    values = _doubles(values)
     orjson = _orjson()
     if orjson is None or values.size == 0:
         return repr_texts(values)
@@ -151,7 +161,7 @@ def inner_texts(values: np.ndarray) -> list[str]:
     (a row holding a number ``repr`` writes with an exponent is spelled from ``repr_texts``);
     without it, every row from ``repr_texts``.
     """
-    values = np.asarray(values, dtype=np.float64)  # (a float32 would be compared in float32)
+    values = _doubles(values)
     if values.ndim < 2:
         raise ValueError(f'inner_texts takes rows of arrays (n, ...), got shape {values.shape}')
     n, k = values.shape[0], values.ndim - 1

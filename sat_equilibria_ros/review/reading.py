@@ -12,7 +12,12 @@ from collections.abc import Iterable
 import json
 from pathlib import Path
 
-from ..advisor.parameters import DECIDED_AT_PUBLISH, defaults, PARAMETERS_METADATA
+from ..advisor.parameters import (
+    CLOCK_JUMPS_METADATA,
+    DECIDED_AT_PUBLISH,
+    defaults,
+    PARAMETERS_METADATA,
+)
 from ..errors import LogError
 from ..logs.bag import BagMessage, read_metadata
 from ..logs.reading import read_logs, ReadProblems
@@ -59,6 +64,10 @@ def leaf_kind(topic: str, names: Iterable[str]) -> str | None:
     return leaf if leaf in names else None
 
 
+#: the node's own keys in its recorded parameters (beside the parameters)
+_RECORDED_KEYS = ('__node', '__managed', DECIDED_AT_PUBLISH, CLOCK_JUMPS_METADATA)
+
+
 def recorded_parameters(files: list[Path]) -> dict[str, object]:
     """
     Return the node's parameters recorded at start (defaults for anything missing).
@@ -68,7 +77,7 @@ def recorded_parameters(files: list[Path]) -> dict[str, object]:
     params: dict[str, object] = dict(defaults())
     meta = read_metadata(files[0]).get(PARAMETERS_METADATA, {})
     for key, text in meta.items():
-        if key not in params and key not in ('__node', '__managed', DECIDED_AT_PUBLISH):
+        if key not in params and key not in _RECORDED_KEYS:
             continue  # a parameter this version does not have
         try:
             value = json.loads(text)

@@ -65,6 +65,7 @@ from ..advisor.events import (
 )
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import (
+    CLOCK_JUMPS_METADATA,
     CLOCK_JUMPS_TOPIC,
     DECIDED_AT_PUBLISH,
     NODE_NAME,
@@ -122,6 +123,8 @@ class _Replay:
         )  # a lifecycle node: inactive until activated
         # the node's decisions carry the loop's clock reading as their publish time
         self.decided_at_publish = bool(params.pop(DECIDED_AT_PUBLISH, False))
+        # where the node recorded its clock jumps (a log from before it did: None)
+        recorded_jumps = params.pop(CLOCK_JUMPS_METADATA, None)
         params.update(overrides)
         try:
             self.loop = AdvisorLoop(
@@ -140,6 +143,19 @@ class _Replay:
         ] = []  # (log ns, values, level)
         self.new_decisions: list[Decision] = []
         self.new_classes: list[tuple[dict[str, str], int]] = []
+        self.names, self.recorded_qos = _topic_names(files)
+        # the node's own record of its clock jumps: the topic it says it records them on (its
+        # namespace and remaps; a log of several nodes holds theirs too); a log that says so
+        # has every jump recorded there, and a log time going back is not one (another node's
+        # record, say); in an older log, clock_jumps under the node's namespace if any, and a
+        # log time going back taken as a jump
+        self.jumps_recorded = isinstance(recorded_jumps, str) and recorded_jumps.startswith('/')
+        if self.jumps_recorded:
+            self.jumps_topic = str(recorded_jumps)
+        elif self.node_name.startswith('/'):
+            self.jumps_topic = f'{self.node_name.rsplit("/", 1)[0]}/{CLOCK_JUMPS_TOPIC}'
+        else:
+            self.jumps_topic = self.names[CLOCK_JUMPS_TOPIC]
         self.recorder = None
         if out is not None:
             from ..logs.recorder import McapRecorder
@@ -147,15 +163,8 @@ class _Replay:
             self.recorder = McapRecorder(out, flush_period_s=60.0, max_file_mb=1e6)
             meta = {k: json.dumps(v) for k, v in self.loop.params.items()}
             meta[DECIDED_AT_PUBLISH] = json.dumps(True)  # (as the node's: see _take_output)
+            meta[CLOCK_JUMPS_METADATA] = json.dumps(self.jumps_topic)  # every jump written there
             self.recorder.add_metadata(PARAMETERS_METADATA, meta)
-        self.names, self.recorded_qos = _topic_names(files)
-        # the node's own record of its clock jumps: clock_jumps under the node's namespace (a
-        # log of several nodes holds theirs too); without the node's name, as the names guess
-        self.jumps_topic = (
-            f'{self.node_name.rsplit("/", 1)[0]}/{CLOCK_JUMPS_TOPIC}'
-            if self.node_name.startswith('/')
-            else self.names[CLOCK_JUMPS_TOPIC]
-        )
         self.registered: set[str] = set()
         self.last_log_ns: int | None = None
         # a recorded decision the replay has not made: its classification (next) says how
@@ -177,7 +186,11 @@ class _Replay:
             self._clock_jump(jump, m.log_time_ns)
             self.last_log_ns = m.log_time_ns
             return
-        if self.last_log_ns is not None and m.log_time_ns < self.last_log_ns:
+        if (
+            not self.jumps_recorded
+            and self.last_log_ns is not None
+            and m.log_time_ns < self.last_log_ns
+        ):
             # the clock went back (a /clock reset) and the log has no record of the reading the
             # node re-based on (a log from before it recorded them): this message's log time
             self._flush()

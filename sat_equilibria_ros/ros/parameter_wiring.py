@@ -28,6 +28,8 @@ from .qos import DIAGNOSTICS_QOS
 from ..advisor.events import ParametersChanged
 from ..advisor.loop import AdvisorLoop
 from ..advisor.parameters import (
+    CLOCK_JUMPS_METADATA,
+    CLOCK_JUMPS_TOPIC,
     DECIDED_AT_PUBLISH,
     PARAMETER_EVENTS_TOPIC,
     PARAMETERS,
@@ -170,6 +172,8 @@ class ParameterWiring(NodeMixin):
         # the decisions' MCAP publish time is the loop's clock reading when it decided (not the
         # send time): the replay trusts it only in a log that says so
         meta[DECIDED_AT_PUBLISH] = json.dumps(True)
+        # where its clock jumps are recorded (``wiring._on_clock_jump``), as resolved here
+        meta[CLOCK_JUMPS_METADATA] = json.dumps(self.resolve_topic_name(CLOCK_JUMPS_TOPIC))
         return meta
 
     def _record_parameter_change(self, params, now_ns: int) -> None:

@@ -366,3 +366,5 @@ def test_float32_values_are_spelled_as_the_doubles_they_are():
     assert jsonl_text.inner_texts(rows) == [json.dumps(r.tolist())[2:-2] for r in rows]
     with pytest.raises(ValueError):
         jsonl_text.inner_texts(np.zeros(3))
+    with pytest.raises(TypeError):  # json.dumps spells an int 1, not 1.0: not this function's
+        jsonl_text.finite_reprs(np.array([1, 2, 3]))

@@ -41,7 +41,12 @@ from sat_equilibria_ros.advisor.events import (
     Tick,
 )
 from sat_equilibria_ros.advisor.loop import AdvisorLoop
-from sat_equilibria_ros.advisor.parameters import DECIDED_AT_PUBLISH, defaults, PARAMETERS_METADATA
+from sat_equilibria_ros.advisor.parameters import (
+    CLOCK_JUMPS_METADATA,
+    DECIDED_AT_PUBLISH,
+    defaults,
+    PARAMETERS_METADATA,
+)
 from sat_equilibria_ros.logs.bag import read_messages
 from sat_equilibria_ros.logs.recorder import McapRecorder
 from sat_equilibria_ros.review.replay import replay_offline
@@ -65,7 +70,14 @@ OUTPUTS = {
 class _Node:
     """The node's loop and recording rules without ROS (``ros/wiring.py``)."""
 
-    def __init__(self, directory: Path, params: dict, marked: bool = True) -> None:
+    def __init__(
+        self,
+        directory: Path,
+        params: dict,
+        marked: bool = True,
+        jumps_topic: str | None = '/clock_jumps',
+    ) -> None:
+        """``jumps_topic``: where it records its clock jumps (None: a log from before it did)."""
         self.loop = AdvisorLoop({**defaults(), **params}, node_name=NAME)
         self.rec = McapRecorder(directory, flush_period_s=60)
         meta = {k: json.dumps(v) for k, v in self.loop.params.items()}
@@ -73,12 +85,15 @@ class _Node:
         meta['__managed'] = 'false'
         if marked:
             meta[DECIDED_AT_PUBLISH] = json.dumps(True)
+        if jumps_topic is not None:
+            meta[CLOCK_JUMPS_METADATA] = json.dumps(jumps_topic)
+        self.jumps_topic = jumps_topic or '/clock_jumps'
         self.rec.add_metadata(PARAMETERS_METADATA, meta)
         self.rec.add_topic('/disturbance_torque', Vector3Stamped, PUBLISHER_QOS)
         self.rec.add_topic('/inertia', InertiaStamped, PUBLISHER_QOS)
         for leaf, cls in OUTPUTS.items():
             self.rec.add_topic('/' + leaf, cls, LATCHED_QOS)
-        self.rec.add_topic('/clock_jumps', Clock, DIAGNOSTICS_QOS)
+        self.rec.add_topic(self.jumps_topic, Clock, DIAGNOSTICS_QOS)
         self.decisions: list[tuple[str, str | None]] = []
 
     def run(self, event, now_ns: int, solve_ns: int = 1_000_000) -> list:
@@ -112,7 +127,7 @@ class _Node:
         if recorded:
             msg = Clock()
             msg.clock.sec, msg.clock.nanosec = divmod(now_ns, S)
-            self.rec.write('/clock_jumps', msg, now_ns, now_ns)
+            self.rec.write(self.jumps_topic, msg, now_ns, now_ns)
         self.run(ClockJump(now_ns), now_ns)
 
     def follow(self, t: int) -> int:
@@ -180,7 +195,8 @@ def test_a_paused_clock_decision_replays(tmp_path):
 
 @pytest.mark.parametrize('recorded', [True, False])
 def test_a_clock_jump_back_replays_at_the_nodes_reading(tmp_path, recorded):
-    node = _Node(tmp_path / 'run', {})
+    # not recorded: a log from before the node recorded its jumps (no metadata key either)
+    node = _Node(tmp_path / 'run', {}, jumps_topic='/clock_jumps' if recorded else None)
     node.start()  # the torque stamped 10 s
     node.jump(5 * S, recorded)  # a sim restart: the node re-bases on 5 s (stamps to <= 5 s)
     node.send('disturbance_torque', T * 1.01, 7 * S, 6 * S)  # stamped 6 s: after 5 s
@@ -226,3 +242,29 @@ def _time(sec: int, nanosec: int):
     from builtin_interfaces.msg import Time
 
     return Time(sec=sec, nanosec=nanosec)
+
+
+def test_a_remapped_clock_jumps_topic_is_the_nodes_and_no_other_log_time_jumps(tmp_path):
+    # the node says where it records its jumps (remapped here): the replay re-bases on those
+    # records only; another node's record logged earlier than the last message (a log time
+    # going back) is no jump of this node's
+    node = _Node(tmp_path / 'run', {}, jumps_topic='/fleet/clock_jumps')
+    node.start()
+    node.rec.add_topic('/other/clock_jumps', Clock, DIAGNOSTICS_QOS)
+    node.rec.write('/other/clock_jumps', Clock(clock=_time(3, 0)), 3 * S, 3 * S)
+    node.jump(5 * S)
+    node.send('disturbance_torque', T * 1.01, 7 * S, 6 * S)  # stamped after the re-based 5 s
+    node.follow(7 * S + 1000)
+    assert node.loop.state.time_jumps == 1
+    report, text = node.replay(tmp_path / 'run')
+    assert report.differences == [] and report.rejected == 0, text
+    out = replay_offline([tmp_path / 'run'], tmp_path / 'out')
+    jumps = [
+        (m.topic, m.log_time_ns)
+        for f in out.out_files
+        for m in read_messages(f)
+        if m.topic.endswith('clock_jumps')
+    ]
+    assert jumps == [('/fleet/clock_jumps', 5 * S)], jumps
+    again = replay_offline(out.out_files)
+    assert again.differences == [] and again.rejected == 0, again.text()

@@ -229,7 +229,7 @@ def _canonical(value: Any) -> str:
     Sets and dicts in sorted order: their ``repr`` follows the string hash, which differs from
     process to process (``fastmath={'nsz', 'arcp', ...}``), and would give a kernel a new cache
     key, hence a compile, in most processes.  A numpy scalar with its type (``np.int64(1)`` is
-    not ``np.float32(1)`` to numba).
+    not ``np.float32(1)`` to numba) and its value as Python spells it.
     """
     if isinstance(value, dict):
         items = sorted((_canonical(k), _canonical(v)) for k, v in value.items())
@@ -238,8 +238,8 @@ def _canonical(value: Any) -> str:
         return type(value).__name__ + '(' + ', '.join(sorted(map(_canonical, value))) + ')'
     if isinstance(value, (list, tuple)):
         return type(value).__name__ + '(' + ', '.join(map(_canonical, value)) + ')'
-    if isinstance(value, np.generic):
-        return f'{type(value).__name__}({value!r})'
+    if isinstance(value, np.generic):  # (not numpy's repr: it follows its print options)
+        return f'{type(value).__name__}({value.item()!r})'
     return repr(value)
 
 
