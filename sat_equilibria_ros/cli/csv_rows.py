@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 import csv
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import math
 import os
 import re
@@ -189,8 +189,10 @@ SCALAR_COMPILE_S = 8.0
 class _ChunkSolver:
     """``solve(*row)`` for every row of a chunk (``__call__``), by the cheaper path so far."""
 
-    scalar_s: float = 0.0  # the time the scalar solver has taken so far
-    cold: bool = False  # loading the kernel was found to be a compile (SCALAR_COMPILE_S)
+    #: the time the scalar solver has taken so far, and when to load the kernel
+    rental: kernels.SkiRental = field(
+        default_factory=lambda: kernels.SkiRental('solve', SCALAR_BUDGET_S, SCALAR_COMPILE_S)
+    )
 
     def __call__(self, rows: list[tuple[float, float, float]]) -> list[EquilibriumSet]:
         """
@@ -204,16 +206,12 @@ class _ChunkSolver:
         if not rows:
             return []
         kernel = kernels.for_batch('solve', len(rows))
-        budget = SCALAR_COMPILE_S if self.cold else SCALAR_BUDGET_S
-        if kernel is None and self.scalar_s >= budget and len(rows) >= kernels.MIN_POINTS:
-            if not self.cold and budget < SCALAR_COMPILE_S and kernels.cold('solve'):
-                self.cold = True  # rent on until the compile would pay
-            if not self.cold or self.scalar_s >= SCALAR_COMPILE_S:
-                kernel = kernels.load('solve')
+        if kernel is None and len(rows) >= kernels.MIN_POINTS and self.rental.due():
+            kernel = kernels.load('solve')
         if kernel is None or len(rows) < kernels.MIN_POINTS:
             t = time.perf_counter()
             out = [solve(*abc) for abc in rows]
-            self.scalar_s += time.perf_counter() - t
+            self.rental.spend(time.perf_counter() - t)
             return out
         a, b, c = np.array(rows, dtype=float).T
         batch = solve_batch(a, b, c)

@@ -106,16 +106,13 @@ def solve_gyrostat_many(
     steps = np.zeros(n, int)
     kept: list[GyrostatSolution] = []
     prev: GyrostatSolution | None = None
-    spent = 0.0  # seconds solved on the numpy tracker (``TRACKER_BUDGET_S``)
-    budget = TRACKER_BUDGET_S
+    rental = kernels.SkiRental('track', TRACKER_BUDGET_S, TRACKER_COMPILE_S)  # numpy seconds
     for i in range(n):
         start = time.perf_counter()
         sol = solve_gyrostat(spacecraft, K[i], env, T[i], warm_from=prev if warm else None)
-        if spent < budget and kernels.loaded('track') is None:
-            spent += time.perf_counter() - start
-            if spent >= budget and budget < TRACKER_COMPILE_S and kernels.cold('track'):
-                budget = TRACKER_COMPILE_S  # loading is a compile: rent on until it would pay
-            if spent >= budget:
+        if rental.renting and kernels.loaded('track') is None:
+            rental.spend(time.perf_counter() - start)
+            if rental.due():
                 kernels.load('track')  # None (numpy goes on) without numba or with it off
         count[i], certified[i], complete[i] = (
             sol.count,

@@ -18,8 +18,8 @@ it at start so that no compile lands on a first solve).
 node: call it at start; until it is done a batch call waits for it on the lock, never
 compiles twice).  Cost: importing numba ~0.5 s, loading the cached kernels ~0.2 s (both ~2x on
 a busy machine); a compile (~2-30 s a module) only on the first run after an install or an
-edit.  ``cold(name)`` says beforehand whether a load would compile (the ski rentals of the
-sweeps and of ``solve --abc-csv`` wait longer for it).
+edit.  ``cold(name)`` says beforehand whether a load would compile (``SkiRental``, the sweeps'
+and ``solve --abc-csv``'s: they wait longer for it).
 
 The cache (numba's own locator order): ``NUMBA_CACHE_DIR`` if set; else ``__pycache__`` beside
 this package if writable; else, where that is read-only (a colcon install space, a system
@@ -29,6 +29,7 @@ cannot be loaded and numpy runs.  The cache keys on the sources' content and the
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 import hashlib
 import importlib
 import os
@@ -123,6 +124,35 @@ def cold(name: str) -> bool | None:
         return not any(_has_cached_code(d) for d in _dispatchers(mod))
     except Exception:
         return False
+
+
+@dataclass
+class SkiRental:
+    """
+    When a batch path should load the kernels module ``name``: a ski rental on its numpy time.
+
+    ``spend`` the seconds the numpy path took; ``due`` says whether to load now: once
+    ``budget_s`` has been spent (about what a load from numba's cache costs), or ``compile_s``
+    when the load would be a compile (``cold``: asked once, at the budget).  ``renting``: the
+    budget not spent yet.
+    """
+
+    name: str
+    budget_s: float
+    compile_s: float
+    spent_s: float = 0.0
+
+    @property
+    def renting(self) -> bool:
+        return self.spent_s < self.budget_s
+
+    def spend(self, seconds: float) -> None:
+        self.spent_s += seconds
+
+    def due(self) -> bool:
+        if self.spent_s >= self.budget_s and self.budget_s < self.compile_s and cold(self.name):
+            self.budget_s = self.compile_s  # loading is a compile: rent on until it would pay
+        return self.spent_s >= self.budget_s
 
 
 def _prepare(name: str) -> ModuleType | None:
