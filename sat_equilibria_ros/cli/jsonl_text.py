@@ -134,21 +134,9 @@ def finite_reprs(values: np.ndarray) -> np.ndarray:
     The other magnitudes, where ``repr`` writes an exponent (``5e-05``, ``1e+16``) and
     ``orjson`` may spell it otherwise, go through ``repr_texts``; so does everything when
     ``orjson`` is not there (or ``SAT_EQUILIBRIA_ORJSON=0``).  The values must be finite
-    (``orjson`` writes ``null`` for the others).
+    (``orjson`` writes ``null`` for the others).  It is ``inner_texts`` of one number a row.
     """
-    values = _doubles(values)
-    orjson = _orjson()
-    if orjson is None or values.size == 0:
-        return repr_texts(values)
-    flat = values.ravel()
-    texts = _orjson_text(orjson, flat)[1:-1].split(',')
-    if len(texts) != flat.size:  # cannot be, for a 1-d float array: the reference then
-        return repr_texts(values)
-    exponent = _exponent_rows(flat.reshape(-1, 1))
-    if exponent.size:
-        for i, text in zip(exponent.tolist(), repr_texts(flat[exponent]).tolist()):
-            texts[i] = text
-    return np.array(texts, dtype=object)
+    return np.array(inner_texts(_doubles(values).reshape(-1, 1)), dtype=object)
 
 
 def inner_texts(values: np.ndarray) -> list[str]:
