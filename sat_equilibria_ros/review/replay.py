@@ -147,15 +147,12 @@ class _Replay:
         # the node's own record of its clock jumps: the topic it says it records them on (its
         # namespace and remaps; a log of several nodes holds theirs too); a log that says so
         # has every jump recorded there, and a log time going back is not one (another node's
-        # record, say); in an older log, clock_jumps under the node's namespace if any, and a
-        # log time going back taken as a jump
+        # record, say); an older log has no records (a log time going back is taken as a jump),
+        # and --out writes its jumps beside the outputs
         self.jumps_recorded = isinstance(recorded_jumps, str) and recorded_jumps.startswith('/')
-        if self.jumps_recorded:
-            self.jumps_topic = str(recorded_jumps)
-        elif self.node_name.startswith('/'):
-            self.jumps_topic = f'{self.node_name.rsplit("/", 1)[0]}/{CLOCK_JUMPS_TOPIC}'
-        else:
-            self.jumps_topic = self.names[CLOCK_JUMPS_TOPIC]
+        self.jumps_topic = (
+            str(recorded_jumps) if self.jumps_recorded else self.names[CLOCK_JUMPS_TOPIC]
+        )
         self.recorder = None
         if out is not None:
             from ..logs.recorder import McapRecorder
